@@ -165,9 +165,7 @@ void MultiFocalFlags::Validate() {
     ThrowUsageError("--squash-to {}: more than the {} planes of --focus-planes", squash_, count);
 }
 
-MultiFocalOutput MultiFocalFlags::Render(const LightField& lf, const DesiredCamera& camera,
-                                         const Aperture& aperture, Vignetting vignetting,
-                                         const std::vector<uint8_t>& excluded,
+FocalSurfaceSet MultiFocalFlags::MakeSet(const LightField& lf, const std::vector<uint8_t>& excluded,
                                          std::string* description) const {
   const PlaneStack stack = planes.Make(lf, 16);
   const int ref =
@@ -190,13 +188,26 @@ MultiFocalOutput MultiFocalFlags::Render(const LightField& lf, const DesiredCame
             ? fmt::format(" (squashed from {} with {})", stack.size(), ToString(lambda_))
             : "",
         planes_text, n_best_ > 1 ? fmt::format(", {} best blended", n_best_) : "");
+  return FocalSurfaceSet(std::move(volume));
+}
+
+MultiFocalSettings MultiFocalFlags::MakeSettings(const Aperture& aperture, Vignetting vignetting,
+                                                 const std::vector<uint8_t>& excluded) const {
   MultiFocalSettings mf;
   mf.aperture = aperture;
   mf.vignetting = vignetting;
   mf.excluded = excluded;
   mf.n_best = n_best_;
   mf.shrink_at_edge = shrink;
-  return RenderMultiFocal(lf, camera, FocalSurfaceSet(std::move(volume)), mf);
+  return mf;
+}
+
+MultiFocalOutput MultiFocalFlags::Render(const LightField& lf, const DesiredCamera& camera,
+                                         const Aperture& aperture, Vignetting vignetting,
+                                         const std::vector<uint8_t>& excluded,
+                                         std::string* description) const {
+  return RenderMultiFocal(lf, camera, MakeSet(lf, excluded, description),
+                          MakeSettings(aperture, vignetting, excluded));
 }
 
 }  // namespace drlf::cli

@@ -49,7 +49,14 @@ struct MultiFocalFlags {
   void Add(CLI::App* app);
   bool given() const { return !planes.text.empty(); }
   void Validate();
-  // Scores the planes at the reference camera, squashes them and renders the desired camera.
+  // Scores the planes at the reference camera (skipping excluded cameras) and squashes them;
+  // *description says which planes were kept.
+  FocalSurfaceSet MakeSet(const LightField& lf, const std::vector<uint8_t>& excluded,
+                          std::string* description) const;
+  // The settings of RenderMultiFocal for these flags (n best, shrink) with this aperture.
+  MultiFocalSettings MakeSettings(const Aperture& aperture, Vignetting vignetting,
+                                  const std::vector<uint8_t>& excluded) const;
+  // MakeSet, then renders the desired camera with it.
   MultiFocalOutput Render(const LightField& lf, const DesiredCamera& camera,
                           const Aperture& aperture, Vignetting vignetting,
                           const std::vector<uint8_t>& excluded, std::string* description) const;

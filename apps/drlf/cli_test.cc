@@ -321,17 +321,7 @@ TEST_F(CliTest, SynthValidatesAndListsObjects) {
 
 // ---- Fast renderers, drlf bench and the cache (docs/performance.md).
 
-// Largest difference between two 8-bit images' codes.
-int MaxCodeDifference(const fs::path& a, const fs::path& b) {
-  const Image x = ReadImage(a), y = ReadImage(b);
-  EXPECT_EQ(x.size_bytes(), y.size_bytes());
-  int m = 0;
-  const auto* p = x.data<uint8_t>();
-  const auto* q = y.data<uint8_t>();
-  for (size_t i = 0; i < std::min(x.size_bytes(), y.size_bytes()); ++i)
-    m = std::max(m, std::abs(static_cast<int>(p[i]) - static_cast<int>(q[i])));
-  return m;
-}
+using testing::MaxCodeDifference;
 
 TEST_F(CliTest, RendererFlagPicksAnEquivalentRenderer) {
   for (const char* r : {"raytrace", "coherent"}) {

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "analysis_flags.h"
 #include "cli_common.h"
 #include "drlf/integral/integral.h"
 #include "drlf/util/log.h"
@@ -14,7 +15,9 @@ struct IntegralCliOptions {
   std::string input, output, lens = "hex300", place, width, pitch, focal, sheet, dpi, layout, pdf;
   LoaderFlags loader;
   FocusFlags focus;
+  MultiFocalFlags multi;  // --focus-planes ... (Section 4.3)
   ApertureFlags aperture;
+  RendererFlags renderer;
 };
 
 }  // namespace
@@ -108,6 +111,10 @@ namespace {
 
 void RunIntegral(IntegralCliOptions& opt) {
   opt.focus.Validate();
+  opt.multi.Validate();
+  opt.renderer.Validate();
+  if (opt.multi.given() && opt.focus.given())
+    ThrowUsageError("--focus-planes and the --focus-* flags exclude each other: give one focus");
   const Aperture aperture = opt.aperture.Make();
   const LensArray array =
       MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
@@ -127,9 +134,21 @@ void RunIntegral(IntegralCliOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
   DRLF_LOG_INFO("lens array {}", array.Describe());
   RenderSettings settings;
-  std::string focus;
-  settings.focal = opt.focus.Make(lf, DesiredCamera::Default(lf), &focus);
   settings.aperture = aperture;
+  std::string focus;
+  // Multi-focal prints (Section 4.3): every print pixel's ray takes its best-scoring plane. The
+  // plane the default view's central ray picks places the sheet and decides the scene's side.
+  std::unique_ptr<Renderer> multi_focal;
+  if (opt.multi.given()) {
+    auto set = std::make_shared<const FocalSurfaceSet>(opt.multi.MakeSet(lf, {}, &focus));
+    const DesiredCamera view = DesiredCamera::Default(lf);
+    const int k = set->BestFor(view.RayThroughPixel(view.width() / 2, view.height() / 2));
+    settings.focal = set->surface(k >= 0 ? k : set->size() / 2);
+    multi_focal = std::make_unique<MultiFocalRenderer>(
+        set, opt.multi.MakeSettings(aperture, settings.vignetting, {}));
+  } else {
+    settings.focal = opt.focus.Make(lf, DesiredCamera::Default(lf), &focus);
+  }
   // Default: the sheet on the focal plane (objects there appear on the print's surface), centred.
   Vec3 stz = place.value_or(Vec3(0, 0, 0));
   if (!place) stz = Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal));
@@ -137,12 +156,13 @@ void RunIntegral(IntegralCliOptions& opt) {
   DRLF_LOG_INFO("focus: {}; sheet at {} ({:.4g} world units wide)", focus,
                 FormatVec(placement.centre), placement.world_per_mm * array.spec().width_mm);
 
-  // The renderer is a parameter: switch to a faster RendererKind here when one exists.
-  const auto renderer = MakeRenderer(RendererKind::kRayTrace);
+  const Renderer& renderer = multi_focal ? *multi_focal : opt.renderer.Get();
   IntegralOptions io;
   io.show_progress = !Globals().quiet;
+  // One OpenGL context serves one thread; the CPU renderers take lenslets concurrently.
+  io.parallel_lenslets = renderer.kind() != RendererKind::kGl;
   IntegralStats stats;
-  const Image print = RenderIntegral(lf, array, placement, settings, *renderer, io, &stats);
+  const Image print = RenderIntegral(lf, array, placement, settings, renderer, io, &stats);
   DRLF_LOG_INFO(
       "{} lenslets, {} x {} px print in {:.2f} s; {:.0f}% of the lenslets' pixels met data "
       "cameras; the scene appears {}",
@@ -191,18 +211,23 @@ Command AddIntegralCommand(CLI::App& parent) {
       ->group("Lens array");
   AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
   opt->focus.Add(app);
+  opt->multi.Add(app);
   opt->aperture.Add(app);
+  opt->renderer.Add(app);
   opt->loader.Add(app);
   app->footer(
       R"(Each lenslet's sub-image is rendered from its principal point, image plane parallel to the sheet.
 A sheet in front of an object (nearer the cameras) shows it behind the display; a sheet behind
 it makes it float in front (the thesis' choice). Objects on the focal plane appear on the print.
+With --focus-planes every print pixel's ray takes its best-scoring plane (Section 4.3, ray traced),
+so objects at several depths are all sharp; the plane of the central view's centre places the sheet.
 
 Examples:
   drlf synth -o sample
   drlf integral sample -o print.png --lens hex300 --focus-depth 40          # 100 x 75 mm, 300 dpi
   drlf integral sample -o print.tif --lens hex300 --focus-depth 40 --place 0,0,60 --pdf print.pdf
   drlf integral sample -o small.png --lens hex1mm --sheet 60x45 --focus-depth 30 --array-width 8
+  drlf integral sample -o allfocus.png --focus-planes 14:120:16 --squash-to 4   # multi-focal
   drlf integral-view print.png --eye 0,0,300 -o seen.png --animate walk.gif)");
   return {app, [opt] { RunIntegral(*opt); }};
 }

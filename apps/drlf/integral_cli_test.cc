@@ -72,6 +72,23 @@ TEST_F(IntegralCliTest, PrintViewQuiltAndStrip) {
   EXPECT_EQ(ReadImageSpec(Path("lent.png")).width, 354);  // 30 mm at 300 dpi
 }
 
+// A multi-focal print (Section 4.3) and the renderers: the coherent default and the reference
+// make the same print to within one 8-bit code but for the ties at aperture edges.
+TEST_F(IntegralCliTest, MultiFocalPrintAndRendererChoice) {
+  const std::string common = std::string(" --place 0,0,20 ") + kLens + " --array-width 3";
+  Result r = Run("integral tiny -o mf.png --focus-planes 14:120:8 --squash-to 3" + common);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("3 planes (squashed from 8"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadImageSpec(Path("mf.png")).width, 200);
+  ASSERT_EQ(Run("-q integral tiny -o rt.png --focus-depth 40 --renderer raytrace" + common).status,
+            0);
+  ASSERT_EQ(Run("-q integral tiny -o co.png --focus-depth 40" + common).status, 0);
+  // The exceptions: print rows whose lines cross C exactly on the edge of an aperture's support
+  // (this placement is axis-aligned and rational), where float and double settle the tie
+  // differently (docs/performance.md, "Tolerance against the reference"): 0.9% measured.
+  EXPECT_LT(testing::FractionOfCodesOff(Path("rt.png"), Path("co.png"), 1), 0.015);
+}
+
 TEST_F(IntegralCliTest, BadInputIsOneLineAndLeavesNothing) {
   struct Case {
     std::string args;
@@ -87,6 +104,12 @@ TEST_F(IntegralCliTest, BadInputIsOneLineAndLeavesNothing) {
            Case{"integral-view missing.png -o bad6.png --lens hex300", 1, "missing.png"},
            Case{"quilt tiny -o bad7 --device nosuch --focus-depth 40", 2, "--device"},
            Case{"lenticular -o bad8.png --test-strip --lens hex300", 2, "not a lenticular"},
+           Case{"integral tiny -o bad9.png --focus-planes 14:120:8 --focus-depth 40", 2,
+                "exclude each other"},
+           Case{"integral tiny -o bad10.png --focus-planes 14:120:8 --squash-to 9", 2,
+                "--squash-to"},
+           Case{"integral tiny -o bad11.png --focus-depth 40 --renderer nosuch", 2, "--renderer"},
+           Case{"quilt tiny -o bad12 --focus-depth 40 --renderer nosuch", 2, "--renderer"},
        }) {
     const Result r = Run(c.args);
     EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;

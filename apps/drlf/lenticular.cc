@@ -19,6 +19,7 @@ struct LenticularCliOptions {
   LoaderFlags loader;
   FocusFlags focus;
   ApertureFlags aperture;
+  RendererFlags renderer;
 };
 
 void RunLenticular(LenticularCliOptions& opt) {
@@ -47,6 +48,7 @@ void RunLenticular(LenticularCliOptions& opt) {
   } else {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
     opt.focus.Validate();
+    opt.renderer.Validate();
     const Aperture aperture = opt.aperture.Make();
     const int default_views =
         std::max(2, static_cast<int>(std::lround(array.pitch_mm() * array.px_per_mm())));
@@ -66,10 +68,9 @@ void RunLenticular(LenticularCliOptions& opt) {
     if (!opt.to.empty()) co.s_max = ParseNumber("--to", opt.to);
     const auto cameras = QuiltCameras(lf, layout, co);
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), focus);
-    // The renderer is a parameter: switch to a faster RendererKind here when one exists.
-    const auto renderer = MakeRenderer(RendererKind::kRayTrace);
+    const Renderer& renderer = opt.renderer.Get();
     std::vector<Image> views;
-    for (const auto& c : cameras) views.push_back(renderer->Render(lf, c, settings).color);
+    for (const auto& c : cameras) views.push_back(renderer.Render(lf, c, settings).color);
     print = InterlaceLenticular(views, array);
   }
   WriteOptions w;
@@ -108,6 +109,7 @@ Command AddLenticularCommand(CLI::App& parent) {
   AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
   opt->focus.Add(app);
   opt->aperture.Add(app);
+  opt->renderer.Add(app);
   opt->loader.Add(app);
   app->footer(
       R"(Printers and sheets never agree exactly on the pitch: print the test strip first, look through

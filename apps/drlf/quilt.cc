@@ -14,10 +14,12 @@ struct QuiltCliOptions {
   LoaderFlags loader;
   FocusFlags focus;
   ApertureFlags aperture;
+  RendererFlags renderer;
 };
 
 void RunQuilt(QuiltCliOptions& opt) {
   opt.focus.Validate();
+  opt.renderer.Validate();
   const Aperture aperture = opt.aperture.Make();
   const auto preset = FindQuiltPreset(opt.device);
   if (!preset) {
@@ -56,9 +58,8 @@ void RunQuilt(QuiltCliOptions& opt) {
   const auto cameras = QuiltCameras(lf, layout, co);
   DRLF_LOG_INFO("{} views of {}x{} converging at {:.4g} camera spacings ({})", layout.views(),
                 layout.tile_width(), layout.tile_height(), co.focus_depth, focus);
-  // The renderer is a parameter: switch to a faster RendererKind here when one exists.
-  const auto renderer = MakeRenderer(RendererKind::kRayTrace);
-  const Image quilt = RenderQuilt(lf, layout, cameras, settings, *renderer, !Globals().quiet);
+  const Renderer& renderer = opt.renderer.Get();
+  const Image quilt = RenderQuilt(lf, layout, cameras, settings, renderer, !Globals().quiet);
   WriteOptions w;
   w.overwrite = Globals().force;
   WriteImagesAtomically({{out, &quilt, w}});
@@ -89,6 +90,7 @@ Command AddQuiltCommand(CLI::App& parent) {
   app->add_option("--to", opt->to, "Last camera's s (default: the right edge)")->group("Quilt");
   opt->focus.Add(app);
   opt->aperture.Add(app);
+  opt->renderer.Add(app);
   opt->loader.Add(app);
   app->footer(
       R"(Views from a horizontal line of camera positions (view 0 leftmost, the bottom-left tile), all

@@ -38,6 +38,21 @@ float FocalSurfaceSet::ScoreAt(size_t k, const Vec4& x_world) const {
   return s.x();
 }
 
+int FocalSurfaceSet::BestFor(const Ray& ray) const {
+  int best = -1;
+  float best_score = 0;
+  for (size_t k = 0; k < surfaces_.size(); ++k) {
+    const auto x_focal = Intersect(surfaces_[k], ray);
+    if (!x_focal) continue;
+    const float s = ScoreAt(k, *x_focal);
+    if (best < 0 || s > best_score) {
+      best = static_cast<int>(k);
+      best_score = s;
+    }
+  }
+  return best;
+}
+
 namespace {
 
 // The populated rectangle of the camera surface (st of the cameras that are not excluded).
@@ -164,6 +179,21 @@ MultiFocalOutput RenderMultiFocal(const LightField& lf, const DesiredCamera& cam
     }
   });
   return out;
+}
+
+MultiFocalRenderer::MultiFocalRenderer(std::shared_ptr<const FocalSurfaceSet> set,
+                                       MultiFocalSettings options)
+    : set_(std::move(set)), options_(std::move(options)) {
+  if (!set_) ThrowInvalidArgument("MultiFocalRenderer: no focal-surface set");
+}
+
+RenderOutput MultiFocalRenderer::Render(const LightField& lf, const DesiredCamera& camera,
+                                        const RenderSettings& settings) const {
+  MultiFocalSettings s = options_;
+  s.aperture = settings.aperture;
+  s.vignetting = settings.vignetting;
+  s.excluded = settings.excluded;
+  return RenderMultiFocal(lf, camera, *set_, s).render;
 }
 
 }  // namespace drlf

@@ -5,6 +5,7 @@
 // (or a score-weighted blend of the n best). The aperture may vary per pixel, and shrinks near the
 // edge of the camera surface so that it stays inside the populated cameras.
 
+#include <memory>
 #include <vector>
 
 #include "drlf/analysis/scores.h"
@@ -28,6 +29,9 @@ class FocalSurfaceSet {
   // Score of surface k at the homogeneous world point x: bilinear lookup in its texture at the
   // reference pixel the point projects to; 0 off the texture or behind the reference camera.
   float ScoreAt(size_t k, const Vec4& x_world) const;
+  // The surface that scores best where the ray meets it (ties to the lower index), as the
+  // renderer picks it per ray; -1 when the ray meets none.
+  int BestFor(const Ray& ray) const;
 
  private:
   ScoreVolume volume_;
@@ -63,5 +67,24 @@ struct MultiFocalOutput {
 // the wrong size.
 MultiFocalOutput RenderMultiFocal(const LightField& lf, const DesiredCamera& camera,
                                   const FocalSurfaceSet& set, const MultiFocalSettings& settings);
+
+// RenderMultiFocal behind the Renderer interface, so code that takes any renderer (integral
+// prints, quilts) can focus with a focal-surface set: Render() takes the aperture, vignetting and
+// excluded cameras from its RenderSettings and ignores their focal surface. kind() is kRayTrace
+// (it is the ray tracer of Section 7.1 with a per-ray surface). Safe to call from several threads.
+class MultiFocalRenderer final : public Renderer {
+ public:
+  // n_best, shrink_at_edge and aperture_scale come from `options` (its aperture, vignetting and
+  // excluded are replaced per call).
+  MultiFocalRenderer(std::shared_ptr<const FocalSurfaceSet> set, MultiFocalSettings options);
+  RendererKind kind() const override { return RendererKind::kRayTrace; }
+  RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
+                      const RenderSettings& settings) const override;
+  const FocalSurfaceSet& set() const { return *set_; }
+
+ private:
+  std::shared_ptr<const FocalSurfaceSet> set_;
+  MultiFocalSettings options_;
+};
 
 }  // namespace drlf

@@ -7,3 +7,7 @@ drlf_add_library(NAME integral
 drlf_add_test(NAME integral_test
   SRCS lens_array_test.cc integral_test.cc quilt_test.cc lenticular_test.cc
   LINK drlf::integral drlf::synth)
+# Multi-focal prints: the integral renderer driven by analysis' MultiFocalRenderer (test only; the
+# two libraries are peers and neither links the other).
+drlf_add_test(NAME integral_multifocal_test SRCS integral_multifocal_test.cc
+  LINK drlf::integral drlf::analysis drlf::synth)

@@ -10,6 +10,10 @@
 #include <random>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
+#include "drlf/image/image_io.h"
+
 namespace drlf::testing {
 namespace fs = std::filesystem;
 
@@ -57,6 +61,38 @@ CommandResult RunCommand(const fs::path& cwd, const std::string& binary, const s
   r.out = ReadWhole(out);
   r.err = ReadWhole(err);
   return r;
+}
+
+namespace {
+
+// Calls f(difference) for every code of two same-sized 8-bit image files; false if sizes differ.
+template <typename F>
+bool ForEachCodeDifference(const fs::path& a, const fs::path& b, F&& f) {
+  const Image x = ReadImage(a), y = ReadImage(b);
+  EXPECT_EQ(x.size_bytes(), y.size_bytes()) << a << " vs " << b;
+  if (x.size_bytes() != y.size_bytes()) return false;
+  const auto* p = x.data<uint8_t>();
+  const auto* q = y.data<uint8_t>();
+  for (size_t i = 0; i < x.size_bytes(); ++i)
+    f(std::abs(static_cast<int>(p[i]) - static_cast<int>(q[i])));
+  return true;
+}
+
+}  // namespace
+
+int MaxCodeDifference(const fs::path& a, const fs::path& b) {
+  int m = 0;
+  return ForEachCodeDifference(a, b, [&](int d) { m = std::max(m, d); }) ? m : 255;
+}
+
+double FractionOfCodesOff(const fs::path& a, const fs::path& b, int codes) {
+  size_t off = 0, all = 0;
+  if (!ForEachCodeDifference(a, b, [&](int d) {
+        ++all;
+        off += d > codes ? 1 : 0;
+      }))
+    return 1.0;
+  return all ? static_cast<double>(off) / all : 0.0;
 }
 
 }  // namespace drlf::testing

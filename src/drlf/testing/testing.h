@@ -35,6 +35,14 @@ struct CommandResult {
 CommandResult RunCommand(const std::filesystem::path& cwd, const std::string& binary,
                          const std::string& args);
 
+// Largest difference between the 8-bit codes of two image files (e.g. two renderers' PNGs). Fails
+// the current test (and returns 255) when their sizes differ.
+int MaxCodeDifference(const std::filesystem::path& a, const std::filesystem::path& b);
+// Fraction of the 8-bit codes (pixels x channels) of two same-sized image files that differ by
+// more than `codes`; 1 (and a failure) when their sizes differ.
+double FractionOfCodesOff(const std::filesystem::path& a, const std::filesystem::path& b,
+                          int codes);
+
 }  // namespace drlf::testing
 
 // Skips the current test with a message when the shared data set is absent.
