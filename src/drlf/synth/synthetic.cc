@@ -8,6 +8,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -729,6 +730,25 @@ SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options) {
   s.lf.set_calibrated(true);
   s.lf.depth_range = std::make_pair(s.scene.min_depth(), s.scene.max_depth());
   return s;
+}
+
+LightField MakeNoiseLightField(int rows, int cols, int width, int height, uint32_t seed) {
+  if (rows <= 0 || cols <= 0 || width <= 0 || height <= 0)
+    ThrowInvalidArgument("MakeNoiseLightField: {}x{} views of {}x{}", rows, cols, width, height);
+  const GridShape grid{rows, cols};
+  std::mt19937 rng(seed);
+  std::vector<DataCamera> cams;
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      DataCamera cam;
+      cam.image = Image(width, height, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+      auto* p = cam.image.data<uint8_t>();
+      for (size_t i = 0; i < cam.image.num_values(); ++i) p[i] = static_cast<uint8_t>(rng());
+      cam.grid = GridIndex{r, c};
+      cam.projection = ShiftOnlyProjection(r, c, grid, width, height);
+      cams.push_back(std::move(cam));
+    }
+  return LightField(std::move(cams), grid);
 }
 
 }  // namespace drlf

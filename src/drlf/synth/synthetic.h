@@ -22,6 +22,7 @@
 // (sums of sinusoids in the object's own coordinates), times, for boxes and spheres only, a fixed
 // Lambertian factor of the surface normal, which depends on the point and not on the viewer.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -127,5 +128,11 @@ SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options = {}
 // partial folder behind.
 void WriteSyntheticLightField(const SyntheticLightField& s, const std::filesystem::path& dir,
                               bool overwrite = false);
+
+// A rows x cols grid of shift-only views (ShiftOnlyProjection) of width x height 8-bit sRGB RGB
+// filled with uniform random codes from std::mt19937(seed): incompressible data for benchmarks
+// and memory tests, where no cache or compression trick can help. Throws std::invalid_argument
+// for non-positive sizes.
+LightField MakeNoiseLightField(int rows, int cols, int width, int height, uint32_t seed = 1);
 
 }  // namespace drlf
