@@ -13,25 +13,13 @@
 #include "drlf/analysis/scores.h"
 #include "drlf/image/metrics.h"
 #include "drlf/integral/integral.h"
+#include "drlf/integral/integral_testing.h"
 #include "drlf/synth/synthetic.h"
 
 namespace drlf {
 namespace {
 
-// The built-in sample at 8 x 8 views of 160 x 120: cameras at x, y in [-3.5, 3.5], z = 0; the
-// occluder post at z = 15, the middle panel at z = 40, the back wall at z = 110.
-const SyntheticLightField& Sample() {
-  static const SyntheticLightField* s = [] {
-    SyntheticOptions o;
-    o.rows = o.cols = 8;
-    o.width = 160;
-    o.height = 120;
-    o.supersample = 1;
-    o.show_progress = false;
-    return new SyntheticLightField(MakeSyntheticLightField(o));
-  }();
-  return *s;
-}
+const SyntheticLightField& Sample() { return testing::IntegralSample(); }
 
 struct ExactPrint {
   Image color;
@@ -44,9 +32,9 @@ struct ExactPrint {
 // crosses the camera plane z = 0, away from the cameras. Only lines that cross C well inside the
 // grid (|s|, |t| <= 2.5, so a tent of width 2 has all its cameras) are judged.
 ExactPrint ExactPrintOf(const LensArray& array, const ArrayPlacement& placement, SceneSide side) {
-  ExactPrint e{
-      Image(array.print_width(), array.print_height(), 3),
-      std::vector<uint8_t>(static_cast<size_t>(array.print_width()) * array.print_height(), 0)};
+  ExactPrint e;
+  e.color = Image(array.print_width(), array.print_height(), 3);
+  e.judged.assign(static_cast<size_t>(array.print_width()) * array.print_height(), 0);
   for (int i = 0; i < array.size(); ++i) {
     int x0 = 0, y0 = 0;
     const DesiredCamera cam = LensletCamera(array, placement, i, side, &x0, &y0);

@@ -14,6 +14,7 @@
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/integral/integral_testing.h"
 #include "drlf/integral/simulate.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -23,20 +24,7 @@
 namespace drlf {
 namespace {
 
-// The built-in sample at 8 x 8 views of 160 x 120 (f = 171.6 px): cameras at x, y in
-// [-3.5, 3.5], z = 0; middle panel at z = 40, occluder post at z = 15 (x -1.5 to -0.6).
-const SyntheticLightField& Sample() {
-  static const SyntheticLightField* s = [] {
-    SyntheticOptions o;
-    o.rows = o.cols = 8;
-    o.width = 160;
-    o.height = 120;
-    o.supersample = 1;
-    o.show_progress = false;
-    return new SyntheticLightField(MakeSyntheticLightField(o));
-  }();
-  return *s;
-}
+const SyntheticLightField& Sample() { return testing::IntegralSample(); }
 
 LensArraySpec Spec(LensLayout layout, double pitch, double focal, double w, double h, double dpi) {
   return LensArraySpec::Custom(layout, pitch, focal, w, h, dpi);
