@@ -26,7 +26,7 @@ add_executable(drlf
   integral_view.cc
   quilt.cc
   lenticular.cc)
-target_link_libraries(drlf PRIVATE drlf::render drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth
+target_link_libraries(drlf PRIVATE drlf::render drlf::render_gl drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(drlf PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
 target_compile_definitions(drlf PRIVATE DRLF_VERSION="${PROJECT_VERSION}")
@@ -44,4 +44,5 @@ if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_rayspace_cli_test rayspace_cli_test.cc)
   drlf_add_cli_test(drlf_integral_cli_test integral_cli_test.cc)
   drlf_add_cli_test(drlf_capture_cli_test capture_cli_test.cc drlf::capture drlf::synth)
+  drlf_add_cli_test(drlf_gl_cli_test gl_cli_test.cc drlf::render_gl)
 endif()

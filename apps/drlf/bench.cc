@@ -73,6 +73,9 @@ nlohmann::json Line(const BenchConfig& c, const RendererFlags& renderer, const L
                       {"size", fmt::format("{}x{}", c.camera.width(), c.camera.height())}};
   if (renderer.kind() == RendererKind::kCoherent)
     j["path"] = ToString(CoherentPathFor(lf, c.camera, c.settings));
+  // OpenGL frames include reading the result back (glReadPixels waits for the frame to finish).
+  if (renderer.kind() == RendererKind::kGl)
+    j["method"] = renderer.gl_accumulate() ? "accum" : "single";
   return j;
 }
 
@@ -210,6 +213,7 @@ With render flags, times just that frame. Each line:
 Examples:
   drlf bench sample
   drlf bench ../shared/data/stanford-lego-knights-17x17 --renderer gl
+  drlf bench sample --renderer gl-accum              # OpenGL, accumulation-buffer method
   drlf bench sample --focus-disparity 0.75 --aperture disc --aperture-size 4 --frames 50
   drlf --threads 1 bench sample --renderer raytrace --frames 3)");
   return {app, [opt] { RunBench(*opt); }};

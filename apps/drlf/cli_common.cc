@@ -14,6 +14,7 @@
 #include <limits>
 #include <memory>
 
+#include "drlf/render/gl/gl_renderer.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -466,7 +467,10 @@ void RendererFlags::Add(CLI::App* app) {
   app->add_option("--renderer", name,
                   "coherent: the memory-coherent SIMD renderer (default; the reference's result "
                   "to float precision); raytrace: the per-pixel reference (Section 7.1); gl: "
-                  "reserved for the OpenGL renderer of Section 7.3, not written yet")
+                  "OpenGL (Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, "
+                  "each camera's polygon added into a float accumulation buffer. Both gl "
+                  "methods run headless through EGL (Mesa's llvmpipe when there is no GPU) and "
+                  "need a planar focal surface")
       ->type_name("NAME")
       ->default_str("coherent")
       ->group("Rendering");
@@ -478,26 +482,36 @@ void RendererFlags::Validate() {
     kind_ = RendererKind::kCoherent;
   else if (l == "raytrace")
     kind_ = RendererKind::kRayTrace;
-  else if (l == "gl")
+  else if (l == "gl" || l == "gl-single" || l == "gl-accum")
     kind_ = RendererKind::kGl;
   else
-    ThrowUsageError("--renderer: expected coherent, raytrace or gl, got '{}'", name);
+    ThrowUsageError("--renderer: expected coherent, raytrace, gl or gl-accum, got '{}'", name);
+  gl_accumulate_ = l == "gl-accum";
 }
 
 const Renderer& RendererFlags::Get() const {
-  if (!renderer_) renderer_ = MakeCliRenderer(kind_);
+  if (!renderer_) renderer_ = MakeCliRenderer(kind_, gl_accumulate_);
   return *renderer_;
 }
 
 RenderOutput RendererFlags::Render(const LightField& lf, const DesiredCamera& camera,
                                    const RenderSettings& settings) const {
-  return Get().Render(lf, camera, settings);
+  try {
+    return Get().Render(lf, camera, settings);
+  } catch (const GlError& e) {  // e.g. views beyond the GPU's texture limits
+    ThrowInputError("--renderer {}: {}", name, e.what());
+  }
 }
 
-std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind) {
+std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate) {
   if (kind != RendererKind::kGl) return MakeRenderer(kind);
-  ThrowInputError(
-      "--renderer gl: the OpenGL renderer is not written yet (use coherent or raytrace)");
+  try {
+    auto r = MakeGlRenderer(gl_accumulate ? GlMethod::kAccumulate : GlMethod::kSinglePass);
+    return r;
+  } catch (const GlError& e) {
+    ThrowInputError("--renderer gl: no OpenGL here ({}); use --renderer coherent or raytrace",
+                    e.what());
+  }
 }
 
 void ViewFlags::Add(CLI::App* app) {

@@ -162,6 +162,7 @@ struct RendererFlags {
   void Add(CLI::App* app);
   void Validate();  // UsageError for an unknown name
   RendererKind kind() const { return kind_; }
+  bool gl_accumulate() const { return gl_accumulate_; }  // gl-accum: the accumulation method
   // Renders with the chosen renderer, made on first use and kept (an OpenGL context is made once
   // per command). InputError when the OpenGL renderer cannot get an EGL context.
   RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
@@ -170,10 +171,11 @@ struct RendererFlags {
 
  private:
   RendererKind kind_ = RendererKind::kCoherent;
+  bool gl_accumulate_ = false;
   mutable std::shared_ptr<Renderer> renderer_;
 };
 // A renderer of this kind; InputError naming --renderer when it cannot be made here.
-std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind);
+std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate = false);
 
 // ---- Aperture, vignetting, desired camera, excluded views: shared by render and sweep.
 

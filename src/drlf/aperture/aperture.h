@@ -73,6 +73,9 @@ class Aperture {
   double LatticeSum(double ox, double oy) const;
   // Integral of the kernel over the plane (normalisation for cameras off any lattice).
   double Integral() const { return integral_; }
+  // The filter of an image aperture (FromImage), null for the analytic shapes. For renderers that
+  // mirror Weight elsewhere (the OpenGL renderer's shader).
+  const Image* filter_image() const { return filter_.get(); }
 
  private:
   double ImageWeight(double x, double y) const;

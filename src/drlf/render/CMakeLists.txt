@@ -3,3 +3,4 @@ drlf_add_library(NAME render
   LINK drlf::focal drlf::aperture hwy::hwy)
 drlf_add_test(NAME render_test SRCS render_test.cc LINK drlf::render drlf::synth)
 drlf_add_test(NAME coherent_test SRCS coherent_test.cc LINK drlf::render drlf::synth drlf::lightfield)
+add_subdirectory(gl)

@@ -1,0 +1,547 @@
+#include "drlf/render/gl/gl_renderer.h"
+
+#include <epoxy/gl.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "drlf/render/coherent.h"
+#include "drlf/render/gl/gl_shaders.h"
+#include "drlf/util/error.h"
+
+namespace drlf {
+
+std::string ToString(GlMethod m) {
+  switch (m) {
+    case GlMethod::kSinglePass: return "single";
+    case GlMethod::kAccumulate: return "accum";
+  }
+  return "?";
+}
+
+namespace {
+
+void CheckGl(const char* what) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, what));
+}
+
+GLuint Compile(GLenum type, const std::string& source, const char* name) {
+  const GLuint s = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    std::string log(4096, '\0');
+    glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteShader(s);
+    log.resize(log.find('\0'));
+    std::replace(log.begin(), log.end(), '\n', ' ');
+    throw GlError(fmt::format("GLSL {} shader does not compile: {}", name, log));
+  }
+  return s;
+}
+
+GLuint Link(const std::string& vs, const std::string& fs, const char* name) {
+  const GLuint v = Compile(GL_VERTEX_SHADER, vs, name), f = Compile(GL_FRAGMENT_SHADER, fs, name);
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    std::string log(4096, '\0');
+    glGetProgramInfoLog(p, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    glDeleteProgram(p);
+    log.resize(log.find('\0'));
+    std::replace(log.begin(), log.end(), '\n', ' ');
+    throw GlError(fmt::format("GLSL {} program does not link: {}", name, log));
+  }
+  return p;
+}
+
+GLint Loc(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+// One cell of the Cells SSBO (std430: four vec4).
+struct GpuCell {
+  std::array<float, 4> h0{}, h1{}, h2{}, st{};
+};
+
+// H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
+GpuCell MakeCell(const Mat3* H, const Vec2& st, double weight, int layer) {
+  GpuCell c;
+  if (H) {
+    const double s = H->cwiseAbs().maxCoeff();
+    const double k = s > 0 ? 1.0 / s : 1.0;
+    std::array<float, 4>* rows[3] = {&c.h0, &c.h1, &c.h2};
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 3; ++j) (*rows[r])[j] = static_cast<float>((*H)(r, j) * k);
+  }
+  c.st = {static_cast<float>(st.x()), static_cast<float>(st.y()), static_cast<float>(weight),
+          static_cast<float>(layer)};
+  return c;
+}
+
+void SetMat3(GLint loc, const Mat3& M) {
+  const double s = M.cwiseAbs().maxCoeff();
+  const double k = s > 0 ? 1.0 / s : 1.0;
+  float v[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) v[3 * r + c] = static_cast<float>(M(r, c) * k);
+  glUniformMatrix3fv(loc, 1, GL_TRUE, v);  // row-major
+}
+
+bool IsOnSurface(const CameraSurface& surface, const Vec3& p) {
+  const double spacing = std::max(surface.s_axis().norm(), surface.t_axis().norm());
+  return std::abs(surface.Distance(p)) <= 1e-9 * std::max(1.0, spacing);
+}
+
+// The quad of homogeneous desired pixels (x, y, w) that pixel_from_src maps the corners of the
+// axis-aligned rectangle [lo, hi] to, in strip order; the whole viewport (plus a pixel) when the
+// rectangle crosses the desired camera's line at infinity, where the region is not one convex
+// quad.
+std::array<std::array<float, 4>, 4> Polygon(const Mat3& pixel_from_src, const Vec2& lo,
+                                            const Vec2& hi, int width, int height) {
+  const Vec2 corners[4] = {lo, Vec2(hi.x(), lo.y()), Vec2(lo.x(), hi.y()), hi};
+  std::array<Vec3, 4> q;
+  int positive = 0, negative = 0;
+  for (int i = 0; i < 4; ++i) {
+    q[i] = pixel_from_src * Vec3(corners[i].x(), corners[i].y(), 1.0);
+    const double n = q[i].cwiseAbs().maxCoeff();
+    positive += q[i].z() > 1e-9 * n;
+    negative += q[i].z() < -1e-9 * n;
+  }
+  std::array<std::array<float, 4>, 4> out;
+  if (positive == 4 || negative == 4) {
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 v = (negative == 4 ? -q[i] : q[i]) / q[i].cwiseAbs().maxCoeff();
+      out[i] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()),
+                0.0f};
+    }
+    return out;
+  }
+  const float x0 = -1.0f, y0 = -1.0f, x1 = static_cast<float>(width),
+              y1 = static_cast<float>(height);
+  out[0] = {x0, y0, 1.0f, 0.0f};
+  out[1] = {x1, y0, 1.0f, 0.0f};
+  out[2] = {x0, y1, 1.0f, 0.0f};
+  out[3] = {x1, y1, 1.0f, 0.0f};
+  return out;
+}
+
+// A colour render target of the given internal format with its own framebuffer.
+struct Target {
+  GLuint texture = 0;
+  GLenum format = GL_RGBA32F;
+  void Resize(int w, int h) {
+    if (texture) glDeleteTextures(1, &texture);
+    glGenTextures(1, &texture);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, format, w, h);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+};
+
+}  // namespace
+
+struct GlRenderer::State {
+  bool u8_views = true;
+  GLuint views = 0, lut = 0, filter = 0, vao = 0, cells = 0, corners = 0;
+  GLuint single = 0, accumulate = 0, resolve = 0;
+  GLuint acc_fbo = 0, out_fbo = 0;
+  Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
+  int width = 0, height = 0;
+  const Image* filter_image = nullptr;  // the image aperture whose filter is uploaded
+
+  void ResizeTargets(int w, int h) {
+    if (w == width && h == height) return;
+    width = w;
+    height = h;
+    acc.Resize(w, h);
+    norm.Resize(w, h);
+    out.Resize(w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, acc_fbo);
+    glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, acc.texture, 0);
+    glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, norm.texture, 0);
+    const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, both);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw GlError("OpenGL: the RGBA32F + R32F accumulation framebuffer is incomplete");
+    glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, out.texture, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw GlError("OpenGL: the RGBA32F output framebuffer is incomplete");
+    CheckGl("render targets");
+  }
+};
+
+GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique<State>()) {
+  State& s = *state_;
+  if (lf.size() == 0) ThrowInvalidArgument("GlRenderer: the light field has no views");
+  const int w = lf.width(), h = lf.height(), n = static_cast<int>(lf.size());
+  GLint max_size = 0, max_layers = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  if (w > max_size || h > max_size || n > max_layers)
+    throw GlError(fmt::format(
+        "OpenGL: {} views of {}x{} exceed this GPU's texture array limits ({} layers of {}^2)", n,
+        w, h, max_layers, max_size));
+
+  // 8-bit views keep their codes (decoded through the CPU's table in the shader) when all share
+  // one encoding; anything else goes up as linear float.
+  const ColorEncoding enc = lf.camera(0).image.encoding();
+  for (const DataCamera& cam : lf.cameras())
+    s.u8_views =
+        s.u8_views && cam.image.format() == PixelFormat::kU8 && cam.image.encoding() == enc;
+
+  glGenTextures(1, &s.views);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, s.u8_views ? GL_RGB8UI : GL_RGB32F, w, h, n);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  CheckGl("view texture array");
+  std::vector<uint8_t> rgb8;
+  std::vector<float> rgbf;
+  for (int i = 0; i < n; ++i) {
+    const Image& img = lf.camera(i).image;
+    // Row y of the view is texel row y: texelFetch addresses it directly, no flip.
+    if (s.u8_views && img.channels() == 3) {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
+                      img.raw());
+    } else if (s.u8_views) {
+      rgb8.resize(static_cast<size_t>(w) * h * 3);
+      const auto* src = img.data<uint8_t>();
+      const int ch = img.channels();
+      for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+        for (int c = 0; c < 3; ++c) rgb8[3 * p + c] = src[p * ch + (ch >= 3 ? c : 0)];
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
+                      rgb8.data());
+    } else {
+      rgbf.resize(static_cast<size_t>(w) * h * 3);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const Vec3f v = img.LinearRgbAt(x, y);
+          for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
+        }
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB, GL_FLOAT, rgbf.data());
+    }
+  }
+  CheckGl("uploading the views");
+
+  std::array<float, 256> table{};
+  const float* srgb = SrgbU8ToLinearTable();
+  for (int i = 0; i < 256; ++i) table[i] = enc == ColorEncoding::kSRGB ? srgb[i] : i * (1.0f / 255);
+  glGenTextures(1, &s.lut);
+  glBindTexture(GL_TEXTURE_2D, s.lut);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32F, 256, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 256, 1, GL_RED, GL_FLOAT, table.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // A 1x1 placeholder filter until an image aperture is used.
+  const float one = 1.0f;
+  glGenTextures(1, &s.filter);
+  glBindTexture(GL_TEXTURE_2D, s.filter);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, 1, 1, 0, GL_RED, GL_FLOAT, &one);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+
+  s.single =
+      Link(gl::FullScreenVertexShader(), gl::SinglePassFragmentShader(s.u8_views), "single-pass");
+  s.accumulate =
+      Link(gl::AccumulateVertexShader(), gl::AccumulateFragmentShader(s.u8_views), "accumulation");
+  s.resolve = Link(gl::FullScreenVertexShader(), gl::ResolveFragmentShader(), "resolve");
+  for (GLuint p : {s.single, s.accumulate}) {
+    glUseProgram(p);
+    glUniform1i(Loc(p, "views"), gl::kViewsUnit);
+    glUniform1i(Loc(p, "lut"), gl::kLutUnit);
+    glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
+    glUniform2i(Loc(p, "view_size"), w, h);
+  }
+  glUseProgram(s.resolve);
+  glUniform1i(Loc(s.resolve, "acc_tex"), gl::kAccUnit);
+  glUniform1i(Loc(s.resolve, "norm_tex"), gl::kNormUnit);
+  glUseProgram(0);
+
+  glGenVertexArrays(1, &s.vao);  // core profile: draws need a VAO, even without attributes
+  glGenBuffers(1, &s.cells);
+  glGenBuffers(1, &s.corners);
+  glGenFramebuffers(1, &s.acc_fbo);
+  glGenFramebuffers(1, &s.out_fbo);
+  CheckGl("renderer set-up");
+}
+
+GlRenderer::~GlRenderer() {
+  State& s = *state_;
+  for (GLuint p : {s.single, s.accumulate, s.resolve}) glDeleteProgram(p);
+  const GLuint textures[] = {s.views,       s.lut,          s.filter,
+                             s.acc.texture, s.norm.texture, s.out.texture};
+  glDeleteTextures(6, textures);
+  const GLuint buffers[] = {s.cells, s.corners};
+  glDeleteBuffers(2, buffers);
+  const GLuint fbos[] = {s.acc_fbo, s.out_fbo};
+  glDeleteFramebuffers(2, fbos);
+  glDeleteVertexArrays(1, &s.vao);
+}
+
+uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
+                                     GlMethod method) const {
+  State& s = *state_;
+  const LightField& lf = *lf_;
+  if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
+    ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
+                         lf.size());
+  if (!std::holds_alternative<FocalPlane>(settings.focal))
+    ThrowInputError(
+        "--renderer gl: depth-map focal surfaces are not planar, so Section 7.3's homographies do "
+        "not apply (use --renderer coherent or raytrace)");
+  const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
+  const Aperture& ap = settings.aperture;
+  const int wd = camera.width(), hd = camera.height();
+  const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
+  const auto homography = [&](int i) {
+    return CameraPixelFromDesiredPixel(camera, plane, lf.camera(i).pixel_from_world());
+  };
+
+  // The cells of this frame, as RenderCoherent prepares them: constant weights when the desired
+  // camera sits on C (every ray has the same aperture centre), per-pixel weights otherwise.
+  std::vector<GpuCell> cells;
+  std::vector<std::array<std::array<float, 4>, 4>> polygons;
+  const bool constant = IsOnSurface(lf.surface(), camera.projection().centre());
+  const bool accumulate = method == GlMethod::kAccumulate;
+  double norm_const = 0;  // 0: per pixel (lattice walk)
+  const Mat3 S = constant ? Mat3::Identity() : StFromDesiredPixel(camera, lf.surface());
+  const Mat3 pixel_from_st = constant ? Mat3::Identity() : Mat3(S.inverse());
+  const double h = ap.half_width();
+  // Polygons a little larger than R_K: the shader decides each pixel with the exact weight.
+  const double grow = 1e-4 * (1 + h);
+  const auto add_general = [&](int i, const Vec2& st) {
+    const bool sampled = i >= 0 && !excluded(i);
+    Mat3 H;
+    if (sampled) H = homography(i);
+    cells.push_back(MakeCell(sampled ? &H : nullptr, st, 0.0, sampled ? i : -1));
+    if (accumulate)
+      polygons.push_back(Polygon(pixel_from_st, (st.array() - (h + grow)).matrix(),
+                                 (st.array() + (h + grow)).matrix(), wd, hd));
+  };
+  int mode = gl::kCameraList;
+  if (constant) {
+    mode = gl::kConstantWeights;
+    const Vec2 st0 = lf.surface().st_from_world(camera.projection().centre());
+    norm_const = ForEachApertureCamera(lf, st0, ap, settings.excluded, [&](int i, double w) {
+      const Mat3 H = homography(i);
+      cells.push_back(MakeCell(&H, lf.camera(i).st, w, i));
+      if (accumulate) {
+        // R_K is the whole image; the view's footprint in it bounds the pixels it reaches.
+        const double e = 1e-3;
+        const Mat3 Hinv = H.inverse();
+        polygons.push_back(Hinv.allFinite()
+                               ? Polygon(Hinv, Vec2(-0.5 - e, -0.5 - e),
+                                         Vec2(lf.width() - 0.5 + e, lf.height() - 0.5 + e), wd, hd)
+                               : Polygon(Mat3::Zero(), Vec2::Zero(), Vec2::Zero(), wd, hd));
+      }
+    });
+  } else if (lf.grid() && !accumulate) {
+    mode = gl::kGridWalk;
+    for (int r = 0; r < lf.grid()->rows; ++r)
+      for (int c = 0; c < lf.grid()->cols; ++c) {
+        const int i = lf.CameraAt(r, c);
+        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
+      }
+  } else if (lf.grid()) {
+    // Every lattice cell that can weigh on a pixel with a sample (RenderCoherent's argument: a
+    // border of 2h + 1 cells around the grid); unpopulated ones add only to the normaliser.
+    const int border = static_cast<int>(std::ceil(2 * h)) + 1;
+    for (int r = -border; r < lf.grid()->rows + border; ++r)
+      for (int c = -border; c < lf.grid()->cols + border; ++c) {
+        const int i = lf.CameraAt(r, c);
+        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
+      }
+  } else {
+    norm_const = ap.Integral();
+    for (size_t i = 0; i < lf.size(); ++i)
+      if (!excluded(static_cast<int>(i))) add_general(static_cast<int>(i), lf.camera(i).st);
+  }
+
+  s.ResizeTargets(wd, hd);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.cells);
+  glBufferData(GL_SHADER_STORAGE_BUFFER,
+               static_cast<GLsizeiptr>(std::max<size_t>(1, cells.size()) * sizeof(GpuCell)),
+               cells.empty() ? nullptr : cells.data(), GL_STREAM_DRAW);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, s.cells);
+  glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
+  glActiveTexture(GL_TEXTURE0 + gl::kLutUnit);
+  glBindTexture(GL_TEXTURE_2D, s.lut);
+
+  // The aperture (Aperture::Weight's parameters; the filter image as a texture).
+  int shape = gl::kApBilinear;
+  if (!ap.degenerate()) switch (ap.shape()) {
+      case ApertureShape::kBox: shape = gl::kApBox; break;
+      case ApertureShape::kTent: shape = gl::kApTent; break;
+      case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
+      case ApertureShape::kDisc: shape = gl::kApDisc; break;
+      case ApertureShape::kImage: shape = gl::kApImage; break;
+    }
+  glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
+  glBindTexture(GL_TEXTURE_2D, s.filter);
+  if (shape == gl::kApImage && ap.filter_image() != s.filter_image) {
+    const Image& f = *ap.filter_image();
+    std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
+    for (int y = 0; y < f.height(); ++y)
+      for (int x = 0; x < f.width(); ++x)
+        v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
+    s.filter_image = ap.filter_image();
+  }
+  const double sigma = ap.size() / 6.0;
+  const GLuint program = accumulate ? s.accumulate : s.single;
+  glUseProgram(program);
+  glUniform1i(Loc(program, "ap_shape"), shape);
+  glUniform1f(Loc(program, "ap_half"), static_cast<float>(h));
+  glUniform1f(Loc(program, "ap_support"), static_cast<float>(ap.support()));
+  glUniform1f(Loc(program, "ap_neg_inv_two_var"), static_cast<float>(-1.0 / (2 * sigma * sigma)));
+  SetMat3(Loc(program, "st_from_pixel"), S);
+  const int renormalize = settings.vignetting == Vignetting::kRenormalize;
+
+  glBindVertexArray(s.vao);
+  glViewport(0, 0, wd, hd);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  if (!accumulate) {
+    glUniform1i(Loc(program, "mode"), mode);
+    glUniform1i(Loc(program, "n_cells"), static_cast<int>(cells.size()));
+    glUniform1f(Loc(program, "norm_const"), static_cast<float>(norm_const));
+    glUniform1i(Loc(program, "renormalize"), renormalize);
+    if (mode == gl::kGridWalk) {
+      const Vec2 o = lf.st_from_grid(0, 0);
+      const Vec2 col = lf.st_from_grid(1, 0) - o, row = lf.st_from_grid(0, 1) - o;
+      Eigen::Matrix2d G;
+      G << col, row;
+      const Eigen::Matrix2d Gi = G.inverse();
+      const float st_from_grid[4] = {static_cast<float>(G(0, 0)), static_cast<float>(G(1, 0)),
+                                     static_cast<float>(G(0, 1)), static_cast<float>(G(1, 1))};
+      const float grid_from_st[4] = {static_cast<float>(Gi(0, 0)), static_cast<float>(Gi(1, 0)),
+                                     static_cast<float>(Gi(0, 1)), static_cast<float>(Gi(1, 1))};
+      glUniform2i(Loc(program, "grid_cols_rows"), lf.grid()->cols, lf.grid()->rows);
+      glUniform2f(Loc(program, "grid_origin"), static_cast<float>(o.x()),
+                  static_cast<float>(o.y()));
+      glUniformMatrix2fv(Loc(program, "st_from_grid"), 1, GL_FALSE, st_from_grid);  // columns
+      glUniformMatrix2fv(Loc(program, "grid_from_st"), 1, GL_FALSE, grid_from_st);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, s.out_fbo);
+    glDisable(GL_BLEND);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  } else {
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.corners);
+    glBufferData(
+        GL_SHADER_STORAGE_BUFFER,
+        static_cast<GLsizeiptr>(std::max<size_t>(1, polygons.size()) * sizeof(polygons[0])),
+        polygons.empty() ? nullptr : polygons.data(), GL_STREAM_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCornersBinding, s.corners);
+    glUniform2f(Loc(program, "viewport"), static_cast<float>(wd), static_cast<float>(hd));
+    glUniform1i(Loc(program, "constant_weight"), constant);
+    glUniform1i(Loc(program, "accumulate_norm"), norm_const > 0 ? 0 : 1);
+    glBindFramebuffer(GL_FRAMEBUFFER, s.acc_fbo);
+    const float zero[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    // The accumulation buffer: every camera's polygon added in a fixed order (instance order).
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE);
+    if (!polygons.empty())
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(polygons.size()));
+    glDisable(GL_BLEND);
+    // Resolve: Section 4.1's normalisation.
+    glUseProgram(s.resolve);
+    glUniform1f(Loc(s.resolve, "norm_const"), static_cast<float>(norm_const));
+    glUniform1i(Loc(s.resolve, "renormalize"), renormalize);
+    glActiveTexture(GL_TEXTURE0 + gl::kAccUnit);
+    glBindTexture(GL_TEXTURE_2D, s.acc.texture);
+    glActiveTexture(GL_TEXTURE0 + gl::kNormUnit);
+    glBindTexture(GL_TEXTURE_2D, s.norm.texture);
+    glBindFramebuffer(GL_FRAMEBUFFER, s.out_fbo);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glBindVertexArray(0);
+  glUseProgram(0);
+  CheckGl(accumulate ? "the accumulation pass" : "the single pass");
+  return s.out.texture;
+}
+
+RenderOutput GlRenderer::Render(const DesiredCamera& camera, const RenderSettings& settings,
+                                GlMethod method) const {
+  RenderToTexture(camera, settings, method);
+  const int w = camera.width(), h = camera.height();
+  std::vector<float> rgba(static_cast<size_t>(w) * h * 4);
+  glBindFramebuffer(GL_FRAMEBUFFER, state_->out_fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  // Waits for the frame: the read-back is part of every timed frame.
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  CheckGl("reading the frame back");
+  RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1)};
+  float* color = out.color.data<float>();
+  float* weight = out.weight.data<float>();
+  // GL's row 0 is image row 0 (pixel centres at gl_FragCoord - 0.5), so rows copy straight.
+  for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p) {
+    for (int c = 0; c < 3; ++c) color[3 * p + c] = rgba[4 * p + c];
+    weight[p] = rgba[4 * p + 3];
+  }
+  return out;
+}
+
+namespace {
+
+class GlRendererAdapter final : public Renderer {
+ public:
+  GlRendererAdapter(GlMethod method, std::shared_ptr<GlContext> context)
+      : method_(method), context_(std::move(context)) {}
+  ~GlRendererAdapter() override {
+    if (!renderer_) return;
+    context_->MakeCurrent();
+    renderer_.reset();
+  }
+  RendererKind kind() const override { return RendererKind::kGl; }
+  RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
+                      const RenderSettings& settings) const override {
+    context_->MakeCurrent();
+    // Uploaded once per light field; a different one (or the same address with other views)
+    // replaces it.
+    if (!renderer_ || &renderer_->lightfield() != &lf || lf.size() != uploaded_size_ ||
+        lf.camera(0).image.raw() != uploaded_pixels_) {
+      renderer_.reset();
+      renderer_ = std::make_unique<GlRenderer>(lf);
+      uploaded_size_ = lf.size();
+      uploaded_pixels_ = lf.camera(0).image.raw();
+    }
+    return renderer_->Render(camera, settings, method_);
+  }
+
+ private:
+  GlMethod method_;
+  std::shared_ptr<GlContext> context_;
+  mutable std::unique_ptr<GlRenderer> renderer_;
+  mutable size_t uploaded_size_ = 0;
+  mutable const void* uploaded_pixels_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Renderer> MakeGlRenderer(GlMethod method, std::shared_ptr<GlContext> context) {
+  if (!context) context = GlContext::CreateHeadless();
+  return std::make_unique<GlRendererAdapter>(method, std::move(context));
+}
+
+}  // namespace drlf

@@ -1,0 +1,278 @@
+// The OpenGL renderer (Section 7.3), both methods, against the reference ray tracer (Section 7.1)
+// on the built-in sample and on a real set. Runs on whatever EGL gives (Mesa's llvmpipe here);
+// skips, saying so, only when no EGL display or OpenGL 4.3 context can be made.
+
+#include "drlf/render/gl/gl_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "drlf/image/metrics.h"
+#include "drlf/lightfield/loaders.h"
+#include "drlf/synth/synthetic.h"
+#include "drlf/testing/testing.h"
+
+namespace drlf {
+namespace {
+
+// The headless context, made once for the whole test program; null when there is none.
+GlContext* Context() {
+  static std::unique_ptr<GlContext> ctx = [] {
+    try {
+      auto c = GlContext::CreateHeadless();
+      std::printf("OpenGL: %s\n", c->description().c_str());
+      return c;
+    } catch (const GlError& e) {
+      std::printf("no OpenGL context: %s\n", e.what());
+      return std::unique_ptr<GlContext>();
+    }
+  }();
+  return ctx.get();
+}
+
+#define DRLF_REQUIRE_GL()                                                                     \
+  if (!Context()) GTEST_SKIP() << "no EGL display / OpenGL 4.3 core context on this machine"; \
+  Context()->MakeCurrent()
+
+// The built-in sample at 9x9 views of 128x96.
+const SyntheticLightField& Sample() {
+  static const SyntheticLightField s = [] {
+    SyntheticOptions o;
+    o.rows = 9;
+    o.cols = 9;
+    o.width = 128;
+    o.height = 96;
+    o.supersample = 1;
+    o.show_progress = false;
+    return MakeSyntheticLightField(o);
+  }();
+  return s;
+}
+
+// Tolerance against the reference: float arithmetic and float homographies on the GPU against
+// double on the CPU. Where a sample sits within rounding of a view's border (u = -0.5 or W - 0.5)
+// or of an aperture's edge, the two may disagree about using it, which moves that pixel by one
+// sample's share. So: at most 0.1% of pixels may differ by more than 1e-4 (linear, any channel or
+// the weight), and over the others the PSNR must be at least 110 dB. Measured on llvmpipe: no
+// such pixel at all, largest difference 9e-6, PSNR 130 to 144 dB (docs/gl.md).
+constexpr double kMaxAbs = 1e-4;
+constexpr double kOutlierFraction = 1e-3;
+constexpr double kMinPsnr = 110.0;  // dB, sRGB-encoded values in [0, 1]
+
+struct Diff {
+  double psnr = 0;
+  double outliers = 0;           // fraction of pixels off by more than kMaxAbs
+  double coverage_mismatch = 0;  // fraction with a sample in one and not the other
+  double max_abs = 0;            // largest difference, any channel or the weight
+};
+
+Diff Compare(const RenderOutput& a, const RenderOutput& b) {
+  Diff d;
+  const int w = a.color.width(), h = a.color.height();
+  size_t bad = 0, mismatch = 0;
+  std::vector<uint8_t> good(static_cast<size_t>(w) * h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      mismatch += (a.weight.at(x, y, 0) > 0) != (b.weight.at(x, y, 0) > 0);
+      double m = std::abs(a.weight.at(x, y, 0) - b.weight.at(x, y, 0));
+      for (int c = 0; c < 3; ++c)
+        m = std::max<double>(m, std::abs(a.color.at(x, y, c) - b.color.at(x, y, c)));
+      d.max_abs = std::max(d.max_abs, m);
+      bad += m > kMaxAbs;
+      good[static_cast<size_t>(y) * w + x] = m <= kMaxAbs;
+    }
+  d.outliers = static_cast<double>(bad) / (static_cast<double>(w) * h);
+  d.coverage_mismatch = static_cast<double>(mismatch) / (static_cast<double>(w) * h);
+  d.psnr = Psnr(a.color, b.color, &good);
+  return d;
+}
+
+// Renders with both methods and checks each against the reference.
+void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
+                            const char* what) {
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  // Something must have been rendered for the comparison to mean anything.
+  double covered = 0;
+  for (int y = 0; y < cam.height(); ++y)
+    for (int x = 0; x < cam.width(); ++x) covered += ref.weight.at(x, y, 0) > 0;
+  ASSERT_GT(covered, 0.5 * cam.width() * cam.height());
+  const GlRenderer gl(lf);
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+    const RenderOutput out = gl.Render(cam, s, m);
+    ASSERT_EQ(out.color.width(), cam.width());
+    ASSERT_EQ(out.color.height(), cam.height());
+    const Diff d = Compare(out, ref);
+    if (std::getenv("DRLF_PRINT_DIFF"))
+      std::printf("%s, %s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f, max %.2e\n", what,
+                  ToString(m).c_str(), d.psnr, d.outliers, d.coverage_mismatch, d.max_abs);
+    EXPECT_GE(d.psnr, kMinPsnr) << what << ", " << ToString(m);
+    EXPECT_LE(d.outliers, kOutlierFraction) << what << ", " << ToString(m);
+    EXPECT_LE(d.coverage_mismatch, kOutlierFraction) << what << ", " << ToString(m);
+  }
+}
+
+RenderSettings Settings(const LightField& lf, double disparity, ApertureShape shape, double size) {
+  RenderSettings s;
+  s.focal = FocalPlane::AtDisparity(lf, disparity);
+  s.aperture = Aperture(shape, size);
+  return s;
+}
+
+// The general case: desired camera behind C and rotated.
+DesiredCamera GeneralCamera(const LightField& lf) {
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(0.4, -0.3, -6);
+  e.rotate_deg = Vec3(3, -2, 1.5);
+  return MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+}
+
+FocalPlane TiltedPlane(const LightField& lf, double depth) {
+  const CameraSurface& c = lf.surface();
+  const Vec3 point = c.origin() + depth * c.normal();
+  const Vec3 normal = (c.normal() + 0.35 * c.s_axis().normalized()).normalized();
+  return FocalPlane::ThroughPoint(point, normal);
+}
+
+TEST(GlRenderer, ShiftAndAddWithBoxDiscAndGaussianMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  ExpectMatchesReference(lf, cam, Settings(lf, 343.0 / 40, ApertureShape::kBox, 9), "box 9");
+  ExpectMatchesReference(lf, cam, Settings(lf, 3.1, ApertureShape::kDisc, 4.2), "disc 4.2");
+  ExpectMatchesReference(lf, cam, Settings(lf, 6.0, ApertureShape::kGaussian, 5), "gaussian 5");
+}
+
+TEST(GlRenderer, OffCentreRawVignettingAndExcludedCameraMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(2.5, -1.25, 0);  // on C, between cameras, near the grid's edge
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  RenderSettings s = Settings(lf, 5.1, ApertureShape::kTent, 6);
+  s.vignetting = Vignetting::kRaw;
+  s.excluded.assign(lf.size(), 0);
+  s.excluded[lf.CameraAt(3, 6)] = 1;
+  ExpectMatchesReference(lf, cam, s, "off-centre raw tent 6");
+  // Raw vignetting darkens: the weight image must show it (the aperture hangs off the grid).
+  const RenderOutput out = GlRenderer(lf).Render(cam, s, GlMethod::kSinglePass);
+  EXPECT_LT(out.weight.at(cam.width() / 2, cam.height() / 2, 0), 0.95);
+}
+
+TEST(GlRenderer, RotatedCameraOnSurfaceMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.rotate_deg = Vec3(4, -3, 2);
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  ExpectMatchesReference(lf, cam, Settings(lf, 8.0, ApertureShape::kBox, 4), "rotated on C");
+}
+
+TEST(GlRenderer, GeneralCaseMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general tent 5");
+  s.aperture = Aperture(ApertureShape::kDisc, 5);
+  s.vignetting = Vignetting::kRaw;
+  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general disc 5 raw");
+  s.aperture = Aperture(ApertureShape::kBox, 0.5);  // degenerate: bilinear between 4 cameras
+  s.vignetting = Vignetting::kRenormalize;
+  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general bilinear");
+}
+
+TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  // Float views (uploaded as RGB32F), an image aperture (a texture), and the same cameras without
+  // grid indices (every camera tried per pixel, normalised by the kernel's integral).
+  std::vector<DataCamera> cams = lf.cameras();
+  for (auto& c : cams) c.image = c.image.ToLinearFloat();
+  const LightField flf(cams, lf.grid(), lf.surface());
+  RenderSettings s;
+  s.focal = TiltedPlane(flf, 30);
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x;  // a ramp
+  s.aperture = Aperture::FromImage(filter, 4);
+  ExpectMatchesReference(flf, GeneralCamera(flf), s, "float views, image aperture");
+  for (auto& c : cams) c.grid.reset();
+  const LightField unstructured(std::move(cams), std::nullopt, lf.surface());
+  s.aperture = Aperture(ApertureShape::kGaussian, 4);
+  ExpectMatchesReference(unstructured, GeneralCamera(unstructured), s, "unstructured");
+}
+
+TEST(GlRenderer, FramesAreIndependentAndTheUploadIsKept) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  const GlRenderer gl(lf);
+  RenderSettings general;
+  general.focal = TiltedPlane(lf, 50);
+  general.aperture = Aperture(ApertureShape::kTent, 5);
+  const RenderSettings shift = Settings(lf, 4.0, ApertureShape::kBox, 7);
+  const DesiredCamera on = DesiredCamera::Default(lf), off = GeneralCamera(lf);
+  // A frame of another size and setting in between must not change the next one.
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+    const RenderOutput a = gl.Render(off, general, m);
+    DesiredCameraEdit e;
+    e.size = std::pair{40, 30};
+    gl.Render(MakeDesiredCamera(lf, on, e), shift, m);
+    const RenderOutput b = gl.Render(off, general, m);
+    EXPECT_EQ(0, std::memcmp(a.color.raw(), b.color.raw(), a.color.size_bytes()));
+    EXPECT_EQ(0, std::memcmp(a.weight.raw(), b.weight.raw(), a.weight.size_bytes()));
+  }
+}
+
+TEST(GlRenderer, RendererInterfaceAndBadInput) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  // The Renderer made by MakeGlRenderer owns its own headless context.
+  const auto r = MakeGlRenderer(GlMethod::kAccumulate);
+  EXPECT_EQ(r->kind(), RendererKind::kGl);
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  RenderSettings s = Settings(lf, 4.0, ApertureShape::kTent, 3);
+  const Diff d = Compare(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s));
+  EXPECT_GE(d.psnr, kMinPsnr);
+  s.excluded.assign(3, 0);
+  EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
+  s.excluded.clear();
+  const SyntheticLightField& smp = Sample();
+  const int ref = lf.CentreCamera();
+  s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
+  EXPECT_THROW(r->Render(lf, cam, s), InputError);
+  Context()->MakeCurrent();
+}
+
+TEST(GlRenderer, RealStanfordSetMatchesReference) {
+  DRLF_REQUIRE_GL();
+  DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");
+  LoadOptions o;
+  o.show_progress = false;
+  const LightField full = LoadLightField(dir, o);
+  ASSERT_TRUE(full.grid());
+  // The central 7x7 cameras (full-size views), rendered at 256x256, keep the test short.
+  std::vector<DataCamera> cams;
+  for (int r = 5; r < 12; ++r)
+    for (int c = 5; c < 12; ++c) {
+      DataCamera cam = full.camera(full.CameraAt(r, c));
+      cam.grid = GridIndex{r - 5, c - 5};
+      cams.push_back(std::move(cam));
+    }
+  const LightField lf(std::move(cams), GridShape{7, 7}, full.surface());
+  DesiredCameraEdit e;
+  e.size = std::pair{256, 256};
+  const DesiredCamera centre = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  ExpectMatchesReference(lf, centre, Settings(lf, 1.0, ApertureShape::kBox, 7), "stanford box 7");
+  RenderSettings s;
+  s.focal = FocalPlane::AtDisparity(lf, 1.5);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, MakeDesiredCamera(lf, GeneralCamera(lf), e), s, "stanford general");
+}
+
+}  // namespace
+}  // namespace drlf

@@ -1,0 +1,240 @@
+#include "drlf/render/gl/gl_shaders.h"
+
+namespace drlf::gl {
+namespace {
+
+constexpr const char* kVersion = "#version 430 core\n";
+
+// The per-ray math shared by the single-pass and accumulation shaders.
+constexpr const char* kCommon = R"glsl(
+// One lattice cell or data camera. h0..h2: rows of the homography camera pixel from desired pixel
+// (M(C->D) of Section 7.3, scaled so its largest entry is 1); st.xy: position on C; st.z: the
+// weight when it is constant over the frame; st.w: texture layer, < 0 for a cell that only adds
+// to the lattice normaliser (no camera, or an excluded one).
+struct Cell { vec4 h0; vec4 h1; vec4 h2; vec4 st; };
+layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
+
+uniform ivec2 view_size;
+#if U8_VIEWS
+uniform usampler2DArray views;
+uniform sampler2D lut;  // 256 x 1: code -> linear, the CPU's decode table
+vec3 Texel(ivec3 p) {
+  uvec3 c = texelFetch(views, p, 0).rgb;
+  return vec3(texelFetch(lut, ivec2(int(c.r), 0), 0).r, texelFetch(lut, ivec2(int(c.g), 0), 0).r,
+              texelFetch(lut, ivec2(int(c.b), 0), 0).r);
+}
+#else
+uniform sampler2DArray views;
+vec3 Texel(ivec3 p) { return texelFetch(views, p, 0).rgb; }
+#endif
+
+// Image::Bilerp: no sample off [-0.5, W-0.5] x [-0.5, H-0.5]; edge pixels repeated within the
+// outer half pixel; float bilinear weights.
+bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
+        uv.y <= float(view_size.y) - 0.5))
+    return false;
+  ivec2 last = view_size - 1;
+  vec2 c = clamp(uv, vec2(0.0), vec2(last));
+  ivec2 i0 = min(ivec2(c), last);
+  ivec2 i1 = min(i0 + 1, last);
+  vec2 f = c - vec2(i0);
+  vec3 a = Texel(ivec3(i0.x, i0.y, layer)), b = Texel(ivec3(i1.x, i0.y, layer));
+  vec3 d = Texel(ivec3(i0.x, i1.y, layer)), e = Texel(ivec3(i1.x, i1.y, layer));
+  rgb = (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * d + f.x * e);
+  return true;
+}
+
+// The sample of cell k's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
+bool SampleCell(int k, vec3 p, out vec3 rgb) {
+  Cell c = cells[k];
+  vec3 h = vec3(dot(c.h0.xyz, p), dot(c.h1.xyz, p), dot(c.h2.xyz, p));
+  if (h.z == 0.0) return false;
+  return Bilerp(int(c.st.w), h.xy / h.z, rgb);
+}
+
+// Aperture::Weight, unnormalised, at offset d from the aperture centre (camera spacings).
+uniform int ap_shape;  // gl::ApertureCode
+uniform float ap_half, ap_support, ap_neg_inv_two_var;
+uniform sampler2D ap_filter;  // kApImage: the filter's first channel, linear, R32F
+float FilterWeight(vec2 d) {
+  ivec2 size = textureSize(ap_filter, 0);
+  vec2 uv = (d / ap_support + 0.5) * vec2(size) - 0.5;
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(size.x) - 0.5 &&
+        uv.y <= float(size.y) - 0.5))
+    return 0.0;
+  ivec2 last = size - 1;
+  vec2 c = clamp(uv, vec2(0.0), vec2(last));
+  ivec2 i0 = min(ivec2(c), last);
+  ivec2 i1 = min(i0 + 1, last);
+  vec2 f = c - vec2(i0);
+  float a = texelFetch(ap_filter, i0, 0).r, b = texelFetch(ap_filter, ivec2(i1.x, i0.y), 0).r;
+  float e = texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, g = texelFetch(ap_filter, i1, 0).r;
+  return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * e + f.x * g);
+}
+float ApertureWeight(vec2 d) {
+  float h = ap_half;
+  // The box is half-open, [-h, h), like the CPU's.
+  if (!(d.x >= -h && d.x < h && d.y >= -h && d.y < h)) return 0.0;
+  switch (ap_shape) {
+    case 0: return 1.0;
+    case 1: return (1.0 - abs(d.x) / h) * (1.0 - abs(d.y) / h);
+    case 2: return exp(dot(d, d) * ap_neg_inv_two_var);
+    case 3: return dot(d, d) < h * h ? 1.0 : 0.0;
+    case 4: return FilterWeight(d);
+    case 5: return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
+  }
+  return 0.0;
+}
+
+// Where desired pixel p's ray crosses C: the aperture centre (homography st from pixel).
+uniform mat3 st_from_pixel;
+bool ApertureCentre(vec3 p, out vec2 st0) {
+  vec3 g = st_from_pixel * p;
+  if (g.z == 0.0) return false;
+  st0 = g.xy / g.z;
+  return true;
+}
+)glsl";
+
+std::string Fragment(bool u8_views, const char* body) {
+  return std::string(kVersion) + (u8_views ? "#define U8_VIEWS 1\n" : "#define U8_VIEWS 0\n") +
+         kCommon + body;
+}
+
+}  // namespace
+
+std::string FullScreenVertexShader() {
+  // One triangle over the viewport.
+  return std::string(kVersion) + R"glsl(
+void main() {
+  vec2 v = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID >> 1) * 4 - 1));
+  gl_Position = vec4(v, 0.0, 1.0);
+}
+)glsl";
+}
+
+std::string SinglePassFragmentShader(bool u8_views) {
+  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk.
+  return Fragment(u8_views, R"glsl(
+uniform int mode;  // gl::SinglePassMode
+uniform int n_cells;
+uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
+uniform int renormalize;
+// kGridWalk: cells[] holds the grid row-major (rows x cols); cells off the grid are empty lattice
+// positions at st_from_grid.
+uniform ivec2 grid_cols_rows;
+uniform vec2 grid_origin;   // st of grid (0, 0)
+uniform mat2 st_from_grid;  // columns: st per column step, per row step
+uniform mat2 grid_from_st;
+out vec4 result;
+
+void main() {
+  vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
+  result = vec4(0.0);
+  vec3 acc = vec3(0.0);
+  float used = 0.0, norm = norm_const;
+  vec2 st0 = vec2(0.0);
+  if (mode != 0 && !ApertureCentre(p, st0)) return;
+  vec3 rgb;
+  if (mode == 2) {
+    norm = 0.0;
+    float h = ap_half;
+    vec2 c00 = grid_from_st * (st0 + vec2(-h, -h) - grid_origin);
+    vec2 c10 = grid_from_st * (st0 + vec2(h, -h) - grid_origin);
+    vec2 c01 = grid_from_st * (st0 + vec2(-h, h) - grid_origin);
+    vec2 c11 = grid_from_st * (st0 + vec2(h, h) - grid_origin);
+    vec2 lo = min(min(c00, c10), min(c01, c11)), hi = max(max(c00, c10), max(c01, c11));
+    int col0 = int(floor(lo.x)) - 1, col1 = int(ceil(hi.x)) + 1;
+    int row0 = int(floor(lo.y)) - 1, row1 = int(ceil(hi.y)) + 1;
+    for (int r = row0; r <= row1; ++r)
+      for (int c = col0; c <= col1; ++c) {
+        bool on_grid = c >= 0 && r >= 0 && c < grid_cols_rows.x && r < grid_cols_rows.y;
+        int k = on_grid ? r * grid_cols_rows.x + c : -1;
+        vec2 st = on_grid ? cells[k].st.xy : grid_origin + st_from_grid * vec2(c, r);
+        float w = ApertureWeight(st - st0);
+        norm += w;
+        if (w > 0.0 && on_grid && cells[k].st.w >= 0.0 && SampleCell(k, p, rgb)) {
+          acc += w * rgb;
+          used += w;
+        }
+      }
+  } else {
+    for (int k = 0; k < n_cells; ++k) {
+      float w = mode == 0 ? cells[k].st.z : ApertureWeight(cells[k].st.xy - st0);
+      if (w > 0.0 && SampleCell(k, p, rgb)) {
+        acc += w * rgb;
+        used += w;
+      }
+    }
+  }
+  if (!(used > 0.0) || !(norm > 0.0)) return;
+  result = vec4(acc / (renormalize != 0 ? used : norm), used / norm);
+}
+)glsl");
+}
+
+std::string AccumulateVertexShader() {
+  // Cell gl_InstanceID's polygon R_K: four homogeneous desired pixels (x, y, w) as a strip,
+  // mapped to clip space so GL clips and rasterises them projectively.
+  return std::string(kVersion) + R"glsl(
+layout(std430, binding = 1) readonly buffer Corners { vec4 corners[]; };
+uniform vec2 viewport;
+flat out int cell;
+void main() {
+  vec4 q = corners[4 * gl_InstanceID + gl_VertexID];
+  cell = gl_InstanceID;
+  gl_Position = vec4((2.0 * q.x + q.z) / viewport.x - q.z, (2.0 * q.y + q.z) / viewport.y - q.z,
+                     0.0, q.z);
+}
+)glsl";
+}
+
+std::string AccumulateFragmentShader(bool u8_views) {
+  // One camera's contribution: its view, modulated by its aperture weight, added (GL_ONE, GL_ONE)
+  // into RGBA32F (rgb: weighted colour, a: weight) and, per-pixel apertures on a grid, the
+  // lattice normaliser into R32F.
+  return Fragment(u8_views, R"glsl(
+uniform int constant_weight;
+uniform int accumulate_norm;
+flat in int cell;
+layout(location = 0) out vec4 acc_used;
+layout(location = 1) out float norm_out;
+void main() {
+  vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
+  float w;
+  if (constant_weight != 0) {
+    w = cells[cell].st.z;
+  } else {
+    vec2 st0;
+    if (!ApertureCentre(p, st0)) discard;
+    w = ApertureWeight(cells[cell].st.xy - st0);
+    if (!(w > 0.0)) discard;
+  }
+  norm_out = accumulate_norm != 0 ? w : 0.0;
+  vec3 rgb;
+  acc_used = cells[cell].st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+}
+)glsl");
+}
+
+std::string ResolveFragmentShader() {
+  // Section 4.1's normalisation of the accumulated sums, and the weight image.
+  return std::string(kVersion) + R"glsl(
+uniform sampler2D acc_tex;
+uniform sampler2D norm_tex;
+uniform float norm_const;  // > 0: the normaliser is constant; otherwise read norm_tex
+uniform int renormalize;
+out vec4 result;
+void main() {
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  vec4 a = texelFetch(acc_tex, q, 0);
+  float n = norm_const > 0.0 ? norm_const : texelFetch(norm_tex, q, 0).r;
+  result = vec4(0.0);
+  if (!(a.a > 0.0) || !(n > 0.0)) return;
+  result = vec4(a.rgb / (renormalize != 0 ? a.a : n), a.a / n);
+}
+)glsl";
+}
+
+}  // namespace drlf::gl
