@@ -12,6 +12,7 @@
 #include <string>
 
 #include "drlf/image/image_io.h"
+#include "drlf/render/gl/gl_context.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {
@@ -398,6 +399,100 @@ TEST_F(CliTest, ConvertCacheReopensToTheSameRender) {
   const Result broken = Run("info broken.drlfcache");
   EXPECT_NE(broken.status, 0);
   EXPECT_EQ(CountLines(broken.err), 1) << broken.err;
+}
+
+// ---- The OpenGL renderer (--renderer gl and gl-accum, docs/gl.md).
+
+// Why this machine cannot make a headless OpenGL context, or "" when it can (asked once).
+const std::string& GlProbe() {
+  static const std::string why = [] {
+    try {
+      GlContext::CreateHeadless();
+      return std::string();
+    } catch (const GlError& e) {
+      return std::string(e.what());
+    }
+  }();
+  return why;
+}
+
+#define DRLF_REQUIRE_GL_CLI() \
+  if (!GlProbe().empty()) GTEST_SKIP() << "no OpenGL through EGL here: " << GlProbe()
+
+TEST_F(CliTest, GlRenderMatchesTheRayTracerWithinOneCode) {
+  DRLF_REQUIRE_GL_CLI();
+  // On the camera plane with a disc (single pass), and the general case (behind C, rotated, tent,
+  // raw vignetting) with the accumulation method.
+  const std::pair<const char*, const char*> cases[2] = {
+      {"gl", "--focus-depth 40 --aperture disc --aperture-size 3"},
+      {"gl-accum",
+       "--focus-depth 30 --position 0.3,-0.2,-4 --rotate 3,-2,1 --aperture tent --aperture-size 3 "
+       "--vignetting raw"}};
+  for (const auto& [gl, flags] : cases) {
+    for (const char* r : {"raytrace", gl}) {
+      const Result res =
+          Run(fmt::format("-q render tiny -o gl_{}_{}.png {} --renderer {}", gl, r, flags, r));
+      ASSERT_EQ(res.status, 0) << res.err;
+    }
+    EXPECT_LE(MaxCodeDifference(Path(fmt::format("gl_{}_raytrace.png", gl)),
+                                Path(fmt::format("gl_{}_{}.png", gl, gl))),
+              1)
+        << flags << " --renderer " << gl;
+  }
+}
+
+TEST_F(CliTest, GlSweepAndBenchRunOnOneContext) {
+  DRLF_REQUIRE_GL_CLI();
+  const Result sweep = Run("-q sweep tiny -o gl_stack --depths 10:100:3 --no-movie --renderer gl");
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  for (const char* f : {"frame_000.png", "frame_001.png", "frame_002.png", "sweep.json"})
+    EXPECT_TRUE(fs::exists(Path("gl_stack") / f)) << f;
+  const Result bench = Run("bench tiny --frames 1 -q --renderer gl-accum");
+  ASSERT_EQ(bench.status, 0) << bench.err;
+  std::istringstream lines(bench.out);
+  std::string line;
+  int timed = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    if (!j.contains("ms_per_frame")) continue;
+    ++timed;
+    EXPECT_EQ(j.at("renderer"), "gl");
+    EXPECT_EQ(j.at("method"), "accum");
+    EXPECT_GT(j.at("ms_per_frame").get<double>(), 0.0);
+  }
+  EXPECT_GE(timed, 4) << bench.out;  // shift-full, shift-disc13, general-tent5, shift-box1, ...
+}
+
+TEST_F(CliTest, GlBadInputGivesOneLineErrors) {
+  DRLF_REQUIRE_GL_CLI();
+  // A depth-map focal surface is not planar: the GL renderer refuses it and names the flag.
+  const Result dm =
+      Run("-q render tiny -o gl_dm.png --renderer gl --focus-depthmap tiny/depth/depth_01_02.pfm "
+          "--depthmap-camera 1,2");
+  EXPECT_EQ(dm.status, 1);
+  EXPECT_NE(dm.err.find("--renderer gl"), std::string::npos) << dm.err;
+  EXPECT_EQ(CountLines(dm.err), 1) << dm.err;
+  EXPECT_FALSE(fs::exists(Path("gl_dm.png")));
+  const Result bad = Run("render tiny -o gl_bad.png --renderer gl-fast");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("gl-accum"), std::string::npos) << bad.err;
+}
+
+TEST_F(CliTest, GlWithoutEglDisplayIsAOneLineInputError) {
+  // glvnd's libEGL with no vendor library: no EGL display can be made (set for the child only).
+  // Where there is no OpenGL at all, a plain run shows the error.
+  const Result none =
+      GlProbe().empty() ? testing::RunCommand(
+                              dir_->path(), "/usr/bin/env",
+                              std::string("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json ") +
+                                  DRLF_CLI_BINARY + " -q render tiny -o gl_none.png --renderer gl")
+                        : Run("-q render tiny -o gl_none.png --renderer gl");
+  if (none.status == 0) GTEST_SKIP() << "this libEGL is not glvnd: EGL cannot be hidden";
+  EXPECT_EQ(none.status, 1) << none.err;
+  EXPECT_NE(none.err.find("--renderer gl"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("coherent"), std::string::npos) << none.err;
+  EXPECT_EQ(CountLines(none.err), 1) << none.err;
+  EXPECT_FALSE(fs::exists(Path("gl_none.png")));
 }
 
 }  // namespace

@@ -122,6 +122,7 @@ Examples:
   drlf render sample -o view.exr --camera-of 3,4 --exclude 3,4     # predict a held-out view
   drlf render sample -o big.png --position 0,0,-10 --look-at 10,0,60 --fov 60 --size 640x480
   drlf render sample -o gt.png --camera-of 7,7 --focus-depthmap sample/depth/depth_07_07.pfm
+  drlf render sample -o gl.png --focus-depth 40 --aperture-size 8 --renderer gl   # OpenGL, headless
   drlf render ../shared/data/stanford-lego-knights-17x17 -o knights.png --focus-disparity 1 \
       --aperture disc --aperture-size 8
   drlf render sample -o allfocus.png --focus-planes 14:120:16 --squash-to 4 --aperture-size 3

@@ -308,6 +308,7 @@ Examples:
   drlf sweep sample -o stack --depths 14:110:24 --aperture disc --aperture-size 8
   drlf sweep sample -o stack --disparities 24:3:12 --fps 6
   drlf sweep sample -o stack --depths 20:inf:10 --position 0,0,-20 --size 640x480 --no-movie
+  drlf sweep sample -o stack --depths 14:110:48 --aperture-size 8 --renderer gl   # on the GPU
   drlf sweep ../shared/data/hci-backgammon -o hci-stack --disparities 1:-2:16 \
       --aperture gaussian --aperture-size 6)");
   return {app, [opt] { RunSweep(*opt); }};

@@ -29,6 +29,16 @@ void CheckGl(const char* what) {
   if (e != GL_NO_ERROR) throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, what));
 }
 
+// The info log of a shader or program that failed, as one line in a GlError.
+template <typename GetLog>
+[[noreturn]] void ThrowWithLog(GetLog get_log, GLuint object, const std::string& what) {
+  std::string log(4096, '\0');
+  get_log(object, static_cast<GLsizei>(log.size()), nullptr, log.data());
+  log.resize(log.find('\0'));
+  std::replace(log.begin(), log.end(), '\n', ' ');
+  throw GlError(fmt::format("{}: {}", what, log));
+}
+
 GLuint Compile(GLenum type, const std::string& source, const char* name) {
   const GLuint s = glCreateShader(type);
   const char* src = source.c_str();
@@ -36,14 +46,8 @@ GLuint Compile(GLenum type, const std::string& source, const char* name) {
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    std::string log(4096, '\0');
-    glGetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteShader(s);
-    log.resize(log.find('\0'));
-    std::replace(log.begin(), log.end(), '\n', ' ');
-    throw GlError(fmt::format("GLSL {} shader does not compile: {}", name, log));
-  }
+  if (!ok)
+    ThrowWithLog(glGetShaderInfoLog, s, fmt::format("GLSL {} shader does not compile", name));
   return s;
 }
 
@@ -57,14 +61,7 @@ GLuint Link(const std::string& vs, const std::string& fs, const char* name) {
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    std::string log(4096, '\0');
-    glGetProgramInfoLog(p, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    glDeleteProgram(p);
-    log.resize(log.find('\0'));
-    std::replace(log.begin(), log.end(), '\n', ' ');
-    throw GlError(fmt::format("GLSL {} program does not link: {}", name, log));
-  }
+  if (!ok) ThrowWithLog(glGetProgramInfoLog, p, fmt::format("GLSL {} program does not link", name));
   return p;
 }
 

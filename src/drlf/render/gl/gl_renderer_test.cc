@@ -11,9 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "drlf/image/metrics.h"
 #include "drlf/lightfield/loaders.h"
-#include "drlf/synth/synthetic.h"
+#include "drlf/render/render_testing.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {
@@ -40,16 +39,7 @@ GlContext* Context() {
 
 // The built-in sample at 9x9 views of 128x96.
 const SyntheticLightField& Sample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 9;
-    o.cols = 9;
-    o.width = 128;
-    o.height = 96;
-    o.supersample = 1;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
+  static const SyntheticLightField s = testing::MakeRenderSample(9, 9, 128, 96);
   return s;
 }
 
@@ -62,34 +52,6 @@ const SyntheticLightField& Sample() {
 constexpr double kMaxAbs = 1e-4;
 constexpr double kOutlierFraction = 1e-3;
 constexpr double kMinPsnr = 110.0;  // dB, sRGB-encoded values in [0, 1]
-
-struct Diff {
-  double psnr = 0;
-  double outliers = 0;           // fraction of pixels off by more than kMaxAbs
-  double coverage_mismatch = 0;  // fraction with a sample in one and not the other
-  double max_abs = 0;            // largest difference, any channel or the weight
-};
-
-Diff Compare(const RenderOutput& a, const RenderOutput& b) {
-  Diff d;
-  const int w = a.color.width(), h = a.color.height();
-  size_t bad = 0, mismatch = 0;
-  std::vector<uint8_t> good(static_cast<size_t>(w) * h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      mismatch += (a.weight.at(x, y, 0) > 0) != (b.weight.at(x, y, 0) > 0);
-      double m = std::abs(a.weight.at(x, y, 0) - b.weight.at(x, y, 0));
-      for (int c = 0; c < 3; ++c)
-        m = std::max<double>(m, std::abs(a.color.at(x, y, c) - b.color.at(x, y, c)));
-      d.max_abs = std::max(d.max_abs, m);
-      bad += m > kMaxAbs;
-      good[static_cast<size_t>(y) * w + x] = m <= kMaxAbs;
-    }
-  d.outliers = static_cast<double>(bad) / (static_cast<double>(w) * h);
-  d.coverage_mismatch = static_cast<double>(mismatch) / (static_cast<double>(w) * h);
-  d.psnr = Psnr(a.color, b.color, &good);
-  return d;
-}
 
 // Renders with both methods and checks each against the reference.
 void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
@@ -105,7 +67,7 @@ void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, cons
     const RenderOutput out = gl.Render(cam, s, m);
     ASSERT_EQ(out.color.width(), cam.width());
     ASSERT_EQ(out.color.height(), cam.height());
-    const Diff d = Compare(out, ref);
+    const testing::RenderDiff d = testing::CompareRenders(out, ref, kMaxAbs);
     if (std::getenv("DRLF_PRINT_DIFF"))
       std::printf("%s, %s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f, max %.2e\n", what,
                   ToString(m).c_str(), d.psnr, d.outliers, d.coverage_mismatch, d.max_abs);
@@ -115,35 +77,18 @@ void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, cons
   }
 }
 
-RenderSettings Settings(const LightField& lf, double disparity, ApertureShape shape, double size) {
-  RenderSettings s;
-  s.focal = FocalPlane::AtDisparity(lf, disparity);
-  s.aperture = Aperture(shape, size);
-  return s;
-}
-
-// The general case: desired camera behind C and rotated.
-DesiredCamera GeneralCamera(const LightField& lf) {
-  DesiredCameraEdit e;
-  e.position_stz = Vec3(0.4, -0.3, -6);
-  e.rotate_deg = Vec3(3, -2, 1.5);
-  return MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-}
-
-FocalPlane TiltedPlane(const LightField& lf, double depth) {
-  const CameraSurface& c = lf.surface();
-  const Vec3 point = c.origin() + depth * c.normal();
-  const Vec3 normal = (c.normal() + 0.35 * c.s_axis().normalized()).normalized();
-  return FocalPlane::ThroughPoint(point, normal);
-}
+using testing::GeneralTestCamera;
+using testing::PlaneSettings;
+using testing::TiltedTestPlane;
 
 TEST(GlRenderer, ShiftAndAddWithBoxDiscAndGaussianMatchesReference) {
   DRLF_REQUIRE_GL();
   const LightField& lf = Sample().lf;
   const DesiredCamera cam = DesiredCamera::Default(lf);
-  ExpectMatchesReference(lf, cam, Settings(lf, 343.0 / 40, ApertureShape::kBox, 9), "box 9");
-  ExpectMatchesReference(lf, cam, Settings(lf, 3.1, ApertureShape::kDisc, 4.2), "disc 4.2");
-  ExpectMatchesReference(lf, cam, Settings(lf, 6.0, ApertureShape::kGaussian, 5), "gaussian 5");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 343.0 / 40, ApertureShape::kBox, 9), "box 9");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 3.1, ApertureShape::kDisc, 4.2), "disc 4.2");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 6.0, ApertureShape::kGaussian, 5),
+                         "gaussian 5");
 }
 
 TEST(GlRenderer, OffCentreRawVignettingAndExcludedCameraMatchReference) {
@@ -152,7 +97,7 @@ TEST(GlRenderer, OffCentreRawVignettingAndExcludedCameraMatchReference) {
   DesiredCameraEdit e;
   e.position_stz = Vec3(2.5, -1.25, 0);  // on C, between cameras, near the grid's edge
   const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  RenderSettings s = Settings(lf, 5.1, ApertureShape::kTent, 6);
+  RenderSettings s = PlaneSettings(lf, 5.1, ApertureShape::kTent, 6);
   s.vignetting = Vignetting::kRaw;
   s.excluded.assign(lf.size(), 0);
   s.excluded[lf.CameraAt(3, 6)] = 1;
@@ -168,22 +113,22 @@ TEST(GlRenderer, RotatedCameraOnSurfaceMatchesReference) {
   DesiredCameraEdit e;
   e.rotate_deg = Vec3(4, -3, 2);
   const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  ExpectMatchesReference(lf, cam, Settings(lf, 8.0, ApertureShape::kBox, 4), "rotated on C");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 8.0, ApertureShape::kBox, 4), "rotated on C");
 }
 
 TEST(GlRenderer, GeneralCaseMatchesReference) {
   DRLF_REQUIRE_GL();
   const LightField& lf = Sample().lf;
   RenderSettings s;
-  s.focal = TiltedPlane(lf, 40);
+  s.focal = TiltedTestPlane(lf, 40);
   s.aperture = Aperture(ApertureShape::kTent, 5);
-  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general tent 5");
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general tent 5");
   s.aperture = Aperture(ApertureShape::kDisc, 5);
   s.vignetting = Vignetting::kRaw;
-  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general disc 5 raw");
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general disc 5 raw");
   s.aperture = Aperture(ApertureShape::kBox, 0.5);  // degenerate: bilinear between 4 cameras
   s.vignetting = Vignetting::kRenormalize;
-  ExpectMatchesReference(lf, GeneralCamera(lf), s, "general bilinear");
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general bilinear");
 }
 
 TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
@@ -195,16 +140,16 @@ TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
   for (auto& c : cams) c.image = c.image.ToLinearFloat();
   const LightField flf(cams, lf.grid(), lf.surface());
   RenderSettings s;
-  s.focal = TiltedPlane(flf, 30);
+  s.focal = TiltedTestPlane(flf, 30);
   Image filter(5, 5, 1);
   for (int y = 0; y < 5; ++y)
     for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x;  // a ramp
   s.aperture = Aperture::FromImage(filter, 4);
-  ExpectMatchesReference(flf, GeneralCamera(flf), s, "float views, image aperture");
+  ExpectMatchesReference(flf, GeneralTestCamera(flf), s, "float views, image aperture");
   for (auto& c : cams) c.grid.reset();
   const LightField unstructured(std::move(cams), std::nullopt, lf.surface());
   s.aperture = Aperture(ApertureShape::kGaussian, 4);
-  ExpectMatchesReference(unstructured, GeneralCamera(unstructured), s, "unstructured");
+  ExpectMatchesReference(unstructured, GeneralTestCamera(unstructured), s, "unstructured");
 }
 
 TEST(GlRenderer, FramesAreIndependentAndTheUploadIsKept) {
@@ -212,10 +157,10 @@ TEST(GlRenderer, FramesAreIndependentAndTheUploadIsKept) {
   const LightField& lf = Sample().lf;
   const GlRenderer gl(lf);
   RenderSettings general;
-  general.focal = TiltedPlane(lf, 50);
+  general.focal = TiltedTestPlane(lf, 50);
   general.aperture = Aperture(ApertureShape::kTent, 5);
-  const RenderSettings shift = Settings(lf, 4.0, ApertureShape::kBox, 7);
-  const DesiredCamera on = DesiredCamera::Default(lf), off = GeneralCamera(lf);
+  const RenderSettings shift = PlaneSettings(lf, 4.0, ApertureShape::kBox, 7);
+  const DesiredCamera on = DesiredCamera::Default(lf), off = GeneralTestCamera(lf);
   // A frame of another size and setting in between must not change the next one.
   for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
     const RenderOutput a = gl.Render(off, general, m);
@@ -235,8 +180,9 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   const auto r = MakeGlRenderer(GlMethod::kAccumulate);
   EXPECT_EQ(r->kind(), RendererKind::kGl);
   const DesiredCamera cam = DesiredCamera::Default(lf);
-  RenderSettings s = Settings(lf, 4.0, ApertureShape::kTent, 3);
-  const Diff d = Compare(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s));
+  RenderSettings s = PlaneSettings(lf, 4.0, ApertureShape::kTent, 3);
+  const testing::RenderDiff d =
+      testing::CompareRenders(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s), kMaxAbs);
   EXPECT_GE(d.psnr, kMinPsnr);
   s.excluded.assign(3, 0);
   EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
@@ -267,11 +213,13 @@ TEST(GlRenderer, RealStanfordSetMatchesReference) {
   DesiredCameraEdit e;
   e.size = std::pair{256, 256};
   const DesiredCamera centre = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  ExpectMatchesReference(lf, centre, Settings(lf, 1.0, ApertureShape::kBox, 7), "stanford box 7");
+  ExpectMatchesReference(lf, centre, PlaneSettings(lf, 1.0, ApertureShape::kBox, 7),
+                         "stanford box 7");
   RenderSettings s;
   s.focal = FocalPlane::AtDisparity(lf, 1.5);
   s.aperture = Aperture(ApertureShape::kTent, 5);
-  ExpectMatchesReference(lf, MakeDesiredCamera(lf, GeneralCamera(lf), e), s, "stanford general");
+  ExpectMatchesReference(lf, MakeDesiredCamera(lf, GeneralTestCamera(lf), e), s,
+                         "stanford general");
 }
 
 }  // namespace
