@@ -31,15 +31,12 @@ struct Candidate {
   std::string name;
 };
 
-// The displays to try, best first. Client extensions are queried on EGL_NO_DISPLAY.
+// The displays to try, best first: hardware EGL devices (a GPU, even where Mesa's software
+// rasteriser is installed beside its driver), Mesa's surfaceless platform, software EGL devices,
+// the default display. Client extensions are queried on EGL_NO_DISPLAY.
 std::vector<Candidate> CandidateDisplays() {
-  std::vector<Candidate> out;
+  std::vector<Candidate> hardware, software, out;
   const bool platform_base = epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_platform_base");
-  if (platform_base && epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) {
-    EGLDisplay d =
-        eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (d != EGL_NO_DISPLAY) out.push_back({d, "EGL surfaceless"});
-  }
   if (platform_base && epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_device_enumeration") &&
       epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_EXT_platform_device")) {
     EGLDeviceEXT devices[16];
@@ -47,9 +44,20 @@ std::vector<Candidate> CandidateDisplays() {
     if (eglQueryDevicesEXT(16, devices, &n))
       for (EGLint i = 0; i < n; ++i) {
         EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-        if (d != EGL_NO_DISPLAY) out.push_back({d, fmt::format("EGL device {}", i)});
+        if (d == EGL_NO_DISPLAY) continue;
+        const char* ext = eglQueryDeviceStringEXT(devices[i], EGL_EXTENSIONS);
+        const bool soft =
+            ext && std::string(ext).find("EGL_MESA_device_software") != std::string::npos;
+        (soft ? software : hardware).push_back({d, fmt::format("EGL device {}", i)});
       }
   }
+  out = hardware;
+  if (platform_base && epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) {
+    EGLDisplay d =
+        eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    if (d != EGL_NO_DISPLAY) out.push_back({d, "EGL surfaceless"});
+  }
+  out.insert(out.end(), software.begin(), software.end());
   EGLDisplay d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
   if (d != EGL_NO_DISPLAY) out.push_back({d, "EGL default display"});
   return out;

@@ -1,6 +1,7 @@
 #pragma once
-// A headless OpenGL context through EGL (thesis Section 7.3's renderer without a window): Mesa's
-// surfaceless platform first, then the first EGL device, then the default display. The renderer
+// A headless OpenGL context through EGL (thesis Section 7.3's renderer without a window): a
+// hardware EGL device first, then Mesa's surfaceless platform (llvmpipe on a machine without a
+// GPU), then software EGL devices, then the default display. The renderer
 // (gl_renderer.h) only needs some current OpenGL 4.3 core context, so the interactive viewer can
 // pass its own (GLFW) context instead of this one.
 
