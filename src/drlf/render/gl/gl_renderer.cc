@@ -152,7 +152,7 @@ struct Target {
 
 struct GlRenderer::State {
   bool u8_views = true;
-  GLuint views = 0, lut = 0, filter = 0, vao = 0, cells = 0, corners = 0;
+  GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0;
   GLuint single = 0, accumulate = 0, resolve = 0;
   GLuint acc_fbo = 0, out_fbo = 0;
   Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
@@ -235,15 +235,10 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   }
   CheckGl("uploading the views");
 
+  // The CPU's decode table, as a uniform array of the shaders.
   std::array<float, 256> table{};
   const float* srgb = SrgbU8ToLinearTable();
   for (int i = 0; i < 256; ++i) table[i] = enc == ColorEncoding::kSRGB ? srgb[i] : i * (1.0f / 255);
-  glGenTextures(1, &s.lut);
-  glBindTexture(GL_TEXTURE_2D, s.lut);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32F, 256, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 256, 1, GL_RED, GL_FLOAT, table.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   // A 1x1 placeholder filter until an image aperture is used.
   const float one = 1.0f;
   glGenTextures(1, &s.filter);
@@ -260,7 +255,7 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   for (GLuint p : {s.single, s.accumulate}) {
     glUseProgram(p);
     glUniform1i(Loc(p, "views"), gl::kViewsUnit);
-    glUniform1i(Loc(p, "lut"), gl::kLutUnit);
+    if (s.u8_views) glUniform1fv(Loc(p, "lut"), 256, table.data());
     glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
     glUniform2i(Loc(p, "view_size"), w, h);
   }
@@ -280,9 +275,8 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
 GlRenderer::~GlRenderer() {
   State& s = *state_;
   for (GLuint p : {s.single, s.accumulate, s.resolve}) glDeleteProgram(p);
-  const GLuint textures[] = {s.views,       s.lut,          s.filter,
-                             s.acc.texture, s.norm.texture, s.out.texture};
-  glDeleteTextures(6, textures);
+  const GLuint textures[] = {s.views, s.filter, s.acc.texture, s.norm.texture, s.out.texture};
+  glDeleteTextures(5, textures);
   const GLuint buffers[] = {s.cells, s.corners};
   glDeleteBuffers(2, buffers);
   const GLuint fbos[] = {s.acc_fbo, s.out_fbo};
@@ -377,8 +371,6 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, s.cells);
   glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
-  glActiveTexture(GL_TEXTURE0 + gl::kLutUnit);
-  glBindTexture(GL_TEXTURE_2D, s.lut);
 
   // The aperture (Aperture::Weight's parameters; the filter image as a texture).
   int shape = gl::kApBilinear;

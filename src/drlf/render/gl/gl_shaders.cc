@@ -17,11 +17,10 @@ layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
 uniform ivec2 view_size;
 #if U8_VIEWS
 uniform usampler2DArray views;
-uniform sampler2D lut;  // 256 x 1: code -> linear, the CPU's decode table
+uniform float lut[256];  // code -> linear: the CPU's decode table
 vec3 Texel(ivec3 p) {
   uvec3 c = texelFetch(views, p, 0).rgb;
-  return vec3(texelFetch(lut, ivec2(int(c.r), 0), 0).r, texelFetch(lut, ivec2(int(c.g), 0), 0).r,
-              texelFetch(lut, ivec2(int(c.b), 0), 0).r);
+  return vec3(lut[c.r], lut[c.g], lut[c.b]);
 }
 #else
 uniform sampler2DArray views;
@@ -45,9 +44,8 @@ bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
   return true;
 }
 
-// The sample of cell k's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
-bool SampleCell(int k, vec3 p, out vec3 rgb) {
-  Cell c = cells[k];
+// The sample of cell c's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
+bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
   vec3 h = vec3(dot(c.h0.xyz, p), dot(c.h1.xyz, p), dot(c.h2.xyz, p));
   if (h.z == 0.0) return false;
   return Bilerp(int(c.st.w), h.xy / h.z, rgb);
@@ -154,15 +152,16 @@ void main() {
         vec2 st = on_grid ? cells[k].st.xy : grid_origin + st_from_grid * vec2(c, r);
         float w = ApertureWeight(st - st0);
         norm += w;
-        if (w > 0.0 && on_grid && cells[k].st.w >= 0.0 && SampleCell(k, p, rgb)) {
+        if (w > 0.0 && on_grid && cells[k].st.w >= 0.0 && SampleCell(cells[k], p, rgb)) {
           acc += w * rgb;
           used += w;
         }
       }
   } else {
     for (int k = 0; k < n_cells; ++k) {
-      float w = mode == 0 ? cells[k].st.z : ApertureWeight(cells[k].st.xy - st0);
-      if (w > 0.0 && SampleCell(k, p, rgb)) {
+      Cell cell = cells[k];
+      float w = mode == 0 ? cell.st.z : ApertureWeight(cell.st.xy - st0);
+      if (w > 0.0 && SampleCell(cell, p, rgb)) {
         acc += w * rgb;
         used += w;
       }
@@ -178,12 +177,19 @@ std::string AccumulateVertexShader() {
   // Cell gl_InstanceID's polygon R_K: four homogeneous desired pixels (x, y, w) as a strip,
   // mapped to clip space so GL clips and rasterises them projectively.
   return std::string(kVersion) + R"glsl(
+struct Cell { vec4 h0; vec4 h1; vec4 h2; vec4 st; };
+layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
 layout(std430, binding = 1) readonly buffer Corners { vec4 corners[]; };
 uniform vec2 viewport;
-flat out int cell;
+// The cell goes to the fragments as flat varyings: no buffer reads per fragment.
+flat out vec4 cell_h0, cell_h1, cell_h2, cell_st;
 void main() {
   vec4 q = corners[4 * gl_InstanceID + gl_VertexID];
-  cell = gl_InstanceID;
+  Cell c = cells[gl_InstanceID];
+  cell_h0 = c.h0;
+  cell_h1 = c.h1;
+  cell_h2 = c.h2;
+  cell_st = c.st;
   gl_Position = vec4((2.0 * q.x + q.z) / viewport.x - q.z, (2.0 * q.y + q.z) / viewport.y - q.z,
                      0.0, q.z);
 }
@@ -197,23 +203,24 @@ std::string AccumulateFragmentShader(bool u8_views) {
   return Fragment(u8_views, R"glsl(
 uniform int constant_weight;
 uniform int accumulate_norm;
-flat in int cell;
+flat in vec4 cell_h0, cell_h1, cell_h2, cell_st;
 layout(location = 0) out vec4 acc_used;
 layout(location = 1) out float norm_out;
 void main() {
   vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
+  Cell cell = Cell(cell_h0, cell_h1, cell_h2, cell_st);
   float w;
   if (constant_weight != 0) {
-    w = cells[cell].st.z;
+    w = cell.st.z;
   } else {
     vec2 st0;
     if (!ApertureCentre(p, st0)) discard;
-    w = ApertureWeight(cells[cell].st.xy - st0);
+    w = ApertureWeight(cell.st.xy - st0);
     if (!(w > 0.0)) discard;
   }
   norm_out = accumulate_norm != 0 ? w : 0.0;
   vec3 rgb;
-  acc_used = cells[cell].st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+  acc_used = cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
 }
 )glsl");
 }

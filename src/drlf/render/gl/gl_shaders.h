@@ -11,7 +11,7 @@ namespace drlf::gl {
 // Binding points and attachment layout shared by the shaders and gl_renderer.cc.
 constexpr int kCellsBinding = 0;    // SSBO: struct Cell { vec4 h0, h1, h2, st; }
 constexpr int kCornersBinding = 1;  // SSBO: vec4 corners[4 * cells] (homogeneous desired pixels)
-constexpr int kViewsUnit = 0, kLutUnit = 1, kFilterUnit = 2, kAccUnit = 3, kNormUnit = 4;
+constexpr int kViewsUnit = 0, kFilterUnit = 1, kAccUnit = 2, kNormUnit = 3;
 
 // Values of the ap_shape uniform.
 enum ApertureCode {
@@ -25,7 +25,8 @@ enum ApertureCode {
 // Values of the mode uniform of the single-pass shader.
 enum SinglePassMode { kConstantWeights = 0, kCameraList = 1, kGridWalk = 2 };
 
-// u8_views: views are RGB8UI codes decoded through the lut texture; otherwise linear RGB32F.
+// u8_views: views are RGB8UI codes decoded through the lut uniform array; otherwise linear
+// RGB32F.
 std::string FullScreenVertexShader();
 std::string SinglePassFragmentShader(bool u8_views);
 std::string AccumulateVertexShader();
