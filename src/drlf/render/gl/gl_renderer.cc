@@ -157,7 +157,21 @@ struct GlRenderer::State {
   GLuint acc_fbo = 0, out_fbo = 0;
   Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
   int width = 0, height = 0;
-  const Image* filter_image = nullptr;  // the image aperture whose filter is uploaded
+
+  State() = default;
+  State(const State&) = delete;
+  State& operator=(const State&) = delete;
+  // Deletes what was made (names left at 0 are ignored), also when the constructor threw.
+  ~State() {
+    for (GLuint p : {single, accumulate, resolve}) glDeleteProgram(p);
+    const GLuint textures[] = {views, filter, acc.texture, norm.texture, out.texture};
+    glDeleteTextures(5, textures);
+    const GLuint buffers[] = {cells, corners};
+    glDeleteBuffers(2, buffers);
+    const GLuint fbos[] = {acc_fbo, out_fbo};
+    glDeleteFramebuffers(2, fbos);
+    glDeleteVertexArrays(1, &vao);
+  }
 
   void ResizeTargets(int w, int h) {
     if (w == width && h == height) return;
@@ -272,17 +286,7 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   CheckGl("renderer set-up");
 }
 
-GlRenderer::~GlRenderer() {
-  State& s = *state_;
-  for (GLuint p : {s.single, s.accumulate, s.resolve}) glDeleteProgram(p);
-  const GLuint textures[] = {s.views, s.filter, s.acc.texture, s.norm.texture, s.out.texture};
-  glDeleteTextures(5, textures);
-  const GLuint buffers[] = {s.cells, s.corners};
-  glDeleteBuffers(2, buffers);
-  const GLuint fbos[] = {s.acc_fbo, s.out_fbo};
-  glDeleteFramebuffers(2, fbos);
-  glDeleteVertexArrays(1, &s.vao);
-}
+GlRenderer::~GlRenderer() = default;
 
 uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
                                      GlMethod method) const {
@@ -383,7 +387,8 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
     }
   glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
   glBindTexture(GL_TEXTURE_2D, s.filter);
-  if (shape == gl::kApImage && ap.filter_image() != s.filter_image) {
+  // Filters are small: uploaded on every frame that uses one.
+  if (shape == gl::kApImage) {
     const Image& f = *ap.filter_image();
     std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
     for (int y = 0; y < f.height(); ++y)
@@ -391,7 +396,6 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
         v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
-    s.filter_image = ap.filter_image();
   }
   const double sigma = ap.size() / 6.0;
   const GLuint program = accumulate ? s.accumulate : s.single;
