@@ -199,27 +199,14 @@ TEST(GlRenderer, RealStanfordSetMatchesReference) {
   DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");
   LoadOptions o;
   o.show_progress = false;
-  const LightField full = LoadLightField(dir, o);
-  ASSERT_TRUE(full.grid());
-  // The central 7x7 cameras (full-size views), rendered at 256x256, keep the test short.
-  std::vector<DataCamera> cams;
-  for (int r = 5; r < 12; ++r)
-    for (int c = 5; c < 12; ++c) {
-      DataCamera cam = full.camera(full.CameraAt(r, c));
-      cam.grid = GridIndex{r - 5, c - 5};
-      cams.push_back(std::move(cam));
-    }
-  const LightField lf(std::move(cams), GridShape{7, 7}, full.surface());
-  DesiredCameraEdit e;
-  e.size = std::pair{256, 256};
-  const DesiredCamera centre = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  ExpectMatchesReference(lf, centre, PlaneSettings(lf, 1.0, ApertureShape::kBox, 7),
-                         "stanford box 7");
+  const LightField lf = LoadLightField(dir, o);  // 289 views of 256x256
+  // Every camera (box 17) on the camera plane, and the general case with a 5x5 tent.
+  ExpectMatchesReference(lf, DesiredCamera::Default(lf),
+                         PlaneSettings(lf, 1.0, ApertureShape::kBox, 17), "stanford box 17");
   RenderSettings s;
   s.focal = FocalPlane::AtDisparity(lf, 1.5);
   s.aperture = Aperture(ApertureShape::kTent, 5);
-  ExpectMatchesReference(lf, MakeDesiredCamera(lf, GeneralTestCamera(lf), e), s,
-                         "stanford general");
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "stanford general");
 }
 
 }  // namespace
