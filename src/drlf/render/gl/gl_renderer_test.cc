@@ -1,0 +1,213 @@
+// The OpenGL renderer (Section 7.3), both methods, against the reference ray tracer (Section 7.1)
+// on the built-in sample and on a real set. Runs on whatever EGL gives (Mesa's llvmpipe here);
+// skips, saying so, only when no EGL display or OpenGL 4.3 context can be made.
+
+#include "drlf/render/gl/gl_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "drlf/lightfield/loaders.h"
+#include "drlf/render/render_testing.h"
+#include "drlf/testing/testing.h"
+
+namespace drlf {
+namespace {
+
+// The headless context, made once for the whole test program; null when there is none.
+GlContext* Context() {
+  static std::unique_ptr<GlContext> ctx = [] {
+    try {
+      auto c = GlContext::CreateHeadless();
+      std::printf("OpenGL: %s\n", c->description().c_str());
+      return c;
+    } catch (const GlError& e) {
+      std::printf("no OpenGL context: %s\n", e.what());
+      return std::unique_ptr<GlContext>();
+    }
+  }();
+  return ctx.get();
+}
+
+#define DRLF_REQUIRE_GL()                                                                     \
+  if (!Context()) GTEST_SKIP() << "no EGL display / OpenGL 4.3 core context on this machine"; \
+  Context()->MakeCurrent()
+
+// The built-in sample at 9x9 views of 128x96.
+const SyntheticLightField& Sample() {
+  static const SyntheticLightField s = testing::MakeRenderSample(9, 9, 128, 96);
+  return s;
+}
+
+// Tolerance against the reference: float arithmetic and float homographies on the GPU against
+// double on the CPU. Where a sample sits within rounding of a view's border (u = -0.5 or W - 0.5)
+// or of an aperture's edge, the two may disagree about using it, which moves that pixel by one
+// sample's share. So: at most 0.1% of pixels may differ by more than 1e-4 (linear, any channel or
+// the weight), and over the others the PSNR must be at least 110 dB. Measured on llvmpipe: no
+// such pixel at all, largest difference 9e-6, PSNR 130 to 144 dB (docs/gl.md).
+constexpr double kMaxAbs = 1e-4;
+constexpr double kOutlierFraction = 1e-3;
+constexpr double kMinPsnr = 110.0;  // dB, sRGB-encoded values in [0, 1]
+
+// Renders with both methods and checks each against the reference.
+void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
+                            const char* what) {
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  // Something must have been rendered for the comparison to mean anything.
+  double covered = 0;
+  for (int y = 0; y < cam.height(); ++y)
+    for (int x = 0; x < cam.width(); ++x) covered += ref.weight.at(x, y, 0) > 0;
+  ASSERT_GT(covered, 0.5 * cam.width() * cam.height());
+  const GlRenderer gl(lf);
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+    const RenderOutput out = gl.Render(cam, s, m);
+    ASSERT_EQ(out.color.width(), cam.width());
+    ASSERT_EQ(out.color.height(), cam.height());
+    const testing::RenderDiff d = testing::CompareRenders(out, ref, kMaxAbs);
+    if (std::getenv("DRLF_PRINT_DIFF"))
+      std::printf("%s, %s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f, max %.2e\n", what,
+                  ToString(m).c_str(), d.psnr, d.outliers, d.coverage_mismatch, d.max_abs);
+    EXPECT_GE(d.psnr, kMinPsnr) << what << ", " << ToString(m);
+    EXPECT_LE(d.outliers, kOutlierFraction) << what << ", " << ToString(m);
+    EXPECT_LE(d.coverage_mismatch, kOutlierFraction) << what << ", " << ToString(m);
+  }
+}
+
+using testing::GeneralTestCamera;
+using testing::PlaneSettings;
+using testing::TiltedTestPlane;
+
+TEST(GlRenderer, ShiftAndAddWithBoxDiscAndGaussianMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 343.0 / 40, ApertureShape::kBox, 9), "box 9");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 3.1, ApertureShape::kDisc, 4.2), "disc 4.2");
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 6.0, ApertureShape::kGaussian, 5),
+                         "gaussian 5");
+}
+
+TEST(GlRenderer, OffCentreRawVignettingAndExcludedCameraMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(2.5, -1.25, 0);  // on C, between cameras, near the grid's edge
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  RenderSettings s = PlaneSettings(lf, 5.1, ApertureShape::kTent, 6);
+  s.vignetting = Vignetting::kRaw;
+  s.excluded.assign(lf.size(), 0);
+  s.excluded[lf.CameraAt(3, 6)] = 1;
+  ExpectMatchesReference(lf, cam, s, "off-centre raw tent 6");
+  // Raw vignetting darkens: the weight image must show it (the aperture hangs off the grid).
+  const RenderOutput out = GlRenderer(lf).Render(cam, s, GlMethod::kSinglePass);
+  EXPECT_LT(out.weight.at(cam.width() / 2, cam.height() / 2, 0), 0.95);
+}
+
+TEST(GlRenderer, RotatedCameraOnSurfaceMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.rotate_deg = Vec3(4, -3, 2);
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  ExpectMatchesReference(lf, cam, PlaneSettings(lf, 8.0, ApertureShape::kBox, 4), "rotated on C");
+}
+
+TEST(GlRenderer, GeneralCaseMatchesReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedTestPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general tent 5");
+  s.aperture = Aperture(ApertureShape::kDisc, 5);
+  s.vignetting = Vignetting::kRaw;
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general disc 5 raw");
+  s.aperture = Aperture(ApertureShape::kBox, 0.5);  // degenerate: bilinear between 4 cameras
+  s.vignetting = Vignetting::kRenormalize;
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general bilinear");
+}
+
+TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  // Float views (uploaded as RGB32F), an image aperture (a texture), and the same cameras without
+  // grid indices (every camera tried per pixel, normalised by the kernel's integral).
+  std::vector<DataCamera> cams = lf.cameras();
+  for (auto& c : cams) c.image = c.image.ToLinearFloat();
+  const LightField flf(cams, lf.grid(), lf.surface());
+  RenderSettings s;
+  s.focal = TiltedTestPlane(flf, 30);
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x;  // a ramp
+  s.aperture = Aperture::FromImage(filter, 4);
+  ExpectMatchesReference(flf, GeneralTestCamera(flf), s, "float views, image aperture");
+  for (auto& c : cams) c.grid.reset();
+  const LightField unstructured(std::move(cams), std::nullopt, lf.surface());
+  s.aperture = Aperture(ApertureShape::kGaussian, 4);
+  ExpectMatchesReference(unstructured, GeneralTestCamera(unstructured), s, "unstructured");
+}
+
+TEST(GlRenderer, FramesAreIndependentAndTheUploadIsKept) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  const GlRenderer gl(lf);
+  RenderSettings general;
+  general.focal = TiltedTestPlane(lf, 50);
+  general.aperture = Aperture(ApertureShape::kTent, 5);
+  const RenderSettings shift = PlaneSettings(lf, 4.0, ApertureShape::kBox, 7);
+  const DesiredCamera on = DesiredCamera::Default(lf), off = GeneralTestCamera(lf);
+  // A frame of another size and setting in between must not change the next one.
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+    const RenderOutput a = gl.Render(off, general, m);
+    DesiredCameraEdit e;
+    e.size = std::pair{40, 30};
+    gl.Render(MakeDesiredCamera(lf, on, e), shift, m);
+    const RenderOutput b = gl.Render(off, general, m);
+    EXPECT_EQ(0, std::memcmp(a.color.raw(), b.color.raw(), a.color.size_bytes()));
+    EXPECT_EQ(0, std::memcmp(a.weight.raw(), b.weight.raw(), a.weight.size_bytes()));
+  }
+}
+
+TEST(GlRenderer, RendererInterfaceAndBadInput) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  // The Renderer made by MakeGlRenderer owns its own headless context.
+  const auto r = MakeGlRenderer(GlMethod::kAccumulate);
+  EXPECT_EQ(r->kind(), RendererKind::kGl);
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  RenderSettings s = PlaneSettings(lf, 4.0, ApertureShape::kTent, 3);
+  const testing::RenderDiff d =
+      testing::CompareRenders(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s), kMaxAbs);
+  EXPECT_GE(d.psnr, kMinPsnr);
+  s.excluded.assign(3, 0);
+  EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
+  s.excluded.clear();
+  const SyntheticLightField& smp = Sample();
+  const int ref = lf.CentreCamera();
+  s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
+  EXPECT_THROW(r->Render(lf, cam, s), InputError);
+  Context()->MakeCurrent();
+}
+
+TEST(GlRenderer, RealStanfordSetMatchesReference) {
+  DRLF_REQUIRE_GL();
+  DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");
+  LoadOptions o;
+  o.show_progress = false;
+  const LightField lf = LoadLightField(dir, o);  // 289 views of 256x256
+  // Every camera (box 17) on the camera plane, and the general case with a 5x5 tent.
+  ExpectMatchesReference(lf, DesiredCamera::Default(lf),
+                         PlaneSettings(lf, 1.0, ApertureShape::kBox, 17), "stanford box 17");
+  RenderSettings s;
+  s.focal = FocalPlane::AtDisparity(lf, 1.5);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "stanford general");
+}
+
+}  // namespace
+}  // namespace drlf
