@@ -108,8 +108,8 @@ struct Frame {
 
 // Per-pixel reconstruction in double precision for views or apertures without a SIMD form; the
 // same arithmetic as ReconstructRay, applied camera by camera.
-void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1, float* acc, float* used,
-                float* norm) {
+void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1,
+                const coherent::SpanOut& out) {
   const Aperture& aperture = f.settings->aperture;
   for (int x = x0; x < x1; ++x) {
     const int i = x - x0;
@@ -121,44 +121,69 @@ void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1, float* 
       const Vec2 d = cell.st - st0;
       w = aperture.Weight(d.x(), d.y());
       if (!(w > 0)) continue;
-      if (cell.job.accumulate_norm) norm[i] += static_cast<float>(w);
+      if (cell.job.accumulate_norm) out.norm[i] += static_cast<float>(w);
     }
     if (!cell.image) continue;
     const Vec3 h = cell.H * Vec3(x, y, 1.0);
     if (h.z() == 0.0) continue;
     Vec3f c;
     if (!cell.image->Bilerp(h.x() / h.z(), h.y() / h.z(), &c)) continue;
-    for (int k = 0; k < 3; ++k) acc[3 * i + k] += static_cast<float>(w * c[k]);
-    used[i] += static_cast<float>(w);
+    out.r[i] += static_cast<float>(w * c[0]);
+    out.g[i] += static_cast<float>(w * c[1]);
+    out.b[i] += static_cast<float>(w * c[2]);
+    out.used[i] += static_cast<float>(w);
   }
 }
 
-void Span(const Frame& f, const Cell& cell, int y, int x0, int x1, float* acc, float* used,
-          float* norm) {
-  if (x1 <= x0) return;
-  if (cell.simd)
-    coherent::AccumulateSpan(cell.job, y, x0, x1, acc, used, norm);
-  else
-    ScalarSpan(f, cell, y, x0, x1, acc, used, norm);
-}
-
 // Accumulators of one tile of the desired image, rows [y0, y1) and columns [x0, x1), each row
-// padded for the SIMD kernels.
+// padded for the SIMD kernels. Colour is interleaved RGB (shift-and-add, which adds interleaved
+// source rows) or planar (the general kernel).
 struct Tile {
   int x0, x1, y0, y1, pitch;
+  bool planar;
   std::vector<float> acc, used, norm;
+  std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
   std::vector<double> used_delta;  // shift-add: +w where a camera's interior span starts, -w after
-  Tile(int x0_, int x1_, int y0_, int y1_)
-      : x0(x0_), x1(x1_), y0(y0_), y1(y1_), pitch(x1_ - x0_ + coherent::kPadPixels) {
+  Tile(int x0_, int x1_, int y0_, int y1_, bool planar_)
+      : x0(x0_),
+        x1(x1_),
+        y0(y0_),
+        y1(y1_),
+        pitch(x1_ - x0_ + coherent::kPadPixels),
+        planar(planar_) {
     const size_t rows = static_cast<size_t>(y1 - y0);
     acc.assign(rows * pitch * 3, 0.0f);
     used.assign(rows * pitch, 0.0f);
     norm.assign(rows * pitch, 0.0f);
   }
-  float* acc_at(int y) { return acc.data() + static_cast<size_t>(y - y0) * pitch * 3; }
-  float* used_at(int y) { return used.data() + static_cast<size_t>(y - y0) * pitch; }
-  float* norm_at(int y) { return norm.data() + static_cast<size_t>(y - y0) * pitch; }
+  size_t row(int y) const { return static_cast<size_t>(y - y0) * pitch; }
+  size_t plane() const { return static_cast<size_t>(y1 - y0) * pitch; }
+  float* acc_at(int y) { return acc.data() + row(y) * 3; }  // interleaved
+  float* used_at(int y) { return used.data() + row(y); }
+  float* norm_at(int y) { return norm.data() + row(y); }
+  // planar: where row y's results go.
+  coherent::SpanOut out_at(int y) {
+    coherent::SpanOut o;
+    o.r = acc.data() + row(y);
+    o.g = o.r + plane();
+    o.b = o.g + plane();
+    o.used = used_at(y);
+    o.norm = norm_at(y);
+    if (!s.empty()) {
+      o.s = s.data() + row(y);
+      o.t = t.data() + row(y);
+    }
+    return o;
+  }
 };
+
+void Span(const Frame& f, const Cell& cell, Tile& tile, int y) {
+  const coherent::SpanOut out = tile.out_at(y);
+  if (cell.simd)
+    coherent::AccumulateSpan(cell.job, y, tile.x0, tile.x1, out);
+  else
+    ScalarSpan(f, cell, y, tile.x0, tile.x1, out);
+}
 
 // The shift-and-add of one view over a tile (Section 7.2 with a constant weight): each source row
 // the tile needs is decoded once into linear float and added with constant bilinear fractions.
@@ -255,7 +280,9 @@ void PrefetchShiftTile(const Cell& cell, const Tile& tile) {
 void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
   const bool renormalize = f.settings->vignetting == Vignetting::kRenormalize;
   for (int y = tile.y0; y < tile.y1; ++y) {
-    const float* acc = tile.acc_at(y);
+    const float* acc = tile.planar ? tile.acc.data() + tile.row(y) : tile.acc_at(y);
+    // Channel c of pixel i at acc[i * step + c * plane].
+    const size_t step = tile.planar ? 1 : 3, plane = tile.planar ? tile.plane() : 1;
     float* used = tile.used_at(y);
     const float* norm = tile.norm_at(y);
     if (!tile.used_delta.empty()) {
@@ -275,7 +302,7 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
       if (!(n > 0) || !(u > 1e-7 * n)) continue;
       const double divisor = renormalize ? u : n;
       for (int c = 0; c < 3; ++c)
-        out->color.at(x, y, c) = static_cast<float>(acc[3 * i + c] / divisor);
+        out->color.at(x, y, c) = static_cast<float>(acc[i * step + c * plane] / divisor);
       out->weight.at(x, y, 0) = static_cast<float>(u / n);
     }
   }
@@ -430,43 +457,47 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
 
   if (path == CoherentPath::kShiftAdd) {
     PrepareConstantAperture(camera, plane, &f);
-    const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
-    const int tiles_y = (hd + kShiftTileHeight - 1) / kShiftTileHeight;
-    // Each tile adds the cameras in the same fixed order whatever thread runs it.
-    ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
-      const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
-      Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
-                ty * kShiftTileHeight, std::min(hd, (ty + 1) * kShiftTileHeight));
-      tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1), 0.0);
-      std::vector<float> rows;
-      for (size_t c = 0; c < f.cells.size(); ++c) {
-        const Cell& cell = f.cells[c];
-        if (c + 1 < f.cells.size() && f.cells[c + 1].shift) PrefetchShiftTile(f.cells[c + 1], tile);
-        if (cell.shift) {
-          ShiftAddTile(cell, tile, &rows);
-        } else {
-          for (int y = tile.y0; y < tile.y1; ++y)
-            Span(f, cell, y, tile.x0, tile.x1, tile.acc_at(y), tile.used_at(y), tile.norm_at(y));
+    const bool all_shifts =
+        std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; });
+    if (all_shifts) {
+      const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
+      const int tiles_y = (hd + kShiftTileHeight - 1) / kShiftTileHeight;
+      // Each tile adds the cameras in the same fixed order whatever thread runs it.
+      ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
+        const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
+        Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
+                  ty * kShiftTileHeight, std::min(hd, (ty + 1) * kShiftTileHeight), false);
+        tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
+                               0.0);
+        std::vector<float> rows;
+        for (size_t c = 0; c < f.cells.size(); ++c) {
+          if (c + 1 < f.cells.size()) PrefetchShiftTile(f.cells[c + 1], tile);
+          ShiftAddTile(f.cells[c], tile, &rows);
         }
-      }
-      Finish(f, tile, &out);
-    });
-    return out;
+        Finish(f, tile, &out);
+      });
+      return out;
+    }
+    // Some homography is not a translation: the general kernel with constant weights.
+  } else {
+    PrepareGeneral(camera, plane, &f);
   }
 
-  PrepareGeneral(camera, plane, &f);
+  const bool per_pixel_weights = path == CoherentPath::kHomography;
   const int tiles_x = (wd + kTileWidth - 1) / kTileWidth;
   const int tiles_y = (hd + kTileHeight - 1) / kTileHeight;
   const double h = settings.aperture.half_width();
+  float S[9];
+  ToFloat(f.S, S);
   ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
     const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
     Tile tile(tx * kTileWidth, std::min(wd, (tx + 1) * kTileWidth), ty * kTileHeight,
-              std::min(hd, (ty + 1) * kTileHeight));
+              std::min(hd, (ty + 1) * kTileHeight), true);
     // R_K culling: the tile's pixel centres map into C inside the quad of its corners' images
     // when no ray of the tile is parallel to C (the denominator keeps one sign); cells whose
     // support square misses that quad's bounding box contribute nothing.
     Vec2 lo(-HUGE_VAL, -HUGE_VAL), hi(HUGE_VAL, HUGE_VAL);
-    {
+    if (per_pixel_weights) {
       const double xs[2] = {static_cast<double>(tile.x0), static_cast<double>(tile.x1 - 1)};
       const double ys[2] = {static_cast<double>(tile.y0), static_cast<double>(tile.y1 - 1)};
       int positive = 0, negative = 0;
@@ -485,13 +516,18 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
         lo = (a.array() - (h + slack)).matrix();
         hi = (b.array() + (h + slack)).matrix();
       }
+      // The aperture centres, shared by every camera of the tile.
+      tile.s.assign(tile.plane(), 0.0f);
+      tile.t.assign(tile.plane(), 0.0f);
+      for (int y = tile.y0; y < tile.y1; ++y)
+        coherent::StSpan(S, y, tile.x0, tile.x1, tile.s.data() + tile.row(y),
+                         tile.t.data() + tile.row(y));
     }
     for (const Cell& cell : f.cells) {
       if (cell.st.x() < lo.x() || cell.st.x() > hi.x() || cell.st.y() < lo.y() ||
           cell.st.y() > hi.y())
         continue;
-      for (int y = tile.y0; y < tile.y1; ++y)
-        Span(f, cell, y, tile.x0, tile.x1, tile.acc_at(y), tile.used_at(y), tile.norm_at(y));
+      for (int y = tile.y0; y < tile.y1; ++y) Span(f, cell, tile, y);
     }
     Finish(f, tile, &out);
   });

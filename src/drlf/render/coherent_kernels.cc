@@ -9,7 +9,9 @@
 #define HWY_TARGET_INCLUDE "drlf/render/coherent_kernels.cc"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
+#include <algorithm>
 #include <cstring>
+#include <optional>
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
@@ -54,8 +56,184 @@ HWY_INLINE V ApertureWeight(D d, const SpanJob& job, V dx, V dy) {
   return hn::IfThenElseZero(hn::And(inside, w > hn::Zero(d)), w);
 }
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* HWY_RESTRICT acc,
-                    float* HWY_RESTRICT used, float* HWY_RESTRICT norm) {
+#if HWY_TARGET == HWY_AVX3_DL
+// The 256-entry float table split into its four byte planes, so that two VBMI byte permutes
+// (vpermi2b, 128 entries each) and a blend look up one byte of 64 codes at once: an exact table
+// lookup without gathers.
+struct BytePlanes {
+  const float* lut = nullptr;
+  alignas(64) uint8_t plane[4][256];
+};
+
+const BytePlanes& PlanesOf(const float* lut) {
+  thread_local BytePlanes cache;
+  if (cache.lut != lut) {
+    for (int code = 0; code < 256; ++code) {
+      uint8_t bytes[4];
+      std::memcpy(bytes, &lut[code], 4);
+      for (int k = 0; k < 4; ++k) cache.plane[k][code] = bytes[k];
+    }
+    cache.lut = lut;
+  }
+  return cache;
+}
+
+// The unpacks of DecodeOrdered interleave within 128-bit lanes: register r, lane L, position p
+// receives byte 16 L + 4 r + p. Codes placed in this order first (a 4x4 transpose of (L, r)) come
+// out as consecutive floats.
+struct DecodeOrder {
+  alignas(64) uint8_t order[64];
+  DecodeOrder() {
+    for (int L = 0; L < 4; ++L)
+      for (int r = 0; r < 4; ++r)
+        for (int p = 0; p < 4; ++p)
+          order[16 * L + 4 * r + p] = static_cast<uint8_t>(16 * r + 4 * L + p);
+  }
+};
+const DecodeOrder kDecodeOrder;
+
+// The byte planes of one table in registers.
+struct DecodeTables {
+  __m512i t[4][4];
+  __m512i order;
+  explicit DecodeTables(const float* lut) {
+    const BytePlanes& p = PlanesOf(lut);
+    for (int k = 0; k < 4; ++k)
+      for (int q = 0; q < 4; ++q) t[k][q] = _mm512_load_si512(p.plane[k] + 64 * q);
+    order = _mm512_load_si512(kDecodeOrder.order);
+  }
+};
+
+// Looks up 64 codes placed in DecodeOrder (byte j holds code order[j]): out[q] holds the floats
+// of codes 16 q .. 16 q + 15.
+HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]) {
+  const __mmask64 upper = _mm512_movepi8_mask(idx);
+  __m512i b[4];
+  for (int k = 0; k < 4; ++k)
+    b[k] = _mm512_mask_blend_epi8(upper, _mm512_permutex2var_epi8(d.t[k][0], idx, d.t[k][1]),
+                                  _mm512_permutex2var_epi8(d.t[k][2], idx, d.t[k][3]));
+  const __m512i lo01 = _mm512_unpacklo_epi8(b[0], b[1]), hi01 = _mm512_unpackhi_epi8(b[0], b[1]);
+  const __m512i lo23 = _mm512_unpacklo_epi8(b[2], b[3]), hi23 = _mm512_unpackhi_epi8(b[2], b[3]);
+  out[0] = _mm512_unpacklo_epi16(lo01, lo23);
+  out[1] = _mm512_unpackhi_epi16(lo01, lo23);
+  out[2] = _mm512_unpacklo_epi16(hi01, hi23);
+  out[3] = _mm512_unpackhi_epi16(hi01, hi23);
+}
+
+void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
+               float* HWY_RESTRICT dst) {
+  const DecodeTables d(lut);
+  int64_t i = 0;
+  for (; i + 64 <= n; i += 64) {
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
+    for (int q = 0; q < 4; ++q) _mm512_storeu_si512(dst + i + 16 * q, f[q]);
+  }
+  for (; i < n; ++i) dst[i] = lut[src[i]];
+}
+
+// Bilinear samples of 16 pixels without gathers, when their top-left pixels lie in two adjacent
+// rows and within 20 columns: then three 64-byte loads (rows y, y + 1, y + 2 from the leftmost
+// column) hold every byte needed, and byte permutes pick the 12 codes per pixel, placed for
+// DecodeOrdered. Byte index of pixel i's top-left red code in the pair (row y, row y + 1):
+// 3 (x_i - x_min) + 64 (y_i - y_min) < 128.
+struct WindowConstants {
+  alignas(64) uint8_t offset[3][64];  // per vector: channel offsets of its four 16-code groups
+  uint64_t second_pair = 0;           // vector 1: bytes taken from (row y + 1, row y + 2)
+  WindowConstants() {
+    // Vector 0: top R0 G0 B0 R1; vector 1: top G1 B1, bottom R0 G0; vector 2: bottom B0 R1 G1 B1
+    // (0 = the top-left pixel, 1 = its right neighbour, 3 bytes on).
+    const int groups[3][4] = {{0, 1, 2, 3}, {4, 5, 0, 1}, {2, 3, 4, 5}};
+    for (int v = 0; v < 3; ++v)
+      for (int j = 0; j < 64; ++j)
+        offset[v][j] = static_cast<uint8_t>(groups[v][kDecodeOrder.order[j] / 16]);
+    for (int j = 0; j < 64; ++j)
+      if (kDecodeOrder.order[j] / 16 >= 2) second_pair |= uint64_t{1} << j;
+  }
+};
+const WindowConstants kWindow;
+
+// 64 bytes of the view from byte offset off, bytes past its end read as zero.
+HWY_INLINE __m512i LoadWindow(const uint8_t* pixels, int64_t size, int64_t off) {
+  const int64_t avail = size - off;
+  if (avail >= 64) return _mm512_loadu_si512(pixels + off);
+  return _mm512_maskz_loadu_epi8(_bzhi_u64(~uint64_t{0}, static_cast<unsigned>(avail)),
+                                 pixels + off);
+}
+
+// Tries the window sampling for the active lanes; out: top-left, top-right, bottom-left,
+// bottom-right linear R, then G, then B (out[4 c + corner]).
+HWY_INLINE bool SampleWindow(const SpanJob& job, const DecodeTables& d, __mmask16 active,
+                             __m512i ix0, __m512i iy0, __m512 out[12]) {
+  const int minx = _mm512_mask_reduce_min_epi32(active, ix0);
+  const int maxx = _mm512_mask_reduce_max_epi32(active, ix0);
+  const int miny = _mm512_mask_reduce_min_epi32(active, iy0);
+  const int maxy = _mm512_mask_reduce_max_epi32(active, iy0);
+  if (maxy - miny > 1 || maxx - minx > 19) return false;
+  const __m512i dx = _mm512_sub_epi32(_mm512_mask_mov_epi32(_mm512_set1_epi32(minx), active, ix0),
+                                      _mm512_set1_epi32(minx));
+  const __m512i dy = _mm512_sub_epi32(_mm512_mask_mov_epi32(_mm512_set1_epi32(miny), active, iy0),
+                                      _mm512_set1_epi32(miny));
+  const __m512i base =
+      _mm512_add_epi32(_mm512_add_epi32(dx, _mm512_slli_epi32(dx, 1)), _mm512_slli_epi32(dy, 6));
+  const __m512i bb =
+      _mm512_permutexvar_epi8(d.order, _mm512_broadcast_i32x4(_mm512_cvtepi32_epi8(base)));
+  const int64_t row_bytes = static_cast<int64_t>(job.width) * job.channels;
+  const int64_t col = static_cast<int64_t>(minx) * job.channels;
+  const int rb = std::min(miny + 1, job.height - 1), rc = std::min(miny + 2, job.height - 1);
+  const __m512i A = LoadWindow(job.pixels, job.size_bytes, miny * row_bytes + col);
+  const __m512i B = LoadWindow(job.pixels, job.size_bytes, rb * row_bytes + col);
+  const __m512i C = LoadWindow(job.pixels, job.size_bytes, rc * row_bytes + col);
+  const __m512i i0 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[0]));
+  const __m512i i1 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[1]));
+  const __m512i i2 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[2]));
+  __m512i f[12];
+  DecodeOrdered(d, _mm512_permutex2var_epi8(A, i0, B), f);
+  DecodeOrdered(d,
+                _mm512_mask_blend_epi8(kWindow.second_pair, _mm512_permutex2var_epi8(A, i1, B),
+                                       _mm512_permutex2var_epi8(B, i1, C)),
+                f + 4);
+  DecodeOrdered(d, _mm512_permutex2var_epi8(B, i2, C), f + 8);
+  // f: tR0 tG0 tB0 tR1 | tG1 tB1 bR0 bG0 | bB0 bR1 bG1 bB1.
+  const int where[12] = {0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8, 11};
+  for (int k = 0; k < 12; ++k) out[k] = _mm512_castsi512_ps(f[where[k]]);
+  return true;
+}
+#else
+void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
+               float* HWY_RESTRICT dst) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::Rebind<uint8_t, decltype(di)> d8;
+  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  int64_t i = 0;
+  for (; i + N <= n; i += N) {
+    const auto idx = hn::BitCast(
+        di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
+    hn::StoreU(hn::GatherIndex(df, lut, idx), df, dst + i);
+  }
+  for (; i < n; ++i) dst[i] = lut[src[i]];
+}
+#endif
+
+void StSpan(const float* HWY_RESTRICT S, int y, int x0, int x1, float* HWY_RESTRICT s,
+            float* HWY_RESTRICT t) {
+  const hn::ScalableTag<float> df;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const float fy = static_cast<float>(y);
+  const auto sx0 = hn::Set(df, S[0]), sy0 = hn::Set(df, S[3]), sz0 = hn::Set(df, S[6]);
+  const auto sx1 = hn::Set(df, S[1] * fy + S[2]), sy1 = hn::Set(df, S[4] * fy + S[5]);
+  const auto sz1 = hn::Set(df, S[7] * fy + S[8]);
+  const auto iota = hn::Iota(df, 0.0f);
+  for (int x = x0; x < x1; x += N) {
+    const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
+    const auto inv = hn::Div(hn::Set(df, 1.0f), hn::MulAdd(sz0, xv, sz1));
+    hn::StoreU(hn::Mul(hn::MulAdd(sx0, xv, sx1), inv), df, s + (x - x0));
+    hn::StoreU(hn::Mul(hn::MulAdd(sy0, xv, sy1), inv), df, t + (x - x0));
+  }
+}
+
+void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::RebindToUnsigned<decltype(df)> du;
@@ -82,6 +260,10 @@ void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* HWY_RESTRI
   const auto* words = reinterpret_cast<const int32_t*>(job.pixels);
   const auto iota = hn::Iota(df, 0.0f);
   const auto limit = hn::Set(df, static_cast<float>(x1));
+#if HWY_TARGET == HWY_AVX3_DL
+  std::optional<DecodeTables> tables;
+  if (job.pixels) tables.emplace(job.lut);
+#endif
 
   // Adds wc times the linear RGB of the pixels at byte offsets off to (r, g, b): one 32-bit
   // gather reads R, G, B (and one more byte); offsets are capped so the last pixel's read stays
@@ -101,18 +283,24 @@ void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* HWY_RESTRI
   for (int x = x0; x < x1; x += N) {
     const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
     const auto in_span = xv < limit;
+    const int i = x - x0;
     auto w = hn::Set(df, job.weight);
     if (!job.constant_weight) {
       // st of the ray through the pixel, from the homography of C into the desired image.
-      const auto sz = hn::MulAdd(sz0, xv, sz1);
-      const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
-      const auto s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
-      const auto t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
+      decltype(w) s, t;
+      if (out.s) {
+        s = hn::LoadU(df, out.s + i);
+        t = hn::LoadU(df, out.t + i);
+      } else {
+        const auto sz = hn::MulAdd(sz0, xv, sz1);
+        const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
+        s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
+        t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
+      }
       w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
     }
     w = hn::IfThenElseZero(in_span, w);
-    const int i = x - x0;
-    if (job.accumulate_norm) hn::StoreU(hn::Add(hn::LoadU(df, norm + i), w), df, norm + i);
+    if (job.accumulate_norm) hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
     if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
 
     // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
@@ -131,96 +319,45 @@ void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* HWY_RESTRI
     const auto cx = hn::Min(hn::Max(u, zero), wmax), cy = hn::Min(hn::Max(v, zero), hmax);
     const auto ix0 = hn::Min(hn::ConvertTo(di, cx), iwmax);
     const auto iy0 = hn::Min(hn::ConvertTo(di, cy), ihmax);
-    const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
-    const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
     const auto fx = hn::Sub(cx, hn::ConvertTo(df, ix0));
     const auto fy_v = hn::Sub(cy, hn::ConvertTo(df, iy0));
-    const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
-    const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
     const auto one = hn::Set(df, 1.0f);
     const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy_v);
+    const auto w00 = hn::Mul(w, hn::Mul(gx, gy)), w01 = hn::Mul(w, hn::Mul(fx, gy));
+    const auto w10 = hn::Mul(w, hn::Mul(gx, fy_v)), w11 = hn::Mul(w, hn::Mul(fx, fy_v));
     auto r = zero, g = zero, b = zero;
-    corner(hn::Add(row0, col0), hn::Mul(w, hn::Mul(gx, gy)), r, g, b);
-    corner(hn::Add(row0, col1), hn::Mul(w, hn::Mul(fx, gy)), r, g, b);
-    corner(hn::Add(row1, col0), hn::Mul(w, hn::Mul(gx, fy_v)), r, g, b);
-    corner(hn::Add(row1, col1), hn::Mul(w, hn::Mul(fx, fy_v)), r, g, b);
-    auto ar = zero, ag = zero, ab = zero;
-    hn::LoadInterleaved3(df, acc + 3 * i, ar, ag, ab);
-    hn::StoreInterleaved3(hn::Add(ar, r), hn::Add(ag, g), hn::Add(ab, b), df, acc + 3 * i);
-    hn::StoreU(hn::Add(hn::LoadU(df, used + i), w), df, used + i);
-  }
-}
-
+    bool sampled = false;
 #if HWY_TARGET == HWY_AVX3_DL
-// The 256-entry float table split into its four byte planes, so that two VBMI byte permutes
-// (vpermi2b, 128 entries each) and a blend look up one byte of 64 codes at once: an exact table
-// lookup without gathers.
-struct BytePlanes {
-  const float* lut = nullptr;
-  alignas(64) uint8_t plane[4][256];
-};
-
-const BytePlanes& PlanesOf(const float* lut) {
-  thread_local BytePlanes cache;
-  if (cache.lut != lut) {
-    for (int code = 0; code < 256; ++code) {
-      uint8_t bytes[4];
-      std::memcpy(bytes, &lut[code], 4);
-      for (int k = 0; k < 4; ++k) cache.plane[k][code] = bytes[k];
+    // A right or lower neighbour clamped at the view's edge has weight zero (fx or fy is 0), so
+    // the window may read the next pixel there instead.
+    __m512 c[12];
+    if (job.channels == 3 && SampleWindow(job, *tables, (w != zero).raw, ix0.raw, iy0.raw, c)) {
+      auto ch = [&](int k) { return decltype(r){c[k]}; };
+      r = hn::MulAdd(w11, ch(3),
+                     hn::MulAdd(w10, ch(2), hn::MulAdd(w01, ch(1), hn::Mul(w00, ch(0)))));
+      g = hn::MulAdd(w11, ch(7),
+                     hn::MulAdd(w10, ch(6), hn::MulAdd(w01, ch(5), hn::Mul(w00, ch(4)))));
+      b = hn::MulAdd(w11, ch(11),
+                     hn::MulAdd(w10, ch(10), hn::MulAdd(w01, ch(9), hn::Mul(w00, ch(8)))));
+      sampled = true;
     }
-    cache.lut = lut;
-  }
-  return cache;
-}
-
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
-  const BytePlanes& t = PlanesOf(lut);
-  __m512i table[4][4];
-  for (int k = 0; k < 4; ++k)
-    for (int q = 0; q < 4; ++q) table[k][q] = _mm512_load_si512(t.plane[k] + 64 * q);
-  // The unpacks below interleave within 128-bit lanes: register r, lane L, position p receives
-  // byte 16 L + 4 r + p. Permuting the codes first (a 4x4 transpose of (L, r)) makes the four
-  // results consecutive floats.
-  alignas(64) uint8_t order[64];
-  for (int L = 0; L < 4; ++L)
-    for (int r = 0; r < 4; ++r)
-      for (int p = 0; p < 4; ++p)
-        order[16 * L + 4 * r + p] = static_cast<uint8_t>(16 * r + 4 * L + p);
-  const __m512i perm = _mm512_load_si512(order);
-  int64_t i = 0;
-  for (; i + 64 <= n; i += 64) {
-    const __m512i idx = _mm512_permutexvar_epi8(perm, _mm512_loadu_si512(src + i));
-    const __mmask64 upper = _mm512_movepi8_mask(idx);
-    __m512i b[4];
-    for (int k = 0; k < 4; ++k)
-      b[k] = _mm512_mask_blend_epi8(upper, _mm512_permutex2var_epi8(table[k][0], idx, table[k][1]),
-                                    _mm512_permutex2var_epi8(table[k][2], idx, table[k][3]));
-    const __m512i lo01 = _mm512_unpacklo_epi8(b[0], b[1]), hi01 = _mm512_unpackhi_epi8(b[0], b[1]);
-    const __m512i lo23 = _mm512_unpacklo_epi8(b[2], b[3]), hi23 = _mm512_unpackhi_epi8(b[2], b[3]);
-    _mm512_storeu_si512(dst + i, _mm512_unpacklo_epi16(lo01, lo23));
-    _mm512_storeu_si512(dst + i + 16, _mm512_unpackhi_epi16(lo01, lo23));
-    _mm512_storeu_si512(dst + i + 32, _mm512_unpacklo_epi16(hi01, hi23));
-    _mm512_storeu_si512(dst + i + 48, _mm512_unpackhi_epi16(hi01, hi23));
-  }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
-}
-#else
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
-  const hn::Rebind<uint8_t, decltype(di)> d8;
-  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
-  int64_t i = 0;
-  for (; i + N <= n; i += N) {
-    const auto idx = hn::BitCast(
-        di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
-    hn::StoreU(hn::GatherIndex(df, lut, idx), df, dst + i);
-  }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
-}
 #endif
+    if (!sampled) {
+      const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
+      const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
+      const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
+      const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
+      corner(hn::Add(row0, col0), w00, r, g, b);
+      corner(hn::Add(row0, col1), w01, r, g, b);
+      corner(hn::Add(row1, col0), w10, r, g, b);
+      corner(hn::Add(row1, col1), w11, r, g, b);
+    }
+    hn::StoreU(hn::Add(hn::LoadU(df, out.r + i), r), df, out.r + i);
+    hn::StoreU(hn::Add(hn::LoadU(df, out.g + i), g), df, out.g + i);
+    hn::StoreU(hn::Add(hn::LoadU(df, out.b + i), b), df, out.b + i);
+    hn::StoreU(hn::Add(hn::LoadU(df, out.used + i), w), df, out.used + i);
+  }
+}
 
 void ShiftAccumulate(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, int step,
                      float a, float b, float c, float d, float* HWY_RESTRICT acc) {
@@ -248,10 +385,14 @@ namespace drlf::coherent {
 HWY_EXPORT(AccumulateSpan);
 HWY_EXPORT(DecodeRow);
 HWY_EXPORT(ShiftAccumulate);
+HWY_EXPORT(StSpan);
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* acc, float* used,
-                    float* norm) {
-  HWY_DYNAMIC_DISPATCH(AccumulateSpan)(job, y, x0, x1, acc, used, norm);
+void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out) {
+  HWY_DYNAMIC_DISPATCH(AccumulateSpan)(job, y, x0, x1, out);
+}
+
+void StSpan(const float* S, int y, int x0, int x1, float* s, float* t) {
+  HWY_DYNAMIC_DISPATCH(StSpan)(S, y, x0, x1, s, t);
 }
 
 void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst) {

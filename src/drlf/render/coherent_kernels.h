@@ -38,11 +38,26 @@ struct SpanJob {
   bool accumulate_norm = true;   // add the weight to norm (every lattice cell, sampled or not)
 };
 
-// Adds job's weighted bilinear samples for pixels x in [x0, x1) of desired row y: acc[3x+c] += w
-// rgb_c, used[x] += w where the sample lies on the view, norm[x] += w (when accumulate_norm).
-// acc, used and norm point at pixel x0 of the row's buffers.
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* acc, float* used,
-                    float* norm);
+// Where a span's results go, each pointer at pixel x0 of the row: planar linear RGB
+// accumulators, the weights used and the lattice normaliser; s and t, when not null, hold the
+// aperture centre (s, t) on C of each pixel (StSpan), shared by all cameras of a tile.
+struct SpanOut {
+  float* r = nullptr;
+  float* g = nullptr;
+  float* b = nullptr;
+  float* used = nullptr;
+  float* norm = nullptr;
+  const float* s = nullptr;
+  const float* t = nullptr;
+};
+
+// Adds job's weighted bilinear samples for pixels x in [x0, x1) of desired row y: r/g/b[x] += w
+// rgb, used[x] += w where the sample lies on the view, norm[x] += w (when accumulate_norm).
+void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out);
+
+// The aperture centres of pixels x in [x0, x1) of row y: (s, t) = S (x, y, 1) dehomogenised, with
+// S the row-major float st_from_desired_pixel (SpanJob::S).
+void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
 
 // Decodes n 8-bit codes through a 256-entry table into linear floats.
 void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst);
