@@ -177,12 +177,23 @@ struct Tile {
   }
 };
 
-void Span(const Frame& f, const Cell& cell, Tile& tile, int y) {
-  const coherent::SpanOut out = tile.out_at(y);
-  if (cell.simd)
-    coherent::AccumulateSpan(cell.job, y, tile.x0, tile.x1, out);
-  else
-    ScalarSpan(f, cell, y, tile.x0, tile.x1, out);
+// Adds cell to columns [x0, x1) of every row of a planar tile.
+void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
+  coherent::SpanOut out = tile.out_at(tile.y0);
+  const int dx = x0 - tile.x0;
+  for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += dx;
+  if (out.s) {
+    out.s += dx;
+    out.t += dx;
+  }
+  if (cell.simd) {
+    coherent::AccumulateBlock(cell.job, x0, x1, tile.y0, tile.y1, out, tile.pitch);
+    return;
+  }
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    ScalarSpan(f, cell, y, x0, x1, out);
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += tile.pitch;
+  }
 }
 
 // The shift-and-add of one view over a tile (Section 7.2 with a constant weight): each source row
@@ -271,6 +282,37 @@ void PrefetchShiftTile(const Cell& cell, const Tile& tile) {
   for (int y = ya; y <= yb; ++y) {
     const uint8_t* p = bytes + y * row_bytes + 3 * static_cast<size_t>(xa);
     const uint8_t* end = bytes + y * row_bytes + 3 * static_cast<size_t>(xb) + 3;
+    for (; p < end; p += 64) __builtin_prefetch(p);
+    __builtin_prefetch(end - 1);
+  }
+}
+
+// Asks for the bytes of cell's view that the general kernel will read for tile: the bounding box
+// of the view pixels its corners map to (a quad when the tile is on one side of the horizon), so
+// that the next camera's samples arrive while the current one is being added.
+void PrefetchFootprint(const Cell& cell, const Tile& tile, int tx0, int tx1) {
+  if (!cell.image || !cell.simd) return;
+  const Image& img = *cell.image;
+  Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
+  const double sign = (cell.H * Vec3(tx0, tile.y0, 1.0)).z() < 0 ? -1.0 : 1.0;
+  for (int x : {tx0, tx1 - 1})
+    for (int y : {tile.y0, tile.y1 - 1}) {
+      const Vec3 h = cell.H * Vec3(x, y, 1.0);
+      if (!(sign * h.z() > 0)) return;
+      const Vec2 uv(h.x() / h.z(), h.y() / h.z());
+      a = a.cwiseMin(uv);
+      b = b.cwiseMax(uv);
+    }
+  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))),
+            y0 = std::max(0, static_cast<int>(std::floor(a.y())));
+  const int x1 = std::min(img.width() - 1, static_cast<int>(std::ceil(b.x())) + 1);
+  const int y1 = std::min(img.height() - 1, static_cast<int>(std::ceil(b.y())) + 1);
+  if (x0 > x1 || y0 > y1 || (y1 - y0) > 64) return;
+  const auto* bytes = img.data<uint8_t>();
+  const size_t row_bytes = static_cast<size_t>(img.width()) * img.channels();
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* p = bytes + y * row_bytes + static_cast<size_t>(x0) * img.channels();
+    const uint8_t* end = bytes + y * row_bytes + static_cast<size_t>(x1 + 1) * img.channels();
     for (; p < end; p += 64) __builtin_prefetch(p);
     __builtin_prefetch(end - 1);
   }
@@ -406,7 +448,7 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
   }
 }
 
-constexpr int kTileWidth = 64, kTileHeight = 8;
+constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;
 // Shift-and-add tiles: accumulators (128 x 8 x RGB floats) and two decoded rows fit in L1.
 constexpr int kShiftTileWidth = 128, kShiftTileHeight = 8;
 
@@ -493,28 +535,33 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
     const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
     Tile tile(tx * kTileWidth, std::min(wd, (tx + 1) * kTileWidth), ty * kTileHeight,
               std::min(hd, (ty + 1) * kTileHeight), true);
-    // R_K culling: the tile's pixel centres map into C inside the quad of its corners' images
-    // when no ray of the tile is parallel to C (the denominator keeps one sign); cells whose
-    // support square misses that quad's bounding box contribute nothing.
-    Vec2 lo(-HUGE_VAL, -HUGE_VAL), hi(HUGE_VAL, HUGE_VAL);
+    // R_K culling per block of kBlockWidth columns: the block's pixel centres map into C inside
+    // the quad of its corners' images when no ray of the block is parallel to C (the
+    // denominator keeps one sign); cells whose support square misses that quad's bounding box
+    // contribute nothing there.
+    const int blocks = (tile.x1 - tile.x0 + kBlockWidth - 1) / kBlockWidth;
+    std::vector<Vec2> lo(blocks, Vec2(-HUGE_VAL, -HUGE_VAL)), hi(blocks, Vec2(HUGE_VAL, HUGE_VAL));
     if (per_pixel_weights) {
-      const double xs[2] = {static_cast<double>(tile.x0), static_cast<double>(tile.x1 - 1)};
-      const double ys[2] = {static_cast<double>(tile.y0), static_cast<double>(tile.y1 - 1)};
-      int positive = 0, negative = 0;
-      Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
-      for (double x : xs)
-        for (double y : ys) {
-          const Vec3 p = f.S * Vec3(x, y, 1.0);
-          positive += p.z() > 0;
-          negative += p.z() < 0;
-          const Vec2 st(p.x() / p.z(), p.y() / p.z());
-          a = a.cwiseMin(st);
-          b = b.cwiseMax(st);
+      for (int k = 0; k < blocks; ++k) {
+        const int bx0 = tile.x0 + k * kBlockWidth, bx1 = std::min(tile.x1, bx0 + kBlockWidth);
+        const double xs[2] = {static_cast<double>(bx0), static_cast<double>(bx1 - 1)};
+        const double ys[2] = {static_cast<double>(tile.y0), static_cast<double>(tile.y1 - 1)};
+        int positive = 0, negative = 0;
+        Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
+        for (double x : xs)
+          for (double y : ys) {
+            const Vec3 p = f.S * Vec3(x, y, 1.0);
+            positive += p.z() > 0;
+            negative += p.z() < 0;
+            const Vec2 st(p.x() / p.z(), p.y() / p.z());
+            a = a.cwiseMin(st);
+            b = b.cwiseMax(st);
+          }
+        if (positive == 4 || negative == 4) {
+          const double slack = 1e-4 * (1.0 + b.cwiseAbs().maxCoeff() + a.cwiseAbs().maxCoeff());
+          lo[k] = (a.array() - (h + slack)).matrix();
+          hi[k] = (b.array() + (h + slack)).matrix();
         }
-      if (positive == 4 || negative == 4) {
-        const double slack = 1e-4 * (1.0 + b.cwiseAbs().maxCoeff() + a.cwiseAbs().maxCoeff());
-        lo = (a.array() - (h + slack)).matrix();
-        hi = (b.array() + (h + slack)).matrix();
       }
       // The aperture centres, shared by every camera of the tile.
       tile.s.assign(tile.plane(), 0.0f);
@@ -523,11 +570,28 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
         coherent::StSpan(S, y, tile.x0, tile.x1, tile.s.data() + tile.row(y),
                          tile.t.data() + tile.row(y));
     }
-    for (const Cell& cell : f.cells) {
-      if (cell.st.x() < lo.x() || cell.st.x() > hi.x() || cell.st.y() < lo.y() ||
-          cell.st.y() > hi.y())
-        continue;
-      for (int y = tile.y0; y < tile.y1; ++y) Span(f, cell, tile, y);
+    const auto in_box = [&](const Cell& cell, int k) {
+      return cell.st.x() >= lo[k].x() && cell.st.x() <= hi[k].x() && cell.st.y() >= lo[k].y() &&
+             cell.st.y() <= hi[k].y();
+    };
+    // Each cell over the runs of blocks it may weigh on, left to right (its view's rows are
+    // then read in order).
+    struct Run {
+      const Cell* cell;
+      int x0, x1;
+    };
+    std::vector<Run> runs;
+    for (const Cell& cell : f.cells)
+      for (int k = 0; k < blocks; ++k) {
+        if (!in_box(cell, k)) continue;
+        const int x0 = tile.x0 + k * kBlockWidth;
+        while (k + 1 < blocks && in_box(cell, k + 1)) ++k;
+        runs.push_back({&cell, x0, std::min(tile.x1, tile.x0 + (k + 1) * kBlockWidth)});
+      }
+    for (size_t r = 0; r < runs.size(); ++r) {
+      if (r + 1 < runs.size())
+        PrefetchFootprint(*runs[r + 1].cell, tile, runs[r + 1].x0, runs[r + 1].x1);
+      Block(f, *runs[r].cell, tile, runs[r].x0, runs[r].x1);
     }
     Finish(f, tile, &out);
   });

@@ -233,19 +233,14 @@ void StSpan(const float* HWY_RESTRICT S, int y, int x0, int x1, float* HWY_RESTR
   }
 }
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out) {
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& block,
+                     int64_t pitch) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::RebindToUnsigned<decltype(df)> du;
   const int N = static_cast<int>(hn::Lanes(df));
-  const float fy = static_cast<float>(y);
-  const auto row = [&](const float* M, int r) {
-    return hn::Set(df, M[3 * r + 1] * fy + M[3 * r + 2]);
-  };
   const auto hx0 = hn::Set(df, job.H[0]), hy0 = hn::Set(df, job.H[3]), hz0 = hn::Set(df, job.H[6]);
-  const auto hx1 = row(job.H, 0), hy1 = row(job.H, 1), hz1 = row(job.H, 2);
   const auto sx0 = hn::Set(df, job.S[0]), sy0 = hn::Set(df, job.S[3]), sz0 = hn::Set(df, job.S[6]);
-  const auto sx1 = row(job.S, 0), sy1 = row(job.S, 1), sz1 = row(job.S, 2);
   const auto cam_s = hn::Set(df, job.cam_s), cam_t = hn::Set(df, job.cam_t);
   const auto zero = hn::Zero(df), half = hn::Set(df, 0.5f);
   const auto wmax = hn::Set(df, static_cast<float>(job.width - 1));
@@ -280,82 +275,98 @@ void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& ou
     b = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cb), b);
   };
 
-  for (int x = x0; x < x1; x += N) {
-    const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
-    const auto in_span = xv < limit;
-    const int i = x - x0;
-    auto w = hn::Set(df, job.weight);
-    if (!job.constant_weight) {
-      // st of the ray through the pixel, from the homography of C into the desired image.
-      decltype(w) s, t;
-      if (out.s) {
-        s = hn::LoadU(df, out.s + i);
-        t = hn::LoadU(df, out.t + i);
-      } else {
-        const auto sz = hn::MulAdd(sz0, xv, sz1);
-        const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
-        s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
-        t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
+  for (int y = y0; y < y1; ++y) {
+    const float fy = static_cast<float>(y);
+    const auto row = [&](const float* M, int r) {
+      return hn::Set(df, M[3 * r + 1] * fy + M[3 * r + 2]);
+    };
+    const auto hx1 = row(job.H, 0), hy1 = row(job.H, 1), hz1 = row(job.H, 2);
+    const auto sx1 = row(job.S, 0), sy1 = row(job.S, 1), sz1 = row(job.S, 2);
+    const int64_t o = (y - y0) * pitch;
+    SpanOut out = block;
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += o;
+    if (out.s) {
+      out.s += o;
+      out.t += o;
+    }
+    for (int x = x0; x < x1; x += N) {
+      const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
+      const auto in_span = xv < limit;
+      const int i = x - x0;
+      auto w = hn::Set(df, job.weight);
+      if (!job.constant_weight) {
+        // st of the ray through the pixel, from the homography of C into the desired image.
+        decltype(w) s, t;
+        if (out.s) {
+          s = hn::LoadU(df, out.s + i);
+          t = hn::LoadU(df, out.t + i);
+        } else {
+          const auto sz = hn::MulAdd(sz0, xv, sz1);
+          const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
+          s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
+          t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
+        }
+        w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
       }
-      w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
-    }
-    w = hn::IfThenElseZero(in_span, w);
-    if (job.accumulate_norm) hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
-    if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
+      w = hn::IfThenElseZero(in_span, w);
+      if (job.accumulate_norm)
+        hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
+      if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
 
-    // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
-    const auto hz = hn::MulAdd(hz0, xv, hz1);
-    const auto inv = hn::Div(hn::Set(df, 1.0f), hz);
-    auto u = hn::Mul(hn::MulAdd(hx0, xv, hx1), inv);
-    auto v = hn::Mul(hn::MulAdd(hy0, xv, hy1), inv);
-    // Image::Contains: samples off the view carry no weight.
-    const auto on =
-        hn::And(hn::And(u >= hn::Neg(half), u <= wlim), hn::And(v >= hn::Neg(half), v <= hlim));
-    w = hn::IfThenElseZero(on, w);
-    if (hn::AllTrue(df, w == zero)) continue;
-    u = hn::IfThenElseZero(on, u);
-    v = hn::IfThenElseZero(on, v);
-    // Image::Bilerp: clamp to the pixel centres, repeat the edge within the outer half pixel.
-    const auto cx = hn::Min(hn::Max(u, zero), wmax), cy = hn::Min(hn::Max(v, zero), hmax);
-    const auto ix0 = hn::Min(hn::ConvertTo(di, cx), iwmax);
-    const auto iy0 = hn::Min(hn::ConvertTo(di, cy), ihmax);
-    const auto fx = hn::Sub(cx, hn::ConvertTo(df, ix0));
-    const auto fy_v = hn::Sub(cy, hn::ConvertTo(df, iy0));
-    const auto one = hn::Set(df, 1.0f);
-    const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy_v);
-    const auto w00 = hn::Mul(w, hn::Mul(gx, gy)), w01 = hn::Mul(w, hn::Mul(fx, gy));
-    const auto w10 = hn::Mul(w, hn::Mul(gx, fy_v)), w11 = hn::Mul(w, hn::Mul(fx, fy_v));
-    auto r = zero, g = zero, b = zero;
-    bool sampled = false;
+      // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
+      const auto hz = hn::MulAdd(hz0, xv, hz1);
+      const auto inv = hn::Div(hn::Set(df, 1.0f), hz);
+      auto u = hn::Mul(hn::MulAdd(hx0, xv, hx1), inv);
+      auto v = hn::Mul(hn::MulAdd(hy0, xv, hy1), inv);
+      // Image::Contains: samples off the view carry no weight.
+      const auto on =
+          hn::And(hn::And(u >= hn::Neg(half), u <= wlim), hn::And(v >= hn::Neg(half), v <= hlim));
+      w = hn::IfThenElseZero(on, w);
+      if (hn::AllTrue(df, w == zero)) continue;
+      u = hn::IfThenElseZero(on, u);
+      v = hn::IfThenElseZero(on, v);
+      // Image::Bilerp: clamp to the pixel centres, repeat the edge within the outer half pixel.
+      const auto cx = hn::Min(hn::Max(u, zero), wmax), cy = hn::Min(hn::Max(v, zero), hmax);
+      const auto ix0 = hn::Min(hn::ConvertTo(di, cx), iwmax);
+      const auto iy0 = hn::Min(hn::ConvertTo(di, cy), ihmax);
+      const auto fx = hn::Sub(cx, hn::ConvertTo(df, ix0));
+      const auto fy_v = hn::Sub(cy, hn::ConvertTo(df, iy0));
+      const auto one = hn::Set(df, 1.0f);
+      const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy_v);
+      const auto w00 = hn::Mul(w, hn::Mul(gx, gy)), w01 = hn::Mul(w, hn::Mul(fx, gy));
+      const auto w10 = hn::Mul(w, hn::Mul(gx, fy_v)), w11 = hn::Mul(w, hn::Mul(fx, fy_v));
+      auto r = zero, g = zero, b = zero;
+      bool sampled = false;
 #if HWY_TARGET == HWY_AVX3_DL
-    // A right or lower neighbour clamped at the view's edge has weight zero (fx or fy is 0), so
-    // the window may read the next pixel there instead.
-    __m512 c[12];
-    if (job.channels == 3 && SampleWindow(job, *tables, (w != zero).raw, ix0.raw, iy0.raw, c)) {
-      auto ch = [&](int k) { return decltype(r){c[k]}; };
-      r = hn::MulAdd(w11, ch(3),
-                     hn::MulAdd(w10, ch(2), hn::MulAdd(w01, ch(1), hn::Mul(w00, ch(0)))));
-      g = hn::MulAdd(w11, ch(7),
-                     hn::MulAdd(w10, ch(6), hn::MulAdd(w01, ch(5), hn::Mul(w00, ch(4)))));
-      b = hn::MulAdd(w11, ch(11),
-                     hn::MulAdd(w10, ch(10), hn::MulAdd(w01, ch(9), hn::Mul(w00, ch(8)))));
-      sampled = true;
-    }
+      // A right or lower neighbour clamped at the view's edge has weight zero (fx or fy is 0), so
+      // the window may read the next pixel there instead.
+      __m512 c[12];
+      if (job.channels == 3 && SampleWindow(job, *tables, (w != zero).raw, ix0.raw, iy0.raw, c)) {
+        auto ch = [&](int k) { return decltype(r){c[k]}; };
+        r = hn::MulAdd(w11, ch(3),
+                       hn::MulAdd(w10, ch(2), hn::MulAdd(w01, ch(1), hn::Mul(w00, ch(0)))));
+        g = hn::MulAdd(w11, ch(7),
+                       hn::MulAdd(w10, ch(6), hn::MulAdd(w01, ch(5), hn::Mul(w00, ch(4)))));
+        b = hn::MulAdd(w11, ch(11),
+                       hn::MulAdd(w10, ch(10), hn::MulAdd(w01, ch(9), hn::Mul(w00, ch(8)))));
+        sampled = true;
+      }
 #endif
-    if (!sampled) {
-      const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
-      const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
-      const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
-      const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
-      corner(hn::Add(row0, col0), w00, r, g, b);
-      corner(hn::Add(row0, col1), w01, r, g, b);
-      corner(hn::Add(row1, col0), w10, r, g, b);
-      corner(hn::Add(row1, col1), w11, r, g, b);
+      if (!sampled) {
+        const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
+        const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
+        const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
+        const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
+        corner(hn::Add(row0, col0), w00, r, g, b);
+        corner(hn::Add(row0, col1), w01, r, g, b);
+        corner(hn::Add(row1, col0), w10, r, g, b);
+        corner(hn::Add(row1, col1), w11, r, g, b);
+      }
+      hn::StoreU(hn::Add(hn::LoadU(df, out.r + i), r), df, out.r + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.g + i), g), df, out.g + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.b + i), b), df, out.b + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.used + i), w), df, out.used + i);
     }
-    hn::StoreU(hn::Add(hn::LoadU(df, out.r + i), r), df, out.r + i);
-    hn::StoreU(hn::Add(hn::LoadU(df, out.g + i), g), df, out.g + i);
-    hn::StoreU(hn::Add(hn::LoadU(df, out.b + i), b), df, out.b + i);
-    hn::StoreU(hn::Add(hn::LoadU(df, out.used + i), w), df, out.used + i);
   }
 }
 
@@ -382,13 +393,14 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace drlf::coherent {
 
-HWY_EXPORT(AccumulateSpan);
+HWY_EXPORT(AccumulateBlock);
 HWY_EXPORT(DecodeRow);
 HWY_EXPORT(ShiftAccumulate);
 HWY_EXPORT(StSpan);
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out) {
-  HWY_DYNAMIC_DISPATCH(AccumulateSpan)(job, y, x0, x1, out);
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
+                     int64_t pitch) {
+  HWY_DYNAMIC_DISPATCH(AccumulateBlock)(job, x0, x1, y0, y1, out, pitch);
 }
 
 void StSpan(const float* S, int y, int x0, int x1, float* s, float* t) {

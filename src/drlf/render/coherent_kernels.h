@@ -38,7 +38,7 @@ struct SpanJob {
   bool accumulate_norm = true;   // add the weight to norm (every lattice cell, sampled or not)
 };
 
-// Where a span's results go, each pointer at pixel x0 of the row: planar linear RGB
+// Where a block's results go, each pointer at its first pixel: planar linear RGB
 // accumulators, the weights used and the lattice normaliser; s and t, when not null, hold the
 // aperture centre (s, t) on C of each pixel (StSpan), shared by all cameras of a tile.
 struct SpanOut {
@@ -51,9 +51,11 @@ struct SpanOut {
   const float* t = nullptr;
 };
 
-// Adds job's weighted bilinear samples for pixels x in [x0, x1) of desired row y: r/g/b[x] += w
-// rgb, used[x] += w where the sample lies on the view, norm[x] += w (when accumulate_norm).
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, const SpanOut& out);
+// Adds job's weighted bilinear samples for pixels [x0, x1) x [y0, y1) of the desired image:
+// r/g/b += w rgb, used += w where the sample lies on the view, norm += w (when accumulate_norm).
+// out points at pixel (x0, y0); row y's values are (y - y0) * pitch floats further on.
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
+                     int64_t pitch);
 
 // The aperture centres of pixels x in [x0, x1) of row y: (s, t) = S (x, y, 1) dehomogenised, with
 // S the row-major float st_from_desired_pixel (SpanJob::S).
