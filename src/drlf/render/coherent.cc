@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "drlf/render/coherent_kernels.h"
@@ -196,94 +197,140 @@ void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
   }
 }
 
-// The shift-and-add of one view over a tile (Section 7.2 with a constant weight): each source row
-// the tile needs is decoded once into linear float and added with constant bilinear fractions.
-// Tiles are small enough that accumulators and decoded rows stay in the L1 cache.
-void ShiftAddTile(const Cell& cell, Tile& tile, std::vector<float>* rows) {
-  const Image& img = *cell.image;
-  const int wc = img.width(), hc = img.height();
-  const double tx = cell.shift->x(), ty = cell.shift->y();
-  const int ox = static_cast<int>(std::floor(tx));
-  const float fx = static_cast<float>(tx - ox);
-  const uint8_t* bytes = img.data<uint8_t>();
-  const float* lut = cell.job.lut;
-  const size_t row_bytes = static_cast<size_t>(wc) * 3;
-  // Interior: x + ox and x + ox + 1 both on the view. The rest of the view's footprint is at most
-  // two pixels per row (where Bilerp clamps at the border), done per pixel below.
+// Cameras of a shift-and-add frame with the same integer and float fractional horizontal shift
+// (a column of a regular grid): bilinear interpolation is separable, so each camera is
+// interpolated vertically into a shared buffer and the group horizontally once.
+struct ShiftGroup {
+  std::vector<const Cell*> cells;
+  int ox = 0;     // floor of the horizontal shift
+  float fx = 0;   // its fraction, as the kernels use it
+  double tx = 0;  // the first camera's shift, for the border tests
+};
+
+std::vector<ShiftGroup> GroupShifts(const std::vector<Cell>& cells) {
+  std::vector<ShiftGroup> groups;
+  for (const Cell& cell : cells) {
+    const double tx = cell.shift->x();
+    const int ox = static_cast<int>(std::floor(tx));
+    const float fx = static_cast<float>(tx - ox);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const ShiftGroup& g) {
+      return g.ox == ox && g.fx == fx && g.cells.front()->image->width() == cell.image->width();
+    });
+    if (it == groups.end()) {
+      groups.push_back({{}, ox, fx, tx});
+      it = groups.end() - 1;
+    }
+    it->cells.push_back(&cell);
+  }
+  return groups;
+}
+
+// Scratch of one thread for ShiftAddGroup.
+struct ShiftScratch {
+  std::vector<float> rows;      // two decoded source rows
+  std::vector<float> vertical;  // the group's vertically interpolated rows, one per tile row
+  std::vector<double> weight;   // per tile row: the weights of the group's cameras on the row
+};
+
+// The shift-and-add of one group of views over a tile (Section 7.2 with constant weights): each
+// source row the tile needs is decoded once into linear float, the rows are interpolated
+// vertically with each camera's weight and fraction, and the sum horizontally with the group's
+// fraction. Tiles are small enough that accumulators and decoded rows stay in the L1 cache.
+void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
+                   const std::function<const Cell*(size_t)>& next_camera) {
+  const Image& first = *group.cells.front()->image;
+  const int wc = first.width();
+  const int ox = group.ox;
+  const float fx = group.fx;
+  const int th = tile.y1 - tile.y0, tw = tile.x1 - tile.x0;
+  // Source columns any pixel of the tile reads.
+  const int sc0 = std::max(0, tile.x0 + ox), sc1 = std::min(wc - 1, tile.x1 + ox);
+  if (sc0 > sc1) return;
+  const int64_t n = 3 * static_cast<int64_t>(sc1 - sc0 + 1);
+  const int64_t vpitch = n + 3 * coherent::kPadPixels;
+  scratch->vertical.assign(static_cast<size_t>(th) * vpitch, 0.0f);
+  scratch->weight.assign(th, 0.0);
+  scratch->rows.resize(2 * static_cast<size_t>(n + 3 * coherent::kPadPixels));
+  float* slot[2] = {scratch->rows.data(), scratch->rows.data() + n + 3 * coherent::kPadPixels};
+  for (size_t k = 0; k < group.cells.size(); ++k) {
+    const Cell& cell = *group.cells[k];
+    const Image& img = *cell.image;
+    const int hc = img.height();
+    const double ty = cell.shift->y();
+    // While a row is decoded, the same row of the next camera's footprint is asked for, a few
+    // cache lines at a time, so that it arrives in time without a burst of requests.
+    const Cell* next = next_camera(k);
+    const uint8_t* next_bytes = nullptr;
+    int next_dy = 0, next_h = 0;
+    int64_t next_n = 0;
+    if (next) {
+      const int nox = static_cast<int>(std::floor(next->shift->x()));
+      const int nw = next->image->width();
+      const int n0 = std::max(0, tile.x0 + nox), n1 = std::min(nw - 1, tile.x1 + nox);
+      if (n0 <= n1 && nw == wc) {
+        next_bytes = next->image->data<uint8_t>() + 3 * static_cast<size_t>(n0);
+        next_n = 3 * static_cast<int64_t>(n1 - n0 + 1);
+        next_dy = static_cast<int>(std::floor(next->shift->y())) - static_cast<int>(std::floor(ty));
+        next_h = next->image->height();
+      }
+    }
+    const uint8_t* bytes = img.data<uint8_t>() + 3 * static_cast<size_t>(sc0);
+    const size_t row_bytes = static_cast<size_t>(wc) * 3;
+    const float* lut = cell.job.lut;
+    int held[2] = {-1, -1};
+    const auto decoded = [&](int r) -> const float* {
+      for (int j = 0; j < 2; ++j)
+        if (held[j] == r) return slot[j];
+      // Rows are visited top to bottom: evict the older one.
+      const int j = held[0] < held[1] ? 0 : 1;
+      if (next_bytes && r + next_dy >= 0 && r + next_dy < next_h) {
+        const uint8_t* p = next_bytes + (r + next_dy) * row_bytes;
+        for (int64_t b = 0; b < next_n; b += 64) __builtin_prefetch(p + b);
+        __builtin_prefetch(p + next_n - 1);
+      }
+      coherent::DecodeRow(bytes + r * row_bytes, n, lut, slot[j]);
+      held[j] = r;
+      return slot[j];
+    };
+    const float w = static_cast<float>(cell.weight);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      const double v = y + ty;
+      if (!(v >= -0.5 && v <= hc - 0.5)) continue;
+      const double cy = std::clamp(v, 0.0, static_cast<double>(hc - 1));
+      const int iy0 = std::min(static_cast<int>(cy), hc - 1);
+      const int iy1 = std::min(iy0 + 1, hc - 1);
+      const float fy = static_cast<float>(cy - iy0);
+      coherent::AddLerp(decoded(iy0), decoded(iy1), n, w * (1 - fy), w * fy,
+                        scratch->vertical.data() + (y - tile.y0) * vpitch);
+      scratch->weight[y - tile.y0] += cell.weight;
+    }
+  }
+  // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
+  // most one pixel per row on each side, where Bilerp clamps to the edge column.
   const int gxa = -ox, gxb = wc - 2 - ox;
   const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
-  const int64_t n = xa <= xb ? 3 * static_cast<int64_t>(xb - xa + 2) : 0;
-  rows->resize(2 * static_cast<size_t>(n + 3 * coherent::kPadPixels));
-  float* slot[2] = {rows->data(), rows->data() + n + 3 * coherent::kPadPixels};
-  int held[2] = {-1, -1};
-  const auto decoded = [&](int r) -> const float* {
-    for (int k = 0; k < 2; ++k)
-      if (held[k] == r) return slot[k];
-    // Rows are visited top to bottom: evict the older one.
-    const int k = held[0] < held[1] ? 0 : 1;
-    coherent::DecodeRow(bytes + r * row_bytes + 3 * static_cast<size_t>(xa + ox), n, lut, slot[k]);
-    held[k] = r;
-    return slot[k];
-  };
-  const float w = static_cast<float>(cell.weight);
-  const int tw = tile.x1 - tile.x0;
   for (int y = tile.y0; y < tile.y1; ++y) {
-    const double v = y + ty;
-    if (!(v >= -0.5 && v <= hc - 0.5)) continue;
-    const double cy = std::clamp(v, 0.0, static_cast<double>(hc - 1));
-    const int iy0 = std::min(static_cast<int>(cy), hc - 1);
-    const int iy1 = std::min(iy0 + 1, hc - 1);
-    const float fy = static_cast<float>(cy - iy0);
+    const double wsum = scratch->weight[y - tile.y0];
+    if (wsum == 0) continue;
+    const float* vrow = scratch->vertical.data() + (y - tile.y0) * vpitch;
     float* acc = tile.acc_at(y);
     float* used = tile.used_at(y);
     if (xa <= xb) {
-      coherent::ShiftAccumulate(decoded(iy0), decoded(iy1), 3 * static_cast<int64_t>(xb - xa + 1),
-                                3, w * (1 - fx) * (1 - fy), w * fx * (1 - fy), w * (1 - fx) * fy,
-                                w * fx * fy, acc + 3 * (xa - tile.x0));
+      const float* src = vrow + 3 * (xa + ox - sc0);
+      coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
+                        acc + 3 * (xa - tile.x0));
       double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
-      delta[xa - tile.x0] += cell.weight;
-      delta[xb + 1 - tile.x0] -= cell.weight;
+      delta[xa - tile.x0] += wsum;
+      delta[xb + 1 - tile.x0] -= wsum;
     }
-    // Border pixels: Image::Bilerp's clamping, per pixel.
-    const uint8_t* r0 = bytes + iy0 * row_bytes;
-    const uint8_t* r1 = bytes + iy1 * row_bytes;
-    for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
+    for (const auto& [x, col] : {std::pair{gxa - 1, 0}, std::pair{gxb + 1, wc - 1}}) {
       if (x < tile.x0 || x >= tile.x1) continue;
-      const double u = x + tx;
+      const double u = x + group.tx;
       if (!(u >= -0.5 && u <= wc - 0.5)) continue;
-      const double cx = std::clamp(u, 0.0, static_cast<double>(wc - 1));
-      const int ix0 = std::min(static_cast<int>(cx), wc - 1);
-      const int ix1 = std::min(ix0 + 1, wc - 1);
-      const float gx = static_cast<float>(cx - ix0);
       const int i = x - tile.x0;
-      for (int c = 0; c < 3; ++c) {
-        const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
-        const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
-        acc[3 * i + c] += w * ((1 - fy) * top + fy * bottom);
-      }
-      used[i] += w;
+      for (int c = 0; c < 3; ++c) acc[3 * i + c] += vrow[3 * (col - sc0) + c];
+      used[i] += static_cast<float>(wsum);
     }
-  }
-}
-
-// Asks for the bytes ShiftAddTile will read of cell's view for tile, so that the next camera's
-// rows arrive while the current one is being added (the reads are short strided runs that the
-// hardware prefetcher does not foresee).
-void PrefetchShiftTile(const Cell& cell, const Tile& tile) {
-  const Image& img = *cell.image;
-  const int wc = img.width(), hc = img.height();
-  const int ox = static_cast<int>(std::floor(cell.shift->x()));
-  const int xa = std::max(tile.x0, -ox) + ox, xb = std::min(tile.x1 - 1, wc - 2 - ox) + ox + 1;
-  if (xa > xb) return;
-  const int ya = std::max(0, static_cast<int>(std::floor(tile.y0 + cell.shift->y())));
-  const int yb = std::min(hc - 1, static_cast<int>(std::ceil(tile.y1 - 1 + cell.shift->y())));
-  const auto* bytes = img.data<uint8_t>();
-  const size_t row_bytes = static_cast<size_t>(wc) * 3;
-  for (int y = ya; y <= yb; ++y) {
-    const uint8_t* p = bytes + y * row_bytes + 3 * static_cast<size_t>(xa);
-    const uint8_t* end = bytes + y * row_bytes + 3 * static_cast<size_t>(xb) + 3;
-    for (; p < end; p += 64) __builtin_prefetch(p);
-    __builtin_prefetch(end - 1);
   }
 }
 
@@ -450,7 +497,7 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
 
 constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;
 // Shift-and-add tiles: accumulators (128 x 8 x RGB floats) and two decoded rows fit in L1.
-constexpr int kShiftTileWidth = 128, kShiftTileHeight = 8;
+constexpr int kShiftTileWidth = 256, kShiftTileHeight = 8;
 
 }  // namespace
 
@@ -502,6 +549,7 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
     const bool all_shifts =
         std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; });
     if (all_shifts) {
+      const std::vector<ShiftGroup> groups = GroupShifts(f.cells);
       const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
       const int tiles_y = (hd + kShiftTileHeight - 1) / kShiftTileHeight;
       // Each tile adds the cameras in the same fixed order whatever thread runs it.
@@ -511,10 +559,14 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
                   ty * kShiftTileHeight, std::min(hd, (ty + 1) * kShiftTileHeight), false);
         tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
                                0.0);
-        std::vector<float> rows;
-        for (size_t c = 0; c < f.cells.size(); ++c) {
-          if (c + 1 < f.cells.size()) PrefetchShiftTile(f.cells[c + 1], tile);
-          ShiftAddTile(f.cells[c], tile, &rows);
+        ShiftScratch scratch;
+        for (size_t g = 0; g < groups.size(); ++g) {
+          const auto& cells = groups[g].cells;
+          ShiftAddGroup(groups[g], tile, &scratch, [&](size_t k) -> const Cell* {
+            return k + 1 < cells.size()    ? cells[k + 1]
+                   : g + 1 < groups.size() ? groups[g + 1].cells.front()
+                                           : nullptr;
+          });
         }
         Finish(f, tile, &out);
       });

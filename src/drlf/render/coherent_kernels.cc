@@ -386,6 +386,19 @@ void ShiftAccumulate(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, i
   for (; j < n; ++j) acc[j] += a * A[j] + b * A[j + step] + c * B[j] + d * B[j + step];
 }
 
+void AddLerp(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, float a, float b,
+             float* HWY_RESTRICT acc) {
+  const hn::ScalableTag<float> df;
+  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  const auto va = hn::Set(df, a), vb = hn::Set(df, b);
+  int64_t j = 0;
+  for (; j + N <= n; j += N) {
+    const auto s = hn::MulAdd(va, hn::LoadU(df, A + j), hn::LoadU(df, acc + j));
+    hn::StoreU(hn::MulAdd(vb, hn::LoadU(df, B + j), s), df, acc + j);
+  }
+  for (; j < n; ++j) acc[j] += a * A[j] + b * B[j];
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace drlf::coherent
 HWY_AFTER_NAMESPACE();
@@ -397,6 +410,7 @@ HWY_EXPORT(AccumulateBlock);
 HWY_EXPORT(DecodeRow);
 HWY_EXPORT(ShiftAccumulate);
 HWY_EXPORT(StSpan);
+HWY_EXPORT(AddLerp);
 
 void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
                      int64_t pitch) {
@@ -414,6 +428,10 @@ void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst) {
 void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
                      float d, float* acc) {
   HWY_DYNAMIC_DISPATCH(ShiftAccumulate)(A, B, n, step, a, b, c, d, acc);
+}
+
+void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc) {
+  HWY_DYNAMIC_DISPATCH(AddLerp)(A, B, n, a, b, acc);
 }
 
 }  // namespace drlf::coherent

@@ -69,4 +69,7 @@ void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst);
 void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
                      float d, float* acc);
 
+// acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
+void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
+
 }  // namespace drlf::coherent
