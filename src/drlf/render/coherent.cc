@@ -197,6 +197,10 @@ void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
   }
 }
 
+// Shift-and-add tiles: whole rows of the desired image, so that each view is read in long
+// contiguous runs (one per tile).
+constexpr int kShiftTileWidth = 512, kShiftTileRows = 8;
+
 // Cameras of a shift-and-add frame with the same integer and float fractional horizontal shift
 // (a column of a regular grid): bilinear interpolation is separable, so each camera is
 // interpolated vertically into a shared buffer and the group horizontally once.
@@ -250,8 +254,6 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
   const int64_t vpitch = n + 3 * coherent::kPadPixels;
   scratch->vertical.assign(static_cast<size_t>(th) * vpitch, 0.0f);
   scratch->weight.assign(th, 0.0);
-  scratch->rows.resize(2 * static_cast<size_t>(n + 3 * coherent::kPadPixels));
-  float* slot[2] = {scratch->rows.data(), scratch->rows.data() + n + 3 * coherent::kPadPixels};
   for (size_t k = 0; k < group.cells.size(); ++k) {
     const Cell& cell = *group.cells[k];
     const Image& img = *cell.image;
@@ -276,23 +278,21 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
     }
     const uint8_t* bytes = img.data<uint8_t>() + 3 * static_cast<size_t>(sc0);
     const size_t row_bytes = static_cast<size_t>(wc) * 3;
-    const float* lut = cell.job.lut;
-    int held[2] = {-1, -1};
-    const auto decoded = [&](int r) -> const float* {
-      for (int j = 0; j < 2; ++j)
-        if (held[j] == r) return slot[j];
-      // Rows are visited top to bottom: evict the older one.
-      const int j = held[0] < held[1] ? 0 : 1;
-      if (next_bytes && r + next_dy >= 0 && r + next_dy < next_h) {
-        const uint8_t* p = next_bytes + (r + next_dy) * row_bytes;
-        for (int64_t b = 0; b < next_n; b += 64) __builtin_prefetch(p + b);
-        __builtin_prefetch(p + next_n - 1);
-      }
-      coherent::DecodeRow(bytes + r * row_bytes, n, lut, slot[j]);
-      held[j] = r;
-      return slot[j];
-    };
+    // Each tile row y on the view takes source rows iy0 and iy1 with weights w (1 - fy) and
+    // w fy; gathered per source row (top to bottom, so each tile row still adds iy0 before iy1),
+    // each source row is decoded once and added to every tile row that uses it.
     const float w = static_cast<float>(cell.weight);
+    int first_row = -1;
+    // Per source row (from first_row): up to kMaxUses (tile row, weight) pairs.
+    constexpr int kMaxUses = 4;
+    std::array<std::array<std::pair<int, float>, kMaxUses>, kShiftTileRows + 2> uses;
+    std::array<int, kShiftTileRows + 2> count{};
+    const auto use = [&](int r, int y, float c) {
+      if (c == 0.0f) return;  // adds exactly nothing
+      if (first_row < 0) first_row = r;
+      auto& n_uses = count[r - first_row];
+      uses[r - first_row][n_uses++] = {y, c};
+    };
     for (int y = tile.y0; y < tile.y1; ++y) {
       const double v = y + ty;
       if (!(v >= -0.5 && v <= hc - 0.5)) continue;
@@ -300,9 +300,25 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
       const int iy0 = std::min(static_cast<int>(cy), hc - 1);
       const int iy1 = std::min(iy0 + 1, hc - 1);
       const float fy = static_cast<float>(cy - iy0);
-      coherent::AddLerp(decoded(iy0), decoded(iy1), n, w * (1 - fy), w * fy,
-                        scratch->vertical.data() + (y - tile.y0) * vpitch);
+      use(iy0, y, w * (1 - fy));
+      use(iy1, y, w * fy);
       scratch->weight[y - tile.y0] += cell.weight;
+    }
+    if (first_row < 0) continue;
+    for (int j = 0; j < kShiftTileRows + 2 && count[j] > 0; ++j) {
+      const int r = first_row + j;
+      if (next_bytes && r + next_dy >= 0 && r + next_dy < next_h) {
+        const uint8_t* p = next_bytes + (r + next_dy) * row_bytes;
+        for (int64_t b = 0; b < next_n; b += 64) __builtin_prefetch(p + b);
+        __builtin_prefetch(p + next_n - 1);
+      }
+      float* dst[kMaxUses];
+      float coeff[kMaxUses];
+      for (int u = 0; u < count[j]; ++u) {
+        dst[u] = scratch->vertical.data() + (uses[j][u].first - tile.y0) * vpitch;
+        coeff[u] = uses[j][u].second;
+      }
+      coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff);
     }
   }
   // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
@@ -496,8 +512,6 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
 }
 
 constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;
-// Shift-and-add tiles: accumulators (128 x 8 x RGB floats) and two decoded rows fit in L1.
-constexpr int kShiftTileWidth = 256, kShiftTileHeight = 8;
 
 }  // namespace
 
@@ -551,12 +565,12 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
     if (all_shifts) {
       const std::vector<ShiftGroup> groups = GroupShifts(f.cells);
       const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
-      const int tiles_y = (hd + kShiftTileHeight - 1) / kShiftTileHeight;
+      const int tiles_y = (hd + kShiftTileRows - 1) / kShiftTileRows;
       // Each tile adds the cameras in the same fixed order whatever thread runs it.
       ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
         const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
         Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
-                  ty * kShiftTileHeight, std::min(hd, (ty + 1) * kShiftTileHeight), false);
+                  ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false);
         tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
                                0.0);
         ShiftScratch scratch;

@@ -10,6 +10,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <optional>
 
@@ -132,6 +133,51 @@ void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_REST
   for (; i < n; ++i) dst[i] = lut[src[i]];
 }
 
+template <int K>
+HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRICT src, int64_t n,
+                               float* const* dst, const float* coeff) {
+  float* HWY_RESTRICT p[K];
+  __m512 c[K];
+  for (int u = 0; u < K; ++u) {
+    p[u] = dst[u];
+    c[u] = _mm512_set1_ps(coeff[u]);
+  }
+  int64_t i = 0;
+  for (; i + 64 <= n; i += 64) {
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
+    __m512 acc[K][4];
+    for (int u = 0; u < K; ++u)
+      for (int q = 0; q < 4; ++q) acc[u][q] = _mm512_loadu_ps(p[u] + i + 16 * q);
+    for (int u = 0; u < K; ++u)
+      for (int q = 0; q < 4; ++q)
+        _mm512_storeu_ps(p[u] + i + 16 * q,
+                         _mm512_fmadd_ps(c[u], _mm512_castsi512_ps(f[q]), acc[u][q]));
+  }
+  if (i < n) {
+    // The tail through a zero-padded copy: the same arithmetic as the vector loop.
+    alignas(64) uint8_t codes[64] = {};
+    std::memcpy(codes, src + i, static_cast<size_t>(n - i));
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_load_si512(codes)), f);
+    alignas(64) float lin[64];
+    for (int q = 0; q < 4; ++q) _mm512_store_si512(lin + 16 * q, f[q]);
+    for (int u = 0; u < K; ++u)
+      for (int64_t j = i; j < n; ++j) p[u][j] = std::fma(coeff[u], lin[j - i], p[u][j]);
+  }
+}
+
+void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
+                   float* const* dst, const float* coeff) {
+  const DecodeTables d(lut);
+  switch (k) {
+    case 1: DecodeAddRowsK<1>(d, src, n, dst, coeff); break;
+    case 2: DecodeAddRowsK<2>(d, src, n, dst, coeff); break;
+    case 3: DecodeAddRowsK<3>(d, src, n, dst, coeff); break;
+    default: DecodeAddRowsK<4>(d, src, n, dst, coeff); break;
+  }
+}
+
 // Bilinear samples of 16 pixels without gathers, when their top-left pixels lie in two adjacent
 // rows and within 20 columns: then three 64-byte loads (rows y, y + 1, y + 2 from the leftmost
 // column) hold every byte needed, and byte permutes pick the 12 codes per pixel, placed for
@@ -213,6 +259,24 @@ void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_REST
     hn::StoreU(hn::GatherIndex(df, lut, idx), df, dst + i);
   }
   for (; i < n; ++i) dst[i] = lut[src[i]];
+}
+
+void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
+                   float* const* dst, const float* coeff) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::Rebind<uint8_t, decltype(di)> d8;
+  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  int64_t i = 0;
+  for (; i + N <= n; i += N) {
+    const auto idx = hn::BitCast(
+        di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
+    const auto v = hn::GatherIndex(df, lut, idx);
+    for (int u = 0; u < k; ++u)
+      hn::StoreU(hn::MulAdd(hn::Set(df, coeff[u]), v, hn::LoadU(df, dst[u] + i)), df, dst[u] + i);
+  }
+  for (; i < n; ++i)
+    for (int u = 0; u < k; ++u) dst[u][i] = std::fma(coeff[u], lut[src[i]], dst[u][i]);
 }
 #endif
 
@@ -411,6 +475,7 @@ HWY_EXPORT(DecodeRow);
 HWY_EXPORT(ShiftAccumulate);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
+HWY_EXPORT(DecodeAddRows);
 
 void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
                      int64_t pitch) {
@@ -432,6 +497,11 @@ void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float 
 
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc) {
   HWY_DYNAMIC_DISPATCH(AddLerp)(A, B, n, a, b, acc);
+}
+
+void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
+                   const float* coeff) {
+  HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff);
 }
 
 }  // namespace drlf::coherent

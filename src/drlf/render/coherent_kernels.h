@@ -69,6 +69,11 @@ void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst);
 void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
                      float d, float* acc);
 
+// Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
+// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n).
+void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
+                   const float* coeff);
+
 // acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
 
