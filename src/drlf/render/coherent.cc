@@ -307,18 +307,17 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
     if (first_row < 0) continue;
     for (int j = 0; j < kShiftTileRows + 2 && count[j] > 0; ++j) {
       const int r = first_row + j;
-      if (next_bytes && r + next_dy >= 0 && r + next_dy < next_h) {
-        const uint8_t* p = next_bytes + (r + next_dy) * row_bytes;
-        for (int64_t b = 0; b < next_n; b += 64) __builtin_prefetch(p + b);
-        __builtin_prefetch(p + next_n - 1);
-      }
+      // The next camera's row, if as long as this one (same horizontal shift).
+      const uint8_t* ahead = next_bytes && next_n == n && r + next_dy >= 0 && r + next_dy < next_h
+                                 ? next_bytes + (r + next_dy) * row_bytes
+                                 : nullptr;
       float* dst[kMaxUses];
       float coeff[kMaxUses];
       for (int u = 0; u < count[j]; ++u) {
         dst[u] = scratch->vertical.data() + (uses[j][u].first - tile.y0) * vpitch;
         coeff[u] = uses[j][u].second;
       }
-      coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff);
+      coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff, ahead);
     }
   }
   // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at

@@ -70,9 +70,10 @@ void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float 
                      float d, float* acc);
 
 // Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
-// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n).
+// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n). When prefetch is not null, the n
+// bytes from it are asked for along the way (the next camera's row), a cache line at a time.
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
-                   const float* coeff);
+                   const float* coeff, const uint8_t* prefetch = nullptr);
 
 // acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
