@@ -221,7 +221,7 @@ std::vector<ShiftGroup> GroupShifts(const std::vector<Cell>& cells) {
       return g.ox == ox && g.fx == fx && g.cells.front()->image->width() == cell.image->width();
     });
     if (it == groups.end()) {
-      groups.push_back({{}, ox, fx, tx});
+      groups.push_back({{}, ox, fx});
       it = groups.end() - 1;
     }
     it->cells.push_back(&cell);
@@ -247,6 +247,9 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
   const int ox = group.ox;
   const float fx = group.fx;
   const int th = tile.y1 - tile.y0, tw = tile.x1 - tile.x0;
+  // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
+  // most two pixels per row (where Bilerp clamps at the border), done per pixel.
+  const int gxa = -ox, gxb = wc - 2 - ox;
   // Source columns any pixel of the tile reads.
   const int sc0 = std::max(0, tile.x0 + ox), sc1 = std::min(wc - 1, tile.x1 + ox);
   if (sc0 > sc1) return;
@@ -258,7 +261,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
     const Cell& cell = *group.cells[k];
     const Image& img = *cell.image;
     const int hc = img.height();
-    const double ty = cell.shift->y();
+    const double tx = cell.shift->x(), ty = cell.shift->y();
     // While a row is decoded, the same row of the next camera's footprint is asked for, a few
     // cache lines at a time, so that it arrives in time without a burst of requests.
     const Cell* next = next_camera(k);
@@ -303,6 +306,29 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
       use(iy0, y, w * (1 - fy));
       use(iy1, y, w * fy);
       scratch->weight[y - tile.y0] += cell.weight;
+      // Border pixels, where Image::Bilerp clamps, per pixel and per camera (each with its own
+      // shift decides whether a sample on the border is on the view).
+      const uint8_t* r0 = img.data<uint8_t>() + iy0 * row_bytes;
+      const uint8_t* r1 = img.data<uint8_t>() + iy1 * row_bytes;
+      const float* lut = cell.job.lut;
+      float* acc = tile.acc_at(y);
+      float* used = tile.used_at(y);
+      for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
+        if (x < tile.x0 || x >= tile.x1) continue;
+        const double u = x + tx;
+        if (!(u >= -0.5 && u <= wc - 0.5)) continue;
+        const double cx = std::clamp(u, 0.0, static_cast<double>(wc - 1));
+        const int ix0 = std::min(static_cast<int>(cx), wc - 1);
+        const int ix1 = std::min(ix0 + 1, wc - 1);
+        const float gx = static_cast<float>(cx - ix0);
+        const int i = x - tile.x0;
+        for (int c = 0; c < 3; ++c) {
+          const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
+          const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
+          acc[3 * i + c] += w * ((1 - fy) * top + fy * bottom);
+        }
+        used[i] += w;
+      }
     }
     if (first_row < 0) continue;
     for (int j = 0; j < kShiftTileRows + 2 && count[j] > 0; ++j) {
@@ -320,16 +346,12 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
       coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff, ahead);
     }
   }
-  // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
-  // most one pixel per row on each side, where Bilerp clamps to the edge column.
-  const int gxa = -ox, gxb = wc - 2 - ox;
   const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
   for (int y = tile.y0; y < tile.y1; ++y) {
     const double wsum = scratch->weight[y - tile.y0];
     if (wsum == 0) continue;
     const float* vrow = scratch->vertical.data() + (y - tile.y0) * vpitch;
     float* acc = tile.acc_at(y);
-    float* used = tile.used_at(y);
     if (xa <= xb) {
       const float* src = vrow + 3 * (xa + ox - sc0);
       coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
@@ -337,14 +359,6 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
       double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
       delta[xa - tile.x0] += wsum;
       delta[xb + 1 - tile.x0] -= wsum;
-    }
-    for (const auto& [x, col] : {std::pair{gxa - 1, 0}, std::pair{gxb + 1, wc - 1}}) {
-      if (x < tile.x0 || x >= tile.x1) continue;
-      const double u = x + group.tx;
-      if (!(u >= -0.5 && u <= wc - 0.5)) continue;
-      const int i = x - tile.x0;
-      for (int c = 0; c < 3; ++c) acc[3 * i + c] += vrow[3 * (col - sc0) + c];
-      used[i] += static_cast<float>(wsum);
     }
   }
 }

@@ -129,6 +129,18 @@ TEST(Coherent, ShiftAddOffCentreRawVignettingAndExclusionMatchReference) {
   ExpectMatchesReference(lf, cam, s, CoherentPath::kShiftAdd);
 }
 
+TEST(Coherent, ShiftAddIntegerShiftsMatchReference) {
+  // Integer shifts: every vertical and horizontal fraction is 0, so each tile row takes one source
+  // row (zero weights are skipped). (Half-pixel shifts put whole columns of samples exactly on a
+  // view's border, u = W - 0.5, where float and double disagree by design: see the tolerance.)
+  const LightField& lf = Sample().lf;
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  ExpectMatchesReference(lf, cam, Settings(lf, 2.0, ApertureShape::kBox, 5),
+                         CoherentPath::kShiftAdd);
+  ExpectMatchesReference(lf, cam, Settings(lf, 3.0, ApertureShape::kTent, 7),
+                         CoherentPath::kShiftAdd);
+}
+
 TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
   const LightField& lf = Sample().lf;
   DesiredCameraEdit e;
@@ -164,6 +176,21 @@ TEST(Coherent, GeneralCaseMatchesReference) {
   ExpectMatchesReference(lf, GeneralCamera(lf), s, CoherentPath::kHomography);
   s.aperture = Aperture(ApertureShape::kBox, 0.5);  // degenerate: bilinear between 4 cameras
   ExpectMatchesReference(lf, GeneralCamera(lf), s, CoherentPath::kHomography);
+}
+
+TEST(Coherent, GeneralCaseMinifiedUsesGathersAndMatchesReference) {
+  // A small desired image: 16 neighbouring pixels then span more source columns than the
+  // gather-free window holds (20), so the kernel gathers.
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(0.4, -0.3, -6);
+  e.rotate_deg = Vec3(3, -2, 1.5);
+  e.size = std::pair{40, 30};
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  RenderSettings s;
+  s.focal = TiltedPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, cam, s, CoherentPath::kHomography);
 }
 
 TEST(Coherent, ImageApertureAndFloatViewsUseScalarSamplingAndMatch) {
@@ -227,6 +254,28 @@ TEST(Coherent, DecodeRowIsTheExactTableLookup) {
     coherent::DecodeRow(codes.data() + 1, n, lut, out.data());
     for (int64_t i = 0; i < n; ++i) ASSERT_EQ(out[i], lut[codes[i + 1]]) << "n " << n << " i " << i;
   }
+}
+
+TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
+  std::vector<uint8_t> codes(700);
+  for (size_t i = 0; i < codes.size(); ++i)
+    codes[i] = static_cast<uint8_t>((i * 53 + i / 256) & 255);
+  const float* lut = SrgbU8ToLinearTable();
+  const float coeff[4] = {0.5f, -0.25f, 3.0f, 1e-3f};
+  for (int k = 1; k <= 4; ++k)
+    for (int64_t n : {1, 63, 64, 65, 200, 699}) {
+      std::vector<std::vector<float>> rows(k, std::vector<float>(n));
+      float* dst[4];
+      for (int u = 0; u < k; ++u) {
+        for (int64_t i = 0; i < n; ++i) rows[u][i] = 0.1f * u + 1e-3f * i;
+        dst[u] = rows[u].data();
+      }
+      coherent::DecodeAddRows(codes.data() + 1, n, lut, k, dst, coeff, codes.data());
+      for (int u = 0; u < k; ++u)
+        for (int64_t i = 0; i < n; ++i)
+          ASSERT_EQ(rows[u][i], std::fma(coeff[u], lut[codes[i + 1]], 0.1f * u + 1e-3f * i))
+              << "k " << k << " n " << n << " row " << u << " i " << i;
+    }
 }
 
 TEST(Coherent, HomographiesAgreeWithProjectingRayIntersections) {
