@@ -399,8 +399,7 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
   const bool renormalize = f.settings->vignetting == Vignetting::kRenormalize;
   for (int y = tile.y0; y < tile.y1; ++y) {
     const float* acc = tile.planar ? tile.acc.data() + tile.row(y) : tile.acc_at(y);
-    // Channel c of pixel i at acc[i * step + c * plane].
-    const size_t step = tile.planar ? 1 : 3, plane = tile.planar ? tile.plane() : 1;
+    const size_t plane = tile.plane();
     float* used = tile.used_at(y);
     const float* norm = tile.norm_at(y);
     if (!tile.used_delta.empty()) {
@@ -412,17 +411,11 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
         used[i] += static_cast<float>(run);
       }
     }
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      const int i = x - tile.x0;
-      const double u = used[i];
-      // Sums of positive weights: anything at rounding level of zero is no sample.
-      const double n = f.norm ? *f.norm : norm[i];
-      if (!(n > 0) || !(u > 1e-7 * n)) continue;
-      const double divisor = renormalize ? u : n;
-      for (int c = 0; c < 3; ++c)
-        out->color.at(x, y, c) = static_cast<float>(acc[i * step + c * plane] / divisor);
-      out->weight.at(x, y, 0) = static_cast<float>(u / n);
-    }
+    const int64_t row = (static_cast<int64_t>(y) * f.width + tile.x0);
+    coherent::FinishRow(acc, tile.planar ? static_cast<int64_t>(plane) : 0, used,
+                        f.norm ? nullptr : norm, f.norm ? static_cast<float>(*f.norm) : 0.0f,
+                        renormalize, tile.x1 - tile.x0, out->color.data<float>() + 3 * row,
+                        out->weight.data<float>() + row);
   }
 }
 

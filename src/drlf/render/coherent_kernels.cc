@@ -469,6 +469,45 @@ void AddLerp(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n
   for (; j < n; ++j) acc[j] += a * A[j] + b * B[j];
 }
 
+void FinishRow(const float* HWY_RESTRICT acc, int64_t planar_stride, const float* HWY_RESTRICT used,
+               const float* HWY_RESTRICT norm, float norm_const, bool renormalize, int n,
+               float* HWY_RESTRICT rgb, float* HWY_RESTRICT weight) {
+  const hn::ScalableTag<float> df;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const auto tiny = hn::Set(df, 1e-7f), zero = hn::Zero(df);
+  int i = 0;
+  for (; i + N <= n; i += N) {
+    const auto u = hn::LoadU(df, used + i);
+    const auto nv = norm ? hn::LoadU(df, norm + i) : hn::Set(df, norm_const);
+    // Sums of positive weights: anything at rounding level of zero is no sample.
+    const auto ok = hn::And(nv > zero, u > hn::Mul(tiny, nv));
+    const auto divisor = hn::IfThenElse(ok, renormalize ? u : nv, hn::Set(df, 1.0f));
+    auto r = zero, g = zero, b = zero;
+    if (planar_stride == 0) {
+      hn::LoadInterleaved3(df, acc + 3 * i, r, g, b);
+    } else {
+      r = hn::LoadU(df, acc + i);
+      g = hn::LoadU(df, acc + planar_stride + i);
+      b = hn::LoadU(df, acc + 2 * planar_stride + i);
+    }
+    hn::StoreInterleaved3(hn::IfThenElseZero(ok, hn::Div(r, divisor)),
+                          hn::IfThenElseZero(ok, hn::Div(g, divisor)),
+                          hn::IfThenElseZero(ok, hn::Div(b, divisor)), df, rgb + 3 * i);
+    hn::StoreU(hn::IfThenElseZero(ok, hn::Div(u, hn::IfThenElse(ok, nv, hn::Set(df, 1.0f)))), df,
+               weight + i);
+  }
+  for (; i < n; ++i) {
+    const float u = used[i], nv = norm ? norm[i] : norm_const;
+    const bool ok = nv > 0 && u > 1e-7f * nv;
+    const float divisor = renormalize ? u : nv;
+    for (int c = 0; c < 3; ++c) {
+      const float a = planar_stride == 0 ? acc[3 * i + c] : acc[c * planar_stride + i];
+      rgb[3 * i + c] = ok ? a / divisor : 0.0f;
+    }
+    weight[i] = ok ? u / nv : 0.0f;
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace drlf::coherent
 HWY_AFTER_NAMESPACE();
@@ -482,6 +521,7 @@ HWY_EXPORT(ShiftAccumulate);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
 HWY_EXPORT(DecodeAddRows);
+HWY_EXPORT(FinishRow);
 
 void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
                      int64_t pitch) {
@@ -508,6 +548,12 @@ void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float*
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
                    const float* coeff, const uint8_t* prefetch) {
   HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff, prefetch);
+}
+
+void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,
+               float norm_const, bool renormalize, int n, float* rgb, float* weight) {
+  HWY_DYNAMIC_DISPATCH(FinishRow)
+  (acc, planar_stride, used, norm, norm_const, renormalize, n, rgb, weight);
 }
 
 }  // namespace drlf::coherent

@@ -75,6 +75,14 @@ void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float 
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
                    const float* coeff, const uint8_t* prefetch = nullptr);
 
+// Section 4.1's normalisation of n finished pixels: colour = acc / (renormalize ? used : norm)
+// and weight = used / norm, where norm[i] (or norm_const when norm is null) is the lattice
+// normaliser; pixels with !(norm > 0) or !(used > 1e-7 norm) (no sample) get zeros. acc is
+// interleaved RGB (planar_stride 0) or three planes planar_stride floats apart; rgb is
+// interleaved.
+void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,
+               float norm_const, bool renormalize, int n, float* rgb, float* weight);
+
 // acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
 
