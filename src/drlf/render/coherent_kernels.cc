@@ -121,18 +121,6 @@ HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]
   out[3] = _mm512_unpackhi_epi16(hi01, hi23);
 }
 
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
-  const DecodeTables d(lut);
-  int64_t i = 0;
-  for (; i + 64 <= n; i += 64) {
-    __m512i f[4];
-    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
-    for (int q = 0; q < 4; ++q) _mm512_storeu_si512(dst + i + 16 * q, f[q]);
-  }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
-}
-
 template <int K>
 HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRICT src, int64_t n,
                                float* const* dst, const float* coeff, const uint8_t* prefetch) {
@@ -251,21 +239,6 @@ HWY_INLINE bool SampleWindow(const SpanJob& job, const DecodeTables& d, __mmask1
   return true;
 }
 #else
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
-  const hn::Rebind<uint8_t, decltype(di)> d8;
-  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
-  int64_t i = 0;
-  for (; i + N <= n; i += N) {
-    const auto idx = hn::BitCast(
-        di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
-    hn::StoreU(hn::GatherIndex(df, lut, idx), df, dst + i);
-  }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
-}
-
 void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
                    float* const* dst, const float* coeff, const uint8_t* prefetch) {
   const hn::ScalableTag<float> df;
@@ -440,22 +413,6 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
   }
 }
 
-void ShiftAccumulate(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, int step,
-                     float a, float b, float c, float d, float* HWY_RESTRICT acc) {
-  const hn::ScalableTag<float> df;
-  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
-  const auto va = hn::Set(df, a), vb = hn::Set(df, b), vc = hn::Set(df, c), vd = hn::Set(df, d);
-  int64_t j = 0;
-  for (; j + N <= n; j += N) {
-    auto s = hn::MulAdd(va, hn::LoadU(df, A + j), hn::LoadU(df, acc + j));
-    s = hn::MulAdd(vb, hn::LoadU(df, A + j + step), s);
-    s = hn::MulAdd(vc, hn::LoadU(df, B + j), s);
-    s = hn::MulAdd(vd, hn::LoadU(df, B + j + step), s);
-    hn::StoreU(s, df, acc + j);
-  }
-  for (; j < n; ++j) acc[j] += a * A[j] + b * A[j + step] + c * B[j] + d * B[j + step];
-}
-
 void AddLerp(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, float a, float b,
              float* HWY_RESTRICT acc) {
   const hn::ScalableTag<float> df;
@@ -516,8 +473,6 @@ HWY_AFTER_NAMESPACE();
 namespace drlf::coherent {
 
 HWY_EXPORT(AccumulateBlock);
-HWY_EXPORT(DecodeRow);
-HWY_EXPORT(ShiftAccumulate);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
 HWY_EXPORT(DecodeAddRows);
@@ -530,15 +485,6 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
 
 void StSpan(const float* S, int y, int x0, int x1, float* s, float* t) {
   HWY_DYNAMIC_DISPATCH(StSpan)(S, y, x0, x1, s, t);
-}
-
-void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst) {
-  HWY_DYNAMIC_DISPATCH(DecodeRow)(src, n, lut, dst);
-}
-
-void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
-                     float d, float* acc) {
-  HWY_DYNAMIC_DISPATCH(ShiftAccumulate)(A, B, n, step, a, b, c, d, acc);
 }
 
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc) {

@@ -3,9 +3,10 @@
 // and compiled for every x86-64 / Arm target; the best one for the running CPU is picked at run
 // time. Internal to drlf::render: coherent.cc is the only caller.
 //
-// Buffers are interleaved RGB float accumulators (3 floats per pixel) plus one float per pixel for
-// the weights used and the lattice normaliser. Kernels may touch up to kPadPixels pixels past the
-// end of a span (adding exactly zero there), so callers pad their buffers by that much.
+// Buffers are float accumulators (planar RGB for the general kernel, interleaved RGB rows for the
+// shift-and-add) plus one float per pixel for the weights used and the lattice normaliser.
+// Kernels may touch up to kPadPixels pixels past the end of a span (adding exactly zero there),
+// so callers pad their buffers by that much.
 
 #include <cstdint>
 
@@ -60,14 +61,6 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
 // The aperture centres of pixels x in [x0, x1) of row y: (s, t) = S (x, y, 1) dehomogenised, with
 // S the row-major float st_from_desired_pixel (SpanJob::S).
 void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
-
-// Decodes n 8-bit codes through a 256-entry table into linear floats.
-void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst);
-
-// The shift-and-add inner loop: acc[j] += a A[j] + b A[j+step] + c B[j] + d B[j+step] for
-// j in [0, n): bilinear interpolation with constant fractions, pre-multiplied by the weight.
-void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
-                     float d, float* acc);
 
 // Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
 // dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n). When prefetch is not null, the n

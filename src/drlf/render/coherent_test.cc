@@ -243,20 +243,8 @@ TEST(Coherent, ResultDoesNotDependOnThreadCount) {
   }
 }
 
-TEST(Coherent, DecodeRowIsTheExactTableLookup) {
-  // Every code, at every alignment and tail length the SIMD paths take.
-  std::vector<uint8_t> codes(1000);
-  for (size_t i = 0; i < codes.size(); ++i)
-    codes[i] = static_cast<uint8_t>((i * 37 + i / 256) & 255);
-  const float* lut = SrgbU8ToLinearTable();
-  for (int64_t n : {1, 63, 64, 65, 200, 999}) {
-    std::vector<float> out(n, -1.0f);
-    coherent::DecodeRow(codes.data() + 1, n, lut, out.data());
-    for (int64_t i = 0; i < n; ++i) ASSERT_EQ(out[i], lut[codes[i + 1]]) << "n " << n << " i " << i;
-  }
-}
-
 TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
+  // Every code (53 is odd), at every alignment and tail length the SIMD paths take.
   std::vector<uint8_t> codes(700);
   for (size_t i = 0; i < codes.size(); ++i)
     codes[i] = static_cast<uint8_t>((i * 53 + i / 256) & 255);
