@@ -5,6 +5,7 @@
 #include "drlf/render/coherent_kernels.h"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <cmath>
 #include <cstring>
@@ -206,6 +207,27 @@ TEST(Coherent, ImageApertureAndFloatViewsUseScalarSamplingAndMatch) {
     for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x;  // a ramp: not separable-looking
   s.aperture = Aperture::FromImage(filter, 4);
   ExpectMatchesReference(flf, GeneralCamera(flf), s, CoherentPath::kHomography);
+}
+
+// The kernels are compiled per SIMD target (window sampling and the byte-permute decode only for
+// AVX-512 VBMI): every target this CPU runs must match the reference, not only the best one.
+TEST(Coherent, EverySimdTargetMatchesReference) {
+  const LightField& lf = Sample().lf;
+  RenderSettings general;
+  general.focal = TiltedPlane(lf, 40);
+  general.aperture = Aperture(ApertureShape::kTent, 5);
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  for (int64_t target : targets) {
+    SCOPED_TRACE(hwy::TargetName(target));
+    hwy::SetSupportedTargetsForTest(target);
+    hwy::GetChosenTarget().DeInit();
+    ExpectMatchesReference(lf, DesiredCamera::Default(lf),
+                           Settings(lf, 3.1, ApertureShape::kDisc, 4.2), CoherentPath::kShiftAdd);
+    ExpectMatchesReference(lf, GeneralCamera(lf), general, CoherentPath::kHomography);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  hwy::GetChosenTarget().DeInit();
+  EXPECT_GE(targets.size(), 1u);
 }
 
 TEST(Coherent, DepthMapFocusFallsBackToReference) {
