@@ -229,6 +229,18 @@ std::vector<ShiftGroup> GroupShifts(const std::vector<Cell>& cells) {
   return groups;
 }
 
+// Image::Bilerp along one axis of n pixels at coordinate p (on the view: -0.5 <= p <= n - 0.5):
+// the two pixels and the fraction of the second, clamped to the pixel centres at the edges.
+struct Taps {
+  int i0, i1;
+  float f;
+};
+Taps BilerpTaps(double p, int n) {
+  const double c = std::clamp(p, 0.0, static_cast<double>(n - 1));
+  const int i0 = std::min(static_cast<int>(c), n - 1);
+  return {i0, std::min(i0 + 1, n - 1), static_cast<float>(c - i0)};
+}
+
 // Scratch of one thread for ShiftAddGroup.
 struct ShiftScratch {
   std::vector<float> rows;      // two decoded source rows
@@ -299,10 +311,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
     for (int y = tile.y0; y < tile.y1; ++y) {
       const double v = y + ty;
       if (!(v >= -0.5 && v <= hc - 0.5)) continue;
-      const double cy = std::clamp(v, 0.0, static_cast<double>(hc - 1));
-      const int iy0 = std::min(static_cast<int>(cy), hc - 1);
-      const int iy1 = std::min(iy0 + 1, hc - 1);
-      const float fy = static_cast<float>(cy - iy0);
+      const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
       use(iy0, y, w * (1 - fy));
       use(iy1, y, w * fy);
       scratch->weight[y - tile.y0] += cell.weight;
@@ -317,10 +326,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
         if (x < tile.x0 || x >= tile.x1) continue;
         const double u = x + tx;
         if (!(u >= -0.5 && u <= wc - 0.5)) continue;
-        const double cx = std::clamp(u, 0.0, static_cast<double>(wc - 1));
-        const int ix0 = std::min(static_cast<int>(cx), wc - 1);
-        const int ix1 = std::min(ix0 + 1, wc - 1);
-        const float gx = static_cast<float>(cx - ix0);
+        const auto [ix0, ix1, gx] = BilerpTaps(u, wc);
         const int i = x - tile.x0;
         for (int c = 0; c < 3; ++c) {
           const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
