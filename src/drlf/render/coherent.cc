@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 #include "drlf/render/coherent_kernels.h"
@@ -108,8 +109,8 @@ struct Frame {
 
 // Per-pixel reconstruction in double precision for views or apertures without a SIMD form; the
 // same arithmetic as ReconstructRay, applied camera by camera.
-void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1, float* acc, float* used,
-                float* norm) {
+void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1,
+                const coherent::SpanOut& out) {
   const Aperture& aperture = f.settings->aperture;
   for (int x = x0; x < x1; ++x) {
     const int i = x - x0;
@@ -121,131 +122,279 @@ void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1, float* 
       const Vec2 d = cell.st - st0;
       w = aperture.Weight(d.x(), d.y());
       if (!(w > 0)) continue;
-      if (cell.job.accumulate_norm) norm[i] += static_cast<float>(w);
+      if (cell.job.accumulate_norm) out.norm[i] += static_cast<float>(w);
     }
     if (!cell.image) continue;
     const Vec3 h = cell.H * Vec3(x, y, 1.0);
     if (h.z() == 0.0) continue;
     Vec3f c;
     if (!cell.image->Bilerp(h.x() / h.z(), h.y() / h.z(), &c)) continue;
-    for (int k = 0; k < 3; ++k) acc[3 * i + k] += static_cast<float>(w * c[k]);
-    used[i] += static_cast<float>(w);
+    out.r[i] += static_cast<float>(w * c[0]);
+    out.g[i] += static_cast<float>(w * c[1]);
+    out.b[i] += static_cast<float>(w * c[2]);
+    out.used[i] += static_cast<float>(w);
   }
 }
 
-void Span(const Frame& f, const Cell& cell, int y, int x0, int x1, float* acc, float* used,
-          float* norm) {
-  if (x1 <= x0) return;
-  if (cell.simd)
-    coherent::AccumulateSpan(cell.job, y, x0, x1, acc, used, norm);
-  else
-    ScalarSpan(f, cell, y, x0, x1, acc, used, norm);
-}
-
 // Accumulators of one tile of the desired image, rows [y0, y1) and columns [x0, x1), each row
-// padded for the SIMD kernels.
+// padded for the SIMD kernels. Colour is interleaved RGB (shift-and-add, which adds interleaved
+// source rows) or planar (the general kernel).
 struct Tile {
   int x0, x1, y0, y1, pitch;
+  bool planar;
   std::vector<float> acc, used, norm;
+  std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
   std::vector<double> used_delta;  // shift-add: +w where a camera's interior span starts, -w after
-  Tile(int x0_, int x1_, int y0_, int y1_)
-      : x0(x0_), x1(x1_), y0(y0_), y1(y1_), pitch(x1_ - x0_ + coherent::kPadPixels) {
+  Tile(int x0_, int x1_, int y0_, int y1_, bool planar_)
+      : x0(x0_),
+        x1(x1_),
+        y0(y0_),
+        y1(y1_),
+        pitch(x1_ - x0_ + coherent::kPadPixels),
+        planar(planar_) {
     const size_t rows = static_cast<size_t>(y1 - y0);
     acc.assign(rows * pitch * 3, 0.0f);
     used.assign(rows * pitch, 0.0f);
     norm.assign(rows * pitch, 0.0f);
   }
-  float* acc_at(int y) { return acc.data() + static_cast<size_t>(y - y0) * pitch * 3; }
-  float* used_at(int y) { return used.data() + static_cast<size_t>(y - y0) * pitch; }
-  float* norm_at(int y) { return norm.data() + static_cast<size_t>(y - y0) * pitch; }
+  size_t row(int y) const { return static_cast<size_t>(y - y0) * pitch; }
+  size_t plane() const { return static_cast<size_t>(y1 - y0) * pitch; }
+  float* acc_at(int y) { return acc.data() + row(y) * 3; }  // interleaved
+  float* used_at(int y) { return used.data() + row(y); }
+  float* norm_at(int y) { return norm.data() + row(y); }
+  // planar: where row y's results go.
+  coherent::SpanOut out_at(int y) {
+    coherent::SpanOut o;
+    o.r = acc.data() + row(y);
+    o.g = o.r + plane();
+    o.b = o.g + plane();
+    o.used = used_at(y);
+    o.norm = norm_at(y);
+    if (!s.empty()) {
+      o.s = s.data() + row(y);
+      o.t = t.data() + row(y);
+    }
+    return o;
+  }
 };
 
-// The shift-and-add of one view over a tile (Section 7.2 with a constant weight): each source row
-// the tile needs is decoded once into linear float and added with constant bilinear fractions.
-// Tiles are small enough that accumulators and decoded rows stay in the L1 cache.
-void ShiftAddTile(const Cell& cell, Tile& tile, std::vector<float>* rows) {
-  const Image& img = *cell.image;
-  const int wc = img.width(), hc = img.height();
-  const double tx = cell.shift->x(), ty = cell.shift->y();
-  const int ox = static_cast<int>(std::floor(tx));
-  const float fx = static_cast<float>(tx - ox);
-  const uint8_t* bytes = img.data<uint8_t>();
-  const float* lut = cell.job.lut;
-  const size_t row_bytes = static_cast<size_t>(wc) * 3;
-  // Interior: x + ox and x + ox + 1 both on the view. The rest of the view's footprint is at most
-  // two pixels per row (where Bilerp clamps at the border), done per pixel below.
-  const int gxa = -ox, gxb = wc - 2 - ox;
-  const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
-  const int64_t n = xa <= xb ? 3 * static_cast<int64_t>(xb - xa + 2) : 0;
-  rows->resize(2 * static_cast<size_t>(n + 3 * coherent::kPadPixels));
-  float* slot[2] = {rows->data(), rows->data() + n + 3 * coherent::kPadPixels};
-  int held[2] = {-1, -1};
-  const auto decoded = [&](int r) -> const float* {
-    for (int k = 0; k < 2; ++k)
-      if (held[k] == r) return slot[k];
-    // Rows are visited top to bottom: evict the older one.
-    const int k = held[0] < held[1] ? 0 : 1;
-    coherent::DecodeRow(bytes + r * row_bytes + 3 * static_cast<size_t>(xa + ox), n, lut, slot[k]);
-    held[k] = r;
-    return slot[k];
-  };
-  const float w = static_cast<float>(cell.weight);
-  const int tw = tile.x1 - tile.x0;
+// Adds cell to columns [x0, x1) of every row of a planar tile.
+void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
+  coherent::SpanOut out = tile.out_at(tile.y0);
+  const int dx = x0 - tile.x0;
+  for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += dx;
+  if (out.s) {
+    out.s += dx;
+    out.t += dx;
+  }
+  if (cell.simd) {
+    coherent::AccumulateBlock(cell.job, x0, x1, tile.y0, tile.y1, out, tile.pitch);
+    return;
+  }
   for (int y = tile.y0; y < tile.y1; ++y) {
-    const double v = y + ty;
-    if (!(v >= -0.5 && v <= hc - 0.5)) continue;
-    const double cy = std::clamp(v, 0.0, static_cast<double>(hc - 1));
-    const int iy0 = std::min(static_cast<int>(cy), hc - 1);
-    const int iy1 = std::min(iy0 + 1, hc - 1);
-    const float fy = static_cast<float>(cy - iy0);
-    float* acc = tile.acc_at(y);
-    float* used = tile.used_at(y);
-    if (xa <= xb) {
-      coherent::ShiftAccumulate(decoded(iy0), decoded(iy1), 3 * static_cast<int64_t>(xb - xa + 1),
-                                3, w * (1 - fx) * (1 - fy), w * fx * (1 - fy), w * (1 - fx) * fy,
-                                w * fx * fy, acc + 3 * (xa - tile.x0));
-      double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
-      delta[xa - tile.x0] += cell.weight;
-      delta[xb + 1 - tile.x0] -= cell.weight;
+    ScalarSpan(f, cell, y, x0, x1, out);
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += tile.pitch;
+  }
+}
+
+// Shift-and-add tiles: whole rows of the desired image, so that each view is read in long
+// contiguous runs (one per tile).
+constexpr int kShiftTileWidth = 512, kShiftTileRows = 8;
+
+// Cameras of a shift-and-add frame with the same integer and float fractional horizontal shift
+// (a column of a regular grid): bilinear interpolation is separable, so each camera is
+// interpolated vertically into a shared buffer and the group horizontally once.
+struct ShiftGroup {
+  std::vector<const Cell*> cells;
+  int ox = 0;     // floor of the horizontal shift
+  float fx = 0;   // its fraction, as the kernels use it
+  double tx = 0;  // the first camera's shift, for the border tests
+};
+
+std::vector<ShiftGroup> GroupShifts(const std::vector<Cell>& cells) {
+  std::vector<ShiftGroup> groups;
+  for (const Cell& cell : cells) {
+    const double tx = cell.shift->x();
+    const int ox = static_cast<int>(std::floor(tx));
+    const float fx = static_cast<float>(tx - ox);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const ShiftGroup& g) {
+      return g.ox == ox && g.fx == fx && g.cells.front()->image->width() == cell.image->width();
+    });
+    if (it == groups.end()) {
+      groups.push_back({{}, ox, fx});
+      it = groups.end() - 1;
     }
-    // Border pixels: Image::Bilerp's clamping, per pixel.
-    const uint8_t* r0 = bytes + iy0 * row_bytes;
-    const uint8_t* r1 = bytes + iy1 * row_bytes;
-    for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
-      if (x < tile.x0 || x >= tile.x1) continue;
-      const double u = x + tx;
-      if (!(u >= -0.5 && u <= wc - 0.5)) continue;
-      const double cx = std::clamp(u, 0.0, static_cast<double>(wc - 1));
-      const int ix0 = std::min(static_cast<int>(cx), wc - 1);
-      const int ix1 = std::min(ix0 + 1, wc - 1);
-      const float gx = static_cast<float>(cx - ix0);
-      const int i = x - tile.x0;
-      for (int c = 0; c < 3; ++c) {
-        const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
-        const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
-        acc[3 * i + c] += w * ((1 - fy) * top + fy * bottom);
+    it->cells.push_back(&cell);
+  }
+  return groups;
+}
+
+// Image::Bilerp along one axis of n pixels at coordinate p (on the view: -0.5 <= p <= n - 0.5):
+// the two pixels and the fraction of the second, clamped to the pixel centres at the edges.
+struct Taps {
+  int i0, i1;
+  float f;
+};
+Taps BilerpTaps(double p, int n) {
+  const double c = std::clamp(p, 0.0, static_cast<double>(n - 1));
+  const int i0 = std::min(static_cast<int>(c), n - 1);
+  return {i0, std::min(i0 + 1, n - 1), static_cast<float>(c - i0)};
+}
+
+// Scratch of one thread for ShiftAddGroup.
+struct ShiftScratch {
+  std::vector<float> rows;      // two decoded source rows
+  std::vector<float> vertical;  // the group's vertically interpolated rows, one per tile row
+  std::vector<double> weight;   // per tile row: the weights of the group's cameras on the row
+};
+
+// The shift-and-add of one group of views over a tile (Section 7.2 with constant weights): each
+// source row the tile needs is decoded once into linear float, the rows are interpolated
+// vertically with each camera's weight and fraction, and the sum horizontally with the group's
+// fraction. Tiles are small enough that accumulators and decoded rows stay in the L1 cache.
+void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
+                   const std::function<const Cell*(size_t)>& next_camera) {
+  const Image& first = *group.cells.front()->image;
+  const int wc = first.width();
+  const int ox = group.ox;
+  const float fx = group.fx;
+  const int th = tile.y1 - tile.y0, tw = tile.x1 - tile.x0;
+  // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
+  // most two pixels per row (where Bilerp clamps at the border), done per pixel.
+  const int gxa = -ox, gxb = wc - 2 - ox;
+  // Source columns any pixel of the tile reads.
+  const int sc0 = std::max(0, tile.x0 + ox), sc1 = std::min(wc - 1, tile.x1 + ox);
+  if (sc0 > sc1) return;
+  const int64_t n = 3 * static_cast<int64_t>(sc1 - sc0 + 1);
+  const int64_t vpitch = n + 3 * coherent::kPadPixels;
+  scratch->vertical.assign(static_cast<size_t>(th) * vpitch, 0.0f);
+  scratch->weight.assign(th, 0.0);
+  for (size_t k = 0; k < group.cells.size(); ++k) {
+    const Cell& cell = *group.cells[k];
+    const Image& img = *cell.image;
+    const int hc = img.height();
+    const double tx = cell.shift->x(), ty = cell.shift->y();
+    // While a row is decoded, the same row of the next camera's footprint is asked for, a few
+    // cache lines at a time, so that it arrives in time without a burst of requests.
+    const Cell* next = next_camera(k);
+    const uint8_t* next_bytes = nullptr;
+    int next_dy = 0, next_h = 0;
+    int64_t next_n = 0;
+    if (next) {
+      const int nox = static_cast<int>(std::floor(next->shift->x()));
+      const int nw = next->image->width();
+      const int n0 = std::max(0, tile.x0 + nox), n1 = std::min(nw - 1, tile.x1 + nox);
+      if (n0 <= n1 && nw == wc) {
+        next_bytes = next->image->data<uint8_t>() + 3 * static_cast<size_t>(n0);
+        next_n = 3 * static_cast<int64_t>(n1 - n0 + 1);
+        next_dy = static_cast<int>(std::floor(next->shift->y())) - static_cast<int>(std::floor(ty));
+        next_h = next->image->height();
       }
-      used[i] += w;
+    }
+    const uint8_t* bytes = img.data<uint8_t>() + 3 * static_cast<size_t>(sc0);
+    const size_t row_bytes = static_cast<size_t>(wc) * 3;
+    // Each tile row y on the view takes source rows iy0 and iy1 with weights w (1 - fy) and
+    // w fy; gathered per source row (top to bottom, so each tile row still adds iy0 before iy1),
+    // each source row is decoded once and added to every tile row that uses it.
+    const float w = static_cast<float>(cell.weight);
+    int first_row = -1;
+    // Per source row (from first_row): up to kMaxUses (tile row, weight) pairs.
+    constexpr int kMaxUses = 4;
+    std::array<std::array<std::pair<int, float>, kMaxUses>, kShiftTileRows + 2> uses;
+    std::array<int, kShiftTileRows + 2> count{};
+    const auto use = [&](int r, int y, float c) {
+      if (c == 0.0f) return;  // adds exactly nothing
+      if (first_row < 0) first_row = r;
+      auto& n_uses = count[r - first_row];
+      uses[r - first_row][n_uses++] = {y, c};
+    };
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      const double v = y + ty;
+      if (!(v >= -0.5 && v <= hc - 0.5)) continue;
+      const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
+      use(iy0, y, w * (1 - fy));
+      use(iy1, y, w * fy);
+      scratch->weight[y - tile.y0] += cell.weight;
+      // Border pixels, where Image::Bilerp clamps, per pixel and per camera (each with its own
+      // shift decides whether a sample on the border is on the view).
+      const uint8_t* r0 = img.data<uint8_t>() + iy0 * row_bytes;
+      const uint8_t* r1 = img.data<uint8_t>() + iy1 * row_bytes;
+      const float* lut = cell.job.lut;
+      float* acc = tile.acc_at(y);
+      float* used = tile.used_at(y);
+      for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
+        if (x < tile.x0 || x >= tile.x1) continue;
+        const double u = x + tx;
+        if (!(u >= -0.5 && u <= wc - 0.5)) continue;
+        const auto [ix0, ix1, gx] = BilerpTaps(u, wc);
+        const int i = x - tile.x0;
+        for (int c = 0; c < 3; ++c) {
+          const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
+          const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
+          acc[3 * i + c] += w * ((1 - fy) * top + fy * bottom);
+        }
+        used[i] += w;
+      }
+    }
+    if (first_row < 0) continue;
+    for (int j = 0; j < kShiftTileRows + 2 && count[j] > 0; ++j) {
+      const int r = first_row + j;
+      // The next camera's row, if as long as this one (same horizontal shift).
+      const uint8_t* ahead = next_bytes && next_n == n && r + next_dy >= 0 && r + next_dy < next_h
+                                 ? next_bytes + (r + next_dy) * row_bytes
+                                 : nullptr;
+      float* dst[kMaxUses];
+      float coeff[kMaxUses];
+      for (int u = 0; u < count[j]; ++u) {
+        dst[u] = scratch->vertical.data() + (uses[j][u].first - tile.y0) * vpitch;
+        coeff[u] = uses[j][u].second;
+      }
+      coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff, ahead);
+    }
+  }
+  const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    const double wsum = scratch->weight[y - tile.y0];
+    if (wsum == 0) continue;
+    const float* vrow = scratch->vertical.data() + (y - tile.y0) * vpitch;
+    float* acc = tile.acc_at(y);
+    if (xa <= xb) {
+      const float* src = vrow + 3 * (xa + ox - sc0);
+      coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
+                        acc + 3 * (xa - tile.x0));
+      double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
+      delta[xa - tile.x0] += wsum;
+      delta[xb + 1 - tile.x0] -= wsum;
     }
   }
 }
 
-// Asks for the bytes ShiftAddTile will read of cell's view for tile, so that the next camera's
-// rows arrive while the current one is being added (the reads are short strided runs that the
-// hardware prefetcher does not foresee).
-void PrefetchShiftTile(const Cell& cell, const Tile& tile) {
+// Asks for the bytes of cell's view that the general kernel will read for tile: the bounding box
+// of the view pixels its corners map to (a quad when the tile is on one side of the horizon), so
+// that the next camera's samples arrive while the current one is being added.
+void PrefetchFootprint(const Cell& cell, const Tile& tile, int tx0, int tx1) {
+  if (!cell.image || !cell.simd) return;
   const Image& img = *cell.image;
-  const int wc = img.width(), hc = img.height();
-  const int ox = static_cast<int>(std::floor(cell.shift->x()));
-  const int xa = std::max(tile.x0, -ox) + ox, xb = std::min(tile.x1 - 1, wc - 2 - ox) + ox + 1;
-  if (xa > xb) return;
-  const int ya = std::max(0, static_cast<int>(std::floor(tile.y0 + cell.shift->y())));
-  const int yb = std::min(hc - 1, static_cast<int>(std::ceil(tile.y1 - 1 + cell.shift->y())));
+  Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
+  const double sign = (cell.H * Vec3(tx0, tile.y0, 1.0)).z() < 0 ? -1.0 : 1.0;
+  for (int x : {tx0, tx1 - 1})
+    for (int y : {tile.y0, tile.y1 - 1}) {
+      const Vec3 h = cell.H * Vec3(x, y, 1.0);
+      if (!(sign * h.z() > 0)) return;
+      const Vec2 uv(h.x() / h.z(), h.y() / h.z());
+      a = a.cwiseMin(uv);
+      b = b.cwiseMax(uv);
+    }
+  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))),
+            y0 = std::max(0, static_cast<int>(std::floor(a.y())));
+  const int x1 = std::min(img.width() - 1, static_cast<int>(std::ceil(b.x())) + 1);
+  const int y1 = std::min(img.height() - 1, static_cast<int>(std::ceil(b.y())) + 1);
+  if (x0 > x1 || y0 > y1 || (y1 - y0) > 64) return;
   const auto* bytes = img.data<uint8_t>();
-  const size_t row_bytes = static_cast<size_t>(wc) * 3;
-  for (int y = ya; y <= yb; ++y) {
-    const uint8_t* p = bytes + y * row_bytes + 3 * static_cast<size_t>(xa);
-    const uint8_t* end = bytes + y * row_bytes + 3 * static_cast<size_t>(xb) + 3;
+  const size_t row_bytes = static_cast<size_t>(img.width()) * img.channels();
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* p = bytes + y * row_bytes + static_cast<size_t>(x0) * img.channels();
+    const uint8_t* end = bytes + y * row_bytes + static_cast<size_t>(x1 + 1) * img.channels();
     for (; p < end; p += 64) __builtin_prefetch(p);
     __builtin_prefetch(end - 1);
   }
@@ -255,7 +404,8 @@ void PrefetchShiftTile(const Cell& cell, const Tile& tile) {
 void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
   const bool renormalize = f.settings->vignetting == Vignetting::kRenormalize;
   for (int y = tile.y0; y < tile.y1; ++y) {
-    const float* acc = tile.acc_at(y);
+    const float* acc = tile.planar ? tile.acc.data() + tile.row(y) : tile.acc_at(y);
+    const size_t plane = tile.plane();
     float* used = tile.used_at(y);
     const float* norm = tile.norm_at(y);
     if (!tile.used_delta.empty()) {
@@ -267,17 +417,11 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
         used[i] += static_cast<float>(run);
       }
     }
-    for (int x = tile.x0; x < tile.x1; ++x) {
-      const int i = x - tile.x0;
-      const double u = used[i];
-      // Sums of positive weights: anything at rounding level of zero is no sample.
-      const double n = f.norm ? *f.norm : norm[i];
-      if (!(n > 0) || !(u > 1e-7 * n)) continue;
-      const double divisor = renormalize ? u : n;
-      for (int c = 0; c < 3; ++c)
-        out->color.at(x, y, c) = static_cast<float>(acc[3 * i + c] / divisor);
-      out->weight.at(x, y, 0) = static_cast<float>(u / n);
-    }
+    const int64_t row = (static_cast<int64_t>(y) * f.width + tile.x0);
+    coherent::FinishRow(acc, tile.planar ? static_cast<int64_t>(plane) : 0, used,
+                        f.norm ? nullptr : norm, f.norm ? static_cast<float>(*f.norm) : 0.0f,
+                        renormalize, tile.x1 - tile.x0, out->color.data<float>() + 3 * row,
+                        out->weight.data<float>() + row);
   }
 }
 
@@ -379,9 +523,7 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
   }
 }
 
-constexpr int kTileWidth = 64, kTileHeight = 8;
-// Shift-and-add tiles: accumulators (128 x 8 x RGB floats) and two decoded rows fit in L1.
-constexpr int kShiftTileWidth = 128, kShiftTileHeight = 8;
+constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;
 
 }  // namespace
 
@@ -430,68 +572,104 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
 
   if (path == CoherentPath::kShiftAdd) {
     PrepareConstantAperture(camera, plane, &f);
-    const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
-    const int tiles_y = (hd + kShiftTileHeight - 1) / kShiftTileHeight;
-    // Each tile adds the cameras in the same fixed order whatever thread runs it.
-    ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
-      const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
-      Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
-                ty * kShiftTileHeight, std::min(hd, (ty + 1) * kShiftTileHeight));
-      tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1), 0.0);
-      std::vector<float> rows;
-      for (size_t c = 0; c < f.cells.size(); ++c) {
-        const Cell& cell = f.cells[c];
-        if (c + 1 < f.cells.size() && f.cells[c + 1].shift) PrefetchShiftTile(f.cells[c + 1], tile);
-        if (cell.shift) {
-          ShiftAddTile(cell, tile, &rows);
-        } else {
-          for (int y = tile.y0; y < tile.y1; ++y)
-            Span(f, cell, y, tile.x0, tile.x1, tile.acc_at(y), tile.used_at(y), tile.norm_at(y));
+    const bool all_shifts =
+        std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; });
+    if (all_shifts) {
+      const std::vector<ShiftGroup> groups = GroupShifts(f.cells);
+      const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
+      const int tiles_y = (hd + kShiftTileRows - 1) / kShiftTileRows;
+      // Each tile adds the cameras in the same fixed order whatever thread runs it.
+      ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
+        const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
+        Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
+                  ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false);
+        tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
+                               0.0);
+        ShiftScratch scratch;
+        for (size_t g = 0; g < groups.size(); ++g) {
+          const auto& cells = groups[g].cells;
+          ShiftAddGroup(groups[g], tile, &scratch, [&](size_t k) -> const Cell* {
+            return k + 1 < cells.size()    ? cells[k + 1]
+                   : g + 1 < groups.size() ? groups[g + 1].cells.front()
+                                           : nullptr;
+          });
         }
-      }
-      Finish(f, tile, &out);
-    });
-    return out;
+        Finish(f, tile, &out);
+      });
+      return out;
+    }
+    // Some homography is not a translation: the general kernel with constant weights.
+  } else {
+    PrepareGeneral(camera, plane, &f);
   }
 
-  PrepareGeneral(camera, plane, &f);
+  const bool per_pixel_weights = path == CoherentPath::kHomography;
   const int tiles_x = (wd + kTileWidth - 1) / kTileWidth;
   const int tiles_y = (hd + kTileHeight - 1) / kTileHeight;
   const double h = settings.aperture.half_width();
+  float S[9];
+  ToFloat(f.S, S);
   ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
     const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
     Tile tile(tx * kTileWidth, std::min(wd, (tx + 1) * kTileWidth), ty * kTileHeight,
-              std::min(hd, (ty + 1) * kTileHeight));
-    // R_K culling: the tile's pixel centres map into C inside the quad of its corners' images
-    // when no ray of the tile is parallel to C (the denominator keeps one sign); cells whose
-    // support square misses that quad's bounding box contribute nothing.
-    Vec2 lo(-HUGE_VAL, -HUGE_VAL), hi(HUGE_VAL, HUGE_VAL);
-    {
-      const double xs[2] = {static_cast<double>(tile.x0), static_cast<double>(tile.x1 - 1)};
-      const double ys[2] = {static_cast<double>(tile.y0), static_cast<double>(tile.y1 - 1)};
-      int positive = 0, negative = 0;
-      Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
-      for (double x : xs)
-        for (double y : ys) {
-          const Vec3 p = f.S * Vec3(x, y, 1.0);
-          positive += p.z() > 0;
-          negative += p.z() < 0;
-          const Vec2 st(p.x() / p.z(), p.y() / p.z());
-          a = a.cwiseMin(st);
-          b = b.cwiseMax(st);
+              std::min(hd, (ty + 1) * kTileHeight), true);
+    // R_K culling per block of kBlockWidth columns: the block's pixel centres map into C inside
+    // the quad of its corners' images when no ray of the block is parallel to C (the
+    // denominator keeps one sign); cells whose support square misses that quad's bounding box
+    // contribute nothing there.
+    const int blocks = (tile.x1 - tile.x0 + kBlockWidth - 1) / kBlockWidth;
+    std::vector<Vec2> lo(blocks, Vec2(-HUGE_VAL, -HUGE_VAL)), hi(blocks, Vec2(HUGE_VAL, HUGE_VAL));
+    if (per_pixel_weights) {
+      for (int k = 0; k < blocks; ++k) {
+        const int bx0 = tile.x0 + k * kBlockWidth, bx1 = std::min(tile.x1, bx0 + kBlockWidth);
+        const double xs[2] = {static_cast<double>(bx0), static_cast<double>(bx1 - 1)};
+        const double ys[2] = {static_cast<double>(tile.y0), static_cast<double>(tile.y1 - 1)};
+        int positive = 0, negative = 0;
+        Vec2 a(HUGE_VAL, HUGE_VAL), b(-HUGE_VAL, -HUGE_VAL);
+        for (double x : xs)
+          for (double y : ys) {
+            const Vec3 p = f.S * Vec3(x, y, 1.0);
+            positive += p.z() > 0;
+            negative += p.z() < 0;
+            const Vec2 st(p.x() / p.z(), p.y() / p.z());
+            a = a.cwiseMin(st);
+            b = b.cwiseMax(st);
+          }
+        if (positive == 4 || negative == 4) {
+          const double slack = 1e-4 * (1.0 + b.cwiseAbs().maxCoeff() + a.cwiseAbs().maxCoeff());
+          lo[k] = (a.array() - (h + slack)).matrix();
+          hi[k] = (b.array() + (h + slack)).matrix();
         }
-      if (positive == 4 || negative == 4) {
-        const double slack = 1e-4 * (1.0 + b.cwiseAbs().maxCoeff() + a.cwiseAbs().maxCoeff());
-        lo = (a.array() - (h + slack)).matrix();
-        hi = (b.array() + (h + slack)).matrix();
       }
-    }
-    for (const Cell& cell : f.cells) {
-      if (cell.st.x() < lo.x() || cell.st.x() > hi.x() || cell.st.y() < lo.y() ||
-          cell.st.y() > hi.y())
-        continue;
+      // The aperture centres, shared by every camera of the tile.
+      tile.s.assign(tile.plane(), 0.0f);
+      tile.t.assign(tile.plane(), 0.0f);
       for (int y = tile.y0; y < tile.y1; ++y)
-        Span(f, cell, y, tile.x0, tile.x1, tile.acc_at(y), tile.used_at(y), tile.norm_at(y));
+        coherent::StSpan(S, y, tile.x0, tile.x1, tile.s.data() + tile.row(y),
+                         tile.t.data() + tile.row(y));
+    }
+    const auto in_box = [&](const Cell& cell, int k) {
+      return cell.st.x() >= lo[k].x() && cell.st.x() <= hi[k].x() && cell.st.y() >= lo[k].y() &&
+             cell.st.y() <= hi[k].y();
+    };
+    // Each cell over the runs of blocks it may weigh on, left to right (its view's rows are
+    // then read in order).
+    struct Run {
+      const Cell* cell;
+      int x0, x1;
+    };
+    std::vector<Run> runs;
+    for (const Cell& cell : f.cells)
+      for (int k = 0; k < blocks; ++k) {
+        if (!in_box(cell, k)) continue;
+        const int x0 = tile.x0 + k * kBlockWidth;
+        while (k + 1 < blocks && in_box(cell, k + 1)) ++k;
+        runs.push_back({&cell, x0, std::min(tile.x1, tile.x0 + (k + 1) * kBlockWidth)});
+      }
+    for (size_t r = 0; r < runs.size(); ++r) {
+      if (r + 1 < runs.size())
+        PrefetchFootprint(*runs[r + 1].cell, tile, runs[r + 1].x0, runs[r + 1].x1);
+      Block(f, *runs[r].cell, tile, runs[r].x0, runs[r].x1);
     }
     Finish(f, tile, &out);
   });

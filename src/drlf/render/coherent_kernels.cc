@@ -9,7 +9,10 @@
 #define HWY_TARGET_INCLUDE "drlf/render/coherent_kernels.cc"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <optional>
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
@@ -54,103 +57,6 @@ HWY_INLINE V ApertureWeight(D d, const SpanJob& job, V dx, V dy) {
   return hn::IfThenElseZero(hn::And(inside, w > hn::Zero(d)), w);
 }
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* HWY_RESTRICT acc,
-                    float* HWY_RESTRICT used, float* HWY_RESTRICT norm) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
-  const hn::RebindToUnsigned<decltype(df)> du;
-  const int N = static_cast<int>(hn::Lanes(df));
-  const float fy = static_cast<float>(y);
-  const auto row = [&](const float* M, int r) {
-    return hn::Set(df, M[3 * r + 1] * fy + M[3 * r + 2]);
-  };
-  const auto hx0 = hn::Set(df, job.H[0]), hy0 = hn::Set(df, job.H[3]), hz0 = hn::Set(df, job.H[6]);
-  const auto hx1 = row(job.H, 0), hy1 = row(job.H, 1), hz1 = row(job.H, 2);
-  const auto sx0 = hn::Set(df, job.S[0]), sy0 = hn::Set(df, job.S[3]), sz0 = hn::Set(df, job.S[6]);
-  const auto sx1 = row(job.S, 0), sy1 = row(job.S, 1), sz1 = row(job.S, 2);
-  const auto cam_s = hn::Set(df, job.cam_s), cam_t = hn::Set(df, job.cam_t);
-  const auto zero = hn::Zero(df), half = hn::Set(df, 0.5f);
-  const auto wmax = hn::Set(df, static_cast<float>(job.width - 1));
-  const auto hmax = hn::Set(df, static_cast<float>(job.height - 1));
-  const auto wlim = hn::Set(df, job.width - 0.5f), hlim = hn::Set(df, job.height - 0.5f);
-  const auto iwmax = hn::Set(di, job.width - 1), ihmax = hn::Set(di, job.height - 1);
-  const auto ione = hn::Set(di, 1);
-  const auto stride = hn::Set(di, job.width * job.channels);
-  const auto chans = hn::Set(di, job.channels);
-  const auto last_word = hn::Set(di, static_cast<int32_t>(job.size_bytes - 4));
-  const auto byte_mask = hn::Set(du, 0xFFu);
-  const auto* words = reinterpret_cast<const int32_t*>(job.pixels);
-  const auto iota = hn::Iota(df, 0.0f);
-  const auto limit = hn::Set(df, static_cast<float>(x1));
-
-  // Adds wc times the linear RGB of the pixels at byte offsets off to (r, g, b): one 32-bit
-  // gather reads R, G, B (and one more byte); offsets are capped so the last pixel's read stays
-  // inside the view.
-  const auto corner = [&](const auto off, const auto wc, auto& r, auto& g, auto& b) {
-    const auto capped = hn::Min(off, last_word);
-    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(off, capped)));
-    const auto word = hn::BitCast(du, hn::GatherOffset(di, words, capped)) >> shift;
-    const auto cr = hn::BitCast(di, hn::And(word, byte_mask));
-    const auto cg = hn::BitCast(di, hn::And(hn::ShiftRight<8>(word), byte_mask));
-    const auto cb = hn::BitCast(di, hn::And(hn::ShiftRight<16>(word), byte_mask));
-    r = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cr), r);
-    g = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cg), g);
-    b = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cb), b);
-  };
-
-  for (int x = x0; x < x1; x += N) {
-    const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
-    const auto in_span = xv < limit;
-    auto w = hn::Set(df, job.weight);
-    if (!job.constant_weight) {
-      // st of the ray through the pixel, from the homography of C into the desired image.
-      const auto sz = hn::MulAdd(sz0, xv, sz1);
-      const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
-      const auto s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
-      const auto t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
-      w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
-    }
-    w = hn::IfThenElseZero(in_span, w);
-    const int i = x - x0;
-    if (job.accumulate_norm) hn::StoreU(hn::Add(hn::LoadU(df, norm + i), w), df, norm + i);
-    if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
-
-    // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
-    const auto hz = hn::MulAdd(hz0, xv, hz1);
-    const auto inv = hn::Div(hn::Set(df, 1.0f), hz);
-    auto u = hn::Mul(hn::MulAdd(hx0, xv, hx1), inv);
-    auto v = hn::Mul(hn::MulAdd(hy0, xv, hy1), inv);
-    // Image::Contains: samples off the view carry no weight.
-    const auto on =
-        hn::And(hn::And(u >= hn::Neg(half), u <= wlim), hn::And(v >= hn::Neg(half), v <= hlim));
-    w = hn::IfThenElseZero(on, w);
-    if (hn::AllTrue(df, w == zero)) continue;
-    u = hn::IfThenElseZero(on, u);
-    v = hn::IfThenElseZero(on, v);
-    // Image::Bilerp: clamp to the pixel centres, repeat the edge within the outer half pixel.
-    const auto cx = hn::Min(hn::Max(u, zero), wmax), cy = hn::Min(hn::Max(v, zero), hmax);
-    const auto ix0 = hn::Min(hn::ConvertTo(di, cx), iwmax);
-    const auto iy0 = hn::Min(hn::ConvertTo(di, cy), ihmax);
-    const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
-    const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
-    const auto fx = hn::Sub(cx, hn::ConvertTo(df, ix0));
-    const auto fy_v = hn::Sub(cy, hn::ConvertTo(df, iy0));
-    const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
-    const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
-    const auto one = hn::Set(df, 1.0f);
-    const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy_v);
-    auto r = zero, g = zero, b = zero;
-    corner(hn::Add(row0, col0), hn::Mul(w, hn::Mul(gx, gy)), r, g, b);
-    corner(hn::Add(row0, col1), hn::Mul(w, hn::Mul(fx, gy)), r, g, b);
-    corner(hn::Add(row1, col0), hn::Mul(w, hn::Mul(gx, fy_v)), r, g, b);
-    corner(hn::Add(row1, col1), hn::Mul(w, hn::Mul(fx, fy_v)), r, g, b);
-    auto ar = zero, ag = zero, ab = zero;
-    hn::LoadInterleaved3(df, acc + 3 * i, ar, ag, ab);
-    hn::StoreInterleaved3(hn::Add(ar, r), hn::Add(ag, g), hn::Add(ab, b), df, acc + 3 * i);
-    hn::StoreU(hn::Add(hn::LoadU(df, used + i), w), df, used + i);
-  }
-}
-
 #if HWY_TARGET == HWY_AVX3_DL
 // The 256-entry float table split into its four byte planes, so that two VBMI byte permutes
 // (vpermi2b, 128 entries each) and a blend look up one byte of 64 codes at once: an exact table
@@ -173,69 +79,390 @@ const BytePlanes& PlanesOf(const float* lut) {
   return cache;
 }
 
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
-  const BytePlanes& t = PlanesOf(lut);
-  __m512i table[4][4];
-  for (int k = 0; k < 4; ++k)
-    for (int q = 0; q < 4; ++q) table[k][q] = _mm512_load_si512(t.plane[k] + 64 * q);
-  // The unpacks below interleave within 128-bit lanes: register r, lane L, position p receives
-  // byte 16 L + 4 r + p. Permuting the codes first (a 4x4 transpose of (L, r)) makes the four
-  // results consecutive floats.
+// The unpacks of DecodeOrdered interleave within 128-bit lanes: register r, lane L, position p
+// receives byte 16 L + 4 r + p. Codes placed in this order first (a 4x4 transpose of (L, r)) come
+// out as consecutive floats.
+struct DecodeOrder {
   alignas(64) uint8_t order[64];
-  for (int L = 0; L < 4; ++L)
-    for (int r = 0; r < 4; ++r)
-      for (int p = 0; p < 4; ++p)
-        order[16 * L + 4 * r + p] = static_cast<uint8_t>(16 * r + 4 * L + p);
-  const __m512i perm = _mm512_load_si512(order);
+  DecodeOrder() {
+    for (int L = 0; L < 4; ++L)
+      for (int r = 0; r < 4; ++r)
+        for (int p = 0; p < 4; ++p)
+          order[16 * L + 4 * r + p] = static_cast<uint8_t>(16 * r + 4 * L + p);
+  }
+};
+const DecodeOrder kDecodeOrder;
+
+// The byte planes of one table in registers.
+struct DecodeTables {
+  __m512i t[4][4];
+  __m512i order;
+  explicit DecodeTables(const float* lut) {
+    const BytePlanes& p = PlanesOf(lut);
+    for (int k = 0; k < 4; ++k)
+      for (int q = 0; q < 4; ++q) t[k][q] = _mm512_load_si512(p.plane[k] + 64 * q);
+    order = _mm512_load_si512(kDecodeOrder.order);
+  }
+};
+
+// Looks up 64 codes placed in DecodeOrder (byte j holds code order[j]): out[q] holds the floats
+// of codes 16 q .. 16 q + 15.
+HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]) {
+  const __mmask64 upper = _mm512_movepi8_mask(idx);
+  __m512i b[4];
+  for (int k = 0; k < 4; ++k)
+    b[k] = _mm512_mask_blend_epi8(upper, _mm512_permutex2var_epi8(d.t[k][0], idx, d.t[k][1]),
+                                  _mm512_permutex2var_epi8(d.t[k][2], idx, d.t[k][3]));
+  const __m512i lo01 = _mm512_unpacklo_epi8(b[0], b[1]), hi01 = _mm512_unpackhi_epi8(b[0], b[1]);
+  const __m512i lo23 = _mm512_unpacklo_epi8(b[2], b[3]), hi23 = _mm512_unpackhi_epi8(b[2], b[3]);
+  out[0] = _mm512_unpacklo_epi16(lo01, lo23);
+  out[1] = _mm512_unpackhi_epi16(lo01, lo23);
+  out[2] = _mm512_unpacklo_epi16(hi01, hi23);
+  out[3] = _mm512_unpackhi_epi16(hi01, hi23);
+}
+
+template <int K>
+HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRICT src, int64_t n,
+                               float* const* dst, const float* coeff, const uint8_t* prefetch) {
+  float* HWY_RESTRICT p[K];
+  __m512 c[K];
+  for (int u = 0; u < K; ++u) {
+    p[u] = dst[u];
+    c[u] = _mm512_set1_ps(coeff[u]);
+  }
   int64_t i = 0;
   for (; i + 64 <= n; i += 64) {
-    const __m512i idx = _mm512_permutexvar_epi8(perm, _mm512_loadu_si512(src + i));
-    const __mmask64 upper = _mm512_movepi8_mask(idx);
-    __m512i b[4];
-    for (int k = 0; k < 4; ++k)
-      b[k] = _mm512_mask_blend_epi8(upper, _mm512_permutex2var_epi8(table[k][0], idx, table[k][1]),
-                                    _mm512_permutex2var_epi8(table[k][2], idx, table[k][3]));
-    const __m512i lo01 = _mm512_unpacklo_epi8(b[0], b[1]), hi01 = _mm512_unpackhi_epi8(b[0], b[1]);
-    const __m512i lo23 = _mm512_unpacklo_epi8(b[2], b[3]), hi23 = _mm512_unpackhi_epi8(b[2], b[3]);
-    _mm512_storeu_si512(dst + i, _mm512_unpacklo_epi16(lo01, lo23));
-    _mm512_storeu_si512(dst + i + 16, _mm512_unpackhi_epi16(lo01, lo23));
-    _mm512_storeu_si512(dst + i + 32, _mm512_unpacklo_epi16(hi01, hi23));
-    _mm512_storeu_si512(dst + i + 48, _mm512_unpackhi_epi16(hi01, hi23));
+    if (prefetch) _mm_prefetch(reinterpret_cast<const char*>(prefetch + i), _MM_HINT_T0);
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
+    __m512 acc[K][4];
+    for (int u = 0; u < K; ++u)
+      for (int q = 0; q < 4; ++q) acc[u][q] = _mm512_loadu_ps(p[u] + i + 16 * q);
+    for (int u = 0; u < K; ++u)
+      for (int q = 0; q < 4; ++q)
+        _mm512_storeu_ps(p[u] + i + 16 * q,
+                         _mm512_fmadd_ps(c[u], _mm512_castsi512_ps(f[q]), acc[u][q]));
   }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
+  if (prefetch && n > 0) {
+    _mm_prefetch(reinterpret_cast<const char*>(prefetch + i), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(prefetch + n - 1), _MM_HINT_T0);
+  }
+  if (i < n) {
+    // The tail through a zero-padded copy: the same arithmetic as the vector loop.
+    alignas(64) uint8_t codes[64] = {};
+    std::memcpy(codes, src + i, static_cast<size_t>(n - i));
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_load_si512(codes)), f);
+    alignas(64) float lin[64];
+    for (int q = 0; q < 4; ++q) _mm512_store_si512(lin + 16 * q, f[q]);
+    for (int u = 0; u < K; ++u)
+      for (int64_t j = i; j < n; ++j) p[u][j] = std::fma(coeff[u], lin[j - i], p[u][j]);
+  }
+}
+
+void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
+                   float* const* dst, const float* coeff, const uint8_t* prefetch) {
+  const DecodeTables d(lut);
+  switch (k) {
+    case 1: DecodeAddRowsK<1>(d, src, n, dst, coeff, prefetch); break;
+    case 2: DecodeAddRowsK<2>(d, src, n, dst, coeff, prefetch); break;
+    case 3: DecodeAddRowsK<3>(d, src, n, dst, coeff, prefetch); break;
+    default: DecodeAddRowsK<4>(d, src, n, dst, coeff, prefetch); break;
+  }
+}
+
+// Bilinear samples of 16 pixels without gathers, when their top-left pixels lie in two adjacent
+// rows and within 20 columns: then three 64-byte loads (rows y, y + 1, y + 2 from the leftmost
+// column) hold every byte needed, and byte permutes pick the 12 codes per pixel, placed for
+// DecodeOrdered. Byte index of pixel i's top-left red code in the pair (row y, row y + 1):
+// 3 (x_i - x_min) + 64 (y_i - y_min) < 128.
+struct WindowConstants {
+  alignas(64) uint8_t offset[3][64];  // per vector: channel offsets of its four 16-code groups
+  uint64_t second_pair = 0;           // vector 1: bytes taken from (row y + 1, row y + 2)
+  WindowConstants() {
+    // Vector 0: top R0 G0 B0 R1; vector 1: top G1 B1, bottom R0 G0; vector 2: bottom B0 R1 G1 B1
+    // (0 = the top-left pixel, 1 = its right neighbour, 3 bytes on).
+    const int groups[3][4] = {{0, 1, 2, 3}, {4, 5, 0, 1}, {2, 3, 4, 5}};
+    for (int v = 0; v < 3; ++v)
+      for (int j = 0; j < 64; ++j)
+        offset[v][j] = static_cast<uint8_t>(groups[v][kDecodeOrder.order[j] / 16]);
+    for (int j = 0; j < 64; ++j)
+      if (kDecodeOrder.order[j] / 16 >= 2) second_pair |= uint64_t{1} << j;
+  }
+};
+const WindowConstants kWindow;
+
+// 64 bytes of the view from byte offset off, bytes past its end read as zero.
+HWY_INLINE __m512i LoadWindow(const uint8_t* pixels, int64_t size, int64_t off) {
+  const int64_t avail = size - off;
+  if (avail >= 64) return _mm512_loadu_si512(pixels + off);
+  return _mm512_maskz_loadu_epi8(_bzhi_u64(~uint64_t{0}, static_cast<unsigned>(avail)),
+                                 pixels + off);
+}
+
+// Tries the window sampling for the active lanes; out: top-left, top-right, bottom-left,
+// bottom-right linear R, then G, then B (out[4 c + corner]).
+HWY_INLINE bool SampleWindow(const SpanJob& job, const DecodeTables& d, __mmask16 active,
+                             __m512i ix0, __m512i iy0, __m512 out[12]) {
+  const int minx = _mm512_mask_reduce_min_epi32(active, ix0);
+  const int maxx = _mm512_mask_reduce_max_epi32(active, ix0);
+  const int miny = _mm512_mask_reduce_min_epi32(active, iy0);
+  const int maxy = _mm512_mask_reduce_max_epi32(active, iy0);
+  if (maxy - miny > 1 || maxx - minx > 19) return false;
+  const __m512i dx = _mm512_sub_epi32(_mm512_mask_mov_epi32(_mm512_set1_epi32(minx), active, ix0),
+                                      _mm512_set1_epi32(minx));
+  const __m512i dy = _mm512_sub_epi32(_mm512_mask_mov_epi32(_mm512_set1_epi32(miny), active, iy0),
+                                      _mm512_set1_epi32(miny));
+  const __m512i base =
+      _mm512_add_epi32(_mm512_add_epi32(dx, _mm512_slli_epi32(dx, 1)), _mm512_slli_epi32(dy, 6));
+  const __m512i bb =
+      _mm512_permutexvar_epi8(d.order, _mm512_broadcast_i32x4(_mm512_cvtepi32_epi8(base)));
+  const int64_t row_bytes = static_cast<int64_t>(job.width) * job.channels;
+  const int64_t col = static_cast<int64_t>(minx) * job.channels;
+  const int rb = std::min(miny + 1, job.height - 1), rc = std::min(miny + 2, job.height - 1);
+  const __m512i A = LoadWindow(job.pixels, job.size_bytes, miny * row_bytes + col);
+  const __m512i B = LoadWindow(job.pixels, job.size_bytes, rb * row_bytes + col);
+  const __m512i C = LoadWindow(job.pixels, job.size_bytes, rc * row_bytes + col);
+  const __m512i i0 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[0]));
+  const __m512i i1 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[1]));
+  const __m512i i2 = _mm512_add_epi8(bb, _mm512_load_si512(kWindow.offset[2]));
+  __m512i f[12];
+  DecodeOrdered(d, _mm512_permutex2var_epi8(A, i0, B), f);
+  DecodeOrdered(d,
+                _mm512_mask_blend_epi8(kWindow.second_pair, _mm512_permutex2var_epi8(A, i1, B),
+                                       _mm512_permutex2var_epi8(B, i1, C)),
+                f + 4);
+  DecodeOrdered(d, _mm512_permutex2var_epi8(B, i2, C), f + 8);
+  // f: tR0 tG0 tB0 tR1 | tG1 tB1 bR0 bG0 | bB0 bR1 bG1 bB1.
+  const int where[12] = {0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8, 11};
+  for (int k = 0; k < 12; ++k) out[k] = _mm512_castsi512_ps(f[where[k]]);
+  return true;
 }
 #else
-void DecodeRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
-               float* HWY_RESTRICT dst) {
+void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
+                   float* const* dst, const float* coeff, const uint8_t* prefetch) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::Rebind<uint8_t, decltype(di)> d8;
   const int64_t N = static_cast<int64_t>(hn::Lanes(df));
   int64_t i = 0;
   for (; i + N <= n; i += N) {
+    if (prefetch && i % 64 == 0) __builtin_prefetch(prefetch + i);
     const auto idx = hn::BitCast(
         di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
-    hn::StoreU(hn::GatherIndex(df, lut, idx), df, dst + i);
+    const auto v = hn::GatherIndex(df, lut, idx);
+    for (int u = 0; u < k; ++u)
+      hn::StoreU(hn::MulAdd(hn::Set(df, coeff[u]), v, hn::LoadU(df, dst[u] + i)), df, dst[u] + i);
   }
-  for (; i < n; ++i) dst[i] = lut[src[i]];
+  for (; i < n; ++i)
+    for (int u = 0; u < k; ++u) dst[u][i] = std::fma(coeff[u], lut[src[i]], dst[u][i]);
 }
 #endif
 
-void ShiftAccumulate(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, int step,
-                     float a, float b, float c, float d, float* HWY_RESTRICT acc) {
+void StSpan(const float* HWY_RESTRICT S, int y, int x0, int x1, float* HWY_RESTRICT s,
+            float* HWY_RESTRICT t) {
+  const hn::ScalableTag<float> df;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const float fy = static_cast<float>(y);
+  const auto sx0 = hn::Set(df, S[0]), sy0 = hn::Set(df, S[3]), sz0 = hn::Set(df, S[6]);
+  const auto sx1 = hn::Set(df, S[1] * fy + S[2]), sy1 = hn::Set(df, S[4] * fy + S[5]);
+  const auto sz1 = hn::Set(df, S[7] * fy + S[8]);
+  const auto iota = hn::Iota(df, 0.0f);
+  for (int x = x0; x < x1; x += N) {
+    const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
+    const auto inv = hn::Div(hn::Set(df, 1.0f), hn::MulAdd(sz0, xv, sz1));
+    hn::StoreU(hn::Mul(hn::MulAdd(sx0, xv, sx1), inv), df, s + (x - x0));
+    hn::StoreU(hn::Mul(hn::MulAdd(sy0, xv, sy1), inv), df, t + (x - x0));
+  }
+}
+
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& block,
+                     int64_t pitch) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::RebindToUnsigned<decltype(df)> du;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const auto hx0 = hn::Set(df, job.H[0]), hy0 = hn::Set(df, job.H[3]), hz0 = hn::Set(df, job.H[6]);
+  const auto sx0 = hn::Set(df, job.S[0]), sy0 = hn::Set(df, job.S[3]), sz0 = hn::Set(df, job.S[6]);
+  const auto cam_s = hn::Set(df, job.cam_s), cam_t = hn::Set(df, job.cam_t);
+  const auto zero = hn::Zero(df), half = hn::Set(df, 0.5f);
+  const auto wmax = hn::Set(df, static_cast<float>(job.width - 1));
+  const auto hmax = hn::Set(df, static_cast<float>(job.height - 1));
+  const auto wlim = hn::Set(df, job.width - 0.5f), hlim = hn::Set(df, job.height - 0.5f);
+  const auto iwmax = hn::Set(di, job.width - 1), ihmax = hn::Set(di, job.height - 1);
+  const auto ione = hn::Set(di, 1);
+  const auto stride = hn::Set(di, job.width * job.channels);
+  const auto chans = hn::Set(di, job.channels);
+  const auto last_word = hn::Set(di, static_cast<int32_t>(job.size_bytes - 4));
+  const auto byte_mask = hn::Set(du, 0xFFu);
+  const auto* words = reinterpret_cast<const int32_t*>(job.pixels);
+  const auto iota = hn::Iota(df, 0.0f);
+  const auto limit = hn::Set(df, static_cast<float>(x1));
+#if HWY_TARGET == HWY_AVX3_DL
+  std::optional<DecodeTables> tables;
+  if (job.pixels) tables.emplace(job.lut);
+#endif
+
+  // Adds wc times the linear RGB of the pixels at byte offsets off to (r, g, b): one 32-bit
+  // gather reads R, G, B (and one more byte); offsets are capped so the last pixel's read stays
+  // inside the view.
+  const auto corner = [&](const auto off, const auto wc, auto& r, auto& g, auto& b) {
+    const auto capped = hn::Min(off, last_word);
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(off, capped)));
+    const auto word = hn::BitCast(du, hn::GatherOffset(di, words, capped)) >> shift;
+    const auto cr = hn::BitCast(di, hn::And(word, byte_mask));
+    const auto cg = hn::BitCast(di, hn::And(hn::ShiftRight<8>(word), byte_mask));
+    const auto cb = hn::BitCast(di, hn::And(hn::ShiftRight<16>(word), byte_mask));
+    r = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cr), r);
+    g = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cg), g);
+    b = hn::MulAdd(wc, hn::GatherIndex(df, job.lut, cb), b);
+  };
+
+  for (int y = y0; y < y1; ++y) {
+    const float fy = static_cast<float>(y);
+    const auto row = [&](const float* M, int r) {
+      return hn::Set(df, M[3 * r + 1] * fy + M[3 * r + 2]);
+    };
+    const auto hx1 = row(job.H, 0), hy1 = row(job.H, 1), hz1 = row(job.H, 2);
+    const auto sx1 = row(job.S, 0), sy1 = row(job.S, 1), sz1 = row(job.S, 2);
+    const int64_t o = (y - y0) * pitch;
+    SpanOut out = block;
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += o;
+    if (out.s) {
+      out.s += o;
+      out.t += o;
+    }
+    for (int x = x0; x < x1; x += N) {
+      const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
+      const auto in_span = xv < limit;
+      const int i = x - x0;
+      auto w = hn::Set(df, job.weight);
+      if (!job.constant_weight) {
+        // st of the ray through the pixel, from the homography of C into the desired image.
+        decltype(w) s, t;
+        if (out.s) {
+          s = hn::LoadU(df, out.s + i);
+          t = hn::LoadU(df, out.t + i);
+        } else {
+          const auto sz = hn::MulAdd(sz0, xv, sz1);
+          const auto inv = hn::Div(hn::Set(df, 1.0f), sz);
+          s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
+          t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
+        }
+        w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
+      }
+      w = hn::IfThenElseZero(in_span, w);
+      if (job.accumulate_norm)
+        hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
+      if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
+
+      // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
+      const auto hz = hn::MulAdd(hz0, xv, hz1);
+      const auto inv = hn::Div(hn::Set(df, 1.0f), hz);
+      auto u = hn::Mul(hn::MulAdd(hx0, xv, hx1), inv);
+      auto v = hn::Mul(hn::MulAdd(hy0, xv, hy1), inv);
+      // Image::Contains: samples off the view carry no weight.
+      const auto on =
+          hn::And(hn::And(u >= hn::Neg(half), u <= wlim), hn::And(v >= hn::Neg(half), v <= hlim));
+      w = hn::IfThenElseZero(on, w);
+      if (hn::AllTrue(df, w == zero)) continue;
+      u = hn::IfThenElseZero(on, u);
+      v = hn::IfThenElseZero(on, v);
+      // Image::Bilerp: clamp to the pixel centres, repeat the edge within the outer half pixel.
+      const auto cx = hn::Min(hn::Max(u, zero), wmax), cy = hn::Min(hn::Max(v, zero), hmax);
+      const auto ix0 = hn::Min(hn::ConvertTo(di, cx), iwmax);
+      const auto iy0 = hn::Min(hn::ConvertTo(di, cy), ihmax);
+      const auto fx = hn::Sub(cx, hn::ConvertTo(df, ix0));
+      const auto fy_v = hn::Sub(cy, hn::ConvertTo(df, iy0));
+      const auto one = hn::Set(df, 1.0f);
+      const auto gx = hn::Sub(one, fx), gy = hn::Sub(one, fy_v);
+      const auto w00 = hn::Mul(w, hn::Mul(gx, gy)), w01 = hn::Mul(w, hn::Mul(fx, gy));
+      const auto w10 = hn::Mul(w, hn::Mul(gx, fy_v)), w11 = hn::Mul(w, hn::Mul(fx, fy_v));
+      auto r = zero, g = zero, b = zero;
+      bool sampled = false;
+#if HWY_TARGET == HWY_AVX3_DL
+      // A right or lower neighbour clamped at the view's edge has weight zero (fx or fy is 0), so
+      // the window may read the next pixel there instead.
+      __m512 c[12];
+      if (job.channels == 3 && SampleWindow(job, *tables, (w != zero).raw, ix0.raw, iy0.raw, c)) {
+        auto ch = [&](int k) { return decltype(r){c[k]}; };
+        r = hn::MulAdd(w11, ch(3),
+                       hn::MulAdd(w10, ch(2), hn::MulAdd(w01, ch(1), hn::Mul(w00, ch(0)))));
+        g = hn::MulAdd(w11, ch(7),
+                       hn::MulAdd(w10, ch(6), hn::MulAdd(w01, ch(5), hn::Mul(w00, ch(4)))));
+        b = hn::MulAdd(w11, ch(11),
+                       hn::MulAdd(w10, ch(10), hn::MulAdd(w01, ch(9), hn::Mul(w00, ch(8)))));
+        sampled = true;
+      }
+#endif
+      if (!sampled) {
+        const auto ix1 = hn::Min(hn::Add(ix0, ione), iwmax);
+        const auto iy1 = hn::Min(hn::Add(iy0, ione), ihmax);
+        const auto row0 = hn::Mul(iy0, stride), row1 = hn::Mul(iy1, stride);
+        const auto col0 = hn::Mul(ix0, chans), col1 = hn::Mul(ix1, chans);
+        corner(hn::Add(row0, col0), w00, r, g, b);
+        corner(hn::Add(row0, col1), w01, r, g, b);
+        corner(hn::Add(row1, col0), w10, r, g, b);
+        corner(hn::Add(row1, col1), w11, r, g, b);
+      }
+      hn::StoreU(hn::Add(hn::LoadU(df, out.r + i), r), df, out.r + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.g + i), g), df, out.g + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.b + i), b), df, out.b + i);
+      hn::StoreU(hn::Add(hn::LoadU(df, out.used + i), w), df, out.used + i);
+    }
+  }
+}
+
+void AddLerp(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, float a, float b,
+             float* HWY_RESTRICT acc) {
   const hn::ScalableTag<float> df;
   const int64_t N = static_cast<int64_t>(hn::Lanes(df));
-  const auto va = hn::Set(df, a), vb = hn::Set(df, b), vc = hn::Set(df, c), vd = hn::Set(df, d);
+  const auto va = hn::Set(df, a), vb = hn::Set(df, b);
   int64_t j = 0;
   for (; j + N <= n; j += N) {
-    auto s = hn::MulAdd(va, hn::LoadU(df, A + j), hn::LoadU(df, acc + j));
-    s = hn::MulAdd(vb, hn::LoadU(df, A + j + step), s);
-    s = hn::MulAdd(vc, hn::LoadU(df, B + j), s);
-    s = hn::MulAdd(vd, hn::LoadU(df, B + j + step), s);
-    hn::StoreU(s, df, acc + j);
+    const auto s = hn::MulAdd(va, hn::LoadU(df, A + j), hn::LoadU(df, acc + j));
+    hn::StoreU(hn::MulAdd(vb, hn::LoadU(df, B + j), s), df, acc + j);
   }
-  for (; j < n; ++j) acc[j] += a * A[j] + b * A[j + step] + c * B[j] + d * B[j + step];
+  for (; j < n; ++j) acc[j] += a * A[j] + b * B[j];
+}
+
+void FinishRow(const float* HWY_RESTRICT acc, int64_t planar_stride, const float* HWY_RESTRICT used,
+               const float* HWY_RESTRICT norm, float norm_const, bool renormalize, int n,
+               float* HWY_RESTRICT rgb, float* HWY_RESTRICT weight) {
+  const hn::ScalableTag<float> df;
+  const int N = static_cast<int>(hn::Lanes(df));
+  const auto tiny = hn::Set(df, 1e-7f), zero = hn::Zero(df);
+  int i = 0;
+  for (; i + N <= n; i += N) {
+    const auto u = hn::LoadU(df, used + i);
+    const auto nv = norm ? hn::LoadU(df, norm + i) : hn::Set(df, norm_const);
+    // Sums of positive weights: anything at rounding level of zero is no sample.
+    const auto ok = hn::And(nv > zero, u > hn::Mul(tiny, nv));
+    const auto divisor = hn::IfThenElse(ok, renormalize ? u : nv, hn::Set(df, 1.0f));
+    auto r = zero, g = zero, b = zero;
+    if (planar_stride == 0) {
+      hn::LoadInterleaved3(df, acc + 3 * i, r, g, b);
+    } else {
+      r = hn::LoadU(df, acc + i);
+      g = hn::LoadU(df, acc + planar_stride + i);
+      b = hn::LoadU(df, acc + 2 * planar_stride + i);
+    }
+    hn::StoreInterleaved3(hn::IfThenElseZero(ok, hn::Div(r, divisor)),
+                          hn::IfThenElseZero(ok, hn::Div(g, divisor)),
+                          hn::IfThenElseZero(ok, hn::Div(b, divisor)), df, rgb + 3 * i);
+    hn::StoreU(hn::IfThenElseZero(ok, hn::Div(u, hn::IfThenElse(ok, nv, hn::Set(df, 1.0f)))), df,
+               weight + i);
+  }
+  for (; i < n; ++i) {
+    const float u = used[i], nv = norm ? norm[i] : norm_const;
+    const bool ok = nv > 0 && u > 1e-7f * nv;
+    const float divisor = renormalize ? u : nv;
+    for (int c = 0; c < 3; ++c) {
+      const float a = planar_stride == 0 ? acc[3 * i + c] : acc[c * planar_stride + i];
+      rgb[3 * i + c] = ok ? a / divisor : 0.0f;
+    }
+    weight[i] = ok ? u / nv : 0.0f;
+  }
 }
 
 }  // namespace HWY_NAMESPACE
@@ -245,22 +472,34 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace drlf::coherent {
 
-HWY_EXPORT(AccumulateSpan);
-HWY_EXPORT(DecodeRow);
-HWY_EXPORT(ShiftAccumulate);
+HWY_EXPORT(AccumulateBlock);
+HWY_EXPORT(StSpan);
+HWY_EXPORT(AddLerp);
+HWY_EXPORT(DecodeAddRows);
+HWY_EXPORT(FinishRow);
 
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* acc, float* used,
-                    float* norm) {
-  HWY_DYNAMIC_DISPATCH(AccumulateSpan)(job, y, x0, x1, acc, used, norm);
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
+                     int64_t pitch) {
+  HWY_DYNAMIC_DISPATCH(AccumulateBlock)(job, x0, x1, y0, y1, out, pitch);
 }
 
-void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst) {
-  HWY_DYNAMIC_DISPATCH(DecodeRow)(src, n, lut, dst);
+void StSpan(const float* S, int y, int x0, int x1, float* s, float* t) {
+  HWY_DYNAMIC_DISPATCH(StSpan)(S, y, x0, x1, s, t);
 }
 
-void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
-                     float d, float* acc) {
-  HWY_DYNAMIC_DISPATCH(ShiftAccumulate)(A, B, n, step, a, b, c, d, acc);
+void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc) {
+  HWY_DYNAMIC_DISPATCH(AddLerp)(A, B, n, a, b, acc);
+}
+
+void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
+                   const float* coeff, const uint8_t* prefetch) {
+  HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff, prefetch);
+}
+
+void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,
+               float norm_const, bool renormalize, int n, float* rgb, float* weight) {
+  HWY_DYNAMIC_DISPATCH(FinishRow)
+  (acc, planar_stride, used, norm, norm_const, renormalize, n, rgb, weight);
 }
 
 }  // namespace drlf::coherent

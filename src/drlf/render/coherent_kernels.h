@@ -3,9 +3,10 @@
 // and compiled for every x86-64 / Arm target; the best one for the running CPU is picked at run
 // time. Internal to drlf::render: coherent.cc is the only caller.
 //
-// Buffers are interleaved RGB float accumulators (3 floats per pixel) plus one float per pixel for
-// the weights used and the lattice normaliser. Kernels may touch up to kPadPixels pixels past the
-// end of a span (adding exactly zero there), so callers pad their buffers by that much.
+// Buffers are float accumulators (planar RGB for the general kernel, interleaved RGB rows for the
+// shift-and-add) plus one float per pixel for the weights used and the lattice normaliser.
+// Kernels may touch up to kPadPixels pixels past the end of a span (adding exactly zero there),
+// so callers pad their buffers by that much.
 
 #include <cstdint>
 
@@ -38,18 +39,44 @@ struct SpanJob {
   bool accumulate_norm = true;   // add the weight to norm (every lattice cell, sampled or not)
 };
 
-// Adds job's weighted bilinear samples for pixels x in [x0, x1) of desired row y: acc[3x+c] += w
-// rgb_c, used[x] += w where the sample lies on the view, norm[x] += w (when accumulate_norm).
-// acc, used and norm point at pixel x0 of the row's buffers.
-void AccumulateSpan(const SpanJob& job, int y, int x0, int x1, float* acc, float* used,
-                    float* norm);
+// Where a block's results go, each pointer at its first pixel: planar linear RGB
+// accumulators, the weights used and the lattice normaliser; s and t, when not null, hold the
+// aperture centre (s, t) on C of each pixel (StSpan), shared by all cameras of a tile.
+struct SpanOut {
+  float* r = nullptr;
+  float* g = nullptr;
+  float* b = nullptr;
+  float* used = nullptr;
+  float* norm = nullptr;
+  const float* s = nullptr;
+  const float* t = nullptr;
+};
 
-// Decodes n 8-bit codes through a 256-entry table into linear floats.
-void DecodeRow(const uint8_t* src, int64_t n, const float* lut, float* dst);
+// Adds job's weighted bilinear samples for pixels [x0, x1) x [y0, y1) of the desired image:
+// r/g/b += w rgb, used += w where the sample lies on the view, norm += w (when accumulate_norm).
+// out points at pixel (x0, y0); row y's values are (y - y0) * pitch floats further on.
+void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
+                     int64_t pitch);
 
-// The shift-and-add inner loop: acc[j] += a A[j] + b A[j+step] + c B[j] + d B[j+step] for
-// j in [0, n): bilinear interpolation with constant fractions, pre-multiplied by the weight.
-void ShiftAccumulate(const float* A, const float* B, int64_t n, int step, float a, float b, float c,
-                     float d, float* acc);
+// The aperture centres of pixels x in [x0, x1) of row y: (s, t) = S (x, y, 1) dehomogenised, with
+// S the row-major float st_from_desired_pixel (SpanJob::S).
+void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
+
+// Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
+// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n). When prefetch is not null, the n
+// bytes from it are asked for along the way (the next camera's row), a cache line at a time.
+void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
+                   const float* coeff, const uint8_t* prefetch = nullptr);
+
+// Section 4.1's normalisation of n finished pixels: colour = acc / (renormalize ? used : norm)
+// and weight = used / norm, where norm[i] (or norm_const when norm is null) is the lattice
+// normaliser; pixels with !(norm > 0) or !(used > 1e-7 norm) (no sample) get zeros. acc is
+// interleaved RGB (planar_stride 0) or three planes planar_stride floats apart; rgb is
+// interleaved.
+void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,
+               float norm_const, bool renormalize, int n, float* rgb, float* weight);
+
+// acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
+void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
 
 }  // namespace drlf::coherent

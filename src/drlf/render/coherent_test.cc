@@ -5,6 +5,7 @@
 #include "drlf/render/coherent_kernels.h"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <cmath>
 #include <cstring>
@@ -129,6 +130,18 @@ TEST(Coherent, ShiftAddOffCentreRawVignettingAndExclusionMatchReference) {
   ExpectMatchesReference(lf, cam, s, CoherentPath::kShiftAdd);
 }
 
+TEST(Coherent, ShiftAddIntegerShiftsMatchReference) {
+  // Integer shifts: every vertical and horizontal fraction is 0, so each tile row takes one source
+  // row (zero weights are skipped). (Half-pixel shifts put whole columns of samples exactly on a
+  // view's border, u = W - 0.5, where float and double disagree by design: see the tolerance.)
+  const LightField& lf = Sample().lf;
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  ExpectMatchesReference(lf, cam, Settings(lf, 2.0, ApertureShape::kBox, 5),
+                         CoherentPath::kShiftAdd);
+  ExpectMatchesReference(lf, cam, Settings(lf, 3.0, ApertureShape::kTent, 7),
+                         CoherentPath::kShiftAdd);
+}
+
 TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
   const LightField& lf = Sample().lf;
   DesiredCameraEdit e;
@@ -166,6 +179,21 @@ TEST(Coherent, GeneralCaseMatchesReference) {
   ExpectMatchesReference(lf, GeneralCamera(lf), s, CoherentPath::kHomography);
 }
 
+TEST(Coherent, GeneralCaseMinifiedUsesGathersAndMatchesReference) {
+  // A small desired image: 16 neighbouring pixels then span more source columns than the
+  // gather-free window holds (20), so the kernel gathers.
+  const LightField& lf = Sample().lf;
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(0.4, -0.3, -6);
+  e.rotate_deg = Vec3(3, -2, 1.5);
+  e.size = std::pair{40, 30};
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  RenderSettings s;
+  s.focal = TiltedPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  ExpectMatchesReference(lf, cam, s, CoherentPath::kHomography);
+}
+
 TEST(Coherent, ImageApertureAndFloatViewsUseScalarSamplingAndMatch) {
   const LightField& lf = Sample().lf;
   // A float copy of the light field: views without a SIMD form.
@@ -179,6 +207,27 @@ TEST(Coherent, ImageApertureAndFloatViewsUseScalarSamplingAndMatch) {
     for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x;  // a ramp: not separable-looking
   s.aperture = Aperture::FromImage(filter, 4);
   ExpectMatchesReference(flf, GeneralCamera(flf), s, CoherentPath::kHomography);
+}
+
+// The kernels are compiled per SIMD target (window sampling and the byte-permute decode only for
+// AVX-512 VBMI): every target this CPU runs must match the reference, not only the best one.
+TEST(Coherent, EverySimdTargetMatchesReference) {
+  const LightField& lf = Sample().lf;
+  RenderSettings general;
+  general.focal = TiltedPlane(lf, 40);
+  general.aperture = Aperture(ApertureShape::kTent, 5);
+  const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
+  for (int64_t target : targets) {
+    SCOPED_TRACE(hwy::TargetName(target));
+    hwy::SetSupportedTargetsForTest(target);
+    hwy::GetChosenTarget().DeInit();
+    ExpectMatchesReference(lf, DesiredCamera::Default(lf),
+                           Settings(lf, 3.1, ApertureShape::kDisc, 4.2), CoherentPath::kShiftAdd);
+    ExpectMatchesReference(lf, GeneralCamera(lf), general, CoherentPath::kHomography);
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  hwy::GetChosenTarget().DeInit();
+  EXPECT_GE(targets.size(), 1u);
 }
 
 TEST(Coherent, DepthMapFocusFallsBackToReference) {
@@ -216,17 +265,27 @@ TEST(Coherent, ResultDoesNotDependOnThreadCount) {
   }
 }
 
-TEST(Coherent, DecodeRowIsTheExactTableLookup) {
-  // Every code, at every alignment and tail length the SIMD paths take.
-  std::vector<uint8_t> codes(1000);
+TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
+  // Every code (53 is odd), at every alignment and tail length the SIMD paths take.
+  std::vector<uint8_t> codes(700);
   for (size_t i = 0; i < codes.size(); ++i)
-    codes[i] = static_cast<uint8_t>((i * 37 + i / 256) & 255);
+    codes[i] = static_cast<uint8_t>((i * 53 + i / 256) & 255);
   const float* lut = SrgbU8ToLinearTable();
-  for (int64_t n : {1, 63, 64, 65, 200, 999}) {
-    std::vector<float> out(n, -1.0f);
-    coherent::DecodeRow(codes.data() + 1, n, lut, out.data());
-    for (int64_t i = 0; i < n; ++i) ASSERT_EQ(out[i], lut[codes[i + 1]]) << "n " << n << " i " << i;
-  }
+  const float coeff[4] = {0.5f, -0.25f, 3.0f, 1e-3f};
+  for (int k = 1; k <= 4; ++k)
+    for (int64_t n : {1, 63, 64, 65, 200, 699}) {
+      std::vector<std::vector<float>> rows(k, std::vector<float>(n));
+      float* dst[4];
+      for (int u = 0; u < k; ++u) {
+        for (int64_t i = 0; i < n; ++i) rows[u][i] = 0.1f * u + 1e-3f * i;
+        dst[u] = rows[u].data();
+      }
+      coherent::DecodeAddRows(codes.data() + 1, n, lut, k, dst, coeff, codes.data());
+      for (int u = 0; u < k; ++u)
+        for (int64_t i = 0; i < n; ++i)
+          ASSERT_EQ(rows[u][i], std::fma(coeff[u], lut[codes[i + 1]], 0.1f * u + 1e-3f * i))
+              << "k " << k << " n " << n << " row " << u << " i " << i;
+    }
 }
 
 TEST(Coherent, HomographiesAgreeWithProjectingRayIntersections) {
