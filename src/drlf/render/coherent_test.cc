@@ -12,6 +12,7 @@
 
 #include "drlf/image/metrics.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/render/render_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/parallel.h"
@@ -21,16 +22,7 @@ namespace {
 
 // The built-in sample at 9x9 views of 160x120.
 const SyntheticLightField& Sample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 9;
-    o.cols = 9;
-    o.width = 160;
-    o.height = 120;
-    o.supersample = 1;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
+  static const SyntheticLightField s = testing::MakeRenderSample(9, 9, 160, 120);
   return s;
 }
 
@@ -44,38 +36,11 @@ constexpr double kMaxAbs = 1e-4;
 constexpr double kOutlierFraction = 1e-3;
 constexpr double kMinPsnr = 100.0;  // dB, sRGB-encoded values in [0, 1]
 
-struct Diff {
-  double psnr = 0;
-  double outliers = 0;  // fraction of pixels with a channel or weight off by more than kMaxAbs
-  double coverage_mismatch = 0;  // fraction with a sample in one and not the other
-};
-
 // Prints the figures when DRLF_PRINT_DIFF is set (for docs/performance.md).
-void Report(const char* what, const Diff& d) {
+void Report(const char* what, const testing::RenderDiff& d) {
   if (std::getenv("DRLF_PRINT_DIFF"))
     std::printf("%s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f\n", what, d.psnr,
                 d.outliers, d.coverage_mismatch);
-}
-
-Diff Compare(const RenderOutput& a, const RenderOutput& b) {
-  Diff d;
-  const int w = a.color.width(), h = a.color.height();
-  size_t bad = 0, mismatch = 0;
-  std::vector<uint8_t> good(static_cast<size_t>(w) * h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const bool ca = a.weight.at(x, y, 0) > 0, cb = b.weight.at(x, y, 0) > 0;
-      mismatch += ca != cb;
-      double m = std::abs(a.weight.at(x, y, 0) - b.weight.at(x, y, 0));
-      for (int c = 0; c < 3; ++c)
-        m = std::max<double>(m, std::abs(a.color.at(x, y, c) - b.color.at(x, y, c)));
-      bad += m > kMaxAbs;
-      good[static_cast<size_t>(y) * w + x] = m <= kMaxAbs;
-    }
-  d.outliers = static_cast<double>(bad) / (static_cast<double>(w) * h);
-  d.coverage_mismatch = static_cast<double>(mismatch) / (static_cast<double>(w) * h);
-  d.psnr = Psnr(a.color, b.color, &good);
-  return d;
 }
 
 void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
@@ -88,7 +53,7 @@ void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, cons
   for (int y = 0; y < cam.height(); ++y)
     for (int x = 0; x < cam.width(); ++x) covered += ref.weight.at(x, y, 0) > 0;
   ASSERT_GT(covered, 0.5 * cam.width() * cam.height());
-  const Diff d = Compare(fast, ref);
+  const testing::RenderDiff d = testing::CompareRenders(fast, ref, kMaxAbs);
   Report(ToString(expected_path).c_str(), d);
   EXPECT_GE(d.psnr, kMinPsnr);
   EXPECT_LE(d.outliers, kOutlierFraction);
@@ -96,10 +61,7 @@ void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, cons
 }
 
 RenderSettings Settings(const LightField& lf, double disparity, ApertureShape shape, double size) {
-  RenderSettings s;
-  s.focal = FocalPlane::AtDisparity(lf, disparity);
-  s.aperture = Aperture(shape, size);
-  return s;
+  return testing::PlaneSettings(lf, disparity, shape, size);
 }
 
 TEST(Coherent, ShiftAddFullApertureMatchesReference) {
@@ -152,18 +114,9 @@ TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
 }
 
 // The general case of the issue: desired camera behind C and rotated, tilted focal plane, tent.
-DesiredCamera GeneralCamera(const LightField& lf) {
-  DesiredCameraEdit e;
-  e.position_stz = Vec3(0.4, -0.3, -6);
-  e.rotate_deg = Vec3(3, -2, 1.5);
-  return MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-}
-
+DesiredCamera GeneralCamera(const LightField& lf) { return testing::GeneralTestCamera(lf); }
 FocalPlane TiltedPlane(const LightField& lf, double depth) {
-  const CameraSurface& c = lf.surface();
-  const Vec3 point = c.origin() + depth * c.normal();
-  const Vec3 normal = (c.normal() + 0.35 * c.s_axis().normalized()).normalized();
-  return FocalPlane::ThroughPoint(point, normal);
+  return testing::TiltedTestPlane(lf, depth);
 }
 
 TEST(Coherent, GeneralCaseMatchesReference) {
