@@ -202,6 +202,15 @@ MultiFocalSettings MultiFocalFlags::MakeSettings(const Aperture& aperture, Vigne
   return mf;
 }
 
+void MultiFocalFlags::CheckAgainst(const FocusFlags& focus, const RendererFlags& renderer) const {
+  if (!given()) return;
+  if (focus.given())
+    ThrowUsageError("--focus-planes and the --focus-* flags exclude each other: give one focus");
+  if (renderer.given())
+    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
+                  renderer.name);
+}
+
 MultiFocalOutput MultiFocalFlags::Render(const LightField& lf, const DesiredCamera& camera,
                                          const Aperture& aperture, Vignetting vignetting,
                                          const std::vector<uint8_t>& excluded,

@@ -49,6 +49,10 @@ struct MultiFocalFlags {
   void Add(CLI::App* app);
   bool given() const { return !planes.text.empty(); }
   void Validate();
+  // With the single-focus flags and the renderer of the same command: UsageError when both a
+  // --focus-* flag and --focus-planes are given; a warning when --renderer is, since multi-focal
+  // rendering is always ray traced.
+  void CheckAgainst(const FocusFlags& focus, const RendererFlags& renderer) const;
   // Scores the planes at the reference camera (skipping excluded cameras) and squashes them;
   // *description says which planes were kept.
   FocalSurfaceSet MakeSet(const LightField& lf, const std::vector<uint8_t>& excluded,

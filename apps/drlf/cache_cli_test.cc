@@ -27,16 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A counter file's number; 0 for an empty or missing file.
 int64_t ReadCount(const fs::path& p) {
-  const std::string text = ReadText(p);
+  const std::string text = testing::ReadTextFile(p);
   return text.empty() ? 0 : std::stoll(text);
 }
 
@@ -55,7 +48,9 @@ class MemoryCgroup {
     const std::string name = "drlf-test-" + std::to_string(::getpid());
     for (const bool v2 : {false, true}) {
       const fs::path root = v2 ? fs::path("/sys/fs/cgroup") : fs::path("/sys/fs/cgroup/memory");
-      if (v2 && ReadText(root / "cgroup.controllers").find("memory") == std::string::npos) continue;
+      if (v2 &&
+          testing::ReadTextFile(root / "cgroup.controllers").find("memory") == std::string::npos)
+        continue;
       if (!v2 && !fs::exists(root / "memory.limit_in_bytes")) continue;
       std::error_code ec;
       const fs::path dir = root / name;
@@ -79,7 +74,7 @@ class MemoryCgroup {
   // Times the group's usage hit its limit (v1 memory.failcnt; v2 the "max" events).
   int64_t TimesAtLimit() const {
     if (!v2_) return ReadCount(dir_ / "memory.failcnt");
-    std::istringstream events(ReadText(dir_ / "memory.events"));
+    std::istringstream events(testing::ReadTextFile(dir_ / "memory.events"));
     std::string key;
     int64_t value = 0;
     while (events >> key >> value)
@@ -113,7 +108,7 @@ TEST(CacheCli, LightFieldLargerThanTheMemoryLimitStillRenders) {
   ASSERT_GT(bytes, kLimit * 3 / 2);
   const fs::path cache = dir.path() / "big.drlfcache";
   WriteLightFieldCache(lf, cache);
-  ASSERT_EQ(fs::file_size(cache) > static_cast<uintmax_t>(bytes), true);
+  ASSERT_GT(fs::file_size(cache), static_cast<uintmax_t>(bytes));
 
   const std::string render =
       " render big.drlfcache --focus-disparity 0.37 --aperture box --aperture-size 16 "

@@ -464,17 +464,20 @@ FocusRange SuggestFocusRange(const LightField& lf) {
 // ---- ViewFlags.
 
 void RendererFlags::Add(CLI::App* app) {
-  app->add_option("--renderer", name,
-                  "coherent: the memory-coherent SIMD renderer (default; the reference's result "
-                  "to float precision); raytrace: the per-pixel reference (Section 7.1); gl: "
-                  "OpenGL (Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, "
-                  "each camera's polygon added into a float accumulation buffer. Both gl "
-                  "methods run headless through EGL (Mesa's llvmpipe when there is no GPU) and "
-                  "need a planar focal surface")
-      ->type_name("NAME")
-      ->default_str("coherent")
-      ->group("Rendering");
+  option_ = app->add_option(
+                   "--renderer", name,
+                   "coherent: the memory-coherent SIMD renderer (default; the reference's result "
+                   "to float precision); raytrace: the per-pixel reference (Section 7.1); gl: "
+                   "OpenGL (Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, "
+                   "each camera's polygon added into a float accumulation buffer. Both gl "
+                   "methods run headless through EGL (Mesa's llvmpipe when there is no GPU) and "
+                   "need a planar focal surface")
+                ->type_name("NAME")
+                ->default_str("coherent")
+                ->group("Rendering");
 }
+
+bool RendererFlags::given() const { return option_ && option_->count() > 0; }
 
 void RendererFlags::Validate() {
   const std::string l = Lower(name);

@@ -162,6 +162,7 @@ struct RendererFlags {
   void Add(CLI::App* app);
   void Validate();  // UsageError for an unknown name
   RendererKind kind() const { return kind_; }
+  bool given() const;                                    // --renderer was on the command line
   bool gl_accumulate() const { return gl_accumulate_; }  // gl-accum: the accumulation method
   // Renders with the chosen renderer, made on first use and kept (an OpenGL context is made once
   // per command). InputError when the OpenGL renderer cannot get an EGL context.
@@ -172,6 +173,7 @@ struct RendererFlags {
  private:
   RendererKind kind_ = RendererKind::kCoherent;
   bool gl_accumulate_ = false;
+  CLI::Option* option_ = nullptr;
   mutable std::shared_ptr<Renderer> renderer_;
 };
 // A renderer of this kind; InputError naming --renderer when it cannot be made here.

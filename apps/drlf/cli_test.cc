@@ -22,12 +22,7 @@ namespace fs = std::filesystem;
 
 using Result = testing::CommandResult;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using testing::ReadTextFile;
 
 int CountLines(const std::string& s) {
   int n = 0;
@@ -256,7 +251,7 @@ TEST_F(CliTest, SweepWritesFramesAndIndex) {
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"frame_000.png", "frame_001.png", "frame_002.png", "sweep.json"})
     EXPECT_TRUE(fs::exists(Path("stack") / f)) << f;
-  const auto j = nlohmann::json::parse(ReadFile(Path("stack/sweep.json")));
+  const auto j = nlohmann::json::parse(ReadTextFile(Path("stack/sweep.json")));
   ASSERT_EQ(j["frames"].size(), 3u);
   EXPECT_NEAR(j["frames"][0]["depth"].get<double>(), 10.0, 1e-9);
   EXPECT_NEAR(j["frames"][2]["depth"].get<double>(), 100.0, 1e-9);

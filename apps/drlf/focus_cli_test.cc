@@ -30,12 +30,7 @@ class FocusCliTest : public ::testing::Test {
 
   static fs::path At(const std::string& name) { return tmp_->path() / name; }
 
-  static std::string Slurp(const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
+  static std::string Slurp(const fs::path& p) { return testing::ReadTextFile(p); }
 
   // Runs the drlf binary with args in the temporary folder.
   static Output Drlf(const std::string& args) {

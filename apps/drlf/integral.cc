@@ -113,8 +113,7 @@ void RunIntegral(IntegralCliOptions& opt) {
   opt.focus.Validate();
   opt.multi.Validate();
   opt.renderer.Validate();
-  if (opt.multi.given() && opt.focus.given())
-    ThrowUsageError("--focus-planes and the --focus-* flags exclude each other: give one focus");
+  opt.multi.CheckAgainst(opt.focus, opt.renderer);
   const Aperture aperture = opt.aperture.Make();
   const LensArray array =
       MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);

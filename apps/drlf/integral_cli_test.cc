@@ -76,9 +76,12 @@ TEST_F(IntegralCliTest, PrintViewQuiltAndStrip) {
 // make the same print to within one 8-bit code but for the ties at aperture edges.
 TEST_F(IntegralCliTest, MultiFocalPrintAndRendererChoice) {
   const std::string common = std::string(" --place 0,0,20 ") + kLens + " --array-width 3";
-  Result r = Run("integral tiny -o mf.png --focus-planes 14:120:8 --squash-to 3" + common);
+  Result r =
+      Run("integral tiny -o mf.png --focus-planes 14:120:8 --squash-to 3 --renderer gl" + common);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("3 planes (squashed from 8"), std::string::npos) << r.err;
+  // Multi-focal prints are ray traced: a --renderer given with them is reported as unused.
+  EXPECT_NE(r.err.find("--renderer gl is not used"), std::string::npos) << r.err;
   EXPECT_EQ(ReadImageSpec(Path("mf.png")).width, 200);
   ASSERT_EQ(Run("-q integral tiny -o rt.png --focus-depth 40 --renderer raytrace" + common).status,
             0);

@@ -24,8 +24,7 @@ void RunRender(RenderOptions& opt) {
   opt.focus.Validate();
   opt.out.Validate();
   opt.multi.Validate();
-  if (opt.multi.given() && opt.focus.given())
-    ThrowUsageError("--focus-planes and the --focus-* flags exclude each other: give one focus");
+  opt.multi.CheckAgainst(opt.focus, opt.view.renderer);
   CheckImageOutput("-o", opt.output);
   if (!opt.weights.empty()) {
     CheckImageOutput("--weights", opt.weights);

@@ -326,11 +326,8 @@ TEST(Integral, PrintsCarryTheirDpiAndTrueSize) {
   }
   // The PDF page is the sheet at true size: 20 x 12 mm = 56.69 x 34.02 points (to the pixel).
   WritePrintPdf(dir.path() / "print.pdf", print, 300, false);
-  std::ifstream f(dir.path() / "print.pdf", std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
   std::smatch m;
-  const std::string pdf = ss.str();
+  const std::string pdf = testing::ReadTextFile(dir.path() / "print.pdf");
   ASSERT_TRUE(
       std::regex_search(pdf, m, std::regex(R"(/MediaBox \[ *0 0 ([0-9.]+) ([0-9.]+) *\])")));
   EXPECT_NEAR(std::stod(m[1].str()), 236 * 72.0 / 300, 0.01);

@@ -41,14 +41,14 @@ std::optional<fs::path> SharedData(const std::string& name) {
   return std::nullopt;
 }
 
-namespace {
-std::string ReadWhole(const fs::path& p) {
-  std::ifstream f(p);
+namespace {}  // namespace
+
+std::string ReadTextFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
 }
-}  // namespace
 
 CommandResult RunCommand(const fs::path& cwd, const std::string& binary, const std::string& args) {
   const TempDir capture;  // stdout and stderr go beside, not into, the folder under test
@@ -58,8 +58,8 @@ CommandResult RunCommand(const fs::path& cwd, const std::string& binary, const s
   const int raw = std::system(cmd.c_str());
   CommandResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = ReadWhole(out);
-  r.err = ReadWhole(err);
+  r.out = ReadTextFile(out);
+  r.err = ReadTextFile(err);
   return r;
 }
 

@@ -35,6 +35,9 @@ struct CommandResult {
 CommandResult RunCommand(const std::filesystem::path& cwd, const std::string& binary,
                          const std::string& args);
 
+// The whole content of a file ("" when it cannot be read).
+std::string ReadTextFile(const std::filesystem::path& path);
+
 // Largest difference between the 8-bit codes of two image files (e.g. two renderers' PNGs). Fails
 // the current test (and returns 255) when their sizes differ.
 int MaxCodeDifference(const std::filesystem::path& a, const std::filesystem::path& b);
