@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <vector>
 
 #include "drlf/render/coherent_kernels.h"
@@ -140,28 +139,33 @@ void ScalarSpan(const Frame& f, const Cell& cell, int y, int x0, int x1,
 // padded for the SIMD kernels. Colour is interleaved RGB (shift-and-add, which adds interleaved
 // source rows) or planar (the general kernel).
 struct Tile {
-  int x0, x1, y0, y1, pitch;
-  bool planar;
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0, pitch = 0;
+  bool planar = false;
   std::vector<float> acc, used, norm;
   std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
   std::vector<double> used_delta;  // shift-add: +w where a camera's interior span starts, -w after
-  Tile(int x0_, int x1_, int y0_, int y1_, bool planar_)
-      : x0(x0_),
-        x1(x1_),
-        y0(y0_),
-        y1(y1_),
-        pitch(x1_ - x0_ + coherent::kPadPixels),
-        planar(planar_) {
+  // Zeroed accumulators for rows [y0, y1) and columns [x0, x1); the lattice normaliser only when
+  // it varies per pixel. A thread reuses its tile's storage from tile to tile (and frame to frame).
+  void Reset(int x0_, int x1_, int y0_, int y1_, bool planar_, bool with_norm) {
+    x0 = x0_;
+    x1 = x1_;
+    y0 = y0_;
+    y1 = y1_;
+    pitch = x1 - x0 + coherent::kPadPixels;
+    planar = planar_;
     const size_t rows = static_cast<size_t>(y1 - y0);
     acc.assign(rows * pitch * 3, 0.0f);
     used.assign(rows * pitch, 0.0f);
-    norm.assign(rows * pitch, 0.0f);
+    norm.assign(with_norm ? rows * pitch : 0, 0.0f);
+    s.clear();
+    t.clear();
+    used_delta.clear();
   }
   size_t row(int y) const { return static_cast<size_t>(y - y0) * pitch; }
   size_t plane() const { return static_cast<size_t>(y1 - y0) * pitch; }
   float* acc_at(int y) { return acc.data() + row(y) * 3; }  // interleaved
   float* used_at(int y) { return used.data() + row(y); }
-  float* norm_at(int y) { return norm.data() + row(y); }
+  float* norm_at(int y) { return norm.empty() ? nullptr : norm.data() + row(y); }
   // planar: where row y's results go.
   coherent::SpanOut out_at(int y) {
     coherent::SpanOut o;
@@ -199,7 +203,7 @@ void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
 
 // Shift-and-add tiles: whole rows of the desired image, so that each view is read in long
 // contiguous runs (one per tile).
-constexpr int kShiftTileWidth = 512, kShiftTileRows = 8;
+constexpr int kShiftTileWidth = 512, kShiftTileRows = 32;
 
 // Cameras of a shift-and-add frame with the same integer and float fractional horizontal shift
 // (a column of a regular grid): bilinear interpolation is separable, so each camera is
@@ -221,7 +225,7 @@ std::vector<ShiftGroup> GroupShifts(const std::vector<Cell>& cells) {
       return g.ox == ox && g.fx == fx && g.cells.front()->image->width() == cell.image->width();
     });
     if (it == groups.end()) {
-      groups.push_back({{}, ox, fx});
+      groups.push_back({{}, ox, fx, tx});
       it = groups.end() - 1;
     }
     it->cells.push_back(&cell);
@@ -241,93 +245,194 @@ Taps BilerpTaps(double p, int n) {
   return {i0, std::min(i0 + 1, n - 1), static_cast<float>(c - i0)};
 }
 
-// Scratch of one thread for ShiftAddGroup.
-struct ShiftScratch {
-  std::vector<float> rows;      // two decoded source rows
-  std::vector<float> vertical;  // the group's vertically interpolated rows, one per tile row
-  std::vector<double> weight;   // per tile row: the weights of the group's cameras on the row
+// A camera of a shift group on the rows of a tile where its vertical taps are unclamped.
+struct FastRows {
+  const Cell* cell = nullptr;
+  int iy = 0;                 // floor of the vertical shift: tile row y reads rows y + iy, + 1
+  float w = 0, fy = 0;        // the camera's weight and vertical fraction
+  float top = 0, bottom = 0;  // w (1 - fy) and w fy
+  uint64_t rows = 0;          // bit y - y0: tile row y takes this camera through the fast path
 };
 
-// The shift-and-add of one group of views over a tile (Section 7.2 with constant weights): each
-// source row the tile needs is decoded once into linear float, the rows are interpolated
-// vertically with each camera's weight and fraction, and the sum horizontally with the group's
-// fraction. Tiles are small enough that accumulators and decoded rows stay in the L1 cache.
-void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
-                   const std::function<const Cell*(size_t)>& next_camera) {
+// Up to kMaxSources consecutive FastRows [begin, end) with one decoding table, added together.
+struct FastChunk {
+  size_t begin = 0, end = 0;
+  bool one_fraction = false;  // all with the same vertical fraction
+  uint64_t rows = 0;          // the union of their rows
+};
+
+// A source row of a camera where Image::Bilerp clamps vertically (near the view's top and
+// bottom), with the tile row it adds to and its weight there.
+struct ClampedTap {
+  int y = 0;
+  const uint8_t* src = nullptr;
+  const float* lut = nullptr;
+  float coeff = 0;
+};
+
+// The border pixels of a group and tile (where Image::Bilerp clamps horizontally): skipped (no
+// camera's sample on the view), from the group's buffer (all cameras agree that it is on the
+// view) or camera by camera.
+struct BorderPixel {
+  int x = 0;
+  enum class Mode { kNone, kShared, kPerCamera } mode = Mode::kNone;
+  int ix0 = 0, ix1 = 0;
+  float gx = 0;
+};
+
+// Scratch of one thread for ShiftAddGroup.
+struct ShiftScratch {
+  std::vector<float> vertical;  // two rows of the group's vertically interpolated buffer
+  std::vector<double> weight;   // per tile row: the weights of the group's cameras on the row
+  std::vector<FastRows> fast;
+  std::vector<FastChunk> chunks;
+  std::vector<ClampedTap> clamped;
+};
+
+// The shift-and-add of one group of views over a tile (Section 7.2 with constant weights): the
+// source rows the tile needs are decoded once into linear float and interpolated vertically
+// with each camera's weight and fraction into the group's buffer row, which is interpolated
+// horizontally with the group's fraction into the tile.
+//
+// Where a camera's vertical taps are unclamped (every row of its view but the top and bottom
+// one), tile row y takes w (1 - fy) of source row y + iy and w fy of row y + iy + 1. So source
+// row y + iy adds to buffer rows y and y - 1. The tile is walked down once: at row y every
+// camera of the group adds its row y + iy to buffer rows y and y - 1, up to kMaxSources cameras
+// per DecodeAddRowsMulti (each code decoded once, the two buffer rows read and written once for
+// all of them; the first such call sets row y rather than adding to it). Buffer row y - 1 is
+// then complete but for the clamped rows, which are added camera by camera, and goes into the
+// tile. So the buffer is two rows that stay in the L1 cache while the group's views stream past.
+void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
+  static_assert(kShiftTileRows <= 64, "FastRows::rows is a 64-bit mask");
   const Image& first = *group.cells.front()->image;
   const int wc = first.width();
   const int ox = group.ox;
   const float fx = group.fx;
   const int th = tile.y1 - tile.y0, tw = tile.x1 - tile.x0;
   // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
-  // most two pixels per row (where Bilerp clamps at the border), done per pixel.
+  // most two pixels per row (where Bilerp clamps at the border).
   const int gxa = -ox, gxb = wc - 2 - ox;
   // Source columns any pixel of the tile reads.
   const int sc0 = std::max(0, tile.x0 + ox), sc1 = std::min(wc - 1, tile.x1 + ox);
   if (sc0 > sc1) return;
   const int64_t n = 3 * static_cast<int64_t>(sc1 - sc0 + 1);
   const int64_t vpitch = n + 3 * coherent::kPadPixels;
-  scratch->vertical.assign(static_cast<size_t>(th) * vpitch, 0.0f);
+  scratch->vertical.resize(static_cast<size_t>(2 * vpitch));
+  // Buffer row y (y0 - 1 and y1 take the spill of the first and last step and are dropped).
+  const auto vertical = [&](int y) { return scratch->vertical.data() + (y & 1) * vpitch; };
   scratch->weight.assign(th, 0.0);
-  for (size_t k = 0; k < group.cells.size(); ++k) {
-    const Cell& cell = *group.cells[k];
+  scratch->fast.clear();
+  scratch->clamped.clear();
+  const size_t row_bytes = static_cast<size_t>(wc) * 3;
+  const size_t col_bytes = 3 * static_cast<size_t>(sc0);
+  for (const Cell* cell_ptr : group.cells) {
+    const Cell& cell = *cell_ptr;
     const Image& img = *cell.image;
     const int hc = img.height();
-    const double tx = cell.shift->x(), ty = cell.shift->y();
-    // While a row is decoded, the same row of the next camera's footprint is asked for, a few
-    // cache lines at a time, so that it arrives in time without a burst of requests.
-    const Cell* next = next_camera(k);
-    const uint8_t* next_bytes = nullptr;
-    int next_dy = 0, next_h = 0;
-    int64_t next_n = 0;
-    if (next) {
-      const int nox = static_cast<int>(std::floor(next->shift->x()));
-      const int nw = next->image->width();
-      const int n0 = std::max(0, tile.x0 + nox), n1 = std::min(nw - 1, tile.x1 + nox);
-      if (n0 <= n1 && nw == wc) {
-        next_bytes = next->image->data<uint8_t>() + 3 * static_cast<size_t>(n0);
-        next_n = 3 * static_cast<int64_t>(n1 - n0 + 1);
-        next_dy = static_cast<int>(std::floor(next->shift->y())) - static_cast<int>(std::floor(ty));
-        next_h = next->image->height();
-      }
-    }
-    const uint8_t* bytes = img.data<uint8_t>() + 3 * static_cast<size_t>(sc0);
-    const size_t row_bytes = static_cast<size_t>(wc) * 3;
-    // Each tile row y on the view takes source rows iy0 and iy1 with weights w (1 - fy) and
-    // w fy; gathered per source row (top to bottom, so each tile row still adds iy0 before iy1),
-    // each source row is decoded once and added to every tile row that uses it.
+    const double ty = cell.shift->y();
+    const int iy = static_cast<int>(std::floor(ty));
+    const float fy_fast = static_cast<float>(ty - iy);
     const float w = static_cast<float>(cell.weight);
-    int first_row = -1;
-    // Per source row (from first_row): up to kMaxUses (tile row, weight) pairs.
-    constexpr int kMaxUses = 4;
-    std::array<std::array<std::pair<int, float>, kMaxUses>, kShiftTileRows + 2> uses;
-    std::array<int, kShiftTileRows + 2> count{};
-    const auto use = [&](int r, int y, float c) {
-      if (c == 0.0f) return;  // adds exactly nothing
-      if (first_row < 0) first_row = r;
-      auto& n_uses = count[r - first_row];
-      uses[r - first_row][n_uses++] = {y, c};
-    };
+    FastRows fast{&cell, iy, w, fy_fast, w * (1 - fy_fast), w * fy_fast, 0};
     for (int y = tile.y0; y < tile.y1; ++y) {
       const double v = y + ty;
-      if (!(v >= -0.5 && v <= hc - 0.5)) continue;
-      const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
-      use(iy0, y, w * (1 - fy));
-      use(iy1, y, w * fy);
+      if (!(v >= -0.5 && v <= hc - 0.5)) continue;  // Image::Contains
       scratch->weight[y - tile.y0] += cell.weight;
-      // Border pixels, where Image::Bilerp clamps, per pixel and per camera (each with its own
-      // shift decides whether a sample on the border is on the view).
-      const uint8_t* r0 = img.data<uint8_t>() + iy0 * row_bytes;
-      const uint8_t* r1 = img.data<uint8_t>() + iy1 * row_bytes;
-      const float* lut = cell.job.lut;
-      float* acc = tile.acc_at(y);
-      float* used = tile.used_at(y);
-      for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
-        if (x < tile.x0 || x >= tile.x1) continue;
-        const double u = x + tx;
+      if (y + iy >= 0 && y + iy <= hc - 2) {
+        fast.rows |= uint64_t{1} << (y - tile.y0);
+        continue;
+      }
+      const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
+      const uint8_t* base = img.data<uint8_t>() + col_bytes;
+      for (const auto& [r, c] : {std::pair{iy0, w * (1 - fy)}, std::pair{iy1, w * fy}})
+        if (c != 0.0f) scratch->clamped.push_back({y, base + r * row_bytes, cell.job.lut, c});
+    }
+    if (fast.rows) scratch->fast.push_back(fast);
+  }
+  // Each tile row adds its clamped taps camera by camera, in the cameras' order.
+  std::stable_sort(scratch->clamped.begin(), scratch->clamped.end(),
+                   [](const ClampedTap& p, const ClampedTap& q) { return p.y < q.y; });
+
+  // Chunks of consecutive cameras with one decoding table, as large as kMaxSources allows and
+  // of balanced sizes: the more views a call streams at once, the better the memory system keeps
+  // up. A long run of cameras with one vertical fraction forms its own chunk, whose weighted sum
+  // is then interpolated once.
+  const std::vector<FastRows>& fast = scratch->fast;
+  std::vector<FastChunk>& chunks = scratch->chunks;
+  chunks.clear();
+  constexpr size_t kMax = coherent::kMaxSources;
+  for (size_t k0 = 0; k0 < fast.size();) {
+    const float* lut = fast[k0].cell->job.lut;
+    size_t run = k0 + 1, same = k0 + 1;
+    while (run < fast.size() && fast[run].cell->job.lut == lut) ++run;
+    while (same < run && same - k0 < kMax && fast[same].fy == fast[k0].fy) ++same;
+    const bool one_fraction = same - k0 >= kMax / 2;
+    const size_t pieces = (run - k0 + kMax - 1) / kMax;
+    const size_t k1 = one_fraction ? same : k0 + (run - k0 + pieces - 1) / pieces;
+    FastChunk chunk{k0, k1, one_fraction && k1 - k0 > 1, 0};
+    for (size_t k = k0; k < k1; ++k) chunk.rows |= fast[k].rows;
+    chunks.push_back(chunk);
+    k0 = k1;
+  }
+
+  // The border pixels: the same taps into the buffer when the group's cameras agree on whether
+  // the sample is on the view (each decides with its own shift), else camera by camera.
+  std::array<BorderPixel, 4> border;
+  int borders = 0;
+  for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
+    if (x < tile.x0 || x >= tile.x1) continue;
+    int on = 0;
+    for (const Cell* cell : group.cells) {
+      const double u = x + cell->shift->x();
+      on += u >= -0.5 && u <= wc - 0.5;
+    }
+    if (on == 0) continue;
+    BorderPixel& p = border[borders++];
+    p.x = x;
+    p.mode = on == static_cast<int>(group.cells.size()) ? BorderPixel::Mode::kShared
+                                                        : BorderPixel::Mode::kPerCamera;
+    const auto [ix0, ix1, gx] = BilerpTaps(x + group.tx, wc);
+    p.ix0 = ix0;
+    p.ix1 = ix1;
+    p.gx = gx;
+  }
+
+  const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
+  auto tap = scratch->clamped.cbegin();
+  // Buffer row y is complete: the clamped taps, then into the tile.
+  const auto finish_row = [&](int y) {
+    float* vrow = vertical(y);
+    for (; tap != scratch->clamped.cend() && tap->y == y; ++tap) {
+      float* dst[1] = {vrow};
+      coherent::DecodeAddRows(tap->src, n, tap->lut, 1, dst, &tap->coeff);
+    }
+    const double wsum = scratch->weight[y - tile.y0];
+    if (wsum == 0) return;
+    float* acc = tile.acc_at(y);
+    float* used = tile.used_at(y);
+    for (int k = 0; k < borders; ++k) {
+      const BorderPixel& p = border[k];
+      const int i = p.x - tile.x0;
+      if (p.mode == BorderPixel::Mode::kShared) {
+        for (int c = 0; c < 3; ++c)
+          acc[3 * i + c] +=
+              (1 - p.gx) * vrow[3 * (p.ix0 - sc0) + c] + p.gx * vrow[3 * (p.ix1 - sc0) + c];
+        used[i] += static_cast<float>(wsum);
+        continue;
+      }
+      for (const Cell* cell : group.cells) {
+        const double u = p.x + cell->shift->x();
         if (!(u >= -0.5 && u <= wc - 0.5)) continue;
+        const Image& img = *cell->image;
+        const int hc = img.height();
+        const double v = y + cell->shift->y();
+        if (!(v >= -0.5 && v <= hc - 0.5)) continue;
         const auto [ix0, ix1, gx] = BilerpTaps(u, wc);
-        const int i = x - tile.x0;
+        const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
+        const uint8_t* r0 = img.data<uint8_t>() + iy0 * row_bytes;
+        const uint8_t* r1 = img.data<uint8_t>() + iy1 * row_bytes;
+        const float* lut = cell->job.lut;
+        const float w = static_cast<float>(cell->weight);
         for (int c = 0; c < 3; ++c) {
           const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
           const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
@@ -336,28 +441,6 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
         used[i] += w;
       }
     }
-    if (first_row < 0) continue;
-    for (int j = 0; j < kShiftTileRows + 2 && count[j] > 0; ++j) {
-      const int r = first_row + j;
-      // The next camera's row, if as long as this one (same horizontal shift).
-      const uint8_t* ahead = next_bytes && next_n == n && r + next_dy >= 0 && r + next_dy < next_h
-                                 ? next_bytes + (r + next_dy) * row_bytes
-                                 : nullptr;
-      float* dst[kMaxUses];
-      float coeff[kMaxUses];
-      for (int u = 0; u < count[j]; ++u) {
-        dst[u] = scratch->vertical.data() + (uses[j][u].first - tile.y0) * vpitch;
-        coeff[u] = uses[j][u].second;
-      }
-      coherent::DecodeAddRows(bytes + r * row_bytes, n, cell.job.lut, count[j], dst, coeff, ahead);
-    }
-  }
-  const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
-  for (int y = tile.y0; y < tile.y1; ++y) {
-    const double wsum = scratch->weight[y - tile.y0];
-    if (wsum == 0) continue;
-    const float* vrow = scratch->vertical.data() + (y - tile.y0) * vpitch;
-    float* acc = tile.acc_at(y);
     if (xa <= xb) {
       const float* src = vrow + 3 * (xa + ox - sc0);
       coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
@@ -366,6 +449,36 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch,
       delta[xa - tile.x0] += wsum;
       delta[xb + 1 - tile.x0] -= wsum;
     }
+  };
+
+  const int64_t ahead = static_cast<int64_t>(row_bytes);  // each camera's next row
+  coherent::RowSources rs;
+  for (int y = tile.y0; y <= tile.y1; ++y) {
+    const int b = y - tile.y0;
+    if (chunks.empty()) std::fill_n(vertical(y), vpitch, 0.0f);
+    for (size_t ci = 0; ci < chunks.size(); ++ci) {
+      const FastChunk& chunk = chunks[ci];
+      const bool set = ci == 0;  // sets row y, so every step of it runs
+      if (!set && !((chunk.rows >> b) & 1) && !(b > 0 && ((chunk.rows >> (b - 1)) & 1))) continue;
+      rs.count = static_cast<int>(chunk.end - chunk.begin);
+      rs.shared = chunk.one_fraction;
+      rs.a = 1 - fast[chunk.begin].fy;
+      rs.b = fast[chunk.begin].fy;
+      for (int s = 0; s < rs.count; ++s) {
+        const FastRows& c = fast[chunk.begin + s];
+        const bool here = b < th && ((c.rows >> b) & 1);
+        const bool above = b > 0 && ((c.rows >> (b - 1)) & 1);
+        rs.c0[s] = here ? c.top : 0.0f;
+        rs.c1[s] = above ? c.bottom : 0.0f;
+        rs.w[s] = here ? c.w : 0.0f;
+        rs.shared = rs.shared && here == above;
+        const int r = std::clamp(y + c.iy, 0, c.cell->image->height() - 1);
+        rs.src[s] = c.cell->image->data<uint8_t>() + r * row_bytes + col_bytes;
+      }
+      coherent::DecodeAddRowsMulti(rs, n, fast[chunk.begin].cell->job.lut, vertical(y),
+                                   vertical(y - 1), set, ahead);
+    }
+    if (y > tile.y0) finish_row(y - 1);
   }
 }
 
@@ -581,18 +694,15 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
       // Each tile adds the cameras in the same fixed order whatever thread runs it.
       ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
         const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
-        Tile tile(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
-                  ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false);
+        thread_local Tile tile;
+        thread_local ShiftScratch scratch;
+        tile.Reset(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
+                   ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false,
+                   !f.norm.has_value());
         tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
                                0.0);
-        ShiftScratch scratch;
         for (size_t g = 0; g < groups.size(); ++g) {
-          const auto& cells = groups[g].cells;
-          ShiftAddGroup(groups[g], tile, &scratch, [&](size_t k) -> const Cell* {
-            return k + 1 < cells.size()    ? cells[k + 1]
-                   : g + 1 < groups.size() ? groups[g + 1].cells.front()
-                                           : nullptr;
-          });
+          ShiftAddGroup(groups[g], tile, &scratch);
         }
         Finish(f, tile, &out);
       });
@@ -611,8 +721,9 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   ToFloat(f.S, S);
   ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
     const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
-    Tile tile(tx * kTileWidth, std::min(wd, (tx + 1) * kTileWidth), ty * kTileHeight,
-              std::min(hd, (ty + 1) * kTileHeight), true);
+    thread_local Tile tile;
+    tile.Reset(tx * kTileWidth, std::min(wd, (tx + 1) * kTileWidth), ty * kTileHeight,
+               std::min(hd, (ty + 1) * kTileHeight), true, true);
     // R_K culling per block of kBlockWidth columns: the block's pixel centres map into C inside
     // the quad of its corners' images when no ray of the block is parallel to C (the
     // denominator keeps one sign); cells whose support square misses that quad's bounding box

@@ -160,6 +160,95 @@ HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRIC
   }
 }
 
+template <int S, bool kShared>
+HWY_INLINE void DecodeAddRowsMultiS(const DecodeTables& d, const RowSources& rs, int64_t n,
+                                    float* HWY_RESTRICT dst0, float* HWY_RESTRICT dst1, bool set0,
+                                    int64_t ahead) {
+  __m512 a[S], b[S];
+  const uint8_t* p[S];
+  for (int s = 0; s < S; ++s) {
+    a[s] = _mm512_set1_ps(kShared ? rs.w[s] : rs.c0[s]);
+    b[s] = _mm512_set1_ps(rs.c1[s]);
+    p[s] = rs.src[s];
+  }
+  const __m512 sa = _mm512_set1_ps(rs.a), sb = _mm512_set1_ps(rs.b);
+  // One block of 64 values (codes past n read as 0, which decodes to 0): the accumulators are
+  // loaded once and every source is added in order.
+  const auto block = [&](int64_t i, __mmask64 live) {
+    // Shared: the weighted sum of the sources first, then the two rows (fewer live registers).
+    __m512 u[4], v[4], e[4];
+    for (int q = 0; q < 4; ++q) {
+      if (kShared) {
+        e[q] = _mm512_setzero_ps();
+      } else {
+        u[q] = set0 ? _mm512_setzero_ps() : _mm512_loadu_ps(dst0 + i + 16 * q);
+        v[q] = _mm512_loadu_ps(dst1 + i + 16 * q);
+      }
+    }
+    for (int s = 0; s < S; ++s) {
+      __m512i f[4];
+      DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_maskz_loadu_epi8(live, p[s] + i)),
+                    f);
+      for (int q = 0; q < 4; ++q) {
+        const __m512 x = _mm512_castsi512_ps(f[q]);
+        if (kShared) {
+          e[q] = _mm512_fmadd_ps(a[s], x, e[q]);
+        } else {
+          u[q] = _mm512_fmadd_ps(a[s], x, u[q]);
+          v[q] = _mm512_fmadd_ps(b[s], x, v[q]);
+        }
+      }
+    }
+    for (int q = 0; q < 4; ++q) {
+      if (kShared) {
+        const __m512 u0 = set0 ? _mm512_setzero_ps() : _mm512_loadu_ps(dst0 + i + 16 * q);
+        u[q] = _mm512_fmadd_ps(sa, e[q], u0);
+        v[q] = _mm512_fmadd_ps(sb, e[q], _mm512_loadu_ps(dst1 + i + 16 * q));
+      }
+      _mm512_storeu_ps(dst0 + i + 16 * q, u[q]);
+      _mm512_storeu_ps(dst1 + i + 16 * q, v[q]);
+    }
+  };
+  int64_t i = 0;
+  for (; i + 64 <= n; i += 64) {
+    if (ahead)
+      for (int s = 0; s < S; ++s)
+        _mm_prefetch(reinterpret_cast<const char*>(p[s] + i + ahead), _MM_HINT_T0);
+    block(i, ~__mmask64{0});
+  }
+  if (i < n) block(i, _bzhi_u64(~uint64_t{0}, static_cast<unsigned>(n - i)));
+}
+
+template <bool kShared>
+void DecodeAddRowsMultiT(const DecodeTables& d, const RowSources& rs, int64_t n, float* dst0,
+                         float* dst1, bool set0, int64_t ahead) {
+  static_assert(kMaxSources == 12, "one case per source count");
+  switch (rs.count) {
+    case 1: DecodeAddRowsMultiS<1, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 2: DecodeAddRowsMultiS<2, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 3: DecodeAddRowsMultiS<3, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 4: DecodeAddRowsMultiS<4, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 5: DecodeAddRowsMultiS<5, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 6: DecodeAddRowsMultiS<6, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 7: DecodeAddRowsMultiS<7, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 8: DecodeAddRowsMultiS<8, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 9: DecodeAddRowsMultiS<9, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 10: DecodeAddRowsMultiS<10, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    case 11: DecodeAddRowsMultiS<11, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+    default: DecodeAddRowsMultiS<12, kShared>(d, rs, n, dst0, dst1, set0, ahead); break;
+  }
+}
+
+void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* HWY_RESTRICT lut, float* dst0,
+                        float* dst1, bool set0, int64_t ahead) {
+  const DecodeTables d(lut);
+  if (rs.shared) {
+    DecodeAddRowsMultiT<true>(d, rs, n, dst0, dst1, set0, ahead);
+  } else {
+    DecodeAddRowsMultiT<false>(d, rs, n, dst0, dst1, set0, ahead);
+  }
+}
+
 void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
                    float* const* dst, const float* coeff, const uint8_t* prefetch) {
   const DecodeTables d(lut);
@@ -256,6 +345,58 @@ void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_
   }
   for (; i < n; ++i)
     for (int u = 0; u < k; ++u) dst[u][i] = std::fma(coeff[u], lut[src[i]], dst[u][i]);
+}
+
+void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* HWY_RESTRICT lut,
+                        float* HWY_RESTRICT dst0, float* HWY_RESTRICT dst1, bool set0,
+                        int64_t ahead) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::Rebind<uint8_t, decltype(di)> d8;
+  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  const int m = rs.count;
+  int64_t i = 0;
+  for (; i + N <= n; i += N) {
+    if (ahead && i % 64 == 0)
+      for (int s = 0; s < m; ++s) __builtin_prefetch(rs.src[s] + i + ahead);
+    auto x = set0 ? hn::Zero(df) : hn::LoadU(df, dst0 + i), y = hn::LoadU(df, dst1 + i);
+    auto e = hn::Zero(df);
+    for (int s = 0; s < m; ++s) {
+      const auto idx = hn::BitCast(
+          di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, rs.src[s] + i)));
+      const auto v = hn::GatherIndex(df, lut, idx);
+      if (rs.shared) {
+        e = hn::MulAdd(hn::Set(df, rs.w[s]), v, e);
+      } else {
+        x = hn::MulAdd(hn::Set(df, rs.c0[s]), v, x);
+        y = hn::MulAdd(hn::Set(df, rs.c1[s]), v, y);
+      }
+    }
+    if (rs.shared) {
+      x = hn::MulAdd(hn::Set(df, rs.a), e, x);
+      y = hn::MulAdd(hn::Set(df, rs.b), e, y);
+    }
+    hn::StoreU(x, df, dst0 + i);
+    hn::StoreU(y, df, dst1 + i);
+  }
+  for (; i < n; ++i) {
+    float x = set0 ? 0.0f : dst0[i], y = dst1[i], e = 0.0f;
+    for (int s = 0; s < m; ++s) {
+      const float v = lut[rs.src[s][i]];
+      if (rs.shared) {
+        e = std::fma(rs.w[s], v, e);
+      } else {
+        x = std::fma(rs.c0[s], v, x);
+        y = std::fma(rs.c1[s], v, y);
+      }
+    }
+    if (rs.shared) {
+      x = std::fma(rs.a, e, x);
+      y = std::fma(rs.b, e, y);
+    }
+    dst0[i] = x;
+    dst1[i] = y;
+  }
 }
 #endif
 
@@ -476,6 +617,7 @@ HWY_EXPORT(AccumulateBlock);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
 HWY_EXPORT(DecodeAddRows);
+HWY_EXPORT(DecodeAddRowsMulti);
 HWY_EXPORT(FinishRow);
 
 void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
@@ -494,6 +636,11 @@ void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float*
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
                    const float* coeff, const uint8_t* prefetch) {
   HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff, prefetch);
+}
+
+void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* lut, float* dst0, float* dst1,
+                        bool set0, int64_t ahead) {
+  HWY_DYNAMIC_DISPATCH(DecodeAddRowsMulti)(rs, n, lut, dst0, dst1, set0, ahead);
 }
 
 void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,

@@ -68,6 +68,35 @@ void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
                    const float* coeff, const uint8_t* prefetch = nullptr);
 
+// The sources of DecodeAddRowsMulti: up to kMaxSources 8-bit rows, each with its coefficients
+// for the two accumulator rows. When shared, every source adds to the two rows in one ratio
+// (c0[s] = a w[s], c1[s] = b w[s]: the cameras share the vertical fraction), and the sum over
+// the sources, sum_s w[s] x_s, is formed first and added once with a and b, which saves two
+// multiplies per value and source; the result differs from the unshared form by float
+// rounding only.
+inline constexpr int kMaxSources = 12;
+struct RowSources {
+  const uint8_t* src[kMaxSources] = {};
+  float c0[kMaxSources] = {}, c1[kMaxSources] = {};
+  int count = 0;
+  bool shared = false;
+  float w[kMaxSources] = {};
+  float a = 0.0f, b = 0.0f;
+};
+
+// The multi-camera form of DecodeAddRows into two rows, for the shift-and-add: for j in [0, n),
+//   dst0[j] = (set0 ? 0 : dst0[j]) + sum_s c0[s] lut[src[s][j]],
+//   dst1[j] += sum_s c1[s] lut[src[s][j]],
+// over s < rs.count (1 <= count <= kMaxSources), adding the sources in order. Each code is
+// decoded once and the two rows are read and written once per 64 values for all the sources,
+// instead of once per source, and the sources' 64 bytes are asked for together, so that the
+// memory system works on many views at once. A source whose coefficients are 0 adds exactly
+// zero (its pointer must still be readable for n bytes). Both rows are padded by kPadPixels RGB
+// pixels, which may be written (with zeros added). When ahead is not 0, the bytes that far past
+// each source's are asked for along the way (the sources' next rows), a cache line at a time.
+void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* lut, float* dst0, float* dst1,
+                        bool set0, int64_t ahead);
+
 // Section 4.1's normalisation of n finished pixels: colour = acc / (renormalize ? used : norm)
 // and weight = used / norm, where norm[i] (or norm_const when norm is null) is the lattice
 // normaliser; pixels with !(norm > 0) or !(used > 1e-7 norm) (no sample) get zeros. acc is

@@ -102,6 +102,24 @@ TEST(Coherent, ShiftAddIntegerShiftsMatchReference) {
                          CoherentPath::kShiftAdd);
   ExpectMatchesReference(lf, cam, Settings(lf, 3.0, ApertureShape::kTent, 7),
                          CoherentPath::kShiftAdd);
+  // Every camera of a grid column with one vertical fraction: one class, whose sum is
+  // interpolated once (DecodeAddRowsMulti's shared form).
+  ExpectMatchesReference(lf, cam, Settings(lf, 2.0, ApertureShape::kBox, 9),
+                         CoherentPath::kShiftAdd);
+}
+
+TEST(Coherent, ShiftAddTallColumnsMatchReference) {
+  // 16 cameras per grid column: more than one DecodeAddRowsMulti takes (kMaxSources), so each
+  // tile row is split into balanced calls; with integer disparity the first 12 form one class
+  // and the other 4 a call of their own. Noise views, so that every sample matters.
+  static_assert(coherent::kMaxSources < 16);
+  const LightField lf = MakeNoiseLightField(16, 3, 70, 50, 7);
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  for (double disparity : {0.75, 1.0, 0.3})
+    ExpectMatchesReference(lf, cam, Settings(lf, disparity, ApertureShape::kBox, 17),
+                           CoherentPath::kShiftAdd);
+  ExpectMatchesReference(lf, cam, Settings(lf, 0.6, ApertureShape::kTent, 9),
+                         CoherentPath::kShiftAdd);
 }
 
 TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
@@ -239,6 +257,60 @@ TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
           ASSERT_EQ(rows[u][i], std::fma(coeff[u], lut[codes[i + 1]], 0.1f * u + 1e-3f * i))
               << "k " << k << " n " << n << " row " << u << " i " << i;
     }
+}
+
+TEST(Coherent, DecodeAddRowsMultiAddsTheExactTableLookups) {
+  // Every source count, both forms (a coefficient pair per source; classes sharing one pair),
+  // setting or adding to the first row, at every tail length: the same fused multiply-adds in the
+  // same order as this scalar loop, so the results are equal bit for bit.
+  std::vector<uint8_t> codes(coherent::kMaxSources * 701 + 64);
+  for (size_t i = 0; i < codes.size(); ++i)
+    codes[i] = static_cast<uint8_t>((i * 53 + i / 256) & 255);
+  const float* lut = SrgbU8ToLinearTable();
+  for (int count = 1; count <= coherent::kMaxSources; ++count)
+    for (bool shared : {false, true})
+      for (bool set0 : {false, true})
+        for (int64_t n : {1, 63, 64, 65, 200, 699}) {
+          coherent::RowSources rs;
+          rs.count = count;
+          rs.shared = shared;
+          rs.a = 0.75f;
+          rs.b = 0.25f;
+          for (int s = 0; s < count; ++s) {
+            rs.src[s] = codes.data() + 701 * s + s % 3;
+            rs.c0[s] = 0.5f + 0.1f * s;
+            rs.c1[s] = 0.25f - 0.03f * s;
+            rs.w[s] = 1.0f + 0.2f * s;
+          }
+          const size_t padded = static_cast<size_t>(n) + 3 * coherent::kPadPixels;
+          std::vector<float> row0(padded), row1(padded);
+          for (size_t i = 0; i < padded; ++i) {
+            row0[i] = 0.1f + 1e-3f * i;
+            row1[i] = 0.2f - 1e-3f * i;
+          }
+          const std::vector<float> before0 = row0, before1 = row1;
+          coherent::DecodeAddRowsMulti(rs, n, lut, row0.data(), row1.data(), set0, 128);
+          for (int64_t i = 0; i < n; ++i) {
+            float x = set0 ? 0.0f : before0[i], y = before1[i], e = 0.0f;
+            for (int s = 0; s < count; ++s) {
+              const float v = lut[rs.src[s][i]];
+              if (shared) {
+                e = std::fma(rs.w[s], v, e);
+              } else {
+                x = std::fma(rs.c0[s], v, x);
+                y = std::fma(rs.c1[s], v, y);
+              }
+            }
+            if (shared) {
+              x = std::fma(rs.a, e, x);
+              y = std::fma(rs.b, e, y);
+            }
+            ASSERT_EQ(row0[i], x) << "count " << count << " shared " << shared << " n " << n
+                                  << " i " << i;
+            ASSERT_EQ(row1[i], y) << "count " << count << " shared " << shared << " n " << n
+                                  << " i " << i;
+          }
+        }
 }
 
 TEST(Coherent, HomographiesAgreeWithProjectingRayIntersections) {
