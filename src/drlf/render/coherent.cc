@@ -145,7 +145,9 @@ struct Tile {
   std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
   std::vector<double> used_delta;  // shift-add: +w where a camera's interior span starts, -w after
   // Zeroed accumulators for rows [y0, y1) and columns [x0, x1); the lattice normaliser only when
-  // it varies per pixel. A thread reuses its tile's storage from tile to tile (and frame to frame).
+  // it varies per pixel. A thread reuses its tile's storage from tile to tile (and frame to frame):
+  // a tile's task never waits on other parallel work, so no other task can take the thread's
+  // tile while it is in use.
   void Reset(int x0_, int x1_, int y0_, int y1_, bool planar_, bool with_norm) {
     x0 = x0_;
     x1 = x1_;
