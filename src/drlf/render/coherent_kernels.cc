@@ -187,8 +187,10 @@ HWY_INLINE void DecodeAddRowsMultiS(const DecodeTables& d, const RowSources& rs,
     }
     for (int s = 0; s < S; ++s) {
       __m512i f[4];
-      DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_maskz_loadu_epi8(live, p[s] + i)),
-                    f);
+      // A plain load in the full blocks (the masked form is ~10% slower here).
+      const __m512i raw = live == ~__mmask64{0} ? _mm512_loadu_si512(p[s] + i)
+                                                : _mm512_maskz_loadu_epi8(live, p[s] + i);
+      DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, raw), f);
       for (int q = 0; q < 4; ++q) {
         const __m512 x = _mm512_castsi512_ps(f[q]);
         if (kShared) {
