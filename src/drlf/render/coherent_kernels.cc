@@ -123,7 +123,7 @@ HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]
 
 template <int K>
 HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRICT src, int64_t n,
-                               float* const* dst, const float* coeff, const uint8_t* prefetch) {
+                               float* const* dst, const float* coeff) {
   float* HWY_RESTRICT p[K];
   __m512 c[K];
   for (int u = 0; u < K; ++u) {
@@ -132,7 +132,6 @@ HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRIC
   }
   int64_t i = 0;
   for (; i + 64 <= n; i += 64) {
-    if (prefetch) _mm_prefetch(reinterpret_cast<const char*>(prefetch + i), _MM_HINT_T0);
     __m512i f[4];
     DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
     __m512 acc[K][4];
@@ -142,10 +141,6 @@ HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRIC
       for (int q = 0; q < 4; ++q)
         _mm512_storeu_ps(p[u] + i + 16 * q,
                          _mm512_fmadd_ps(c[u], _mm512_castsi512_ps(f[q]), acc[u][q]));
-  }
-  if (prefetch && n > 0) {
-    _mm_prefetch(reinterpret_cast<const char*>(prefetch + i), _MM_HINT_T0);
-    _mm_prefetch(reinterpret_cast<const char*>(prefetch + n - 1), _MM_HINT_T0);
   }
   if (i < n) {
     // The tail through a zero-padded copy: the same arithmetic as the vector loop.
@@ -252,13 +247,13 @@ void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* HWY_RESTRI
 }
 
 void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
-                   float* const* dst, const float* coeff, const uint8_t* prefetch) {
+                   float* const* dst, const float* coeff) {
   const DecodeTables d(lut);
   switch (k) {
-    case 1: DecodeAddRowsK<1>(d, src, n, dst, coeff, prefetch); break;
-    case 2: DecodeAddRowsK<2>(d, src, n, dst, coeff, prefetch); break;
-    case 3: DecodeAddRowsK<3>(d, src, n, dst, coeff, prefetch); break;
-    default: DecodeAddRowsK<4>(d, src, n, dst, coeff, prefetch); break;
+    case 1: DecodeAddRowsK<1>(d, src, n, dst, coeff); break;
+    case 2: DecodeAddRowsK<2>(d, src, n, dst, coeff); break;
+    case 3: DecodeAddRowsK<3>(d, src, n, dst, coeff); break;
+    default: DecodeAddRowsK<4>(d, src, n, dst, coeff); break;
   }
 }
 
@@ -331,14 +326,13 @@ HWY_INLINE bool SampleWindow(const SpanJob& job, const DecodeTables& d, __mmask1
 }
 #else
 void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
-                   float* const* dst, const float* coeff, const uint8_t* prefetch) {
+                   float* const* dst, const float* coeff) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::Rebind<uint8_t, decltype(di)> d8;
   const int64_t N = static_cast<int64_t>(hn::Lanes(df));
   int64_t i = 0;
   for (; i + N <= n; i += N) {
-    if (prefetch && i % 64 == 0) __builtin_prefetch(prefetch + i);
     const auto idx = hn::BitCast(
         di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
     const auto v = hn::GatherIndex(df, lut, idx);
@@ -636,8 +630,8 @@ void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float*
 }
 
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
-                   const float* coeff, const uint8_t* prefetch) {
-  HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff, prefetch);
+                   const float* coeff) {
+  HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff);
 }
 
 void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* lut, float* dst0, float* dst1,

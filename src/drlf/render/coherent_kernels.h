@@ -63,10 +63,9 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
 void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
 
 // Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
-// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n). When prefetch is not null, the n
-// bytes from it are asked for along the way (the next camera's row), a cache line at a time.
+// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n) (the shift-and-add's clamped rows).
 void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
-                   const float* coeff, const uint8_t* prefetch = nullptr);
+                   const float* coeff);
 
 // The sources of DecodeAddRowsMulti: up to kMaxSources 8-bit rows, each with its coefficients
 // for the two accumulator rows. When shared, every source adds to the two rows in one ratio

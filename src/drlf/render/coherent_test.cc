@@ -251,7 +251,7 @@ TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
         for (int64_t i = 0; i < n; ++i) rows[u][i] = 0.1f * u + 1e-3f * i;
         dst[u] = rows[u].data();
       }
-      coherent::DecodeAddRows(codes.data() + 1, n, lut, k, dst, coeff, codes.data());
+      coherent::DecodeAddRows(codes.data() + 1, n, lut, k, dst, coeff);
       for (int u = 0; u < k; ++u)
         for (int64_t i = 0; i < n; ++i)
           ASSERT_EQ(rows[u][i], std::fma(coeff[u], lut[codes[i + 1]], 0.1f * u + 1e-3f * i))
