@@ -3,21 +3,13 @@
 // (f = 171.6 px), made once per test binary: cameras at x, y in [-3.5, 3.5], z = 0; the occluder
 // post at z = 15 (x -1.5 to -0.6), the middle panel at z = 40, the back wall at z = 110.
 
-#include "drlf/synth/synthetic.h"
+#include "drlf/render/render_testing.h"
 
 namespace drlf::testing {
 
 inline const SyntheticLightField& IntegralSample() {
-  static const SyntheticLightField* s = [] {
-    SyntheticOptions o;
-    o.rows = o.cols = 8;
-    o.width = 160;
-    o.height = 120;
-    o.supersample = 1;
-    o.show_progress = false;
-    return new SyntheticLightField(MakeSyntheticLightField(o));
-  }();
-  return *s;
+  static const SyntheticLightField s = MakeRenderSample(8, 8, 160, 120);
+  return s;
 }
 
 }  // namespace drlf::testing

@@ -11,6 +11,7 @@
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/render/render_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
@@ -56,13 +57,7 @@ TEST(Quilt, ViewZeroIsBottomLeftAndTheLastTopRight) {
 }
 
 TEST(Quilt, QuiltOfTheSampleLoadsBackAsItsViews) {
-  SyntheticOptions o;
-  o.rows = o.cols = 6;
-  o.width = 80;
-  o.height = 60;
-  o.supersample = 1;
-  o.show_progress = false;
-  const SyntheticLightField s = MakeSyntheticLightField(o);
+  const SyntheticLightField s = testing::MakeRenderSample(6, 6, 80, 60);
   // 4 x 2 tiles of 80 x 60 (square pixels at aspect 4/3), converging at z = 40.
   const QuiltLayout layout{4, 2, 320, 120, 4.0 / 3.0};
   const double z = 40;

@@ -250,10 +250,9 @@ Taps BilerpTaps(double p, int n) {
 // A camera of a shift group on the rows of a tile where its vertical taps are unclamped.
 struct FastRows {
   const Cell* cell = nullptr;
-  int iy = 0;                 // floor of the vertical shift: tile row y reads rows y + iy, + 1
-  float w = 0, fy = 0;        // the camera's weight and vertical fraction
-  float top = 0, bottom = 0;  // w (1 - fy) and w fy
-  uint64_t rows = 0;          // bit y - y0: tile row y takes this camera through the fast path
+  int iy = 0;           // floor of the vertical shift: tile row y reads rows y + iy, + 1
+  float w = 0, fy = 0;  // the camera's weight and vertical fraction
+  uint64_t rows = 0;    // bit y - y0: tile row y takes this camera through the fast path
 };
 
 // Up to kMaxSources consecutive FastRows [begin, end) with one decoding table, added together.
@@ -335,7 +334,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
     const int iy = static_cast<int>(std::floor(ty));
     const float fy_fast = static_cast<float>(ty - iy);
     const float w = static_cast<float>(cell.weight);
-    FastRows fast{&cell, iy, w, fy_fast, w * (1 - fy_fast), w * fy_fast, 0};
+    FastRows fast{&cell, iy, w, fy_fast, 0};
     for (int y = tile.y0; y < tile.y1; ++y) {
       const double v = y + ty;
       if (!(v >= -0.5 && v <= hc - 0.5)) continue;  // Image::Contains
@@ -470,8 +469,8 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
         const FastRows& c = fast[chunk.begin + s];
         const bool here = b < th && ((c.rows >> b) & 1);
         const bool above = b > 0 && ((c.rows >> (b - 1)) & 1);
-        rs.c0[s] = here ? c.top : 0.0f;
-        rs.c1[s] = above ? c.bottom : 0.0f;
+        rs.c0[s] = here ? c.w * (1 - c.fy) : 0.0f;
+        rs.c1[s] = above ? c.w * c.fy : 0.0f;
         rs.w[s] = here ? c.w : 0.0f;
         rs.shared = rs.shared && here == above;
         const int r = std::clamp(y + c.iy, 0, c.cell->image->height() - 1);

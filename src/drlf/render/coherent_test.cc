@@ -26,38 +26,17 @@ const SyntheticLightField& Sample() {
   return s;
 }
 
-// Tolerance of every fast path against the reference: float arithmetic (and float homographies)
-// against double. Where a sample sits within rounding of a view's border (u = -0.5 or W - 0.5
-// exactly) or of an aperture's edge, the two may disagree about using it, which moves that pixel
-// by one sample's share. So: at most 0.1% of pixels may differ by more than 1e-4 (linear, any
-// channel or the weight), and over the others the PSNR must be at least 100 dB (measured: 130 to
-// 150 dB).
-constexpr double kMaxAbs = 1e-4;
-constexpr double kOutlierFraction = 1e-3;
+// Tolerance: testing::ExpectWithinTolerance (render_testing.h), with a PSNR of at least 100 dB
+// over the pixels within 1e-4 (measured: 130 to 150 dB).
 constexpr double kMinPsnr = 100.0;  // dB, sRGB-encoded values in [0, 1]
-
-// Prints the figures when DRLF_PRINT_DIFF is set (for docs/performance.md).
-void Report(const char* what, const testing::RenderDiff& d) {
-  if (std::getenv("DRLF_PRINT_DIFF"))
-    std::printf("%s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f\n", what, d.psnr,
-                d.outliers, d.coverage_mismatch);
-}
 
 void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
                             CoherentPath expected_path) {
   ASSERT_EQ(CoherentPathFor(lf, cam, s), expected_path);
   const RenderOutput ref = RenderRayTraced(lf, cam, s);
-  const RenderOutput fast = RenderCoherent(lf, cam, s);
-  // Something must have been rendered for the comparison to mean anything.
-  double covered = 0;
-  for (int y = 0; y < cam.height(); ++y)
-    for (int x = 0; x < cam.width(); ++x) covered += ref.weight.at(x, y, 0) > 0;
-  ASSERT_GT(covered, 0.5 * cam.width() * cam.height());
-  const testing::RenderDiff d = testing::CompareRenders(fast, ref, kMaxAbs);
-  Report(ToString(expected_path).c_str(), d);
-  EXPECT_GE(d.psnr, kMinPsnr);
-  EXPECT_LE(d.outliers, kOutlierFraction);
-  EXPECT_LE(d.coverage_mismatch, kOutlierFraction);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectMostlyCovered(ref));
+  testing::ExpectWithinTolerance(RenderCoherent(lf, cam, s), ref, kMinPsnr,
+                                 ToString(expected_path));
 }
 
 RenderSettings Settings(const LightField& lf, double disparity, ApertureShape shape, double size) {

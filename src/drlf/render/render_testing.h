@@ -2,8 +2,13 @@
 // Test-only helpers for comparing a fast renderer with the reference ray tracer (Section 7.1):
 // the scene and frames the equivalence tests share, and a tolerance-aware difference.
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "drlf/image/metrics.h"
@@ -51,6 +56,39 @@ inline RenderDiff CompareRenders(const RenderOutput& a, const RenderOutput& b, d
   d.coverage_mismatch = static_cast<double>(mismatch) / (static_cast<double>(w) * h);
   d.psnr = Psnr(a.color, b.color, &good);
   return d;
+}
+
+// The fast renderers' tolerance against RenderRayTraced (float against double): where a sample
+// sits within rounding of a view's border (u = -0.5 or W - 0.5) or of an aperture's edge, the two
+// may disagree about using it, which moves that pixel by one sample's share. So at most
+// kFastOutlierFraction of the pixels may differ by more than kFastMaxAbs (linear, any channel or
+// the weight), and over the others the PSNR must reach the caller's bound.
+inline constexpr double kFastMaxAbs = 1e-4;
+inline constexpr double kFastOutlierFraction = 1e-3;
+
+// Fails unless the reference has a sample on at least half of its pixels, so that comparing
+// with it means something (call through ASSERT_NO_FATAL_FAILURE).
+inline void ExpectMostlyCovered(const RenderOutput& ref) {
+  const int w = ref.weight.width(), h = ref.weight.height();
+  double covered = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) covered += ref.weight.at(x, y, 0) > 0;
+  ASSERT_GT(covered, 0.5 * w * h);
+}
+
+// Expects fast within the tolerance of ref, with a PSNR of at least min_psnr dB; prints the
+// figures when DRLF_PRINT_DIFF is set (for the docs).
+inline void ExpectWithinTolerance(const RenderOutput& fast, const RenderOutput& ref,
+                                  double min_psnr, const std::string& what) {
+  ASSERT_EQ(fast.color.width(), ref.color.width()) << what;
+  ASSERT_EQ(fast.color.height(), ref.color.height()) << what;
+  const RenderDiff d = CompareRenders(fast, ref, kFastMaxAbs);
+  if (std::getenv("DRLF_PRINT_DIFF"))
+    std::printf("%s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f, max %.2e\n", what.c_str(),
+                d.psnr, d.outliers, d.coverage_mismatch, d.max_abs);
+  EXPECT_GE(d.psnr, min_psnr) << what;
+  EXPECT_LE(d.outliers, kFastOutlierFraction) << what;
+  EXPECT_LE(d.coverage_mismatch, kFastOutlierFraction) << what;
 }
 
 // Focal plane at a disparity and an analytic aperture.

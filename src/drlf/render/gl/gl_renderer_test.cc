@@ -43,38 +43,21 @@ const SyntheticLightField& Sample() {
   return s;
 }
 
-// Tolerance against the reference: float arithmetic and float homographies on the GPU against
-// double on the CPU. Where a sample sits within rounding of a view's border (u = -0.5 or W - 0.5)
-// or of an aperture's edge, the two may disagree about using it, which moves that pixel by one
-// sample's share. So: at most 0.1% of pixels may differ by more than 1e-4 (linear, any channel or
-// the weight), and over the others the PSNR must be at least 110 dB. Measured on llvmpipe: no
-// such pixel at all, largest difference 9e-6, PSNR 130 to 144 dB (docs/gl.md).
-constexpr double kMaxAbs = 1e-4;
-constexpr double kOutlierFraction = 1e-3;
+// Tolerance: testing::ExpectWithinTolerance (render_testing.h; float arithmetic and float
+// homographies on the GPU against double on the CPU), with a PSNR of at least 110 dB over the
+// pixels within 1e-4. Measured on llvmpipe: no pixel off by more than that, largest difference
+// 9e-6, PSNR 130 to 144 dB (docs/gl.md).
 constexpr double kMinPsnr = 110.0;  // dB, sRGB-encoded values in [0, 1]
 
 // Renders with both methods and checks each against the reference.
 void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
                             const char* what) {
   const RenderOutput ref = RenderRayTraced(lf, cam, s);
-  // Something must have been rendered for the comparison to mean anything.
-  double covered = 0;
-  for (int y = 0; y < cam.height(); ++y)
-    for (int x = 0; x < cam.width(); ++x) covered += ref.weight.at(x, y, 0) > 0;
-  ASSERT_GT(covered, 0.5 * cam.width() * cam.height());
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectMostlyCovered(ref));
   const GlRenderer gl(lf);
-  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
-    const RenderOutput out = gl.Render(cam, s, m);
-    ASSERT_EQ(out.color.width(), cam.width());
-    ASSERT_EQ(out.color.height(), cam.height());
-    const testing::RenderDiff d = testing::CompareRenders(out, ref, kMaxAbs);
-    if (std::getenv("DRLF_PRINT_DIFF"))
-      std::printf("%s, %s: psnr %.1f dB, outliers %.5f, coverage mismatch %.5f, max %.2e\n", what,
-                  ToString(m).c_str(), d.psnr, d.outliers, d.coverage_mismatch, d.max_abs);
-    EXPECT_GE(d.psnr, kMinPsnr) << what << ", " << ToString(m);
-    EXPECT_LE(d.outliers, kOutlierFraction) << what << ", " << ToString(m);
-    EXPECT_LE(d.coverage_mismatch, kOutlierFraction) << what << ", " << ToString(m);
-  }
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate})
+    testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr,
+                                   std::string(what) + ", " + ToString(m));
 }
 
 using testing::GeneralTestCamera;
@@ -181,9 +164,8 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   EXPECT_EQ(r->kind(), RendererKind::kGl);
   const DesiredCamera cam = DesiredCamera::Default(lf);
   RenderSettings s = PlaneSettings(lf, 4.0, ApertureShape::kTent, 3);
-  const testing::RenderDiff d =
-      testing::CompareRenders(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s), kMaxAbs);
-  EXPECT_GE(d.psnr, kMinPsnr);
+  testing::ExpectWithinTolerance(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s), kMinPsnr,
+                                 "MakeGlRenderer");
   s.excluded.assign(3, 0);
   EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
   s.excluded.clear();
