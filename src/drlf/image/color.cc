@@ -1,6 +1,7 @@
 #include "drlf/image/color.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -16,16 +17,39 @@ float LinearToSrgb(float v) {
   return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
+float RoundTo16SignificantBits(float v) {
+  if (!std::isfinite(v)) return v;
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  // Add half of the dropped part's range (less one when the kept part is even: ties to even);
+  // a carry into the exponent is the correctly rounded power of two.
+  const uint32_t rounded = (bits + 0x7Fu + ((bits >> 8) & 1u)) & ~0xFFu;
+  return std::bit_cast<float>(rounded);
+}
+
 namespace {
 std::vector<float> MakeTable(int n) {
   std::vector<float> t(n);
   for (int i = 0; i < n; ++i) t[i] = SrgbToLinear(static_cast<float>(i) / (n - 1));
   return t;
 }
+
+std::vector<float> MakeU8Table(bool srgb) {
+  std::vector<float> t(256);
+  for (int i = 0; i < 256; ++i) {
+    const float v = static_cast<float>(i) / 255;
+    t[i] = RoundTo16SignificantBits(srgb ? SrgbToLinear(v) : v);
+  }
+  return t;
+}
 }  // namespace
 
 const float* SrgbU8ToLinearTable() {
-  static const std::vector<float> table = MakeTable(256);
+  static const std::vector<float> table = MakeU8Table(true);
+  return table.data();
+}
+
+const float* LinearU8ToLinearTable() {
+  static const std::vector<float> table = MakeU8Table(false);
   return table.data();
 }
 

@@ -64,9 +64,9 @@ Image& Image::operator=(const Image& other) {
 
 void Image::UpdateLut() {
   lut_ = nullptr;
-  if (encoding_ != ColorEncoding::kSRGB) return;
-  if (format_ == PixelFormat::kU8) lut_ = SrgbU8ToLinearTable();
-  if (format_ == PixelFormat::kU16) lut_ = SrgbU16ToLinearTable();
+  const bool srgb = encoding_ == ColorEncoding::kSRGB;
+  if (format_ == PixelFormat::kU8) lut_ = srgb ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
+  if (format_ == PixelFormat::kU16 && srgb) lut_ = SrgbU16ToLinearTable();
 }
 
 Image Image::ToLinearFloat() const {

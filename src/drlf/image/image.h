@@ -77,8 +77,7 @@ class Image {
   float LinearAt(int x, int y, int c) const {
     const size_t i = (static_cast<size_t>(y) * width_ + x) * channels_ + c;
     switch (format_) {
-      case PixelFormat::kU8:
-        return lut_ ? lut_[data<uint8_t>()[i]] : data<uint8_t>()[i] * (1.0f / 255);
+      case PixelFormat::kU8: return lut_[data<uint8_t>()[i]];
       case PixelFormat::kU16:
         return lut_ ? lut_[data<uint16_t>()[i]] : data<uint16_t>()[i] * (1.0f / 65535);
       case PixelFormat::kF32: {
@@ -136,7 +135,8 @@ class Image {
   std::shared_ptr<void> owner_;
   uint8_t* external_ = nullptr;
   size_t external_size_ = 0;
-  const float* lut_ = nullptr;  // integer code -> linear, when integer and sRGB-encoded
+  // Integer code -> linear: every 8-bit image, and 16-bit sRGB (color.h's tables).
+  const float* lut_ = nullptr;
 };
 
 // A float RGB image in linear light: the renderers' output.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "drlf/image/metrics.h"
 
 namespace drlf {
@@ -25,9 +27,13 @@ TEST(Image, BilerpIsExactOnLinearRamp) {
 TEST(Image, U8SrgbDecodesToLinearWhenSampled) {
   Image im(2, 1, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
   im.data<uint8_t>()[0] = 128;
-  EXPECT_NEAR(im.LinearAt(0, 0, 0), SrgbToLinear(128 / 255.0f), 1e-7);
+  // Through color.h's tables: 16 significant bits, a relative error of at most 2^-16.
+  const float tol = std::ldexp(1.0f, -16);
+  EXPECT_NEAR(im.LinearAt(0, 0, 0), SrgbToLinear(128 / 255.0f), tol * 0.216f);
+  EXPECT_EQ(im.LinearAt(0, 0, 0), SrgbU8ToLinearTable()[128]);
   im.set_encoding(ColorEncoding::kLinear);
-  EXPECT_NEAR(im.LinearAt(0, 0, 0), 128 / 255.0f, 1e-7);
+  EXPECT_NEAR(im.LinearAt(0, 0, 0), 128 / 255.0f, tol * 0.502f);
+  EXPECT_EQ(im.LinearAt(0, 0, 0), LinearU8ToLinearTable()[128]);
 }
 
 TEST(Image, RejectsNonPositiveSizes) {

@@ -71,15 +71,6 @@ std::optional<Vec2> AsTranslation(const Mat3& H) {
   return Vec2(h(0, 2), h(1, 2));
 }
 
-const float* LinearU8Table() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int i = 0; i < 256; ++i) t[i] = i * (1.0f / 255);
-    return t;
-  }();
-  return table.data();
-}
-
 bool SimdCapable(const Image& image) {
   return image.format() == PixelFormat::kU8 && image.channels() >= 3 && image.size_bytes() >= 4;
 }
@@ -573,7 +564,8 @@ void FillSimdJob(const RenderSettings& settings, Cell* cell) {
     job.height = img.height();
     job.channels = img.channels();
     job.size_bytes = static_cast<int64_t>(img.size_bytes());
-    job.lut = img.encoding() == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8Table();
+    job.lut =
+        img.encoding() == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
     cell->simd = weights_ok && SimdCapable(img);
   } else {
     job.pixels = nullptr;

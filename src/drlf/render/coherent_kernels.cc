@@ -58,12 +58,13 @@ HWY_INLINE V ApertureWeight(D d, const SpanJob& job, V dx, V dy) {
 }
 
 #if HWY_TARGET == HWY_AVX3_DL
-// The 256-entry float table split into its four byte planes, so that two VBMI byte permutes
-// (vpermi2b, 128 entries each) and a blend look up one byte of 64 codes at once: an exact table
-// lookup without gathers.
+// The 256-entry float table split into byte planes, so that two VBMI byte permutes (vpermi2b,
+// 128 entries each) and a blend look up one byte of 64 codes at once: an exact table lookup
+// without gathers. The tables hold 16 significant bits (image/color.h), so byte 0 of every entry
+// is zero and only bytes 1-3 are looked up.
 struct BytePlanes {
   const float* lut = nullptr;
-  alignas(64) uint8_t plane[4][256];
+  alignas(64) uint8_t plane[3][256];  // bytes 1, 2 and 3 of each entry
 };
 
 const BytePlanes& PlanesOf(const float* lut) {
@@ -72,7 +73,8 @@ const BytePlanes& PlanesOf(const float* lut) {
     for (int code = 0; code < 256; ++code) {
       uint8_t bytes[4];
       std::memcpy(bytes, &lut[code], 4);
-      for (int k = 0; k < 4; ++k) cache.plane[k][code] = bytes[k];
+      HWY_ASSERT(bytes[0] == 0);  // a table of color.h: 16 significant bits
+      for (int k = 0; k < 3; ++k) cache.plane[k][code] = bytes[k + 1];
     }
     cache.lut = lut;
   }
@@ -95,11 +97,11 @@ const DecodeOrder kDecodeOrder;
 
 // The byte planes of one table in registers.
 struct DecodeTables {
-  __m512i t[4][4];
+  __m512i t[3][4];
   __m512i order;
   explicit DecodeTables(const float* lut) {
     const BytePlanes& p = PlanesOf(lut);
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < 3; ++k)
       for (int q = 0; q < 4; ++q) t[k][q] = _mm512_load_si512(p.plane[k] + 64 * q);
     order = _mm512_load_si512(kDecodeOrder.order);
   }
@@ -109,12 +111,13 @@ struct DecodeTables {
 // of codes 16 q .. 16 q + 15.
 HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]) {
   const __mmask64 upper = _mm512_movepi8_mask(idx);
-  __m512i b[4];
-  for (int k = 0; k < 4; ++k)
+  __m512i b[3];
+  for (int k = 0; k < 3; ++k)
     b[k] = _mm512_mask_blend_epi8(upper, _mm512_permutex2var_epi8(d.t[k][0], idx, d.t[k][1]),
                                   _mm512_permutex2var_epi8(d.t[k][2], idx, d.t[k][3]));
-  const __m512i lo01 = _mm512_unpacklo_epi8(b[0], b[1]), hi01 = _mm512_unpackhi_epi8(b[0], b[1]);
-  const __m512i lo23 = _mm512_unpacklo_epi8(b[2], b[3]), hi23 = _mm512_unpackhi_epi8(b[2], b[3]);
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i lo01 = _mm512_unpacklo_epi8(zero, b[0]), hi01 = _mm512_unpackhi_epi8(zero, b[0]);
+  const __m512i lo23 = _mm512_unpacklo_epi8(b[1], b[2]), hi23 = _mm512_unpackhi_epi8(b[1], b[2]);
   out[0] = _mm512_unpacklo_epi16(lo01, lo23);
   out[1] = _mm512_unpackhi_epi16(lo01, lo23);
   out[2] = _mm512_unpacklo_epi16(hi01, hi23);

@@ -251,8 +251,8 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
 
   // The CPU's decode table, as a uniform array of the shaders.
   std::array<float, 256> table{};
-  const float* srgb = SrgbU8ToLinearTable();
-  for (int i = 0; i < 256; ++i) table[i] = enc == ColorEncoding::kSRGB ? srgb[i] : i * (1.0f / 255);
+  const float* lut = enc == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
+  std::copy_n(lut, 256, table.begin());
   // A 1x1 placeholder filter until an image aperture is used.
   const float one = 1.0f;
   glGenTextures(1, &s.filter);
