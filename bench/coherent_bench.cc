@@ -141,8 +141,9 @@ BENCHMARK(BM_OpenCvShiftSum)
 
 void BM_Coherent(benchmark::State& state) {
   const BenchConfig& config = Suite()[state.range(0)];
+  RenderOutput out;  // reused frame to frame, as the OpenCV baseline reuses its accumulator
   for (auto _ : state) {
-    RenderOutput out = RenderCoherent(BenchLightField(), config.camera, config.settings);
+    RenderCoherent(BenchLightField(), config.camera, config.settings, &out);
     benchmark::DoNotOptimize(out.color.raw());
   }
   state.SetLabel(config.name + " (" +
@@ -160,8 +161,9 @@ BENCHMARK(BM_Coherent)
 
 void BM_CoherentScaling(benchmark::State& state) {
   const BenchConfig& config = Scaling()[state.range(0)];
+  RenderOutput out;  // reused frame to frame, as the OpenCV baseline reuses its accumulator
   for (auto _ : state) {
-    RenderOutput out = RenderCoherent(BenchLightField(), config.camera, config.settings);
+    RenderCoherent(BenchLightField(), config.camera, config.settings, &out);
     benchmark::DoNotOptimize(out.color.raw());
   }
   state.SetLabel(config.name);

@@ -43,14 +43,16 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Median milliseconds per frame over n frames, after one warm-up frame.
+// Median milliseconds per frame over n frames, after one warm-up frame, into one output as a
+// viewer's frame loop renders.
 double TimeFrames(const RendererFlags& renderer, const LightField& lf, const BenchConfig& c,
                   int n) {
-  renderer.Render(lf, c.camera, c.settings);
+  RenderOutput out;
+  renderer.RenderInto(lf, c.camera, c.settings, &out);
   std::vector<double> ms;
   for (int i = 0; i < n; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const RenderOutput out = renderer.Render(lf, c.camera, c.settings);
+    renderer.RenderInto(lf, c.camera, c.settings, &out);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }

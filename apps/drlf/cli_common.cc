@@ -506,6 +506,15 @@ RenderOutput RendererFlags::Render(const LightField& lf, const DesiredCamera& ca
   }
 }
 
+void RendererFlags::RenderInto(const LightField& lf, const DesiredCamera& camera,
+                               const RenderSettings& settings, RenderOutput* out) const {
+  try {
+    Get().RenderInto(lf, camera, settings, out);
+  } catch (const GlError& e) {
+    ThrowInputError("--renderer {}: {}", name, e.what());
+  }
+}
+
 std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate) {
   if (kind != RendererKind::kGl) return MakeRenderer(kind);
   try {

@@ -168,6 +168,8 @@ struct RendererFlags {
   // per command). InputError when the OpenGL renderer cannot get an EGL context.
   RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
                       const RenderSettings& settings) const;
+  void RenderInto(const LightField& lf, const DesiredCamera& camera, const RenderSettings& settings,
+                  RenderOutput* out) const;
   const Renderer& Get() const;
 
  private:

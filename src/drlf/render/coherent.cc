@@ -660,14 +660,31 @@ CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
 
 RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
                             const RenderSettings& settings) {
+  RenderOutput out;
+  RenderCoherent(lf, camera, settings, &out);
+  return out;
+}
+
+void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
+                    const RenderSettings& settings, RenderOutput* out_ptr) {
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
   const CoherentPath path = CoherentPathFor(lf, camera, settings);
-  if (path == CoherentPath::kReference) return RenderRayTraced(lf, camera, settings);
-
-  RenderOutput out{MakeRgbImage(camera.width(), camera.height()),
-                   Image(camera.width(), camera.height(), 1)};
+  if (path == CoherentPath::kReference) {
+    *out_ptr = RenderRayTraced(lf, camera, settings);
+    return;
+  }
+  // Every pixel of the frame is written (each tile finishes all of its pixels), so images of the
+  // right shape are reused as they are.
+  RenderOutput& out = *out_ptr;
+  const auto fits = [&](const Image& im, int channels) {
+    return im.width() == camera.width() && im.height() == camera.height() &&
+           im.channels() == channels && im.format() == PixelFormat::kF32 &&
+           im.encoding() == ColorEncoding::kLinear;
+  };
+  if (!fits(out.color, 3)) out.color = MakeRgbImage(camera.width(), camera.height());
+  if (!fits(out.weight, 1)) out.weight = Image(camera.width(), camera.height(), 1);
   Frame f;
   f.lf = &lf;
   f.settings = &settings;
@@ -699,7 +716,7 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
         }
         Finish(f, tile, &out);
       });
-      return out;
+      return;
     }
     // Some homography is not a translation: the general kernel with constant weights.
   } else {
@@ -777,7 +794,6 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
     }
     Finish(f, tile, &out);
   });
-  return out;
 }
 
 }  // namespace drlf

@@ -38,6 +38,10 @@ CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
 // Throws std::invalid_argument for an excluded mask of the wrong size.
 RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
                             const RenderSettings& settings);
+// The same into *out, reusing its images when they already have the frame's size (float RGB and
+// float weight), so a frame loop (the viewer, `drlf bench`) allocates nothing per frame.
+void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
+                    const RenderSettings& settings, RenderOutput* out);
 
 // The homography from desired pixels (x, y, 1) to the homogeneous pixel of data camera
 // pixel_from_world that sees the point where the desired ray meets plane (Section 7.3:

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -212,6 +213,36 @@ TEST(Coherent, ResultDoesNotDependOnThreadCount) {
     }
     EXPECT_EQ(0, std::memcmp(one.color.raw(), two.color.raw(), one.color.size_bytes()));
     EXPECT_EQ(0, std::memcmp(one.weight.raw(), two.weight.raw(), one.weight.size_bytes()));
+  }
+}
+
+// Rendering into an output: one of the frame's shape is reused (same pixel storage) and every
+// pixel overwritten, so a frame filled with NaN first renders exactly as a fresh one; an output
+// of another shape is replaced.
+TEST(Coherent, RenderIntoReusesTheOutputAndOverwritesEveryPixel) {
+  const LightField& lf = Sample().lf;
+  const DesiredCamera on = DesiredCamera::Default(lf), off = GeneralCamera(lf);
+  RenderSettings general;
+  general.focal = TiltedPlane(lf, 50);
+  general.aperture = Aperture(ApertureShape::kTent, 5);
+  for (const auto& [cam, s] :
+       {std::pair{on, Settings(lf, 4.0, ApertureShape::kBox, 7)}, std::pair{off, general}}) {
+    const RenderOutput fresh = RenderCoherent(lf, cam, s);
+    RenderOutput out{MakeRgbImage(cam.width(), cam.height()), Image(cam.width(), cam.height(), 1)};
+    for (Image* im : {&out.color, &out.weight})
+      std::fill_n(im->data<float>(), im->num_values(), std::nanf(""));
+    const void* storage = out.color.raw();
+    RenderCoherent(lf, cam, s, &out);
+    EXPECT_EQ(out.color.raw(), storage);
+    EXPECT_EQ(0, std::memcmp(out.color.raw(), fresh.color.raw(), fresh.color.size_bytes()));
+    EXPECT_EQ(0, std::memcmp(out.weight.raw(), fresh.weight.raw(), fresh.weight.size_bytes()));
+
+    RenderOutput wrong{MakeRgbImage(7, 5), Image(cam.width(), cam.height(), 3)};
+    RenderCoherent(lf, cam, s, &wrong);
+    ASSERT_EQ(wrong.color.width(), cam.width());
+    ASSERT_EQ(wrong.weight.channels(), 1);
+    EXPECT_EQ(0, std::memcmp(wrong.color.raw(), fresh.color.raw(), fresh.color.size_bytes()));
+    EXPECT_EQ(0, std::memcmp(wrong.weight.raw(), fresh.weight.raw(), fresh.weight.size_bytes()));
   }
 }
 

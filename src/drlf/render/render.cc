@@ -56,6 +56,10 @@ class CoherentRenderer final : public Renderer {
                       const RenderSettings& settings) const override {
     return RenderCoherent(lf, camera, settings);
   }
+  void RenderInto(const LightField& lf, const DesiredCamera& camera, const RenderSettings& settings,
+                  RenderOutput* out) const override {
+    RenderCoherent(lf, camera, settings, out);
+  }
 };
 
 }  // namespace

@@ -122,6 +122,12 @@ class Renderer {
   // size.
   virtual RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
                               const RenderSettings& settings) const = 0;
+  // The same into *out; renderers that can reuse out's images of the right size do (a frame
+  // loop then allocates nothing per frame), the others replace them.
+  virtual void RenderInto(const LightField& lf, const DesiredCamera& camera,
+                          const RenderSettings& settings, RenderOutput* out) const {
+    *out = Render(lf, camera, settings);
+  }
 };
 
 // kRayTrace or kCoherent; kGl needs drlf::render_gl (MakeGlRenderer), so std::invalid_argument.
