@@ -134,7 +134,14 @@ struct Tile {
   bool planar = false;
   std::vector<float> acc, used, norm;
   std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
-  std::vector<double> used_delta;  // shift-add: +w where a camera's interior span starts, -w after
+  // Shift-add: per tile row, the groups' interior spans [x0, x1] and the weight each adds to used
+  // there, in group order (Finish adds them up).
+  struct UsedSpan {
+    int x0, x1;
+    double w;
+  };
+  std::vector<std::vector<UsedSpan>> used_spans;
+  std::vector<double> used_delta;  // Finish's scratch: one row's +w at x0, -w after x1
   // Zeroed accumulators for rows [y0, y1) and columns [x0, x1); the lattice normaliser only when
   // it varies per pixel. A thread reuses its tile's storage from tile to tile (and frame to frame):
   // a tile's task never waits on other parallel work, so no other task can take the thread's
@@ -152,7 +159,8 @@ struct Tile {
     norm.assign(with_norm ? rows * pitch : 0, 0.0f);
     s.clear();
     t.clear();
-    used_delta.clear();
+    used_spans.resize(rows);
+    for (auto& r : used_spans) r.clear();
   }
   size_t row(int y) const { return static_cast<size_t>(y - y0) * pitch; }
   size_t plane() const { return static_cast<size_t>(y1 - y0) * pitch; }
@@ -244,6 +252,8 @@ struct FastRows {
   int iy = 0;           // floor of the vertical shift: tile row y reads rows y + iy, + 1
   float w = 0, fy = 0;  // the camera's weight and vertical fraction
   uint64_t rows = 0;    // bit y - y0: tile row y takes this camera through the fast path
+  const uint8_t* base = nullptr;  // the view's first source column, row 0
+  int last_row = 0;               // the view's last row
 };
 
 // Up to kMaxSources consecutive FastRows [begin, end) with one decoding table, added together.
@@ -300,7 +310,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
   const int wc = first.width();
   const int ox = group.ox;
   const float fx = group.fx;
-  const int th = tile.y1 - tile.y0, tw = tile.x1 - tile.x0;
+  const int th = tile.y1 - tile.y0;
   // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
   // most two pixels per row (where Bilerp clamps at the border).
   const int gxa = -ox, gxb = wc - 2 - ox;
@@ -325,17 +335,36 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
     const int iy = static_cast<int>(std::floor(ty));
     const float fy_fast = static_cast<float>(ty - iy);
     const float w = static_cast<float>(cell.weight);
-    FastRows fast{&cell, iy, w, fy_fast, 0};
-    for (int y = tile.y0; y < tile.y1; ++y) {
+    const uint8_t* base = img.data<uint8_t>() + col_bytes;
+    FastRows fast{&cell, iy, w, fy_fast, 0, base, hc - 1};
+    // The tile rows whose sample is on the view (Image::Contains, v = y + ty): one run [ya, yb],
+    // as v grows with y. Its ends are found near their real-number values with the test itself.
+    const auto contains = [&](int y) {
       const double v = y + ty;
-      if (!(v >= -0.5 && v <= hc - 0.5)) continue;  // Image::Contains
-      scratch->weight[y - tile.y0] += cell.weight;
-      if (y + iy >= 0 && y + iy <= hc - 2) {
-        fast.rows |= uint64_t{1} << (y - tile.y0);
+      return v >= -0.5 && v <= hc - 0.5;
+    };
+    const auto near = [&](double y) {
+      return static_cast<int>(std::clamp(y, tile.y0 - 1.0, static_cast<double>(tile.y1)));
+    };
+    int ya = std::max(tile.y0, near(std::ceil(-0.5 - ty)));
+    while (ya > tile.y0 && contains(ya - 1)) --ya;
+    while (ya < tile.y1 && !contains(ya)) ++ya;
+    int yb = std::min(tile.y1 - 1, near(std::floor(hc - 0.5 - ty)));
+    while (yb < tile.y1 - 1 && contains(yb + 1)) ++yb;
+    while (yb >= ya && !contains(yb)) --yb;
+    for (int y = ya; y <= yb; ++y) scratch->weight[y - tile.y0] += cell.weight;
+    // Fast rows: y + iy and y + iy + 1 both on the view.
+    const int fa = std::max(ya, -iy), fb = std::min(yb, hc - 2 - iy);
+    if (fa <= fb) {
+      const int bits = fb - fa + 1;
+      fast.rows = (bits == 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1) << (fa - tile.y0);
+    }
+    for (int y = ya; y <= yb; ++y) {
+      if (y >= fa && y <= fb) {
+        y = fb;
         continue;
       }
-      const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
-      const uint8_t* base = img.data<uint8_t>() + col_bytes;
+      const auto [iy0, iy1, fy] = BilerpTaps(y + ty, hc);
       for (const auto& [r, c] : {std::pair{iy0, w * (1 - fy)}, std::pair{iy1, w * fy}})
         if (c != 0.0f) scratch->clamped.push_back({y, base + r * row_bytes, cell.job.lut, c});
     }
@@ -437,9 +466,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
       const float* src = vrow + 3 * (xa + ox - sc0);
       coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
                         acc + 3 * (xa - tile.x0));
-      double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
-      delta[xa - tile.x0] += wsum;
-      delta[xb + 1 - tile.x0] -= wsum;
+      tile.used_spans[y - tile.y0].push_back({xa - tile.x0, xb - tile.x0, wsum});
     }
   };
 
@@ -464,8 +491,7 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
         rs.c1[s] = above ? c.w * c.fy : 0.0f;
         rs.w[s] = here ? c.w : 0.0f;
         rs.shared = rs.shared && here == above;
-        const int r = std::clamp(y + c.iy, 0, c.cell->image->height() - 1);
-        rs.src[s] = c.cell->image->data<uint8_t>() + r * row_bytes + col_bytes;
+        rs.src[s] = c.base + std::clamp(y + c.iy, 0, c.last_row) * row_bytes;
       }
       coherent::DecodeAddRowsMulti(rs, n, fast[chunk.begin].cell->job.lut, vertical(y),
                                    vertical(y - 1), set, ahead);
@@ -513,9 +539,14 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
     const size_t plane = tile.plane();
     float* used = tile.used_at(y);
     const float* norm = tile.norm_at(y);
-    if (!tile.used_delta.empty()) {
+    if (const auto& spans = tile.used_spans[y - tile.y0]; !spans.empty()) {
       const int tw = tile.x1 - tile.x0;
-      const double* delta = tile.used_delta.data() + static_cast<size_t>(y - tile.y0) * (tw + 1);
+      tile.used_delta.assign(static_cast<size_t>(tw + 1), 0.0);
+      double* delta = tile.used_delta.data();
+      for (const Tile::UsedSpan& span : spans) {
+        delta[span.x0] += span.w;
+        delta[span.x1 + 1] -= span.w;
+      }
       double run = 0;
       for (int i = 0; i < tw; ++i) {
         run += delta[i];
@@ -709,8 +740,6 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
         tile.Reset(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
                    ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false,
                    !f.norm.has_value());
-        tile.used_delta.assign(static_cast<size_t>(tile.y1 - tile.y0) * (tile.x1 - tile.x0 + 1),
-                               0.0);
         for (size_t g = 0; g < groups.size(); ++g) {
           ShiftAddGroup(groups[g], tile, &scratch);
         }
