@@ -133,7 +133,7 @@ struct Tile {
   int x0 = 0, x1 = 0, y0 = 0, y1 = 0, pitch = 0;
   bool planar = false;
   std::vector<float> acc, used, norm;
-  std::vector<float> s, t;         // planar: the aperture centre of each pixel (per-pixel weights)
+  std::vector<float> s, t;  // planar: the aperture centre of each pixel (per-pixel weights)
   // Shift-add: per tile row, the groups' interior spans [x0, x1] and the weight each adds to used
   // there, in group order (Finish adds them up).
   struct UsedSpan {
@@ -249,9 +249,9 @@ Taps BilerpTaps(double p, int n) {
 // A camera of a shift group on the rows of a tile where its vertical taps are unclamped.
 struct FastRows {
   const Cell* cell = nullptr;
-  int iy = 0;           // floor of the vertical shift: tile row y reads rows y + iy, + 1
-  float w = 0, fy = 0;  // the camera's weight and vertical fraction
-  uint64_t rows = 0;    // bit y - y0: tile row y takes this camera through the fast path
+  int iy = 0;                     // floor of the vertical shift: tile row y reads rows y + iy, + 1
+  float w = 0, fy = 0;            // the camera's weight and vertical fraction
+  uint64_t rows = 0;              // bit y - y0: tile row y takes this camera through the fast path
   const uint8_t* base = nullptr;  // the view's first source column, row 0
   int last_row = 0;               // the view's last row
 };
