@@ -499,18 +499,16 @@ const Renderer& RendererFlags::Get() const {
 
 RenderOutput RendererFlags::Render(const LightField& lf, const DesiredCamera& camera,
                                    const RenderSettings& settings) const {
-  try {
-    return Get().Render(lf, camera, settings);
-  } catch (const GlError& e) {  // e.g. views beyond the GPU's texture limits
-    ThrowInputError("--renderer {}: {}", name, e.what());
-  }
+  RenderOutput out;
+  RenderInto(lf, camera, settings, &out);
+  return out;
 }
 
 void RendererFlags::RenderInto(const LightField& lf, const DesiredCamera& camera,
                                const RenderSettings& settings, RenderOutput* out) const {
   try {
     Get().RenderInto(lf, camera, settings, out);
-  } catch (const GlError& e) {
+  } catch (const GlError& e) {  // e.g. views beyond the GPU's texture limits
     ThrowInputError("--renderer {}: {}", name, e.what());
   }
 }

@@ -423,10 +423,8 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
   // Buffer row y is complete: the clamped taps, then into the tile.
   const auto finish_row = [&](int y) {
     float* vrow = vertical(y);
-    for (; tap != scratch->clamped.cend() && tap->y == y; ++tap) {
-      float* dst[1] = {vrow};
-      coherent::DecodeAddRows(tap->src, n, tap->lut, 1, dst, &tap->coeff);
-    }
+    for (; tap != scratch->clamped.cend() && tap->y == y; ++tap)
+      coherent::DecodeAddRow(tap->src, n, tap->lut, tap->coeff, vrow);
     const double wsum = scratch->weight[y - tile.y0];
     if (wsum == 0) return;
     float* acc = tile.acc_at(y);

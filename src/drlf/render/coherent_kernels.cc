@@ -128,40 +128,6 @@ HWY_INLINE void DecodeOrdered(const DecodeTables& d, __m512i idx, __m512i out[4]
   out[3] = _mm512_unpackhi_epi16(hi01, hi23);
 }
 
-template <int K>
-HWY_INLINE void DecodeAddRowsK(const DecodeTables& d, const uint8_t* HWY_RESTRICT src, int64_t n,
-                               float* const* dst, const float* coeff) {
-  float* HWY_RESTRICT p[K];
-  __m512 c[K];
-  for (int u = 0; u < K; ++u) {
-    p[u] = dst[u];
-    c[u] = _mm512_set1_ps(coeff[u]);
-  }
-  int64_t i = 0;
-  for (; i + 64 <= n; i += 64) {
-    __m512i f[4];
-    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_loadu_si512(src + i)), f);
-    __m512 acc[K][4];
-    for (int u = 0; u < K; ++u)
-      for (int q = 0; q < 4; ++q) acc[u][q] = _mm512_loadu_ps(p[u] + i + 16 * q);
-    for (int u = 0; u < K; ++u)
-      for (int q = 0; q < 4; ++q)
-        _mm512_storeu_ps(p[u] + i + 16 * q,
-                         _mm512_fmadd_ps(c[u], _mm512_castsi512_ps(f[q]), acc[u][q]));
-  }
-  if (i < n) {
-    // The tail through a zero-padded copy: the same arithmetic as the vector loop.
-    alignas(64) uint8_t codes[64] = {};
-    std::memcpy(codes, src + i, static_cast<size_t>(n - i));
-    __m512i f[4];
-    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_load_si512(codes)), f);
-    alignas(64) float lin[64];
-    for (int q = 0; q < 4; ++q) _mm512_store_si512(lin + 16 * q, f[q]);
-    for (int u = 0; u < K; ++u)
-      for (int64_t j = i; j < n; ++j) p[u][j] = std::fma(coeff[u], lin[j - i], p[u][j]);
-  }
-}
-
 template <int S, bool kShared>
 HWY_INLINE void DecodeAddRowsMultiS(const DecodeTables& d, const RowSources& rs, int64_t n,
                                     float* HWY_RESTRICT dst0, float* HWY_RESTRICT dst1, bool set0,
@@ -253,14 +219,22 @@ void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* HWY_RESTRI
   }
 }
 
-void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
-                   float* const* dst, const float* coeff) {
+void DecodeAddRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
+                  float coeff, float* HWY_RESTRICT dst) {
   const DecodeTables d(lut);
-  switch (k) {
-    case 1: DecodeAddRowsK<1>(d, src, n, dst, coeff); break;
-    case 2: DecodeAddRowsK<2>(d, src, n, dst, coeff); break;
-    case 3: DecodeAddRowsK<3>(d, src, n, dst, coeff); break;
-    default: DecodeAddRowsK<4>(d, src, n, dst, coeff); break;
+  const __m512 c = _mm512_set1_ps(coeff);
+  for (int64_t i = 0; i < n; i += 64) {
+    // Masked past n: those codes read as 0 and those floats are neither read nor written.
+    const __mmask64 live =
+        n - i >= 64 ? ~__mmask64{0} : _bzhi_u64(~uint64_t{0}, static_cast<unsigned>(n - i));
+    __m512i f[4];
+    DecodeOrdered(d, _mm512_permutexvar_epi8(d.order, _mm512_maskz_loadu_epi8(live, src + i)), f);
+    for (int q = 0; q < 4; ++q) {
+      const __mmask16 m = static_cast<__mmask16>(live >> (16 * q));
+      float* p = dst + i + 16 * q;
+      _mm512_mask_storeu_ps(
+          p, m, _mm512_fmadd_ps(c, _mm512_castsi512_ps(f[q]), _mm512_maskz_loadu_ps(m, p)));
+    }
   }
 }
 
@@ -332,24 +306,21 @@ HWY_INLINE bool SampleWindow(const SpanJob& job, const DecodeTables& d, __mmask1
   return true;
 }
 #else
-void DecodeAddRows(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut, int k,
-                   float* const* dst, const float* coeff) {
+void DecodeAddRow(const uint8_t* HWY_RESTRICT src, int64_t n, const float* HWY_RESTRICT lut,
+                  float coeff, float* HWY_RESTRICT dst) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::Rebind<uint8_t, decltype(di)> d8;
   const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  const auto c = hn::Set(df, coeff);
   int64_t i = 0;
   for (; i + N <= n; i += N) {
     const auto idx = hn::BitCast(
         di, hn::PromoteTo(hn::RebindToUnsigned<decltype(di)>(), hn::LoadU(d8, src + i)));
-    const auto v = hn::GatherIndex(df, lut, idx);
-    for (int u = 0; u < k; ++u)
-      hn::StoreU(hn::MulAdd(hn::Set(df, coeff[u]), v, hn::LoadU(df, dst[u] + i)), df, dst[u] + i);
+    hn::StoreU(hn::MulAdd(c, hn::GatherIndex(df, lut, idx), hn::LoadU(df, dst + i)), df, dst + i);
   }
-  for (; i < n; ++i)
-    for (int u = 0; u < k; ++u) dst[u][i] = std::fma(coeff[u], lut[src[i]], dst[u][i]);
+  for (; i < n; ++i) dst[i] = std::fma(coeff, lut[src[i]], dst[i]);
 }
-
 void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* HWY_RESTRICT lut,
                         float* HWY_RESTRICT dst0, float* HWY_RESTRICT dst1, bool set0,
                         int64_t ahead) {
@@ -619,7 +590,7 @@ namespace drlf::coherent {
 HWY_EXPORT(AccumulateBlock);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
-HWY_EXPORT(DecodeAddRows);
+HWY_EXPORT(DecodeAddRow);
 HWY_EXPORT(DecodeAddRowsMulti);
 HWY_EXPORT(FinishRow);
 
@@ -636,9 +607,8 @@ void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float*
   HWY_DYNAMIC_DISPATCH(AddLerp)(A, B, n, a, b, acc);
 }
 
-void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
-                   const float* coeff) {
-  HWY_DYNAMIC_DISPATCH(DecodeAddRows)(src, n, lut, k, dst, coeff);
+void DecodeAddRow(const uint8_t* src, int64_t n, const float* lut, float coeff, float* dst) {
+  HWY_DYNAMIC_DISPATCH(DecodeAddRow)(src, n, lut, coeff, dst);
 }
 
 void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* lut, float* dst0, float* dst1,

@@ -62,10 +62,9 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
 // S the row-major float st_from_desired_pixel (SpanJob::S).
 void StSpan(const float* S, int y, int x0, int x1, float* s, float* t);
 
-// Decodes n 8-bit codes through lut and adds them, times coeff[k], to each of the k <= 4 rows
-// dst[k]: dst[k][j] += coeff[k] lut[src[j]] for j in [0, n) (the shift-and-add's clamped rows).
-void DecodeAddRows(const uint8_t* src, int64_t n, const float* lut, int k, float* const* dst,
-                   const float* coeff);
+// Decodes n 8-bit codes through lut and adds them, times coeff, to dst: dst[j] += coeff
+// lut[src[j]] for j in [0, n) (the shift-and-add's clamped rows).
+void DecodeAddRow(const uint8_t* src, int64_t n, const float* lut, float coeff, float* dst);
 
 // The sources of DecodeAddRowsMulti: up to kMaxSources 8-bit rows, each with its coefficients
 // for the two accumulator rows. When shared, every source adds to the two rows in one ratio
@@ -83,7 +82,7 @@ struct RowSources {
   float a = 0.0f, b = 0.0f;
 };
 
-// The multi-camera form of DecodeAddRows into two rows, for the shift-and-add: for j in [0, n),
+// The multi-camera form of DecodeAddRow into two rows, for the shift-and-add: for j in [0, n),
 //   dst0[j] = (set0 ? 0 : dst0[j]) + sum_s c0[s] lut[src[s][j]],
 //   dst1[j] += sum_s c1[s] lut[src[s][j]],
 // over s < rs.count (1 <= count <= kMaxSources), adding the sources in order. Each code is

@@ -246,26 +246,23 @@ TEST(Coherent, RenderIntoReusesTheOutputAndOverwritesEveryPixel) {
   }
 }
 
-TEST(Coherent, DecodeAddRowsAddsTheExactTableLookup) {
-  // Every code (53 is odd), at every alignment and tail length the SIMD paths take.
+TEST(Coherent, DecodeAddRowAddsTheExactTableLookup) {
+  // Every code (53 is odd), at every alignment and tail length the SIMD paths take; the floats
+  // past n are left alone.
   std::vector<uint8_t> codes(700);
   for (size_t i = 0; i < codes.size(); ++i)
     codes[i] = static_cast<uint8_t>((i * 53 + i / 256) & 255);
   const float* lut = SrgbU8ToLinearTable();
-  const float coeff[4] = {0.5f, -0.25f, 3.0f, 1e-3f};
-  for (int k = 1; k <= 4; ++k)
+  for (const float coeff : {0.5f, -0.25f, 3.0f, 1e-3f})
     for (int64_t n : {1, 63, 64, 65, 200, 699}) {
-      std::vector<std::vector<float>> rows(k, std::vector<float>(n));
-      float* dst[4];
-      for (int u = 0; u < k; ++u) {
-        for (int64_t i = 0; i < n; ++i) rows[u][i] = 0.1f * u + 1e-3f * i;
-        dst[u] = rows[u].data();
+      std::vector<float> row(n + 64);
+      for (int64_t i = 0; i < n + 64; ++i) row[i] = 0.1f * coeff + 1e-3f * i;
+      coherent::DecodeAddRow(codes.data() + 1, n, lut, coeff, row.data());
+      for (int64_t i = 0; i < n + 64; ++i) {
+        const float before = 0.1f * coeff + 1e-3f * i;
+        ASSERT_EQ(row[i], i < n ? std::fma(coeff, lut[codes[i + 1]], before) : before)
+            << "coeff " << coeff << " n " << n << " i " << i;
       }
-      coherent::DecodeAddRows(codes.data() + 1, n, lut, k, dst, coeff);
-      for (int u = 0; u < k; ++u)
-        for (int64_t i = 0; i < n; ++i)
-          ASSERT_EQ(rows[u][i], std::fma(coeff[u], lut[codes[i + 1]], 0.1f * u + 1e-3f * i))
-              << "k " << k << " n " << n << " row " << u << " i " << i;
     }
 }
 
