@@ -72,16 +72,6 @@ bool IsApertureName(const std::string& s) {
 const char* const kImageExtensions[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff",
                                         ".exr", ".pfm", ".hdr",  ".bmp"};
 
-std::string TempTag() { return std::to_string(::getpid()); }
-
-// Replaces every occurrence of from in s with to (messages of writes to temporary names).
-std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
-  if (from.empty()) return s;
-  for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
-    s.replace(p, from.size(), to);
-  return s;
-}
-
 // The first channel of an image as a one-channel float image (raw values, no colour decoding).
 Image FirstChannel(const Image& in) {
   Image out(in.width(), in.height(), 1);
@@ -292,42 +282,15 @@ void CheckImageOutput(const std::string& flag, const fs::path& path) {
 }
 
 void WriteImagesAtomically(const std::vector<PendingImage>& images) {
-  std::vector<fs::path> staged;
-  auto cleanup = [&] {
-    std::error_code ec;
-    for (const auto& p : staged) fs::remove(p, ec);
-  };
+  // Every image goes to its temporary first; only then are they committed together, so a refusal
+  // or a failure leaves none of them in place.
+  std::vector<AtomicFile> files;
+  files.reserve(images.size());
   for (const auto& img : images) {
-    const fs::path tmp =
-        img.path.parent_path() / (".drlf-tmp-" + TempTag() + "-" + img.path.filename().string());
-    WriteOptions o = img.options;
-    o.overwrite = true;
-    try {
-      WriteImage(tmp, *img.image, o);
-    } catch (const InputError& e) {
-      cleanup();
-      throw InputError(ReplaceAll(e.what(), tmp.string(), img.path.string()));
-    } catch (...) {
-      cleanup();
-      throw;
-    }
-    staged.push_back(tmp);
+    files.emplace_back(img.path, Globals().force);
+    WriteImage(files.back(), *img.image, img.options);
   }
-  for (size_t i = 0; i < images.size(); ++i) {
-    std::error_code ec;
-    if (fs::exists(images[i].path, ec) && !Globals().force) {
-      cleanup();
-      ThrowInputError("{}: already exists (pass --force to overwrite)", images[i].path.string());
-    }
-  }
-  for (size_t i = 0; i < images.size(); ++i) {
-    std::error_code ec;
-    fs::rename(staged[i], images[i].path, ec);
-    if (ec) {
-      cleanup();
-      ThrowInputError("{}: cannot write image: {}", images[i].path.string(), ec.message());
-    }
-  }
+  CommitAll(files);
 }
 
 FolderPolicy OutputFolderPolicy() { return {Globals().force, ""}; }

@@ -4,6 +4,7 @@
 
 #include "cli_common.h"
 #include "drlf/lightfield/cache.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -23,12 +24,7 @@ void RunConvert(ConvertOptions& opt) {
   if (EndsWithCacheExtension(opt.output)) {
     // Only the decoded cache.
     const fs::path out(opt.output);
-    std::error_code ec;
-    if (!out.parent_path().empty() && !fs::is_directory(out.parent_path(), ec))
-      ThrowInputError("{}: output folder {} does not exist", opt.output,
-                      out.parent_path().string());
-    if (fs::exists(out, ec) && !Globals().force)
-      ThrowInputError("{}: already exists (pass --force to overwrite)", opt.output);
+    CheckWritable(out, Globals().force);
     const LightField lf = LoadInput(opt.input, opt.loader);
     WriteLightFieldCache(lf, out, Globals().force);
     DRLF_LOG_INFO("wrote {} decoded views ({}x{}, {:.1f} MB) to {}", lf.size(), lf.width(),

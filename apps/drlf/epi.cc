@@ -6,6 +6,7 @@
 #include "cli_common.h"
 #include "drlf/rayspace/epi.h"
 #include "drlf/rayspace/plot.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -129,8 +130,7 @@ void RunEpi(EpiOptions& opt) {
   }
   if (!opt.figure.empty()) {
     if (!IsFigureFormat(opt.figure)) ThrowUsageError("--figure {}: use .png or .pdf", opt.figure);
-    if (fs::exists(opt.figure) && !Globals().force)
-      ThrowInputError("{}: already exists (pass --force to overwrite)", opt.figure);
+    CheckWritable(opt.figure, Globals().force);
     outputs.push_back(opt.figure);
   }
   for (size_t i = 0; i < outputs.size(); ++i)

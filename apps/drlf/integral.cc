@@ -5,6 +5,7 @@
 #include "analysis_flags.h"
 #include "cli_common.h"
 #include "drlf/integral/integral.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "integral_flags.h"
 
@@ -121,10 +122,8 @@ void RunIntegral(IntegralCliOptions& opt) {
     ThrowUsageError("--lens {}: a lenticular sheet; use `drlf lenticular` for it", opt.lens);
   CheckImageOutput("-o", opt.output);
   const fs::path out(opt.output);
-  if (!Globals().force && fs::exists(PrintInfoPath(out)))
-    ThrowInputError("{}: already exists (pass --force to overwrite)", PrintInfoPath(out).string());
-  if (!opt.pdf.empty() && !Globals().force && fs::exists(opt.pdf))
-    ThrowInputError("{}: already exists (pass --force to overwrite)", opt.pdf);
+  CheckWritable(PrintInfoPath(out), Globals().force);
+  if (!opt.pdf.empty()) CheckWritable(opt.pdf, Globals().force);
   std::optional<Vec3> place;
   if (!opt.place.empty()) place = ParseVec3("--place", opt.place, 1e9);
   std::optional<double> width;

@@ -6,6 +6,7 @@
 #include "drlf/image/image_io.h"
 #include "drlf/integral/integral.h"
 #include "drlf/integral/simulate.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "integral_flags.h"
 
@@ -25,8 +26,7 @@ void RunView(ViewCliOptions& opt) {
   if (!opt.animate.empty()) {
     if (fs::path(opt.animate).extension() != ".gif")
       ThrowUsageError("--animate {}: expected a .gif file", opt.animate);
-    if (!Globals().force && fs::exists(opt.animate))
-      ThrowInputError("{}: already exists (pass --force to overwrite)", opt.animate);
+    CheckWritable(opt.animate, Globals().force);
   }
   const double scale = ParsePositive("--scale", opt.scale, 100);
   const double sweep = ParsePositive("--sweep", opt.sweep, 1e5);

@@ -6,6 +6,7 @@
 #include "drlf/integral/integral.h"
 #include "drlf/integral/lenticular.h"
 #include "drlf/integral/quilt.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "integral_flags.h"
 
@@ -24,8 +25,7 @@ struct LenticularCliOptions {
 
 void RunLenticular(LenticularCliOptions& opt) {
   CheckImageOutput("-o", opt.output);
-  if (!opt.pdf.empty() && !Globals().force && fs::exists(opt.pdf))
-    ThrowInputError("{}: already exists (pass --force to overwrite)", opt.pdf);
+  if (!opt.pdf.empty()) CheckWritable(opt.pdf, Globals().force);
   LensArray array =
       MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
   if (array.layout() != LensLayout::kLenticular)

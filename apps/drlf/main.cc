@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "cli_common.h"
+#include "drlf/lightfield/cache.h"
+#include "drlf/util/error.h"
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
@@ -118,6 +120,11 @@ int main(int argc, char** argv) {
       if (c.app->parsed()) c.run();
   } catch (const UsageError& e) {
     return Fail(e.what(), 2);
+  } catch (const drlf::OutputExistsError& e) {
+    // The library names the output; how to replace it is the command line's business.
+    return Fail(std::string(e.what()) + " (pass --force to overwrite)", 1);
+  } catch (const drlf::CacheVersionError& e) {
+    return Fail(std::string(e.what()) + " (rewrite it with drlf convert --cache)", 1);
   } catch (const drlf::InputError& e) {
     return Fail(e.what(), 1);
   } catch (const std::invalid_argument& e) {

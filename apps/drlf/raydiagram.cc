@@ -8,6 +8,7 @@
 #include "cli_common.h"
 #include "drlf/rayspace/diagram.h"
 #include "drlf/rayspace/plot.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -39,8 +40,7 @@ PlotAxes SliceAxes(const Grid& g, const DiagramRaster& r, const std::string& tit
 
 void RunDiagram(DiagramOptions& opt) {
   if (!IsFigureFormat(opt.output)) ThrowUsageError("-o {}: use .png or .pdf", opt.output);
-  if (fs::exists(opt.output) && !Globals().force)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", opt.output);
+  CheckWritable(opt.output, Globals().force);
   std::vector<double> apertures;
   for (const auto& a : opt.apertures) apertures.push_back(ParsePositive("--apertures", a, 2.0));
   if (apertures.size() > 3) ThrowUsageError("--apertures: at most three extents");

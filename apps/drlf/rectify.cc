@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "drlf/capture/rectify.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -52,8 +53,7 @@ void RunRectify(RectifyCliOptions& opt) {
     const fs::path rp(opt.report);
     if (rp.extension() != ".json")
       ThrowUsageError("--report {}: expected a .json file", opt.report);
-    if (fs::exists(rp) && !Globals().force)
-      ThrowInputError("--report {}: exists (use --force to replace it)", opt.report);
+    CheckWritable(rp, Globals().force);
   }
   CheckOutputFolder(opt.output, OutputFolderPolicy());
 
@@ -167,15 +167,7 @@ void RunRectify(RectifyCliOptions& opt) {
     WriteImage(staged.path() / "refocus_after.png", check_images[2]);
   }
   staged.Commit();
-  if (!opt.report.empty()) {
-    const fs::path tmp = fs::path(opt.report + ".tmp-drlf");
-    {
-      std::ofstream f(tmp);
-      f << report.dump(2) << "\n";
-      if (!f) ThrowInputError("--report {}: cannot write", opt.report);
-    }
-    fs::rename(tmp, opt.report);
-  }
+  if (!opt.report.empty()) WriteFileAtomically(opt.report, report.dump(2) + "\n", Globals().force);
   DRLF_LOG_INFO("wrote {} cameras to {} (lightfield.json, views/, rectification.json)", out.size(),
                 opt.output);
 }

@@ -6,6 +6,7 @@
 #include "cli_common.h"
 #include "drlf/rayspace/fourier.h"
 #include "drlf/rayspace/plot.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -19,8 +20,7 @@ struct SpectrumOptions {
 
 void RunSpectrum(SpectrumOptions& opt) {
   if (!IsFigureFormat(opt.output)) ThrowUsageError("-o {}: use .png or .pdf", opt.output);
-  if (fs::exists(opt.output) && !Globals().force)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", opt.output);
+  CheckWritable(opt.output, Globals().force);
   if (!opt.raw.empty()) {
     CheckImageOutput("--raw", opt.raw);
     if (!IsFloatFormat(opt.raw)) ThrowUsageError("--raw {}: use .exr or .pfm (float)", opt.raw);

@@ -1,7 +1,6 @@
 #include "drlf/image/image_io.h"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <system_error>
+
+#include "drlf/util/atomic_file.h"
 
 namespace drlf {
 namespace fs = std::filesystem;
@@ -20,33 +21,31 @@ std::string LowerExtension(const fs::path& path) {
   return e;
 }
 
-void WritePfm(const fs::path& tmp, const fs::path& path, const float* data, int w, int h, int nch) {
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) ThrowInputError("{}: cannot write image: {}", path.string(), std::strerror(errno));
+void WritePfm(const AtomicFile& file, const float* data, int w, int h, int nch) {
+  std::FILE* f = std::fopen(file.temp_path().c_str(), "wb");
+  if (!f)
+    ThrowInputError("{}: cannot write image: {}", file.target().string(), std::strerror(errno));
   std::fprintf(f, "%s\n%d %d\n-1.0\n", nch == 3 ? "PF" : "Pf", w, h);
   bool ok = true;
   for (int y = h - 1; y >= 0 && ok; --y)
     ok = std::fwrite(data + static_cast<size_t>(y) * w * nch, sizeof(float),
                      static_cast<size_t>(w) * nch, f) == static_cast<size_t>(w) * nch;
   ok = (std::fclose(f) == 0) && ok;
-  if (!ok) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write image: write failed", path.string());
-  }
+  if (!ok) ThrowInputError("{}: cannot write image: write failed", file.target().string());
 }
 
-void WriteWithOiio(const fs::path& tmp, const fs::path& path, const OIIO::ImageSpec& spec,
-                   OIIO::TypeDesc type, const void* data) {
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) ThrowInputError("{}: no writer for this format: {}", path.string(), OIIO::geterror());
-  bool ok = out->open(tmp.string(), spec) && out->write_image(type, data);
+void WriteWithOiio(const AtomicFile& file, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                   const void* data) {
+  const std::string tmp = file.temp_path().string();
+  auto out = OIIO::ImageOutput::create(tmp);
+  if (!out)
+    ThrowInputError("{}: no writer for this format: {}", file.target().string(),
+                    file.InTargetTerms(OIIO::geterror()));
+  bool ok = out->open(tmp, spec) && out->write_image(type, data);
   ok = out->close() && ok;
-  if (!ok) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write image: {}", path.string(), out->geterror());
-  }
+  if (!ok)
+    ThrowInputError("{}: cannot write image: {}", file.target().string(),
+                    file.InTargetTerms(out->geterror()));
 }
 
 }  // namespace
@@ -118,8 +117,14 @@ Image ReadImage(const fs::path& path, const ReadOptions& options) {
 
 void WriteImage(const fs::path& path, const Image& image, const WriteOptions& options) {
   if (image.empty()) ThrowInvalidArgument("WriteImage: empty image for {}", path.string());
-  if (fs::exists(path) && !options.overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
+  AtomicFile file(path, options.overwrite);
+  WriteImage(file, image, options);
+  file.Commit();
+}
+
+void WriteImage(const AtomicFile& file, const Image& image, const WriteOptions& options) {
+  const fs::path& path = file.target();
+  if (image.empty()) ThrowInvalidArgument("WriteImage: empty image for {}", path.string());
   const std::string ext = LowerExtension(path);
   static const char* kKnown[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff",
                                  ".exr", ".pfm", ".hdr",  ".bmp"};
@@ -162,23 +167,12 @@ void WriteImage(const fs::path& path, const Image& image, const WriteOptions& op
         }
       }
 
-  fs::path dir = path.parent_path();
-  if (!dir.empty() && !fs::exists(dir))
-    ThrowInputError("{}: output folder {} does not exist", path.string(), dir.string());
-  const fs::path tmp =
-      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
   if (ext == ".pfm") {
     // OpenImageIO 2.4 (Debian 12) reads PFM but has no PFM writer; the format is a short text
     // header and raw little-endian floats, rows bottom to top.
-    WritePfm(tmp, path, reinterpret_cast<const float*>(buffer.data()), w, h, nch);
+    WritePfm(file, reinterpret_cast<const float*>(buffer.data()), w, h, nch);
   } else {
-    WriteWithOiio(tmp, path, spec, type, buffer.data());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write image: {}", path.string(), ec.message());
+    WriteWithOiio(file, spec, type, buffer.data());
   }
 }
 

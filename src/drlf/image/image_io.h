@@ -6,6 +6,7 @@
 #include <string>
 
 #include "drlf/image/image.h"
+#include "drlf/util/atomic_file.h"
 
 namespace drlf {
 
@@ -37,11 +38,16 @@ struct WriteOptions {
 };
 
 // Writes a linear-light image (any format) to path; the file format follows the extension.
-// The file appears atomically: it is written under a temporary name and renamed, so a failure
-// leaves no partial output. Throws InputError for an unsupported extension, an existing file
-// without overwrite, or a write failure.
+// The file appears atomically (AtomicFile): it is written under a temporary name and renamed, so
+// a failure leaves no partial output. Throws OutputExistsError for an existing file without
+// overwrite, InputError for a missing folder, an unsupported extension or a write failure.
 void WriteImage(const std::filesystem::path& path, const Image& image,
                 const WriteOptions& options = {});
+
+// The same into file.temp_path(), in the format of file.target()'s extension, without committing:
+// for several files that appear all or nothing (CommitAll). options.overwrite is not used (the
+// AtomicFile has its own); messages name the target.
+void WriteImage(const AtomicFile& file, const Image& image, const WriteOptions& options = {});
 
 // True when the extension names a float format (EXR, PFM, HDR).
 bool IsFloatFormat(const std::filesystem::path& path);

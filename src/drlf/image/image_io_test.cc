@@ -66,7 +66,7 @@ TEST(ImageIo, RefusesToOverwriteAndLeavesNoPartialFile) {
   testing::TempDir dir;
   const fs::path p = dir.path() / "out.png";
   WriteImage(p, Gradient(4, 4));
-  EXPECT_THROW(WriteImage(p, Gradient(4, 4)), InputError);
+  EXPECT_THROW(WriteImage(p, Gradient(4, 4)), OutputExistsError);
   {
     WriteOptions o;
     o.overwrite = true;

@@ -2,7 +2,6 @@
 
 #include <cairo-pdf.h>
 #include <cairo.h>
-#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +12,7 @@
 #include <fstream>
 
 #include "drlf/image/color.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
@@ -168,28 +168,6 @@ namespace {
 
 nlohmann::json JsonFromVec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-void WriteTextAtomically(const fs::path& path, const std::string& text, bool overwrite) {
-  if (fs::exists(path) && !overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
-  const fs::path tmp =
-      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f.good()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      ThrowInputError("{}: cannot write", path.string());
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write: {}", path.string(), ec.message());
-  }
-}
-
 }  // namespace
 
 void WritePrintInfo(const fs::path& json, const PrintInfo& info, bool overwrite) {
@@ -207,7 +185,7 @@ void WritePrintInfo(const fs::path& json, const PrintInfo& info, bool overwrite)
       {"rotation", {JsonFromVec(R.row(0)), JsonFromVec(R.row(1)), JsonFromVec(R.row(2))}},
       {"world_per_mm", info.placement.world_per_mm}};
   j["scene_side"] = info.side == SceneSide::kBehind ? "behind" : "in front";
-  WriteTextAtomically(json, j.dump(2) + "\n", overwrite);
+  WriteFileAtomically(json, j.dump(2) + "\n", overwrite);
 }
 
 PrintInfo ReadPrintInfo(const fs::path& json) {
@@ -276,8 +254,7 @@ std::optional<double> ReadImageDpi(const fs::path& path) {
 
 void WritePrintPdf(const fs::path& path, const Image& print, double dpi, bool overwrite) {
   if (print.empty() || !(dpi > 0)) ThrowInvalidArgument("WritePrintPdf: empty print or bad dpi");
-  if (fs::exists(path) && !overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
+  AtomicFile file(path, overwrite);
   const int w = print.width(), h = print.height();
   cairo_surface_t* image = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
   const int stride = cairo_image_surface_get_stride(image);
@@ -294,11 +271,9 @@ void WritePrintPdf(const fs::path& path, const Image& print, double dpi, bool ov
     }
   }
   cairo_surface_mark_dirty(image);
-  const fs::path tmp =
-      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
   // Points are 1/72 inch: the page is the sheet at true size.
   const double scale = 72.0 / dpi;
-  cairo_surface_t* pdf = cairo_pdf_surface_create(tmp.c_str(), w * scale, h * scale);
+  cairo_surface_t* pdf = cairo_pdf_surface_create(file.temp_path().c_str(), w * scale, h * scale);
   cairo_t* cr = cairo_create(pdf);
   cairo_scale(cr, scale, scale);
   cairo_set_source_surface(cr, image, 0, 0);
@@ -311,18 +286,11 @@ void WritePrintPdf(const fs::path& path, const Image& print, double dpi, bool ov
   const cairo_status_t surface_status = cairo_surface_status(pdf);
   cairo_surface_destroy(pdf);
   cairo_surface_destroy(image);
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS || surface_status != CAIRO_STATUS_SUCCESS) {
-    fs::remove(tmp, ec);
+  if (status != CAIRO_STATUS_SUCCESS || surface_status != CAIRO_STATUS_SUCCESS)
     ThrowInputError(
         "{}: cannot write PDF: {}", path.string(),
         cairo_status_to_string(status != CAIRO_STATUS_SUCCESS ? status : surface_status));
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write: {}", path.string(), ec.message());
-  }
+  file.Commit();
 }
 
 }  // namespace drlf

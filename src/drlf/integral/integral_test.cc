@@ -332,7 +332,7 @@ TEST(Integral, PrintsCarryTheirDpiAndTrueSize) {
       std::regex_search(pdf, m, std::regex(R"(/MediaBox \[ *0 0 ([0-9.]+) ([0-9.]+) *\])")));
   EXPECT_NEAR(std::stod(m[1].str()), 236 * 72.0 / 300, 0.01);
   EXPECT_NEAR(std::stod(m[2].str()), 142 * 72.0 / 300, 0.01);
-  EXPECT_THROW(WritePrintPdf(dir.path() / "print.pdf", print, 300, false), InputError);
+  EXPECT_THROW(WritePrintPdf(dir.path() / "print.pdf", print, 300, false), OutputExistsError);
 
   // The sidecar round-trips the lens and the placement.
   PrintInfo info{array.spec(), PlaceAt(Vec3(1, 2, 3), 0.25), SceneSide::kInFront};

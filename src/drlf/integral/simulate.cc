@@ -1,12 +1,11 @@
 #include "drlf/integral/simulate.h"
 
-#include <unistd.h>
-
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
 
 #include "drlf/image/color.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 
@@ -87,11 +86,9 @@ Image PaintLensletView(const LensletView& view, const LensArray& array, double p
 void WriteAnimatedGif(const fs::path& path, const std::vector<Image>& frames, int frames_per_second,
                       bool overwrite) {
   if (frames.empty()) ThrowInvalidArgument("WriteAnimatedGif: no frames");
-  if (fs::exists(path) && !overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
+  AtomicFile file(path, overwrite);
+  const std::string tmp = file.temp_path().string();
   const int w = frames[0].width(), h = frames[0].height();
-  const fs::path tmp =
-      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
   auto out = OIIO::ImageOutput::create("gif");
   if (!out) ThrowInputError("{}: OpenImageIO has no GIF writer", path.string());
   std::vector<OIIO::ImageSpec> specs(frames.size(),
@@ -102,16 +99,14 @@ void WriteAnimatedGif(const fs::path& path, const std::vector<Image>& frames, in
     s.attribute("gif:LoopCount", 0);
   }
   auto fail = [&](const std::string& why) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write GIF: {}", path.string(), why);
+    ThrowInputError("{}: cannot write GIF: {}", path.string(), file.InTargetTerms(why));
   };
-  if (!out->open(tmp.string(), static_cast<int>(specs.size()), specs.data())) fail(out->geterror());
+  if (!out->open(tmp, static_cast<int>(specs.size()), specs.data())) fail(out->geterror());
   std::vector<uint8_t> buffer(static_cast<size_t>(w) * h * 3);
   for (size_t f = 0; f < frames.size(); ++f) {
     if (frames[f].width() != w || frames[f].height() != h)
       ThrowInvalidArgument("WriteAnimatedGif: frames differ in size");
-    if (f > 0 && !out->open(tmp.string(), specs[f], OIIO::ImageOutput::AppendSubimage))
+    if (f > 0 && !out->open(tmp, specs[f], OIIO::ImageOutput::AppendSubimage))
       fail(out->geterror());
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
@@ -121,9 +116,7 @@ void WriteAnimatedGif(const fs::path& path, const std::vector<Image>& frames, in
     if (!out->write_image(OIIO::TypeDesc::UINT8, buffer.data())) fail(out->geterror());
   }
   if (!out->close()) fail(out->geterror());
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail(ec.message());
+  file.Commit();
 }
 
 }  // namespace drlf

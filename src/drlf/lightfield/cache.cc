@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
 #include "drlf/util/memory.h"
@@ -59,9 +60,7 @@ bool IsLightFieldCache(const fs::path& path) {
 }
 
 void WriteLightFieldCache(const LightField& lf, const fs::path& path, bool overwrite) {
-  std::error_code ec;
-  if (fs::exists(path, ec) && !overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
+  AtomicFile file(path, overwrite);
   nlohmann::json j;
   j["width"] = lf.width();
   j["height"] = lf.height();
@@ -100,10 +99,8 @@ void WriteLightFieldCache(const LightField& lf, const fs::path& path, bool overw
   h.json_size = text.size();
   h.data_offset = AlignUp(sizeof(Header) + text.size());
 
-  const fs::path tmp = path.parent_path() /
-                       (".drlf-tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
     if (!out) ThrowInputError("{}: cannot write the cache", path.string());
     const auto pad_to = [&](uint64_t pos) {
       static const char zeros[kAlign] = {};
@@ -119,18 +116,10 @@ void WriteLightFieldCache(const LightField& lf, const fs::path& path, bool overw
                 static_cast<std::streamsize>(cam.image.size_bytes()));
       at = AlignUp(at + cam.image.size_bytes());
     }
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      ThrowInputError("{}: write failed (disk full?)", path.string());
-    }
+    out.close();
+    if (!out) ThrowInputError("{}: write failed (disk full?)", path.string());
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write the cache: {}", path.string(), ec.message());
-  }
+  file.Commit();
 }
 
 LightField OpenLightFieldCache(const fs::path& path) {
@@ -166,10 +155,8 @@ LightField OpenLightFieldCache(const fs::path& path) {
   std::memcpy(&h, base, sizeof(h));
   if (std::memcmp(h.magic, kMagic, 16) != 0) ThrowInputError("{}: not a drlf cache", name);
   if (h.version != kVersion)
-    ThrowInputError(
-        "{}: cache version {}, this drlf reads {} (rewrite it with drlf convert "
-        "--cache)",
-        name, h.version, kVersion);
+    throw CacheVersionError(
+        fmt::format("{}: cache version {}, this drlf reads {}", name, h.version, kVersion));
   if (h.json_size > size - sizeof(Header) || h.data_offset > size)
     ThrowInputError("{}: truncated cache header", name);
   nlohmann::json j;

@@ -12,20 +12,30 @@
 #include <filesystem>
 
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/error.h"
 
 namespace drlf {
 
 inline constexpr const char* kCacheExtension = ".drlfcache";
 inline constexpr const char* kCacheFileName = "lightfield.drlfcache";
 
-// Writes lf to path atomically (a temporary sibling renamed into place). InputError when path
-// exists and !overwrite, or on a write error (nothing is left behind).
+// Writes lf to path atomically (AtomicFile: a temporary sibling renamed into place).
+// OutputExistsError when path exists and !overwrite, InputError on a write error (nothing is left
+// behind either way).
 void WriteLightFieldCache(const LightField& lf, const std::filesystem::path& path,
                           bool overwrite = false);
 
+// A cache written by another version of drlf: "<file>: cache version N, this drlf reads M". It
+// must be written again from its source (WriteLightFieldCache); a front end says how.
+class CacheVersionError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // Memory-maps a cache written by WriteLightFieldCache; the views are Image::View()s of the
 // mapping (private, so writes to them never reach the file). InputError naming the file when it
-// is missing, not a cache, of another version, truncated or its header is malformed.
+// is missing, not a cache, truncated or its header is malformed; CacheVersionError for another
+// version.
 LightField OpenLightFieldCache(const std::filesystem::path& path);
 
 // Whether path is a regular file that starts with the cache magic.

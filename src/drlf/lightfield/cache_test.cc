@@ -104,7 +104,7 @@ TEST(Cache, RefusesToOverwriteAndRejectsBadFiles) {
   const LightField lf = MakeGrid(PixelFormat::kU8, 3);
   const auto path = tmp.path() / "x.drlfcache";
   WriteLightFieldCache(lf, path);
-  EXPECT_THROW(WriteLightFieldCache(lf, path), InputError);
+  EXPECT_THROW(WriteLightFieldCache(lf, path), OutputExistsError);
   WriteLightFieldCache(lf, path, /*overwrite=*/true);
   EXPECT_THROW(OpenLightFieldCache(tmp.path() / "missing.drlfcache"), InputError);
   // Truncated: the last view lies past the end.
@@ -128,7 +128,7 @@ TEST(Cache, RefusesToOverwriteAndRejectsBadFiles) {
   EXPECT_THROW(OpenLightFieldCache(bad), InputError);
   // No temporary files are left behind.
   for (const auto& e : std::filesystem::directory_iterator(tmp.path()))
-    EXPECT_EQ(e.path().filename().string().rfind(".drlf-tmp", 0), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().find("drlf-tmp"), std::string::npos);
 }
 
 }  // namespace

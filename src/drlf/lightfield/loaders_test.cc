@@ -812,8 +812,9 @@ TEST(Manifest, OverwriteRefusal) {
   const fs::path out = tmp.path() / "out";
   WriteManifestFolder(lf, out);
   const auto written = Listing(tmp.path());
-  EXPECT_CONTAINS(InputErrorOf([&] { WriteManifestFolder(lf, out); }),
-                  out.string() + ": already exists (pass --force to overwrite)");
+  // The library names the output; the CLI adds how to overwrite it.
+  EXPECT_EQ(InputErrorOf([&] { WriteManifestFolder(lf, out); }), out.string() + ": already exists");
+  EXPECT_THROW(WriteManifestFolder(lf, out), OutputExistsError);
   EXPECT_EQ(Listing(tmp.path()), written);
   // With overwrite the folder is replaced (here by a set without grid: other view names).
   WriteManifestFolder(SmallLightField(PixelFormat::kU8, ColorEncoding::kSRGB, false), out, true);

@@ -5,13 +5,13 @@
 #include <cairo-pdf.h>
 #include <cairo.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "drlf/image/color.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -263,17 +263,12 @@ void SaveFigure(const PlotFigure& fig, const fs::path& path, bool overwrite) {
   if (!IsFigureFormat(path))
     ThrowInputError("{}: unsupported figure format '{}' (use .png or .pdf)", path.string(),
                     LowerExtension(path));
-  if (fs::exists(path) && !overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", path.string());
-  const fs::path dir = path.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir))
-    ThrowInputError("{}: output folder {} does not exist", path.string(), dir.string());
+  AtomicFile file(path, overwrite);
 
   const int rows = (static_cast<int>(fig.panels.size()) + fig.columns - 1) / fig.columns;
   const double width = fig.columns * fig.panel_width;
   const double height = rows * fig.panel_height + (fig.title.empty() ? 0 : kFigureTitle);
-  const fs::path tmp =
-      dir / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
+  const fs::path& tmp = file.temp_path();
   cairo_status_t status;
   if (LowerExtension(path) == ".pdf") {
     cairo_surface_t* s = cairo_pdf_surface_create(tmp.c_str(), width, height);
@@ -296,16 +291,9 @@ void SaveFigure(const PlotFigure& fig, const fs::path& path, bool overwrite) {
     if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_write_to_png(s, tmp.c_str());
     cairo_surface_destroy(s);
   }
-  std::error_code ec;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    fs::remove(tmp, ec);
+  if (status != CAIRO_STATUS_SUCCESS)
     ThrowInputError("{}: cannot write figure: {}", path.string(), cairo_status_to_string(status));
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    ThrowInputError("{}: cannot write figure: {}", path.string(), ec.message());
-  }
+  file.Commit();
 }
 
 PlotColor ColorMapAt(ColorMap map, double t) {

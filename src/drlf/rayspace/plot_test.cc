@@ -67,7 +67,7 @@ TEST(Plot, PdfOutputAndRefusals) {
   std::string head(4, '\0');
   in.read(head.data(), 4);
   EXPECT_EQ(head, "%PDF");
-  EXPECT_THROW(SaveFigure(TestFigure(), pdf), InputError);  // exists
+  EXPECT_THROW(SaveFigure(TestFigure(), pdf), OutputExistsError);
   EXPECT_THROW(SaveFigure(TestFigure(), dir.path() / "fig.svg"), InputError);
   EXPECT_THROW(SaveFigure(TestFigure(), dir.path() / "missing" / "fig.png"), InputError);
   EXPECT_THROW(SaveFigure(PlotFigure{}, dir.path() / "empty.png"), std::invalid_argument);

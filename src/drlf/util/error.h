@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,19 @@ namespace drlf {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// An output that already exists and may not be replaced (the caller did not ask to overwrite it).
+// what() is "<path>: already exists"; a front end adds how to overwrite it (the CLI: --force).
+class OutputExistsError : public InputError {
+ public:
+  explicit OutputExistsError(std::filesystem::path path)
+      : InputError(path.string() + ": already exists"), path_(std::move(path)) {}
+  // The output as the caller named it.
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
 };
 
 template <typename... Args>

@@ -1,11 +1,6 @@
 #include "drlf/util/staged_folder.h"
 
-#include <unistd.h>
-
-#include <atomic>
-
-#include <fmt/format.h>
-
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -17,13 +12,6 @@ fs::path Normalized(const fs::path& p) {
   fs::path n = fs::absolute(p).lexically_normal();
   if (!n.has_filename() && n.has_parent_path()) n = n.parent_path();
   return n;
-}
-
-fs::path HiddenSibling(const fs::path& target, const char* what) {
-  static std::atomic<int> counter{0};
-  std::string name =
-      fmt::format(".{}.{}-{}-{}", target.filename().string(), what, ::getpid(), counter++);
-  return target.parent_path() / name;
 }
 
 }  // namespace
@@ -38,8 +26,7 @@ void CheckOutputFolder(const fs::path& target, const FolderPolicy& policy) {
   if (!fs::is_directory(dir, ec))
     ThrowInputError("{}: already exists and is not a folder", target.string());
   if (fs::is_empty(dir, ec)) return;
-  if (!policy.overwrite)
-    ThrowInputError("{}: already exists (pass --force to overwrite)", target.string());
+  if (!policy.overwrite) throw OutputExistsError(target);
   if (!policy.replace_only_if_holds.empty() &&
       !fs::is_regular_file(dir / policy.replace_only_if_holds, ec))
     ThrowInputError("{}: already exists and holds no {}; not replacing it", target.string(),
@@ -49,7 +36,7 @@ void CheckOutputFolder(const fs::path& target, const FolderPolicy& policy) {
 StagedFolder::StagedFolder(const fs::path& target, FolderPolicy policy)
     : target_(Normalized(target)), shown_(target.string()), policy_(std::move(policy)) {
   CheckOutputFolder(target, policy_);
-  staging_ = HiddenSibling(target_, "tmp");
+  staging_ = TemporarySibling(target_);
   std::error_code ec;
   fs::create_directories(staging_, ec);
   if (ec) ThrowInputError("{}: cannot create {}: {}", shown_, staging_.string(), ec.message());
@@ -65,7 +52,7 @@ void StagedFolder::Commit() {
   CheckOutputFolder(shown_, policy_);  // the target may have appeared meanwhile
   std::error_code ec;
   if (fs::exists(target_, ec)) {
-    const fs::path old = HiddenSibling(target_, "old");
+    const fs::path old = TemporarySibling(target_);
     fs::rename(target_, old, ec);
     if (ec) ThrowInputError("{}: cannot replace it: {}", shown_, ec.message());
     fs::rename(staging_, target_, ec);

@@ -9,14 +9,15 @@
 namespace drlf {
 
 struct FolderPolicy {
-  bool overwrite = false;  // replace an existing non-empty folder (the CLI's --force)
+  bool overwrite = false;  // replace an existing non-empty folder
   // When set, an existing non-empty folder is only replaced if it holds this file (for example
   // "lightfield.json"), so a mistyped path never wipes an unrelated folder.
   std::string replace_only_if_holds;
 };
 
 // Throws InputError naming `target` unless it can be written under `policy`: its parent folder
-// exists, and it is absent, an empty folder, or a folder the policy allows to replace.
+// exists, and it is absent, an empty folder, or a folder the policy allows to replace
+// (OutputExistsError for a non-empty folder without policy.overwrite).
 void CheckOutputFolder(const std::filesystem::path& target, const FolderPolicy& policy);
 
 class StagedFolder {

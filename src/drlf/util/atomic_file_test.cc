@@ -1,0 +1,188 @@
+#include "drlf/util/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+#include <vector>
+
+#include "drlf/testing/testing.h"
+#include "drlf/util/error.h"
+
+namespace drlf {
+namespace {
+namespace fs = std::filesystem;
+
+// The names in a folder, sorted: what a failure must leave untouched.
+std::vector<std::string> Listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+TEST(AtomicFile, TargetAppearsOnlyOnCommit) {
+  testing::TempDir dir;
+  const fs::path out = dir.path() / "out.png";
+  {
+    AtomicFile file(out, /*overwrite=*/false);
+    // A hidden sibling in the same folder, keeping the extension (writers pick the format by it).
+    const fs::path& tmp = file.temp_path();
+    EXPECT_EQ(tmp.parent_path(), out.parent_path());
+    EXPECT_EQ(tmp.extension(), ".png");
+    EXPECT_EQ(tmp.filename().string().rfind(".out.drlf-tmp-", 0), 0u) << tmp;
+    Write(tmp, "new");
+    EXPECT_FALSE(fs::exists(out));
+    file.Commit();
+    EXPECT_EQ(testing::ReadTextFile(out), "new");
+  }
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.png"});
+}
+
+TEST(AtomicFile, TemporaryNamesAreUnique) {
+  testing::TempDir dir;
+  const AtomicFile a(dir.path() / "x.txt", false), b(dir.path() / "x.txt", false);
+  EXPECT_NE(a.temp_path(), b.temp_path());
+  EXPECT_NE(TemporarySibling(dir.path() / "x.txt"), TemporarySibling(dir.path() / "x.txt"));
+}
+
+TEST(AtomicFile, ExceptionBeforeCommitLeavesNothing) {
+  testing::TempDir dir;
+  try {
+    AtomicFile file(dir.path() / "out.txt", false);
+    Write(file.temp_path(), "half of it");
+    ASSERT_TRUE(fs::exists(file.temp_path()));
+    throw std::runtime_error("failure half way");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(Listing(dir.path()).empty());
+  // The same for a return before Commit.
+  {
+    AtomicFile file(dir.path() / "out.txt", false);
+    Write(file.temp_path(), "abandoned");
+  }
+  EXPECT_TRUE(Listing(dir.path()).empty());
+}
+
+TEST(AtomicFile, RefusesAnExistingTargetAndLeavesItIntact) {
+  testing::TempDir dir;
+  const fs::path out = dir.path() / "out.txt";
+  Write(out, "precious");
+  try {
+    AtomicFile file(out, false);
+    FAIL() << "expected OutputExistsError";
+  } catch (const OutputExistsError& e) {
+    EXPECT_EQ(e.path(), out);
+    EXPECT_EQ(std::string(e.what()), out.string() + ": already exists");  // no CLI flag in it
+  }
+  EXPECT_THROW(CheckWritable(out, false), OutputExistsError);
+  EXPECT_THROW(WriteFileAtomically(out, "new", false), OutputExistsError);
+  EXPECT_EQ(testing::ReadTextFile(out), "precious");
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  // With overwrite it is replaced.
+  CheckWritable(out, true);
+  WriteFileAtomically(out, "new", true);
+  EXPECT_EQ(testing::ReadTextFile(out), "new");
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFile, ATargetThatAppearsMeanwhileIsNotClobbered) {
+  testing::TempDir dir;
+  const fs::path out = dir.path() / "out.txt";
+  {
+    AtomicFile file(out, false);
+    Write(file.temp_path(), "mine");
+    Write(out, "someone else's");  // appears after the constructor's check
+    EXPECT_THROW(file.Commit(), OutputExistsError);
+  }
+  EXPECT_EQ(testing::ReadTextFile(out), "someone else's");
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  // With overwrite the commit replaces it.
+  {
+    AtomicFile file(out, true);
+    Write(file.temp_path(), "mine");
+    file.Commit();
+  }
+  EXPECT_EQ(testing::ReadTextFile(out), "mine");
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFile, CommitWithoutWritingIsAnInputError) {
+  testing::TempDir dir;
+  AtomicFile file(dir.path() / "out.txt", false);
+  EXPECT_THROW(file.Commit(), InputError);
+  EXPECT_TRUE(Listing(dir.path()).empty());
+}
+
+TEST(AtomicFile, AFolderThatIsNotADirectoryLeavesNothing) {
+  testing::TempDir dir;
+  const fs::path plain = dir.path() / "plain";
+  Write(plain, "a file, not a folder");
+  try {
+    WriteFileAtomically(plain / "out.txt", "x", true);
+    FAIL() << "expected InputError";
+  } catch (const OutputExistsError&) {
+    FAIL() << "not an existing output";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((plain / "out.txt").string() + ": ", 0), 0u) << e.what();
+  }
+  EXPECT_THROW(WriteFileAtomically(dir.path() / "missing" / "out.txt", "x", true), InputError);
+  // A folder where the file should go is refused too, even with overwrite.
+  fs::create_directory(dir.path() / "sub");
+  EXPECT_THROW(WriteFileAtomically(dir.path() / "sub", "x", true), InputError);
+  EXPECT_TRUE(fs::is_empty(dir.path() / "sub"));
+  EXPECT_EQ(Listing(dir.path()), (std::vector<std::string>{"plain", "sub"}));
+}
+
+TEST(AtomicFile, AFailingWriteIntoAReadOnlyFolderLeavesNothing) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root ignores folder permissions";
+  testing::TempDir dir;
+  const fs::path ro = dir.path() / "ro";
+  fs::create_directory(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  EXPECT_THROW(WriteFileAtomically(ro / "out.txt", "x", false), InputError);
+  fs::permissions(ro, fs::perms::owner_all);
+  EXPECT_TRUE(Listing(ro).empty());
+}
+
+TEST(AtomicFile, CommitAllIsAllOrNothingForExistingTargets) {
+  testing::TempDir dir;
+  const fs::path a = dir.path() / "a.txt", b = dir.path() / "b.txt";
+  {
+    std::vector<AtomicFile> files;
+    files.emplace_back(a, false);
+    files.emplace_back(b, false);  // moves the first: its temporary stays its own
+    for (const AtomicFile& f : files) Write(f.temp_path(), f.target().filename().string());
+    Write(b, "already there");
+    EXPECT_THROW(CommitAll(files), OutputExistsError);
+    EXPECT_FALSE(fs::exists(a));  // not even the first was placed
+  }
+  EXPECT_EQ(testing::ReadTextFile(b), "already there");
+  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"b.txt"});
+  {
+    std::vector<AtomicFile> files;
+    files.emplace_back(a, false);
+    files.emplace_back(b, true);
+    for (const AtomicFile& f : files) Write(f.temp_path(), f.target().filename().string());
+    CommitAll(files);
+  }
+  EXPECT_EQ(testing::ReadTextFile(a), "a.txt");
+  EXPECT_EQ(testing::ReadTextFile(b), "b.txt");
+  EXPECT_EQ(Listing(dir.path()), (std::vector<std::string>{"a.txt", "b.txt"}));
+}
+
+TEST(AtomicFile, MessagesNameTheTargetNotTheTemporary) {
+  testing::TempDir dir;
+  const AtomicFile file(dir.path() / "out.png", false);
+  const std::string msg = "could not open \"" + file.temp_path().string() + "\" (" +
+                          file.temp_path().filename().string() + ")";
+  EXPECT_EQ(file.InTargetTerms(msg),
+            "could not open \"" + (dir.path() / "out.png").string() + "\" (out.png)");
+}
+
+}  // namespace
+}  // namespace drlf
