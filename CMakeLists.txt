@@ -58,6 +58,12 @@ set(DRLF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared
 
 add_subdirectory(src/drlf)
 add_subdirectory(apps/drlf)
+if(DRLF_BUILD_TESTS)
+  # The library speaks in its own terms: no message in src/drlf names a command-line flag.
+  add_test(NAME library_messages_name_no_flags
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -P ${CMAKE_SOURCE_DIR}/cmake/CheckLibraryMessages.cmake)
+endif()
 if(DRLF_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -45,13 +45,14 @@ void BM_MultiFocalFrame(benchmark::State& state) {
   const LightField& lf = BenchLightField();
   const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
   const ScoreVolume v = ComputeScores(lf, ref, PlanesByDepth(lf, 14.0, 120.0, 16), {});
-  const FocalSurfaceSet set(SquashScores(lf, v, 4, SquashLambda::kMax));
-  MultiFocalSettings mf;
+  RenderSettings mf;
+  mf.focal = std::make_shared<const FocalSurfaceSet>(
+      MakeFocalSurfaceSet(SquashScores(lf, v, 4, SquashLambda::kMax)));
   mf.aperture = Aperture(ApertureShape::kTent, static_cast<double>(state.range(0)));
   const DesiredCamera cam = DesiredCamera::Default(lf);
   for (auto _ : state) {
-    MultiFocalOutput out = RenderMultiFocal(lf, cam, set, mf);
-    benchmark::DoNotOptimize(out.render.color.raw());
+    RenderOutput out = RenderRayTraced(lf, cam, mf);
+    benchmark::DoNotOptimize(out.color.raw());
   }
   state.SetLabel(fmt::format("4 planes, tent {}, 512x512", state.range(0)));
 }

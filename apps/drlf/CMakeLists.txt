@@ -4,6 +4,10 @@ find_package(CLI11 REQUIRED)
 add_executable(drlf
   main.cc
   cli_common.cc
+  cli_errors.cc
+  cli_parse.cc
+  flags_output.cc
+  flags_view.cc
   info.cc
   render.cc
   sweep.cc
@@ -26,7 +30,7 @@ add_executable(drlf
   integral_view.cc
   quilt.cc
   lenticular.cc)
-target_link_libraries(drlf PRIVATE drlf::render drlf::render_gl drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth
+target_link_libraries(drlf PRIVATE drlf::render drlf::render_gl drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth drlf::view
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(drlf PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
 target_compile_definitions(drlf PRIVATE DRLF_VERSION="${PROJECT_VERSION}")
@@ -45,4 +49,5 @@ if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_integral_cli_test integral_cli_test.cc)
   drlf_add_cli_test(drlf_capture_cli_test capture_cli_test.cc drlf::capture drlf::synth)
   drlf_add_cli_test(drlf_cache_cli_test cache_cli_test.cc drlf::synth)
+  drlf_add_cli_test(drlf_view_cli_test view_cli_test.cc)
 endif()

@@ -1,12 +1,11 @@
 #pragma once
-// Flags shared by the analysis subcommands (scores, depth, autofocus, radiance) and by the
-// multi-focal options of `drlf render`: plane ranges, the colour cost, and the multi-focal set.
+// Flags shared by the analysis subcommands (scores, depth, autofocus, radiance): plane ranges, the
+// colour cost, pixel regions. The multi-focal flags of render and integral are in flags_view.h.
 
 #include <optional>
 #include <string>
 
 #include "cli_common.h"
-#include "drlf/analysis/multifocal.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/analysis/scores.h"
 
@@ -39,36 +38,5 @@ struct ScoreFlags {
 PixelRegion ParseRegion(const std::string& flag, const std::string& text);
 // "X,Y" pixel position.
 Vec2 ParsePixel(const std::string& flag, const std::string& text);
-
-// The multi-focal flags of `drlf render` (Section 4.3).
-struct MultiFocalFlags {
-  PlaneRange planes;
-  std::string squash_to, squash_function = "max", n_best = "1", scores_camera;
-  bool shrink = false;
-  ScoreFlags scores;
-  void Add(CLI::App* app);
-  bool given() const { return !planes.text.empty(); }
-  void Validate();
-  // With the single-focus flags and the renderer of the same command: UsageError when both a
-  // --focus-* flag and --focus-planes are given; a warning when --renderer is, since multi-focal
-  // rendering is always ray traced.
-  void CheckAgainst(const FocusFlags& focus, const RendererFlags& renderer) const;
-  // Scores the planes at the reference camera (skipping excluded cameras) and squashes them;
-  // *description says which planes were kept.
-  FocalSurfaceSet MakeSet(const LightField& lf, const std::vector<uint8_t>& excluded,
-                          std::string* description) const;
-  // The settings of RenderMultiFocal for these flags (n best, shrink) with this aperture.
-  MultiFocalSettings MakeSettings(const Aperture& aperture, Vignetting vignetting,
-                                  const std::vector<uint8_t>& excluded) const;
-  // MakeSet, then renders the desired camera with it.
-  MultiFocalOutput Render(const LightField& lf, const DesiredCamera& camera,
-                          const Aperture& aperture, Vignetting vignetting,
-                          const std::vector<uint8_t>& excluded, std::string* description) const;
-
- private:
-  int squash_ = 0, n_best_ = 1;
-  SquashLambda lambda_ = SquashLambda::kMax;
-  std::optional<CameraRef> scores_camera_;
-};
 
 }  // namespace drlf::cli

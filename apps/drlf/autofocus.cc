@@ -7,6 +7,7 @@
 
 #include "analysis_flags.h"
 #include "cli_common.h"
+#include "flags_view.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/util/log.h"
 
@@ -97,7 +98,10 @@ Command AddAutofocusCommand(CLI::App& parent) {
   // Auto-focus needs a shallow depth of field: a wide disc by default.
   opt->view.aperture = "disc";
   opt->view.aperture_size = "6";
-  opt->view.Add(app);
+  ViewGroups groups;
+  groups.focus = false;
+  groups.view_file = false;
+  opt->view.Add(app, groups);
   app->get_option("--aperture")->default_str("disc");
   app->get_option("--aperture-size")->default_str("6");
   opt->loader.Add(app);

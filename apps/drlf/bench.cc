@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cli_common.h"
+#include "flags_view.h"
 #include "drlf/render/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/util/log.h"
@@ -21,7 +22,6 @@ struct BenchOptions {
   std::string input;
   std::string frames = "20";
   LoaderFlags loader;
-  FocusFlags focus;
   ViewFlags view;
   CLI::App* app = nullptr;
 };
@@ -106,7 +106,8 @@ nlohmann::json LinearFit(const std::vector<std::pair<double, double>>& pts) {
 
 // Whether any flag that describes a frame (focus, aperture, desired camera, views) was given.
 bool CustomFrame(const CLI::App& app) {
-  static const std::set<std::string> groups = {"Focus", "Aperture", "Desired camera", "Views"};
+  static const std::set<std::string> groups = {"View", "Focus", "Aperture", "Desired camera",
+                                               "Views"};
   for (const CLI::Option* o : app.get_options())
     if (groups.count(o->get_group()) && o->count() > 0) return true;
   return false;
@@ -114,7 +115,6 @@ bool CustomFrame(const CLI::App& app) {
 
 void RunBench(BenchOptions& opt) {
   opt.view.Validate();
-  opt.focus.Validate();
   const int frames = ParseInt("--frames", opt.frames, 1, 100000);
   const double rss0 = ResidentBytes().second;
   const auto t_load = std::chrono::steady_clock::now();
@@ -145,7 +145,7 @@ void RunBench(BenchOptions& opt) {
     c.name = "custom";
     c.camera = opt.view.MakeCamera(lf);
     std::string focus;
-    c.settings.focal = opt.focus.Make(lf, c.camera, &focus);
+    c.settings.focal = opt.view.MakeFocus(lf, c.camera, &focus);
     c.settings.aperture = opt.view.MakeAperture();
     c.settings.vignetting = opt.view.vignetting_mode();
     c.settings.excluded = opt.view.MakeExcluded(lf);
@@ -197,7 +197,6 @@ Command AddBenchCommand(CLI::App& parent) {
   app->add_option("--frames", opt->frames, "Frames timed per configuration (the median is shown)")
       ->type_name("N")
       ->default_str("20");
-  opt->focus.Add(app);
   opt->view.Add(app);
   opt->loader.Add(app);
   app->footer(

@@ -185,7 +185,7 @@ TEST_F(CliTest, BadInputGivesOneLineErrorAndNoOutput) {
       {"tiny", "--output", 2},
       {"tiny -o bad.png --aperture no_such_filter.png", "no_such_filter.png", 1},
       {"no_such_lightfield -o bad.png", "no_such_lightfield", 1},
-      {"tiny -o bad.png --exclude 9,9", "--exclude 9,9", 1},
+      {"tiny -o bad.png --exclude 9,9", "--exclude: 9,9", 1},
       {"tiny -o bad.png --camera-of 4,0", "--camera-of", 1},
       {"tiny -o bad.png --camera no_such_camera.json", "no_such_camera.json", 1},
       {"tiny -o bad.png --focus-depthmap no_such_map.pfm", "no_such_map.pfm", 1},
@@ -227,7 +227,7 @@ TEST_F(CliTest, CameraFile) {
   EXPECT_EQ(ReadImageSpec(Path("krt.png")).width, 40);
   const Result bad = Run("render tiny -o badcam.png --camera badcam.json");
   EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.err.find("badcam.json: P[0]"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("badcam.json: P: expected 3x4"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(Path("badcam.png")));
 }
 

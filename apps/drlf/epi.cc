@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "drlf/rayspace/epi.h"
 #include "drlf/rayspace/plot.h"
 #include "drlf/util/atomic_file.h"
@@ -94,9 +96,8 @@ void RunEpi(EpiOptions& opt) {
   if (pixels.size() > 3) ThrowUsageError("{}: at most three lines", by_row ? "--v" : "--u");
   std::optional<double> disparity, depth;
   std::vector<double> features, tilt, measure;
-  if (!opt.focus_disparity.empty())
-    disparity = ParseNumber("--focus-disparity", opt.focus_disparity);
-  if (!opt.focus_depth.empty()) depth = ParsePositive("--focus-depth", opt.focus_depth, 1e12);
+  if (!opt.focus_disparity.empty()) disparity = ParseFocusDisparity(opt.focus_disparity);
+  if (!opt.focus_depth.empty()) depth = ParseFocusDepth(opt.focus_depth);
   if (!opt.feature.empty()) {
     features = ParseNumberList("--feature", opt.feature);
     if (features.size() > 2)
@@ -154,7 +155,7 @@ void RunEpi(EpiOptions& opt) {
     focus = EpiFocus{*disparity};
     focus_text = fmt::format("focal plane at disparity {:.3f}", *disparity);
   } else if (depth) {
-    focus = EpiFocus{DisparityOfDepth(lf, *depth)};
+    focus = EpiFocus{lf.disparity_model().DisparityFromDepth(*depth)};
     focus_text = fmt::format("focal plane at depth {} (disparity {:.3f})", FormatDepth(*depth),
                              focus->disparity);
   } else if (!features.empty()) {

@@ -77,10 +77,10 @@ void RunInfo(const InfoOptions& opt) {
     f["depths"] =
         range.depths
             ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
-            : nlohmann::json{JsonNumber(DepthOfDisparity(lf, range.near_disparity)),
-                             JsonNumber(DepthOfDisparity(lf, range.far_disparity))};
+            : nlohmann::json{JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
+                             JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
     f["default_disparity"] = middle;
-    f["default_depth"] = JsonNumber(DepthOfDisparity(lf, middle));
+    f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
     f["explanation"] = range.explanation;
     j["focus_range"] = f;
     j["memory_mb"] = mb;
@@ -123,12 +123,13 @@ void RunInfo(const InfoOptions& opt) {
   } else {
     fmt::print("focus range      disparities {:.4g} .. {:.4g}  =  depths {} .. {}  (from the {})\n",
                range.near_disparity, range.far_disparity,
-               FormatDepth(DepthOfDisparity(lf, range.near_disparity)),
-               FormatDepth(DepthOfDisparity(lf, range.far_disparity)), range.source);
+               FormatDepth(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
+               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)), range.source);
   }
-  fmt::print("                 {}\n", range.explanation);
+  fmt::print("                 {}{}\n", range.explanation,
+             range.depths ? "" : " (`drlf sweep`)");
   fmt::print("default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
-             middle, FormatDepth(DepthOfDisparity(lf, middle)));
+             middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
   fmt::print("memory           {:.1f} MB in view images\n", mb);
 }
 

@@ -2,8 +2,10 @@
 
 #include <memory>
 
-#include "analysis_flags.h"
 #include "cli_common.h"
+#include "flags_output.h"
+#include "flags_view.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/integral/integral.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
@@ -15,21 +17,11 @@ namespace {
 struct IntegralCliOptions {
   std::string input, output, lens = "hex300", place, width, pitch, focal, sheet, dpi, layout, pdf;
   LoaderFlags loader;
-  FocusFlags focus;
-  MultiFocalFlags multi;  // --focus-planes ... (Section 4.3)
-  ApertureFlags aperture;
-  RendererFlags renderer;
+  // --view (whose camera places the sheet), focus, plane sets (Section 4.3), aperture, renderer.
+  ViewFlags view;
 };
 
 }  // namespace
-
-void ApertureFlags::Add(CLI::App* app) {
-  app->add_option("--aperture", shape,
-                  "Synthetic aperture: tent (bilinear, default), box, gaussian, disc")
-      ->group("Aperture");
-  app->add_option("--aperture-size", size, "Aperture width in camera spacings (default 2)")
-      ->group("Aperture");
-}
 
 double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal) {
   const auto x =
@@ -40,20 +32,6 @@ double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal) {
         "the focus is at infinity (or on the camera surface): give a finite --focus-depth, or "
         "the sheet's position with --place");
   return z / lf.surface().s_axis().norm();
-}
-
-Aperture ApertureFlags::Make() const {
-  const double width = ParsePositive("--aperture-size", size, 1e6);
-  ApertureShape s = ApertureShape::kTent;
-  if (shape == "box")
-    s = ApertureShape::kBox;
-  else if (shape == "gaussian")
-    s = ApertureShape::kGaussian;
-  else if (shape == "disc")
-    s = ApertureShape::kDisc;
-  else if (shape != "tent")
-    ThrowUsageError("--aperture: expected tent, box, gaussian or disc, got '{}'", shape);
-  return Aperture(s, width);
 }
 
 // The lens array from --lens and its overrides; shared with integral-view and lenticular.
@@ -111,11 +89,11 @@ void AddLensFlags(CLI::App* app, std::string* lens, std::string* layout, std::st
 namespace {
 
 void RunIntegral(IntegralCliOptions& opt) {
-  opt.focus.Validate();
-  opt.multi.Validate();
-  opt.renderer.Validate();
-  opt.multi.CheckAgainst(opt.focus, opt.renderer);
-  const Aperture aperture = opt.aperture.Make();
+  opt.view.Validate();
+  if (opt.view.plane_set() && opt.view.renderer.given())
+    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
+                  opt.view.renderer.name);
+  if (opt.view.plane_set()) opt.view.renderer.Set(ViewRenderer::kRayTrace);
   const LensArray array =
       MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
   if (array.layout() == LensLayout::kLenticular)
@@ -131,30 +109,41 @@ void RunIntegral(IntegralCliOptions& opt) {
 
   const LightField lf = LoadInput(opt.input, opt.loader);
   DRLF_LOG_INFO("lens array {}", array.Describe());
-  RenderSettings settings;
-  settings.aperture = aperture;
-  std::string focus;
-  // Multi-focal prints (Section 4.3): every print pixel's ray takes its best-scoring plane. The
-  // plane the default view's central ray picks places the sheet and decides the scene's side.
-  std::unique_ptr<Renderer> multi_focal;
-  if (opt.multi.given()) {
-    auto set = std::make_shared<const FocalSurfaceSet>(opt.multi.MakeSet(lf, {}, &focus));
-    const DesiredCamera view = DesiredCamera::Default(lf);
-    const int k = set->BestFor(view.RayThroughPixel(view.width() / 2, view.height() / 2));
-    settings.focal = set->surface(k >= 0 ? k : set->size() / 2);
-    multi_focal = std::make_unique<MultiFocalRenderer>(
-        set, opt.multi.MakeSettings(aperture, settings.vignetting, {}));
+  // The view: with --view, its camera places the sheet (Section 9.3: the viewer's camera feeds
+  // the autostereoscopic renderer); otherwise the default view does. With a plane set (Section
+  // 4.3) every print pixel's ray takes its best-scoring plane; the plane the camera's central ray
+  // picks places the sheet.
+  const ResolvedView view = opt.view.Resolve(lf);
+  const RenderSettings& settings = view.settings;
+  const std::string& focus = view.focus_description;
+  ArrayPlacement placement;
+  if (place) {
+    placement = DefaultPlacement(lf, array, *place, width);
+  } else if (!opt.view.view_file.empty()) {
+    const DesiredCamera& cam = view.camera;
+    // The principal axis: the ray through the principal point (M m3^T, for P = K [R | t]).
+    const Mat34& P = cam.projection().pixel_from_world();
+    const Vec3 pp = P.leftCols<3>() * P.block<1, 3>(2, 0).transpose();
+    const auto x = Intersect(settings.focal,
+                             cam.projection().RayThrough(pp.x() / pp.z(), pp.y() / pp.z()));
+    const double depth =
+        x && x->w() != 0 ? cam.projection().Depth(x->head<3>() / x->w()) : 0.0;
+    if (!(std::isfinite(depth) && depth > 0))
+      ThrowUsageError(
+          "{}: the view's focus does not meet its camera's axis in front of it (at infinity?); "
+          "give a finite focus or the sheet's position with --place",
+          opt.view.view_file);
+    placement = PlacementFromCamera(array, cam, depth, width);
   } else {
-    settings.focal = opt.focus.Make(lf, DesiredCamera::Default(lf), &focus);
+    // Default: the sheet on the focal plane (objects there appear on the print's surface),
+    // centred.
+    placement = DefaultPlacement(lf, array, Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal)),
+                                 width);
   }
-  // Default: the sheet on the focal plane (objects there appear on the print's surface), centred.
-  Vec3 stz = place.value_or(Vec3(0, 0, 0));
-  if (!place) stz = Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal));
-  const ArrayPlacement placement = DefaultPlacement(lf, array, stz, width);
   DRLF_LOG_INFO("focus: {}; sheet at {} ({:.4g} world units wide)", focus,
                 FormatVec(placement.centre), placement.world_per_mm * array.spec().width_mm);
 
-  const Renderer& renderer = multi_focal ? *multi_focal : opt.renderer.Get();
+  const Renderer& renderer = opt.view.renderer.Get();
   IntegralOptions io;
   io.show_progress = !Globals().quiet;
   // One OpenGL context serves one thread; the CPU renderers take lenslets concurrently.
@@ -208,10 +197,11 @@ Command AddIntegralCommand(CLI::App& parent) {
       ->type_name("W")
       ->group("Lens array");
   AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
-  opt->focus.Add(app);
-  opt->multi.Add(app);
-  opt->aperture.Add(app);
-  opt->renderer.Add(app);
+  ViewGroups groups;
+  groups.camera = false;  // the lens array places the cameras; --view's camera places the array
+  groups.exclude = false;
+  groups.plane_set = true;
+  opt->view.Add(app, groups);
   opt->loader.Add(app);
   app->footer(
       R"(Each lenslet's sub-image is rendered from its principal point, image plane parallel to the sheet.
@@ -219,6 +209,9 @@ A sheet in front of an object (nearer the cameras) shows it behind the display; 
 it makes it float in front (the thesis' choice). Objects on the focal plane appear on the print.
 With --focus-planes every print pixel's ray takes its best-scoring plane (Section 4.3, ray traced),
 so objects at several depths are all sharp; the plane of the central view's centre places the sheet.
+With --view, the view file's camera places the sheet: facing that camera, centred on its axis
+where the axis meets the focus, as wide as its field of view there (Section 9.3), so the print
+shows what `drlf render LF --view` shows.
 
 Examples:
   drlf synth -o sample
@@ -226,6 +219,7 @@ Examples:
   drlf integral sample -o print.tif --lens hex300 --focus-depth 40 --place 0,0,60 --pdf print.pdf
   drlf integral sample -o small.png --lens hex1mm --sheet 60x45 --focus-depth 30 --array-width 8
   drlf integral sample -o allfocus.png --focus-planes 14:120:16 --squash-to 4   # multi-focal
+  drlf integral sample -o seen.png --view v.json            # the sheet where the view's camera looks
   drlf integral-view print.png --eye 0,0,300 -o seen.png --animate walk.gif)");
   return {app, [opt] { RunIntegral(*opt); }};
 }

@@ -23,11 +23,4 @@ LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& lay
 // when that is at infinity or on the camera surface.
 double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal);
 
-// --aperture and --aperture-size (no desired-camera flags: the lens array places the cameras).
-struct ApertureFlags {
-  std::string shape = "tent", size = "2";
-  void Add(CLI::App* app);
-  Aperture Make() const;  // UsageError for bad values
-};
-
 }  // namespace drlf::cli

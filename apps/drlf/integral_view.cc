@@ -8,6 +8,7 @@
 #include "drlf/integral/simulate.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
 #include "integral_flags.h"
 
 namespace drlf::cli {

@@ -8,6 +8,8 @@
 #include "drlf/integral/quilt.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "integral_flags.h"
 
 namespace drlf::cli {
@@ -18,9 +20,7 @@ struct LenticularCliOptions {
                                          step = "0.1", bands = "5";
   bool test_strip = false;
   LoaderFlags loader;
-  FocusFlags focus;
-  ApertureFlags aperture;
-  RendererFlags renderer;
+  ViewFlags view;  // --view, focus, aperture, renderer
 };
 
 void RunLenticular(LenticularCliOptions& opt) {
@@ -47,28 +47,27 @@ void RunLenticular(LenticularCliOptions& opt) {
                   o.nominal_lpi + o.bands_each_side * o.step_lpi);
   } else {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
-    opt.focus.Validate();
-    opt.renderer.Validate();
-    const Aperture aperture = opt.aperture.Make();
+    opt.view.Validate();
     const int default_views =
         std::max(2, static_cast<int>(std::lround(array.pitch_mm() * array.px_per_mm())));
     const int n = opt.views.empty() ? default_views : ParseInt("--views", opt.views, 2, 256);
     const LightField lf = LoadInput(opt.input, opt.loader);
-    RenderSettings settings;
-    std::string focus;
-    const DesiredCamera base = DesiredCamera::Default(lf);
-    settings.focal = opt.focus.Make(lf, base, &focus);
-    settings.aperture = aperture;
+    const ResolvedView view = opt.view.Resolve(lf);
+    const RenderSettings& settings = view.settings;
+    const std::string& focus = view.focus_description;
     // The views of a quilt: one row, each one sample per lens across and the print's rows down.
     QuiltLayout layout{n, 1, n * array.cols(), std::min(array.print_height(), 2048),
                        array.spec().width_mm / array.spec().height_mm};
     QuiltCameraOptions co;
+    // With --view, the views lie on the row of the view's camera.
+    if (!opt.view.view_file.empty())
+      co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
     co.focus_depth = FocusDistanceOnAxis(lf, settings.focal);
     if (!opt.from.empty()) co.s_min = ParseNumber("--from", opt.from);
     if (!opt.to.empty()) co.s_max = ParseNumber("--to", opt.to);
     const auto cameras = QuiltCameras(lf, layout, co);
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), focus);
-    const Renderer& renderer = opt.renderer.Get();
+    const Renderer& renderer = opt.view.renderer.Get();
     std::vector<Image> views;
     for (const auto& c : cameras) views.push_back(renderer.Render(lf, c, settings).color);
     print = InterlaceLenticular(views, array);
@@ -107,9 +106,10 @@ Command AddLenticularCommand(CLI::App& parent) {
   app->add_option("--bands", opt->bands, "Bands each side of the nominal pitch (default 5)")
       ->group("Test strip");
   AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
-  opt->focus.Add(app);
-  opt->aperture.Add(app);
-  opt->renderer.Add(app);
+  ViewGroups groups;
+  groups.camera = false;  // the views' cameras span the camera surface
+  groups.exclude = false;
+  opt->view.Add(app, groups);
   opt->loader.Add(app);
   app->footer(
       R"(Printers and sheets never agree exactly on the pitch: print the test strip first, look through

@@ -1,5 +1,6 @@
 // drlf: the command line of the dynamically reparameterized light field renderer. One dispatcher;
-// each subcommand lives in its own file (info.cc, render.cc, sweep.cc, convert.cc, synth.cc).
+// each subcommand lives in its own file (info.cc, render.cc, sweep.cc, ...); the flag groups they
+// share are in cli_parse, flags_view and flags_output.
 //
 // Exit status: 0 on success, 1 for bad input (a file, a light field, a camera that does not exist)
 // and failures, 2 for a command line that could not be understood. Every error is one line on
@@ -125,6 +126,9 @@ int main(int argc, char** argv) {
     return Fail(std::string(e.what()) + " (pass --force to overwrite)", 1);
   } catch (const drlf::CacheVersionError& e) {
     return Fail(std::string(e.what()) + " (rewrite it with drlf convert --cache)", 1);
+  } catch (const drlf::ParameterError& e) {
+    // A library parameter, named by the flag that gives it.
+    return Fail(InFlagTerms(e), 1);
   } catch (const drlf::InputError& e) {
     return Fail(e.what(), 1);
   } catch (const std::invalid_argument& e) {

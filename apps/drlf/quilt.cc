@@ -3,7 +3,10 @@
 #include <memory>
 
 #include "drlf/integral/quilt.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "integral_flags.h"
 
 namespace drlf::cli {
@@ -12,15 +15,11 @@ namespace {
 struct QuiltCliOptions {
   std::string input, output, device = "portrait", grid, size, aspect, from, to;
   LoaderFlags loader;
-  FocusFlags focus;
-  ApertureFlags aperture;
-  RendererFlags renderer;
+  ViewFlags view;  // --view, focus, aperture, renderer
 };
 
 void RunQuilt(QuiltCliOptions& opt) {
-  opt.focus.Validate();
-  opt.renderer.Validate();
-  const Aperture aperture = opt.aperture.Make();
+  opt.view.Validate();
   const auto preset = FindQuiltPreset(opt.device);
   if (!preset) {
     std::string names;
@@ -46,19 +45,20 @@ void RunQuilt(QuiltCliOptions& opt) {
   CheckImageOutput("-o", out);
 
   const LightField lf = LoadInput(opt.input, opt.loader);
-  RenderSettings settings;
-  std::string focus;
-  const DesiredCamera base = DesiredCamera::Default(lf);
-  settings.focal = opt.focus.Make(lf, base, &focus);
-  settings.aperture = aperture;
+  const ResolvedView view = opt.view.Resolve(lf);
+  const RenderSettings& settings = view.settings;
+  const std::string& focus = view.focus_description;
   QuiltCameraOptions co;
+  // With --view, the views lie on the row of the view's camera.
+  if (!opt.view.view_file.empty())
+    co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
   co.focus_depth = FocusDistanceOnAxis(lf, settings.focal);
   if (!opt.from.empty()) co.s_min = ParseNumber("--from", opt.from);
   if (!opt.to.empty()) co.s_max = ParseNumber("--to", opt.to);
   const auto cameras = QuiltCameras(lf, layout, co);
   DRLF_LOG_INFO("{} views of {}x{} converging at {:.4g} camera spacings ({})", layout.views(),
                 layout.tile_width(), layout.tile_height(), co.focus_depth, focus);
-  const Renderer& renderer = opt.renderer.Get();
+  const Renderer& renderer = opt.view.renderer.Get();
   const Image quilt = RenderQuilt(lf, layout, cameras, settings, renderer, !Globals().quiet);
   WriteOptions w;
   w.overwrite = Globals().force;
@@ -88,9 +88,10 @@ Command AddQuiltCommand(CLI::App& parent) {
   app->add_option("--from", opt->from, "First camera's s (default: the light field's left edge)")
       ->group("Quilt");
   app->add_option("--to", opt->to, "Last camera's s (default: the right edge)")->group("Quilt");
-  opt->focus.Add(app);
-  opt->aperture.Add(app);
-  opt->renderer.Add(app);
+  ViewGroups groups;
+  groups.camera = false;  // the views' cameras span the camera surface
+  groups.exclude = false;
+  opt->view.Add(app, groups);
   opt->loader.Add(app);
   app->footer(
       R"(Views from a horizontal line of camera positions (view 0 leftmost, the bottom-left tile), all

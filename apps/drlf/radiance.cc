@@ -5,6 +5,8 @@
 
 #include "analysis_flags.h"
 #include "cli_common.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "drlf/analysis/radiance.h"
 #include "drlf/analysis/visualize.h"
 #include "drlf/util/log.h"
@@ -86,7 +88,10 @@ Command AddRadianceCommand(CLI::App& parent) {
   app->add_option("--cell", opt->cell, "Pixels per camera cell in the picture")
       ->type_name("N")
       ->default_str("16");
-  opt->view.Add(app);
+  ViewGroups groups;
+  groups.focus = false;
+  groups.view_file = false;
+  opt->view.Add(app, groups);
   opt->scores.Add(app);
   opt->loader.Add(app);
   app->footer(R"(Examples:

@@ -3,8 +3,9 @@
 #include <chrono>
 #include <memory>
 
-#include "analysis_flags.h"
 #include "cli_common.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "drlf/util/log.h"
 
 namespace drlf::cli {
@@ -13,18 +14,13 @@ namespace {
 struct RenderOptions {
   std::string input, output, weights;
   LoaderFlags loader;
-  FocusFlags focus;
-  ViewFlags view;
+  ViewFlags view;  // --view, camera, focus (one surface or a plane set), aperture, renderer
   OutputFlags out;
-  MultiFocalFlags multi;  // --focus-planes ... (Section 4.3)
 };
 
 void RunRender(RenderOptions& opt) {
   opt.view.Validate();
-  opt.focus.Validate();
   opt.out.Validate();
-  opt.multi.Validate();
-  opt.multi.CheckAgainst(opt.focus, opt.view.renderer);
   CheckImageOutput("-o", opt.output);
   if (!opt.weights.empty()) {
     CheckImageOutput("--weights", opt.weights);
@@ -32,28 +28,25 @@ void RunRender(RenderOptions& opt) {
       ThrowUsageError("--weights {}: the same file as -o", opt.weights);
   }
   opt.out.WarnUnused(opt.output);
+  // A plane set (Section 4.3) chooses its plane per ray: ray traced by every CPU renderer, and
+  // beyond what OpenGL's homographies of one plane draw.
+  if (opt.view.plane_set() &&
+      (opt.view.renderer.given() || opt.view.renderer.kind() == RendererKind::kGl)) {
+    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
+                  opt.view.renderer.name);
+    opt.view.renderer.Set(ViewRenderer::kRayTrace);
+  }
 
   const LightField lf = LoadInput(opt.input, opt.loader);
-  const DesiredCamera camera = opt.view.MakeCamera(lf);
-  RenderSettings settings;
-  std::string focus;
-  if (!opt.multi.given()) settings.focal = opt.focus.Make(lf, camera, &focus);
-  settings.aperture = opt.view.MakeAperture();
-  settings.vignetting = opt.view.vignetting_mode();
-  settings.excluded = opt.view.MakeExcluded(lf);
-  if (!opt.multi.given()) DRLF_LOG_INFO("focus: {}", focus);
-  DRLF_LOG_INFO("aperture: {}", opt.view.DescribeAperture());
+  const ResolvedView view = opt.view.Resolve(lf);
+  const DesiredCamera& camera = view.camera;
+  DRLF_LOG_INFO("focus: {}", view.focus_description);
+  DRLF_LOG_INFO("aperture: {}", view.aperture_description);
   DRLF_LOG_INFO("desired camera: {}x{} at {}", camera.width(), camera.height(),
                 FormatVec(camera.projection().centre()));
 
   const auto start = std::chrono::steady_clock::now();
-  const RenderOutput result = opt.multi.given()
-                                  ? opt.multi
-                                        .Render(lf, camera, settings.aperture, settings.vignetting,
-                                                settings.excluded, &focus)
-                                        .render
-                                  : opt.view.renderer.Render(lf, camera, settings);
-  if (opt.multi.given()) DRLF_LOG_INFO("focus: {}", focus);
+  const RenderOutput result = opt.view.renderer.Render(lf, camera, view.settings);
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   DRLF_LOG_INFO("rendered {}x{} in {:.3f} s", camera.width(), camera.height(), secs);
@@ -77,6 +70,7 @@ void RunRender(RenderOptions& opt) {
   }
   WriteImagesAtomically(images);
   DRLF_LOG_INFO("wrote {}{}", opt.output, opt.weights.empty() ? "" : " and " + opt.weights);
+  opt.view.SaveView(lf, view);
 }
 
 }  // namespace
@@ -100,13 +94,17 @@ Command AddRenderCommand(CLI::App& parent) {
       ->type_name("FILE")
       ->group("Output");
   opt->out.Add(app);
-  opt->focus.Add(app);
-  opt->view.Add(app);
+  ViewGroups groups;
+  groups.save_view = true;
+  groups.plane_set = true;
+  opt->view.Add(app, groups);
   opt->loader.Add(app);
-  opt->multi.Add(app);
   app->footer(
       R"(Focus: give at most one --focus-* flag. Without one, drlf focuses on the plane in the middle
 (in disparity) of the suggested focus range that `drlf info` prints.
+
+View files (docs/view.md): --save-view v.json writes what a command line describes; --view v.json
+renders it again (flags given with it override its fields), the same picture bit for bit.
 
 Examples:
   drlf synth -o sample                                        # the built-in 16x16 sample
@@ -125,6 +123,9 @@ Examples:
   drlf render ../shared/data/stanford-lego-knights-17x17 -o knights.png --focus-disparity 1 \
       --aperture disc --aperture-size 8
   drlf render sample -o allfocus.png --focus-planes 14:120:16 --squash-to 4 --aperture-size 3
+  drlf render sample -o a.png --focus-depth 40 --aperture disc --aperture-size 8 --save-view v.json
+  drlf render sample -o b.png --view v.json                   # the same picture as a.png
+  drlf render sample -o c.png --view v.json --aperture-size 3 # the view with a smaller aperture
   drlf render sample -o allfocus2.png --focus-planes 24:3:32 --focus-planes-disparity \
       --squash-to 8 --n-best 2 --shrink-aperture --aperture gaussian --aperture-size 4)");
   return {app, [opt] { RunRender(*opt); }};

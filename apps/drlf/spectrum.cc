@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "flags_output.h"
 #include "drlf/rayspace/fourier.h"
 #include "drlf/rayspace/plot.h"
 #include "drlf/util/atomic_file.h"

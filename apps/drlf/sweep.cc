@@ -18,6 +18,8 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "drlf/util/log.h"
 #include "drlf/util/progress.h"
 
@@ -69,7 +71,7 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
       const double q = qn + (qf - qn) * Fraction(i, n);
       const double z = q == 0 ? std::numeric_limits<double>::infinity() : 1.0 / q;
       frames.push_back(
-          {z, DisparityOfDepth(lf, z), FocalPlane::ParallelToSurface(lf.surface(), z)});
+          {z, lf.disparity_model().DisparityFromDepth(z), FocalPlane::ParallelToSurface(lf.surface(), z)});
     }
     *mode = "depths";
     return frames;
@@ -94,7 +96,7 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
   }
   for (int i = 0; i < n; ++i) {
     const double d = a + (b - a) * Fraction(i, n);
-    frames.push_back({DepthOfDisparity(lf, d), d, FocalPlane::AtDisparity(lf, d)});
+    frames.push_back({lf.disparity_model().DepthFromDisparity(d), d, FocalPlane::AtDisparity(lf, d)});
   }
   *mode = "disparities";
   return frames;
@@ -242,7 +244,8 @@ void RunSweep(SweepOptions& opt) {
   nlohmann::json j;
   j["light_field"] = opt.input;
   j["range"] = mode;
-  j["aperture"] = {{"shape", opt.view.aperture},
+  const ViewAperture& va = opt.view.view().aperture;
+  j["aperture"] = {{"shape", va.shape == ApertureShape::kImage ? va.image.string() : ToString(va.shape)},
                    {"size", settings.aperture.size()},
                    {"vignetting", ToString(settings.vignetting)}};
   const Mat34& P = camera.projection().pixel_from_world();
@@ -297,11 +300,14 @@ Command AddSweepCommand(CLI::App& parent) {
   app->add_flag("--no-movie", opt->no_movie, "Do not call ffmpeg; write frames and sweep.json only")
       ->group("Output");
   opt->out.Add(app);
-  opt->view.Add(app);
+  ViewGroups groups;
+  groups.focus = false;  // the sweep's own planes focus each frame
+  opt->view.Add(app, groups);
   opt->loader.Add(app);
   app->footer(
       R"(Without --depths or --disparities the sweep covers the suggested focus range of `drlf info` in 16
-frames. The GIF and MP4 need ffmpeg; without it drlf warns and writes the frames only. The folder
+frames. With --view, the view file's camera, aperture, excluded views and renderer are used and
+its focus is replaced by the sweep's planes. The GIF and MP4 need ffmpeg; without it drlf warns and writes the frames only. The folder
 appears complete or not at all.
 
 Examples:
@@ -309,6 +315,7 @@ Examples:
   drlf sweep sample -o stack --disparities 24:3:12 --fps 6
   drlf sweep sample -o stack --depths 20:inf:10 --position 0,0,-20 --size 640x480 --no-movie
   drlf sweep sample -o stack --depths 14:110:48 --aperture-size 8 --renderer gl   # on the GPU
+  drlf sweep sample -o stack --view v.json --depths 14:110:24   # a view file's camera and aperture
   drlf sweep ../shared/data/hci-backgammon -o hci-stack --disparities 1:-2:16 \
       --aperture gaussian --aperture-size 6)");
   return {app, [opt] { RunSweep(*opt); }};

@@ -21,10 +21,8 @@ std::pair<double, double> DefaultDisparityRange(const LightField& lf) {
     ThrowInputError(
         "the light field does not know its depth range: give the disparity range to sweep");
   const DisparityModel& dm = lf.disparity_model();
-  auto disparity = [&](double z) {
-    return dm.DisparityFromInverseDistance(std::isinf(z) ? 0.0 : 1.0 / z);
-  };
-  const double a = disparity(lf.depth_range->first), b = disparity(lf.depth_range->second);
+  const double a = dm.DisparityFromDepth(lf.depth_range->first),
+               b = dm.DisparityFromDepth(lf.depth_range->second);
   const double margin = 0.1 * std::abs(a - b);
   return a > b ? std::pair(a + margin, b - margin) : std::pair(a - margin, b + margin);
 }

@@ -1,90 +1,46 @@
 #pragma once
-// Multiple focal surfaces and apertures (thesis Section 4.3, Fig. 4-9 to 4-15): every desired ray
-// is intersected with each surface of a set, the score sigma(f, g)_F of each intersection is looked
-// up in the surface's score texture, and the ray is reconstructed with the best-scoring surface
-// (or a score-weighted blend of the n best). The aperture may vary per pixel, and shrinks near the
-// edge of the camera surface so that it stays inside the populated cameras.
+// Multiple focal surfaces (thesis Section 4.3, Fig. 4-9 to 4-15): the pipeline that builds a
+// scored set of focal planes from a light field (scores on many planes at a reference camera's
+// pixels, squashed to a few), for any front end. The set is a FocalSurface
+// (focal/focal_surface.h), so it renders through the one render path: RenderSettings::focal set to
+// it, with RenderSettings::n_best and shrink_aperture (render/render.h).
 
 #include <memory>
-#include <vector>
+#include <string>
 
 #include "drlf/analysis/scores.h"
+#include "drlf/focal/focal_surface.h"
 #include "drlf/render/render.h"
 
 namespace drlf {
 
-// A focal-surface set: planes with score textures over a reference camera's pixels (scores.h).
-class FocalSurfaceSet {
- public:
-  // Takes the planes and scores of a (usually squashed) score volume. Throws
-  // std::invalid_argument for an empty volume.
-  explicit FocalSurfaceSet(ScoreVolume volume);
-  // A set without scores: every surface scores 1 everywhere (n_best then blends the first n).
-  static FocalSurfaceSet Unscored(std::vector<FocalPlane> planes);
+// The planes and score textures of a (usually squashed) score volume as a focal surface set.
+// Throws std::invalid_argument for an empty volume.
+FocalSurfaceSet MakeFocalSurfaceSet(const ScoreVolume& volume);
 
-  size_t size() const { return surfaces_.size(); }
-  const FocalSurface& surface(size_t k) const { return surfaces_[k]; }
-  const ScoreVolume& volume() const { return volume_; }
-
-  // Score of surface k at the homogeneous world point x: bilinear lookup in its texture at the
-  // reference pixel the point projects to; 0 off the texture or behind the reference camera.
-  float ScoreAt(size_t k, const Vec4& x_world) const;
-  // The surface that scores best where the ray meets it (ties to the lower index), as the
-  // renderer picks it per ray; -1 when the ray meets none.
-  int BestFor(const Ray& ray) const;
-
- private:
-  ScoreVolume volume_;
-  std::vector<FocalSurface> surfaces_;
-  bool scored_ = true;
+// How a scored plane set is built from a light field.
+struct MultiFocalOptions {
+  PlaneStack planes;          // the planes scored, nearest first (scores.h: PlanesByDepth, ...)
+  int reference_camera = -1;  // data camera whose pixels carry the score textures; -1: the centre
+  ScoreOptions scores;        // the colour cost, its tolerance and the cameras that vote
+  int squash_to = 0;          // squash to this many planes (Fig. 4-13); 0 keeps every plane
+  SquashLambda lambda = SquashLambda::kMax;
+  SquashPlacement placement = SquashPlacement::kMostLikely;
 };
 
-struct MultiFocalSettings {
-  Aperture aperture;
-  Vignetting vignetting = Vignetting::kRenormalize;
-  std::vector<uint8_t> excluded;  // as RenderSettings::excluded
-  // 1: the best-scoring surface per ray; n > 1: the n best, blended with weights proportional to
-  // their scores.
-  int n_best = 1;
-  // Shrinks each ray's aperture so its support stays inside the rectangle of populated cameras on
-  // C (to width 2 m + 1, m the distance in camera spacings from the aperture centre to the
-  // rectangle's edge; never below the bilinear minimum), instead of reaching past it.
-  bool shrink_at_edge = false;
-  // Per-pixel aperture: a one-channel image of the desired camera's size whose value scales the
-  // aperture size at that pixel (per-region apertures are a piecewise-constant map). Empty: none.
-  Image aperture_scale;
+// A built set with the scores it came from.
+struct ScoredPlaneSet {
+  std::shared_ptr<const FocalSurfaceSet> set;
+  ScoreVolume volume;  // the (squashed) volume the set was made from
+  int scored_planes = 0;  // planes scored before the squash
+  SquashLambda lambda = SquashLambda::kMax;  // the squash's combining function
+  // "4 planes (squashed from 16 with max) at depths 15.2, 24.1, 40.3, 90.9".
+  std::string Describe() const;
 };
 
-struct MultiFocalOutput {
-  RenderOutput render;
-  Image surface_index;  // float, one channel: index of the best surface per pixel (-1: none)
-  Image aperture_size;  // float, one channel: aperture size used per pixel (camera spacings)
-};
-
-// Renders the desired camera with the focal-surface set (ray tracing, Section 7.1, reusing
-// ReconstructRay per chosen surface). Parallel over rows; independent of the thread count. Throws
-// std::invalid_argument for n_best < 1, an aperture_scale of the wrong size or an excluded mask of
-// the wrong size.
-MultiFocalOutput RenderMultiFocal(const LightField& lf, const DesiredCamera& camera,
-                                  const FocalSurfaceSet& set, const MultiFocalSettings& settings);
-
-// RenderMultiFocal behind the Renderer interface, so code that takes any renderer (integral
-// prints, quilts) can focus with a focal-surface set: Render() takes the aperture, vignetting and
-// excluded cameras from its RenderSettings and ignores their focal surface. kind() is kRayTrace
-// (it is the ray tracer of Section 7.1 with a per-ray surface). Safe to call from several threads.
-class MultiFocalRenderer final : public Renderer {
- public:
-  // n_best, shrink_at_edge and aperture_scale come from `options` (its aperture, vignetting and
-  // excluded are replaced per call).
-  MultiFocalRenderer(std::shared_ptr<const FocalSurfaceSet> set, MultiFocalSettings options);
-  RendererKind kind() const override { return RendererKind::kRayTrace; }
-  RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
-                      const RenderSettings& settings) const override;
-  const FocalSurfaceSet& set() const { return *set_; }
-
- private:
-  std::shared_ptr<const FocalSurfaceSet> set_;
-  MultiFocalSettings options_;
-};
+// Scores options.planes at the reference camera (skipping options.scores.excluded), squashes them
+// to squash_to planes, and makes the set. Throws std::invalid_argument for an empty plane stack, a
+// squash_to larger than the stack, or a reference camera that does not exist.
+ScoredPlaneSet BuildFocalSurfaceSet(const LightField& lf, const MultiFocalOptions& options);
 
 }  // namespace drlf

@@ -558,7 +558,7 @@ Rectification EstimateRectification(const std::vector<NeighbourMatches>& matches
     } else {
       DRLF_LOG_WARN(
           "rectify: the matches do not determine the focal length ({:.0f} +- {:.0f} px); "
-          "using {:.0f} px ({}); give --focal-px if it is known",
+          "using {:.0f} px ({}); give the focal length in pixels if it is known",
           with_f.f, with_f.f_sd, f, r.focal_source);
       ro.estimate_focal = false;
       ro.focal_px = f;

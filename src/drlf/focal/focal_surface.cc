@@ -194,4 +194,77 @@ std::optional<Vec4> DepthMapSurface::Intersect(const Ray& ray) const {
   return fallback();
 }
 
+// ---- FocalSurfaceSet (Section 4.3).
+
+FocalSurfaceSet::FocalSurfaceSet(std::vector<FocalPlane> planes, const Projection& reference,
+                                 std::vector<Image> scores)
+    : planes_(std::move(planes)), reference_(reference), scores_(std::move(scores)) {
+  if (planes_.empty()) ThrowInvalidArgument("FocalSurfaceSet: no planes");
+  if (scores_.size() != planes_.size())
+    ThrowInvalidArgument("FocalSurfaceSet: {} planes but {} score textures", planes_.size(),
+                         scores_.size());
+  for (size_t k = 0; k < scores_.size(); ++k) {
+    const Image& t = scores_[k];
+    if (t.empty() || t.channels() != 1 || t.width() != scores_[0].width() || t.height() != scores_[0].height())
+      ThrowInvalidArgument(
+          "FocalSurfaceSet: score texture {} is {}x{} with {} channels; expected {}x{} with one", k,
+          t.width(), t.height(), t.channels(), scores_[0].width(), scores_[0].height());
+  }
+}
+
+FocalSurfaceSet FocalSurfaceSet::Unscored(std::vector<FocalPlane> planes) {
+  if (planes.empty()) ThrowInvalidArgument("FocalSurfaceSet: no planes");
+  FocalSurfaceSet set;
+  set.scores_.resize(planes.size());
+  set.planes_ = std::move(planes);
+  set.scored_ = false;
+  return set;
+}
+
+float FocalSurfaceSet::ScoreAt(size_t k, const Vec4& x_world) const {
+  if (!scored_) return 1.0f;
+  const Vec3 h = reference_.pixel_from_world() * x_world;
+  // Behind the reference camera (depth sign against its third row) there is no texture.
+  if (h.z() == 0 || reference_.Depth(x_world.head<3>() / x_world.w()) <= 0) return 0.0f;
+  Vec3f s;
+  if (!scores_[k].Bilerp(h.x() / h.z(), h.y() / h.z(), &s)) return 0.0f;
+  return s.x();
+}
+
+void FocalSurfaceSet::Rank(const Ray& ray, int n,
+                           std::vector<std::pair<float, int>>* ranked) const {
+  const int m = static_cast<int>(planes_.size());
+  ranked->resize(m);
+  // Section 4.3: intersect every surface, look up its score, keep the best (n best).
+  for (int k = 0; k < m; ++k) {
+    const auto x_focal = planes_[k].Intersect(ray);
+    (*ranked)[k] = {x_focal ? ScoreAt(k, *x_focal) : -1.0f, k};
+  }
+  std::partial_sort(ranked->begin(), ranked->begin() + std::clamp(n, 0, m), ranked->end(),
+                    [](const auto& a, const auto& b) {
+                      return a.first > b.first || (a.first == b.first && a.second < b.second);
+                    });
+}
+
+int FocalSurfaceSet::BestFor(const Ray& ray) const {
+  int best = -1;
+  float best_score = 0;
+  for (size_t k = 0; k < planes_.size(); ++k) {
+    const auto x_focal = planes_[k].Intersect(ray);
+    if (!x_focal) continue;
+    const float s = ScoreAt(k, *x_focal);
+    if (best < 0 || s > best_score) {
+      best = static_cast<int>(k);
+      best_score = s;
+    }
+  }
+  return best;
+}
+
+std::optional<Vec4> FocalSurfaceSet::Intersect(const Ray& ray) const {
+  const int k = BestFor(ray);
+  if (k < 0) return std::nullopt;
+  return planes_[k].Intersect(ray);
+}
+
 }  // namespace drlf

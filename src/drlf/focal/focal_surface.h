@@ -6,7 +6,9 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
@@ -79,17 +81,75 @@ class DepthMapSurface {
   double min_depth_ = 0, max_depth_ = 0, median_depth_ = 0;
 };
 
-using FocalSurface = std::variant<FocalPlane, std::shared_ptr<const DepthMapSurface>>;
+// A scored set of focal planes (thesis Section 4.3, Fig. 4-9 to 4-15): every desired ray is
+// intersected with each plane, the score sigma(f, g)_F of each intersection is looked up in the
+// plane's score texture, and the ray is reconstructed with the best-scoring plane (or a
+// score-weighted blend of the n best, RenderSettings::n_best). Score textures are indexed by the
+// pixels of a reference camera: texel (x, y) of plane k scores the point where the reference
+// camera's ray through (x, y) meets plane k (analysis/scores.h computes them).
+class FocalSurfaceSet {
+ public:
+  // planes with one one-channel float texture each (sigma in [0, 1], all the same size) over the
+  // pixels of reference. Throws std::invalid_argument for no planes, a count mismatch, or textures
+  // of different sizes or with more than one channel.
+  FocalSurfaceSet(std::vector<FocalPlane> planes, const Projection& reference,
+                  std::vector<Image> scores);
+  // A set without scores: every plane scores 1 everywhere (n_best then blends the first n).
+  static FocalSurfaceSet Unscored(std::vector<FocalPlane> planes);
+
+  size_t size() const { return planes_.size(); }
+  const FocalPlane& plane(size_t k) const { return planes_[k]; }
+  const std::vector<FocalPlane>& planes() const { return planes_; }
+  const Image& score(size_t k) const { return scores_[k]; }
+  const Projection& reference() const { return reference_; }
+  bool scored() const { return scored_; }
+
+  // Score of plane k at the homogeneous world point x: bilinear lookup in its texture at the
+  // reference pixel the point projects to; 0 off the texture or behind the reference camera.
+  float ScoreAt(size_t k, const Vec4& x_world) const;
+  // Ranks the planes for one ray: (*ranked)[j] = (score, plane index) for j < n (n <= size()), best
+  // first, ties to the lower index (e.g. all zero where no texture tells the planes apart);
+  // planes the ray misses score -1. ranked is resized to size().
+  void Rank(const Ray& ray, int n, std::vector<std::pair<float, int>>* ranked) const;
+  // The plane that scores best where the ray meets it (ties to the lower index); -1 when the ray
+  // meets none.
+  int BestFor(const Ray& ray) const;
+  // The ray's intersection with its best-scoring plane.
+  std::optional<Vec4> Intersect(const Ray& ray) const;
+
+ private:
+  FocalSurfaceSet() = default;
+
+  std::vector<FocalPlane> planes_;
+  Projection reference_;
+  std::vector<Image> scores_;
+  bool scored_ = true;
+};
+
+// The closed family of focal surfaces: a plane, a depth map, or a scored set of planes.
+using FocalSurface = std::variant<FocalPlane, std::shared_ptr<const DepthMapSurface>,
+                                  std::shared_ptr<const FocalSurfaceSet>>;
 
 // One-line dispatch over the closed family.
 inline std::optional<Vec4> Intersect(const FocalSurface& surface, const Ray& ray) {
   if (const auto* p = std::get_if<FocalPlane>(&surface)) return p->Intersect(ray);
-  return std::get<std::shared_ptr<const DepthMapSurface>>(surface)->Intersect(ray);
+  if (const auto* m = std::get_if<std::shared_ptr<const DepthMapSurface>>(&surface))
+    return (*m)->Intersect(ray);
+  return std::get<std::shared_ptr<const FocalSurfaceSet>>(surface)->Intersect(ray);
 }
 
+// T_F; for a set, that of its first plane (a set has no single (f, g) parameterisation).
 inline Vec4 WorldFromFg(const FocalSurface& surface, double f, double g) {
   if (const auto* p = std::get_if<FocalPlane>(&surface)) return p->world_from_fg(f, g);
-  return std::get<std::shared_ptr<const DepthMapSurface>>(surface)->world_from_fg(f, g);
+  if (const auto* m = std::get_if<std::shared_ptr<const DepthMapSurface>>(&surface))
+    return (*m)->world_from_fg(f, g);
+  return std::get<std::shared_ptr<const FocalSurfaceSet>>(surface)->plane(0).world_from_fg(f, g);
+}
+
+// The set, or nullptr when the surface is a single plane or depth map.
+inline const FocalSurfaceSet* AsSet(const FocalSurface& surface) {
+  const auto* s = std::get_if<std::shared_ptr<const FocalSurfaceSet>>(&surface);
+  return s ? s->get() : nullptr;
 }
 
 }  // namespace drlf

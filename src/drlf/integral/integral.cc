@@ -4,6 +4,7 @@
 #include <cairo.h>
 
 #include <OpenImageIO/imageio.h>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <fstream>
 
 #include "drlf/image/color.h"
+#include "drlf/lightfield/json_reader.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
@@ -30,6 +32,20 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
     const double lambda = plane->plane().Lambda(Ray{placement.centre, into});
     return std::isfinite(lambda) && lambda < 0 ? SceneSide::kInFront : SceneSide::kBehind;
   }
+  // A focal surface set: the side of its plane nearest the sheet along the sheet's axis (the
+  // plane the sheet sits on when it is placed on the focus).
+  if (const FocalSurfaceSet* set = AsSet(focal)) {
+    size_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < set->size(); ++k) {
+      const double lambda = std::abs(set->plane(k).plane().Lambda(Ray{placement.centre, into}));
+      if (lambda < best) {
+        best = lambda;
+        nearest = k;
+      }
+    }
+    return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
+  }
   // A depth map: the side of the point its reference camera sees at the middle of its depths.
   const auto& map = *std::get<std::shared_ptr<const DepthMapSurface>>(focal);
   const Vec3 p =
@@ -37,6 +53,29 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
                                 0.5 * (map.min_depth() + map.max_depth()));
   return into.dot(p - placement.centre) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
 }
+
+namespace {
+
+// The sheet's scale: width_world world units wide, or as large as the camera's field of view at
+// the sheet's depth (the whole sheet inside it).
+double WorldPerMm(const LensArray& array, const DesiredCamera& camera, const Vec3& centre,
+                  std::optional<double> width_world) {
+  const double sheet_w = array.spec().width_mm, sheet_h = array.spec().height_mm;
+  if (width_world) {
+    if (!(std::isfinite(*width_world) && *width_world > 0))
+      ThrowInputError("array width must be a positive number of world units, got {}", *width_world);
+    return *width_world / sheet_w;
+  }
+  Mat3 K, R;
+  Vec3 t;
+  camera.projection().Decompose(&K, &R, &t);
+  const double depth = std::abs(camera.projection().Depth(centre));
+  const double view_w = depth * camera.width() / K(0, 0),
+               view_h = depth * camera.height() / K(1, 1);
+  return std::min(view_w / sheet_w, view_h / sheet_h);
+}
+
+}  // namespace
 
 ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
                                 const Vec3& position_stz, std::optional<double> width_world) {
@@ -54,18 +93,26 @@ ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
   const CameraSurface& c = lf.surface();
   place.centre =
       c.world_from_st(position_stz.head<2>()) + position_stz.z() * c.s_axis().norm() * c.normal();
-  const double sheet_w = array.spec().width_mm, sheet_h = array.spec().height_mm;
-  if (width_world) {
-    if (!(std::isfinite(*width_world) && *width_world > 0))
-      ThrowInputError("array width must be a positive number of world units, got {}", *width_world);
-    place.world_per_mm = *width_world / sheet_w;
-  } else {
-    // The default camera's field of view at the sheet's depth, the whole sheet inside it.
-    const double depth = std::abs(camera.projection().Depth(place.centre));
-    const double view_w = depth * camera.width() / K(0, 0),
-                 view_h = depth * camera.height() / K(1, 1);
-    place.world_per_mm = std::min(view_w / sheet_w, view_h / sheet_h);
-  }
+  place.world_per_mm = WorldPerMm(array, camera, place.centre, width_world);
+  return place;
+}
+
+ArrayPlacement PlacementFromCamera(const LensArray& array, const DesiredCamera& camera,
+                                   double distance, std::optional<double> width_world) {
+  if (!(std::isfinite(distance) && distance > 0))
+    ThrowInputError(
+        "array distance along the camera's axis must be a positive finite number of world units, "
+        "got {}",
+        distance);
+  Mat3 K, R;
+  Vec3 t;
+  camera.projection().Decompose(&K, &R, &t);
+  ArrayPlacement place;
+  place.rotation = R;
+  // The point of the principal axis at that depth (Depth() = distance).
+  const Vec2 pp(K(0, 2), K(1, 2));
+  place.centre = camera.projection().Unproject(pp.x(), pp.y(), distance);
+  place.world_per_mm = WorldPerMm(array, camera, place.centre, width_world);
   return place;
 }
 
@@ -189,50 +236,45 @@ void WritePrintInfo(const fs::path& json, const PrintInfo& info, bool overwrite)
 }
 
 PrintInfo ReadPrintInfo(const fs::path& json) {
-  std::ifstream f(json);
-  if (!f) ThrowInputError("{}: cannot open", json.string());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    ThrowInputError("{}: not valid JSON ({})", json.string(), e.what());
-  }
+  const Json j = ReadJsonFile(json);
+  const JsonReader in(json.string());
+  in.RequireObject(j, "");
+  in.WarnUnknownKeys(j, "", {"lens", "placement", "scene_side"});
   PrintInfo info;
-  std::string field;
-  try {
-    field = "lens";
-    const auto& l = j.at("lens");
-    info.lens.name = l.at("name").get<std::string>();
-    const std::string layout = l.at("layout").get<std::string>();
-    field = "lens.layout";
-    if (layout == "hex")
-      info.lens.layout = LensLayout::kHex;
-    else if (layout == "square")
-      info.lens.layout = LensLayout::kSquare;
-    else if (layout == "lenticular")
-      info.lens.layout = LensLayout::kLenticular;
-    else
-      ThrowInputError("{}: lens.layout: expected hex, square or lenticular, got '{}'",
-                      json.string(), layout);
-    field = "lens";
-    info.lens.pitch_mm = l.at("pitch_mm").get<double>();
-    info.lens.focal_mm = l.at("focal_mm").get<double>();
-    info.lens.width_mm = l.at("width_mm").get<double>();
-    info.lens.height_mm = l.at("height_mm").get<double>();
-    info.lens.dpi = l.at("dpi").get<double>();
-    field = "placement";
-    const auto& p = j.at("placement");
-    for (int k = 0; k < 3; ++k) {
-      info.placement.centre[k] = p.at("centre").at(k).get<double>();
-      for (int m = 0; m < 3; ++m)
-        info.placement.rotation(k, m) = p.at("rotation").at(k).at(m).get<double>();
-    }
-    info.placement.world_per_mm = p.at("world_per_mm").get<double>();
-    field = "scene_side";
-    info.side =
-        j.value("scene_side", "behind") == "in front" ? SceneSide::kInFront : SceneSide::kBehind;
-  } catch (const nlohmann::json::exception& e) {
-    ThrowInputError("{}: {}: {}", json.string(), field, e.what());
+  const Json& l = in.Member(j, "lens", "");
+  in.RequireObject(l, "lens");
+  in.WarnUnknownKeys(l, "lens",
+                     {"name", "layout", "pitch_mm", "focal_mm", "width_mm", "height_mm", "dpi"});
+  info.lens.name = in.String(in.Member(l, "name", "lens"), "lens.name");
+  const std::string layout = in.String(in.Member(l, "layout", "lens"), "lens.layout");
+  if (layout == "hex")
+    info.lens.layout = LensLayout::kHex;
+  else if (layout == "square")
+    info.lens.layout = LensLayout::kSquare;
+  else if (layout == "lenticular")
+    info.lens.layout = LensLayout::kLenticular;
+  else
+    in.Fail("lens.layout", fmt::format("expected hex, square or lenticular, got '{}'", layout));
+  info.lens.pitch_mm = in.Number(in.Member(l, "pitch_mm", "lens"), "lens.pitch_mm");
+  info.lens.focal_mm = in.Number(in.Member(l, "focal_mm", "lens"), "lens.focal_mm");
+  info.lens.width_mm = in.Number(in.Member(l, "width_mm", "lens"), "lens.width_mm");
+  info.lens.height_mm = in.Number(in.Member(l, "height_mm", "lens"), "lens.height_mm");
+  info.lens.dpi = in.Number(in.Member(l, "dpi", "lens"), "lens.dpi");
+  const Json& p = in.Member(j, "placement", "");
+  in.RequireObject(p, "placement");
+  in.WarnUnknownKeys(p, "placement", {"centre", "rotation", "world_per_mm"});
+  info.placement.centre = in.Vector3(in.Member(p, "centre", "placement"), "placement.centre");
+  info.placement.rotation =
+      in.Matrix(in.Member(p, "rotation", "placement"), 3, 3, "placement.rotation");
+  info.placement.world_per_mm =
+      in.Number(in.Member(p, "world_per_mm", "placement"), "placement.world_per_mm");
+  info.side = SceneSide::kBehind;
+  if (j.contains("scene_side")) {
+    const std::string side = in.String(j["scene_side"], "scene_side");
+    if (side == "in front")
+      info.side = SceneSide::kInFront;
+    else if (side != "behind")
+      in.Fail("scene_side", fmt::format("expected \"behind\" or \"in front\", got '{}'", side));
   }
   LensArray validated(info.lens);  // InputError for bad values
   (void)validated;

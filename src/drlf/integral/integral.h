@@ -42,6 +42,14 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
 ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
                                 const Vec3& position_stz, std::optional<double> width_world);
 
+// The placement that prints what a desired camera sees (thesis Section 9.3: the viewer's current
+// camera feeds the autostereoscopic renderer): facing the camera with its orientation, centred on
+// its principal axis at `distance` world units of depth along it, and as large as its field of view
+// there unless width_world gives the sheet's width. InputError for a non-positive or non-finite
+// distance or width.
+ArrayPlacement PlacementFromCamera(const LensArray& array, const DesiredCamera& camera,
+                                   double distance, std::optional<double> width_world);
+
 // The sub-image camera of lenslet i: a pinhole at its principal point, image plane parallel to the
 // sheet, pixel grid = the print's, covering the bounding box of the lenslet's cell (clipped to the
 // print), whose top-left print pixel is returned in *x0, *y0. It looks towards `side`.

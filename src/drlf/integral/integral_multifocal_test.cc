@@ -73,19 +73,19 @@ TEST(IntegralMultiFocal, PrintFocusedPerRayBeatsEverySinglePlane) {
   const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 16);
   const ScoreVolume volume =
       ComputeScores(lf, DesiredCamera::OfDataCamera(lf, lf.CameraAt(4, 4)), stack, {});
-  auto set =
-      std::make_shared<const FocalSurfaceSet>(SquashScores(lf, volume, 4, SquashLambda::kMax));
-  const MultiFocalRenderer multi(set, MultiFocalSettings{});
+  const ScoreVolume squashed = SquashScores(lf, volume, 4, SquashLambda::kMax);
+  auto set = std::make_shared<const FocalSurfaceSet>(MakeFocalSurfaceSet(squashed));
 
+  // The set is the focal surface of the print's renderer, like any other (one render path).
   RenderSettings settings;
   settings.aperture = Aperture(ApertureShape::kTent, 2.0);
-  settings.focal = FocalPlane::ParallelToSurface(lf.surface(), 40.0);
+  settings.focal = set;
   IntegralOptions io;
   io.show_progress = false;
-  const Image multi_print = RenderIntegral(lf, array, placement, settings, multi, io);
+  const auto coherent = MakeRenderer(RendererKind::kCoherent);
+  const Image multi_print = RenderIntegral(lf, array, placement, settings, *coherent, io);
   const double multi_psnr = Psnr(multi_print, exact.color, &exact.judged);
 
-  const auto coherent = MakeRenderer(RendererKind::kCoherent);
   double best_single = 0;
   double best_depth = 0;
   for (size_t k = 0; k < stack.size(); ++k) {
@@ -104,8 +104,8 @@ TEST(IntegralMultiFocal, PrintFocusedPerRayBeatsEverySinglePlane) {
     if (!std::isfinite(exact.depth[j])) continue;
     size_t nearest = 0;
     for (size_t k = 1; k < set->size(); ++k)
-      if (std::abs(set->volume().inverse_depths[k] - 1 / exact.depth[j]) <
-          std::abs(set->volume().inverse_depths[nearest] - 1 / exact.depth[j]))
+      if (std::abs(squashed.inverse_depths[k] - 1 / exact.depth[j]) <
+          std::abs(squashed.inverse_depths[nearest] - 1 / exact.depth[j]))
         nearest = k;
     ++counted;
     ++nearest_count[nearest];
@@ -130,26 +130,26 @@ TEST(IntegralMultiFocal, PrintFocusedPerRayBeatsEverySinglePlane) {
   EXPECT_GT(multi_psnr, best_single + 0.5);
 }
 
-// The multi-focal renderer behind the Renderer interface is RenderMultiFocal with the settings'
-// aperture, vignetting and excluded cameras, whatever focal surface the settings carry.
-TEST(IntegralMultiFocal, RendererTakesTheSettingsApertureAndIgnoresTheirFocus) {
+// A set as the focal surface goes through the one render path: every CPU renderer ray traces it
+// with the settings' aperture, vignetting and excluded cameras, so a set of one plane renders as
+// that plane does.
+TEST(IntegralMultiFocal, ASetIsAFocalSurfaceOfEveryCpuRenderer) {
   const LightField& lf = Sample().lf;
   auto set = std::make_shared<const FocalSurfaceSet>(
       FocalSurfaceSet::Unscored({FocalPlane::ParallelToSurface(lf.surface(), 40.0)}));
-  const MultiFocalRenderer multi(set, MultiFocalSettings{});
   const DesiredCamera cam = DesiredCamera::Default(lf);
   RenderSettings settings;
   settings.aperture = Aperture(ApertureShape::kDisc, 3.0);
   settings.vignetting = Vignetting::kRaw;
   settings.excluded.assign(lf.size(), 0);
   settings.excluded[lf.CameraAt(4, 4)] = 1;
-  settings.focal = FocalPlane::ParallelToSurface(lf.surface(), 15.0);  // ignored
-  const RenderOutput got = multi.Render(lf, cam, settings);
-  settings.focal = set->surface(0);
+  settings.focal = set;
+  const RenderOutput got = MakeRenderer(RendererKind::kCoherent)->Render(lf, cam, settings);
+  settings.focal = set->plane(0);
   const RenderOutput want = RenderRayTraced(lf, cam, settings);
   EXPECT_GT(Psnr(got.color, want.color), 100.0);
   EXPECT_GT(Psnr(got.weight, want.weight, nullptr, false), 100.0);
-  EXPECT_EQ(multi.kind(), RendererKind::kRayTrace);
+  EXPECT_FALSE(got.surface_index.empty());  // ray traced per ray
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // with its own image and projection P(s,t) = pixel_from_world.
 
 #include <memory>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +89,16 @@ struct DisparityModel {
   double beta = 0.0;
   double InverseDistanceFromDisparity(double d) const { return (d - beta) / alpha; }
   double DisparityFromInverseDistance(double q) const { return alpha * q + beta; }
+  // Depth z (distance from C along its normal, world units) of the plane of disparity d: +inf for
+  // the plane at infinity (q = 0), negative for planes beyond it (behind the camera surface).
+  double DepthFromDisparity(double d) const {
+    const double q = InverseDistanceFromDisparity(d);
+    return q == 0 ? std::numeric_limits<double>::infinity() : 1.0 / q;
+  }
+  // Disparity of the plane at depth z; z = +-inf is the plane at infinity.
+  double DisparityFromDepth(double z) const {
+    return DisparityFromInverseDistance(std::isfinite(z) ? 1.0 / z : 0.0);
+  }
 };
 
 // A loaded light field. Cameras are stored in row-major grid order when the set is a grid.

@@ -21,6 +21,7 @@
 #include <set>
 
 #include "drlf/image/image_io.h"
+#include "drlf/lightfield/json_reader.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/lightfield/loaders_internal.h"
 #include "drlf/util/error.h"
@@ -35,86 +36,9 @@ namespace {
 using json = nlohmann::json;
 constexpr int kManifestVersion = 1;
 
-// Shape of a JSON value for messages: "3x3", "12 values", "a string", "an object".
-std::string Shape(const json& v) {
-  if (!v.is_array()) {
-    const std::string type = v.type_name();
-    return (type[0] == 'a' || type[0] == 'o' ? "an " : "a ") + type;
-  }
-  if (v.empty()) return "an empty array";
-  if (std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_array(); })) {
-    const size_t m = v[0].size();
-    if (std::all_of(v.begin(), v.end(), [&](const json& e) { return e.size() == m; }))
-      return fmt::format("{}x{}", v.size(), m);
-    return "rows of different lengths";
-  }
-  return fmt::format("{} values", v.size());
-}
-
 // Reads typed values out of the manifest; every failure names the file and the JSON path.
-class ManifestReader {
- public:
-  explicit ManifestReader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void Fail(const std::string& where, const std::string& what) const {
-    ThrowInputError("{}: {}: {}", file_, where, what);
-  }
-
-  double Number(const json& v, const std::string& where) const {
-    // JSON has no NaN or infinity; serialisers write them as null. Overflowing literals (1e999)
-    // are refused by the parser; the finiteness check guards values built in memory.
-    if (v.is_null()) Fail(where, "expected a number, got null (NaN or infinity?)");
-    if (!v.is_number()) Fail(where, fmt::format("expected a number, got {}", Shape(v)));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) Fail(where, "non-finite number");
-    return d;
-  }
-
-  int Integer(const json& v, const std::string& where, int min) const {
-    if (!v.is_number_integer()) Fail(where, fmt::format("expected an integer, got {}", Shape(v)));
-    const auto i = v.get<int64_t>();
-    if (i < min || i > std::numeric_limits<int>::max())
-      Fail(where, fmt::format("expected an integer >= {}, got {}", min, i));
-    return static_cast<int>(i);
-  }
-
-  Eigen::MatrixXd Matrix(const json& v, int rows, int cols, const std::string& where) const {
-    const bool ok = v.is_array() && static_cast<int>(v.size()) == rows &&
-                    std::all_of(v.begin(), v.end(), [&](const json& r) {
-                      return r.is_array() && static_cast<int>(r.size()) == cols;
-                    });
-    if (!ok) Fail(where, fmt::format("expected {}x{}, got {}", rows, cols, Shape(v)));
-    Eigen::MatrixXd m(rows, cols);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c)
-        m(r, c) = Number(v[r][c], fmt::format("{}[{}][{}]", where, r, c));
-    return m;
-  }
-
-  Vec3 Vector3(const json& v, const std::string& where) const {
-    if (!v.is_array() || v.size() != 3 ||
-        std::any_of(v.begin(), v.end(), [](const json& e) { return e.is_array(); }))
-      Fail(where, fmt::format("expected 3 numbers, got {}", Shape(v)));
-    Vec3 p;
-    for (int i = 0; i < 3; ++i) p[i] = Number(v[i], fmt::format("{}[{}]", where, i));
-    return p;
-  }
-
-  const json& Member(const json& object, const char* key, const std::string& where) const {
-    const auto it = object.find(key);
-    if (it == object.end()) Fail(where.empty() ? key : where + "." + key, "missing");
-    return *it;
-  }
-
-  void RequireObject(const json& v, const std::string& where) const {
-    if (!v.is_object()) Fail(where, fmt::format("expected an object, got {}", Shape(v)));
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
+using ManifestReader = JsonReader;
+std::string Shape(const json& v) { return JsonShape(v); }
 
 bool Known(const std::string& key, std::initializer_list<const char*> known) {
   return std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; });
@@ -129,25 +53,7 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
   const ManifestReader in(json_file.string());
   const fs::path base = json_file.parent_path();
 
-  json j;
-  {
-    std::ifstream f(json_file);
-    if (!f) ThrowInputError("{}: cannot open", json_file.string());
-    try {
-      j = json::parse(f);
-    } catch (const json::parse_error& e) {
-      // nlohmann's message carries the position ("parse error at line 3, column 5: ..."); drop
-      // its "[json.exception.parse_error.101] " prefix.
-      std::string what = e.what();
-      if (const size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-      ThrowInputError("{}: invalid JSON: {}", json_file.string(), what);
-    } catch (const json::out_of_range& e) {
-      // A literal too large for a double (1e999): nlohmann refuses it rather than make it inf.
-      std::string what = e.what();
-      if (const size_t p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-      ThrowInputError("{}: invalid JSON: {} (numbers must be finite)", json_file.string(), what);
-    }
-  }
+  const json j = ReadJsonFile(json_file);
   if (!j.is_object())
     ThrowInputError("{}: expected a JSON object at the top level, got {}", in.file(), Shape(j));
   if (!j.contains("drlf_lightfield"))
@@ -262,33 +168,7 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
       ++with_index;
     }
 
-    const bool has_p = c.contains("P");
-    const bool has_krt = c.contains("K") || c.contains("R") || c.contains("t");
-    if (has_p && has_krt) in.Fail(where, "give either P or K, R and t, not both");
-    if (has_p) {
-      const Mat34 P = in.Matrix(c["P"], 3, 4, where + ".P");
-      try {
-        cameras[i].projection = Projection(P);
-      } catch (const std::invalid_argument&) {
-        in.Fail(where + ".P",
-                "singular: its left 3x3 block is not invertible (not a pinhole camera)");
-      }
-    } else if (has_krt) {
-      const Mat3 K = in.Matrix(in.Member(c, "K", where), 3, 3, where + ".K");
-      const Mat3 R = in.Matrix(in.Member(c, "R", where), 3, 3, where + ".R");
-      const Vec3 t = in.Vector3(in.Member(c, "t", where), where + ".t");
-      const double off = (R * R.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
-      if (off > 1e-3)
-        DRLF_LOG_WARN("{}: {}.R: not a rotation (R R^T differs from I by {:.3g})", in.file(), where,
-                      off);
-      try {
-        cameras[i].projection = Projection::FromKRt(K, R, t);
-      } catch (const std::invalid_argument&) {
-        in.Fail(where, "K, R and t give a singular projection (is K invertible?)");
-      }
-    } else {
-      in.Fail(where, "missing P (or K, R and t)");
-    }
+    cameras[i].projection = in.ReadProjection(c, where);
   }
   for (const auto& [key, first] : unknown)
     DRLF_LOG_WARN("{}: cameras[{}].{}: unknown key (ignored){}", in.file(), first.first, key,
@@ -352,13 +232,8 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
 
 namespace {
 
-json ToJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json ToJson(const Mat34& P) {
-  json rows = json::array();
-  for (int r = 0; r < 3; ++r) rows.push_back(json::array({P(r, 0), P(r, 1), P(r, 2), P(r, 3)}));
-  return rows;
-}
+json ToJson(const Vec3& v) { return JsonFromVec3(v); }
+json ToJson(const Mat34& P) { return JsonFromMat34(P); }
 
 // Where a view goes inside the folder: views/view_RR_CC.png for grid sets, views/view_NNN.png
 // otherwise.

@@ -682,7 +682,9 @@ Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surfac
 
 CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
-  if (!std::holds_alternative<FocalPlane>(settings.focal)) return CoherentPath::kReference;
+  // Depth maps, focal surface sets and per-ray apertures (Section 4.3) are ray traced.
+  if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings))
+    return CoherentPath::kReference;
   if (IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kShiftAdd;
   return CoherentPath::kHomography;
 }
@@ -704,6 +706,8 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
     *out_ptr = RenderRayTraced(lf, camera, settings);
     return;
   }
+  out_ptr->surface_index = Image();  // only per-ray frames have them
+  out_ptr->aperture_size = Image();
   // Every pixel of the frame is written (each tile finishes all of its pixels), so images of the
   // right shape are reused as they are.
   RenderOutput& out = *out_ptr;

@@ -44,8 +44,45 @@ DesiredCamera DesiredCamera::Default(const LightField& lf) {
   return DesiredCamera(Compose(K, R, centre), ref.image.width(), ref.image.height());
 }
 
+void ValidateDesiredCameraEdit(const DesiredCameraEdit& edit) {
+  if (edit.size) {
+    const auto [w, h] = *edit.size;
+    if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
+      ThrowParameterError("size", "{}x{} is not a valid image size (1..{} pixels each)", w, h,
+                          kMaxImageSide);
+    if (static_cast<int64_t>(w) * h > kMaxImagePixels)
+      ThrowParameterError("size", "{}x{} is too large (at most {} megapixels)", w, h,
+                          kMaxImagePixels >> 20);
+  }
+  if (edit.fov_deg && edit.focal_px)
+    ThrowParameterError("fov_deg", "the field of view and the focal length exclude each other");
+  if (edit.fov_deg && !(*edit.fov_deg > 0 && *edit.fov_deg < 180))
+    ThrowParameterError("fov_deg", "expected degrees strictly between 0 and 180, got {}",
+                        *edit.fov_deg);
+  if (edit.focal_px && !(std::isfinite(*edit.focal_px) && *edit.focal_px > 0 &&
+                         *edit.focal_px <= 1e7))
+    ThrowParameterError("focal_px", "expected a positive length of at most 1e7 pixels, got {}",
+                        *edit.focal_px);
+  if (edit.principal_point && !edit.principal_point->allFinite())
+    ThrowParameterError("principal_point", "must be finite");
+  if (edit.position_stz &&
+      !(edit.position_stz->allFinite() && edit.position_stz->cwiseAbs().maxCoeff() <= 1e6))
+    ThrowParameterError("position_stz", "expected finite values with |value| <= 1e6");
+  if (edit.rotate_deg &&
+      !(edit.rotate_deg->allFinite() && edit.rotate_deg->cwiseAbs().maxCoeff() <= 360))
+    ThrowParameterError("rotate_deg", "expected finite angles with |angle| <= 360 degrees");
+  if (edit.look_at && !(edit.look_at->allFinite() && edit.look_at->cwiseAbs().maxCoeff() <= 1e12))
+    ThrowParameterError("look_at", "expected a finite point with |value| <= 1e12");
+}
+
+bool DesiredCameraEdit::empty() const {
+  return !size && !fov_deg && !focal_px && !principal_point && !position_stz && !rotate_deg &&
+         !look_at;
+}
+
 DesiredCamera MakeDesiredCamera(const LightField& lf, const DesiredCamera& base,
                                 const DesiredCameraEdit& edit) {
+  ValidateDesiredCameraEdit(edit);
   Mat3 K, R;
   Vec3 t;
   base.projection().Decompose(&K, &R, &t);
@@ -54,8 +91,6 @@ DesiredCamera MakeDesiredCamera(const LightField& lf, const DesiredCamera& base,
 
   if (edit.size) {
     const auto [w, h] = *edit.size;
-    if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
-      ThrowInputError("--size: {}x{} is not a valid image size", w, h);
     // Scale the intrinsics with the image (pixel centres at integers: x' = (x + 0.5) s - 0.5).
     const double sx = static_cast<double>(w) / width, sy = static_cast<double>(h) / height;
     K(0, 0) *= sx;
@@ -66,38 +101,30 @@ DesiredCamera MakeDesiredCamera(const LightField& lf, const DesiredCamera& base,
     width = w;
     height = h;
   }
-  if (edit.fov_deg && edit.focal_px) ThrowInputError("--fov and --focal-length are exclusive");
   if (edit.fov_deg) {
-    const double fov = *edit.fov_deg;
-    if (!(fov > 0 && fov < 180)) ThrowInputError("--fov: {} is not in (0, 180) degrees", fov);
-    const double f = 0.5 * width / std::tan(Radians(fov) / 2);
+    const double f = 0.5 * width / std::tan(Radians(*edit.fov_deg) / 2);
     const double aspect = K(1, 1) / K(0, 0);
     K(0, 0) = f;
     K(1, 1) = f * aspect;
   }
   if (edit.focal_px) {
     const double f = *edit.focal_px;
-    if (!(std::isfinite(f) && f > 0))
-      ThrowInputError("--focal-length: {} is not a positive length", f);
     const double aspect = K(1, 1) / K(0, 0);
     K(0, 0) = f;
     K(1, 1) = f * aspect;
   }
   if (edit.principal_point) {
-    if (!edit.principal_point->allFinite()) ThrowInputError("--principal-point must be finite");
     K(0, 2) = edit.principal_point->x();
     K(1, 2) = edit.principal_point->y();
   }
   if (edit.position_stz) {
     const Vec3& p = *edit.position_stz;
-    if (!p.allFinite()) ThrowInputError("--position must be finite");
     // z along the normal in world units of camera spacing (|s_axis|).
     centre = lf.surface().world_from_st(p.head<2>()) +
              p.z() * lf.surface().s_axis().norm() * lf.surface().normal();
   }
   if (edit.rotate_deg) {
     const Vec3& a = *edit.rotate_deg;
-    if (!a.allFinite()) ThrowInputError("--rotate must be finite");
     // Yaw about the camera's y axis, pitch about x, roll about z, applied in the camera frame.
     const Mat3 Rc = (Eigen::AngleAxisd(Radians(a.x()), Vec3::UnitY()) *
                      Eigen::AngleAxisd(Radians(a.y()), Vec3::UnitX()) *
@@ -106,9 +133,8 @@ DesiredCamera MakeDesiredCamera(const LightField& lf, const DesiredCamera& base,
     R = Rc.transpose() * R;
   }
   if (edit.look_at) {
-    if (!edit.look_at->allFinite()) ThrowInputError("--look-at must be finite");
     if ((*edit.look_at - centre).norm() < 1e-12)
-      ThrowInputError("--look-at: the point is the camera centre");
+      ThrowParameterError("look_at", "the point is the camera centre");
     // Up is opposite to the current image y axis.
     const Vec3 up = -R.row(1).transpose();
     R = CameraRotationLookAt(centre, *edit.look_at, up);

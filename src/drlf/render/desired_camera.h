@@ -1,6 +1,7 @@
 #pragma once
 // The desired camera K (thesis Section 7.1): a pinhole with a projection and a resolution.
 
+#include <cstdint>
 #include <optional>
 
 #include "drlf/lightfield/lightfield.h"
@@ -42,10 +43,21 @@ struct DesiredCameraEdit {
   std::optional<Vec3> position_stz;
   std::optional<Vec3> rotate_deg;  // yaw (about camera y), pitch (about x), roll (about z)
   std::optional<Vec3> look_at;     // world point to look at (keeps the up direction)
+  bool empty() const;              // no edit at all
 };
 
-// Applies edits to a base camera (usually DesiredCamera::Default). InputError for non-finite or
-// non-positive sizes, fov outside (0, 180), or a non-positive focal length.
+// The largest desired image drlf renders: kMaxImageSide pixels a side, kMaxImagePixels in all.
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr int64_t kMaxImagePixels = int64_t{64} << 20;
+
+// The one range check of the edits: sizes 1..kMaxImageSide a side and at most kMaxImagePixels, fov
+// strictly inside (0, 180) degrees and not together with a focal length, focal length in (0, 1e7]
+// pixels, finite positions (|.| <= 1e6 camera spacings), angles (|.| <= 360) and points.
+// ParameterError naming the field ("fov_deg", "size", ...).
+void ValidateDesiredCameraEdit(const DesiredCameraEdit& edit);
+
+// Applies edits to a base camera (usually DesiredCamera::Default), after
+// ValidateDesiredCameraEdit. ParameterError("look_at") when the point to look at is the centre.
 DesiredCamera MakeDesiredCamera(const LightField& lf, const DesiredCamera& base,
                                 const DesiredCameraEdit& edit);
 

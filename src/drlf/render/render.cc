@@ -2,6 +2,10 @@
 
 #include "drlf/render/coherent.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 
@@ -16,11 +20,129 @@ std::string ToString(RendererKind k) {
   return "?";
 }
 
+namespace {
+
+// The populated rectangle of the camera surface (st of the cameras that are not excluded).
+struct StBounds {
+  Vec2 lo, hi;
+};
+
+StBounds PopulatedBounds(const LightField& lf, const std::vector<uint8_t>& excluded) {
+  StBounds b{Vec2::Constant(std::numeric_limits<double>::infinity()),
+             Vec2::Constant(-std::numeric_limits<double>::infinity())};
+  for (size_t i = 0; i < lf.size(); ++i) {
+    if (!excluded.empty() && excluded[i]) continue;
+    b.lo = b.lo.cwiseMin(lf.camera(i).st);
+    b.hi = b.hi.cwiseMax(lf.camera(i).st);
+  }
+  return b;
+}
+
+Aperture Resized(const Aperture& a, double size) {
+  // Image apertures keep their filter: only analytic shapes are resized.
+  if (a.shape() == ApertureShape::kImage || size == a.size()) return a;
+  return Aperture(a.shape(), size);
+}
+
+// Section 4.3: a focal surface (of a set) and an aperture chosen per ray, then Section 7.1's
+// reconstruction of the ray with them.
+RenderOutput RenderPerRay(const LightField& lf, const DesiredCamera& camera,
+                          const RenderSettings& settings) {
+  if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
+  const int w = camera.width(), h = camera.height();
+  const bool per_pixel = !settings.aperture_scale.empty();
+  if (per_pixel && (settings.aperture_scale.width() != w || settings.aperture_scale.height() != h))
+    ThrowInvalidArgument("aperture_scale is {}x{}, the camera {}x{}",
+                         settings.aperture_scale.width(), settings.aperture_scale.height(), w, h);
+  const FocalSurfaceSet* set = AsSet(settings.focal);
+  const StBounds bounds = PopulatedBounds(lf, settings.excluded);
+  const int n = set ? static_cast<int>(set->size()) : 1;
+  const int n_best = std::min(settings.n_best, n);
+
+  // Apertures are made once per distinct size: sizes are quantised down to 1/8 camera spacing
+  // when they vary per pixel (so a shrunk support never grows past the edge).
+  constexpr double kQuantum = 0.125;
+  const bool varies = per_pixel || settings.shrink_aperture;
+  auto aperture_size = [&](int x, int y, const Vec2& st0) {
+    double size = settings.aperture.size();
+    if (per_pixel) size *= std::max(0.0f, settings.aperture_scale.at(x, y, 0));
+    if (settings.shrink_aperture) {
+      const double m = std::min({st0.x() - bounds.lo.x(), bounds.hi.x() - st0.x(),
+                                 st0.y() - bounds.lo.y(), bounds.hi.y() - st0.y()});
+      if (m >= 0) size = std::min(size, 2.0 * m + 1.0);
+    }
+    if (varies) size = std::max(kQuantum, std::floor(size / kQuantum) * kQuantum);
+    return size;
+  };
+  double max_scale = 1.0;
+  if (per_pixel) {
+    const float* v = settings.aperture_scale.data<float>();
+    max_scale = std::max(
+        1.0, static_cast<double>(*std::max_element(v, v + settings.aperture_scale.num_values())));
+  }
+  const int max_steps =
+      static_cast<int>(std::ceil(settings.aperture.size() * max_scale / kQuantum)) + 1;
+  std::vector<Aperture> apertures;
+  if (varies)
+    for (int i = 1; i <= max_steps; ++i)
+      apertures.push_back(Resized(settings.aperture, i * kQuantum));
+  auto aperture_for = [&](double size) -> const Aperture& {
+    if (!varies) return settings.aperture;
+    const int i = std::clamp(static_cast<int>(std::lround(size / kQuantum)) - 1, 0,
+                             static_cast<int>(apertures.size()) - 1);
+    return apertures[i];
+  };
+
+  RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1), Image(w, h, 1), Image(w, h, 1)};
+  ParallelFor(0, h, [&](int64_t yy) {
+    const int y = static_cast<int>(yy);
+    std::vector<std::pair<float, int>> ranked(n, {1.0f, 0});
+    for (int x = 0; x < w; ++x) {
+      const Ray ray = camera.RayThroughPixel(x, y);
+      out.surface_index.at(x, y, 0) = -1;
+      const auto st0 = lf.surface().Intersect(ray);
+      if (!st0) continue;
+      if (set) set->Rank(ray, n_best, &ranked);
+      const double size = aperture_size(x, y, *st0);
+      const Aperture& aperture = aperture_for(size);
+      out.aperture_size.at(x, y, 0) = static_cast<float>(varies ? size : aperture.size());
+      Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+      double weight_total = 0, coverage = 0;
+      for (int j = 0; j < n_best; ++j) {
+        if (ranked[j].first < 0) break;
+        Vec3f rgb;
+        float weight_sum = 0;
+        const bool found =
+            set ? ReconstructRay(lf, ray, FocalSurface(set->plane(ranked[j].second)), aperture,
+                                 settings.vignetting, settings.excluded, &rgb, &weight_sum)
+                : ReconstructRay(lf, ray, settings.focal, aperture, settings.vignetting,
+                                 settings.excluded, &rgb, &weight_sum);
+        if (!found) continue;
+        // Blend weights proportional to the scores; a floor keeps all-zero scores usable.
+        const double wj = std::max(1e-6, static_cast<double>(ranked[j].first));
+        acc += wj * rgb.cast<double>();
+        coverage += wj * weight_sum;
+        weight_total += wj;
+        if (out.surface_index.at(x, y, 0) < 0) out.surface_index.at(x, y, 0) = ranked[j].second;
+      }
+      if (weight_total <= 0) continue;
+      const Vec3f c = (acc / weight_total).cast<float>();
+      for (int ch = 0; ch < 3; ++ch) out.color.at(x, y, ch) = c[ch];
+      out.weight.at(x, y, 0) = static_cast<float>(coverage / weight_total);
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
 RenderOutput RenderRayTraced(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
+  if (ChoosesPerRay(settings)) return RenderPerRay(lf, camera, settings);
+  if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
   RenderOutput out{MakeRgbImage(camera.width(), camera.height()),
                    Image(camera.width(), camera.height(), 1)};
   // Section 7.1: for each pixel, the ray through o and (x, y), reconstructed from the cameras in

@@ -24,13 +24,36 @@ struct RenderSettings {
   // Cameras left out (e.g. held-out evaluation); empty means none. Indexed like lf.cameras().
   // An excluded camera is treated as absent from the lattice.
   std::vector<uint8_t> excluded;
+
+  // Section 4.3, with a FocalSurfaceSet as the focal surface: 1 reconstructs each ray with its
+  // best-scoring plane; n > 1 blends the n best, weighted by their scores.
+  int n_best = 1;
+  // Section 4.3's multiple apertures: shrink each ray's aperture so that its support stays inside
+  // the rectangle of populated cameras on C (to width 2 m + 1, m the distance in camera spacings
+  // from the aperture centre to the rectangle's edge) instead of reaching past it.
+  bool shrink_aperture = false;
+  // Per-pixel aperture: a one-channel image of the desired camera's size whose value scales the
+  // aperture size at that pixel (per-region apertures are a piecewise-constant map). Empty: none.
+  Image aperture_scale;
 };
+
+// Whether the settings choose a focal surface or an aperture per ray (Section 4.3): a focal
+// surface set, a shrinking or a per-pixel aperture. Such frames are ray traced (Section 7.1) by
+// every CPU renderer; the OpenGL renderer refuses them.
+inline bool ChoosesPerRay(const RenderSettings& s) {
+  return AsSet(s.focal) != nullptr || s.shrink_aperture || !s.aperture_scale.empty();
+}
 
 // What a renderer produces: linear RGB and the sum of the normalised aperture weights that
 // received a sample (1 inside the populated camera surface; < 1 where raw vignetting shows).
 struct RenderOutput {
   Image color;   // float RGB, linear light
   Image weight;  // float, one channel
+  // Only when the settings choose per ray (ChoosesPerRay), one float channel each: the index of
+  // the best focal surface of the set per pixel (-1: none; 0 for a single surface), and the
+  // aperture size used per pixel in camera spacings.
+  Image surface_index;
+  Image aperture_size;
 };
 
 // The cameras of lf under an aperture centred at st0, with their unnormalised weights, in a
@@ -134,7 +157,10 @@ class Renderer {
 std::unique_ptr<Renderer> MakeRenderer(RendererKind kind);
 
 // The reference per-pixel ray tracer of Section 7.1, parallel over rows with oneTBB; its result
-// does not depend on the thread count.
+// does not depend on the thread count. With a focal surface set, every ray is reconstructed with
+// its best-scoring plane (or the n best, blended), and the aperture may shrink at the edge of the
+// camera surface or vary per pixel (Section 4.3). Throws std::invalid_argument for an excluded
+// mask of the wrong size, n_best < 1 or an aperture_scale of the wrong size.
 RenderOutput RenderRayTraced(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings);
 

@@ -33,6 +33,29 @@ class OutputExistsError : public InputError {
   std::filesystem::path path_;
 };
 
+// Bad input for one named parameter of a library call or a file, e.g. parameter
+// "camera.fov_deg", message "expected degrees strictly between 0 and 180, got 200". what() is
+// "<parameter>: <message>". Front ends name the parameter in their own terms (the CLI its flag, a
+// file reader its file and JSON path) from parameter() and message().
+class ParameterError : public InputError {
+ public:
+  ParameterError(std::string parameter, std::string message)
+      : InputError(parameter + ": " + message),
+        parameter_(std::move(parameter)),
+        message_(std::move(message)) {}
+  const std::string& parameter() const { return parameter_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string parameter_, message_;
+};
+
+template <typename... Args>
+[[noreturn]] void ThrowParameterError(const std::string& parameter,
+                                      fmt::format_string<Args...> format, Args&&... args) {
+  throw ParameterError(parameter, fmt::format(format, std::forward<Args>(args)...));
+}
+
 template <typename... Args>
 [[noreturn]] void ThrowInputError(fmt::format_string<Args...> format, Args&&... args) {
   throw InputError(fmt::format(format, std::forward<Args>(args)...));

@@ -296,9 +296,15 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
   if (!std::holds_alternative<FocalPlane>(settings.focal))
-    ThrowInputError(
-        "--renderer gl: depth-map focal surfaces are not planar, so Section 7.3's homographies do "
-        "not apply (use --renderer coherent or raytrace)");
+    ThrowParameterError(
+        "renderer",
+        "the OpenGL renderer needs a single focal plane: {} not planar, so Section 7.3's "
+        "homographies do not apply",
+        AsSet(settings.focal) ? "a focal surface set is" : "a depth-map focal surface is");
+  if (ChoosesPerRay(settings))
+    ThrowParameterError("renderer",
+                        "the OpenGL renderer draws one aperture per frame: a shrinking or "
+                        "per-pixel aperture needs a CPU renderer");
   const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
   const Aperture& ap = settings.aperture;
   const int wd = camera.width(), hd = camera.height();

@@ -1,0 +1,127 @@
+#pragma once
+// The flags that describe a view (view/view.h), in groups: the view file (--view, --save-view),
+// the desired camera, the focus (one surface or a scored plane set, Section 4.3), the aperture, the
+// excluded cameras and the renderer. Every command that renders takes the groups it needs through
+// ViewFlags, so the same flag parses and checks the same way everywhere (`--aperture Disc`,
+// `--focus-depth inf`, the size limits). The flags fill a drlf::View (after the file given with
+// --view, whose fields they override); ranges are checked once, by drlf::ValidateView, and its
+// errors are reported here in flag terms.
+
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "drlf/view/view.h"
+
+namespace drlf::cli {
+
+// Which renderer draws the frames (--renderer).
+struct RendererFlags {
+  std::string name = "coherent";
+  void Add(CLI::App* app);
+  void Validate();  // UsageError for an unknown name
+  bool given() const;  // --renderer was on the command line
+  // From a view file, when --renderer was not given.
+  void Set(ViewRenderer r);
+  ViewRenderer choice() const { return choice_; }
+  RendererKind kind() const { return KindOf(choice_); }
+  bool gl_accumulate() const { return choice_ == ViewRenderer::kGlAccumulate; }
+  // Renders with the chosen renderer, made on first use and kept (an OpenGL context is made once
+  // per command). InputError naming --renderer when the OpenGL renderer cannot get an EGL context
+  // or cannot draw these settings.
+  RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
+                      const RenderSettings& settings) const;
+  void RenderInto(const LightField& lf, const DesiredCamera& camera, const RenderSettings& settings,
+                  RenderOutput* out) const;
+  const Renderer& Get() const;
+
+ private:
+  ViewRenderer choice_ = ViewRenderer::kCoherent;
+  CLI::Option* option_ = nullptr;
+  mutable std::shared_ptr<Renderer> renderer_;
+};
+// A renderer of this kind; InputError naming --renderer when it cannot be made here.
+std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate = false);
+
+// The flag groups a command takes.
+struct ViewGroups {
+  bool view_file = true;   // --view FILE
+  bool save_view = false;  // --save-view FILE
+  bool camera = true;      // --position, --rotate, --look-at, --fov, --focal-length, --size, ...
+  bool focus = true;       // --focus-depth, --focus-disparity, --focus-plane, ... maps
+  bool plane_set = false;  // --focus-planes, --squash-to, --n-best, --shrink-aperture, scores
+  bool aperture = true;    // --aperture, --aperture-size, --vignetting
+  bool exclude = true;     // --exclude
+  bool renderer = true;    // --renderer
+};
+
+struct ViewFlags {
+  // --view, --save-view
+  std::string view_file, save_view;
+  // Desired camera.
+  std::string position, rotate, look_at, fov, focal_length, size, camera_file, camera_of;
+  // Focus.
+  std::string depth, disparity, depthmap, disparitymap, depthmap_camera;
+  std::vector<std::string> plane, points;
+  // Scored plane set (Section 4.3).
+  std::string planes, squash_to, squash_function = "max", n_best = "1", scores_camera;
+  std::string cost = "trimmed", keep, tolerance = "0.03";
+  bool planes_disparity = false, shrink = false;
+  // Aperture and views.
+  std::string aperture = "tent", aperture_size = "2", vignetting = "renormalize";
+  std::vector<std::string> exclude;
+  RendererFlags renderer;
+
+  void Add(CLI::App* app, ViewGroups groups = {});
+  // Reads the --view file and parses every flag into the view (before the light field is loaded,
+  // so errors come fast); checks --save-view can be written. UsageError / InputError.
+  void Validate();
+  // The view the command line describes (after Validate).
+  const View& view() const { return view_; }
+  // Whether a focus was given, by a flag or by the view file.
+  bool focus_given() const;
+  bool plane_set() const { return std::holds_alternative<FocusPlaneSet>(view_.focus); }
+
+  // The view for lf: camera, excluded mask, focal surface (scoring a plane set with a progress
+  // bar) and aperture. Errors name the flag or the view file that gave the bad value.
+  ResolvedView Resolve(const LightField& lf) const;
+  // Parts of it, for commands that need only some.
+  DesiredCamera MakeCamera(const LightField& lf) const;
+  Aperture MakeAperture() const;
+  Vignetting vignetting_mode() const { return view_.aperture.vignetting; }
+  std::vector<uint8_t> MakeExcluded(const LightField& lf) const;
+  FocalSurface MakeFocus(const LightField& lf, const DesiredCamera& camera,
+                         std::string* description) const;
+  std::string DescribeAperture() const;
+
+  // Writes --save-view (when given): the view with its camera as resolved (exactly), and the
+  // default focus made explicit, so `--view` of the file renders the same frame bit for bit.
+  void SaveView(const LightField& lf, const ResolvedView& resolved) const;
+
+ private:
+  bool Given(const char* flag) const;
+  // A ParameterError from the library in the terms of whoever gave the value: the flag, or the
+  // view file when no flag gave that field.
+  [[noreturn]] void Rethrow(const ParameterError& e, bool usage) const;
+  void ApplyCamera();
+  void ApplyFocus();
+  void ApplyAperture();
+
+  CLI::App* app_ = nullptr;
+  ViewGroups groups_;
+  View view_;
+};
+
+// --focus-depth and --focus-disparity for commands that take only a plane parallel to C (epi):
+// the same parsing and the same range check (ValidateView) as every other command.
+double ParseFocusDepth(const std::string& text);
+double ParseFocusDisparity(const std::string& text);
+
+// Formats for messages of render-like commands.
+std::string FormatDepthOf(const LightField& lf, double disparity);
+
+}  // namespace drlf::cli

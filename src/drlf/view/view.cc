@@ -1,0 +1,341 @@
+#include "drlf/view/view.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "drlf/image/image_io.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/math/format.h"
+#include "drlf/util/error.h"
+#include "drlf/util/log.h"
+
+namespace drlf {
+namespace fs = std::filesystem;
+
+std::string ToString(ViewRenderer r) {
+  switch (r) {
+    case ViewRenderer::kCoherent: return "coherent";
+    case ViewRenderer::kRayTrace: return "raytrace";
+    case ViewRenderer::kGl: return "gl";
+    case ViewRenderer::kGlAccumulate: return "gl-accum";
+  }
+  return "?";
+}
+
+std::optional<ViewRenderer> ViewRendererFromString(const std::string& name) {
+  std::string l = name;
+  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (l == "coherent") return ViewRenderer::kCoherent;
+  if (l == "raytrace") return ViewRenderer::kRayTrace;
+  if (l == "gl" || l == "gl-single") return ViewRenderer::kGl;
+  if (l == "gl-accum") return ViewRenderer::kGlAccumulate;
+  return std::nullopt;
+}
+
+RendererKind KindOf(ViewRenderer r) {
+  switch (r) {
+    case ViewRenderer::kCoherent: return RendererKind::kCoherent;
+    case ViewRenderer::kRayTrace: return RendererKind::kRayTrace;
+    case ViewRenderer::kGl:
+    case ViewRenderer::kGlAccumulate: return RendererKind::kGl;
+  }
+  return RendererKind::kCoherent;
+}
+
+// ---- Validation: every range check of a view.
+
+namespace {
+
+void ValidateFocus(const ViewFocus& focus) {
+  if (const auto* f = std::get_if<FocusDepth>(&focus)) {
+    if (std::isnan(f->depth) || f->depth == -std::numeric_limits<double>::infinity())
+      ThrowParameterError("focus.depth", "expected a number or infinity, got {}", f->depth);
+    if (f->depth == 0)
+      ThrowParameterError("focus.depth",
+                          "0 lies on the camera surface; expected a non-zero distance");
+    if (std::isfinite(f->depth) && std::abs(f->depth) > 1e12)
+      ThrowParameterError("focus.depth", "{} is out of range (|depth| <= 1e12)", f->depth);
+  } else if (const auto* f = std::get_if<FocusDisparity>(&focus)) {
+    if (!(std::isfinite(f->disparity) && std::abs(f->disparity) <= 1e6))
+      ThrowParameterError("focus.disparity", "expected a finite disparity with |d| <= 1e6, got {}",
+                          f->disparity);
+  } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
+    if (!(f->point.allFinite() && f->point.cwiseAbs().maxCoeff() <= 1e12))
+      ThrowParameterError("focus.point", "expected a finite point with |value| <= 1e12");
+    if (!(f->normal.allFinite() && f->normal.cwiseAbs().maxCoeff() <= 1e12))
+      ThrowParameterError("focus.normal", "expected a finite vector with |value| <= 1e12");
+    if (f->normal.norm() == 0) ThrowParameterError("focus.normal", "the normal is zero");
+  } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
+    const auto& p = f->points;
+    for (const Vec3& v : p)
+      if (!(v.allFinite() && v.cwiseAbs().maxCoeff() <= 1e12))
+        ThrowParameterError("focus.points", "expected finite points with |value| <= 1e12");
+    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double scale = std::max((p[1] - p[0]).norm() * (p[2] - p[0]).norm(), 1e-300);
+    if (!(n.norm() > 1e-12 * scale))
+      ThrowParameterError("focus.points",
+                          "the three points are collinear (or repeat); they span no plane");
+  } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
+    if (f->file.empty() && !f->image)
+      ThrowParameterError("focus.file", "a depth or disparity map needs a file or an image");
+  } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
+    if (f->range) {
+      const auto [a, b] = *f->range;
+      if (f->by_disparity) {
+        if (!(std::isfinite(a) && std::isfinite(b) && std::abs(a) <= 1e6 && std::abs(b) <= 1e6))
+          ThrowParameterError("focus.disparities",
+                              "expected finite disparities with |d| <= 1e6, got {} .. {}", a, b);
+      } else {
+        if (!(std::isfinite(a) && a > 0 && a <= 1e12))
+          ThrowParameterError("focus.depths", "expected a near depth in (0, 1e12], got {}", a);
+        if (!(b > 0 && (b <= 1e12 || b == std::numeric_limits<double>::infinity())))
+          ThrowParameterError("focus.depths", "expected a far depth in (0, 1e12] or inf, got {}",
+                              b);
+      }
+    }
+    if (f->count < 1 || f->count > 4096)
+      ThrowParameterError("focus.count", "expected 1..4096 planes, got {}", f->count);
+    if (f->squash_to < 0 || f->squash_to > f->count)
+      ThrowParameterError("focus.squash_to", "{}: expected 1..{} (the planes scored), or 0",
+                          f->squash_to, f->count);
+    if (!(f->keep > 0 && f->keep <= 1))
+      ThrowParameterError("focus.keep", "expected a fraction in (0, 1], got {}", f->keep);
+    if (!(f->tolerance > 0 && f->tolerance <= 10))
+      ThrowParameterError("focus.tolerance", "expected a colour spread in (0, 10], got {}",
+                          f->tolerance);
+    if (f->n_best < 1 || f->n_best > 4096)
+      ThrowParameterError("focus.n_best", "expected 1..4096, got {}", f->n_best);
+  }
+}
+
+}  // namespace
+
+void ValidateView(const View& view) {
+  try {
+    ValidateDesiredCameraEdit(view.camera.edit);
+  } catch (const ParameterError& e) {
+    throw ParameterError("camera." + e.parameter(), e.message());
+  }
+  if (view.camera.given && view.camera.of)
+    ThrowParameterError("camera.of", "give an explicit camera or a data camera, not both");
+  ValidateFocus(view.focus);
+  const ViewAperture& a = view.aperture;
+  if (!(std::isfinite(a.size) && a.size > 0 && a.size <= 1000))
+    ThrowParameterError("aperture.size", "expected a width in (0, 1000] camera spacings, got {}",
+                        a.size);
+  if (a.shape == ApertureShape::kImage && a.image.empty() && !a.filter)
+    ThrowParameterError("aperture.image", "an image aperture needs a filter image");
+}
+
+// ---- Resolution.
+
+DesiredCamera ResolveViewCamera(const LightField& lf, const ViewCamera& camera) {
+  DesiredCamera base;
+  if (camera.given)
+    base = *camera.given;
+  else if (camera.of)
+    base = DesiredCamera::OfDataCamera(lf, ResolveCameraRef(lf, *camera.of, "camera.of"));
+  else
+    base = DesiredCamera::Default(lf);
+  if (camera.edit.empty()) return base;
+  try {
+    return MakeDesiredCamera(lf, base, camera.edit);
+  } catch (const ParameterError& e) {
+    throw ParameterError("camera." + e.parameter(), e.message());
+  }
+}
+
+namespace {
+
+// The first channel of an image as a one-channel float image (raw values, no colour decoding).
+Image FirstChannel(const Image& in) {
+  Image out(in.width(), in.height(), 1);
+  for (int y = 0; y < in.height(); ++y)
+    for (int x = 0; x < in.width(); ++x) out.at(x, y, 0) = in.LinearAt(x, y, 0);
+  return out;
+}
+
+FocalSurface ResolveMap(const LightField& lf, const DesiredCamera& camera, const FocusMap& f,
+                        std::string* desc) {
+  Projection reference = camera.projection();
+  int w = camera.width(), h = camera.height();
+  std::string owner = "desired camera";
+  if (f.camera) {
+    const int i = ResolveCameraRef(lf, *f.camera, "focus.camera");
+    reference = lf.camera(i).projection;
+    w = lf.width();
+    h = lf.height();
+    owner = "data camera " + f.camera->ToString();
+  }
+  const std::string name = f.image ? std::string("in memory") : f.file.string();
+  Image map;
+  if (f.image) {
+    map = FirstChannel(*f.image);
+  } else {
+    const Image raw = ReadImage(f.file, ReadOptions{ColorEncoding::kLinear, false});
+    if (raw.format() != PixelFormat::kF32)
+      DRLF_LOG_WARN(
+          "{}: an integer image; its values are read as code/max in [0, 1] (a float PFM or EXR "
+          "holds depths)",
+          name);
+    map = FirstChannel(raw);
+  }
+  if (map.width() != w || map.height() != h)
+    ThrowInputError("{}: the map is {}x{}, but the {} is {}x{}", name, map.width(), map.height(),
+                    owner, w, h);
+  FocalSurface surface;
+  try {
+    if (!f.disparity)
+      surface = std::make_shared<const DepthMapSurface>(reference, std::move(map));
+    else
+      surface = std::make_shared<const DepthMapSurface>(
+          DepthMapSurface::FromDisparity(lf, reference, map));
+  } catch (const std::invalid_argument& e) {
+    ThrowInputError("{}: {}", name, e.what());
+  }
+  *desc = fmt::format("{} map {} of the {}", f.disparity ? "disparity" : "depth", name, owner);
+  return surface;
+}
+
+FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
+                             const std::vector<uint8_t>& excluded, std::string* desc,
+                             std::optional<ScoredPlaneSet>* plane_set,
+                             const ResolveOptions& options) {
+  MultiFocalOptions mf;
+  std::string range_note;
+  if (!f.range) {
+    const FocusRange r = SuggestFocusRange(lf);
+    mf.planes = PlanesByDisparity(lf, r.near_disparity, r.far_disparity, f.count);
+    range_note = ", the suggested focus range";
+  } else if (f.by_disparity) {
+    mf.planes = PlanesByDisparity(lf, f.range->first, f.range->second, f.count);
+  } else {
+    mf.planes = PlanesByDepth(lf, f.range->first, f.range->second, f.count);
+  }
+  mf.reference_camera =
+      f.scores_camera ? ResolveCameraRef(lf, *f.scores_camera, "focus.scores_camera")
+                      : lf.CentreCamera();
+  mf.scores.cost = f.cost;
+  mf.scores.keep_fraction = f.keep;
+  mf.scores.tolerance = f.tolerance;
+  mf.scores.excluded = excluded;
+  mf.scores.show_progress = options.show_progress;
+  mf.squash_to = f.squash_to;
+  mf.lambda = f.lambda;
+  const size_t n = mf.planes.size();
+  DRLF_LOG_INFO("scoring {} planes from depth {} (disparity {:.4g}) to {} (disparity {:.4g}){} at "
+                "the pixels of camera {}",
+                n, FormatDepth(mf.planes.depth(0)), mf.planes.disparities[0],
+                FormatDepth(mf.planes.depth(n - 1)), mf.planes.disparities[n - 1], range_note,
+                lf.camera(mf.reference_camera).name);
+  ScoredPlaneSet built = BuildFocalSurfaceSet(lf, mf);
+  *desc = built.Describe() + (f.n_best > 1 ? fmt::format(", {} best blended", f.n_best) : "");
+  FocalSurface surface = built.set;
+  if (plane_set) *plane_set = std::move(built);
+  return surface;
+}
+
+}  // namespace
+
+FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
+                              const ViewFocus& focus, const std::vector<uint8_t>& excluded,
+                              std::string* description, std::optional<ScoredPlaneSet>* plane_set,
+                              const ResolveOptions& options) {
+  std::string desc;
+  FocalSurface surface;
+  const DisparityModel& dm = lf.disparity_model();
+  if (const auto* f = std::get_if<FocusDepth>(&focus)) {
+    surface = FocalPlane::ParallelToSurface(lf.surface(), f->depth);
+    desc = fmt::format("plane at depth {} (disparity {:.4g})", FormatDepth(f->depth),
+                       dm.DisparityFromDepth(f->depth));
+  } else if (const auto* f = std::get_if<FocusDisparity>(&focus)) {
+    surface = FocalPlane::AtDisparity(lf, f->disparity);
+    desc = fmt::format("plane at disparity {:g} (depth {})", f->disparity,
+                       FormatDepth(dm.DepthFromDisparity(f->disparity)));
+  } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
+    surface = FocalPlane::ThroughPoint(f->point, f->normal);
+    desc = fmt::format("plane through {} with normal {}", FormatVec(f->point),
+                       FormatVec(f->normal));
+  } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
+    try {
+      surface = FocalPlane::ThroughPoints(f->points[0], f->points[1], f->points[2]);
+    } catch (const std::invalid_argument& e) {
+      ThrowParameterError("focus.points", "{}", e.what());
+    }
+    desc = fmt::format("plane through {}, {}, {}", FormatVec(f->points[0]),
+                       FormatVec(f->points[1]), FormatVec(f->points[2]));
+  } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
+    surface = ResolveMap(lf, camera, *f, &desc);
+  } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
+    surface = ResolvePlaneSet(lf, *f, excluded, &desc, plane_set, options);
+  } else {
+    const double d = SuggestFocusRange(lf).MiddleDisparity();
+    surface = FocalPlane::AtDisparity(lf, d);
+    desc = fmt::format("plane at disparity {:.4g} (depth {}), the middle of the suggested range", d,
+                       FormatDepth(dm.DepthFromDisparity(d)));
+  }
+  if (description) *description = desc;
+  return surface;
+}
+
+Aperture ResolveViewAperture(const ViewAperture& a) {
+  if (a.shape != ApertureShape::kImage) return Aperture(a.shape, a.size);
+  if (a.filter) {
+    try {
+      return Aperture::FromImage(*a.filter, a.size);
+    } catch (const std::invalid_argument& e) {
+      ThrowParameterError("aperture.image", "{}", e.what());
+    }
+  }
+  const Image filter = ReadImage(a.image, ReadOptions{ColorEncoding::kLinear, false});
+  try {
+    return Aperture::FromImage(filter, a.size);
+  } catch (const std::invalid_argument& e) {
+    ThrowInputError("{}: {}", a.image.string(), e.what());
+  }
+}
+
+std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view) {
+  if (view.exclude.empty()) return {};
+  std::vector<uint8_t> mask(lf.size(), 0);
+  for (const auto& ref : view.exclude) mask[ResolveCameraRef(lf, ref, "exclude")] = 1;
+  if (std::all_of(mask.begin(), mask.end(), [](uint8_t m) { return m != 0; }))
+    ThrowParameterError("exclude",
+                        "every camera of the light field is excluded; nothing is left to render");
+  return mask;
+}
+
+namespace {
+
+std::string DescribeAperture(const ViewAperture& a) {
+  const std::string shape = a.shape != ApertureShape::kImage ? ToString(a.shape)
+                            : a.filter ? std::string("image (in memory)")
+                                       : "image " + a.image.filename().string();
+  return fmt::format("{} aperture of size {:g}, {} vignetting{}", shape, a.size,
+                     ToString(a.vignetting), a.shrink_at_edge ? ", shrinking at the edge" : "");
+}
+
+}  // namespace
+
+ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOptions& options) {
+  ValidateView(view);
+  ResolvedView r;
+  r.camera = ResolveViewCamera(lf, view.camera);
+  r.settings.excluded = ResolveViewExcluded(lf, view);
+  r.settings.aperture = ResolveViewAperture(view.aperture);
+  r.settings.vignetting = view.aperture.vignetting;
+  r.settings.shrink_aperture = view.aperture.shrink_at_edge;
+  if (const auto* set = std::get_if<FocusPlaneSet>(&view.focus)) r.settings.n_best = set->n_best;
+  r.settings.focal = ResolveViewFocus(lf, r.camera, view.focus, r.settings.excluded,
+                                      &r.focus_description, &r.plane_set, options);
+  r.aperture_description = DescribeAperture(view.aperture);
+  return r;
+}
+
+View WithCamera(View view, const DesiredCamera& camera) {
+  view.camera = ViewCamera{camera, std::nullopt, {}};
+  return view;
+}
+
+}  // namespace drlf

@@ -1,0 +1,143 @@
+#pragma once
+// A view: everything one render needs, as one value that every front end (the CLI, the viewer,
+// Python) builds, saves and hands to the same library calls. It names the desired camera (Section
+// 7.1), the focal surface (Section 4.2, or a scored plane set, Section 4.3), the synthetic aperture
+// (Section 4.1), the cameras left out and the renderer (Ch. 7). It is a description: ResolveView
+// turns it into a DesiredCamera and RenderSettings for one light field (loading a depth map,
+// scoring a plane set). view_file.h reads and writes it as view.json (docs/view.md).
+//
+// Every range check of a view lives in ValidateView; its errors are ParameterErrors naming the
+// field by its path in view.json ("camera.fov_deg", "aperture.size", "focus.count").
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "drlf/analysis/multifocal.h"
+#include "drlf/analysis/scores.h"
+#include "drlf/aperture/aperture.h"
+#include "drlf/focal/focal_surface.h"
+#include "drlf/lightfield/camera_ref.h"
+#include "drlf/lightfield/lightfield.h"
+#include "drlf/render/desired_camera.h"
+#include "drlf/render/render.h"
+
+namespace drlf {
+
+// The desired camera: an explicit camera, or a data camera's, or the default (DesiredCamera::
+// Default: the centre of the camera surface); then the edits, in MakeDesiredCamera's order.
+struct ViewCamera {
+  std::optional<DesiredCamera> given;  // an explicit projection and size
+  std::optional<CameraRef> of;         // else the pose, intrinsics and size of this data camera
+  DesiredCameraEdit edit;
+};
+
+// Focal surfaces, as a view names them (ResolveView makes the FocalSurface).
+struct FocusDefault {};  // the plane in the middle (in disparity) of SuggestFocusRange
+struct FocusDepth {      // the plane parallel to C at this depth (+inf: the plane at infinity)
+  double depth = 0;
+};
+struct FocusDisparity {  // the plane parallel to C with this disparity (px per camera spacing)
+  double disparity = 0;
+};
+struct FocusPlane {  // the plane through a point with a normal (a tilted plane, Fig. 4-7)
+  Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
+};
+struct FocusPoints {  // the plane through three points
+  std::array<Vec3, 3> points;
+};
+struct FocusMap {  // a depth or disparity map (the lumigraph's depth correction)
+  std::filesystem::path file;           // PFM or EXR, read as linear values
+  std::shared_ptr<const Image> image;   // or the map in memory (one float channel)
+  bool disparity = false;               // disparity (px per camera spacing, HCI sign), not depth
+  std::optional<CameraRef> camera;      // the map is seen by this data camera; else the desired one
+};
+struct FocusPlaneSet {  // Section 4.3: many planes scored, squashed to few, one chosen per ray
+  // Planes parallel to C from near to far, uniform in 1/z: depths, or disparities when
+  // by_disparity. nullopt: SuggestFocusRange.
+  std::optional<std::pair<double, double>> range;
+  bool by_disparity = false;
+  int count = 16;
+  int squash_to = 0;  // 0: keep every plane
+  SquashLambda lambda = SquashLambda::kMax;
+  ColorCost cost = ColorCost::kTrimmedVariance;
+  double keep = 0.5;        // kTrimmedVariance: fraction of the cameras kept, in (0, 1]
+  double tolerance = 0.03;  // colour spread scoring exp(-1.5), in (0, 10]
+  std::optional<CameraRef> scores_camera;  // whose pixels carry the scores; else the centre camera
+  int n_best = 1;                          // blend the n best-scoring planes per ray
+};
+using ViewFocus = std::variant<FocusDefault, FocusDepth, FocusDisparity, FocusPlane, FocusPoints,
+                               FocusMap, FocusPlaneSet>;
+
+struct ViewAperture {
+  ApertureShape shape = ApertureShape::kTent;  // kImage: the filter is `image` or `filter`
+  double size = 2.0;                           // support width in camera spacings
+  std::filesystem::path image;                 // kImage: a grayscale image file, read as linear
+  std::shared_ptr<const Image> filter;         // kImage: or the filter in memory
+  Vignetting vignetting = Vignetting::kRenormalize;
+  bool shrink_at_edge = false;  // Section 4.3: stay inside the populated cameras
+};
+
+// Which renderer draws the view (Ch. 7).
+enum class ViewRenderer { kCoherent, kRayTrace, kGl, kGlAccumulate };
+std::string ToString(ViewRenderer r);  // "coherent", "raytrace", "gl", "gl-accum"
+// The names ToString gives (case-insensitive; "gl-single" is "gl"); nullopt otherwise.
+std::optional<ViewRenderer> ViewRendererFromString(const std::string& name);
+RendererKind KindOf(ViewRenderer r);
+
+struct View {
+  ViewCamera camera;
+  ViewFocus focus;
+  ViewAperture aperture;
+  std::vector<CameraRef> exclude;  // data cameras left out of the reconstruction
+  ViewRenderer renderer = ViewRenderer::kCoherent;
+};
+
+// The one range check of a view: the camera edits (ValidateDesiredCameraEdit, under "camera."),
+// the aperture size in (0, 1000] camera spacings, a non-zero finite focus depth (or +inf), a
+// disparity of magnitude <= 1e6, a non-zero plane normal, three points that span a plane, 1..4096
+// planes squashed to at most as many, keep in (0, 1], tolerance in (0, 10], n_best >= 1, and a
+// filter for image apertures. ParameterError naming the field ("camera.fov_deg").
+void ValidateView(const View& view);
+
+// A view made concrete for one light field.
+struct ResolvedView {
+  DesiredCamera camera;
+  RenderSettings settings;
+  std::string focus_description;     // "plane at depth 40 (disparity 3.2)"
+  std::string aperture_description;  // "disc aperture of size 8, renormalize vignetting"
+  std::optional<ScoredPlaneSet> plane_set;  // for a FocusPlaneSet: the scores it was built from
+};
+
+struct ResolveOptions {
+  bool show_progress = false;  // a progress bar while a plane set is scored
+};
+
+// The desired camera of the view for lf. ParameterError for a bad edit or camera reference.
+DesiredCamera ResolveViewCamera(const LightField& lf, const ViewCamera& camera);
+// The focal surface of the view for lf and its desired camera; *description says which. Reads a
+// depth map file (InputError naming it: missing, wrong size) or scores a plane set.
+FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
+                              const ViewFocus& focus, const std::vector<uint8_t>& excluded,
+                              std::string* description,
+                              std::optional<ScoredPlaneSet>* plane_set = nullptr,
+                              const ResolveOptions& options = {});
+// The aperture filter of the view (reads an image aperture's file).
+Aperture ResolveViewAperture(const ViewAperture& aperture);
+// The excluded-camera mask (empty when none). ParameterError("exclude") for a camera that does not
+// exist, or when every camera is excluded.
+std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view);
+// All of it: ValidateView, then the camera, the excluded mask, the focal surface and the aperture.
+ResolvedView ResolveView(const LightField& lf, const View& view,
+                         const ResolveOptions& options = {});
+
+// The view of an already resolved camera: `view` with its camera replaced by `camera` exactly
+// (what a front end saves, so the file reproduces the same frame bit for bit).
+View WithCamera(View view, const DesiredCamera& camera);
+
+}  // namespace drlf
