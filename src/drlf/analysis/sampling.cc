@@ -6,22 +6,6 @@
 
 namespace drlf {
 
-Mat3 PixelFromReferencePixel(const Projection& camera, const Projection& reference,
-                             const HPlane& plane) {
-  // Directions of the reference rays, d(x, y) = B (x, y, 1), from three rays (RayThrough is affine
-  // in the pixel), as the point at infinity [d; 0].
-  const Vec3 d00 = reference.RayThrough(0, 0).d;
-  Eigen::Matrix<double, 4, 3> B = Eigen::Matrix<double, 4, 3>::Zero();
-  B.block<3, 1>(0, 0) = reference.RayThrough(1, 0).d - d00;
-  B.block<3, 1>(0, 1) = reference.RayThrough(0, 1).d - d00;
-  B.block<3, 1>(0, 2) = d00;
-  const Vec4 C = Homogeneous(reference.centre());
-  const double pi_c = plane.pi.dot(C);
-  // X(x) = (pi . B x) C - (pi . C) B x
-  const Eigen::Matrix<double, 4, 3> A = C * (plane.pi.transpose() * B) - pi_c * B;
-  return camera.pixel_from_world() * A;
-}
-
 PixelRegion ClipRegion(const PixelRegion& r, int width, int height) {
   const int x0 = std::clamp(r.x, 0, width), y0 = std::clamp(r.y, 0, height);
   const int x1 = std::clamp(r.x + r.width, 0, width), y1 = std::clamp(r.y + r.height, 0, height);

@@ -1,6 +1,6 @@
 #pragma once
-// Shared pieces of the analysis layer: the plane-induced homography between a reference camera and
-// a data camera, the cameras that vote for a reference camera, and views in encoded values.
+// Shared pieces of the analysis layer: the cameras that vote for a reference camera, crops of a
+// camera, and views in encoded values.
 
 #include <opencv2/core.hpp>
 
@@ -13,13 +13,6 @@
 #include "drlf/render/desired_camera.h"
 
 namespace drlf {
-
-// The homography H = pixel_from_world(camera) * world_from_pixel(reference, on plane): the pixel of
-// `camera` that sees the point where the reference camera's ray through pixel x meets the plane
-// (homogeneous 3-vectors). With the reference centre C and ray direction D(x) = [M^-1 x; 0], the
-// meet is (pi . D) C - (pi . C) D, linear in x (Hartley and Zisserman, Sec. 13.1).
-Mat3 PixelFromReferencePixel(const Projection& camera, const Projection& reference,
-                             const HPlane& plane);
 
 // A rectangle of pixels of a desired camera.
 struct PixelRegion {

@@ -10,6 +10,7 @@
 
 #include "drlf/analysis/sampling.h"
 #include "drlf/image/color.h"
+#include "drlf/math/homography.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
@@ -174,7 +175,7 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
   std::vector<std::vector<Mat3>> homographies(n);
   for (int k = 0; k < n; ++k)
     for (int i : voters)
-      homographies[k].push_back(PixelFromReferencePixel(
+      homographies[k].push_back(PlaneInducedHomography(
           lf.camera(i).projection, reference.projection(), planes.planes[k].plane()));
 
   std::optional<Progress> progress;

@@ -6,6 +6,7 @@
 
 #include "drlf/analysis/analysis_testing.h"
 #include "drlf/analysis/sampling.h"
+#include "drlf/math/homography.h"
 
 namespace drlf {
 namespace {
@@ -33,14 +34,14 @@ TEST(ColorSampleCost, VarianceTrimmedAndMadOnKnownSamples) {
   EXPECT_FLOAT_EQ(ScoreFromCost(0.0f, 0.03), 1.0f);
 }
 
-TEST(PixelFromReferencePixel, MapsThroughThePlane) {
+TEST(PlaneInducedHomography, MapsThroughThePlane) {
   const SyntheticLightField& s = testing::SmallSample();
   const LightField& lf = s.lf;
   const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CameraAt(3, 3));
   const DataCamera& other = lf.camera(lf.CameraAt(1, 5));
   const FocalPlane plane =
       FocalPlane::ThroughPoint(Vec3(1, 2, 30), Vec3(0.3, 0.1, -1).normalized());
-  const Mat3 H = PixelFromReferencePixel(other.projection, ref.projection(), plane.plane());
+  const Mat3 H = PlaneInducedHomography(other.projection, ref.projection(), plane.plane());
   for (const Vec2& px : {Vec2(10, 20), Vec2(80, 60), Vec2(150, 5)}) {
     const Vec4 X = *plane.Intersect(ref.projection().RayThrough(px.x(), px.y()));
     const Vec2 expected = *other.projection.Project(X);

@@ -13,13 +13,16 @@ Projection::Projection(const Mat34& P) : P_(P) {
   const double scale = M.norm();
   if (!(std::abs(det) > 1e-12 * scale * scale * scale))
     ThrowInvalidArgument("projection is singular: its left 3x3 block has determinant {}", det);
-  M_inv_ = M.inverse();
-  centre_ = -M_inv_ * P.col(3);
+  const Mat3 M_inv = M.inverse();
+  centre_ = -M_inv * P.col(3);
   // Depth is P's third row as written, divided by |m3|: sources write P = K [R | t] with K33 > 0
   // whatever their handedness (a left-handed frame only makes det M negative), so the sign of
   // the third row, not det M, says which side is in front.
   const double m3 = M.row(2).norm();
   depth_sign_ = 1.0 / m3;
+  // m3 . (M^-1 p) = 1 for p = (x, y, 1); scaled by |m3| so one unit of a ray's parameter is one
+  // unit of depth.
+  world_direction_from_pixel_ = M_inv * m3;
   forward_ = M.row(2).transpose().normalized();
 }
 

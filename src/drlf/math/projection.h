@@ -40,9 +40,24 @@ class Projection {
   // The ray from the centre through pixel (x, y); its direction d has Depth(o + d) = 1, so the ray
   // parameter is depth along the principal axis.
   Ray RayThrough(double x, double y) const {
-    // m3 . d = 1 for d = M^-1 (x, y, 1); scale so one unit of the parameter is one unit of depth.
-    const Vec3 d = M_inv_ * Vec3(x, y, 1.0) / depth_sign_;
-    return {centre_, d};
+    return {centre_, world_direction_from_pixel_ * Vec3(x, y, 1.0)};
+  }
+
+  // The linear map D from homogeneous pixels (x, y, 1) to ray directions: RayThrough(x, y).d is
+  // exactly D (x, y, 1). D = |m3| M^-1, so that each direction has one unit of depth.
+  const Mat3& world_direction_from_pixel() const { return world_direction_from_pixel_; }
+
+  // Back-projection onto a plane (4x3): X p is the homogeneous world point where the line of the
+  // ray through homogeneous pixel p meets the plane, HPlane::Intersect of that ray:
+  // (pi . [D p; 0]) C - (pi . C) [D p; 0], linear in p (Hartley and Zisserman, Sec. 13.1). Closed
+  // form for every plane: for the plane at infinity X p is the ray's direction as a point at
+  // infinity. X p is zero for a pixel whose ray lies in the plane, and every pixel maps to the
+  // centre when the plane passes through it.
+  Mat43 world_from_pixel(const HPlane& plane) const {
+    const Vec4 c = Homogeneous(centre_);
+    Mat43 X = c * (plane.pi.head<3>().transpose() * world_direction_from_pixel_);
+    X.topRows<3>() -= plane.pi.dot(c) * world_direction_from_pixel_;
+    return X;
   }
 
   // World point seen at pixel (x, y) with depth z along the principal axis.
@@ -57,7 +72,7 @@ class Projection {
 
  private:
   Mat34 P_ = Mat34::Zero();
-  Mat3 M_inv_ = Mat3::Identity();
+  Mat3 world_direction_from_pixel_ = Mat3::Identity();  // |m3| M^-1
   Vec3 centre_ = Vec3::Zero();
   Vec3 forward_ = Vec3::UnitZ();
   double depth_sign_ = 1.0;  // 1 / |m3|

@@ -52,6 +52,25 @@ TEST(Projection, RayThroughPixelReprojectsAndParameterIsDepth) {
     }
 }
 
+TEST(Projection, WorldDirectionFromPixelIsTheRayDirectionForEitherSign) {
+  Mat3 R = Eigen::AngleAxisd(-0.4, Vec3(1, 0.3, -0.2).normalized()).toRotationMatrix();
+  const Projection p = Projection::FromKRt(K(700, 300, 200), R, Vec3(0.1, 0.4, 2.0));
+  const Projection n(-2.5 * p.pixel_from_world());  // the same pinhole facing the other way
+  for (double x : {-40.0, 0.0, 511.5})
+    for (double y : {0.0, 333.25}) {
+      const Vec3 h(x, y, 1);
+      const Vec3 d = p.world_direction_from_pixel() * h;
+      EXPECT_NEAR(p.Depth(p.centre() + d), 1.0, 1e-12);
+      EXPECT_NEAR(n.Depth(n.centre() + n.world_direction_from_pixel() * h), 1.0, 1e-12);
+      EXPECT_NEAR((n.world_direction_from_pixel() * h + d).norm(), 0, 1e-12 * d.norm());
+      // A point at infinity: the vanishing point of the direction is the pixel.
+      const auto back = p.Project(Direction4(d));
+      ASSERT_TRUE(back);
+      EXPECT_NEAR(back->x(), x, 1e-9);
+      EXPECT_NEAR(back->y(), y, 1e-9);
+    }
+}
+
 TEST(Projection, DecomposeRecoversKRt) {
   const Mat3 R = Eigen::AngleAxisd(0.2, Vec3(1, 2, 3).normalized()).toRotationMatrix();
   const Mat3 k = K(420, 200, 150);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "drlf/math/homography.h"
 #include "drlf/render/coherent_kernels.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
@@ -21,30 +22,6 @@ std::string ToString(CoherentPath p) {
 }
 
 namespace {
-
-using Mat43 = Eigen::Matrix<double, 4, 3>;
-
-// Ray direction of desired pixel (x, y) as D (x, y, 1): RayThrough is linear in the pixel.
-Mat3 DirectionFromPixel(const DesiredCamera& camera) {
-  const Projection& P = camera.projection();
-  const Vec3 d00 = P.RayThrough(0, 0).d;
-  Mat3 D;
-  D.col(0) = P.RayThrough(1, 0).d - d00;
-  D.col(1) = P.RayThrough(0, 1).d - d00;
-  D.col(2) = d00;
-  return D;
-}
-
-// Homogeneous world point where the line of desired pixel p's ray meets plane, as A p: the
-// intersection (pi.d) o - (pi.o) d of HPlane::Intersect with d = D p, which is linear in p.
-Mat43 WorldFromDesiredPixel(const DesiredCamera& camera, const HPlane& plane) {
-  const Mat3 D = DirectionFromPixel(camera);
-  const Vec4 o = Homogeneous(camera.projection().centre());
-  const Eigen::RowVector3d n_d = plane.pi.head<3>().transpose() * D;
-  Mat43 A = o * n_d;
-  A.topRows<3>() -= plane.pi.dot(o) * D;
-  return A;
-}
 
 bool IsOnSurface(const CameraSurface& surface, const Vec3& p) {
   const double spacing = std::max(surface.s_axis().norm(), surface.t_axis().norm());
@@ -612,7 +589,7 @@ void PrepareConstantAperture(const DesiredCamera& camera, const HPlane& plane, F
     Cell cell;
     cell.image = &lf.camera(i).image;
     cell.st = lf.camera(i).st;
-    cell.H = CameraPixelFromDesiredPixel(camera, plane, lf.camera(i).pixel_from_world());
+    cell.H = PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
     cell.constant_weight = true;
     cell.weight = w;
     cell.job.accumulate_norm = false;
@@ -635,7 +612,7 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
     const bool sampled = i >= 0 && (s.excluded.empty() || !s.excluded[i]);
     if (sampled) {
       cell.image = &lf.camera(i).image;
-      cell.H = CameraPixelFromDesiredPixel(camera, plane, lf.camera(i).pixel_from_world());
+      cell.H = PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
     }
     cell.job.accumulate_norm = lf.grid().has_value();
     if (!sampled && !cell.job.accumulate_norm) return;
@@ -662,11 +639,6 @@ constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;
 
 }  // namespace
 
-Mat3 CameraPixelFromDesiredPixel(const DesiredCamera& camera, const HPlane& plane,
-                                 const Mat34& pixel_from_world) {
-  return pixel_from_world * WorldFromDesiredPixel(camera, plane);
-}
-
 Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surface) {
   const HPlane c = HPlane::FromPointNormal(surface.origin(), surface.normal());
   // st_from_world is affine: st = G (p - origin) for points p on C.
@@ -677,7 +649,7 @@ Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surfac
         surface.st_from_world(surface.origin() + Vec3::Unit(j)) - st_o;
   st_from_world.block<2, 1>(0, 3) = st_o - st_from_world.block<2, 3>(0, 0) * surface.origin();
   st_from_world(2, 3) = 1.0;
-  return st_from_world * WorldFromDesiredPixel(camera, c);
+  return PlaneInducedHomography(st_from_world, camera.projection(), c);
 }
 
 CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,

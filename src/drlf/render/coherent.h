@@ -5,10 +5,11 @@
 // makes one pass per data camera over the region R_K of the desired image that the camera's
 // aperture footprint covers, so each view is read once per frame. With a planar focal surface the
 // sample position in view (s, t) is the composed homography M(C->D) = M(F->D) H(K->F) P(C->K) of
-// Section 7.3, and the aperture centre of each desired ray is the homography of C into the
-// desired image. The inner loops are SIMD (Highway, dispatched at run time) over 8-bit views with
-// arithmetic in float; tiles of the desired image run in parallel (oneTBB), each camera added in a
-// fixed order, so the result does not depend on the thread count.
+// Section 7.3 (math's PlaneInducedHomography, as in the OpenGL renderer), and the aperture centre
+// of each desired ray is the homography of C into the desired image. The inner loops are SIMD
+// (Highway, dispatched at run time) over 8-bit views with arithmetic in float; tiles of the desired
+// image run in parallel (oneTBB), each camera added in a fixed order, so the result does not depend
+// on the thread count.
 //
 // Paths, chosen per frame (CoherentPathFor):
 //  - kShiftAdd: the desired camera lies on the camera surface, so every ray has the same aperture
@@ -43,11 +44,6 @@ RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
 void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
                     const RenderSettings& settings, RenderOutput* out);
 
-// The homography from desired pixels (x, y, 1) to the homogeneous pixel of data camera
-// pixel_from_world that sees the point where the desired ray meets plane (Section 7.3:
-// M(F->D) H(K->F) P(C->K) composed). Also used by the OpenGL renderer.
-Mat3 CameraPixelFromDesiredPixel(const DesiredCamera& camera, const HPlane& plane,
-                                 const Mat34& pixel_from_world);
 // The homography from desired pixels to homogeneous (s, t) on the camera surface: where each
 // desired ray crosses C, i.e. its aperture centre.
 Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surface);

@@ -13,6 +13,7 @@
 
 #include "drlf/image/metrics.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/math/homography.h"
 #include "drlf/render/render_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -325,7 +326,7 @@ TEST(Coherent, HomographiesAgreeWithProjectingRayIntersections) {
   const DesiredCamera cam = GeneralCamera(lf);
   const FocalPlane plane = TiltedPlane(lf, 35);
   const DataCamera& data = lf.camera(lf.CameraAt(2, 7));
-  const Mat3 H = CameraPixelFromDesiredPixel(cam, plane.plane(), data.pixel_from_world());
+  const Mat3 H = PlaneInducedHomography(data.projection, cam.projection(), plane.plane());
   const Mat3 S = StFromDesiredPixel(cam, lf.surface());
   for (const auto& [x, y] : {std::pair{0, 0}, {159, 0}, {80, 60}, {13, 119}}) {
     const Ray ray = cam.RayThroughPixel(x, y);

@@ -538,11 +538,6 @@ Image SyntheticScene::RenderView(const Projection& camera, int width, int height
   const std::vector<double> offsets = StratumOffsets(supersample);
   const bool centre_is_sample = supersample % 2 == 1;
   const double inv_samples = 1.0 / (static_cast<double>(supersample) * supersample);
-  // RayThrough is affine in the pixel position: d(x, y) = d00 + x dx + y dy. Evaluating it that
-  // way saves a matrix product and three divisions per sample.
-  const Vec3 o = camera.centre();
-  const Vec3 d00 = camera.RayThrough(0, 0).d;
-  const Vec3 dx = camera.RayThrough(1, 0).d - d00, dy = camera.RayThrough(0, 1).d - d00;
 
   ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t tile) {
     const int tx = static_cast<int>(tile % tiles_x), ty = static_cast<int>(tile / tiles_x);
@@ -571,12 +566,12 @@ Image SyntheticScene::RenderView(const Projection& camera, int width, int height
         double sum[3] = {0, 0, 0};
         int centre_hit = -1;
         double centre_lambda = kInf;
-        const Ray centre_ray{o, d00 + x * dx + y * dy};
+        const Ray centre_ray = camera.RayThrough(x, y);
         for (int first = 0; first < num_samples; first += kBatch) {
           const int count = std::min(kBatch, num_samples - first);
           for (int b = 0; b < count; ++b) {
             const int i = (first + b) % supersample, j = (first + b) / supersample;
-            const Ray ray{o, d00 + (y + offsets[j]) * dy + (x + offsets[i]) * dx};
+            const Ray ray = camera.RayThrough(x + offsets[i], y + offsets[j]);
             double lambda;
             int face = 0;
             hits[b] = nearest(ray, &lambda, &face);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "drlf/math/homography.h"
 #include "drlf/render/coherent.h"
 #include "drlf/render/gl/gl_shaders.h"
 #include "drlf/util/error.h"
@@ -304,7 +305,7 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   const int wd = camera.width(), hd = camera.height();
   const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
   const auto homography = [&](int i) {
-    return CameraPixelFromDesiredPixel(camera, plane, lf.camera(i).pixel_from_world());
+    return PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
   };
 
   // The cells of this frame, as RenderCoherent prepares them: constant weights when the desired
