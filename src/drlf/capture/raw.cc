@@ -128,6 +128,28 @@ Image FlatFieldGain(const Image& flat, double target, double min_fraction,
   return gain;
 }
 
+double ColourMedian(const Image& raw, BayerPattern pattern, int colour) {
+  RequireRaw(raw, "ColourMedian");
+  std::vector<float> v;
+  v.reserve(raw.num_values() / 2);
+  for (int y = 0; y < raw.height(); ++y)
+    for (int x = 0; x < raw.width(); ++x)
+      if (BayerColorAt(pattern, x, y) == colour) v.push_back(raw.at(x, y, 0));
+  return MedianOf(std::move(v));
+}
+
+void KeepColourBalance(Image* gain, const Image& flat, BayerPattern pattern) {
+  RequireRaw(*gain, "KeepColourBalance");
+  RequireRaw(flat, "KeepColourBalance");
+  RequireSameSize(*gain, flat, "KeepColourBalance");
+  const double green = ColourMedian(flat, pattern, 1);
+  if (!(green > 0)) ThrowInvalidArgument("KeepColourBalance: the flat field is black");
+  float scale[3];
+  for (int c = 0; c < 3; ++c) scale[c] = static_cast<float>(ColourMedian(flat, pattern, c) / green);
+  for (int y = 0; y < flat.height(); ++y)
+    for (int x = 0; x < flat.width(); ++x) gain->at(x, y, 0) *= scale[BayerColorAt(pattern, x, y)];
+}
+
 Image ApplyFlatField(const Image& raw, const Image& gain) {
   return Combine(raw, gain, "ApplyFlatField", [](float r, float g) { return r * g; });
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "drlf/capture/demosaic.h"
 #include "drlf/image/image.h"
 
 namespace drlf {
@@ -30,6 +31,17 @@ Image SubtractDark(const Image& raw, const Image& dark);
 // gain is 0 and they are set in *dead (width*height, may be null) for repair.
 Image FlatFieldGain(const Image& flat, double target, double min_fraction = 0.05,
                     std::vector<uint8_t>* dead = nullptr);
+
+// Rescales a flat-field gain (FlatFieldGain of `flat`) per colour of a Bayer mosaic by that
+// colour's median in the flat over the green median, so the flat removes vignetting and pixel
+// gains but keeps the sensor's balance between colours (the white balance and colour matrix of
+// a camera raw file, applied after, expect it); the target then is what the flat's green maps
+// to. Zero gains (dead pixels) stay zero. Throws std::invalid_argument for mismatched sizes or
+// a black flat.
+void KeepColourBalance(Image* gain, const Image& flat, BayerPattern pattern);
+
+// The median of the values of one colour (0 R, 1 G, 2 B) of a Bayer mosaic.
+double ColourMedian(const Image& raw, BayerPattern pattern, int colour);
 
 // The median of a raw frame's values (the default flat-field target is the flat's median).
 double MedianValue(const Image& raw);

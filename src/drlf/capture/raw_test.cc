@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <map>
 #include <random>
 
 #include "drlf/capture/demosaic.h"
@@ -39,8 +41,6 @@ Image Constant(int w, int h, const Vec3f& c) {
 
 const BayerPattern kPatterns[] = {BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG,
                                   BayerPattern::kGBRG};
-const DemosaicMethod kMethods[] = {DemosaicMethod::kTwoByTwo, DemosaicMethod::kBilinear,
-                                   DemosaicMethod::kMalvar};
 
 TEST(Demosaic, LayoutsPutEachColourInItsPlace) {
   // gRBG of the thesis: row 0 is G R, row 1 is B G.
@@ -64,22 +64,30 @@ TEST(Demosaic, LayoutsPutEachColourInItsPlace) {
 // colour order of each layout (including OpenCV's naming).
 TEST(Demosaic, ConstantColourComesBackForEveryLayoutAndMethod) {
   const Vec3f colour(0.2f, 0.5f, 0.8f);
-  const Image rgb = Constant(17, 12, colour);
+  const Image rgb = Constant(21, 18, colour);
   for (BayerPattern p : kPatterns)
-    for (DemosaicMethod m : kMethods) {
+    for (DemosaicMethod m : AllDemosaicMethods()) {
       const Image out = Demosaic(MosaicFromRgb(rgb, p), p, m);
-      ASSERT_EQ(out.width(), 17);
+      ASSERT_EQ(out.width(), 21);
       double worst = 0;
+      int wx = 0, wy = 0;
       for (int y = 0; y < out.height(); ++y)
         for (int x = 0; x < out.width(); ++x)
-          for (int k = 0; k < 3; ++k)
-            worst = std::max(worst, std::abs(static_cast<double>(out.at(x, y, k)) - colour[k]));
-      EXPECT_LT(worst, 1e-4) << ToString(p) << " " << ToString(m);
+          for (int k = 0; k < 3; ++k) {
+            const double e = std::abs(static_cast<double>(out.at(x, y, k)) - colour[k]);
+            if (e > worst) {
+              worst = e;
+              wx = x;
+              wy = y;
+            }
+          }
+      EXPECT_LT(worst, 1e-4) << ToString(p) << " " << ToString(m) << " at " << wx << "," << wy;
     }
 }
 
-// Bilinear interpolation is exact on a linear ramp, and Malvar-He-Cutler's gradient correction
-// (a discrete Laplacian of the known channel) vanishes there, so both reproduce the ramp away
+// Bilinear interpolation is exact on a linear ramp, and Malvar-He-Cutler's and Hamilton-Adams'
+// gradient corrections (discrete second differences of the known channel) vanish there, as do
+// the directional method's colour-difference variations, so all three reproduce the ramp away
 // from the border.
 TEST(Demosaic, LinearRampIsExactInTheInterior) {
   Image rgb = MakeRgbImage(24, 20);
@@ -90,7 +98,8 @@ TEST(Demosaic, LinearRampIsExactInTheInterior) {
       rgb.at(x, y, 2) = 0.7f - 0.01f * y;
     }
   for (BayerPattern p : kPatterns)
-    for (DemosaicMethod m : {DemosaicMethod::kBilinear, DemosaicMethod::kMalvar}) {
+    for (DemosaicMethod m :
+         {DemosaicMethod::kBilinear, DemosaicMethod::kMalvar, DemosaicMethod::kDirectional}) {
       const Image out = Demosaic(MosaicFromRgb(rgb, p), p, m);
       double worst = 0;
       for (int y = 3; y < 17; ++y)
@@ -98,7 +107,10 @@ TEST(Demosaic, LinearRampIsExactInTheInterior) {
           for (int k = 0; k < 3; ++k)
             worst =
                 std::max(worst, static_cast<double>(std::abs(out.at(x, y, k) - rgb.at(x, y, k))));
-      EXPECT_LT(worst, 2e-4) << ToString(p) << " " << ToString(m);
+      // The directional method's local fits of red and blue to green are regularised (and their
+      // windows hold 6 or 9 samples in turn), so on a ramp it is close but not exact.
+      EXPECT_LT(worst, m == DemosaicMethod::kDirectional ? 1e-2 : 2e-4)
+          << ToString(p) << " " << ToString(m);
     }
 }
 
@@ -266,6 +278,54 @@ TEST(Raw, SimulatedCaptureComesBackWithinTheStatedBound) {
   EXPECT_GT(p_rgb, p_rgb2 + 3.0);
 }
 
+// The must-show chain on 12 frames of the deep built-in sample (views spread over its 16x16
+// grid at 320x240, each through the simulated sensor with its own noise): every demosaic after
+// the same dark, flat and hot-pixel correction, PSNR against the exact view.
+TEST(Raw, EveryDemosaicOnTwelveCorrectedFrames) {
+  constexpr int kFw = 320, kFh = 240;
+  SyntheticOptions o;
+  o.width = kFw;
+  o.height = kFh;
+  o.supersample = 3;
+  const SyntheticScene scene = SyntheticScene::Default();
+  Sensor sensor(kFw, kFh);
+  std::vector<Image> darks;
+  for (int i = 0; i < 10; ++i) darks.push_back(sensor.Capture(nullptr, 0.0f));
+  const Image flat = sensor.Capture(nullptr, sensor.flat_level);
+  const Image master = MasterDark(darks);
+  std::vector<uint8_t> defects = DetectHotPixels(master), dead;
+  const Image gain =
+      FlatFieldGain(SubtractDark(flat, master), sensor.flat_level / sensor.exposure, 0.05, &dead);
+  for (size_t i = 0; i < defects.size(); ++i) defects[i] |= dead[i];
+  const std::vector<DemosaicMethod>& methods = AllDemosaicMethods();
+  std::vector<double> sum(methods.size(), 0.0);
+  constexpr int kFrames = 12;
+  for (int f = 0; f < kFrames; ++f) {
+    // Camera (col, row) of the 16x16 grid: a 4x3 spread over it.
+    const double cx = -7.5 + 5.0 * (f % 4), cy = -7.5 + 7.5 * (f / 4);
+    const Image truth = scene.RenderView(SyntheticCamera(o, Vec3(cx, cy, 0)), kFw, kFh, 3);
+    const Image scene_mosaic = MosaicFromRgb(truth, sensor.pattern);
+    const Image raw = sensor.Capture(&scene_mosaic, sensor.exposure);
+    Image corrected = ApplyFlatField(SubtractDark(raw, master), gain);
+    RepairPixels(&corrected, defects);
+    ClampValues(&corrected, 0.0f, std::numeric_limits<float>::max());
+    for (size_t m = 0; m < methods.size(); ++m) {
+      Image rgb = Demosaic(corrected, sensor.pattern, methods[m]);
+      ClampValues(&rgb);
+      sum[m] += Psnr(rgb, truth);
+    }
+  }
+  std::map<DemosaicMethod, double> mean;
+  std::printf("12 corrected frames, mean PSNR (sRGB):");
+  for (size_t m = 0; m < methods.size(); ++m) {
+    mean[methods[m]] = sum[m] / kFrames;
+    std::printf(" %s %.2f", ToString(methods[m]).c_str(), mean[methods[m]]);
+    RecordProperty("psnr_" + ToString(methods[m]), std::to_string(mean[methods[m]]));
+  }
+  std::printf(" dB\n");
+  EXPECT_GT(mean[DemosaicMethod::kDirectional], 34.0);
+}
+
 TEST(Raw, ImpulsesAreFoundWithoutADarkFrame) {
   const Image mosaic = MosaicFromRgb(TruthView(), BayerPattern::kGRBG);
   Image spoiled = mosaic;
@@ -319,6 +379,26 @@ TEST(Raw, FlatFieldGainRefusesBadTargets) {
   EXPECT_EQ(std::count(dead.begin(), dead.end(), 1), 1);
   EXPECT_THROW(FlatFieldGain(flat, 0.0), std::invalid_argument);
   EXPECT_THROW(FlatFieldGain(flat, std::nan("")), std::invalid_argument);
+}
+
+// A camera raw flat keeps the sensor's colour balance: the gain removes the vignetting of each
+// colour and maps the flat's green to the target, red and blue to the target times their
+// ratio to green.
+TEST(Raw, KeepColourBalanceRemovesOnlyTheVignetting) {
+  const BayerPattern p = BayerPattern::kBGGR;
+  const float n[3] = {0.5f, 1.0f, 0.7f};
+  Image flat(40, 30, 1);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x)
+      flat.at(x, y, 0) =
+          (1.0f - 0.004f * (std::abs(x - 20) + std::abs(y - 15))) * n[BayerColorAt(p, x, y)] * 0.6f;
+  Image gain = FlatFieldGain(flat, 0.8);
+  KeepColourBalance(&gain, flat, p);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x)
+      EXPECT_NEAR(gain.at(x, y, 0) * flat.at(x, y, 0), 0.8 * n[BayerColorAt(p, x, y)], 5e-3);
+  EXPECT_NEAR(ColourMedian(flat, p, 2), 0.6 * 0.7 * (1.0 - 0.004 * 12), 0.01);
+  EXPECT_THROW(KeepColourBalance(&gain, Image(4, 4, 1), p), std::invalid_argument);
 }
 
 // Downsampling with a proper filter matches the scene rendered directly at the smaller size
