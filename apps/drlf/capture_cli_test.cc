@@ -17,6 +17,7 @@
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
 #include "drlf/synth/synthetic.h"
+#include "drlf/testing/dng.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {
@@ -66,6 +67,68 @@ class CaptureCliTest : public ::testing::Test {
                  frame(nullptr, 0.0f, 10 + i), wo);
     WriteImage(Path("flat.png"), frame(nullptr, 0.8f, 20), wo);
     WriteImage(Path("small.png"), Image(32, 24, 1), wo);
+    WriteDngCapture();
+  }
+  // The same capture as camera raw DNGs of a camera that mixes the colours (camera RGB =
+  // kCamFromSrgb * linear sRGB; white records as (0.5, 1, 0.7)), black levels 512-524 of white
+  // 15000, vignetting, dark current, one hot pixel.
+  static void WriteDngCapture() {
+    const Mat3 cam_from_srgb = (Mat3() << 0.35, 0.12, 0.03,  //
+                                0.15, 0.75, 0.10,            //
+                                0.04, 0.14, 0.52)
+                                   .finished();
+    const Mat3 xyz_from_srgb = (Mat3() << 0.4124564, 0.3575761, 0.1804375,  //
+                                0.2126729, 0.7151522, 0.0721750,            //
+                                0.0193339, 0.1191920, 0.9503041)
+                                   .finished();
+    const uint32_t black[4] = {512, 520, 516, 524};
+    constexpr uint32_t kWhite = 15000;
+    const BayerPattern p = BayerPattern::kGRBG;
+    auto frame = [&](const Image* scene, float level, int seed) {
+      std::mt19937 rng(static_cast<uint32_t>(seed));
+      std::normal_distribution<double> n(0.0, 0.0008);
+      testing::DngSpec d;
+      d.width = 64;
+      d.height = 48;
+      for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+          const double vig =
+              1.0 - 0.3 * (std::pow((x - 31.5) / 40, 2) + std::pow((y - 23.5) / 40, 2));
+          const Vec3 rgb = scene ? Vec3(scene->at(x, y, 0), scene->at(x, y, 1), scene->at(x, y, 2))
+                                 : Vec3::Ones();
+          double v = 0.01 + 0.0002 * x +
+                     vig * level * (cam_from_srgb * rgb)[BayerColorAt(p, x, y)] + n(rng);
+          if (x == 20 && y == 17) v = 0.9;  // hot
+          const double b = black[(y & 1) * 2 + (x & 1)];
+          d.codes.push_back(static_cast<uint16_t>(std::lround(b + v * (kWhite - b))));
+        }
+      for (int k = 0; k < 4; ++k) {
+        d.cfa[k] = static_cast<uint8_t>(BayerColorAt(p, k % 2, k / 2));
+        d.black[k] = black[k];
+      }
+      d.white = kWhite;
+      const Mat3 cam_from_xyz = cam_from_srgb * xyz_from_srgb.inverse();
+      std::array<double, 9> cm;
+      for (int i = 0; i < 9; ++i) cm[i] = cam_from_xyz(i / 3, i % 3);
+      d.color_matrix = cm;
+      const Vec3 neutral = cam_from_srgb * Vec3::Ones();
+      d.as_shot_neutral = std::array<double, 3>{neutral[0], neutral[1], neutral[2]};
+      return d;
+    };
+    fs::create_directories(Path("dng"));
+    fs::create_directories(Path("dngdarks"));
+    for (int i = 0; i < 2; ++i)
+      testing::WriteDng(Path("dng") / ("frame" + std::to_string(i) + ".dng"),
+                        frame(truth_, 0.7f, 30 + i));
+    for (int i = 0; i < 4; ++i)
+      testing::WriteDng(Path("dngdarks") / ("dark" + std::to_string(i) + ".dng"),
+                        frame(nullptr, 0.0f, 40 + i));
+    testing::WriteDng(Path("flat.dng"), frame(nullptr, 0.8f, 50));
+    // A folder whose second frame is cut short.
+    fs::create_directories(Path("dngcut"));
+    fs::copy_file(Path("dng") / "frame0.dng", Path("dngcut") / "a.dng");
+    fs::copy_file(Path("dng") / "frame1.dng", Path("dngcut") / "b.dng");
+    fs::resize_file(Path("dngcut") / "b.dng", fs::file_size(Path("dngcut") / "b.dng") - 3000);
   }
   static void MakeGrid() {
     // A 3x3 grid of views of the sample, each turned by its own rotation of up to 2 degrees.
@@ -148,6 +211,51 @@ TEST_F(CaptureCliTest, CaptureCorrectRecoversTheScene) {
   std::ofstream(Path("taken") / "keep.txt") << "x";
   EXPECT_EQ(Run("capture-correct raw -o taken").status, 1);
   EXPECT_TRUE(fs::exists(Path("taken") / "keep.txt"));
+}
+
+// Camera raw frames: levels, layout, white balance and colour matrix from the files, darks and
+// flat as raw files too.
+TEST_F(CaptureCliTest, CaptureCorrectDevelopsCameraRawFiles) {
+  const Result r =
+      Run("capture-correct dng --dark dngdarks --flat flat.dng --flat-target 1.142857 -o outdng");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image out = ReadImage(Path("outdng") / "frame0.png");
+  const double p = Psnr(out, *truth_);
+  ASSERT_EQ(Run("capture-correct dng --dark dngdarks --flat flat.dng --flat-target 1.142857 "
+                "--color camera -o outcam")
+                .status,
+            0);
+  ASSERT_EQ(Run("capture-correct dng --dark dngdarks --flat flat.dng --flat-target 1.142857 "
+                "--white-balance none -o outnowb")
+                .status,
+            0);
+  const double p_camera = Psnr(ReadImage(Path("outcam") / "frame0.png"), *truth_);
+  const double p_no_wb = Psnr(ReadImage(Path("outnowb") / "frame0.png"), *truth_);
+  std::printf("capture-correct DNG PSNR %.2f dB (camera colours %.2f, no white balance %.2f)\n", p,
+              p_camera, p_no_wb);
+  EXPECT_GT(p, 24.0);
+  EXPECT_GT(p, p_camera + 3.0);
+  EXPECT_GT(p, p_no_wb + 5.0);
+  // A --bayer that contradicts the file is ignored with a warning; the file's layout is used.
+  const Result contradict = Run("capture-correct dng --bayer rggb --no-summary -o outbayer");
+  EXPECT_EQ(contradict.status, 0) << contradict.err;
+  EXPECT_NE(contradict.err.find("grbg"), std::string::npos) << contradict.err;
+  // Bad input: a truncated raw file, plain darks for raw frames, as-shot for plain frames.
+  Result bad = Run("capture-correct dngcut -o badraw1");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("b.dng"), std::string::npos) << bad.err;
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  bad = Run("capture-correct dng --dark darks -o badraw2");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("camera raw"), std::string::npos) << bad.err;
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  bad = Run("capture-correct raw --bayer grbg --white-balance as-shot -o badraw3");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--white-balance"), std::string::npos) << bad.err;
+  bad = Run("capture-correct dng --color xyz -o badraw4");
+  EXPECT_EQ(bad.status, 2);
+  for (const char* d : {"badraw1", "badraw2", "badraw3", "badraw4"})
+    EXPECT_FALSE(fs::exists(Path(d))) << d;
 }
 
 TEST_F(CaptureCliTest, RectifyWritesALightFieldWithLessVerticalDisparity) {

@@ -1,6 +1,8 @@
 // drlf capture-correct RAW_DIR -o DIR: the raw steps of thesis Section 9.1 on every frame of a
 // capture: master dark subtraction, flat-field scaling, hot pixel repair, Bayer demosaicing and
-// resampling, with a summary image of what each step did.
+// resampling, with a summary image of what each step did. Frames are plain one-channel mosaics
+// (PGM, PNG, TIFF, EXR, PFM) or camera raw files (DNG, CR2, NEF, ...) read through LibRaw, whose
+// levels, layout, white balance and colour matrix come from the file.
 
 #include <algorithm>
 #include <atomic>
@@ -9,8 +11,10 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 #include "cli_common.h"
+#include "drlf/capture/camera_raw.h"
 #include "drlf/capture/demosaic.h"
 #include "drlf/capture/raw.h"
 #include "drlf/util/log.h"
@@ -22,13 +26,14 @@ namespace {
 
 struct CaptureCorrectOptions {
   std::string input, output, dark, flat, flat_dark, flat_target = "median", bayer,
-                                                    demosaic = "malvar";
+                                                    demosaic = "auto";
+  std::string white_balance = "auto", color = "srgb";
   std::string size, scale, filter = "lanczos3", hot_sigma = "6", impulse, bits = "16";
   bool no_summary = false;
 };
 
 const char* const kRawExtensions[] = {".pgm",  ".ppm", ".pnm", ".png", ".tif",
-                                      ".tiff", ".exr", ".pfm", ".dng", ".bmp"};
+                                      ".tiff", ".exr", ".pfm", ".bmp"};
 
 // The image files of a folder, sorted by name (or the file itself).
 std::vector<fs::path> ImageFiles(const std::string& flag, const fs::path& p) {
@@ -40,8 +45,8 @@ std::vector<fs::path> ImageFiles(const std::string& flag, const fs::path& p) {
     std::string ext = e.path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
-    if (std::find(std::begin(kRawExtensions), std::end(kRawExtensions), ext) !=
-        std::end(kRawExtensions))
+    if (IsCameraRawPath(e.path()) || std::find(std::begin(kRawExtensions), std::end(kRawExtensions),
+                                               ext) != std::end(kRawExtensions))
       files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
@@ -49,17 +54,37 @@ std::vector<fs::path> ImageFiles(const std::string& flag, const fs::path& p) {
   return files;
 }
 
-Image ReadSized(const fs::path& p, int w, int h) {
-  Image im = ReadRawFrame(p);
+// What the first frame of RAW_DIR is: every other frame, dark and flat must be of the same kind
+// (camera raw values are black-subtracted fractions of the white level, plain ones fractions of
+// full scale), camera raw ones with the same layout.
+struct FrameKind {
+  bool camera_raw = false;
+  BayerPattern pattern = BayerPattern::kRGGB;  // camera raw only
+};
+
+Image ReadFrame(const fs::path& p, const FrameKind& kind) {
+  if (IsCameraRawPath(p) != kind.camera_raw)
+    ThrowInputError("{}: expected {} like the first frame", p.string(),
+                    kind.camera_raw ? "a camera raw file" : "a plain mosaic (PGM, PNG, TIFF, EXR)");
+  if (!kind.camera_raw) return ReadRawFrame(p);
+  CameraRawFrame f = ReadCameraRaw(p);
+  if (f.pattern != kind.pattern)
+    ThrowInputError("{}: Bayer layout {}, expected {} like the first frame", p.string(),
+                    ToString(f.pattern), ToString(kind.pattern));
+  return std::move(f.mosaic);
+}
+
+Image ReadSized(const fs::path& p, const FrameKind& kind, int w, int h) {
+  Image im = ReadFrame(p, kind);
   if (w > 0 && (im.width() != w || im.height() != h))
     ThrowInputError("{}: {}x{}, expected {}x{} like the other frames", p.string(), im.width(),
                     im.height(), w, h);
   return im;
 }
 
-Image AverageOf(const std::string& flag, const fs::path& p, int w, int h) {
+Image AverageOf(const std::string& flag, const fs::path& p, const FrameKind& kind, int w, int h) {
   std::vector<Image> frames;
-  for (const fs::path& f : ImageFiles(flag, p)) frames.push_back(ReadSized(f, w, h));
+  for (const fs::path& f : ImageFiles(flag, p)) frames.push_back(ReadSized(f, kind, w, h));
   DRLF_LOG_INFO("{}: averaged {} frame{}", flag, frames.size(), frames.size() == 1 ? "" : "s");
   return MasterDark(frames);
 }
@@ -105,15 +130,44 @@ Image Strip(const std::vector<Image>& tiles, int height) {
   return out;
 }
 
+// --white-balance: "auto", "as-shot", "daylight", "none" or three multipliers R,G,B.
+std::optional<Vec3> ParseMultipliers(const std::string& text) {
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> v[0] >> c1 >> v[1] >> c2 >> v[2]) || c1 != ',' || c2 != ',' || !in.eof())
+    return std::nullopt;
+  for (int k = 0; k < 3; ++k)
+    if (!(v[k] > 0) || !std::isfinite(v[k])) return std::nullopt;
+  return v;
+}
+
 void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   std::optional<BayerPattern> bayer;
   if (!opt.bayer.empty()) {
     bayer = ParseBayerPattern(opt.bayer);
     if (!bayer) ThrowUsageError("--bayer: expected rggb, bggr, grbg or gbrg, got '{}'", opt.bayer);
   }
-  const auto method = ParseDemosaicMethod(opt.demosaic);
-  if (!method)
-    ThrowUsageError("--demosaic: expected 2x2, bilinear or malvar, got '{}'", opt.demosaic);
+  std::optional<DemosaicMethod> method;
+  if (opt.demosaic != "auto") {
+    method = ParseDemosaicMethod(opt.demosaic);
+    if (!method)
+      ThrowUsageError(
+          "--demosaic: expected auto, 2x2, bilinear, malvar, edge-aware, directional, vng, ppg, "
+          "ahd, dcb, dht or aahd, got '{}'",
+          opt.demosaic);
+  }
+  std::optional<Vec3> wb_numbers;
+  const std::string& wb = opt.white_balance;
+  if (wb != "auto" && wb != "as-shot" && wb != "daylight" && wb != "none") {
+    wb_numbers = ParseMultipliers(wb);
+    if (!wb_numbers)
+      ThrowUsageError(
+          "--white-balance: expected auto, as-shot, daylight, none or R,G,B multipliers, got '{}'",
+          wb);
+  }
+  if (opt.color != "srgb" && opt.color != "camera")
+    ThrowUsageError("--color: expected srgb or camera, got '{}'", opt.color);
   const double hot_sigma = ParsePositive("--hot-sigma", opt.hot_sigma, 1000);
   std::optional<double> impulse, flat_target, scale;
   if (!opt.impulse.empty()) impulse = ParsePositive("--impulse-threshold", opt.impulse, 1);
@@ -130,13 +184,64 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   CheckOutputFolder(opt.output, OutputFolderPolicy());
 
   const std::vector<fs::path> frames = ImageFiles("RAW_DIR", opt.input);
-  const Image first = ReadRawFrame(frames[0]);
+  FrameKind kind;
+  kind.camera_raw = IsCameraRawPath(frames[0]);
+  Image first;
+  Vec3 multipliers = Vec3::Ones();
+  Mat3 srgb_from_camera = Mat3::Identity();
+  if (kind.camera_raw) {
+    CameraRawFrame f = ReadCameraRaw(frames[0]);
+    kind.pattern = f.pattern;
+    if (bayer && *bayer != f.pattern)
+      DRLF_LOG_WARN("--bayer {}: {} states the layout {}, which is used", ToString(*bayer),
+                    frames[0].string(), ToString(f.pattern));
+    bayer = f.pattern;
+    if (wb == "auto" || wb == "as-shot") {
+      multipliers = f.as_shot_white_balance;
+      if (!f.has_as_shot_white_balance)
+        DRLF_LOG_WARN("{}: no as-shot white balance in the file; using daylight",
+                      frames[0].string());
+    } else if (wb == "daylight") {
+      multipliers = f.daylight_white_balance;
+    } else if (wb_numbers) {
+      multipliers = *wb_numbers;
+    }
+    if (opt.color == "srgb") {
+      srgb_from_camera = f.srgb_from_camera;
+      if (!f.has_color_matrix)
+        DRLF_LOG_WARN("{}: LibRaw knows no colour matrix for {} {}; colours stay the camera's",
+                      frames[0].string(), f.make, f.model);
+    }
+    DRLF_LOG_INFO(
+        "{}: {} {}, {}x{}, layout {}, black {}/{}/{}/{}, white {}, white balance {:.3f} {:.3f} "
+        "{:.3f}",
+        frames[0].string(), f.make, f.model, f.mosaic.width(), f.mosaic.height(),
+        ToString(f.pattern), f.black[0], f.black[1], f.black[2], f.black[3], f.white,
+        multipliers[0], multipliers[1], multipliers[2]);
+    first = std::move(f.mosaic);
+  } else {
+    if (wb == "as-shot" || wb == "daylight")
+      ThrowUsageError("--white-balance {}: only camera raw files state one; {} is a plain mosaic",
+                      wb, frames[0].string());
+    if (opt.color == "camera")
+      DRLF_LOG_WARN("--color camera: plain mosaics have no colour matrix; it changes nothing");
+    if (wb_numbers) {
+      if (!bayer) ThrowUsageError("--white-balance {} needs --bayer", wb);
+      multipliers = *wb_numbers;
+    }
+    first = ReadRawFrame(frames[0]);
+  }
+  // LibRaw's algorithms for camera raw files (DHT measured best of them), drlf's directional
+  // method for plain mosaics.
+  if (!method) method = kind.camera_raw ? DemosaicMethod::kDht : DemosaicMethod::kDirectional;
+  const bool balance = (multipliers - Vec3::Ones()).cwiseAbs().maxCoeff() > 0;
+  const bool use_matrix = !srgb_from_camera.isIdentity(0.0);
   const int w = first.width(), h = first.height();
 
   Image dark(w, h, 1);
   std::vector<uint8_t> defects(static_cast<size_t>(w) * h, 0);
   if (!opt.dark.empty()) {
-    dark = AverageOf("--dark", opt.dark, w, h);
+    dark = AverageOf("--dark", opt.dark, kind, w, h);
     defects = DetectHotPixels(dark, hot_sigma);
     DRLF_LOG_INFO("--dark: {} hot pixels", std::count(defects.begin(), defects.end(), 1));
   }
@@ -144,11 +249,16 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   for (size_t i = 0; i < gain.num_values(); ++i) gain.data<float>()[i] = 1.0f;
   if (!opt.flat.empty()) {
     const Image flat_dark =
-        opt.flat_dark.empty() ? dark : AverageOf("--flat-dark", opt.flat_dark, w, h);
-    const Image flat = SubtractDark(AverageOf("--flat", opt.flat, w, h), flat_dark);
-    const double target = flat_target ? *flat_target : MedianValue(flat);
+        opt.flat_dark.empty() ? dark : AverageOf("--flat-dark", opt.flat_dark, kind, w, h);
+    const Image flat = SubtractDark(AverageOf("--flat", opt.flat, kind, w, h), flat_dark);
+    // Camera raw: the target is what the flat's green maps to (its colours keep their balance).
+    const double target = flat_target       ? *flat_target
+                          : kind.camera_raw ? ColourMedian(flat, kind.pattern, 1)
+                                            : MedianValue(flat);
     std::vector<uint8_t> dead;
     gain = FlatFieldGain(flat, target, 0.05, &dead);
+    // A camera raw file's white balance and matrix expect the sensor's own colour balance.
+    if (kind.camera_raw) KeepColourBalance(&gain, flat, kind.pattern);
     for (size_t i = 0; i < dead.size(); ++i) defects[i] |= dead[i];
     DRLF_LOG_INFO("--flat: target {:.4f}, {} pixels too dark to correct", target,
                   std::count(dead.begin(), dead.end(), 1));
@@ -166,7 +276,7 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   std::atomic<int64_t> repaired{0};
   Progress progress("correcting frames", static_cast<int64_t>(frames.size()));
   ParallelFor(0, static_cast<int64_t>(frames.size()), [&](int64_t i) {
-    const Image raw = i == 0 ? first : ReadSized(frames[i], w, h);
+    const Image raw = i == 0 ? first : ReadSized(frames[i], kind, w, h);
     Image corrected = ApplyFlatField(SubtractDark(raw, dark), gain);
     std::vector<uint8_t> mask = defects;
     if (impulse) {
@@ -175,7 +285,20 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
     }
     repaired += RepairPixels(&corrected, mask);
     ClampValues(&corrected, 0.0f, std::numeric_limits<float>::max());
-    Image rgb = bayer ? Demosaic(corrected, *bayer, *method) : Tile(corrected, 0.0f, 1.0f);
+    Image rgb;
+    if (bayer) {
+      Image balanced = corrected;
+      if (balance) {
+        ApplyWhiteBalance(&balanced, *bayer, multipliers);
+        // Saturated pixels reach 1 in every channel after the balance, so highlights stay
+        // white; flat-fielded values may legitimately pass 1 and are kept.
+        if (opt.flat.empty()) ClampValues(&balanced, 0.0f, 1.0f);
+      }
+      rgb = Demosaic(balanced, *bayer, *method);
+      if (use_matrix) rgb = ApplyColorMatrix(rgb, srgb_from_camera);
+    } else {
+      rgb = Tile(corrected, 0.0f, 1.0f);
+    }
     Image final_image = (out_w != w || out_h != h) ? Resample(rgb, out_w, out_h, opt.filter) : rgb;
     ClampValues(&final_image);
     WriteOptions wo;
@@ -210,8 +333,9 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
     WriteImage(staged.path() / "summary.png", strip);
   }
   staged.Commit();
-  DRLF_LOG_INFO("wrote {} frames ({}x{}{}) to {}; {} pixels repaired{}", frames.size(), out_w,
-                out_h, bayer ? ", demosaiced " + ToString(*method) : ", grey", opt.output,
+  DRLF_LOG_INFO("wrote {} frames ({}x{}{}{}) to {}; {} pixels repaired{}", frames.size(), out_w,
+                out_h, bayer ? ", demosaiced " + ToString(*method) : ", grey",
+                kind.camera_raw ? (use_matrix ? ", sRGB" : ", camera colours") : "", opt.output,
                 repaired.load(), opt.no_summary ? "" : "; summary.png shows the steps");
 }
 
@@ -223,8 +347,9 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
       "capture-correct",
       "Raw frames to views (thesis 9.1): dark frames, flat field, hot pixels, demosaic, resize");
   app->add_option("RAW_DIR", opt->input,
-                  "Folder of raw frames (one-channel 8/16-bit PGM, PNG, "
-                  "TIFF, or EXR/PFM), or one frame")
+                  "Folder of raw frames, or one frame: camera raw files (DNG, CR2, CR3, NEF, ARW, "
+                  "RAF, ORF, RW2, ... through LibRaw) or one-channel 8/16-bit PGM, PNG, TIFF, "
+                  "EXR/PFM mosaics")
       ->required();
   app->add_option("-o,--output", opt->output, "Output folder of corrected PNGs + summary.png")
       ->type_name("DIR")
@@ -246,12 +371,28 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
       ->type_name("V")
       ->default_str("median");
   app->add_option("--bayer", opt->bayer,
-                  "Bayer layout of the sensor: rggb, bggr, grbg (the "
-                  "thesis' gRBG), gbrg; none: grey frames")
+                  "Bayer layout of a plain mosaic: rggb, bggr, grbg (the thesis' gRBG), gbrg; "
+                  "none: grey frames. Camera raw files state their own (a different --bayer is "
+                  "ignored with a warning)")
       ->type_name("LAYOUT");
-  app->add_option("--demosaic", opt->demosaic, "2x2 (the thesis' filter), bilinear or malvar")
+  app->add_option("--demosaic", opt->demosaic,
+                  "auto (dht for camera raw files, directional for plain mosaics), 2x2 (the "
+                  "thesis' filter), bilinear, malvar, edge-aware (OpenCV), directional (drlf's "
+                  "edge-directed residual interpolation), or LibRaw's vng, ppg, ahd, dcb, dht, "
+                  "aahd")
       ->type_name("METHOD")
-      ->default_str("malvar");
+      ->default_str("auto");
+  app->add_option("--white-balance", opt->white_balance,
+                  "Channel multipliers applied before demosaicing: auto (as-shot for camera raw "
+                  "files, none for plain mosaics), as-shot, daylight (from the colour matrix), "
+                  "none, or R,G,B numbers")
+      ->type_name("WB")
+      ->default_str("auto");
+  app->add_option("--color", opt->color,
+                  "Colour of camera raw output: srgb (the file's camera-to-sRGB matrix applied "
+                  "in linear light) or camera (the camera's native primaries, white-balanced)")
+      ->type_name("SPACE")
+      ->default_str("srgb");
   app->add_option("--size", opt->size, "Resample the output to WxH")->type_name("WxH");
   app->add_option("--scale", opt->scale, "Resample the output by this factor (0.5: half size)")
       ->type_name("S");
@@ -273,7 +414,11 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
   app->footer(
       R"(Each frame becomes (raw - dark) * target / (flat - dark); hot pixels of the master dark and
 pixels too dark in the flat are replaced by the median of their same-colour neighbours; then
-the mosaic is demosaiced and resampled. Outputs are sRGB PNGs named after the frames, and
+the mosaic is white-balanced, demosaiced, converted to sRGB (camera raw files) and resampled.
+Camera raw files give their black and white levels (values become (code - black) /
+(white - black)), Bayer layout, as-shot white balance and colour matrix; their darks and flats
+must be camera raw files of the same camera, and a flat then keeps the sensor's colour
+balance. Outputs are sRGB PNGs named after the frames, in the sensor's orientation, and
 summary.png shows, for the first frame: raw | master dark | flat gain | repaired pixels |
 corrected mosaic | demosaiced | resampled (each stretched to be seen).
 
@@ -281,6 +426,8 @@ Examples:
   drlf capture-correct raw/ --dark darks/ --flat flat.pgm --bayer grbg -o views
   drlf capture-correct raw/ --dark darks/ --flat flat.pgm --bayer grbg --scale 0.5 -o views
   drlf capture-correct raw/ --bayer rggb --demosaic bilinear --impulse-threshold 0.2 -o views
+  drlf capture-correct dng/ --dark dng_darks/ --flat flat.dng -o views
+  drlf capture-correct nef/ --demosaic ahd --white-balance daylight --color camera -o views
   drlf rectify views --grid 16x16 -o lf)");
   return {app, [opt] { RunCaptureCorrect(*opt); }};
 }
