@@ -367,7 +367,7 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
   app->add_option(
          "--flat-target", opt->flat_target,
          "Value the flat field maps to (the thesis' arbitrary colour value), as a fraction "
-         "of full scale; default: the flat's median")
+         "of full scale; default: the flat's median (camera raw files: its green median)")
       ->type_name("V")
       ->default_str("median");
   app->add_option("--bayer", opt->bayer,
