@@ -105,8 +105,9 @@ TEST(Demosaic, SharedDataViews) {
     // On photographs the channels share their detail and the directional method beats every
     // per-channel method by a clear margin. The rendered backgammon board (saturated sRGB
     // colours, little shared detail) is the one case where OpenCV's bilinear stays ahead.
-    if (c.photograph)
+    if (c.photograph) {
       EXPECT_GT(p.at(DemosaicMethod::kDirectional), p.at(DemosaicMethod::kBilinear) + 2.0) << c.set;
+    }
     ++done;
   }
   if (done == 0) GTEST_SKIP() << "../shared/data is absent";
