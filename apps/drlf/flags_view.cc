@@ -254,23 +254,7 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
                     "Data camera R,C whose pixels carry the score textures (default: the centre)")
         ->type_name("R,C")
         ->group(group);
-    app->add_option("--cost", cost,
-                    "Colour cost of the scores: trimmed (variance of the best --keep fraction of "
-                    "the cameras about the median: robust to occluded cameras), variance (the "
-                    "thesis' plain variance) or mad (median absolute deviation)")
-        ->type_name("NAME")
-        ->default_str(cost)
-        ->group("Scores");
-    app->add_option("--keep", keep, "trimmed cost: fraction of the cameras kept, in (0, 1]")
-        ->type_name("F")
-        ->default_str("0.5")
-        ->group("Scores");
-    app->add_option("--tolerance", tolerance,
-                    "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); "
-                    "score = exp(-cost / (2 tolerance^2))")
-        ->type_name("T")
-        ->default_str(tolerance)
-        ->group("Scores");
+    scores.Add(app);
   }
 }
 
@@ -457,13 +441,13 @@ void ViewFlags::ApplyFocus() {
   if (!scores_camera.empty()) set->scores_camera = ParseCameraRef("--scores-camera", scores_camera);
   if (Given("--cost") || set_given) {
     try {
-      set->cost = ColorCostFromString(cost);
+      set->cost = ColorCostFromString(scores.cost);
     } catch (const InputError& e) {
       ThrowUsageError("--cost: {}", e.what());
     }
   }
-  if (!keep.empty()) set->keep = ParseNumber("--keep", keep);
-  if (Given("--tolerance") || set_given) set->tolerance = ParseNumber("--tolerance", tolerance);
+  if (!scores.keep.empty()) set->keep = ParseNumber("--keep", scores.keep);
+  if (Given("--tolerance") || set_given) set->tolerance = ParseNumber("--tolerance", scores.tolerance);
 }
 
 bool ViewFlags::focus_given() const {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis_flags.h"
 #include "cli_common.h"
 #include "drlf/view/view.h"
 
@@ -69,7 +70,7 @@ struct ViewFlags {
   std::vector<std::string> plane, points;
   // Scored plane set (Section 4.3).
   std::string planes, squash_to, squash_function = "max", n_best = "1", scores_camera;
-  std::string cost = "trimmed", keep, tolerance = "0.03";
+  ScoreFlags scores;  // --cost, --keep, --tolerance
   bool planes_disparity = false, shrink = false;
   // Aperture and views.
   std::string aperture = "tent", aperture_size = "2", vignetting = "renormalize";

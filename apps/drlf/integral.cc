@@ -34,6 +34,18 @@ double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal) {
   return z / lf.surface().s_axis().norm();
 }
 
+QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flags,
+                                     const ResolvedView& view, const std::string& from,
+                                     const std::string& to) {
+  QuiltCameraOptions co;
+  if (!flags.view_file.empty())
+    co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
+  co.focus_depth = FocusDistanceOnAxis(lf, view.settings.focal);
+  if (!from.empty()) co.s_min = ParseNumber("--from", from);
+  if (!to.empty()) co.s_max = ParseNumber("--to", to);
+  return co;
+}
+
 // The lens array from --lens and its overrides; shared with integral-view and lenticular.
 LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& layout,
                                  const std::string& pitch, const std::string& focal,

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "drlf/image/image_io.h"
+#include "cli_testing.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {
@@ -19,24 +20,7 @@ namespace fs = std::filesystem;
 
 using Result = testing::CommandResult;
 
-class IntegralCliTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir();
-    ASSERT_EQ(Run("-q synth -o tiny --rows 4 --cols 4 --size 80x60 --supersample 1").status, 0);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static fs::path Path(const std::string& name) { return dir_->path() / name; }
-  static Result Run(const std::string& args) {
-    return testing::RunCommand(dir_->path(), DRLF_CLI_BINARY, args);
-  }
-  static testing::TempDir* dir_;
-};
-
-testing::TempDir* IntegralCliTest::dir_ = nullptr;
+class IntegralCliTest : public testing::CliFixture<IntegralCliTest> {};
 
 constexpr const char* kLens = "--lens square1mm --sheet 20x15 --dpi 254 --lens-focal 4";
 

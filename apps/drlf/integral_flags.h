@@ -5,6 +5,8 @@
 #include <string>
 
 #include "cli_common.h"
+#include "drlf/integral/quilt.h"
+#include "flags_view.h"
 #include "drlf/integral/lens_array.h"
 
 namespace drlf::cli {
@@ -22,5 +24,12 @@ LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& lay
 // the default view's central ray: where the sheet or the views' convergence plane goes. UsageError
 // when that is at infinity or on the camera surface.
 double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal);
+
+// The cameras of a quilt's or a lenticular print's views: converging where the focus meets the
+// default view's axis, from --from to --to along s (default: the light field's extent), on the
+// row of the view's camera when a view file is given (else the middle of C).
+QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flags,
+                                     const ResolvedView& view, const std::string& from,
+                                     const std::string& to);
 
 }  // namespace drlf::cli

@@ -58,13 +58,7 @@ void RunLenticular(LenticularCliOptions& opt) {
     // The views of a quilt: one row, each one sample per lens across and the print's rows down.
     QuiltLayout layout{n, 1, n * array.cols(), std::min(array.print_height(), 2048),
                        array.spec().width_mm / array.spec().height_mm};
-    QuiltCameraOptions co;
-    // With --view, the views lie on the row of the view's camera.
-    if (!opt.view.view_file.empty())
-      co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
-    co.focus_depth = FocusDistanceOnAxis(lf, settings.focal);
-    if (!opt.from.empty()) co.s_min = ParseNumber("--from", opt.from);
-    if (!opt.to.empty()) co.s_max = ParseNumber("--to", opt.to);
+    const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
     const auto cameras = QuiltCameras(lf, layout, co);
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), focus);
     const Renderer& renderer = opt.view.renderer.Get();

@@ -48,13 +48,7 @@ void RunQuilt(QuiltCliOptions& opt) {
   const ResolvedView view = opt.view.Resolve(lf);
   const RenderSettings& settings = view.settings;
   const std::string& focus = view.focus_description;
-  QuiltCameraOptions co;
-  // With --view, the views lie on the row of the view's camera.
-  if (!opt.view.view_file.empty())
-    co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
-  co.focus_depth = FocusDistanceOnAxis(lf, settings.focal);
-  if (!opt.from.empty()) co.s_min = ParseNumber("--from", opt.from);
-  if (!opt.to.empty()) co.s_max = ParseNumber("--to", opt.to);
+  const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
   const auto cameras = QuiltCameras(lf, layout, co);
   DRLF_LOG_INFO("{} views of {}x{} converging at {:.4g} camera spacings ({})", layout.views(),
                 layout.tile_width(), layout.tile_height(), co.focus_depth, focus);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "cli_testing.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {
@@ -20,29 +21,13 @@ namespace fs = std::filesystem;
 using Result = testing::CommandResult;
 using testing::ReadTextFile;
 
-class ViewCliTest : public ::testing::Test {
+class ViewCliTest : public testing::CliFixture<ViewCliTest> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir();
-    const Result r = Run("-q synth -o tiny --rows 4 --cols 4 --size 80x60 --supersample 1");
-    ASSERT_EQ(r.status, 0) << r.err;
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static fs::path Path(const std::string& name) { return dir_->path() / name; }
-  static Result Run(const std::string& args) {
-    return testing::RunCommand(dir_->path(), DRLF_CLI_BINARY, args);
-  }
   static bool SameBytes(const std::string& a, const std::string& b) {
     const std::string x = ReadTextFile(Path(a)), y = ReadTextFile(Path(b));
     return !x.empty() && x == y;
   }
-  static testing::TempDir* dir_;
 };
-
-testing::TempDir* ViewCliTest::dir_ = nullptr;
 
 // Every kind of focal surface, and a desired camera off the camera surface.
 TEST_F(ViewCliTest, SavedViewRendersTheSameBytes) {

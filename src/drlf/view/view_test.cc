@@ -205,23 +205,32 @@ TEST(ViewFile, ErrorsNameTheFileAndTheJsonPath) {
   }
 }
 
+// The parameter ValidateView names, or "" when the view is valid.
+std::string RefusedParameter(const View& v) {
+  try {
+    ValidateView(v);
+  } catch (const ParameterError& e) {
+    return e.parameter();
+  }
+  return "";
+}
+
 TEST(View, ValidateViewNamesTheField) {
   View v;
+  EXPECT_EQ(RefusedParameter(v), "");
   v.camera.edit.fov_deg = 0.0;
-  try {
-    ValidateView(v);
-    ADD_FAILURE();
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.parameter(), "camera.fov_deg");
-  }
+  EXPECT_EQ(RefusedParameter(v), "camera.fov_deg");
   v = View{};
   v.aperture.size = 2000;
-  try {
-    ValidateView(v);
-    ADD_FAILURE();
-  } catch (const ParameterError& e) {
-    EXPECT_EQ(e.parameter(), "aperture.size");
-  }
+  EXPECT_EQ(RefusedParameter(v), "aperture.size");
+  v = View{};
+  v.focus = FocusPlane{Vec3(0, 0, 40), Vec3::Zero()};
+  EXPECT_EQ(RefusedParameter(v), "focus.normal");
+  v = View{};
+  FocusPlaneSet ps;
+  ps.n_best = 0;
+  v.focus = ps;
+  EXPECT_EQ(RefusedParameter(v), "focus.n_best");
 }
 
 // A plane set in a view builds through the analysis pipeline and renders through the one render
