@@ -43,6 +43,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 QUIET)
 find_package(Threads REQUIRED)
 find_package(hwy REQUIRED)
+# The old HCI archive's light fields are HDF5 files (lightfield/hci2013.cc): the C library, found
+# through pkg-config (CMake's FindHDF5 needs the C language enabled; this project is C++ only).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 
 include(cmake/DrlfHelpers.cmake)
 

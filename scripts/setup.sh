@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg libcairo2-dev
   libopencv-dev libraw-dev
+  libhdf5-dev
   libepoxy-dev libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev libimgui-dev
   xvfb xauth
 )

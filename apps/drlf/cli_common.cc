@@ -49,7 +49,8 @@ bool Interrupted() { return g_interrupted != 0; }
 // ---- Loading.
 
 void LoaderFlags::Add(CLI::App* app) {
-  app->add_option("--format", format, "Light field format: auto|manifest|stanford|hci|grid")
+  app->add_option("--format", format,
+                  "Light field format: auto|manifest|stanford|hci|hci2013|lfr|grid|quilt")
       ->type_name("FMT")
       ->default_str("auto")
       ->group("Loading");
@@ -65,19 +66,9 @@ void LoaderFlags::Add(CLI::App* app) {
 
 LoadOptions LoaderFlags::Resolve() const {
   LoadOptions o;
-  const std::string f = Lower(format);
-  if (f == "auto")
-    o.format = LightFieldFormat::kAuto;
-  else if (f == "manifest")
-    o.format = LightFieldFormat::kManifest;
-  else if (f == "stanford")
-    o.format = LightFieldFormat::kStanford;
-  else if (f == "hci")
-    o.format = LightFieldFormat::kHci;
-  else if (f == "grid")
-    o.format = LightFieldFormat::kGrid;
-  else
-    ThrowUsageError("--format: expected auto, manifest, stanford, hci or grid, got '{}'", format);
+  const auto f = ParseLightFieldFormat(format);
+  if (!f) ThrowUsageError("--format: expected {}, got '{}'", LightFieldFormatNames(), format);
+  o.format = *f;
   if (!grid.empty()) {
     const auto [rows, cols] = ParseSize("--grid", grid, 4096);
     o.grid = GridShape{rows, cols};
@@ -105,6 +96,8 @@ LightField LoadInput(const std::string& path, const LoaderFlags& flags) {
   }
   const auto start = std::chrono::steady_clock::now();
   LightField lf = LoadLightField(path, options);
+  if (lf.provenance.grid.origin == Origin::kGuessed)
+    DRLF_LOG_WARN("{}: {}; give --grid ROWSxCOLS to override", path, lf.provenance.grid.detail);
   DRLF_LOG_DEBUG("loaded {} views of {}x{} ({}) in {:.2f} s", lf.size(), lf.width(), lf.height(),
                  lf.source_format(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -32,6 +32,17 @@ std::string CameraLabel(const LightField& lf, int i) {
   return fmt::format("#{}", i);
 }
 
+// The provenance entries in the order `drlf info` prints them.
+std::vector<std::pair<const char*, const Provenance*>> ProvenanceEntries(const LightField& lf) {
+  const LightFieldProvenance& p = lf.provenance;
+  return {{"grid", &p.grid},
+          {"positions", &p.positions},
+          {"focal_length", &p.intrinsics},
+          {"baseline", &p.baseline},
+          {"depth_range", &p.disparity_range},
+          {"default_focus", &p.default_focus}};
+}
+
 void RunInfo(const InfoOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
   const FocusRange range = SuggestFocusRange(lf);
@@ -79,10 +90,25 @@ void RunInfo(const InfoOptions& opt) {
             ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
             : nlohmann::json{JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
                              JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
-    f["default_disparity"] = middle;
-    f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
+    if (lf.default_focus_depth) {
+      f["default_disparity"] = lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth);
+      f["default_depth"] = JsonNumber(*lf.default_focus_depth);
+      f["default_source"] = "data set";
+    } else {
+      f["default_disparity"] = middle;
+      f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
+      f["default_source"] = "middle of the range";
+    }
+    f["default_aperture_diameter"] = lf.default_aperture_diameter
+                                         ? nlohmann::json(*lf.default_aperture_diameter)
+                                         : nlohmann::json(nullptr);
     f["explanation"] = range.explanation;
     j["focus_range"] = f;
+    nlohmann::json prov;
+    for (const auto& [key, entry] : ProvenanceEntries(lf))
+      prov[key] = {{"origin", ToString(entry->origin)}, {"detail", entry->detail}};
+    prov["notes"] = lf.provenance.notes;
+    j["provenance"] = prov;
     j["memory_mb"] = mb;
     std::cout << j.dump(2) << "\n";
     return;
@@ -128,8 +154,27 @@ void RunInfo(const InfoOptions& opt) {
   }
   fmt::print("                 {}{}\n", range.explanation,
              range.depths ? "" : " (`drlf sweep`)");
-  fmt::print("default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
-             middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
+  if (lf.default_focus_depth)
+    fmt::print("default focus    depth {} (disparity {:.4g}), the data set's own{}\n",
+               FormatDepth(*lf.default_focus_depth), lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth),
+               lf.default_aperture_diameter
+                   ? fmt::format("; its aperture: a disc {:.4g} camera spacings wide",
+                                 *lf.default_aperture_diameter)
+                   : std::string());
+  else
+    fmt::print(
+        "default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
+        middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
+  // Where each quantity came from: the file names, a cfg, a manifest, or guessed.
+  const char* labels[] = {"grid",     "positions",   "focal length",
+                          "baseline", "depth range", "default focus"};
+  int row = 0;
+  for (const auto& [key, entry] : ProvenanceEntries(lf)) {
+    fmt::print("{:<17}{:<14}{}{}\n", row == 0 ? "where from" : "", labels[row],
+               ToString(entry->origin), entry->detail.empty() ? "" : ": " + entry->detail);
+    ++row;
+  }
+  for (const auto& note : lf.provenance.notes) fmt::print("note             {}\n", note);
   fmt::print("memory           {:.1f} MB in view images\n", mb);
 }
 

@@ -74,6 +74,19 @@ void WriteLightFieldCache(const LightField& lf, const fs::path& path, bool overw
   j["source_format"] = lf.source_format();
   j["depth_range"] = lf.depth_range ? nlohmann::json{lf.depth_range->first, lf.depth_range->second}
                                     : nlohmann::json();
+  // The default view and where each quantity came from, so a cache opens like its source.
+  if (lf.default_focus_depth) j["default_focus_depth"] = *lf.default_focus_depth;
+  if (lf.default_aperture_diameter) j["default_aperture_diameter"] = *lf.default_aperture_diameter;
+  nlohmann::json prov;
+  const LightFieldProvenance& lp = lf.provenance;
+  for (const auto& [key, entry] :
+       {std::pair{"grid", &lp.grid}, std::pair{"positions", &lp.positions},
+        std::pair{"intrinsics", &lp.intrinsics}, std::pair{"baseline", &lp.baseline},
+        std::pair{"disparity_range", &lp.disparity_range},
+        std::pair{"default_focus", &lp.default_focus}})
+    prov[key] = {ToString(entry->origin), entry->detail};
+  prov["notes"] = lp.notes;
+  j["provenance"] = prov;
   uint64_t offset = 0;
   nlohmann::json cams = nlohmann::json::array();
   for (const DataCamera& cam : lf.cameras()) {
@@ -205,6 +218,29 @@ LightField OpenLightFieldCache(const fs::path& path) {
     if (!j.at("depth_range").is_null())
       lf.depth_range = std::pair{j.at("depth_range").at(0).get<double>(),
                                  j.at("depth_range").at(1).get<double>()};
+    // Optional: caches written before these keys existed have none.
+    if (j.contains("default_focus_depth"))
+      lf.default_focus_depth = j.at("default_focus_depth").get<double>();
+    if (j.contains("default_aperture_diameter"))
+      lf.default_aperture_diameter = j.at("default_aperture_diameter").get<double>();
+    if (j.contains("provenance")) {
+      const auto& jp = j.at("provenance");
+      LightFieldProvenance& lp = lf.provenance;
+      for (const auto& [key, entry] :
+           {std::pair{"grid", &lp.grid}, std::pair{"positions", &lp.positions},
+            std::pair{"intrinsics", &lp.intrinsics}, std::pair{"baseline", &lp.baseline},
+            std::pair{"disparity_range", &lp.disparity_range},
+            std::pair{"default_focus", &lp.default_focus}}) {
+        if (!jp.contains(key)) continue;
+        const std::string origin = jp.at(key).at(0).get<std::string>();
+        std::optional<Origin> o;
+        for (int k = 0; k <= static_cast<int>(Origin::kGuessed); ++k)
+          if (ToString(static_cast<Origin>(k)) == origin) o = static_cast<Origin>(k);
+        if (!o) ThrowInputError("{}: provenance.{}: unknown origin '{}'", name, key, origin);
+        *entry = {*o, jp.at(key).at(1).get<std::string>()};
+      }
+      if (jp.contains("notes")) lp.notes = jp.at("notes").get<std::vector<std::string>>();
+    }
     return lf;
   } catch (const nlohmann::json::exception& e) {
     ThrowInputError("{}: malformed cache header: {}", name, e.what());

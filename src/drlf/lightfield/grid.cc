@@ -3,6 +3,7 @@
 // 1-based). No calibration: the cameras are shift-only.
 
 #include <algorithm>
+#include <cmath>
 #include <regex>
 
 #include "drlf/lightfield/loaders.h"
@@ -56,6 +57,7 @@ LightField LoadGrid(const fs::path& folder, const LoadOptions& options) {
     indexed = ParseIndexedName(files[i], &names[i]) && names[i].prefix == names[0].prefix;
 
   GridShape grid;
+  bool guessed = false;
   std::vector<GridIndex> index(files.size());
   if (indexed) {
     int lo = names[0].row, max_row = 0, max_col = 0;
@@ -102,11 +104,14 @@ LightField LoadGrid(const fs::path& folder, const LoadOptions& options) {
     files = std::move(sorted_files);
     index = std::move(sorted_index);
   } else {
-    if (!options.grid)
+    const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(files.size()))));
+    if (!options.grid && (side < 2 || static_cast<size_t>(side) * side != files.size()))
       ThrowInputError(
           "{}: the {} views' names carry no row and column; give the grid shape (--grid ROWSxCOLS)",
           folder.string(), files.size());
-    grid = *options.grid;
+    // A square count is taken as that square, row-major; the provenance says it was guessed.
+    guessed = !options.grid;
+    grid = options.grid ? *options.grid : GridShape{side, side};
     const size_t expected = static_cast<size_t>(grid.rows) * grid.cols;
     if (files.size() != expected)
       ThrowInputError("expected {} views for {}x{}, found {} in {}", expected, grid.rows, grid.cols,
@@ -127,6 +132,19 @@ LightField LoadGrid(const fs::path& folder, const LoadOptions& options) {
   LightField lf(std::move(cameras), grid);
   lf.set_calibrated(false);
   lf.set_source_format("grid");
+  LightFieldProvenance& p = lf.provenance;
+  if (indexed)
+    p.grid = {Origin::kFileNames, "<prefix>_RR_CC names"};
+  else if (guessed)
+    p.grid = {Origin::kGuessed,
+              fmt::format("{} views with no row and column in their names, taken as a {}x{} grid, "
+                          "row-major in natural order of the names",
+                          files.size(), grid.rows, grid.cols)};
+  else
+    p.grid = {Origin::kGiven, "the grid shape given, row-major in natural order of the names"};
+  p.positions = {Origin::kGuessed, "a unit grid"};
+  p.intrinsics = {Origin::kGuessed, fmt::format("shift-only, f = max(width, height) = {} px",
+                                                std::max(width, height))};
   return lf;
 }
 

@@ -127,8 +127,69 @@ HciParameters ReadHciParameters(const fs::path& cfg) {
   return p;
 }
 
+namespace {
+
+// Many copies of the benchmark carry only the views and the ground truth. The views are then a
+// square grid, row-major, with the benchmark's disparity sign; without the cfg the cameras are
+// shift-only, so disparity 0 is at infinity instead of the (unknown) focus distance and depths
+// have no metric scale.
+LightField LoadHciWithoutParameters(const fs::path& folder, const LoadOptions& options) {
+  int count = 0;
+  for (const auto& p : internal::ListImageFiles(folder)) {
+    int k = 0;
+    if (internal::ParseHciViewName(p, &k)) count = std::max(count, k + 1);
+  }
+  const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(count))));
+  if (count == 0 || side * side != count)
+    ThrowInputError(
+        "{}: no parameters.cfg, and the views input_Cam000.png..input_Cam{:03d}.png are not a "
+        "square grid (expected 81 for the benchmark's 9x9)",
+        folder.string(), std::max(count - 1, 0));
+  std::vector<fs::path> paths;
+  std::error_code ec;
+  for (int k = 0; k < count; ++k) {
+    paths.push_back(folder / fmt::format("input_Cam{:03d}.png", k));
+    if (!fs::is_regular_file(paths.back(), ec))
+      ThrowInputError("{}: missing view {} ({} of the {}x{} views)", folder.string(),
+                      paths.back().filename().string(), k, side, side);
+  }
+  std::vector<Image> images = internal::DecodeViews(paths, options);
+  const int width = images[0].width(), height = images[0].height();
+  const GridShape grid{side, side};
+  std::vector<DataCamera> cameras(count);
+  for (int k = 0; k < count; ++k) {
+    cameras[k].image = std::move(images[k]);
+    cameras[k].grid = GridIndex{k / side, k % side};
+    cameras[k].projection = ShiftOnlyProjection(k / side, k % side, grid, width, height);
+    cameras[k].name = paths[k].string();
+  }
+  LightField lf(std::move(cameras), grid);
+  lf.set_calibrated(false);
+  lf.set_source_format("hci");
+  LightFieldProvenance& p = lf.provenance;
+  p.grid = {Origin::kFileNames,
+            fmt::format("input_CamNNN: view k at row k / {0}, col k % {0} (the benchmark's order)",
+                        side)};
+  p.positions = {Origin::kGuessed, "a unit grid (no parameters.cfg)"};
+  p.intrinsics = {Origin::kGuessed, fmt::format("shift-only, f = max(width, height) = {} px",
+                                                std::max(width, height))};
+  p.notes.push_back(
+      "no parameters.cfg: disparities keep the benchmark's sign (gt_disp_*.pfm applies as a "
+      "disparity map), but the metric scale and the focus distance are unknown");
+  DRLF_LOG_INFO(
+      "{}: no parameters.cfg; {}x{} HCI views with the benchmark's disparity sign, "
+      "metric scale unknown",
+      folder.string(), side, side);
+  return lf;
+}
+
+}  // namespace
+
 LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
   internal::RequireFolder(folder, "HCI benchmark");
+  std::error_code ec_cfg;
+  if (!fs::exists(folder / "parameters.cfg", ec_cfg))
+    return LoadHciWithoutParameters(folder, options);
   HciParameters params = ReadHciParameters(folder / "parameters.cfg");
   const int nx = params.num_cams_x, ny = params.num_cams_y;
   const int n = nx * ny;
@@ -183,6 +244,12 @@ LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
   LightField lf(std::move(cameras), GridShape{ny, nx});
   lf.set_calibrated(true);
   lf.set_source_format("hci");
+  LightFieldProvenance& prov = lf.provenance;
+  prov.grid = {Origin::kConfig, "parameters.cfg num_cams_x, num_cams_y; input_CamNNN row-major"};
+  prov.positions = {Origin::kConfig, "parameters.cfg baseline_mm, on a regular grid"};
+  prov.intrinsics = {Origin::kConfig, "parameters.cfg focal_length_mm, sensor_size_mm"};
+  prov.baseline = {Origin::kConfig,
+                   fmt::format("parameters.cfg baseline_mm = {:g}", params.baseline_mm)};
 
   if (params.disp_max > params.disp_min) {
     // Larger disparity is nearer; a plane at q <= 0 lies at or beyond infinity.
@@ -191,6 +258,9 @@ LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
     const double q_far = dm.InverseDistanceFromDisparity(params.disp_min);
     const double inf = std::numeric_limits<double>::infinity();
     if (q_near > 0) lf.depth_range = std::pair(1.0 / q_near, q_far > 0 ? 1.0 / q_far : inf);
+    prov.disparity_range = {Origin::kConfig, fmt::format("parameters.cfg disp_min, disp_max = "
+                                                         "{:g}, {:g}",
+                                                         params.disp_min, params.disp_max)};
   }
   return lf;
 }

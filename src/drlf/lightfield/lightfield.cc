@@ -9,6 +9,19 @@
 
 namespace drlf {
 
+std::string ToString(Origin origin) {
+  switch (origin) {
+    case Origin::kUnknown: return "not stated";
+    case Origin::kFileNames: return "file names";
+    case Origin::kConfig: return "config file";
+    case Origin::kManifest: return "manifest";
+    case Origin::kHdf5: return "HDF5 attributes";
+    case Origin::kGiven: return "given";
+    case Origin::kGuessed: return "guessed";
+  }
+  return "?";
+}
+
 CameraSurface::CameraSurface(const Vec3& origin, const Vec3& s_axis, const Vec3& t_axis)
     : origin_(origin), s_axis_(s_axis), t_axis_(t_axis) {
   const Vec3 n = s_axis.cross(t_axis);

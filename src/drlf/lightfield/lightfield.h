@@ -101,7 +101,36 @@ struct DisparityModel {
   }
 };
 
-// A loaded light field. Cameras are stored in row-major grid order when the set is a grid.
+// Where one quantity of a loaded light field came from, for `drlf info`.
+enum class Origin {
+  kUnknown,    // nothing states it (the quantity is absent or left to defaults)
+  kFileNames,  // the views' file names
+  kConfig,     // a configuration file beside the views (parameters.cfg, config.cfg, *.cfg)
+  kManifest,   // a drlf lightfield.json or cache
+  kHdf5,       // the attributes of an HDF5 file
+  kGiven,      // given by the caller (a load option such as the grid shape)
+  kGuessed,    // assumed by the loader (a convention, a default), not stated by the files
+};
+std::string ToString(Origin origin);  // "unknown", "file names", "config", ...
+
+struct Provenance {
+  Origin origin = Origin::kUnknown;
+  std::string detail;  // what exactly, e.g. "parameters.cfg [extrinsics] baseline_mm"
+};
+
+// Where each quantity the loaders may know came from. A loader fills what it knows.
+struct LightFieldProvenance {
+  Provenance grid;                 // the grid shape and each view's place in it
+  Provenance positions;            // the camera centres
+  Provenance intrinsics;           // focal length (and sensor size) of the views
+  Provenance baseline;             // the metric camera spacing
+  Provenance disparity_range;      // the scene's depth or disparity range (depth_range)
+  Provenance default_focus;        // the default focus and aperture
+  std::vector<std::string> notes;  // caveats, e.g. "the metric scale is unknown"
+};
+
+// A loaded light field. Cameras are stored in row-major grid order when the set is a grid; a grid
+// may have empty cells (absent cameras: CameraAt returns -1 there).
 class LightField {
  public:
   LightField() = default;
@@ -146,6 +175,13 @@ class LightField {
   // Range of scene distances from C that the loader knows (e.g. HCI disparity range, synthetic
   // scene extent), used to suggest focus ranges; nullopt when unknown.
   std::optional<std::pair<double, double>> depth_range;
+  // The view the data set asks to be shown first (e.g. a viewer's config): the focal plane's
+  // distance from C along its normal (world units) and a disc aperture's diameter in camera
+  // spacings; nullopt when the files state none. Used when no focus or aperture is asked for.
+  std::optional<double> default_focus_depth;
+  std::optional<double> default_aperture_diameter;
+  // Where the grid, positions, intrinsics, baseline, depth range and default view came from.
+  LightFieldProvenance provenance;
 
   // Bytes held by the view images.
   size_t MemoryBytes() const;

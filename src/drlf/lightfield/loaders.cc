@@ -7,13 +7,17 @@
 #include <cctype>
 #include <charconv>
 #include <exception>
+#include <fstream>
 #include <limits>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <regex>
+#include <set>
 
 #include "drlf/lightfield/loaders_internal.h"
 #include "drlf/util/error.h"
+#include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
 
@@ -87,18 +91,43 @@ bool GlobMatch(std::string_view pattern, std::string_view name) {
   return p == pattern.size();
 }
 
+bool IsNonViewImage(const fs::path& path) {
+  const std::string stem = Lower(path.stem().string());
+  for (const char* prefix : {"gt_", "gt-", "mask", "depth", "disp", "groundtruth", "ground_truth"})
+    if (stem.rfind(prefix, 0) == 0) return true;
+  for (const char* infix : {"_gt", "_mask", "_depth", "_disp", "groundtruth", "ground_truth"})
+    if (stem.find(infix) != std::string::npos) return true;
+  return false;
+}
+
 std::vector<fs::path> ListImageFiles(const fs::path& folder) {
   std::vector<fs::path> files;
   std::error_code ec;
   fs::directory_iterator it(folder, ec);
   if (ec) ThrowInputError("{}: cannot list folder: {}", folder.string(), ec.message());
+  int skipped = 0;
   for (const auto& entry : it) {
     const std::string name = entry.path().filename().string();
     // Hidden files include editors' and writers' temporaries and macOS "._" resource forks.
     if (name.empty() || name[0] == '.') continue;
     if (!entry.is_regular_file(ec) || !IsImageFile(entry.path())) continue;
+    if (IsNonViewImage(entry.path())) {
+      ++skipped;
+      continue;
+    }
     files.push_back(entry.path());
   }
+  // PFM is the format of ground truth (HCI's gt_disp_lowres.pfm, depth maps); beside other images
+  // it is never a view.
+  const bool others = std::any_of(files.begin(), files.end(), [](const fs::path& p) {
+    return Lower(p.extension().string()) != ".pfm";
+  });
+  if (others)
+    skipped += static_cast<int>(std::erase_if(
+        files, [](const fs::path& p) { return Lower(p.extension().string()) == ".pfm"; }));
+  if (skipped > 0)
+    DRLF_LOG_DEBUG("{}: {} image(s) are ground truth, masks or maps, not views", folder.string(),
+                   skipped);
   std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
     return NaturalLess(a.filename().string(), b.filename().string());
   });
@@ -134,6 +163,78 @@ std::vector<Image> DecodeViews(const std::vector<fs::path>& paths, const LoadOpt
   if (first_error) std::rethrow_exception(first_error);
   if (progress) progress->Finish();
   return images;
+}
+
+GridPlacement PlaceOnGrid(const std::vector<GridIndex>& named, const std::vector<fs::path>& files,
+                          const fs::path& folder) {
+  DRLF_CHECK(!named.empty() && named.size() == files.size());
+  GridPlacement p;
+  std::set<int> rows, cols;
+  for (const auto& g : named) {
+    rows.insert(g.row);
+    cols.insert(g.col);
+  }
+  p.row0 = *rows.begin();
+  p.col0 = *cols.begin();
+  // The common step of the named indices: every k-th row or column keeps k.
+  int row_gcd = 0, col_gcd = 0;
+  for (int r : rows) row_gcd = std::gcd(row_gcd, r - p.row0);
+  for (int c : cols) col_gcd = std::gcd(col_gcd, c - p.col0);
+  p.row_step = std::max(row_gcd, 1);
+  p.col_step = std::max(col_gcd, 1);
+  p.grid = {(*rows.rbegin() - p.row0) / p.row_step + 1, (*cols.rbegin() - p.col0) / p.col_step + 1};
+  std::vector<int> slot(static_cast<size_t>(p.grid.rows) * p.grid.cols, -1);
+  p.index.resize(named.size());
+  for (size_t i = 0; i < named.size(); ++i) {
+    p.index[i] = {(named[i].row - p.row0) / p.row_step, (named[i].col - p.col0) / p.col_step};
+    int& s = slot[static_cast<size_t>(p.index[i].row) * p.grid.cols + p.index[i].col];
+    if (s >= 0)
+      ThrowInputError("{}: {} and {} both give view (row {}, col {})", folder.string(),
+                      files[s].filename().string(), files[i].filename().string(), named[i].row,
+                      named[i].col);
+    s = static_cast<int>(i);
+  }
+  for (int r = 0; r < p.grid.rows; ++r)
+    for (int c = 0; c < p.grid.cols; ++c)
+      if (slot[static_cast<size_t>(r) * p.grid.cols + c] < 0) p.holes.push_back({r, c});
+  return p;
+}
+
+void WarnAboutHoles(const GridPlacement& p, const fs::path& folder) {
+  if (p.holes.empty()) return;
+  std::string list;
+  for (size_t i = 0; i < p.holes.size() && i < 8; ++i)
+    list += fmt::format("{}(row {}, col {})", i ? ", " : "", p.row0 + p.row_step * p.holes[i].row,
+                        p.col0 + p.col_step * p.holes[i].col);
+  if (p.holes.size() > 8) list += fmt::format(" and {} more", p.holes.size() - 8);
+  DRLF_LOG_WARN("{}: no view for {} of the {}x{} grid's cells, loaded as absent cameras: {}",
+                folder.string(), p.holes.size(), p.grid.rows, p.grid.cols, list);
+}
+
+std::string DescribePlacement(const GridPlacement& p) {
+  std::string s = fmt::format("{}x{} grid", p.grid.rows, p.grid.cols);
+  auto nth = [](int k) {
+    return fmt::format("{}{}", k,
+                       k % 10 == 1 && k % 100 != 11   ? "st"
+                       : k % 10 == 2 && k % 100 != 12 ? "nd"
+                       : k % 10 == 3 && k % 100 != 13 ? "rd"
+                                                      : "th");
+  };
+  std::vector<std::string> parts;
+  if (p.row_step > 1 || p.col_step > 1) {
+    if (p.row_step == p.col_step)
+      parts.push_back(fmt::format("every {} row and column of the names' grid", nth(p.row_step)));
+    else
+      parts.push_back(fmt::format("every {} row and {} column of the names' grid", nth(p.row_step),
+                                  nth(p.col_step)));
+  }
+  if (p.row0 != 0 || p.col0 != 0)
+    parts.push_back(fmt::format("from the names' row {}, col {}", p.row0, p.col0));
+  if (!p.holes.empty())
+    parts.push_back(
+        fmt::format("{} absent camera{}", p.holes.size(), p.holes.size() > 1 ? "s" : ""));
+  for (size_t i = 0; i < parts.size(); ++i) s += (i ? "; " : ": ") + parts[i];
+  return s;
 }
 
 Mat3 ShiftOnlyIntrinsics(int width, int height) {
@@ -183,16 +284,63 @@ bool ParseHciViewName(const fs::path& path, int* k) {
 
 }  // namespace internal
 
+namespace {
+constexpr LightFieldFormat kAllFormats[] = {
+    LightFieldFormat::kAuto, LightFieldFormat::kManifest, LightFieldFormat::kStanford,
+    LightFieldFormat::kHci,  LightFieldFormat::kHci2013,  LightFieldFormat::kLightFieldRenderer,
+    LightFieldFormat::kGrid, LightFieldFormat::kQuilt};
+
+std::string LowerCase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// Whether the folder holds an old-HCI cfg (one mentioning cams_h) beside views named by number.
+std::optional<fs::path> Hci2013Cfg(const fs::path& folder, const std::vector<fs::path>& images) {
+  static const std::regex kNumber(R"(\d+)");
+  if (!std::any_of(images.begin(), images.end(),
+                   [](const fs::path& p) { return std::regex_match(p.stem().string(), kNumber); }))
+    return std::nullopt;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (LowerCase(entry.path().extension().string()) != ".cfg" || !entry.is_regular_file(ec))
+      continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    for (int n = 0; n < 200 && std::getline(in, line); ++n)
+      if (line.find("cams_h") != std::string::npos) return entry.path();
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 std::string ToString(LightFieldFormat f) {
   switch (f) {
     case LightFieldFormat::kAuto: return "auto";
     case LightFieldFormat::kManifest: return "manifest";
     case LightFieldFormat::kStanford: return "stanford";
     case LightFieldFormat::kHci: return "hci";
+    case LightFieldFormat::kHci2013: return "hci2013";
+    case LightFieldFormat::kLightFieldRenderer: return "lfr";
     case LightFieldFormat::kGrid: return "grid";
     case LightFieldFormat::kQuilt: return "quilt";
   }
   return "?";
+}
+
+std::optional<LightFieldFormat> ParseLightFieldFormat(const std::string& name) {
+  const std::string l = LowerCase(name);
+  for (LightFieldFormat f : kAllFormats)
+    if (ToString(f) == l) return f;
+  return std::nullopt;
+}
+
+std::string LightFieldFormatNames() {
+  std::string s;
+  const size_t n = std::size(kAllFormats);
+  for (size_t i = 0; i < n; ++i)
+    s += (i == 0 ? "" : i + 1 == n ? " or " : ", ") + ToString(kAllFormats[i]);
+  return s;
 }
 
 LightFieldFormat DetectFormat(const fs::path& path) {
@@ -203,25 +351,30 @@ LightFieldFormat DetectFormat(const fs::path& path) {
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
     if (ext == ".json") return LightFieldFormat::kManifest;
+    if (ext == ".h5" || ext == ".hdf5") return LightFieldFormat::kHci2013;
     if (ParseQuiltName(path)) return LightFieldFormat::kQuilt;
     ThrowInputError(
-        "{}: not a light field (expected a folder of views, a lightfield.json file or a quilt "
-        "<stem>_qsCOLSxROWSaASPECT.png)",
+        "{}: not a light field (expected a folder of views, a lightfield.json file, an HDF5 file "
+        "(.h5) or a quilt <stem>_qsCOLSxROWSaASPECT.png)",
         path.string());
   }
   if (fs::is_regular_file(path / "lightfield.json", ec)) return LightFieldFormat::kManifest;
   const std::vector<fs::path> images = internal::ListImageFiles(path);
   if (images.empty())
     ThrowInputError("{}: no images found (png, jpg, tif, exr, pfm, bmp)", path.string());
+  // HCI views are recognised by their names, with or without parameters.cfg.
   int k = 0;
-  if (fs::is_regular_file(path / "parameters.cfg", ec) &&
-      std::any_of(images.begin(), images.end(),
+  if (std::any_of(images.begin(), images.end(),
                   [&](const fs::path& p) { return internal::ParseHciViewName(p, &k); }))
     return LightFieldFormat::kHci;
   internal::StanfordName sn;
   if (std::any_of(images.begin(), images.end(),
                   [&](const fs::path& p) { return internal::ParseStanfordName(p, &sn); }))
     return LightFieldFormat::kStanford;
+  if (std::any_of(images.begin(), images.end(),
+                  [](const fs::path& p) { return ParseLightFieldRendererName(p).has_value(); }))
+    return LightFieldFormat::kLightFieldRenderer;
+  if (Hci2013Cfg(path, images)) return LightFieldFormat::kHci2013;
   return LightFieldFormat::kGrid;
 }
 
@@ -236,9 +389,23 @@ LightField LoadLightField(const fs::path& path, const LoadOptions& options) {
   const LightFieldFormat format =
       options.format == LightFieldFormat::kAuto ? DetectFormat(path) : options.format;
   switch (format) {
-    case LightFieldFormat::kManifest: return LoadManifest(path, options);
+    case LightFieldFormat::kManifest: {
+      LightField lf = LoadManifest(path, options);
+      // A manifest states every camera; its depth range is optional.
+      LightFieldProvenance& p = lf.provenance;
+      const Provenance manifest{Origin::kManifest, "lightfield.json cameras"};
+      if (p.grid.origin == Origin::kUnknown && lf.grid())
+        p.grid = {Origin::kManifest, "lightfield.json grid"};
+      if (p.positions.origin == Origin::kUnknown) p.positions = manifest;
+      if (p.intrinsics.origin == Origin::kUnknown) p.intrinsics = manifest;
+      if (p.disparity_range.origin == Origin::kUnknown && lf.depth_range)
+        p.disparity_range = {Origin::kManifest, "lightfield.json depth_range"};
+      return lf;
+    }
     case LightFieldFormat::kStanford: return LoadStanford(path, options);
     case LightFieldFormat::kHci: return LoadHci(path, options);
+    case LightFieldFormat::kHci2013: return LoadHci2013(path, options);
+    case LightFieldFormat::kLightFieldRenderer: return LoadLightFieldRenderer(path, options);
     case LightFieldFormat::kGrid: return LoadGrid(path, options);
     case LightFieldFormat::kQuilt: return LoadQuilt(path, options);
     case LightFieldFormat::kAuto: break;

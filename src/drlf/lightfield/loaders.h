@@ -11,7 +11,16 @@
 
 namespace drlf {
 
-enum class LightFieldFormat { kAuto, kManifest, kStanford, kHci, kGrid, kQuilt };
+enum class LightFieldFormat {
+  kAuto,
+  kManifest,
+  kStanford,
+  kHci,                 // HCI 4D benchmark (2016): input_CamNNN.png [+ parameters.cfg]
+  kHci2013,             // old HCI archive (2013): numbered views + cfg, or an HDF5 file
+  kLightFieldRenderer,  // light-field-renderer's Blender exports (+ config.cfg)
+  kGrid,
+  kQuilt,
+};
 
 struct LoadOptions {
   LightFieldFormat format = LightFieldFormat::kAuto;
@@ -22,20 +31,58 @@ struct LoadOptions {
   bool show_progress = true;  // progress bar on stderr while decoding
 };
 
-// Loads a light field from a folder (Stanford, HCI, plain grid, or one holding lightfield.json) or
-// from a lightfield.json file. Views are decoded in parallel. Throws InputError naming the input
-// for missing or extra views, mismatched image sizes, unreadable images, or a malformed manifest.
+// Loads a light field from a folder (Stanford, HCI, old HCI, light-field-renderer, plain grid, or
+// one holding lightfield.json) or from a lightfield.json, HDF5 or quilt file. Views are decoded in
+// parallel. Files that are not views (ground truth, masks, cfg, json, depth or disparity maps) are
+// never taken as views. Throws InputError naming the input for missing or extra views, mismatched
+// image sizes, unreadable images, or a malformed manifest or cfg. lf.provenance says where each
+// quantity came from; a grid the loader had to guess (unnamed views, a square count) has
+// provenance.grid.origin == Origin::kGuessed.
 LightField LoadLightField(const std::filesystem::path& path, const LoadOptions& options = {});
 
 // Which format LoadLightField would use for path (kAuto resolved); InputError if none fits.
 LightFieldFormat DetectFormat(const std::filesystem::path& path);
-std::string ToString(LightFieldFormat f);
+std::string ToString(LightFieldFormat f);  // "auto", "manifest", "stanford", "hci", "hci2013", ...
+// The format named as ToString names it (any case); nullopt for another name.
+std::optional<LightFieldFormat> ParseLightFieldFormat(const std::string& name);
+// Every name ParseLightFieldFormat takes, for messages: "auto, manifest, ..., grid or quilt".
+std::string LightFieldFormatNames();
 
 // Individual loaders (see FORMATS.md for each format's facts).
 LightField LoadManifest(const std::filesystem::path& json_file, const LoadOptions& options = {});
 LightField LoadStanford(const std::filesystem::path& folder, const LoadOptions& options = {});
 LightField LoadHci(const std::filesystem::path& folder, const LoadOptions& options = {});
 LightField LoadGrid(const std::filesystem::path& folder, const LoadOptions& options = {});
+// light-field-renderer folders (FORMATS.md): views <camera>_<row>_<col>_<y mm>_<x mm>_<lens
+// mm>_<sensor width mm>.<ext> and an optional config.cfg whose focus-distance, f-stop and
+// focal-length become the default focus and aperture. Metric cameras in metres.
+LightField LoadLightFieldRenderer(const std::filesystem::path& folder,
+                                  const LoadOptions& options = {});
+// The old HCI archive (Wanner, Meister, Goldluecke 2013): a folder of numbered views
+// (0000.png..) with a cfg giving cams_h, cams_v, baseline and focal length, or one of its HDF5
+// files (/LF with the attributes dH, dV, focalLength, shift, xRes, yRes, sRes, tRes, channels).
+LightField LoadHci2013(const std::filesystem::path& path, const LoadOptions& options = {});
+
+// A light-field-renderer view name, as parsed.
+struct LightFieldRendererName {
+  std::string camera;  // the Blender camera's name, e.g. "Original Camera"
+  int row = 0, col = 0;
+  double y_mm = 0, x_mm = 0;  // offset from the centre camera along Blender's -up and right
+  double lens_mm = 0, sensor_width_mm = 0;
+};
+std::optional<LightFieldRendererName> ParseLightFieldRendererName(
+    const std::filesystem::path& path);
+
+// The old HCI archive's cfg ("key : value" or "key = value;" lines, '#' comments), as parsed.
+struct Hci2013Parameters {
+  int cams_h = 0, cams_v = 0;
+  double baseline_h = 0, baseline_v = 0;  // metres (cfg baseline_h, baseline_v or baseline)
+  double focal_length = 0;                // cfg focal_length: metres with a sensor size, else px
+  std::optional<double> sensor_size_h;    // metres
+  std::optional<double> horopter;         // distance of zero disparity (cfg DH or horopter)
+};
+// InputError naming the file (and line) for a malformed line or a missing or non-positive value.
+Hci2013Parameters ReadHci2013Parameters(const std::filesystem::path& cfg);
 
 // Looking Glass quilts (FORMATS.md): one image tiling cols x rows views, view 0 (the leftmost
 // camera) the bottom-left tile, the last the top-right; each tile floor(W / cols) x

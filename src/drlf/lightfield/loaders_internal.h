@@ -16,8 +16,15 @@ namespace drlf::internal {
 // (any case).
 bool IsImageFile(const std::filesystem::path& path);
 
-// The image files directly in folder (not hidden, not in subfolders), in natural order of their
-// names. Throws InputError naming folder when it is not a readable folder.
+// True for image files that hold something other than a view: ground truth, masks, depth or
+// disparity maps (names starting with gt_, mask, depth, disp, or with _gt, _mask, _depth, _disp,
+// groundtruth in them, any case).
+bool IsNonViewImage(const std::filesystem::path& path);
+
+// The view files directly in folder (not hidden, not in subfolders), in natural order of their
+// names: image files that are not IsNonViewImage, and no PFM when the folder also holds other
+// images (its PFMs are then depth or disparity maps). Throws InputError naming folder when it is
+// not a readable folder.
 std::vector<std::filesystem::path> ListImageFiles(const std::filesystem::path& folder);
 
 // Natural order: runs of digits compare as numbers ("view9" < "view10"), the rest bytewise; ties
@@ -43,6 +50,27 @@ bool ParseStanfordName(const std::filesystem::path& path, StanfordName* out);
 
 // The view number k of an HCI benchmark name input_CamKKK.png; false when it is not one.
 bool ParseHciViewName(const std::filesystem::path& path, int* k);
+
+// Views named with a (row, col), placed on the smallest regular grid that holds them all: the
+// named indices minus the smallest, divided by their common step (every k-th row or column, a
+// crop). Cells no view names are holes: absent cameras.
+struct GridPlacement {
+  GridShape grid;
+  int row0 = 0, col0 = 0;          // the named index of placed row 0, col 0
+  int row_step = 1, col_step = 1;  // named index = row0 + row_step * placed row (same for cols)
+  std::vector<GridIndex> index;    // placed (row, col) of each view, in the order given
+  std::vector<GridIndex> holes;    // cells without a view, row-major
+};
+// InputError naming folder and both files when two views name the same cell. files and named are
+// parallel and not empty.
+GridPlacement PlaceOnGrid(const std::vector<GridIndex>& named,
+                          const std::vector<std::filesystem::path>& files,
+                          const std::filesystem::path& folder);
+// Warns, naming up to 8 of the holes in named indices, when the placement has any.
+void WarnAboutHoles(const GridPlacement& placement, const std::filesystem::path& folder);
+// How the placed grid relates to the named one, for provenance: "17x17 grid", or "9x9 grid: every
+// 2nd row and column of the names' grid, from row 0, col 0; 1 absent camera".
+std::string DescribePlacement(const GridPlacement& placement);
 
 // Intrinsics of an uncalibrated, rectified view (as ShiftOnlyProjection): f = max(width, height),
 // principal point at the image centre.

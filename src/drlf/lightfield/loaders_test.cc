@@ -176,7 +176,8 @@ TEST(DetectFormat, EachFormatAndBadPaths) {
   const fs::path hci = tmp.path() / "hci";
   fs::create_directories(hci);
   WritePng(hci / "input_Cam000.png", im);
-  EXPECT_EQ(DetectFormat(hci), LightFieldFormat::kGrid);  // no parameters.cfg yet
+  // The names alone make an HCI folder (many copies carry no parameters.cfg).
+  EXPECT_EQ(DetectFormat(hci), LightFieldFormat::kHci);
   std::ofstream(hci / "parameters.cfg") << "[intrinsics]\n";
   EXPECT_EQ(DetectFormat(hci), LightFieldFormat::kHci);
 
@@ -415,16 +416,15 @@ TEST(SharedData, HciDisparityConvention) {
 TEST(SharedData, ToysGrid) {
   DRLF_REQUIRE_SHARED_DATA(dir, "toys-16x16");
   EXPECT_EQ(DetectFormat(dir), LightFieldFormat::kGrid);
-  // Names carry no row and column: the shape is required, and must match the count.
-  EXPECT_CONTAINS(InputErrorOf([&] { LoadLightField(dir, Quiet()); }), "--grid");
+  // Names carry no row and column; a given shape must match the count.
   LoadOptions wrong = Quiet();
   wrong.grid = GridShape{16, 15};
   EXPECT_CONTAINS(InputErrorOf([&] { LoadLightField(dir, wrong); }),
                   "expected 240 views for 16x15, found 256 in " + dir.string());
 
-  LoadOptions options = Quiet();
-  options.grid = GridShape{16, 16};
-  const LightField& lf = SharedLightField(dir, options);
+  // Without a shape, the square count of 256 opens as 16x16, and says that it was guessed.
+  const LightField& lf = SharedLightField(dir);
+  EXPECT_EQ(lf.provenance.grid.origin, Origin::kGuessed);
   ASSERT_EQ(lf.size(), 256u);
   EXPECT_EQ(lf.grid()->rows, 16);
   EXPECT_EQ(lf.grid()->cols, 16);
@@ -563,14 +563,20 @@ TEST(StanfordLoader, PositionsAndBadInput) {
   ExpectUnitGridSt(lf, 1e-9);
   const auto before = Listing(dir);
 
-  // A missing view names its (row, col) and the folder.
+  // A missing view is an absent camera, named in a warning with the folder.
   const fs::path gone = dir / "out_01_00_7.500000_40.000000_.png";
   ASSERT_TRUE(fs::exists(gone));
   fs::rename(gone, dir / "moved.bak");
-  std::string m = InputErrorOf([&] { LoadLightField(dir, Quiet()); });
-  EXPECT_CONTAINS(m, "row 1, col 0");
-  EXPECT_CONTAINS(m, dir.string());
+  {
+    LogCapture log;
+    const LightField holed = LoadLightField(dir, Quiet());
+    EXPECT_EQ(holed.size(), 5u);
+    EXPECT_EQ(holed.CameraAt(1, 0), -1);
+    EXPECT_CONTAINS(log.str(), "(row 1, col 0)");
+    EXPECT_CONTAINS(log.str(), dir.string());
+  }
   fs::rename(dir / "moved.bak", gone);
+  std::string m;
 
   // A duplicate (row, col).
   WritePng(dir / "out_00_01_10.0_37.5_.png", Pattern(8, 6, 0));

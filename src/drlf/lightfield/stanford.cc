@@ -99,27 +99,22 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
     DRLF_LOG_WARN("{}: ignoring {} image(s) not named out_RR_CC_<y>_<x>, e.g. {}", folder.string(),
                   others.size(), others[0].filename().string());
 
-  int rows = 0, cols = 0;
+  // Regular subsets (every k-th row or column, a crop) load as the smaller grid; the cells of it
+  // that no name gives are absent cameras.
+  std::vector<GridIndex> named;
+  std::vector<fs::path> files;
   for (const auto& v : views) {
-    rows = std::max(rows, v.name.row + 1);
-    cols = std::max(cols, v.name.col + 1);
+    named.push_back({v.name.row, v.name.col});
+    files.push_back(v.path);
   }
-  const GridShape grid{rows, cols};
-  std::vector<int> slot(static_cast<size_t>(rows) * cols, -1);
+  const internal::GridPlacement placement = internal::PlaceOnGrid(named, files, folder);
+  internal::WarnAboutHoles(placement, folder);
   for (size_t i = 0; i < views.size(); ++i) {
-    int& s = slot[static_cast<size_t>(views[i].name.row) * cols + views[i].name.col];
-    if (s >= 0)
-      ThrowInputError("{}: {} and {} both give view (row {}, col {})", folder.string(),
-                      views[s].path.filename().string(), views[i].path.filename().string(),
-                      views[i].name.row, views[i].name.col);
-    s = static_cast<int>(i);
+    views[i].name.row = placement.index[i].row;
+    views[i].name.col = placement.index[i].col;
   }
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c)
-      if (slot[static_cast<size_t>(r) * cols + c] < 0)
-        ThrowInputError(
-            "{}: missing view (row {}, col {}) of the {}x{} grid (no out_{:02d}_{:02d}_*)",
-            folder.string(), r, c, rows, cols, r, c);
+  const int rows = placement.grid.rows, cols = placement.grid.cols;
+  const GridShape grid = placement.grid;
 
   UnreverseLawnmowerRows(views, rows, cols, folder);
   std::sort(views.begin(), views.end(), [](const StanfordView& a, const StanfordView& b) {
@@ -127,9 +122,10 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
   });
 
   // Gantry positions are known only up to scale and translation (FORMATS.md). Fit
-  // (x, y) = O + col S + row T, then centre them, scale one grid step to one unit, and orient them
-  // so X grows with the column and Y with the row (image rows grow downwards). One scale for both
-  // axes, because the gantry units are the same in x and y.
+  // (x, y) = O + col S + row T, then centre them on the grid's middle, scale one step of the
+  // names' grid to one unit (a set of every k-th view then has cameras k units apart, as in the
+  // full set), and orient them so X grows with the column and Y with the row (image rows grow
+  // downwards). One scale for both axes, because the gantry units are the same in x and y.
   const size_t n = views.size();
   Eigen::MatrixXd A(n, 3), B(n, 2);
   Vec2 mean = Vec2::Zero();
@@ -144,7 +140,12 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
     const Eigen::MatrixXd X = A.colPivHouseholderQr().solve(B);
     step_x = cols > 1 ? X(1, 0) : 0.0;
     step_y = rows > 1 ? X(2, 1) : 0.0;
-    scale = (std::abs(step_x) + std::abs(step_y)) / ((cols > 1) + (rows > 1));
+    scale = (std::abs(step_x) / placement.col_step + std::abs(step_y) / placement.row_step) /
+            ((cols > 1) + (rows > 1));
+    // The middle of the grid, not the mean of the cameras, which absent ones would bias.
+    if ((cols > 1) + (rows > 1) == 2)
+      mean = Vec2(X(0, 0) + 0.5 * (cols - 1) * X(1, 0) + 0.5 * (rows - 1) * X(2, 0),
+                  X(0, 1) + 0.5 * (cols - 1) * X(1, 1) + 0.5 * (rows - 1) * X(2, 1));
   }
   const double magnitude = std::max({1.0, std::abs(mean.x()), std::abs(mean.y())});
   const bool use_names = scale > 1e-9 * magnitude;
@@ -163,10 +164,10 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
   std::vector<DataCamera> cameras(n);
   for (size_t i = 0; i < n; ++i) {
     const auto& name = views[i].name;
-    const Vec3 centre =
-        use_names
-            ? Vec3(sign_x * (name.x - mean.x()) / scale, sign_y * (name.y - mean.y()) / scale, 0)
-            : Vec3(name.col - 0.5 * (cols - 1), name.row - 0.5 * (rows - 1), 0);
+    const Vec3 centre = use_names ? Vec3(sign_x * (name.x - mean.x()) / scale,
+                                         sign_y * (name.y - mean.y()) / scale, 0)
+                                  : Vec3(placement.col_step * (name.col - 0.5 * (cols - 1)),
+                                         placement.row_step * (name.row - 0.5 * (rows - 1)), 0);
     cameras[i].image = std::move(images[i]);
     cameras[i].grid = GridIndex{name.row, name.col};
     cameras[i].projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
@@ -175,6 +176,16 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
   LightField lf(std::move(cameras), grid);
   lf.set_calibrated(false);
   lf.set_source_format("stanford");
+  LightFieldProvenance& p = lf.provenance;
+  p.grid = {Origin::kFileNames, "out_RR_CC: " + internal::DescribePlacement(placement)};
+  p.positions =
+      use_names ? Provenance{Origin::kFileNames,
+                             "gantry (y, x) in the names, up to scale: one unit is one step of "
+                             "the names' grid"}
+                : Provenance{Origin::kGuessed, "on the grid (the names' positions do not vary)"};
+  p.intrinsics = {Origin::kGuessed, fmt::format("shift-only, f = max(width, height) = {} px",
+                                                std::max(width, height))};
+  p.notes.push_back("rectified views; the gantry positions carry no metric scale");
   return lf;
 }
 

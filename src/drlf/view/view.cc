@@ -269,6 +269,12 @@ FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
     surface = ResolveMap(lf, camera, *f, &desc);
   } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
     surface = ResolvePlaneSet(lf, *f, excluded, &desc, plane_set, options);
+  } else if (lf.default_focus_depth) {
+    // The data set's own default view (e.g. light-field-renderer's config.cfg).
+    const double z = *lf.default_focus_depth;
+    surface = FocalPlane::ParallelToSurface(lf.surface(), z);
+    desc = fmt::format("plane at depth {} (disparity {:.4g}), the data set's default focus",
+                       FormatDepth(z), dm.DisparityFromDepth(z));
   } else {
     const double d = SuggestFocusRange(lf).MiddleDisparity();
     surface = FocalPlane::AtDisparity(lf, d);
