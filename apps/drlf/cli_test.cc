@@ -1,6 +1,7 @@
 // End-to-end tests of the drlf binary: run it on a tiny synthetic light field and check outputs,
 // exit statuses, the one-line error messages and that failures leave no files behind.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -96,6 +97,64 @@ TEST_F(CliTest, InfoJson) {
   EXPECT_TRUE(j["calibrated"].get<bool>());
   EXPECT_NEAR(j["camera_spacing"]["s"].get<double>(), 1.0, 1e-6);
   EXPECT_EQ(j["focus_range"]["disparities"].size(), 2u);
+}
+
+// The sample's views under light-field-renderer names (rows counted from the bottom, columns from
+// the right, 25 mm apart) with a config.cfg: info says where each quantity came from, and render
+// without focus or aperture flags uses the config's view.
+TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
+  const fs::path dir = Path("lfr");
+  fs::create_directories(dir);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const int j = 3 - r, i = 3 - c;
+      const double u = ((4 - i) - 2.5) * 25.0, v = (j - 1.5) * 25.0;
+      fs::copy_file(
+          Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", r, c)),
+          dir / fmt::format("Original Camera_{:02d}_{:02d}_{:f}_{:f}_30_36.png", j, i, -v, u));
+    }
+  std::ofstream(dir / "config.cfg") << "focus-distance 2.7 1.2 10.2\nf-stop 2 0.4 5.6\n";
+  Result r = Run("info lfr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("format           lfr"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("where from       grid          file names"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("focal length  file names: the names' lens 30 mm, sensor width 36 mm"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("default focus    depth 2.5"), std::string::npos) << r.out;
+  r = Run("info lfr --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["provenance"]["grid"]["origin"], "file names");
+  EXPECT_EQ(j["provenance"]["default_focus"]["origin"], "config file");
+  EXPECT_NEAR(j["camera_spacing"]["s"].get<double>(), 0.025, 1e-9);
+  EXPECT_NEAR(j["focus_range"]["default_depth"].get<double>(), 2.5, 1e-9);
+  // The viewer's f/2 of a 50 mm lens (its default) at 2.7 m, seen from 0.2 m behind the cameras.
+  const double aperture = 0.025 * 2.5 / 2.7 / 0.025;
+  EXPECT_NEAR(j["focus_range"]["default_aperture_diameter"].get<double>(), aperture, 1e-9);
+
+  r = Run("render lfr -o lfr_default.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("the data set's default focus"), std::string::npos) << r.err;
+  r =
+      Run(fmt::format("render lfr -o lfr_explicit.png --focus-depth 2.5 --aperture disc "
+                      "--aperture-size {:.17g}",
+                      aperture));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(testing::MaxCodeDifference(Path("lfr_default.png"), Path("lfr_explicit.png")), 0);
+}
+
+TEST_F(CliTest, SquareCountOfUnnamedViewsWarnsHowToOverride) {
+  const fs::path dir = Path("square");
+  fs::create_directories(dir);
+  for (int k = 0; k < 16; ++k)
+    fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
+                  dir / fmt::format("shot{}.png", k + 1));
+  const Result r = Run("info square");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("4 x 4 grid"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("taken as a 4x4 grid, row-major"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("give --grid ROWSxCOLS to override"), std::string::npos) << r.err;
 }
 
 TEST_F(CliTest, RenderWritesPngOfTheRightSize) {

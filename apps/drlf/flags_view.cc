@@ -529,7 +529,9 @@ void ViewFlags::SaveView(const LightField& lf, const ResolvedView& resolved) con
   // The default focus is the middle of this light field's suggested range: say which plane, so
   // the file means the same for any reader.
   if (std::holds_alternative<FocusDefault>(v.focus))
-    v.focus = FocusDisparity{SuggestFocusRange(lf).MiddleDisparity()};
+    v.focus = FocusDisparity{lf.default_focus_depth
+                                 ? lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth)
+                                 : SuggestFocusRange(lf).MiddleDisparity()};
   WriteViewFile(save_view, v, Globals().force);
   DRLF_LOG_INFO("wrote the view to {}", save_view);
 }

@@ -191,9 +191,13 @@ Command AddInfoCommand(CLI::App& parent) {
   drlf info sample/                      # a folder written by `drlf synth` or `drlf convert`
   drlf info ../shared/data/hci-backgammon --json
   drlf info views/ --format grid --grid 16x16 --pattern 'lowtoys*.png'
+  drlf info shop/                        # light-field-renderer: names give the cameras, config.cfg the view
+  drlf info buddha/lf.h5                 # the old HCI archive's HDF5 file
 
 The suggested focus range comes from the data set's known depth range when it has one; otherwise it
-is a disparity range derived from the image size. `drlf render` focuses in its middle by default.)");
+is a disparity range derived from the image size. `drlf render` focuses in its middle by default,
+or on the data set's own default focus when it states one. "where from" says, for each quantity,
+whether the file names, a cfg, a manifest or HDF5 attributes stated it, or it was guessed.)");
   return {app, [opt] { RunInfo(*opt); }};
 }
 

@@ -201,10 +201,10 @@ void RunSweep(SweepOptions& opt) {
   const std::vector<Frame> frames = PlanFrames(opt, lf, &mode);
   const DesiredCamera camera = opt.view.MakeCamera(lf);
   RenderSettings settings;
-  settings.aperture = opt.view.MakeAperture(&lf);
+  settings.aperture = opt.view.MakeAperture();
   settings.vignetting = opt.view.vignetting_mode();
   settings.excluded = opt.view.MakeExcluded(lf);
-  DRLF_LOG_INFO("aperture: {}", opt.view.DescribeAperture(&lf));
+  DRLF_LOG_INFO("aperture: {}", opt.view.DescribeAperture());
 
   const int digits = std::max<int>(3, static_cast<int>(std::to_string(frames.size() - 1).size()));
   auto frame_name = [&](size_t i) { return fmt::format("frame_{:0{}d}.png", i, digits); };

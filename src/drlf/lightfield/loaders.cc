@@ -92,12 +92,23 @@ bool GlobMatch(std::string_view pattern, std::string_view name) {
 }
 
 bool IsNonViewImage(const fs::path& path) {
+  // Whole words of the name, so that "display_001.png" stays a view.
+  static const std::set<std::string> kWords = {
+      "gt",          "groundtruth",  "mask",      "masks",      "depth",
+      "depths",      "depthmap",     "disp",      "dispmap",    "disparity",
+      "disparities", "disparitymap", "occlusion", "occlusions", "normals"};
   const std::string stem = Lower(path.stem().string());
-  for (const char* prefix : {"gt_", "gt-", "mask", "depth", "disp", "groundtruth", "ground_truth"})
-    if (stem.rfind(prefix, 0) == 0) return true;
-  for (const char* infix : {"_gt", "_mask", "_depth", "_disp", "groundtruth", "ground_truth"})
-    if (stem.find(infix) != std::string::npos) return true;
-  return false;
+  size_t b = 0;
+  while (b < stem.size()) {
+    size_t e = stem.find_first_of("_-. ", b);
+    if (e == std::string::npos) e = stem.size();
+    std::string word = stem.substr(b, e - b);
+    // "mask3", "depth01": a numbered map is still a map.
+    while (!word.empty() && std::isdigit(static_cast<unsigned char>(word.back()))) word.pop_back();
+    if (kWords.count(word)) return true;
+    b = e + 1;
+  }
+  return stem.find("ground_truth") != std::string::npos;
 }
 
 std::vector<fs::path> ListImageFiles(const fs::path& folder) {

@@ -17,8 +17,9 @@ namespace drlf::internal {
 bool IsImageFile(const std::filesystem::path& path);
 
 // True for image files that hold something other than a view: ground truth, masks, depth or
-// disparity maps (names starting with gt_, mask, depth, disp, or with _gt, _mask, _depth, _disp,
-// groundtruth in them, any case).
+// disparity maps, named so by a whole word of the name (words split at _ - . and space, trailing
+// digits dropped): gt, groundtruth, ground_truth, mask(s), depth(s), depthmap, disp, dispmap,
+// disparity, disparities, disparitymap, occlusion(s), normals (any case).
 bool IsNonViewImage(const std::filesystem::path& path);
 
 // The view files directly in folder (not hidden, not in subfolders), in natural order of their

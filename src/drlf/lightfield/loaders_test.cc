@@ -149,6 +149,17 @@ TEST(LoaderHelpers, StanfordAndHciNames) {
   EXPECT_FALSE(internal::ParseHciViewName("input_Cam040.jpg", &k));
 }
 
+TEST(LoaderHelpers, NonViewImages) {
+  using internal::IsNonViewImage;
+  for (const char* name :
+       {"gt_disp_lowres.pfm", "gt_depth_highres.pfm", "mask_boundary.png", "GT_DEPTH.png",
+        "scene_depth01.exr", "object_mask3.png", "disparity.png", "ground_truth.png"})
+    EXPECT_TRUE(IsNonViewImage(name)) << name;
+  for (const char* name : {"input_Cam040.png", "display_001.png", "lowtoys001.png",
+                           "out_00_00_-1.0_2.0.png", "masked_view.png", "0000.png"})
+    EXPECT_FALSE(IsNonViewImage(name)) << name;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Format detection
 
