@@ -32,6 +32,11 @@ LightField MakeGrid(PixelFormat format, int channels) {
   lf.set_calibrated(false);
   lf.set_source_format("grid");
   lf.depth_range = std::pair{2.0, 30.0};
+  lf.default_focus_depth = 7.5;
+  lf.default_aperture_diameter = 3.25;
+  lf.provenance.grid = {Origin::kGuessed, "12 views taken as a 3x4 grid"};
+  lf.provenance.baseline = {Origin::kConfig, "config.cfg"};
+  lf.provenance.notes = {"the metric scale is unknown"};
   return lf;
 }
 
@@ -43,6 +48,13 @@ void ExpectSameLightField(const LightField& a, const LightField& b) {
   EXPECT_EQ(a.calibrated(), b.calibrated());
   EXPECT_EQ(a.source_format(), b.source_format());
   EXPECT_EQ(a.depth_range, b.depth_range);
+  EXPECT_EQ(a.default_focus_depth, b.default_focus_depth);
+  EXPECT_EQ(a.default_aperture_diameter, b.default_aperture_diameter);
+  EXPECT_EQ(a.provenance.grid.origin, b.provenance.grid.origin);
+  EXPECT_EQ(a.provenance.grid.detail, b.provenance.grid.detail);
+  EXPECT_EQ(a.provenance.baseline.origin, b.provenance.baseline.origin);
+  EXPECT_EQ(a.provenance.positions.origin, b.provenance.positions.origin);
+  EXPECT_EQ(a.provenance.notes, b.provenance.notes);
   EXPECT_EQ(a.CentreCamera(), b.CentreCamera());
   EXPECT_TRUE(a.surface().normal().isApprox(b.surface().normal()));
   for (size_t i = 0; i < a.size(); ++i) {
