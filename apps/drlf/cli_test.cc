@@ -101,7 +101,7 @@ TEST_F(CliTest, InfoJson) {
 
 // The sample's views under light-field-renderer names (rows counted from the bottom, columns from
 // the right, 25 mm apart) with a config.cfg: info says where each quantity came from, and render
-// without focus or aperture flags uses the config's view.
+// without a focus flag focuses where the config does.
 TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
   const fs::path dir = Path("lfr");
   fs::create_directories(dir);
@@ -136,10 +136,7 @@ TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
   r = Run("render lfr -o lfr_default.png");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("the data set's default focus"), std::string::npos) << r.err;
-  r =
-      Run(fmt::format("render lfr -o lfr_explicit.png --focus-depth 2.5 --aperture disc "
-                      "--aperture-size {:.17g}",
-                      aperture));
+  r = Run("render lfr -o lfr_explicit.png --focus-depth 2.5");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(testing::MaxCodeDifference(Path("lfr_default.png"), Path("lfr_explicit.png")), 0);
 }

@@ -166,12 +166,11 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
                                "pose, intrinsics and size")
                    ->type_name("R,C")
                    ->group("Desired camera");
-    auto* cam =
-        app->add_option("--camera", camera_file,
-                        "Desired camera from a JSON file: {\"P\": 3x4 rows, \"width\": W, "
-                        "\"height\": H}, or K, R, t (x_cam = R x_world + t) instead of P")
-            ->type_name("FILE")
-            ->group("Desired camera");
+    auto* cam = app->add_option("--camera", camera_file,
+                                "Desired camera from a JSON file: {\"P\": 3x4 rows, \"width\": W, "
+                                "\"height\": H}, or K, R, t (x_cam = R x_world + t) instead of P")
+                    ->type_name("FILE")
+                    ->group("Desired camera");
     for (CLI::Option* o : {pos, rot, look, fovo, fl, sz, of}) cam->excludes(o);
   }
   if (g.exclude)
@@ -199,8 +198,7 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
         ->allow_extra_args(false)
         ->type_name("X,Y,Z")
         ->group("Focus");
-    app->add_option("--focus-points", points,
-                    "Focus on the plane through three world points x,y,z")
+    app->add_option("--focus-points", points, "Focus on the plane through three world points x,y,z")
         ->expected(3)
         ->allow_extra_args(false)
         ->type_name("X,Y,Z")
@@ -361,7 +359,8 @@ void ViewFlags::ApplyCamera() {
     RequireExists(camera_file, "--camera");
     c = ViewCamera{ReadCameraFile(camera_file), std::nullopt, {}};
   }
-  if (!camera_of.empty()) c = ViewCamera{std::nullopt, ParseCameraRef("--camera-of", camera_of), {}};
+  if (!camera_of.empty())
+    c = ViewCamera{std::nullopt, ParseCameraRef("--camera-of", camera_of), {}};
   DesiredCameraEdit& e = c.edit;
   if (!position.empty()) e.position_stz = ParseVec3("--position", position);
   if (!rotate.empty()) e.rotate_deg = ParseVec3("--rotate", rotate);
@@ -380,9 +379,9 @@ void ViewFlags::ApplyCamera() {
 void ViewFlags::ApplyFocus() {
   std::vector<std::string> named;
   const std::pair<const char*, bool> single[] = {
-      {"--focus-depth", !depth.empty()},         {"--focus-disparity", !disparity.empty()},
-      {"--focus-plane", !plane.empty()},         {"--focus-points", !points.empty()},
-      {"--focus-depthmap", !depthmap.empty()},   {"--focus-disparitymap", !disparitymap.empty()}};
+      {"--focus-depth", !depth.empty()},       {"--focus-disparity", !disparity.empty()},
+      {"--focus-plane", !plane.empty()},       {"--focus-points", !points.empty()},
+      {"--focus-depthmap", !depthmap.empty()}, {"--focus-disparitymap", !disparitymap.empty()}};
   for (const auto& [flag, given] : single)
     if (given) named.push_back(flag);
   if (named.size() > 1)
@@ -398,8 +397,8 @@ void ViewFlags::ApplyFocus() {
   } else if (!plane.empty()) {
     if (plane.size() != 2)
       ThrowUsageError("--focus-plane: expected a point and a normal, 'PX,PY,PZ NX,NY,NZ'");
-    view_.focus = FocusPlane{ParseVec3("--focus-plane", plane[0]),
-                             ParseVec3("--focus-plane", plane[1])};
+    view_.focus =
+        FocusPlane{ParseVec3("--focus-plane", plane[0]), ParseVec3("--focus-plane", plane[1])};
   } else if (!points.empty()) {
     if (points.size() != 3)
       ThrowUsageError("--focus-points: expected three points 'x,y,z x,y,z x,y,z'");
@@ -428,11 +427,10 @@ void ViewFlags::ApplyFocus() {
     if (parts.size() != 3)
       ThrowUsageError("--focus-planes: expected NEAR:FAR:COUNT, got '{}'", planes);
     f.by_disparity = planes_disparity;
-    f.range = f.by_disparity
-                  ? std::pair(ParseNumber("--focus-planes", parts[0]),
-                              ParseNumber("--focus-planes", parts[1]))
-                  : std::pair(ParseNumber("--focus-planes", parts[0]),
-                              ParseNumberOrInfinity("--focus-planes", parts[1]));
+    f.range = f.by_disparity ? std::pair(ParseNumber("--focus-planes", parts[0]),
+                                         ParseNumber("--focus-planes", parts[1]))
+                             : std::pair(ParseNumber("--focus-planes", parts[0]),
+                                         ParseNumberOrInfinity("--focus-planes", parts[1]));
     f.count = ParseInt("--focus-planes", parts[2], 1, 4096);
     view_.focus = f;
   }
@@ -466,9 +464,7 @@ void ViewFlags::ApplyFocus() {
   if (Given("--tolerance") || set_given) set->tolerance = ParseNumber("--tolerance", tolerance);
 }
 
-bool ViewFlags::focus_given() const {
-  return !std::holds_alternative<FocusDefault>(view_.focus);
-}
+bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }
 
 ResolvedView ViewFlags::Resolve(const LightField& lf) const {
   try {

@@ -88,8 +88,9 @@ void RunInfo(const InfoOptions& opt) {
     f["depths"] =
         range.depths
             ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
-            : nlohmann::json{JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-                             JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
+            : nlohmann::json{
+                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
+                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
     if (lf.default_focus_depth) {
       f["default_disparity"] = lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth);
       f["default_depth"] = JsonNumber(*lf.default_focus_depth);
@@ -150,13 +151,14 @@ void RunInfo(const InfoOptions& opt) {
     fmt::print("focus range      disparities {:.4g} .. {:.4g}  =  depths {} .. {}  (from the {})\n",
                range.near_disparity, range.far_disparity,
                FormatDepth(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)), range.source);
+               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)),
+               range.source);
   }
-  fmt::print("                 {}{}\n", range.explanation,
-             range.depths ? "" : " (`drlf sweep`)");
+  fmt::print("                 {}{}\n", range.explanation, range.depths ? "" : " (`drlf sweep`)");
   if (lf.default_focus_depth)
     fmt::print("default focus    depth {} (disparity {:.4g}), the data set's own{}\n",
-               FormatDepth(*lf.default_focus_depth), lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth),
+               FormatDepth(*lf.default_focus_depth),
+               lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth),
                lf.default_aperture_diameter
                    ? fmt::format("; its aperture: a disc {:.4g} camera spacings wide",
                                  *lf.default_aperture_diameter)

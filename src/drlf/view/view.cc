@@ -213,9 +213,9 @@ FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
   } else {
     mf.planes = PlanesByDepth(lf, f.range->first, f.range->second, f.count);
   }
-  mf.reference_camera =
-      f.scores_camera ? ResolveCameraRef(lf, *f.scores_camera, "focus.scores_camera")
-                      : lf.CentreCamera();
+  mf.reference_camera = f.scores_camera
+                            ? ResolveCameraRef(lf, *f.scores_camera, "focus.scores_camera")
+                            : lf.CentreCamera();
   mf.scores.cost = f.cost;
   mf.scores.keep_fraction = f.keep;
   mf.scores.tolerance = f.tolerance;
@@ -224,11 +224,12 @@ FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
   mf.squash_to = f.squash_to;
   mf.lambda = f.lambda;
   const size_t n = mf.planes.size();
-  DRLF_LOG_INFO("scoring {} planes from depth {} (disparity {:.4g}) to {} (disparity {:.4g}){} at "
-                "the pixels of camera {}",
-                n, FormatDepth(mf.planes.depth(0)), mf.planes.disparities[0],
-                FormatDepth(mf.planes.depth(n - 1)), mf.planes.disparities[n - 1], range_note,
-                lf.camera(mf.reference_camera).name);
+  DRLF_LOG_INFO(
+      "scoring {} planes from depth {} (disparity {:.4g}) to {} (disparity {:.4g}){} at "
+      "the pixels of camera {}",
+      n, FormatDepth(mf.planes.depth(0)), mf.planes.disparities[0],
+      FormatDepth(mf.planes.depth(n - 1)), mf.planes.disparities[n - 1], range_note,
+      lf.camera(mf.reference_camera).name);
   ScoredPlaneSet built = BuildFocalSurfaceSet(lf, mf);
   *desc = built.Describe() + (f.n_best > 1 ? fmt::format(", {} best blended", f.n_best) : "");
   FocalSurface surface = built.set;
@@ -255,16 +256,16 @@ FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
                        FormatDepth(dm.DepthFromDisparity(f->disparity)));
   } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
     surface = FocalPlane::ThroughPoint(f->point, f->normal);
-    desc = fmt::format("plane through {} with normal {}", FormatVec(f->point),
-                       FormatVec(f->normal));
+    desc =
+        fmt::format("plane through {} with normal {}", FormatVec(f->point), FormatVec(f->normal));
   } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
     try {
       surface = FocalPlane::ThroughPoints(f->points[0], f->points[1], f->points[2]);
     } catch (const std::invalid_argument& e) {
       ThrowParameterError("focus.points", "{}", e.what());
     }
-    desc = fmt::format("plane through {}, {}, {}", FormatVec(f->points[0]),
-                       FormatVec(f->points[1]), FormatVec(f->points[2]));
+    desc = fmt::format("plane through {}, {}, {}", FormatVec(f->points[0]), FormatVec(f->points[1]),
+                       FormatVec(f->points[2]));
   } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
     surface = ResolveMap(lf, camera, *f, &desc);
   } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
@@ -316,7 +317,7 @@ namespace {
 
 std::string DescribeAperture(const ViewAperture& a) {
   const std::string shape = a.shape != ApertureShape::kImage ? ToString(a.shape)
-                            : a.filter ? std::string("image (in memory)")
+                            : a.filter                       ? std::string("image (in memory)")
                                        : "image " + a.image.filename().string();
   return fmt::format("{} aperture of size {:g}, {} vignetting{}", shape, a.size,
                      ToString(a.vignetting), a.shrink_at_edge ? ", shrinking at the edge" : "");
