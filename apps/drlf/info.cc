@@ -32,6 +32,17 @@ std::string CameraLabel(const LightField& lf, int i) {
   return fmt::format("#{}", i);
 }
 
+// The provenance entries in the order `drlf info` prints them.
+std::vector<std::pair<const char*, const Provenance*>> ProvenanceEntries(const LightField& lf) {
+  const LightFieldProvenance& p = lf.provenance;
+  return {{"grid", &p.grid},
+          {"positions", &p.positions},
+          {"focal_length", &p.intrinsics},
+          {"baseline", &p.baseline},
+          {"depth_range", &p.disparity_range},
+          {"default_focus", &p.default_focus}};
+}
+
 void RunInfo(const InfoOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
   const FocusRange range = SuggestFocusRange(lf);
@@ -77,12 +88,28 @@ void RunInfo(const InfoOptions& opt) {
     f["depths"] =
         range.depths
             ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
-            : nlohmann::json{JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-                             JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
-    f["default_disparity"] = middle;
-    f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
+            : nlohmann::json{
+                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
+                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
+    if (lf.default_focus_depth) {
+      f["default_disparity"] = lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth);
+      f["default_depth"] = JsonNumber(*lf.default_focus_depth);
+      f["default_source"] = "data set";
+    } else {
+      f["default_disparity"] = middle;
+      f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
+      f["default_source"] = "middle of the range";
+    }
+    f["default_aperture_diameter"] = lf.default_aperture_diameter
+                                         ? nlohmann::json(*lf.default_aperture_diameter)
+                                         : nlohmann::json(nullptr);
     f["explanation"] = range.explanation;
     j["focus_range"] = f;
+    nlohmann::json prov;
+    for (const auto& [key, entry] : ProvenanceEntries(lf))
+      prov[key] = {{"origin", ToString(entry->origin)}, {"detail", entry->detail}};
+    prov["notes"] = lf.provenance.notes;
+    j["provenance"] = prov;
     j["memory_mb"] = mb;
     std::cout << j.dump(2) << "\n";
     return;
@@ -124,12 +151,32 @@ void RunInfo(const InfoOptions& opt) {
     fmt::print("focus range      disparities {:.4g} .. {:.4g}  =  depths {} .. {}  (from the {})\n",
                range.near_disparity, range.far_disparity,
                FormatDepth(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)), range.source);
+               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)),
+               range.source);
   }
-  fmt::print("                 {}{}\n", range.explanation,
-             range.depths ? "" : " (`drlf sweep`)");
-  fmt::print("default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
-             middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
+  fmt::print("                 {}{}\n", range.explanation, range.depths ? "" : " (`drlf sweep`)");
+  if (lf.default_focus_depth)
+    fmt::print("default focus    depth {} (disparity {:.4g}), the data set's own{}\n",
+               FormatDepth(*lf.default_focus_depth),
+               lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth),
+               lf.default_aperture_diameter
+                   ? fmt::format("; its aperture: a disc {:.4g} camera spacings wide",
+                                 *lf.default_aperture_diameter)
+                   : std::string());
+  else
+    fmt::print(
+        "default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
+        middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
+  // Where each quantity came from: the file names, a cfg, a manifest, or guessed.
+  const char* labels[] = {"grid",     "positions",   "focal length",
+                          "baseline", "depth range", "default focus"};
+  int row = 0;
+  for (const auto& [key, entry] : ProvenanceEntries(lf)) {
+    fmt::print("{:<17}{:<14}{}{}\n", row == 0 ? "where from" : "", labels[row],
+               ToString(entry->origin), entry->detail.empty() ? "" : ": " + entry->detail);
+    ++row;
+  }
+  for (const auto& note : lf.provenance.notes) fmt::print("note             {}\n", note);
   fmt::print("memory           {:.1f} MB in view images\n", mb);
 }
 
@@ -146,9 +193,13 @@ Command AddInfoCommand(CLI::App& parent) {
   drlf info sample/                      # a folder written by `drlf synth` or `drlf convert`
   drlf info ../shared/data/hci-backgammon --json
   drlf info views/ --format grid --grid 16x16 --pattern 'lowtoys*.png'
+  drlf info shop/                        # light-field-renderer: names give the cameras, config.cfg the view
+  drlf info buddha/lf.h5                 # the old HCI archive's HDF5 file
 
 The suggested focus range comes from the data set's known depth range when it has one; otherwise it
-is a disparity range derived from the image size. `drlf render` focuses in its middle by default.)");
+is a disparity range derived from the image size. `drlf render` focuses in its middle by default,
+or on the data set's own default focus when it states one. "where from" says, for each quantity,
+whether the file names, a cfg, a manifest or HDF5 attributes stated it, or it was guessed.)");
   return {app, [opt] { RunInfo(*opt); }};
 }
 
