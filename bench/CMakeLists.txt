@@ -8,3 +8,7 @@ target_link_libraries(drlf_analysis_bench PRIVATE drlf::analysis drlf::synth ben
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_sources(drlf_bench PRIVATE coherent_bench.cc)
 target_link_libraries(drlf_bench PRIVATE opencv_core opencv_imgproc TBB::tbb)
+# Depth accuracy on the synthetic depth scenes and HCI backgammon (not a timing benchmark).
+add_executable(drlf_depth_eval depth_eval.cc)
+target_link_libraries(drlf_depth_eval PRIVATE drlf::analysis drlf::synth drlf::lightfield)
+target_include_directories(drlf_depth_eval PRIVATE ${PROJECT_SOURCE_DIR}/src)

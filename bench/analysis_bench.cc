@@ -1,8 +1,10 @@
-// Analysis benchmarks (thesis Section 4.3): focus scores of 64 planes on 9x9 views of 512x512 at
-// the centre view's pixels, and one multi-focal frame of 512x512 from 4 squashed planes. Run:
-// build/bench/drlf_analysis_bench --benchmark_min_time=1
+// Analysis benchmarks (thesis Section 4.3, Ch. 10): focus scores of 64 planes on 9x9 views of
+// 512x512 at the centre view's pixels, depth from focus of 80 planes on the same views, the
+// 4-plane squashed set of a multi-focal frame, and one multi-focal frame of 512x512 from 4
+// squashed planes. Run: build/bench/drlf_analysis_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
+#include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/multifocal.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/synth/synthetic.h"
@@ -36,6 +38,64 @@ void BM_Scores64Planes(benchmark::State& state) {
   state.SetLabel(ToString(o.cost) + ", 81 views x 64 planes x 512x512");
 }
 BENCHMARK(BM_Scores64Planes)
+    ->Arg(static_cast<int>(ColorCost::kTrimmedVariance))
+    ->Arg(static_cast<int>(ColorCost::kVariance))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// drlf depth's defaults (occlusion-aware trimmed cost, Catmull-Rom samples, SGM, weighted median,
+// local plane fit) and the method before SGM (winner-take-all, bilinear, weighted median r 12),
+// 80 planes over the sample's depth range.
+void BM_Depth80Planes(benchmark::State& state) {
+  const LightField& lf = BenchLightField();
+  DepthOptions o;
+  o.planes = 80;
+  if (state.range(0) == 1) {
+    o.method = DepthMethod::kWinnerTakeAll;
+    o.scores.filter = SampleFilter::kBilinear;
+  }
+  for (auto _ : state) {
+    DepthMap m = DepthFromFocus(lf, o);
+    benchmark::DoNotOptimize(m.disparity.raw());
+  }
+  state.SetLabel(fmt::format("{}, 81 views x 80 planes x 512x512", ToString(o.method)));
+}
+BENCHMARK(BM_Depth80Planes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The score volume of depth's sweep alone (trimmed variance about the centre view, 30% kept,
+// Catmull-Rom), 80 planes.
+void BM_DepthSweep80Planes(benchmark::State& state) {
+  const LightField& lf = BenchLightField();
+  const DepthOptions d;
+  ScoreOptions o = d.scores;
+  o.centre_camera = lf.CentreCamera();
+  const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 80);
+  const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
+  for (auto _ : state) {
+    ScoreVolume v = ComputeScores(lf, ref, stack, o);
+    benchmark::DoNotOptimize(v.score[0].raw());
+  }
+  state.SetLabel("trimmed about the view, cubic, 81 views x 80 planes x 512x512");
+}
+BENCHMARK(BM_DepthSweep80Planes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The 4-plane set of a multi-focal frame (what the viewer's multi-focal mode needs): scores of
+// 16 planes squashed to 4 with max, at the centre view's 512x512 pixels, 81 views. Arg: the colour
+// cost (the command line's default is the trimmed variance about the median).
+void BM_MultiFocalSet(benchmark::State& state) {
+  const LightField& lf = BenchLightField();
+  const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
+  const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 16);
+  ScoreOptions o;
+  o.cost = static_cast<ColorCost>(state.range(0));
+  for (auto _ : state) {
+    const ScoreVolume v = ComputeScores(lf, ref, stack, o);
+    const ScoreVolume set = SquashScores(lf, v, 4, SquashLambda::kMax);
+    benchmark::DoNotOptimize(set.score[0].raw());
+  }
+  state.SetLabel(ToString(o.cost) + ", 16 planes squashed to 4, 81 views, 512x512");
+}
+BENCHMARK(BM_MultiFocalSet)
     ->Arg(static_cast<int>(ColorCost::kTrimmedVariance))
     ->Arg(static_cast<int>(ColorCost::kVariance))
     ->Unit(benchmark::kMillisecond)

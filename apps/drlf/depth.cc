@@ -17,8 +17,9 @@ namespace {
 
 struct DepthCommandOptions {
   std::string input, output, png, view, as = "disparity", range, planes = "64", truth;
-  std::string aggregate = "none", aggregate_radius = "4", median_radius = "12";
-  bool no_png = false;
+  std::string method = "sgm", aggregate = "none", aggregate_radius = "4", median_radius;
+  std::string p1 = "0.02", p2 = "0.5";
+  bool no_png = false, no_refine = false;
   LoaderFlags loader;
   ScoreFlags scores;
   std::vector<std::string> exclude;
@@ -53,7 +54,15 @@ void RunDepth(DepthCommandOptions& opt) {
   else
     ThrowUsageError("--aggregate: expected none, box or guided, got '{}'", opt.aggregate);
   agg.radius = ParseInt("--aggregate-radius", opt.aggregate_radius, 0, 100);
-  const int median = ParseInt("--median-radius", opt.median_radius, 0, 100);
+  const int median =
+      opt.median_radius.empty() ? -1 : ParseInt("--median-radius", opt.median_radius, 0, 100);
+  DepthMethod method;
+  try {
+    method = DepthMethodFromString(opt.method);
+  } catch (const InputError& e) {
+    ThrowUsageError("--method: {}", e.what());
+  }
+  const double p1 = ParsePositive("--p1", opt.p1, 1e6), p2 = ParsePositive("--p2", opt.p2, 1e6);
   std::optional<CameraRef> view;
   if (!opt.view.empty()) view = ParseCameraRef("--view", opt.view);
   std::vector<CameraRef> exclude;
@@ -75,6 +84,10 @@ void RunDepth(DepthCommandOptions& opt) {
   }
   d.aggregation = agg;
   d.median_radius = median;
+  d.method = method;
+  d.refine = !opt.no_refine;
+  d.sgm.p1 = p1;
+  d.sgm.p2 = p2;
   if (range) {
     d.disparity_range = range;
   } else {
@@ -84,9 +97,9 @@ void RunDepth(DepthCommandOptions& opt) {
     d.disparity_range =
         std::pair(r.near_disparity + (up ? m : -m), r.far_disparity - (up ? m : -m));
   }
-  DRLF_LOG_INFO("view {}: sweeping disparities {:.4g} .. {:.4g} in {} planes, cost {}",
+  DRLF_LOG_INFO("view {}: sweeping disparities {:.4g} .. {:.4g} in {} planes, cost {}, method {}",
                 lf.camera(d.view).name, d.disparity_range->first, d.disparity_range->second, planes,
-                ToString(d.scores.cost));
+                ToString(d.scores.cost), ToString(d.method));
   const DepthMap m = DepthFromFocus(lf, d);
   const bool as_depth = opt.as == "depth";
   const Image& out = as_depth ? m.depth : m.disparity;
@@ -159,6 +172,22 @@ Command AddDepthCommand(CLI::App& parent) {
   app->add_option("--planes", opt->planes, "Number of planes in the sweep")
       ->type_name("N")
       ->default_str("64");
+  app->add_option("--method", opt->method,
+                  "sgm: semi-global matching over the cost volume (colour-adaptive penalties), "
+                  "parabola refinement, weighted median r 4; wta: winner-take-all per pixel, "
+                  "parabola, weighted median r 12 (the method before SGM)")
+      ->type_name("sgm|wta")
+      ->default_str("sgm");
+  app->add_option("--p1", opt->p1,
+                  "sgm: penalty of a one-plane change between neighbours (matching cost 1 - score "
+                  "is in [0, 1])")
+      ->type_name("P")
+      ->default_str("0.02");
+  app->add_option("--p2", opt->p2, "sgm: penalty of a larger jump where the colour is constant")
+      ->type_name("P")
+      ->default_str("0.5");
+  app->add_flag("--no-refine", opt->no_refine,
+                "Keep the winning plane's disparity (no parabola between planes)");
   app->add_option("--aggregate", opt->aggregate,
                   "Cost aggregation before the choice: none, box or guided (guided filter)")
       ->type_name("KIND")
@@ -167,9 +196,9 @@ Command AddDepthCommand(CLI::App& parent) {
       ->type_name("R")
       ->default_str("4");
   app->add_option("--median-radius", opt->median_radius,
-                  "Radius of the edge-aware weighted median filter after the choice (0: none)")
-      ->type_name("R")
-      ->default_str("12");
+                  "Radius of the edge-aware weighted median filter after the choice (0: none; "
+                  "default: 4 with sgm, 12 with wta)")
+      ->type_name("R");
   app->add_option("--truth", opt->truth,
                   "Ground-truth disparity PFM: print BadPix(0.07) and MSE*100 (HCI metrics)")
       ->type_name("GT.pfm");
@@ -185,8 +214,8 @@ Command AddDepthCommand(CLI::App& parent) {
   drlf depth ../shared/data/hci-backgammon -o backgammon.pfm --range=-2:1 --planes 80 \
       --truth ../shared/data/hci-backgammon/gt_disp_lowres.pfm
   drlf depth sample -o depth.pfm --as depth --view 7,7
-  drlf depth sample -o plain.pfm --cost variance --aggregate box --aggregate-radius 3 \
-      --median-radius 0                                # the classic plane sweep, for comparison
+  drlf depth sample -o plain.pfm --method wta --cost variance --aggregate box \
+      --aggregate-radius 3 --median-radius 0 --no-refine  # the classic plane sweep, to compare
   drlf evaluate-depth backgammon.pfm ../shared/data/hci-backgammon/gt_disp_lowres.pfm)");
   return {app, [opt] { RunDepth(*opt); }};
 }

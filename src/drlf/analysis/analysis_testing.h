@@ -37,6 +37,39 @@ inline const SyntheticLightField& FullSizeSample() {
   return s;
 }
 
+// A depth test scene (synth/synthetic.h, SceneKind) at 7x7 views of 160x160, with the centre
+// view's exact disparity (HCI sign) from the ray caster's depth.
+struct DepthScene {
+  SyntheticLightField s;
+  int view = 0;
+  Image truth;  // float, one channel: disparity of view
+  double min_disparity = 0, max_disparity = 0;
+};
+inline DepthScene MakeDepthScene(SceneKind kind, int views = 7, int size = 160) {
+  DepthScene d;
+  SyntheticOptions o;
+  o.rows = o.cols = views;
+  o.width = o.height = size;
+  o.supersample = 3;
+  o.show_progress = false;
+  o.scene = kind;
+  d.s = MakeSyntheticLightField(o);
+  d.view = d.s.lf.CentreCamera();
+  const Image& z = d.s.depth[d.view];
+  d.truth = Image(size, size, 1);
+  d.min_disparity = 1e300;
+  d.max_disparity = -1e300;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const double q = 1.0 / z.at(x, y, 0);
+      const double disp = d.s.lf.disparity_model().DisparityFromInverseDistance(q);
+      d.truth.at(x, y, 0) = static_cast<float>(disp);
+      d.min_disparity = std::min(d.min_disparity, disp);
+      d.max_disparity = std::max(d.max_disparity, disp);
+    }
+  return d;
+}
+
 // Index of the plane of the stack nearest inverse depth q.
 inline int NearestPlane(const std::vector<double>& inverse_depths, double q) {
   int best = 0;

@@ -3,10 +3,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ximgproc/weighted_median_filter.hpp>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <limits>
 
 #include "drlf/analysis/sampling.h"
+#include "drlf/lightfield/disparity_range.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 
@@ -16,10 +19,18 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::pair<double, double> DefaultDisparityRange(const LightField& lf) {
-  if (!lf.depth_range)
-    ThrowInputError(
-        "the light field does not know its depth range: give the disparity range to sweep");
+std::pair<double, double> DefaultDisparityRange(const LightField& lf, int view) {
+  if (!lf.depth_range) {
+    // No stated range: the one estimated from the data, widened by 10% of its span.
+    const auto e = EstimateDisparityRange(lf, view);
+    if (!e)
+      ThrowInputError(
+          "the light field states no depth range and too few points match between its outermost "
+          "views to estimate one: give the disparity range to sweep");
+    const double a = e->near_disparity, b = e->far_disparity;
+    const double margin = std::max(0.1 * std::abs(a - b), 1e-3);
+    return a > b ? std::pair(a + margin, b - margin) : std::pair(a - margin, b + margin);
+  }
   const DisparityModel& dm = lf.disparity_model();
   const double a = dm.DisparityFromDepth(lf.depth_range->first),
                b = dm.DisparityFromDepth(lf.depth_range->second);
@@ -28,6 +39,111 @@ std::pair<double, double> DefaultDisparityRange(const LightField& lf) {
 }
 
 }  // namespace
+
+void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide,
+                   const PlaneFitOptions& o) {
+  const int W = disparity->width(), H = disparity->height();
+  if (guide.width() != W || guide.height() != H || confidence.width() != W ||
+      confidence.height() != H)
+    ThrowInvalidArgument("LocalPlaneFit: disparity, confidence and guide sizes differ");
+  if (o.radius <= 0) return;
+  const RgbView rgb(guide, /*encoded=*/true);
+  const Image in = *disparity;
+  const float inv_c = static_cast<float>(1.0 / (2.0 * o.colour_sigma * o.colour_sigma));
+  const double inv_r = 1.0 / (2.0 * o.residual_sigma * o.residual_sigma);
+  const int R = o.radius;
+  ParallelFor(0, H, [&](int64_t yy) {
+    const int y = static_cast<int>(yy);
+    std::vector<double> wc((2 * R + 1) * (2 * R + 1));
+    for (int x = 0; x < W; ++x) {
+      const float d0 = in.at(x, y, 0);
+      if (!std::isfinite(d0)) continue;
+      const Vec3f c0 = rgb.At(x, y);
+      // Colour and confidence weights, then a weighted least-squares plane d = a + b u + c v
+      // (u, v offsets from the pixel), refit once with residual weights (robust to the other side
+      // of a depth edge).
+      double a = d0, b = 0, c = 0;
+      for (int iter = 0; iter < 2; ++iter) {
+        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+        int i = 0;
+        for (int v = -R; v <= R; ++v)
+          for (int u = -R; u <= R; ++u, ++i) {
+            const int xx = x + u, yv = y + v;
+            if (xx < 0 || yv < 0 || xx >= W || yv >= H) continue;
+            const float d = in.at(xx, yv, 0);
+            if (!std::isfinite(d)) continue;
+            if (iter == 0)
+              wc[i] = confidence.at(xx, yv, 0) *
+                      std::exp(-(rgb.At(xx, yv) - c0).squaredNorm() * inv_c);
+            const double r = d - (a + b * u + c * v);
+            const double w = wc[i] * std::exp(-r * r * inv_r);
+            if (!(w > 1e-12)) continue;
+            const Eigen::Vector3d g(1.0, u, v);
+            A += w * g * g.transpose();
+            rhs += w * d * g;
+          }
+        if (std::abs(A.determinant()) < 1e-9 * std::pow(A(0, 0), 3) || !(A(0, 0) > 0)) break;
+        const Eigen::Vector3d sol = A.ldlt().solve(rhs);
+        if (!sol.allFinite()) break;
+        a = sol[0];
+        b = sol[1];
+        c = sol[2];
+      }
+      disparity->at(x, y, 0) = static_cast<float>(a);
+    }
+  });
+}
+
+std::string ToString(DepthMethod m) {
+  switch (m) {
+    case DepthMethod::kSemiGlobal: return "sgm";
+    case DepthMethod::kWinnerTakeAll: return "wta";
+  }
+  return "?";
+}
+
+DepthMethod DepthMethodFromString(const std::string& s) {
+  if (s == "sgm") return DepthMethod::kSemiGlobal;
+  if (s == "wta") return DepthMethod::kWinnerTakeAll;
+  ThrowInputError("depth method '{}': expected sgm or wta", s);
+}
+
+Image DisparityFromCostVolume(const CostVolume& volume, const std::vector<double>& disparities,
+                              bool refine, Image* confidence) {
+  const int n = volume.planes;
+  if (static_cast<int>(disparities.size()) != n || n < 1)
+    ThrowInvalidArgument("DisparityFromCostVolume: {} disparities for {} planes",
+                         disparities.size(), n);
+  const double step = n > 1 ? disparities[1] - disparities[0] : 0.0;
+  Image disparity(volume.width, volume.height, 1);
+  if (confidence) *confidence = Image(volume.width, volume.height, 1);
+  ParallelFor(0, volume.height, [&](int64_t yy) {
+    const int y = static_cast<int>(yy);
+    for (int x = 0; x < volume.width; ++x) {
+      const float* c = &volume.cost[(static_cast<size_t>(y) * volume.width + x) * n];
+      int best = 0;
+      for (int k = 1; k < n; ++k)
+        if (c[k] < c[best]) best = k;
+      double d = disparities[best];
+      if (refine && best > 0 && best < n - 1) {
+        const double cm = c[best - 1], c0 = c[best], cp = c[best + 1];
+        const double curvature = cm - 2.0 * c0 + cp;
+        if (curvature > 0) d += step * std::clamp(0.5 * (cm - cp) / curvature, -0.5, 0.5);
+      }
+      disparity.at(x, y, 0) = static_cast<float>(d);
+      if (confidence) {
+        float second = std::numeric_limits<float>::infinity();
+        for (int k = 0; k < n; ++k)
+          if (std::abs(k - best) > 1) second = std::min(second, c[k]);
+        confidence->at(x, y, 0) =
+            std::isfinite(second) && second > 0 ? std::clamp(1.0f - c[best] / second, 0.0f, 1.0f)
+                                                : 0.0f;
+      }
+    }
+  });
+  return disparity;
+}
 
 Image DisparityFromCosts(const ScoreVolume& volume, bool refine, Image* confidence) {
   const int n = static_cast<int>(volume.size());
@@ -103,7 +219,7 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   const int view = options.view < 0 ? lf.CentreCamera() : options.view;
   if (view >= static_cast<int>(lf.size()))
     ThrowInvalidArgument("DepthFromFocus: no camera {}", view);
-  const auto range = options.disparity_range ? *options.disparity_range : DefaultDisparityRange(lf);
+  const auto range = options.disparity_range ? *options.disparity_range : DefaultDisparityRange(lf, view);
   if (!(range.first != range.second)) ThrowInvalidArgument("DepthFromFocus: empty disparity range");
 
   DepthMap out;
@@ -112,13 +228,42 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   ScoreOptions score_options = options.scores;
   if (options.centre_on_view && score_options.centre_camera < 0) score_options.centre_camera = view;
   ScoreVolume volume = ComputeScores(lf, reference, out.planes, score_options);
-  AggregateCosts(&volume, lf.camera(view).image, options.aggregation, options.scores.tolerance);
-  Image disparity = DisparityFromCosts(volume, options.refine, &out.confidence);
-
-  if (options.median_radius > 0)
-    WeightedMedianFilter(&disparity, lf.camera(view).image, options.median_radius,
+  const Image& guide = lf.camera(view).image;
+  AggregateCosts(&volume, guide, options.aggregation, options.scores.tolerance);
+  Image disparity;
+  if (options.method == DepthMethod::kSemiGlobal) {
+    // Matching cost 1 - sigma in [0, 1] (1 where nothing votes), pixel-major for the paths.
+    CostVolume cv;
+    cv.width = volume.width;
+    cv.height = volume.height;
+    cv.planes = static_cast<int>(volume.size());
+    cv.cost.resize(static_cast<size_t>(cv.width) * cv.height * cv.planes);
+    ParallelFor(0, cv.height, [&](int64_t y) {
+      for (int k = 0; k < cv.planes; ++k) {
+        const float* s = &volume.score[k].at(0, static_cast<int>(y), 0);
+        float* c = &cv.cost[static_cast<size_t>(y) * cv.width * cv.planes + k];
+        for (int x = 0; x < cv.width; ++x) c[static_cast<size_t>(x) * cv.planes] = 1.0f - s[x];
+      }
+    });
+    volume = ScoreVolume();  // free the slices
+    const CostVolume aggregated = SemiGlobalAggregate(cv, guide, options.sgm);
+    disparity =
+        DisparityFromCostVolume(aggregated, out.planes.disparities, options.refine, &out.confidence);
+  } else {
+    disparity = DisparityFromCosts(volume, options.refine, &out.confidence);
+  }
+  const int median_radius = options.median_radius >= 0 ? options.median_radius
+                            : options.method == DepthMethod::kSemiGlobal ? 4
+                                                                         : 12;
+  if (median_radius > 0)
+    WeightedMedianFilter(&disparity, guide, median_radius,
                          options.median_sigma,
                          static_cast<float>(0.5 * (range.first + range.second)));
+  if (options.method == DepthMethod::kSemiGlobal && options.plane_fit.radius > 0) {
+    PlaneFitOptions pf = options.plane_fit;
+    pf.residual_sigma *= std::abs(range.first - range.second) / (options.planes - 1);
+    LocalPlaneFit(&disparity, out.confidence, guide, pf);
+  }
   out.depth = DepthFromDisparity(lf, disparity);
   out.disparity = std::move(disparity);
   return out;

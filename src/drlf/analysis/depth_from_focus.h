@@ -1,30 +1,58 @@
 #pragma once
 // Depth from focus (thesis Chapter 10): a per-pixel disparity (or depth) map of one view from the
-// score volume of a plane sweep. Robust colour costs (scores.h), edge-aware cost aggregation, a
-// winner-take-all choice of plane, sub-plane refinement by a parabola through the best cost and
-// its neighbours, and an edge-aware weighted median filter (OpenCV ximgproc) that removes the
-// isolated wrong choices while keeping depth edges on colour edges.
+// score volume of a plane sweep. Robust, occlusion-aware colour costs (scores.h), then either
+//  - kSemiGlobal (the default): semi-global matching over the cost volume with colour-adaptive
+//    penalties (sgm.h), which propagates confident choices into weakly textured areas and keeps
+//    slanted surfaces smooth, a parabola through the aggregated cost for the sub-plane
+//    disparity, a per-pixel confidence, and a small edge-aware weighted median; or
+//  - kWinnerTakeAll: the plane of least cost per pixel, the parabola, and the weighted median
+//    (OpenCV ximgproc) that removes the isolated wrong choices (the method before SGM).
 
 #include <optional>
 #include <vector>
 
 #include "drlf/analysis/scores.h"
+#include "drlf/analysis/sgm.h"
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
 
 namespace drlf {
 
+// Local plane fit: per pixel, a weighted least-squares plane d = a + b u + c v through the
+// disparities of its (2 radius + 1)^2 window, weighted by their confidence and their colour
+// similarity to the pixel (Gaussian of sigma colour_sigma on sRGB values), refit once with
+// Gaussian residual weights of sigma residual_sigma; the pixel gets a. Unlike a median or a mean it
+// keeps slanted surfaces slanted while averaging the noise of the per-pixel choices.
+struct PlaneFitOptions {
+  int radius = 5;  // 0: none
+  double colour_sigma = 0.05;
+  double residual_sigma = 1.5;  // in plane steps (DepthFromFocus scales it)
+};
+// In place; pixels with non-finite disparity are left out and left alone. Throws
+// std::invalid_argument when the sizes differ.
+void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide,
+                   const PlaneFitOptions& options);
+
+enum class DepthMethod { kSemiGlobal, kWinnerTakeAll };
+std::string ToString(DepthMethod m);                 // "sgm", "wta"
+DepthMethod DepthMethodFromString(const std::string& s);  // InputError otherwise
+
 struct DepthOptions {
   int view = -1;  // camera whose depth is estimated; -1: the centre camera
+  DepthMethod method = DepthMethod::kSemiGlobal;
   // Disparity range swept (pixels per unit camera spacing, HCI sign); nullopt: the light field's
-  // depth range widened by 10% of its span (InputError when it has none).
+  // depth range widened by 10% of its span, or, when it states none, the range estimated from the
+  // data (lightfield/disparity_range.h) widened the same way (InputError when too few points
+  // match).
   std::optional<std::pair<double, double>> disparity_range;
   int planes = 64;
   // Cost measure and voting cameras. Defaults for depth maps: the trimmed variance keeping the
   // best 30% of the cameras (HCI backgammon: a gap between occluders is seen by few views).
+  // Catmull-Rom sampling (SampleFilter::kCubic): no pull to whole-pixel shifts.
   ScoreOptions scores = [] {
     ScoreOptions s;
     s.keep_fraction = 0.3;
+    s.filter = SampleFilter::kCubic;
     return s;
   }();
   // Deviations are measured from the view's own colour (ScoreOptions::centre_camera = view)
@@ -35,21 +63,29 @@ struct DepthOptions {
   // after the choice does better (docs/focus.md has the figures).
   CostAggregation aggregation = {CostAggregation::Kind::kNone, 0, 1e-2};
   bool refine = true;  // sub-plane parabola refinement
+  // kSemiGlobal: the matching cost of a plane is 1 - score (in [0, 1]); the penalties are in
+  // those units.
+  SgmOptions sgm;
+  PlaneFitOptions plane_fit;  // kSemiGlobal, after the weighted median
   // Weighted median filter (Zhang et al. 2014, ximgproc::weightedMedianFilter) guided by the view:
-  // radius in pixels (0: none) and sigma of its colour weights on 8-bit values.
-  int median_radius = 12;
+  // radius in pixels (0: none) and sigma of its colour weights on 8-bit values. -1: the method's
+  // default (kWinnerTakeAll: 12; kSemiGlobal: 4).
+  int median_radius = -1;
   double median_sigma = 12.0;
 };
 
 struct DepthMap {
   Image disparity;    // float, one channel: pixels per unit camera spacing (HCI sign)
   Image depth;        // float, one channel: distance from C along its normal (world units)
-  Image confidence;   // float, one channel: score of the chosen plane in [0, 1]
+  // float, one channel in [0, 1]. kWinnerTakeAll: the chosen plane's score. kSemiGlobal: how
+  // clearly the aggregated cost picks its plane, 1 - S(best) / S(second best), where the second
+  // best is the least cost at least two planes away.
+  Image confidence;
   PlaneStack planes;  // the planes swept
 };
 
 // Estimates the disparity map of opts.view. Throws InputError for a light field without a depth
-// range when none is given, std::invalid_argument for fewer than 3 planes or an empty range.
+// range when none is given and none can be estimated, std::invalid_argument for fewer than 3 planes or an empty range.
 DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options);
 
 // The winner-take-all disparity of a score volume over planes uniform in disparity: per pixel the
@@ -57,6 +93,12 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options);
 // neighbours, clamped to half a step. Also writes the chosen plane's score to *confidence when not
 // null. Pixels without any cost get NaN.
 Image DisparityFromCosts(const ScoreVolume& volume, bool refine, Image* confidence = nullptr);
+
+// The disparity of an aggregated cost volume (sgm.h) over planes uniform in disparity
+// (disparities[k] of plane k): per pixel the plane of least cost, refined by the parabola through
+// it and its neighbours when refine, and the confidence of DepthMap::confidence.
+Image DisparityFromCostVolume(const CostVolume& volume, const std::vector<double>& disparities,
+                              bool refine, Image* confidence = nullptr);
 
 // The edge-aware weighted median filter of DepthFromFocus, in place: guide is the view (its size),
 // radius in pixels, sigma on 8-bit colour values. Non-finite disparities are replaced by fallback

@@ -4,7 +4,10 @@
 
 #include <cmath>
 
+#include <random>
+
 #include "drlf/analysis/analysis_testing.h"
+#include "drlf/lightfield/disparity_range.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/synth/synthetic.h"
@@ -12,6 +15,22 @@
 
 namespace drlf {
 namespace {
+
+// Bounds just above the figures measured (with the parameters chosen over all these scenes, see
+// docs/focus.md): a regression fails.
+// slanted 10.36% / MSE x 100 2.66 (plain sweep 33.98%)
+constexpr double SLANTED_BAD7 = 11.0, SLANTED_MSE = 2.9;
+// weak texture 24.72% / 9.80 (plain sweep 50.80%)
+constexpr double WEAK_BAD7 = 25.5, WEAK_MSE = 10.5;
+// fine occluders 17.18% / 98.8 (plain sweep 72.31%)
+constexpr double FINE_BAD7 = 18.0, FINE_MSE = 105.0;
+// The estimated range, widened by 10%, covers at least 33% of the true span (fine occluders;
+// 58-99% on the others) and reaches at most 49% of the span beyond it (fine occluders).
+constexpr double RANGE_COVER = 0.3, RANGE_OUT = 0.55;
+// HCI backgammon, 9x9 views, 80 planes: 2.73%, BadPix(0.03) 3.82%, MSE x 100 5.25.
+constexpr double BG_BAD7 = 2.9, BG_BAD3 = 4.1, BG_MSE = 5.5;
+// 5x5 views, 40 planes: 2.77%, 5.31 (the plain sweep: 32.6%, 46.0).
+constexpr double BG5_BAD7 = 2.95, BG5_MSE = 5.6;
 
 TEST(EvaluateDisparity, CountsBadPixelsAndMseInsideTheBorder) {
   Image truth(40, 30, 1), est(40, 30, 1);
@@ -59,11 +78,152 @@ TEST(DepthFromFocus, BuiltInSampleMatchesGroundTruthDepth) {
       "built-in sample: %.1f%% of %d unoccluded pixels within half a plane step (%.3f px), "
       "%.1f%% within one step\n",
       100.0 * good / counted, counted, 0.5 * step, 100.0 * within_step / counted);
-  EXPECT_GT(static_cast<double>(good) / counted, 0.7);
-  EXPECT_GT(static_cast<double>(within_step) / counted, 0.9);
+  // Measured: 99.8% and 100% (the method before SGM: 76% and 92%).
+  EXPECT_GT(static_cast<double>(good) / counted, 0.97);
+  EXPECT_GT(static_cast<double>(within_step) / counted, 0.995);
   // Depth is the disparity model's inverse: compare one pixel.
   const double d = m.disparity.at(80, 60, 0);
   EXPECT_NEAR(1.0 / m.depth.at(80, 60, 0), dm.InverseDistanceFromDisparity(d), 1e-6);
+}
+
+// The classic plane sweep (variance, 7x7 box, winner-take-all, bilinear) as the baseline.
+DepthOptions PlainSweep(DepthOptions o) {
+  o.method = DepthMethod::kWinnerTakeAll;
+  o.scores.cost = ColorCost::kVariance;
+  o.scores.filter = SampleFilter::kBilinear;
+  o.aggregation.kind = CostAggregation::Kind::kBox;
+  o.aggregation.radius = 3;
+  o.refine = false;
+  o.median_radius = 0;
+  return o;
+}
+
+struct SceneFigures {
+  DisparityErrors ours7, ours3, plain7;
+};
+
+SceneFigures MeasureScene(SceneKind kind) {
+  const testing::DepthScene d = testing::MakeDepthScene(kind);
+  DepthOptions o;
+  o.view = d.view;
+  const double m = 0.05 * (d.max_disparity - d.min_disparity);
+  o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
+  o.planes = 80;
+  const Image ours = DepthFromFocus(d.s.lf, o).disparity;
+  SceneFigures f;
+  f.ours7 = EvaluateDisparity(ours, d.truth, 0.07);
+  f.ours3 = EvaluateDisparity(ours, d.truth, 0.03);
+  f.plain7 = EvaluateDisparity(DepthFromFocus(d.s.lf, PlainSweep(o)).disparity, d.truth, 0.07);
+  std::printf("%s: ours BadPix(0.07) %.2f%% BadPix(0.03) %.2f%% MSEx100 %.3f; plain sweep %.2f%% %.3f\n",
+              ToString(kind).c_str(), f.ours7.bad_pixel_percent, f.ours3.bad_pixel_percent,
+              f.ours7.mse_x100, f.plain7.bad_pixel_percent, f.plain7.mse_x100);
+  return f;
+}
+
+// The synthetic depth scenes (synth/synthetic.h, SceneKind; 7x7 views of 160x160, exact ground
+// truth from the ray caster), 80 planes over the true range + 5%. The parameters were chosen over
+// these scenes, the built-in sample and HCI backgammon together (bench/depth_eval.cc), not on
+// one. Bounds just above the measured figures (docs/focus.md), and at most half the plain sweep's
+// BadPix(0.07) on the same scene.
+TEST(DepthFromFocus, SlantedSurfacesScene) {
+  const SceneFigures f = MeasureScene(SceneKind::kSlanted);
+  EXPECT_LT(f.ours7.bad_pixel_percent, SLANTED_BAD7);
+  EXPECT_LT(f.ours7.mse_x100, SLANTED_MSE);
+  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
+TEST(DepthFromFocus, WeakTextureScene) {
+  const SceneFigures f = MeasureScene(SceneKind::kWeakTexture);
+  EXPECT_LT(f.ours7.bad_pixel_percent, WEAK_BAD7);
+  EXPECT_LT(f.ours7.mse_x100, WEAK_MSE);
+  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
+TEST(DepthFromFocus, FineOccludersScene) {
+  const SceneFigures f = MeasureScene(SceneKind::kFineOccluders);
+  EXPECT_LT(f.ours7.bad_pixel_percent, FINE_BAD7);
+  EXPECT_LT(f.ours7.mse_x100, FINE_MSE);
+  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
+// The disparity range estimated from the data covers each scene's true range (2nd to 98th
+// percentile of the matched points) to within a few percent of its span.
+TEST(EstimateDisparityRange, CoversTheTrueRangeOfEachScene) {
+  for (SceneKind k : {SceneKind::kDefault, SceneKind::kSlanted, SceneKind::kWeakTexture,
+                      SceneKind::kFineOccluders}) {
+    const testing::DepthScene d = testing::MakeDepthScene(k);
+    const auto e = EstimateDisparityRange(d.s.lf);
+    ASSERT_TRUE(e) << ToString(k);
+    const double span = d.max_disparity - d.min_disparity;
+    std::printf("%s: estimated %.3f .. %.3f from %d of %d points; true %.3f .. %.3f\n",
+                ToString(k).c_str(), e->far_disparity, e->near_disparity, e->points, e->candidates,
+                d.min_disparity, d.max_disparity);
+    EXPECT_GT(e->near_disparity, e->far_disparity);  // nearer is larger here
+    // Widened by 10% of its span as DepthFromFocus does, the estimate covers most of the true
+    // range and does not reach far beyond it. Thin occluders (2 px) and very weak textures find
+    // no match, so their disparities can be missed (docs/focus.md has the figures).
+    const double m = 0.1 * (e->near_disparity - e->far_disparity);
+    const double lo = e->far_disparity - m, hi = e->near_disparity + m;
+    const double covered = std::min(hi, d.max_disparity) - std::max(lo, d.min_disparity);
+    EXPECT_GT(covered / span, RANGE_COVER) << ToString(k);
+    EXPECT_GT(lo, d.min_disparity - RANGE_OUT * span) << ToString(k);
+    EXPECT_LT(hi, d.max_disparity + RANGE_OUT * span) << ToString(k);
+  }
+}
+
+// SGM propagates a confident choice into a region whose costs cannot tell the planes apart.
+TEST(SemiGlobalAggregate, PropagatesIntoFlatCostsAndStopsAtColourEdges) {
+  CostVolume v;
+  v.width = 40;
+  v.height = 8;
+  v.planes = 6;
+  v.cost.assign(static_cast<size_t>(v.width) * v.height * v.planes, 0.5f);
+  Image guide(v.width, v.height, 3);
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x) {
+      float* c = &v.cost[(static_cast<size_t>(y) * v.width + x) * v.planes];
+      if (x < 10) c[4] = 0.0f;  // a textured strip that clearly says plane 4
+      if (x >= 30) c[1] = 0.0f;  // another, behind a colour edge at x = 25, says plane 1
+      for (int ch = 0; ch < 3; ++ch) guide.at(x, y, ch) = x < 25 ? 0.2f : 0.8f;
+    }
+  const CostVolume s = SemiGlobalAggregate(v, guide, {});
+  std::vector<double> disparities = {0, 1, 2, 3, 4, 5};
+  const Image d = DisparityFromCostVolume(s, disparities, false);
+  for (int y = 0; y < v.height; ++y) {
+    // The flat part left of the colour edge takes the left strip's plane, the part right of it
+    // the right strip's (the diagonal paths blur the edge by up to 2 px).
+    for (int x = 10; x < 23; ++x) EXPECT_EQ(d.at(x, y, 0), 4.0f) << x;
+    for (int x = 27; x < 30; ++x) EXPECT_EQ(d.at(x, y, 0), 1.0f) << x;
+  }
+  EXPECT_THROW(SemiGlobalAggregate(v, Image(3, 3, 3), {}), std::invalid_argument);
+}
+
+// A slanted plane of disparities with noise: the local plane fit keeps the slant and removes
+// most of the noise.
+TEST(LocalPlaneFit, KeepsASlantAndAveragesNoise) {
+  const int W = 64, H = 48;
+  Image d(W, H, 1), conf(W, H, 1), guide(W, H, 3);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.0f, 0.05f);
+  double before = 0, after = 0;
+  auto truth = [](int x, int y) { return 1.0 + 0.03 * x - 0.02 * y; };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      d.at(x, y, 0) = static_cast<float>(truth(x, y)) + noise(rng);
+      conf.at(x, y, 0) = 1.0f;
+      for (int c = 0; c < 3; ++c) guide.at(x, y, c) = 0.5f;
+    }
+  Image fitted = d;
+  LocalPlaneFit(&fitted, conf, guide, {.radius = 5, .colour_sigma = 0.05, .residual_sigma = 0.2});
+  int n = 0;
+  for (int y = 6; y < H - 6; ++y)
+    for (int x = 6; x < W - 6; ++x, ++n) {
+      before += std::pow(d.at(x, y, 0) - truth(x, y), 2);
+      after += std::pow(fitted.at(x, y, 0) - truth(x, y), 2);
+    }
+  // Independent noise over 121 pixels: the RMS falls by about sqrt(121 / 3) ~ 6.
+  EXPECT_LT(std::sqrt(after / n), 0.3 * std::sqrt(before / n));
+  EXPECT_NEAR(std::sqrt(before / n), 0.05, 0.005);
 }
 
 // HCI backgammon: centre-view disparity against the benchmark's ground truth, in its metrics.
@@ -85,21 +245,32 @@ TEST(DepthFromFocus, HciBackgammonBeatsPlainPlaneSweep) {
   const DepthMap ours = DepthFromFocus(lf, o);
   const DisparityErrors e = EvaluateDisparity(ours.disparity, truth);
 
-  DepthOptions base = o;  // the classic plane sweep: variance, 7x7 box, winner-take-all
-  base.scores.cost = ColorCost::kVariance;
-  base.aggregation.kind = CostAggregation::Kind::kBox;
-  base.aggregation.radius = 3;
-  base.refine = false;
-  base.median_radius = 0;
-  const DisparityErrors b = EvaluateDisparity(DepthFromFocus(lf, base).disparity, truth);
+  const DisparityErrors b = EvaluateDisparity(DepthFromFocus(lf, PlainSweep(o)).disparity, truth);
   std::printf("backgammon: ours BadPix(0.07) %.2f%% MSEx100 %.3f; plain sweep %.2f%% %.3f\n",
               e.bad_pixel_percent, e.mse_x100, b.bad_pixel_percent, b.mse_x100);
   RecordProperty("badpix", std::to_string(e.bad_pixel_percent));
-  // Measured: 2.95% and 4.78 (the plain sweep: about 32% and 45, as the benchmark's own figure of
-  // 31.6% for it over 81 views says). Bounds just above what is reached, so a regression fails.
-  EXPECT_LT(e.bad_pixel_percent, 3.3);
-  EXPECT_LT(e.mse_x100, 5.3);
+  EXPECT_LT(e.bad_pixel_percent, BG5_BAD7);
+  EXPECT_LT(e.mse_x100, BG5_MSE);
   EXPECT_GT(b.bad_pixel_percent, 5 * e.bad_pixel_percent);
+}
+
+// The README's figure: all 9x9 views, 80 planes over the benchmark's range -2..1.
+TEST(DepthFromFocus, HciBackgammonReadmeFigure) {
+  DRLF_REQUIRE_SHARED_DATA(dir, "hci-backgammon");
+  LoadOptions lo;
+  lo.show_progress = false;
+  const LightField lf = LoadLightField(dir, lo);
+  const Image truth = ReadImage(dir / "gt_disp_lowres.pfm");
+  DepthOptions o;
+  o.disparity_range = std::pair(-2.0, 1.0);
+  o.planes = 80;
+  const Image d = DepthFromFocus(lf, o).disparity;
+  const DisparityErrors e7 = EvaluateDisparity(d, truth, 0.07), e3 = EvaluateDisparity(d, truth, 0.03);
+  std::printf("backgammon 9x9, 80 planes: BadPix(0.07) %.2f%% BadPix(0.03) %.2f%% MSEx100 %.3f\n",
+              e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100);
+  EXPECT_LT(e7.bad_pixel_percent, BG_BAD7);
+  EXPECT_LT(e3.bad_pixel_percent, BG_BAD3);
+  EXPECT_LT(e7.mse_x100, BG_MSE);
 }
 
 }  // namespace

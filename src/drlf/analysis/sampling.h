@@ -63,6 +63,37 @@ class RgbView {
     }
     return true;
   }
+  // Catmull-Rom (a = -1/2) where the 4x4 taps lie on the image, Bilerp otherwise.
+  bool Bicubic(double x, double y, Vec3f* rgb) const {
+    if (!(x >= -0.5 && y >= -0.5 && x <= width_ - 0.5 && y <= height_ - 0.5)) return false;
+    const float cx = std::clamp(static_cast<float>(x), 0.0f, static_cast<float>(width_ - 1));
+    const float cy = std::clamp(static_cast<float>(y), 0.0f, static_cast<float>(height_ - 1));
+    const int x0 = static_cast<int>(cx), y0 = static_cast<int>(cy);
+    if (x0 < 1 || y0 < 1 || x0 + 2 > width_ - 1 || y0 + 2 > height_ - 1) return Bilerp(x, y, rgb);
+    float wx[4], wy[4];
+    CubicWeights(cx - x0, wx);
+    CubicWeights(cy - y0, wy);
+    const size_t stride = static_cast<size_t>(width_) * 3;
+    const float* a = &rgb_[static_cast<size_t>(y0 - 1) * stride + (x0 - 1) * 3];
+    for (int c = 0; c < 3; ++c) {
+      float sum = 0;
+      for (int j = 0; j < 4; ++j) {
+        float row = 0;
+        for (int i = 0; i < 4; ++i) row += wx[i] * a[j * stride + i * 3 + c];
+        sum += wy[j] * row;
+      }
+      (*rgb)[c] = sum;
+    }
+    return true;
+  }
+  // Catmull-Rom weights of the taps at -1, 0, 1, 2 for a fraction t in [0, 1].
+  static void CubicWeights(float t, float w[4]) {
+    const float t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5f * (-t3 + 2 * t2 - t);
+    w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5f * (t3 - t2);
+  }
 
  private:
   int width_ = 0, height_ = 0;

@@ -56,15 +56,34 @@ enum class ColorCost {
   // Median absolute deviation from the per-channel median (summed over channels, squared so it has
   // the units of a variance): the most robust (50% breakdown), but noisier on few cameras.
   kMedianAbsoluteDeviation,
+  // Robust mean over every camera: the mean of rho(e) = tau e / (e + tau) over the squared
+  // deviations e from the centre (the median, or the centre camera's colour), tau = 3 tolerance^2
+  // (a spread of `tolerance` per channel). Small deviations count fully, so every unoccluded
+  // camera, the outermost ones too, sharpens the minimum (a trimmed variance keeps only the
+  // cameras that agree best, which at a slightly wrong plane are the ones nearest the centre, and
+  // so locates the minimum less precisely); an occluded or mismatched camera adds at most tau.
+  kRobust,
 };
 std::string ToString(ColorCost c);
-// "variance", "trimmed" or "mad"; InputError otherwise.
+// "variance", "trimmed", "mad" or "robust"; InputError otherwise.
 ColorCost ColorCostFromString(const std::string& s);
 
 // Values the colour cost is computed in.
 enum class CostSpace {
   kEncoded,  // the files' sRGB code values / 255: dark textures count as much as bright ones
   kLinear,   // linear light, as the renderer blends
+};
+
+// How views are sampled between pixels.
+enum class SampleFilter {
+  kBilinear,
+  // Catmull-Rom (Keys' cubic convolution, a = -1/2), separable 4x4 taps; bilinear within 1 px of
+  // a view's edge. Bilinear interpolation blurs a texture most at half-pixel shifts and not at all
+  // at whole-pixel ones, so a plane whose shifts are whole pixels in every view (integer
+  // disparities on a rectified grid) looks more consistent than its neighbours and pulls the
+  // estimates of weakly textured surfaces to it ("pixel locking"); the cubic keeps far more of
+  // the texture's contrast at every shift.
+  kCubic,
 };
 
 struct ScoreOptions {
@@ -76,6 +95,7 @@ struct ScoreOptions {
   ColorCost cost = ColorCost::kTrimmedVariance;
   double keep_fraction = 0.5;  // kTrimmedVariance: fraction of cameras kept, in (0, 1]
   CostSpace space = CostSpace::kEncoded;
+  SampleFilter filter = SampleFilter::kBilinear;
   // sigma = exp(-cost / (2 tolerance^2)): a colour spread of `tolerance` (in the cost space's
   // units, per channel) scores exp(-1.5) ~ 0.22 (3 channels).
   double tolerance = 0.03;
@@ -102,8 +122,12 @@ struct ScoreVolume {
 
 // Costs and scores of every plane of the stack at every pixel of the reference camera: each pixel's
 // ray is intersected with the plane (a homography per data camera), every voting camera is sampled
-// bilinearly there, and the colours' cost is taken (samples off a data image do not vote). Parallel
-// over rows; the result does not depend on the thread count. Throws std::invalid_argument for an
+// there (options.filter), and the colours' cost is taken (samples off a data image do not vote).
+// When every homography is a pure shift (planes parallel to C over rectified views), a plane's
+// samples of a view are rows of the view blended with constant weights, and the sampling and the
+// variance and the trimmed variance about a centre camera run in SIMD lanes of pixels (Highway,
+// sweep_kernels.h); other cases sample per pixel. Parallel over planes and rows; the result does
+// not depend on the thread count. Throws std::invalid_argument for an
 // empty stack, a bad keep_fraction or an excluded mask of the wrong size.
 ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
                           const PlaneStack& planes, const ScoreOptions& options);
@@ -111,8 +135,10 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
 // The colour cost of a set of samples (linear or encoded RGB, as given); NaN when fewer than
 // min_count. scratch is reused storage. Exposed for the radiance images and the tests.
 // centre: the colour deviations are measured from (nullptr: the per-channel median).
+// tolerance: ScoreOptions::tolerance, for kRobust.
 float ColorSampleCost(std::vector<Vec3f>& samples, ColorCost cost, double keep_fraction,
-                      int min_count, std::vector<float>* scratch, const Vec3f* centre = nullptr);
+                      int min_count, std::vector<float>* scratch, const Vec3f* centre = nullptr,
+                      double tolerance = 0.03);
 
 // Score from cost: exp(-cost / (2 tolerance^2)); 0 for NaN.
 inline float ScoreFromCost(float cost, double tolerance) {

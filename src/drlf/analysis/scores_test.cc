@@ -129,5 +129,63 @@ TEST(SquashScores, MaxOfConsecutiveGroupsAtTheirMeanInverseDepth) {
   EXPECT_THROW(ColorCostFromString("median"), InputError);
 }
 
+// The rectified sweep's SIMD path (every homography a pure shift) against an independent per-pixel
+// computation: RgbView samples of every voter at the shifted position and ColorSampleCost, for
+// each cost and both filters, at pixels of the interior and of the edges.
+TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
+  const SyntheticLightField& s = testing::SmallSample();
+  const LightField& lf = s.lf;
+  const int ref = lf.CentreCamera();
+  const DesiredCamera reference = DesiredCamera::OfDataCamera(lf, ref);
+  const PlaneStack stack = PlanesByDisparity(lf, 14.0, 2.0, 5);
+  std::vector<RgbView> views;
+  for (size_t i = 0; i < lf.size(); ++i) views.emplace_back(lf.camera(i).image, true);
+  for (ColorCost cost : {ColorCost::kVariance, ColorCost::kTrimmedVariance, ColorCost::kRobust,
+                         ColorCost::kMedianAbsoluteDeviation})
+    for (SampleFilter filter : {SampleFilter::kBilinear, SampleFilter::kCubic})
+      for (int centre : {-1, ref}) {
+        ScoreOptions o;
+        o.cost = cost;
+        o.filter = filter;
+        o.centre_camera = centre;
+        o.keep_fraction = 0.3;
+        const ScoreVolume v = ComputeScores(lf, reference, stack, o);
+        std::vector<Vec3f> samples;
+        std::vector<float> scratch;
+        int checked = 0;
+        for (size_t k = 0; k < stack.size(); ++k)
+          for (int y : {0, 1, 2, 7, 60, 118, 119})
+            for (int x : {0, 1, 3, 40, 80, 157, 159}) {
+              samples.clear();
+              for (size_t i = 0; i < lf.size(); ++i) {
+                const Mat3 H = PixelFromReferencePixel(lf.camera(i).projection,
+                                                       reference.projection(),
+                                                       stack.planes[k].plane());
+                const Eigen::Vector3d p = H * Eigen::Vector3d(x, y, 1);
+                Vec3f c;
+                const bool ok = filter == SampleFilter::kCubic
+                                    ? views[i].Bicubic(p.x() / p.z(), p.y() / p.z(), &c)
+                                    : views[i].Bilerp(p.x() / p.z(), p.y() / p.z(), &c);
+                if (ok) samples.push_back(c);
+              }
+              const Vec3f cc = centre >= 0 ? views[centre].At(x, y) : Vec3f::Zero();
+              const float expect = ColorSampleCost(samples, cost, o.keep_fraction, o.min_cameras,
+                                                   &scratch, centre >= 0 ? &cc : nullptr,
+                                                   o.tolerance);
+              const float got = v.cost[k].at(x, y, 0);
+              if (std::isnan(expect)) {
+                EXPECT_TRUE(std::isnan(got));
+              } else {
+                EXPECT_NEAR(got, expect, 2e-5 + 1e-3 * expect)
+                    << ToString(cost) << " filter " << static_cast<int>(filter) << " centre "
+                    << centre << " plane " << k << " at " << x << "," << y;
+                EXPECT_NEAR(v.score[k].at(x, y, 0), ScoreFromCost(expect, o.tolerance), 2e-3);
+              }
+              ++checked;
+            }
+        EXPECT_EQ(checked, 5 * 49);
+      }
+}
+
 }  // namespace
 }  // namespace drlf

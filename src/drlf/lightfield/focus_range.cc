@@ -1,5 +1,7 @@
 #include "drlf/lightfield/focus_range.h"
 
+#include "drlf/lightfield/disparity_range.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,6 +20,18 @@ FocusRange SuggestFocusRange(const LightField& lf) {
     r.explanation =
         "the data set gives its scene's depth range; focusing between these depths (uniformly in "
         "disparity) sweeps through the scene";
+    return r;
+  }
+  // No stated range: estimate one from sparse matches between the outermost views.
+  if (const auto e = EstimateDisparityRange(lf)) {
+    r.near_disparity = e->near_disparity;
+    r.far_disparity = e->far_disparity;
+    r.source = "estimated";
+    r.explanation = fmt::format(
+        "the data set states no depth range; this is the 2nd to 98th percentile of the "
+        "disparities of {} of {} textured points of the centre view matched in the outermost "
+        "views of its row and column",
+        e->points, e->candidates);
     return r;
   }
   // No scene knowledge: a point at disparity d moves d * span pixels between the outermost views

@@ -15,7 +15,7 @@ struct FocusRange {
   double near_disparity = 0, far_disparity = 0;
   // Depths from the camera surface when the light field knows its scene's depth range.
   std::optional<std::pair<double, double>> depths;
-  std::string source;       // "data set" or "image size"
+  std::string source;       // "data set", "estimated" (EstimateDisparityRange) or "image size"
   std::string explanation;  // one sentence saying how the range was chosen
   double MiddleDisparity() const { return 0.5 * (near_disparity + far_disparity); }
 };

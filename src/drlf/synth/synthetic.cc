@@ -274,6 +274,16 @@ std::vector<double> StratumOffsets(int n) {
 
 }  // namespace
 
+std::string ToString(SceneKind kind) {
+  switch (kind) {
+    case SceneKind::kDefault: return "default";
+    case SceneKind::kSlanted: return "slanted";
+    case SceneKind::kWeakTexture: return "weak-texture";
+    case SceneKind::kFineOccluders: return "fine-occluders";
+  }
+  return "?";
+}
+
 std::string ToString(SceneObject::Kind kind) {
   switch (kind) {
     case SceneObject::Kind::kPlane: return "plane";
@@ -283,7 +293,9 @@ std::string ToString(SceneObject::Kind kind) {
   return "?";
 }
 
-SyntheticScene SyntheticScene::Default() {
+SyntheticScene SyntheticScene::Default() { return Make(SceneKind::kDefault); }
+
+SyntheticScene SyntheticScene::Make(SceneKind kind) {
   SyntheticScene scene;
   std::vector<Primitive> prims;
 
@@ -349,11 +361,12 @@ SyntheticScene SyntheticScene::Default() {
     add_object(obj, p);
   };
 
+  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
+  switch (kind) {
+    case SceneKind::kDefault: {
   // Wavelengths below are in world units; at depth z a world unit spans about 343 / z pixels of
   // a default view. Shortest waves are about 28 px in the centre view, except on the middle panel
   // (below).
-  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
-
   // Blue wall at z = 110 (3.1 px per unit); 800 x 800 units, far beyond every view's frustum.
   panel("back wall", Vec3(0, 0, 110), ex, ey, 400, 400,
         MakeTexture({0.10, 0.20, 0.50}, {0.55, 0.80, 1.00},
@@ -424,6 +437,120 @@ SyntheticScene SyntheticScene::Default() {
       MakeTexture(
           {0.35, 0.17, 0.05}, {0.97, 0.80, 0.52},
           {{6.5, d4, 0.12, 2.0}, {8.9, d2, 0.12, 0.5}, {12.5, d1, 0.11, 3.6}, {18, d3, 0.1, 5.9}}));
+
+      break;
+    }
+    case SceneKind::kSlanted: {
+      // Large smooth slanted surfaces over a wide disparity range: a wall rotated about two axes
+      // (depths about 60 to 170 where seen), a floor seen at a grazing angle (depths 25 to 150
+      // over the view's lower half), a large sphere (z 31-49) and a slanted panel (z 26-34). Moderate,
+      // band-limited textures of several wavelengths.
+      const double a = Radians(30.0), b = Radians(18.0);
+      const Vec3 wu(std::cos(a), 0, std::sin(a));
+      const Vec3 wv = Vec3(0, std::cos(b), std::sin(b)).normalized();
+      panel("slanted wall", Vec3(0, 10, 115), wu, (wv - wv.dot(wu) * wu).normalized(), 120, 130,
+            MakeTexture({0.35, 0.25, 0.15}, {0.95, 0.85, 0.60},
+                        {{5.0, Dir2(15), 0.14, 0.4},
+                         {7.5, Dir2(100), 0.12, 2.1},
+                         {12.0, Dir2(55), 0.12, 4.0},
+                         {21.0, Dir2(140), 0.10, 1.3}}));
+      // The floor: y = 12 - 0.05 z for z in 25..150, seen at a grazing angle.
+      const Vec3 fv = Vec3(0, -0.05, 1).normalized();
+      panel("floor", Vec3(0, 12 - 0.05 * 87.5, 87.5), ex, fv, 60, 62.5 / fv.z(),
+            MakeTexture({0.10, 0.30, 0.25}, {0.55, 0.90, 0.75},
+                        {{4.0, Dir2(10), 0.13, 0.9},
+                         {5.5, Dir2(80), 0.13, 3.4},
+                         {8.0, Dir2(130), 0.12, 5.1},
+                         {12.0, Dir2(45), 0.10, 2.2}},
+                        Vec3(1, 10, 1)));
+      sphere("big sphere", Vec3(-6, -2, 40), 9.0,
+             MakeTexture({0.45, 0.10, 0.10}, {1.00, 0.65, 0.50},
+                         {{2.2, Vec3(1, 0.3, 0.2), 0.13, 1.0},
+                          {3.1, Vec3(-0.2, 1, 0.4), 0.13, 2.5},
+                          {4.4, Vec3(0.4, -0.5, 1), 0.12, 4.2},
+                          {6.5, Vec3(0.7, 0.6, -0.4), 0.10, 0.3}}));
+      {
+        const double t = Radians(-40.0);
+        panel("slanted panel", Vec3(9, -3, 30), Vec3(std::cos(t), 0, -std::sin(t)), ey, 5.5, 6.0,
+              MakeTexture({0.20, 0.15, 0.45}, {0.75, 0.70, 1.00},
+                          {{1.1, Dir2(30), 0.14, 0.2},
+                           {1.6, Dir2(120), 0.13, 1.8},
+                           {2.5, Dir2(75), 0.12, 3.3},
+                           {3.9, Dir2(165), 0.10, 5.6}}));
+      }
+      break;
+    }
+    case SceneKind::kWeakTexture: {
+      // Weakly textured surfaces: a far wall (z = 150), a slanted board (z 44-66), a box and a
+      // sphere whose colours vary by about 13 sRGB codes peak to peak, with one strongly
+      // textured panel (z = 32) as the only easy surface.
+      panel("pale wall", Vec3(0, 0, 150), ex, ey, 500, 500,
+            MakeTexture({0.72, 0.74, 0.76}, {0.77, 0.79, 0.81},
+                        {{9.0, Dir2(30), 0.18, 0.5},
+                         {15.0, Dir2(110), 0.16, 2.2},
+                         {25.0, Dir2(70), 0.16, 4.0}}));
+      {
+        const double t = Radians(50.0);
+        panel("pale board", Vec3(-8, 2, 55), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 12,
+              MakeTexture({0.55, 0.50, 0.42}, {0.61, 0.56, 0.48},
+                          {{3.0, Dir2(20), 0.17, 0.1},
+                           {5.0, Dir2(100), 0.17, 1.7},
+                           {8.0, Dir2(60), 0.16, 3.9}},
+                          Vec3(3, 1, 1)));
+      }
+      box("pale box", Vec3(9, 5, 38), Vec3(4, 4, 4),
+          MakeTexture({0.35, 0.45, 0.55}, {0.41, 0.51, 0.61},
+                      {{2.5, Vec3(1, 0.3, 0.2), 0.17, 0.7},
+                       {4.0, Vec3(-0.2, 1, 0.4), 0.17, 2.9},
+                       {6.0, Vec3(0.4, -0.5, 1), 0.16, 5.0}}));
+      sphere("pale sphere", Vec3(6, -7, 45), 5.0,
+             MakeTexture({0.60, 0.40, 0.35}, {0.66, 0.46, 0.41},
+                         {{2.0, Vec3(1, 0.3, 0.2), 0.17, 1.2},
+                          {3.3, Vec3(-0.2, 1, 0.4), 0.17, 0.4},
+                          {5.1, Vec3(0.4, -0.5, 1), 0.16, 2.6}}));
+      panel("textured panel", Vec3(-6, -6, 32), ex, ey, 3.5, 3.0,
+            MakeTexture({0.05, 0.15, 0.45}, {0.85, 0.95, 1.00},
+                        {{0.9, Dir2(35), 0.15, 0.0},
+                         {1.3, Dir2(118), 0.15, 2.2},
+                         {2.2, Dir2(75), 0.12, 4.4},
+                         {3.5, Dir2(165), 0.08, 1.1}}));
+      break;
+    }
+    case SceneKind::kFineOccluders: {
+      // Thin occluders in front of textured surfaces: a fence of six vertical bars (about 2 px
+      // wide in a 160-px view of 50 degrees) at z = 28, two horizontal rails, and a thin post at
+      // z = 22, over a slanted textured panel (z 53-67) and a far wall (z = 120).
+      panel("far wall", Vec3(0, 0, 120), ex, ey, 400, 400,
+            MakeTexture({0.15, 0.35, 0.15}, {0.70, 0.95, 0.55},
+                        {{6.0, Dir2(25), 0.13, 0.6},
+                         {9.5, Dir2(105), 0.13, 2.0},
+                         {15.0, Dir2(65), 0.12, 3.7},
+                         {26.0, Dir2(150), 0.10, 5.2}}));
+      {
+        const double t = Radians(30.0);
+        panel("back panel", Vec3(4, 1, 60), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 11,
+              MakeTexture({0.45, 0.20, 0.05}, {1.00, 0.80, 0.45},
+                          {{2.0, Dir2(20), 0.13, 0.4},
+                           {3.0, Dir2(95), 0.13, 2.6},
+                           {4.7, Dir2(55), 0.12, 4.9},
+                           {7.4, Dir2(140), 0.10, 1.5}}));
+      }
+      const Texture bars = MakeTexture({0.75, 0.70, 0.80}, {0.25, 0.20, 0.35},
+                                       {{1.5, Vec3(0.1, 1, 0), 0.16, 0.4},
+                                        {2.3, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
+                                        {3.9, Vec3(0.3, 1, -0.2), 0.14, 5.3}});
+      for (int i = 0; i < 6; ++i)
+        box(fmt::format("bar {}", i + 1), Vec3(-9.0 + 3.6 * i, 0, 28), Vec3(0.17, 20, 0.15),
+            bars);
+      for (int i = 0; i < 2; ++i)
+        box(fmt::format("rail {}", i + 1), Vec3(0, -4.5 + 8.0 * i, 27.5), Vec3(20, 0.15, 0.15),
+            bars);
+      box("post", Vec3(3.2, 0, 22), Vec3(0.14, 20, 0.1),
+          MakeTexture({0.9, 0.3, 0.3}, {0.4, 0.05, 0.05},
+                      {{1.1, Vec3(0, 1, 0), 0.2, 0.0}, {2.0, Vec3(0, 1, 0.2), 0.2, 1.0}}));
+      break;
+    }
+  }
 
   scene.min_depth_ = kInf;
   scene.max_depth_ = -kInf;
@@ -699,7 +826,7 @@ SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options) {
                          options.supersample);
 
   SyntheticLightField s;
-  s.scene = SyntheticScene::Default();
+  s.scene = SyntheticScene::Make(options.scene);
   s.options = options;
   const int n = options.rows * options.cols;
   std::vector<DataCamera> cameras(n);

@@ -33,6 +33,14 @@
 
 namespace drlf {
 
+// The scenes the ray caster knows. kDefault is the sample described above; the others are test
+// scenes for depth estimation, unlike it and unlike each other (synthetic.cc describes each):
+//   kSlanted        large smooth slanted surfaces and a big sphere, depths 18 to 190
+//   kWeakTexture    low-contrast surfaces (a few 8-bit codes of variation) and one textured panel
+//   kFineOccluders  a fence of thin bars and rails and a thin post over a slanted panel and a wall
+enum class SceneKind { kDefault, kSlanted, kWeakTexture, kFineOccluders };
+std::string ToString(SceneKind kind);  // "default", "slanted", "weak-texture", "fine-occluders"
+
 // One object of the scene, as the tests need to know it.
 struct SceneObject {
   enum class Kind { kPlane, kBox, kSphere };
@@ -61,6 +69,8 @@ class SyntheticScene {
   SyntheticScene() = default;
   // The default deep scene (see the top of this file); its depth range is 14.8 to 110.
   static SyntheticScene Default();
+  // One of the built-in scenes.
+  static SyntheticScene Make(SceneKind kind);
 
   const std::vector<SceneObject>& objects() const { return objects_; }
   // The object with this name; throws std::invalid_argument if none.
@@ -99,6 +109,7 @@ struct SyntheticOptions {
   double fov_deg = 50.0;  // horizontal field of view of every camera
   int supersample = 3;
   bool show_progress = true;
+  SceneKind scene = SceneKind::kDefault;
 };
 
 struct SyntheticLightField {
