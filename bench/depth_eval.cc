@@ -7,8 +7,8 @@
 // (drlf depth's default).
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -86,8 +86,7 @@ void Evaluate(const std::string& scene, const LightField& lf, int view, const Im
     o.planes = planes;
     const auto t0 = std::chrono::steady_clock::now();
     const DepthMap d = DepthFromFocus(lf, o);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const DisparityErrors e7 = EvaluateDisparity(d.disparity, truth, 0.07);
     const DisparityErrors e3 = EvaluateDisparity(d.disparity, truth, 0.03);
     std::vector<float> err;
@@ -95,8 +94,9 @@ void Evaluate(const std::string& scene, const LightField& lf, int view, const Im
       for (int x = 15; x < truth.width() - 15; ++x)
         err.push_back(d.disparity.at(x, y, 0) - truth.at(x, y, 0));
     std::sort(err.begin(), err.end());
-    std::printf("| %s | %s | %.2f%% | %.2f%% | %.3f | %.2f s | median err %.3f |\n", scene.c_str(), m.c_str(),
-                e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100, s, err[err.size() / 2]);
+    std::printf("| %s | %s | %.2f%% | %.2f%% | %.3f | %.2f s | median err %.3f |\n", scene.c_str(),
+                m.c_str(), e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100, s,
+                err[err.size() / 2]);
     if (const char* dir = std::getenv("DRLF_DEPTH_EVAL_DUMP")) {
       Image e(truth.width(), truth.height(), 1);
       for (int y = 0; y < truth.height(); ++y)
@@ -120,13 +120,15 @@ void Evaluate(const std::string& scene, const LightField& lf, int view, const Im
 int main(int argc, char** argv) {
   using namespace drlf;
   const int planes = argc > 2 ? std::stoi(argv[2]) : 80;
-  std::printf("| scene | method | BadPix(0.07) | BadPix(0.03) | MSE x 100 | time |\n|---|---|---|---|---|---|\n");
+  std::printf(
+      "| scene | method | BadPix(0.07) | BadPix(0.03) | MSE x 100 | time "
+      "|\n|---|---|---|---|---|---|\n");
   for (SceneKind k : {SceneKind::kSlanted, SceneKind::kWeakTexture, SceneKind::kFineOccluders,
                       SceneKind::kDefault}) {
     const testing::DepthScene d = testing::MakeDepthScene(k);
     const double m = 0.05 * (d.max_disparity - d.min_disparity);
-    Evaluate(ToString(k), d.s.lf, d.view, d.truth,
-             {d.max_disparity + m, d.min_disparity - m}, planes);
+    Evaluate(ToString(k), d.s.lf, d.view, d.truth, {d.max_disparity + m, d.min_disparity - m},
+             planes);
   }
   if (argc > 1 && std::string(argv[1]) != "-" && std::string(argv[1]) != "--") {
     LoadOptions lo;

@@ -18,7 +18,7 @@ namespace {
 struct DepthCommandOptions {
   std::string input, output, png, view, as = "disparity", range, planes = "64", truth;
   std::string method = "sgm", aggregate = "none", aggregate_radius = "4", median_radius;
-  std::string p1 = "0.02", p2 = "0.5";
+  std::string p1 = "0.02", p2 = "0.5", filter = "cubic";
   bool no_png = false, no_refine = false;
   LoaderFlags loader;
   ScoreFlags scores;
@@ -86,6 +86,12 @@ void RunDepth(DepthCommandOptions& opt) {
   d.median_radius = median;
   d.method = method;
   d.refine = !opt.no_refine;
+  if (opt.filter == "cubic")
+    d.scores.filter = SampleFilter::kCubic;
+  else if (opt.filter == "bilinear")
+    d.scores.filter = SampleFilter::kBilinear;
+  else
+    ThrowUsageError("--filter: expected cubic or bilinear, got '{}'", opt.filter);
   d.sgm.p1 = p1;
   d.sgm.p2 = p2;
   if (range) {
@@ -186,6 +192,11 @@ Command AddDepthCommand(CLI::App& parent) {
   app->add_option("--p2", opt->p2, "sgm: penalty of a larger jump where the colour is constant")
       ->type_name("P")
       ->default_str("0.5");
+  app->add_option("--filter", opt->filter,
+                  "How views are sampled between pixels: cubic (Catmull-Rom; no pull towards "
+                  "whole-pixel shifts) or bilinear")
+      ->type_name("cubic|bilinear")
+      ->default_str("cubic");
   app->add_flag("--no-refine", opt->no_refine,
                 "Keep the winning plane's disparity (no parabola between planes)");
   app->add_option("--aggregate", opt->aggregate,
@@ -215,7 +226,7 @@ Command AddDepthCommand(CLI::App& parent) {
       --truth ../shared/data/hci-backgammon/gt_disp_lowres.pfm
   drlf depth sample -o depth.pfm --as depth --view 7,7
   drlf depth sample -o plain.pfm --method wta --cost variance --aggregate box \
-      --aggregate-radius 3 --median-radius 0 --no-refine  # the classic plane sweep, to compare
+      --aggregate-radius 3 --median-radius 0 --no-refine --filter bilinear  # the plain sweep
   drlf evaluate-depth backgammon.pfm ../shared/data/hci-backgammon/gt_disp_lowres.pfm)");
   return {app, [opt] { RunDepth(*opt); }};
 }

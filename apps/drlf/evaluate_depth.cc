@@ -15,6 +15,7 @@ namespace {
 
 struct EvaluateOptions {
   std::string estimate, truth, threshold = "0.07", border = "15", error_map;
+  bool no_error_map = false;
 };
 
 void RunEvaluate(EvaluateOptions& opt) {
@@ -22,19 +23,38 @@ void RunEvaluate(EvaluateOptions& opt) {
   const int border = ParseInt("--border", opt.border, 0, 1 << 20);
   RequireExists(opt.estimate, "disparity map");
   RequireExists(opt.truth, "ground truth");
-  if (!opt.error_map.empty()) CheckImageOutput("--error-map", opt.error_map);
+  if (opt.error_map.empty() && !opt.no_error_map)
+    opt.error_map = fs::path(opt.estimate).replace_extension("").string() + "_error.png";
+  if (!opt.no_error_map) CheckImageOutput("--error-map", opt.error_map);
   const Image est = ReadImage(opt.estimate), truth = ReadImage(opt.truth);
   const DisparityErrors e = EvaluateDisparity(est, truth, threshold, border);
   std::printf("BadPix(%g) %.2f%%  MSE*100 %.3f  (%zu pixels, %d-pixel border left out)\n",
               threshold, e.bad_pixel_percent, e.mse_x100, e.pixels, border);
-  if (opt.error_map.empty()) return;
+  if (opt.no_error_map) return;
   Image err(truth.width(), truth.height(), 1);
+  std::vector<uint8_t> bad(static_cast<size_t>(truth.width()) * truth.height(), 0);
+  for (int y = 0; y < truth.height(); ++y)
+    for (int x = 0; x < truth.width(); ++x) {
+      const double e = std::abs(est.LinearAt(x, y, 0) - truth.LinearAt(x, y, 0));
+      err.at(x, y, 0) = static_cast<float>(std::isfinite(e) ? e : threshold);
+      bad[static_cast<size_t>(y) * truth.width() + x] = !(e <= threshold);
+    }
+  // |error| from 0 to the threshold in turbo; bad pixels (off by more, or not finite) magenta.
+  Image picture = ColorMappedWithLegend(err, 0.0, threshold, ColorMapKind::kTurbo,
+                                        fmt::format("|error| px (magenta > {:g})", threshold));
   for (int y = 0; y < truth.height(); ++y)
     for (int x = 0; x < truth.width(); ++x)
-      err.at(x, y, 0) = std::abs(est.LinearAt(x, y, 0) - truth.LinearAt(x, y, 0));
-  // Up to 4 thresholds of error, so the bad pixels stand out (warm) against the good (blue).
-  const Image picture =
-      ColorMappedWithLegend(err, 0.0, 4 * threshold, ColorMapKind::kTurbo, "|error| px");
+      if (bad[static_cast<size_t>(y) * truth.width() + x]) {
+        for (int c = 0; c < 3; ++c) {
+          const bool on = c != 1;  // magenta: the same in every encoding
+          if (picture.format() == PixelFormat::kU8)
+            picture.data<uint8_t>()[(static_cast<size_t>(y) * picture.width() + x) *
+                                        picture.channels() +
+                                    c] = on ? 255 : 0;
+          else
+            picture.at(x, y, c) = on ? 1.0f : 0.0f;
+        }
+      }
   WriteOptions w;
   w.overwrite = Globals().force;
   WriteImage(opt.error_map, picture, w);
@@ -57,8 +77,11 @@ Command AddEvaluateDepthCommand(CLI::App& parent) {
   app->add_option("--border", opt->border, "Pixels left out at each edge")
       ->type_name("N")
       ->default_str("15");
-  app->add_option("--error-map", opt->error_map, "Write |error| as a colour-mapped picture")
+  app->add_option("--error-map", opt->error_map,
+                  "The error picture: |error| from 0 to the threshold colour-mapped, bad pixels "
+                  "magenta (default: DEPTH_error.png beside DEPTH)")
       ->type_name("FILE.png");
+  app->add_flag("--no-error-map", opt->no_error_map, "Do not write the error picture");
   app->footer(R"(Examples:
   drlf evaluate-depth backgammon.pfm ../shared/data/hci-backgammon/gt_disp_lowres.pfm
   drlf evaluate-depth backgammon.pfm gt.pfm --threshold 0.03 --error-map errors.png)");

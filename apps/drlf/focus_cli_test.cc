@@ -2,6 +2,7 @@
 // and of `drlf render --focus-planes`, on a tiny built-in sample: outputs, exit statuses, one-line
 // errors, and no partial output after a failure.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -71,6 +72,32 @@ TEST_F(FocusCliTest, DepthWritesPfmAndPictureAndEvaluates) {
   const Output e = Drlf("-q evaluate-depth d.pfm d.pfm --border 5");
   ASSERT_EQ(e.status, 0) << e.err;
   EXPECT_NE(e.out.find("BadPix(0.07) 0.00%  MSE*100 0.000"), std::string::npos) << e.out;
+  // The error picture by default beside the map: no pixel is bad, so none is magenta.
+  const Image pic = ReadImage(At("d_error.png"));
+  EXPECT_GE(pic.width(), 80);
+  int magenta = 0;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x)
+      magenta += pic.LinearAt(x, y, 0) > 0.99f && pic.LinearAt(x, y, 1) < 0.01f &&
+                 pic.LinearAt(x, y, 2) > 0.99f;
+  EXPECT_EQ(magenta, 0);
+  // A map with a 10x10 block off by 1 px: those 100 pixels are bad and magenta.
+  Image off = d;
+  for (int y = 20; y < 30; ++y)
+    for (int x = 30; x < 40; ++x) off.at(x, y, 0) += 1.0f;
+  WriteImage(At("off.pfm"), off);
+  const Output o = Drlf("-q evaluate-depth off.pfm d.pfm --border 5");
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find(fmt::format("BadPix(0.07) {:.2f}%", 100.0 * 100 / (70 * 50))),
+            std::string::npos)
+      << o.out;
+  const Image opic = ReadImage(At("off_error.png"));
+  magenta = 0;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x)
+      magenta += opic.LinearAt(x, y, 0) > 0.99f && opic.LinearAt(x, y, 1) < 0.01f &&
+                 opic.LinearAt(x, y, 2) > 0.99f;
+  EXPECT_EQ(magenta, 100);
   ASSERT_EQ(Drlf("-q depth tiny -o z.pfm --as depth --no-png --planes 8").status, 0);
   EXPECT_FALSE(fs::exists(At("z.png")));
   // Not overwritten without --force.

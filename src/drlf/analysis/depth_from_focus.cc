@@ -74,8 +74,8 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
             const float d = in.at(xx, yv, 0);
             if (!std::isfinite(d)) continue;
             if (iter == 0)
-              wc[i] = confidence.at(xx, yv, 0) *
-                      std::exp(-(rgb.At(xx, yv) - c0).squaredNorm() * inv_c);
+              wc[i] =
+                  confidence.at(xx, yv, 0) * std::exp(-(rgb.At(xx, yv) - c0).squaredNorm() * inv_c);
             const double r = d - (a + b * u + c * v);
             const double w = wc[i] * std::exp(-r * r * inv_r);
             if (!(w > 1e-12)) continue;
@@ -136,9 +136,9 @@ Image DisparityFromCostVolume(const CostVolume& volume, const std::vector<double
         float second = std::numeric_limits<float>::infinity();
         for (int k = 0; k < n; ++k)
           if (std::abs(k - best) > 1) second = std::min(second, c[k]);
-        confidence->at(x, y, 0) =
-            std::isfinite(second) && second > 0 ? std::clamp(1.0f - c[best] / second, 0.0f, 1.0f)
-                                                : 0.0f;
+        confidence->at(x, y, 0) = std::isfinite(second) && second > 0
+                                      ? std::clamp(1.0f - c[best] / second, 0.0f, 1.0f)
+                                      : 0.0f;
       }
     }
   });
@@ -219,7 +219,8 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   const int view = options.view < 0 ? lf.CentreCamera() : options.view;
   if (view >= static_cast<int>(lf.size()))
     ThrowInvalidArgument("DepthFromFocus: no camera {}", view);
-  const auto range = options.disparity_range ? *options.disparity_range : DefaultDisparityRange(lf, view);
+  const auto range =
+      options.disparity_range ? *options.disparity_range : DefaultDisparityRange(lf, view);
   if (!(range.first != range.second)) ThrowInvalidArgument("DepthFromFocus: empty disparity range");
 
   DepthMap out;
@@ -247,17 +248,16 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
     });
     volume = ScoreVolume();  // free the slices
     const CostVolume aggregated = SemiGlobalAggregate(cv, guide, options.sgm);
-    disparity =
-        DisparityFromCostVolume(aggregated, out.planes.disparities, options.refine, &out.confidence);
+    disparity = DisparityFromCostVolume(aggregated, out.planes.disparities, options.refine,
+                                        &out.confidence);
   } else {
     disparity = DisparityFromCosts(volume, options.refine, &out.confidence);
   }
-  const int median_radius = options.median_radius >= 0 ? options.median_radius
+  const int median_radius = options.median_radius >= 0                   ? options.median_radius
                             : options.method == DepthMethod::kSemiGlobal ? 4
                                                                          : 12;
   if (median_radius > 0)
-    WeightedMedianFilter(&disparity, guide, median_radius,
-                         options.median_sigma,
+    WeightedMedianFilter(&disparity, guide, median_radius, options.median_sigma,
                          static_cast<float>(0.5 * (range.first + range.second)));
   if (options.method == DepthMethod::kSemiGlobal && options.plane_fit.radius > 0) {
     PlaneFitOptions pf = options.plane_fit;

@@ -34,7 +34,7 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
                    const PlaneFitOptions& options);
 
 enum class DepthMethod { kSemiGlobal, kWinnerTakeAll };
-std::string ToString(DepthMethod m);                 // "sgm", "wta"
+std::string ToString(DepthMethod m);                      // "sgm", "wta"
 DepthMethod DepthMethodFromString(const std::string& s);  // InputError otherwise
 
 struct DepthOptions {
@@ -75,8 +75,8 @@ struct DepthOptions {
 };
 
 struct DepthMap {
-  Image disparity;    // float, one channel: pixels per unit camera spacing (HCI sign)
-  Image depth;        // float, one channel: distance from C along its normal (world units)
+  Image disparity;  // float, one channel: pixels per unit camera spacing (HCI sign)
+  Image depth;      // float, one channel: distance from C along its normal (world units)
   // float, one channel in [0, 1]. kWinnerTakeAll: the chosen plane's score. kSemiGlobal: how
   // clearly the aggregated cost picks its plane, 1 - S(best) / S(second best), where the second
   // best is the least cost at least two planes away.
@@ -85,7 +85,8 @@ struct DepthMap {
 };
 
 // Estimates the disparity map of opts.view. Throws InputError for a light field without a depth
-// range when none is given and none can be estimated, std::invalid_argument for fewer than 3 planes or an empty range.
+// range when none is given and none can be estimated, std::invalid_argument for fewer than 3 planes
+// or an empty range.
 DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options);
 
 // The winner-take-all disparity of a score volume over planes uniform in disparity: per pixel the

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "drlf/analysis/analysis_testing.h"
-#include "drlf/lightfield/disparity_range.h"
 #include "drlf/image/image_io.h"
+#include "drlf/lightfield/disparity_range.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -114,9 +114,10 @@ SceneFigures MeasureScene(SceneKind kind) {
   f.ours7 = EvaluateDisparity(ours, d.truth, 0.07);
   f.ours3 = EvaluateDisparity(ours, d.truth, 0.03);
   f.plain7 = EvaluateDisparity(DepthFromFocus(d.s.lf, PlainSweep(o)).disparity, d.truth, 0.07);
-  std::printf("%s: ours BadPix(0.07) %.2f%% BadPix(0.03) %.2f%% MSEx100 %.3f; plain sweep %.2f%% %.3f\n",
-              ToString(kind).c_str(), f.ours7.bad_pixel_percent, f.ours3.bad_pixel_percent,
-              f.ours7.mse_x100, f.plain7.bad_pixel_percent, f.plain7.mse_x100);
+  std::printf(
+      "%s: ours BadPix(0.07) %.2f%% BadPix(0.03) %.2f%% MSEx100 %.3f; plain sweep %.2f%% %.3f\n",
+      ToString(kind).c_str(), f.ours7.bad_pixel_percent, f.ours3.bad_pixel_percent,
+      f.ours7.mse_x100, f.plain7.bad_pixel_percent, f.plain7.mse_x100);
   return f;
 }
 
@@ -182,7 +183,7 @@ TEST(SemiGlobalAggregate, PropagatesIntoFlatCostsAndStopsAtColourEdges) {
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x) {
       float* c = &v.cost[(static_cast<size_t>(y) * v.width + x) * v.planes];
-      if (x < 10) c[4] = 0.0f;  // a textured strip that clearly says plane 4
+      if (x < 10) c[4] = 0.0f;   // a textured strip that clearly says plane 4
       if (x >= 30) c[1] = 0.0f;  // another, behind a colour edge at x = 25, says plane 1
       for (int ch = 0; ch < 3; ++ch) guide.at(x, y, ch) = x < 25 ? 0.2f : 0.8f;
     }
@@ -265,7 +266,8 @@ TEST(DepthFromFocus, HciBackgammonReadmeFigure) {
   o.disparity_range = std::pair(-2.0, 1.0);
   o.planes = 80;
   const Image d = DepthFromFocus(lf, o).disparity;
-  const DisparityErrors e7 = EvaluateDisparity(d, truth, 0.07), e3 = EvaluateDisparity(d, truth, 0.03);
+  const DisparityErrors e7 = EvaluateDisparity(d, truth, 0.07),
+                        e3 = EvaluateDisparity(d, truth, 0.03);
   std::printf("backgammon 9x9, 80 planes: BadPix(0.07) %.2f%% BadPix(0.03) %.2f%% MSEx100 %.3f\n",
               e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100);
   EXPECT_LT(e7.bad_pixel_percent, BG_BAD7);

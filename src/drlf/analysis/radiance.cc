@@ -33,9 +33,8 @@ RadianceImage RadianceAt(const LightField& lf, const Ray& ray, const FocalSurfac
       }
   }
   std::vector<float> scratch;
-  out.cost =
-      ColorSampleCost(in_space, options.cost, options.keep_fraction, options.min_cameras, &scratch,
-                      nullptr, options.tolerance);
+  out.cost = ColorSampleCost(in_space, options.cost, options.keep_fraction, options.min_cameras,
+                             &scratch, nullptr, options.tolerance);
   out.score = ScoreFromCost(out.cost, options.tolerance);
   return out;
 }

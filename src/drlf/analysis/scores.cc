@@ -303,8 +303,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
         tmp.resize(stride + 4);
         cost_row.resize(stride);
         score_row.resize(stride);
-        const float* crow =
-            centre ? centre->channel(0) + static_cast<size_t>(y) * w : nullptr;
+        const float* crow = centre ? centre->channel(0) + static_cast<size_t>(y) * w : nullptr;
         const int64_t cstride = centre ? static_cast<int64_t>(centre->plane) : 0;
         const size_t acc_plane = static_cast<size_t>(acc_rows) * stride;
         if (mode == Mode::kTrimmed) {
@@ -369,10 +368,9 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
                   const size_t i = static_cast<size_t>(y) * w + x;
                   c = Vec3f(centre->channel(0)[i], centre->channel(1)[i], centre->channel(2)[i]);
                 }
-                cost_row[x] =
-                    ColorSampleCost(samples, options.cost, options.keep_fraction,
-                                    options.min_cameras, &scratch, centre ? &c : nullptr,
-                                    options.tolerance);
+                cost_row[x] = ColorSampleCost(samples, options.cost, options.keep_fraction,
+                                              options.min_cameras, &scratch, centre ? &c : nullptr,
+                                              options.tolerance);
               }
               break;
             }
@@ -491,7 +489,8 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
     planar.reserve(voters.size());
     for (auto& p : slots) planar.push_back(std::move(*p));
     std::optional<PlanarView> planar_centre;
-    if (options.centre_camera >= 0) planar_centre.emplace(lf.camera(options.centre_camera).image, encoded);
+    if (options.centre_camera >= 0)
+      planar_centre.emplace(lf.camera(options.centre_camera).image, encoded);
     ComputeScoresShiftOnly(planar, planar_centre, shifts, options, &v,
                            progress ? &*progress : nullptr);
     if (progress) progress->Finish();
@@ -503,7 +502,8 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
   views.reserve(voters.size());
   for (int i : voters) views.emplace_back(lf.camera(i).image, encoded);
   std::optional<RgbView> centre_view;
-  if (options.centre_camera >= 0) centre_view.emplace(lf.camera(options.centre_camera).image, encoded);
+  if (options.centre_camera >= 0)
+    centre_view.emplace(lf.camera(options.centre_camera).image, encoded);
 
   ParallelFor(0, static_cast<int64_t>(n) * h,
               [&](int64_t index) {

@@ -158,9 +158,8 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
             for (int x : {0, 1, 3, 40, 80, 157, 159}) {
               samples.clear();
               for (size_t i = 0; i < lf.size(); ++i) {
-                const Mat3 H = PixelFromReferencePixel(lf.camera(i).projection,
-                                                       reference.projection(),
-                                                       stack.planes[k].plane());
+                const Mat3 H = PixelFromReferencePixel(
+                    lf.camera(i).projection, reference.projection(), stack.planes[k].plane());
                 const Eigen::Vector3d p = H * Eigen::Vector3d(x, y, 1);
                 Vec3f c;
                 const bool ok = filter == SampleFilter::kCubic
@@ -169,9 +168,9 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
                 if (ok) samples.push_back(c);
               }
               const Vec3f cc = centre >= 0 ? views[centre].At(x, y) : Vec3f::Zero();
-              const float expect = ColorSampleCost(samples, cost, o.keep_fraction, o.min_cameras,
-                                                   &scratch, centre >= 0 ? &cc : nullptr,
-                                                   o.tolerance);
+              const float expect =
+                  ColorSampleCost(samples, cost, o.keep_fraction, o.min_cameras, &scratch,
+                                  centre >= 0 ? &cc : nullptr, o.tolerance);
               const float got = v.cost[k].at(x, y, 0);
               if (std::isnan(expect)) {
                 EXPECT_TRUE(std::isnan(got));

@@ -89,24 +89,23 @@ CostVolume SemiGlobalAggregate(const CostVolume& volume, const Image& guide,
     const int dy = dir == 0 ? 1 : -1;
     for (int i = 0; i < H; ++i) {
       const int y = dir == 0 ? i : H - 1 - i;
-      ParallelFor(
-          0, W,
-          [&](int64_t xx) {
-            const int x = static_cast<int>(xx);
-            for (int dx = -1; dx <= 1; ++dx) {
-              const int r = dx + 1;
-              const int px = x - dx, py = y - dy;
-              const bool has_prev = i > 0 && px >= 0 && px < W;
-              const size_t slot = (static_cast<size_t>(r) * W + x) * D;
-              const float* prev =
-                  has_prev ? &prev_rows[(static_cast<size_t>(r) * W + px) * D] : nullptr;
-              const float pm = has_prev ? prev_min[r * W + px] : 0.0f;
-              const float p2e = has_prev ? penalty(x, y, px, py) : p2;
-              cur_min[r * W + x] =
-                  PathStep(C + idx(x, y), prev, pm, p1, p2e, D, &cur_rows[slot], S + idx(x, y));
-            }
-          },
-          {.grain = 16});
+      ParallelFor(0, W,
+                  [&](int64_t xx) {
+                    const int x = static_cast<int>(xx);
+                    for (int dx = -1; dx <= 1; ++dx) {
+                      const int r = dx + 1;
+                      const int px = x - dx, py = y - dy;
+                      const bool has_prev = i > 0 && px >= 0 && px < W;
+                      const size_t slot = (static_cast<size_t>(r) * W + x) * D;
+                      const float* prev =
+                          has_prev ? &prev_rows[(static_cast<size_t>(r) * W + px) * D] : nullptr;
+                      const float pm = has_prev ? prev_min[r * W + px] : 0.0f;
+                      const float p2e = has_prev ? penalty(x, y, px, py) : p2;
+                      cur_min[r * W + x] = PathStep(C + idx(x, y), prev, pm, p1, p2e, D,
+                                                    &cur_rows[slot], S + idx(x, y));
+                    }
+                  },
+                  {.grain = 16});
       std::swap(prev_rows, cur_rows);
       std::swap(prev_min, cur_min);
     }

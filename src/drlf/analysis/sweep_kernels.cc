@@ -105,8 +105,8 @@ void VarianceFinish(const float* HWY_RESTRICT acc, int64_t acc_stride, int64_t n
     const auto m1 = hn::Mul(hn::LoadU(d, acc + 2 * acc_stride + i), inv);
     const auto m2 = hn::Mul(hn::LoadU(d, acc + 3 * acc_stride + i), inv);
     const auto mean_sq = hn::MulAdd(m2, m2, hn::MulAdd(m1, m1, hn::Mul(m0, m0)));
-    const auto var = hn::Max(zero, hn::Sub(hn::Mul(hn::LoadU(d, acc + 4 * acc_stride + i), inv),
-                                           mean_sq));
+    const auto var =
+        hn::Max(zero, hn::Sub(hn::Mul(hn::LoadU(d, acc + 4 * acc_stride + i), inv), mean_sq));
     hn::StoreU(hn::IfThenElse(hn::Lt(cnt, min_n), nan, var), d, cost + i);
   }
 }
@@ -150,7 +150,8 @@ void TrimmedFinish(const float* HWY_RESTRICT acc, int64_t acc_stride, int64_t n,
   for (int64_t i = 0; i < n; i += L) {
     if (voters >= min_count && voters > 0 && hn::AllTrue(d, hn::Eq(hn::LoadU(d, count + i), all))) {
       auto sum = hn::Zero(d);
-      for (int k = 0; k < full_keep; ++k) sum = hn::Add(sum, hn::LoadU(d, acc + k * acc_stride + i));
+      for (int k = 0; k < full_keep; ++k)
+        sum = hn::Add(sum, hn::LoadU(d, acc + k * acc_stride + i));
       hn::StoreU(hn::Div(sum, hn::Set(d, static_cast<float>(full_keep))), d, cost + i);
       continue;
     }

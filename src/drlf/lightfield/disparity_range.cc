@@ -20,16 +20,17 @@ struct Gray {
     const bool rgb = img.channels() >= 3;
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x)
-        v[static_cast<size_t>(y) * width + x] =
-            rgb ? 0.2126f * img.LinearAt(x, y, 0) + 0.7152f * img.LinearAt(x, y, 1) +
-                      0.0722f * img.LinearAt(x, y, 2)
-                : img.LinearAt(x, y, 0);
+        v[static_cast<size_t>(y) * width + x] = rgb ? 0.2126f * img.LinearAt(x, y, 0) +
+                                                          0.7152f * img.LinearAt(x, y, 1) +
+                                                          0.0722f * img.LinearAt(x, y, 2)
+                                                    : img.LinearAt(x, y, 0);
   }
   float at(int x, int y) const { return v[static_cast<size_t>(y) * width + x]; }
   // Bilinear; false outside [0, w-1] x [0, h-1].
   bool Bilerp(double x, double y, float* out) const {
     if (!(x >= 0 && y >= 0 && x <= width - 1 && y <= height - 1)) return false;
-    const int x0 = std::min(static_cast<int>(x), width - 2), y0 = std::min(static_cast<int>(y), height - 2);
+    const int x0 = std::min(static_cast<int>(x), width - 2),
+              y0 = std::min(static_cast<int>(y), height - 2);
     const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
     const float* a = &v[static_cast<size_t>(y0) * width + x0];
     const float top = a[0] + fx * (a[1] - a[0]), bottom = a[width] + fx * (a[width + 1] - a[width]);

@@ -19,13 +19,14 @@ struct DisparityRangeEstimate {
 
 // Estimates the disparity range of the scene seen by camera `reference` (-1: the centre camera):
 // about one textured point (largest least eigenvalue of the 7x7 structure tensor of luminance) per
-// cell of a regular grid (at least 2% of the 90th percentile of the cells' best) is matched along its epipolar line (the points at each candidate
-// disparity, exactly projected) in the cameras with the smallest and largest s and t, by
-// zero-mean normalised cross-correlation of 9x9 patches at half-pixel steps of motion (up to a
-// quarter of the image size) refined by a parabola. A point counts when its best correlation is
-// at least 0.8, at least 0.05 above any other peak, and at least two of the outer views agree. Returns
-// nullopt when fewer than 8 points count, or the light field has fewer than 2 cameras or views
-// under 24 pixels. Parallel over points; the result does not depend on the thread count.
+// cell of a regular grid (at least 2% of the 90th percentile of the cells' best) is matched along
+// its epipolar line (the points at each candidate disparity, exactly projected) in the cameras with
+// the smallest and largest s and t, by zero-mean normalised cross-correlation of 9x9 patches at
+// half-pixel steps of motion (up to a quarter of the image size) refined by a parabola. A point
+// counts when its best correlation is at least 0.8, at least 0.05 above any other peak, and at
+// least two of the outer views agree. Returns nullopt when fewer than 8 points count, or the light
+// field has fewer than 2 cameras or views under 24 pixels. Parallel over points; the result does
+// not depend on the thread count.
 std::optional<DisparityRangeEstimate> EstimateDisparityRange(const LightField& lf,
                                                              int reference = -1);
 

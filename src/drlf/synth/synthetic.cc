@@ -364,87 +364,93 @@ SyntheticScene SyntheticScene::Make(SceneKind kind) {
   const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
   switch (kind) {
     case SceneKind::kDefault: {
-  // Wavelengths below are in world units; at depth z a world unit spans about 343 / z pixels of
-  // a default view. Shortest waves are about 28 px in the centre view, except on the middle panel
-  // (below).
-  // Blue wall at z = 110 (3.1 px per unit); 800 x 800 units, far beyond every view's frustum.
-  panel("back wall", Vec3(0, 0, 110), ex, ey, 400, 400,
-        MakeTexture({0.10, 0.20, 0.50}, {0.55, 0.80, 1.00},
-                    {{9.0, Dir2(20), 0.12, 0.3},
-                     {13.0, Dir2(105), 0.12, 1.9},
-                     {21.0, Dir2(60), 0.11, 4.1},
-                     {37.0, Dir2(150), 0.10, 2.6}}));
+      // Wavelengths below are in world units; at depth z a world unit spans about 343 / z pixels of
+      // a default view. Shortest waves are about 28 px in the centre view, except on the middle
+      // panel (below). Blue wall at z = 110 (3.1 px per unit); 800 x 800 units, far beyond every
+      // view's frustum.
+      panel("back wall", Vec3(0, 0, 110), ex, ey, 400, 400,
+            MakeTexture({0.10, 0.20, 0.50}, {0.55, 0.80, 1.00},
+                        {{9.0, Dir2(20), 0.12, 0.3},
+                         {13.0, Dir2(105), 0.12, 1.9},
+                         {21.0, Dir2(60), 0.11, 4.1},
+                         {37.0, Dir2(150), 0.10, 2.6}}));
 
-  // Red-to-yellow panel at z = 40 (8.6 px per unit), 17.5 x 13 units. Its two shortest waves
-  // (about 6.3 and 7.2 px, the finest texture of the scene) make a refocus only 15% off its depth
-  // (about 1.1 px of disparity error per camera step) clearly worse, about 31 dB against 45 dB at
-  // its depth for a held-out view rebuilt from its 8 neighbours (render_test.cc asks for < 32
-  // and >= 40); longer waves could not tell so small an error apart.
-  panel("middle panel", Vec3(2.25, 0.5, 40), ex, ey, 8.75, 6.5,
-        MakeTexture({0.40, 0.035, 0.025}, {0.95, 0.72, 0.38},
-                    {{0.74, Dir2(35), 0.17, 0.0},
-                     {0.84, Dir2(118), 0.15, 2.2},
-                     {3.0, Dir2(75), 0.07, 4.4},
-                     {5.8, Dir2(165), 0.06, 1.1}}));
+      // Red-to-yellow panel at z = 40 (8.6 px per unit), 17.5 x 13 units. Its two shortest waves
+      // (about 6.3 and 7.2 px, the finest texture of the scene) make a refocus only 15% off its
+      // depth (about 1.1 px of disparity error per camera step) clearly worse, about 31 dB against
+      // 45 dB at its depth for a held-out view rebuilt from its 8 neighbours (render_test.cc asks
+      // for < 32 and >= 40); longer waves could not tell so small an error apart.
+      panel("middle panel", Vec3(2.25, 0.5, 40), ex, ey, 8.75, 6.5,
+            MakeTexture({0.40, 0.035, 0.025}, {0.95, 0.72, 0.38},
+                        {{0.74, Dir2(35), 0.17, 0.0},
+                         {0.84, Dir2(118), 0.15, 2.2},
+                         {3.0, Dir2(75), 0.07, 4.4},
+                         {5.8, Dir2(165), 0.06, 1.1}}));
 
-  // Green panel whose normal is rotated 55 degrees about y: from (x, z) = (-5, 25) on the right
-  // to (-36.5, 70) on the left, 18 units tall. u points to the image's right (towards the
-  // cameras). With the z_ref / z scaling the centre view sees about 1.6 px per unit of u and
-  // 7.2 px per unit of v; aspect 6 keeps u-wavelengths above ~30 px there.
-  {
-    const double tilt = Radians(55.0);
-    const Vec3 u(std::cos(tilt), 0, -std::sin(tilt));
-    const Vec3 near_end(-5.0, 0.5, 25.0);
-    const double half_u = 45.0 / std::sin(tilt) / 2;
-    panel("tilted panel", near_end - half_u * u, u, ey, half_u, 9.0,
-          MakeTexture({0.06, 0.30, 0.08}, {0.65, 0.95, 0.35},
-                      {{3.0, Dir2(20), 0.12, 0.7},
-                       {4.1, Dir2(100), 0.12, 3.3},
-                       {5.7, Dir2(60), 0.11, 5.0},
-                       {8.5, Dir2(150), 0.10, 1.4}},
-                      Vec3(6, 1, 1)));
-  }
+      // Green panel whose normal is rotated 55 degrees about y: from (x, z) = (-5, 25) on the right
+      // to (-36.5, 70) on the left, 18 units tall. u points to the image's right (towards the
+      // cameras). With the z_ref / z scaling the centre view sees about 1.6 px per unit of u and
+      // 7.2 px per unit of v; aspect 6 keeps u-wavelengths above ~30 px there.
+      {
+        const double tilt = Radians(55.0);
+        const Vec3 u(std::cos(tilt), 0, -std::sin(tilt));
+        const Vec3 near_end(-5.0, 0.5, 25.0);
+        const double half_u = 45.0 / std::sin(tilt) / 2;
+        panel("tilted panel", near_end - half_u * u, u, ey, half_u, 9.0,
+              MakeTexture({0.06, 0.30, 0.08}, {0.65, 0.95, 0.35},
+                          {{3.0, Dir2(20), 0.12, 0.7},
+                           {4.1, Dir2(100), 0.12, 3.3},
+                           {5.7, Dir2(60), 0.11, 5.0},
+                           {8.5, Dir2(150), 0.10, 1.4}},
+                          Vec3(6, 1, 1)));
+      }
 
-  // Violet post at z 14.8-15.2 (23 px per unit), 0.9 wide, taller than any view: about 6% of the
-  // centre view, in front of the left half of the middle panel. Thin in z, so that a ray resumed
-  // half a unit past its front face is past it. Its texture runs along y.
-  box("occluder", Vec3(-1.05, 0, 15), Vec3(0.45, 20, 0.2),
-      MakeTexture({0.22, 0.08, 0.50}, {0.82, 0.68, 1.00},
-                  {{1.3, Vec3(0.1, 1, 0), 0.16, 0.4},
-                   {2.1, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
-                   {3.7, Vec3(0.3, 1, -0.2), 0.14, 5.3}}));
+      // Violet post at z 14.8-15.2 (23 px per unit), 0.9 wide, taller than any view: about 6% of
+      // the centre view, in front of the left half of the middle panel. Thin in z, so that a ray
+      // resumed half a unit past its front face is past it. Its texture runs along y.
+      box("occluder", Vec3(-1.05, 0, 15), Vec3(0.45, 20, 0.2),
+          MakeTexture({0.22, 0.08, 0.50}, {0.82, 0.68, 1.00},
+                      {{1.3, Vec3(0.1, 1, 0), 0.16, 0.4},
+                       {2.1, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
+                       {3.7, Vec3(0.3, 1, -0.2), 0.14, 5.3}}));
 
-  // Solid textures for boxes and spheres; stretched along z (aspect) where side faces are seen
-  // obliquely.
-  const Vec3 d1(1, 0.35, 0.2), d2(-0.3, 1, 0.45), d3(0.5, -0.6, 1), d4(0.8, 0.7, -0.5);
-  box("box 1", Vec3(18, 6, 54.5), Vec3(3.5, 3.5, 3.5),
-      MakeTexture(
-          {0.50, 0.40, 0.02}, {1.00, 0.95, 0.45},
-          {{4.5, d1, 0.12, 0.2}, {6.2, d2, 0.12, 1.7}, {8.8, d3, 0.11, 3.9}, {13, d4, 0.1, 5.5}},
-          Vec3(1, 1, 4)));
-  box("box 2", Vec3(5, 7.5, 24), Vec3(1.8, 1.8, 1.8),
-      MakeTexture(
-          {0.02, 0.32, 0.38}, {0.45, 0.95, 0.95},
-          {{2.0, d2, 0.12, 0.9}, {2.8, d3, 0.12, 2.4}, {3.9, d4, 0.11, 4.6}, {5.6, d1, 0.1, 0.1}},
-          Vec3(1, 1, 3)));
-  sphere(
-      "sphere 1", Vec3(10.8, -5.7, 30), 2.5,
-      MakeTexture(
-          {0.50, 0.05, 0.35}, {1.00, 0.55, 0.85},
-          {{2.5, d3, 0.12, 1.3}, {3.4, d1, 0.12, 3.1}, {4.8, d4, 0.11, 0.6}, {6.9, d2, 0.1, 4.2}}));
-  sphere(
-      "sphere 2", Vec3(5, -20, 80), 6.0,
-      MakeTexture(
-          {0.35, 0.17, 0.05}, {0.97, 0.80, 0.52},
-          {{6.5, d4, 0.12, 2.0}, {8.9, d2, 0.12, 0.5}, {12.5, d1, 0.11, 3.6}, {18, d3, 0.1, 5.9}}));
+      // Solid textures for boxes and spheres; stretched along z (aspect) where side faces are seen
+      // obliquely.
+      const Vec3 d1(1, 0.35, 0.2), d2(-0.3, 1, 0.45), d3(0.5, -0.6, 1), d4(0.8, 0.7, -0.5);
+      box("box 1", Vec3(18, 6, 54.5), Vec3(3.5, 3.5, 3.5),
+          MakeTexture({0.50, 0.40, 0.02}, {1.00, 0.95, 0.45},
+                      {{4.5, d1, 0.12, 0.2},
+                       {6.2, d2, 0.12, 1.7},
+                       {8.8, d3, 0.11, 3.9},
+                       {13, d4, 0.1, 5.5}},
+                      Vec3(1, 1, 4)));
+      box("box 2", Vec3(5, 7.5, 24), Vec3(1.8, 1.8, 1.8),
+          MakeTexture({0.02, 0.32, 0.38}, {0.45, 0.95, 0.95},
+                      {{2.0, d2, 0.12, 0.9},
+                       {2.8, d3, 0.12, 2.4},
+                       {3.9, d4, 0.11, 4.6},
+                       {5.6, d1, 0.1, 0.1}},
+                      Vec3(1, 1, 3)));
+      sphere("sphere 1", Vec3(10.8, -5.7, 30), 2.5,
+             MakeTexture({0.50, 0.05, 0.35}, {1.00, 0.55, 0.85},
+                         {{2.5, d3, 0.12, 1.3},
+                          {3.4, d1, 0.12, 3.1},
+                          {4.8, d4, 0.11, 0.6},
+                          {6.9, d2, 0.1, 4.2}}));
+      sphere("sphere 2", Vec3(5, -20, 80), 6.0,
+             MakeTexture({0.35, 0.17, 0.05}, {0.97, 0.80, 0.52},
+                         {{6.5, d4, 0.12, 2.0},
+                          {8.9, d2, 0.12, 0.5},
+                          {12.5, d1, 0.11, 3.6},
+                          {18, d3, 0.1, 5.9}}));
 
       break;
     }
     case SceneKind::kSlanted: {
       // Large smooth slanted surfaces over a wide disparity range: a wall rotated about two axes
       // (depths about 60 to 170 where seen), a floor seen at a grazing angle (depths 25 to 150
-      // over the view's lower half), a large sphere (z 31-49) and a slanted panel (z 26-34). Moderate,
-      // band-limited textures of several wavelengths.
+      // over the view's lower half), a large sphere (z 31-49) and a slanted panel (z 26-34).
+      // Moderate, band-limited textures of several wavelengths.
       const double a = Radians(30.0), b = Radians(18.0);
       const Vec3 wu(std::cos(a), 0, std::sin(a));
       const Vec3 wv = Vec3(0, std::cos(b), std::sin(b)).normalized();
@@ -540,8 +546,7 @@ SyntheticScene SyntheticScene::Make(SceneKind kind) {
                                         {2.3, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
                                         {3.9, Vec3(0.3, 1, -0.2), 0.14, 5.3}});
       for (int i = 0; i < 6; ++i)
-        box(fmt::format("bar {}", i + 1), Vec3(-9.0 + 3.6 * i, 0, 28), Vec3(0.17, 20, 0.15),
-            bars);
+        box(fmt::format("bar {}", i + 1), Vec3(-9.0 + 3.6 * i, 0, 28), Vec3(0.17, 20, 0.15), bars);
       for (int i = 0; i < 2; ++i)
         box(fmt::format("rail {}", i + 1), Vec3(0, -4.5 + 8.0 * i, 27.5), Vec3(20, 0.15, 0.15),
             bars);
