@@ -97,7 +97,7 @@ void Evaluate(const std::string& scene, const LightField& lf, int view, const Im
     std::printf("| %s | %s | %.2f%% | %.2f%% | %.3f | %.2f s | median err %.3f |\n", scene.c_str(),
                 m.c_str(), e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100, s,
                 err[err.size() / 2]);
-    if (const char* dir = std::getenv("DRLF_DEPTH_EVAL_DUMP")) {
+    if (const char* dir = std::getenv("DRLF_DEPTH_EVAL_DUMP"); dir && *dir) {
       Image e(truth.width(), truth.height(), 1);
       for (int y = 0; y < truth.height(); ++y)
         for (int x = 0; x < truth.width(); ++x)
