@@ -37,6 +37,7 @@ std::string FlagForParameter(const std::string& parameter) {
       {"aperture.size", "--aperture-size"},
       {"aperture.image", "--aperture"},
       {"renderer", "--renderer"},
+      {"grid", "--grid"},
   };
   const auto it = kFlags.find(parameter);
   return it == kFlags.end() ? std::string() : it->second;

@@ -106,8 +106,8 @@ LightField LoadGrid(const fs::path& folder, const LoadOptions& options) {
   } else {
     const int side = static_cast<int>(std::lround(std::sqrt(static_cast<double>(files.size()))));
     if (!options.grid && (side < 2 || static_cast<size_t>(side) * side != files.size()))
-      ThrowInputError(
-          "{}: the {} views' names carry no row and column; give the grid shape (--grid ROWSxCOLS)",
+      ThrowParameterError(
+          "grid", "{}: the {} views' names carry no row and column; give the grid shape ROWSxCOLS",
           folder.string(), files.size());
     // A square count is taken as that square, row-major; the provenance says it was guessed.
     guessed = !options.grid;
