@@ -158,7 +158,7 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
             for (int x : {0, 1, 3, 40, 80, 157, 159}) {
               samples.clear();
               for (size_t i = 0; i < lf.size(); ++i) {
-                const Mat3 H = PixelFromReferencePixel(
+                const Mat3 H = PlaneInducedHomography(
                     lf.camera(i).projection, reference.projection(), stack.planes[k].plane());
                 const Eigen::Vector3d p = H * Eigen::Vector3d(x, y, 1);
                 Vec3f c;

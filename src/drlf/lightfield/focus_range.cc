@@ -1,11 +1,11 @@
 #include "drlf/lightfield/focus_range.h"
 
-#include "drlf/lightfield/disparity_range.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+
+#include "drlf/lightfield/disparity_range.h"
 
 namespace drlf {
 
