@@ -310,6 +310,7 @@ void ViewFlags::Validate() {
 
 void ViewFlags::ApplyAperture() {
   ViewAperture& a = view_.aperture;
+  aperture_defaulted_ = view_file.empty() && !Given("--aperture") && !Given("--aperture-size");
   if (Given("--aperture") || view_file.empty()) {
     if (IsApertureName(aperture)) {
       a.shape = ShapeNamed(aperture);
@@ -450,11 +451,22 @@ void ViewFlags::ApplyFocus() {
 
 bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }
 
+View ViewFlags::ViewFor(const LightField& lf) const {
+  View v = view_;
+  if (aperture_defaulted_ && lf.default_aperture_diameter) {
+    v.aperture.shape = ApertureShape::kDisc;
+    v.aperture.size = *lf.default_aperture_diameter;
+    DRLF_LOG_INFO("aperture: the data set's default, a disc of {:.4g} camera spacings",
+                  v.aperture.size);
+  }
+  return v;
+}
+
 ResolvedView ViewFlags::Resolve(const LightField& lf) const {
   try {
     ResolveOptions o;
     o.show_progress = !Globals().quiet;
-    return ResolveView(lf, view_, o);
+    return ResolveView(lf, ViewFor(lf), o);
   } catch (const ParameterError& e) {
     Rethrow(e, false);
   }
@@ -505,7 +517,7 @@ std::string ViewFlags::DescribeAperture() const {
 
 void ViewFlags::SaveView(const LightField& lf, const ResolvedView& resolved) const {
   if (save_view.empty()) return;
-  View v = WithCamera(view_, resolved.camera);
+  View v = WithCamera(ViewFor(lf), resolved.camera);
   // The default focus is the middle of this light field's suggested range: say which plane, so
   // the file means the same for any reader.
   if (std::holds_alternative<FocusDefault>(v.focus))

@@ -111,10 +111,14 @@ struct ViewFlags {
   void ApplyCamera();
   void ApplyFocus();
   void ApplyAperture();
+  // The view with what lf states for what the command line left open: the data set's default
+  // aperture (light-field-renderer's f-stop) when neither a flag nor a view file gave one.
+  View ViewFor(const LightField& lf) const;
 
   CLI::App* app_ = nullptr;
   ViewGroups groups_;
   View view_;
+  bool aperture_defaulted_ = false;  // no aperture flag and no view file
 };
 
 // --focus-depth and --focus-disparity for commands that take only a plane parallel to C (epi):
