@@ -7,7 +7,6 @@
 
 namespace drlf::cli {
 
-
 void PlaneRange::Validate(const std::string& flag, int max_count) const {
   if (text.empty()) return;
   const auto parts = Split(text, ':');

@@ -7,9 +7,9 @@
 
 #include "analysis_flags.h"
 #include "cli_common.h"
-#include "flags_view.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/util/log.h"
+#include "flags_view.h"
 
 namespace drlf::cli {
 namespace {

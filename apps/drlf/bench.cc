@@ -10,10 +10,10 @@
 #include <set>
 
 #include "cli_common.h"
-#include "flags_view.h"
 #include "drlf/render/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/util/log.h"
+#include "flags_view.h"
 
 namespace drlf::cli {
 namespace {

@@ -16,17 +16,17 @@
 #include <utility>
 #include <vector>
 
+#include "cli_errors.h"
+#include "cli_parse.h"
 #include "drlf/aperture/aperture.h"
 #include "drlf/focal/focal_surface.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/focus_range.h"
-#include "drlf/math/format.h"
 #include "drlf/lightfield/lightfield.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/math/format.h"
 #include "drlf/render/desired_camera.h"
 #include "drlf/render/render.h"
-#include "cli_errors.h"
-#include "cli_parse.h"
 #include "drlf/util/error.h"
 #include "drlf/util/staged_folder.h"
 

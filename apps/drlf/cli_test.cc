@@ -141,12 +141,14 @@ TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
   EXPECT_EQ(testing::MaxCodeDifference(Path("lfr_default.png"), Path("lfr_explicit.png")), 0);
 
   // The config's aperture is the default too: at f/0.5 the disc is 4x wider, 3.7 camera spacings.
-  std::ofstream(dir / "config.cfg", std::ios::trunc) << "focus-distance 2.7 1.2 10.2\nf-stop 0.5 0.4 5.6\n";
+  std::ofstream(dir / "config.cfg", std::ios::trunc)
+      << "focus-distance 2.7 1.2 10.2\nf-stop 0.5 0.4 5.6\n";
   const double wide = 0.1 * 2.5 / 2.7 / 0.025;
   r = Run("render lfr -o lfr_wide.png");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("the data set's default, a disc of 3.704"), std::string::npos) << r.err;
-  r = Run(fmt::format("-q render lfr -o lfr_disc.png --aperture disc --aperture-size {:.17g}", wide));
+  r = Run(
+      fmt::format("-q render lfr -o lfr_disc.png --aperture disc --aperture-size {:.17g}", wide));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_LE(testing::MaxCodeDifference(Path("lfr_wide.png"), Path("lfr_disc.png")), 1);
   r = Run("-q render lfr -o lfr_tent.png --aperture tent --aperture-size 2");

@@ -4,12 +4,12 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "flags_output.h"
-#include "flags_view.h"
 #include "drlf/rayspace/epi.h"
 #include "drlf/rayspace/plot.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
+#include "flags_view.h"
 
 namespace drlf::cli {
 namespace {

@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "flags_output.h"
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/visualize.h"
 #include "drlf/image/image_io.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
 
 namespace drlf::cli {
 namespace {

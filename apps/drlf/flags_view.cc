@@ -446,7 +446,8 @@ void ViewFlags::ApplyFocus() {
     }
   }
   if (!scores.keep.empty()) set->keep = ParseNumber("--keep", scores.keep);
-  if (Given("--tolerance") || set_given) set->tolerance = ParseNumber("--tolerance", scores.tolerance);
+  if (Given("--tolerance") || set_given)
+    set->tolerance = ParseNumber("--tolerance", scores.tolerance);
 }
 
 bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }

@@ -24,7 +24,7 @@ namespace drlf::cli {
 struct RendererFlags {
   std::string name = "coherent";
   void Add(CLI::App* app);
-  void Validate();  // UsageError for an unknown name
+  void Validate();     // UsageError for an unknown name
   bool given() const;  // --renderer was on the command line
   // From a view file, when --renderer was not given.
   void Set(ViewRenderer r);

@@ -3,12 +3,11 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "flags_output.h"
-#include "flags_view.h"
-#include "drlf/util/atomic_file.h"
 #include "drlf/integral/integral.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
+#include "flags_view.h"
 #include "integral_flags.h"
 
 namespace drlf::cli {
@@ -136,10 +135,9 @@ void RunIntegral(IntegralCliOptions& opt) {
     // The principal axis: the ray through the principal point (M m3^T, for P = K [R | t]).
     const Mat34& P = cam.projection().pixel_from_world();
     const Vec3 pp = P.leftCols<3>() * P.block<1, 3>(2, 0).transpose();
-    const auto x = Intersect(settings.focal,
-                             cam.projection().RayThrough(pp.x() / pp.z(), pp.y() / pp.z()));
-    const double depth =
-        x && x->w() != 0 ? cam.projection().Depth(x->head<3>() / x->w()) : 0.0;
+    const auto x =
+        Intersect(settings.focal, cam.projection().RayThrough(pp.x() / pp.z(), pp.y() / pp.z()));
+    const double depth = x && x->w() != 0 ? cam.projection().Depth(x->head<3>() / x->w()) : 0.0;
     if (!(std::isfinite(depth) && depth > 0))
       ThrowUsageError(
           "{}: the view's focus does not meet its camera's axis in front of it (at infinity?); "
@@ -149,8 +147,8 @@ void RunIntegral(IntegralCliOptions& opt) {
   } else {
     // Default: the sheet on the focal plane (objects there appear on the print's surface),
     // centred.
-    placement = DefaultPlacement(lf, array, Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal)),
-                                 width);
+    placement =
+        DefaultPlacement(lf, array, Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal)), width);
   }
   DRLF_LOG_INFO("focus: {}; sheet at {} ({:.4g} world units wide)", focus,
                 FormatVec(placement.centre), placement.world_per_mm * array.spec().width_mm);

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
-#include "drlf/image/image_io.h"
 #include "cli_testing.h"
+#include "drlf/image/image_io.h"
 #include "drlf/testing/testing.h"
 
 namespace drlf {

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "cli_common.h"
+#include "drlf/integral/lens_array.h"
 #include "drlf/integral/quilt.h"
 #include "flags_view.h"
-#include "drlf/integral/lens_array.h"
 
 namespace drlf::cli {
 

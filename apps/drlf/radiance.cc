@@ -5,11 +5,11 @@
 
 #include "analysis_flags.h"
 #include "cli_common.h"
-#include "flags_output.h"
-#include "flags_view.h"
 #include "drlf/analysis/radiance.h"
 #include "drlf/analysis/visualize.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
+#include "flags_view.h"
 
 namespace drlf::cli {
 namespace {

@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "cli_common.h"
+#include "drlf/util/log.h"
 #include "flags_output.h"
 #include "flags_view.h"
-#include "drlf/util/log.h"
 
 namespace drlf::cli {
 namespace {

@@ -4,11 +4,11 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "flags_output.h"
 #include "drlf/rayspace/fourier.h"
 #include "drlf/rayspace/plot.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "flags_output.h"
 
 namespace drlf::cli {
 namespace {

@@ -18,10 +18,10 @@
 #include <memory>
 
 #include "cli_common.h"
-#include "flags_output.h"
-#include "flags_view.h"
 #include "drlf/util/log.h"
 #include "drlf/util/progress.h"
+#include "flags_output.h"
+#include "flags_view.h"
 
 extern char** environ;
 
@@ -70,8 +70,8 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
     for (int i = 0; i < n; ++i) {
       const double q = qn + (qf - qn) * Fraction(i, n);
       const double z = q == 0 ? std::numeric_limits<double>::infinity() : 1.0 / q;
-      frames.push_back(
-          {z, lf.disparity_model().DisparityFromDepth(z), FocalPlane::ParallelToSurface(lf.surface(), z)});
+      frames.push_back({z, lf.disparity_model().DisparityFromDepth(z),
+                        FocalPlane::ParallelToSurface(lf.surface(), z)});
     }
     *mode = "depths";
     return frames;
@@ -96,7 +96,8 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
   }
   for (int i = 0; i < n; ++i) {
     const double d = a + (b - a) * Fraction(i, n);
-    frames.push_back({lf.disparity_model().DepthFromDisparity(d), d, FocalPlane::AtDisparity(lf, d)});
+    frames.push_back(
+        {lf.disparity_model().DepthFromDisparity(d), d, FocalPlane::AtDisparity(lf, d)});
   }
   *mode = "disparities";
   return frames;
@@ -245,9 +246,10 @@ void RunSweep(SweepOptions& opt) {
   j["light_field"] = opt.input;
   j["range"] = mode;
   const ViewAperture& va = opt.view.view().aperture;
-  j["aperture"] = {{"shape", va.shape == ApertureShape::kImage ? va.image.string() : ToString(va.shape)},
-                   {"size", settings.aperture.size()},
-                   {"vignetting", ToString(settings.vignetting)}};
+  j["aperture"] = {
+      {"shape", va.shape == ApertureShape::kImage ? va.image.string() : ToString(va.shape)},
+      {"size", settings.aperture.size()},
+      {"vignetting", ToString(settings.vignetting)}};
   const Mat34& P = camera.projection().pixel_from_world();
   j["camera"] = {{"width", camera.width()},
                  {"height", camera.height()},

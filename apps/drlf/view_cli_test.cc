@@ -7,8 +7,8 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "cli_testing.h"
@@ -35,16 +35,20 @@ TEST_F(ViewCliTest, SavedViewRendersTheSameBytes) {
       {"default", ""},
       {"depth", "--focus-depth 40 --aperture disc --aperture-size 3"},
       {"infinity", "--focus-depth inf --aperture-size 3"},
-      {"disparity", "--focus-disparity 2 --exclude 1,1 --vignetting raw --aperture gaussian "
-                    "--aperture-size 4"},
+      {"disparity",
+       "--focus-disparity 2 --exclude 1,1 --vignetting raw --aperture gaussian "
+       "--aperture-size 4"},
       {"tilted", "--focus-plane 0,0,40 0.3,0,-1 --aperture-size 3"},
       {"points", "--focus-points 0,0,20 0,10,20 10,0,80 --aperture-size 3"},
-      {"depthmap", "--camera-of 1,2 --focus-depthmap tiny/depth/depth_01_02.pfm "
-                   "--depthmap-camera 1,2 --aperture-size 3"},
-      {"planeset", "--focus-planes 14:120:8 --squash-to 3 --n-best 2 --shrink-aperture "
-                   "--aperture-size 3"},
-      {"offsurface", "--position 0.7,-0.4,-3 --fov 50 --look-at 0,0,40 --size 100x70 "
-                     "--focus-depth 30 --aperture disc --aperture-size 2.5"},
+      {"depthmap",
+       "--camera-of 1,2 --focus-depthmap tiny/depth/depth_01_02.pfm "
+       "--depthmap-camera 1,2 --aperture-size 3"},
+      {"planeset",
+       "--focus-planes 14:120:8 --squash-to 3 --n-best 2 --shrink-aperture "
+       "--aperture-size 3"},
+      {"offsurface",
+       "--position 0.7,-0.4,-3 --fov 50 --look-at 0,0,40 --size 100x70 "
+       "--focus-depth 30 --aperture disc --aperture-size 2.5"},
   };
   for (const auto& [name, flags] : cases) {
     SCOPED_TRACE(name);
@@ -126,8 +130,7 @@ TEST_F(ViewCliTest, BadViewFilesAreOneLineErrors) {
   ASSERT_EQ(Run("-q render tiny -o e_a.png --save-view e.json").status, 0);
   const Result again = Run("render tiny -o e_b.png --save-view e.json");
   EXPECT_EQ(again.status, 1);
-  EXPECT_NE(again.err.find("e.json: already exists (pass --force"), std::string::npos)
-      << again.err;
+  EXPECT_NE(again.err.find("e.json: already exists (pass --force"), std::string::npos) << again.err;
   EXPECT_FALSE(fs::exists(Path("e_b.png")));
 }
 
@@ -138,8 +141,9 @@ TEST_F(ViewCliTest, IntegralPlacesTheSheetWhereTheViewLooks) {
                 "--focus-depth 40 --save-view i.json")
                 .status,
             0);
-  const Result r = Run("-q integral tiny -o i_print.png --view i.json --lens hex1mm --sheet 30x20 "
-                       "--dpi 100");
+  const Result r =
+      Run("-q integral tiny -o i_print.png --view i.json --lens hex1mm --sheet 30x20 "
+          "--dpi 100");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto view = nlohmann::json::parse(ReadTextFile(Path("i.json")));
   const auto info = nlohmann::json::parse(ReadTextFile(Path("i_print.png.json")));

@@ -43,9 +43,9 @@ std::string ScoredPlaneSet::Describe() const {
   }
   const int k = static_cast<int>(volume.size());
   return fmt::format("{} planes{} at depths {}", k,
-                     k < scored_planes
-                         ? fmt::format(" (squashed from {} with {})", scored_planes, ToString(lambda))
-                         : "",
+                     k < scored_planes ? fmt::format(" (squashed from {} with {})", scored_planes,
+                                                     ToString(lambda))
+                                       : "",
                      depths);
 }
 

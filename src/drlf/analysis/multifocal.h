@@ -31,8 +31,8 @@ struct MultiFocalOptions {
 // A built set with the scores it came from.
 struct ScoredPlaneSet {
   std::shared_ptr<const FocalSurfaceSet> set;
-  ScoreVolume volume;  // the (squashed) volume the set was made from
-  int scored_planes = 0;  // planes scored before the squash
+  ScoreVolume volume;                        // the (squashed) volume the set was made from
+  int scored_planes = 0;                     // planes scored before the squash
   SquashLambda lambda = SquashLambda::kMax;  // the squash's combining function
   // "4 planes (squashed from 16 with max) at depths 15.2, 24.1, 40.3, 90.9".
   std::string Describe() const;

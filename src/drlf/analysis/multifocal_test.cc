@@ -23,8 +23,8 @@ TEST(RenderMultiFocal, SquashedScoresBeatEveryFocalPlaneOnAHeldOutView) {
   const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 16);
   const ScoreVolume volume =
       ComputeScores(lf, DesiredCamera::OfDataCamera(lf, lf.CameraAt(3, 3)), stack, so);
-  const auto set =
-      std::make_shared<const FocalSurfaceSet>(MakeFocalSurfaceSet(SquashScores(lf, volume, 4, SquashLambda::kMax)));
+  const auto set = std::make_shared<const FocalSurfaceSet>(
+      MakeFocalSurfaceSet(SquashScores(lf, volume, 4, SquashLambda::kMax)));
 
   const DesiredCamera cam = DesiredCamera::OfDataCamera(lf, held);
   const Image& truth = lf.camera(held).image;
@@ -82,8 +82,8 @@ TEST(RenderMultiFocal, OneSurfaceMatchesTheReferenceRenderer) {
   for (int y = 0; y < lf.height(); ++y)
     for (int x = 0; x < lf.width(); ++x)
       for (int c = 0; c < 3; ++c)
-        max_diff = std::max<double>(max_diff,
-                                    std::abs(out.color.at(x, y, c) - ref.color.at(x, y, c)));
+        max_diff =
+            std::max<double>(max_diff, std::abs(out.color.at(x, y, c) - ref.color.at(x, y, c)));
   EXPECT_LT(max_diff, 1e-5);
   mf.n_best = 0;
   mf.focal = std::make_shared<const FocalSurfaceSet>(FocalSurfaceSet::Unscored({plane}));

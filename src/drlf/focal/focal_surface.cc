@@ -205,7 +205,8 @@ FocalSurfaceSet::FocalSurfaceSet(std::vector<FocalPlane> planes, const Projectio
                          scores_.size());
   for (size_t k = 0; k < scores_.size(); ++k) {
     const Image& t = scores_[k];
-    if (t.empty() || t.channels() != 1 || t.width() != scores_[0].width() || t.height() != scores_[0].height())
+    if (t.empty() || t.channels() != 1 || t.width() != scores_[0].width() ||
+        t.height() != scores_[0].height())
       ThrowInvalidArgument(
           "FocalSurfaceSet: score texture {} is {}x{} with {} channels; expected {}x{} with one", k,
           t.width(), t.height(), t.channels(), scores_[0].width(), scores_[0].height());

@@ -22,7 +22,8 @@ std::string Unprefixed(const std::string& what) {
 
 Json ReadJsonFile(const fs::path& file) {
   std::error_code ec;
-  if (fs::is_directory(file, ec)) ThrowInputError("{}: is a folder, expected a JSON file", file.string());
+  if (fs::is_directory(file, ec))
+    ThrowInputError("{}: is a folder, expected a JSON file", file.string());
   std::ifstream f(file);
   if (!f) ThrowInputError("{}: cannot open", file.string());
   try {
@@ -74,7 +75,8 @@ double JsonReader::Number(const Json& v, const std::string& where) const {
 double JsonReader::NumberOrInfinity(const Json& v, const std::string& where) const {
   if (v.is_string()) {
     const std::string s = v.get<std::string>();
-    if (s == "inf" || s == "+inf" || s == "infinity") return std::numeric_limits<double>::infinity();
+    if (s == "inf" || s == "+inf" || s == "infinity")
+      return std::numeric_limits<double>::infinity();
     if (s == "-inf" || s == "-infinity") return -std::numeric_limits<double>::infinity();
     Fail(where, fmt::format("expected a number or \"inf\", got {}", v.dump()));
   }
@@ -83,8 +85,7 @@ double JsonReader::NumberOrInfinity(const Json& v, const std::string& where) con
 }
 
 int JsonReader::Integer(const Json& v, const std::string& where, int min, int max) const {
-  if (!v.is_number_integer())
-    Fail(where, fmt::format("expected an integer, got {}", JsonShape(v)));
+  if (!v.is_number_integer()) Fail(where, fmt::format("expected an integer, got {}", JsonShape(v)));
   const auto i = v.get<int64_t>();
   if (i < min || i > max) {
     if (max == std::numeric_limits<int>::max())

@@ -2,9 +2,9 @@
 // The light field of thesis Ch. 3: a 2-D array of data cameras D(s,t) on a camera surface C, each
 // with its own image and projection P(s,t) = pixel_from_world.
 
-#include <memory>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>

@@ -11,18 +11,17 @@ DesiredCamera ReadDesiredCamera(const JsonReader& in, const Json& j, const std::
   known.insert(known.end(), also_known.begin(), also_known.end());
   in.WarnUnknownKeys(j, where, known);
   const Projection projection = in.ReadProjection(j, where);
-  const int width = in.Integer(in.Member(j, "width", where), JsonPath(where, "width"), 1,
-                               kMaxImageSide);
-  const int height = in.Integer(in.Member(j, "height", where), JsonPath(where, "height"), 1,
-                                kMaxImageSide);
+  const int width =
+      in.Integer(in.Member(j, "width", where), JsonPath(where, "width"), 1, kMaxImageSide);
+  const int height =
+      in.Integer(in.Member(j, "height", where), JsonPath(where, "height"), 1, kMaxImageSide);
   return DesiredCamera(projection, width, height);
 }
 
 DesiredCamera ReadCameraFile(const std::filesystem::path& file) {
   const Json j = ReadJsonFile(file);
   const JsonReader in(file.string());
-  if (!j.is_object())
-    in.Fail("", "expected an object {\"P\": ..., \"width\": W, \"height\": H}");
+  if (!j.is_object()) in.Fail("", "expected an object {\"P\": ..., \"width\": W, \"height\": H}");
   return ReadDesiredCamera(in, j, "");
 }
 

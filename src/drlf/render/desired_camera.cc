@@ -59,8 +59,8 @@ void ValidateDesiredCameraEdit(const DesiredCameraEdit& edit) {
   if (edit.fov_deg && !(*edit.fov_deg > 0 && *edit.fov_deg < 180))
     ThrowParameterError("fov_deg", "expected degrees strictly between 0 and 180, got {}",
                         *edit.fov_deg);
-  if (edit.focal_px && !(std::isfinite(*edit.focal_px) && *edit.focal_px > 0 &&
-                         *edit.focal_px <= 1e7))
+  if (edit.focal_px &&
+      !(std::isfinite(*edit.focal_px) && *edit.focal_px > 0 && *edit.focal_px <= 1e7))
     ThrowParameterError("focal_px", "expected a positive length of at most 1e7 pixels, got {}",
                         *edit.focal_px);
   if (edit.principal_point && !edit.principal_point->allFinite())

@@ -23,7 +23,9 @@ std::vector<std::string> Listing(const fs::path& dir) {
   return names;
 }
 
-void Write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void Write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 TEST(AtomicFile, TargetAppearsOnlyOnCommit) {
   testing::TempDir dir;

@@ -51,11 +51,11 @@ struct FocusPlane {  // the plane through a point with a normal (a tilted plane,
 struct FocusPoints {  // the plane through three points
   std::array<Vec3, 3> points;
 };
-struct FocusMap {  // a depth or disparity map (the lumigraph's depth correction)
-  std::filesystem::path file;           // PFM or EXR, read as linear values
-  std::shared_ptr<const Image> image;   // or the map in memory (one float channel)
-  bool disparity = false;               // disparity (px per camera spacing, HCI sign), not depth
-  std::optional<CameraRef> camera;      // the map is seen by this data camera; else the desired one
+struct FocusMap {              // a depth or disparity map (the lumigraph's depth correction)
+  std::filesystem::path file;  // PFM or EXR, read as linear values
+  std::shared_ptr<const Image> image;  // or the map in memory (one float channel)
+  bool disparity = false;              // disparity (px per camera spacing, HCI sign), not depth
+  std::optional<CameraRef> camera;     // the map is seen by this data camera; else the desired one
 };
 struct FocusPlaneSet {  // Section 4.3: many planes scored, squashed to few, one chosen per ray
   // Planes parallel to C from near to far, uniform in 1/z: depths, or disparities when
@@ -109,8 +109,8 @@ void ValidateView(const View& view);
 struct ResolvedView {
   DesiredCamera camera;
   RenderSettings settings;
-  std::string focus_description;     // "plane at depth 40 (disparity 3.2)"
-  std::string aperture_description;  // "disc aperture of size 8, renormalize vignetting"
+  std::string focus_description;            // "plane at depth 40 (disparity 3.2)"
+  std::string aperture_description;         // "disc aperture of size 8, renormalize vignetting"
   std::optional<ScoredPlaneSet> plane_set;  // for a FocusPlaneSet: the scores it was built from
 };
 

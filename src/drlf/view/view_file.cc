@@ -21,7 +21,8 @@ std::string Lower(std::string s) {
 CameraRef ReadCameraRef(const JsonReader& in, const Json& v, const std::string& where) {
   if (v.is_number_integer()) return CameraRef::AtIndex(in.Integer(v, where, 0));
   if (v.is_array() && v.size() == 2)
-    return CameraRef::AtGrid(in.Integer(v[0], where + "[0]", 0), in.Integer(v[1], where + "[1]", 0));
+    return CameraRef::AtGrid(in.Integer(v[0], where + "[0]", 0),
+                             in.Integer(v[1], where + "[1]", 0));
   if (v.is_string())
     if (const auto ref = CameraRef::Parse(v.get<std::string>())) return *ref;
   in.Fail(where, fmt::format("expected a data camera \"ROW,COL\" or an index, got {}", v.dump()));
@@ -70,8 +71,9 @@ Vec2 ReadVec2(const JsonReader& in, const Json& v, const std::string& where) {
   return Vec2(in.Number(v[0], where + "[0]"), in.Number(v[1], where + "[1]"));
 }
 
-constexpr const char* kEditKeys[] = {"of",         "size",         "fov_deg", "focal_px",
-                                     "principal_point", "position_stz", "rotate_deg", "look_at"};
+constexpr const char* kEditKeys[] = {
+    "of",           "size",       "fov_deg", "focal_px", "principal_point",
+    "position_stz", "rotate_deg", "look_at"};
 
 ViewCamera ReadCamera(const JsonReader& in, const Json& j) {
   const std::string where = "camera";
@@ -82,7 +84,8 @@ ViewCamera ReadCamera(const JsonReader& in, const Json& j) {
                                   {"of", "size", "fov_deg", "focal_px", "principal_point",
                                    "position_stz", "rotate_deg", "look_at"});
   } else {
-    in.WarnUnknownKeys(j, where, std::vector<std::string>(std::begin(kEditKeys), std::end(kEditKeys)));
+    in.WarnUnknownKeys(j, where,
+                       std::vector<std::string>(std::begin(kEditKeys), std::end(kEditKeys)));
   }
   if (const Json* v = Find(j, "of")) cam.of = ReadCameraRef(in, *v, "camera.of");
   DesiredCameraEdit& e = cam.edit;
@@ -192,10 +195,9 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
     if (const Json* v = Find(j, "n_best")) f.n_best = in.Integer(*v, "focus.n_best", 1);
     return f;
   }
-  in.Fail("focus.type",
-          fmt::format("expected default, depth, disparity, plane, points, depth_map, "
-                      "disparity_map or plane_set, got \"{}\"",
-                      type));
+  in.Fail("focus.type", fmt::format("expected default, depth, disparity, plane, points, depth_map, "
+                                    "disparity_map or plane_set, got \"{}\"",
+                                    type));
 }
 
 Json FocusToJson(const ViewFocus& focus, const fs::path& base) {
@@ -258,8 +260,8 @@ ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& b
     else if (s == "disc")
       a.shape = ApertureShape::kDisc;
     else
-      in.Fail("aperture.shape",
-              fmt::format("expected box, tent, gaussian or disc, got \"{}\"", shape->get<std::string>()));
+      in.Fail("aperture.shape", fmt::format("expected box, tent, gaussian or disc, got \"{}\"",
+                                            shape->get<std::string>()));
   }
   if (image) {
     a.shape = ApertureShape::kImage;
@@ -276,7 +278,8 @@ ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& b
       in.Fail("aperture.vignetting",
               fmt::format("expected raw or renormalize, got \"{}\"", v->get<std::string>()));
   }
-  if (const Json* v = Find(j, "shrink_at_edge")) a.shrink_at_edge = in.Bool(*v, "aperture.shrink_at_edge");
+  if (const Json* v = Find(j, "shrink_at_edge"))
+    a.shrink_at_edge = in.Bool(*v, "aperture.shrink_at_edge");
   return a;
 }
 
