@@ -80,7 +80,6 @@ std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate)
 
 namespace {
 
-// The --*-depthmap map, in memory: the first channel of an image read as linear values.
 bool IsApertureName(const std::string& s) {
   const std::string l = Lower(s);
   return l == "box" || l == "tent" || l == "gaussian" || l == "disc";
@@ -553,10 +552,6 @@ double ParseFocusDisparity(const std::string& text) {
   const double d = ParseNumber("--focus-disparity", text);
   ValidateFocusInFlagTerms(FocusDisparity{d});
   return d;
-}
-
-std::string FormatDepthOf(const LightField& lf, double disparity) {
-  return FormatDepth(lf.disparity_model().DepthFromDisparity(disparity));
 }
 
 }  // namespace drlf::cli

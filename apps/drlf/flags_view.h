@@ -126,7 +126,4 @@ struct ViewFlags {
 double ParseFocusDepth(const std::string& text);
 double ParseFocusDisparity(const std::string& text);
 
-// Formats for messages of render-like commands.
-std::string FormatDepthOf(const LightField& lf, double disparity);
-
 }  // namespace drlf::cli
