@@ -95,6 +95,13 @@ Image ReadImage(const fs::path& path, const ReadOptions& options) {
     std::replace(err.begin(), err.end(), '\n', ' ');
     ThrowInputError("{}: corrupt or truncated image: {}", path.string(), err);
   }
+  // Some decoders (libjpeg's "Premature end of JPEG file") only warn and fill the missing rows
+  // with grey: read_image succeeds but leaves the message. A picture with made-up pixels is an
+  // error, never a warning.
+  if (std::string warn = in->geterror(); !warn.empty()) {
+    std::replace(warn.begin(), warn.end(), '\n', ' ');
+    ThrowInputError("{}: corrupt or truncated image: {}", path.string(), warn);
+  }
   in->close();
   ColorEncoding enc = options.encoding.value_or(DefaultEncodingForPath(path));
   if (!options.force_rgb || file_channels == 3) {

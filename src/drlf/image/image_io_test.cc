@@ -62,6 +62,30 @@ TEST(ImageIo, TruncatedPngIsAnInputErrorNamingTheFile) {
   EXPECT_THROW(ReadImage(dir.path() / "missing.png"), InputError);
 }
 
+// libjpeg only warns on a cut file and decodes the missing rows as grey; OpenImageIO's read then
+// succeeds. Every format must refuse a truncated file, naming it.
+TEST(ImageIo, TruncatedFilesOfEveryFormatAreInputErrors) {
+  testing::TempDir dir;
+  const Image im = Gradient(96, 80);
+  for (const char* name : {"a.jpg", "b.png", "c.tif", "d.exr", "e.pfm"}) {
+    const fs::path full = dir.path() / (std::string("full_") + name);
+    WriteImage(full, im);
+    std::ifstream f(full, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(f)), {});
+    const fs::path cut = dir.path() / (std::string("cut_") + name);
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+    EXPECT_NO_THROW(ReadImage(full)) << name;
+    try {
+      ReadImage(cut);
+      ADD_FAILURE() << name << ": expected InputError for a file cut to 2/3 of its bytes";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(cut.filename().string()), std::string::npos)
+          << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+    }
+  }
+}
+
 TEST(ImageIo, RefusesToOverwriteAndLeavesNoPartialFile) {
   testing::TempDir dir;
   const fs::path p = dir.path() / "out.png";
