@@ -206,6 +206,28 @@ TEST_F(CaptureCliTest, CaptureCorrectRecoversTheScene) {
   EXPECT_EQ(bad.status, 2);
   for (const char* d : {"bad1", "bad2", "bad3", "bad4", "bad5"})
     EXPECT_FALSE(fs::exists(Path(d))) << d;
+  // A flat (and a dark) that sit in the raw folder are calibration, never frames: the output has
+  // exactly the two frames, the same as with the flat outside.
+  fs::create_directories(Path("rawflat"));
+  for (const char* f : {"frame0.png", "frame1.png"})
+    fs::copy_file(Path("raw") / f, Path("rawflat") / f);
+  fs::copy_file(Path("flat.png"), Path("rawflat") / "flat.png");
+  fs::copy_file(Path("darks") / "dark0.png", Path("rawflat") / "zdark.png");
+  const Result in_raw =
+      Run("capture-correct rawflat --dark rawflat/zdark.png --flat rawflat/flat.png --flat-target "
+          "1.142857 --bayer grbg --demosaic bilinear --no-summary -o outflat");
+  ASSERT_EQ(in_raw.status, 0) << in_raw.err;
+  int written = 0;
+  for (const auto& e : fs::directory_iterator(Path("outflat")))
+    written += e.path().extension() == ".png";
+  EXPECT_EQ(written, 2);
+  EXPECT_FALSE(fs::exists(Path("outflat") / "flat.png"));
+  EXPECT_FALSE(fs::exists(Path("outflat") / "zdark.png"));
+  EXPECT_GT(Psnr(ReadImage(Path("outflat") / "frame0.png"), *truth_), 20.0);
+  bad = Run("capture-correct rawflat/flat.png --flat rawflat/flat.png -o bad6");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("no frames"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(Path("bad6")));
   // An existing output is not replaced without --force.
   fs::create_directories(Path("taken"));
   std::ofstream(Path("taken") / "keep.txt") << "x";

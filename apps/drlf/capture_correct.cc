@@ -183,7 +183,20 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   if (!opt.flat_dark.empty() && opt.flat.empty()) ThrowUsageError("--flat-dark needs --flat");
   CheckOutputFolder(opt.output, OutputFolderPolicy());
 
-  const std::vector<fs::path> frames = ImageFiles("RAW_DIR", opt.input);
+  // The calibration files (--dark, --flat, --flat-dark, or the files of those folders) are never
+  // frames, even when they sit in RAW_DIR.
+  std::vector<fs::path> calibration;
+  for (const auto& [flag, path] : {std::pair{"--dark", opt.dark}, std::pair{"--flat", opt.flat},
+                                   std::pair{"--flat-dark", opt.flat_dark}})
+    if (!path.empty())
+      for (const fs::path& f : ImageFiles(flag, path)) calibration.push_back(f);
+  std::vector<fs::path> frames = ImageFiles("RAW_DIR", opt.input);
+  std::erase_if(frames, [&](const fs::path& f) {
+    return std::any_of(calibration.begin(), calibration.end(),
+                       [&](const fs::path& c) { return fs::equivalent(f, c); });
+  });
+  if (frames.empty())
+    ThrowInputError("RAW_DIR {}: no frames besides the dark and flat files", opt.input);
   FrameKind kind;
   kind.camera_raw = IsCameraRawPath(frames[0]);
   Image first;

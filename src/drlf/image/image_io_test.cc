@@ -79,8 +79,7 @@ TEST(ImageIo, TruncatedFilesOfEveryFormatAreInputErrors) {
       ReadImage(cut);
       ADD_FAILURE() << name << ": expected InputError for a file cut to 2/3 of its bytes";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(cut.filename().string()), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find(cut.filename().string()), std::string::npos) << e.what();
       EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
     }
   }
