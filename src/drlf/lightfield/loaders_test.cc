@@ -118,6 +118,9 @@ TEST(LoaderHelpers, GlobMatch) {
   EXPECT_FALSE(GlobMatch("lowtoys*.png", "lowtoys001.jpg"));
   EXPECT_FALSE(GlobMatch("*.png", "a.png.bak"));
   EXPECT_FALSE(GlobMatch("abc", "abcd"));
+  // A '*' in the name is matched by the pattern's '*' as a wildcard (found by fuzzing).
+  EXPECT_TRUE(GlobMatch("*", "*x"));
+  EXPECT_TRUE(GlobMatch("a*", "a*b"));
 }
 
 TEST(LoaderHelpers, NaturalOrder) {
