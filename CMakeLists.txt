@@ -18,6 +18,14 @@ option(DRLF_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(DRLF_BUILD_VIEWER "Build the interactive viewer (GLFW + ImGui)" OFF)
 option(DRLF_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DRLF_WERROR "Treat warnings as errors" OFF)
+option(DRLF_BUILD_FUZZERS
+       "Link the fuzz/ targets with libFuzzer (clang only; turns on DRLF_SANITIZE and coverage)" OFF)
+if(DRLF_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DRLF_BUILD_FUZZERS needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  set(DRLF_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -62,6 +70,7 @@ set(DRLF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared
 
 add_subdirectory(src/drlf)
 add_subdirectory(apps/drlf)
+add_subdirectory(fuzz)
 if(DRLF_BUILD_TESTS)
   # The library speaks in its own terms: no message in src/drlf names a command-line flag.
   add_test(NAME library_messages_name_no_flags

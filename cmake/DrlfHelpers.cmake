@@ -7,7 +7,14 @@ if(DRLF_WERROR)
 endif()
 set(DRLF_SANITIZE_FLAGS)
 if(DRLF_SANITIZE)
-  set(DRLF_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Undefined behaviour is an error, not a message the suite would pass over.
+  set(DRLF_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                          -fno-omit-frame-pointer)
+endif()
+# Compile flags only: libFuzzer's coverage for every library object (fuzz/ links -fsanitize=fuzzer).
+set(DRLF_FUZZ_COMPILE_FLAGS)
+if(DRLF_BUILD_FUZZERS)
+  set(DRLF_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 
 # drlf_add_library(NAME name SRCS a.cc b.cc LINK dep1 dep2)
@@ -17,7 +24,8 @@ function(drlf_add_library)
   add_library(drlf::${ARG_NAME} ALIAS drlf_${ARG_NAME})
   target_include_directories(drlf_${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(drlf_${ARG_NAME} PUBLIC ${ARG_LINK})
-  target_compile_options(drlf_${ARG_NAME} PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
+  target_compile_options(drlf_${ARG_NAME} PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS}
+                                                  ${DRLF_FUZZ_COMPILE_FLAGS})
   target_link_options(drlf_${ARG_NAME} PUBLIC ${DRLF_SANITIZE_FLAGS})
 endfunction()
 

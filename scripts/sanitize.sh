@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds drlf with AddressSanitizer and UndefinedBehaviorSanitizer (clang, in build-asan/) and runs
+# the whole test suite under them; exits non-zero on any sanitizer report or failing test. The same
+# build links the fuzz/ targets with libFuzzer, for scripts/fuzz.sh.
+#   bash scripts/sanitize.sh            # build + every test
+#   bash scripts/sanitize.sh -R Image   # build + the tests matching a ctest regex
+# DRLF_JOBS (build) and DRLF_TEST_JOBS (ctest) default to the number of cores and 2.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+bash scripts/setup.sh
+jobs=${DRLF_JOBS:-$(nproc)}
+# -O1 keeps the instrumented suite quick to build and to run; -g1 gives reports file:line.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
+  -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j "$jobs"
+
+# Leaks in the system's libraries (Mesa's llvmpipe, fontconfig under Cairo) are theirs, not ours:
+# scripts/lsan.supp lists them by library. Every report in drlf code fails the run.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+ctest --test-dir build-asan --output-on-failure -j "${DRLF_TEST_JOBS:-2}" --timeout 1800 "$@" </dev/null
