@@ -354,7 +354,7 @@ TEST_F(CliTest, SweepBadRange) {
 
 TEST_F(CliTest, SweepMakesMoviesWithFfmpeg) {
   if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "ffmpeg is not installed";
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_TOOLS", "ffmpeg is not installed");
   const Result r = Run("-q sweep tiny -o movie --disparities 6:0:4 --size 40x30");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(Path("movie/sweep.gif")));
@@ -473,7 +473,8 @@ const std::string& GlProbe() {
 }
 
 #define DRLF_REQUIRE_GL_CLI() \
-  if (!GlProbe().empty()) GTEST_SKIP() << "no OpenGL through EGL here: " << GlProbe()
+  if (!GlProbe().empty())     \
+  DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_GL", "no OpenGL through EGL here: " << GlProbe())
 
 TEST_F(CliTest, GlRenderMatchesTheRayTracerWithinOneCode) {
   DRLF_REQUIRE_GL_CLI();

@@ -110,7 +110,7 @@ TEST(Demosaic, SharedDataViews) {
     }
     ++done;
   }
-  if (done == 0) GTEST_SKIP() << "../shared/data is absent";
+  if (done < 4) DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_DATA", done << " of the 4 shared data sets found");
 }
 
 }  // namespace

@@ -41,7 +41,10 @@ std::optional<fs::path> SharedData(const std::string& name) {
   return std::nullopt;
 }
 
-namespace {}  // namespace
+bool Required(const char* env_var) {
+  const char* v = std::getenv(env_var);
+  return v != nullptr && *v != '\0' && std::string(v) != "0";
+}
 
 std::string ReadTextFile(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

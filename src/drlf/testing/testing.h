@@ -46,10 +46,29 @@ int MaxCodeDifference(const std::filesystem::path& a, const std::filesystem::pat
 double FractionOfCodesOff(const std::filesystem::path& a, const std::filesystem::path& b,
                           int codes);
 
+// Whether the environment demands a test's prerequisite instead of letting the test skip: CI
+// (.ci/run) sets DRLF_REQUIRE_DATA=1 (the shared data sets are there), DRLF_REQUIRE_GL=1 (Mesa
+// gives an EGL context and Xvfb a window) and DRLF_REQUIRE_TOOLS=1 (ffmpeg, chromium, ... from
+// scripts/setup.sh). Any value but "" and "0" demands.
+bool Required(const char* env_var);
+
 }  // namespace drlf::testing
 
-// Skips the current test with a message when the shared data set is absent.
-#define DRLF_REQUIRE_SHARED_DATA(var, name)                                                      \
-  const auto var##_opt = ::drlf::testing::SharedData(name);                                      \
-  if (!var##_opt) GTEST_SKIP() << "shared data set '" << name << "' not found (../shared/data)"; \
+// Skips the current test with the streamed message, or fails it when env_var demands the
+// prerequisite (a CI that cannot skip its proof).
+#define DRLF_SKIP_OR_FAIL(env_var, message)                       \
+  do {                                                            \
+    if (::drlf::testing::Required(env_var)) {                     \
+      GTEST_FAIL() << message << " (and " env_var " demands it)"; \
+    } else {                                                      \
+      GTEST_SKIP() << message;                                    \
+    }                                                             \
+  } while (0)
+
+// Skips (or, under DRLF_REQUIRE_DATA, fails) the current test when the shared data set is absent.
+#define DRLF_REQUIRE_SHARED_DATA(var, name)                                           \
+  const auto var##_opt = ::drlf::testing::SharedData(name);                           \
+  if (!var##_opt)                                                                     \
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_DATA",                                            \
+                      "shared data set '" << name << "' not found (../shared/data)"); \
   const std::filesystem::path var = *var##_opt

@@ -33,8 +33,9 @@ GlContext* Context() {
   return ctx.get();
 }
 
-#define DRLF_REQUIRE_GL()                                                                     \
-  if (!Context()) GTEST_SKIP() << "no EGL display / OpenGL 4.3 core context on this machine"; \
+#define DRLF_REQUIRE_GL()                                                                  \
+  if (!Context())                                                                          \
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_GL", "no EGL display / OpenGL 4.3 core context here"); \
   Context()->MakeCurrent()
 
 // The built-in sample at 9x9 views of 128x96.
