@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED)
 
 add_executable(drlf
   main.cc
+  stderr_filter.cc
   cli_common.cc
   cli_errors.cc
   cli_parse.cc
@@ -50,4 +51,5 @@ if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_capture_cli_test capture_cli_test.cc drlf::capture drlf::synth)
   drlf_add_cli_test(drlf_cache_cli_test cache_cli_test.cc drlf::synth)
   drlf_add_cli_test(drlf_view_cli_test view_cli_test.cc)
+  drlf_add_cli_test(drlf_bad_input_cli_test bad_input_cli_test.cc)
 endif()

@@ -27,6 +27,9 @@ void RunEvaluate(EvaluateOptions& opt) {
     opt.error_map = fs::path(opt.estimate).replace_extension("").string() + "_error.png";
   if (!opt.no_error_map) CheckImageOutput("--error-map", opt.error_map);
   const Image est = ReadImage(opt.estimate), truth = ReadImage(opt.truth);
+  if (est.width() != truth.width() || est.height() != truth.height())
+    ThrowInputError("{}: {}x{}, but the ground truth {} is {}x{}", opt.estimate, est.width(),
+                    est.height(), opt.truth, truth.width(), truth.height());
   const DisparityErrors e = EvaluateDisparity(est, truth, threshold, border);
   std::printf("BadPix(%g) %.2f%%  MSE*100 %.3f  (%zu pixels, %d-pixel border left out)\n",
               threshold, e.bad_pixel_percent, e.mse_x100, e.pixels, border);

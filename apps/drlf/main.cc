@@ -17,6 +17,7 @@
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
+#include "stderr_filter.h"
 
 #ifndef DRLF_VERSION
 #define DRLF_VERSION "unknown"
@@ -51,6 +52,7 @@ Run `drlf <command> --help` for a command's flags and examples; docs/cli.md has 
 
 int main(int argc, char** argv) {
   using namespace drlf::cli;
+  FilterLibraryNoise();  // one error line, even when a decoder prints its own
   GlobalOptions& g = Globals();
   CLI::App app{
       "drlf renders new views of a light field with a movable focal surface and a variable "
