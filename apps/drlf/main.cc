@@ -13,6 +13,7 @@
 
 #include "cli_common.h"
 #include "drlf/lightfield/cache.h"
+#include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
@@ -52,7 +53,8 @@ Run `drlf <command> --help` for a command's flags and examples; docs/cli.md has 
 
 int main(int argc, char** argv) {
   using namespace drlf::cli;
-  FilterLibraryNoise();  // one error line, even when a decoder prints its own
+  FilterLibraryNoise();                  // one error line, even when a decoder prints its own
+  drlf::RemoveTemporariesOnInterrupt();  // Ctrl-C leaves no half-written file behind
   GlobalOptions& g = Globals();
   CLI::App app{
       "drlf renders new views of a light field with a movable focal surface and a variable "

@@ -47,6 +47,25 @@ TEST(ImageIo, PfmRowsAreTopToBottom) {
   EXPECT_EQ(back.LinearAt(0, 1, 0), 0.0f);
 }
 
+// A PFM built byte by byte from the format's definition (not by drlf's writer): "Pf", width
+// height, a negative scale for little-endian floats, then rows from the BOTTOM of the image up.
+// drlf's images are top row first (docs/conventions.md), so the file's first row is our last.
+TEST(ImageIo, PfmWrittenByHandReadsBottomRowFirst) {
+  testing::TempDir dir;
+  std::string bytes = "Pf\n3 2\n-1.0\n";
+  const float rows[2][3] = {{1, 2, 3}, {4, 5, 6}};  // file order: bottom row, then top row
+  for (const auto& row : rows)
+    for (float v : row) bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+  std::ofstream(dir.path() / "hand.pfm", std::ios::binary) << bytes;
+  const Image im = ReadImage(dir.path() / "hand.pfm", ReadOptions{std::nullopt, false});
+  ASSERT_EQ(im.width(), 3);
+  ASSERT_EQ(im.height(), 2);
+  EXPECT_EQ(im.LinearAt(0, 0, 0), 4.0f);  // top-left: the file's second row
+  EXPECT_EQ(im.LinearAt(2, 0, 0), 6.0f);
+  EXPECT_EQ(im.LinearAt(0, 1, 0), 1.0f);  // bottom-left: the file's first row
+  EXPECT_EQ(im.LinearAt(2, 1, 0), 3.0f);
+}
+
 TEST(ImageIo, TruncatedPngIsAnInputErrorNamingTheFile) {
   testing::TempDir dir;
   WriteImage(dir.path() / "full.png", Gradient(64, 64));

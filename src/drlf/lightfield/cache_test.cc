@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "drlf/lightfield/loaders.h"
 #include "drlf/testing/testing.h"
@@ -144,4 +146,44 @@ TEST(Cache, RefusesToOverwriteAndRejectsBadFiles) {
 }
 
 }  // namespace
+}  // namespace drlf
+
+namespace drlf {
+
+// Two writers of the same cache at once (two threads here; processes behave the same, each with
+// its own temporary file): every reader in between and the file after see one whole cache, one
+// writer's or the other's, never a mix, and no temporary file is left.
+TEST(Cache, ConcurrentWritersNeverLeaveAMixedOrPartialFile) {
+  testing::TempDir tmp;
+  const LightField a = MakeGrid(PixelFormat::kU8, 3), b = MakeGrid(PixelFormat::kU8, 4);
+  ASSERT_NE(a.camera(0).image.channels(), b.camera(0).image.channels());
+  const auto path = tmp.path() / "same.drlfcache";
+  WriteLightFieldCache(a, path);
+  std::atomic<bool> done{false};
+  auto writer = [&](const LightField& lf) {
+    for (int k = 0; k < 20; ++k) WriteLightFieldCache(lf, path, /*overwrite=*/true);
+  };
+  int opened = 0;
+  std::thread reader([&] {
+    while (!done) {
+      const LightField r = OpenLightFieldCache(path);  // throws (fails the test) on a partial file
+      const bool is_a = r.camera(0).image.channels() == 3;
+      ExpectSameLightField(r, is_a ? a : b);
+      ++opened;
+    }
+  });
+  std::thread wa(writer, std::cref(a)), wb(writer, std::cref(b));
+  wa.join();
+  wb.join();
+  done = true;
+  reader.join();
+  EXPECT_GT(opened, 0);
+  const LightField last = OpenLightFieldCache(path);
+  EXPECT_EQ(last.size(), a.size());
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(tmp.path()))
+    files += e.is_regular_file();
+  EXPECT_EQ(files, 1) << "temporary files left behind";
+}
+
 }  // namespace drlf

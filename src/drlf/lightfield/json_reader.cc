@@ -149,9 +149,11 @@ void JsonReader::RequireObject(const Json& v, const std::string& where) const {
 
 void JsonReader::WarnUnknownKeys(const Json& object, const std::string& where,
                                  std::initializer_list<const char*> known) const {
-  for (const auto& [key, value] : object.items())
+  for (const auto& item : object.items()) {
+    const std::string& key = item.key();  // not a structured binding: clang 14 cannot capture one
     if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; }))
       DRLF_LOG_WARN("{}: {}: unknown key (ignored)", file_, JsonPath(where, key));
+  }
 }
 
 void JsonReader::WarnUnknownKeys(const Json& object, const std::string& where,

@@ -14,7 +14,19 @@ namespace drlf {
 // A hidden sibling of `target` in the same folder, unique in this process and among processes:
 // ".<stem>.drlf-tmp-<pid>-<n><ext>". The extension is kept, so writers that pick the format from
 // the name (OpenImageIO) write the target's format. Every drlf temporary has this form.
+// Before the first name in a folder, the temporaries that processes which no longer run left in
+// it (killed before they could clean up) are removed (SweepStaleTemporaries).
 std::filesystem::path TemporarySibling(const std::filesystem::path& target);
+
+// Removes the drlf temporaries (files or staged folders) in `dir` whose process is gone: the pid
+// in the name names no running process. Never touches this process's or a live one's. Returns
+// how many it removed.
+int SweepStaleTemporaries(const std::filesystem::path& dir);
+
+// For front ends: on SIGINT, SIGTERM or SIGHUP, remove this process's live temporary files (the
+// AtomicFiles not yet committed), then die of the signal as before. Staged folders a killed
+// process leaves are swept by the next writer in their folder.
+void RemoveTemporariesOnInterrupt();
 
 // Throws unless a file can be written at `target`: OutputExistsError when it exists and
 // `overwrite` is false; InputError naming it when it is a folder or its folder does not exist.
@@ -51,6 +63,7 @@ class AtomicFile {
   std::filesystem::path target_, temp_;
   bool overwrite_ = false;
   bool committed_ = false;
+  int slot_ = -1;  // in the table of live temporaries (RemoveTemporariesOnInterrupt)
 };
 
 // Commits several files all or nothing as far as the overwrite policy goes: every target is

@@ -1,12 +1,17 @@
 #include "drlf/util/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
@@ -187,4 +192,59 @@ TEST(AtomicFile, MessagesNameTheTargetNotTheTemporary) {
 }
 
 }  // namespace
+}  // namespace drlf
+
+namespace drlf {
+
+// A process killed mid-write (SIGKILL: no handler runs) leaves its temporary; the next writer in
+// that folder removes it, because its pid names no running process. A live process's temporary
+// is never touched.
+TEST(AtomicFile, TheNextWriterSweepsTemporariesOfDeadProcesses) {
+  testing::TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // the child's pid is now free
+  const auto stale = dir.path() / fmt::format(".view.drlf-tmp-{}-3.png", child);
+  const auto stale_folder = dir.path() / fmt::format(".out.drlf-tmp-{}-0", child);
+  const auto live = dir.path() / fmt::format(".view.drlf-tmp-{}-0.png", ::getppid());
+  const auto other = dir.path() / ".view.drlf-tmp-x-0.png";  // not a drlf name: kept
+  std::ofstream(stale) << "half";
+  fs::create_directories(stale_folder / "views");
+  std::ofstream(live) << "still writing";
+  std::ofstream(other) << "?";
+  WriteFileAtomically(dir.path() / "new.txt", "x", false);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(stale_folder));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(fs::exists(dir.path() / "new.txt"));
+}
+
+// Ctrl-C or a kill (SIGINT, SIGTERM, SIGHUP) while a file is being written: the handler removes
+// the temporary and the process still dies of the signal.
+TEST(AtomicFile, AnInterruptedWriterLeavesNoTemporary) {
+  testing::TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    RemoveTemporariesOnInterrupt();
+    AtomicFile f(dir.path() / "big.png", false);
+    std::ofstream(f.temp_path()) << "partial";
+    ::raise(SIGTERM);
+    ::_exit(3);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  if (WIFSIGNALED(status)) {
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  }
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) {
+    ++files;
+    ADD_FAILURE() << "left behind: " << e.path();
+  }
+  EXPECT_EQ(files, 0);
+}
+
 }  // namespace drlf
