@@ -15,7 +15,7 @@ endif()
 
 option(DRLF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DRLF_BUILD_BENCH "Build the Google Benchmark suite" ON)
-option(DRLF_BUILD_VIEWER "Build the interactive viewer (GLFW + ImGui)" OFF)
+option(DRLF_BUILD_VIEWER "Build the interactive viewer drlf-view (GLFW + ImGui + libepoxy)" ON)
 option(DRLF_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DRLF_WERROR "Treat warnings as errors" OFF)
 option(DRLF_BUILD_FUZZERS
@@ -71,6 +71,9 @@ set(DRLF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared
 add_subdirectory(src/drlf)
 add_subdirectory(apps/drlf)
 add_subdirectory(fuzz)
+if(DRLF_BUILD_VIEWER)
+  add_subdirectory(apps/drlf-view)
+endif()
 if(DRLF_BUILD_TESTS)
   # The library speaks in its own terms: no message in src/drlf names a command-line flag.
   add_test(NAME library_messages_name_no_flags

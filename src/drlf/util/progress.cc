@@ -9,9 +9,11 @@
 namespace drlf {
 namespace {
 std::atomic<int> g_enabled{-1};  // -1: decide from isatty
-}
+std::atomic<Progress::Observer> g_observer{nullptr};
+}  // namespace
 
 void Progress::SetEnabled(bool enabled) { g_enabled = enabled ? 1 : 0; }
+void Progress::SetObserver(Observer observer) { g_observer = observer; }
 
 Progress::Progress(std::string label, int64_t total)
     : label_(std::move(label)), total_(std::max<int64_t>(total, 1)) {
@@ -19,6 +21,7 @@ Progress::Progress(std::string label, int64_t total)
   enabled_ = e < 0 ? isatty(fileno(stderr)) != 0 : e == 1;
   start_ = std::chrono::steady_clock::now();
   last_draw_ = start_ - std::chrono::seconds(1);
+  if (const Observer o = g_observer.load()) o(label_, 0, total_);
 }
 
 Progress::~Progress() { Finish(); }
@@ -33,7 +36,8 @@ std::string Progress::FormatBar(const std::string& label, int64_t done, int64_t 
 }
 
 void Progress::Advance(int64_t n) {
-  done_ += n;
+  const int64_t done = done_ += n;
+  if (const Observer o = g_observer.load()) o(label_, done, total_);
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   std::unique_lock lock(mutex_, std::try_to_lock);
@@ -46,6 +50,7 @@ void Progress::Finish() {
   std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
+  if (const Observer o = g_observer.load()) o(label_, total_, total_);
   if (enabled_) Draw(true);
 }
 

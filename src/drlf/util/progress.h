@@ -27,6 +27,13 @@ class Progress {
   // Globally enables or disables drawing (the CLI's --quiet; tests). Default: draw if a terminal.
   static void SetEnabled(bool enabled);
 
+  // A front end that draws its own bar (the viewer's window) sees every bar's state: observer is
+  // called from whichever thread advances a bar, with its label, steps done and total (when it
+  // starts, on each Advance and when it finishes). It must be cheap and thread-safe. nullptr:
+  // none (the default).
+  using Observer = void (*)(const std::string& label, int64_t done, int64_t total);
+  static void SetObserver(Observer observer);
+
   // Renders the bar text for a state, without drawing: "label [#####     ] 50% 5/10".
   static std::string FormatBar(const std::string& label, int64_t done, int64_t total, int width);
 

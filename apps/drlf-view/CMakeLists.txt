@@ -1,0 +1,22 @@
+# drlf-view: the interactive viewer (GLFW + Dear ImGui + libepoxy, Debian's packages). Debian's
+# libimgui-dev ships the core and the GLFW and OpenGL 3 backends in one static libimgui.a, found
+# through pkg-config ("imgui"); GLFW through its CMake package (glfw3).
+find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+
+add_library(drlf_view_app STATIC navigation.cc script.cc viewer.cc)
+target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
+  PkgConfig::IMGUI PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_compile_options(drlf_view_app PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
+
+add_executable(drlf-view main.cc)
+target_link_libraries(drlf-view PRIVATE drlf_view_app CLI11::CLI11)
+target_compile_options(drlf-view PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
+install(TARGETS drlf-view RUNTIME DESTINATION bin)
+
+if(DRLF_BUILD_TESTS)
+  drlf_add_test(NAME drlf_view_navigation_test SRCS navigation_test.cc script_test.cc
+    LINK drlf_view_app drlf::synth)
+endif()

@@ -1,0 +1,142 @@
+// drlf-view: the interactive viewer (thesis Fig. 9-1). Parses the command line and runs the window.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "drlf/util/log.h"
+#include "drlf/view/view.h"
+#include "viewer.h"
+
+namespace {
+
+constexpr const char* kFooter =
+    R"(Opens any light field drlf reads (a folder of any format drlf knows, a lightfield.json, an
+HDF5 or quilt file, a .drlfcache, or the folder holding one), on a worker thread with a progress
+bar; anything drlf's loaders refuse shows as a message in the window. Drop a folder or file on the
+window, or type its path in the panel, to open another; drop a view .json to apply it.
+
+Navigation (thesis Section 9.3), in camera spacings of the data set:
+  left-drag            move perpendicular to the view direction, 0.02 spacings per pixel
+  shift + drag up/down move into / out of the scene, 0.05 spacings per pixel
+  right-drag           rotate about the eye, 0.2 degrees per pixel
+  W S A D Q E          forward, back, left, right, down, up by 0.25 spacings; arrows turn 2 degrees
+  R                    reset to the centre of the camera surface;  C, [ ]  snap to a data camera
+Focus and aperture:
+  wheel, + -           focus nearer / farther;  T  tilted plane (angles in the panel)
+  left click           click-to-focus (Section 7.4);  ctrl + left-drag  auto-focus on the rectangle
+  1 2 3 4              aperture box, tent, gaussian, disc;  Z X, shift + wheel  aperture size
+  V                    raw / renormalised vignetting;  ctrl + wheel  field of view
+Keep what you see:
+  P or F12             screenshot (PNG at window size);  ctrl+S / ctrl+O  save / load the view file
+  F1 or H              every shortcut;  Tab  hide the panels;  ctrl+Q  quit
+docs/viewer.md has the details.
+
+Scripted mode (tests, figures): --script actions.json runs a list of actions through the same
+input handlers as the mouse and keyboard, e.g.
+  [{"drag": [[200, 150], [250, 130]]}, {"drag": [[10, 300], [10, 260]], "mods": ["shift"]},
+   {"click": [160, 120]}, {"drag": [[20, 20], [60, 50]], "mods": ["ctrl"]},
+   {"scroll": 2}, {"key": "W"}, {"drop": "some/folder"}, {"wait": 200}, {"wait": "exact"}]
+then waits for the exact frame and writes --screenshot, --save-view and --save-status.
+
+Examples:
+  drlf synth -o sample && drlf-view sample
+  drlf-view ../shared/data/stanford-lego-knights-17x17 --focus-disparity 1 --aperture disc \
+      --aperture-size 5.8
+  drlf-view sample --view v.json                      # opens where v.json looks
+  drlf-view sample --script a.json --screenshot s.png --save-view v.json --exit --no-ui
+  drlf render sample --view v.json -o same.png        # the same frame from the command line
+  drlf-view ../shared/data/stanford-lego-knights-17x17 --bench --focus-disparity 1)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  drlf::viewer::ViewerOptions o;
+  CLI::App app("drlf-view: the interactive dynamically reparameterized light field viewer",
+               "drlf-view");
+  app.add_option("LF", o.input,
+                 "Light field to open (folder, lightfield.json, .h5, quilt, .drlfcache)");
+  app.add_option("--view", o.view_file,
+                 "View file to open at (docs/view.md); the window takes its frame size")
+      ->type_name("FILE");
+  std::string size;
+  app.add_option("--size", size, "Window (and frame) size, default 1024x768 or the view file's")
+      ->type_name("WxH");
+  app.add_option("--renderer", o.renderer,
+                 "coherent (CPU, default), gl or gl-accum (OpenGL in the window)")
+      ->type_name("NAME");
+  double disparity = 0, aperture_size = 0;
+  auto* fd = app.add_option("--focus-disparity", disparity,
+                            "Focal plane's disparity, px per camera spacing")
+                 ->type_name("D");
+  app.add_option("--aperture", o.aperture_shape, "Aperture shape: box, tent, gaussian or disc")
+      ->type_name("SHAPE")
+      ->check(CLI::IsMember({"box", "tent", "gaussian", "disc"}));
+  auto* as = app.add_option("--aperture-size", aperture_size,
+                            "Aperture width in camera spacings (a disc's diameter)")
+                 ->type_name("S")
+                 ->check(CLI::Range(0.01, 1000.0));
+  app.add_flag("--no-ui", o.hide_ui, "Start with the panels hidden (Tab shows them)");
+  app.add_option("--script", o.script, "Run these actions (JSON list) through the input handlers")
+      ->type_name("FILE")
+      ->group("Scripted mode");
+  app.add_option("--screenshot", o.screenshot, "After the script, the window's exact frame as PNG")
+      ->type_name("PNG")
+      ->group("Scripted mode");
+  app.add_option("--save-view", o.save_view, "After the script, the view file of that frame")
+      ->type_name("FILE")
+      ->group("Scripted mode");
+  app.add_option("--save-status", o.save_status,
+                 "After the script, a JSON summary: the messages shown, focus results")
+      ->type_name("FILE")
+      ->group("Scripted mode");
+  app.add_flag("--exit", o.exit,
+               "Close after the script and its outputs (or once the light field is shown)")
+      ->group("Scripted mode");
+  app.add_flag("--force", o.force, "Overwrite existing outputs")->group("Scripted mode");
+  app.add_flag("--bench", o.bench,
+               "Time whole frames (render + UI + present) at 510x510 and 1024x768 with disc "
+               "apertures of 5.8 and 14.5 spacings; one JSON line each on stdout")
+      ->group("Benchmark");
+  app.add_option("--frames", o.bench_frames, "Frames timed per configuration (median)")
+      ->check(CLI::Range(1, 10000))
+      ->group("Benchmark");
+  bool quiet = false, verbose = false;
+  app.add_flag("-q,--quiet", quiet, "Warnings and errors only");
+  app.add_flag("-v,--verbose", verbose, "Debug output");
+  app.footer(kFooter);
+  try {
+    app.parse(argc, argv);
+    if (!size.empty()) {
+      int w = 0, h = 0;
+      char x = 0, extra = 0;
+      if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 ||
+          (x != 'x' && x != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
+        throw CLI::ValidationError("--size",
+                                   "expected WxH with 16..8192 pixels a side, got '" + size + "'");
+      o.width = w;
+      o.height = h;
+    }
+    if (!o.renderer.empty() && !drlf::ViewRendererFromString(o.renderer))
+      throw CLI::ValidationError("--renderer",
+                                 "expected coherent, gl or gl-accum, got '" + o.renderer + "'");
+    if (!o.renderer.empty() &&
+        *drlf::ViewRendererFromString(o.renderer) == drlf::ViewRenderer::kRayTrace)
+      throw CLI::ValidationError("--renderer",
+                                 "raytrace is too slow for a window; use coherent, gl or gl-accum");
+    if (*fd) o.focus_disparity = disparity;
+    if (*as) o.aperture_size = aperture_size;
+    if (o.bench && o.input.empty()) throw CLI::ValidationError("--bench", "needs a light field LF");
+    if ((!o.screenshot.empty() || !o.save_view.empty() || !o.save_status.empty()) &&
+        o.script.empty() && !o.exit)
+      throw CLI::ValidationError("--screenshot",
+                                 "the outputs are written after --script (or with --exit)");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  drlf::SetLogLevel(quiet     ? drlf::LogLevel::kQuiet
+                    : verbose ? drlf::LogLevel::kVerbose
+                              : drlf::LogLevel::kNormal);
+  return drlf::viewer::RunViewer(o);
+}

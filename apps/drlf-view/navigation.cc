@@ -1,0 +1,85 @@
+#include "navigation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace drlf::viewer {
+namespace {
+double Radians(double deg) { return deg * M_PI / 180.0; }
+double Degrees(double rad) { return rad * 180.0 / M_PI; }
+}  // namespace
+
+NavCamera::NavCamera(const DesiredCamera& camera) {
+  Mat3 K;
+  Vec3 t;
+  camera.projection().Decompose(&K, &R_, &t);
+  centre_ = camera.projection().centre();
+  const double w = camera.width(), h = camera.height();
+  fov_deg_ = Degrees(2 * std::atan(0.5 * w / K(0, 0)));
+  aspect_ = K(1, 1) / K(0, 0);
+  ppx_frac_ = (K(0, 2) + 0.5) / w;
+  ppy_offset_ = (K(1, 2) + 0.5 - 0.5 * h) / w;
+}
+
+DesiredCamera NavCamera::At(int width, int height) const {
+  Mat3 K = Mat3::Identity();
+  K(0, 0) = 0.5 * width / std::tan(Radians(fov_deg_) / 2);
+  K(1, 1) = K(0, 0) * aspect_;
+  K(0, 2) = ppx_frac_ * width - 0.5;
+  K(1, 2) = 0.5 * height + ppy_offset_ * width - 0.5;
+  return DesiredCamera(Projection::FromKRt(K, R_, -R_ * centre_), width, height);
+}
+
+void NavCamera::MoveInCameraFrame(const Vec3& d_cam, double spacing) {
+  // R_ is orthogonal (a rotation, or a reflection for left-handed sets): world_from_cam = R_^T.
+  centre_ += spacing * (R_.transpose() * d_cam);
+}
+
+void NavCamera::Rotate(double yaw_deg, double pitch_deg) {
+  const double y = Radians(yaw_deg), p = Radians(pitch_deg);
+  // Camera frame x right, y down, z forward: R_y(y) swings z towards +x (right) for y > 0, and
+  // R_x(p) swings it towards -y (up) for p > 0.
+  Mat3 yaw;
+  yaw << std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y);
+  Mat3 pitch;
+  pitch << 1, 0, 0, 0, std::cos(p), -std::sin(p), 0, std::sin(p), std::cos(p);
+  // world_from_cam' = world_from_cam * yaw * pitch, so cam'_from_world = (yaw pitch)^T R_.
+  R_ = (yaw * pitch).transpose() * R_;
+}
+
+void NavCamera::Pan(double dx, double dy, double spacing) {
+  MoveInCameraFrame(Vec3(-kPanSpacingsPerPixel * dx, -kPanSpacingsPerPixel * dy, 0), spacing);
+}
+
+void NavCamera::Dolly(double dy, double spacing) {
+  MoveInCameraFrame(Vec3(0, 0, -kDollySpacingsPerPixel * dy), spacing);
+}
+
+void NavCamera::RotateByDrag(double dx, double dy) {
+  Rotate(-kRotateDegreesPerPixel * dx, kRotateDegreesPerPixel * dy);
+}
+
+void NavCamera::set_fov_deg(double fov) { fov_deg_ = std::clamp(fov, 1.0, 170.0); }
+
+double CameraSpacing(const LightField& lf) { return lf.surface().s_axis().norm(); }
+
+Vec3 PositionStz(const LightField& lf, const Vec3& centre) {
+  const Vec2 st = lf.surface().st_from_world(centre);
+  return Vec3(st.x(), st.y(), lf.surface().Distance(centre) / CameraSpacing(lf));
+}
+
+int NearestDataCamera(const LightField& lf, const Vec2& st) {
+  int best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < lf.size(); ++i) {
+    const double d = (lf.camera(i).st - st).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace drlf::viewer

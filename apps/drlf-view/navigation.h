@@ -1,0 +1,74 @@
+#pragma once
+// The viewer's desired camera and how input moves it (thesis Section 9.3, Fig. 9-1): a pinhole
+// with a pose (orientation and centre) and intrinsics held independently of the window size, so
+// the frame follows the window while the view stays put. Every amount is in camera spacings (the
+// length of the camera surface's s axis in world units) or degrees; docs/viewer.md states them.
+//
+// Movements are in the camera's own frame (x right, y down, z forward, as the loaders' OpenCV
+// frames): a drag moves the camera perpendicular to its view direction, a dolly along it, and a
+// rotation turns it about its eye. Left-handed data sets (a reflection in the pose) work the same,
+// since every edit is composed in the camera frame.
+
+#include "drlf/lightfield/lightfield.h"
+#include "drlf/render/desired_camera.h"
+
+namespace drlf::viewer {
+
+// How far input moves the camera. The documented amounts (docs/viewer.md).
+inline constexpr double kPanSpacingsPerPixel = 0.02;    // left-drag: 50 pixels per camera spacing
+inline constexpr double kDollySpacingsPerPixel = 0.05;  // shift + vertical drag
+inline constexpr double kRotateDegreesPerPixel = 0.2;   // right-drag
+inline constexpr double kKeyStepSpacings = 0.25;        // W A S D Q E, one press
+inline constexpr double kKeyStepDegrees = 2.0;          // arrow keys, one press
+
+class NavCamera {
+ public:
+  NavCamera() = default;
+  // The pose and intrinsics of a resolved camera (its horizontal field of view and principal
+  // point are kept relative to its width).
+  explicit NavCamera(const DesiredCamera& camera);
+
+  // The desired camera at a frame of width x height pixels: same horizontal field of view, square
+  // pixels scaled as the source camera's, principal point at the same place relative to the frame.
+  DesiredCamera At(int width, int height) const;
+
+  // Moves the camera by (dx, dy, dz) camera spacings along its own right, down and forward axes.
+  void MoveInCameraFrame(const Vec3& d_cam, double spacing);
+  // Turns the camera about its eye: yaw about its y axis (positive turns the view right), then
+  // pitch about its x axis (positive turns it up), in degrees.
+  void Rotate(double yaw_deg, double pitch_deg);
+
+  // The input mappings of Section 9.3, for a drag of (dx, dy) pixels (x right, y down on screen):
+  // the scene follows the cursor.
+  //  - Pan: the camera moves by -kPanSpacingsPerPixel * (dx, dy) spacings along its right and down
+  //    axes (drag right: the camera moves left).
+  //  - Dolly: dragging up (dy < 0) moves it forward by kDollySpacingsPerPixel * -dy spacings.
+  //  - Rotate: yaw -kRotateDegreesPerPixel * dx and pitch +kRotateDegreesPerPixel * dy degrees
+  //    (drag right: the view turns left).
+  void Pan(double dx, double dy, double spacing);
+  void Dolly(double dy, double spacing);
+  void RotateByDrag(double dx, double dy);
+
+  double fov_deg() const { return fov_deg_; }
+  void set_fov_deg(double fov);  // clamped to [1, 170]
+  const Vec3& centre() const { return centre_; }
+  const Mat3& rotation() const { return R_; }  // cam_from_world (rows: right, down, forward)
+
+ private:
+  Mat3 R_ = Mat3::Identity();
+  Vec3 centre_ = Vec3::Zero();
+  double fov_deg_ = 60;
+  double aspect_ = 1;      // fy / fx
+  double ppx_frac_ = 0.5;  // (cx + 0.5) / width
+  double ppy_offset_ = 0;  // (cy + 0.5 - height / 2) / width
+};
+
+// The camera spacing of lf in world units (the length of C's s axis).
+double CameraSpacing(const LightField& lf);
+// Where a camera centre lies relative to C: (s, t) and the distance along the normal, all in
+// camera spacings (the `position_stz` of a view file).
+Vec3 PositionStz(const LightField& lf, const Vec3& centre);
+// The data camera nearest to the point (s, t) on C.
+int NearestDataCamera(const LightField& lf, const Vec2& st);
+
+}  // namespace drlf::viewer

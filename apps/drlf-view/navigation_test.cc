@@ -1,0 +1,86 @@
+#include "navigation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drlf/synth/synthetic.h"
+
+namespace drlf::viewer {
+namespace {
+
+// A 4x4 shift-only-like synthetic set: cameras at (col - 1.5, row - 1.5, 0), looking down +z,
+// one world unit per camera spacing.
+const LightField& Sample() {
+  static const LightField lf = [] {
+    SyntheticOptions o;
+    o.rows = o.cols = 4;
+    o.width = 64;
+    o.height = 48;
+    o.supersample = 1;
+    o.show_progress = false;
+    return MakeSyntheticLightField(o).lf;
+  }();
+  return lf;
+}
+
+TEST(NavCamera, ReproducesTheCameraItWasMadeFrom) {
+  const DesiredCamera c = DesiredCamera::Default(Sample());
+  const DesiredCamera again = NavCamera(c).At(c.width(), c.height());
+  EXPECT_LT((again.projection().pixel_from_world() - c.projection().pixel_from_world()).norm(),
+            1e-9 * c.projection().pixel_from_world().norm());
+}
+
+TEST(NavCamera, KeepsTheFieldOfViewAtAnotherFrameSize) {
+  const DesiredCamera c = DesiredCamera::Default(Sample());
+  const NavCamera nav(c);
+  const DesiredCamera big = nav.At(2 * c.width(), 2 * c.height());
+  // The pixel centre (x, y) of the small frame is (2x + 0.5, 2y + 0.5) of the big one.
+  const Vec3 p(0.3, -0.2, 10);
+  const Vec2 a = *c.projection().Project(p), b = *big.projection().Project(p);
+  EXPECT_NEAR(b.x(), 2 * a.x() + 0.5, 1e-9);
+  EXPECT_NEAR(b.y(), 2 * a.y() + 0.5, 1e-9);
+}
+
+TEST(NavCamera, DragsMoveByTheDocumentedAmounts) {
+  const LightField& lf = Sample();
+  NavCamera nav(DesiredCamera::Default(lf));
+  const double spacing = CameraSpacing(lf);
+  EXPECT_NEAR(spacing, 1.0, 1e-9);
+  const Vec3 start = PositionStz(lf, nav.centre());
+  nav.Pan(50, -20, spacing);  // right 50, up 20: the camera moves left 1, down 0.4 (y down)
+  Vec3 d = PositionStz(lf, nav.centre()) - start;
+  EXPECT_NEAR(d.x(), -50 * kPanSpacingsPerPixel, 1e-12);
+  EXPECT_NEAR(d.y(), 20 * kPanSpacingsPerPixel, 1e-12);
+  EXPECT_NEAR(d.z(), 0, 1e-12);
+  nav.Dolly(-40, spacing);  // drag up 40 px: 2 spacings into the scene
+  d = PositionStz(lf, nav.centre()) - start;
+  EXPECT_NEAR(d.z(), 40 * kDollySpacingsPerPixel, 1e-12);
+}
+
+TEST(NavCamera, RightDragTurnsAboutTheEye) {
+  const LightField& lf = Sample();
+  NavCamera nav(DesiredCamera::Default(lf));
+  const Vec3 c0 = nav.centre();
+  nav.RotateByDrag(25, 0);  // drag right: the view turns left by 5 degrees
+  EXPECT_LT((nav.centre() - c0).norm(), 1e-12);
+  const Vec3 forward = nav.rotation().row(2).transpose();
+  EXPECT_NEAR(std::atan2(forward.x(), forward.z()) * 180 / M_PI, -25 * kRotateDegreesPerPixel,
+              1e-9);
+  NavCamera up(DesiredCamera::Default(lf));
+  up.RotateByDrag(0, 10);  // drag down: the view turns up (-y) by 2 degrees
+  const Vec3 f2 = up.rotation().row(2).transpose();
+  EXPECT_NEAR(std::atan2(-f2.y(), f2.z()) * 180 / M_PI, 10 * kRotateDegreesPerPixel, 1e-9);
+  // Still a rotation of the same handedness.
+  EXPECT_NEAR(up.rotation().determinant(), 1.0, 1e-12);
+}
+
+TEST(NearestDataCamera, FindsTheClosestOnTheSurface) {
+  const LightField& lf = Sample();
+  const int i = NearestDataCamera(lf, Vec2(1.4, -1.6));
+  EXPECT_NEAR(lf.camera(i).st.x(), 1.5, 1e-9);
+  EXPECT_NEAR(lf.camera(i).st.y(), -1.5, 1e-9);
+}
+
+}  // namespace
+}  // namespace drlf::viewer

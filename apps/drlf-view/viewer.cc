@@ -1,0 +1,1602 @@
+// drlf-view's window: GLFW events, ImGui panels, the render and load workers, the frame loop.
+
+#include "viewer.h"
+
+#include <epoxy/gl.h>
+// GLFW after epoxy, which provides the GL declarations.
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <fmt/format.h>
+#include <imgui.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "drlf/analysis/autofocus.h"
+#include "drlf/analysis/scores.h"
+#include "drlf/image/image_io.h"
+#include "drlf/lightfield/cache.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/lightfield/loaders.h"
+#include "drlf/render/bench_suite.h"
+#include "drlf/render/coherent.h"
+#include "drlf/render/gl/gl_context.h"
+#include "drlf/render/gl/gl_renderer.h"
+#include "drlf/util/atomic_file.h"
+#include "drlf/util/error.h"
+#include "drlf/util/log.h"
+#include "drlf/util/progress.h"
+#include "drlf/view/view.h"
+#include "drlf/view/view_file.h"
+#include "navigation.h"
+#include "script.h"
+
+namespace drlf::viewer {
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// ---- Load progress, from drlf's progress bars (util/progress.h) on the loader's threads.
+std::atomic<int64_t> g_progress_done{0}, g_progress_total{0};
+void OnProgress(const std::string&, int64_t done, int64_t total) {
+  g_progress_done = done;
+  g_progress_total = total;
+}
+
+// Click-to-focus and auto-focus sweep this many planes over the suggested focus range, uniform in
+// disparity (docs/viewer.md).
+constexpr int kFocusPlanes = 32;
+// Preview frames aim at this many milliseconds while the user drags.
+constexpr double kPreviewTargetMs = 30.0;
+// Input counts as active this long after the last event.
+constexpr double kInputSettleMs = 150.0;
+
+// ---- Display: a linear-light texture drawn full-window, encoded to sRGB in the shader
+// (docs/conventions.md: blend linear, encode on output).
+const char* kDisplayVs = R"(#version 410 core
+out vec2 uv;
+void main() {
+  vec2 p = vec2((gl_VertexID & 1) != 0 ? 1.0 : -1.0, (gl_VertexID & 2) != 0 ? 1.0 : -1.0);
+  uv = vec2(0.5 * p.x + 0.5, 0.5 - 0.5 * p.y);  // image row 0 at the top of the window
+  gl_Position = vec4(p, 0.0, 1.0);
+})";
+const char* kDisplayFs = R"(#version 410 core
+in vec2 uv;
+out vec4 color;
+uniform sampler2D frame;
+float Encode(float c) {
+  c = clamp(c, 0.0, 1.0);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+void main() {
+  vec3 c = texture(frame, uv).rgb;
+  color = vec4(Encode(c.r), Encode(c.g), Encode(c.b), 1.0);
+})";
+
+GLuint CompileProgram(const char* vs, const char* fs) {
+  auto compile = [](GLenum type, const char* src) {
+    GLuint s = glCreateShader(type);
+    glShaderSource(s, 1, &src, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[1024];
+      glGetShaderInfoLog(s, sizeof log, nullptr, log);
+      throw GlError(std::string("display shader: ") + log);
+    }
+    return s;
+  };
+  GLuint p = glCreateProgram();
+  GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  return p;
+}
+
+const char* kShapeNames[] = {"box", "tent", "gaussian", "disc"};
+const ApertureShape kShapes[] = {ApertureShape::kBox, ApertureShape::kTent,
+                                 ApertureShape::kGaussian, ApertureShape::kDisc};
+const ViewRenderer kRenderers[] = {ViewRenderer::kCoherent, ViewRenderer::kGl,
+                                   ViewRenderer::kGlAccumulate};
+
+// ---- The render worker: one thread, one pending request (the newest wins), one finished frame.
+struct RenderRequest {
+  std::shared_ptr<const LightField> lf;
+  View view;  // its camera given explicitly (the frame's camera, possibly reduced)
+  uint64_t generation = 0;
+  uint64_t focus_serial = 0;
+  double scale = 1;
+};
+
+struct RenderResult {
+  RenderOutput out;
+  uint64_t generation = 0;
+  double scale = 1;
+  double ms = 0;
+  std::string error;
+  std::string path;  // the coherent path taken
+};
+
+class RenderWorker {
+ public:
+  RenderWorker() : thread_([this] { Loop(); }) {}
+  ~RenderWorker() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void Submit(RenderRequest r) {
+    {
+      std::lock_guard lock(mutex_);
+      pending_ = std::move(r);
+    }
+    cv_.notify_all();
+  }
+  bool busy() const {
+    std::lock_guard lock(mutex_);
+    return pending_.has_value() || working_;
+  }
+  // Takes the finished frame, if any, swapping buffers with *into (whose images are reused).
+  bool Take(RenderResult* into) {
+    std::lock_guard lock(mutex_);
+    if (!done_) return false;
+    std::swap(*into, ready_);
+    done_ = false;
+    return true;
+  }
+  // Blocks until no request is pending or rendering (the benchmark's frame loop).
+  void Wait() {
+    std::unique_lock lock(mutex_);
+    idle_cv_.wait(lock, [&] { return !pending_ && !working_; });
+  }
+
+ private:
+  void Loop() {
+    RenderResult work;
+    std::optional<FocalSurface> focal;
+    uint64_t focal_serial = ~uint64_t{0};
+    const LightField* focal_lf = nullptr;
+    for (;;) {
+      RenderRequest req;
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || pending_; });
+        if (stop_) return;
+        req = std::move(*pending_);
+        pending_.reset();
+        working_ = true;
+      }
+      const auto t0 = Clock::now();
+      work.error.clear();
+      try {
+        ValidateView(req.view);
+        const DesiredCamera camera = ResolveViewCamera(*req.lf, req.view.camera);
+        RenderSettings settings;
+        settings.excluded = ResolveViewExcluded(*req.lf, req.view);
+        // A plane set is scored once per focus, not once per frame; a depth map seen by the
+        // desired camera follows the camera.
+        const auto* map = std::get_if<FocusMap>(&req.view.focus);
+        if (!focal || focal_serial != req.focus_serial || focal_lf != req.lf.get() ||
+            (map && !map->camera)) {
+          std::string description;
+          focal =
+              ResolveViewFocus(*req.lf, camera, req.view.focus, settings.excluded, &description);
+          focal_serial = req.focus_serial;
+          focal_lf = req.lf.get();
+        }
+        settings.focal = *focal;
+        settings.aperture = ResolveViewAperture(req.view.aperture);
+        settings.vignetting = req.view.aperture.vignetting;
+        settings.shrink_aperture = req.view.aperture.shrink_at_edge;
+        if (const auto* set = std::get_if<FocusPlaneSet>(&req.view.focus))
+          settings.n_best = set->n_best;
+        work.path = ToString(CoherentPathFor(*req.lf, camera, settings));
+        RenderCoherent(*req.lf, camera, settings, &work.out);
+      } catch (const std::exception& e) {
+        work.error = e.what();
+        focal.reset();
+      }
+      work.generation = req.generation;
+      work.scale = req.scale;
+      work.ms = MsSince(t0);
+      {
+        std::lock_guard lock(mutex_);
+        std::swap(work, ready_);
+        done_ = true;
+        working_ = false;
+      }
+      idle_cv_.notify_all();
+    }
+  }
+
+  mutable std::mutex mutex_;
+  std::condition_variable cv_, idle_cv_;
+  std::optional<RenderRequest> pending_;
+  RenderResult ready_;
+  bool done_ = false, working_ = false, stop_ = false;
+  std::thread thread_;
+};
+
+// A job on its own thread whose result the UI thread polls (loading, focus searches).
+template <typename T>
+class Job {
+ public:
+  ~Job() {
+    if (thread_.joinable()) thread_.join();
+  }
+  bool running() const { return running_; }
+  void Start(std::function<T()> fn) {
+    if (thread_.joinable()) thread_.join();
+    running_ = true;
+    ready_ = false;
+    thread_ = std::thread([this, fn = std::move(fn)] {
+      T result;
+      std::string error;
+      try {
+        result = fn();
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      std::lock_guard lock(mutex_);
+      result_ = std::move(result);
+      error_ = std::move(error);
+      ready_ = true;
+    });
+  }
+  // The finished result, once: true with *result or *error set.
+  bool Poll(T* result, std::string* error) {
+    std::lock_guard lock(mutex_);
+    if (!ready_) return false;
+    ready_ = false;
+    running_ = false;
+    *result = std::move(result_);
+    *error = std::move(error_);
+    return true;
+  }
+
+ private:
+  std::thread thread_;
+  std::mutex mutex_;
+  std::atomic<bool> running_{false};
+  bool ready_ = false;
+  T result_{};
+  std::string error_;
+};
+
+struct FocusResult {
+  std::string kind;  // "click" or "region"
+  bool found = false;
+  double disparity = 0, depth = 0;
+  Vec3 p_world = Vec3::Zero();
+  double x = 0, y = 0;              // click
+  PixelRegion region;               // region
+  double plane_step_disparity = 0;  // spacing of the swept planes
+};
+
+enum class DragMode { kNone, kPan, kDolly, kRotate, kRegion };
+
+class App {
+ public:
+  explicit App(const ViewerOptions& o) : opt_(o) {}
+  ~App();
+  int Run();
+
+  // The input handlers, called by the GLFW callbacks (after ImGui has had its say) and by the
+  // script with the same arguments. Positions are in framebuffer pixels.
+  void OnMouseButton(int button, int action, int mods, double x, double y);
+  void OnCursor(double x, double y);
+  void OnScroll(double steps, int mods);
+  void OnKey(int key, int action, int mods);
+  void OnDrop(const std::vector<std::string>& paths);
+
+  GLFWwindow* window() const { return window_; }
+
+ private:
+  bool InitWindow();
+  void StartLoad(const std::string& path);
+  void PollJobs();
+  void ApplyLoaded(std::shared_ptr<LightField> lf);
+  void SetDefaultView();
+  void AdoptView(const View& view);
+  void Changed(bool focus_changed = false);
+  void RequestFrame(bool force = false);
+  void DrawFrame();
+  void DrawUi();
+  void DrawHelp();
+  void UploadFrame(const RenderResult& r);
+  bool RenderGl(double scale);
+  bool ExactOnScreen() const;
+  bool Busy() const;
+  DesiredCamera FrameCamera(double scale = 1) const;
+  View ViewOfFrame(double scale = 1) const;
+  void SetStatus(const std::string& s, bool error = false);
+  void Screenshot(const fs::path& path, bool overwrite);
+  void SaveView(const fs::path& path, bool overwrite);
+  void LoadViewFile(const fs::path& path);
+  void SaveStatus(const fs::path& path);
+  void FocusAtPixel(double x, double y);
+  void RegionFocus(PixelRegion region);
+  void FocusStep(double notches);
+  void SnapTo(int camera);
+  void SetFocusDisparity(double d);
+  void UpdateFocusFromUi();
+  bool StepScript();
+  int RunBench();
+
+  ViewerOptions opt_;
+  GLFWwindow* window_ = nullptr;
+  bool gl43_ = false;
+  int fb_w_ = 0, fb_h_ = 0;
+
+  // The light field and the view.
+  std::shared_ptr<const LightField> lf_;
+  std::string lf_path_;
+  Job<std::shared_ptr<LightField>> load_;
+  std::string loading_path_;
+  std::optional<View> pending_view_;  // --view: applied to the first light field loaded
+  View view_;
+  NavCamera nav_;
+  FocusRange range_;
+  bool tilted_ = false;
+  double focus_disparity_ = 0, tilt_s_deg_ = 0, tilt_t_deg_ = 0;
+  bool focus_from_file_ = false;  // the view file's own focus, kept until the user changes focus
+  uint64_t generation_ = 1, focus_serial_ = 1;
+
+  // Frames.
+  std::unique_ptr<RenderWorker> worker_;
+  RenderResult frame_;
+  uint64_t submitted_gen_ = 0;
+  double submitted_scale_ = 0;
+  uint64_t shown_gen_ = 0;
+  double shown_scale_ = 0;
+  double last_exact_ms_ = 0, last_render_ms_ = 0, frame_ms_ = 0;
+  std::string render_path_;
+  bool render_error_ = false;
+  GLuint texture_ = 0, program_ = 0, vao_ = 0;
+  int tex_w_ = 0, tex_h_ = 0;
+  std::unique_ptr<GlRenderer> gl_;
+  const LightField* gl_lf_ = nullptr;
+  GLuint gl_texture_ = 0;  // the GL renderer's frame (owned by it)
+
+  // Input.
+  DragMode drag_ = DragMode::kNone;
+  double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
+  bool moved_ = false;
+  Clock::time_point last_input_ = Clock::now() - std::chrono::seconds(10);
+  bool show_ui_ = true, show_help_ = false;
+
+  // Focus searches.
+  Job<FocusResult> focus_job_;
+  std::vector<FocusResult> focus_results_;
+
+  // Messages.
+  std::string status_;
+  bool status_error_ = false;
+  std::vector<std::string> messages_;
+  char path_field_[1024] = "";
+  char view_field_[1024] = "view.json";
+
+  // Script.
+  std::vector<ScriptEvent> script_;
+  size_t script_pos_ = 0;
+  Clock::time_point wait_until_ = Clock::now();
+  bool script_done_ = false;
+};
+
+App* AppOf(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
+
+// Window pixels to framebuffer pixels (they differ on HiDPI screens).
+void ToFramebuffer(GLFWwindow* w, double* x, double* y) {
+  int ww, wh, fw, fh;
+  glfwGetWindowSize(w, &ww, &wh);
+  glfwGetFramebufferSize(w, &fw, &fh);
+  if (ww > 0 && wh > 0) {
+    *x *= static_cast<double>(fw) / ww;
+    *y *= static_cast<double>(fh) / wh;
+  }
+}
+
+void MouseButtonCallback(GLFWwindow* w, int button, int action, int mods) {
+  ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
+  // A press over a panel belongs to ImGui; a release always reaches the app (ending its drag).
+  if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
+  double x, y;
+  glfwGetCursorPos(w, &x, &y);
+  ToFramebuffer(w, &x, &y);
+  AppOf(w)->OnMouseButton(button, action, mods, x, y);
+}
+void CursorCallback(GLFWwindow* w, double x, double y) {
+  ToFramebuffer(w, &x, &y);
+  AppOf(w)->OnCursor(x, y);
+}
+void ScrollCallback(GLFWwindow* w, double dx, double dy) {
+  ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  int mods = 0;
+  if (glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT))
+    mods |= GLFW_MOD_SHIFT;
+  if (glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL))
+    mods |= GLFW_MOD_CONTROL;
+  AppOf(w)->OnScroll(dy, mods);
+}
+void KeyCallback(GLFWwindow* w, int key, int scancode, int action, int mods) {
+  ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+  AppOf(w)->OnKey(key, action, mods);
+}
+void CharCallback(GLFWwindow* w, unsigned int c) { ImGui_ImplGlfw_CharCallback(w, c); }
+void DropCallback(GLFWwindow* w, int count, const char** paths) {
+  AppOf(w)->OnDrop(std::vector<std::string>(paths, paths + count));
+}
+void FocusCallback(GLFWwindow* w, int focused) { ImGui_ImplGlfw_WindowFocusCallback(w, focused); }
+void EnterCallback(GLFWwindow* w, int entered) { ImGui_ImplGlfw_CursorEnterCallback(w, entered); }
+
+// ---- App.
+
+App::~App() {
+  worker_.reset();
+  if (window_) {
+    glfwMakeContextCurrent(window_);
+    gl_.reset();
+    if (texture_) glDeleteTextures(1, &texture_);
+    if (program_) glDeleteProgram(program_);
+    if (vao_) glDeleteVertexArrays(1, &vao_);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window_);
+  }
+  glfwTerminate();
+}
+
+bool App::InitWindow() {
+  glfwSetErrorCallback([](int code, const char* what) {
+    std::fprintf(stderr, "drlf-view: GLFW error %d: %s\n", code, what);
+  });
+  if (!glfwInit()) {
+    std::fprintf(stderr,
+                 "drlf-view: error: cannot open a window (no display? run it under xvfb-run)\n");
+    return false;
+  }
+  int w = opt_.width > 0 ? opt_.width : 1024, h = opt_.height > 0 ? opt_.height : 768;
+  if (!opt_.view_file.empty() && opt_.width == 0) {
+    // Open at the view file's frame size when it names one, so the frame is the file's.
+    try {
+      const View v = ReadViewFile(opt_.view_file);
+      if (v.camera.given) {
+        w = v.camera.given->width();
+        h = v.camera.given->height();
+      } else if (v.camera.edit.size) {
+        std::tie(w, h) = *v.camera.edit.size;
+      }
+    } catch (const std::exception&) {
+      // Reported when the view is applied.
+    }
+  }
+  glfwWindowHint(GLFW_VISIBLE, GLFW_TRUE);
+  glfwWindowHint(GLFW_RESIZABLE, opt_.bench ? GLFW_FALSE : GLFW_TRUE);
+  glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_FALSE);
+  // OpenGL 4.3 core lets the gl renderers draw in this context; 4.1 core is enough otherwise.
+  for (const auto& [major, minor] : {std::pair{4, 3}, std::pair{4, 1}}) {
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, major);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, minor);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    window_ = glfwCreateWindow(w, h, "drlf-view", nullptr, nullptr);
+    if (window_) {
+      gl43_ = major == 4 && minor == 3;
+      break;
+    }
+  }
+  if (!window_) {
+    std::fprintf(stderr, "drlf-view: error: cannot create an OpenGL 4.1 core window\n");
+    return false;
+  }
+  glfwSetWindowUserPointer(window_, this);
+  glfwMakeContextCurrent(window_);
+  glfwSwapInterval(opt_.bench || !opt_.script.empty() ? 0 : 1);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // leave no imgui.ini behind
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().Alpha = 0.92f;
+  ImGui_ImplGlfw_InitForOpenGL(window_, /*install_callbacks=*/false);
+  ImGui_ImplOpenGL3_Init("#version 410");
+  glfwSetMouseButtonCallback(window_, MouseButtonCallback);
+  glfwSetCursorPosCallback(window_, CursorCallback);
+  glfwSetScrollCallback(window_, ScrollCallback);
+  glfwSetKeyCallback(window_, KeyCallback);
+  glfwSetCharCallback(window_, CharCallback);
+  glfwSetDropCallback(window_, DropCallback);
+  glfwSetWindowFocusCallback(window_, FocusCallback);
+  glfwSetCursorEnterCallback(window_, EnterCallback);
+
+  program_ = CompileProgram(kDisplayVs, kDisplayFs);
+  glGenVertexArrays(1, &vao_);
+  glGenTextures(1, &texture_);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  worker_ = std::make_unique<RenderWorker>();
+  return true;
+}
+
+void App::SetStatus(const std::string& s, bool error) {
+  status_ = s;
+  status_error_ = error;
+  messages_.push_back(s);
+  if (error) std::fprintf(stderr, "drlf-view: %s\n", s.c_str());
+}
+
+void App::StartLoad(const std::string& path) {
+  if (load_.running()) {
+    SetStatus("still loading " + loading_path_ + "; try again when it is done", true);
+    return;
+  }
+  loading_path_ = path;
+  std::snprintf(path_field_, sizeof path_field_, "%s", path.c_str());
+  g_progress_done = 0;
+  g_progress_total = 0;
+  SetStatus("loading " + path);
+  load_.Start([path] {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) ThrowInputError("{}: no such file or folder", path);
+    LoadOptions o;
+    o.show_progress = true;  // feeds the window's bar through Progress::SetObserver
+    return std::make_shared<LightField>(LoadLightField(path, o));
+  });
+}
+
+void App::PollJobs() {
+  std::shared_ptr<LightField> lf;
+  std::string error;
+  if (load_.Poll(&lf, &error)) {
+    if (!error.empty() || !lf) {
+      SetStatus(fmt::format("cannot open {}: {}", loading_path_,
+                            error.empty() ? "not a light field" : error),
+                true);
+    } else {
+      lf_path_ = loading_path_;
+      ApplyLoaded(std::move(lf));
+    }
+  }
+  FocusResult f;
+  if (focus_job_.Poll(&f, &error)) {
+    if (!error.empty()) {
+      SetStatus("focus: " + error, true);
+    } else if (!f.found) {
+      SetStatus("focus: no camera sees that part of the view", true);
+    } else {
+      focus_results_.push_back(f);
+      SetFocusDisparity(f.disparity);
+      SetStatus(fmt::format("{}: focus at disparity {:.4g} (depth {:.4g})",
+                            f.kind == "click" ? "click-to-focus" : "auto-focus", f.disparity,
+                            f.depth));
+    }
+  }
+}
+
+void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
+  lf_ = std::move(lf);
+  range_ = SuggestFocusRange(*lf_);
+  gl_.reset();
+  SetDefaultView();
+  if (pending_view_) {
+    AdoptView(*pending_view_);
+    pending_view_.reset();
+  }
+  SetStatus(fmt::format("opened {}: {} views of {}x{} ({})", lf_path_, lf_->size(), lf_->width(),
+                        lf_->height(), lf_->source_format()));
+}
+
+void App::SetDefaultView() {
+  view_ = View();
+  if (lf_->default_aperture_diameter) {
+    view_.aperture.shape = ApertureShape::kDisc;
+    view_.aperture.size = *lf_->default_aperture_diameter;
+  }
+  nav_ = NavCamera(DesiredCamera::Default(*lf_));
+  tilted_ = false;
+  tilt_s_deg_ = tilt_t_deg_ = 0;
+  focus_from_file_ = false;
+  SetFocusDisparity(lf_->default_focus_depth
+                        ? lf_->disparity_model().DisparityFromDepth(*lf_->default_focus_depth)
+                        : range_.MiddleDisparity());
+  if (!opt_.renderer.empty()) view_.renderer = *ViewRendererFromString(opt_.renderer);
+  if (!opt_.aperture_shape.empty())
+    for (int i = 0; i < 4; ++i)
+      if (opt_.aperture_shape == kShapeNames[i]) view_.aperture.shape = kShapes[i];
+  if (opt_.aperture_size) view_.aperture.size = *opt_.aperture_size;
+  if (opt_.focus_disparity) SetFocusDisparity(*opt_.focus_disparity);
+}
+
+// Takes a view (a file's): its camera becomes the navigation camera, its focus the focus.
+void App::AdoptView(const View& v) {
+  try {
+    ValidateView(v);
+    const DesiredCamera camera = ResolveViewCamera(*lf_, v.camera);
+    view_ = v;
+    nav_ = NavCamera(camera);
+    if (const auto* d = std::get_if<FocusDisparity>(&v.focus)) {
+      focus_from_file_ = false;
+      tilted_ = false;
+      SetFocusDisparity(d->disparity);
+    } else if (const auto* z = std::get_if<FocusDepth>(&v.focus)) {
+      focus_from_file_ = false;
+      tilted_ = false;
+      SetFocusDisparity(lf_->disparity_model().DisparityFromDepth(z->depth));
+    } else if (std::holds_alternative<FocusDefault>(v.focus)) {
+      SetFocusDisparity(range_.MiddleDisparity());
+    } else {
+      focus_from_file_ = true;  // tilted planes, maps, plane sets: drawn as the file says
+      Changed(true);
+    }
+    // Flags given with --view override its fields, as on the command line.
+    if (!opt_.renderer.empty()) view_.renderer = *ViewRendererFromString(opt_.renderer);
+    if (opt_.aperture_size) view_.aperture.size = *opt_.aperture_size;
+    if (opt_.focus_disparity) SetFocusDisparity(*opt_.focus_disparity);
+    Changed();
+  } catch (const std::exception& e) {
+    SetStatus(std::string("view: ") + e.what(), true);
+  }
+}
+
+// The focus of the UI: a plane parallel to C at a disparity, or tilted through the point where
+// the desired camera's axis... keeps it simple: through the point of C's normal above the camera
+// at that plane's depth, turned by two angles about C's t and s axes (Fig. 4-7).
+void App::UpdateFocusFromUi() {
+  if (!lf_) return;
+  focus_from_file_ = false;
+  if (!tilted_ || (tilt_s_deg_ == 0 && tilt_t_deg_ == 0)) {
+    view_.focus = FocusDisparity{focus_disparity_};
+  } else {
+    const CameraSurface& c = lf_->surface();
+    const double z = lf_->disparity_model().DepthFromDisparity(focus_disparity_);
+    if (!std::isfinite(z) || z <= 0) {
+      view_.focus = FocusDisparity{focus_disparity_};
+      SetStatus("a tilted plane needs a finite depth in front of the cameras", true);
+    } else {
+      const Vec2 st = c.st_from_world(nav_.centre());
+      const Vec3 point = c.world_from_st(st) + z * c.normal();
+      const double a = tilt_t_deg_ * M_PI / 180, b = tilt_s_deg_ * M_PI / 180;
+      const Vec3 s = c.s_axis().normalized(), t = c.normal().cross(s).normalized();
+      const Vec3 n = (std::cos(a) * std::cos(b)) * c.normal() + std::sin(a) * s +
+                     std::cos(a) * std::sin(b) * t;
+      view_.focus = FocusPlane{point, n.normalized()};
+    }
+  }
+  Changed(true);
+}
+
+void App::SetFocusDisparity(double d) {
+  if (!std::isfinite(d)) return;
+  focus_disparity_ = std::clamp(d, -1e6, 1e6);
+  UpdateFocusFromUi();
+}
+
+void App::FocusStep(double notches) {
+  const double step = (range_.near_disparity - range_.far_disparity) / 64.0;
+  SetFocusDisparity(focus_disparity_ + notches * (step == 0 ? 0.1 : step));
+}
+
+void App::Changed(bool focus_changed) {
+  ++generation_;
+  if (focus_changed) ++focus_serial_;
+}
+
+DesiredCamera App::FrameCamera(double scale) const {
+  const int w = std::max(1, static_cast<int>(std::lround(fb_w_ * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(fb_h_ * scale)));
+  return nav_.At(w, h);
+}
+
+View App::ViewOfFrame(double scale) const { return WithCamera(view_, FrameCamera(scale)); }
+
+bool App::Busy() const { return load_.running() || focus_job_.running(); }
+
+bool App::ExactOnScreen() const {
+  return lf_ && shown_gen_ == generation_ && shown_scale_ == 1.0 && !render_error_;
+}
+
+void App::RequestFrame(bool force) {
+  if (!lf_ || fb_w_ <= 0 || fb_h_ <= 0) return;
+  const bool interacting = drag_ != DragMode::kNone || MsSince(last_input_) < kInputSettleMs;
+  // Progressive: while input is active, a reduced frame sized to arrive in ~kPreviewTargetMs
+  // (from the last exact frame's time); the exact frame once input stops.
+  double scale = 1;
+  if (interacting && last_exact_ms_ > kPreviewTargetMs)
+    scale = std::clamp(std::sqrt(kPreviewTargetMs / last_exact_ms_), 0.2, 1.0);
+  scale = scale > 0.95 ? 1.0 : std::round(scale * 20) / 20;
+  if (view_.renderer != ViewRenderer::kCoherent) {
+    if (gl43_ && (force || shown_gen_ != generation_ || shown_scale_ != scale)) {
+      if (RenderGl(scale)) return;
+    } else if (gl43_) {
+      return;
+    }
+    if (!gl43_) {
+      SetStatus("the gl renderers need OpenGL 4.3; using coherent", true);
+      view_.renderer = ViewRenderer::kCoherent;
+    } else {
+      return;
+    }
+  }
+  if (!force && submitted_gen_ == generation_ && submitted_scale_ == scale) return;
+  if (!force && worker_->busy() && !interacting) {
+    // The exact frame waits for the worker; the newest request replaces any pending one.
+  }
+  RenderRequest r;
+  r.lf = lf_;
+  r.view = ViewOfFrame(scale);
+  r.generation = generation_;
+  r.focus_serial = focus_serial_;
+  r.scale = scale;
+  worker_->Submit(std::move(r));
+  submitted_gen_ = generation_;
+  submitted_scale_ = scale;
+}
+
+bool App::RenderGl(double scale) {
+  const auto t0 = Clock::now();
+  try {
+    if (!gl_ || gl_lf_ != lf_.get()) {
+      gl_ = std::make_unique<GlRenderer>(*lf_);
+      gl_lf_ = lf_.get();
+    }
+    const ResolvedView r = ResolveView(*lf_, ViewOfFrame(scale));
+    const GlMethod method = view_.renderer == ViewRenderer::kGlAccumulate ? GlMethod::kAccumulate
+                                                                          : GlMethod::kSinglePass;
+    gl_texture_ = gl_->RenderToTexture(r.camera, r.settings, method);
+    // RenderToTexture leaves its own framebuffer, viewport and program bound.
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    tex_w_ = r.camera.width();
+    tex_h_ = r.camera.height();
+    shown_gen_ = generation_;
+    shown_scale_ = scale;
+    last_render_ms_ = MsSince(t0);
+    if (scale == 1) last_exact_ms_ = last_render_ms_;
+    render_path_ = ToString(method);
+    render_error_ = false;
+    return true;
+  } catch (const std::exception& e) {
+    gl_.reset();
+    gl_texture_ = 0;
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    SetStatus(fmt::format("{} renderer: {}; using coherent", ToString(view_.renderer), e.what()),
+              true);
+    view_.renderer = ViewRenderer::kCoherent;
+    Changed();
+    return false;
+  }
+}
+
+void App::UploadFrame(const RenderResult& r) {
+  last_render_ms_ = r.ms;
+  if (!r.error.empty()) {
+    render_error_ = true;
+    shown_gen_ = r.generation;
+    shown_scale_ = r.scale;
+    SetStatus("render: " + r.error, true);
+    return;
+  }
+  render_error_ = false;
+  if (r.scale == 1) last_exact_ms_ = r.ms;
+  render_path_ = r.path;
+  const Image& c = r.out.color;
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  if (tex_w_ != c.width() || tex_h_ != c.height() || gl_texture_ != 0) {
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, c.width(), c.height(), 0, GL_RGB, GL_FLOAT,
+                 c.data<float>());
+    tex_w_ = c.width();
+    tex_h_ = c.height();
+  } else {
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, c.width(), c.height(), GL_RGB, GL_FLOAT,
+                    c.data<float>());
+  }
+  gl_texture_ = 0;
+  shown_gen_ = r.generation;
+  shown_scale_ = r.scale;
+}
+
+void App::SnapTo(int i) {
+  if (!lf_ || i < 0 || i >= static_cast<int>(lf_->size())) return;
+  nav_ = NavCamera(DesiredCamera::OfDataCamera(*lf_, i));
+  const DataCamera& cam = lf_->camera(i);
+  SetStatus(cam.grid ? fmt::format("at data camera {},{}", cam.grid->row, cam.grid->col)
+                     : fmt::format("at data camera {}", i));
+  Changed();
+}
+
+// ---- Input handlers.
+
+void App::OnMouseButton(int button, int action, int mods, double x, double y) {
+  last_input_ = Clock::now();
+  if (action == GLFW_PRESS) {
+    if (!lf_ || drag_ != DragMode::kNone) return;
+    press_x_ = last_x_ = x;
+    press_y_ = last_y_ = y;
+    moved_ = false;
+    if (button == GLFW_MOUSE_BUTTON_LEFT)
+      drag_ = (mods & GLFW_MOD_CONTROL) ? DragMode::kRegion
+              : (mods & GLFW_MOD_SHIFT) ? DragMode::kDolly
+                                        : DragMode::kPan;
+    else if (button == GLFW_MOUSE_BUTTON_RIGHT)
+      drag_ = DragMode::kRotate;
+    return;
+  }
+  if (action != GLFW_RELEASE || drag_ == DragMode::kNone) return;
+  const DragMode mode = drag_;
+  drag_ = DragMode::kNone;
+  if (button != GLFW_MOUSE_BUTTON_LEFT && mode != DragMode::kRotate) return;
+  if (!moved_ && button == GLFW_MOUSE_BUTTON_LEFT) {
+    FocusAtPixel(x, y);  // Section 7.4: a click focuses where the pixel's ray meets the scene
+  } else if (mode == DragMode::kRegion) {
+    PixelRegion r;
+    r.x = static_cast<int>(std::floor(std::min(press_x_, x)));
+    r.y = static_cast<int>(std::floor(std::min(press_y_, y)));
+    r.width = static_cast<int>(std::lround(std::abs(x - press_x_)));
+    r.height = static_cast<int>(std::lround(std::abs(y - press_y_)));
+    RegionFocus(r);
+  }
+}
+
+void App::OnCursor(double x, double y) {
+  if (drag_ == DragMode::kNone || !lf_) return;
+  last_input_ = Clock::now();
+  const double dx = x - last_x_, dy = y - last_y_;
+  if (std::abs(x - press_x_) + std::abs(y - press_y_) >= 3) moved_ = true;
+  if (!moved_) return;
+  const double spacing = CameraSpacing(*lf_);
+  switch (drag_) {
+    case DragMode::kPan: nav_.Pan(dx, dy, spacing); break;
+    case DragMode::kDolly: nav_.Dolly(dy, spacing); break;
+    case DragMode::kRotate: nav_.RotateByDrag(dx, dy); break;
+    default: break;
+  }
+  if (drag_ != DragMode::kRegion) Changed(tilted_);  // a tilted plane follows the camera
+  if (drag_ != DragMode::kRegion && tilted_) UpdateFocusFromUi();
+  last_x_ = x;
+  last_y_ = y;
+}
+
+void App::OnScroll(double steps, int mods) {
+  if (!lf_) return;
+  last_input_ = Clock::now();
+  if (mods & GLFW_MOD_SHIFT) {
+    view_.aperture.size = std::clamp(view_.aperture.size * std::pow(1.1, steps), 0.5, 1000.0);
+    Changed();
+  } else if (mods & GLFW_MOD_CONTROL) {
+    nav_.set_fov_deg(nav_.fov_deg() - 2 * steps);
+    Changed();
+  } else {
+    FocusStep(steps);  // away from the user: nearer
+  }
+}
+
+void App::OnKey(int key, int action, int mods) {
+  if (action == GLFW_RELEASE) return;
+  last_input_ = Clock::now();
+  const bool ctrl = mods & GLFW_MOD_CONTROL;
+  if (ctrl && key == GLFW_KEY_Q) {
+    glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    return;
+  }
+  if (key == GLFW_KEY_F1 || key == GLFW_KEY_H) {
+    show_help_ = !show_help_;
+    return;
+  }
+  if (key == GLFW_KEY_ESCAPE) {
+    show_help_ = false;
+    return;
+  }
+  if (key == GLFW_KEY_TAB) {
+    show_ui_ = !show_ui_;
+    return;
+  }
+  if (key == GLFW_KEY_F12 || key == GLFW_KEY_P) {
+    char name[64];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(name, sizeof name, "drlf-view-%Y%m%d-%H%M%S.png", std::localtime(&now));
+    Screenshot(name, false);
+    return;
+  }
+  if (ctrl && key == GLFW_KEY_S) {
+    SaveView(view_field_, true);
+    return;
+  }
+  if (ctrl && key == GLFW_KEY_O) {
+    LoadViewFile(view_field_);
+    return;
+  }
+  if (!lf_) return;
+  const double spacing = CameraSpacing(*lf_), k = kKeyStepSpacings;
+  bool moved = true;
+  switch (key) {
+    case GLFW_KEY_W: nav_.MoveInCameraFrame(Vec3(0, 0, k), spacing); break;
+    case GLFW_KEY_S: nav_.MoveInCameraFrame(Vec3(0, 0, -k), spacing); break;
+    case GLFW_KEY_A: nav_.MoveInCameraFrame(Vec3(-k, 0, 0), spacing); break;
+    case GLFW_KEY_D: nav_.MoveInCameraFrame(Vec3(k, 0, 0), spacing); break;
+    case GLFW_KEY_Q: nav_.MoveInCameraFrame(Vec3(0, k, 0), spacing); break;
+    case GLFW_KEY_E: nav_.MoveInCameraFrame(Vec3(0, -k, 0), spacing); break;
+    case GLFW_KEY_LEFT: nav_.Rotate(-kKeyStepDegrees, 0); break;
+    case GLFW_KEY_RIGHT: nav_.Rotate(kKeyStepDegrees, 0); break;
+    case GLFW_KEY_UP: nav_.Rotate(0, kKeyStepDegrees); break;
+    case GLFW_KEY_DOWN: nav_.Rotate(0, -kKeyStepDegrees); break;
+    default: moved = false;
+  }
+  if (moved) {
+    if (tilted_) UpdateFocusFromUi();
+    Changed();
+    return;
+  }
+  switch (key) {
+    case GLFW_KEY_R: {
+      const double fov = NavCamera(DesiredCamera::Default(*lf_)).fov_deg();
+      nav_ = NavCamera(DesiredCamera::Default(*lf_));
+      nav_.set_fov_deg(fov);
+      SetStatus("reset to the centre of the camera surface");
+      Changed();
+      break;
+    }
+    case GLFW_KEY_C:
+      SnapTo(NearestDataCamera(*lf_, lf_->surface().st_from_world(nav_.centre())));
+      break;
+    case GLFW_KEY_LEFT_BRACKET:
+    case GLFW_KEY_RIGHT_BRACKET: {
+      const int i = NearestDataCamera(*lf_, lf_->surface().st_from_world(nav_.centre()));
+      const int n = static_cast<int>(lf_->size());
+      SnapTo((i + (key == GLFW_KEY_RIGHT_BRACKET ? 1 : n - 1)) % n);
+      break;
+    }
+    case GLFW_KEY_PAGE_UP:
+    case GLFW_KEY_EQUAL: FocusStep(1); break;
+    case GLFW_KEY_PAGE_DOWN:
+    case GLFW_KEY_MINUS: FocusStep(-1); break;
+    case GLFW_KEY_1:
+    case GLFW_KEY_2:
+    case GLFW_KEY_3:
+    case GLFW_KEY_4:
+      view_.aperture.shape = kShapes[key - GLFW_KEY_1];
+      Changed();
+      break;
+    case GLFW_KEY_Z:
+    case GLFW_KEY_X:
+      view_.aperture.size =
+          std::clamp(view_.aperture.size * (key == GLFW_KEY_X ? 1.25 : 0.8), 0.5, 1000.0);
+      Changed();
+      break;
+    case GLFW_KEY_V:
+      view_.aperture.vignetting = view_.aperture.vignetting == Vignetting::kRaw
+                                      ? Vignetting::kRenormalize
+                                      : Vignetting::kRaw;
+      Changed();
+      break;
+    case GLFW_KEY_T:
+      tilted_ = !tilted_;
+      UpdateFocusFromUi();
+      break;
+    case GLFW_KEY_G: {
+      int i = 0;
+      while (kRenderers[i] != view_.renderer && i < 2) ++i;
+      view_.renderer = kRenderers[(i + 1) % 3];
+      Changed();
+      break;
+    }
+    case GLFW_KEY_F: {
+      PixelRegion r;
+      r.width = fb_w_;
+      r.height = fb_h_;
+      RegionFocus(r);
+      break;
+    }
+    default: break;
+  }
+}
+
+void App::OnDrop(const std::vector<std::string>& paths) {
+  last_input_ = Clock::now();
+  if (paths.empty()) return;
+  const fs::path p = paths[0];
+  if (paths.size() > 1) SetStatus(fmt::format("{} files dropped: opening the first", paths.size()));
+  // A view file opens as the view, anything else as a light field.
+  if (p.extension() == ".json") {
+    std::ifstream in(p);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("drlf_view")) {
+      LoadViewFile(p);
+      return;
+    }
+  }
+  StartLoad(p.string());
+}
+
+// ---- Focus searches (analysis/autofocus.h), on their own thread.
+
+void App::FocusAtPixel(double x, double y) {
+  if (!lf_ || focus_job_.running()) return;
+  const DesiredCamera camera = FrameCamera();
+  if (!(x >= 0 && y >= 0 && x <= camera.width() - 1 && y <= camera.height() - 1)) return;
+  std::vector<uint8_t> excluded;
+  try {
+    excluded = ResolveViewExcluded(*lf_, view_);
+  } catch (const std::exception& e) {
+    SetStatus(e.what(), true);
+    return;
+  }
+  SetStatus(fmt::format("click-to-focus at ({:.0f}, {:.0f})...", x, y));
+  focus_job_.Start([lf = lf_, camera, x, y, excluded, range = range_] {
+    const PlaneStack stack =
+        PlanesByDisparity(*lf, range.near_disparity, range.far_disparity, kFocusPlanes);
+    ClickFocusOptions o;
+    o.scores.excluded = excluded;
+    const ClickFocus f = ClickToFocus(*lf, camera, x, y, stack, o);
+    FocusResult r;
+    r.kind = "click";
+    r.found = f.found;
+    r.disparity = f.disparity;
+    r.depth = f.depth;
+    r.p_world = f.p_world;
+    r.x = x;
+    r.y = y;
+    r.plane_step_disparity =
+        std::abs(range.far_disparity - range.near_disparity) / (kFocusPlanes - 1);
+    return r;
+  });
+}
+
+void App::RegionFocus(PixelRegion region) {
+  if (!lf_ || focus_job_.running()) return;
+  const DesiredCamera camera = FrameCamera();
+  region = ClipRegion(region, camera.width(), camera.height());
+  if (region.width < 3 || region.height < 3) {
+    SetStatus("auto-focus: drag a rectangle of at least 3x3 pixels", true);
+    return;
+  }
+  SetStatus(fmt::format("auto-focus on {}x{} at ({}, {})...", region.width, region.height, region.x,
+                        region.y));
+  std::vector<uint8_t> excluded;
+  try {
+    excluded = ResolveViewExcluded(*lf_, view_);
+  } catch (const std::exception& e) {
+    SetStatus(e.what(), true);
+    return;
+  }
+  const Vignetting vignetting = view_.aperture.vignetting;
+  focus_job_.Start([lf = lf_, camera, region, excluded, vignetting, range = range_] {
+    const PlaneStack stack =
+        PlanesByDisparity(*lf, range.near_disparity, range.far_disparity, kFocusPlanes);
+    AutoFocusOptions o;  // Ch. 10: a wide disc, so only structure near each plane is sharp
+    o.vignetting = vignetting;
+    o.excluded = excluded;
+    o.region = region;
+    const AutoFocusResult a = AutoFocus(*lf, camera, stack, o);
+    FocusResult r;
+    r.kind = "region";
+    r.found = a.best >= 0;
+    if (r.found) {
+      r.disparity = stack.disparities[a.best];
+      r.depth = stack.depth(a.best);
+    }
+    r.region = region;
+    r.plane_step_disparity =
+        std::abs(range.far_disparity - range.near_disparity) / (kFocusPlanes - 1);
+    return r;
+  });
+}
+
+// ---- Outputs.
+
+void App::Screenshot(const fs::path& path, bool overwrite) {
+  // The back buffer as drawn this frame (call before the swap).
+  Image img(fb_w_, fb_h_, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+  std::vector<uint8_t> rows(static_cast<size_t>(fb_w_) * fb_h_ * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_BACK);
+  glReadPixels(0, 0, fb_w_, fb_h_, GL_RGB, GL_UNSIGNED_BYTE, rows.data());
+  const size_t stride = static_cast<size_t>(fb_w_) * 3;
+  for (int y = 0; y < fb_h_; ++y)  // GL's row 0 is the bottom one
+    std::copy_n(rows.data() + (fb_h_ - 1 - y) * stride, stride, img.data<uint8_t>() + y * stride);
+  try {
+    WriteOptions w;
+    w.overwrite = overwrite;
+    WriteImage(path, img, w);
+    SetStatus("wrote " + path.string());
+  } catch (const std::exception& e) {
+    SetStatus(std::string("screenshot: ") + e.what(), true);
+  }
+}
+
+void App::SaveView(const fs::path& path, bool overwrite) {
+  if (!lf_) return;
+  try {
+    WriteViewFile(path, ViewOfFrame(), overwrite);
+    SetStatus("saved the view to " + path.string());
+  } catch (const std::exception& e) {
+    SetStatus(std::string("save view: ") + e.what(), true);
+  }
+}
+
+void App::LoadViewFile(const fs::path& path) {
+  try {
+    const View v = ReadViewFile(path);
+    if (!lf_) {
+      pending_view_ = v;
+      SetStatus("the view applies when a light field is open");
+      return;
+    }
+    AdoptView(v);
+    SetStatus("loaded the view " + path.string());
+  } catch (const std::exception& e) {
+    SetStatus(std::string("view: ") + e.what(), true);
+  }
+}
+
+void App::SaveStatus(const fs::path& path) {
+  nlohmann::ordered_json j;
+  j["status"] = status_;
+  j["error"] = status_error_;
+  j["messages"] = messages_;
+  j["lightfield"] = lf_ ? lf_path_ : "";
+  j["renderer"] = ToString(view_.renderer);
+  j["focus_disparity"] = focus_disparity_;
+  j["exact_frame_ms"] = last_exact_ms_;
+  nlohmann::ordered_json focus = nlohmann::ordered_json::array();
+  for (const FocusResult& f : focus_results_) {
+    nlohmann::ordered_json r;
+    r["kind"] = f.kind;
+    r["disparity"] = f.disparity;
+    r["depth"] = f.depth;
+    r["plane_step_disparity"] = f.plane_step_disparity;
+    if (f.kind == "click") {
+      r["pixel"] = {f.x, f.y};
+      r["point"] = {f.p_world.x(), f.p_world.y(), f.p_world.z()};
+    } else {
+      r["region"] = {f.region.x, f.region.y, f.region.width, f.region.height};
+    }
+    focus.push_back(r);
+  }
+  j["focus_results"] = focus;
+  try {
+    AtomicFile file(path, opt_.force);
+    std::ofstream(file.temp_path()) << j.dump(2) << "\n";
+    file.Commit();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drlf-view: error: %s\n", e.what());
+  }
+}
+
+// ---- Drawing.
+
+void App::DrawHelp() {
+  ImGui::SetNextWindowPos(ImVec2(fb_w_ * 0.5f, fb_h_ * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("Help (F1 or H closes)", &show_help_,
+               ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse);
+  static const char* kLines[][2] = {
+      {"left-drag", "move the camera perpendicular to the view (0.02 spacings/px)"},
+      {"shift + vertical drag", "move into / out of the scene (0.05 spacings/px)"},
+      {"right-drag", "rotate about the eye (0.2 degrees/px)"},
+      {"left click", "click-to-focus on that pixel (Section 7.4)"},
+      {"ctrl + left-drag", "auto-focus on the rectangle (Ch. 10)"},
+      {"wheel / PageUp PageDown / + -", "focus nearer / farther"},
+      {"shift + wheel, Z X", "aperture smaller / larger"},
+      {"ctrl + wheel", "field of view"},
+      {"W S / A D / Q E", "forward back / left right / down up (0.25 spacings)"},
+      {"arrow keys", "turn left right up down (2 degrees)"},
+      {"R", "reset to the centre of the camera surface"},
+      {"C, [ ]", "snap to the nearest data camera, previous / next"},
+      {"1 2 3 4", "aperture box, tent, gaussian, disc"},
+      {"V", "vignetting raw / renormalise"},
+      {"T", "tilted focal plane on / off (angles in the panel)"},
+      {"F", "auto-focus on the whole view"},
+      {"G", "next renderer (coherent, gl, gl-accum)"},
+      {"P or F12", "screenshot (PNG at window size)"},
+      {"ctrl+S / ctrl+O", "save / load the view file"},
+      {"Tab", "hide / show the panels"},
+      {"F1 or H, Esc", "this help"},
+      {"ctrl+Q", "quit"},
+      {"drop a file", "open a light field (or a view .json)"}};
+  if (ImGui::BeginTable("keys", 2)) {
+    for (const auto& l : kLines) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(l[0]);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(l[1]);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void App::DrawUi() {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
+  ImGui::Begin("drlf-view");
+  ImGui::InputText("##path", path_field_, sizeof path_field_);
+  ImGui::SameLine();
+  if (ImGui::Button("Open")) StartLoad(path_field_);
+  if (load_.running()) {
+    const int64_t total = g_progress_total.load(), done = g_progress_done.load();
+    ImGui::ProgressBar(total > 0 ? static_cast<float>(done) / total : 0.0f, ImVec2(-1, 0),
+                       total > 0 ? fmt::format("{}/{} views", done, total).c_str() : "opening");
+  }
+  if (!status_.empty())
+    ImGui::TextColored(status_error_ ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.8f, 0.9f, 1, 1), "%s",
+                       status_.c_str());
+  if (lf_) {
+    ImGui::Text("%zu views of %dx%d, %s", lf_->size(), lf_->width(), lf_->height(),
+                lf_->source_format().c_str());
+    int r = 0;
+    while (kRenderers[r] != view_.renderer && r < 2) ++r;
+    const char* names[] = {"coherent (CPU)", "gl", "gl-accum"};
+    if (ImGui::Combo("renderer", &r, names, gl43_ ? 3 : 1)) {
+      view_.renderer = kRenderers[r];
+      Changed();
+    }
+    if (ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) {
+      const Vec3 stz = PositionStz(*lf_, nav_.centre());
+      ImGui::Text("at s %.3f  t %.3f  z %.3f spacings", stz.x(), stz.y(), stz.z());
+      float fov = static_cast<float>(nav_.fov_deg());
+      if (ImGui::SliderFloat("fov (deg)", &fov, 5, 120, "%.1f")) {
+        nav_.set_fov_deg(fov);
+        Changed();
+      }
+      if (ImGui::Button("Reset (R)")) OnKey(GLFW_KEY_R, GLFW_PRESS, 0);
+      ImGui::SameLine();
+      if (ImGui::Button("Nearest camera (C)")) OnKey(GLFW_KEY_C, GLFW_PRESS, 0);
+      if (lf_->grid()) {
+        static int rc[2] = {0, 0};
+        ImGui::InputInt2("row, col", rc);
+        ImGui::SameLine();
+        if (ImGui::Button("Snap")) SnapTo(lf_->CameraAt(rc[0], rc[1]));
+      }
+    }
+    if (ImGui::CollapsingHeader("Focus", ImGuiTreeNodeFlags_DefaultOpen)) {
+      if (focus_from_file_) ImGui::TextUnformatted("the view file's focal surface");
+      float d = static_cast<float>(focus_disparity_);
+      const float lo = static_cast<float>(std::min(range_.near_disparity, range_.far_disparity));
+      const float hi = static_cast<float>(std::max(range_.near_disparity, range_.far_disparity));
+      if (ImGui::SliderFloat("disparity", &d, lo, hi, "%.3f px")) SetFocusDisparity(d);
+      const double z = lf_->disparity_model().DepthFromDisparity(focus_disparity_);
+      ImGui::Text("depth %s", std::isfinite(z) ? fmt::format("{:.4g}", z).c_str() : "inf");
+      if (ImGui::Checkbox("tilted plane (T)", &tilted_)) UpdateFocusFromUi();
+      if (tilted_) {
+        float a = static_cast<float>(tilt_t_deg_), b = static_cast<float>(tilt_s_deg_);
+        bool c = ImGui::SliderFloat("about t (deg)", &a, -80, 80, "%.1f");
+        c |= ImGui::SliderFloat("about s (deg)", &b, -80, 80, "%.1f");
+        if (c) {
+          tilt_t_deg_ = a;
+          tilt_s_deg_ = b;
+          UpdateFocusFromUi();
+        }
+      }
+      if (ImGui::Button("Auto-focus view (F)")) OnKey(GLFW_KEY_F, GLFW_PRESS, 0);
+      if (focus_job_.running()) {
+        ImGui::SameLine();
+        ImGui::TextUnformatted("searching...");
+      }
+    }
+    if (ImGui::CollapsingHeader("Aperture", ImGuiTreeNodeFlags_DefaultOpen)) {
+      int s = 1;
+      for (int i = 0; i < 4; ++i)
+        if (kShapes[i] == view_.aperture.shape) s = i;
+      if (view_.aperture.shape == ApertureShape::kImage) ImGui::TextUnformatted("image aperture");
+      if (ImGui::Combo("shape", &s, kShapeNames, 4)) {
+        view_.aperture.shape = kShapes[s];
+        Changed();
+      }
+      float size = static_cast<float>(view_.aperture.size);
+      if (ImGui::SliderFloat("size", &size, 0.5f, 40.0f, "%.2f spacings",
+                             ImGuiSliderFlags_Logarithmic)) {
+        view_.aperture.size = size;
+        Changed();
+      }
+      bool raw = view_.aperture.vignetting == Vignetting::kRaw;
+      if (ImGui::Checkbox("raw vignetting (V)", &raw)) {
+        view_.aperture.vignetting = raw ? Vignetting::kRaw : Vignetting::kRenormalize;
+        Changed();
+      }
+    }
+    if (ImGui::CollapsingHeader("View file")) {
+      ImGui::InputText("##view", view_field_, sizeof view_field_);
+      if (ImGui::Button("Save (ctrl+S)")) SaveView(view_field_, true);
+      ImGui::SameLine();
+      if (ImGui::Button("Load (ctrl+O)")) LoadViewFile(view_field_);
+      ImGui::SameLine();
+      if (ImGui::Button("Screenshot (P)")) OnKey(GLFW_KEY_P, GLFW_PRESS, 0);
+    }
+  } else if (!load_.running()) {
+    ImGui::TextWrapped("Drop a light field folder or file on the window, or type its path above.");
+  }
+  ImGui::TextDisabled("F1: help   Tab: hide panels");
+  ImGui::End();
+
+  // Frame time and renderer, always on screen with the panels.
+  ImGui::SetNextWindowPos(ImVec2(8, static_cast<float>(fb_h_) - 8), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowBgAlpha(0.55f);
+  ImGui::Begin("##stats", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing);
+  ImGui::Text("%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(view_.renderer).c_str(),
+              render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
+              shown_scale_ == 1.0 ? (shown_gen_ == generation_ ? " | exact" : "")
+                                  : fmt::format(" | preview {:.0f}%", 100 * shown_scale_).c_str());
+  ImGui::End();
+  if (drag_ == DragMode::kRegion) {
+    ImGui::GetForegroundDrawList()->AddRect(ImVec2(press_x_, press_y_), ImVec2(last_x_, last_y_),
+                                            IM_COL32(255, 220, 0, 255), 0, 0, 2);
+  }
+}
+
+void App::DrawFrame() {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, fb_w_, fb_h_);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_SCISSOR_TEST);
+  glClearColor(0.08f, 0.08f, 0.09f, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (lf_ && tex_w_ > 0 && (shown_gen_ > 0)) {
+    glUseProgram(program_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, gl_texture_ ? gl_texture_ : texture_);
+    if (gl_texture_) {
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    }
+    glUniform1i(glGetUniformLocation(program_, "frame"), 0);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glBindVertexArray(0);
+  }
+}
+
+// ---- Script.
+
+// Runs the script's next event when the app is ready for it. Returns false when it is done.
+bool App::StepScript() {
+  if (script_pos_ >= script_.size()) return false;
+  if (Clock::now() < wait_until_) return true;
+  // Every event waits for loads and focus searches, so a script never races them.
+  if (Busy()) return true;
+  const ScriptEvent& e = script_[script_pos_];
+  using T = ScriptEvent::Type;
+  if (e.type != T::kDrop && e.type != T::kWaitMs && !lf_) {
+    SetStatus(fmt::format("script action {}: no light field is open", e.action), true);
+    script_pos_ = script_.size();
+    return false;
+  }
+  switch (e.type) {
+    case T::kPress: OnMouseButton(e.button, GLFW_PRESS, e.mods, e.x, e.y); break;
+    case T::kMove: OnCursor(e.x, e.y); break;
+    case T::kRelease: OnMouseButton(e.button, GLFW_RELEASE, e.mods, e.x, e.y); break;
+    case T::kScroll: OnScroll(e.scroll, e.mods); break;
+    case T::kKey:
+      OnKey(e.key, GLFW_PRESS, e.mods);
+      OnKey(e.key, GLFW_RELEASE, e.mods);
+      break;
+    case T::kDrop: OnDrop(e.paths); break;
+    case T::kWaitMs:
+      wait_until_ = Clock::now() + std::chrono::microseconds(static_cast<int64_t>(e.ms * 1000));
+      break;
+    case T::kWaitExact:
+      if (!ExactOnScreen()) return true;
+      break;
+  }
+  ++script_pos_;
+  return true;
+}
+
+int App::Run() {
+  if (!opt_.script.empty()) {
+    try {
+      script_ = ReadScript(opt_.script);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "drlf-view: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  for (const std::string* out : {&opt_.screenshot, &opt_.save_view, &opt_.save_status}) {
+    try {
+      if (!out->empty()) CheckWritable(*out, opt_.force);
+    } catch (const OutputExistsError& e) {
+      std::fprintf(stderr, "drlf-view: error: %s (pass --force to overwrite)\n", e.what());
+      return 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "drlf-view: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (!opt_.view_file.empty()) {
+    try {
+      pending_view_ = ReadViewFile(opt_.view_file);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "drlf-view: error: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (!InitWindow()) return 1;
+  show_ui_ = !opt_.hide_ui;
+  Progress::SetEnabled(false);
+  Progress::SetObserver(OnProgress);
+  if (!opt_.input.empty()) StartLoad(opt_.input);
+  if (opt_.bench) return RunBench();
+
+  bool final_frame = false;
+  while (!glfwWindowShouldClose(window_)) {
+    const auto t0 = Clock::now();
+    // Poll, or sleep until an event while nothing is in flight (a person's session idles at 0%).
+    if (script_.empty() && !Busy() && !worker_->busy() && ExactOnScreen() &&
+        MsSince(last_input_) > kInputSettleMs)
+      glfwWaitEventsTimeout(0.1);
+    else
+      glfwPollEvents();
+    glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+    if (fb_w_ != tex_w_ || fb_h_ != tex_h_) {
+      if (shown_scale_ == 1.0 && shown_gen_ == generation_) Changed();  // a resize is a new frame
+    }
+    PollJobs();
+    const bool scripting = !script_.empty() && StepScript();
+    RenderResult r;
+    if (worker_->Take(&frame_)) UploadFrame(frame_);
+    (void)r;
+    RequestFrame();
+
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    if (show_ui_) DrawUi();
+    if (show_help_) DrawHelp();
+    ImGui::Render();
+    DrawFrame();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+    // Scripted mode: once every action has run, wait for the exact frame, then write the outputs.
+    if (!script_.empty() || opt_.exit) {
+      const bool loads_done = !Busy() && (lf_ || !status_error_ || opt_.input.empty());
+      if (!scripting && loads_done && (ExactOnScreen() || !lf_ || render_error_)) {
+        if (final_frame) {
+          if (!opt_.screenshot.empty()) Screenshot(opt_.screenshot, opt_.force);
+          if (!opt_.save_view.empty()) SaveView(opt_.save_view, opt_.force);
+          if (!opt_.save_status.empty()) SaveStatus(opt_.save_status);
+          if (opt_.exit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+          script_.clear();
+          script_done_ = true;
+        }
+        final_frame = !script_done_;  // draw the exact frame once more, then capture it
+      }
+    }
+    glfwSwapBuffers(window_);
+    frame_ms_ = 0.9 * frame_ms_ + 0.1 * MsSince(t0);
+  }
+  return 0;
+}
+
+// ---- Benchmark: whole frames (render + UI + present) per configuration.
+
+int App::RunBench() {
+  // Wait for the light field.
+  while (load_.running()) {
+    glfwPollEvents();
+    PollJobs();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  PollJobs();
+  if (!lf_) {
+    std::fprintf(stderr, "drlf-view: error: %s\n", status_.c_str());
+    return 1;
+  }
+  struct Config {
+    int w, h;
+    double diameter;
+  };
+  const std::vector<Config> configs = {
+      {510, 510, 5.8}, {510, 510, 14.5}, {1024, 768, 5.8}, {1024, 768, 14.5}};
+  const View base = view_;
+  const NavCamera base_nav = nav_;
+  for (const Config& c : configs) {
+    glfwSetWindowSize(window_, c.w, c.h);
+    for (int i = 0; i < 50; ++i) {  // let the window manager (or Xvfb) apply the size
+      glfwPollEvents();
+      glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+      if (fb_w_ == c.w && fb_h_ == c.h) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    view_ = base;
+    nav_ = base_nav;
+    view_.aperture.shape = ApertureShape::kDisc;
+    view_.aperture.size = c.diameter;
+    Changed();
+    std::vector<double> frame_ms, render_ms;
+    for (int f = 0; f < opt_.bench_frames + 1; ++f) {
+      const auto t0 = Clock::now();
+      glfwPollEvents();
+      Changed();  // every frame is a new exact frame, as while the user drags
+      RequestFrame(true);
+      if (view_.renderer == ViewRenderer::kCoherent) {
+        worker_->Wait();
+        if (worker_->Take(&frame_)) UploadFrame(frame_);
+      }
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      if (show_ui_) DrawUi();
+      ImGui::Render();
+      DrawFrame();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      glfwSwapBuffers(window_);
+      glFinish();
+      if (f > 0) {  // the first frame warms up (texture allocation, GL upload)
+        frame_ms.push_back(MsSince(t0));
+        render_ms.push_back(last_render_ms_);
+      }
+      frame_ms_ = MsSince(t0);
+    }
+    if (render_error_) {
+      std::fprintf(stderr, "drlf-view: error: %s\n", status_.c_str());
+      return 1;
+    }
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const size_t n = v.size();
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    const ResolvedView rv = ResolveView(*lf_, ViewOfFrame());
+    nlohmann::ordered_json j;
+    j["config"] = fmt::format("{}x{}-disc{:g}", c.w, c.h, c.diameter);
+    j["renderer"] = ToString(view_.renderer);
+    j["width"] = fb_w_;
+    j["height"] = fb_h_;
+    j["aperture"] = "disc";
+    j["aperture_size"] = c.diameter;
+    j["focus_disparity"] = focus_disparity_;
+    j["cameras_in_aperture"] = CamerasInAperture(*lf_, rv.camera, rv.settings);
+    j["frames"] = opt_.bench_frames;
+    j["ui"] = show_ui_;
+    j["ms_per_frame"] = std::round(median(frame_ms) * 100) / 100;
+    j["render_ms"] = std::round(median(render_ms) * 100) / 100;
+    std::printf("%s\n", j.dump().c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunViewer(const ViewerOptions& options) {
+  App app(options);
+  return app.Run();
+}
+
+}  // namespace drlf::viewer
