@@ -19,4 +19,13 @@ install(TARGETS drlf-view RUNTIME DESTINATION bin)
 if(DRLF_BUILD_TESTS)
   drlf_add_test(NAME drlf_view_navigation_test SRCS navigation_test.cc script_test.cc
     LINK drlf_view_app drlf::synth)
+  # A real window under Xvfb: each run starts its own X server (xvfb-run -a). Installed by
+  # scripts/setup.sh; only a machine without it skips these, saying so.
+  find_program(DRLF_XVFB_RUN xvfb-run)
+  drlf_add_test(NAME drlf_view_test SRCS viewer_test.cc
+    LINK drlf_view_app drlf::synth nlohmann_json::nlohmann_json)
+  target_compile_definitions(drlf_view_test PRIVATE
+    DRLF_VIEW_BINARY="$<TARGET_FILE:drlf-view>" DRLF_CLI_BINARY="$<TARGET_FILE:drlf>"
+    DRLF_XVFB_RUN="$<$<BOOL:${DRLF_XVFB_RUN}>:${DRLF_XVFB_RUN}>")
+  add_dependencies(drlf_view_test drlf-view drlf)
 endif()

@@ -30,6 +30,7 @@
 
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/scores.h"
+#include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/cache.h"
 #include "drlf/lightfield/focus_range.h"
@@ -41,6 +42,7 @@
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
+#include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
 #include "drlf/view/view.h"
 #include "drlf/view/view_file.h"
@@ -85,13 +87,14 @@ const char* kDisplayFs = R"(#version 410 core
 in vec2 uv;
 out vec4 color;
 uniform sampler2D frame;
+uniform bool encode;  // linear light (the gl renderers' frames); else sRGB codes already
 float Encode(float c) {
   c = clamp(c, 0.0, 1.0);
   return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 void main() {
   vec3 c = texture(frame, uv).rgb;
-  color = vec4(Encode(c.r), Encode(c.g), Encode(c.b), 1.0);
+  color = encode ? vec4(Encode(c.r), Encode(c.g), Encode(c.b), 1.0) : vec4(c, 1.0);
 })";
 
 GLuint CompileProgram(const char* vs, const char* fs) {
@@ -118,6 +121,36 @@ GLuint CompileProgram(const char* vs, const char* fs) {
   return p;
 }
 
+// Linear light to 8-bit sRGB codes through a table over 2^16 steps of [0, 1]: below the steepest
+// part of the curve (12.92 codes per unit near 0) a step moves the code by under 0.05.
+const uint8_t* SrgbEncodeTable() {
+  static const std::vector<uint8_t> table = [] {
+    std::vector<uint8_t> t(65536);
+    for (int i = 0; i < 65536; ++i)
+      t[i] = static_cast<uint8_t>(EncodeToCode(i / 65535.0f, ColorEncoding::kSRGB, 255));
+    return t;
+  }();
+  return table.data();
+}
+
+// The frame as RGBA8 sRGB codes (what the window shows; a quarter of the float upload).
+void EncodeFrame(const Image& color, std::vector<uint8_t>* rgba) {
+  const int w = color.width(), h = color.height();
+  rgba->resize(static_cast<size_t>(w) * h * 4);
+  const uint8_t* lut = SrgbEncodeTable();
+  ParallelFor(0, h, [&](int64_t y) {
+    const float* src = color.data<float>() + static_cast<size_t>(y) * w * 3;
+    uint8_t* dst = rgba->data() + static_cast<size_t>(y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::clamp(src[3 * x + c], 0.0f, 1.0f);
+        dst[4 * x + c] = lut[static_cast<int>(v * 65535.0f + 0.5f)];
+      }
+      dst[4 * x + 3] = 255;
+    }
+  });
+}
+
 const char* kShapeNames[] = {"box", "tent", "gaussian", "disc"};
 const ApertureShape kShapes[] = {ApertureShape::kBox, ApertureShape::kTent,
                                  ApertureShape::kGaussian, ApertureShape::kDisc};
@@ -135,6 +168,7 @@ struct RenderRequest {
 
 struct RenderResult {
   RenderOutput out;
+  std::vector<uint8_t> rgba;  // out.color as sRGB codes
   uint64_t generation = 0;
   double scale = 1;
   double ms = 0;
@@ -220,6 +254,7 @@ class RenderWorker {
           settings.n_best = set->n_best;
         work.path = ToString(CoherentPathFor(*req.lf, camera, settings));
         RenderCoherent(*req.lf, camera, settings, &work.out);
+        EncodeFrame(work.out.color, &work.rgba);
       } catch (const std::exception& e) {
         work.error = e.what();
         focal.reset();
@@ -586,6 +621,7 @@ void App::PollJobs() {
       SetStatus(fmt::format("cannot open {}: {}", loading_path_,
                             error.empty() ? "not a light field" : error),
                 true);
+      if (lf_) std::snprintf(path_field_, sizeof path_field_, "%s", lf_path_.c_str());
     } else {
       lf_path_ = loading_path_;
       ApplyLoaded(std::move(lf));
@@ -816,13 +852,13 @@ void App::UploadFrame(const RenderResult& r) {
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   if (tex_w_ != c.width() || tex_h_ != c.height() || gl_texture_ != 0) {
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, c.width(), c.height(), 0, GL_RGB, GL_FLOAT,
-                 c.data<float>());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, c.width(), c.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 r.rgba.data());
     tex_w_ = c.width();
     tex_h_ = c.height();
   } else {
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, c.width(), c.height(), GL_RGB, GL_FLOAT,
-                    c.data<float>());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, c.width(), c.height(), GL_RGBA, GL_UNSIGNED_BYTE,
+                    r.rgba.data());
   }
   gl_texture_ = 0;
   shown_gen_ = r.generation;
@@ -1241,8 +1277,8 @@ void App::DrawHelp() {
 
 void App::DrawUi() {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
-  ImGui::Begin("drlf-view");
+  ImGui::SetNextWindowSizeConstraints(ImVec2(340, 0), ImVec2(340, 1e6f));
+  ImGui::Begin("drlf-view", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::InputText("##path", path_field_, sizeof path_field_);
   ImGui::SameLine();
   if (ImGui::Button("Open")) StartLoad(path_field_);
@@ -1251,9 +1287,12 @@ void App::DrawUi() {
     ImGui::ProgressBar(total > 0 ? static_cast<float>(done) / total : 0.0f, ImVec2(-1, 0),
                        total > 0 ? fmt::format("{}/{} views", done, total).c_str() : "opening");
   }
-  if (!status_.empty())
-    ImGui::TextColored(status_error_ ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.8f, 0.9f, 1, 1), "%s",
-                       status_.c_str());
+  if (!status_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text,
+                          status_error_ ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.8f, 0.9f, 1, 1));
+    ImGui::TextWrapped("%s", status_.c_str());
+    ImGui::PopStyleColor();
+  }
   if (lf_) {
     ImGui::Text("%zu views of %dx%d, %s", lf_->size(), lf_->width(), lf_->height(),
                 lf_->source_format().c_str());
@@ -1343,7 +1382,8 @@ void App::DrawUi() {
   ImGui::End();
 
   // Frame time and renderer, always on screen with the panels.
-  ImGui::SetNextWindowPos(ImVec2(8, static_cast<float>(fb_h_) - 8), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - 8, static_cast<float>(fb_h_) - 8),
+                          ImGuiCond_Always, ImVec2(1, 1));
   ImGui::SetNextWindowBgAlpha(0.55f);
   ImGui::Begin("##stats", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
@@ -1376,6 +1416,7 @@ void App::DrawFrame() {
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     }
     glUniform1i(glGetUniformLocation(program_, "frame"), 0);
+    glUniform1i(glGetUniformLocation(program_, "encode"), gl_texture_ ? 1 : 0);
     glBindVertexArray(vao_);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
     glBindVertexArray(0);
@@ -1484,12 +1525,12 @@ int App::Run() {
 
     // Scripted mode: once every action has run, wait for the exact frame, then write the outputs.
     if (!script_.empty() || opt_.exit) {
-      const bool loads_done = !Busy() && (lf_ || !status_error_ || opt_.input.empty());
-      if (!scripting && loads_done && (ExactOnScreen() || !lf_ || render_error_)) {
+      if (!scripting && !Busy() && (ExactOnScreen() || !lf_ || render_error_)) {
         if (final_frame) {
+          // The status first: the message on screen in the captured frame.
+          if (!opt_.save_status.empty()) SaveStatus(opt_.save_status);
           if (!opt_.screenshot.empty()) Screenshot(opt_.screenshot, opt_.force);
           if (!opt_.save_view.empty()) SaveView(opt_.save_view, opt_.force);
-          if (!opt_.save_status.empty()) SaveStatus(opt_.save_status);
           if (opt_.exit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
           script_.clear();
           script_done_ = true;

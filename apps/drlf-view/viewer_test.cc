@@ -1,0 +1,236 @@
+// End-to-end tests of drlf-view in a real GLFW window under Xvfb (xvfb-run), in scripted mode:
+// the script's events go through the same input handlers as the window's callbacks.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "drlf/image/image_io.h"
+#include "drlf/image/metrics.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/lightfield/loaders.h"
+#include "drlf/render/desired_camera.h"
+#include "drlf/synth/synthetic.h"
+#include "drlf/testing/testing.h"
+#include "drlf/view/view_file.h"
+#include "navigation.h"
+
+namespace drlf::viewer {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::RunCommand;
+using testing::TempDir;
+
+// The viewer's frame in these tests: twice the sample's 160x120 views.
+constexpr int kW = 320, kH = 240;
+
+class ViewerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::string(DRLF_XVFB_RUN).empty())
+      GTEST_SKIP() << "xvfb-run is not installed (scripts/setup.sh installs it)";
+    // A small built-in sample: 8x8 views of 160x120, exact depth (src/drlf/synth).
+    const CommandResult r =
+        RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                   "synth -q -o sample --rows 8 --cols 8 --size 160x120 --supersample 1");
+    ASSERT_EQ(r.status, 0) << r.err;
+    sample_ = dir_.path() / "sample";
+  }
+
+  void Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_.path() / name) << text;
+  }
+
+  // Runs drlf-view in a fresh X server of its own.
+  CommandResult Viewer(const std::string& args) {
+    return RunCommand(
+        dir_.path(), DRLF_XVFB_RUN,
+        std::string("-a -s '-screen 0 1280x1024x24' ") + DRLF_VIEW_BINARY + " " + args);
+  }
+
+  LightField Load() {
+    LoadOptions o;
+    o.show_progress = false;
+    return LoadLightField(sample_, o);
+  }
+
+  nlohmann::json ReadJson(const std::string& name) {
+    return nlohmann::json::parse(testing::ReadTextFile(dir_.path() / name));
+  }
+
+  TempDir dir_;
+  fs::path sample_;
+};
+
+// PSNR of two 8-bit files on their codes (sRGB values in [0, 1]).
+double FilePsnr(const fs::path& a, const fs::path& b) {
+  ReadOptions o;
+  o.encoding = ColorEncoding::kLinear;  // the codes themselves, / 255
+  return Psnr(ReadImage(a, o), ReadImage(b, o));
+}
+
+TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender) {
+  // Pan 50 px right and 20 up, dolly 40 px up, D and E once, two wheel notches, then turn right
+  // 25 px about the eye.
+  Write("actions.json", R"([
+    {"wait": "exact"},
+    {"drag": [[100, 100], [150, 80]]},
+    {"drag": [[10, 100], [10, 60]], "mods": ["shift"]},
+    {"key": "D"}, {"key": "E"},
+    {"scroll": 2, "at": [160, 120]},
+    {"drag": [[200, 50], [225, 50]], "button": "right"},
+    {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+      "--save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  const LightField lf = Load();
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  ASSERT_TRUE(v.camera.given);
+  EXPECT_EQ(v.camera.given->width(), kW);
+  EXPECT_EQ(v.camera.given->height(), kH);
+  const Projection& p = v.camera.given->projection();
+  // Started at the centre of the camera surface (s, t, z) = (0, 0, 0), in camera spacings.
+  const Vec3 stz = PositionStz(lf, p.centre());
+  EXPECT_NEAR(stz.x(), -50 * kPanSpacingsPerPixel + kKeyStepSpacings, 1e-9);  // -1 + 0.25
+  EXPECT_NEAR(stz.y(), 20 * kPanSpacingsPerPixel - kKeyStepSpacings, 1e-9);   // 0.4 - 0.25
+  EXPECT_NEAR(stz.z(), 40 * kDollySpacingsPerPixel, 1e-9);                    // 2
+  // The right-drag turned the view left by 25 * 0.2 = 5 degrees about the eye (y stays up).
+  const Vec3 f = p.forward();
+  EXPECT_NEAR(std::atan2(f.x(), f.z()) * 180 / M_PI, -25 * kRotateDegreesPerPixel, 1e-6);
+  EXPECT_NEAR(f.y(), 0, 1e-9);
+  // Two wheel notches nearer, from the middle of the suggested range, 1/64 of it each.
+  const FocusRange range = SuggestFocusRange(lf);
+  const auto* focus = std::get_if<FocusDisparity>(&v.focus);
+  ASSERT_NE(focus, nullptr);
+  EXPECT_NEAR(focus->disparity,
+              range.MiddleDisparity() + 2 * (range.near_disparity - range.far_disparity) / 64,
+              1e-9);
+
+  // The window shows what `drlf render --view` of the saved file renders (the viewer encodes to
+  // 8-bit sRGB through a table: at most a code apart).
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+  EXPECT_EQ(ReadJson("status.json")["error"], false);
+}
+
+// Where the default desired camera at the viewer's frame sees `name` best: the pixel of that
+// object farthest (in pixels, L-infinity) from any other object, and the true depth there.
+struct Target {
+  int x = -1, y = -1;
+  int clear = 0;     // every pixel within this many pixels (L-infinity) shows the object
+  double depth = 0;  // distance from C (z = 0) of the surface at the pixel
+};
+Target FindObject(const SyntheticScene& scene, const DesiredCamera& camera,
+                  const std::string& name) {
+  const int id = scene.Object(name).id;
+  std::vector<int> dist(kW * kH);
+  std::vector<double> z(kW * kH);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      double lambda = 0;
+      int hit = 0;
+      const Ray ray = camera.RayThroughPixel(x, y);
+      scene.Trace(ray, nullptr, &lambda, &hit);
+      const bool border = x == 0 || y == 0 || x == kW - 1 || y == kH - 1;
+      dist[y * kW + x] = hit == id && !border ? kW : 0;
+      z[y * kW + x] = ray.At(lambda).z();
+    }
+  // Two-pass chessboard distance transform.
+  for (int y = 1; y < kH - 1; ++y)
+    for (int x = 1; x < kW - 1; ++x)
+      for (int n : {-1 - kW, -kW, 1 - kW, -1})
+        dist[y * kW + x] = std::min(dist[y * kW + x], dist[y * kW + x + n] + 1);
+  for (int y = kH - 2; y > 0; --y)
+    for (int x = kW - 2; x > 0; --x)
+      for (int n : {1 + kW, kW, kW - 1, 1})
+        dist[y * kW + x] = std::min(dist[y * kW + x], dist[y * kW + x + n] + 1);
+  Target best;
+  for (int i = 0; i < kW * kH; ++i)
+    if (dist[i] > best.clear) best = {i % kW, i / kW, dist[i], z[i]};
+  return best;
+}
+
+TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
+  const LightField lf = Load();
+  const SyntheticScene scene = SyntheticScene::Default();
+  DesiredCameraEdit edit;
+  edit.size = std::pair{kW, kH};
+  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  // Click the middle panel (z = 40) and drag a rectangle over the front of box 2 (z 22 to 26).
+  const Target panel = FindObject(scene, camera, "middle panel");
+  const Target box = FindObject(scene, camera, "box 2");
+  ASSERT_GE(panel.clear, 8);
+  ASSERT_GE(box.clear, 16);
+  Write("actions.json",
+        nlohmann::json::array(
+            {{{"wait", "exact"}},
+             {{"click", {panel.x, panel.y}}},
+             {{"wait", "exact"}},
+             {{"drag", {{box.x - 12, box.y - 12}, {box.x + 12, box.y + 12}}}, {"mods", {"ctrl"}}}})
+            .dump());
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --script actions.json --save-status status.json "
+      "--save-view view.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  ASSERT_EQ(status["focus_results"].size(), 2u) << status.dump(2);
+
+  // The sweep: 32 planes over the suggested range, uniform in disparity (docs/viewer.md).
+  const FocusRange range = SuggestFocusRange(lf);
+  const double step = std::abs(range.far_disparity - range.near_disparity) / 31;
+  const DisparityModel& m = lf.disparity_model();
+  const nlohmann::json& click = status["focus_results"][0];
+  EXPECT_EQ(click["kind"], "click");
+  EXPECT_NEAR(click["disparity"].get<double>(), m.DisparityFromDepth(panel.depth), step / 2)
+      << "clicked the middle panel at depth " << panel.depth;
+  const nlohmann::json& region = status["focus_results"][1];
+  EXPECT_EQ(region["kind"], "region");
+  // Auto-focus finds the plane of most gradient energy in the rectangle: one through the box,
+  // within half a step of its depth extent.
+  const SceneObject& b = scene.Object("box 2");
+  const double d = region["disparity"].get<double>();
+  EXPECT_GE(d, m.DisparityFromDepth(b.point.z() + b.half_size.z()) - step / 2);
+  EXPECT_LE(d, m.DisparityFromDepth(b.point.z() - b.half_size.z()) + step / 2);
+  // The view file keeps the last focus: the box's.
+  const View saved = ReadViewFile(dir_.path() / "view.json");
+  const auto* focus = std::get_if<FocusDisparity>(&saved.focus);
+  ASSERT_NE(focus, nullptr);
+  EXPECT_DOUBLE_EQ(focus->disparity, region["disparity"].get<double>());
+}
+
+TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
+  Write("notes.txt", "not a light field\n");
+  Write("actions.json",
+        R"([{"wait": "exact"}, {"drop": ["notes.txt"]}, {"wait": 100}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --script actions.json --save-status status.json "
+      "--screenshot shot.png --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], true);
+  const std::string message = status["status"];
+  EXPECT_NE(message.find("cannot open notes.txt: "), std::string::npos) << message;
+  EXPECT_EQ(status["lightfield"], "sample");  // still showing the sample
+  EXPECT_TRUE(fs::exists(dir_.path() / "shot.png"));
+}
+
+TEST_F(ViewerTest, AMissingLightFieldOnTheCommandLineIsAMessageNotACrash) {
+  const CommandResult r = Viewer("no-such-folder --size 320x240 --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], true);
+  EXPECT_EQ(status["status"], "cannot open no-such-folder: no-such-folder: no such file or folder");
+}
+
+}  // namespace
+}  // namespace drlf::viewer
