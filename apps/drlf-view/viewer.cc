@@ -1617,6 +1617,7 @@ int App::RunBench() {
     nlohmann::ordered_json j;
     j["config"] = fmt::format("{}x{}-disc{:g}", c.w, c.h, c.diameter);
     j["renderer"] = ToString(view_.renderer);
+    j["path"] = render_path_;
     j["width"] = fb_w_;
     j["height"] = fb_h_;
     j["aperture"] = "disc";

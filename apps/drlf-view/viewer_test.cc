@@ -123,6 +123,25 @@ TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender)
   EXPECT_EQ(ReadJson("status.json")["error"], false);
 }
 
+TEST_F(ViewerTest, TheGlRendererDrawsInTheWindowsOwnContext) {
+  Write("actions.json", R"([{"wait": "exact"}, {"drag": [[100, 100], [140, 90]]}, {"key": "X"},
+                            {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --renderer gl-accum --script actions.json "
+      "--screenshot shot.png --save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadJson("status.json")["error"], false) << ReadJson("status.json").dump(2);
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  EXPECT_EQ(v.renderer, ViewRenderer::kGlAccumulate);
+  EXPECT_DOUBLE_EQ(v.aperture.size, 2.0 * 1.25);  // X: 25% larger
+  // Against the CPU renderer of the same view (docs/gl.md: float precision, 8-bit output).
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                 "render -q sample --view view.json --renderer coherent -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+}
+
 // Where the default desired camera at the viewer's frame sees `name` best: the pixel of that
 // object farthest (in pixels, L-infinity) from any other object, and the true depth there.
 struct Target {
