@@ -20,7 +20,8 @@ if(DRLF_BUILD_TESTS)
   drlf_add_test(NAME drlf_view_navigation_test SRCS navigation_test.cc script_test.cc
     LINK drlf_view_app drlf::synth)
   # A real window under Xvfb: each run starts its own X server (xvfb-run -a). Installed by
-  # scripts/setup.sh; only a machine without it skips these, saying so.
+  # scripts/setup.sh; only a machine without it skips these, saying so (a failure under
+  # DRLF_REQUIRE_GL, as in CI).
   find_program(DRLF_XVFB_RUN xvfb-run)
   drlf_add_test(NAME drlf_view_test SRCS viewer_test.cc
     LINK drlf_view_app drlf::synth nlohmann_json::nlohmann_json)

@@ -34,7 +34,8 @@ class ViewerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (std::string(DRLF_XVFB_RUN).empty())
-      GTEST_SKIP() << "xvfb-run is not installed (scripts/setup.sh installs it)";
+      DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_GL",
+                        "xvfb-run is not installed (scripts/setup.sh installs it)");
     // A small built-in sample: 8x8 views of 160x120, exact depth (src/drlf/synth).
     const CommandResult r =
         RunCommand(dir_.path(), DRLF_CLI_BINARY,
