@@ -269,6 +269,7 @@ class RenderWorker {
         working_ = false;
       }
       idle_cv_.notify_all();
+      glfwPostEmptyEvent();  // wake the UI thread (GLFW allows this from any thread)
     }
   }
 
@@ -288,6 +289,9 @@ class Job {
     if (thread_.joinable()) thread_.join();
   }
   bool running() const { return running_; }
+  void Join() {
+    if (thread_.joinable()) thread_.join();
+  }
   void Start(std::function<T()> fn) {
     if (thread_.joinable()) thread_.join();
     running_ = true;
@@ -304,6 +308,7 @@ class Job {
       result_ = std::move(result);
       error_ = std::move(error);
       ready_ = true;
+      glfwPostEmptyEvent();
     });
   }
   // The finished result, once: true with *result or *error set.
@@ -498,6 +503,9 @@ void EnterCallback(GLFWwindow* w, int entered) { ImGui_ImplGlfw_CursorEnterCallb
 
 App::~App() {
   worker_.reset();
+  // Jobs still running (a load, a focus search) finish before GLFW goes; they post to it.
+  load_.Join();
+  focus_job_.Join();
   if (window_) {
     glfwMakeContextCurrent(window_);
     gl_.reset();
@@ -1497,10 +1505,22 @@ int App::Run() {
   bool final_frame = false;
   while (!glfwWindowShouldClose(window_)) {
     const auto t0 = Clock::now();
-    // Poll, or sleep until an event while nothing is in flight (a person's session idles at 0%).
-    if (script_.empty() && !Busy() && !worker_->busy() && ExactOnScreen() &&
-        MsSince(last_input_) > kInputSettleMs)
-      glfwWaitEventsTimeout(0.1);
+    // Sleep until an event (input, or a worker's finished frame or job: they post an empty event)
+    // or until the input settles and the exact frame is due; never spin while a frame renders, so
+    // the UI thread leaves the cores to the renderer.
+    double timeout = load_.running() ? 0.05 : 0.25;  // the progress bar's refresh
+    const double since = MsSince(last_input_);
+    if (since < kInputSettleMs)
+      timeout = std::min(timeout, (kInputSettleMs - since) / 1000 + 0.002);
+    if (!script_.empty() || final_frame) {
+      const double wait_ms = -MsSince(wait_until_);
+      if (script_pos_ < script_.size() && wait_ms > 0)
+        timeout = std::min(timeout, wait_ms / 1000);
+      else if (!Busy() && !worker_->busy())
+        timeout = 0;  // the next event, or the final capture, can run now
+    }
+    if (timeout > 0)
+      glfwWaitEventsTimeout(timeout);
     else
       glfwPollEvents();
     glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
