@@ -122,6 +122,12 @@ TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender)
   ASSERT_EQ(ref.status, 0) << ref.err;
   EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
   EXPECT_EQ(ReadJson("status.json")["error"], false);
+
+  // Opening the saved view (at its frame size, no --size) shows the same frame, code for code.
+  const CommandResult again =
+      Viewer("sample --view view.json --no-ui --exit --screenshot again.png");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(testing::MaxCodeDifference(dir_.path() / "shot.png", dir_.path() / "again.png"), 0);
 }
 
 TEST_F(ViewerTest, TheGlRendererDrawsInTheWindowsOwnContext) {
