@@ -20,7 +20,7 @@ window, or type its path in the panel, to open another; drop a view .json to app
 Navigation (thesis Section 9.3), in camera spacings of the data set:
   left-drag            move perpendicular to the view direction, 0.02 spacings per pixel
   shift + drag up/down move into / out of the scene, 0.05 spacings per pixel
-  right-drag           rotate about the eye, 0.2 degrees per pixel
+  right-drag           rotate about the eye, 0.2 degrees per pixel (O: about the clicked point)
   W S A D Q E          forward, back, left, right, down, up by 0.25 spacings; arrows turn 2 degrees
   R                    reset to the centre of the camera surface;  C, [ ]  snap to a data camera
 Focus and aperture:

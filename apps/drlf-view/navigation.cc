@@ -48,6 +48,16 @@ void NavCamera::Rotate(double yaw_deg, double pitch_deg) {
   R_ = (yaw * pitch).transpose() * R_;
 }
 
+void NavCamera::RotateAbout(const Vec3& pivot_world, double yaw_deg, double pitch_deg) {
+  const Mat3 before = R_;
+  Rotate(yaw_deg, pitch_deg);
+  // The world-space turn Q = world_from_cam' cam_from_world: a proper rotation even when R_ is a
+  // reflection. Moving the centre by it keeps the pivot's camera coordinates: R' (p - c') =
+  // R (p - c).
+  const Mat3 Q = R_.transpose() * before;
+  centre_ = pivot_world + Q * (centre_ - pivot_world);
+}
+
 void NavCamera::Pan(double dx, double dy, double spacing) {
   MoveInCameraFrame(Vec3(-kPanSpacingsPerPixel * dx, -kPanSpacingsPerPixel * dy, 0), spacing);
 }
@@ -58,6 +68,10 @@ void NavCamera::Dolly(double dy, double spacing) {
 
 void NavCamera::RotateByDrag(double dx, double dy) {
   Rotate(-kRotateDegreesPerPixel * dx, kRotateDegreesPerPixel * dy);
+}
+
+void NavCamera::RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy) {
+  RotateAbout(pivot_world, -kRotateDegreesPerPixel * dx, kRotateDegreesPerPixel * dy);
 }
 
 void NavCamera::set_fov_deg(double fov) { fov_deg_ = std::clamp(fov, 1.0, 170.0); }

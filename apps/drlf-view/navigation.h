@@ -37,6 +37,10 @@ class NavCamera {
   // Turns the camera about its eye: yaw about its y axis (positive turns the view right), then
   // pitch about its x axis (positive turns it up), in degrees.
   void Rotate(double yaw_deg, double pitch_deg);
+  // The same turn about a world point instead of the eye (Fig. 9-1's "Rotate About...", with the
+  // point that click-to-focus found, Section 7.4): the camera orbits the point, which stays at the
+  // same pixel and the same distance.
+  void RotateAbout(const Vec3& pivot_world, double yaw_deg, double pitch_deg);
 
   // The input mappings of Section 9.3, for a drag of (dx, dy) pixels (x right, y down on screen):
   // the scene follows the cursor.
@@ -48,6 +52,7 @@ class NavCamera {
   void Pan(double dx, double dy, double spacing);
   void Dolly(double dy, double spacing);
   void RotateByDrag(double dx, double dy);
+  void RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy);
 
   double fov_deg() const { return fov_deg_; }
   void set_fov_deg(double fov);  // clamped to [1, 170]

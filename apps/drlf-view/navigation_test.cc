@@ -75,6 +75,22 @@ TEST(NavCamera, RightDragTurnsAboutTheEye) {
   EXPECT_NEAR(up.rotation().determinant(), 1.0, 1e-12);
 }
 
+TEST(NavCamera, RotatingAboutAPointKeepsItAtItsPixelAndDistance) {
+  const LightField& lf = Sample();
+  NavCamera nav(DesiredCamera::Default(lf));
+  const Vec3 pivot(0.7, -0.4, 40);
+  const DesiredCamera before = nav.At(64, 48);
+  const Vec2 px = *before.projection().Project(pivot);
+  const double dist = (nav.centre() - pivot).norm();
+  nav.RotateAboutByDrag(pivot, 60, -25);  // 12 degrees of yaw, 5 of pitch
+  const DesiredCamera after = nav.At(64, 48);
+  const Vec2 px2 = *after.projection().Project(pivot);
+  EXPECT_NEAR((px2 - px).norm(), 0, 1e-9);
+  EXPECT_NEAR((nav.centre() - pivot).norm(), dist, 1e-9);
+  // The camera really moved: 12 degrees about a point 40 units away is about 8 units.
+  EXPECT_GT((nav.centre() - before.projection().centre()).norm(), 7.0);
+}
+
 TEST(NearestDataCamera, FindsTheClosestOnTheSurface) {
   const LightField& lf = Sample();
   const int i = NearestDataCamera(lf, Vec2(1.4, -1.6));

@@ -432,6 +432,8 @@ class App {
   bool moved_ = false;
   Clock::time_point last_input_ = Clock::now() - std::chrono::seconds(10);
   bool show_ui_ = true, show_help_ = false;
+  bool rotate_about_point_ = false;  // right-drag orbits pivot_ (Fig. 9-1's "Rotate About...")
+  std::optional<Vec3> pivot_;        // where the last click-to-focus met the scene
 
   // Focus searches.
   Job<FocusResult> focus_job_;
@@ -643,6 +645,7 @@ void App::PollJobs() {
       SetStatus("focus: no camera sees that part of the view", true);
     } else {
       focus_results_.push_back(f);
+      if (f.kind == "click" && std::isfinite(f.depth)) pivot_ = f.p_world;
       SetFocusDisparity(f.disparity);
       SetStatus(fmt::format("{}: focus at disparity {:.4g} (depth {:.4g})",
                             f.kind == "click" ? "click-to-focus" : "auto-focus", f.disparity,
@@ -925,7 +928,12 @@ void App::OnCursor(double x, double y) {
   switch (drag_) {
     case DragMode::kPan: nav_.Pan(dx, dy, spacing); break;
     case DragMode::kDolly: nav_.Dolly(dy, spacing); break;
-    case DragMode::kRotate: nav_.RotateByDrag(dx, dy); break;
+    case DragMode::kRotate:
+      if (rotate_about_point_ && pivot_)
+        nav_.RotateAboutByDrag(*pivot_, dx, dy);
+      else
+        nav_.RotateByDrag(dx, dy);
+      break;
     default: break;
   }
   if (drag_ != DragMode::kRegion) Changed(tilted_);  // a tilted plane follows the camera
@@ -1045,6 +1053,12 @@ void App::OnKey(int key, int action, int mods) {
                                       ? Vignetting::kRenormalize
                                       : Vignetting::kRaw;
       Changed();
+      break;
+    case GLFW_KEY_O:
+      rotate_about_point_ = !rotate_about_point_;
+      SetStatus(rotate_about_point_ ? (pivot_ ? "right-drag rotates about the clicked point"
+                                              : "right-drag rotates about the point you click")
+                                    : "right-drag rotates about the eye");
       break;
     case GLFW_KEY_T:
       tilted_ = !tilted_;
@@ -1249,7 +1263,8 @@ void App::DrawHelp() {
   static const char* kLines[][2] = {
       {"left-drag", "move the camera perpendicular to the view (0.02 spacings/px)"},
       {"shift + vertical drag", "move into / out of the scene (0.05 spacings/px)"},
-      {"right-drag", "rotate about the eye (0.2 degrees/px)"},
+      {"right-drag", "rotate about the eye, or the clicked point (0.2 degrees/px)"},
+      {"O", "rotate about the eye / about the last clicked point"},
       {"left click", "click-to-focus on that pixel (Section 7.4)"},
       {"ctrl + left-drag", "auto-focus on the rectangle (Ch. 10)"},
       {"wheel / PageUp PageDown / + -", "focus nearer / farther"},
@@ -1322,6 +1337,9 @@ void App::DrawUi() {
       if (ImGui::Button("Reset (R)")) OnKey(GLFW_KEY_R, GLFW_PRESS, 0);
       ImGui::SameLine();
       if (ImGui::Button("Nearest camera (C)")) OnKey(GLFW_KEY_C, GLFW_PRESS, 0);
+      ImGui::Checkbox("rotate about the clicked point (O)", &rotate_about_point_);
+      if (rotate_about_point_ && pivot_)
+        ImGui::Text("about (%.3g, %.3g, %.3g)", pivot_->x(), pivot_->y(), pivot_->z());
       if (lf_->grid()) {
         static int rc[2] = {0, 0};
         ImGui::InputInt2("row, col", rc);

@@ -202,7 +202,10 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
             {{{"wait", "exact"}},
              {{"click", {panel.x, panel.y}}},
              {{"wait", "exact"}},
-             {{"drag", {{box.x - 12, box.y - 12}, {box.x + 12, box.y + 12}}}, {"mods", {"ctrl"}}}})
+             {{"drag", {{box.x - 12, box.y - 12}, {box.x + 12, box.y + 12}}}, {"mods", {"ctrl"}}},
+             // Then orbit 10 degrees about the clicked point (O, right-drag).
+             {{"key", "O"}},
+             {{"drag", {{100, 100}, {150, 100}}}, {"button", "right"}}})
             .dump());
   const CommandResult r = Viewer(
       "sample --size 320x240 --script actions.json --save-status status.json "
@@ -229,6 +232,14 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
   EXPECT_LE(d, m.DisparityFromDepth(b.point.z() - b.half_size.z()) + step / 2);
   // The view file keeps the last focus: the box's.
   const View saved = ReadViewFile(dir_.path() / "view.json");
+  // The orbit kept the clicked point at the clicked pixel and moved the camera off C's centre.
+  ASSERT_TRUE(saved.camera.given);
+  const nlohmann::json& pt = click["point"];
+  const Vec3 p_world(pt[0].get<double>(), pt[1].get<double>(), pt[2].get<double>());
+  const Vec2 seen = *saved.camera.given->projection().Project(p_world);
+  EXPECT_NEAR(seen.x(), panel.x, 1e-6);
+  EXPECT_NEAR(seen.y(), panel.y, 1e-6);
+  EXPECT_GT(saved.camera.given->projection().centre().norm(), 1.0);
   const auto* focus = std::get_if<FocusDisparity>(&saved.focus);
   ASSERT_NE(focus, nullptr);
   EXPECT_DOUBLE_EQ(focus->disparity, region["disparity"].get<double>());
