@@ -633,8 +633,17 @@ void App::PollJobs() {
                 true);
       if (lf_) std::snprintf(path_field_, sizeof path_field_, "%s", lf_path_.c_str());
     } else {
-      lf_path_ = loading_path_;
-      ApplyLoaded(std::move(lf));
+      const auto previous = lf_;
+      const std::string previous_path = lf_path_;
+      try {
+        lf_path_ = loading_path_;
+        ApplyLoaded(std::move(lf));
+      } catch (const std::exception& e) {  // a light field the viewer cannot show
+        lf_ = previous;
+        lf_path_ = previous_path;
+        if (lf_) range_ = SuggestFocusRange(*lf_);
+        SetStatus(fmt::format("cannot show {}: {}", loading_path_, e.what()), true);
+      }
     }
   }
   FocusResult f;
@@ -719,9 +728,9 @@ void App::AdoptView(const View& v) {
   }
 }
 
-// The focus of the UI: a plane parallel to C at a disparity, or tilted through the point where
-// the desired camera's axis... keeps it simple: through the point of C's normal above the camera
-// at that plane's depth, turned by two angles about C's t and s axes (Fig. 4-7).
+// The focus of the UI: a plane parallel to C at a disparity, or a tilted plane (Fig. 4-7) through
+// the point at that plane's depth on C's normal above the desired camera, its normal turned from
+// C's by two angles, about C's t axis (towards s) and about its s axis.
 void App::UpdateFocusFromUi() {
   if (!lf_) return;
   focus_from_file_ = false;
@@ -799,9 +808,7 @@ void App::RequestFrame(bool force) {
     }
   }
   if (!force && submitted_gen_ == generation_ && submitted_scale_ == scale) return;
-  if (!force && worker_->busy() && !interacting) {
-    // The exact frame waits for the worker; the newest request replaces any pending one.
-  }
+  // The worker takes the newest request; one still pending is replaced.
   RenderRequest r;
   r.lf = lf_;
   r.view = ViewOfFrame(scale);
@@ -1547,9 +1554,7 @@ int App::Run() {
     }
     PollJobs();
     const bool scripting = !script_.empty() && StepScript();
-    RenderResult r;
     if (worker_->Take(&frame_)) UploadFrame(frame_);
-    (void)r;
     RequestFrame();
 
     ImGui_ImplOpenGL3_NewFrame();
