@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("--screenshot",
                                  "the outputs are written after --script (or with --exit)");
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help exits 0; a command line it cannot use exits 2, as drlf's.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   drlf::SetLogLevel(quiet     ? drlf::LogLevel::kQuiet
                     : verbose ? drlf::LogLevel::kVerbose
