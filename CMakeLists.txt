@@ -26,6 +26,7 @@ if(DRLF_BUILD_FUZZERS)
   endif()
   set(DRLF_SANITIZE ON CACHE BOOL "" FORCE)
 endif()
+option(DRLF_BUILD_PYTHON "Build the Python module drlf (pybind11 + NumPy, python/)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -71,6 +72,19 @@ set(DRLF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared
 add_subdirectory(src/drlf)
 add_subdirectory(apps/drlf)
 add_subdirectory(fuzz)
+if(DRLF_BUILD_PYTHON AND DRLF_SANITIZE)
+  # A sanitized extension cannot load into an unsanitized interpreter (the ASan runtime must come
+  # first); the sanitizer builds test the library through the C++ suite.
+  message(STATUS "DRLF_SANITIZE: the Python module is not built")
+elseif(DRLF_BUILD_PYTHON)
+  # The Python that Debian's python3-numpy, python3-dask and python3-pytest serve (a python3
+  # earlier on PATH, e.g. pyenv's, lacks them); -DPython3_EXECUTABLE=... picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  add_subdirectory(python)
+endif()
 if(DRLF_BUILD_TESTS)
   # The library speaks in its own terms: no message in src/drlf names a command-line flag.
   add_test(NAME library_messages_name_no_flags

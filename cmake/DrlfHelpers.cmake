@@ -27,6 +27,13 @@ function(drlf_add_library)
   target_compile_options(drlf_${ARG_NAME} PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS}
                                                   ${DRLF_FUZZ_COMPILE_FLAGS})
   target_link_options(drlf_${ARG_NAME} PUBLIC ${DRLF_SANITIZE_FLAGS})
+  # Position-independent, so the same static libraries link into the Python module (python/, a
+  # shared object) as well as the executables. -fno-semantic-interposition keeps GCC inlining
+  # and calling the library's own functions directly, as it does without -fPIC.
+  set_target_properties(drlf_${ARG_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(drlf_${ARG_NAME} PRIVATE -fno-semantic-interposition)
+  endif()
 endfunction()
 
 # drlf_add_test(NAME name SRCS a_test.cc LINK drlf::x)

@@ -452,14 +452,10 @@ void ViewFlags::ApplyFocus() {
 bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }
 
 View ViewFlags::ViewFor(const LightField& lf) const {
-  View v = view_;
-  if (aperture_defaulted_ && lf.default_aperture_diameter) {
-    v.aperture.shape = ApertureShape::kDisc;
-    v.aperture.size = *lf.default_aperture_diameter;
-    DRLF_LOG_INFO("aperture: the data set's default, a disc of {:.4g} camera spacings",
-                  v.aperture.size);
-  }
-  return v;
+  if (!aperture_defaulted_ || !lf.default_aperture_diameter) return view_;
+  DRLF_LOG_INFO("aperture: the data set's default, a disc of {:.4g} camera spacings",
+                *lf.default_aperture_diameter);
+  return WithDataSetAperture(view_, lf);
 }
 
 ResolvedView ViewFlags::Resolve(const LightField& lf) const {
@@ -517,14 +513,7 @@ std::string ViewFlags::DescribeAperture() const {
 
 void ViewFlags::SaveView(const LightField& lf, const ResolvedView& resolved) const {
   if (save_view.empty()) return;
-  View v = WithCamera(ViewFor(lf), resolved.camera);
-  // The default focus is the middle of this light field's suggested range: say which plane, so
-  // the file means the same for any reader.
-  if (std::holds_alternative<FocusDefault>(v.focus))
-    v.focus = FocusDisparity{lf.default_focus_depth
-                                 ? lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth)
-                                 : SuggestFocusRange(lf).MiddleDisparity()};
-  WriteViewFile(save_view, v, Globals().force);
+  WriteViewFile(save_view, ViewToSave(lf, ViewFor(lf), resolved.camera), Globals().force);
   DRLF_LOG_INFO("wrote the view to {}", save_view);
 }
 

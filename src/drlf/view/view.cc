@@ -345,4 +345,25 @@ View WithCamera(View view, const DesiredCamera& camera) {
   return view;
 }
 
+View WithDataSetAperture(View view, const LightField& lf) {
+  if (lf.default_aperture_diameter) {
+    view.aperture.shape = ApertureShape::kDisc;
+    view.aperture.image.clear();
+    view.aperture.filter.reset();
+    view.aperture.size = *lf.default_aperture_diameter;
+  }
+  return view;
+}
+
+View ViewToSave(const LightField& lf, View view, const DesiredCamera& camera) {
+  view = WithCamera(std::move(view), camera);
+  // The default focus is the middle of this light field's suggested range: say which plane, so
+  // the file means the same for any reader.
+  if (std::holds_alternative<FocusDefault>(view.focus))
+    view.focus = FocusDisparity{
+        lf.default_focus_depth ? lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth)
+                               : SuggestFocusRange(lf).MiddleDisparity()};
+  return view;
+}
+
 }  // namespace drlf

@@ -140,4 +140,14 @@ ResolvedView ResolveView(const LightField& lf, const View& view,
 // (what a front end saves, so the file reproduces the same frame bit for bit).
 View WithCamera(View view, const DesiredCamera& camera);
 
+// The view with the data set's default aperture (a disc of lf.default_aperture_diameter camera
+// spacings: light-field-renderer's f-stop) in place of its own; unchanged when lf states none.
+// Front ends apply it when neither the user nor a view file gave an aperture.
+View WithDataSetAperture(View view, const LightField& lf);
+
+// The view as a front end saves it after resolving it for lf: its camera replaced by `camera`
+// exactly (WithCamera) and a default focus made explicit as the disparity of the plane it chose,
+// so reading the file back renders the same frame on any reader.
+View ViewToSave(const LightField& lf, View view, const DesiredCamera& camera);
+
 }  // namespace drlf

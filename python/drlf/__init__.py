@@ -1,0 +1,71 @@
+"""drlf: light field rendering by dynamic reparameterization, from Python.
+
+The Python face of the drlf library (A. Isaksen, *Dynamically Reparameterized Light Fields*,
+MIT 2000): the same loaders, views, renderers and analyses as the ``drlf`` command line, with
+NumPy arrays in and out.
+
+    >>> import drlf
+    >>> lf = drlf.open("sample")                      # any format `drlf` reads, or a .drlfcache
+    >>> rgb = lf.render(focus_depth=40, aperture="disc", aperture_size=8)   # (H, W, 3) float32
+    >>> view = drlf.View.load("v.json")               # a view file (docs/view.md)
+    >>> rgb, weight = lf.render(view, weights=True)
+
+Views of the light field (``lf.view(i)``, ``lf.views``) are read-only arrays onto the library's
+storage, without a copy. Renders are float32 linear RGB; ``drlf.to_srgb`` encodes them for
+display. Errors: bad arguments raise ValueError (naming the keyword), bad or missing files
+OSError (FileNotFoundError, FileExistsError), with drlf's one-line messages.
+
+``drlf.batch`` runs one task per light field or frame on a Dask cluster (docs/python.md).
+"""
+
+import numpy as _np
+
+from ._drlf import (  # noqa: F401  (re-exported)
+    Camera,
+    CameraSurface,
+    DisparityModel,
+    LightField,
+    View,
+    __version__,
+    dominant_disparity,
+    evaluate_disparity,
+    open,
+    power_spectrum,
+    read_image,
+    set_log_level,
+    set_threads,
+    synth,
+    write_image,
+)
+
+__all__ = [
+    "Camera",
+    "CameraSurface",
+    "DisparityModel",
+    "LightField",
+    "View",
+    "dominant_disparity",
+    "evaluate_disparity",
+    "open",
+    "power_spectrum",
+    "read_image",
+    "set_log_level",
+    "set_threads",
+    "synth",
+    "to_srgb",
+    "write_image",
+]
+
+
+def _reopen(path, options):
+    """Unpickles a LightField: drlf.open by name (a .drlfcache is memory-mapped again)."""
+    return open(path, **options)
+
+
+def to_srgb(linear):
+    """Encodes linear light (any shape, float) with the sRGB transfer function (IEC 61966-2-1).
+
+    Values are clipped to [0, 1]; the result is float in [0, 1], ready for matplotlib's imshow.
+    """
+    x = _np.clip(_np.asarray(linear, dtype=_np.float32), 0.0, 1.0)
+    return _np.where(x <= 0.0031308, 12.92 * x, 1.055 * _np.power(x, 1.0 / 2.4) - 0.055)

@@ -1,0 +1,25 @@
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ._drlf import (
+    Camera as Camera,
+    CameraSurface as CameraSurface,
+    DisparityModel as DisparityModel,
+    LightField as LightField,
+    View as View,
+    __version__ as __version__,
+    dominant_disparity as dominant_disparity,
+    evaluate_disparity as evaluate_disparity,
+    open as open,
+    power_spectrum as power_spectrum,
+    read_image as read_image,
+    set_log_level as set_log_level,
+    set_threads as set_threads,
+    synth as synth,
+    write_image as write_image,
+)
+
+def _reopen(path: str, options: dict[str, Any]) -> LightField: ...
+def to_srgb(linear: npt.ArrayLike) -> npt.NDArray[np.float32]: ...
