@@ -17,28 +17,53 @@ import statistics
 import tempfile
 import time
 
+import numpy as np
+
 import drlf
 from drlf import batch
+
+
+def per_call(fn, calls, blocks):
+    """The fastest block mean of fn's seconds per call (blocks of `calls` calls)."""
+    best = float("inf")
+    for _ in range(blocks):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - t0) / calls)
+    return best
 
 
 def bench_overhead(lf, repeats):
     view = drlf.View(size=(512, 512), focus_depth=40, aperture="disc", aperture_size=6)
     lf.render(view)  # warm: page in, renderer made
-    cpp = []
-    py = []
+    cpp, py = [], []
     # Interleaved, so that a change of machine load hits both alike.
     for _ in range(repeats):
         cpp += drlf._time_render_cpp(lf, view, 1)
         t0 = time.perf_counter()
         lf.render(view)
         py.append(time.perf_counter() - t0)
-    c, p = statistics.median(cpp), statistics.median(py)
-    return {"render_512_cpp_ms": 1e3 * c, "render_512_python_ms": 1e3 * p,
-            "overhead_percent": 100 * (p - c) / c, "repeats": repeats}
+    # What Python adds per call does not depend on the image size: measured on 1x1 renders, many
+    # calls, it stands out of the noise of a shared machine, where two 512x512 timings differ by
+    # more than the overhead itself.
+    tiny = view.replace(size=(1, 1))
+    cpp_tiny = per_call(lambda: drlf._time_render_cpp(lf, tiny, 1), 200, 5)
+    py_tiny = per_call(lambda: lf.render(tiny), 200, 5)
+    added = py_tiny - cpp_tiny
+    c = statistics.median(cpp)
+    return {"render_512_cpp_median_ms": 1e3 * c,
+            "render_512_python_median_ms": 1e3 * statistics.median(py),
+            "render_512_cpp_min_ms": 1e3 * min(cpp), "render_512_python_min_ms": 1e3 * min(py),
+            "render_1x1_cpp_us": 1e6 * cpp_tiny, "render_1x1_python_us": 1e6 * py_tiny,
+            "python_added_us_per_call": 1e6 * added,
+            "overhead_percent_of_512_render": 100 * added / min(cpp), "repeats": repeats}
 
 
 def depth_task(lf):
-    return lf.depth(planes=32)["disparity"]
+    # median_radius=0: OpenCV's weighted median keeps state between calls in one process
+    # (docs/python.md), which would make the maps depend on which worker ran what before.
+    return lf.depth(planes=32, median_radius=0)["disparity"]
 
 
 def bench_dask(root, count):
@@ -50,16 +75,20 @@ def bench_dask(root, count):
         paths.append(p)
     caches = os.path.join(root, "caches")
     batch.ensure_caches(paths, caches)
-    out = {"light_fields": count, "task": "depth, 32 planes, 9x9 views of 160x120"}
+    out = {"light_fields": count, "task": "depth, 32 planes, 9x9 views of 160x120",
+           "load_average_before": os.getloadavg()[0]}
     results = {}
     for workers in (1, 2):
         with batch.local_client(workers=workers, threads=1) as client:
             batch.map(depth_task, paths[:workers], client=client, cache_dir=caches)  # warm up
-            t0 = time.perf_counter()
-            results[workers] = batch.map(depth_task, paths, client=client, cache_dir=caches)
-            out[f"seconds_{workers}_workers"] = time.perf_counter() - t0
+            best = float("inf")
+            for _ in range(3):  # best of 3: the machine is shared
+                t0 = time.perf_counter()
+                results[workers] = batch.map(depth_task, paths, client=client, cache_dir=caches)
+                best = min(best, time.perf_counter() - t0)
+            out[f"seconds_{workers}_workers"] = best
     out["speedup"] = out["seconds_1_workers"] / out["seconds_2_workers"]
-    out["same_maps"] = all((a == b).all() or ((a != a) == (b != b)).all()
+    out["same_maps"] = all(np.array_equal(a, b, equal_nan=True)
                            for a, b in zip(results[1], results[2]))
     return out
 

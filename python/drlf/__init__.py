@@ -27,6 +27,7 @@ from ._drlf import (  # noqa: F401  (re-exported)
     LightField,
     View,
     __version__,
+    _time_render_cpp,
     dominant_disparity,
     evaluate_disparity,
     open,

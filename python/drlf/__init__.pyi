@@ -10,6 +10,7 @@ from ._drlf import (
     LightField as LightField,
     View as View,
     __version__ as __version__,
+    _time_render_cpp as _time_render_cpp,
     dominant_disparity as dominant_disparity,
     evaluate_disparity as evaluate_disparity,
     open as open,

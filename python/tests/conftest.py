@@ -43,13 +43,13 @@ def run_cli(cli, *args, cwd=None):
 def shared_data(name):
     """The shared real data set `name` as the C++ tests find it (drlf::testing::SharedData:
     $DRLF_DATA_DIR/<name>, then ../shared/data/<name>); skips when absent, or fails when
-    DRLF_REQUIRE_DATA=1 (CI, where the data sets are present)."""
+    DRLF_REQUIRE_DATA demands it (any value but "" and "0": CI, where the data sets are)."""
     roots = [os.environ["DRLF_DATA_DIR"]] if os.environ.get("DRLF_DATA_DIR") else []
     roots.append(os.path.join("..", "shared", "data"))
     for root in roots:
         if os.path.isdir(os.path.join(root, name)):
             return os.path.join(root, name)
     message = f"shared data set '{name}' not found (../shared/data)"
-    if os.environ.get("DRLF_REQUIRE_DATA") == "1":
-        pytest.fail(message + " and DRLF_REQUIRE_DATA=1")
+    if os.environ.get("DRLF_REQUIRE_DATA", "") not in ("", "0"):
+        pytest.fail(message + " (and DRLF_REQUIRE_DATA demands it)")
     pytest.skip(message)

@@ -37,7 +37,6 @@ def test_find_light_fields(three_light_fields):
 
 
 def test_two_workers_give_the_maps_of_one_process(three_light_fields, tmp_path):
-    pytest.importorskip("dask.distributed")
     _, paths = three_light_fields
     serial = batch.map(depth_map, paths, cache_dir=tmp_path / "c1", threads=0)
     stack_serial = batch.map(focal_stack, paths, [20, 40], cache_dir=tmp_path / "c1")
