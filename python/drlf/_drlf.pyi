@@ -139,6 +139,10 @@ class LightField:
     def epi(self, *, row: int | None = ..., v: int | None = ..., col: int | None = ...,
             u: int | None = ..., focus_disparity: float | None = ..., gradient: float = ...,
             u0: float = ...) -> dict[str, Any]: ...
+    def integral(self, view: View | PathLike | None = ..., *, lens: str = ...,
+                 sheet: tuple[float, float] | None = ..., dpi: float | None = ...,
+                 place: tuple[float, float, float] | None = ...,
+                 array_width: float | None = ..., **kwargs: Any) -> FloatArray: ...
 
 def open(path: PathLike, *, format: str = ..., grid: str | tuple[int, int] | None = ...,
          pattern: str = ..., progress: bool = ...) -> LightField: ...

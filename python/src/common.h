@@ -59,5 +59,6 @@ void BindLightField(py::module_& m);
 void BindView(py::module_& m);
 void BindAnalysis(py::module_& m);
 void BindRaySpace(py::module_& m);
+void BindIntegral(py::module_& m);
 
 }  // namespace drlf::python

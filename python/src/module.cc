@@ -26,6 +26,7 @@ PYBIND11_MODULE(_drlf, m) {
   BindView(m);
   BindAnalysis(m);
   BindRaySpace(m);
+  BindIntegral(m);
 
   m.def(
       "set_threads",
