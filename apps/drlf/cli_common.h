@@ -71,6 +71,7 @@ Command AddIntegralCommand(CLI::App& parent);
 Command AddIntegralViewCommand(CLI::App& parent);
 Command AddQuiltCommand(CLI::App& parent);
 Command AddLenticularCommand(CLI::App& parent);
+Command AddExportWebCommand(CLI::App& parent);
 
 // ---- Paths and outputs.
 

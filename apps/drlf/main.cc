@@ -46,6 +46,7 @@ constexpr const char* kExamples = R"(Examples:
   drlf epi sample --row 8 --v 120 -o epi.png --figure fig5-3.png   # a ray-space slice (Ch. 5)
   drlf bench sample                                  # frame times of the fast renderer, as JSON
   drlf integral sample -o print.png --lens hex300 --focus-depth 40   # integral photograph, 300 dpi
+  drlf export-web sample -o sample-web                # a WebGL2 page that refocuses in a browser
 
 Run `drlf <command> --help` for a command's flags and examples; docs/cli.md has the full guide.)";
 
@@ -98,6 +99,8 @@ int main(int argc, char** argv) {
       AddIntegralViewCommand(app),
       AddQuiltCommand(app),
       AddLenticularCommand(app),
+      // Sharing: a self-contained WebGL2 page.
+      AddExportWebCommand(app),
       // Capture (Ch. 9).
       AddRectifyCommand(app),
       AddCaptureCorrectCommand(app),

@@ -1,0 +1,580 @@
+#include "drlf/web/web_export.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "drlf/analysis/depth_from_focus.h"
+#include "drlf/image/color.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/util/error.h"
+#include "drlf/util/log.h"
+#include "drlf/util/parallel.h"
+#include "drlf/util/staged_folder.h"
+#include "drlf/view/view_file.h"
+#include "drlf/web/web_page_files.h"  // generated at build time from src/drlf/web/page/
+
+namespace drlf {
+
+namespace fs = std::filesystem;
+using OJson = nlohmann::ordered_json;
+
+std::string ToString(WebImageFormat f) { return f == WebImageFormat::kJpeg ? "jpeg" : "png"; }
+
+std::vector<WebPageFile> WebPageSources() {
+  std::vector<WebPageFile> out;
+  for (const auto& f : web_page::kFiles)
+    out.push_back({f.name, std::string(reinterpret_cast<const char*>(f.data), f.size)});
+  return out;
+}
+
+namespace {
+
+// The smallest view side the budget may shrink views to before it drops views instead.
+constexpr int kMinBudgetSide = 96;
+// JPEG codes 16x16 macroblocks (4:2:0): tiles start on multiples of 16, so no block mixes views.
+constexpr int kTileAlign = 16;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) ThrowInputError("{}: cannot be read back", p.string());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) ThrowInputError("{}: cannot be written", p.string());
+}
+
+// `count` indices spread evenly over 0..n-1, first and last included.
+std::vector<int> Spread(int n, int count) {
+  std::vector<int> out;
+  if (count >= n) {
+    for (int i = 0; i < n; ++i) out.push_back(i);
+    return out;
+  }
+  if (count == 1) return {n / 2};
+  for (int k = 0; k < count; ++k)
+    out.push_back(static_cast<int>(std::lround(k * (n - 1.0) / (count - 1.0))));
+  return out;
+}
+
+// A view resized to w x h in linear light (OpenImageIO's default filter), as 8-bit sRGB RGB.
+std::vector<uint8_t> MakeTile(const Image& view, int w, int h) {
+  const int sw = view.width(), sh = view.height();
+  std::vector<float> linear(static_cast<size_t>(sw) * sh * 3);
+  for (int y = 0; y < sh; ++y)
+    for (int x = 0; x < sw; ++x) {
+      const Vec3f c = view.LinearRgbAt(x, y);
+      for (int k = 0; k < 3; ++k) linear[(static_cast<size_t>(y) * sw + x) * 3 + k] = c[k];
+    }
+  std::vector<float> resized;
+  const float* src = linear.data();
+  if (w != sw || h != sh) {
+    OIIO::ImageBuf in(OIIO::ImageSpec(sw, sh, 3, OIIO::TypeDesc::FLOAT), linear.data());
+    OIIO::ImageBuf out(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT));
+    if (!OIIO::ImageBufAlgo::resize(out, in))
+      ThrowInvalidArgument("resizing a view failed: {}", out.geterror());
+    resized.resize(static_cast<size_t>(w) * h * 3);
+    out.get_pixels(OIIO::ROI(0, w, 0, h, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, resized.data());
+    src = resized.data();
+  }
+  std::vector<uint8_t> tile(static_cast<size_t>(w) * h * 3);
+  for (size_t i = 0; i < tile.size(); ++i)
+    tile[i] = static_cast<uint8_t>(EncodeToCode(std::max(0.0f, src[i]), ColorEncoding::kSRGB, 255));
+  return tile;
+}
+
+struct Layout {
+  int tile_w = 0, tile_h = 0;  // the views' size in the page
+  int pitch_w = 0, pitch_h = 0;
+  int cols = 0, rows = 0;  // tiles per atlas row and column
+  int per_atlas = 0, atlases = 0;
+  int atlas_w = 0, atlas_h = 0;
+};
+
+Layout MakeLayout(int n, int w, int h, int max_side) {
+  Layout L;
+  L.tile_w = w;
+  L.tile_h = h;
+  L.pitch_w = (w + kTileAlign - 1) / kTileAlign * kTileAlign;
+  L.pitch_h = (h + kTileAlign - 1) / kTileAlign * kTileAlign;
+  const int max_cols = std::max(1, max_side / L.pitch_w),
+            max_rows = std::max(1, max_side / L.pitch_h);
+  const int capacity = max_cols * max_rows;
+  L.atlases = (n + capacity - 1) / capacity;
+  const int per = (n + L.atlases - 1) / L.atlases;
+  // Near-square atlases: as many columns as keep the atlas about as tall as wide.
+  L.cols = std::clamp(static_cast<int>(std::ceil(std::sqrt(per * double(L.pitch_h) / L.pitch_w))),
+                      1, max_cols);
+  L.rows = (per + L.cols - 1) / L.cols;
+  while (L.rows > max_rows) {
+    ++L.cols;
+    L.rows = (per + L.cols - 1) / L.cols;
+  }
+  L.per_atlas = L.cols * L.rows;
+  L.atlas_w = L.cols * L.pitch_w;
+  L.atlas_h = L.rows * L.pitch_h;
+  return L;
+}
+
+// Encodes one atlas into `file` (its format from the extension) and returns the file's bytes.
+std::string EncodeAtlas(const fs::path& file, const std::vector<uint8_t>& rgb, int w, int h,
+                        const WebExportOptions& options) {
+  auto out = OIIO::ImageOutput::create(file.string());
+  if (!out) ThrowInputError("{}: no image writer: {}", file.string(), OIIO::geterror());
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  if (options.format == WebImageFormat::kJpeg) {
+    spec.attribute("Compression", fmt::format("jpeg:{}", options.jpeg_quality));
+    spec.attribute("CompressionQuality", options.jpeg_quality);
+    // Full-resolution chroma: 4:2:0 would blur the colour edges that refocusing brings out.
+    spec.attribute("jpeg:subsampling", "4:4:4");
+  }
+  if (!out->open(file.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) ||
+      !out->close())
+    ThrowInputError("{}: cannot be written: {}", file.string(), out->geterror());
+  std::string bytes = Slurp(file);
+  fs::remove(file);
+  return bytes;
+}
+
+struct Selection {
+  std::vector<int> cameras;  // indices into lf
+  std::optional<GridShape> grid;
+  std::vector<GridIndex> cells;  // each kept camera's place in the kept grid
+};
+
+Selection Select(const LightField& lf, int rows, int cols) {
+  Selection s;
+  if (!lf.grid()) {
+    for (size_t i = 0; i < lf.size(); ++i) s.cameras.push_back(static_cast<int>(i));
+    return s;
+  }
+  const std::vector<int> rs = Spread(lf.grid()->rows, rows), cs = Spread(lf.grid()->cols, cols);
+  s.grid = GridShape{static_cast<int>(rs.size()), static_cast<int>(cs.size())};
+  for (size_t r = 0; r < rs.size(); ++r)
+    for (size_t c = 0; c < cs.size(); ++c) {
+      const int i = lf.CameraAt(rs[r], cs[c]);
+      if (i < 0) continue;
+      s.cameras.push_back(i);
+      s.cells.push_back({static_cast<int>(r), static_cast<int>(c)});
+    }
+  return s;
+}
+
+std::string CameraName(const LightField& lf, int i) {
+  const auto& g = lf.camera(i).grid;
+  return g ? fmt::format("{},{}", g->row, g->col) : std::to_string(i);
+}
+
+OJson Mat34Json(const Mat34& M) {
+  OJson rows = OJson::array();
+  for (int r = 0; r < 3; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
+  return rows;
+}
+OJson VecJson(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+OJson Vec2Json(const Vec2& v) { return {v.x(), v.y()}; }
+
+// The projection of a view resized by (kx, ky): u' = kx (u + 0.5) - 0.5 (pixel centres at integer
+// coordinates, conventions.md).
+Mat34 ScaledProjection(const Mat34& P, double kx, double ky) {
+  Mat3 A = Mat3::Identity();
+  A(0, 0) = kx;
+  A(0, 2) = 0.5 * (kx - 1);
+  A(1, 1) = ky;
+  A(1, 2) = 0.5 * (ky - 1);
+  return A * P;
+}
+
+std::string ApertureName(ApertureShape s) { return ToString(s); }
+
+}  // namespace
+
+WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path& dir,
+                          const WebExportOptions& options) {
+  if (lf.size() == 0) ThrowInvalidArgument("ExportWeb: the light field has no views");
+  if (options.max_size < 16 || options.max_size > 16384)
+    ThrowParameterError("max_size", "expected 16..16384 pixels, got {}", options.max_size);
+  if (options.max_texture_size < 256 || options.max_texture_size > 16384)
+    ThrowParameterError("max_texture_size", "expected 256..16384 pixels, got {}",
+                        options.max_texture_size);
+  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
+    ThrowParameterError("jpeg_quality", "expected 1..100, got {}", options.jpeg_quality);
+  if (options.budget_bytes < (int64_t{64} << 10))
+    ThrowParameterError("budget_bytes", "expected at least 64 KiB, got {} bytes",
+                        options.budget_bytes);
+  if (options.views) {
+    if (!lf.grid())
+      ThrowParameterError("views",
+                          "the light field is not a grid, so its views cannot be "
+                          "subsampled by rows and columns");
+    if (options.views->rows < 1 || options.views->cols < 1 ||
+        options.views->rows > lf.grid()->rows || options.views->cols > lf.grid()->cols)
+      ThrowParameterError("views", "expected 1..{} rows and 1..{} columns, got {}x{}",
+                          lf.grid()->rows, lf.grid()->cols, options.views->rows,
+                          options.views->cols);
+  }
+  // The page draws one focal plane and an analytic aperture (its shader mirrors Aperture::Weight).
+  if (!view.exclude.empty())
+    ThrowParameterError("exclude", "the web page draws every exported view; leave none out");
+  if (view.aperture.shape == ApertureShape::kImage)
+    ThrowParameterError("aperture.shape",
+                        "the web page draws box, tent, gaussian and disc apertures, not an image");
+  if (view.aperture.shrink_at_edge)
+    ThrowParameterError("aperture.shrink_at_edge",
+                        "the web page draws one aperture per frame; it cannot shrink per ray");
+  if (!std::holds_alternative<FocusDefault>(view.focus) &&
+      !std::holds_alternative<FocusDepth>(view.focus) &&
+      !std::holds_alternative<FocusDisparity>(view.focus) &&
+      !std::holds_alternative<FocusPlane>(view.focus) &&
+      !std::holds_alternative<FocusPoints>(view.focus))
+    ThrowParameterError("focus",
+                        "the web page draws one focal plane (parallel or tilted), not a "
+                        "depth map or a plane set");
+  CheckOutputFolder(dir, {options.overwrite, "drlf-data.js"});
+
+  const ResolvedView resolved = ResolveView(lf, view);
+  const HPlane plane = std::get<FocalPlane>(resolved.settings.focal).plane();
+  const DesiredCamera default_camera = DesiredCamera::Default(lf);
+
+  WebExportReport report;
+  report.budget_bytes = options.budget_bytes;
+  report.source_width = lf.width();
+  report.source_height = lf.height();
+  report.source_views = static_cast<int>(lf.size());
+  report.source_grid = lf.grid();
+
+  // The page's own files first: their weight comes off the budget before the views'.
+  const std::vector<WebPageFile> page = WebPageSources();
+  int64_t page_bytes = 0;
+  for (const auto& f : page) page_bytes += static_cast<int64_t>(f.content.size());
+
+  StagedFolder staged(dir, {options.overwrite, "drlf-data.js"});
+  const fs::path& out_dir = staged.path();
+  const std::string ext = options.format == WebImageFormat::kJpeg ? ".jpg" : ".png";
+  const std::string mime = options.format == WebImageFormat::kJpeg ? "image/jpeg" : "image/png";
+
+  // Start from what was asked; shrink the views, then drop views, until the folder fits.
+  double scale =
+      std::min(1.0, options.max_size / static_cast<double>(std::max(lf.width(), lf.height())));
+  int rows = lf.grid() ? (options.views ? options.views->rows : lf.grid()->rows) : 0;
+  int cols = lf.grid() ? (options.views ? options.views->cols : lf.grid()->cols) : 0;
+  if (scale < 1)
+    report.notes.push_back(fmt::format("views resized from {}x{} to at most {} pixels a side",
+                                       lf.width(), lf.height(), options.max_size));
+  if (options.views && (rows < lf.grid()->rows || cols < lf.grid()->cols))
+    report.notes.push_back(fmt::format("views subsampled to {}x{} of {}x{} as asked", rows, cols,
+                                       lf.grid()->rows, lf.grid()->cols));
+  // The metadata and depth map: a generous estimate per camera plus the map.
+  const auto other_bytes = [&](int n, int w, int h) {
+    return page_bytes + 4096 + int64_t{900} * n +
+           (options.depth_map ? int64_t{w} * h * 2 * 4 / 3 + 1024 : 0);
+  };
+
+  Selection sel;
+  Layout layout;
+  std::vector<std::vector<uint8_t>> tiles;
+  std::vector<std::string> atlas_js;
+  for (int attempt = 0;; ++attempt) {
+    sel = Select(lf, rows, cols);
+    const int n = static_cast<int>(sel.cameras.size());
+    const int w = std::max(1, static_cast<int>(std::lround(lf.width() * scale)));
+    const int h = std::max(1, static_cast<int>(std::lround(lf.height() * scale)));
+    if (std::max(w, h) > options.max_texture_size)
+      ThrowParameterError("max_size", "views of {}x{} exceed the atlas limit of {} pixels", w, h,
+                          options.max_texture_size);
+    layout = MakeLayout(n, w, h, options.max_texture_size);
+    tiles.assign(n, {});
+    ParallelFor(0, n,
+                [&](int64_t k) { tiles[k] = MakeTile(lf.camera(sel.cameras[k]).image, w, h); });
+    atlas_js.clear();
+    int64_t atlas_bytes = 0;
+    for (int a = 0; a < layout.atlases; ++a) {
+      std::vector<uint8_t> rgb(static_cast<size_t>(layout.atlas_w) * layout.atlas_h * 3, 0);
+      for (int slot = 0; slot < layout.per_atlas; ++slot) {
+        const int k = a * layout.per_atlas + slot;
+        if (k >= n) break;
+        const int x0 = (slot % layout.cols) * layout.pitch_w,
+                  y0 = (slot / layout.cols) * layout.pitch_h;
+        // The tile, its last column and row repeated into the padding (no edge for JPEG to ring).
+        for (int y = 0; y < layout.pitch_h; ++y)
+          for (int x = 0; x < layout.pitch_w; ++x) {
+            const int sx = std::min(x, w - 1), sy = std::min(y, h - 1);
+            for (int c = 0; c < 3; ++c)
+              rgb[(static_cast<size_t>(y0 + y) * layout.atlas_w + x0 + x) * 3 + c] =
+                  tiles[k][(static_cast<size_t>(sy) * w + sx) * 3 + c];
+          }
+      }
+      const std::string bytes = EncodeAtlas(out_dir / fmt::format("atlas-{}{}", a, ext), rgb,
+                                            layout.atlas_w, layout.atlas_h, options);
+      atlas_js.push_back(fmt::format(
+          "// drlf export-web: texture atlas {} ({}x{}, {} views), as a data: URL so that a page "
+          "opened from disk may upload it to WebGL.\n(window.DRLF_ATLASES = window.DRLF_ATLASES "
+          "|| [])[{}] = \"data:{};base64,{}\";\n",
+          a, layout.atlas_w, layout.atlas_h, std::min(layout.per_atlas, n - a * layout.per_atlas),
+          a, mime, OIIO::Strutil::base64_encode(bytes)));
+      atlas_bytes += static_cast<int64_t>(atlas_js.back().size());
+    }
+    const int64_t total = atlas_bytes + other_bytes(n, w, h);
+    report.atlas_bytes = atlas_bytes;
+    if (total <= options.budget_bytes) break;
+    const double available = static_cast<double>(options.budget_bytes - other_bytes(n, w, h));
+    if (available <= 0 || attempt > 12)
+      ThrowParameterError("budget_bytes",
+                          "{:.1f} MiB cannot hold even {} views of {}x{} ({:.1f} MiB)",
+                          options.budget_bytes / 1048576.0, n, w, h, total / 1048576.0);
+    // Bytes grow with the pixel count: shrink both sides by the square root of the excess.
+    const double f = std::sqrt(available / atlas_bytes) * 0.95;
+    if (std::max(w, h) * f >= kMinBudgetSide || !lf.grid() || (rows <= 2 && cols <= 2)) {
+      const double new_scale = scale * std::min(f, 0.95);
+      if (std::max(lf.width(), lf.height()) * new_scale < 8)
+        ThrowParameterError("budget_bytes", "{:.1f} MiB is too small for {} views",
+                            options.budget_bytes / 1048576.0, n);
+      report.notes.push_back(
+          fmt::format("{:.1f} MiB over the budget of {:.1f} MiB: views resized from {}x{} to {}x{}",
+                      total / 1048576.0, options.budget_bytes / 1048576.0, w, h,
+                      std::lround(lf.width() * new_scale), std::lround(lf.height() * new_scale)));
+      scale = new_scale;
+    } else {
+      // Keep the views at the smallest useful size and drop views instead (each axis by the
+      // square root of what the size alone would need).
+      const double keep = std::sqrt(std::max(
+          f * f * std::max(w, h) * std::max(w, h) / double(kMinBudgetSide * kMinBudgetSide), 0.05));
+      const int new_rows = std::max(2, std::min(rows - 1, static_cast<int>(rows * keep)));
+      const int new_cols = std::max(2, std::min(cols - 1, static_cast<int>(cols * keep)));
+      const double side_scale =
+          kMinBudgetSide / static_cast<double>(std::max(lf.width(), lf.height()));
+      report.notes.push_back(fmt::format(
+          "{:.1f} MiB over the budget of {:.1f} MiB: views subsampled from {}x{} to {}x{}",
+          total / 1048576.0, options.budget_bytes / 1048576.0, rows, cols, new_rows, new_cols));
+      rows = new_rows;
+      cols = new_cols;
+      scale = std::min(scale, std::max(side_scale, scale * f));
+    }
+  }
+
+  // The exported light field: the kept views at their page size, with their projections scaled
+  // to match, on the source's camera surface (so st keeps the source's camera spacing and a view
+  // file means the same on both).
+  const int n = static_cast<int>(sel.cameras.size());
+  const int w = layout.tile_w, h = layout.tile_h;
+  const double kx = w / static_cast<double>(lf.width()), ky = h / static_cast<double>(lf.height());
+  std::vector<DataCamera> cams(n);
+  for (int k = 0; k < n; ++k) {
+    const DataCamera& src = lf.camera(sel.cameras[k]);
+    DataCamera& c = cams[k];
+    c.image = Image(w, h, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+    std::copy(tiles[k].begin(), tiles[k].end(), c.image.data<uint8_t>());
+    c.projection = Projection(ScaledProjection(src.pixel_from_world(), kx, ky));
+    c.name = src.name;
+    if (sel.grid) c.grid = sel.cells[k];
+  }
+  LightField web(std::move(cams), sel.grid, lf.surface());
+  web.depth_range = lf.depth_range;
+  web.set_calibrated(lf.calibrated());
+
+  report.view_width = w;
+  report.view_height = h;
+  report.kept_views = n;
+  report.kept_grid = sel.grid;
+  report.atlases = layout.atlases;
+  report.atlas_width = layout.atlas_w;
+  report.atlas_height = layout.atlas_h;
+  {
+    std::vector<uint8_t> kept(lf.size(), 0);
+    for (int i : sel.cameras) kept[i] = 1;
+    for (size_t i = 0; i < lf.size(); ++i)
+      if (!kept[i]) report.dropped_views.push_back(CameraName(lf, static_cast<int>(i)));
+  }
+
+  // Click-to-focus: the reference view's depth from focus (Ch. 10), as inverse depths q = 1/z
+  // quantised to 16 bits (code 0: unknown).
+  OJson depth_json = nullptr;
+  if (options.depth_map && n >= 2) {
+    DepthOptions d;
+    d.view = web.CentreCamera();
+    d.planes = options.depth_planes;
+    d.scores.show_progress = options.show_progress;
+    try {
+      const DepthMap map = DepthFromFocus(web, d);
+      const DisparityModel& m = web.disparity_model();
+      std::vector<double> q(static_cast<size_t>(w) * h, std::nan(""));
+      double lo = INFINITY, hi = -INFINITY;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const float disp = map.disparity.at(x, y, 0);
+          if (!std::isfinite(disp)) continue;
+          const double v = m.InverseDistanceFromDisparity(disp);
+          q[static_cast<size_t>(y) * w + x] = v;
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      if (lo <= hi) {
+        if (hi == lo) hi = lo + 1e-9;
+        std::string codes(q.size() * 2, '\0');
+        for (size_t i = 0; i < q.size(); ++i) {
+          const uint16_t c =
+              std::isfinite(q[i])
+                  ? static_cast<uint16_t>(1 + std::lround((q[i] - lo) / (hi - lo) * 65534))
+                  : 0;
+          codes[2 * i] = static_cast<char>(c & 0xff);  // little-endian
+          codes[2 * i + 1] = static_cast<char>(c >> 8);
+        }
+        depth_json = {{"camera", web.CentreCamera()},
+                      {"width", w},
+                      {"height", h},
+                      {"q_min", lo},
+                      {"q_max", hi},
+                      {"planes", options.depth_planes},
+                      {"codes_u16le_base64", OIIO::Strutil::base64_encode(codes)}};
+      }
+    } catch (const InputError& e) {
+      DRLF_LOG_WARN("no click-to-focus depth map: {}", e.what());
+      report.notes.push_back(fmt::format("no click-to-focus depth map: {}", e.what()));
+    }
+  }
+
+  // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
+  // the grid lattice, the disparity model, the suggested focus range and the opening view.
+  OJson data;
+  data["drlf_web"] = 1;
+  data["name"] = lf.source_format();
+  data["source"] = {{"width", lf.width()},
+                    {"height", lf.height()},
+                    {"views", lf.size()},
+                    {"grid", lf.grid() ? OJson{lf.grid()->rows, lf.grid()->cols} : OJson(nullptr)}};
+  data["view_size"] = {w, h};
+  data["atlas"] = {{"count", layout.atlases},  {"width", layout.atlas_w},
+                   {"height", layout.atlas_h}, {"cols", layout.cols},
+                   {"rows", layout.rows},      {"format", ToString(options.format)}};
+  OJson cameras = OJson::array();
+  for (int k = 0; k < n; ++k) {
+    const DataCamera& c = web.camera(k);
+    const int a = k / layout.per_atlas, slot = k % layout.per_atlas;
+    cameras.push_back(
+        {{"name", CameraName(lf, sel.cameras[k])},
+         {"grid", c.grid ? OJson{c.grid->row, c.grid->col} : OJson(nullptr)},
+         {"st", Vec2Json(c.st)},
+         {"P", Mat34Json(c.pixel_from_world())},
+         {"atlas", a},
+         {"tile", {(slot % layout.cols) * layout.pitch_w, (slot / layout.cols) * layout.pitch_h}}});
+  }
+  data["cameras"] = cameras;
+  const CameraSurface& C = web.surface();
+  {
+    // st_from_world restricted to C, affine (StFromDesiredPixel's construction).
+    Mat34 st_from_world = Mat34::Zero();
+    const Vec2 st_o = C.st_from_world(C.origin());
+    for (int j = 0; j < 3; ++j)
+      st_from_world.block<2, 1>(0, j) = C.st_from_world(C.origin() + Vec3::Unit(j)) - st_o;
+    st_from_world.block<2, 1>(0, 3) = st_o - st_from_world.block<2, 3>(0, 0) * C.origin();
+    st_from_world(2, 3) = 1.0;
+    data["surface"] = {{"origin", VecJson(C.origin())},
+                       {"s_axis", VecJson(C.s_axis())},
+                       {"t_axis", VecJson(C.t_axis())},
+                       {"normal", VecJson(C.normal())},
+                       {"st_from_world", Mat34Json(st_from_world)}};
+  }
+  if (web.grid()) {
+    OJson lookup = OJson::array();
+    for (int r = 0; r < web.grid()->rows; ++r)
+      for (int c = 0; c < web.grid()->cols; ++c) lookup.push_back(web.CameraAt(r, c));
+    const Vec2 o = web.st_from_grid(0, 0);
+    data["grid"] = {{"rows", web.grid()->rows},
+                    {"cols", web.grid()->cols},
+                    {"cameras", lookup},
+                    {"origin", Vec2Json(o)},
+                    {"col_step", Vec2Json(web.st_from_grid(1, 0) - o)},
+                    {"row_step", Vec2Json(web.st_from_grid(0, 1) - o)}};
+  } else {
+    data["grid"] = nullptr;
+  }
+  const DisparityModel& model = lf.disparity_model();
+  data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};
+  {
+    const FocusRange range = SuggestFocusRange(lf);
+    data["focus_range_q"] = {model.InverseDistanceFromDisparity(range.near_disparity),
+                             model.InverseDistanceFromDisparity(range.far_disparity)};
+  }
+  data["default_camera"] = {{"P", Mat34Json(default_camera.projection().pixel_from_world())},
+                            {"width", default_camera.width()},
+                            {"height", default_camera.height()}};
+  {
+    // The opening view, as a view file (the page reads view files), and the default focus.
+    std::string desc;
+    const FocalSurface def = ResolveViewFocus(lf, resolved.camera, FocusDefault{}, {}, &desc);
+    const HPlane& dp = std::get<FocalPlane>(def).plane();
+    data["default_focus_plane"] = {dp.pi.x(), dp.pi.y(), dp.pi.z(), dp.pi.w()};
+    View opening = WithCamera(view, resolved.camera);
+    data["view"] = ViewToJson(opening, dir);
+  }
+  data["depth_map"] = depth_json;
+  data["dropped_views"] = report.dropped_views;
+
+  // Write everything into the staging folder.
+  const auto add = [&](const std::string& name, const std::string& text) {
+    WriteText(out_dir / name, text);
+    report.files.emplace_back(name, static_cast<int64_t>(text.size()));
+  };
+  for (const auto& f : page)
+    if (f.name.size() < 5 || f.name.substr(f.name.size() - 5) != ".glsl") add(f.name, f.content);
+  {
+    // The shaders, from their .glsl sources, as strings of a script (no fetch from file://).
+    OJson shaders = OJson::object();
+    for (const auto& f : page)
+      if (f.name.size() >= 5 && f.name.substr(f.name.size() - 5) == ".glsl")
+        shaders[f.name] = f.content;
+    add("drlf-shaders.js",
+        "// drlf export-web: the page's GLSL (src/drlf/web/page/*.glsl).\n"
+        "window.DRLF_SHADERS = " +
+            shaders.dump(1) + ";\n");
+  }
+  add("drlf-data.js",
+      "// drlf export-web: the light field's cameras, surface and grid.\n"
+      "window.DRLF_DATA = " +
+          data.dump() + ";\n");
+  for (int a = 0; a < layout.atlases; ++a) add(fmt::format("atlas-{}.js", a), atlas_js[a]);
+
+  int64_t total = 0;
+  for (const auto& [name, bytes] : report.files) total += bytes;
+  OJson manifest;
+  manifest["drlf_web"] = 1;
+  manifest["budget_bytes"] = options.budget_bytes;
+  manifest["files"] = OJson::object();
+  for (const auto& [name, bytes] : report.files) manifest["files"][name] = bytes;
+  // manifest.json itself is small; count it approximately before it exists.
+  total += 2048;
+  report.total_bytes = total;
+  manifest["total_bytes"] = total;
+  manifest["source"] = data["source"];
+  manifest["kept"] = {{"views", n},
+                      {"grid", sel.grid ? OJson{sel.grid->rows, sel.grid->cols} : OJson(nullptr)},
+                      {"width", w},
+                      {"height", h}};
+  manifest["image_format"] = ToString(options.format);
+  if (options.format == WebImageFormat::kJpeg) manifest["jpeg_quality"] = options.jpeg_quality;
+  manifest["atlases"] = {{"count", layout.atlases},
+                         {"width", layout.atlas_w},
+                         {"height", layout.atlas_h},
+                         {"max_texture_size", options.max_texture_size}};
+  manifest["dropped_views"] = report.dropped_views;
+  manifest["notes"] = report.notes;
+  manifest["depth_map"] = !depth_json.is_null();
+  WriteText(out_dir / "manifest.json", manifest.dump(2) + "\n");
+  staged.Commit();
+  return report;
+}
+
+}  // namespace drlf

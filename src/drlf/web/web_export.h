@@ -1,0 +1,80 @@
+#pragma once
+// A light field as a self-contained web page (docs/web.md): the views packed into a few texture
+// atlases, the cameras, camera surface and grid as a JavaScript file, a click-to-focus depth map,
+// and a WebGL2 page that renders the same ray model as ReconstructRay (Section 4.1) in a fragment
+// shader. The page's sources live in src/drlf/web/page/ and are compiled into the library, so an
+// installed binary needs nothing else.
+//
+// The folder opens from disk (file://) as well as from any static server: no fetch() of local
+// files (the metadata is a script, the atlases are scripts holding data: URLs that the page
+// decodes into <img> elements, the only way a file:// page may upload its images to WebGL), no
+// network, no build step.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "drlf/lightfield/lightfield.h"
+#include "drlf/view/view.h"
+
+namespace drlf {
+
+enum class WebImageFormat { kJpeg, kPng };
+std::string ToString(WebImageFormat f);  // "jpeg", "png"
+
+struct WebExportOptions {
+  // The longest side of a view in the page, in pixels (views are resized in linear light).
+  int max_size = 1024;
+  // Keep this many rows and columns of the grid, evenly spread over it (corners kept); nullopt:
+  // every view. Only for grid light fields.
+  std::optional<GridShape> views;
+  // The download budget in bytes: what the folder may weigh in all. Views are resized, then
+  // subsampled, until the folder fits.
+  int64_t budget_bytes = int64_t{32} << 20;
+  WebImageFormat format = WebImageFormat::kJpeg;
+  int jpeg_quality = 90;  // 1..100
+  // The largest atlas side: WebGL2 guarantees MAX_TEXTURE_SIZE >= 4096.
+  int max_texture_size = 4096;
+  // Precompute the click-to-focus depth map (depth from focus of the reference view).
+  bool depth_map = true;
+  int depth_planes = 48;
+  bool overwrite = false;  // replace an existing folder
+  bool show_progress = false;
+};
+
+// What the export wrote and what it left out, also recorded in the folder's manifest.json.
+struct WebExportReport {
+  int64_t budget_bytes = 0;
+  int64_t total_bytes = 0;  // every file of the folder
+  int64_t atlas_bytes = 0;
+  int source_width = 0, source_height = 0;  // the light field's views
+  int view_width = 0, view_height = 0;      // the views in the page
+  int source_views = 0, kept_views = 0;
+  std::optional<GridShape> source_grid, kept_grid;
+  std::vector<std::string> dropped_views;  // "R,C" (or indices), the views left out
+  std::vector<std::string> notes;          // why: each resize or subsampling step, in words
+  int atlases = 0, atlas_width = 0, atlas_height = 0;
+  std::vector<std::pair<std::string, int64_t>> files;  // name, bytes
+};
+
+// Writes the page of lf at `view` into the folder dir, which appears whole or not at all
+// (StagedFolder). The view must resolve to one focal plane (parallel or tilted) and an analytic
+// aperture (box, tent, gaussian, disc), with no excluded cameras: ParameterError naming "focus",
+// "aperture.shape" or "exclude" otherwise. ParameterError("max_size", "views", "budget_bytes",
+// "jpeg_quality", "max_texture_size") for values out of range, and "budget_bytes" when even the
+// smallest export does not fit. OutputExistsError when dir exists and holds files, unless
+// options.overwrite.
+WebExportReport ExportWeb(const LightField& lf, const View& view, const std::filesystem::path& dir,
+                          const WebExportOptions& options);
+
+// The page's source files as compiled into the library: name ("index.html", "drlf-web.js", ...)
+// and content.
+struct WebPageFile {
+  std::string name;
+  std::string content;
+};
+std::vector<WebPageFile> WebPageSources();
+
+}  // namespace drlf
