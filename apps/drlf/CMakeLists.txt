@@ -53,4 +53,6 @@ if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_cache_cli_test cache_cli_test.cc drlf::synth)
   drlf_add_cli_test(drlf_view_cli_test view_cli_test.cc)
   drlf_add_cli_test(drlf_bad_input_cli_test bad_input_cli_test.cc)
+  # The exported web page in headless Chromium (software GL), against drlf render.
+  drlf_add_cli_test(drlf_web_cli_test web_cli_test.cc)
 endif()

@@ -373,12 +373,19 @@
     frameLog.push({now, cpu: t1 - t0});
     body.dataset.frames = String(frames);
     if (body.dataset.state !== 'error') body.dataset.state = 'ready';
-    $('view-json').value = JSON.stringify(viewJson(), null, 1);
+    showViewJson(JSON.stringify(viewJson(), null, 1));
     syncLabels();
     if (bench.remaining > 0) {
       bench.remaining -= 1;
       if (bench.remaining === 0) finishBench(); else requestDraw();
     }
+  }
+
+  // The view file, in the text box (its text content too, so that a DOM dump shows it).
+  function showViewJson(text) {
+    const el = $('view-json');
+    el.textContent = text;
+    el.value = text;
   }
 
   // ---- Frame timing (#bench=N): N frames back to back, requestAnimationFrame to
@@ -468,7 +475,7 @@
   $('reset').addEventListener('click', () => setView(D.view));
   $('copy-view').addEventListener('click', async () => {
     const text = JSON.stringify(viewJson(), null, 2) + '\n';
-    $('view-json').value = text;
+    showViewJson(text);
     try {
       await navigator.clipboard.writeText(text);
       $('status').textContent = 'View copied: save it as view.json.';

@@ -1,0 +1,241 @@
+// End-to-end test of `drlf export-web` in a real browser: headless Chromium (software GL through
+// ANGLE's SwiftShader) opens the exported page of the built-in sample at given views (through the
+// URL: index.html#view=<view.json>), and each screenshot's render area must match `drlf render`
+// of the same view file. A page without WebGL2 must say so. Skipped only where no Chromium is
+// installed (scripts/setup.sh installs Debian's `chromium`).
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <string>
+#include <vector>
+
+#include "cli_testing.h"
+#include "drlf/image/image.h"
+#include "drlf/image/image_io.h"
+#include "drlf/image/metrics.h"
+#include "drlf/testing/testing.h"
+
+namespace drlf {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadTextFile;
+
+// The page's pixels against the CPU reference (PSNR on sRGB codes, peak 1). JPEG atlases
+// (quality 90, 4:4:4) cost each view about 40-45 dB, and the aperture averages that error over
+// many views; PNG atlases hold the views exactly, so only float rounding and the 8-bit output
+// rounding remain.
+constexpr double kMinPsnrJpeg = 38.0;
+constexpr double kMinPsnrPng = 60.0;
+
+// The sample's views: 160x120.
+constexpr int kWidth = 160, kHeight = 120;
+
+std::string Chromium() {
+  if (const char* c = std::getenv("DRLF_CHROMIUM")) return c;
+  for (const char* c : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"})
+    if (fs::exists(c)) return c;
+  return "";
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string UrlEncode(const std::string& s) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : s) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+struct Browse {
+  int status = -1;
+  std::string dom, log;
+};
+
+// Opens url in headless Chromium; writes a screenshot when `screenshot` is given and returns the
+// DOM after the page's timers and frames have run.
+Browse OpenPage(const fs::path& work, const std::string& name, const std::string& url,
+                const fs::path& screenshot, const std::string& extra_flags = "") {
+  const fs::path profile = work / ("profile-" + name), dom = work / (name + ".dom.html"),
+                 log = work / (name + ".log");
+  std::string cmd =
+      "timeout 120 " + Quote(Chromium()) +
+      " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader"
+      " --hide-scrollbars --force-device-scale-factor=1 --no-first-run --disable-extensions"
+      " --window-size=480,720 --virtual-time-budget=4000 --user-data-dir=" +
+      Quote(profile.string()) + " " + extra_flags;
+  if (!screenshot.empty()) cmd += " --screenshot=" + Quote(screenshot.string());
+  cmd += " --dump-dom " + Quote(url) + " >" + Quote(dom.string()) + " 2>" + Quote(log.string()) +
+         " </dev/null";
+  Browse b;
+  const int raw = std::system(cmd.c_str());
+  b.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  b.dom = ReadTextFile(dom);
+  b.log = ReadTextFile(log);
+  return b;
+}
+
+// The top-left kWidth x kHeight pixels of a screenshot: the page's render area.
+Image RenderArea(const fs::path& screenshot) {
+  const Image shot = ReadImage(screenshot);
+  EXPECT_GE(shot.width(), kWidth);
+  EXPECT_GE(shot.height(), kHeight);
+  Image out(kWidth, kHeight, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      for (int c = 0; c < 3; ++c)
+        out.data<uint8_t>()[(y * kWidth + x) * 3 + c] =
+            shot.data<uint8_t>()[(static_cast<size_t>(y) * shot.width() + x) * shot.channels() + c];
+  return out;
+}
+
+std::string Unescape(std::string s) {
+  const std::pair<const char*, const char*> kEntities[] = {
+      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&#39;", "'"}, {"&amp;", "&"}};
+  for (const auto& [from, to] : kEntities)
+    for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + 1))
+      s.replace(p, std::strlen(from), to);
+  return s;
+}
+
+// The view file the page shows in its text box.
+std::string PageView(const std::string& dom) {
+  const size_t open = dom.find("id=\"view-json\"");
+  if (open == std::string::npos) return "";
+  const size_t start = dom.find('>', open) + 1, end = dom.find("</textarea>", start);
+  return Unescape(dom.substr(start, end - start));
+}
+
+class WebCliTest : public testing::CliFixture<WebCliTest> {
+ protected:
+  static void SetUpTestSuite() {
+    CliFixture::SetUpTestSuite();
+    if (Chromium().empty()) return;
+    // The built-in sample, small: 8x8 views of 160x120.
+    auto r = Run("-q synth -o sample --rows 8 --cols 8 --size 160x120 --supersample 1");
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = Run("-q export-web sample -o web");
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  void SetUp() override {
+    if (Chromium().empty())
+      GTEST_SKIP() << "no Chromium (/usr/bin/chromium; set DRLF_CHROMIUM): the browser test "
+                      "cannot run";
+  }
+  static std::string PageUrl(const std::string& folder, const std::string& hash = "") {
+    return "file://" + fs::absolute(Path(folder) / "index.html").string() + hash;
+  }
+};
+
+// One test, so that every browser starts at once (each mostly waits on its own start-up): the
+// page at three views (two focus depths, one wide aperture; JPEG atlases, and PNG ones for the
+// last) against drlf render of the same view file; the export's default view against drlf render
+// of the view file the page gives ("Copy view"); and a browser without WebGL2.
+TEST_F(WebCliTest, PageInHeadlessChromium) {
+  struct Case {
+    const char* name;
+    const char* flags;
+    const char* folder;
+    double min_psnr;
+  };
+  const Case cases[] = {
+      {"near", "--focus-depth 18 --aperture disc --aperture-size 3", "web", kMinPsnrJpeg},
+      {"far", "--focus-depth 90 --aperture disc --aperture-size 3", "web", kMinPsnrJpeg},
+      // A wide aperture, on a tilted plane, seen from behind and beside the camera surface.
+      {"wide",
+       "--focus-plane 0,0,40 0.342,0,0.94 --aperture gaussian --aperture-size 9 "
+       "--position 0.7,-0.4,-3",
+       "web", kMinPsnrJpeg},
+      {"wide-png",
+       "--focus-plane 0,0,40 0.342,0,0.94 --aperture gaussian --aperture-size 9 "
+       "--position 0.7,-0.4,-3",
+       "web-png", kMinPsnrPng},
+  };
+  const auto png = Run("-q export-web sample -o web-png --image-format png --no-depth-map");
+  ASSERT_EQ(png.status, 0) << png.err;
+  for (const Case& c : cases) {
+    const std::string n = c.name;
+    const auto r =
+        Run(std::string("-q render sample -o ") + n + ".png --save-view " + n + ".json " + c.flags);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  std::vector<std::future<Browse>> runs;
+  for (const Case& c : cases) {
+    const std::string n = c.name;
+    const std::string hash = "#view=" + UrlEncode(ReadTextFile(Path(n + ".json")));
+    runs.push_back(std::async(std::launch::async, [=] {
+      return OpenPage(dir_->path(), n, PageUrl(c.folder, hash), Path(n + ".shot.png"));
+    }));
+  }
+  auto default_run = std::async(std::launch::async, [] {
+    return OpenPage(dir_->path(), "default", PageUrl("web"), Path("default.shot.png"));
+  });
+  auto no_webgl_run = std::async(std::launch::async, [] {
+    return OpenPage(dir_->path(), "nowebgl", PageUrl("web"), Path("nowebgl.shot.png"),
+                    "--disable-webgl --disable-3d-apis");
+  });
+
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Case& c = cases[i];
+    const std::string n = c.name;
+    SCOPED_TRACE(n);
+    const Browse b = runs[i].get();
+    ASSERT_EQ(b.status, 0) << b.log;
+    ASSERT_NE(b.dom.find("data-state=\"ready\""), std::string::npos)
+        << "the page did not draw: " << b.dom.substr(0, 2000);
+    const double psnr = Psnr(RenderArea(Path(n + ".shot.png")), ReadImage(Path(n + ".png")));
+    std::printf("%s: page vs drlf render: PSNR %.2f dB (at least %.0f)\n", c.name, psnr,
+                c.min_psnr);
+    EXPECT_GE(psnr, c.min_psnr);
+  }
+  {
+    SCOPED_TRACE("copied view");
+    const Browse b = default_run.get();
+    ASSERT_EQ(b.status, 0) << b.log;
+    const std::string view = PageView(b.dom);
+    ASSERT_NE(view.find("\"drlf_view\""), std::string::npos) << b.dom.substr(0, 2000);
+    std::ofstream(Path("page-view.json")) << view;
+    const auto r = Run("-q render sample -o page-view.png --view page-view.json");
+    ASSERT_EQ(r.status, 0) << r.err << "\n" << view;
+    const double psnr =
+        Psnr(RenderArea(Path("default.shot.png")), ReadImage(Path("page-view.png")));
+    std::printf("default view: page vs drlf render of its copied view: PSNR %.2f dB\n", psnr);
+    EXPECT_GE(psnr, kMinPsnrJpeg);
+  }
+  {
+    SCOPED_TRACE("no WebGL2");
+    const Browse b = no_webgl_run.get();
+    ASSERT_EQ(b.status, 0) << b.log;
+    EXPECT_NE(b.dom.find("data-state=\"no-webgl2\""), std::string::npos) << b.dom.substr(0, 2000);
+    EXPECT_NE(b.dom.find("needs WebGL2"), std::string::npos);
+  }
+  // For looking at them: DRLF_WEB_TEST_SHOTS=DIR keeps the screenshots.
+  if (const char* keep = std::getenv("DRLF_WEB_TEST_SHOTS")) {
+    fs::create_directories(keep);
+    for (const auto& e : fs::directory_iterator(dir_->path()))
+      if (e.path().string().find(".shot.png") != std::string::npos ||
+          e.path().extension() == ".json")
+        fs::copy_file(e.path(), fs::path(keep) / e.path().filename(),
+                      fs::copy_options::overwrite_existing);
+  }
+}
+
+}  // namespace
+}  // namespace drlf
