@@ -65,6 +65,7 @@ void RunExportWeb(ExportWebOptions& opt) {
     if (it == kFlags.end()) throw;
     throw InputError(it->second + ": " + e.message());
   }
+  if (Globals().quiet) return;
   std::printf("wrote %s: %.2f MiB of a %.2f MiB budget (%d files)\n", opt.output.c_str(),
               r.total_bytes / 1048576.0, r.budget_bytes / 1048576.0,
               static_cast<int>(r.files.size()) + 1);

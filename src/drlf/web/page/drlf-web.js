@@ -417,7 +417,8 @@
   const sizeMax = Math.max(4, 2 * stExtent.span);
   const sizeFromSlider = (v) => Math.exp(Math.log(0.5) + (Math.log(sizeMax) - Math.log(0.5)) * v / 1000);
   const sliderFromSize = (s) => 1000 * (Math.log(s) - Math.log(0.5)) / (Math.log(sizeMax) - Math.log(0.5));
-  const fmt = (v, d = 3) => (Math.abs(v) >= 1000 || (v !== 0 && Math.abs(v) < 0.01) ? v.toExponential(2) : v.toFixed(d));
+  const fmt = (v, d = 3) => (Math.abs(v) < 1e-9 ? (0).toFixed(d)
+    : Math.abs(v) >= 1000 || Math.abs(v) < 0.01 ? v.toExponential(2) : v.toFixed(d));
   function cameraStz() {
     const c = state.camera.c;
     return {st: stFromWorld(c), z: dot3(normal, sub3(c, origin)) / spacing};
