@@ -70,6 +70,16 @@ std::vector<int> Spread(int n, int count) {
   return out;
 }
 
+// How many of n grid rows (or columns) to keep, at most `target`: the most that are evenly spaced
+// with both ends kept ((n - 1) divisible by (count - 1)), so the kept cameras form a regular
+// lattice; `target` itself when no such count comes within half of it.
+int UniformCount(int n, int target) {
+  if (target >= n) return n;
+  for (int c = target; c >= 2; --c)
+    if ((n - 1) % (c - 1) == 0) return 2 * c >= target ? c : target;
+  return target;
+}
+
 // A view resized to w x h in linear light (OpenImageIO's default filter), as 8-bit sRGB RGB.
 std::vector<uint8_t> MakeTile(const Image& view, int w, int h) {
   const int sw = view.width(), sh = view.height();
@@ -352,16 +362,21 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       // square root of what the size alone would need).
       const double keep = std::sqrt(std::max(
           f * f * std::max(w, h) * std::max(w, h) / double(kMinBudgetSide * kMinBudgetSide), 0.05));
-      const int new_rows = std::max(2, std::min(rows - 1, static_cast<int>(rows * keep)));
-      const int new_cols = std::max(2, std::min(cols - 1, static_cast<int>(cols * keep)));
+      const int new_rows = UniformCount(
+          lf.grid()->rows, std::max(2, std::min(rows - 1, static_cast<int>(rows * keep))));
+      const int new_cols = UniformCount(
+          lf.grid()->cols, std::max(2, std::min(cols - 1, static_cast<int>(cols * keep))));
       const double side_scale =
           kMinBudgetSide / static_cast<double>(std::max(lf.width(), lf.height()));
+      const double new_scale = std::min(scale, std::max(side_scale, scale * f));
       report.notes.push_back(fmt::format(
-          "{:.1f} MiB over the budget of {:.1f} MiB: views subsampled from {}x{} to {}x{}",
-          total / 1048576.0, options.budget_bytes / 1048576.0, rows, cols, new_rows, new_cols));
+          "{:.1f} MiB over the budget of {:.1f} MiB: views subsampled from {}x{} to {}x{} and "
+          "resized from {}x{} to {}x{}",
+          total / 1048576.0, options.budget_bytes / 1048576.0, rows, cols, new_rows, new_cols, w, h,
+          std::lround(lf.width() * new_scale), std::lround(lf.height() * new_scale)));
       rows = new_rows;
       cols = new_cols;
-      scale = std::min(scale, std::max(side_scale, scale * f));
+      scale = new_scale;
     }
   }
 
@@ -498,8 +513,13 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
                     {"origin", Vec2Json(o)},
                     {"col_step", Vec2Json(web.st_from_grid(1, 0) - o)},
                     {"row_step", Vec2Json(web.st_from_grid(0, 1) - o)}};
+    // The spacing of the kept lattice in source grid steps (1 unless subsampled).
+    const auto stride = [](int n, int kept) { return kept > 1 ? (n - 1.0) / (kept - 1.0) : 1.0; };
+    data["grid_stride"] = std::max(stride(lf.grid()->rows, web.grid()->rows),
+                                   stride(lf.grid()->cols, web.grid()->cols));
   } else {
     data["grid"] = nullptr;
+    data["grid_stride"] = 1;
   }
   const DisparityModel& model = lf.disparity_model();
   data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};

@@ -275,9 +275,13 @@
   // Aperture::Integral for camera lists (midpoint rule on 512^2, as aperture.cc).
   function apertureParams() {
     const {shape, size} = state.aperture;
-    const minSize = shape === 'disc' ? Math.SQRT2 : 1;
+    // Aperture::MinSize, in spacings of the exported lattice: an aperture too small to hold one
+    // of its cameras for every ray becomes bilinear between the nearest (the classic light
+    // field); on a full grid exactly the CPU's rule, on a subsampled one its analogue.
+    const stride = D.grid_stride || 1;
+    const minSize = (shape === 'disc' ? Math.SQRT2 : 1) * stride;
     const degenerate = size < minSize;
-    const support = degenerate ? 2 : size, h = support / 2;
+    const support = degenerate ? 2 * stride : size, h = support / 2;
     const code = degenerate ? 5 : {box: 0, tent: 1, gaussian: 2, disc: 3}[shape];
     const sigma = size / 6;
     const weight = (x, y) => {
@@ -287,7 +291,7 @@
         case 1: return (1 - Math.abs(x) / h) * (1 - Math.abs(y) / h);
         case 2: return Math.exp(-(x * x + y * y) / (2 * sigma * sigma));
         case 3: return x * x + y * y < h * h ? 1 : 0;
-        default: return (1 - Math.abs(x)) * (1 - Math.abs(y));
+        default: return (1 - Math.abs(x) / h) * (1 - Math.abs(y) / h);
       }
     };
     let integral = 0;

@@ -71,7 +71,9 @@ float ApertureWeight(vec2 d) {
   if (ap_shape == 1) return (1.0 - abs(d.x) / h) * (1.0 - abs(d.y) / h);
   if (ap_shape == 2) return exp(dot(d, d) * ap_neg_inv_two_var);
   if (ap_shape == 3) return dot(d, d) < h * h ? 1.0 : 0.0;
-  return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
+  // The degenerate aperture: bilinear between the nearest cameras of the exported lattice (h is
+  // its spacing: 1, or the stride of a subsampled grid).
+  return (1.0 - abs(d.x) / h) * (1.0 - abs(d.y) / h);
 }
 
 vec3 EncodeSrgb(vec3 c) {
