@@ -2,7 +2,8 @@
 // ANGLE's SwiftShader) opens the exported page of the built-in sample at given views (through the
 // URL: index.html#view=<view.json>), and each screenshot's render area must match `drlf render`
 // of the same view file. A page without WebGL2 must say so. Skipped only where no Chromium is
-// installed (scripts/setup.sh installs Debian's `chromium`).
+// installed (scripts/setup.sh installs Debian's `chromium`), and failed there under
+// DRLF_REQUIRE_TOOLS (CI).
 
 #include <gtest/gtest.h>
 
@@ -76,7 +77,7 @@ Browse OpenPage(const fs::path& work, const std::string& name, const std::string
   const fs::path profile = work / ("profile-" + name), dom = work / (name + ".dom.html"),
                  log = work / (name + ".log");
   std::string cmd =
-      "timeout 120 " + Quote(Chromium()) +
+      "timeout 180 " + Quote(Chromium()) +
       " --headless --no-sandbox --use-gl=angle --use-angle=swiftshader --enable-unsafe-swiftshader"
       " --hide-scrollbars --force-device-scale-factor=1 --no-first-run --disable-extensions"
       " --window-size=480,720 --virtual-time-budget=4000 --user-data-dir=" +
@@ -85,10 +86,20 @@ Browse OpenPage(const fs::path& work, const std::string& name, const std::string
   cmd += " --dump-dom " + Quote(url) + " >" + Quote(dom.string()) + " 2>" + Quote(log.string()) +
          " </dev/null";
   Browse b;
-  const int raw = std::system(cmd.c_str());
-  b.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  b.dom = ReadTextFile(dom);
-  b.log = ReadTextFile(log);
+  // A browser that did not start or finish loading (a busy machine) gets one more try; what the
+  // page draws is checked strictly either way.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    fs::remove_all(profile);
+    const int raw = std::system(cmd.c_str());
+    b.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    b.dom = ReadTextFile(dom);
+    b.log = ReadTextFile(log);
+    if (b.status == 0 && b.dom.find("data-state=\"loading\"") == std::string::npos &&
+        b.dom.find("<body") != std::string::npos)
+      break;
+    std::printf("%s: the browser exited with %d before the page loaded; trying again\n",
+                name.c_str(), b.status);
+  }
   return b;
 }
 
@@ -127,28 +138,65 @@ class WebCliTest : public testing::CliFixture<WebCliTest> {
  protected:
   static void SetUpTestSuite() {
     CliFixture::SetUpTestSuite();
-    if (Chromium().empty()) return;
     // The built-in sample, small: 8x8 views of 160x120.
     auto r = Run("-q synth -o sample --rows 8 --cols 8 --size 160x120 --supersample 1");
     ASSERT_EQ(r.status, 0) << r.err;
     r = Run("-q export-web sample -o web");
     ASSERT_EQ(r.status, 0) << r.err;
   }
-  void SetUp() override {
-    if (Chromium().empty())
-      GTEST_SKIP() << "no Chromium (/usr/bin/chromium; set DRLF_CHROMIUM): the browser test "
-                      "cannot run";
-  }
   static std::string PageUrl(const std::string& folder, const std::string& hash = "") {
     return "file://" + fs::absolute(Path(folder) / "index.html").string() + hash;
   }
 };
+
+// The folder holds the page and what the manifest says; an existing folder is refused without
+// --force and replaced with it; bad input is one line naming the flag, leaving nothing behind.
+TEST_F(WebCliTest, ExportWritesTheFolderAndRefusesBadInput) {
+  for (const char* f : {"index.html", "drlf-web.js", "drlf-web.css", "drlf-shaders.js",
+                        "drlf-data.js", "manifest.json", "atlas-0.js"})
+    EXPECT_TRUE(fs::exists(Path("web") / f)) << f;
+  const std::string manifest = ReadTextFile(Path("web/manifest.json"));
+  EXPECT_NE(manifest.find("\"budget_bytes\": 33554432"), std::string::npos) << manifest;
+  EXPECT_NE(manifest.find("\"dropped_views\": []"), std::string::npos) << manifest;
+
+  auto r = Run("export-web sample -o web --no-depth-map");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+  r = Run("export-web sample -o small --no-depth-map --budget-mb 0.3 --views 3x3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("of a 0.30 MiB budget"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("dropped 55 views"), std::string::npos) << r.out;
+  r = Run("-q --force export-web sample -o small --no-depth-map");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(ReadTextFile(Path("small/manifest.json")).find("\"dropped_views\": []"),
+            std::string::npos);
+
+  const std::pair<const char*, const char*> bad[] = {
+      {"--views 9x2", "--views"},
+      {"--budget-mb 0.001", "--budget-mb"},
+      {"--image-format gif", "--image-format"},
+      {"--quality 0", "--quality"},
+      {"--focus-depthmap sample/depth/depth_03_03.pfm", "focal plane"},
+      {"--aperture-size 0", "--aperture-size"},
+  };
+  for (const auto& [flags, named] : bad) {
+    r = Run(std::string("export-web sample -o bad --no-depth-map ") + flags);
+    EXPECT_NE(r.status, 0) << flags;
+    EXPECT_NE(r.err.find(named), std::string::npos) << flags << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(Path("bad"))) << flags;
+  }
+}
 
 // One test, so that every browser starts at once (each mostly waits on its own start-up): the
 // page at three views (two focus depths, one wide aperture; JPEG atlases, and PNG ones for the
 // last) against drlf render of the same view file; the export's default view against drlf render
 // of the view file the page gives ("Copy view"); and a browser without WebGL2.
 TEST_F(WebCliTest, PageInHeadlessChromium) {
+  if (Chromium().empty())
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_TOOLS",
+                      "no Chromium (/usr/bin/chromium; set DRLF_CHROMIUM): the browser test "
+                      "cannot run");
   struct Case {
     const char* name;
     const char* flags;

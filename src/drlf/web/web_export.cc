@@ -208,8 +208,6 @@ Mat34 ScaledProjection(const Mat34& P, double kx, double ky) {
   return A * P;
 }
 
-std::string ApertureName(ApertureShape s) { return ToString(s); }
-
 }  // namespace
 
 WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path& dir,
@@ -256,7 +254,6 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
   CheckOutputFolder(dir, {options.overwrite, "drlf-data.js"});
 
   const ResolvedView resolved = ResolveView(lf, view);
-  const HPlane plane = std::get<FocalPlane>(resolved.settings.focal).plane();
   const DesiredCamera default_camera = DesiredCamera::Default(lf);
 
   WebExportReport report;

@@ -203,7 +203,9 @@ TEST(WebExport, RefusesAnExistingFolderAndLeavesNothingOnError) {
   EXPECT_EQ(fs::last_write_time(dir / "drlf-data.js"), before);
 
   View depth_map;
-  depth_map.focus = FocusMap{"nowhere.pfm"};
+  FocusMap map;
+  map.file = "nowhere.pfm";
+  depth_map.focus = map;
   EXPECT_THROW(ExportWeb(lf, depth_map, tmp.path() / "bad", Fast()), ParameterError);
   View excluded;
   excluded.exclude = {CameraRef::AtIndex(3)};
