@@ -17,11 +17,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)drlf::internal::ParseHciViewName(name, &k);
     (void)drlf::ParseLightFieldRendererName(name);
     if (const auto q = drlf::ParseQuiltName(name)) {
-      if (q->cols <= 0 || q->rows <= 0 || !(q->aspect > 0) || !std::isfinite(q->aspect))
-        __builtin_trap();  // a parsed grid is always usable
-      const auto back = drlf::ParseQuiltName(
-          drlf::QuiltFileStem(q->stem, q->cols, q->rows, q->aspect) + name.extension().string());
-      if (!back || back->cols != q->cols || back->rows != q->rows) __builtin_trap();
+      // Parsed: a grid LoadQuilt can check (it refuses a zero grid or aspect, by name).
+      if (q->cols < 0 || q->rows < 0 || !(q->aspect >= 0) || !std::isfinite(q->aspect))
+        __builtin_trap();
+      // A usable name, as drlf writes it, parses back to the same grid. (QuiltFileStem keeps 4
+      // significant digits without an exponent only for display aspects in (1e-3, 1e3).)
+      if (q->cols > 0 && q->rows > 0 && q->aspect > 1e-3 && q->aspect < 1e3) {
+        const auto back = drlf::ParseQuiltName(
+            drlf::QuiltFileStem(q->stem, q->cols, q->rows, q->aspect) + name.extension().string());
+        if (!back || back->cols != q->cols || back->rows != q->rows) __builtin_trap();
+      }
     }
   });
   return 0;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstring>
 #include <regex>
 
@@ -23,7 +24,12 @@ std::optional<QuiltName> ParseQuiltName(const fs::path& path) {
   q.stem = m[1].str();
   q.cols = std::stoi(m[2].str());
   q.rows = std::stoi(m[3].str());
-  q.aspect = std::stod(m[4].str());
+  try {
+    q.aspect = std::stod(m[4].str());  // out_of_range for hundreds of digits
+  } catch (const std::out_of_range&) {
+    return std::nullopt;
+  }
+  if (!std::isfinite(q.aspect)) return std::nullopt;
   return q;
 }
 
