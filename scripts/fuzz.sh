@@ -19,7 +19,7 @@ if ((${#targets[@]} == 0)); then
 fi
 if [[ ! -x build-asan/fuzz/manifest_fuzz ]] || ! grep -q "DRLF_BUILD_FUZZERS:BOOL=ON" build-asan/CMakeCache.txt; then
   echo "fuzz.sh: building the fuzz targets (scripts/sanitize.sh's build, build-asan/)" >&2
-  bash scripts/setup.sh
+  bash scripts/setup.sh clang libfuzzer-14-dev
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
     -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF >/dev/null

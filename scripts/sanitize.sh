@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-bash scripts/setup.sh
+bash scripts/setup.sh clang libfuzzer-14-dev
 jobs=${DRLF_JOBS:-$(nproc)}
 # -O1 keeps the instrumented suite quick to build and to run; -g1 gives reports file:line.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release \

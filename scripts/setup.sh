@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages drlf needs to build, test and run its demo. Idempotent: when
 # everything is present it prints nothing and changes nothing; otherwise it runs `apt-get update`
 # once and installs only what is missing (with sudo when not root). Never reads stdin.
+# Extra package names as arguments are installed too (scripts/sanitize.sh: clang, libFuzzer).
 set -euo pipefail
 
 packages=(
@@ -16,6 +17,7 @@ packages=(
   xvfb xauth
   pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
   chromium
+  "$@"
 )
 
 missing=()
