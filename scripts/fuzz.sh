@@ -27,6 +27,7 @@ fi
 cmake --build build-asan -j "${DRLF_JOBS:-$(nproc)}" --target $(printf '%s_fuzz ' "${targets[@]}")
 
 export ASAN_OPTIONS="detect_leaks=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 failed=0
 printf '%-16s %12s %10s %8s\n' target executions exec/s crashes
