@@ -11,12 +11,13 @@ pybind11_add_module(drlf_python MODULE
   src/view.cc
   src/analysis.cc
   src/rayspace.cc
-  src/integral.cc)
+  src/integral.cc
+  src/capture.cc)
 set_target_properties(drlf_python PROPERTIES
   OUTPUT_NAME _drlf
   LIBRARY_OUTPUT_DIRECTORY ${DRLF_PYTHON_DIR})
 target_link_libraries(drlf_python PRIVATE drlf::view drlf::render drlf::render_gl drlf::analysis
-  drlf::rayspace drlf::integral drlf::synth)
+  drlf::rayspace drlf::integral drlf::capture drlf::synth)
 target_compile_options(drlf_python PRIVATE ${DRLF_WARNINGS})
 target_compile_definitions(drlf_python PRIVATE DRLF_VERSION="${PROJECT_VERSION}")
 

@@ -60,5 +60,6 @@ void BindView(py::module_& m);
 void BindAnalysis(py::module_& m);
 void BindRaySpace(py::module_& m);
 void BindIntegral(py::module_& m);
+void BindCapture(py::module_& m);
 
 }  // namespace drlf::python

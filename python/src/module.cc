@@ -27,6 +27,7 @@ PYBIND11_MODULE(_drlf, m) {
   BindAnalysis(m);
   BindRaySpace(m);
   BindIntegral(m);
+  BindCapture(m);
 
   m.def(
       "set_threads",
