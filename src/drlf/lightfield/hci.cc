@@ -19,12 +19,7 @@ namespace drlf {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Trim(const std::string& s) {
-  const char* ws = " \t\r\n";
-  const size_t b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(ws) - b + 1);
-}
+using internal::Trim;
 
 struct IniValue {
   std::string text;
@@ -42,10 +37,6 @@ Ini ParseIni(const fs::path& file) {
   std::string section;
   std::string raw;
   int line = 0;
-  auto lower = [](std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-  };
   while (std::getline(in, raw)) {
     ++line;
     const std::string s = Trim(raw);
@@ -53,13 +44,13 @@ Ini ParseIni(const fs::path& file) {
     if (s.front() == '[') {
       if (s.back() != ']')
         ThrowInputError("{}:{}: expected '[section]', got '{}'", file.string(), line, s);
-      section = lower(Trim(s.substr(1, s.size() - 2)));
+      section = internal::Lower(Trim(s.substr(1, s.size() - 2)));
       continue;
     }
     const size_t eq = s.find('=');
     if (eq == std::string::npos || Trim(s.substr(0, eq)).empty())
       ThrowInputError("{}:{}: expected 'key = value', got '{}'", file.string(), line, s);
-    ini[section][lower(Trim(s.substr(0, eq)))] = {Trim(s.substr(eq + 1)), line};
+    ini[section][internal::Lower(Trim(s.substr(0, eq)))] = {Trim(s.substr(eq + 1)), line};
   }
   if (in.bad()) ThrowInputError("{}: read error", file.string());
   return ini;

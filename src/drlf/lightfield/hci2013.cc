@@ -28,12 +28,7 @@ namespace drlf {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Trim(const std::string& s) {
-  const char* ws = " \t\r\n";
-  const size_t b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(ws) - b + 1);
-}
+using internal::Trim;
 
 // The grid geometry both forms share.
 struct GridGeometry {
@@ -69,9 +64,7 @@ LightField LoadHci2013Folder(const fs::path& folder, const LoadOptions& options)
   std::vector<fs::path> cfgs;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = internal::Lower(entry.path().extension().string());
     if (ext != ".cfg" || !entry.is_regular_file(ec)) continue;
     std::ifstream in(entry.path());
     std::string line;
@@ -348,9 +341,7 @@ Hci2013Parameters ReadHci2013Parameters(const fs::path& cfg) {
     if (sep == std::string::npos || Trim(s.substr(0, sep)).empty())
       ThrowInputError("{}:{}: expected 'key : value' or 'key = value;', got '{}'", cfg.string(),
                       line, s);
-    std::string key = Trim(s.substr(0, sep));
-    std::transform(key.begin(), key.end(), key.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
+    std::string key = internal::Lower(Trim(s.substr(0, sep)));
     std::string value = Trim(s.substr(sep + 1));
     if (!value.empty() && value.back() == ';') value = Trim(value.substr(0, value.size() - 1));
     values[key] = {value, line};

@@ -26,14 +26,17 @@ namespace fs = std::filesystem;
 
 namespace internal {
 
-namespace {
+std::string Trim(const std::string& s) {
+  const char* ws = " \t\r\n";
+  const size_t b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(ws) - b + 1);
+}
 
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
 }
-
-}  // namespace
 
 bool IsImageFile(const fs::path& path) {
   static const char* kExtensions[] = {".png",  ".jpg", ".jpeg", ".tif",
@@ -302,11 +305,6 @@ constexpr LightFieldFormat kAllFormats[] = {
     LightFieldFormat::kHci,  LightFieldFormat::kHci2013,  LightFieldFormat::kLightFieldRenderer,
     LightFieldFormat::kGrid, LightFieldFormat::kQuilt};
 
-std::string LowerCase(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
 // Whether the folder holds an old-HCI cfg (one mentioning cams_h) beside views named by number.
 std::optional<fs::path> Hci2013Cfg(const fs::path& folder, const std::vector<fs::path>& images) {
   static const std::regex kNumber(R"(\d+)");
@@ -315,7 +313,7 @@ std::optional<fs::path> Hci2013Cfg(const fs::path& folder, const std::vector<fs:
     return std::nullopt;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    if (LowerCase(entry.path().extension().string()) != ".cfg" || !entry.is_regular_file(ec))
+    if (internal::Lower(entry.path().extension().string()) != ".cfg" || !entry.is_regular_file(ec))
       continue;
     std::ifstream in(entry.path());
     std::string line;
@@ -341,7 +339,7 @@ std::string ToString(LightFieldFormat f) {
 }
 
 std::optional<LightFieldFormat> ParseLightFieldFormat(const std::string& name) {
-  const std::string l = LowerCase(name);
+  const std::string l = internal::Lower(name);
   for (LightFieldFormat f : kAllFormats)
     if (ToString(f) == l) return f;
   return std::nullopt;
@@ -359,9 +357,7 @@ LightFieldFormat DetectFormat(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) ThrowInputError("{}: no such file or folder", path.string());
   if (!fs::is_directory(path, ec)) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = internal::Lower(path.extension().string());
     if (ext == ".json") return LightFieldFormat::kManifest;
     if (ext == ".h5" || ext == ".hdf5") return LightFieldFormat::kHci2013;
     if (ParseQuiltName(path)) return LightFieldFormat::kQuilt;

@@ -12,6 +12,11 @@
 
 namespace drlf::internal {
 
+// s without leading and trailing spaces, tabs, CR and LF (cfg values, names).
+std::string Trim(const std::string& s);
+// s in ASCII lower case (extensions, cfg keys, format names).
+std::string Lower(std::string s);
+
 // True for the extensions the loaders take as views: png, jpg, jpeg, tif, tiff, exr, pfm, bmp
 // (any case).
 bool IsImageFile(const std::filesystem::path& path);
