@@ -22,27 +22,20 @@ struct IntegralCliOptions {
 
 }  // namespace
 
-double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal) {
-  const auto x =
-      Intersect(focal, DesiredCamera::Default(lf).RayThroughPixel(lf.width() / 2, lf.height() / 2));
-  const double z = x && x->w() != 0 ? lf.surface().Distance(x->head<3>() / x->w()) : 0;
-  if (!std::isfinite(z) || z == 0)
-    ThrowUsageError(
-        "the focus is at infinity (or on the camera surface): give a finite --focus-depth, or "
-        "the sheet's position with --place");
-  return z / lf.surface().s_axis().norm();
-}
-
 QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flags,
                                      const ResolvedView& view, const std::string& from,
                                      const std::string& to) {
-  QuiltCameraOptions co;
-  if (!flags.view_file.empty())
-    co.t = lf.surface().st_from_world(view.camera.projection().centre()).y();
-  co.focus_depth = FocusDistanceOnAxis(lf, view.settings.focal);
-  if (!from.empty()) co.s_min = ParseNumber("--from", from);
-  if (!to.empty()) co.s_max = ParseNumber("--to", to);
-  return co;
+  std::optional<double> s_min, s_max;
+  if (!from.empty()) s_min = ParseNumber("--from", from);
+  if (!to.empty()) s_max = ParseNumber("--to", to);
+  try {
+    return QuiltCameraOptionsForView(
+        lf, view.settings.focal, flags.view_file.empty() ? nullptr : &view.camera, s_min, s_max);
+  } catch (const ParameterError& e) {
+    if (e.parameter() != "focus") throw;
+    ThrowUsageError(
+        "the focus is at infinity (or on the camera surface): give a finite --focus-depth");
+  }
 }
 
 // The lens array from --lens and its overrides; shared with integral-view and lenticular.
@@ -128,27 +121,19 @@ void RunIntegral(IntegralCliOptions& opt) {
   const RenderSettings& settings = view.settings;
   const std::string& focus = view.focus_description;
   ArrayPlacement placement;
-  if (place) {
-    placement = DefaultPlacement(lf, array, *place, width);
-  } else if (!opt.view.view_file.empty()) {
-    const DesiredCamera& cam = view.camera;
-    // The principal axis: the ray through the principal point (M m3^T, for P = K [R | t]).
-    const Mat34& P = cam.projection().pixel_from_world();
-    const Vec3 pp = P.leftCols<3>() * P.block<1, 3>(2, 0).transpose();
-    const auto x =
-        Intersect(settings.focal, cam.projection().RayThrough(pp.x() / pp.z(), pp.y() / pp.z()));
-    const double depth = x && x->w() != 0 ? cam.projection().Depth(x->head<3>() / x->w()) : 0.0;
-    if (!(std::isfinite(depth) && depth > 0))
+  try {
+    placement = PlacementForView(lf, array, settings.focal,
+                                 opt.view.view_file.empty() ? nullptr : &view.camera, place, width);
+  } catch (const ParameterError& e) {
+    if (e.parameter() != "focus") throw;
+    if (!opt.view.view_file.empty())
       ThrowUsageError(
           "{}: the view's focus does not meet its camera's axis in front of it (at infinity?); "
           "give a finite focus or the sheet's position with --place",
           opt.view.view_file);
-    placement = PlacementFromCamera(array, cam, depth, width);
-  } else {
-    // Default: the sheet on the focal plane (objects there appear on the print's surface),
-    // centred.
-    placement =
-        DefaultPlacement(lf, array, Vec3(0, 0, FocusDistanceOnAxis(lf, settings.focal)), width);
+    ThrowUsageError(
+        "the focus is at infinity (or on the camera surface): give a finite --focus-depth, or "
+        "the sheet's position with --place");
   }
   DRLF_LOG_INFO("focus: {}; sheet at {} ({:.4g} world units wide)", focus,
                 FormatVec(placement.centre), placement.world_per_mm * array.spec().width_mm);

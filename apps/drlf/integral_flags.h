@@ -20,14 +20,10 @@ LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& lay
                                  const std::string& pitch, const std::string& focal,
                                  const std::string& sheet, const std::string& dpi);
 
-// Distance along the camera surface's normal, in camera spacings, at which the focal surface meets
-// the default view's central ray: where the sheet or the views' convergence plane goes. UsageError
-// when that is at infinity or on the camera surface.
-double FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal);
-
-// The cameras of a quilt's or a lenticular print's views: converging where the focus meets the
-// default view's axis, from --from to --to along s (default: the light field's extent), on the
-// row of the view's camera when a view file is given (else the middle of C).
+// The cameras of a quilt's or a lenticular print's views (QuiltCameraOptionsForView): converging
+// where the focus meets the default view's axis, from --from to --to along s (default: the light
+// field's extent), on the row of the view's camera when a view file is given (else the middle of
+// C). UsageError when the focus meets that axis at infinity.
 QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flags,
                                      const ResolvedView& view, const std::string& from,
                                      const std::string& to);

@@ -48,23 +48,13 @@ void RunLenticular(LenticularCliOptions& opt) {
   } else {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
     opt.view.Validate();
-    const int default_views =
-        std::max(2, static_cast<int>(std::lround(array.pitch_mm() * array.px_per_mm())));
-    const int n = opt.views.empty() ? default_views : ParseInt("--views", opt.views, 2, 256);
+    const int n =
+        opt.views.empty() ? DefaultLenticularViews(array) : ParseInt("--views", opt.views, 2, 256);
     const LightField lf = LoadInput(opt.input, opt.loader);
     const ResolvedView view = opt.view.Resolve(lf);
-    const RenderSettings& settings = view.settings;
-    const std::string& focus = view.focus_description;
-    // The views of a quilt: one row, each one sample per lens across and the print's rows down.
-    QuiltLayout layout{n, 1, n * array.cols(), std::min(array.print_height(), 2048),
-                       array.spec().width_mm / array.spec().height_mm};
     const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
-    const auto cameras = QuiltCameras(lf, layout, co);
-    DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), focus);
-    const Renderer& renderer = opt.view.renderer.Get();
-    std::vector<Image> views;
-    for (const auto& c : cameras) views.push_back(renderer.Render(lf, c, settings).color);
-    print = InterlaceLenticular(views, array);
+    DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), view.focus_description);
+    print = RenderLenticular(lf, array, n, co, view.settings, opt.view.renderer.Get());
   }
   WriteOptions w;
   w.overwrite = Globals().force;

@@ -26,7 +26,7 @@ void RunQuilt(QuiltCliOptions& opt) {
     for (const auto& p : QuiltPresets()) names += (names.empty() ? "" : ", ") + p.name;
     ThrowUsageError("--device: unknown device '{}' (presets: {})", opt.device, names);
   }
-  QuiltLayout layout{preset->cols, preset->rows, preset->width, preset->height, preset->aspect};
+  QuiltLayout layout = QuiltLayoutOf(*preset);
   if (!opt.grid.empty()) std::tie(layout.cols, layout.rows) = ParseSize("--tiles", opt.grid, 100);
   if (!opt.size.empty())
     std::tie(layout.width, layout.height) = ParseSize("--size", opt.size, 32768);

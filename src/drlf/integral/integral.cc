@@ -116,6 +116,40 @@ ArrayPlacement PlacementFromCamera(const LensArray& array, const DesiredCamera& 
   return place;
 }
 
+std::optional<double> FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal) {
+  const auto x =
+      Intersect(focal, DesiredCamera::Default(lf).RayThroughPixel(lf.width() / 2, lf.height() / 2));
+  const double z = x && x->w() != 0 ? lf.surface().Distance(x->head<3>() / x->w()) : 0;
+  if (!std::isfinite(z) || z == 0) return std::nullopt;
+  return z / lf.surface().s_axis().norm();
+}
+
+ArrayPlacement PlacementForView(const LightField& lf, const LensArray& array,
+                                const FocalSurface& focal, const DesiredCamera* view_camera,
+                                std::optional<Vec3> position_stz,
+                                std::optional<double> width_world) {
+  if (position_stz) return DefaultPlacement(lf, array, *position_stz, width_world);
+  if (view_camera) {
+    const Projection& projection = view_camera->projection();
+    // The principal axis: the ray through the principal point (M m3^T, for P = K [R | t]).
+    const Mat34& P = projection.pixel_from_world();
+    const Vec3 pp = P.leftCols<3>() * P.block<1, 3>(2, 0).transpose();
+    const auto x = Intersect(focal, projection.RayThrough(pp.x() / pp.z(), pp.y() / pp.z()));
+    const double depth = x && x->w() != 0 ? projection.Depth(x->head<3>() / x->w()) : 0.0;
+    if (!(std::isfinite(depth) && depth > 0))
+      ThrowParameterError("focus",
+                          "does not meet the view camera's axis in front of it (at infinity?); "
+                          "give a finite focus or the sheet's position");
+    return PlacementFromCamera(array, *view_camera, depth, width_world);
+  }
+  const auto z = FocusDistanceOnAxis(lf, focal);
+  if (!z)
+    ThrowParameterError("focus",
+                        "meets the central view's axis at infinity (or on the camera surface); "
+                        "give a finite focus or the sheet's position");
+  return DefaultPlacement(lf, array, Vec3(0, 0, *z), width_world);
+}
+
 DesiredCamera LensletCamera(const LensArray& array, const ArrayPlacement& placement, int i,
                             SceneSide side, int* x0, int* y0) {
   const Vec2 c_mm = array.Centre(i);

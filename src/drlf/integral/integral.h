@@ -50,6 +50,24 @@ ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
 ArrayPlacement PlacementFromCamera(const LensArray& array, const DesiredCamera& camera,
                                    double distance, std::optional<double> width_world);
 
+// Distance along C's normal, in camera spacings, at which the focal surface meets the central ray
+// of the default desired camera (DesiredCamera::Default, through pixel (width / 2, height / 2)):
+// where a print's sheet and a quilt's convergence plane go by default. nullopt when the focus
+// meets that ray at infinity, on the camera surface or not at all.
+std::optional<double> FocusDistanceOnAxis(const LightField& lf, const FocalSurface& focal);
+
+// Where a print's sheet goes for a view resolved on lf (as drlf integral places it): at
+// position_stz when given (DefaultPlacement); else, given the view's camera (a view that names its
+// camera, Section 9.3: the viewer's camera feeds the print), facing it and centred where its
+// principal axis meets the focal surface (PlacementFromCamera); else facing C where the focal
+// surface meets the default camera's central ray (FocusDistanceOnAxis), so objects in focus appear
+// on the print's surface. ParameterError("focus") when the focus meets that axis at infinity, on C
+// or behind the camera; InputError as DefaultPlacement and PlacementFromCamera.
+ArrayPlacement PlacementForView(const LightField& lf, const LensArray& array,
+                                const FocalSurface& focal, const DesiredCamera* view_camera,
+                                std::optional<Vec3> position_stz,
+                                std::optional<double> width_world);
+
 // The sub-image camera of lenslet i: a pinhole at its principal point, image plane parallel to the
 // sheet, pixel grid = the print's, covering the bounding box of the lenslet's cell (clipped to the
 // print), whose top-left print pixel is returned in *x0, *y0. It looks towards `side`.

@@ -3,6 +3,7 @@
 #include <cairo.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "drlf/image/color.h"
@@ -51,6 +52,30 @@ Image InterlaceLenticular(const std::vector<Image>& views, const LensArray& arra
     for (int k = 0; k < 3; ++k) print.at(x, y, k) = c[k];
   });
   return print;
+}
+
+int DefaultLenticularViews(const LensArray& array) {
+  return std::max(2, static_cast<int>(std::lround(array.pitch_mm() * array.px_per_mm())));
+}
+
+QuiltLayout LenticularViewLayout(const LensArray& array, int views) {
+  return {views, 1, views * array.cols(), std::min(array.print_height(), 2048),
+          array.spec().width_mm / array.spec().height_mm};
+}
+
+Image RenderLenticular(const LightField& lf, const LensArray& array, int views,
+                       const QuiltCameraOptions& options, const RenderSettings& settings,
+                       const Renderer& renderer) {
+  if (views < 2 || views > 256)
+    ThrowParameterError("views", "expected 2 to 256 views, got {}", views);
+  if (array.layout() != LensLayout::kLenticular)
+    ThrowInputError("lens array {} is {}, not lenticular", array.spec().name,
+                    ToString(array.layout()));
+  const auto cameras = QuiltCameras(lf, LenticularViewLayout(array, views), options);
+  std::vector<Image> rendered;
+  rendered.reserve(cameras.size());
+  for (const auto& c : cameras) rendered.push_back(renderer.Render(lf, c, settings).color);
+  return InterlaceLenticular(rendered, array);
 }
 
 PitchTestStrip MakePitchTestStrip(const PitchTestOptions& o) {

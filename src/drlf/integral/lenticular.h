@@ -8,6 +8,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/integral/lens_array.h"
+#include "drlf/integral/quilt.h"
 
 namespace drlf {
 
@@ -22,6 +23,22 @@ Image InterlaceLenticular(const std::vector<Image>& views, const LensArray& arra
 
 // Which view (0..n-1) the interlace puts at sheet x (mm), or -1 off the lenses.
 int InterlacedViewAt(const LensArray& array, double x_mm, int n);
+
+// The number of views a lenticular print interlaces by default: the printed pixels per lens
+// (rounded, at least 2).
+int DefaultLenticularViews(const LensArray& array);
+
+// The views of a lenticular print as one quilt row: `views` tiles, each one sample per lens across
+// and the print's rows (at most 2048) down, framed for the sheet's aspect.
+QuiltLayout LenticularViewLayout(const LensArray& array, int views);
+
+// The lenticular print of a light field (as drlf lenticular makes it): `views` views from
+// QuiltCameras(lf, LenticularViewLayout(array, views), options), rendered with renderer and
+// settings one after the other, interlaced (InterlaceLenticular). ParameterError("views") for
+// fewer than 2 or more than 256 views; InputError as QuiltCameras and InterlaceLenticular.
+Image RenderLenticular(const LightField& lf, const LensArray& array, int views,
+                       const QuiltCameraOptions& options, const RenderSettings& settings,
+                       const Renderer& renderer);
 
 struct PitchTestOptions {
   double nominal_lpi = 75;

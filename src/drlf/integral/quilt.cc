@@ -24,6 +24,27 @@ const std::vector<QuiltPreset>& QuiltPresets() {
   return presets;
 }
 
+QuiltLayout QuiltLayoutOf(const QuiltPreset& preset) {
+  return {preset.cols, preset.rows, preset.width, preset.height, preset.aspect};
+}
+
+QuiltCameraOptions QuiltCameraOptionsForView(const LightField& lf, const FocalSurface& focal,
+                                             const DesiredCamera* row_camera,
+                                             std::optional<double> s_min,
+                                             std::optional<double> s_max) {
+  QuiltCameraOptions co;
+  if (row_camera) co.t = lf.surface().st_from_world(row_camera->projection().centre()).y();
+  const auto z = FocusDistanceOnAxis(lf, focal);
+  if (!z)
+    ThrowParameterError("focus",
+                        "meets the central view's axis at infinity (or on the camera surface); "
+                        "the views converge on a finite plane");
+  co.focus_depth = *z;
+  co.s_min = s_min;
+  co.s_max = s_max;
+  return co;
+}
+
 std::optional<QuiltPreset> FindQuiltPreset(const std::string& name) {
   std::string lower = name;
   std::transform(lower.begin(), lower.end(), lower.begin(),

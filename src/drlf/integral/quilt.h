@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "drlf/integral/integral.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/render/render.h"
 
@@ -31,6 +32,8 @@ struct QuiltLayout {
   int tile_width() const { return width / cols; }
   int tile_height() const { return height / rows; }
 };
+// The layout of a device preset (its grid, quilt size and aspect).
+QuiltLayout QuiltLayoutOf(const QuiltPreset& preset);
 // Throws InputError for a grid or size that leaves tiles under 2 pixels or a non-positive aspect.
 void ValidateQuiltLayout(const QuiltLayout& layout);
 
@@ -41,6 +44,16 @@ struct QuiltCameraOptions {
   // Distance along C's normal of the plane the views converge on (the display plane). Required.
   double focus_depth = 0;
 };
+
+// The camera options of a quilt's (or a lenticular print's) views for a view resolved on lf, as
+// drlf quilt derives them: converging where the focal surface meets the default camera's central
+// ray (FocusDistanceOnAxis), on the row (t) of row_camera's centre when given (a view that names
+// its camera; else the middle of C), from s_min to s_max along s (nullopt: the light field's
+// extent). ParameterError("focus") when the focus meets that ray at infinity or on C.
+QuiltCameraOptions QuiltCameraOptionsForView(const LightField& lf, const FocalSurface& focal,
+                                             const DesiredCamera* row_camera,
+                                             std::optional<double> s_min = std::nullopt,
+                                             std::optional<double> s_max = std::nullopt);
 
 // The desired cameras of the quilt's views: centres on the line, the orientation of the default
 // camera, framed so the convergence plane appears the same in every view (off-axis, sheared
