@@ -15,6 +15,10 @@ storage, without a copy. Renders are float32 linear RGB; ``drlf.to_srgb`` encode
 display. Errors: bad arguments raise ValueError (naming the keyword), bad or missing files
 OSError (FileNotFoundError, FileExistsError), with drlf's one-line messages.
 
+Prints and displays: ``lf.integral`` (a fly's-eye print), ``drlf.integral_view`` (the view
+through its lens array), ``lf.quilt`` (a Looking Glass quilt) and ``lf.lenticular``, each as the
+``drlf`` command of that name places its sheet and cameras.
+
 ``drlf.batch`` runs one task per light field or frame on a Dask cluster (docs/python.md).
 """
 
@@ -32,9 +36,14 @@ from ._drlf import (  # noqa: F401  (re-exported)
     demosaic,
     dominant_disparity,
     evaluate_disparity,
+    integral_view,
+    lens_arrays,
+    lenticular_test_strip,
     mosaic,
     open,
     power_spectrum,
+    quilt_name,
+    quilt_presets,
     read_image,
     set_log_level,
     set_threads,
@@ -52,9 +61,14 @@ __all__ = [
     "demosaic",
     "dominant_disparity",
     "evaluate_disparity",
+    "integral_view",
+    "lens_arrays",
+    "lenticular_test_strip",
     "mosaic",
     "open",
     "power_spectrum",
+    "quilt_name",
+    "quilt_presets",
     "read_image",
     "set_log_level",
     "set_threads",

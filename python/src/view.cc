@@ -303,9 +303,6 @@ py::dict ViewDict(const View& v) {
   return py::module_::import("json").attr("loads")(text);
 }
 
-namespace {
-
-// Renderers are made once per thread and kind (an OpenGL context belongs to its thread).
 const Renderer& RendererFor(ViewRenderer r) {
   thread_local std::unique_ptr<Renderer> renderers[4];
   auto& slot = renderers[static_cast<int>(r)];
@@ -324,8 +321,6 @@ const Renderer& RendererFor(ViewRenderer r) {
   }
   return *slot;
 }
-
-}  // namespace
 
 View ViewForLightField(const PyView& pv, const LightField& lf) {
   return pv.aperture_given ? pv.view : WithDataSetAperture(pv.view, lf);

@@ -21,6 +21,9 @@ void ApplyViewKeywords(PyView* view, const py::dict& keywords);
 PyView ViewFromKeywords(const py::object& view, const py::dict& keywords);
 // The view as the command line would render it on lf (WithDataSetAperture when no aperture).
 View ViewForLightField(const PyView& view, const LightField& lf);
+// The renderer of that kind, made once per thread and kind (an OpenGL context belongs to its
+// thread). ValueError("renderer: no OpenGL here ...") where OpenGL cannot be had.
+const Renderer& RendererFor(ViewRenderer renderer);
 // ResolveView and render with the view's renderer (made once per thread); *resolved when given.
 RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* resolved);
 

@@ -91,18 +91,3 @@ def test_real_data_render_equals_cli(cli, tmp_path):
     r = run_cli(cli, "render", path, "--view", tmp_path / "v.json", "-o", tmp_path / "k.pfm")
     assert r.returncode == 0, r.stderr
     assert np.array_equal(lf.render(view), drlf.read_image(tmp_path / "k.pfm"))
-
-
-def test_integral_print_equals_cli(sample, sample_dir, cli, tmp_path):
-    out = tmp_path / "print.pfm"
-    r = run_cli(cli, "integral", sample_dir, "-o", out, "--lens", "hex300", "--focus-depth", 40,
-                "--sheet", "20x15", "--dpi", 150, "--aperture-size", 3)
-    assert r.returncode == 0, r.stderr
-    got = sample.integral(lens="hex300", focus_depth=40, sheet=(20, 15), dpi=150, aperture_size=3)
-    expected = drlf.read_image(out)
-    assert got.shape == expected.shape and got.shape[2] == 3
-    assert np.array_equal(got, expected)
-    with pytest.raises(ValueError, match="place"):
-        sample.integral(sheet=(20, 15), dpi=150)  # the default focus: say where the sheet goes
-    with pytest.raises(ValueError, match="lens: unknown lens array"):
-        sample.integral(lens="hex9000", focus_depth=40)

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -386,6 +387,38 @@ TEST(Integral, DefaultPlacementFillsTheCentreView) {
   EXPECT_NEAR(p.world_per_mm * 100, 40 * 160 / f, 1e-6);
   EXPECT_NEAR((p.centre - Vec3(0, 0, 40)).norm(), 0, 1e-9);
   EXPECT_NEAR(p.rotation.row(2).dot(Vec3::UnitZ()), 1, 1e-9);
+}
+
+TEST(Integral, PlacementForViewFollowsTheFocusAndTheViewsCamera) {
+  const LightField& lf = Sample().lf;
+  const LensArray array(*FindLensArrayPreset("hex300"));
+  const FocalSurface plane = FocalPlane::ParallelToSurface(lf.surface(), 40);
+  // No view camera: on the focal plane, centred on C (the default placement at depth 40).
+  const ArrayPlacement p = PlacementForView(lf, array, plane, nullptr, std::nullopt, std::nullopt);
+  EXPECT_NEAR((p.centre - Vec3(0, 0, 40)).norm(), 0, 1e-9);
+  // A given position wins.
+  const ArrayPlacement q =
+      PlacementForView(lf, array, plane, nullptr, Vec3(1, 0, 60), std::optional<double>(12));
+  EXPECT_NEAR((q.centre - Vec3(1, 0, 60)).norm(), 0, 1e-9);
+  EXPECT_NEAR(q.world_per_mm * array.spec().width_mm, 12, 1e-9);
+  // A view's camera at (2, 1, -10) looking along z: centred on its axis where it meets the plane,
+  // 50 units of depth in front of it.
+  DesiredCameraEdit edit;
+  edit.position_stz = Vec3(2, 1, -10);
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  const ArrayPlacement r = PlacementForView(lf, array, plane, &cam, std::nullopt, std::nullopt);
+  EXPECT_NEAR((r.centre - Vec3(2, 1, 40)).norm(), 0, 1e-6);
+  // A focus at infinity places no sheet: the parameter is named.
+  const FocalSurface far =
+      FocalPlane::ParallelToSurface(lf.surface(), std::numeric_limits<double>::infinity());
+  for (const DesiredCamera* c : {static_cast<const DesiredCamera*>(nullptr), &cam}) {
+    try {
+      PlacementForView(lf, array, far, c, std::nullopt, std::nullopt);
+      FAIL() << "expected a ParameterError";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.parameter(), "focus");
+    }
+  }
 }
 
 }  // namespace

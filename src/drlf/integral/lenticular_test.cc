@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "drlf/integral/simulate.h"
+#include "drlf/render/render_testing.h"
+#include "drlf/synth/synthetic.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -131,6 +133,42 @@ TEST(Lenticular, BadInput) {
   o.step_lpi = 0.5;
   o.bands_each_side = 3;
   EXPECT_THROW(MakePitchTestStrip(o), InputError);
+}
+
+TEST(Lenticular, DefaultViewsArePrintedPixelsPerLens) {
+  // 600 dpi under 60 lpi: 10 printed pixels per lens, so 10 views; 300 dpi under 40 lpi: 7.5 -> 8.
+  EXPECT_EQ(DefaultLenticularViews(LensArray(Lenticular(60, 0.6, 20, 10, 600))), 10);
+  EXPECT_EQ(DefaultLenticularViews(LensArray(Lenticular(40, 0.6, 20, 10, 300))), 8);
+  // One tile per view, one sample per lens across, the print's rows down (at most 2048).
+  const LensArray sheet(Lenticular(60, 0.6, 20, 10, 600));
+  const QuiltLayout layout = LenticularViewLayout(sheet, 7);
+  EXPECT_EQ(layout.cols, 7);
+  EXPECT_EQ(layout.rows, 1);
+  EXPECT_EQ(layout.tile_width(), sheet.cols());
+  EXPECT_EQ(layout.height, sheet.print_height());
+  EXPECT_DOUBLE_EQ(layout.aspect, 2.0);
+}
+
+TEST(Lenticular, RenderNeedsTwoViewsAndALenticularSheet) {
+  const SyntheticLightField s = testing::MakeRenderSample(4, 4, 40, 30);
+  RenderSettings settings;
+  settings.focal = FocalPlane::ParallelToSurface(s.lf.surface(), 40);
+  QuiltCameraOptions co;
+  co.focus_depth = 40;
+  const auto renderer = MakeRenderer(RendererKind::kCoherent);
+  const LensArray sheet(Lenticular(60, 0.6, 10, 5, 300));
+  try {
+    RenderLenticular(s.lf, sheet, 1, co, settings, *renderer);
+    FAIL() << "expected a ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "views");
+  }
+  EXPECT_THROW(
+      RenderLenticular(s.lf, LensArray(*FindLensArrayPreset("hex300")), 4, co, settings, *renderer),
+      InputError);
+  const Image print = RenderLenticular(s.lf, sheet, 4, co, settings, *renderer);
+  EXPECT_EQ(print.width(), sheet.print_width());
+  EXPECT_EQ(print.height(), sheet.print_height());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
@@ -125,6 +126,41 @@ TEST(Quilt, BadQuilts) {
   EXPECT_THROW(LoadLightField(dir.path() / "broken_qs2x2a1.png"), InputError);
   WriteImage(dir.path() / "zero_qs0x2a1.png", MakeRgbImage(10, 10));
   EXPECT_THROW(LoadLightField(dir.path() / "zero_qs0x2a1.png"), InputError);
+}
+
+TEST(Quilt, CameraOptionsForAViewConvergeOnItsFocus) {
+  // The sample's cameras are one world unit apart on z = 0: a plane parallel to C at depth 40 is
+  // 40 camera spacings away; the views lie on the row of the view's camera when it names one.
+  const SyntheticLightField s = testing::MakeRenderSample(4, 4, 40, 30);
+  const FocalSurface plane = FocalPlane::ParallelToSurface(s.lf.surface(), 40);
+  ASSERT_TRUE(FocusDistanceOnAxis(s.lf, plane));
+  EXPECT_NEAR(*FocusDistanceOnAxis(s.lf, plane), 40, 1e-9);
+  const QuiltCameraOptions middle = QuiltCameraOptionsForView(s.lf, plane, nullptr, -1.0, 2.0);
+  EXPECT_NEAR(middle.focus_depth, 40, 1e-9);
+  EXPECT_FALSE(middle.t);
+  EXPECT_EQ(middle.s_min, -1.0);
+  EXPECT_EQ(middle.s_max, 2.0);
+  const int i = static_cast<int>(s.lf.size()) - 1;  // the last row
+  const DesiredCamera corner = DesiredCamera::OfDataCamera(s.lf, i);
+  const QuiltCameraOptions row = QuiltCameraOptionsForView(s.lf, plane, &corner);
+  ASSERT_TRUE(row.t);
+  EXPECT_NEAR(*row.t, s.lf.camera(i).st.y(), 1e-9);
+  EXPECT_FALSE(row.s_min);
+  // A focus at infinity meets no finite plane: the parameter is named.
+  const FocalSurface far =
+      FocalPlane::ParallelToSurface(s.lf.surface(), std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(FocusDistanceOnAxis(s.lf, far));
+  try {
+    QuiltCameraOptionsForView(s.lf, far, nullptr);
+    FAIL() << "expected a ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "focus");
+  }
+  const QuiltLayout go = QuiltLayoutOf(*FindQuiltPreset("go"));
+  EXPECT_EQ(go.cols, 11);
+  EXPECT_EQ(go.rows, 6);
+  EXPECT_EQ(go.width, 4092);
+  EXPECT_EQ(go.aspect, 0.5625);
 }
 
 }  // namespace
