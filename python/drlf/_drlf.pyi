@@ -140,9 +140,19 @@ class LightField:
             u: int | None = ..., focus_disparity: float | None = ..., gradient: float = ...,
             u0: float = ...) -> dict[str, Any]: ...
     def integral(self, view: View | PathLike | None = ..., *, lens: str = ...,
-                 sheet: tuple[float, float] | None = ..., dpi: float | None = ...,
-                 place: tuple[float, float, float] | None = ...,
+                 layout: str | None = ..., pitch: float | None = ...,
+                 lens_focal: float | None = ..., sheet: tuple[float, float] | None = ...,
+                 dpi: float | None = ..., place: tuple[float, float, float] | None = ...,
                  array_width: float | None = ..., **kwargs: Any) -> FloatArray: ...
+    def quilt(self, view: View | PathLike | None = ..., *, device: str = ...,
+              columns: int | None = ..., rows: int | None = ..., width: int | None = ...,
+              height: int | None = ..., aspect: float | None = ..., s_min: float | None = ...,
+              s_max: float | None = ..., **kwargs: Any) -> FloatArray: ...
+    def lenticular(self, view: View | PathLike | None = ..., *, lens: str = ...,
+                   layout: str | None = ..., pitch: float | None = ...,
+                   lens_focal: float | None = ..., sheet: tuple[float, float] | None = ...,
+                   dpi: float | None = ..., views: int | None = ..., s_min: float | None = ...,
+                   s_max: float | None = ..., **kwargs: Any) -> FloatArray: ...
     def radiance(self, x: float, y: float, view: View | PathLike | None = ...,
                  **kwargs: Any) -> dict[str, Any]: ...
     def rectify(self, *, focal_px: float | None = ...,
@@ -166,6 +176,30 @@ def demosaic(mosaic: npt.ArrayLike, pattern: str = ..., method: str = ...) -> Fl
 def correct_frame(raw: npt.ArrayLike, *, dark: npt.ArrayLike | None = ...,
                   flat: npt.ArrayLike | None = ...,
                   flat_target: float | None = ...) -> FloatArray: ...
+@overload
+def integral_view(print: npt.ArrayLike | PathLike, *, lens: str | None = ...,
+                  layout: str | None = ..., pitch: float | None = ...,
+                  lens_focal: float | None = ..., sheet: tuple[float, float] | None = ...,
+                  dpi: float | None = ..., eye: tuple[float, float, float] = ...,
+                  eye_world: tuple[float, float, float] | None = ...,
+                  direction: tuple[float, float, float] | None = ..., blockers: bool = ...,
+                  scale: float = ..., lenslets: Literal[False] = ...) -> FloatArray: ...
+@overload
+def integral_view(print: npt.ArrayLike | PathLike, *, lens: str | None = ...,
+                  layout: str | None = ..., pitch: float | None = ...,
+                  lens_focal: float | None = ..., sheet: tuple[float, float] | None = ...,
+                  dpi: float | None = ..., eye: tuple[float, float, float] = ...,
+                  eye_world: tuple[float, float, float] | None = ...,
+                  direction: tuple[float, float, float] | None = ..., blockers: bool = ...,
+                  scale: float = ..., lenslets: Literal[True]
+                  ) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]: ...
+def lenticular_test_strip(*, lens: str = ..., layout: str | None = ..., pitch: float | None = ...,
+                          lens_focal: float | None = ...,
+                          sheet: tuple[float, float] | None = ..., dpi: float | None = ...,
+                          step: float = ..., bands: int = ...) -> tuple[FloatArray, list[float]]: ...
+def quilt_name(stem: str, columns: int, rows: int, aspect: float) -> str: ...
+def quilt_presets() -> dict[str, dict[str, Any]]: ...
+def lens_arrays() -> dict[str, dict[str, Any]]: ...
 def set_threads(threads: int) -> None: ...
 def set_log_level(level: Literal["quiet", "normal", "verbose"]) -> None: ...
 def _time_render_cpp(lf: LightField, view: View, repeats: int) -> list[float]: ...
