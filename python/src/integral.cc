@@ -24,8 +24,8 @@ namespace {
 using OptPair = std::optional<std::pair<double, double>>;
 
 // The lens array a preset names, with the overrides drlf integral's lens flags take (the same
-// ranges); ValueError naming the keyword, OSError for an array that cannot be made (LensArray's
-// checks: a sheet smaller than one lens, a pitch under two print pixels).
+// ranges); ValueError naming the keyword, and "lens: ..." for an array that cannot be made
+// (LensArray's checks: a sheet smaller than one lens, a pitch under two print pixels).
 LensArray LensArrayFrom(const std::string& lens, const std::optional<std::string>& layout,
                         std::optional<double> pitch, std::optional<double> lens_focal,
                         const OptPair& sheet, std::optional<double> dpi) {
@@ -69,7 +69,11 @@ LensArray LensArrayFrom(const std::string& lens, const std::optional<std::string
     in_range("dpi", *dpi, 20000);
     spec->dpi = *dpi;
   }
-  return LensArray(*spec);
+  try {
+    return LensArray(*spec);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(std::string("lens: ") + e.what());
+  }
 }
 
 // The desired-camera keywords of drlf.View are not taken: the views' (or the lenslets') cameras are
@@ -108,10 +112,10 @@ std::optional<double> Finite(const char* what, std::optional<double> v) {
 
 constexpr const char* kLensKeywords =
     R"(The lens array: lens, a preset ('hex300', the thesis' Fresnel #300; 'hex1mm', 'hex2mm',
-'square1mm', 'square2mm'; lenticular 'lpi20', 'lpi40', 'lpi60', 'lpi75', ...: drlf.lens_arrays()),
-with overrides layout ('hex', 'square', 'lenticular'), pitch (mm), lens_focal (mm, the sheet's
-thickness), sheet=(width, height) in mm (default 100x75) and dpi, as drlf integral's --lens,
---layout, --pitch, --lens-focal, --sheet and --dpi.)";
+'square1mm', 'square2mm'; lenticular 'lpi20', 'lpi40', 'lpi60', 'lpi75', 'lpi100':
+drlf.lens_arrays()), with overrides layout ('hex', 'square', 'lenticular'), pitch (mm),
+lens_focal (mm, the sheet's thickness), sheet=(width, height) in mm (default 100x75) and dpi, as
+drlf integral's --lens, --layout, --pitch, --lens-focal, --sheet and --dpi.)";
 
 }  // namespace
 

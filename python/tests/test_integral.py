@@ -77,13 +77,13 @@ def test_quilt_row_follows_the_views_camera(sample):
 
 
 @pytest.mark.parametrize("kwargs, error, message", [
-    (dict(device="hologram"), ValueError, r"^device: unknown device 'hologram' \(presets: portrait"),
+    (dict(device="hologram"), ValueError, r"^device: unknown device 'hologram' \(presets: por"),
     (dict(columns=0), ValueError, r"^columns: expected 1 to 100"),
     (dict(rows=101), ValueError, r"^rows: expected 1 to 100"),
     (dict(width=4, columns=4), ValueError, r"^columns, rows, width, height: "),
     (dict(aspect=-1.0), ValueError, r"^aspect: "),
     (dict(s_min=float("nan")), ValueError, r"^s_min: "),
-    (dict(s_min=1, s_max=1), ValueError, r"^s_min, s_max: quilt camera line from s = 1 to 1 is empty"),
+    (dict(s_min=1, s_max=1), ValueError, r"^s_min, s_max: quilt camera line from s = 1 to 1 is"),
     (dict(focus_depth=float("inf")), ValueError, r"^focus: meets the central view's axis at"),
     (dict(aperture_size=-2), ValueError, r"^aperture_size: "),
     (dict(position=(0, 1, 0)), TypeError, r"quilt\(\) got the camera keyword 'position'"),
@@ -138,6 +138,7 @@ def test_lenticular_test_strip_equals_cli(cli, tmp_path):
     (dict(sheet=(0, 10)), ValueError, r"^sheet: "),
     (dict(dpi=1e6), ValueError, r"^dpi: "),
     (dict(layout="hexagonal"), ValueError, r"^layout: expected 'hex', 'square' or 'lenticular'"),
+    (dict(pitch=50), ValueError, r"^lens: "),  # a lens wider than the 20 mm sheet
     (dict(focus_depth=float("inf")), ValueError, r"^focus: "),
     (dict(look_at=(0, 0, 1)), TypeError, r"camera keyword 'look_at'"),
 ])
