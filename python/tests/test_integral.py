@@ -5,6 +5,8 @@ PFM outputs hold float32 exactly, so those comparisons are bit for bit. `drlf qu
 PNG or JPEG: there the Python quilt is encoded the same way (drlf.write_image, 8-bit sRGB PNG) and
 the decoded codes must be equal, every one."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -63,6 +65,21 @@ def test_quilt_keywords_and_device_preset_equal_cli_flags(sample, sample_dir, cl
     drlf.write_image(tmp_path / "mine.png", got)
     expected = tmp_path / (drlf.quilt_name("g", 11, 6, p["aspect"]) + ".png")
     assert np.array_equal(codes(tmp_path / "mine.png"), codes(expected))
+
+
+def test_quilt_with_the_gl_renderer_equals_cli(sample, sample_dir, cli, tmp_path):
+    # OpenGL (headless EGL) where there is one; skipped without, a failure under DRLF_REQUIRE_GL.
+    try:
+        got = sample.quilt(columns=2, rows=2, width=200, height=200, focus_depth=40,
+                           renderer="gl")
+    except ValueError as e:
+        if "no OpenGL" not in str(e) or os.environ.get("DRLF_REQUIRE_GL", "") not in ("", "0"):
+            raise
+        pytest.skip(str(e))
+    cli_ok(cli, "quilt", sample_dir, "-o", tmp_path / "q", "--tiles", "2x2", "--size", "200x200",
+           "--focus-depth", 40, "--renderer", "gl")
+    drlf.write_image(tmp_path / "mine.png", got)
+    assert np.array_equal(codes(tmp_path / "mine.png"), codes(tmp_path / "q_qs2x2a0.75.png"))
 
 
 def test_quilt_row_follows_the_views_camera(sample):
