@@ -344,7 +344,10 @@ Image DemosaicDirectional(const Image& m, BayerPattern p) {
   });
   // 4. Red and blue from that green.
   constexpr int kGreenLo = 5, kRedBlueLo = kGreenLo + 2 * kFitRadius + 2;
-  auto [red, blue] = RedBlue(mos, g, wh, p, kGreenLo);
+  // Not a structured binding: lambdas below capture the planes (clang 14 cannot capture bindings).
+  std::pair<Plane, Plane> red_blue = RedBlue(mos, g, wh, p, kGreenLo);
+  Plane& red = red_blue.first;
+  Plane& blue = red_blue.second;
   // 5. Green again, by residual interpolation too: its fit to the red (blue) plane over green
   // pixels, and the fit's residual interpolated to the red (blue) pixels from their row and
   // column neighbours with the direction weight; then red and blue from the new green.
