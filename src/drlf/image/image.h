@@ -12,6 +12,7 @@
 
 #include "drlf/image/color.h"
 #include "drlf/math/math.h"
+#include "drlf/util/buffer_allocator.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -130,7 +131,7 @@ class Image {
   int width_ = 0, height_ = 0, channels_ = 0;
   PixelFormat format_ = PixelFormat::kF32;
   ColorEncoding encoding_ = ColorEncoding::kLinear;
-  std::vector<uint8_t> bytes_;
+  std::vector<uint8_t, BufferAllocator<uint8_t>> bytes_;
   // View: pixels at external_ (size_bytes external_size_) kept alive by owner_.
   std::shared_ptr<void> owner_;
   uint8_t* external_ = nullptr;
