@@ -80,12 +80,14 @@ void BM_DepthSweep80Planes(benchmark::State& state) {
 BENCHMARK(BM_DepthSweep80Planes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The 4-plane set of a multi-focal frame (what the viewer's multi-focal mode needs): scores of
-// 16 planes squashed to 4 with max, at the centre view's 512x512 pixels, 81 views. Arg: the colour
-// cost (the command line's default is the trimmed variance about the median).
+// 16 planes (or the thesis' 8, Fig. 4-15b) squashed to 4 with max, at the centre view's 512x512
+// pixels, 81 views. Args: the colour cost (the command line's default is the trimmed variance
+// about the median), the planes scored.
 void BM_MultiFocalSet(benchmark::State& state) {
   const LightField& lf = BenchLightField();
   const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
-  const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 16);
+  const int scored = static_cast<int>(state.range(1));
+  const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, scored);
   ScoreOptions o;
   o.cost = static_cast<ColorCost>(state.range(0));
   for (auto _ : state) {
@@ -93,11 +95,13 @@ void BM_MultiFocalSet(benchmark::State& state) {
     const ScoreVolume set = SquashScores(lf, v, 4, SquashLambda::kMax);
     benchmark::DoNotOptimize(set.score[0].raw());
   }
-  state.SetLabel(ToString(o.cost) + ", 16 planes squashed to 4, 81 views, 512x512");
+  state.SetLabel(
+      fmt::format("{}, {} planes squashed to 4, 81 views, 512x512", ToString(o.cost), scored));
 }
 BENCHMARK(BM_MultiFocalSet)
-    ->Arg(static_cast<int>(ColorCost::kTrimmedVariance))
-    ->Arg(static_cast<int>(ColorCost::kVariance))
+    ->Args({static_cast<int>(ColorCost::kTrimmedVariance), 16})
+    ->Args({static_cast<int>(ColorCost::kVariance), 16})
+    ->Args({static_cast<int>(ColorCost::kVariance), 8})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

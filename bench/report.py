@@ -44,8 +44,10 @@ FIGURES = [
     ("depth from focus, 81 views x 80 planes x 512x512", "BM_Depth80Planes/0/real_time", None,
      "seconds", 3.0),
     ("its score sweep alone", "BM_DepthSweep80Planes/real_time", None, "seconds", None),
-    ("4-plane squashed multi-focal set, 512x512", "BM_MultiFocalSet/0/real_time", None, "ms",
-     100.0),
+    ("4-plane multi-focal set from 16 planes, 512x512", "BM_MultiFocalSet/0/16/real_time", None,
+     "ms", 100.0),
+    ("4-plane multi-focal set from 8 planes (Fig. 4-15b), 512x512",
+     "BM_MultiFocalSet/0/8/real_time", None, "ms", 100.0),
 ]
 
 

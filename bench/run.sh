@@ -33,7 +33,7 @@ build/bench/drlf_bench "${common[@]}" --benchmark_filter="$filter" \
 if ((quick == 0)); then
   # The plane sweep of depth from focus and multi-focal sets (issue 17's targets).
   build/bench/drlf_analysis_bench "${common[@]}" \
-    --benchmark_filter='BM_Depth80Planes/0|BM_DepthSweep80Planes|BM_MultiFocalSet/0' \
+    --benchmark_filter='BM_Depth80Planes/0|BM_DepthSweep80Planes|BM_MultiFocalSet/0/' \
     --benchmark_out="$out/analysis.json" --benchmark_out_format=json
 fi
 python3 bench/report.py "$out" --commit "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"

@@ -13,6 +13,7 @@
 #include "drlf/analysis/sweep_kernels.h"
 #include "drlf/image/color.h"
 #include "drlf/math/homography.h"
+#include "drlf/util/buffer_allocator.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
@@ -105,22 +106,36 @@ float ChannelMedian(const std::vector<Vec3f>& samples, int c, std::vector<float>
   return *mid;
 }
 
-// A view as three float planes (R, G, B) in the cost space (the values of RgbView), padded for
-// the SIMD kernels.
+// A view as three planes (R, G, B) in the cost space (the values of RgbView), padded for the SIMD
+// kernels. An 8-bit sRGB view sampled in the encoded space keeps its codes (value = code / 255):
+// a quarter of the memory of floats and a deinterleave instead of a conversion; every other view
+// is converted to floats.
 struct PlanarView {
+  static constexpr float kCodeScale = 1.0f / 255;
   int width = 0, height = 0;
-  size_t plane = 0;  // floats per channel plane
-  std::unique_ptr<float[]> data;
-  PlanarView(const Image& image, bool encoded) : width(image.width()), height(image.height()) {
+  size_t plane = 0;       // values per channel plane
+  Buffer<float> data;     // float planes, when not codes
+  Buffer<uint8_t> codes;  // u8 planes of code values, when codes
+  // allow_codes = false: float planes always (the centre view, read as rows of floats).
+  PlanarView(const Image& image, bool encoded, bool allow_codes = true)
+      : width(image.width()), height(image.height()) {
     plane = static_cast<size_t>(width) * height;
-    data.reset(new float[3 * plane + sweep::kPadFloats]);  // no zero fill: every value is set
-    std::fill_n(data.get() + 3 * plane, sweep::kPadFloats, 0.0f);
     const int ch = image.channels();
-    if (image.format() == PixelFormat::kU8 && image.encoding() == ColorEncoding::kSRGB) {
+    const bool u8 = image.format() == PixelFormat::kU8 && image.encoding() == ColorEncoding::kSRGB;
+    if (u8 && encoded && allow_codes) {
+      codes = AllocateBuffer<uint8_t>(3 * plane + sweep::kPadFloats);
+      std::fill_n(codes.get() + 3 * plane, sweep::kPadFloats, uint8_t{0});
+      sweep::DeinterleaveU8(image.data<uint8_t>(), ch, static_cast<int64_t>(plane), codes.get(),
+                            codes.get() + plane, codes.get() + 2 * plane);
+      return;
+    }
+    data = AllocateBuffer<float>(3 * plane + sweep::kPadFloats);  // every value is set below
+    std::fill_n(data.get() + 3 * plane, sweep::kPadFloats, 0.0f);
+    if (u8) {
       // Codes through a table: code / 255 (encoded) or the decoded value (linear).
       float lut[256];
       for (int k = 0; k < 256; ++k)
-        lut[k] = encoded ? k * (1.0f / 255) : SrgbToLinear(k * (1.0f / 255));
+        lut[k] = encoded ? k * kCodeScale : SrgbToLinear(k * kCodeScale);
       const uint8_t* src = image.data<uint8_t>();
       for (size_t i = 0; i < plane; ++i)
         for (int c = 0; c < 3; ++c) data[c * plane + i] = lut[src[i * ch + (ch < 3 ? 0 : c)]];
@@ -134,7 +149,12 @@ struct PlanarView {
         for (int k = 0; k < 3; ++k) data[k * plane + i] = c[k];
       }
   }
+  bool is_codes() const { return codes != nullptr; }
   const float* channel(int c) const { return data.get() + c * plane; }
+  const uint8_t* code_channel(int c) const { return codes.get() + c * plane; }
+  float value(int c, size_t i) const {
+    return codes ? codes[c * plane + i] * kCodeScale : data[c * plane + i];
+  }
   // RgbView::Bicubic on the planes.
   bool Sample(double x, double y, bool cubic, float rgb[3]) const {
     if (!cubic) return Bilerp(x, y, rgb);
@@ -147,11 +167,11 @@ struct PlanarView {
     sweep::CubicWeights(cx - x0, wx);
     sweep::CubicWeights(cy - y0, wy);
     for (int c = 0; c < 3; ++c) {
-      const float* a = channel(c) + static_cast<size_t>(y0 - 1) * width + (x0 - 1);
+      const size_t a = static_cast<size_t>(y0 - 1) * width + (x0 - 1);
       float sum = 0;
       for (int j = 0; j < 4; ++j) {
         float row = 0;
-        for (int i = 0; i < 4; ++i) row += wx[i] * a[j * width + i];
+        for (int i = 0; i < 4; ++i) row += wx[i] * value(c, a + j * width + i);
         sum += wy[j] * row;
       }
       rgb[c] = sum;
@@ -167,9 +187,11 @@ struct PlanarView {
     const int y0 = std::min(static_cast<int>(cy), height - 2);
     const float fx = cx - x0, fy = cy - y0;
     for (int c = 0; c < 3; ++c) {
-      const float* a = channel(c) + static_cast<size_t>(y0) * width + x0;
-      const float top = a[0] + fx * (a[1] - a[0]);
-      const float bottom = a[width] + fx * (a[width + 1] - a[width]);
+      const size_t a = static_cast<size_t>(y0) * width + x0;
+      const float a0 = value(c, a), a1 = value(c, a + 1);
+      const float b0 = value(c, a + width), b1 = value(c, a + width + 1);
+      const float top = a0 + fx * (a1 - a0);
+      const float bottom = b0 + fx * (b1 - b0);
       rgb[c] = top + fy * (bottom - top);
     }
     return true;
@@ -193,48 +215,81 @@ std::optional<Vec2> PureShift(const Mat3& H, int width, int height) {
   return Vec2(tx, ty);
 }
 
+// Where the samples of one reference row fall in a view under a pure shift (tx, ty): the valid
+// columns (on the view), and within them the interior, where one blend of rows with constant
+// weights gives every sample (the SIMD span); the columns in between are sampled one by one.
+struct ShiftedRow {
+  int valid_lo = 0, valid_hi = -1;  // valid x, inclusive (empty when the row is off the view)
+  int lo = 0, hi = -1;              // interior x, inclusive (may be empty)
+  int y0 = 0;                       // the first view row blended (the top tap of a bilinear)
+  int64_t x0 = 0;                   // the view column of the interior's first sample's left tap
+  float fx = 0, fy = 0;             // the constant fractions
+  bool cubic_row = false;           // Catmull-Rom taps (else bilinear)
+  double vy = 0;                    // y + ty
+};
+
+ShiftedRow LocateShiftedRow(const PlanarView& view, double tx, double ty, int y, bool cubic) {
+  const int w = view.width, h = view.height;
+  ShiftedRow r;
+  r.vy = y + ty;
+  if (r.vy >= -0.5 && r.vy <= h - 0.5) {
+    r.valid_lo = std::max(0, static_cast<int>(std::ceil(-0.5 - tx)));
+    r.valid_hi = std::min(w - 1, static_cast<int>(std::floor(w - 0.5 - tx)));
+  }
+  r.lo = r.valid_lo;
+  r.hi = r.valid_lo - 1;
+  if (r.valid_hi < r.valid_lo) return r;
+  const float cy = std::clamp(static_cast<float>(r.vy), 0.0f, static_cast<float>(h - 1));
+  r.y0 = std::min(static_cast<int>(cy), h - 2);
+  r.fy = cy - r.y0;
+  const double fl = std::floor(tx);
+  r.fx = static_cast<float>(tx - fl);
+  r.cubic_row = cubic && r.y0 >= 1 && r.y0 + 2 <= h - 1;
+  r.lo = std::max(r.valid_lo, static_cast<int>(std::ceil(-tx)));
+  r.hi = std::min(r.valid_hi, static_cast<int>(w - 2 - fl));
+  if (r.cubic_row) {
+    r.lo = std::max(r.lo, static_cast<int>(1 - fl));
+    r.hi = std::min(r.hi, static_cast<int>(w - 3 - fl));
+  }
+  r.x0 = r.lo + static_cast<int64_t>(fl);
+  return r;
+}
+
 // One row of samples of a view under a pure shift (tx, ty), at reference row y: out[c] (c = 0..2,
 // w + kPadFloats floats each) gets the view's samples (NaN where off the view). The interior is
 // one SIMD blend of rows with constant weights; the edges are sampled one by one.
-void SampleShiftedRow(const PlanarView& view, double tx, double ty, int y, bool cubic,
+void SampleShiftedRow(const PlanarView& view, const ShiftedRow& r, double tx, bool cubic,
                       float* const out[3], float* tmp) {
-  const int w = view.width, h = view.height;
+  const int w = view.width;
   constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
-  const double vy = y + ty;
-  int valid_lo = 0, valid_hi = -1;  // valid x, inclusive
-  if (vy >= -0.5 && vy <= h - 0.5) {
-    valid_lo = std::max(0, static_cast<int>(std::ceil(-0.5 - tx)));
-    valid_hi = std::min(w - 1, static_cast<int>(std::floor(w - 0.5 - tx)));
-  }
-  int lo = valid_lo, hi = valid_lo - 1;  // interior x, inclusive
-  if (valid_hi >= valid_lo) {
-    const float cy = std::clamp(static_cast<float>(vy), 0.0f, static_cast<float>(h - 1));
-    const int y0 = std::min(static_cast<int>(cy), h - 2);
-    const float fy = cy - y0;
-    const double fl = std::floor(tx);
-    const float fx = static_cast<float>(tx - fl);
-    const bool cubic_row = cubic && y0 >= 1 && y0 + 2 <= h - 1;
-    lo = std::max(valid_lo, static_cast<int>(std::ceil(-tx)));
-    hi = std::min(valid_hi, static_cast<int>(w - 2 - fl));
-    if (cubic_row) {
-      lo = std::max(lo, static_cast<int>(1 - fl));
-      hi = std::min(hi, static_cast<int>(w - 3 - fl));
-    }
-    if (hi >= lo) {
-      const int64_t x0 = lo + static_cast<int64_t>(fl);
-      if (cubic_row) {
-        float wx[4], wy[4];
-        sweep::CubicWeights(fx, wx);
-        sweep::CubicWeights(fy, wy);
-        for (int c = 0; c < 3; ++c) {
-          const float* base = view.channel(c) + static_cast<size_t>(y0 - 1) * w + x0 - 1;
+  const int lo = r.lo, hi = r.hi;
+  if (hi >= lo) {
+    if (r.cubic_row) {
+      float wx[4], wy[4];
+      sweep::CubicWeights(r.fx, wx);
+      sweep::CubicWeights(r.fy, wy);
+      const size_t first = static_cast<size_t>(r.y0 - 1) * w + r.x0 - 1;
+      for (int c = 0; c < 3; ++c) {
+        if (view.is_codes()) {
+          const uint8_t* base = view.code_channel(c) + first;
+          const uint8_t* rows[4] = {base, base + w, base + 2 * w, base + 3 * w};
+          sweep::CubicRowU8(rows, hi - lo + 1, wx, wy, PlanarView::kCodeScale, tmp, out[c] + lo);
+        } else {
+          const float* base = view.channel(c) + first;
           const float* rows[4] = {base, base + w, base + 2 * w, base + 3 * w};
           sweep::CubicRow(rows, hi - lo + 1, wx, wy, tmp, out[c] + lo);
         }
-      } else {
-        for (int c = 0; c < 3; ++c) {
-          const float* row = view.channel(c) + static_cast<size_t>(y0) * w;
-          sweep::LerpRow(row + x0, row + w + x0, hi - lo + 1, fx, fy, out[c] + lo);
+      }
+    } else {
+      const size_t first = static_cast<size_t>(r.y0) * w + r.x0;
+      for (int c = 0; c < 3; ++c) {
+        if (view.is_codes()) {
+          const uint8_t* row = view.code_channel(c) + first;
+          sweep::LerpRowU8(row, row + w, hi - lo + 1, r.fx, r.fy, PlanarView::kCodeScale,
+                           out[c] + lo);
+        } else {
+          const float* row = view.channel(c) + first;
+          sweep::LerpRow(row, row + w, hi - lo + 1, r.fx, r.fy, out[c] + lo);
         }
       }
     }
@@ -246,7 +301,7 @@ void SampleShiftedRow(const PlanarView& view, double tx, double ty, int y, bool 
       continue;
     }
     float rgb[3];
-    if (x >= valid_lo && x <= valid_hi && view.Sample(x + tx, vy, cubic, rgb)) {
+    if (x >= r.valid_lo && x <= r.valid_hi && view.Sample(x + tx, r.vy, cubic, rgb)) {
       for (int c = 0; c < 3; ++c) out[c][x] = rgb[c];
     } else {
       for (int c = 0; c < 3; ++c) out[c][x] = kNaNf;
@@ -282,23 +337,24 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
     mode = Mode::kTrimmed;
   if (options.cost == ColorCost::kRobust && centre) mode = Mode::kRobust;
   const int kmax = keep[voters];
-  const int acc_rows = mode == Mode::kVariance  ? 5
-                       : mode == Mode::kTrimmed ? kmax + 1
-                       : mode == Mode::kRobust  ? 2
-                                                : 0;
+  // Accumulator rows per plane (the trimmed cost keeps every voter's deviations instead).
+  const int acc_rows = mode == Mode::kVariance ? 5 : mode == Mode::kRobust ? 2 : 0;
   const float neg_inv = static_cast<float>(-1.0 / (2.0 * options.tolerance * options.tolerance));
   const float tau = static_cast<float>(3.0 * options.tolerance * options.tolerance);
   // The variance's offset: the centre view, or mid grey.
   std::vector<float> grey(3 * static_cast<size_t>(stride), 0.5f);
-  const int block = mode == Mode::kSamples ? 1 : 8;  // planes per task
+  // Planes per task: the accumulated costs take a block of planes per pass over the voters (the
+  // view rows that nearby planes read stay in cache); the others keep every voter's row.
+  const int block = mode == Mode::kVariance || mode == Mode::kRobust ? 8 : 1;
   const int blocks = (n + block - 1) / block;
   ParallelFor(
       0, static_cast<int64_t>(blocks) * h,
       [&](int64_t index) {
         const int kb = static_cast<int>(index / h), y = static_cast<int>(index % h);
         const int k0 = kb * block, k1 = std::min(n, k0 + block);
-        thread_local std::vector<float> S, acc, cost_row, score_row, tmp;
+        thread_local std::vector<float> S, acc, E, cost_row, score_row, tmp;
         S.resize(static_cast<size_t>(3 * (mode == Mode::kSamples ? voters : 1)) * stride);
+        if (mode == Mode::kTrimmed) E.resize(static_cast<size_t>(voters) * stride);
         acc.resize(static_cast<size_t>(block) * acc_rows * stride);
         tmp.resize(stride + 4);
         cost_row.resize(stride);
@@ -306,23 +362,46 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
         const float* crow = centre ? centre->channel(0) + static_cast<size_t>(y) * w : nullptr;
         const int64_t cstride = centre ? static_cast<int64_t>(centre->plane) : 0;
         const size_t acc_plane = static_cast<size_t>(acc_rows) * stride;
-        if (mode == Mode::kTrimmed) {
-          for (int k = k0; k < k1; ++k) {
-            float* a = &acc[(k - k0) * acc_plane];
-            std::fill_n(a, static_cast<size_t>(kmax) * stride,
-                        std::numeric_limits<float>::infinity());
-            std::fill_n(a + static_cast<size_t>(kmax) * stride, stride, 0.0f);
-          }
-        } else if (mode != Mode::kSamples) {
+        if (acc_rows > 0) {
           std::fill_n(acc.begin(), (k1 - k0) * acc_plane, 0.0f);
         }
         for (int j = 0; j < voters; ++j)
           for (int k = k0; k < k1; ++k) {
             float* base = mode == Mode::kSamples ? &S[(3 * j) * stride] : S.data();
             float* out[3] = {base, base + stride, base + 2 * stride};
-            SampleShiftedRow(views[j], shifts[k][j].x(), shifts[k][j].y(), y, cubic, out,
-                             tmp.data());
-            float* a = mode == Mode::kSamples ? nullptr : &acc[(k - k0) * acc_plane];
+            const double tx = shifts[k][j].x();
+            const ShiftedRow r = LocateShiftedRow(views[j], tx, shifts[k][j].y(), y, cubic);
+            float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;
+            // The variance of code views: the interior is sampled and accumulated in one pass
+            // (no row of samples is stored), the edges as below.
+            const bool fused =
+                mode == Mode::kVariance && views[j].is_codes() && !r.cubic_row && r.hi >= r.lo;
+            if (fused) {
+              const float* off = crow ? crow : grey.data();
+              const int64_t ostride = crow ? cstride : stride;
+              sweep::LerpVarianceAccumulateU8(
+                  views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0,
+                  static_cast<int64_t>(views[j].plane), w, r.hi - r.lo + 1, r.fx, r.fy,
+                  PlanarView::kCodeScale, off + r.lo, ostride, a + r.lo, stride);
+              for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
+                if (x == r.lo) {
+                  x = r.hi;
+                  continue;
+                }
+                float rgb[3];
+                if (!views[j].Sample(x + tx, r.vy, cubic, rgb)) continue;
+                float e = 0;
+                a[x] += 1.0f;
+                for (int c = 0; c < 3; ++c) {
+                  const float dev = rgb[c] - off[c * ostride + x];
+                  a[(c + 1) * stride + x] += dev;
+                  e += dev * dev;
+                }
+                a[4 * stride + x] += e;
+              }
+              continue;
+            }
+            SampleShiftedRow(views[j], r, tx, cubic, out, tmp.data());
             switch (mode) {
               case Mode::kVariance:
                 if (crow)
@@ -331,7 +410,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
                   sweep::VarianceAccumulate(base, stride, grey.data(), stride, w, a, stride);
                 break;
               case Mode::kTrimmed:
-                sweep::TrimmedInsert(base, stride, crow, cstride, w, kmax, a, stride);
+                sweep::SquaredDeviationRow(base, stride, crow, cstride, w, &E[j * stride]);
                 break;
               case Mode::kRobust:
                 sweep::RobustAccumulate(base, stride, crow, cstride, w, tau, a, stride);
@@ -340,14 +419,14 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
             }
           }
         for (int k = k0; k < k1; ++k) {
-          const float* a = mode == Mode::kSamples ? nullptr : &acc[(k - k0) * acc_plane];
+          const float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;
           switch (mode) {
             case Mode::kVariance:
               sweep::VarianceFinish(a, stride, w, options.min_cameras, cost_row.data());
               break;
             case Mode::kTrimmed:
-              sweep::TrimmedFinish(a, stride, w, keep.data(), kmax, voters, options.min_cameras,
-                                   cost_row.data());
+              sweep::TrimmedCostRows(E.data(), stride, voters, w, keep.data(), kmax,
+                                     options.min_cameras, cost_row.data());
               break;
             case Mode::kRobust:
               sweep::RobustFinish(a, stride, w, options.min_cameras, cost_row.data());
@@ -456,8 +535,12 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
   v.disparities = planes.disparities;
   v.inverse_depths = planes.inverse_depths;
   const int n = static_cast<int>(planes.size()), w = v.width, h = v.height;
-  v.cost.assign(n, Image(w, h, 1));
-  v.score.assign(n, Image(w, h, 1));
+  v.cost.reserve(n);
+  v.score.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    v.cost.emplace_back(w, h, 1);
+    v.score.emplace_back(w, h, 1);
+  }
 
   // Per plane, the homography from reference pixels to each voting camera's pixels.
   std::vector<std::vector<Mat3>> homographies(n);
@@ -490,7 +573,8 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
     for (auto& p : slots) planar.push_back(std::move(*p));
     std::optional<PlanarView> planar_centre;
     if (options.centre_camera >= 0)
-      planar_centre.emplace(lf.camera(options.centre_camera).image, encoded);
+      planar_centre.emplace(lf.camera(options.centre_camera).image, encoded,
+                            /*allow_codes=*/false);
     ComputeScoresShiftOnly(planar, planar_centre, shifts, options, &v,
                            progress ? &*progress : nullptr);
     if (progress) progress->Finish();
@@ -588,9 +672,13 @@ ScoreVolume SquashScores(const LightField& lf, const ScoreVolume& volume, int k,
   out.reference = volume.reference;
   const bool parallel = volume.inverse_depths.size() == volume.size();
   const size_t pixels = static_cast<size_t>(volume.width) * volume.height;
-  std::vector<double> total(n, 0.0);
-  for (int j = 0; j < n; ++j)
-    for (size_t i = 0; i < pixels; ++i) total[j] += volume.score[j].data<float>()[i];
+  std::vector<double> total(n, 0.0);  // each plane's sum in pixel order (repeatable)
+  ParallelFor(0, n, [&](int64_t j) {
+    const float* sj = volume.score[j].data<float>();
+    double t = 0;
+    for (size_t i = 0; i < pixels; ++i) t += sj[i];
+    total[j] = t;
+  });
   for (int g = 0; g < k; ++g) {
     const int j0 = g * n / k, j1 = (g + 1) * n / k;  // Fig. 4-13: consecutive groups
     if (placement == SquashPlacement::kMostLikely) {
@@ -615,24 +703,27 @@ ScoreVolume SquashScores(const LightField& lf, const ScoreVolume& volume, int k,
     Image score(volume.width, volume.height, 1), cost(volume.width, volume.height, 1);
     float* s = score.data<float>();
     float* c = cost.data<float>();
-    for (size_t i = 0; i < pixels; ++i) {
-      float best = 0, sum = 0;
-      float min_cost = std::numeric_limits<float>::quiet_NaN();
-      for (int j = j0; j < j1; ++j) {
-        const float sj = volume.score[j].data<float>()[i];
-        const float cj = volume.cost[j].data<float>()[i];
-        best = std::max(best, sj);
-        sum += sj;
-        if (std::isfinite(cj) && !(cj >= min_cost)) min_cost = cj;
+    const size_t w = static_cast<size_t>(volume.width);
+    ParallelFor(0, volume.height, [&](int64_t y) {
+      for (size_t i = static_cast<size_t>(y) * w; i < static_cast<size_t>(y + 1) * w; ++i) {
+        float best = 0, sum = 0;
+        float min_cost = std::numeric_limits<float>::quiet_NaN();
+        for (int j = j0; j < j1; ++j) {
+          const float sj = volume.score[j].data<float>()[i];
+          const float cj = volume.cost[j].data<float>()[i];
+          best = std::max(best, sj);
+          sum += sj;
+          if (std::isfinite(cj) && !(cj >= min_cost)) min_cost = cj;
+        }
+        // Section 4.3: lambda(sigma_i, ..., sigma_i+m); the thesis uses max.
+        switch (lambda) {
+          case SquashLambda::kMax: s[i] = best; break;
+          case SquashLambda::kMean: s[i] = sum / (j1 - j0); break;
+          case SquashLambda::kSum: s[i] = std::min(1.0f, sum); break;
+        }
+        c[i] = min_cost;
       }
-      // Section 4.3: lambda(sigma_i, ..., sigma_i+m); the thesis uses max.
-      switch (lambda) {
-        case SquashLambda::kMax: s[i] = best; break;
-        case SquashLambda::kMean: s[i] = sum / (j1 - j0); break;
-        case SquashLambda::kSum: s[i] = std::min(1.0f, sum); break;
-      }
-      c[i] = min_cost;
-    }
+    });
     out.score.push_back(std::move(score));
     out.cost.push_back(std::move(cost));
   }

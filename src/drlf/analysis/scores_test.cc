@@ -138,17 +138,41 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
   const int ref = lf.CentreCamera();
   const DesiredCamera reference = DesiredCamera::OfDataCamera(lf, ref);
   const PlaneStack stack = PlanesByDisparity(lf, 14.0, 2.0, 5);
-  std::vector<RgbView> views;
-  for (size_t i = 0; i < lf.size(); ++i) views.emplace_back(lf.camera(i).image, true);
-  for (ColorCost cost : {ColorCost::kVariance, ColorCost::kTrimmedVariance, ColorCost::kRobust,
-                         ColorCost::kMedianAbsoluteDeviation})
+  // 8-bit views in the encoded space are sampled from their codes, in linear light from floats.
+  std::vector<RgbView> encoded_views, linear_views;
+  for (size_t i = 0; i < lf.size(); ++i) {
+    encoded_views.emplace_back(lf.camera(i).image, true);
+    linear_views.emplace_back(lf.camera(i).image, false);
+  }
+  struct Case {
+    ColorCost cost;
+    double keep;
+    CostSpace space = CostSpace::kEncoded;
+  };
+  // The trimmed cost about the centre keeps its ranks in 8, 14, 20, 27 or 40 registers by how
+  // many of the 49 views it keeps (5, 10, 15, 25, 40): every size is checked.
+  const Case cases[] = {{ColorCost::kVariance, 0.3},
+                        {ColorCost::kTrimmedVariance, 0.1},
+                        {ColorCost::kTrimmedVariance, 0.2},
+                        {ColorCost::kTrimmedVariance, 0.3},
+                        {ColorCost::kTrimmedVariance, 0.5},
+                        {ColorCost::kTrimmedVariance, 0.8},
+                        {ColorCost::kRobust, 0.3},
+                        {ColorCost::kMedianAbsoluteDeviation, 0.3},
+                        {ColorCost::kVariance, 0.3, CostSpace::kLinear},
+                        {ColorCost::kTrimmedVariance, 0.3, CostSpace::kLinear}};
+  for (const Case& cs : cases)
     for (SampleFilter filter : {SampleFilter::kBilinear, SampleFilter::kCubic})
       for (int centre : {-1, ref}) {
+        const ColorCost cost = cs.cost;
         ScoreOptions o;
         o.cost = cost;
         o.filter = filter;
         o.centre_camera = centre;
-        o.keep_fraction = 0.3;
+        o.keep_fraction = cs.keep;
+        o.space = cs.space;
+        const std::vector<RgbView>& views =
+            cs.space == CostSpace::kEncoded ? encoded_views : linear_views;
         const ScoreVolume v = ComputeScores(lf, reference, stack, o);
         std::vector<Vec3f> samples;
         std::vector<float> scratch;
@@ -176,8 +200,9 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
                 EXPECT_TRUE(std::isnan(got));
               } else {
                 EXPECT_NEAR(got, expect, 2e-5 + 1e-3 * expect)
-                    << ToString(cost) << " filter " << static_cast<int>(filter) << " centre "
-                    << centre << " plane " << k << " at " << x << "," << y;
+                    << ToString(cost) << " keep " << cs.keep << " space "
+                    << static_cast<int>(cs.space) << " filter " << static_cast<int>(filter)
+                    << " centre " << centre << " plane " << k << " at " << x << "," << y;
                 EXPECT_NEAR(v.score[k].at(x, y, 0), ScoreFromCost(expect, o.tolerance), 2e-3);
               }
               ++checked;

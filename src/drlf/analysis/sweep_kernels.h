@@ -36,6 +36,19 @@ inline void CubicWeights(float t, float w[4]) {
 void CubicRow(const float* const rows[4], int64_t n, const float wx[4], const float wy[4],
               float* tmp, float* out);
 
+// LerpRow and CubicRow on rows of u8 code values (a view kept as its 8-bit codes: a quarter of the
+// memory traffic of floats, and no conversion pass), the result times scale (1/255: the encoded
+// cost space's code / 255). Buffers are padded by kPadFloats bytes.
+void LerpRowU8(const uint8_t* a, const uint8_t* b, int64_t n, float fx, float fy, float scale,
+               float* out);
+void CubicRowU8(const uint8_t* const rows[4], int64_t n, const float wx[4], const float wy[4],
+                float scale, float* tmp, float* out);
+
+// src: n interleaved pixels of `channels` (1, 3 or 4) u8 values -> three planes (grey: the one
+// value thrice; the fourth channel dropped).
+void DeinterleaveU8(const uint8_t* src, int channels, int64_t n, uint8_t* r, uint8_t* g,
+                    uint8_t* b);
+
 // Incremental costs over the voters, one sample row (planar RGB, channel c at s + c * stride,
 // NaN where the sample is off its view) at a time, into accumulator rows (row r at
 // acc + r * acc_stride) that the Finish kernels turn into the cost (NaN where fewer than min_count
@@ -46,6 +59,12 @@ void CubicRow(const float* const rows[4], int64_t n, const float wx[4], const fl
 // sum small numbers). Zero them first.
 void VarianceAccumulate(const float* s, int64_t stride, const float* offset, int64_t offset_stride,
                         int64_t n, float* acc, int64_t acc_stride);
+// LerpRowU8 of the three channel planes (channel c at row + c * channel_stride, the next row at
+// row_stride) followed by VarianceAccumulate, fused: every one of the n samples is valid, and no
+// lane past n is touched (a span of a row, not the whole row).
+void LerpVarianceAccumulateU8(const uint8_t* row, int64_t channel_stride, int64_t row_stride,
+                              int64_t n, float fx, float fy, float scale, const float* offset,
+                              int64_t offset_stride, float* acc, int64_t acc_stride);
 void VarianceFinish(const float* acc, int64_t acc_stride, int64_t n, int min_count, float* cost);
 
 // Trimmed variance about a centre (ColorCost::kTrimmedVariance with a centre camera): kmax + 1
@@ -57,6 +76,15 @@ void TrimmedInsert(const float* s, int64_t stride, const float* centre, int64_t 
                    int64_t n, int kmax, float* acc, int64_t acc_stride);
 void TrimmedFinish(const float* acc, int64_t acc_stride, int64_t n, const int* keep, int kmax,
                    int voters, int min_count, float* cost);
+
+// The same trimmed cost from all the voters' squared deviations at once (row j at
+// e + j * e_stride, NaN where voter j has no sample), the ranks held in registers: per pixel the
+// mean of the keep[m] smallest of its m valid deviations, NaN where m is 0 or below min_count.
+// Equal to TrimmedInsert over the voters then TrimmedFinish. kmax <= kMaxKeep.
+void SquaredDeviationRow(const float* s, int64_t stride, const float* centre, int64_t centre_stride,
+                         int64_t n, float* e);
+void TrimmedCostRows(const float* e, int64_t e_stride, int voters, int64_t n, const int* keep,
+                     int kmax, int min_count, float* cost);
 
 // Robust mean about a centre (ColorCost::kRobust): 2 rows (count, sum of tau e / (e + tau)).
 void RobustAccumulate(const float* s, int64_t stride, const float* centre, int64_t centre_stride,
