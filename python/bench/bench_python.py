@@ -61,9 +61,7 @@ def bench_overhead(lf, repeats):
 
 
 def depth_task(lf):
-    # median_radius=0: OpenCV's weighted median keeps state between calls in one process
-    # (docs/python.md), which would make the maps depend on which worker ran what before.
-    return lf.depth(planes=32, median_radius=0)["disparity"]
+    return lf.depth(planes=32)["disparity"]
 
 
 def bench_dask(root, count):

@@ -33,14 +33,14 @@ def test_depth_matches_ground_truth_and_the_cli(sample, sample_dir, cli, tmp_pat
     # An independent ground truth (the ray caster's z): most pixels within 0.3 px of it.
     assert e["bad_pixel_percent"] < 20, e
     assert r["disparity"].shape == (72, 96) and r["confidence"].max() <= 1
-    # Against `drlf depth` without the weighted median (OpenCV's keeps state between calls in
-    # one process, so only a process's first call would match the CLI's).
+    # Against `drlf depth`, the whole pipeline (the weighted median too: it is repeatable, so
+    # this process's later calls match the CLI's first).
     out = tmp_path / "d.pfm"
-    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--median-radius", 0,
-                "--no-png")
+    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png")
     assert c.returncode == 0, c.stderr
-    mine = sample.depth(planes=24, median_radius=0)["disparity"]
+    mine = sample.depth(planes=24)["disparity"]
     assert np.array_equal(mine, drlf.read_image(out), equal_nan=True)
+    assert np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
 
 
 def test_autofocus_finds_the_middle_panel(sample):

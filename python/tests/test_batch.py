@@ -21,10 +21,9 @@ def three_light_fields(tmp_path_factory):
 
 
 def depth_map(lf):
-    # Without the weighted median: OpenCV's ximgproc::weightedMedianFilter keeps a static colour
-    # hash between calls, so a second depth map in one process may differ from the first
-    # (reported; not the batch's doing). Everything else is a pure function of its inputs.
-    return lf.depth(planes=16, median_radius=0)["disparity"]
+    # The whole pipeline, weighted median included: a pure function of its inputs, whatever
+    # the worker ran before.
+    return lf.depth(planes=16)["disparity"]
 
 
 def focal_stack(lf, depth):

@@ -47,44 +47,80 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
       confidence.height() != H)
     ThrowInvalidArgument("LocalPlaneFit: disparity, confidence and guide sizes differ");
   if (o.radius <= 0) return;
+  // Planar copies: the guide's encoded colours, the disparity and the confidence.
   const RgbView rgb(guide, /*encoded=*/true);
-  const Image in = *disparity;
+  const size_t N = static_cast<size_t>(W) * H;
+  std::vector<float> gr(N), gg(N), gb(N), din(N), conf(N);
+  ParallelFor(0, H, [&](int64_t yy) {
+    const int y = static_cast<int>(yy);
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(y) * W + x;
+      const Vec3f c = rgb.At(x, y);
+      gr[i] = c[0];
+      gg[i] = c[1];
+      gb[i] = c[2];
+      din[i] = disparity->at(x, y, 0);
+      conf[i] = confidence.at(x, y, 0);
+    }
+  });
   const float inv_c = static_cast<float>(1.0 / (2.0 * o.colour_sigma * o.colour_sigma));
   const double inv_r = 1.0 / (2.0 * o.residual_sigma * o.residual_sigma);
   const int R = o.radius;
   ParallelFor(0, H, [&](int64_t yy) {
     const int y = static_cast<int>(yy);
-    std::vector<double> wc((2 * R + 1) * (2 * R + 1));
+    const int side = 2 * R + 1;
+    // Per tap of the window: its colour-and-confidence weight, disparity and offsets (only the
+    // taps inside the image with a finite disparity).
+    std::vector<double> wc(side * side), dt(side * side);
+    std::vector<int> ut(side * side), vt(side * side);
     for (int x = 0; x < W; ++x) {
-      const float d0 = in.at(x, y, 0);
+      const size_t i0 = static_cast<size_t>(y) * W + x;
+      const float d0 = din[i0];
       if (!std::isfinite(d0)) continue;
-      const Vec3f c0 = rgb.At(x, y);
+      int taps = 0;
+      for (int v = -R; v <= R; ++v) {
+        const int yv = y + v;
+        if (yv < 0 || yv >= H) continue;
+        for (int u = -R; u <= R; ++u) {
+          const int xx = x + u;
+          if (xx < 0 || xx >= W) continue;
+          const size_t i = static_cast<size_t>(yv) * W + xx;
+          const float d = din[i];
+          if (!std::isfinite(d)) continue;
+          const float er = gr[i] - gr[i0], eg = gg[i] - gg[i0], eb = gb[i] - gb[i0];
+          wc[taps] = conf[i] * std::exp(-(er * er + eg * eg + eb * eb) * inv_c);
+          dt[taps] = d;
+          ut[taps] = u;
+          vt[taps] = v;
+          ++taps;
+        }
+      }
       // Colour and confidence weights, then a weighted least-squares plane d = a + b u + c v
       // (u, v offsets from the pixel), refit once with residual weights (robust to the other side
-      // of a depth edge).
+      // of a depth edge). The normal equations' six sums and three right-hand sides.
       double a = d0, b = 0, c = 0;
       for (int iter = 0; iter < 2; ++iter) {
-        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-        int i = 0;
-        for (int v = -R; v <= R; ++v)
-          for (int u = -R; u <= R; ++u, ++i) {
-            const int xx = x + u, yv = y + v;
-            if (xx < 0 || yv < 0 || xx >= W || yv >= H) continue;
-            const float d = in.at(xx, yv, 0);
-            if (!std::isfinite(d)) continue;
-            if (iter == 0)
-              wc[i] =
-                  confidence.at(xx, yv, 0) * std::exp(-(rgb.At(xx, yv) - c0).squaredNorm() * inv_c);
-            const double r = d - (a + b * u + c * v);
-            const double w = wc[i] * std::exp(-r * r * inv_r);
-            if (!(w > 1e-12)) continue;
-            const Eigen::Vector3d g(1.0, u, v);
-            A += w * g * g.transpose();
-            rhs += w * d * g;
-          }
+        double s1 = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, sd = 0, sdu = 0, sdv = 0;
+        for (int t = 0; t < taps; ++t) {
+          const double u = ut[t], v = vt[t], d = dt[t];
+          const double r = d - (a + b * u + c * v);
+          const double w = wc[t] * std::exp(-r * r * inv_r);
+          if (!(w > 1e-12)) continue;
+          const double wu = w * u, wv = w * v, wd = w * d;
+          s1 += w;
+          su += wu;
+          sv += wv;
+          suu += wu * u;
+          suv += wu * v;
+          svv += wv * v;
+          sd += wd;
+          sdu += wd * u;
+          sdv += wd * v;
+        }
+        Eigen::Matrix3d A;
+        A << s1, su, sv, su, suu, suv, sv, suv, svv;
         if (std::abs(A.determinant()) < 1e-9 * std::pow(A(0, 0), 3) || !(A(0, 0) > 0)) break;
-        const Eigen::Vector3d sol = A.ldlt().solve(rhs);
+        const Eigen::Vector3d sol = A.ldlt().solve(Eigen::Vector3d(sd, sdu, sdv));
         if (!sol.allFinite()) break;
         a = sol[0];
         b = sol[1];
@@ -195,7 +231,19 @@ void WeightedMedianFilter(Image* disparity, const Image& guide, int radius, doub
   for (int i = 0; i < src.rows * src.cols; ++i)
     if (!std::isfinite(src.ptr<float>()[i])) src.ptr<float>()[i] = fallback;
   cv::Mat filtered;
-  cv::ximgproc::weightedMedianFilter(guide8, src, filtered, radius, sigma);
+  // OpenCV clusters a colour guide's values with k-means++ seeded from the calling thread's
+  // cv::theRNG(), whose state every call advances: without a fixed seed the second filter of a
+  // process differs from the first (by up to 2 px of disparity). Seed it, and give the caller's
+  // generator back afterwards.
+  const cv::RNG saved = cv::theRNG();
+  cv::theRNG() = cv::RNG(0x5eed);
+  try {
+    cv::ximgproc::weightedMedianFilter(guide8, src, filtered, radius, sigma);
+  } catch (...) {
+    cv::theRNG() = saved;
+    throw;
+  }
+  cv::theRNG() = saved;
   filtered.copyTo(src);
 }
 

@@ -6,6 +6,8 @@
 
 #include <random>
 
+#include <opencv2/core.hpp>
+
 #include "drlf/analysis/analysis_testing.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/disparity_range.h"
@@ -225,6 +227,39 @@ TEST(LocalPlaneFit, KeepsASlantAndAveragesNoise) {
   // Independent noise over 121 pixels: the RMS falls by about sqrt(121 / 3) ~ 6.
   EXPECT_LT(std::sqrt(after / n), 0.3 * std::sqrt(before / n));
   EXPECT_NEAR(std::sqrt(before / n), 0.05, 0.005);
+}
+
+// OpenCV's weighted median clusters a colour guide with k-means++ seeded from cv::theRNG(): the
+// filter seeds it, so a second call in the same process gives the same map (it did not: up to 2 px
+// apart), and the caller's generator state is given back.
+TEST(WeightedMedianFilter, RepeatsExactlyWithinAProcess) {
+  const int W = 96, H = 80;
+  // Far more than the filter's 256 colour clusters, so the clustering matters.
+  Image guide(W, H, 3, PixelFormat::kU8, ColorEncoding::kSRGB), d(W, H, 1);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> code(0, 255);
+  std::uniform_real_distribution<float> disparity(-2.0f, 2.0f);
+  uint8_t* g = guide.data<uint8_t>();
+  for (int i = 0; i < W * H; ++i) {
+    for (int c = 0; c < 3; ++c) g[3 * i + c] = static_cast<uint8_t>(code(rng));
+    d.data<float>()[i] = disparity(rng);
+  }
+  // Whatever state OpenCV's generator is in when the filter is called (another call, or any other
+  // user of cv::theRNG(), moves it), the result is the same.
+  Image first = d, second = d;
+  cv::theRNG().state = 12345;
+  WeightedMedianFilter(&first, guide, 4, 25.5, 0.0f);
+  EXPECT_EQ(cv::theRNG().state, 12345u);
+  cv::theRNG().state = 987654321;
+  WeightedMedianFilter(&second, guide, 4, 25.5, 0.0f);
+  int differ = 0, changed = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      differ += first.at(x, y, 0) != second.at(x, y, 0);
+      changed += first.at(x, y, 0) != d.at(x, y, 0);
+    }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(changed, W * H / 2);  // the filter did filter
 }
 
 // HCI backgammon: centre-view disparity against the benchmark's ground truth, in its metrics.
