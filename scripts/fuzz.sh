@@ -21,8 +21,8 @@ if [[ ! -x build-asan/fuzz/manifest_fuzz ]] || ! grep -q "DRLF_BUILD_FUZZERS:BOO
   echo "fuzz.sh: building the fuzz targets (scripts/sanitize.sh's build, build-asan/)" >&2
   bash scripts/setup.sh clang libfuzzer-14-dev
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-    -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF >/dev/null
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O2 -g1 -DNDEBUG" \
+    -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF -DDRLF_BUILD_VIEWER=OFF >/dev/null
 fi
 cmake --build build-asan -j "${DRLF_JOBS:-$(nproc)}" --target $(printf '%s_fuzz ' "${targets[@]}")
 
@@ -40,8 +40,10 @@ for t in "${targets[@]}"; do
   regressions=()
   [[ -d fuzz/regressions/$t ]] && regressions=(fuzz/regressions/$t)
   status=0
+  # -timeout is wall-clock per input: a loaded machine (or nice) stretches the slowest inputs
+  # (a manifest with views to decode takes ~1 s under ASan), so only a minute counts as a hang.
   build-asan/fuzz/${t}_fuzz "$corpus" fuzz/corpus/$t "${regressions[@]}" "${dicts[@]}" \
-    -max_total_time="$seconds" -runs="${DRLF_FUZZ_RUNS:--1}" -timeout=20 -rss_limit_mb=4096 \
+    -max_total_time="$seconds" -runs="${DRLF_FUZZ_RUNS:--1}" -timeout=60 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" >"$log" 2>&1 || status=$?
   runs=$(grep -oE '^stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo 0)
   rate=$(grep -oE '^stat::average_exec_per_sec: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo 0)

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds drlf with AddressSanitizer and UndefinedBehaviorSanitizer (clang, in build-asan/) and runs
-# the whole test suite under them; exits non-zero on any sanitizer report or failing test. The same
-# build links the fuzz/ targets with libFuzzer, for scripts/fuzz.sh.
+# the whole C++ test suite under them; exits non-zero on any sanitizer report or failing test. The
+# same build links the fuzz/ targets with libFuzzer, for scripts/fuzz.sh. Not in it: the Python
+# module (a sanitized extension cannot load into Debian's interpreter) and the viewer drlf-view
+# (its window tests need GLFW and Xvfb, whose own leaks would need suppressing; the library code
+# it drives is tested here).
 #   bash scripts/sanitize.sh            # build + every test
 #   bash scripts/sanitize.sh -R Image   # build + the tests matching a ctest regex
 # DRLF_JOBS (build) and DRLF_TEST_JOBS (ctest) default to the number of cores and 2.
@@ -10,10 +13,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/setup.sh clang libfuzzer-14-dev
 jobs=${DRLF_JOBS:-$(nproc)}
-# -O1 keeps the instrumented suite quick to build and to run; -g1 gives reports file:line.
+# -O2: at -O1 clang leaves Eigen's expression templates as calls, and the ray-tracer tests ran 50-150x
+# slower than in the Release build (minutes each); -g1 gives reports file:line.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O1 -g1 -DNDEBUG" \
-  -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS_RELEASE="-O2 -g1 -DNDEBUG" \
+  -DDRLF_BUILD_FUZZERS=ON -DDRLF_BUILD_TESTS=ON -DDRLF_BUILD_BENCH=OFF -DDRLF_BUILD_VIEWER=OFF \
+  >/dev/null
 cmake --build build-asan -j "$jobs"
 
 # Leaks in the system's libraries (Mesa's llvmpipe, fontconfig under Cairo) are theirs, not ours:

@@ -93,7 +93,26 @@ class MemoryCgroup {
   bool v2_ = false;
 };
 
+// Whether this binary (and so the drlf binary of the same build) runs under AddressSanitizer.
+constexpr bool kUnderAddressSanitizer =
+#if defined(__SANITIZE_ADDRESS__)
+    true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+    true;
+#else
+    false;
+#endif
+#else
+    false;
+#endif
+
 TEST(CacheCli, LightFieldLargerThanTheMemoryLimitStillRenders) {
+  // AddressSanitizer's shadow memory, quarantine and redzones alone exceed the limit: the sanitizer
+  // build checks this command's memory errors elsewhere (every other render test), not its
+  // footprint.
+  if (kUnderAddressSanitizer)
+    GTEST_SKIP() << "under AddressSanitizer (its own memory exceeds the 80 MiB limit)";
   constexpr int64_t kLimit = 80ll << 20;  // 80 MiB for the whole process, file pages included
   std::optional<MemoryCgroup> group = MemoryCgroup::Make(kLimit);
   if (!group)
