@@ -116,6 +116,23 @@ void CubicRowU8(const uint8_t* const rows[4], int64_t n, const float wx[4], cons
   }
 }
 
+// The variance's accumulator rows at a (count, the three sums, the sum of squares) plus the
+// deviations r, g, b in the lanes of valid.
+template <class D, class M, class V>
+HWY_INLINE void AddVarianceTerms(D d, M valid, V r, V g, V b, float* HWY_RESTRICT a,
+                                 int64_t acc_stride) {
+  hn::StoreU(hn::Add(hn::LoadU(d, a), hn::IfThenElseZero(valid, hn::Set(d, 1.0f))), d, a);
+  hn::StoreU(hn::Add(hn::LoadU(d, a + acc_stride), hn::IfThenElseZero(valid, r)), d,
+             a + acc_stride);
+  hn::StoreU(hn::Add(hn::LoadU(d, a + 2 * acc_stride), hn::IfThenElseZero(valid, g)), d,
+             a + 2 * acc_stride);
+  hn::StoreU(hn::Add(hn::LoadU(d, a + 3 * acc_stride), hn::IfThenElseZero(valid, b)), d,
+             a + 3 * acc_stride);
+  const V e = hn::MulAdd(b, b, hn::MulAdd(g, g, hn::Mul(r, r)));
+  hn::StoreU(hn::Add(hn::LoadU(d, a + 4 * acc_stride), hn::IfThenElseZero(valid, e)), d,
+             a + 4 * acc_stride);
+}
+
 void LerpVarianceAccumulateU8(const uint8_t* HWY_RESTRICT row, int64_t channel_stride,
                               int64_t row_stride, int64_t n, float fx, float fy, float scale,
                               const float* HWY_RESTRICT offset, int64_t offset_stride,
@@ -124,7 +141,6 @@ void LerpVarianceAccumulateU8(const uint8_t* HWY_RESTRICT row, int64_t channel_s
   using V = hn::Vec<decltype(d)>;
   const int64_t L = hn::Lanes(d);
   const V vfx = hn::Set(d, fx), vfy = hn::Set(d, fy), vs = hn::Set(d, scale);
-  const V one = hn::Set(d, 1.0f);
   const auto sample = [&](const uint8_t* p, int64_t i) {
     const V a0 = LoadCodes(d, p + i), a1 = LoadCodes(d, p + i + 1);
     const V b0 = LoadCodes(d, p + row_stride + i), b1 = LoadCodes(d, p + row_stride + i + 1);
@@ -139,17 +155,7 @@ void LerpVarianceAccumulateU8(const uint8_t* HWY_RESTRICT row, int64_t channel_s
     const V g = hn::Sub(sample(row + channel_stride, i), hn::LoadU(d, offset + offset_stride + i));
     const V b =
         hn::Sub(sample(row + 2 * channel_stride, i), hn::LoadU(d, offset + 2 * offset_stride + i));
-    float* a = acc + i;
-    hn::StoreU(hn::Add(hn::LoadU(d, a), hn::IfThenElseZero(valid, one)), d, a);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + acc_stride), hn::IfThenElseZero(valid, r)), d,
-               a + acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 2 * acc_stride), hn::IfThenElseZero(valid, g)), d,
-               a + 2 * acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 3 * acc_stride), hn::IfThenElseZero(valid, b)), d,
-               a + 3 * acc_stride);
-    const V e = hn::MulAdd(b, b, hn::MulAdd(g, g, hn::Mul(r, r)));
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 4 * acc_stride), hn::IfThenElseZero(valid, e)), d,
-               a + 4 * acc_stride);
+    AddVarianceTerms(d, valid, r, g, b, acc + i, acc_stride);
   }
 }
 
@@ -198,24 +204,13 @@ void VarianceAccumulate(const float* HWY_RESTRICT s, int64_t stride,
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int64_t L = hn::Lanes(d);
-  const V one = hn::Set(d, 1.0f);
   for (int64_t i = 0; i < n; i += L) {
     const V r = hn::Sub(hn::LoadU(d, s + i), hn::LoadU(d, offset + i));
     const V g = hn::Sub(hn::LoadU(d, s + stride + i), hn::LoadU(d, offset + offset_stride + i));
     const V b =
         hn::Sub(hn::LoadU(d, s + 2 * stride + i), hn::LoadU(d, offset + 2 * offset_stride + i));
     const auto valid = hn::Eq(r, r);
-    float* a = acc + i;
-    hn::StoreU(hn::Add(hn::LoadU(d, a), hn::IfThenElseZero(valid, one)), d, a);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + acc_stride), hn::IfThenElseZero(valid, r)), d,
-               a + acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 2 * acc_stride), hn::IfThenElseZero(valid, g)), d,
-               a + 2 * acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 3 * acc_stride), hn::IfThenElseZero(valid, b)), d,
-               a + 3 * acc_stride);
-    const V e = hn::MulAdd(b, b, hn::MulAdd(g, g, hn::Mul(r, r)));
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 4 * acc_stride), hn::IfThenElseZero(valid, e)), d,
-               a + 4 * acc_stride);
+    AddVarianceTerms(d, valid, r, g, b, acc + i, acc_stride);
   }
 }
 
