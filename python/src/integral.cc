@@ -110,6 +110,14 @@ std::optional<double> Finite(const char* what, std::optional<double> v) {
   return v;
 }
 
+// The line of cameras of a quilt or a lenticular print: on the view's camera row when the caller
+// gave a view, else on the middle row (drlf quilt's and drlf lenticular's rule).
+QuiltCameraOptions CameraLineFor(const LightField& lf, const ResolvedView& r, bool names_camera,
+                                 std::optional<double> s_min, std::optional<double> s_max) {
+  return QuiltCameraOptionsForView(lf, r.settings.focal, names_camera ? &r.camera : nullptr, s_min,
+                                   s_max);
+}
+
 constexpr const char* kLensKeywords =
     R"(The lens array: lens, a preset ('hex300', the thesis' Fresnel #300; 'hex1mm', 'hex2mm',
 'square1mm', 'square2mm'; lenticular 'lpi20', 'lpi40', 'lpi60', 'lpi75', 'lpi100':
@@ -223,14 +231,12 @@ surface. array_width: the sheet's width in world units (default: the camera's fi
         Finite("s_min", s_min);
         Finite("s_max", s_max);
         RejectCameraKeywords("quilt", kw);
-        const bool names_camera = !view.is_none();
         const View v = ViewForLightField(ViewFromKeywords(view, kw), lf);
         Image quilt;
         {
           py::gil_scoped_release release;
           const ResolvedView r = ResolveView(lf, v);
-          const QuiltCameraOptions co = QuiltCameraOptionsForView(
-              lf, r.settings.focal, names_camera ? &r.camera : nullptr, s_min, s_max);
+          const QuiltCameraOptions co = CameraLineFor(lf, r, !view.is_none(), s_min, s_max);
           std::vector<DesiredCamera> cameras;
           try {
             cameras = QuiltCameras(lf, layout, co);
@@ -280,14 +286,12 @@ focus that meets the central axis at infinity. The GIL is released while renderi
         Finite("s_min", s_min);
         Finite("s_max", s_max);
         RejectCameraKeywords("lenticular", kw);
-        const bool names_camera = !view.is_none();
         const View v = ViewForLightField(ViewFromKeywords(view, kw), lf);
         Image print;
         {
           py::gil_scoped_release release;
           const ResolvedView r = ResolveView(lf, v);
-          const QuiltCameraOptions co = QuiltCameraOptionsForView(
-              lf, r.settings.focal, names_camera ? &r.camera : nullptr, s_min, s_max);
+          const QuiltCameraOptions co = CameraLineFor(lf, r, !view.is_none(), s_min, s_max);
           print = Rendered([&] {
             return RenderLenticular(lf, array, n, co, r.settings, RendererFor(v.renderer));
           });

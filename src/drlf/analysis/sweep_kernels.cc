@@ -33,6 +33,31 @@ void LerpRow(const float* HWY_RESTRICT a, const float* HWY_RESTRICT b, int64_t n
   }
 }
 
+// Catmull-Rom weights (0, 1, 0, 0): a whole-pixel shift, whose pass is a copy (the same values as
+// the weighted sum).
+inline bool UnitCubicWeights(const float w[4]) {
+  return w[0] == 0.0f && w[1] == 1.0f && w[2] == 0.0f && w[3] == 0.0f;
+}
+
+// The horizontal pass of CubicRow and CubicRowU8: out[i] = sum_m wx[m] tmp[i + m].
+template <class D>
+HWY_INLINE void CubicHorizontal(D d, const float* HWY_RESTRICT tmp, int64_t n, const float wx[4],
+                                float* HWY_RESTRICT out) {
+  const int64_t L = hn::Lanes(d);
+  if (UnitCubicWeights(wx)) {
+    for (int64_t i = 0; i < n; i += L) hn::StoreU(hn::LoadU(d, tmp + i + 1), d, out + i);
+    return;
+  }
+  const auto x0 = hn::Set(d, wx[0]), x1 = hn::Set(d, wx[1]), x2 = hn::Set(d, wx[2]),
+             x3 = hn::Set(d, wx[3]);
+  for (int64_t i = 0; i < n; i += L) {
+    auto v = hn::Mul(x0, hn::LoadU(d, tmp + i));
+    v = hn::MulAdd(x1, hn::LoadU(d, tmp + i + 1), v);
+    v = hn::MulAdd(x2, hn::LoadU(d, tmp + i + 2), v);
+    hn::StoreU(hn::MulAdd(x3, hn::LoadU(d, tmp + i + 3), v), d, out + i);
+  }
+}
+
 void CubicRow(const float* const rows[4], int64_t n, const float wx[4], const float wy[4],
               float* HWY_RESTRICT tmp, float* HWY_RESTRICT out) {
   const hn::ScalableTag<float> d;
@@ -45,14 +70,7 @@ void CubicRow(const float* const rows[4], int64_t n, const float wx[4], const fl
     v = hn::MulAdd(y2, hn::LoadU(d, rows[2] + i), v);
     hn::StoreU(hn::MulAdd(y3, hn::LoadU(d, rows[3] + i), v), d, tmp + i);
   }
-  const auto x0 = hn::Set(d, wx[0]), x1 = hn::Set(d, wx[1]), x2 = hn::Set(d, wx[2]),
-             x3 = hn::Set(d, wx[3]);
-  for (int64_t i = 0; i < n; i += L) {
-    auto v = hn::Mul(x0, hn::LoadU(d, tmp + i));
-    v = hn::MulAdd(x1, hn::LoadU(d, tmp + i + 1), v);
-    v = hn::MulAdd(x2, hn::LoadU(d, tmp + i + 2), v);
-    hn::StoreU(hn::MulAdd(x3, hn::LoadU(d, tmp + i + 3), v), d, out + i);
-  }
+  CubicHorizontal(d, tmp, n, wx, out);
 }
 
 // u8 code values as floats (16 codes per AVX-512 vector of floats).
@@ -81,13 +99,8 @@ void CubicRowU8(const uint8_t* const rows[4], int64_t n, const float wx[4], cons
                 float scale, float* HWY_RESTRICT tmp, float* HWY_RESTRICT out) {
   const hn::ScalableTag<float> d;
   const int64_t L = hn::Lanes(d);
-  // A whole-pixel shift has the weights (0, 1, 0, 0) (a view in the reference's row has no
-  // vertical shift, one in its column no horizontal one): that pass is a copy, with the same
-  // values as the weighted sum.
-  const auto unit = [](const float w[4]) {
-    return w[0] == 0.0f && w[1] == 1.0f && w[2] == 0.0f && w[3] == 0.0f;
-  };
-  if (unit(wy)) {
+  // A view in the reference's row has no vertical shift, one in its column no horizontal one.
+  if (UnitCubicWeights(wy)) {
     const auto vs = hn::Set(d, scale);
     for (int64_t i = 0; i < n + 3; i += L)
       hn::StoreU(hn::Mul(vs, LoadCodes(d, rows[1] + i)), d, tmp + i);
@@ -102,18 +115,7 @@ void CubicRowU8(const uint8_t* const rows[4], int64_t n, const float wx[4], cons
       hn::StoreU(hn::MulAdd(y3, LoadCodes(d, rows[3] + i), v), d, tmp + i);
     }
   }
-  if (unit(wx)) {
-    for (int64_t i = 0; i < n; i += L) hn::StoreU(hn::LoadU(d, tmp + i + 1), d, out + i);
-    return;
-  }
-  const auto x0 = hn::Set(d, wx[0]), x1 = hn::Set(d, wx[1]), x2 = hn::Set(d, wx[2]),
-             x3 = hn::Set(d, wx[3]);
-  for (int64_t i = 0; i < n; i += L) {
-    auto v = hn::Mul(x0, hn::LoadU(d, tmp + i));
-    v = hn::MulAdd(x1, hn::LoadU(d, tmp + i + 1), v);
-    v = hn::MulAdd(x2, hn::LoadU(d, tmp + i + 2), v);
-    hn::StoreU(hn::MulAdd(x3, hn::LoadU(d, tmp + i + 3), v), d, out + i);
-  }
+  CubicHorizontal(d, tmp, n, wx, out);
 }
 
 // The variance's accumulator rows at a (count, the three sums, the sum of squares) plus the
