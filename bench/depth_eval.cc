@@ -60,6 +60,9 @@ DepthOptions Method(const std::string& name) {
   } else if (name == "wta-robust") {
     o.method = DepthMethod::kWinnerTakeAll;
     o.scores.cost = ColorCost::kRobust;
+  } else if (name.rfind("sgm-focus-", 0) == 0) {
+    // sgm-focus-WEIGHT-RADIUS: the default with the focus cue (Chapter 10) mixed in
+    std::sscanf(name.c_str(), "sgm-focus-%lf-%d", &o.focus_weight, &o.focus_radius);
   } else if (name == "sgm-bilinear") {
     o.scores.filter = SampleFilter::kBilinear;
   }

@@ -18,7 +18,7 @@ namespace {
 struct DepthCommandOptions {
   std::string input, output, png, view, as = "disparity", range, planes = "64", truth;
   std::string method = "sgm", aggregate = "none", aggregate_radius = "4", median_radius;
-  std::string p1 = "0.02", p2 = "0.5", filter = "cubic";
+  std::string p1 = "0.02", p2 = "0.5", filter = "cubic", focus_cue = "0", focus_radius = "3";
   bool no_png = false, no_refine = false;
   LoaderFlags loader;
   ScoreFlags scores;
@@ -63,6 +63,12 @@ void RunDepth(DepthCommandOptions& opt) {
     ThrowUsageError("--method: {}", e.what());
   }
   const double p1 = ParsePositive("--p1", opt.p1, 1e6), p2 = ParsePositive("--p2", opt.p2, 1e6);
+  const double focus_cue = ParseNumber("--focus-cue", opt.focus_cue);
+  if (!(focus_cue >= 0 && focus_cue <= 1))
+    ThrowUsageError("--focus-cue: expected a share in [0, 1], got '{}'", opt.focus_cue);
+  if (focus_cue > 0 && method != DepthMethod::kSemiGlobal)
+    ThrowUsageError("--focus-cue: needs --method sgm");
+  const int focus_radius = ParseInt("--focus-radius", opt.focus_radius, 0, 64);
   std::optional<CameraRef> view;
   if (!opt.view.empty()) view = ParseCameraRef("--view", opt.view);
   std::vector<CameraRef> exclude;
@@ -94,6 +100,8 @@ void RunDepth(DepthCommandOptions& opt) {
     ThrowUsageError("--filter: expected cubic or bilinear, got '{}'", opt.filter);
   d.sgm.p1 = p1;
   d.sgm.p2 = p2;
+  d.focus_weight = focus_cue;
+  d.focus_radius = focus_radius;
   if (range) {
     d.disparity_range = range;
   } else {
@@ -197,6 +205,17 @@ Command AddDepthCommand(CLI::App& parent) {
                   "whole-pixel shifts) or bilinear")
       ->type_name("cubic|bilinear")
       ->default_str("cubic");
+  app->add_option("--focus-cue", opt->focus_cue,
+                  "sgm: share of the matching cost taken from the focus cue (Chapter 10: the "
+                  "gradient energy of the image refocused on each plane); 0 uses the "
+                  "correspondence cue alone. Off by default: on the test scenes it did not help "
+                  "(docs/focus.md)")
+      ->type_name("W")
+      ->default_str("0");
+  app->add_option("--focus-radius", opt->focus_radius,
+                  "Window radius of the focus cue's gradient energy")
+      ->type_name("R")
+      ->default_str("3");
   app->add_flag("--no-refine", opt->no_refine,
                 "Keep the winning plane's disparity (no parabola between planes)");
   app->add_option("--aggregate", opt->aggregate,

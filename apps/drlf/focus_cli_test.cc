@@ -99,6 +99,8 @@ TEST_F(FocusCliTest, DepthWritesPfmAndPictureAndEvaluates) {
                  opic.LinearAt(x, y, 2) > 0.99f;
   EXPECT_EQ(magenta, 100);
   ASSERT_EQ(Drlf("-q depth tiny -o z.pfm --as depth --no-png --planes 8").status, 0);
+  ASSERT_EQ(Drlf("-q depth tiny -o f.pfm --no-png --planes 8 --focus-cue 0.3").status, 0);
+  EXPECT_TRUE(fs::exists(At("f.pfm")));
   EXPECT_FALSE(fs::exists(At("z.png")));
   // Not overwritten without --force.
   ExpectError("-q depth tiny -o d.pfm --planes 8", 1, "d.pfm");
@@ -112,6 +114,10 @@ TEST_F(FocusCliTest, DepthRejectsBadInput) {
   ExpectError("-q depth tiny -o d2.pfm --cost median", 2, "--cost");
   ExpectError("-q depth tiny -o d2.pfm --keep 1.5", 2, "--keep");
   ExpectError("-q depth tiny -o d2.pfm --view 9,9", 1, "--view");
+  ExpectError("-q depth tiny -o d2.pfm --focus-cue 1.5", 2, "--focus-cue");
+  ExpectError("-q depth tiny -o d2.pfm --focus-cue nan", 2, "--focus-cue");
+  ExpectError("-q depth tiny -o d2.pfm --focus-cue 0.5 --method wta", 2, "--focus-cue");
+  ExpectError("-q depth tiny -o d2.pfm --focus-radius 100", 2, "--focus-radius");
   EXPECT_FALSE(fs::exists(At("d2.pfm")));
   EXPECT_FALSE(fs::exists(At("d2.png")));
   ExpectError("-q evaluate-depth nothere.pfm nothere.pfm", 1, "nothere.pfm");

@@ -2,7 +2,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc ximgproc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 drlf_add_library(NAME analysis
-  SRCS sampling.cc scores.cc sweep_kernels.cc radiance.cc multifocal.cc autofocus.cc depth_from_focus.cc sgm.cc
+  SRCS sampling.cc scores.cc sweep_kernels.cc depth_kernels.cc radiance.cc multifocal.cc autofocus.cc depth_from_focus.cc sgm.cc
        visualize.cc
   LINK drlf::render hwy::hwy ${OpenCV_LIBS} PkgConfig::CAIRO)
 target_include_directories(drlf_analysis SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

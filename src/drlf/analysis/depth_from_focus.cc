@@ -1,6 +1,7 @@
 #include "drlf/analysis/depth_from_focus.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/weighted_median_filter.hpp>
 
 #include <Eigen/Dense>
@@ -8,8 +9,10 @@
 #include <cmath>
 #include <limits>
 
+#include "drlf/analysis/depth_kernels.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/lightfield/disparity_range.h"
+#include "drlf/util/buffer_allocator.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 
@@ -64,15 +67,17 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
     }
   });
   const float inv_c = static_cast<float>(1.0 / (2.0 * o.colour_sigma * o.colour_sigma));
-  const double inv_r = 1.0 / (2.0 * o.residual_sigma * o.residual_sigma);
+  const float inv_r = static_cast<float>(1.0 / (2.0 * o.residual_sigma * o.residual_sigma));
   const int R = o.radius;
   ParallelFor(0, H, [&](int64_t yy) {
     const int y = static_cast<int>(yy);
     const int side = 2 * R + 1;
-    // Per tap of the window: its colour-and-confidence weight, disparity and offsets (only the
-    // taps inside the image with a finite disparity).
-    std::vector<double> wc(side * side), dt(side * side);
-    std::vector<int> ut(side * side), vt(side * side);
+    // Per tap of the window (only the taps inside the image with a finite disparity): its colour
+    // distance, confidence, colour-and-confidence weight, disparity and offsets. Padded for the
+    // SIMD sums (depth_kernels.h), the weights with zeros.
+    const size_t cap = static_cast<size_t>(side) * side + depth::kPadFloats;
+    std::vector<float> e2(cap, 0.0f), ct(cap, 0.0f), wc(cap, 0.0f), dt(cap, 0.0f), ut(cap, 0.0f),
+        vt(cap, 0.0f);
     for (int x = 0; x < W; ++x) {
       const size_t i0 = static_cast<size_t>(y) * W + x;
       const float d0 = din[i0];
@@ -88,35 +93,26 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
           const float d = din[i];
           if (!std::isfinite(d)) continue;
           const float er = gr[i] - gr[i0], eg = gg[i] - gg[i0], eb = gb[i] - gb[i0];
-          wc[taps] = conf[i] * std::exp(-(er * er + eg * eg + eb * eb) * inv_c);
+          e2[taps] = er * er + eg * eg + eb * eb;
+          ct[taps] = conf[i];
           dt[taps] = d;
-          ut[taps] = u;
-          vt[taps] = v;
+          ut[taps] = static_cast<float>(u);
+          vt[taps] = static_cast<float>(v);
           ++taps;
         }
       }
+      depth::WeightedNegExp(ct.data(), e2.data(), taps, inv_c, wc.data());
+      std::fill_n(wc.begin() + taps, depth::kPadFloats, 0.0f);
       // Colour and confidence weights, then a weighted least-squares plane d = a + b u + c v
       // (u, v offsets from the pixel), refit once with residual weights (robust to the other side
       // of a depth edge). The normal equations' six sums and three right-hand sides.
       double a = d0, b = 0, c = 0;
       for (int iter = 0; iter < 2; ++iter) {
-        double s1 = 0, su = 0, sv = 0, suu = 0, suv = 0, svv = 0, sd = 0, sdu = 0, sdv = 0;
-        for (int t = 0; t < taps; ++t) {
-          const double u = ut[t], v = vt[t], d = dt[t];
-          const double r = d - (a + b * u + c * v);
-          const double w = wc[t] * std::exp(-r * r * inv_r);
-          if (!(w > 1e-12)) continue;
-          const double wu = w * u, wv = w * v, wd = w * d;
-          s1 += w;
-          su += wu;
-          sv += wv;
-          suu += wu * u;
-          suv += wu * v;
-          svv += wv * v;
-          sd += wd;
-          sdu += wd * u;
-          sdv += wd * v;
-        }
+        double m[9];
+        depth::PlaneFitSums(wc.data(), dt.data(), ut.data(), vt.data(), taps, static_cast<float>(a),
+                            static_cast<float>(b), static_cast<float>(c), inv_r, m);
+        const double s1 = m[0], su = m[1], sv = m[2], suu = m[3], suv = m[4], svv = m[5], sd = m[6],
+                     sdu = m[7], sdv = m[8];
         Eigen::Matrix3d A;
         A << s1, su, sv, su, suu, suv, sv, suv, svv;
         if (std::abs(A.determinant()) < 1e-9 * std::pow(A(0, 0), 3) || !(A(0, 0) > 0)) break;
@@ -262,8 +258,77 @@ Image DepthFromDisparity(const LightField& lf, const Image& disparity) {
   return depth;
 }
 
+Image FocusMeasure(const Image& refocused, int radius) {
+  if (refocused.channels() != 1 || refocused.format() != PixelFormat::kF32)
+    ThrowInvalidArgument("FocusMeasure: expected a one-channel float image");
+  const int W = refocused.width(), H = refocused.height();
+  Image out(W, H, 1);
+  if (W == 0 || H == 0) return out;
+  cv::Mat lum(H, W, CV_32F, const_cast<float*>(refocused.data<float>()));
+  // Pixels with no votes (NaN) and their neighbours carry no gradient.
+  cv::Mat invalid(H, W, CV_8U), l(H, W, CV_32F);
+  bool holes = false;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const float v = lum.at<float>(y, x);
+      const bool hole = !std::isfinite(v);
+      invalid.at<uint8_t>(y, x) = hole ? 255 : 0;
+      l.at<float>(y, x) = hole ? 0.0f : v;
+      holes = holes || hole;
+    }
+  cv::Mat gx, gy;
+  cv::Sobel(l, gx, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REFLECT);
+  cv::Sobel(l, gy, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REFLECT);
+  cv::Mat energy = gx.mul(gx) + gy.mul(gy);
+  if (holes) {
+    cv::dilate(invalid, invalid, cv::Mat());
+    energy.setTo(0.0f, invalid);
+  }
+  cv::Mat dst(H, W, CV_32F, out.data<float>());
+  if (radius > 0)
+    cv::boxFilter(energy, dst, CV_32F, cv::Size(2 * radius + 1, 2 * radius + 1), cv::Point(-1, -1),
+                  true, cv::BORDER_REFLECT);
+  else
+    energy.copyTo(dst);
+  return out;
+}
+
+void AddFocusCue(CostVolume* volume, const float* refocused, double weight, int radius) {
+  const int W = volume->width, H = volume->height, D = volume->planes;
+  const size_t plane_values = static_cast<size_t>(W) * H;
+  // Each plane's focus measure, then per pixel its share of the pixel's sharpest plane.
+  Buffer<float> energy = AllocateBuffer<float>(plane_values * D);
+  ParallelFor(0, D, [&](int64_t k) {
+    Image lum(W, H, 1);
+    std::copy_n(refocused + k * plane_values, plane_values, lum.data<float>());
+    const Image e = FocusMeasure(lum, radius);
+    std::copy_n(e.data<float>(), plane_values, energy.get() + k * plane_values);
+  });
+  const float a = static_cast<float>(weight);
+  ParallelFor(0, H, [&](int64_t yy) {
+    for (int x = 0; x < W; ++x) {
+      const size_t i = static_cast<size_t>(yy) * W + x;
+      float best = 0;
+      for (int k = 0; k < D; ++k) best = std::max(best, energy[k * plane_values + i]);
+      float* c = &volume->cost[i * D];
+      // No texture anywhere: the cue says nothing (the same cost on every plane).
+      const float inv = best > 1e-12f ? 1.0f / best : 0.0f;
+      for (int k = 0; k < D; ++k) {
+        const float focus_cost = best > 1e-12f ? 1.0f - energy[k * plane_values + i] * inv : 1.0f;
+        c[k] = (1.0f - a) * c[k] + a * focus_cost;
+      }
+    }
+  });
+}
+
 DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   if (options.planes < 3) ThrowInvalidArgument("DepthFromFocus: need >= 3 planes");
+  if (!(options.focus_weight >= 0 && options.focus_weight <= 1))
+    ThrowInvalidArgument("DepthFromFocus: focus_weight must be in [0, 1], got {}",
+                         options.focus_weight);
+  if (options.focus_radius < 0 || options.focus_radius > 64)
+    ThrowInvalidArgument("DepthFromFocus: focus_radius must be in [0, 64], got {}",
+                         options.focus_radius);
   const int view = options.view < 0 ? lf.CentreCamera() : options.view;
   if (view >= static_cast<int>(lf.size()))
     ThrowInvalidArgument("DepthFromFocus: no camera {}", view);
@@ -276,29 +341,73 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   const DesiredCamera reference = DesiredCamera::OfDataCamera(lf, view);
   ScoreOptions score_options = options.scores;
   if (options.centre_on_view && score_options.centre_camera < 0) score_options.centre_camera = view;
-  ScoreVolume volume = ComputeScores(lf, reference, out.planes, score_options);
   const Image& guide = lf.camera(view).image;
-  AggregateCosts(&volume, guide, options.aggregation, options.scores.tolerance);
+  const bool aggregate =
+      options.aggregation.kind != CostAggregation::Kind::kNone && options.aggregation.radius > 0;
   Image disparity;
   if (options.method == DepthMethod::kSemiGlobal) {
     // Matching cost 1 - sigma in [0, 1] (1 where nothing votes), pixel-major for the paths.
     CostVolume cv;
-    cv.width = volume.width;
-    cv.height = volume.height;
-    cv.planes = static_cast<int>(volume.size());
+    cv.width = reference.width();
+    cv.height = reference.height();
+    cv.planes = static_cast<int>(out.planes.size());
     cv.cost.resize(static_cast<size_t>(cv.width) * cv.height * cv.planes);
-    ParallelFor(0, cv.height, [&](int64_t y) {
-      for (int k = 0; k < cv.planes; ++k) {
-        const float* s = &volume.score[k].at(0, static_cast<int>(y), 0);
-        float* c = &cv.cost[static_cast<size_t>(y) * cv.width * cv.planes + k];
-        for (int x = 0; x < cv.width; ++x) c[static_cast<size_t>(x) * cv.planes] = 1.0f - s[x];
-      }
-    });
-    volume = ScoreVolume();  // free the slices
+    auto store = [&](int k, int y, const float* score) {
+      float* c = &cv.cost[static_cast<size_t>(y) * cv.width * cv.planes + k];
+      for (int x = 0; x < cv.width; ++x) c[static_cast<size_t>(x) * cv.planes] = 1.0f - score[x];
+    };
+    // The focus cue (Chapter 10): each plane's refocused luminance, plane-major.
+    const bool focus = options.focus_weight > 0;
+    const size_t plane_values = static_cast<size_t>(cv.width) * cv.height;
+    Buffer<float> refocused;
+    if (focus) {
+      refocused = AllocateBuffer<float>(plane_values * cv.planes);
+      score_options.mean_luminance = true;
+    }
+    auto keep_mean = [&](int k, int y, const float* mean) {
+      if (focus) std::copy_n(mean, cv.width, &refocused[k * plane_values + y * cv.width]);
+    };
+    if (aggregate) {
+      // The slices, for the window aggregation.
+      ScoreVolume volume;
+      volume.width = cv.width;
+      volume.height = cv.height;
+      volume.planes = out.planes.planes;
+      volume.cost.resize(cv.planes);
+      volume.score.resize(cv.planes);
+      ParallelFor(0, 2 * static_cast<int64_t>(cv.planes), [&](int64_t i) {
+        (i < cv.planes ? volume.cost[i] : volume.score[i - cv.planes]) =
+            Image(cv.width, cv.height, 1);
+      });
+      ComputeScoreRows(lf, reference, out.planes, score_options,
+                       [&](int k, int y, const float* cost, const float* score, const float* mean) {
+                         std::copy_n(cost, cv.width, &volume.cost[k].at(0, y, 0));
+                         std::copy_n(score, cv.width, &volume.score[k].at(0, y, 0));
+                         keep_mean(k, y, mean);
+                       });
+      AggregateCosts(&volume, guide, options.aggregation, options.scores.tolerance);
+      ParallelFor(0, cv.height, [&](int64_t y) {
+        for (int k = 0; k < cv.planes; ++k)
+          store(k, static_cast<int>(y), &volume.score[k].at(0, static_cast<int>(y), 0));
+      });
+    } else {
+      // Straight from the sweep's rows: no per-plane slices.
+      ComputeScoreRows(lf, reference, out.planes, score_options,
+                       [&](int k, int y, const float*, const float* score, const float* mean) {
+                         store(k, y, score);
+                         keep_mean(k, y, mean);
+                       });
+    }
+    if (focus) AddFocusCue(&cv, refocused.get(), options.focus_weight, options.focus_radius);
     const CostVolume aggregated = SemiGlobalAggregate(cv, guide, options.sgm);
+    cv = CostVolume();  // free the matching costs
     disparity = DisparityFromCostVolume(aggregated, out.planes.disparities, options.refine,
                                         &out.confidence);
   } else {
+    if (options.focus_weight > 0)
+      ThrowInvalidArgument("DepthFromFocus: the focus cue needs the semi-global method");
+    ScoreVolume volume = ComputeScores(lf, reference, out.planes, score_options);
+    AggregateCosts(&volume, guide, options.aggregation, options.scores.tolerance);
     disparity = DisparityFromCosts(volume, options.refine, &out.confidence);
   }
   const int median_radius = options.median_radius >= 0                   ? options.median_radius

@@ -72,6 +72,13 @@ struct DepthOptions {
   // default (kWinnerTakeAll: 12; kSemiGlobal: 4).
   int median_radius = -1;
   double median_sigma = 12.0;
+  // The focus cue (Chapter 10, kSemiGlobal only): the share, in [0, 1], of the matching cost
+  // taken from the sharpness of the image refocused on each plane through the voting cameras
+  // (FocusMeasure: gradient energy over a (2 focus_radius + 1)^2 window), as 1 - its ratio to the
+  // pixel's sharpest plane; the rest is the correspondence cue 1 - sigma of the same sweep. 0: the
+  // correspondence cue alone.
+  double focus_weight = 0.0;
+  int focus_radius = 3;
 };
 
 struct DepthMap {
@@ -88,6 +95,17 @@ struct DepthMap {
 // range when none is given and none can be estimated, std::invalid_argument for fewer than 3 planes
 // or an empty range.
 DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options);
+
+// Chapter 10's focus measure of a refocused image (one-channel float, e.g. the sweep's mean
+// luminance of a plane): the squared gradient magnitude (3x3 Sobel, scaled to a difference per
+// pixel) summed over a (2 radius + 1)^2 window (a mean, OpenCV). Pixels with no value (NaN) and
+// their 8 neighbours add nothing. Throws std::invalid_argument for other images.
+Image FocusMeasure(const Image& refocused, int radius);
+
+// Mixes the focus cue into a matching cost volume (costs in [0, 1]): cost = (1 - weight) cost +
+// weight (1 - F_k / max_k F_k), F_k the FocusMeasure of plane k's refocused luminance
+// (refocused: the planes' images, plane-major, each width x height values).
+void AddFocusCue(CostVolume* volume, const float* refocused, double weight, int radius);
 
 // The winner-take-all disparity of a score volume over planes uniform in disparity: per pixel the
 // plane of least cost, refined (when refine) by the vertex of the parabola through it and its two

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <random>
 
@@ -147,6 +148,52 @@ TEST(DepthFromFocus, FineOccludersScene) {
   EXPECT_LT(f.ours7.bad_pixel_percent, FINE_BAD7);
   EXPECT_LT(f.ours7.mse_x100, FINE_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
+// The focus measure of a linear ramp is its squared gradient (the Sobel scaled to a difference per
+// pixel is exact on a ramp); a pixel with no value and its 8 neighbours add nothing.
+TEST(FocusMeasure, SquaredGradientOfARampAndNothingAtHoles) {
+  Image ramp(40, 30, 1);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) ramp.at(x, y, 0) = 0.3f + 0.01f * x + 0.02f * y;
+  const Image e = FocusMeasure(ramp, 2);
+  for (int y = 4; y < 26; ++y)
+    for (int x = 4; x < 36; ++x) ASSERT_NEAR(e.at(x, y, 0), 0.01 * 0.01 + 0.02 * 0.02, 1e-8);
+  ramp.at(20, 15, 0) = std::numeric_limits<float>::quiet_NaN();
+  const Image h = FocusMeasure(ramp, 0);
+  for (int y = 14; y <= 16; ++y)
+    for (int x = 19; x <= 21; ++x) EXPECT_EQ(h.at(x, y, 0), 0.0f);
+  EXPECT_NEAR(h.at(23, 15, 0), 5e-4, 1e-8);
+  EXPECT_THROW(FocusMeasure(Image(4, 4, 3), 1), std::invalid_argument);
+}
+
+// The focus cue alone (Chapter 10: the plane whose refocused image is sharpest) recovers the
+// slanted scene's depth: BadPix(0.07) 26.1% when measured (bound 30%). A cue of the wrong sign or
+// from the wrong image picks the blurriest plane, far from the surface nearly everywhere.
+// Mixed in at 0.05 it changes the correspondence cue's result by little (measured 10.66% against
+// 10.71%; docs/focus.md has every scene). Bad weights are refused.
+TEST(DepthFromFocus, FocusCueAloneFindsTheSlantedSurfaces) {
+  const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kSlanted);
+  DepthOptions o;
+  o.view = d.view;
+  const double m = 0.05 * (d.max_disparity - d.min_disparity);
+  o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
+  o.planes = 80;
+  o.focus_weight = 1.0;
+  const DisparityErrors alone = EvaluateDisparity(DepthFromFocus(d.s.lf, o).disparity, d.truth);
+  o.focus_weight = 0.05;
+  const DisparityErrors mixed = EvaluateDisparity(DepthFromFocus(d.s.lf, o).disparity, d.truth);
+  std::printf("focus cue alone: BadPix(0.07) %.2f%%; mixed at 0.05: %.2f%%\n",
+              alone.bad_pixel_percent, mixed.bad_pixel_percent);
+  EXPECT_LT(alone.bad_pixel_percent, 30.0);
+  EXPECT_LT(mixed.bad_pixel_percent, SLANTED_BAD7);
+  o.focus_weight = 1.5;
+  EXPECT_THROW(DepthFromFocus(d.s.lf, o), std::invalid_argument);
+  o.focus_weight = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(DepthFromFocus(d.s.lf, o), std::invalid_argument);
+  o.focus_weight = 0.5;
+  o.method = DepthMethod::kWinnerTakeAll;
+  EXPECT_THROW(DepthFromFocus(d.s.lf, o), std::invalid_argument);
 }
 
 // The disparity range estimated from the data covers each scene's true range (2nd to 98th

@@ -310,6 +310,28 @@ void SampleShiftedRow(const PlanarView& view, const ShiftedRow& r, double tx, bo
   // The SIMD blends may have written past the row: those lanes are padding.
 }
 
+// Rec. 709 luminance of a colour in the cost space.
+inline float Luminance(float r, float g, float b) {
+  return 0.2126f * r + 0.7152f * g + 0.0722f * b;
+}
+
+// The luminance of the mean colour of a row's samples from the variance's accumulator rows
+// (count, the sums of s - o per channel at a + c * stride) about the offset rows o; NaN where
+// nothing voted.
+void MeanLuminanceRow(const float* a, int64_t stride, const float* o, int64_t ostride, int w,
+                      float* out) {
+  for (int x = 0; x < w; ++x) {
+    const float count = a[x];
+    if (!(count >= 1)) {
+      out[x] = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    float m[3];
+    for (int c = 0; c < 3; ++c) m[c] = o[c * ostride + x] + a[(c + 1) * stride + x] / count;
+    out[x] = Luminance(m[0], m[1], m[2]);
+  }
+}
+
 // The rectified plane sweep: every (plane, voter) homography is a pure shift, so each row of
 // samples is one blend of rows of the view with constant weights (sweep::LerpRow, CubicRow). For
 // the variance, the trimmed variance about a centre camera and the robust cost, the cost is
@@ -321,8 +343,9 @@ void SampleShiftedRow(const PlanarView& view, const ShiftedRow& r, double tx, bo
 void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
                             const std::optional<PlanarView>& centre,
                             const std::vector<std::vector<Vec2>>& shifts,
-                            const ScoreOptions& options, ScoreVolume* v, Progress* progress) {
-  const int n = static_cast<int>(v->size()), w = v->width, h = v->height;
+                            const ScoreOptions& options, int w, int h, const ScoreRowSink& sink,
+                            Progress* progress) {
+  const int n = static_cast<int>(shifts.size());
   const int voters = static_cast<int>(views.size());
   const int64_t stride = w + sweep::kPadFloats;
   const bool cubic = options.filter == SampleFilter::kCubic;
@@ -347,77 +370,145 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
   // view rows that nearby planes read stay in cache); the others keep every voter's row.
   const int block = mode == Mode::kVariance || mode == Mode::kRobust ? 8 : 1;
   const int blocks = (n + block - 1) / block;
+  // The voters' mean colour (ScoreOptions::mean_luminance): the variance's accumulators hold it
+  // already; the trimmed and robust costs sum the samples in 5 more rows per plane (about grey).
+  const bool want_mean = options.mean_luminance;
+  const int mean_rows = want_mean && (mode == Mode::kTrimmed || mode == Mode::kRobust) ? 5 : 0;
   ParallelFor(
       0, static_cast<int64_t>(blocks) * h,
       [&](int64_t index) {
         const int kb = static_cast<int>(index / h), y = static_cast<int>(index % h);
         const int k0 = kb * block, k1 = std::min(n, k0 + block);
-        thread_local std::vector<float> S, acc, E, cost_row, score_row, tmp;
+        thread_local std::vector<float> S, acc, macc, E, cost_row, score_row, mean_row, tmp;
         S.resize(static_cast<size_t>(3 * (mode == Mode::kSamples ? voters : 1)) * stride);
         if (mode == Mode::kTrimmed) E.resize(static_cast<size_t>(voters) * stride);
         acc.resize(static_cast<size_t>(block) * acc_rows * stride);
         tmp.resize(stride + 4);
         cost_row.resize(stride);
         score_row.resize(stride);
+        if (want_mean) mean_row.resize(stride);
+        const size_t mean_plane = static_cast<size_t>(mean_rows) * stride;
+        if (mean_rows > 0) macc.assign(static_cast<size_t>(k1 - k0) * mean_plane, 0.0f);
         const float* crow = centre ? centre->channel(0) + static_cast<size_t>(y) * w : nullptr;
         const int64_t cstride = centre ? static_cast<int64_t>(centre->plane) : 0;
         const size_t acc_plane = static_cast<size_t>(acc_rows) * stride;
         if (acc_rows > 0) {
           std::fill_n(acc.begin(), (k1 - k0) * acc_plane, 0.0f);
         }
-        for (int j = 0; j < voters; ++j)
-          for (int k = k0; k < k1; ++k) {
-            float* base = mode == Mode::kSamples ? &S[(3 * j) * stride] : S.data();
-            float* out[3] = {base, base + stride, base + 2 * stride};
-            const double tx = shifts[k][j].x();
-            const ShiftedRow r = LocateShiftedRow(views[j], tx, shifts[k][j].y(), y, cubic);
-            float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;
-            // The variance of code views: the interior is sampled and accumulated in one pass
-            // (no row of samples is stored), the edges as below.
-            const bool fused =
-                mode == Mode::kVariance && views[j].is_codes() && !r.cubic_row && r.hi >= r.lo;
-            if (fused) {
-              const float* off = crow ? crow : grey.data();
-              const int64_t ostride = crow ? cstride : stride;
-              sweep::LerpVarianceAccumulateU8(
-                  views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0,
-                  static_cast<int64_t>(views[j].plane), w, r.hi - r.lo + 1, r.fx, r.fy,
-                  PlanarView::kCodeScale, off + r.lo, ostride, a + r.lo, stride);
-              for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
-                if (x == r.lo) {
-                  x = r.hi;
-                  continue;
-                }
-                float rgb[3];
-                if (!views[j].Sample(x + tx, r.vy, cubic, rgb)) continue;
-                float e = 0;
-                a[x] += 1.0f;
-                for (int c = 0; c < 3; ++c) {
-                  const float dev = rgb[c] - off[c * ostride + x];
-                  a[(c + 1) * stride + x] += dev;
-                  e += dev * dev;
-                }
-                a[4 * stride + x] += e;
-              }
+        const float* off = crow ? crow : grey.data();  // the variance's offset
+        const int64_t ostride = crow ? cstride : stride;
+        // The variance of a code view over its interior outside the span [c_lo, c_hi] (empty when
+        // c_hi < c_lo), sampled and accumulated in one pass (no row of samples is stored), and
+        // its edges one by one.
+        auto variance_u8_rest = [&](int j, const ShiftedRow& r, double tx, int c_lo, int c_hi,
+                                    float* a) {
+          auto span = [&](int s_lo, int s_hi) {
+            if (s_hi < s_lo) return;
+            sweep::LerpVarianceAccumulateU8(
+                views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0 + (s_lo - r.lo),
+                static_cast<int64_t>(views[j].plane), w, s_hi - s_lo + 1, r.fx, r.fy,
+                PlanarView::kCodeScale, off + s_lo, ostride, a + s_lo, stride);
+          };
+          if (c_hi < c_lo) {
+            span(r.lo, r.hi);
+          } else {
+            span(r.lo, c_lo - 1);
+            span(c_hi + 1, r.hi);
+          }
+          for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
+            if (x == r.lo) {
+              x = r.hi;
               continue;
             }
-            SampleShiftedRow(views[j], r, tx, cubic, out, tmp.data());
-            switch (mode) {
-              case Mode::kVariance:
-                if (crow)
-                  sweep::VarianceAccumulate(base, stride, crow, cstride, w, a, stride);
-                else
-                  sweep::VarianceAccumulate(base, stride, grey.data(), stride, w, a, stride);
-                break;
-              case Mode::kTrimmed:
-                sweep::SquaredDeviationRow(base, stride, crow, cstride, w, &E[j * stride]);
-                break;
-              case Mode::kRobust:
-                sweep::RobustAccumulate(base, stride, crow, cstride, w, tau, a, stride);
-                break;
-              case Mode::kSamples: break;
+            float rgb[3];
+            if (!views[j].Sample(x + tx, r.vy, cubic, rgb)) continue;
+            float e = 0;
+            a[x] += 1.0f;
+            for (int c = 0; c < 3; ++c) {
+              const float dev = rgb[c] - off[c * ostride + x];
+              a[(c + 1) * stride + x] += dev;
+              e += dev * dev;
+            }
+            a[4 * stride + x] += e;
+          }
+        };
+        // Voter j's samples of plane k, into the plane's accumulators or deviations.
+        auto one = [&](int j, int k, const ShiftedRow& r) {
+          float* base = mode == Mode::kSamples ? &S[(3 * j) * stride] : S.data();
+          float* out[3] = {base, base + stride, base + 2 * stride};
+          const double tx = shifts[k][j].x();
+          float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;
+          if (r.valid_hi < r.valid_lo) {
+            // The row is off the view: no votes. The accumulated costs add nothing; the trimmed
+            // cost's deviations are NaN (no vote).
+            if (mode == Mode::kTrimmed)
+              std::fill_n(&E[j * stride], w, std::numeric_limits<float>::quiet_NaN());
+            if (mode != Mode::kSamples) return;
+          }
+          if (mode == Mode::kVariance && views[j].is_codes() && !r.cubic_row && r.hi >= r.lo) {
+            variance_u8_rest(j, r, tx, 1, 0, a);
+            return;
+          }
+          SampleShiftedRow(views[j], r, tx, cubic, out, tmp.data());
+          if (mean_rows > 0)
+            sweep::VarianceAccumulate(base, stride, grey.data(), stride, w,
+                                      &macc[(k - k0) * mean_plane], stride);
+          switch (mode) {
+            case Mode::kVariance:
+              sweep::VarianceAccumulate(base, stride, off, ostride, w, a, stride);
+              break;
+            case Mode::kTrimmed:
+              sweep::SquaredDeviationRow(base, stride, crow, cstride, w, &E[j * stride]);
+              break;
+            case Mode::kRobust:
+              sweep::RobustAccumulate(base, stride, crow, cstride, w, tau, a, stride);
+              break;
+            case Mode::kSamples: break;
+          }
+        };
+        auto locate = [&](int j, int k) {
+          return LocateShiftedRow(views[j], shifts[k][j].x(), shifts[k][j].y(), y, cubic);
+        };
+        int j = 0;
+        if (mode == Mode::kVariance) {
+          // Four code views at a time over their common interior: the accumulators are read and
+          // written once per four samples.
+          for (; j + 4 <= voters; j += 4) {
+            for (int k = k0; k < k1; ++k) {
+              ShiftedRow rs[4];
+              int c_lo = 0, c_hi = w - 1;
+              bool together = true;
+              for (int m = 0; m < 4; ++m) {
+                rs[m] = locate(j + m, k);
+                together =
+                    together && views[j + m].is_codes() && !rs[m].cubic_row && rs[m].hi >= rs[m].lo;
+                c_lo = std::max(c_lo, rs[m].lo);
+                c_hi = std::min(c_hi, rs[m].hi);
+              }
+              if (!together || c_hi - c_lo + 1 < 16) {
+                for (int m = 0; m < 4; ++m) one(j + m, k, rs[m]);
+                continue;
+              }
+              float* a = &acc[(k - k0) * acc_plane];
+              const uint8_t* rows[4];
+              float fx[4], fy[4];
+              for (int m = 0; m < 4; ++m) {
+                const ShiftedRow& r = rs[m];
+                rows[m] = views[j + m].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0 +
+                          (c_lo - r.lo);
+                fx[m] = r.fx;
+                fy[m] = r.fy;
+              }
+              sweep::LerpVarianceAccumulate4U8(rows, static_cast<int64_t>(views[j].plane), w,
+                                               c_hi - c_lo + 1, fx, fy, PlanarView::kCodeScale,
+                                               off + c_lo, ostride, a + c_lo, stride);
+              for (int m = 0; m < 4; ++m)
+                variance_u8_rest(j + m, rs[m], shifts[k][j + m].x(), c_lo, c_hi, a);
             }
           }
+        }
+        for (; j < voters; ++j)
+          for (int k = k0; k < k1; ++k) one(j, k, locate(j, k));
         for (int k = k0; k < k1; ++k) {
           const float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;
           switch (mode) {
@@ -455,8 +546,27 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
             }
           }
           sweep::ScoreRow(cost_row.data(), w, neg_inv, score_row.data());
-          std::copy_n(cost_row.data(), w, &v->cost[k].at(0, y, 0));
-          std::copy_n(score_row.data(), w, &v->score[k].at(0, y, 0));
+          if (want_mean) {
+            if (mode == Mode::kVariance) {
+              MeanLuminanceRow(a, stride, off, ostride, w, mean_row.data());
+            } else if (mode == Mode::kSamples) {
+              for (int x = 0; x < w; ++x) {
+                float sum[3] = {0, 0, 0};
+                int count = 0;
+                for (int j = 0; j < voters; ++j) {
+                  if (!(S[3 * j * stride + x] == S[3 * j * stride + x])) continue;
+                  for (int c = 0; c < 3; ++c) sum[c] += S[(3 * j + c) * stride + x];
+                  ++count;
+                }
+                mean_row[x] = count > 0 ? Luminance(sum[0] / count, sum[1] / count, sum[2] / count)
+                                        : std::numeric_limits<float>::quiet_NaN();
+              }
+            } else {
+              MeanLuminanceRow(&macc[(k - k0) * mean_plane], stride, grey.data(), stride, w,
+                               mean_row.data());
+            }
+          }
+          sink(k, y, cost_row.data(), score_row.data(), want_mean ? mean_row.data() : nullptr);
           if (progress) progress->Advance();
         }
       },
@@ -506,8 +616,9 @@ float ColorSampleCost(std::vector<Vec3f>& samples, ColorCost cost, double keep_f
   return sum / static_cast<float>(keep);
 }
 
-ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
-                          const PlaneStack& planes, const ScoreOptions& options) {
+void ComputeScoreRows(const LightField& lf, const DesiredCamera& reference,
+                      const PlaneStack& planes, const ScoreOptions& options,
+                      const ScoreRowSink& sink) {
   if (planes.size() == 0) ThrowInvalidArgument("ComputeScores: the plane stack is empty");
   if (!(options.keep_fraction > 0 && options.keep_fraction <= 1))
     ThrowInvalidArgument("ComputeScores: keep_fraction must be in (0, 1], got {}",
@@ -527,20 +638,7 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
   }
   const bool encoded = options.space == CostSpace::kEncoded;
 
-  ScoreVolume v;
-  v.width = reference.width();
-  v.height = reference.height();
-  v.reference = reference.projection();
-  v.planes = planes.planes;
-  v.disparities = planes.disparities;
-  v.inverse_depths = planes.inverse_depths;
-  const int n = static_cast<int>(planes.size()), w = v.width, h = v.height;
-  v.cost.reserve(n);
-  v.score.reserve(n);
-  for (int k = 0; k < n; ++k) {
-    v.cost.emplace_back(w, h, 1);
-    v.score.emplace_back(w, h, 1);
-  }
+  const int n = static_cast<int>(planes.size()), w = reference.width(), h = reference.height();
 
   // Per plane, the homography from reference pixels to each voting camera's pixels.
   std::vector<std::vector<Mat3>> homographies(n);
@@ -575,10 +673,10 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
     if (options.centre_camera >= 0)
       planar_centre.emplace(lf.camera(options.centre_camera).image, encoded,
                             /*allow_codes=*/false);
-    ComputeScoresShiftOnly(planar, planar_centre, shifts, options, &v,
+    ComputeScoresShiftOnly(planar, planar_centre, shifts, options, w, h, sink,
                            progress ? &*progress : nullptr);
     if (progress) progress->Finish();
-    return v;
+    return;
   }
 
   // Float RGB copies in the cost space, sampled by RgbView without decoding per sample.
@@ -595,8 +693,10 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
                 std::vector<Vec3f> samples;
                 samples.reserve(voters.size());
                 std::vector<float> scratch;
-                float* cost_row = &v.cost[k].at(0, y, 0);
-                float* score_row = &v.score[k].at(0, y, 0);
+                thread_local std::vector<float> cost_row, score_row, mean_row;
+                cost_row.resize(w);
+                score_row.resize(w);
+                mean_row.resize(w);
                 for (int x = 0; x < w; ++x) {
                   samples.clear();
                   for (size_t j = 0; j < voters.size(); ++j) {
@@ -618,11 +718,42 @@ ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
                       centre_view ? &centre : nullptr, options.tolerance);
                   cost_row[x] = cost;
                   score_row[x] = ScoreFromCost(cost, options.tolerance);
+                  if (options.mean_luminance) {
+                    Vec3f sum = Vec3f::Zero();
+                    for (const Vec3f& c : samples) sum += c;
+                    const float m = static_cast<float>(samples.size());
+                    mean_row[x] = samples.empty() ? std::numeric_limits<float>::quiet_NaN()
+                                                  : Luminance(sum[0] / m, sum[1] / m, sum[2] / m);
+                  }
                 }
+                sink(k, y, cost_row.data(), score_row.data(),
+                     options.mean_luminance ? mean_row.data() : nullptr);
                 if (progress) progress->Advance();
               },
               {.grain = 4});
   if (progress) progress->Finish();
+}
+
+ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
+                          const PlaneStack& planes, const ScoreOptions& options) {
+  ScoreVolume v;
+  v.width = reference.width();
+  v.height = reference.height();
+  v.reference = reference.projection();
+  v.planes = planes.planes;
+  v.disparities = planes.disparities;
+  v.inverse_depths = planes.inverse_depths;
+  const int n = static_cast<int>(planes.size()), w = v.width, h = v.height;
+  // The slices are allocated (and their pages first touched) in parallel.
+  v.cost.resize(n);
+  v.score.resize(n);
+  ParallelFor(0, 2 * static_cast<int64_t>(n),
+              [&](int64_t i) { (i < n ? v.cost[i] : v.score[i - n]) = Image(w, h, 1); });
+  ComputeScoreRows(lf, reference, planes, options,
+                   [&](int k, int y, const float* cost, const float* score, const float*) {
+                     std::copy_n(cost, w, &v.cost[k].at(0, y, 0));
+                     std::copy_n(score, w, &v.score[k].at(0, y, 0));
+                   });
   return v;
 }
 

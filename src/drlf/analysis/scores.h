@@ -11,6 +11,7 @@
 // into the reference camera (a plane-to-image homography, so this is the thesis' (f, g) texture
 // with (f, g) chosen as reference pixels).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,6 +107,11 @@ struct ScoreOptions {
   // occluded (the occlusion-aware choice for depth maps of a data view). -1: the median.
   int centre_camera = -1;
   bool show_progress = false;
+  // Also give ComputeScoreRows' sink the luminance (Rec. 709, in the cost space) of the voters'
+  // mean colour at each pixel and plane: the image refocused on the plane through the voting
+  // cameras, all weighted alike (Chapter 10's wide-aperture image, whose sharpness is the focus
+  // cue). NaN where nothing votes.
+  bool mean_luminance = false;
 };
 
 // Costs and scores on a stack of planes, as textures over the reference camera's pixels.
@@ -131,6 +137,20 @@ struct ScoreVolume {
 // empty stack, a bad keep_fraction or an excluded mask of the wrong size.
 ScoreVolume ComputeScores(const LightField& lf, const DesiredCamera& reference,
                           const PlaneStack& planes, const ScoreOptions& options);
+
+// Receives one row of a sweep: the colour costs and scores of row y of plane k (the reference's
+// width values each; the pointers are valid during the call only), and the mean luminance of the
+// samples when ScoreOptions::mean_luminance is set (else nullptr). Called from worker threads,
+// once per (plane, row), in no particular order.
+using ScoreRowSink = std::function<void(int k, int y, const float* cost, const float* score,
+                                        const float* mean_luminance)>;
+
+// ComputeScores without the volume: each (plane, row) goes to sink as it is done, so a caller
+// that wants the costs in another layout (the depth map's pixel-major cost volume) stores nothing
+// twice. Same checks, samples and values as ComputeScores.
+void ComputeScoreRows(const LightField& lf, const DesiredCamera& reference,
+                      const PlaneStack& planes, const ScoreOptions& options,
+                      const ScoreRowSink& sink);
 
 // The colour cost of a set of samples (linear or encoded RGB, as given); NaN when fewer than
 // min_count. scratch is reused storage. Exposed for the radiance images and the tests.

@@ -7,6 +7,7 @@
 #include "drlf/analysis/analysis_testing.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/math/homography.h"
+#include "drlf/render/render.h"
 
 namespace drlf {
 namespace {
@@ -174,6 +175,14 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
         const std::vector<RgbView>& views =
             cs.space == CostSpace::kEncoded ? encoded_views : linear_views;
         const ScoreVolume v = ComputeScores(lf, reference, stack, o);
+        // The same sweep with the voters' mean luminance (ScoreOptions::mean_luminance).
+        std::vector<Image> mean(stack.size(), Image(v.width, v.height, 1));
+        ScoreOptions om = o;
+        om.mean_luminance = true;
+        ComputeScoreRows(lf, reference, stack, om,
+                         [&](int k, int y, const float*, const float*, const float* m) {
+                           std::copy_n(m, v.width, &mean[k].at(0, y, 0));
+                         });
         std::vector<Vec3f> samples;
         std::vector<float> scratch;
         int checked = 0;
@@ -195,6 +204,17 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
               const float expect =
                   ColorSampleCost(samples, cost, o.keep_fraction, o.min_cameras, &scratch,
                                   centre >= 0 ? &cc : nullptr, o.tolerance);
+              if (samples.empty()) {
+                EXPECT_TRUE(std::isnan(mean[k].at(x, y, 0)));
+              } else {
+                Vec3f m = Vec3f::Zero();
+                for (const Vec3f& c : samples) m += c;
+                m /= static_cast<float>(samples.size());
+                EXPECT_NEAR(mean[k].at(x, y, 0), 0.2126f * m[0] + 0.7152f * m[1] + 0.0722f * m[2],
+                            2e-5)
+                    << "mean luminance: " << ToString(cost) << " plane " << k << " at " << x << ","
+                    << y;
+              }
               const float got = v.cost[k].at(x, y, 0);
               if (std::isnan(expect)) {
                 EXPECT_TRUE(std::isnan(got));
@@ -209,6 +229,73 @@ TEST(ComputeScores, ShiftOnlyPathMatchesPerPixelSamples) {
             }
         EXPECT_EQ(checked, 5 * 49);
       }
+}
+
+// The mean luminance of the sweep is the image refocused on the plane through every voting
+// camera with equal weights: the ray tracer's frame for the same plane and a box aperture wide
+// enough to weight all 49 cameras alike (linear light, bilinear, in the central region where
+// every camera sees the plane). Checked on the shift-only path and the per-pixel path (a tilted
+// plane), for the variance (its own accumulators) and the trimmed cost (the extra sums).
+TEST(ComputeScoreRows, MeanLuminanceIsTheRefocusedImage) {
+  const SyntheticLightField& s = testing::SmallSample();
+  const LightField& lf = s.lf;
+  const DesiredCamera reference = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
+  PlaneStack stack = PlanesByDisparity(lf, 3.0, 6.0, 3);
+  const int w = reference.width(), h = reference.height();
+  // The middle plane tilted a little about its (f, g) origin: not a pure shift.
+  auto point = [&](double f, double g) {
+    const Vec4 x = stack.planes[1].world_from_fg(f, g);
+    return Vec3(x.head<3>() / x[3]);
+  };
+  const Vec3 a = point(0, 0), b = point(10, 0), c = point(0, 10);
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  stack.planes.push_back(FocalPlane::ThroughPoints(a, b + 1.5 * n, c - 1.0 * n));
+  for (ColorCost cost : {ColorCost::kVariance, ColorCost::kTrimmedVariance}) {
+    ScoreOptions o;
+    o.cost = cost;
+    o.space = CostSpace::kLinear;
+    o.filter = SampleFilter::kBilinear;
+    o.centre_camera = lf.CentreCamera();
+    o.keep_fraction = 0.3;
+    o.mean_luminance = true;
+    for (int part = 0; part < 2; ++part) {
+      // part 0: the parallel planes (shift-only path); part 1: the tilted plane alone.
+      PlaneStack sub;
+      const size_t k0 = part == 0 ? 0 : 3, k1 = part == 0 ? 3 : 4;
+      for (size_t k = k0; k < k1; ++k) sub.planes.push_back(stack.planes[k]);
+      if (part == 0)
+        sub.disparities.assign(stack.disparities.begin(), stack.disparities.end()),
+            sub.inverse_depths.assign(stack.inverse_depths.begin(), stack.inverse_depths.end());
+      std::vector<Image> mean(sub.size(), Image(w, h, 1));
+      ComputeScoreRows(lf, reference, sub, o,
+                       [&](int k, int y, const float*, const float*, const float* m) {
+                         ASSERT_NE(m, nullptr);
+                         std::copy_n(m, w, &mean[k].at(0, y, 0));
+                       });
+      for (size_t k = 0; k < sub.size(); ++k) {
+        RenderSettings rs;
+        rs.focal = sub.planes[k];
+        rs.aperture = Aperture(ApertureShape::kBox, 8.0);  // offsets -3..3 of 7 cameras: all
+        const Image frame = RenderRayTraced(lf, reference, rs).color;
+        double worst = 0;
+        int checked = 0;
+        for (int y = h / 4; y < 3 * h / 4; ++y)
+          for (int x = w / 4; x < 3 * w / 4; ++x) {
+            const double expected = 0.2126 * frame.at(x, y, 0) + 0.7152 * frame.at(x, y, 1) +
+                                    0.0722 * frame.at(x, y, 2);
+            worst = std::max(worst, std::abs(mean[k].at(x, y, 0) - expected));
+            ++checked;
+          }
+        EXPECT_GT(checked, 4000);
+        EXPECT_LT(worst, 2e-4) << ToString(cost) << " part " << part << " plane " << k;
+      }
+    }
+  }
+  // Not asked for: no mean.
+  ScoreOptions plain;
+  ComputeScoreRows(
+      lf, reference, PlanesByDisparity(lf, 3.0, 6.0, 2), plain,
+      [&](int, int, const float*, const float*, const float* m) { EXPECT_EQ(m, nullptr); });
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "drlf/image/image.h"
+#include "drlf/util/buffer_allocator.h"
 
 namespace drlf {
 
@@ -26,7 +27,7 @@ struct SgmOptions {
 // costs to the largest cost).
 struct CostVolume {
   int width = 0, height = 0, planes = 0;
-  std::vector<float> cost;
+  std::vector<float, BufferAllocator<float>> cost;  // large: huge pages (util/buffer_allocator.h)
   float at(int x, int y, int k) const {
     return cost[(static_cast<size_t>(y) * width + x) * planes + k];
   }
