@@ -116,7 +116,8 @@ class LightField:
               cost: str = ..., keep: float | None = ..., tolerance: float = ...,
               filter: Literal["cubic", "bilinear"] = ...,
               exclude: CameraName | Sequence[CameraName] | None = ..., median_radius: int = ...,
-              refine: bool = ..., p1: float = ..., p2: float = ...) -> dict[str, Any]: ...
+              refine: bool = ..., p1: float = ..., p2: float = ..., focus_cue: float = ...,
+              focus_radius: int = ...) -> dict[str, Any]: ...
     def autofocus(self, view: View | PathLike | None = ..., *,
                   depths: tuple[float, float, int] | None = ...,
                   disparities: tuple[float, float, int] | None = ...,

@@ -43,6 +43,21 @@ def test_depth_matches_ground_truth_and_the_cli(sample, sample_dir, cli, tmp_pat
     assert np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
 
 
+def test_depth_focus_cue_matches_the_cli_and_refuses_bad_weights(sample, sample_dir, cli,
+                                                                  tmp_path):
+    out = tmp_path / "f.pfm"
+    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png",
+                "--focus-cue", 0.3, "--focus-radius", 2)
+    assert c.returncode == 0, c.stderr
+    mine = sample.depth(planes=24, focus_cue=0.3, focus_radius=2)["disparity"]
+    assert np.array_equal(mine, drlf.read_image(out), equal_nan=True)
+    assert not np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
+    for bad in ({"focus_cue": 1.5}, {"focus_cue": float("nan")}, {"focus_radius": -1},
+                {"focus_cue": 0.5, "method": "wta"}):
+        with pytest.raises(ValueError, match="focus_"):
+            sample.depth(planes=8, **bad)
+
+
 def test_autofocus_finds_the_middle_panel(sample):
     # The middle panel (z = 40) fills the centre right of the default view (synthetic.h).
     r = sample.autofocus(region=(50, 26, 20, 20), depths=(20, 80, 25))
