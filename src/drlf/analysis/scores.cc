@@ -397,24 +397,13 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
         }
         const float* off = crow ? crow : grey.data();  // the variance's offset
         const int64_t ostride = crow ? cstride : stride;
-        // The variance of a code view over its interior outside the span [c_lo, c_hi] (empty when
-        // c_hi < c_lo), sampled and accumulated in one pass (no row of samples is stored), and
-        // its edges one by one.
-        auto variance_u8_rest = [&](int j, const ShiftedRow& r, double tx, int c_lo, int c_hi,
-                                    float* a) {
-          auto span = [&](int s_lo, int s_hi) {
-            if (s_hi < s_lo) return;
-            sweep::LerpVarianceAccumulateU8(
-                views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0 + (s_lo - r.lo),
-                static_cast<int64_t>(views[j].plane), w, s_hi - s_lo + 1, r.fx, r.fy,
-                PlanarView::kCodeScale, off + s_lo, ostride, a + s_lo, stride);
-          };
-          if (c_hi < c_lo) {
-            span(r.lo, r.hi);
-          } else {
-            span(r.lo, c_lo - 1);
-            span(c_hi + 1, r.hi);
-          }
+        // The variance of a code view: the interior is sampled and accumulated in one pass (no
+        // row of samples is stored), the edges one by one.
+        auto variance_u8 = [&](int j, const ShiftedRow& r, double tx, float* a) {
+          sweep::LerpVarianceAccumulateU8(
+              views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0,
+              static_cast<int64_t>(views[j].plane), w, r.hi - r.lo + 1, r.fx, r.fy,
+              PlanarView::kCodeScale, off + r.lo, ostride, a + r.lo, stride);
           for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
             if (x == r.lo) {
               x = r.hi;
@@ -446,7 +435,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
             if (mode != Mode::kSamples) return;
           }
           if (mode == Mode::kVariance && views[j].is_codes() && !r.cubic_row && r.hi >= r.lo) {
-            variance_u8_rest(j, r, tx, 1, 0, a);
+            variance_u8(j, r, tx, a);
             return;
           }
           SampleShiftedRow(views[j], r, tx, cubic, out, tmp.data());
@@ -469,45 +458,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
         auto locate = [&](int j, int k) {
           return LocateShiftedRow(views[j], shifts[k][j].x(), shifts[k][j].y(), y, cubic);
         };
-        int j = 0;
-        if (mode == Mode::kVariance) {
-          // Four code views at a time over their common interior: the accumulators are read and
-          // written once per four samples.
-          for (; j + 4 <= voters; j += 4) {
-            for (int k = k0; k < k1; ++k) {
-              ShiftedRow rs[4];
-              int c_lo = 0, c_hi = w - 1;
-              bool together = true;
-              for (int m = 0; m < 4; ++m) {
-                rs[m] = locate(j + m, k);
-                together =
-                    together && views[j + m].is_codes() && !rs[m].cubic_row && rs[m].hi >= rs[m].lo;
-                c_lo = std::max(c_lo, rs[m].lo);
-                c_hi = std::min(c_hi, rs[m].hi);
-              }
-              if (!together || c_hi - c_lo + 1 < 16) {
-                for (int m = 0; m < 4; ++m) one(j + m, k, rs[m]);
-                continue;
-              }
-              float* a = &acc[(k - k0) * acc_plane];
-              const uint8_t* rows[4];
-              float fx[4], fy[4];
-              for (int m = 0; m < 4; ++m) {
-                const ShiftedRow& r = rs[m];
-                rows[m] = views[j + m].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0 +
-                          (c_lo - r.lo);
-                fx[m] = r.fx;
-                fy[m] = r.fy;
-              }
-              sweep::LerpVarianceAccumulate4U8(rows, static_cast<int64_t>(views[j].plane), w,
-                                               c_hi - c_lo + 1, fx, fy, PlanarView::kCodeScale,
-                                               off + c_lo, ostride, a + c_lo, stride);
-              for (int m = 0; m < 4; ++m)
-                variance_u8_rest(j + m, rs[m], shifts[k][j + m].x(), c_lo, c_hi, a);
-            }
-          }
-        }
-        for (; j < voters; ++j)
+        for (int j = 0; j < voters; ++j)
           for (int k = k0; k < k1; ++k) one(j, k, locate(j, k));
         for (int k = k0; k < k1; ++k) {
           const float* a = acc_rows > 0 ? &acc[(k - k0) * acc_plane] : nullptr;

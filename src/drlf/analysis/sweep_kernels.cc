@@ -161,58 +161,6 @@ void LerpVarianceAccumulateU8(const uint8_t* HWY_RESTRICT row, int64_t channel_s
   }
 }
 
-void LerpVarianceAccumulate4U8(const uint8_t* const* HWY_RESTRICT rows, int64_t channel_stride,
-                               int64_t row_stride, int64_t n, const float* HWY_RESTRICT fx,
-                               const float* HWY_RESTRICT fy, float scale,
-                               const float* HWY_RESTRICT offset, int64_t offset_stride,
-                               float* HWY_RESTRICT acc, int64_t acc_stride) {
-  const hn::ScalableTag<float> d;
-  using V = hn::Vec<decltype(d)>;
-  const int64_t L = hn::Lanes(d);
-  const V zero = hn::Zero(d), four = hn::Set(d, 4.0f);
-  // The bilinear weights of the four taps times the scale: one multiply and three fused
-  // multiply-adds per sample (the same value as LerpRowU8's blend, to float rounding).
-  V w00[4], w01[4], w10[4], w11[4];
-  for (int m = 0; m < 4; ++m) {
-    w00[m] = hn::Set(d, scale * (1 - fx[m]) * (1 - fy[m]));
-    w01[m] = hn::Set(d, scale * fx[m] * (1 - fy[m]));
-    w10[m] = hn::Set(d, scale * (1 - fx[m]) * fy[m]);
-    w11[m] = hn::Set(d, scale * fx[m] * fy[m]);
-  }
-  const auto sample = [&](int m, const uint8_t* p, int64_t i) {
-    V v = hn::Mul(w00[m], LoadCodes(d, p + i));
-    v = hn::MulAdd(w01[m], LoadCodes(d, p + i + 1), v);
-    v = hn::MulAdd(w10[m], LoadCodes(d, p + row_stride + i), v);
-    return hn::MulAdd(w11[m], LoadCodes(d, p + row_stride + i + 1), v);
-  };
-  for (int64_t i = 0; i < n; i += L) {
-    const auto valid = hn::FirstN(d, static_cast<size_t>(n - i));
-    const V o0 = hn::LoadU(d, offset + i), o1 = hn::LoadU(d, offset + offset_stride + i),
-            o2 = hn::LoadU(d, offset + 2 * offset_stride + i);
-    V sr = zero, sg = zero, sb = zero, se = zero;
-    for (int m = 0; m < 4; ++m) {
-      const uint8_t* p = rows[m];
-      const V r = hn::Sub(sample(m, p, i), o0);
-      const V g = hn::Sub(sample(m, p + channel_stride, i), o1);
-      const V b = hn::Sub(sample(m, p + 2 * channel_stride, i), o2);
-      sr = hn::Add(sr, r);
-      sg = hn::Add(sg, g);
-      sb = hn::Add(sb, b);
-      se = hn::MulAdd(b, b, hn::MulAdd(g, g, hn::MulAdd(r, r, se)));
-    }
-    float* a = acc + i;
-    hn::StoreU(hn::Add(hn::LoadU(d, a), hn::IfThenElseZero(valid, four)), d, a);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + acc_stride), hn::IfThenElseZero(valid, sr)), d,
-               a + acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 2 * acc_stride), hn::IfThenElseZero(valid, sg)), d,
-               a + 2 * acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 3 * acc_stride), hn::IfThenElseZero(valid, sb)), d,
-               a + 3 * acc_stride);
-    hn::StoreU(hn::Add(hn::LoadU(d, a + 4 * acc_stride), hn::IfThenElseZero(valid, se)), d,
-               a + 4 * acc_stride);
-  }
-}
-
 void DeinterleaveU8(const uint8_t* HWY_RESTRICT src, int channels, int64_t n,
                     uint8_t* HWY_RESTRICT r, uint8_t* HWY_RESTRICT g, uint8_t* HWY_RESTRICT b) {
   const hn::ScalableTag<uint8_t> d;
@@ -490,7 +438,6 @@ HWY_EXPORT(CubicRow);
 HWY_EXPORT(LerpRowU8);
 HWY_EXPORT(CubicRowU8);
 HWY_EXPORT(LerpVarianceAccumulateU8);
-HWY_EXPORT(LerpVarianceAccumulate4U8);
 HWY_EXPORT(DeinterleaveU8);
 HWY_EXPORT(VarianceAccumulate);
 HWY_EXPORT(VarianceFinish);
@@ -522,13 +469,6 @@ void LerpVarianceAccumulateU8(const uint8_t* row, int64_t channel_stride, int64_
                               int64_t offset_stride, float* acc, int64_t acc_stride) {
   HWY_DYNAMIC_DISPATCH(LerpVarianceAccumulateU8)
   (row, channel_stride, row_stride, n, fx, fy, scale, offset, offset_stride, acc, acc_stride);
-}
-void LerpVarianceAccumulate4U8(const uint8_t* const rows[4], int64_t channel_stride,
-                               int64_t row_stride, int64_t n, const float fx[4], const float fy[4],
-                               float scale, const float* offset, int64_t offset_stride, float* acc,
-                               int64_t acc_stride) {
-  HWY_DYNAMIC_DISPATCH(LerpVarianceAccumulate4U8)
-  (rows, channel_stride, row_stride, n, fx, fy, scale, offset, offset_stride, acc, acc_stride);
 }
 void DeinterleaveU8(const uint8_t* src, int channels, int64_t n, uint8_t* r, uint8_t* g,
                     uint8_t* b) {

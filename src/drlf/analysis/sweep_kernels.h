@@ -65,13 +65,6 @@ void VarianceAccumulate(const float* s, int64_t stride, const float* offset, int
 void LerpVarianceAccumulateU8(const uint8_t* row, int64_t channel_stride, int64_t row_stride,
                               int64_t n, float fx, float fy, float scale, const float* offset,
                               int64_t offset_stride, float* acc, int64_t acc_stride);
-// LerpVarianceAccumulateU8 of four views at once over a common span (view m's first sample's
-// top-left tap at rows[m], its fractions fx[m], fy[m]; the same strides): the accumulator rows are
-// read and written once for the four, the offset read once.
-void LerpVarianceAccumulate4U8(const uint8_t* const rows[4], int64_t channel_stride,
-                               int64_t row_stride, int64_t n, const float fx[4], const float fy[4],
-                               float scale, const float* offset, int64_t offset_stride, float* acc,
-                               int64_t acc_stride);
 void VarianceFinish(const float* acc, int64_t acc_stride, int64_t n, int min_count, float* cost);
 
 // Trimmed variance about a centre (ColorCost::kTrimmedVariance with a centre camera): kmax + 1
