@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -29,7 +31,9 @@
 #include <vector>
 
 #include "drlf/analysis/autofocus.h"
+#include "drlf/analysis/multifocal.h"
 #include "drlf/analysis/scores.h"
+#include "drlf/analysis/visualize.h"
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/cache.h"
@@ -174,6 +178,9 @@ struct RenderResult {
   double ms = 0;
   std::string error;
   std::string path;  // the coherent path taken
+  // A plane set's scores (Section 4.3), when the view's focus is one: the same set while the
+  // focus is unchanged.
+  std::shared_ptr<const ScoredPlaneSet> scores;
 };
 
 class RenderWorker {
@@ -216,6 +223,7 @@ class RenderWorker {
   void Loop() {
     RenderResult work;
     std::optional<FocalSurface> focal;
+    std::shared_ptr<const ScoredPlaneSet> scores;
     uint64_t focal_serial = ~uint64_t{0};
     const LightField* focal_lf = nullptr;
     for (;;) {
@@ -241,12 +249,15 @@ class RenderWorker {
         if (!focal || focal_serial != req.focus_serial || focal_lf != req.lf.get() ||
             (map && !map->camera)) {
           std::string description;
-          focal =
-              ResolveViewFocus(*req.lf, camera, req.view.focus, settings.excluded, &description);
+          std::optional<ScoredPlaneSet> set;
+          focal = ResolveViewFocus(*req.lf, camera, req.view.focus, settings.excluded, &description,
+                                   &set);
+          scores = set ? std::make_shared<const ScoredPlaneSet>(std::move(*set)) : nullptr;
           focal_serial = req.focus_serial;
           focal_lf = req.lf.get();
         }
         settings.focal = *focal;
+        work.scores = scores;
         settings.aperture = ResolveViewAperture(req.view.aperture);
         settings.vignetting = req.view.aperture.vignetting;
         settings.shrink_aperture = req.view.aperture.shrink_at_edge;
@@ -258,6 +269,8 @@ class RenderWorker {
       } catch (const std::exception& e) {
         work.error = e.what();
         focal.reset();
+        scores.reset();
+        work.scores.reset();
       }
       work.generation = req.generation;
       work.scale = req.scale;
@@ -343,6 +356,21 @@ struct FocusResult {
 
 enum class DragMode { kNone, kPan, kDolly, kRotate, kRegion };
 
+// What the focus controls set (docs/viewer.md, "Focus"): a plane parallel to C at the slider's
+// disparity (tilted by two angles when tilted_), the plane through three clicked points
+// (Fig. 4-7), a scored plane set (multi-focal, Section 4.3), a depth or disparity map, or a view
+// file's focal surface that the controls cannot express (kept until the focus changes).
+enum class FocusMode { kPlane, kPoints, kPlaneSet, kMap, kFile };
+
+// The name of a view's focus type, as view.json writes it.
+const char* FocusTypeName(const ViewFocus& f) {
+  static const char* kNames[] = {"default", "depth",     "disparity", "plane",
+                                 "points",  "depth_map", "plane_set"};
+  if (const auto* m = std::get_if<FocusMap>(&f))
+    return m->disparity ? "disparity_map" : "depth_map";
+  return kNames[f.index()];
+}
+
 class App {
  public:
   explicit App(const ViewerOptions& o) : opt_(o) {}
@@ -387,7 +415,12 @@ class App {
   void FocusStep(double notches);
   void SnapTo(int camera);
   void SetFocusDisparity(double d);
+  void SetFocusMode(FocusMode mode);
   void UpdateFocusFromUi();
+  void UpdateScoreTextures();
+  void DrawScores();
+  void StartPickingPoints();
+  void PickedPoint(const FocusResult& f, bool finite);
   bool StepScript();
   int RunBench();
 
@@ -407,7 +440,17 @@ class App {
   FocusRange range_;
   bool tilted_ = false;
   double focus_disparity_ = 0, tilt_s_deg_ = 0, tilt_t_deg_ = 0;
-  bool focus_from_file_ = false;  // the view file's own focus, kept until the user changes focus
+  FocusMode focus_mode_ = FocusMode::kPlane;
+  std::array<Vec3, 3> points_;     // kPoints: the plane's three points
+  std::vector<Vec3> picking_;      // three-point mode: the points clicked so far
+  bool picking_points_ = false;    // the next clicks pick the plane's points
+  FocusPlaneSet plane_set_ = [] {  // kPlaneSet: the multi-focal parameters
+    FocusPlaneSet s;
+    s.count = 16;
+    s.squash_to = 4;  // Fig. 4-13: 16 planes squashed to 4
+    return s;
+  }();
+  FocusMap map_;  // kMap
   uint64_t generation_ = 1, focus_serial_ = 1;
 
   // Frames.
@@ -425,6 +468,13 @@ class App {
   std::unique_ptr<GlRenderer> gl_;
   const LightField* gl_lf_ = nullptr;
   GLuint gl_texture_ = 0;  // the GL renderer's frame (owned by it)
+
+  // The score view: a plane set's score textures (white: likely), and the best plane per pixel.
+  std::shared_ptr<const ScoredPlaneSet> scores_;
+  std::vector<GLuint> score_textures_;  // one per plane, then the best-plane map
+  int score_w_ = 0, score_h_ = 0;
+  int score_plane_ = -1;  // shown: a plane, or -1 for the best plane per pixel
+  bool show_scores_ = true;
 
   // Input.
   DragMode drag_ = DragMode::kNone;
@@ -512,6 +562,8 @@ App::~App() {
     glfwMakeContextCurrent(window_);
     gl_.reset();
     if (texture_) glDeleteTextures(1, &texture_);
+    if (!score_textures_.empty())
+      glDeleteTextures(static_cast<GLsizei>(score_textures_.size()), score_textures_.data());
     if (program_) glDeleteProgram(program_);
     if (vao_) glDeleteVertexArrays(1, &vao_);
     ImGui_ImplOpenGL3_Shutdown();
@@ -654,11 +706,16 @@ void App::PollJobs() {
       SetStatus("focus: no camera sees that part of the view", true);
     } else {
       focus_results_.push_back(f);
-      if (f.kind == "click" && std::isfinite(f.depth)) pivot_ = f.p_world;
-      SetFocusDisparity(f.disparity);
-      SetStatus(fmt::format("{}: focus at disparity {:.4g} (depth {:.4g})",
-                            f.kind == "click" ? "click-to-focus" : "auto-focus", f.disparity,
-                            f.depth));
+      const bool finite = std::isfinite(f.depth) && f.p_world.allFinite();
+      if (f.kind == "click" && finite) pivot_ = f.p_world;
+      if (f.kind == "click" && picking_points_) {
+        PickedPoint(f, finite);
+      } else {
+        SetFocusDisparity(f.disparity);
+        SetStatus(fmt::format("{}: focus at disparity {:.4g} (depth {:.4g})",
+                              f.kind == "click" ? "click-to-focus" : "auto-focus", f.disparity,
+                              f.depth));
+      }
     }
   }
 }
@@ -685,7 +742,10 @@ void App::SetDefaultView() {
   nav_ = NavCamera(DesiredCamera::Default(*lf_));
   tilted_ = false;
   tilt_s_deg_ = tilt_t_deg_ = 0;
-  focus_from_file_ = false;
+  focus_mode_ = FocusMode::kPlane;
+  picking_points_ = false;
+  picking_.clear();
+  pivot_.reset();
   SetFocusDisparity(lf_->default_focus_depth
                         ? lf_->disparity_model().DisparityFromDepth(*lf_->default_focus_depth)
                         : range_.MiddleDisparity());
@@ -704,18 +764,25 @@ void App::AdoptView(const View& v) {
     const DesiredCamera camera = ResolveViewCamera(*lf_, v.camera);
     view_ = v;
     nav_ = NavCamera(camera);
+    tilted_ = false;
     if (const auto* d = std::get_if<FocusDisparity>(&v.focus)) {
-      focus_from_file_ = false;
-      tilted_ = false;
       SetFocusDisparity(d->disparity);
     } else if (const auto* z = std::get_if<FocusDepth>(&v.focus)) {
-      focus_from_file_ = false;
-      tilted_ = false;
       SetFocusDisparity(lf_->disparity_model().DisparityFromDepth(z->depth));
     } else if (std::holds_alternative<FocusDefault>(v.focus)) {
       SetFocusDisparity(range_.MiddleDisparity());
+    } else if (const auto* p = std::get_if<FocusPoints>(&v.focus)) {
+      points_ = p->points;
+      SetFocusMode(FocusMode::kPoints);
+    } else if (const auto* set = std::get_if<FocusPlaneSet>(&v.focus)) {
+      plane_set_ = *set;  // the panel's multi-focal controls start from the file's
+      SetFocusMode(FocusMode::kPlaneSet);
+      Changed(true);
+    } else if (const auto* m = std::get_if<FocusMap>(&v.focus)) {
+      map_ = *m;
+      SetFocusMode(FocusMode::kMap);
     } else {
-      focus_from_file_ = true;  // tilted planes, maps, plane sets: drawn as the file says
+      focus_mode_ = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
       Changed(true);
     }
     // Flags given with --view override its fields, as on the command line.
@@ -733,7 +800,31 @@ void App::AdoptView(const View& v) {
 // C's by two angles, about C's t axis (towards s) and about its s axis.
 void App::UpdateFocusFromUi() {
   if (!lf_) return;
-  focus_from_file_ = false;
+  switch (focus_mode_) {
+    case FocusMode::kFile: Changed(true); return;  // view_.focus as the file gave it
+    case FocusMode::kPoints:
+      view_.focus = FocusPoints{points_};
+      Changed(true);
+      return;
+    case FocusMode::kPlaneSet: {
+      // Only n_best changed: the same scores, blended differently (no rescoring).
+      const auto* old = std::get_if<FocusPlaneSet>(&view_.focus);
+      const FocusPlaneSet& s = plane_set_;
+      const bool same_scores =
+          old && old->range == s.range && old->by_disparity == s.by_disparity &&
+          old->count == s.count && old->squash_to == s.squash_to && old->lambda == s.lambda &&
+          old->cost == s.cost && old->keep == s.keep && old->tolerance == s.tolerance &&
+          old->scores_camera == s.scores_camera;
+      view_.focus = plane_set_;
+      Changed(!same_scores);
+      return;
+    }
+    case FocusMode::kMap:
+      view_.focus = map_;
+      Changed(true);
+      return;
+    case FocusMode::kPlane: break;
+  }
   if (!tilted_ || (tilt_s_deg_ == 0 && tilt_t_deg_ == 0)) {
     view_.focus = FocusDisparity{focus_disparity_};
   } else {
@@ -758,6 +849,12 @@ void App::UpdateFocusFromUi() {
 void App::SetFocusDisparity(double d) {
   if (!std::isfinite(d)) return;
   focus_disparity_ = std::clamp(d, -1e6, 1e6);
+  focus_mode_ = FocusMode::kPlane;  // a disparity is a plane (tilted when tilted_)
+  UpdateFocusFromUi();
+}
+
+void App::SetFocusMode(FocusMode mode) {
+  focus_mode_ = mode;
   UpdateFocusFromUi();
 }
 
@@ -866,6 +963,12 @@ void App::UploadFrame(const RenderResult& r) {
   render_error_ = false;
   if (r.scale == 1) last_exact_ms_ = r.ms;
   render_path_ = r.path;
+  if (r.scores != scores_) {
+    scores_ = r.scores;
+    UpdateScoreTextures();
+    if (scores_ && focus_mode_ == FocusMode::kPlaneSet)
+      SetStatus("multi-focal: " + scores_->Describe());
+  }
   const Image& c = r.out.color;
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
@@ -881,6 +984,51 @@ void App::UploadFrame(const RenderResult& r) {
   gl_texture_ = 0;
   shown_gen_ = r.generation;
   shown_scale_ = r.scale;
+}
+
+// The score view's textures (8-bit sRGB codes, drawn by ImGui as they are): each plane's score
+// texture in grey (white: likely, as Fig. 4-10 draws them), then the best-scoring plane per
+// pixel through the turbo colour map (plane 0, the nearest: blue, the last: red; black where
+// no plane has a score).
+void App::UpdateScoreTextures() {
+  if (!score_textures_.empty())
+    glDeleteTextures(static_cast<GLsizei>(score_textures_.size()), score_textures_.data());
+  score_textures_.clear();
+  if (!scores_ || scores_->volume.size() == 0) return;
+  const ScoreVolume& v = scores_->volume;
+  score_w_ = v.width;
+  score_h_ = v.height;
+  std::vector<Image> pictures;
+  for (const Image& score : v.score)
+    pictures.push_back(ColorMapped(score, 0, 1, ColorMapKind::kGrey));
+  Image best(v.width, v.height, 1, PixelFormat::kF32, ColorEncoding::kLinear);
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x) {
+      float top = 0;
+      float k = std::numeric_limits<float>::quiet_NaN();
+      for (size_t i = 0; i < v.size(); ++i) {
+        const float sc = v.score[i].at(x, y, 0);
+        if (sc > top) {
+          top = sc;
+          k = static_cast<float>(i);
+        }
+      }
+      best.at(x, y, 0) = k;
+    }
+  pictures.push_back(ColorMapped(best, 0, std::max<double>(1, static_cast<double>(v.size()) - 1),
+                                 ColorMapKind::kTurbo));
+  score_textures_.resize(pictures.size());
+  glGenTextures(static_cast<GLsizei>(score_textures_.size()), score_textures_.data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (size_t i = 0; i < pictures.size(); ++i) {
+    glBindTexture(GL_TEXTURE_2D, score_textures_[i]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, v.width, v.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                 pictures[i].data<uint8_t>());
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  score_plane_ = std::clamp(score_plane_, -1, static_cast<int>(v.size()) - 1);
 }
 
 void App::SnapTo(int i) {
@@ -943,8 +1091,10 @@ void App::OnCursor(double x, double y) {
       break;
     default: break;
   }
-  if (drag_ != DragMode::kRegion) Changed(tilted_);  // a tilted plane follows the camera
-  if (drag_ != DragMode::kRegion && tilted_) UpdateFocusFromUi();
+  if (drag_ != DragMode::kRegion) Changed();
+  // A tilted plane follows the camera.
+  if (drag_ != DragMode::kRegion && tilted_ && focus_mode_ == FocusMode::kPlane)
+    UpdateFocusFromUi();
   last_x_ = x;
   last_y_ = y;
 }
@@ -1015,7 +1165,7 @@ void App::OnKey(int key, int action, int mods) {
     default: moved = false;
   }
   if (moved) {
-    if (tilted_) UpdateFocusFromUi();
+    if (tilted_ && focus_mode_ == FocusMode::kPlane) UpdateFocusFromUi();
     Changed();
     return;
   }
@@ -1069,8 +1219,21 @@ void App::OnKey(int key, int action, int mods) {
       break;
     case GLFW_KEY_T:
       tilted_ = !tilted_;
-      UpdateFocusFromUi();
+      SetFocusMode(FocusMode::kPlane);
       break;
+    case GLFW_KEY_M:
+      SetFocusMode(focus_mode_ == FocusMode::kPlaneSet ? FocusMode::kPlane : FocusMode::kPlaneSet);
+      SetStatus(focus_mode_ == FocusMode::kPlaneSet ? "multi-focal: scoring the planes..."
+                                                    : "multi-focal off");
+      break;
+    case GLFW_KEY_N:
+      plane_set_.n_best = plane_set_.n_best % 4 + 1;
+      if (focus_mode_ != FocusMode::kPlaneSet) SetStatus("multi-focal: scoring the planes...");
+      SetFocusMode(FocusMode::kPlaneSet);
+      SetStatus(fmt::format("multi-focal: each ray blends its {} best plane{}", plane_set_.n_best,
+                            plane_set_.n_best == 1 ? "" : "s"));
+      break;
+    case GLFW_KEY_L: StartPickingPoints(); break;
     case GLFW_KEY_G: {
       int i = 0;
       while (kRenderers[i] != view_.renderer && i < 2) ++i;
@@ -1180,6 +1343,50 @@ void App::RegionFocus(PixelRegion region) {
   });
 }
 
+// Three-point mode (Fig. 4-7): each click's ray meets the scene where click-to-focus finds it;
+// the third point sets the plane through the three.
+void App::StartPickingPoints() {
+  picking_points_ = !picking_points_;
+  picking_.clear();
+  SetStatus(picking_points_ ? "tilted plane: click three points of the scene"
+                            : "tilted plane by three points: cancelled");
+}
+
+void App::PickedPoint(const FocusResult& f, bool finite) {
+  if (!finite) {
+    SetStatus(fmt::format("tilted plane: the ray at ({:.0f}, {:.0f}) meets nothing in front of "
+                          "the cameras; click another point",
+                          f.x, f.y),
+              true);
+    return;
+  }
+  picking_.push_back(f.p_world);
+  if (picking_.size() < 3) {
+    SetFocusDisparity(f.disparity);  // focus on each point as it is picked
+    SetStatus(fmt::format("tilted plane: point {} of 3 at ({:.4g}, {:.4g}, {:.4g})",
+                          picking_.size(), f.p_world.x(), f.p_world.y(), f.p_world.z()));
+    return;
+  }
+  const Vec3 n = (picking_[1] - picking_[0]).cross(picking_[2] - picking_[0]);
+  const double scale = std::max({(picking_[1] - picking_[0]).squaredNorm(),
+                                 (picking_[2] - picking_[0]).squaredNorm(),
+                                 (picking_[2] - picking_[1]).squaredNorm()});
+  if (!(n.squaredNorm() > 1e-12 * scale * scale)) {
+    picking_.pop_back();
+    SetStatus("tilted plane: the three points lie on a line; click another third point", true);
+    return;
+  }
+  std::copy(picking_.begin(), picking_.end(), points_.begin());
+  picking_points_ = false;
+  picking_.clear();
+  SetFocusMode(FocusMode::kPoints);
+  SetStatus(
+      fmt::format("tilted plane through ({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, {:.4g}), "
+                  "({:.4g}, {:.4g}, {:.4g})",
+                  points_[0].x(), points_[0].y(), points_[0].z(), points_[1].x(), points_[1].y(),
+                  points_[1].z(), points_[2].x(), points_[2].y(), points_[2].z()));
+}
+
 // ---- Outputs.
 
 void App::Screenshot(const fs::path& path, bool overwrite) {
@@ -1235,6 +1442,12 @@ void App::SaveStatus(const fs::path& path) {
   j["lightfield"] = lf_ ? lf_path_ : "";
   j["renderer"] = ToString(view_.renderer);
   j["focus_disparity"] = focus_disparity_;
+  j["focus_type"] = FocusTypeName(view_.focus);
+  j["plane_set"] = scores_ && focus_mode_ == FocusMode::kPlaneSet ? scores_->Describe() : "";
+  j["score_planes"] = scores_ && focus_mode_ == FocusMode::kPlaneSet ? scores_->volume.size() : 0;
+  nlohmann::ordered_json picked = nlohmann::ordered_json::array();
+  for (const Vec3& p : picking_) picked.push_back({p.x(), p.y(), p.z()});
+  j["picked_points"] = picked;
   j["exact_frame_ms"] = last_exact_ms_;
   nlohmann::ordered_json focus = nlohmann::ordered_json::array();
   for (const FocusResult& f : focus_results_) {
@@ -1284,6 +1497,9 @@ void App::DrawHelp() {
       {"1 2 3 4", "aperture box, tent, gaussian, disc"},
       {"V", "vignetting raw / renormalise"},
       {"T", "tilted focal plane on / off (angles in the panel)"},
+      {"L", "tilted plane through the next three clicked points (Fig. 4-7)"},
+      {"M", "multi-focal on / off: a scored plane set (Section 4.3)"},
+      {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
       {"P or F12", "screenshot (PNG at window size)"},
@@ -1355,15 +1571,15 @@ void App::DrawUi() {
       }
     }
     if (ImGui::CollapsingHeader("Focus", ImGuiTreeNodeFlags_DefaultOpen)) {
-      if (focus_from_file_) ImGui::TextUnformatted("the view file's focal surface");
+      if (focus_mode_ == FocusMode::kFile) ImGui::TextUnformatted("the view file's focal surface");
       float d = static_cast<float>(focus_disparity_);
       const float lo = static_cast<float>(std::min(range_.near_disparity, range_.far_disparity));
       const float hi = static_cast<float>(std::max(range_.near_disparity, range_.far_disparity));
       if (ImGui::SliderFloat("disparity", &d, lo, hi, "%.3f px")) SetFocusDisparity(d);
       const double z = lf_->disparity_model().DepthFromDisparity(focus_disparity_);
       ImGui::Text("depth %s", std::isfinite(z) ? fmt::format("{:.4g}", z).c_str() : "inf");
-      if (ImGui::Checkbox("tilted plane (T)", &tilted_)) UpdateFocusFromUi();
-      if (tilted_) {
+      if (ImGui::Checkbox("tilted plane (T)", &tilted_)) SetFocusMode(FocusMode::kPlane);
+      if (tilted_ && focus_mode_ == FocusMode::kPlane) {
         float a = static_cast<float>(tilt_t_deg_), b = static_cast<float>(tilt_s_deg_);
         bool c = ImGui::SliderFloat("about t (deg)", &a, -80, 80, "%.1f");
         c |= ImGui::SliderFloat("about s (deg)", &b, -80, 80, "%.1f");
@@ -1374,9 +1590,40 @@ void App::DrawUi() {
         }
       }
       if (ImGui::Button("Auto-focus view (F)")) OnKey(GLFW_KEY_F, GLFW_PRESS, 0);
+      ImGui::SameLine();
+      if (ImGui::Button(picking_points_ ? "Cancel 3 points (L)" : "Plane by 3 clicks (L)"))
+        StartPickingPoints();
+      if (picking_points_)
+        ImGui::Text("click point %zu of 3", picking_.size() + 1);
+      else if (focus_mode_ == FocusMode::kPoints)
+        ImGui::TextUnformatted("the plane through the three clicked points");
       if (focus_job_.running()) {
         ImGui::SameLine();
         ImGui::TextUnformatted("searching...");
+      }
+      // Section 4.3: many planes scored at the centre camera's pixels, squashed to a few, each
+      // ray drawn with its best plane (or its n best blended by score).
+      bool multi = focus_mode_ == FocusMode::kPlaneSet;
+      if (ImGui::Checkbox("multi-focal (M)", &multi))
+        SetFocusMode(multi ? FocusMode::kPlaneSet : FocusMode::kPlane);
+      if (multi) {
+        FocusPlaneSet s = plane_set_;
+        bool c = ImGui::SliderInt("planes scored", &s.count, 2, 64);
+        s.squash_to = std::min(s.squash_to, s.count);
+        c |= ImGui::SliderInt("squash to", &s.squash_to, 0, s.count, s.squash_to ? "%d" : "all");
+        int lambda = static_cast<int>(s.lambda);
+        const char* lambdas[] = {"max", "mean", "sum"};
+        if (ImGui::Combo("squash with", &lambda, lambdas, 3)) {
+          s.lambda = static_cast<SquashLambda>(lambda);
+          c = true;
+        }
+        c |= ImGui::SliderInt("n-best (N)", &s.n_best, 1, 4);
+        if (c) {
+          plane_set_ = s;
+          SetFocusMode(FocusMode::kPlaneSet);
+        }
+        ImGui::Checkbox("score view", &show_scores_);
+        if (scores_) ImGui::TextWrapped("%s", scores_->Describe().c_str());
       }
     }
     if (ImGui::CollapsingHeader("Aperture", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -1413,6 +1660,7 @@ void App::DrawUi() {
   }
   ImGui::TextDisabled("F1: help   Tab: hide panels");
   ImGui::End();
+  if (lf_ && focus_mode_ == FocusMode::kPlaneSet && show_scores_) DrawScores();
 
   // Frame time and renderer, always on screen with the panels.
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - 8, static_cast<float>(fb_h_) - 8),
@@ -1430,6 +1678,32 @@ void App::DrawUi() {
     ImGui::GetForegroundDrawList()->AddRect(ImVec2(press_x_, press_y_), ImVec2(last_x_, last_y_),
                                             IM_COL32(255, 220, 0, 255), 0, 0, 2);
   }
+}
+
+// The score view (Fig. 4-10, 4-13): the plane set's score texture of one plane, or the plane
+// each pixel scores best on, at the pixels of the scores' reference camera.
+void App::DrawScores() {
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - 8, 8), ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::Begin("Scores", &show_scores_, ImGuiWindowFlags_AlwaysAutoResize);
+  if (!scores_ || score_textures_.empty()) {
+    ImGui::TextUnformatted("scoring...");
+    ImGui::End();
+    return;
+  }
+  const ScoreVolume& v = scores_->volume;
+  const int n = static_cast<int>(v.size());
+  ImGui::SetNextItemWidth(200);
+  ImGui::SliderInt("plane", &score_plane_, -1, n - 1, score_plane_ < 0 ? "best" : "%d");
+  const int i = score_plane_ < 0 ? n : score_plane_;
+  const float w = 256, h = w * score_h_ / std::max(1, score_w_);
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(score_textures_[i])),
+               ImVec2(w, h));
+  if (score_plane_ < 0)
+    ImGui::TextUnformatted("best plane per pixel (blue: plane 0, nearest)");
+  else if (score_plane_ < static_cast<int>(v.inverse_depths.size()))
+    ImGui::Text("plane %d at depth %.4g (white: likely)", score_plane_,
+                1.0 / v.inverse_depths[score_plane_]);
+  ImGui::End();
 }
 
 void App::DrawFrame() {

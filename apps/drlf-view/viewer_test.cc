@@ -245,6 +245,86 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
   EXPECT_DOUBLE_EQ(focus->disparity, region["disparity"].get<double>());
 }
 
+TEST_F(ViewerTest, ThreeClickedPointsGiveThePlaneThroughTheScenePointsUnderThem) {
+  const LightField lf = Load();
+  const SyntheticScene scene = SyntheticScene::Default();
+  DesiredCameraEdit edit;
+  edit.size = std::pair{kW, kH};
+  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  // Fig. 4-7: L, then clicks on three objects at different depths (z 40, 22 and 110).
+  const std::vector<Target> targets = {FindObject(scene, camera, "middle panel"),
+                                       FindObject(scene, camera, "box 2"),
+                                       FindObject(scene, camera, "back wall")};
+  nlohmann::json actions = {{{"wait", "exact"}}, {{"key", "L"}}};
+  for (const Target& t : targets) {
+    ASSERT_GE(t.clear, 8);
+    actions.push_back({{"click", {t.x, t.y}}});
+  }
+  actions.push_back({{"wait", "exact"}});
+  Write("actions.json", actions.dump());
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+      "--save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_EQ(status["focus_type"], "points");
+  EXPECT_EQ(status["focus_results"].size(), 3u);
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  const auto* points = std::get_if<FocusPoints>(&v.focus);
+  ASSERT_NE(points, nullptr) << status.dump(2);
+  // Where each clicked pixel's ray meets the plane: within half a sweep step (in disparity) of
+  // the true depth of the scene there.
+  const Vec3& p0 = points->points[0];
+  const Vec3 n = (points->points[1] - p0).cross(points->points[2] - p0);
+  const FocusRange range = SuggestFocusRange(lf);
+  const double step = std::abs(range.far_disparity - range.near_disparity) / 31;
+  const DisparityModel& m = lf.disparity_model();
+  for (const Target& t : targets) {
+    const Ray ray = camera.RayThroughPixel(t.x, t.y);
+    const double z = ray.At(n.dot(p0 - ray.o) / n.dot(ray.d)).z();
+    EXPECT_NEAR(m.DisparityFromDepth(z), m.DisparityFromDepth(t.depth), step / 2)
+        << "at pixel (" << t.x << ", " << t.y << "), true depth " << t.depth;
+  }
+  // And the window shows the plane as `drlf render --view` does.
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+}
+
+TEST_F(ViewerTest, MultiFocalModeRendersTheScoredPlaneSetAsDrlfRenderDoes) {
+  // M: multi-focal with the panel's defaults (16 planes squashed to 4 with max); N: blend the two
+  // best planes per ray; then a pan, which moves the camera but keeps the scores.
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "M"}, {"wait": "exact"}, {"key": "N"},
+                            {"drag": [[100, 100], [130, 110]]}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+      "--save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_EQ(status["focus_type"], "plane_set");
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  const auto* set = std::get_if<FocusPlaneSet>(&v.focus);
+  ASSERT_NE(set, nullptr);
+  EXPECT_EQ(set->count, 16);
+  EXPECT_EQ(set->squash_to, 4);
+  EXPECT_EQ(set->lambda, SquashLambda::kMax);
+  EXPECT_EQ(set->n_best, 2);
+  // The score view shows the set the library builds for the saved view.
+  const LightField lf = Load();
+  const ResolvedView resolved = ResolveView(lf, v);
+  ASSERT_TRUE(resolved.plane_set);
+  EXPECT_EQ(status["plane_set"], resolved.plane_set->Describe());
+  EXPECT_EQ(status["score_planes"], 4);
+  // The window shows what `drlf render --view` renders.
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+}
+
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
   Write("notes.txt", "not a light field\n");
   Write("actions.json",
