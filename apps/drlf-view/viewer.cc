@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "drlf/analysis/autofocus.h"
+#include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/multifocal.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/analysis/visualize.h"
@@ -421,6 +422,9 @@ class App {
   void DrawScores();
   void StartPickingPoints();
   void PickedPoint(const FocusResult& f, bool finite);
+  void FocusOnMap(FocusMap map);
+  void FocusOnMapFile(const fs::path& file);
+  void StartDepthFromFocus();
   bool StepScript();
   int RunBench();
 
@@ -451,6 +455,12 @@ class App {
     return s;
   }();
   FocusMap map_;  // kMap
+  // The map panel: a file, what it holds, and the data camera that sees it (empty: the desired
+  // camera); the default camera is the centre camera, which `drlf depth` estimates by default.
+  char map_field_[1024] = "";
+  char map_camera_field_[64] = "";
+  bool map_is_disparity_ = true;
+  Job<std::shared_ptr<const Image>> depth_job_;  // depth from focus
   uint64_t generation_ = 1, focus_serial_ = 1;
 
   // Frames.
@@ -558,6 +568,7 @@ App::~App() {
   // Jobs still running (a load, a focus search) finish before GLFW goes; they post to it.
   load_.Join();
   focus_job_.Join();
+  depth_job_.Join();
   if (window_) {
     glfwMakeContextCurrent(window_);
     gl_.reset();
@@ -698,6 +709,21 @@ void App::PollJobs() {
       }
     }
   }
+  std::shared_ptr<const Image> map;
+  if (depth_job_.Poll(&map, &error)) {
+    if (!error.empty() || !map) {
+      SetStatus("depth from focus: " + (error.empty() ? std::string("no map") : error), true);
+    } else {
+      FocusMap m;
+      m.image = map;
+      m.disparity = true;
+      m.camera = CameraRef::AtIndex(lf_->CentreCamera());
+      FocusOnMap(m);
+      if (focus_mode_ == FocusMode::kMap)
+        SetStatus(fmt::format("depth from focus: focused on the disparity map of camera {}",
+                              lf_->camera(lf_->CentreCamera()).name));
+    }
+  }
   FocusResult f;
   if (focus_job_.Poll(&f, &error)) {
     if (!error.empty()) {
@@ -724,6 +750,12 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
   lf_ = std::move(lf);
   range_ = SuggestFocusRange(*lf_);
   gl_.reset();
+  const DataCamera& centre = lf_->camera(lf_->CentreCamera());
+  std::snprintf(map_camera_field_, sizeof map_camera_field_, "%s",
+                (centre.grid ? CameraRef::AtGrid(centre.grid->row, centre.grid->col)
+                             : CameraRef::AtIndex(lf_->CentreCamera()))
+                    .ToString()
+                    .c_str());
   SetDefaultView();
   if (pending_view_) {
     AdoptView(*pending_view_);
@@ -780,6 +812,10 @@ void App::AdoptView(const View& v) {
       Changed(true);
     } else if (const auto* m = std::get_if<FocusMap>(&v.focus)) {
       map_ = *m;
+      if (!m->file.empty()) std::snprintf(map_field_, sizeof map_field_, "%s", m->file.c_str());
+      map_is_disparity_ = m->disparity;
+      std::snprintf(map_camera_field_, sizeof map_camera_field_, "%s",
+                    m->camera ? m->camera->ToString().c_str() : "");
       SetFocusMode(FocusMode::kMap);
     } else {
       focus_mode_ = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
@@ -876,7 +912,7 @@ DesiredCamera App::FrameCamera(double scale) const {
 
 View App::ViewOfFrame(double scale) const { return WithCamera(view_, FrameCamera(scale)); }
 
-bool App::Busy() const { return load_.running() || focus_job_.running(); }
+bool App::Busy() const { return load_.running() || focus_job_.running() || depth_job_.running(); }
 
 bool App::ExactOnScreen() const {
   return lf_ && shown_gen_ == generation_ && shown_scale_ == 1.0 && !render_error_;
@@ -1234,6 +1270,7 @@ void App::OnKey(int key, int action, int mods) {
                             plane_set_.n_best == 1 ? "" : "s"));
       break;
     case GLFW_KEY_L: StartPickingPoints(); break;
+    case GLFW_KEY_J: StartDepthFromFocus(); break;
     case GLFW_KEY_G: {
       int i = 0;
       while (kRenderers[i] != view_.renderer && i < 2) ++i;
@@ -1257,7 +1294,15 @@ void App::OnDrop(const std::vector<std::string>& paths) {
   if (paths.empty()) return;
   const fs::path p = paths[0];
   if (paths.size() > 1) SetStatus(fmt::format("{} files dropped: opening the first", paths.size()));
-  // A view file opens as the view, anything else as a light field.
+  // A PFM or EXR file is a map to focus on (as the panel's map settings say), a view file opens
+  // as the view, anything else as a light field.
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (lf_ && (ext == ".pfm" || ext == ".exr")) {
+    FocusOnMapFile(p);
+    return;
+  }
   if (p.extension() == ".json") {
     std::ifstream in(p);
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -1387,6 +1432,64 @@ void App::PickedPoint(const FocusResult& f, bool finite) {
                   points_[1].z(), points_[2].x(), points_[2].y(), points_[2].z()));
 }
 
+// ---- Depth and disparity maps (the lumigraph's depth correction as a focal surface).
+
+// Focuses on a map once the library accepts it for this light field (read, sized to its camera).
+void App::FocusOnMap(FocusMap map) {
+  if (!lf_) return;
+  try {
+    std::string description;
+    (void)ResolveViewFocus(*lf_, FrameCamera(), map, {}, &description);
+    map_ = std::move(map);
+    SetFocusMode(FocusMode::kMap);
+    SetStatus("focus: " + description);
+  } catch (const std::exception& e) {
+    SetStatus(std::string("map focus: ") + e.what(), true);
+  }
+}
+
+// A PFM or EXR file as the panel says: disparity or depth, seen by the panel's camera.
+void App::FocusOnMapFile(const fs::path& file) {
+  std::snprintf(map_field_, sizeof map_field_, "%s", file.c_str());
+  FocusMap m;
+  m.file = file;
+  m.disparity = map_is_disparity_;
+  const std::string camera = map_camera_field_;
+  if (camera.find_first_not_of(' ') != std::string::npos) {
+    m.camera = CameraRef::Parse(camera);
+    if (!m.camera) {
+      SetStatus(fmt::format("map focus: camera '{}': expected R,C or an index", camera), true);
+      return;
+    }
+  }
+  FocusOnMap(m);
+}
+
+// Depth from focus (Ch. 10, analysis/depth_from_focus.h) at the centre camera with the settings
+// of `drlf depth` without options, so the map is the one that command writes; then focus on it.
+void App::StartDepthFromFocus() {
+  if (!lf_ || depth_job_.running()) return;
+  std::vector<uint8_t> excluded;
+  try {
+    excluded = ResolveViewExcluded(*lf_, view_);
+  } catch (const std::exception& e) {
+    SetStatus(e.what(), true);
+    return;
+  }
+  SetStatus("depth from focus at the centre camera...");
+  depth_job_.Start([lf = lf_, excluded, range = range_]() -> std::shared_ptr<const Image> {
+    DepthOptions d;
+    d.view = lf->CentreCamera();
+    d.scores.excluded = excluded;
+    // The suggested focus range widened by 10% of its span at both ends, as `drlf depth` sweeps.
+    const double m = 0.1 * std::abs(range.near_disparity - range.far_disparity);
+    const bool up = range.near_disparity > range.far_disparity;
+    d.disparity_range =
+        std::pair(range.near_disparity + (up ? m : -m), range.far_disparity - (up ? m : -m));
+    return std::make_shared<const Image>(DepthFromFocus(*lf, d).disparity);
+  });
+}
+
 // ---- Outputs.
 
 void App::Screenshot(const fs::path& path, bool overwrite) {
@@ -1412,7 +1515,30 @@ void App::Screenshot(const fs::path& path, bool overwrite) {
 void App::SaveView(const fs::path& path, bool overwrite) {
   if (!lf_) return;
   try {
-    WriteViewFile(path, ViewOfFrame(), overwrite);
+    View v = ViewOfFrame();
+    auto* map = std::get_if<FocusMap>(&v.focus);
+    if (map && map->file.empty() && map->image) {
+      // A map held in memory (depth from focus) is saved beside the view file as
+      // <view>-disparity.pfm; both files appear, or neither.
+      fs::path map_path = path;
+      map_path.replace_filename(path.stem().string() +
+                                (map->disparity ? "-disparity.pfm" : "-depth.pfm"));
+      std::vector<AtomicFile> files;
+      files.emplace_back(map_path, overwrite);
+      files.emplace_back(path, overwrite);
+      WriteOptions w;
+      w.encoding = ColorEncoding::kLinear;
+      WriteImage(files[0], *map->image, w);
+      map->file = map_path;
+      std::ofstream(files[1].temp_path()) << ViewToJson(v, path.parent_path()).dump(2) << "\n";
+      CommitAll(files);
+      map_.file = map_path;  // the view's map is that file from now on
+      std::snprintf(map_field_, sizeof map_field_, "%s", map_path.c_str());
+      SetStatus(
+          fmt::format("saved the view to {} and its map to {}", path.string(), map_path.string()));
+      return;
+    }
+    WriteViewFile(path, v, overwrite);
     SetStatus("saved the view to " + path.string());
   } catch (const std::exception& e) {
     SetStatus(std::string("save view: ") + e.what(), true);
@@ -1499,6 +1625,7 @@ void App::DrawHelp() {
       {"T", "tilted focal plane on / off (angles in the panel)"},
       {"L", "tilted plane through the next three clicked points (Fig. 4-7)"},
       {"M", "multi-focal on / off: a scored plane set (Section 4.3)"},
+      {"J", "depth from focus at the centre camera, then focus on its map"},
       {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
@@ -1507,7 +1634,7 @@ void App::DrawHelp() {
       {"Tab", "hide / show the panels"},
       {"F1 or H, Esc", "this help"},
       {"ctrl+Q", "quit"},
-      {"drop a file", "open a light field (or a view .json)"}};
+      {"drop a file", "open a light field (a view .json: the view; .pfm .exr: a focus map)"}};
   if (ImGui::BeginTable("keys", 2)) {
     for (const auto& l : kLines) {
       ImGui::TableNextRow();
@@ -1625,6 +1752,22 @@ void App::DrawUi() {
         ImGui::Checkbox("score view", &show_scores_);
         if (scores_) ImGui::TextWrapped("%s", scores_->Describe().c_str());
       }
+    }
+    if (ImGui::CollapsingHeader("Depth map")) {
+      // A depth or disparity map as the focal surface: a PFM or EXR file (or drop one on the
+      // window), or depth from focus at the centre camera.
+      ImGui::InputText("map file", map_field_, sizeof map_field_);
+      int kind = map_is_disparity_ ? 0 : 1;
+      const char* kinds[] = {"disparity", "depth"};
+      if (ImGui::Combo("holds", &kind, kinds, 2)) map_is_disparity_ = kind == 0;
+      ImGui::InputText("seen by (R,C)", map_camera_field_, sizeof map_camera_field_);
+      if (ImGui::Button("Focus on the map")) FocusOnMapFile(map_field_);
+      ImGui::SameLine();
+      if (ImGui::Button("Depth from focus (J)")) StartDepthFromFocus();
+      if (depth_job_.running()) ImGui::TextUnformatted("estimating depth...");
+      if (focus_mode_ == FocusMode::kMap)
+        ImGui::TextUnformatted(map_.file.empty() ? "focused on the estimated map"
+                                                 : "focused on the map file");
     }
     if (ImGui::CollapsingHeader("Aperture", ImGuiTreeNodeFlags_DefaultOpen)) {
       int s = 1;

@@ -325,6 +325,54 @@ TEST_F(ViewerTest, MultiFocalModeRendersTheScoredPlaneSetAsDrlfRenderDoes) {
   EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
 }
 
+TEST_F(ViewerTest, DepthFromFocusAndADroppedMapFocusAsDrlfDepthAndDrlfRenderDo) {
+  // J: depth from focus at the centre camera, then focus on that map; saving the view writes the
+  // map beside it.
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "J"}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+      "--save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_EQ(status["focus_type"], "disparity_map");
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  const auto* map = std::get_if<FocusMap>(&v.focus);
+  ASSERT_NE(map, nullptr);
+  EXPECT_EQ(map->file, dir_.path() / "view-disparity.pfm");
+  EXPECT_TRUE(map->disparity);
+  // The map is the one `drlf depth` estimates without options.
+  const CommandResult depth =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "depth -q sample -o depth.pfm --no-png");
+  ASSERT_EQ(depth.status, 0) << depth.err;
+  const Image ours = ReadImage(map->file), theirs = ReadImage(dir_.path() / "depth.pfm");
+  ASSERT_EQ(ours.width(), theirs.width());
+  ASSERT_EQ(ours.height(), theirs.height());
+  double max_diff = 0;
+  for (int y = 0; y < ours.height(); ++y)
+    for (int x = 0; x < ours.width(); ++x)
+      max_diff = std::max<double>(max_diff, std::abs(ours.at(x, y, 0) - theirs.at(x, y, 0)));
+  EXPECT_LT(max_diff, 1e-5);
+  // The window shows the map focus as `drlf render --view` does.
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+
+  // Dropping drlf depth's file focuses on it (a disparity map of the centre camera, the panel's
+  // defaults): the same frame.
+  Write("drop.json", R"([{"wait": "exact"}, {"drop": ["depth.pfm"]}, {"wait": "exact"}])");
+  const CommandResult dropped = Viewer(
+      "sample --size 320x240 --no-ui --script drop.json --screenshot dropped.png "
+      "--save-view dropped.json --exit");
+  ASSERT_EQ(dropped.status, 0) << dropped.err;
+  const View d = ReadViewFile(dir_.path() / "dropped.json");
+  const auto* dropped_map = std::get_if<FocusMap>(&d.focus);
+  ASSERT_NE(dropped_map, nullptr);
+  EXPECT_EQ(dropped_map->file, dir_.path() / "depth.pfm");
+  EXPECT_GT(FilePsnr(dir_.path() / "dropped.png", dir_.path() / "shot.png"), 50.0);
+}
+
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
   Write("notes.txt", "not a light field\n");
   Write("actions.json",
