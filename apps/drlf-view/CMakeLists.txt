@@ -8,6 +8,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 add_library(drlf_view_app STATIC navigation.cc script.cc viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
+  drlf::rayspace
   PkgConfig::IMGUI PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(drlf_view_app PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
 

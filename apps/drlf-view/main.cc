@@ -25,6 +25,10 @@ Navigation (thesis Section 9.3), in camera spacings of the data set:
   R                    reset to the centre of the camera surface;  C, [ ]  snap to a data camera
 Focus and aperture:
   wheel, + -           focus nearer / farther;  T  tilted plane (angles in the panel)
+  L                    tilted plane through the next three clicked points (Fig. 4-7)
+  M, N                 multi-focal (scored plane set) on / off;  N  blend the 1..4 best planes
+  J                    depth from focus, then focus on its disparity map (or drop a .pfm / .exr)
+  I                    look inside: radiance image, colour cube and EPI of the ray under the cursor
   left click           click-to-focus (Section 7.4);  ctrl + left-drag  auto-focus on the rectangle
   1 2 3 4              aperture box, tent, gaussian, disc;  Z X, shift + wheel  aperture size
   V                    raw / renormalised vignetting;  ctrl + wheel  field of view
@@ -37,7 +41,8 @@ Scripted mode (tests, figures): --script actions.json runs a list of actions thr
 input handlers as the mouse and keyboard, e.g.
   [{"drag": [[200, 150], [250, 130]]}, {"drag": [[10, 300], [10, 260]], "mods": ["shift"]},
    {"click": [160, 120]}, {"drag": [[20, 20], [60, 50]], "mods": ["ctrl"]},
-   {"scroll": 2}, {"key": "W"}, {"drop": "some/folder"}, {"wait": 200}, {"wait": "exact"}]
+   {"scroll": 2}, {"key": "W"}, {"drop": "some/folder"}, {"hover": [100, 80]}, {"wait": 200},
+   {"wait": "exact"}]
 then waits for the exact frame and writes --screenshot, --save-view and --save-status.
 
 Examples:
@@ -91,6 +96,11 @@ int main(int argc, char** argv) {
                  "After the script, a JSON summary: the messages shown, focus results")
       ->type_name("FILE")
       ->group("Scripted mode");
+  app.add_option("--save-epi", o.save_epi,
+                 "After the script, the look-inside panel's EPI sheared by the focus (as drlf epi "
+                 "--sheared writes it; a float format such as .pfm keeps it linear)")
+      ->type_name("FILE")
+      ->group("Scripted mode");
   app.add_flag("--exit", o.exit,
                "Close after the script and its outputs (or once the light field is shown)")
       ->group("Scripted mode");
@@ -128,7 +138,8 @@ int main(int argc, char** argv) {
     if (*fd) o.focus_disparity = disparity;
     if (*as) o.aperture_size = aperture_size;
     if (o.bench && o.input.empty()) throw CLI::ValidationError("--bench", "needs a light field LF");
-    if ((!o.screenshot.empty() || !o.save_view.empty() || !o.save_status.empty()) &&
+    if ((!o.screenshot.empty() || !o.save_view.empty() || !o.save_status.empty() ||
+         !o.save_epi.empty()) &&
         o.script.empty() && !o.exit)
       throw CLI::ValidationError("--screenshot",
                                  "the outputs are written after --script (or with --exit)");

@@ -138,6 +138,10 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
       events.push_back(e);
       e.type = ScriptEvent::Type::kRelease;
       events.push_back(e);
+    } else if (a.contains("hover")) {
+      Point(c, a["hover"], "hover", &e.x, &e.y);
+      e.type = ScriptEvent::Type::kMove;  // a cursor move with no button down
+      events.push_back(e);
     } else if (a.contains("scroll")) {
       if (!a["scroll"].is_number()) c.Fail("scroll", "expected wheel steps (positive: away)");
       e.type = ScriptEvent::Type::kScroll;
@@ -180,7 +184,7 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
       }
       events.push_back(e);
     } else {
-      c.Fail("", "expected one of drag, click, scroll, key, drop, wait");
+      c.Fail("", "expected one of drag, click, hover, scroll, key, drop, wait");
     }
   }
   return events;

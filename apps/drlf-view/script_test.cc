@@ -25,6 +25,15 @@ TEST(Script, ExpandsADragIntoPressMovesAndRelease) {
   EXPECT_EQ(e[5].type, T::kRelease);
 }
 
+TEST(Script, AHoverIsOneCursorMoveWithNoButton) {
+  const auto e = ParseScript(R"([{"hover": [12, 34]}])", "a.json");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].type, T::kMove);
+  EXPECT_DOUBLE_EQ(e[0].x, 12);
+  EXPECT_DOUBLE_EQ(e[0].y, 34);
+  EXPECT_THROW(ParseScript(R"([{"hover": [1]}])", "a.json"), InputError);
+}
+
 TEST(Script, ReadsEveryKindOfAction) {
   const auto e = ParseScript(
       R"([{"click": [5, 6], "button": "right"}, {"scroll": -2, "mods": ["ctrl"]},

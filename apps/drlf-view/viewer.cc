@@ -33,6 +33,7 @@
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/multifocal.h"
+#include "drlf/analysis/radiance.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/analysis/visualize.h"
 #include "drlf/image/color.h"
@@ -40,6 +41,7 @@
 #include "drlf/lightfield/cache.h"
 #include "drlf/lightfield/focus_range.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/rayspace/epi.h"
 #include "drlf/render/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/render/gl/gl_context.h"
@@ -182,6 +184,7 @@ struct RenderResult {
   // A plane set's scores (Section 4.3), when the view's focus is one: the same set while the
   // focus is unchanged.
   std::shared_ptr<const ScoredPlaneSet> scores;
+  std::shared_ptr<const FocalSurface> focal;  // the frame's focal surface
 };
 
 class RenderWorker {
@@ -223,7 +226,7 @@ class RenderWorker {
  private:
   void Loop() {
     RenderResult work;
-    std::optional<FocalSurface> focal;
+    std::shared_ptr<const FocalSurface> focal;
     std::shared_ptr<const ScoredPlaneSet> scores;
     uint64_t focal_serial = ~uint64_t{0};
     const LightField* focal_lf = nullptr;
@@ -251,14 +254,15 @@ class RenderWorker {
             (map && !map->camera)) {
           std::string description;
           std::optional<ScoredPlaneSet> set;
-          focal = ResolveViewFocus(*req.lf, camera, req.view.focus, settings.excluded, &description,
-                                   &set);
+          focal = std::make_shared<const FocalSurface>(ResolveViewFocus(
+              *req.lf, camera, req.view.focus, settings.excluded, &description, &set));
           scores = set ? std::make_shared<const ScoredPlaneSet>(std::move(*set)) : nullptr;
           focal_serial = req.focus_serial;
           focal_lf = req.lf.get();
         }
         settings.focal = *focal;
         work.scores = scores;
+        work.focal = focal;
         settings.aperture = ResolveViewAperture(req.view.aperture);
         settings.vignetting = req.view.aperture.vignetting;
         settings.shrink_aperture = req.view.aperture.shrink_at_edge;
@@ -272,6 +276,7 @@ class RenderWorker {
         focal.reset();
         scores.reset();
         work.scores.reset();
+        work.focal.reset();
       }
       work.generation = req.generation;
       work.scale = req.scale;
@@ -381,7 +386,8 @@ class App {
   // The input handlers, called by the GLFW callbacks (after ImGui has had its say) and by the
   // script with the same arguments. Positions are in framebuffer pixels.
   void OnMouseButton(int button, int action, int mods, double x, double y);
-  void OnCursor(double x, double y);
+  // over_ui: the cursor is over a panel (it then moves no look-inside ray).
+  void OnCursor(double x, double y, bool over_ui = false);
   void OnScroll(double steps, int mods);
   void OnKey(int key, int action, int mods);
   void OnDrop(const std::vector<std::string>& paths);
@@ -425,6 +431,9 @@ class App {
   void FocusOnMap(FocusMap map);
   void FocusOnMapFile(const fs::path& file);
   void StartDepthFromFocus();
+  void UpdateLookInside();
+  void SaveEpi(const fs::path& path);
+  void DrawLookInside();
   bool StepScript();
   int RunBench();
 
@@ -485,6 +494,28 @@ class App {
   int score_w_ = 0, score_h_ = 0;
   int score_plane_ = -1;  // shown: a plane, or -1 for the best plane per pixel
   bool show_scores_ = true;
+  std::shared_ptr<const FocalSurface> focal_;  // the exact frame's focal surface
+
+  // Look inside (I): the ray under the cursor. Its radiance image and colour cube (Fig. 4-12),
+  // and the EPI of the row of cameras nearest the desired camera at the image row where the ray's
+  // focal point lies in the row's nearest camera, raw and sheared by the focus there (Ch. 5).
+  bool look_inside_ = false;
+  double hover_x_ = -1, hover_y_ = -1;
+  uint64_t look_gen_ = 0;  // the frame the look-inside pictures are of
+  double look_x_ = -1, look_y_ = -1;
+  struct LookInside {
+    bool valid = false;
+    std::string error;
+    RadianceImage radiance;
+    int cameras_seen = 0;
+    bool epi_valid = false;
+    Epi epi, sheared;
+    int epi_camera = -1;       // the row's camera nearest the desired camera
+    double epi_u = 0;          // where the focal point lies in its image
+    double epi_disparity = 0;  // the focus at the focal point (the shear)
+  } look_;
+  GLuint look_textures_[4] = {0, 0, 0, 0};  // radiance cells, colour cube, EPI, sheared EPI
+  int look_sizes_[4][2] = {};
 
   // Input.
   DragMode drag_ = DragMode::kNone;
@@ -537,7 +568,7 @@ void MouseButtonCallback(GLFWwindow* w, int button, int action, int mods) {
 }
 void CursorCallback(GLFWwindow* w, double x, double y) {
   ToFramebuffer(w, &x, &y);
-  AppOf(w)->OnCursor(x, y);
+  AppOf(w)->OnCursor(x, y, ImGui::GetIO().WantCaptureMouse);
 }
 void ScrollCallback(GLFWwindow* w, double dx, double dy) {
   ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
@@ -575,6 +606,7 @@ App::~App() {
     if (texture_) glDeleteTextures(1, &texture_);
     if (!score_textures_.empty())
       glDeleteTextures(static_cast<GLsizei>(score_textures_.size()), score_textures_.data());
+    if (look_textures_[0]) glDeleteTextures(4, look_textures_);
     if (program_) glDeleteProgram(program_);
     if (vao_) glDeleteVertexArrays(1, &vao_);
     ImGui_ImplOpenGL3_Shutdown();
@@ -961,6 +993,7 @@ bool App::RenderGl(double scale) {
       gl_lf_ = lf_.get();
     }
     const ResolvedView r = ResolveView(*lf_, ViewOfFrame(scale));
+    if (scale == 1) focal_ = std::make_shared<const FocalSurface>(r.settings.focal);
     const GlMethod method = view_.renderer == ViewRenderer::kGlAccumulate ? GlMethod::kAccumulate
                                                                           : GlMethod::kSinglePass;
     gl_texture_ = gl_->RenderToTexture(r.camera, r.settings, method);
@@ -999,6 +1032,7 @@ void App::UploadFrame(const RenderResult& r) {
   render_error_ = false;
   if (r.scale == 1) last_exact_ms_ = r.ms;
   render_path_ = r.path;
+  if (r.scale == 1) focal_ = r.focal;
   if (r.scores != scores_) {
     scores_ = r.scores;
     UpdateScoreTextures();
@@ -1109,7 +1143,11 @@ void App::OnMouseButton(int button, int action, int mods, double x, double y) {
   }
 }
 
-void App::OnCursor(double x, double y) {
+void App::OnCursor(double x, double y, bool over_ui) {
+  if (!over_ui || drag_ != DragMode::kNone) {
+    hover_x_ = x;
+    hover_y_ = y;
+  }
   if (drag_ == DragMode::kNone || !lf_) return;
   last_input_ = Clock::now();
   const double dx = x - last_x_, dy = y - last_y_;
@@ -1271,6 +1309,10 @@ void App::OnKey(int key, int action, int mods) {
       break;
     case GLFW_KEY_L: StartPickingPoints(); break;
     case GLFW_KEY_J: StartDepthFromFocus(); break;
+    case GLFW_KEY_I:
+      look_inside_ = !look_inside_;
+      look_gen_ = 0;
+      break;
     case GLFW_KEY_G: {
       int i = 0;
       while (kRenderers[i] != view_.renderer && i < 2) ++i;
@@ -1490,6 +1532,167 @@ void App::StartDepthFromFocus() {
   });
 }
 
+// ---- Look inside.
+
+namespace {
+// 8-bit sRGB RGB codes of any image (linear float, or stored codes), for a GL texture.
+std::vector<uint8_t> DisplayCodes(const Image& img) {
+  const int w = img.width(), h = img.height(), n = img.channels();
+  std::vector<uint8_t> out(static_cast<size_t>(w) * h * 3);
+  const uint8_t* lut = SrgbEncodeTable();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::clamp(img.LinearAt(x, y, std::min(c, n - 1)), 0.0f, 1.0f);
+        out[(static_cast<size_t>(y) * w + x) * 3 + c] = lut[static_cast<int>(v * 65535.0f + 0.5f)];
+      }
+  return out;
+}
+
+void UploadRgb(GLuint texture, int w, int h, const uint8_t* rgb) {
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, w, h, 0, GL_RGB, GL_UNSIGNED_BYTE, rgb);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+}
+}  // namespace
+
+// The pictures of the ray under the cursor, for the exact frame on screen.
+void App::UpdateLookInside() {
+  if (!look_inside_ || !lf_ || !ExactOnScreen() || !focal_) return;
+  if (look_gen_ == generation_ && look_x_ == hover_x_ && look_y_ == hover_y_) return;
+  look_gen_ = generation_;
+  look_x_ = hover_x_;
+  look_y_ = hover_y_;
+  LookInside l;
+  const DesiredCamera camera = FrameCamera();
+  if (!(hover_x_ >= 0 && hover_y_ >= 0 && hover_x_ <= camera.width() - 1 &&
+        hover_y_ <= camera.height() - 1)) {
+    l.error = "move the cursor over the frame";
+    look_ = std::move(l);
+    return;
+  }
+  try {
+    if (!lf_->grid()) ThrowInputError("radiance images and EPIs need a camera grid");
+    const Ray ray = camera.projection().RayThrough(hover_x_, hover_y_);
+    ScoreOptions so;
+    so.excluded = ResolveViewExcluded(*lf_, view_);
+    l.radiance = RadianceAt(*lf_, ray, *focal_, so);
+    for (uint8_t v : l.radiance.valid) l.cameras_seen += v;
+    l.valid = true;
+    // The EPI: the row of cameras nearest the desired camera, at the image row of the focal point
+    // in that row's camera nearest the desired camera.
+    const std::optional<Vec4> x = Intersect(*focal_, ray);
+    const int nearest = NearestDataCamera(*lf_, lf_->surface().st_from_world(nav_.centre()));
+    const DataCamera& cam = lf_->camera(nearest);
+    std::optional<Vec2> uv;
+    if (x && cam.grid) uv = cam.projection.Project(*x);
+    if (uv && uv->y() >= -0.5 && uv->y() < lf_->height() - 0.5) {
+      l.epi_camera = nearest;
+      l.epi_u = uv->x();
+      const int v = std::clamp(static_cast<int>(std::lround(uv->y())), 0, lf_->height() - 1);
+      l.epi = ExtractEpi(*lf_, {EpiAxis::kSU, cam.grid->row, v});
+      // The focus at the focal point as a disparity: the plane's own on a plane parallel to C.
+      if (focus_mode_ == FocusMode::kPlane && !tilted_) {
+        l.epi_disparity = focus_disparity_;
+      } else {
+        const double z = std::abs((*x)[3]) > 1e-12 ? lf_->surface().Distance(x->head<3>() / (*x)[3])
+                                                   : std::numeric_limits<double>::infinity();
+        l.epi_disparity = lf_->disparity_model().DisparityFromDepth(z);
+      }
+      l.sheared = ReparameterizeEpi(l.epi, EpiFocus{l.epi_disparity});
+      l.epi_valid = true;
+    }
+  } catch (const std::exception& e) {
+    l.error = e.what();
+  }
+  look_ = std::move(l);
+  if (!look_textures_[0]) glGenTextures(4, look_textures_);
+  if (look_.valid) {
+    const int cols = look_.radiance.image.width(), rows = look_.radiance.image.height();
+    const int cell = std::max(1, 160 / std::max(cols, rows));
+    const std::vector<Image> pictures = {
+        EnlargeCells(look_.radiance.image, look_.radiance.valid, cell),
+        ColorCubeScatter(look_.radiance.colors, 160)};
+    for (int i = 0; i < 2; ++i) {
+      look_sizes_[i][0] = pictures[i].width();
+      look_sizes_[i][1] = pictures[i].height();
+      UploadRgb(look_textures_[i], pictures[i].width(), pictures[i].height(),
+                pictures[i].data<uint8_t>());
+    }
+  }
+  if (look_.epi_valid) {
+    const Image* epis[2] = {&look_.epi.image, &look_.sheared.image};
+    for (int i = 0; i < 2; ++i) {
+      look_sizes_[2 + i][0] = epis[i]->width();
+      look_sizes_[2 + i][1] = epis[i]->height();
+      UploadRgb(look_textures_[2 + i], epis[i]->width(), epis[i]->height(),
+                DisplayCodes(*epis[i]).data());
+    }
+  }
+}
+
+void App::SaveEpi(const fs::path& path) {
+  if (!look_inside_ || !look_.epi_valid) {
+    std::fprintf(stderr, "drlf-view: error: %s: no EPI to save (look inside, I, shows one)\n",
+                 path.c_str());
+    return;
+  }
+  try {
+    WriteOptions w;
+    w.overwrite = opt_.force;
+    WriteImage(path, look_.sheared.image, w);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "drlf-view: error: %s\n", e.what());
+  }
+}
+
+void App::DrawLookInside() {
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - 8, static_cast<float>(fb_h_) - 40),
+                          ImGuiCond_Always, ImVec2(1, 1));
+  ImGui::Begin("Look inside (I)", &look_inside_, ImGuiWindowFlags_AlwaysAutoResize);
+  if (!look_.valid) {
+    ImGui::TextUnformatted(look_.error.empty() ? "waiting for the exact frame"
+                                               : look_.error.c_str());
+    ImGui::End();
+    return;
+  }
+  auto image = [&](int i, float w, float h) {
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(look_textures_[i])),
+                 ImVec2(w, h));
+  };
+  ImGui::Text("pixel (%.0f, %.0f): %d of %zu cameras see its focal point", look_x_, look_y_,
+              look_.cameras_seen, look_.radiance.valid.size());
+  ImGui::Text("colour spread (cost) %.4g, score %.3f", look_.radiance.cost, look_.radiance.score);
+  image(0, static_cast<float>(look_sizes_[0][0]), static_cast<float>(look_sizes_[0][1]));
+  ImGui::SameLine();
+  image(1, static_cast<float>(look_sizes_[1][0]), static_cast<float>(look_sizes_[1][1]));
+  if (look_.epi_valid) {
+    const EpiSlice& sl = look_.epi.slice;
+    ImGui::Text("EPI: camera row %d, image row %d (u %.1f marked)", sl.line, sl.pixel, look_.epi_u);
+    // Each camera's row drawn 4 pixels tall, the width scaled to 320 pixels.
+    const float w = 320, row_h = 4;
+    for (int i = 2; i < 4; ++i) {
+      const ImVec2 at = ImGui::GetCursorScreenPos();
+      const float h = row_h * look_sizes_[i][1];
+      image(i, w, h);
+      const float u = at.x + w * static_cast<float>((look_.epi_u + 0.5) / look_sizes_[i][0]);
+      ImGui::GetWindowDrawList()->AddLine(ImVec2(u, at.y - 2), ImVec2(u, at.y + h + 2),
+                                          IM_COL32(255, 220, 0, 200), 1);
+      if (i == 2)
+        ImGui::TextUnformatted("raw: a feature of disparity d slopes by -d px per camera");
+      else
+        ImGui::Text("sheared by the focus there (disparity %.4g): in focus is vertical",
+                    look_.epi_disparity);
+    }
+  } else {
+    ImGui::TextUnformatted("EPI: the focal point is outside the row's nearest camera");
+  }
+  ImGui::End();
+}
+
 // ---- Outputs.
 
 void App::Screenshot(const fs::path& path, bool overwrite) {
@@ -1574,6 +1777,20 @@ void App::SaveStatus(const fs::path& path) {
   nlohmann::ordered_json picked = nlohmann::ordered_json::array();
   for (const Vec3& p : picking_) picked.push_back({p.x(), p.y(), p.z()});
   j["picked_points"] = picked;
+  if (look_inside_ && look_.valid) {
+    nlohmann::ordered_json l;
+    l["pixel"] = {look_x_, look_y_};
+    l["cameras_seen"] = look_.cameras_seen;
+    l["cost"] = look_.radiance.cost;
+    l["score"] = look_.radiance.score;
+    if (look_.epi_valid) {
+      l["epi_camera_row"] = look_.epi.slice.line;
+      l["epi_image_row"] = look_.epi.slice.pixel;
+      l["epi_u"] = look_.epi_u;
+      l["epi_disparity"] = look_.epi_disparity;
+    }
+    j["look_inside"] = l;
+  }
   j["exact_frame_ms"] = last_exact_ms_;
   nlohmann::ordered_json focus = nlohmann::ordered_json::array();
   for (const FocusResult& f : focus_results_) {
@@ -1626,6 +1843,7 @@ void App::DrawHelp() {
       {"L", "tilted plane through the next three clicked points (Fig. 4-7)"},
       {"M", "multi-focal on / off: a scored plane set (Section 4.3)"},
       {"J", "depth from focus at the centre camera, then focus on its map"},
+      {"I", "look inside: radiance image, colour cube and EPI under the cursor"},
       {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
@@ -1804,6 +2022,18 @@ void App::DrawUi() {
   ImGui::TextDisabled("F1: help   Tab: hide panels");
   ImGui::End();
   if (lf_ && focus_mode_ == FocusMode::kPlaneSet && show_scores_) DrawScores();
+  if (lf_ && look_inside_) {
+    DrawLookInside();
+    if (look_.valid) {  // the looked-at pixel
+      ImDrawList* dl = ImGui::GetForegroundDrawList();
+      const ImVec2 c(static_cast<float>(look_x_) + 0.5f, static_cast<float>(look_y_) + 0.5f);
+      dl->AddCircle(c, 6, IM_COL32(255, 220, 0, 255), 16, 1.5f);
+      dl->AddLine(ImVec2(c.x - 10, c.y), ImVec2(c.x - 4, c.y), IM_COL32(255, 220, 0, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x + 4, c.y), ImVec2(c.x + 10, c.y), IM_COL32(255, 220, 0, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x, c.y - 10), ImVec2(c.x, c.y - 4), IM_COL32(255, 220, 0, 255), 1.5f);
+      dl->AddLine(ImVec2(c.x, c.y + 4), ImVec2(c.x, c.y + 10), IM_COL32(255, 220, 0, 255), 1.5f);
+    }
+  }
 
   // Frame time and renderer, always on screen with the panels.
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - 8, static_cast<float>(fb_h_) - 8),
@@ -1918,7 +2148,8 @@ int App::Run() {
       return 1;
     }
   }
-  for (const std::string* out : {&opt_.screenshot, &opt_.save_view, &opt_.save_status}) {
+  for (const std::string* out :
+       {&opt_.screenshot, &opt_.save_view, &opt_.save_status, &opt_.save_epi}) {
     try {
       if (!out->empty()) CheckWritable(*out, opt_.force);
     } catch (const OutputExistsError& e) {
@@ -1973,6 +2204,7 @@ int App::Run() {
     const bool scripting = !script_.empty() && StepScript();
     if (worker_->Take(&frame_)) UploadFrame(frame_);
     RequestFrame();
+    UpdateLookInside();
 
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
@@ -1991,6 +2223,7 @@ int App::Run() {
           if (!opt_.save_status.empty()) SaveStatus(opt_.save_status);
           if (!opt_.screenshot.empty()) Screenshot(opt_.screenshot, opt_.force);
           if (!opt_.save_view.empty()) SaveView(opt_.save_view, opt_.force);
+          if (!opt_.save_epi.empty()) SaveEpi(opt_.save_epi);
           if (opt_.exit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
           script_.clear();
           script_done_ = true;

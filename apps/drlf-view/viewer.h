@@ -24,6 +24,7 @@ struct ViewerOptions {
   std::string screenshot;   // PNG of the window after the script's final exact frame
   std::string save_view;    // the view file of that frame
   std::string save_status;  // a JSON summary: messages shown, focus results
+  std::string save_epi;     // the look-inside panel's sheared EPI (float, linear light)
   bool exit = false;        // close when the script (and the final frame) is done
   bool force = false;       // overwrite the outputs
 

@@ -1,6 +1,7 @@
 // End-to-end tests of drlf-view in a real GLFW window under Xvfb (xvfb-run), in scripted mode:
 // the script's events go through the same input handlers as the window's callbacks.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "drlf/analysis/radiance.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
 #include "drlf/lightfield/focus_range.h"
@@ -371,6 +373,69 @@ TEST_F(ViewerTest, DepthFromFocusAndADroppedMapFocusAsDrlfDepthAndDrlfRenderDo) 
   ASSERT_NE(dropped_map, nullptr);
   EXPECT_EQ(dropped_map->file, dir_.path() / "depth.pfm");
   EXPECT_GT(FilePsnr(dir_.path() / "dropped.png", dir_.path() / "shot.png"), 50.0);
+}
+
+TEST_F(ViewerTest, LookInsideShowsTheRadianceImageAndTheEpiOfTheRayUnderTheCursor) {
+  const LightField lf = Load();
+  const SyntheticScene scene = SyntheticScene::Default();
+  DesiredCameraEdit edit;
+  edit.size = std::pair{kW, kH};
+  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  // Focus on the middle panel (z = 40) and look inside a ray that meets it.
+  const Target panel = FindObject(scene, camera, "middle panel");
+  const double d = lf.disparity_model().DisparityFromDepth(40);
+  Write("actions.json", nlohmann::json::array({{{"wait", "exact"}},
+                                               {{"hover", {panel.x, panel.y}}},
+                                               {{"key", "I"}},
+                                               {{"wait", "exact"}}})
+                            .dump());
+  const CommandResult r = Viewer(fmt::format(
+      "sample --size 320x240 --focus-disparity {:.17g} --script actions.json --save-view view.json "
+      "--save-status status.json --save-epi epi.pfm --exit",
+      d));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  ASSERT_TRUE(status.contains("look_inside")) << status.dump(2);
+  const nlohmann::json& look = status["look_inside"];
+  EXPECT_EQ(look["pixel"][0], panel.x);
+  EXPECT_EQ(look["pixel"][1], panel.y);
+  EXPECT_DOUBLE_EQ(look["epi_disparity"].get<double>(), d);
+
+  // The radiance image is the library's for that ray on the saved view's focal plane: on the
+  // panel's plane the 64 cameras agree (a small colour spread, a high score).
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  const ResolvedView rv = ResolveView(lf, v);
+  const Ray ray = rv.camera.projection().RayThrough(panel.x, panel.y);
+  const RadianceImage radiance = RadianceAt(lf, ray, rv.settings.focal);
+  int seen = 0;
+  for (uint8_t c : radiance.valid) seen += c;
+  EXPECT_EQ(look["cameras_seen"], seen);
+  EXPECT_NEAR(look["cost"].get<double>(), radiance.cost, 1e-6);
+  EXPECT_GT(look["score"].get<double>(), 0.5);
+
+  // The EPI: image row v of the camera row is where the focal point lies in that row's views.
+  const int row = look["epi_camera_row"], image_row = look["epi_image_row"];
+  const Vec3 focal_point = ray.At((40 - ray.o.z()) / ray.d.z());
+  const Vec2 seen_at = *lf.camera(lf.CameraAt(row, 0)).projection.Project(focal_point);
+  EXPECT_LE(std::abs(seen_at.y() - image_row), 0.5);
+  // ... and it is `drlf epi` of that slice, sheared by the focus.
+  const CommandResult epi =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                 fmt::format("epi -q sample --row {} --v {} --focus-disparity {:.17g} -o raw.png "
+                             "--sheared sheared.pfm",
+                             row, image_row, d));
+  ASSERT_EQ(epi.status, 0) << epi.err;
+  const Image ours = ReadImage(dir_.path() / "epi.pfm"),
+              theirs = ReadImage(dir_.path() / "sheared.pfm");
+  ASSERT_EQ(ours.width(), theirs.width());
+  ASSERT_EQ(ours.height(), theirs.height());
+  ASSERT_EQ(ours.channels(), theirs.channels());
+  double max_diff = 0;
+  for (int y = 0; y < ours.height(); ++y)
+    for (int x = 0; x < ours.width(); ++x)
+      for (int c = 0; c < ours.channels(); ++c)
+        max_diff = std::max<double>(max_diff, std::abs(ours.at(x, y, c) - theirs.at(x, y, c)));
+  EXPECT_LT(max_diff, 1e-6);
 }
 
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
