@@ -31,6 +31,7 @@ Focus and aperture:
   I                    look inside: radiance image, colour cube and EPI of the ray under the cursor
   left click           click-to-focus (Section 7.4);  ctrl + left-drag  auto-focus on the rectangle
   1 2 3 4              aperture box, tent, gaussian, disc;  Z X, shift + wheel  aperture size
+  K                    inset of the camera surface: the aperture's cameras and their weights
   V                    raw / renormalised vignetting;  ctrl + wheel  field of view
 Keep what you see:
   P or F12             screenshot (PNG at window size);  ctrl+S / ctrl+O  save / load the view file
@@ -75,9 +76,11 @@ int main(int argc, char** argv) {
   auto* fd = app.add_option("--focus-disparity", disparity,
                             "Focal plane's disparity, px per camera spacing")
                  ->type_name("D");
-  app.add_option("--aperture", o.aperture_shape, "Aperture shape: box, tent, gaussian or disc")
-      ->type_name("SHAPE")
-      ->check(CLI::IsMember({"box", "tent", "gaussian", "disc"}));
+  app.add_option("--aperture", o.aperture_shape,
+                 "Aperture shape: box, tent, gaussian or disc, or a grayscale image file whose "
+                 "first channel (read as linear values) is the filter")
+      ->type_name("SHAPE|FILE")
+      ->check(CLI::IsMember({"box", "tent", "gaussian", "disc"}) | CLI::ExistingFile);
   auto* as = app.add_option("--aperture-size", aperture_size,
                             "Aperture width in camera spacings (a disc's diameter)")
                  ->type_name("S")

@@ -46,6 +46,7 @@
 #include "drlf/render/coherent.h"
 #include "drlf/render/gl/gl_context.h"
 #include "drlf/render/gl/gl_renderer.h"
+#include "drlf/render/render.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
@@ -432,6 +433,15 @@ class App {
   void FocusOnMapFile(const fs::path& file);
   void StartDepthFromFocus();
   void UpdateLookInside();
+  void SetImageAperture(const fs::path& file, bool quiet = false);
+  struct ApertureCamera {
+    int index = 0;
+    double weight = 0;  // normalised as the render normalises (raw or renormalised)
+  };
+  // The cameras the aperture uses for the inset's ray (the look-inside ray, else the frame's
+  // central pixel) and where that ray crosses C; false when it does not cross C.
+  bool ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const;
+  void DrawApertureInset();
   void SaveEpi(const fs::path& path);
   void DrawLookInside();
   bool StepScript();
@@ -499,6 +509,8 @@ class App {
   // Look inside (I): the ray under the cursor. Its radiance image and colour cube (Fig. 4-12),
   // and the EPI of the row of cameras nearest the desired camera at the image row where the ray's
   // focal point lies in the row's nearest camera, raw and sheared by the focus there (Ch. 5).
+  bool show_inset_ = false;  // K: the camera surface with the aperture's cameras
+  char aperture_field_[1024] = "";
   bool look_inside_ = false;
   double hover_x_ = -1, hover_y_ = -1;
   uint64_t look_gen_ = 0;  // the frame the look-inside pictures are of
@@ -788,13 +800,15 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
                              : CameraRef::AtIndex(lf_->CentreCamera()))
                     .ToString()
                     .c_str());
+  // The message first: what the view's settings refuse (an aperture image, a view file's
+  // field) then stays on screen after it.
+  SetStatus(fmt::format("opened {}: {} views of {}x{} ({})", lf_path_, lf_->size(), lf_->width(),
+                        lf_->height(), lf_->source_format()));
   SetDefaultView();
   if (pending_view_) {
     AdoptView(*pending_view_);
     pending_view_.reset();
   }
-  SetStatus(fmt::format("opened {}: {} views of {}x{} ({})", lf_path_, lf_->size(), lf_->width(),
-                        lf_->height(), lf_->source_format()));
 }
 
 void App::SetDefaultView() {
@@ -814,9 +828,15 @@ void App::SetDefaultView() {
                         ? lf_->disparity_model().DisparityFromDepth(*lf_->default_focus_depth)
                         : range_.MiddleDisparity());
   if (!opt_.renderer.empty()) view_.renderer = *ViewRendererFromString(opt_.renderer);
-  if (!opt_.aperture_shape.empty())
+  if (!opt_.aperture_shape.empty()) {
+    bool shape = false;
     for (int i = 0; i < 4; ++i)
-      if (opt_.aperture_shape == kShapeNames[i]) view_.aperture.shape = kShapes[i];
+      if (opt_.aperture_shape == kShapeNames[i]) {
+        view_.aperture.shape = kShapes[i];
+        shape = true;
+      }
+    if (!shape) SetImageAperture(opt_.aperture_shape, /*quiet=*/true);
+  }
   if (opt_.aperture_size) view_.aperture.size = *opt_.aperture_size;
   if (opt_.focus_disparity) SetFocusDisparity(*opt_.focus_disparity);
 }
@@ -1309,6 +1329,7 @@ void App::OnKey(int key, int action, int mods) {
       break;
     case GLFW_KEY_L: StartPickingPoints(); break;
     case GLFW_KEY_J: StartDepthFromFocus(); break;
+    case GLFW_KEY_K: show_inset_ = !show_inset_; break;
     case GLFW_KEY_I:
       look_inside_ = !look_inside_;
       look_gen_ = 0;
@@ -1530,6 +1551,115 @@ void App::StartDepthFromFocus() {
         std::pair(range.near_disparity + (up ? m : -m), range.far_disparity - (up ? m : -m));
     return std::make_shared<const Image>(DepthFromFocus(*lf, d).disparity);
   });
+}
+
+// ---- Aperture: image apertures and the camera-surface inset.
+
+void App::SetImageAperture(const fs::path& file, bool quiet) {
+  std::snprintf(aperture_field_, sizeof aperture_field_, "%s", file.c_str());
+  ViewAperture a = view_.aperture;
+  a.shape = ApertureShape::kImage;
+  a.image = file;
+  a.filter.reset();
+  try {
+    (void)ResolveViewAperture(a);  // reads the filter: a missing or unreadable file is a message
+    view_.aperture = a;
+    if (!quiet) SetStatus("aperture: the image " + file.string());
+    Changed();
+  } catch (const std::exception& e) {
+    SetStatus(std::string("aperture: ") + e.what(), true);
+  }
+}
+
+bool App::ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const {
+  cameras->clear();
+  if (!lf_) return false;
+  const DesiredCamera camera = FrameCamera();
+  const bool look = look_inside_ && look_.valid;
+  const Ray ray = look ? camera.projection().RayThrough(look_x_, look_y_)
+                       : camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
+  const auto st = lf_->surface().Intersect(ray);
+  if (!st) return false;
+  *st0 = *st;
+  Aperture aperture;
+  std::vector<uint8_t> excluded;
+  try {
+    aperture = ResolveViewAperture(view_.aperture);
+    excluded = ResolveViewExcluded(*lf_, view_);
+  } catch (const std::exception&) {
+    return false;
+  }
+  double sum = 0;
+  const double norm = ForEachApertureCamera(*lf_, *st, aperture, excluded, [&](int i, double w) {
+    cameras->push_back({i, w});
+    sum += w;
+  });
+  // Section 4.1, Fig. 4-4: raw weights over the ideal lattice, or renormalised over those used.
+  const double by = view_.aperture.vignetting == Vignetting::kRaw ? norm : sum;
+  for (ApertureCamera& c : *cameras) c.weight = by > 0 ? c.weight / by : 0;
+  return true;
+}
+
+// The camera surface (Fig. 4-1): every data camera as a dot at its (s, t), those in the aperture
+// as squares whose brightness is their weight, the aperture's support around where the ray
+// crosses C.
+void App::DrawApertureInset() {
+  // Top right, left of the score view when that is shown.
+  const bool scores = focus_mode_ == FocusMode::kPlaneSet && show_scores_;
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w_) - (scores ? 300 : 8), 8),
+                          ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::Begin("Camera surface (K)", &show_inset_, ImGuiWindowFlags_AlwaysAutoResize);
+  Vec2 st0;
+  std::vector<ApertureCamera> used;
+  if (!ApertureCameras(&st0, &used)) {
+    ImGui::TextUnformatted("the ray does not cross the camera surface");
+    ImGui::End();
+    return;
+  }
+  Vec2 lo = st0, hi = st0;
+  for (const DataCamera& c : lf_->cameras()) {
+    lo = lo.cwiseMin(c.st);
+    hi = hi.cwiseMax(c.st);
+  }
+  const double h = ResolveViewAperture(view_.aperture).half_width();
+  lo = lo.cwiseMin(st0 - Vec2(h, h)) - Vec2(0.5, 0.5);
+  hi = hi.cwiseMax(st0 + Vec2(h, h)) + Vec2(0.5, 0.5);
+  const float size = 220;
+  const double scale = size / std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  auto at = [&](const Vec2& st) {
+    return ImVec2(origin.x + static_cast<float>((st.x() - lo.x()) * scale),
+                  origin.y + static_cast<float>((st.y() - lo.y()) * scale));
+  };
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(origin, ImVec2(origin.x + size, origin.y + size), IM_COL32(20, 20, 24, 255));
+  for (const DataCamera& c : lf_->cameras())
+    dl->AddCircleFilled(at(c.st), 1.5f, IM_COL32(120, 120, 130, 255));
+  double top = 0;
+  for (const ApertureCamera& c : used) top = std::max(top, c.weight);
+  const float cell = static_cast<float>(std::max(2.0, 0.42 * scale));
+  for (const ApertureCamera& c : used) {
+    const ImVec2 p = at(lf_->camera(c.index).st);
+    const int v = static_cast<int>(std::lround(60 + 195 * (top > 0 ? c.weight / top : 0)));
+    dl->AddRectFilled(ImVec2(p.x - cell, p.y - cell), ImVec2(p.x + cell, p.y + cell),
+                      IM_COL32(v, v * 200 / 255, 40, 255));
+  }
+  const ImVec2 c0 = at(st0);
+  const float r = static_cast<float>(h * scale);
+  if (view_.aperture.shape == ApertureShape::kDisc &&
+      !ResolveViewAperture(view_.aperture).degenerate())
+    dl->AddCircle(c0, r, IM_COL32(90, 200, 255, 255), 48, 1.5f);
+  else
+    dl->AddRect(ImVec2(c0.x - r, c0.y - r), ImVec2(c0.x + r, c0.y + r), IM_COL32(90, 200, 255, 255),
+                0, 0, 1.5f);
+  dl->AddLine(ImVec2(c0.x - 5, c0.y), ImVec2(c0.x + 5, c0.y), IM_COL32(255, 80, 80, 255), 1.5f);
+  dl->AddLine(ImVec2(c0.x, c0.y - 5), ImVec2(c0.x, c0.y + 5), IM_COL32(255, 80, 80, 255), 1.5f);
+  ImGui::Dummy(ImVec2(size, size));
+  ImGui::Text("%zu cameras at (s, t) = (%.2f, %.2f); largest weight %.3g", used.size(), st0.x(),
+              st0.y(), top);
+  ImGui::TextUnformatted(look_inside_ && look_.valid ? "for the look-inside ray"
+                                                     : "for the frame's central ray");
+  ImGui::End();
 }
 
 // ---- Look inside.
@@ -1777,6 +1907,24 @@ void App::SaveStatus(const fs::path& path) {
   nlohmann::ordered_json picked = nlohmann::ordered_json::array();
   for (const Vec3& p : picking_) picked.push_back({p.x(), p.y(), p.z()});
   j["picked_points"] = picked;
+  if (show_inset_) {
+    Vec2 st0;
+    std::vector<ApertureCamera> used;
+    nlohmann::ordered_json inset;
+    if (ApertureCameras(&st0, &used)) {
+      inset["st"] = {st0.x(), st0.y()};
+      nlohmann::ordered_json cams = nlohmann::ordered_json::array();
+      for (const ApertureCamera& c : used) {
+        nlohmann::ordered_json k;
+        k["index"] = c.index;
+        if (const auto& g = lf_->camera(c.index).grid) k["grid"] = {g->row, g->col};
+        k["weight"] = c.weight;
+        cams.push_back(k);
+      }
+      inset["cameras"] = cams;
+    }
+    j["aperture_inset"] = inset;
+  }
   if (look_inside_ && look_.valid) {
     nlohmann::ordered_json l;
     l["pixel"] = {look_x_, look_y_};
@@ -1844,6 +1992,7 @@ void App::DrawHelp() {
       {"M", "multi-focal on / off: a scored plane set (Section 4.3)"},
       {"J", "depth from focus at the centre camera, then focus on its map"},
       {"I", "look inside: radiance image, colour cube and EPI under the cursor"},
+      {"K", "inset of the camera surface: the aperture's cameras and weights"},
       {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
@@ -2002,6 +2151,10 @@ void App::DrawUi() {
         view_.aperture.size = size;
         Changed();
       }
+      ImGui::InputText("##apimage", aperture_field_, sizeof aperture_field_);
+      ImGui::SameLine();
+      if (ImGui::Button("Image aperture")) SetImageAperture(aperture_field_);
+      ImGui::Checkbox("camera-surface inset (K)", &show_inset_);
       bool raw = view_.aperture.vignetting == Vignetting::kRaw;
       if (ImGui::Checkbox("raw vignetting (V)", &raw)) {
         view_.aperture.vignetting = raw ? Vignetting::kRaw : Vignetting::kRenormalize;
@@ -2022,6 +2175,7 @@ void App::DrawUi() {
   ImGui::TextDisabled("F1: help   Tab: hide panels");
   ImGui::End();
   if (lf_ && focus_mode_ == FocusMode::kPlaneSet && show_scores_) DrawScores();
+  if (lf_ && show_inset_) DrawApertureInset();
   if (lf_ && look_inside_) {
     DrawLookInside();
     if (look_.valid) {  // the looked-at pixel

@@ -16,7 +16,7 @@ struct ViewerOptions {
   std::string renderer;       // "" (the view's), coherent, gl, gl-accum
   std::optional<double> focus_disparity;
   std::optional<double> aperture_size;
-  std::string aperture_shape;  // "" (the view's), box, tent, gaussian, disc
+  std::string aperture_shape;  // "" (the view's), box, tent, gaussian, disc, or an image file
   bool hide_ui = false;
 
   // Scripted mode.

@@ -438,6 +438,70 @@ TEST_F(ViewerTest, LookInsideShowsTheRadianceImageAndTheEpiOfTheRayUnderTheCurso
   EXPECT_LT(max_diff, 1e-6);
 }
 
+TEST_F(ViewerTest, TheCameraSurfaceInsetShowsTheAperturesCamerasAndWeights) {
+  // Snapped to a data camera (C), a tent of width 4 holds the 3x3 cameras around it with weights
+  // (1 - |ds| / 2)(1 - |dt| / 2), renormalised: 1/4 in the middle, 1/8 beside, 1/16 diagonally.
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "C"}, {"key": "K"}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --aperture tent --aperture-size 4 --script actions.json "
+      "--save-status status.json --save-view view.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  ASSERT_TRUE(status.contains("aperture_inset")) << status.dump(2);
+  const LightField lf = Load();
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  ASSERT_TRUE(v.camera.given);
+  int at = -1;
+  for (size_t i = 0; i < lf.size(); ++i)
+    if ((lf.camera(i).projection.centre() - v.camera.given->projection().centre()).norm() < 1e-9)
+      at = static_cast<int>(i);
+  ASSERT_GE(at, 0) << "the view is at no data camera";
+  const GridIndex g = *lf.camera(at).grid;
+  const nlohmann::json& cams = status["aperture_inset"]["cameras"];
+  ASSERT_EQ(cams.size(), 9u) << cams.dump();
+  double sum = 0;
+  for (const nlohmann::json& c : cams) {
+    const int dr = c["grid"][0].get<int>() - g.row, dc = c["grid"][1].get<int>() - g.col;
+    ASSERT_LE(std::abs(dr), 1);
+    ASSERT_LE(std::abs(dc), 1);
+    EXPECT_NEAR(c["weight"].get<double>(), (1 - std::abs(dr) / 2.0) * (1 - std::abs(dc) / 2.0) / 4,
+                1e-12);
+    sum += c["weight"].get<double>();
+  }
+  EXPECT_NEAR(sum, 1, 1e-12);
+}
+
+TEST_F(ViewerTest, AnImageApertureRendersAsDrlfRenderDoes) {
+  // A cone of weights 1 - r/R over a 33x33 filter image, as the peer viewer's aperture.
+  Image cone(33, 33, 1);
+  for (int y = 0; y < 33; ++y)
+    for (int x = 0; x < 33; ++x)
+      cone.at(x, y, 0) = static_cast<float>(std::max(0.0, 1 - std::hypot(x - 16, y - 16) / 16.5));
+  WriteImage(dir_.path() / "cone.pfm", cone);
+  Write("actions.json", R"([{"wait": "exact"}, {"drag": [[100, 100], [120, 110]]},
+                            {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --aperture cone.pfm --aperture-size 5 --script actions.json "
+      "--screenshot shot.png --save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(ReadJson("status.json")["error"], false) << ReadJson("status.json").dump(2);
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  EXPECT_EQ(v.aperture.shape, ApertureShape::kImage);
+  EXPECT_EQ(v.aperture.image, dir_.path() / "cone.pfm");
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+  // A file that is no image is a message on screen, and the aperture stays.
+  Write("bad.png", "not an image\n");
+  const CommandResult bad =
+      Viewer("sample --size 320x240 --no-ui --aperture bad.png --save-status bad.json --exit");
+  ASSERT_EQ(bad.status, 0) << bad.err;
+  const nlohmann::json b = ReadJson("bad.json");
+  EXPECT_EQ(b["error"], true);
+  EXPECT_NE(b["status"].get<std::string>().find("bad.png"), std::string::npos) << b.dump(2);
+}
+
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
   Write("notes.txt", "not a light field\n");
   Write("actions.json",
