@@ -5,7 +5,7 @@ find_package(glfw3 3.3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
-add_library(drlf_view_app STATIC navigation.cc script.cc viewer.cc)
+add_library(drlf_view_app STATIC camera_path.cc navigation.cc script.cc viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
   drlf::rayspace
@@ -19,6 +19,7 @@ install(TARGETS drlf-view RUNTIME DESTINATION bin)
 
 if(DRLF_BUILD_TESTS)
   drlf_add_test(NAME drlf_view_navigation_test SRCS navigation_test.cc script_test.cc
+    camera_path_test.cc
     LINK drlf_view_app drlf::synth)
   # A real window under Xvfb: each run starts its own X server (xvfb-run -a). Installed by
   # scripts/setup.sh; only a machine without it skips these, saying so (a failure under

@@ -29,6 +29,7 @@ Focus and aperture:
   M, N                 multi-focal (scored plane set) on / off;  N  blend the 1..4 best planes
   J                    depth from focus, then focus on its disparity map (or drop a .pfm / .exr)
   I                    look inside: radiance image, colour cube and EPI of the ray under the cursor
+  B, Space             camera path: add the view as a key view;  play / stop (export in the panel)
   left click           click-to-focus (Section 7.4);  ctrl + left-drag  auto-focus on the rectangle
   1 2 3 4              aperture box, tent, gaussian, disc;  Z X, shift + wheel  aperture size
   K                    inset of the camera surface: the aperture's cameras and their weights
@@ -104,6 +105,18 @@ int main(int argc, char** argv) {
                  "--sheared writes it; a float format such as .pfm keeps it linear)")
       ->type_name("FILE")
       ->group("Scripted mode");
+  app.add_option("--export-path", o.export_path,
+                 "After the script, the camera path of its key views (B) as PNG frames with their "
+                 "view files in this folder, or as an MP4 when it ends in .mp4 (ffmpeg)")
+      ->type_name("OUT")
+      ->group("Scripted mode");
+  app.add_option("--path-fps", o.path_fps, "Frames per second of the exported camera path")
+      ->check(CLI::Range(0.1, 240.0))
+      ->group("Scripted mode");
+  app.add_option("--seconds-per-key", o.seconds_per_key,
+                 "Seconds from one key view to the next on the camera path")
+      ->check(CLI::Range(0.01, 3600.0))
+      ->group("Scripted mode");
   app.add_flag("--exit", o.exit,
                "Close after the script and its outputs (or once the light field is shown)")
       ->group("Scripted mode");
@@ -142,7 +155,7 @@ int main(int argc, char** argv) {
     if (*as) o.aperture_size = aperture_size;
     if (o.bench && o.input.empty()) throw CLI::ValidationError("--bench", "needs a light field LF");
     if ((!o.screenshot.empty() || !o.save_view.empty() || !o.save_status.empty() ||
-         !o.save_epi.empty()) &&
+         !o.save_epi.empty() || !o.export_path.empty()) &&
         o.script.empty() && !o.exit)
       throw CLI::ValidationError("--screenshot",
                                  "the outputs are written after --script (or with --exit)");

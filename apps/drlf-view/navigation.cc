@@ -22,6 +22,21 @@ NavCamera::NavCamera(const DesiredCamera& camera) {
   ppy_offset_ = (K(1, 2) + 0.5 - 0.5 * h) / w;
 }
 
+NavCamera NavCamera::Interpolate(const NavCamera& a, const NavCamera& b, double f) {
+  NavCamera c = a;
+  c.centre_ = (1 - f) * a.centre_ + f * b.centre_;
+  c.fov_deg_ = (1 - f) * a.fov_deg_ + f * b.fov_deg_;
+  c.aspect_ = (1 - f) * a.aspect_ + f * b.aspect_;
+  c.ppx_frac_ = (1 - f) * a.ppx_frac_ + f * b.ppx_frac_;
+  c.ppy_offset_ = (1 - f) * a.ppy_offset_ + f * b.ppy_offset_;
+  // Slerp the rotations; a reflection (det -1) is split off as a flip of the camera's z axis.
+  Mat3 flip = Mat3::Identity();
+  if (a.R_.determinant() < 0) flip(2, 2) = -1;
+  const Eigen::Quaterniond qa(Mat3(flip * a.R_)), qb(Mat3(flip * b.R_));
+  c.R_ = flip * qa.slerp(f, qb).toRotationMatrix();
+  return c;
+}
+
 DesiredCamera NavCamera::At(int width, int height) const {
   Mat3 K = Mat3::Identity();
   K(0, 0) = 0.5 * width / std::tan(Radians(fov_deg_) / 2);

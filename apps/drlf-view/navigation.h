@@ -54,6 +54,11 @@ class NavCamera {
   void RotateByDrag(double dx, double dy);
   void RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy);
 
+  // The camera a fraction f in [0, 1] of the way from a to b: the centre, field of view and the
+  // other intrinsics linearly, the orientation by spherical linear interpolation (a reflection
+  // of a left-handed set, the same in both, is kept).
+  static NavCamera Interpolate(const NavCamera& a, const NavCamera& b, double f);
+
   double fov_deg() const { return fov_deg_; }
   void set_fov_deg(double fov);  // clamped to [1, 170]
   const Vec3& centre() const { return centre_; }

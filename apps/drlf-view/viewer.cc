@@ -11,6 +11,7 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -30,6 +31,7 @@
 #include <variant>
 #include <vector>
 
+#include "camera_path.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/multifocal.h"
@@ -443,6 +445,10 @@ class App {
   bool ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const;
   void DrawApertureInset();
   void SaveEpi(const fs::path& path);
+  void AddKeyView();
+  void ApplyKey(const KeyView& k);
+  void StepPlayback();
+  bool StartExport(const fs::path& target, bool overwrite);
   void DrawLookInside();
   bool StepScript();
   int RunBench();
@@ -509,7 +515,18 @@ class App {
   // Look inside (I): the ray under the cursor. Its radiance image and colour cube (Fig. 4-12),
   // and the EPI of the row of cameras nearest the desired camera at the image row where the ray's
   // focal point lies in the row's nearest camera, raw and sheared by the focus there (Ch. 5).
-  bool show_inset_ = false;  // K: the camera surface with the aperture's cameras
+  // The camera path: key views, playback, export (a job: frames rendered off the UI thread).
+  std::vector<KeyView> keys_;
+  float seconds_per_key_ = 2, path_fps_ = 25;
+  bool playing_ = false;
+  Clock::time_point play_start_;
+  char export_field_[1024] = "path.mp4";
+  bool export_force_ = false;
+  Job<std::string> export_job_;
+  std::shared_ptr<std::atomic<int>> export_done_ = std::make_shared<std::atomic<int>>(0);
+  int export_total_ = 0;
+  bool export_started_ = false;  // scripted mode: --export-path started
+  bool show_inset_ = false;      // K: the camera surface with the aperture's cameras
   char aperture_field_[1024] = "";
   bool look_inside_ = false;
   double hover_x_ = -1, hover_y_ = -1;
@@ -612,6 +629,7 @@ App::~App() {
   load_.Join();
   focus_job_.Join();
   depth_job_.Join();
+  export_job_.Join();
   if (window_) {
     glfwMakeContextCurrent(window_);
     gl_.reset();
@@ -767,6 +785,13 @@ void App::PollJobs() {
         SetStatus(fmt::format("depth from focus: focused on the disparity map of camera {}",
                               lf_->camera(lf_->CentreCamera()).name));
     }
+  }
+  std::string exported;
+  if (export_job_.Poll(&exported, &error)) {
+    if (!error.empty())
+      SetStatus("export: " + error, true);
+    else
+      SetStatus(exported);
   }
   FocusResult f;
   if (focus_job_.Poll(&f, &error)) {
@@ -964,7 +989,9 @@ DesiredCamera App::FrameCamera(double scale) const {
 
 View App::ViewOfFrame(double scale) const { return WithCamera(view_, FrameCamera(scale)); }
 
-bool App::Busy() const { return load_.running() || focus_job_.running() || depth_job_.running(); }
+bool App::Busy() const {
+  return load_.running() || focus_job_.running() || depth_job_.running() || export_job_.running();
+}
 
 bool App::ExactOnScreen() const {
   return lf_ && shown_gen_ == generation_ && shown_scale_ == 1.0 && !render_error_;
@@ -1330,6 +1357,19 @@ void App::OnKey(int key, int action, int mods) {
     case GLFW_KEY_L: StartPickingPoints(); break;
     case GLFW_KEY_J: StartDepthFromFocus(); break;
     case GLFW_KEY_K: show_inset_ = !show_inset_; break;
+    case GLFW_KEY_B: AddKeyView(); break;
+    case GLFW_KEY_SPACE:
+      if (playing_) {
+        playing_ = false;
+        SetStatus("camera path: stopped");
+      } else if (keys_.size() < 2) {
+        SetStatus("camera path: add at least two key views (B) to play", true);
+      } else {
+        playing_ = true;
+        play_start_ = Clock::now();
+        SetStatus(fmt::format("camera path: playing {} key views", keys_.size()));
+      }
+      break;
     case GLFW_KEY_I:
       look_inside_ = !look_inside_;
       look_gen_ = 0;
@@ -1551,6 +1591,128 @@ void App::StartDepthFromFocus() {
         std::pair(range.near_disparity + (up ? m : -m), range.far_disparity - (up ? m : -m));
     return std::make_shared<const Image>(DepthFromFocus(*lf, d).disparity);
   });
+}
+
+// ---- Camera paths: key views, playback, export.
+
+void App::AddKeyView() {
+  if (!lf_) return;
+  keys_.push_back({nav_, view_});
+  SetStatus(fmt::format("camera path: key view {} added", keys_.size()));
+}
+
+// Shows a key view: its camera and view; a plane focus by disparity becomes the slider's.
+void App::ApplyKey(const KeyView& k) {
+  bool focus_changed = true;
+  try {
+    focus_changed = ViewToJson(k.view, {})["focus"] != ViewToJson(view_, {})["focus"];
+  } catch (const std::exception&) {  // a map in memory: compare nothing, resolve again
+  }
+  nav_ = k.camera;
+  view_ = k.view;
+  if (const auto* d = std::get_if<FocusDisparity>(&k.view.focus)) {
+    focus_disparity_ = d->disparity;
+    focus_mode_ = FocusMode::kPlane;
+    tilted_ = false;
+  } else {
+    focus_mode_ = FocusMode::kFile;
+  }
+  Changed(focus_changed);
+}
+
+void App::StepPlayback() {
+  if (!playing_ || keys_.size() < 2) return;
+  const double t = MsSince(play_start_) / 1000;
+  const double duration = PathDuration(keys_.size(), seconds_per_key_);
+  ApplyKey(PathAt(keys_, seconds_per_key_, std::min(t, duration)));
+  last_input_ = Clock::now();  // previews while it moves
+  if (t >= duration) {
+    playing_ = false;
+    SetStatus("camera path: played");
+  }
+}
+
+namespace {
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+// Renders the path's frames at the window's frame size on a job thread into a temporary folder
+// beside the target, then moves the folder into place (frames: frame_NNNN.png with its view file
+// frame_NNNN.json) or encodes it with ffmpeg (.mp4); on any failure nothing is left behind.
+bool App::StartExport(const fs::path& target, bool overwrite) {
+  if (!lf_ || export_job_.running()) return false;
+  if (keys_.size() < 2) {
+    SetStatus("export: add at least two key views (B) first", true);
+    return false;
+  }
+  const bool mp4 = target.extension() == ".mp4";
+  std::error_code ec;
+  if (fs::exists(target, ec) && !overwrite) {
+    SetStatus(fmt::format("export: {} exists; tick 'overwrite' to replace it", target.string()),
+              true);
+    return false;
+  }
+  if (mp4 && std::system("ffmpeg -version >/dev/null 2>&1") != 0) {
+    SetStatus("export: ffmpeg is not installed (scripts/setup.sh installs it)", true);
+    return false;
+  }
+  const int w = fb_w_, h = fb_h_;
+  const int frames = PathFrameCount(keys_.size(), seconds_per_key_, path_fps_);
+  export_total_ = frames;
+  *export_done_ = 0;
+  SetStatus(fmt::format("export: rendering {} frames of {}x{}...", frames, w, h));
+  export_job_.Start([lf = lf_, keys = keys_, spk = double{seconds_per_key_},
+                     fps = double{path_fps_}, w, h, frames, mp4, target, overwrite,
+                     done = export_done_]() -> std::string {
+    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const fs::path tmp =
+        parent / fmt::format(".{}.tmp-{}", target.filename().string(), static_cast<int>(getpid()));
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    try {
+      WriteOptions png;
+      for (int k = 0; k < frames; ++k) {
+        const KeyView kv = PathAt(keys, spk, k / fps);
+        View v = WithCamera(kv.view, kv.camera.At(w, h));
+        // The CPU renderers draw export frames (the gl ones need the window's context).
+        if (v.renderer == ViewRenderer::kGl || v.renderer == ViewRenderer::kGlAccumulate)
+          v.renderer = ViewRenderer::kCoherent;
+        const ResolvedView r = ResolveView(*lf, v);
+        const RenderOutput out =
+            MakeRenderer(KindOf(v.renderer))->Render(*lf, r.camera, r.settings);
+        const std::string name = fmt::format("frame_{:04d}", k);
+        WriteImage(tmp / (name + ".png"), out.color, png);
+        if (!mp4) WriteViewFile(tmp / (name + ".json"), v, false);
+        ++*done;
+      }
+      if (mp4) {
+        // Even sizes for yuv420p; every frame as given.
+        const std::string cmd = fmt::format(
+            "ffmpeg -nostdin -loglevel error -y -framerate {} -i {} -vf "
+            "'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p {} 2>&1",
+            fps, ShellQuote((tmp / "frame_%04d.png").string()),
+            ShellQuote((tmp / "out.mp4").string()));
+        if (std::system(cmd.c_str()) != 0)
+          ThrowInputError("{}: ffmpeg could not encode the frames", target.string());
+        if (overwrite) fs::remove_all(target);
+        fs::rename(tmp / "out.mp4", target);
+        fs::remove_all(tmp);
+      } else {
+        if (overwrite) fs::remove_all(target);
+        fs::rename(tmp, target);
+      }
+    } catch (...) {
+      std::error_code ignored;
+      fs::remove_all(tmp, ignored);
+      throw;
+    }
+    return fmt::format("exported {} frames to {}", frames, target.string());
+  });
+  return true;
 }
 
 // ---- Aperture: image apertures and the camera-surface inset.
@@ -1907,6 +2069,7 @@ void App::SaveStatus(const fs::path& path) {
   nlohmann::ordered_json picked = nlohmann::ordered_json::array();
   for (const Vec3& p : picking_) picked.push_back({p.x(), p.y(), p.z()});
   j["picked_points"] = picked;
+  j["key_views"] = keys_.size();
   if (show_inset_) {
     Vec2 st0;
     std::vector<ApertureCamera> used;
@@ -1993,6 +2156,7 @@ void App::DrawHelp() {
       {"J", "depth from focus at the centre camera, then focus on its map"},
       {"I", "look inside: radiance image, colour cube and EPI under the cursor"},
       {"K", "inset of the camera surface: the aperture's cameras and weights"},
+      {"B / Space", "camera path: add a key view / play, stop (export in the panel)"},
       {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
@@ -2161,6 +2325,33 @@ void App::DrawUi() {
         Changed();
       }
     }
+    if (ImGui::CollapsingHeader("Camera path")) {
+      ImGui::Text("%zu key views, %.1f s", keys_.size(),
+                  PathDuration(keys_.size(), seconds_per_key_));
+      if (ImGui::Button("Add key view (B)")) AddKeyView();
+      ImGui::SameLine();
+      if (ImGui::Button(playing_ ? "Stop (Space)" : "Play (Space)"))
+        OnKey(GLFW_KEY_SPACE, GLFW_PRESS, 0);
+      ImGui::SameLine();
+      if (ImGui::Button("Clear")) {
+        keys_.clear();
+        playing_ = false;
+      }
+      ImGui::SliderFloat("s per key", &seconds_per_key_, 0.1f, 20.0f, "%.1f",
+                         ImGuiSliderFlags_Logarithmic);
+      ImGui::SliderFloat("fps", &path_fps_, 1, 60, "%.0f");
+      ImGui::InputText("##export", export_field_, sizeof export_field_);
+      ImGui::SameLine();
+      if (ImGui::Button("Export")) StartExport(export_field_, export_force_);
+      ImGui::Checkbox("overwrite", &export_force_);
+      ImGui::SameLine();
+      ImGui::TextDisabled("a folder of PNGs, or .mp4");
+      if (export_job_.running())
+        ImGui::ProgressBar(
+            export_total_ > 0 ? static_cast<float>(*export_done_) / export_total_ : 0,
+            ImVec2(-1, 0),
+            fmt::format("{}/{} frames", export_done_->load(), export_total_).c_str());
+    }
     if (ImGui::CollapsingHeader("View file")) {
       ImGui::InputText("##view", view_field_, sizeof view_field_);
       if (ImGui::Button("Save (ctrl+S)")) SaveView(view_field_, true);
@@ -2303,7 +2494,7 @@ int App::Run() {
     }
   }
   for (const std::string* out :
-       {&opt_.screenshot, &opt_.save_view, &opt_.save_status, &opt_.save_epi}) {
+       {&opt_.screenshot, &opt_.save_view, &opt_.save_status, &opt_.save_epi, &opt_.export_path}) {
     try {
       if (!out->empty()) CheckWritable(*out, opt_.force);
     } catch (const OutputExistsError& e) {
@@ -2356,6 +2547,7 @@ int App::Run() {
     }
     PollJobs();
     const bool scripting = !script_.empty() && StepScript();
+    StepPlayback();
     if (worker_->Take(&frame_)) UploadFrame(frame_);
     RequestFrame();
     UpdateLookInside();
@@ -2371,6 +2563,13 @@ int App::Run() {
 
     // Scripted mode: once every action has run, wait for the exact frame, then write the outputs.
     if (!script_.empty() || opt_.exit) {
+      // --export-path: the camera path once the script has run, before the other outputs.
+      if (!scripting && !Busy() && !opt_.export_path.empty() && !export_started_ && lf_) {
+        export_started_ = true;
+        seconds_per_key_ = static_cast<float>(opt_.seconds_per_key);
+        path_fps_ = static_cast<float>(opt_.path_fps);
+        StartExport(opt_.export_path, opt_.force);
+      }
       if (!scripting && !Busy() && (ExactOnScreen() || !lf_ || render_error_)) {
         if (final_frame) {
           // The status first: the message on screen in the captured frame.

@@ -25,8 +25,13 @@ struct ViewerOptions {
   std::string save_view;    // the view file of that frame
   std::string save_status;  // a JSON summary: messages shown, focus results
   std::string save_epi;     // the look-inside panel's sheared EPI (float, linear light)
-  bool exit = false;        // close when the script (and the final frame) is done
-  bool force = false;       // overwrite the outputs
+  // After the script: the camera path of the key views recorded (B) exported as PNG frames (a
+  // folder, each frame with its view file) or an MP4 (a path ending in .mp4, through ffmpeg).
+  std::string export_path;
+  double path_fps = 25;
+  double seconds_per_key = 2;
+  bool exit = false;   // close when the script (and the final frame) is done
+  bool force = false;  // overwrite the outputs
 
   // Benchmark mode: whole frames (render + UI + present) per configuration, JSON lines on stdout.
   bool bench = false;

@@ -502,6 +502,71 @@ TEST_F(ViewerTest, AnImageApertureRendersAsDrlfRenderDoes) {
   EXPECT_NE(b["status"].get<std::string>().find("bad.png"), std::string::npos) << b.dump(2);
 }
 
+TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
+  // Key view 1 at the centre, key view 2 one spacing forward (W x 4) and two focus notches
+  // nearer; at 4 frames per second and 1 s per key the path has 5 frames.
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "B"}, {"key": "W", "repeat": 4},
+                            {"scroll": 2}, {"key": "B"}, {"wait": "exact"}])");
+  const std::string common =
+      "sample --size 160x120 --no-ui --script actions.json --path-fps 4 --seconds-per-key 1 "
+      "--exit ";
+  const CommandResult r =
+      Viewer(common + "--export-path frames --save-status status.json --save-view last.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_EQ(status["key_views"], 2);
+  const LightField lf = Load();
+  const FocusRange range = SuggestFocusRange(lf);
+  const double d0 = range.MiddleDisparity();
+  const double d1 = d0 + 2 * (range.near_disparity - range.far_disparity) / 64;
+  for (int k = 0; k < 5; ++k) {
+    const fs::path png = dir_.path() / "frames" / fmt::format("frame_{:04d}.png", k);
+    const fs::path json = dir_.path() / "frames" / fmt::format("frame_{:04d}.json", k);
+    ASSERT_TRUE(fs::exists(png)) << png;
+    const View v = ReadViewFile(json);
+    ASSERT_TRUE(v.camera.given);
+    // The interpolated key view: k/4 of the way, in position and in focus.
+    const Vec3 stz = PositionStz(lf, v.camera.given->projection().centre());
+    EXPECT_NEAR(stz.z(), k / 4.0 * 4 * kKeyStepSpacings, 1e-9);
+    EXPECT_NEAR(std::get<FocusDisparity>(v.focus).disparity, d0 + k / 4.0 * (d1 - d0), 1e-9);
+    if (k % 2 == 0) {  // each such frame is `drlf render --view` of its view
+      const CommandResult ref = RunCommand(
+          dir_.path(), DRLF_CLI_BINARY,
+          fmt::format("render -q sample --view frames/frame_{:04d}.json -o ref{}.png", k, k));
+      ASSERT_EQ(ref.status, 0) << ref.err;
+      EXPECT_GT(FilePsnr(png, dir_.path() / fmt::format("ref{}.png", k)), 50.0);
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_.path() / "frames" / "frame_0005.png"));
+  // The last frame is the last key view: the view on screen at the end of the script.
+  const View last = ReadViewFile(dir_.path() / "last.json");
+  const View end = ReadViewFile(dir_.path() / "frames" / "frame_0004.json");
+  EXPECT_LT((last.camera.given->projection().pixel_from_world() -
+             end.camera.given->projection().pixel_from_world())
+                .norm(),
+            1e-9);
+
+  // Again into the same folder: refused before any window opens, nothing overwritten.
+  const auto before = fs::last_write_time(dir_.path() / "frames" / "frame_0000.png");
+  const CommandResult again = Viewer(common + "--export-path frames");
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.err.find("frames"), std::string::npos) << again.err;
+  EXPECT_EQ(fs::last_write_time(dir_.path() / "frames" / "frame_0000.png"), before);
+
+  // As an MP4 through ffmpeg: 5 frames, and no temporary left beside it.
+  const CommandResult mp4 = Viewer(common + "--export-path path.mp4");
+  ASSERT_EQ(mp4.status, 0) << mp4.err;
+  const CommandResult probe =
+      RunCommand(dir_.path(), "ffprobe",
+                 "-v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
+                 "-of csv=p=0 path.mp4");
+  ASSERT_EQ(probe.status, 0) << probe.err;
+  EXPECT_EQ(std::stoi(probe.out), 5);
+  for (const auto& e : fs::directory_iterator(dir_.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
   Write("notes.txt", "not a light field\n");
   Write("actions.json",

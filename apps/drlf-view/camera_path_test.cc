@@ -1,0 +1,101 @@
+#include "camera_path.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drlf/render/desired_camera.h"
+#include "drlf/synth/synthetic.h"
+
+namespace drlf::viewer {
+namespace {
+
+const LightField& Sample() {
+  static const LightField lf = [] {
+    SyntheticOptions o;
+    o.rows = o.cols = 4;
+    o.width = 64;
+    o.height = 48;
+    o.supersample = 1;
+    o.show_progress = false;
+    return MakeSyntheticLightField(o).lf;
+  }();
+  return lf;
+}
+
+KeyView Key(const Vec3& move, double yaw_deg, double disparity, double aperture) {
+  KeyView k;
+  k.camera = NavCamera(DesiredCamera::Default(Sample()));
+  k.camera.MoveInCameraFrame(move, 1.0);
+  k.camera.Rotate(yaw_deg, 0);
+  k.view.focus = FocusDisparity{disparity};
+  k.view.aperture.shape = ApertureShape::kDisc;
+  k.view.aperture.size = aperture;
+  return k;
+}
+
+double YawDeg(const NavCamera& c) {
+  const Vec3 f = c.rotation().row(2);  // forward in world
+  return std::atan2(f.x(), f.z()) * 180 / M_PI;
+}
+
+TEST(CameraPath, InterpolatesPositionTurnFocusAndApertureBetweenKeys) {
+  const KeyView a = Key(Vec3(0, 0, 0), 0, 2.0, 4.0), b = Key(Vec3(0, 0, 4), 30, 6.0, 8.0);
+  const KeyView m = InterpolateKeys(a, b, 0.25);
+  EXPECT_NEAR(
+      (m.camera.centre() - a.camera.centre() - 0.25 * (b.camera.centre() - a.camera.centre()))
+          .norm(),
+      0, 1e-12);
+  EXPECT_NEAR(YawDeg(m.camera), 7.5, 1e-9);  // slerp: a quarter of the turn
+  EXPECT_NEAR(std::get<FocusDisparity>(m.view.focus).disparity, 3.0, 1e-12);
+  EXPECT_NEAR(m.view.aperture.size, 5.0, 1e-12);
+  // Ends are the keys themselves.
+  EXPECT_NEAR((InterpolateKeys(a, b, 1).camera.centre() - b.camera.centre()).norm(), 0, 1e-12);
+  // Another shape does not blend: a's until the end.
+  KeyView c = b;
+  c.view.aperture.shape = ApertureShape::kBox;
+  EXPECT_EQ(InterpolateKeys(a, c, 0.9).view.aperture.shape, ApertureShape::kDisc);
+  EXPECT_DOUBLE_EQ(InterpolateKeys(a, c, 0.9).view.aperture.size, 4.0);
+  EXPECT_EQ(InterpolateKeys(a, c, 1).view.aperture.shape, ApertureShape::kBox);
+}
+
+TEST(CameraPath, TimesFramesAndSegments) {
+  const std::vector<KeyView> keys = {Key(Vec3(0, 0, 0), 0, 1, 2), Key(Vec3(1, 0, 0), 0, 2, 2),
+                                     Key(Vec3(1, 0, 2), 0, 4, 2)};
+  EXPECT_DOUBLE_EQ(PathDuration(keys.size(), 1.5), 3.0);
+  EXPECT_EQ(PathFrameCount(keys.size(), 1.5, 4), 13);  // t = 0, 0.25, ..., 3
+  EXPECT_EQ(PathFrameCount(1, 1.5, 4), 1);
+  // Half way through the second segment.
+  EXPECT_NEAR(std::get<FocusDisparity>(PathAt(keys, 1.5, 2.25).view.focus).disparity, 3.0, 1e-12);
+  // Clamped at both ends.
+  EXPECT_NEAR(std::get<FocusDisparity>(PathAt(keys, 1.5, 99).view.focus).disparity, 4.0, 1e-12);
+  EXPECT_NEAR(std::get<FocusDisparity>(PathAt(keys, 1.5, -1).view.focus).disparity, 1.0, 1e-12);
+  EXPECT_THROW(PathAt({}, 1, 0), std::invalid_argument);
+  EXPECT_THROW(PathAt(keys, 0, 0), std::invalid_argument);
+}
+
+TEST(CameraPath, KeepsTheHandednessOfALeftHandedPose) {
+  // A reflected pose (det R = -1), as left-handed data sets have.
+  DesiredCamera c = DesiredCamera::Default(Sample());
+  Mat3 K, R;
+  Vec3 t;
+  c.projection().Decompose(&K, &R, &t);
+  Mat3 flip = Mat3::Identity();
+  flip(0, 0) = -1;
+  const DesiredCamera mirrored(Projection::FromKRt(K, flip * R, flip * t), c.width(), c.height());
+  KeyView a, b;
+  a.camera = NavCamera(mirrored);
+  b.camera = a.camera;
+  b.camera.Rotate(20, 0);
+  const NavCamera m = InterpolateKeys(a, b, 0.5).camera;
+  EXPECT_NEAR(m.rotation().determinant(), -1, 1e-9);
+  EXPECT_NEAR((m.rotation() * m.rotation().transpose() - Mat3::Identity()).norm(), 0, 1e-9);
+  // Half the turn: the forward axis half way between the keys'.
+  const Vec3 fa = a.camera.rotation().row(2), fb = b.camera.rotation().row(2),
+             fm = m.rotation().row(2);
+  EXPECT_NEAR(std::acos(std::clamp(fa.dot(fm), -1.0, 1.0)),
+              0.5 * std::acos(std::clamp(fa.dot(fb), -1.0, 1.0)), 1e-9);
+}
+
+}  // namespace
+}  // namespace drlf::viewer
