@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
                  ->type_name("S")
                  ->check(CLI::Range(0.01, 1000.0));
   app.add_flag("--no-ui", o.hide_ui, "Start with the panels hidden (Tab shows them)");
+  app.add_option("--preview-ms", o.preview_ms,
+                 "While you drag, render previews (fewer pixels, fewer cameras) aimed at this many "
+                 "milliseconds when exact frames take longer")
+      ->check(CLI::Range(0.001, 10000.0))
+      ->type_name("MS");
   app.add_option("--script", o.script, "Run these actions (JSON list) through the input handlers")
       ->type_name("FILE")
       ->group("Scripted mode");

@@ -79,8 +79,10 @@ void OnProgress(const std::string&, int64_t done, int64_t total) {
 // Click-to-focus and auto-focus sweep this many planes over the suggested focus range, uniform in
 // disparity (docs/viewer.md).
 constexpr int kFocusPlanes = 32;
-// Preview frames aim at this many milliseconds while the user drags.
-constexpr double kPreviewTargetMs = 30.0;
+// Previews with fewer cameras keep every second camera of the grid in s and t (a quarter of them)
+// when the aperture holds at least this many, with renormalised vignetting (raw weights would
+// darken by the cameras left out).
+constexpr int kFewerCamerasMin = 32;
 // Input counts as active this long after the last event.
 constexpr double kInputSettleMs = 150.0;
 
@@ -174,6 +176,7 @@ struct RenderRequest {
   uint64_t generation = 0;
   uint64_t focus_serial = 0;
   double scale = 1;
+  int camera_stride = 1;  // a preview with every camera_stride-th camera of the grid in s and t
 };
 
 struct RenderResult {
@@ -181,6 +184,8 @@ struct RenderResult {
   std::vector<uint8_t> rgba;  // out.color as sRGB codes
   uint64_t generation = 0;
   double scale = 1;
+  int camera_stride = 1;
+  int cameras = 0;  // cameras in the aperture at the frame's central pixel
   double ms = 0;
   std::string error;
   std::string path;  // the coherent path taken
@@ -264,6 +269,23 @@ class RenderWorker {
           focal_lf = req.lf.get();
         }
         settings.focal = *focal;
+        if (req.camera_stride > 1) {
+          // Fewer cameras (after the focal surface, which a plane set scores with them all):
+          // keep the grid's cameras on the stride's lattice through the camera nearest the
+          // aperture centre, so the centre of the aperture keeps its camera.
+          const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
+          const auto st = req.lf->surface().Intersect(ray);
+          const int anchor = NearestDataCamera(*req.lf, st ? *st : Vec2::Zero());
+          const auto& a = req.lf->camera(anchor).grid;
+          if (settings.excluded.empty()) settings.excluded.assign(req.lf->size(), 0);
+          for (size_t i = 0; i < req.lf->size(); ++i) {
+            const auto& g = req.lf->camera(i).grid;
+            if (a && g &&
+                ((g->row - a->row) % req.camera_stride != 0 ||
+                 (g->col - a->col) % req.camera_stride != 0))
+              settings.excluded[i] = 1;
+          }
+        }
         work.scores = scores;
         work.focal = focal;
         settings.aperture = ResolveViewAperture(req.view.aperture);
@@ -272,6 +294,7 @@ class RenderWorker {
         if (const auto* set = std::get_if<FocusPlaneSet>(&req.view.focus))
           settings.n_best = set->n_best;
         work.path = ToString(CoherentPathFor(*req.lf, camera, settings));
+        work.cameras = CamerasInAperture(*req.lf, camera, settings);
         RenderCoherent(*req.lf, camera, settings, &work.out);
         EncodeFrame(work.out.color, &work.rgba);
       } catch (const std::exception& e) {
@@ -283,6 +306,7 @@ class RenderWorker {
       }
       work.generation = req.generation;
       work.scale = req.scale;
+      work.camera_stride = req.camera_stride;
       work.ms = MsSince(t0);
       {
         std::lock_guard lock(mutex_);
@@ -493,6 +517,10 @@ class App {
   RenderResult frame_;
   uint64_t submitted_gen_ = 0;
   double submitted_scale_ = 0;
+  int submitted_stride_ = 0, shown_stride_ = 1;
+  int cameras_full_ = 0;  // cameras in the aperture of the last exact frame
+  // Every kind of preview shown: (scale, camera stride, cameras in the aperture).
+  std::vector<std::array<double, 3>> previews_;
   uint64_t shown_gen_ = 0;
   double shown_scale_ = 0;
   double last_exact_ms_ = 0, last_render_ms_ = 0, frame_ms_ = 0;
@@ -994,17 +1022,30 @@ bool App::Busy() const {
 }
 
 bool App::ExactOnScreen() const {
-  return lf_ && shown_gen_ == generation_ && shown_scale_ == 1.0 && !render_error_;
+  return lf_ && shown_gen_ == generation_ && shown_scale_ == 1.0 && shown_stride_ == 1 &&
+         !render_error_;
 }
 
 void App::RequestFrame(bool force) {
   if (!lf_ || fb_w_ <= 0 || fb_h_ <= 0) return;
   const bool interacting = drag_ != DragMode::kNone || MsSince(last_input_) < kInputSettleMs;
-  // Progressive: while input is active, a reduced frame sized to arrive in ~kPreviewTargetMs
-  // (from the last exact frame's time); the exact frame once input stops.
+  // Progressive: while input is active, a reduced frame sized to arrive in ~opt_.preview_ms
+  // (from the last exact frame's time): a quarter of the cameras when the aperture holds many
+  // (the coherent renderer's time grows with them), then fewer pixels; the exact frame once
+  // input stops.
   double scale = 1;
-  if (interacting && last_exact_ms_ > kPreviewTargetMs)
-    scale = std::clamp(std::sqrt(kPreviewTargetMs / last_exact_ms_), 0.2, 1.0);
+  int stride = 1;
+  const double target = opt_.preview_ms;
+  if (interacting && last_exact_ms_ > target) {
+    double ms = last_exact_ms_;
+    if (view_.renderer == ViewRenderer::kCoherent && lf_->grid() &&
+        view_.aperture.vignetting == Vignetting::kRenormalize &&
+        cameras_full_ >= kFewerCamerasMin) {
+      stride = 2;
+      ms /= 4;
+    }
+    if (ms > target) scale = std::clamp(std::sqrt(target / ms), 0.2, 1.0);
+  }
   scale = scale > 0.95 ? 1.0 : std::round(scale * 20) / 20;
   if (view_.renderer != ViewRenderer::kCoherent) {
     if (gl43_ && (force || shown_gen_ != generation_ || shown_scale_ != scale)) {
@@ -1019,7 +1060,9 @@ void App::RequestFrame(bool force) {
       return;
     }
   }
-  if (!force && submitted_gen_ == generation_ && submitted_scale_ == scale) return;
+  if (!force && submitted_gen_ == generation_ && submitted_scale_ == scale &&
+      submitted_stride_ == stride)
+    return;
   // The worker takes the newest request; one still pending is replaced.
   RenderRequest r;
   r.lf = lf_;
@@ -1027,9 +1070,11 @@ void App::RequestFrame(bool force) {
   r.generation = generation_;
   r.focus_serial = focus_serial_;
   r.scale = scale;
+  r.camera_stride = stride;
   worker_->Submit(std::move(r));
   submitted_gen_ = generation_;
   submitted_scale_ = scale;
+  submitted_stride_ = stride;
 }
 
 bool App::RenderGl(double scale) {
@@ -1050,6 +1095,7 @@ bool App::RenderGl(double scale) {
     tex_h_ = r.camera.height();
     shown_gen_ = generation_;
     shown_scale_ = scale;
+    shown_stride_ = 1;
     last_render_ms_ = MsSince(t0);
     if (scale == 1) last_exact_ms_ = last_render_ms_;
     render_path_ = ToString(method);
@@ -1073,11 +1119,22 @@ void App::UploadFrame(const RenderResult& r) {
     render_error_ = true;
     shown_gen_ = r.generation;
     shown_scale_ = r.scale;
+    shown_stride_ = r.camera_stride;
     SetStatus("render: " + r.error, true);
     return;
   }
   render_error_ = false;
-  if (r.scale == 1) last_exact_ms_ = r.ms;
+  const bool exact = r.scale == 1 && r.camera_stride == 1;
+  if (exact) {
+    last_exact_ms_ = r.ms;
+    cameras_full_ = r.cameras;
+  } else {
+    const std::array<double, 3> p = {r.scale, static_cast<double>(r.camera_stride),
+                                     static_cast<double>(r.cameras)};
+    if (std::find(previews_.begin(), previews_.end(), p) == previews_.end() &&
+        previews_.size() < 64)
+      previews_.push_back(p);
+  }
   render_path_ = r.path;
   if (r.scale == 1) focal_ = r.focal;
   if (r.scores != scores_) {
@@ -1101,6 +1158,7 @@ void App::UploadFrame(const RenderResult& r) {
   gl_texture_ = 0;
   shown_gen_ = r.generation;
   shown_scale_ = r.scale;
+  shown_stride_ = r.camera_stride;
 }
 
 // The score view's textures (8-bit sRGB codes, drawn by ImGui as they are): each plane's score
@@ -2070,6 +2128,13 @@ void App::SaveStatus(const fs::path& path) {
   for (const Vec3& p : picking_) picked.push_back({p.x(), p.y(), p.z()});
   j["picked_points"] = picked;
   j["key_views"] = keys_.size();
+  j["cameras_in_aperture"] = cameras_full_;
+  nlohmann::ordered_json previews = nlohmann::ordered_json::array();
+  for (const auto& p : previews_)
+    previews.push_back({{"scale", p[0]},
+                        {"camera_stride", static_cast<int>(p[1])},
+                        {"cameras", static_cast<int>(p[2])}});
+  j["previews"] = previews;
   if (show_inset_) {
     Vec2 st0;
     std::vector<ApertureCamera> used;
@@ -2389,8 +2454,11 @@ void App::DrawUi() {
                    ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing);
   ImGui::Text("%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(view_.renderer).c_str(),
               render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
-              shown_scale_ == 1.0 ? (shown_gen_ == generation_ ? " | exact" : "")
-                                  : fmt::format(" | preview {:.0f}%", 100 * shown_scale_).c_str());
+              shown_scale_ == 1.0 && shown_stride_ == 1
+                  ? (shown_gen_ == generation_ ? " | exact" : "")
+                  : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
+                                shown_stride_ > 1 ? ", 1/4 cameras" : "")
+                        .c_str());
   ImGui::End();
   if (drag_ == DragMode::kRegion) {
     ImGui::GetForegroundDrawList()->AddRect(ImVec2(press_x_, press_y_), ImVec2(last_x_, last_y_),

@@ -18,6 +18,7 @@ struct ViewerOptions {
   std::optional<double> aperture_size;
   std::string aperture_shape;  // "" (the view's), box, tent, gaussian, disc, or an image file
   bool hide_ui = false;
+  double preview_ms = 30;  // previews while dragging aim at frames of this many milliseconds
 
   // Scripted mode.
   std::string script;       // actions.json

@@ -15,6 +15,7 @@
 #include "drlf/image/metrics.h"
 #include "drlf/lightfield/focus_range.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/render/bench_suite.h"
 #include "drlf/render/desired_camera.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -565,6 +566,42 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
   EXPECT_EQ(std::stoi(probe.out), 5);
   for (const auto& e : fs::directory_iterator(dir_.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(ViewerTest, PreviewsWhileDraggingUseFewerCamerasThenTheExactFrameComes) {
+  // --preview-ms 0.001: every frame while input is active is a preview. A disc of 7 spacings
+  // holds more than 32 cameras, so the previews keep a quarter of them (every second camera of
+  // the grid in s and t).
+  Write("actions.json", R"([{"wait": "exact"}, {"drag": [[100, 100], [140, 110]], "steps": 4},
+                            {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --aperture disc --aperture-size 7 --preview-ms 0.001 "
+      "--script actions.json --screenshot shot.png --save-view view.json "
+      "--save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  const LightField lf = Load();
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  const ResolvedView rv = ResolveView(lf, v);
+  const int full = CamerasInAperture(lf, rv.camera, rv.settings);
+  EXPECT_EQ(status["cameras_in_aperture"], full);
+  ASSERT_GE(full, 32);
+  bool fewer = false;
+  for (const nlohmann::json& p : status["previews"]) {
+    EXPECT_LT(p["scale"].get<double>(), 1.0 + 1e-12);
+    if (p["camera_stride"] == 2) {
+      fewer = true;
+      // A quarter of the lattice, give or take the disc's edge.
+      EXPECT_GE(p["cameras"].get<int>(), full / 4 - 4) << p.dump();
+      EXPECT_LE(p["cameras"].get<int>(), full / 4 + 4) << p.dump();
+    }
+  }
+  EXPECT_TRUE(fewer) << status["previews"].dump();
+  // Then the exact frame, with every camera: `drlf render --view`'s.
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
 }
 
 TEST_F(ViewerTest, DroppingAFileThatIsNoLightFieldShowsTheRefusalAndKeepsTheOpenOne) {
