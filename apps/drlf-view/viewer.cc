@@ -552,6 +552,8 @@ class App {
   bool export_force_ = false;
   Job<std::string> export_job_;
   std::shared_ptr<std::atomic<int>> export_done_ = std::make_shared<std::atomic<int>>(0);
+  // Set when the window closes: the export stops after its current frame and leaves nothing.
+  std::shared_ptr<std::atomic<bool>> export_cancel_ = std::make_shared<std::atomic<bool>>(false);
   int export_total_ = 0;
   bool export_started_ = false;  // scripted mode: --export-path started
   bool show_inset_ = false;      // K: the camera surface with the aperture's cameras
@@ -657,6 +659,7 @@ App::~App() {
   load_.Join();
   focus_job_.Join();
   depth_job_.Join();
+  *export_cancel_ = true;
   export_job_.Join();
   if (window_) {
     glfwMakeContextCurrent(window_);
@@ -1725,7 +1728,7 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
   SetStatus(fmt::format("export: rendering {} frames of {}x{}...", frames, w, h));
   export_job_.Start([lf = lf_, keys = keys_, spk = double{seconds_per_key_},
                      fps = double{path_fps_}, w, h, frames, mp4, target, overwrite,
-                     done = export_done_]() -> std::string {
+                     done = export_done_, cancel = export_cancel_]() -> std::string {
     const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
     const fs::path tmp =
         parent / fmt::format(".{}.tmp-{}", target.filename().string(), static_cast<int>(getpid()));
@@ -1734,6 +1737,7 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
     try {
       WriteOptions png;
       for (int k = 0; k < frames; ++k) {
+        if (*cancel) ThrowInputError("{}: cancelled (the window closed)", target.string());
         const KeyView kv = PathAt(keys, spk, k / fps);
         View v = WithCamera(kv.view, kv.camera.At(w, h));
         // The CPU renderers draw export frames (the gl ones need the window's context).
@@ -2218,11 +2222,11 @@ void App::DrawHelp() {
       {"T", "tilted focal plane on / off (angles in the panel)"},
       {"L", "tilted plane through the next three clicked points (Fig. 4-7)"},
       {"M", "multi-focal on / off: a scored plane set (Section 4.3)"},
+      {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"J", "depth from focus at the centre camera, then focus on its map"},
       {"I", "look inside: radiance image, colour cube and EPI under the cursor"},
       {"K", "inset of the camera surface: the aperture's cameras and weights"},
       {"B / Space", "camera path: add a key view / play, stop (export in the panel)"},
-      {"N", "multi-focal: blend the 1, 2, 3, 4 best planes per ray"},
       {"F", "auto-focus on the whole view"},
       {"G", "next renderer (coherent, gl, gl-accum)"},
       {"P or F12", "screenshot (PNG at window size)"},
