@@ -4,6 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "drlf/lightfield/json_reader.h"
+#include "drlf/util/atomic_file.h"
+#include "drlf/util/error.h"
+#include "drlf/view/view_file.h"
+
 namespace drlf::viewer {
 
 KeyView InterpolateKeys(const KeyView& a, const KeyView& b, double f) {
@@ -37,6 +42,51 @@ KeyView PathAt(const std::vector<KeyView>& keys, double seconds_per_key, double 
   const double u = std::clamp(t / seconds_per_key, 0.0, static_cast<double>(keys.size() - 1));
   const size_t i = std::min(static_cast<size_t>(std::floor(u)), keys.size() - 2);
   return InterpolateKeys(keys[i], keys[i + 1], u - static_cast<double>(i));
+}
+
+void WriteCameraPath(const std::filesystem::path& file, const std::vector<KeyView>& keys,
+                     double seconds_per_key, int width, int height, bool overwrite) {
+  nlohmann::ordered_json j;
+  j["drlf_camera_path"] = 1;
+  j["seconds_per_key"] = seconds_per_key;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const KeyView& k : keys)
+    list.push_back(ViewToJson(WithCamera(k.view, k.camera.At(width, height)), file.parent_path()));
+  j["keys"] = list;
+  WriteFileAtomically(file, j.dump(2) + "\n", overwrite);
+}
+
+std::vector<KeyView> ReadCameraPath(const std::filesystem::path& file, const LightField& lf,
+                                    double* seconds_per_key) {
+  const Json j = ReadJsonFile(file);
+  const JsonReader in(file.string());
+  in.RequireObject(j, "");
+  if (!j.contains("drlf_camera_path"))
+    in.Fail("", "not a camera path (expected \"drlf_camera_path\": 1)");
+  in.WarnUnknownKeys(j, "", {"drlf_camera_path", "seconds_per_key", "keys"});
+  if (in.Integer(j["drlf_camera_path"], "drlf_camera_path", 1, 1) != 1)
+    in.Fail("drlf_camera_path", "expected version 1");
+  *seconds_per_key = 2;
+  if (j.contains("seconds_per_key")) {
+    *seconds_per_key = in.Number(j["seconds_per_key"], "seconds_per_key");
+    if (!(*seconds_per_key > 0)) in.Fail("seconds_per_key", "expected a positive number");
+  }
+  const Json& list = in.Member(j, "keys", "");
+  if (!list.is_array() || list.empty()) in.Fail("keys", "expected a list of one or more views");
+  std::vector<KeyView> keys;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "keys[" + std::to_string(i) + "]";
+    try {
+      KeyView k;
+      k.view = ViewFromJson(JsonReader(file.string() + ": " + where), list[i], file.parent_path());
+      ValidateView(k.view);
+      k.camera = NavCamera(ResolveViewCamera(lf, k.view.camera));
+      keys.push_back(std::move(k));
+    } catch (const ParameterError& e) {  // a field out of range, or a camera that is not there
+      in.Fail(where + "." + e.parameter(), e.message());
+    }
+  }
+  return keys;
 }
 
 }  // namespace drlf::viewer

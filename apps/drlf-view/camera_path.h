@@ -2,6 +2,7 @@
 // Camera paths for drlf-view: key views recorded by the user, interpolated for playback and for
 // export as frames or an MP4 (docs/viewer.md, "Camera paths"). Pure functions, no window.
 
+#include <filesystem>
 #include <vector>
 
 #include "drlf/view/view.h"
@@ -32,5 +33,16 @@ KeyView PathAt(const std::vector<KeyView>& keys, double seconds_per_key, double 
 // round(duration * fps) + 1 (time of frame k: k / fps).
 double PathDuration(size_t keys, double seconds_per_key);
 int PathFrameCount(size_t keys, double seconds_per_key, double fps);
+
+// A camera path file (docs/viewer.md, "Camera paths"):
+//   {"drlf_camera_path": 1, "seconds_per_key": 2, "keys": [VIEW, VIEW, ...]}
+// each VIEW a view file's content with its camera explicit at width x height. Written
+// atomically; OutputExistsError when the file exists and overwrite is false.
+void WriteCameraPath(const std::filesystem::path& file, const std::vector<KeyView>& keys,
+                     double seconds_per_key, int width, int height, bool overwrite);
+// Reads one for lf (each key's camera resolved for it). InputError naming the file and the key
+// ("p.json: keys[1]: camera.fov_deg: ...") for anything malformed or fewer than one key.
+std::vector<KeyView> ReadCameraPath(const std::filesystem::path& file, const LightField& lf,
+                                    double* seconds_per_key);
 
 }  // namespace drlf::viewer

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "drlf/render/desired_camera.h"
 #include "drlf/synth/synthetic.h"
+#include "drlf/testing/testing.h"
+#include "drlf/util/error.h"
 
 namespace drlf::viewer {
 namespace {
@@ -72,6 +75,39 @@ TEST(CameraPath, TimesFramesAndSegments) {
   EXPECT_NEAR(std::get<FocusDisparity>(PathAt(keys, 1.5, -1).view.focus).disparity, 1.0, 1e-12);
   EXPECT_THROW(PathAt({}, 1, 0), std::invalid_argument);
   EXPECT_THROW(PathAt(keys, 0, 0), std::invalid_argument);
+}
+
+TEST(CameraPath, AFileKeepsTheKeysAndNamesWhatIsWrong) {
+  testing::TempDir dir;
+  const std::vector<KeyView> keys = {Key(Vec3(0, 0, 0), 0, 1, 2), Key(Vec3(1, 0, 2), 10, 4, 3)};
+  const auto file = dir.path() / "p.json";
+  WriteCameraPath(file, keys, 1.5, 64, 48, false);
+  EXPECT_THROW(WriteCameraPath(file, keys, 1.5, 64, 48, false), OutputExistsError);
+  double spk = 0;
+  const std::vector<KeyView> back = ReadCameraPath(file, Sample(), &spk);
+  EXPECT_DOUBLE_EQ(spk, 1.5);
+  ASSERT_EQ(back.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR((back[i].camera.centre() - keys[i].camera.centre()).norm(), 0, 1e-9);
+    EXPECT_NEAR((back[i].camera.rotation() - keys[i].camera.rotation()).norm(), 0, 1e-9);
+    EXPECT_NEAR(back[i].camera.fov_deg(), keys[i].camera.fov_deg(), 1e-9);
+    EXPECT_DOUBLE_EQ(std::get<FocusDisparity>(back[i].view.focus).disparity,
+                     std::get<FocusDisparity>(keys[i].view.focus).disparity);
+    EXPECT_DOUBLE_EQ(back[i].view.aperture.size, keys[i].view.aperture.size);
+  }
+  // A bad field names the file, the key and the field.
+  std::ofstream(dir.path() / "bad.json") << R"({"drlf_camera_path": 1, "keys": [{"drlf_view": 1},
+                                             {"drlf_view": 1, "aperture": {"size": -1}}]})";
+  try {
+    ReadCameraPath(dir.path() / "bad.json", Sample(), &spk);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keys[1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("aperture.size"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir.path() / "none.json") << R"({"keys": []})";
+  EXPECT_THROW(ReadCameraPath(dir.path() / "none.json", Sample(), &spk), InputError);
 }
 
 TEST(CameraPath, KeepsTheHandednessOfALeftHandedPose) {

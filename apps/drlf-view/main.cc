@@ -53,6 +53,7 @@ Examples:
       --aperture-size 5.8
   drlf-view sample --view v.json                      # opens where v.json looks
   drlf-view sample --script a.json --screenshot s.png --save-view v.json --exit --no-ui
+  drlf-view sample --camera-path p.json --export-path fly.mp4 --exit   # a saved path as MP4
   drlf render sample --view v.json -o same.png        # the same frame from the command line
   drlf-view ../shared/data/stanford-lego-knights-17x17 --bench --focus-disparity 1)";
 
@@ -115,13 +116,23 @@ int main(int argc, char** argv) {
                  "view files in this folder, or as an MP4 when it ends in .mp4 (ffmpeg)")
       ->type_name("OUT")
       ->group("Scripted mode");
+  app.add_option("--camera-path", o.camera_path,
+                 "Start with the key views of this camera path file (saved with the panel or "
+                 "--save-camera-path)")
+      ->type_name("FILE")
+      ->check(CLI::ExistingFile);
+  app.add_option("--save-camera-path", o.save_camera_path,
+                 "After the script, its key views (B) as a camera path file")
+      ->type_name("FILE")
+      ->group("Scripted mode");
   app.add_option("--path-fps", o.path_fps, "Frames per second of the exported camera path")
       ->check(CLI::Range(0.1, 240.0))
       ->group("Scripted mode");
-  app.add_option("--seconds-per-key", o.seconds_per_key,
-                 "Seconds from one key view to the next on the camera path")
-      ->check(CLI::Range(0.01, 3600.0))
-      ->group("Scripted mode");
+  double seconds_per_key = 2;
+  auto* spk = app.add_option("--seconds-per-key", seconds_per_key,
+                             "Seconds from one key view to the next on the camera path")
+                  ->check(CLI::Range(0.01, 3600.0))
+                  ->group("Scripted mode");
   app.add_flag("--exit", o.exit,
                "Close after the script and its outputs (or once the light field is shown)")
       ->group("Scripted mode");
@@ -158,9 +169,10 @@ int main(int argc, char** argv) {
                                  "raytrace is too slow for a window; use coherent, gl or gl-accum");
     if (*fd) o.focus_disparity = disparity;
     if (*as) o.aperture_size = aperture_size;
+    if (*spk) o.seconds_per_key = seconds_per_key;
     if (o.bench && o.input.empty()) throw CLI::ValidationError("--bench", "needs a light field LF");
     if ((!o.screenshot.empty() || !o.save_view.empty() || !o.save_status.empty() ||
-         !o.save_epi.empty() || !o.export_path.empty()) &&
+         !o.save_epi.empty() || !o.export_path.empty() || !o.save_camera_path.empty()) &&
         o.script.empty() && !o.exit)
       throw CLI::ValidationError("--screenshot",
                                  "the outputs are written after --script (or with --exit)");

@@ -470,6 +470,8 @@ class App {
   void DrawApertureInset();
   void SaveEpi(const fs::path& path);
   void AddKeyView();
+  void LoadCameraPath(const fs::path& file);
+  void SaveCameraPath(const fs::path& file, bool overwrite);
   void ApplyKey(const KeyView& k);
   void StepPlayback();
   bool StartExport(const fs::path& target, bool overwrite);
@@ -549,6 +551,8 @@ class App {
   bool playing_ = false;
   Clock::time_point play_start_;
   char export_field_[1024] = "path.mp4";
+  char camera_path_field_[1024] = "camera_path.json";
+  bool camera_path_loaded_ = false;  // --camera-path, once
   bool export_force_ = false;
   Job<std::string> export_job_;
   std::shared_ptr<std::atomic<int>> export_done_ = std::make_shared<std::atomic<int>>(0);
@@ -864,6 +868,37 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
   if (pending_view_) {
     AdoptView(*pending_view_);
     pending_view_.reset();
+  }
+  if (!opt_.camera_path.empty() && !camera_path_loaded_) {
+    camera_path_loaded_ = true;
+    LoadCameraPath(opt_.camera_path);
+  }
+}
+
+void App::LoadCameraPath(const fs::path& file) {
+  if (!lf_) return;
+  try {
+    double spk = seconds_per_key_;
+    keys_ = ReadCameraPath(file, *lf_, &spk);
+    seconds_per_key_ = static_cast<float>(spk);
+    playing_ = false;
+    SetStatus(fmt::format("camera path: {} key views from {}", keys_.size(), file.string()));
+  } catch (const std::exception& e) {
+    SetStatus(std::string("camera path: ") + e.what(), true);
+  }
+}
+
+void App::SaveCameraPath(const fs::path& file, bool overwrite) {
+  if (!lf_) return;
+  if (keys_.empty()) {
+    SetStatus("camera path: no key views to save (B adds one)", true);
+    return;
+  }
+  try {
+    WriteCameraPath(file, keys_, seconds_per_key_, fb_w_, fb_h_, overwrite);
+    SetStatus(fmt::format("camera path: saved {} key views to {}", keys_.size(), file.string()));
+  } catch (const std::exception& e) {
+    SetStatus(std::string("camera path: ") + e.what(), true);
   }
 }
 
@@ -2409,6 +2444,11 @@ void App::DrawUi() {
       ImGui::SliderFloat("s per key", &seconds_per_key_, 0.1f, 20.0f, "%.1f",
                          ImGuiSliderFlags_Logarithmic);
       ImGui::SliderFloat("fps", &path_fps_, 1, 60, "%.0f");
+      ImGui::InputText("##pathfile", camera_path_field_, sizeof camera_path_field_);
+      ImGui::SameLine();
+      if (ImGui::Button("Save##path")) SaveCameraPath(camera_path_field_, true);
+      ImGui::SameLine();
+      if (ImGui::Button("Load##path")) LoadCameraPath(camera_path_field_);
       ImGui::InputText("##export", export_field_, sizeof export_field_);
       ImGui::SameLine();
       if (ImGui::Button("Export")) StartExport(export_field_, export_force_);
@@ -2565,8 +2605,8 @@ int App::Run() {
       return 1;
     }
   }
-  for (const std::string* out :
-       {&opt_.screenshot, &opt_.save_view, &opt_.save_status, &opt_.save_epi, &opt_.export_path}) {
+  for (const std::string* out : {&opt_.screenshot, &opt_.save_view, &opt_.save_status,
+                                 &opt_.save_epi, &opt_.export_path, &opt_.save_camera_path}) {
     try {
       if (!out->empty()) CheckWritable(*out, opt_.force);
     } catch (const OutputExistsError& e) {
@@ -2638,7 +2678,7 @@ int App::Run() {
       // --export-path: the camera path once the script has run, before the other outputs.
       if (!scripting && !Busy() && !opt_.export_path.empty() && !export_started_ && lf_) {
         export_started_ = true;
-        seconds_per_key_ = static_cast<float>(opt_.seconds_per_key);
+        if (opt_.seconds_per_key) seconds_per_key_ = static_cast<float>(*opt_.seconds_per_key);
         path_fps_ = static_cast<float>(opt_.path_fps);
         StartExport(opt_.export_path, opt_.force);
       }
@@ -2649,6 +2689,7 @@ int App::Run() {
           if (!opt_.screenshot.empty()) Screenshot(opt_.screenshot, opt_.force);
           if (!opt_.save_view.empty()) SaveView(opt_.save_view, opt_.force);
           if (!opt_.save_epi.empty()) SaveEpi(opt_.save_epi);
+          if (!opt_.save_camera_path.empty()) SaveCameraPath(opt_.save_camera_path, opt_.force);
           if (opt_.exit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
           script_.clear();
           script_done_ = true;

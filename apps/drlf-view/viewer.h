@@ -29,10 +29,12 @@ struct ViewerOptions {
   // After the script: the camera path of the key views recorded (B) exported as PNG frames (a
   // folder, each frame with its view file) or an MP4 (a path ending in .mp4, through ffmpeg).
   std::string export_path;
+  std::string camera_path;       // key views to start with (a camera path file)
+  std::string save_camera_path;  // after the script: the key views as a camera path file
   double path_fps = 25;
-  double seconds_per_key = 2;
-  bool exit = false;   // close when the script (and the final frame) is done
-  bool force = false;  // overwrite the outputs
+  std::optional<double> seconds_per_key;  // default: the camera path file's, else 2
+  bool exit = false;                      // close when the script (and the final frame) is done
+  bool force = false;                     // overwrite the outputs
 
   // Benchmark mode: whole frames (render + UI + present) per configuration, JSON lines on stdout.
   bool bench = false;

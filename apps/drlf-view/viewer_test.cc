@@ -512,7 +512,9 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
       "sample --size 160x120 --no-ui --script actions.json --path-fps 4 --seconds-per-key 1 "
       "--exit ";
   const CommandResult r =
-      Viewer(common + "--export-path frames --save-status status.json --save-view last.json");
+      Viewer(common +
+             "--export-path frames --save-status status.json --save-view last.json "
+             "--save-camera-path path.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json status = ReadJson("status.json");
   EXPECT_EQ(status["error"], false) << status.dump(2);
@@ -547,6 +549,18 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
              end.camera.given->projection().pixel_from_world())
                 .norm(),
             1e-9);
+
+  // The saved camera path exports the same frames without the script.
+  const CommandResult replay = Viewer(
+      "sample --size 160x120 --no-ui --camera-path path.json --path-fps 4 --export-path frames2 "
+      "--exit");
+  ASSERT_EQ(replay.status, 0) << replay.err;
+  for (int k : {1, 3})
+    EXPECT_EQ(
+        testing::MaxCodeDifference(dir_.path() / "frames" / fmt::format("frame_{:04d}.png", k),
+                                   dir_.path() / "frames2" / fmt::format("frame_{:04d}.png", k)),
+        0);
+  EXPECT_FALSE(fs::exists(dir_.path() / "frames2" / "frame_0005.png"));
 
   // Again into the same folder: refused before any window opens, nothing overwritten.
   const auto before = fs::last_write_time(dir_.path() / "frames" / "frame_0000.png");
