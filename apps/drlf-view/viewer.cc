@@ -1706,10 +1706,20 @@ void App::ApplyKey(const KeyView& k) {
   }
   nav_ = k.camera;
   view_ = k.view;
+  // The panel follows the key's focus (view_.focus is already the key's).
   if (const auto* d = std::get_if<FocusDisparity>(&k.view.focus)) {
     focus_disparity_ = d->disparity;
     focus_mode_ = FocusMode::kPlane;
     tilted_ = false;
+  } else if (const auto* p = std::get_if<FocusPoints>(&k.view.focus)) {
+    points_ = p->points;
+    focus_mode_ = FocusMode::kPoints;
+  } else if (const auto* set = std::get_if<FocusPlaneSet>(&k.view.focus)) {
+    plane_set_ = *set;
+    focus_mode_ = FocusMode::kPlaneSet;
+  } else if (const auto* m = std::get_if<FocusMap>(&k.view.focus)) {
+    map_ = *m;
+    focus_mode_ = FocusMode::kMap;
   } else {
     focus_mode_ = FocusMode::kFile;
   }
@@ -2476,6 +2486,14 @@ void App::DrawUi() {
   ImGui::End();
   if (lf_ && focus_mode_ == FocusMode::kPlaneSet && show_scores_) DrawScores();
   if (lf_ && show_inset_) DrawApertureInset();
+  if (lf_ && picking_points_) {  // three-point mode: the points picked so far, where they are seen
+    const DesiredCamera camera = FrameCamera();
+    for (const Vec3& p : picking_)
+      if (const auto px = camera.projection().Project(p))
+        ImGui::GetForegroundDrawList()->AddCircleFilled(
+            ImVec2(static_cast<float>(px->x()) + 0.5f, static_cast<float>(px->y()) + 0.5f), 4,
+            IM_COL32(80, 255, 120, 255));
+  }
   if (lf_ && look_inside_) {
     DrawLookInside();
     if (look_.valid) {  // the looked-at pixel
