@@ -1,10 +1,16 @@
 #include "camera_path.h"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
+#include "drlf/image/image_io.h"
 #include "drlf/lightfield/json_reader.h"
+#include "drlf/render/render.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/view/view_file.h"
@@ -42,6 +48,75 @@ KeyView PathAt(const std::vector<KeyView>& keys, double seconds_per_key, double 
   const double u = std::clamp(t / seconds_per_key, 0.0, static_cast<double>(keys.size() - 1));
   const size_t i = std::min(static_cast<size_t>(std::floor(u)), keys.size() - 2);
   return InterpolateKeys(keys[i], keys[i + 1], u - static_cast<double>(i));
+}
+
+namespace {
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+void CheckExportTarget(const std::filesystem::path& target, bool overwrite) {
+  namespace fs = std::filesystem;
+  if (target.extension() == ".mp4") return CheckWritable(target, overwrite);
+  std::error_code ec;
+  if (fs::exists(target, ec) && !overwrite) throw OutputExistsError(target);
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec))
+    ThrowInputError("{}: its folder {} does not exist", target.string(), parent.string());
+}
+
+int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
+                     const std::filesystem::path& target, const PathExportOptions& o) {
+  namespace fs = std::filesystem;
+  if (keys.empty()) ThrowInputError("{}: the camera path has no key views", target.string());
+  if (o.width <= 0 || o.height <= 0)
+    ThrowInputError("{}: expected a frame size, got {}x{}", target.string(), o.width, o.height);
+  CheckExportTarget(target, o.overwrite);
+  const bool mp4 = target.extension() == ".mp4";
+  const int frames = PathFrameCount(keys.size(), o.seconds_per_key, o.fps);
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path tmp =
+      parent / fmt::format(".{}.tmp-{}", target.filename().string(), static_cast<int>(getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  try {
+    for (int k = 0; k < frames; ++k) {
+      if (o.cancel && *o.cancel) ThrowInputError("{}: export cancelled", target.string());
+      const KeyView kv = PathAt(keys, o.seconds_per_key, k / o.fps);
+      View v = WithCamera(kv.view, kv.camera.At(o.width, o.height));
+      if (v.renderer == ViewRenderer::kGl || v.renderer == ViewRenderer::kGlAccumulate)
+        v.renderer = ViewRenderer::kCoherent;
+      const ResolvedView r = ResolveView(lf, v);
+      const RenderOutput out = MakeRenderer(KindOf(v.renderer))->Render(lf, r.camera, r.settings);
+      const std::string name = fmt::format("frame_{:04d}", k);
+      WriteImage(tmp / (name + ".png"), out.color);
+      if (!mp4) WriteViewFile(tmp / (name + ".json"), v, false);
+      if (o.done) ++*o.done;
+    }
+    if (mp4) {
+      const std::string cmd = fmt::format(
+          "ffmpeg -nostdin -loglevel error -y -framerate {} -i {} -vf "
+          "'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p {} 2>&1",
+          o.fps, ShellQuote((tmp / "frame_%04d.png").string()),
+          ShellQuote((tmp / "out.mp4").string()));
+      if (std::system(cmd.c_str()) != 0)
+        ThrowInputError("{}: ffmpeg could not encode the frames", target.string());
+      if (o.overwrite) fs::remove_all(target);
+      fs::rename(tmp / "out.mp4", target);
+      fs::remove_all(tmp);
+    } else {
+      if (o.overwrite) fs::remove_all(target);
+      fs::rename(tmp, target);
+    }
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    throw;
+  }
+  return frames;
 }
 
 void WriteCameraPath(const std::filesystem::path& file, const std::vector<KeyView>& keys,

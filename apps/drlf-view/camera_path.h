@@ -2,6 +2,7 @@
 // Camera paths for drlf-view: key views recorded by the user, interpolated for playback and for
 // export as frames or an MP4 (docs/viewer.md, "Camera paths"). Pure functions, no window.
 
+#include <atomic>
 #include <filesystem>
 #include <vector>
 
@@ -33,6 +34,29 @@ KeyView PathAt(const std::vector<KeyView>& keys, double seconds_per_key, double 
 // round(duration * fps) + 1 (time of frame k: k / fps).
 double PathDuration(size_t keys, double seconds_per_key);
 int PathFrameCount(size_t keys, double seconds_per_key, double fps);
+
+// Exporting a path: its frames at width x height (PathFrameCount at fps), each rendered with
+// the view's CPU renderer (coherent for the gl ones, which need a window's context).
+struct PathExportOptions {
+  double seconds_per_key = 2, fps = 25;
+  int width = 0, height = 0;
+  bool overwrite = false;                     // replace an existing target
+  std::atomic<int>* done = nullptr;           // frames rendered so far (a progress bar)
+  const std::atomic<bool>* cancel = nullptr;  // set: stop after the current frame
+};
+
+// Renders the frames into a temporary folder beside target, then moves the folder into place
+// (frame_NNNN.png, each with its view file frame_NNNN.json) or, for a target ending in .mp4,
+// encodes it with ffmpeg (H.264, yuv420p, padded to even sizes). On any failure (a render, a
+// write, ffmpeg, a cancel) nothing is left behind and an existing target is untouched; it is
+// replaced only with overwrite. Returns the frame count. InputError naming target otherwise
+// (OutputExistsError when it exists without overwrite).
+// Throws unless the path can be exported to target (a folder of frames, or an .mp4):
+// OutputExistsError when it exists and overwrite is false, InputError naming it when its folder
+// does not exist or an .mp4 target is a folder.
+void CheckExportTarget(const std::filesystem::path& target, bool overwrite);
+int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
+                     const std::filesystem::path& target, const PathExportOptions& options);
 
 // A camera path file (docs/viewer.md, "Camera paths"):
 //   {"drlf_camera_path": 1, "seconds_per_key": 2, "keys": [VIEW, VIEW, ...]}

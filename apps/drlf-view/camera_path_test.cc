@@ -110,6 +110,39 @@ TEST(CameraPath, AFileKeepsTheKeysAndNamesWhatIsWrong) {
   EXPECT_THROW(ReadCameraPath(dir.path() / "none.json", Sample(), &spk), InputError);
 }
 
+TEST(CameraPath, AnExportThatFailsOrExistsLeavesNothingNew) {
+  testing::TempDir dir;
+  const std::vector<KeyView> keys = {Key(Vec3(0, 0, 0), 0, 1, 2), Key(Vec3(1, 0, 2), 0, 4, 2)};
+  PathExportOptions o;
+  o.seconds_per_key = 1;
+  o.fps = 2;
+  o.width = 32;
+  o.height = 24;
+  std::atomic<int> done{0};
+  o.done = &done;
+  EXPECT_EQ(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), 3);
+  EXPECT_EQ(done, 3);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "frames" / "frame_0002.json"));
+  // An existing target without overwrite: refused, untouched.
+  EXPECT_THROW(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), OutputExistsError);
+  // Cancelled (as when the window closes): no target, no temporary.
+  std::atomic<bool> cancel{true};
+  o.cancel = &cancel;
+  EXPECT_THROW(ExportCameraPath(Sample(), keys, dir.path() / "other", o), InputError);
+  size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    ++entries;
+    EXPECT_EQ(e.path().filename(), "frames");
+  }
+  EXPECT_EQ(entries, 1u);
+  // With overwrite the folder is replaced.
+  cancel = false;
+  o.overwrite = true;
+  o.seconds_per_key = 0.5;
+  EXPECT_EQ(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "frames" / "frame_0002.png"));
+}
+
 TEST(CameraPath, KeepsTheHandednessOfALeftHandedPose) {
   // A reflected pose (det R = -1), as left-handed data sets have.
   DesiredCamera c = DesiredCamera::Default(Sample());

@@ -11,7 +11,6 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -1738,86 +1737,40 @@ void App::StepPlayback() {
   }
 }
 
-namespace {
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-}  // namespace
-
-// Renders the path's frames at the window's frame size on a job thread into a temporary folder
-// beside the target, then moves the folder into place (frames: frame_NNNN.png with its view file
-// frame_NNNN.json) or encodes it with ffmpeg (.mp4); on any failure nothing is left behind.
+// Renders the path's frames at the window's frame size on a job thread (ExportCameraPath:
+// nothing is left behind on a failure).
 bool App::StartExport(const fs::path& target, bool overwrite) {
   if (!lf_ || export_job_.running()) return false;
   if (keys_.size() < 2) {
     SetStatus("export: add at least two key views (B) first", true);
     return false;
   }
-  const bool mp4 = target.extension() == ".mp4";
   std::error_code ec;
   if (fs::exists(target, ec) && !overwrite) {
     SetStatus(fmt::format("export: {} exists; tick 'overwrite' to replace it", target.string()),
               true);
     return false;
   }
-  if (mp4 && std::system("ffmpeg -version >/dev/null 2>&1") != 0) {
+  if (target.extension() == ".mp4" && std::system("ffmpeg -version >/dev/null 2>&1") != 0) {
     SetStatus("export: ffmpeg is not installed (scripts/setup.sh installs it)", true);
     return false;
   }
-  const int w = fb_w_, h = fb_h_;
-  const int frames = PathFrameCount(keys_.size(), seconds_per_key_, path_fps_);
+  PathExportOptions o;
+  o.seconds_per_key = seconds_per_key_;
+  o.fps = path_fps_;
+  o.width = fb_w_;
+  o.height = fb_h_;
+  o.overwrite = overwrite;
+  const int frames = PathFrameCount(keys_.size(), o.seconds_per_key, o.fps);
   export_total_ = frames;
   *export_done_ = 0;
-  SetStatus(fmt::format("export: rendering {} frames of {}x{}...", frames, w, h));
-  export_job_.Start([lf = lf_, keys = keys_, spk = double{seconds_per_key_},
-                     fps = double{path_fps_}, w, h, frames, mp4, target, overwrite,
-                     done = export_done_, cancel = export_cancel_]() -> std::string {
-    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    const fs::path tmp =
-        parent / fmt::format(".{}.tmp-{}", target.filename().string(), static_cast<int>(getpid()));
-    fs::remove_all(tmp);
-    fs::create_directories(tmp);
-    try {
-      WriteOptions png;
-      for (int k = 0; k < frames; ++k) {
-        if (*cancel) ThrowInputError("{}: cancelled (the window closed)", target.string());
-        const KeyView kv = PathAt(keys, spk, k / fps);
-        View v = WithCamera(kv.view, kv.camera.At(w, h));
-        // The CPU renderers draw export frames (the gl ones need the window's context).
-        if (v.renderer == ViewRenderer::kGl || v.renderer == ViewRenderer::kGlAccumulate)
-          v.renderer = ViewRenderer::kCoherent;
-        const ResolvedView r = ResolveView(*lf, v);
-        const RenderOutput out =
-            MakeRenderer(KindOf(v.renderer))->Render(*lf, r.camera, r.settings);
-        const std::string name = fmt::format("frame_{:04d}", k);
-        WriteImage(tmp / (name + ".png"), out.color, png);
-        if (!mp4) WriteViewFile(tmp / (name + ".json"), v, false);
-        ++*done;
-      }
-      if (mp4) {
-        // Even sizes for yuv420p; every frame as given.
-        const std::string cmd = fmt::format(
-            "ffmpeg -nostdin -loglevel error -y -framerate {} -i {} -vf "
-            "'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p {} 2>&1",
-            fps, ShellQuote((tmp / "frame_%04d.png").string()),
-            ShellQuote((tmp / "out.mp4").string()));
-        if (std::system(cmd.c_str()) != 0)
-          ThrowInputError("{}: ffmpeg could not encode the frames", target.string());
-        if (overwrite) fs::remove_all(target);
-        fs::rename(tmp / "out.mp4", target);
-        fs::remove_all(tmp);
-      } else {
-        if (overwrite) fs::remove_all(target);
-        fs::rename(tmp, target);
-      }
-    } catch (...) {
-      std::error_code ignored;
-      fs::remove_all(tmp, ignored);
-      throw;
-    }
-    return fmt::format("exported {} frames to {}", frames, target.string());
+  SetStatus(fmt::format("export: rendering {} frames of {}x{}...", frames, o.width, o.height));
+  export_job_.Start([lf = lf_, keys = keys_, o, target, done = export_done_,
+                     cancel = export_cancel_]() mutable -> std::string {
+    o.done = done.get();
+    o.cancel = cancel.get();
+    const int n = ExportCameraPath(*lf, keys, target, o);
+    return fmt::format("exported {} frames to {}", n, target.string());
   });
   return true;
 }
@@ -2626,7 +2579,10 @@ int App::Run() {
   for (const std::string* out : {&opt_.screenshot, &opt_.save_view, &opt_.save_status,
                                  &opt_.save_epi, &opt_.export_path, &opt_.save_camera_path}) {
     try {
-      if (!out->empty()) CheckWritable(*out, opt_.force);
+      if (out == &opt_.export_path && !out->empty())
+        CheckExportTarget(*out, opt_.force);  // a folder of frames, or an .mp4
+      else if (!out->empty())
+        CheckWritable(*out, opt_.force);
     } catch (const OutputExistsError& e) {
       std::fprintf(stderr, "drlf-view: error: %s (pass --force to overwrite)\n", e.what());
       return 1;
