@@ -5,7 +5,8 @@ find_package(glfw3 3.3 REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
-add_library(drlf_view_app STATIC camera_path.cc navigation.cc script.cc viewer.cc)
+add_library(drlf_view_app STATIC camera_path.cc look_inside.cc navigation.cc script.cc
+  viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
   drlf::rayspace

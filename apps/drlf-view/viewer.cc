@@ -55,6 +55,7 @@
 #include "drlf/util/progress.h"
 #include "drlf/view/view.h"
 #include "drlf/view/view_file.h"
+#include "look_inside.h"
 #include "navigation.h"
 #include "script.h"
 
@@ -565,17 +566,7 @@ class App {
   double hover_x_ = -1, hover_y_ = -1;
   uint64_t look_gen_ = 0;  // the frame the look-inside pictures are of
   double look_x_ = -1, look_y_ = -1;
-  struct LookInside {
-    bool valid = false;
-    std::string error;
-    RadianceImage radiance;
-    int cameras_seen = 0;
-    bool epi_valid = false;
-    Epi epi, sheared;
-    int epi_camera = -1;       // the row's camera nearest the desired camera
-    double epi_u = 0;          // where the focal point lies in its image
-    double epi_disparity = 0;  // the focus at the focal point (the shear)
-  } look_;
+  LookInside look_;
   GLuint look_textures_[4] = {0, 0, 0, 0};  // radiance cells, colour cube, EPI, sheared EPI
   int look_sizes_[4][2] = {};
 
@@ -1918,48 +1909,17 @@ void App::UpdateLookInside() {
   look_gen_ = generation_;
   look_x_ = hover_x_;
   look_y_ = hover_y_;
-  LookInside l;
-  const DesiredCamera camera = FrameCamera();
-  if (!(hover_x_ >= 0 && hover_y_ >= 0 && hover_x_ <= camera.width() - 1 &&
-        hover_y_ <= camera.height() - 1)) {
-    l.error = "move the cursor over the frame";
-    look_ = std::move(l);
-    return;
-  }
+  std::vector<uint8_t> excluded;
   try {
-    if (!lf_->grid()) ThrowInputError("radiance images and EPIs need a camera grid");
-    const Ray ray = camera.projection().RayThrough(hover_x_, hover_y_);
-    ScoreOptions so;
-    so.excluded = ResolveViewExcluded(*lf_, view_);
-    l.radiance = RadianceAt(*lf_, ray, *focal_, so);
-    for (uint8_t v : l.radiance.valid) l.cameras_seen += v;
-    l.valid = true;
-    // The EPI: the row of cameras nearest the desired camera, at the image row of the focal point
-    // in that row's camera nearest the desired camera.
-    const std::optional<Vec4> x = Intersect(*focal_, ray);
-    const int nearest = NearestDataCamera(*lf_, lf_->surface().st_from_world(nav_.centre()));
-    const DataCamera& cam = lf_->camera(nearest);
-    std::optional<Vec2> uv;
-    if (x && cam.grid) uv = cam.projection.Project(*x);
-    if (uv && uv->y() >= -0.5 && uv->y() < lf_->height() - 0.5) {
-      l.epi_camera = nearest;
-      l.epi_u = uv->x();
-      const int v = std::clamp(static_cast<int>(std::lround(uv->y())), 0, lf_->height() - 1);
-      l.epi = ExtractEpi(*lf_, {EpiAxis::kSU, cam.grid->row, v});
-      // The focus at the focal point as a disparity: the plane's own on a plane parallel to C.
-      if (focus_mode_ == FocusMode::kPlane && !tilted_) {
-        l.epi_disparity = focus_disparity_;
-      } else {
-        const double z = std::abs((*x)[3]) > 1e-12 ? lf_->surface().Distance(x->head<3>() / (*x)[3])
-                                                   : std::numeric_limits<double>::infinity();
-        l.epi_disparity = lf_->disparity_model().DisparityFromDepth(z);
-      }
-      l.sheared = ReparameterizeEpi(l.epi, EpiFocus{l.epi_disparity});
-      l.epi_valid = true;
-    }
-  } catch (const std::exception& e) {
-    l.error = e.what();
+    excluded = ResolveViewExcluded(*lf_, view_);
+  } catch (const std::exception&) {  // reported by the render
   }
+  // A plane parallel to C shears by its own disparity; other focal surfaces by the focal point's.
+  LookInside l = ComputeLookInside(*lf_, FrameCamera(), *focal_, hover_x_, hover_y_, excluded,
+                                   lf_->surface().st_from_world(nav_.centre()),
+                                   focus_mode_ == FocusMode::kPlane && !tilted_
+                                       ? std::optional<double>(focus_disparity_)
+                                       : std::nullopt);
   look_ = std::move(l);
   if (!look_textures_[0]) glGenTextures(4, look_textures_);
   if (look_.valid) {
