@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -570,6 +571,8 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
   EXPECT_EQ(fs::last_write_time(dir_.path() / "frames" / "frame_0000.png"), before);
 
   // As an MP4 through ffmpeg: 5 frames, and no temporary left beside it.
+  if (std::system("ffmpeg -version >/dev/null 2>&1 && ffprobe -version >/dev/null 2>&1") != 0)
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_GL", "ffmpeg is not installed (scripts/setup.sh installs it)");
   const CommandResult mp4 = Viewer(common + "--export-path path.mp4");
   ASSERT_EQ(mp4.status, 0) << mp4.err;
   const CommandResult probe =
