@@ -468,6 +468,11 @@ class App {
   // central pixel) and where that ray crosses C; false when it does not cross C.
   bool ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const;
   void DrawApertureInset();
+  // The view's aperture filter, resolved once per frame generation (an image aperture is read
+  // from its file only when the view changes).
+  const Aperture& InsetAperture() const;
+  mutable uint64_t inset_aperture_gen_ = 0;
+  mutable Aperture inset_aperture_;
   void SaveEpi(const fs::path& path);
   void AddKeyView();
   void LoadCameraPath(const fs::path& file);
@@ -1784,6 +1789,14 @@ void App::SetImageAperture(const fs::path& file, bool quiet) {
   }
 }
 
+const Aperture& App::InsetAperture() const {
+  if (inset_aperture_gen_ != generation_) {
+    inset_aperture_ = ResolveViewAperture(view_.aperture);
+    inset_aperture_gen_ = generation_;
+  }
+  return inset_aperture_;
+}
+
 bool App::ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const {
   cameras->clear();
   if (!lf_) return false;
@@ -1797,7 +1810,7 @@ bool App::ApertureCameras(Vec2* st0, std::vector<ApertureCamera>* cameras) const
   Aperture aperture;
   std::vector<uint8_t> excluded;
   try {
-    aperture = ResolveViewAperture(view_.aperture);
+    aperture = InsetAperture();
     excluded = ResolveViewExcluded(*lf_, view_);
   } catch (const std::exception&) {
     return false;
@@ -1834,7 +1847,7 @@ void App::DrawApertureInset() {
     lo = lo.cwiseMin(c.st);
     hi = hi.cwiseMax(c.st);
   }
-  const double h = ResolveViewAperture(view_.aperture).half_width();
+  const double h = InsetAperture().half_width();
   lo = lo.cwiseMin(st0 - Vec2(h, h)) - Vec2(0.5, 0.5);
   hi = hi.cwiseMax(st0 + Vec2(h, h)) + Vec2(0.5, 0.5);
   const float size = 220;
@@ -1859,8 +1872,7 @@ void App::DrawApertureInset() {
   }
   const ImVec2 c0 = at(st0);
   const float r = static_cast<float>(h * scale);
-  if (view_.aperture.shape == ApertureShape::kDisc &&
-      !ResolveViewAperture(view_.aperture).degenerate())
+  if (view_.aperture.shape == ApertureShape::kDisc && !InsetAperture().degenerate())
     dl->AddCircle(c0, r, IM_COL32(90, 200, 255, 255), 48, 1.5f);
   else
     dl->AddRect(ImVec2(c0.x - r, c0.y - r), ImVec2(c0.x + r, c0.y + r), IM_COL32(90, 200, 255, 255),
