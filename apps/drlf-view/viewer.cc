@@ -934,6 +934,10 @@ void App::AdoptView(const View& v) {
     const DesiredCamera camera = ResolveViewCamera(*lf_, v.camera);
     view_ = v;
     nav_ = NavCamera(camera);
+    // An image aperture's file is read once here, not by every frame's render.
+    if (view_.aperture.shape == ApertureShape::kImage && !view_.aperture.filter)
+      view_.aperture.filter = std::make_shared<const Image>(
+          ReadImage(view_.aperture.image, ReadOptions{ColorEncoding::kLinear, false}));
     tilted_ = false;
     if (const auto* d = std::get_if<FocusDisparity>(&v.focus)) {
       SetFocusDisparity(d->disparity);
@@ -1780,7 +1784,11 @@ void App::SetImageAperture(const fs::path& file, bool quiet) {
   a.image = file;
   a.filter.reset();
   try {
-    (void)ResolveViewAperture(a);  // reads the filter: a missing or unreadable file is a message
+    // Read once (a missing or unreadable file is a message), kept in memory for the renders;
+    // the file name is what a saved view names.
+    a.filter = std::make_shared<const Image>(
+        ReadImage(file, ReadOptions{ColorEncoding::kLinear, false}));
+    (void)ResolveViewAperture(a);  // an all-zero filter is refused here
     view_.aperture = a;
     if (!quiet) SetStatus("aperture: the image " + file.string());
     Changed();
