@@ -26,7 +26,7 @@ Navigation (thesis Section 9.3), in camera spacings of the data set:
 Focus and aperture:
   wheel, + -           focus nearer / farther;  T  tilted plane (angles in the panel)
   L                    tilted plane through the next three clicked points (Fig. 4-7)
-  M, N                 multi-focal (scored plane set) on / off;  N  blend the 1..4 best planes
+  M                    multi-focal (a scored plane set) on / off;  N  blend the 1..4 best planes
   J                    depth from focus, then focus on its disparity map (or drop a .pfm / .exr)
   I                    look inside: radiance image, colour cube and EPI of the ray under the cursor
   B, Space             camera path: add the view as a key view;  play / stop (export in the panel)
@@ -111,9 +111,11 @@ int main(int argc, char** argv) {
                  "--sheared writes it; a float format such as .pfm keeps it linear)")
       ->type_name("FILE")
       ->group("Scripted mode");
-  app.add_option("--export-path", o.export_path,
-                 "After the script, the camera path of its key views (B) as PNG frames with their "
-                 "view files in this folder, or as an MP4 when it ends in .mp4 (ffmpeg)")
+  app.add_option(
+         "--export-path", o.export_path,
+         "After the script, the camera path (the script's key views, B, or --camera-path's) "
+         "as PNG frames with their "
+         "view files in this folder, or as an MP4 when it ends in .mp4 (ffmpeg)")
       ->type_name("OUT")
       ->group("Scripted mode");
   app.add_option("--camera-path", o.camera_path,
