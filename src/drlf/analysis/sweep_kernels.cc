@@ -142,13 +142,15 @@ void LerpVarianceAccumulateU8(const uint8_t* HWY_RESTRICT row, int64_t channel_s
   const hn::ScalableTag<float> d;
   using V = hn::Vec<decltype(d)>;
   const int64_t L = hn::Lanes(d);
-  const V vfx = hn::Set(d, fx), vfy = hn::Set(d, fy), vs = hn::Set(d, scale);
+  // The four taps' bilinear weights times the scale: a multiply and three fused multiply-adds
+  // per sample (LerpRowU8's value to float rounding).
+  const V w00 = hn::Set(d, scale * (1 - fx) * (1 - fy)), w01 = hn::Set(d, scale * fx * (1 - fy));
+  const V w10 = hn::Set(d, scale * (1 - fx) * fy), w11 = hn::Set(d, scale * fx * fy);
   const auto sample = [&](const uint8_t* p, int64_t i) {
-    const V a0 = LoadCodes(d, p + i), a1 = LoadCodes(d, p + i + 1);
-    const V b0 = LoadCodes(d, p + row_stride + i), b1 = LoadCodes(d, p + row_stride + i + 1);
-    const V top = hn::MulAdd(vfx, hn::Sub(a1, a0), a0);
-    const V bottom = hn::MulAdd(vfx, hn::Sub(b1, b0), b0);
-    return hn::Mul(vs, hn::MulAdd(vfy, hn::Sub(bottom, top), top));
+    V v = hn::Mul(w00, LoadCodes(d, p + i));
+    v = hn::MulAdd(w01, LoadCodes(d, p + i + 1), v);
+    v = hn::MulAdd(w10, LoadCodes(d, p + row_stride + i), v);
+    return hn::MulAdd(w11, LoadCodes(d, p + row_stride + i + 1), v);
   };
   for (int64_t i = 0; i < n; i += L) {
     // Every lane below n is a valid sample; the lanes past it belong to other pixels.
