@@ -508,6 +508,10 @@ class App {
     FocusPlaneSet s;
     s.count = 16;
     s.squash_to = 4;  // Fig. 4-13: 16 planes squashed to 4
+    // Section 4.3's score, the radiance variance: its sweep runs in SIMD lanes (a 16-plane set of
+    // 81 views of 512x512 in about 0.1 s); the trimmed cost about the median (the view file's
+    // default) takes seconds per set.
+    s.cost = ColorCost::kVariance;
     return s;
   }();
   FocusMap map_;  // kMap
@@ -1786,8 +1790,8 @@ void App::SetImageAperture(const fs::path& file, bool quiet) {
   try {
     // Read once (a missing or unreadable file is a message), kept in memory for the renders;
     // the file name is what a saved view names.
-    a.filter = std::make_shared<const Image>(
-        ReadImage(file, ReadOptions{ColorEncoding::kLinear, false}));
+    a.filter =
+        std::make_shared<const Image>(ReadImage(file, ReadOptions{ColorEncoding::kLinear, false}));
     (void)ResolveViewAperture(a);  // an all-zero filter is refused here
     view_.aperture = a;
     if (!quiet) SetStatus("aperture: the image " + file.string());
@@ -2323,6 +2327,18 @@ void App::DrawUi() {
           c = true;
         }
         c |= ImGui::SliderInt("n-best (N)", &s.n_best, 1, 4);
+        // The colour cost of the scores (ScoreOptions): variance is the thesis' and the fast one.
+        const ColorCost costs[] = {ColorCost::kVariance, ColorCost::kTrimmedVariance,
+                                   ColorCost::kMedianAbsoluteDeviation, ColorCost::kRobust};
+        const char* cost_names[] = {"variance (fast)", "trimmed (slow)", "mad (slow)",
+                                    "robust (slow)"};
+        int cost = 0;
+        for (int i = 0; i < 4; ++i)
+          if (costs[i] == s.cost) cost = i;
+        if (ImGui::Combo("colour cost", &cost, cost_names, 4)) {
+          s.cost = costs[cost];
+          c = true;
+        }
         if (c) {
           plane_set_ = s;
           SetFocusMode(FocusMode::kPlaneSet);
