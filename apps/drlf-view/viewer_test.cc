@@ -314,6 +314,7 @@ TEST_F(ViewerTest, MultiFocalModeRendersTheScoredPlaneSetAsDrlfRenderDoes) {
   ASSERT_NE(set, nullptr);
   EXPECT_EQ(set->count, 16);
   EXPECT_EQ(set->squash_to, 4);
+  EXPECT_EQ(set->cost, ColorCost::kVariance);  // Section 4.3's radiance variance, the fast sweep
   EXPECT_EQ(set->lambda, SquashLambda::kMax);
   EXPECT_EQ(set->n_best, 2);
   // The score view shows the set the library builds for the saved view.
