@@ -12,10 +12,10 @@
 // 0 is the top and column 0 the left, as for every other loader.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -126,21 +126,60 @@ double Slope(const std::vector<LfrView>& views, U u, V v) {
 
 std::optional<LightFieldRendererName> ParseLightFieldRendererName(const fs::path& path) {
   if (!internal::IsImageFile(path)) return std::nullopt;
-  static const std::string kNum = R"(([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?))";
-  static const std::regex kName("(.+)_(\\d{1,6})_(\\d{1,6})_" + kNum + "_" + kNum + "_" + kNum +
-                                "_" + kNum);
+  // <camera>_<row>_<col>_<y>_<x>_<lens>_<sensor>: no field but the camera's holds an underscore,
+  // so the last six are the fields (parsed by hand: std::regex backtracked for seconds on long
+  // names of digits, found by fuzzing).
   const std::string stem = path.stem().string();
-  std::smatch m;
-  if (!std::regex_match(stem, m, kName)) return std::nullopt;
+  std::array<std::string, 7> m;
+  size_t end = stem.size();
+  for (int k = 6; k >= 1; --k) {
+    const size_t u = end == 0 ? std::string::npos : stem.rfind('_', end - 1);
+    if (u == std::string::npos) return std::nullopt;
+    m[k] = stem.substr(u + 1, end - u - 1);
+    end = u;
+  }
+  m[0] = stem.substr(0, end);
+  const auto digits = [](const std::string& t, size_t i) {
+    size_t j = i;
+    while (j < t.size() && t[j] >= '0' && t[j] <= '9') ++j;
+    return j - i;
+  };
+  // [-+]?[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?
+  const auto number = [&](const std::string& t) {
+    size_t i = t.size() > 0 && (t[0] == '+' || t[0] == '-') ? 1 : 0;
+    const size_t whole = digits(t, i);
+    i += whole;
+    if (i < t.size() && t[i] == '.') {
+      const size_t frac = digits(t, i + 1);
+      if (frac == 0) return false;
+      i += 1 + frac;
+    } else if (whole == 0) {
+      return false;
+    }
+    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+      ++i;
+      if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+      const size_t e = digits(t, i);
+      if (e == 0) return false;
+      i += e;
+    }
+    return i == t.size();
+  };
+  const auto index = [&](const std::string& t) {
+    return !t.empty() && t.size() <= 6 && digits(t, 0) == t.size();
+  };
+  if (m[0].empty() || !index(m[1]) || !index(m[2]) || !number(m[3]) || !number(m[4]) ||
+      !number(m[5]) || !number(m[6]))
+    return std::nullopt;
   LightFieldRendererName n;
   try {
-    n.camera = m[1].str();
-    n.row = std::stoi(m[2].str());
-    n.col = std::stoi(m[3].str());
-    n.y_mm = std::stod(m[4].str());
-    n.x_mm = std::stod(m[5].str());
-    n.lens_mm = std::stod(m[6].str());
-    n.sensor_width_mm = std::stod(m[7].str());
+    n.camera = m[0];
+    n.row = std::stoi(m[1]);
+    n.col = std::stoi(m[2]);
+    n.y_mm = std::stod(m[3]);
+    n.x_mm = std::stod(m[4]);
+    n.lens_mm = std::stod(m[5]);
+    n.sensor_width_mm = std::stod(m[6]);
   } catch (const std::exception&) {
     return std::nullopt;  // out of range
   }
