@@ -9,22 +9,12 @@
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
+#include "viewer_testing.h"
 
 namespace drlf::viewer {
 namespace {
 
-const LightField& Sample() {
-  static const LightField lf = [] {
-    SyntheticOptions o;
-    o.rows = o.cols = 4;
-    o.width = 64;
-    o.height = 48;
-    o.supersample = 1;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o).lf;
-  }();
-  return lf;
-}
+const LightField& Sample() { return TestSample(); }
 
 KeyView Key(const Vec3& move, double yaw_deg, double disparity, double aperture) {
   KeyView k;

@@ -5,24 +5,12 @@
 #include <cmath>
 
 #include "drlf/synth/synthetic.h"
+#include "viewer_testing.h"
 
 namespace drlf::viewer {
 namespace {
 
-// A 4x4 shift-only-like synthetic set: cameras at (col - 1.5, row - 1.5, 0), looking down +z,
-// one world unit per camera spacing.
-const LightField& Sample() {
-  static const LightField lf = [] {
-    SyntheticOptions o;
-    o.rows = o.cols = 4;
-    o.width = 64;
-    o.height = 48;
-    o.supersample = 1;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o).lf;
-  }();
-  return lf;
-}
+const LightField& Sample() { return TestSample(); }
 
 TEST(NavCamera, ReproducesTheCameraItWasMadeFrom) {
   const DesiredCamera c = DesiredCamera::Default(Sample());
