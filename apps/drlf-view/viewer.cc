@@ -440,6 +440,9 @@ class App {
   DesiredCamera FrameCamera(double scale = 1) const;
   View ViewOfFrame(double scale = 1) const;
   void SetStatus(const std::string& s, bool error = false);
+  // The view's excluded cameras as a mask into *excluded; false (the reason on screen) when the
+  // view names a camera the light field lacks.
+  bool ExcludedOrReport(std::vector<uint8_t>* excluded);
   void Screenshot(const fs::path& path, bool overwrite);
   void SaveView(const fs::path& path, bool overwrite);
   void LoadViewFile(const fs::path& path);
@@ -754,6 +757,16 @@ bool App::InitWindow() {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   worker_ = std::make_unique<RenderWorker>();
   return true;
+}
+
+bool App::ExcludedOrReport(std::vector<uint8_t>* excluded) {
+  try {
+    *excluded = ResolveViewExcluded(*lf_, view_);
+    return true;
+  } catch (const std::exception& e) {
+    SetStatus(e.what(), true);
+    return false;
+  }
 }
 
 void App::SetStatus(const std::string& s, bool error) {
@@ -1523,12 +1536,7 @@ void App::FocusAtPixel(double x, double y) {
   const DesiredCamera camera = FrameCamera();
   if (!(x >= 0 && y >= 0 && x <= camera.width() - 1 && y <= camera.height() - 1)) return;
   std::vector<uint8_t> excluded;
-  try {
-    excluded = ResolveViewExcluded(*lf_, view_);
-  } catch (const std::exception& e) {
-    SetStatus(e.what(), true);
-    return;
-  }
+  if (!ExcludedOrReport(&excluded)) return;
   SetStatus(fmt::format("click-to-focus at ({:.0f}, {:.0f})...", x, y));
   focus_job_.Start([lf = lf_, camera, x, y, excluded, range = range_] {
     const PlaneStack stack =
@@ -1561,12 +1569,7 @@ void App::RegionFocus(PixelRegion region) {
   SetStatus(fmt::format("auto-focus on {}x{} at ({}, {})...", region.width, region.height, region.x,
                         region.y));
   std::vector<uint8_t> excluded;
-  try {
-    excluded = ResolveViewExcluded(*lf_, view_);
-  } catch (const std::exception& e) {
-    SetStatus(e.what(), true);
-    return;
-  }
+  if (!ExcludedOrReport(&excluded)) return;
   const Vignetting vignetting = view_.aperture.vignetting;
   focus_job_.Start([lf = lf_, camera, region, excluded, vignetting, range = range_] {
     const PlaneStack stack =
@@ -1672,12 +1675,7 @@ void App::FocusOnMapFile(const fs::path& file) {
 void App::StartDepthFromFocus() {
   if (!lf_ || depth_job_.running()) return;
   std::vector<uint8_t> excluded;
-  try {
-    excluded = ResolveViewExcluded(*lf_, view_);
-  } catch (const std::exception& e) {
-    SetStatus(e.what(), true);
-    return;
-  }
+  if (!ExcludedOrReport(&excluded)) return;
   SetStatus("depth from focus at the centre camera...");
   depth_job_.Start([lf = lf_, excluded, range = range_]() -> std::shared_ptr<const Image> {
     DepthOptions d;
