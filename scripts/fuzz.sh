@@ -26,7 +26,7 @@ if [[ ! -x build-asan/fuzz/manifest_fuzz ]] || ! grep -q "DRLF_BUILD_FUZZERS:BOO
 fi
 cmake --build build-asan -j "${DRLF_JOBS:-$(nproc)}" --target $(printf '%s_fuzz ' "${targets[@]}")
 
-export ASAN_OPTIONS="detect_leaks=1"
+export ASAN_OPTIONS="detect_leaks=1:intercept_tls_get_addr=0"  # why: scripts/sanitize.sh
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 failed=0

@@ -23,7 +23,12 @@ cmake --build build-asan -j "$jobs"
 
 # Leaks in the system's libraries (Mesa's llvmpipe, fontconfig under Cairo) are theirs, not ours:
 # scripts/lsan.supp lists them by library. Every report in drlf code fails the run.
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+# intercept_tls_get_addr=0: up to LLVM 16 the runtime's __tls_get_addr interceptor takes a dynamic
+# TLS block that malloc happens to place at offset 16 of a page for a pre-2.25 glibc header and
+# reads the two words before it; LeakSanitizer's tracer then dies at exit ("Tracer caught signal
+# 11", no leak reported). Mesa's dlopen'd driver has such blocks: CI lost a run to it, and about 1
+# in 30 `drlf bench --renderer gl-accum` runs on a loaded machine. Upstream: google/sanitizers#1322.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:intercept_tls_get_addr=0"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir build-asan --output-on-failure -j "${DRLF_TEST_JOBS:-2}" --timeout 1800 "$@" </dev/null
