@@ -29,7 +29,7 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
   std::optional<Vec2> pixel;
   if (!opt.region.empty()) region = ParseRegion("--region", opt.region);
   if (!opt.pixel.empty()) pixel = ParsePixel("--pixel", opt.pixel);
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   const DesiredCamera camera = opt.view.MakeCamera(lf);
   const PlaneStack stack = opt.planes.Make(lf, 32);
   DRLF_LOG_INFO("sweeping {}", opt.planes.Describe(stack));

@@ -248,6 +248,11 @@ std::vector<Case> Catalogue() {
                "--aperture-size", png});
   c.push_back({"a negative aperture size", tiny, "render lf --aperture-size -1 -o out.png", 2,
                "--aperture-size", png});
+  c.push_back({"a NaN data-camera focal scale", tiny, "render lf --data-focal-scale nan -o out.png",
+               2, "--data-focal-scale", png});
+  c.push_back({"a view file with a data-camera focal scale of 0",
+               view_file("{\"drlf_view\": 1, \"data_cameras\": {\"focal_scale\": 0}}"),
+               "render lf --view v.json -o out.png", 1, "data_cameras.focal_scale", png});
   c.push_back({"an unknown aperture shape", tiny, "render lf --aperture hexagon -o out.png", 1,
                "hexagon", png});
   c.push_back({"an output of 100000 x 100000 pixels", tiny,

@@ -118,7 +118,7 @@ void RunBench(BenchOptions& opt) {
   const int frames = ParseInt("--frames", opt.frames, 1, 100000);
   const double rss0 = ResidentBytes().second;
   const auto t_load = std::chrono::steady_clock::now();
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   const double load_ms = MsSince(t_load);
   // A memory-mapped cache opens lazily: reading every byte once makes the figure comparable
   // with decoding, which also leaves every view in memory.

@@ -37,6 +37,7 @@ std::string FlagForParameter(const std::string& parameter) {
       {"aperture.size", "--aperture-size"},
       {"aperture.image", "--aperture"},
       {"renderer", "--renderer"},
+      {"data_cameras.focal_scale", "--data-focal-scale"},
       {"grid", "--grid"},
   };
   const auto it = kFlags.find(parameter);

@@ -48,7 +48,7 @@ void RunExportWeb(ExportWebOptions& opt) {
   w.show_progress = true;
   CheckOutputFolder(opt.output, {w.overwrite, "drlf-data.js"});
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   WebExportReport r;
   try {
     r = ExportWeb(lf, opt.view.view(), opt.output, w);

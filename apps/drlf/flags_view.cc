@@ -171,6 +171,12 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
                     ->type_name("FILE")
                     ->group("Desired camera");
     for (CLI::Option* o : {pos, rot, look, fovo, fl, sz, of}) cam->excludes(o);
+    app->add_option("--data-focal-scale", data_focal_scale,
+                    "Multiply every data camera's focal length by F about its principal point "
+                    "(Section 9.2: for sets whose focal length is a guess, such as plain grids; "
+                    "adjust it in drlf-view until the images look undistorted)")
+        ->type_name("F")
+        ->group("Data cameras");
   }
   if (g.exclude)
     app->add_option("--exclude", exclude,
@@ -358,6 +364,17 @@ void ViewFlags::ApplyCamera() {
     e.fov_deg.reset();
   }
   if (!size.empty()) e.size = ParseSize("--size", size, 1 << 30);
+  if (!data_focal_scale.empty())
+    view_.data_cameras.focal_scale = ParseNumber("--data-focal-scale", data_focal_scale);
+}
+
+LightField ViewFlags::Load(const std::string& path, const LoaderFlags& loader) const {
+  LightField lf = LoadInput(path, loader);
+  try {
+    return ApplyViewDataCameras(std::move(lf), view_.data_cameras);
+  } catch (const ParameterError& e) {
+    Rethrow(e, false);
+  }
 }
 
 void ViewFlags::ApplyFocus() {

@@ -53,6 +53,7 @@ struct ViewGroups {
   bool view_file = true;   // --view FILE
   bool save_view = false;  // --save-view FILE
   bool camera = true;      // --position, --rotate, --look-at, --fov, --focal-length, --size, ...
+                           // and --data-focal-scale
   bool focus = true;       // --focus-depth, --focus-disparity, --focus-plane, ... maps
   bool plane_set = false;  // --focus-planes, --squash-to, --n-best, --shrink-aperture, scores
   bool aperture = true;    // --aperture, --aperture-size, --vignetting
@@ -65,6 +66,8 @@ struct ViewFlags {
   std::string view_file, save_view;
   // Desired camera.
   std::string position, rotate, look_at, fov, focal_length, size, camera_file, camera_of;
+  // Data cameras (Section 9.2).
+  std::string data_focal_scale;
   // Focus.
   std::string depth, disparity, depthmap, disparitymap, depthmap_camera;
   std::vector<std::string> plane, points;
@@ -81,6 +84,9 @@ struct ViewFlags {
   // Reads the --view file and parses every flag into the view (before the light field is loaded,
   // so errors come fast); checks --save-view can be written. UsageError / InputError.
   void Validate();
+  // Loads the light field (LoadInput) as the view's data cameras describe it: their focal lengths
+  // scaled by --data-focal-scale or the view file's data_cameras.focal_scale.
+  LightField Load(const std::string& path, const LoaderFlags& loader) const;
   // The view the command line describes (after Validate).
   const View& view() const { return view_; }
   // Whether a focus was given, by a flag or by the view file.

@@ -111,7 +111,7 @@ void RunIntegral(IntegralCliOptions& opt) {
   std::optional<double> width;
   if (!opt.width.empty()) width = ParsePositive("--array-width", opt.width, 1e9);
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   DRLF_LOG_INFO("lens array {}", array.Describe());
   // The view: with --view, its camera places the sheet (Section 9.3: the viewer's camera feeds
   // the autostereoscopic renderer); otherwise the default view does. With a plane set (Section

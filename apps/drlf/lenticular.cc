@@ -50,7 +50,7 @@ void RunLenticular(LenticularCliOptions& opt) {
     opt.view.Validate();
     const int n =
         opt.views.empty() ? DefaultLenticularViews(array) : ParseInt("--views", opt.views, 2, 256);
-    const LightField lf = LoadInput(opt.input, opt.loader);
+    const LightField lf = opt.view.Load(opt.input, opt.loader);
     const ResolvedView view = opt.view.Resolve(lf);
     const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), view.focus_description);

@@ -44,7 +44,7 @@ void RunQuilt(QuiltCliOptions& opt) {
       (QuiltFileStem(stem.filename().string(), layout.cols, layout.rows, layout.aspect) + ext);
   CheckImageOutput("-o", out);
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   const ResolvedView view = opt.view.Resolve(lf);
   const RenderSettings& settings = view.settings;
   const std::string& focus = view.focus_description;

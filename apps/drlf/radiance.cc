@@ -29,7 +29,7 @@ void RunRadiance(RadianceCommandOptions& opt) {
   const Vec2 pixel = ParsePixel("--pixel", opt.pixel);
   const int cell = ParseInt("--cell", opt.cell, 1, 256);
   CheckImageOutput("-o", opt.output);
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   if (!lf.grid()) ThrowInputError("{}: radiance images need a camera grid", opt.input);
   const DesiredCamera camera = opt.view.MakeCamera(lf);
   if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() <= camera.width() - 1 &&

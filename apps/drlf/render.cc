@@ -37,7 +37,7 @@ void RunRender(RenderOptions& opt) {
     opt.view.renderer.Set(ViewRenderer::kRayTrace);
   }
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   const ResolvedView view = opt.view.Resolve(lf);
   const DesiredCamera& camera = view.camera;
   DRLF_LOG_INFO("focus: {}", view.focus_description);

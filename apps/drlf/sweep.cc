@@ -197,7 +197,7 @@ void RunSweep(SweepOptions& opt) {
   const int fps = ParseInt("--fps", opt.fps, 1, 120);
   CheckOutputFolder(opt.output, OutputFolderPolicy());
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
+  const LightField lf = opt.view.Load(opt.input, opt.loader);
   std::string mode;
   const std::vector<Frame> frames = PlanFrames(opt, lf, &mode);
   const DesiredCamera camera = opt.view.MakeCamera(lf);

@@ -49,6 +49,8 @@ TEST_F(ViewCliTest, SavedViewRendersTheSameBytes) {
       {"offsurface",
        "--position 0.7,-0.4,-3 --fov 50 --look-at 0,0,40 --size 100x70 "
        "--focus-depth 30 --aperture disc --aperture-size 2.5"},
+      {"datafocal",
+       "--data-focal-scale 1.5 --position 0.3,0.2,2 --focus-depth 40 --aperture-size 3"},
   };
   for (const auto& [name, flags] : cases) {
     SCOPED_TRACE(name);
@@ -72,6 +74,15 @@ TEST_F(ViewCliTest, SavedViewRendersTheSameBytes) {
   EXPECT_EQ(set["focus"]["squash_to"], 3);
   EXPECT_EQ(set["focus"]["n_best"], 2);
   EXPECT_EQ(set["aperture"]["shrink_at_edge"], true);
+  // Section 9.2's data-camera focal length travels with the view, and changes the picture.
+  const auto df = nlohmann::json::parse(ReadTextFile(Path("datafocal.json")));
+  EXPECT_EQ(df["data_cameras"]["focal_scale"], 1.5);
+  EXPECT_FALSE(j.contains("data_cameras"));
+  ASSERT_EQ(Run("-q render tiny -o datafocal_1.png --position 0.3,0.2,2 --focus-depth 40 "
+                "--aperture-size 3")
+                .status,
+            0);
+  EXPECT_FALSE(SameBytes("datafocal_a.png", "datafocal_1.png"));
 }
 
 // Flags given with --view replace the fields they name and keep the rest.

@@ -209,7 +209,7 @@ of the MSE. Returns {'bad_pixel_percent', 'mse_x100', 'pixels'}.)");
          const py::object& disparities, const py::object& region, int n_best,
          const py::kwargs& kw) {
         const LightField& lf = *l.lf;
-        PyView pv = ViewFromKeywords(view, kw);
+        PyView pv = ViewFromKeywords(l, view, kw);
         // Auto-focus needs a shallow depth of field: a disc of 6 unless an aperture is given.
         if (!pv.aperture_given) {
           pv.view.aperture.shape = ApertureShape::kDisc;
@@ -263,7 +263,7 @@ render).)");
          const py::object& depths, const py::object& disparities, int window_radius,
          const py::kwargs& kw) {
         const LightField& lf = *l.lf;
-        const PyView pv = ViewFromKeywords(view, kw);
+        const PyView pv = ViewFromKeywords(l, view, kw);
         const DesiredCamera camera = ResolveViewCamera(lf, pv.view.camera);
         if (!(x >= 0 && y >= 0 && x <= camera.width() - 1 && y <= camera.height() - 1))
           ThrowValue("pixel", "outside the " + std::to_string(camera.width()) + "x" +

@@ -137,7 +137,7 @@ focal_px and focal_source.)");
       [](const PyLightField& l, double x, double y, const py::object& view, const py::kwargs& kw) {
         const LightField& lf = *l.lf;
         if (!lf.grid()) ThrowValue("lf", "radiance images need a grid light field");
-        const View v = ViewForLightField(ViewFromKeywords(view, kw), lf);
+        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
         const ResolvedView r = ResolveView(lf, v);
         if (!(x >= 0 && y >= 0 && x < r.camera.width() && y < r.camera.height()))
           ThrowValue("x, y", "outside the desired image");

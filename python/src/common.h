@@ -24,9 +24,10 @@ namespace py = pybind11;
 // alive (each array's base is the Python object), plus how it was opened (for pickling).
 struct PyLightField {
   std::shared_ptr<const LightField> lf;
-  std::string path;   // what drlf.open was given ("" for a light field made in memory)
-  py::dict options;   // the loader options it was given
-  std::string cache;  // the .drlfcache it was memory-mapped from, if any
+  std::string path;               // what drlf.open was given ("" for a light field made in memory)
+  py::dict options;               // the loader options it was given
+  std::string cache;              // the .drlfcache it was memory-mapped from, if any
+  double data_focal_scale = 1.0;  // its data cameras' focal lengths times this (Section 9.2)
 };
 
 // A read-only NumPy array onto an image's pixels, without a copy: (H, W, C) of uint8, uint16 or

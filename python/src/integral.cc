@@ -90,7 +90,7 @@ void RejectCameraKeywords(const char* function, const py::dict& kw) {
 
 // The view as the autostereoscopic commands render it: a plane set (Section 4.3) is ray traced.
 View ViewForPrints(const PyLightField& l, const py::object& view, const py::dict& kw) {
-  View v = ViewForLightField(ViewFromKeywords(view, kw), *l.lf);
+  View v = ViewForLightField(ViewFromKeywords(l, view, kw), *l.lf);
   if (std::holds_alternative<FocusPlaneSet>(v.focus)) v.renderer = ViewRenderer::kRayTrace;
   return v;
 }
@@ -231,7 +231,7 @@ surface. array_width: the sheet's width in world units (default: the camera's fi
         Finite("s_min", s_min);
         Finite("s_max", s_max);
         RejectCameraKeywords("quilt", kw);
-        const View v = ViewForLightField(ViewFromKeywords(view, kw), lf);
+        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
         Image quilt;
         {
           py::gil_scoped_release release;
@@ -286,7 +286,7 @@ focus that meets the central axis at infinity. The GIL is released while renderi
         Finite("s_min", s_min);
         Finite("s_max", s_max);
         RejectCameraKeywords("lenticular", kw);
-        const View v = ViewForLightField(ViewFromKeywords(view, kw), lf);
+        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
         Image print;
         {
           py::gil_scoped_release release;

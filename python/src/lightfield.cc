@@ -263,6 +263,24 @@ read-only (H, W, C) array of the stored codes (uint8/uint16 sRGB, or float32 lin
           },
           "Every camera's image as read-only arrays without a copy (list; see view()).")
       .def(
+          "with_data_focal_scale",
+          [](const PyLightField& l, double scale) {
+            PyLightField out;
+            try {
+              out.lf = ScaleDataFocalLengths(l.lf, scale);
+              out.data_focal_scale = l.data_focal_scale * scale;
+            } catch (const ParameterError& e) {
+              throw std::invalid_argument("scale: " + e.message());
+            }
+            return out;
+          },
+          py::arg("scale"), R"(Section 9.2: the light field with every data camera's focal length
+times scale about its principal point (`drlf render --data-focal-scale`, a view file's
+data_cameras.focal_scale), for sets whose focal length is a guess such as plain grids. The
+pixels are shared, not copied. It is a light field made in memory: write_cache() it to pickle
+it. Scaling a scaled light field multiplies the factors; views whose data_cameras.focal_scale
+differs from the light field's factor raise ValueError. ValueError unless 0.01 <= scale <= 100.)")
+      .def(
           "write_cache",
           [](const PyLightField& l, const fs::path& path, bool overwrite) {
             py::gil_scoped_release release;

@@ -342,7 +342,7 @@ RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* re
   return out;
 }
 
-PyView ViewFromKeywords(const py::object& view, const py::dict& kw) {
+PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py::dict& kw) {
   PyView pv;
   if (!view.is_none()) {
     if (py::isinstance<py::str>(view) || py::hasattr(view, "__fspath__")) {
@@ -353,6 +353,13 @@ PyView ViewFromKeywords(const py::object& view, const py::dict& kw) {
     }
   }
   if (py::len(kw) > 0) ApplyViewKeywords(&pv, kw);
+  // A view judged with rescaled data cameras (Section 9.2) renders right only on a light field
+  // rescaled the same way; the view functions take the light field as it is.
+  if (const double s = pv.view.data_cameras.focal_scale; s != 1.0 && s != l.data_focal_scale)
+    throw std::invalid_argument(fmt::format(
+        "view: data_cameras.focal_scale is {:g} but this light field's data cameras are scaled "
+        "by {:g}: use lf.with_data_focal_scale({:g}) of the light field as opened",
+        s, l.data_focal_scale, s));
   return pv;
 }
 
@@ -457,7 +464,7 @@ file's): view.replace(aperture_size=3).)")
   lf_class.def(
       "render",
       [](const PyLightField& l, const py::object& view, bool weights, const py::kwargs& kw) {
-        const PyView pv = ViewFromKeywords(view, kw);
+        const PyView pv = ViewFromKeywords(l, view, kw);
         const View v = ViewForLightField(pv, *l.lf);
         RenderOutput out;
         {
@@ -481,7 +488,7 @@ The GIL is released while rendering.)");
   lf_class.def(
       "resolve_view",
       [](const PyLightField& l, const py::object& view, const py::kwargs& kw) {
-        const PyView pv = ViewFromKeywords(view, kw);
+        const PyView pv = ViewFromKeywords(l, view, kw);
         PyView out;
         ResolvedView r;
         {
@@ -489,6 +496,7 @@ The GIL is released while rendering.)");
           r = ResolveView(*l.lf, ViewForLightField(pv, *l.lf));
         }
         out.view = ViewToSave(*l.lf, ViewForLightField(pv, *l.lf), r.camera);
+        out.view.data_cameras.focal_scale = l.data_focal_scale;
         out.aperture_given = true;
         return out;
       },
@@ -498,7 +506,7 @@ the disparity chosen, so saving it and rendering the file gives the same frame a
   lf_class.def(
       "desired_camera",
       [](const PyLightField& l, const py::object& view, const py::kwargs& kw) {
-        const PyView pv = ViewFromKeywords(view, kw);
+        const PyView pv = ViewFromKeywords(l, view, kw);
         const DesiredCamera c = ResolveViewCamera(*l.lf, pv.view.camera);
         return py::make_tuple(Mat34(c.projection().pixel_from_world()), c.width(), c.height());
       },

@@ -18,7 +18,10 @@ const std::vector<std::string>& ViewKeywords();
 void ApplyViewKeywords(PyView* view, const py::dict& keywords);
 // A view from what a function was given: a drlf.View, a view file's path or None, with keywords
 // replacing its fields.
-PyView ViewFromKeywords(const py::object& view, const py::dict& keywords);
+// The view given (a drlf.View, a view file or None) with the keywords applied. ValueError when its
+// data_cameras.focal_scale, when not 1, is not the one l's data cameras were scaled by
+// (with_data_focal_scale).
+PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py::dict& keywords);
 // The view as the command line would render it on lf (WithDataSetAperture when no aperture).
 View ViewForLightField(const PyView& view, const LightField& lf);
 // The renderer of that kind, made once per thread and kind (an OpenGL context belongs to its

@@ -48,6 +48,26 @@ def test_default_view_saved_by_cli_renders_the_same(sample, sample_dir, cli, tmp
     assert mine.to_dict() == drlf.View.load(saved).to_dict()
 
 
+def test_data_focal_scale_matches_the_cli(sample, sample_dir, cli, tmp_path):
+    # Section 9.2: a view saved with --data-focal-scale renders on the light field scaled alike.
+    out, saved = tmp_path / "a.pfm", tmp_path / "v.json"
+    r = run_cli(cli, "render", sample_dir, "-o", out, "--data-focal-scale", "1.4",
+                "--position", "0.5,0.5,3", "--focus-depth", "40", "--save-view", saved)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(saved.read_text())["data_cameras"] == {"focal_scale": 1.4}
+    scaled = sample.with_data_focal_scale(1.4)
+    assert np.array_equal(scaled.render(str(saved)), drlf.read_image(out))
+    # The pixels are shared; the model's disparities scale with the focal length.
+    assert np.shares_memory(scaled.view(0), sample.view(0))
+    assert scaled.disparity_model.alpha == pytest.approx(1.4 * sample.disparity_model.alpha)
+    # A view made for scaled cameras refuses the light field as opened, naming the cure.
+    with pytest.raises(ValueError, match="with_data_focal_scale"):
+        sample.render(str(saved))
+    assert scaled.resolve_view(focus_depth=40).to_dict()["data_cameras"] == {"focal_scale": 1.4}
+    with pytest.raises(ValueError, match="scale"):
+        sample.with_data_focal_scale(0)
+
+
 def test_keywords_replace_fields_of_a_view(sample):
     v = drlf.View(focus_depth=40, aperture="disc", aperture_size=6)
     assert v.replace(aperture_size=3).aperture_size == 3 and v.aperture_size == 6

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -268,6 +270,69 @@ Projection ShiftOnlyProjection(int row, int col, const GridShape& grid, int widt
   K << f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1;
   const Vec3 centre(col - 0.5 * (grid.cols - 1), row - 0.5 * (grid.rows - 1), 0.0);
   return Projection::FromKRt(K, Mat3::Identity(), -centre);
+}
+
+Projection ScaleFocalLength(const Projection& p, double scale) {
+  Mat3 K, R;
+  Vec3 t;
+  p.Decompose(&K, &R, &t);
+  Mat3 S;
+  S << scale, 0, (1 - scale) * K(0, 2), 0, scale, (1 - scale) * K(1, 2), 0, 0, 1;
+  return Projection(S * p.pixel_from_world());
+}
+
+namespace {
+
+void CheckFocalScale(double scale) {
+  if (!(scale >= kMinDataFocalScale && scale <= kMaxDataFocalScale))
+    throw ParameterError("focal_scale", fmt::format("expected a factor in [{}, {}], got {}",
+                                                    kMinDataFocalScale, kMaxDataFocalScale, scale));
+}
+
+// A light field over `cameras` with lf's surface, grid and metadata, and a provenance note.
+LightField Rebuilt(const LightField& lf, std::vector<DataCamera> cameras, double scale) {
+  LightField out(std::move(cameras), lf.grid(), lf.surface());
+  out.set_calibrated(lf.calibrated());
+  out.set_source_format(lf.source_format());
+  out.depth_range = lf.depth_range;
+  out.default_focus_depth = lf.default_focus_depth;
+  out.default_aperture_diameter = lf.default_aperture_diameter;
+  out.provenance = lf.provenance;
+  out.provenance.intrinsics.detail +=
+      fmt::format("{}data cameras' focal length scaled by {:g}",
+                  out.provenance.intrinsics.detail.empty() ? "" : "; ", scale);
+  return out;
+}
+
+}  // namespace
+
+LightField ScaleDataFocalLengths(LightField lf, double scale) {
+  CheckFocalScale(scale);
+  if (scale == 1) return lf;
+  std::vector<DataCamera> cameras = std::move(lf.mutable_cameras());
+  for (DataCamera& c : cameras) c.projection = ScaleFocalLength(c.projection, scale);
+  // The moved-from light field still holds its metadata; Rebuilt reads only that.
+  return Rebuilt(lf, std::move(cameras), scale);
+}
+
+std::shared_ptr<const LightField> ScaleDataFocalLengths(std::shared_ptr<const LightField> lf,
+                                                        double scale) {
+  CheckFocalScale(scale);
+  if (scale == 1) return lf;
+  std::vector<DataCamera> cameras;
+  cameras.reserve(lf->size());
+  for (const DataCamera& c : lf->cameras()) {
+    DataCamera d;
+    const Image& im = c.image;
+    // The pixels stay lf's; the view keeps lf alive.
+    d.image = Image::View(im.width(), im.height(), im.channels(), im.format(), im.encoding(),
+                          std::shared_ptr<void>(lf, nullptr), const_cast<void*>(im.raw()));
+    d.grid = c.grid;
+    d.name = c.name;
+    d.projection = ScaleFocalLength(c.projection, scale);
+    cameras.push_back(std::move(d));
+  }
+  return std::make_shared<const LightField>(Rebuilt(*lf, std::move(cameras), scale));
 }
 
 }  // namespace drlf

@@ -208,4 +208,21 @@ class LightField {
 // A point at depth z then has disparity f_px / z in the HCI sign.
 Projection ShiftOnlyProjection(int row, int col, const GridShape& grid, int width, int height);
 
+// The projection with its focal length multiplied by `scale` about its principal point: K's fx, fy
+// and skew times scale; the centre, the orientation and the principal point kept. P' = S P with
+// S = [s 0 (1-s)cx; 0 s (1-s)cy; 0 0 1].
+Projection ScaleFocalLength(const Projection& p, double scale);
+
+// Section 9.2: the light field with every data camera's focal length scaled (ScaleFocalLength), for
+// sets whose focal length is a guess (shift-only grids, whose f_px = max(width, height) is only a
+// convention). The thesis finds it "by modifying the focal length using the real-time viewer until
+// the images look undistorted". Camera positions, the surface C and depths are kept, so a plane's
+// disparity scales with the focal length. Scale 1 returns lf unchanged. ParameterError
+// ("focal_scale") unless 0.01 <= scale <= 100.
+LightField ScaleDataFocalLengths(LightField lf, double scale);
+// The same without copying pixels: the result's images are views of lf's and keep lf alive.
+std::shared_ptr<const LightField> ScaleDataFocalLengths(std::shared_ptr<const LightField> lf,
+                                                        double scale);
+inline constexpr double kMinDataFocalScale = 0.01, kMaxDataFocalScale = 100.0;
+
 }  // namespace drlf

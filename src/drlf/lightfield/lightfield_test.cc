@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <memory>
+
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -97,6 +100,56 @@ TEST(LightField, ShiftOnlyGridHasStFromGridAndDisparityModel) {
     EXPECT_NEAR(down->y(), 5.5 - d, 1e-9) << d;
     EXPECT_NEAR(left2->x(), 3.25 + 2 * d, 1e-9) << d;
   }
+}
+
+// P' = S P scales each pixel's offset from the principal point by s, and keeps the camera's centre,
+// orientation and principal point.
+TEST(LightField, ScaleFocalLengthScalesAboutThePrincipalPoint) {
+  Mat3 K;
+  K << 300, 2, 61.5, 0, 310, 40.25, 0, 0, 1;
+  const Mat3 R = Eigen::AngleAxisd(0.2, Vec3(0.3, 1, -0.2).normalized()).toRotationMatrix();
+  const Projection p = Projection::FromKRt(K, R, Vec3(0.5, -1, 2));
+  const Projection q = ScaleFocalLength(p, 1.7);
+  EXPECT_LT((q.centre() - p.centre()).norm(), 1e-9);
+  EXPECT_LT((q.forward() - p.forward()).norm(), 1e-12);
+  Mat3 K2, R2;
+  Vec3 t2;
+  q.Decompose(&K2, &R2, &t2);
+  EXPECT_NEAR(K2(0, 0), 1.7 * 300, 1e-6);
+  EXPECT_NEAR(K2(1, 1), 1.7 * 310, 1e-6);
+  EXPECT_NEAR(K2(0, 1), 1.7 * 2, 1e-6);
+  EXPECT_NEAR(K2(0, 2), 61.5, 1e-6);
+  EXPECT_NEAR(K2(1, 2), 40.25, 1e-6);
+  const Vec2 pp(61.5, 40.25);
+  for (const Vec3& x : {Vec3(1, 2, 30), Vec3(-4, 0.5, 12), Vec3(0.1, -3, 80)}) {
+    const Vec2 a = *p.Project(x), b = *q.Project(x);
+    EXPECT_LT((b - pp - 1.7 * (a - pp)).norm(), 1e-9);
+  }
+}
+
+// Scaling the data cameras' focal lengths scales every plane's disparity and keeps the cameras'
+// positions on C; both overloads agree; the shared one keeps the pixels where they were.
+TEST(LightField, ScaleDataFocalLengthsScalesDisparities) {
+  const int rows = 3, cols = 4, width = 12, height = 8;
+  LightField lf(ShiftOnlyGrid(rows, cols, width, height), GridShape{rows, cols});
+  lf.depth_range = std::pair(5.0, 50.0);
+  lf.default_aperture_diameter = 3.0;
+  auto shared = std::make_shared<const LightField>(lf);
+  const auto half = ScaleDataFocalLengths(shared, 0.5);
+  const LightField moved = ScaleDataFocalLengths(LightField(lf), 0.5);
+  EXPECT_NEAR(half->disparity_model().alpha, 6.0, 1e-9);
+  EXPECT_NEAR(moved.disparity_model().alpha, 6.0, 1e-9);
+  EXPECT_EQ(half->depth_range, lf.depth_range);
+  EXPECT_EQ(half->default_aperture_diameter, 3.0);
+  EXPECT_NE(half->provenance.intrinsics.detail.find("scaled by 0.5"), std::string::npos);
+  for (size_t i = 0; i < lf.size(); ++i) {
+    EXPECT_LT((half->camera(i).st - lf.camera(i).st).norm(), 1e-12);
+    EXPECT_EQ(half->camera(i).image.raw(), shared->camera(i).image.raw());
+    EXPECT_EQ(moved.camera(i).pixel_from_world(), half->camera(i).pixel_from_world());
+  }
+  EXPECT_EQ(ScaleDataFocalLengths(shared, 1.0).get(), shared.get());
+  for (double bad : {0.0, 0.001, 1000.0, std::numeric_limits<double>::infinity()})
+    EXPECT_THROW(ScaleDataFocalLengths(shared, bad), ParameterError) << bad;
 }
 
 TEST(LightField, RepeatedGridIndexIsInputError) {

@@ -126,6 +126,32 @@ void ValidateView(const View& view) {
                         a.size);
   if (a.shape == ApertureShape::kImage && a.image.empty() && !a.filter)
     ThrowParameterError("aperture.image", "an image aperture needs a filter image");
+  const double s = view.data_cameras.focal_scale;
+  if (!(s >= kMinDataFocalScale && s <= kMaxDataFocalScale))
+    ThrowParameterError("data_cameras.focal_scale", "expected a factor in [{}, {}], got {}",
+                        kMinDataFocalScale, kMaxDataFocalScale, s);
+}
+
+namespace {
+
+template <typename LF>
+LF ApplyDataCameras(LF lf, const ViewDataCameras& d) {
+  try {
+    return ScaleDataFocalLengths(std::move(lf), d.focal_scale);
+  } catch (const ParameterError& e) {
+    throw ParameterError("data_cameras." + e.parameter(), e.message());
+  }
+}
+
+}  // namespace
+
+LightField ApplyViewDataCameras(LightField lf, const ViewDataCameras& data_cameras) {
+  return ApplyDataCameras(std::move(lf), data_cameras);
+}
+
+std::shared_ptr<const LightField> ApplyViewDataCameras(std::shared_ptr<const LightField> lf,
+                                                       const ViewDataCameras& data_cameras) {
+  return ApplyDataCameras(std::move(lf), data_cameras);
 }
 
 // ---- Resolution.

@@ -83,6 +83,15 @@ struct ViewAperture {
   bool shrink_at_edge = false;  // Section 4.3: stay inside the populated cameras
 };
 
+// Adjustments of the data cameras the view was judged with (Section 9.2): a front end applies
+// them to the light field (ApplyViewDataCameras) before resolving the view.
+struct ViewDataCameras {
+  // Every data camera's focal length times this, about its principal point
+  // (ScaleDataFocalLengths): for sets whose focal length is a guess, "modifying the focal length
+  // using the real-time viewer until the images look undistorted".
+  double focal_scale = 1.0;
+};
+
 // Which renderer draws the view (Ch. 7).
 enum class ViewRenderer { kCoherent, kRayTrace, kGl, kGlAccumulate };
 std::string ToString(ViewRenderer r);  // "coherent", "raytrace", "gl", "gl-accum"
@@ -96,13 +105,21 @@ struct View {
   ViewAperture aperture;
   std::vector<CameraRef> exclude;  // data cameras left out of the reconstruction
   ViewRenderer renderer = ViewRenderer::kCoherent;
+  ViewDataCameras data_cameras;
 };
+
+// The light field as the view's data cameras describe it (ViewDataCameras): lf itself when the
+// view changes nothing. ParameterError("data_cameras.focal_scale") out of [0.01, 100].
+LightField ApplyViewDataCameras(LightField lf, const ViewDataCameras& data_cameras);
+std::shared_ptr<const LightField> ApplyViewDataCameras(std::shared_ptr<const LightField> lf,
+                                                       const ViewDataCameras& data_cameras);
 
 // The one range check of a view: the camera edits (ValidateDesiredCameraEdit, under "camera."),
 // the aperture size in (0, 1000] camera spacings, a non-zero finite focus depth (or +inf), a
 // disparity of magnitude <= 1e6, a non-zero plane normal, three points that span a plane, 1..4096
-// planes squashed to at most as many, keep in (0, 1], tolerance in (0, 10], n_best >= 1, and a
-// filter for image apertures. ParameterError naming the field ("camera.fov_deg").
+// planes squashed to at most as many, keep in (0, 1], tolerance in (0, 10], n_best >= 1, a
+// filter for image apertures, and a data-camera focal scale in [0.01, 100]. ParameterError naming
+// the field ("camera.fov_deg").
 void ValidateView(const View& view);
 
 // A view made concrete for one light field.

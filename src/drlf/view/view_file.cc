@@ -309,7 +309,8 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
   if (!version.is_number_integer() || version.get<int64_t>() != kViewFileVersion)
     in.Fail("drlf_view", fmt::format("unsupported version {} (this drlf reads version {})",
                                      version.dump(), kViewFileVersion));
-  in.WarnUnknownKeys(j, "", {"drlf_view", "camera", "focus", "aperture", "exclude", "renderer"});
+  in.WarnUnknownKeys(
+      j, "", {"drlf_view", "camera", "focus", "aperture", "exclude", "renderer", "data_cameras"});
   View view;
   if (const Json* v = Find(j, "camera")) view.camera = ReadCamera(in, *v);
   if (const Json* v = Find(j, "focus")) view.focus = ReadFocus(in, *v, base);
@@ -326,6 +327,12 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
       in.Fail("renderer",
               fmt::format("expected coherent, raytrace, gl or gl-accum, got \"{}\"", name));
     view.renderer = *r;
+  }
+  if (const Json* v = Find(j, "data_cameras")) {
+    in.RequireObject(*v, "data_cameras");
+    in.WarnUnknownKeys(*v, "data_cameras", {"focal_scale"});
+    if (const Json* f = Find(*v, "focal_scale"))
+      view.data_cameras.focal_scale = in.Number(*f, "data_cameras.focal_scale");
   }
   try {
     ValidateView(view);
@@ -345,6 +352,10 @@ nlohmann::ordered_json ViewToJson(const View& view, const fs::path& base) {
   for (const CameraRef& r : view.exclude) exclude.push_back(CameraRefToJson(r));
   j["exclude"] = exclude;
   j["renderer"] = ToString(view.renderer);
+  // Only when it changes something: files of views judged with the loaded cameras stay as they
+  // were.
+  if (view.data_cameras.focal_scale != 1.0)
+    j["data_cameras"] = {{"focal_scale", view.data_cameras.focal_scale}};
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "drlf/image/image_io.h"
+#include "drlf/image/metrics.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/view/view_file.h"
@@ -125,6 +126,7 @@ TEST(ViewFile, EveryFieldRoundTrips) {
   v.aperture.vignetting = Vignetting::kRaw;
   v.exclude = {CameraRef::AtGrid(0, 0)};
   v.renderer = ViewRenderer::kGlAccumulate;
+  v.data_cameras.focal_scale = 1.25;
   WriteViewFile(dir.path() / "v.json", v, false);
   const View r = ReadViewFile(dir.path() / "v.json");
   EXPECT_EQ(r.camera.of, v.camera.of);
@@ -147,6 +149,7 @@ TEST(ViewFile, EveryFieldRoundTrips) {
   EXPECT_EQ(r.aperture.vignetting, Vignetting::kRaw);
   EXPECT_EQ(r.exclude, v.exclude);
   EXPECT_EQ(r.renderer, ViewRenderer::kGlAccumulate);
+  EXPECT_EQ(r.data_cameras.focal_scale, 1.25);
   // Without --force the file is not replaced.
   EXPECT_THROW(WriteViewFile(dir.path() / "v.json", v, false), OutputExistsError);
 }
@@ -231,6 +234,82 @@ TEST(View, ValidateViewNamesTheField) {
   ps.n_best = 0;
   v.focus = ps;
   EXPECT_EQ(RefusedParameter(v), "focus.n_best");
+  for (double bad : {0.0, -1.0, 0.005, 101.0, std::numeric_limits<double>::quiet_NaN()}) {
+    v = View{};
+    v.data_cameras.focal_scale = bad;
+    EXPECT_EQ(RefusedParameter(v), "data_cameras.focal_scale") << bad;
+  }
+}
+
+// Section 9.2: a set whose focal length is a guess. The sample's views (fov 30 degrees: f = 179 px
+// at 96 px wide) given the shift-only grid's guess, f = max(W, H) = 96 px, are the uncalibrated
+// set; the data-camera focal scale 179 / 96 recovers the true cameras exactly, and only then does
+// a desired camera off the camera surface, focused on the exact depth of what it sees, reproduce
+// the scene's own ray-cast picture of that camera.
+TEST(View, DataCameraFocalScaleRecoversAnUncalibratedSet) {
+  SyntheticOptions o;
+  o.rows = 6;
+  o.cols = 6;
+  o.width = 96;
+  o.height = 72;
+  o.fov_deg = 30;
+  o.show_progress = false;
+  const SyntheticLightField s = MakeSyntheticLightField(o);
+  const double f_true = SyntheticIntrinsics(o)(0, 0), f_guess = 96;
+  std::vector<DataCamera> cams;
+  for (const DataCamera& c : s.lf.cameras()) {
+    DataCamera d = c;
+    d.projection = ShiftOnlyProjection(c.grid->row, c.grid->col, GridShape{6, 6}, 96, 72);
+    cams.push_back(std::move(d));
+  }
+  auto guessed = std::make_shared<const LightField>(std::move(cams), GridShape{6, 6});
+
+  // The desired camera: the true intrinsics, 0.4 spacings off the lattice and 6 towards the scene.
+  const Projection truth = SyntheticCamera(o, Vec3(0.4, -0.3, 6.0));
+  Image depth;
+  const Image reference = s.scene.RenderView(truth, 96, 72, 3, &depth);
+  View v;
+  v.camera.given = DesiredCamera(truth, 96, 72);
+  v.focus = FocusMap{{}, std::make_shared<const Image>(depth), false, std::nullopt};
+  v.aperture.shape = ApertureShape::kTent;
+  v.aperture.size = 2;
+  v.renderer = ViewRenderer::kRayTrace;
+  auto psnr_at = [&](double scale) {
+    View w = v;
+    w.data_cameras.focal_scale = scale;
+    const auto lf = ApplyViewDataCameras(guessed, w.data_cameras);
+    const ResolvedView r = ResolveView(*lf, w);
+    return Psnr(RenderRayTraced(*lf, r.camera, r.settings).color, reference);
+  };
+  const double exact = f_true / f_guess;
+  const auto recovered = ApplyViewDataCameras(guessed, ViewDataCameras{exact});
+  for (size_t i = 0; i < s.lf.size(); ++i) {
+    const Vec3 p(3.0 - 0.1 * i, -2.0, 35.0 + i);  // a point in front of every camera
+    const Vec2 a = *s.lf.camera(i).projection.Project(p);
+    const Vec2 b = *recovered->camera(i).projection.Project(p);
+    EXPECT_LT((a - b).norm(), 1e-9) << s.lf.camera(i).name;
+    // The pixels are shared, not copied.
+    EXPECT_EQ(recovered->camera(i).image.raw(), guessed->camera(i).image.raw());
+  }
+  EXPECT_NEAR(recovered->disparity_model().alpha, s.lf.disparity_model().alpha, 1e-6);
+  const double at_exact = psnr_at(exact), at_guess = psnr_at(1.0);
+  // As good as the calibrated set itself (what is left is resampling and disocclusion).
+  const ResolvedView calibrated = ResolveView(s.lf, v);
+  EXPECT_NEAR(at_exact,
+              Psnr(RenderRayTraced(s.lf, calibrated.camera, calibrated.settings).color, reference),
+              0.05);
+  EXPECT_GT(at_exact, 24.0);
+  EXPECT_GT(at_exact, at_guess + 6.0) << "guess " << at_guess;
+  EXPECT_GT(at_exact, psnr_at(0.9 * exact) + 1.0);
+  EXPECT_GT(at_exact, psnr_at(1.1 * exact) + 1.0);
+  // Scale 1 is the light field itself; a bad scale names the view field.
+  EXPECT_EQ(ApplyViewDataCameras(guessed, ViewDataCameras{}).get(), guessed.get());
+  try {
+    ApplyViewDataCameras(guessed, ViewDataCameras{0});
+    ADD_FAILURE() << "scale 0 accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "data_cameras.focal_scale");
+  }
 }
 
 // A plane set in a view builds through the analysis pipeline and renders through the one render
