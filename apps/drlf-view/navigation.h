@@ -9,6 +9,8 @@
 // rotation turns it about its eye. Left-handed data sets (a reflection in the pose) work the same,
 // since every edit is composed in the camera frame.
 
+#include <cmath>
+
 #include "drlf/lightfield/lightfield.h"
 #include "drlf/render/desired_camera.h"
 
@@ -20,6 +22,8 @@ inline constexpr double kDollySpacingsPerPixel = 0.05;  // shift + vertical drag
 inline constexpr double kRotateDegreesPerPixel = 0.2;   // right-drag
 inline constexpr double kKeyStepSpacings = 0.25;        // W A S D Q E, one press
 inline constexpr double kKeyStepDegrees = 2.0;          // arrow keys, one press
+// , and . : the data cameras' focal length (Section 9.2) times 2^(-1/8) or 2^(1/8), one press.
+inline const double kDataFocalStep = std::exp2(1.0 / 8);
 
 class NavCamera {
  public:

@@ -74,6 +74,8 @@ int KeyFromName(const std::string& name) {
     if (ch == '-') return GLFW_KEY_MINUS;
     if (ch == '[') return GLFW_KEY_LEFT_BRACKET;
     if (ch == ']') return GLFW_KEY_RIGHT_BRACKET;
+    if (ch == ',') return GLFW_KEY_COMMA;
+    if (ch == '.') return GLFW_KEY_PERIOD;
   }
   const std::string n = Lower(name);
   if (n.size() >= 2 && n[0] == 'f' && std::all_of(n.begin() + 1, n.end(), ::isdigit)) {
@@ -85,7 +87,7 @@ int KeyFromName(const std::string& name) {
       {"down", GLFW_KEY_DOWN},          {"tab", GLFW_KEY_TAB},     {"escape", GLFW_KEY_ESCAPE},
       {"space", GLFW_KEY_SPACE},        {"enter", GLFW_KEY_ENTER}, {"pageup", GLFW_KEY_PAGE_UP},
       {"pagedown", GLFW_KEY_PAGE_DOWN}, {"plus", GLFW_KEY_EQUAL},  {"minus", GLFW_KEY_MINUS},
-      {"home", GLFW_KEY_HOME}};
+      {"home", GLFW_KEY_HOME},          {"comma", GLFW_KEY_COMMA}, {"period", GLFW_KEY_PERIOD}};
   for (const auto& [k, code] : kNames)
     if (n == k) return code;
   return -1;

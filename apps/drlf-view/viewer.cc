@@ -463,6 +463,9 @@ class App {
   void StartDepthFromFocus();
   void UpdateLookInside();
   void SetImageAperture(const fs::path& file, bool quiet = false);
+  // Section 9.2: the data cameras' focal lengths times `scale` (the loaded set's, base_lf_'s).
+  void SetDataFocalScale(double scale);
+  void UseDataCameras(const ViewDataCameras& d);
   struct ApertureCamera {
     int index = 0;
     double weight = 0;  // normalised as the render normalises (raw or renormalised)
@@ -494,6 +497,10 @@ class App {
 
   // The light field and the view.
   std::shared_ptr<const LightField> lf_;
+  // The light field as loaded; lf_ is it with the view's data cameras (ScaleDataFocalLengths),
+  // sharing its pixels, scaled by lf_scale_.
+  std::shared_ptr<const LightField> base_lf_;
+  double lf_scale_ = 1.0;
   std::string lf_path_;
   Job<std::shared_ptr<LightField>> load_;
   std::string loading_path_;
@@ -863,7 +870,8 @@ void App::PollJobs() {
 }
 
 void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
-  lf_ = std::move(lf);
+  lf_ = base_lf_ = std::move(lf);
+  lf_scale_ = 1.0;
   range_ = SuggestFocusRange(*lf_);
   gl_.reset();
   const DataCamera& centre = lf_->camera(lf_->CentreCamera());
@@ -885,6 +893,28 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
     camera_path_loaded_ = true;
     LoadCameraPath(opt_.camera_path);
   }
+}
+
+void App::UseDataCameras(const ViewDataCameras& d) {
+  if (!base_lf_ || d.focal_scale == lf_scale_) return;
+  lf_ = ApplyViewDataCameras(base_lf_, d);
+  lf_scale_ = d.focal_scale;
+  // A stated depth range moves in disparity with the focal length; an estimated one is in pixels.
+  if (range_.depths) range_ = SuggestFocusRange(*lf_);
+}
+
+void App::SetDataFocalScale(double scale) {
+  if (!lf_) return;
+  view_.data_cameras.focal_scale = std::clamp(scale, kMinDataFocalScale, kMaxDataFocalScale);
+  UseDataCameras(view_.data_cameras);
+  const DataCamera& c = lf_->camera(lf_->CentreCamera());
+  Mat3 K, R;
+  Vec3 t;
+  c.projection.Decompose(&K, &R, &t);
+  SetStatus(fmt::format("data cameras' focal length x{:.4g}: {:.1f} px, field of view {:.1f} deg",
+                        view_.data_cameras.focal_scale, K(0, 0),
+                        2 * std::atan(0.5 * lf_->width() / K(0, 0)) * 180 / M_PI));
+  Changed(true);  // a plane set is scored again with the new cameras
 }
 
 void App::LoadCameraPath(const fs::path& file) {
@@ -916,6 +946,7 @@ void App::SaveCameraPath(const fs::path& file, bool overwrite) {
 
 void App::SetDefaultView() {
   view_ = View();
+  UseDataCameras(view_.data_cameras);
   if (lf_->default_aperture_diameter) {
     view_.aperture.shape = ApertureShape::kDisc;
     view_.aperture.size = *lf_->default_aperture_diameter;
@@ -948,6 +979,7 @@ void App::SetDefaultView() {
 void App::AdoptView(const View& v) {
   try {
     ValidateView(v);
+    UseDataCameras(v.data_cameras);  // a data camera's intrinsics are the scaled ones
     const DesiredCamera camera = ResolveViewCamera(*lf_, v.camera);
     view_ = v;
     nav_ = NavCamera(camera);
@@ -1421,6 +1453,11 @@ void App::OnKey(int key, int action, int mods) {
       SnapTo((i + (key == GLFW_KEY_RIGHT_BRACKET ? 1 : n - 1)) % n);
       break;
     }
+    case GLFW_KEY_COMMA:
+    case GLFW_KEY_PERIOD:
+      SetDataFocalScale(view_.data_cameras.focal_scale *
+                        std::pow(kDataFocalStep, key == GLFW_KEY_PERIOD ? 1 : -1));
+      break;
     case GLFW_KEY_PAGE_UP:
     case GLFW_KEY_EQUAL: FocusStep(1); break;
     case GLFW_KEY_PAGE_DOWN:
@@ -2105,6 +2142,7 @@ void App::SaveStatus(const fs::path& path) {
   j["lightfield"] = lf_ ? lf_path_ : "";
   j["renderer"] = ToString(view_.renderer);
   j["focus_disparity"] = focus_disparity_;
+  j["data_focal_scale"] = view_.data_cameras.focal_scale;
   j["focus_type"] = FocusTypeName(view_.focus);
   j["plane_set"] = scores_ && focus_mode_ == FocusMode::kPlaneSet ? scores_->Describe() : "";
   j["score_planes"] = scores_ && focus_mode_ == FocusMode::kPlaneSet ? scores_->volume.size() : 0;
@@ -2193,6 +2231,7 @@ void App::DrawHelp() {
       {"wheel / PageUp PageDown / + -", "focus nearer / farther"},
       {"shift + wheel, Z X", "aperture smaller / larger"},
       {"ctrl + wheel", "field of view"},
+      {", .", "data cameras' focal length shorter / longer (x2^(1/8), Section 9.2)"},
       {"W S / A D / Q E", "forward back / left right / down up (0.25 spacings)"},
       {"arrow keys", "turn left right up down (2 degrees)"},
       {"R", "reset to the centre of the camera surface"},
@@ -2270,6 +2309,19 @@ void App::DrawUi() {
       ImGui::Checkbox("rotate about the clicked point (O)", &rotate_about_point_);
       if (rotate_about_point_ && pivot_)
         ImGui::Text("about (%.3g, %.3g, %.3g)", pivot_->x(), pivot_->y(), pivot_->z());
+      // Section 9.2: on a set whose focal length is a guess, adjust it until the images look
+      // undistorted (move into the scene, turn: straight lines stay straight, parallax right).
+      float fs = static_cast<float>(view_.data_cameras.focal_scale);
+      if (ImGui::SliderFloat("data f (x)", &fs, 0.25f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+        SetDataFocalScale(fs);
+      {
+        Mat3 K, R;
+        Vec3 t;
+        lf_->camera(lf_->CentreCamera()).projection.Decompose(&K, &R, &t);
+        ImGui::Text("data cameras %.0f px, %.1f deg (%s)", K(0, 0),
+                    2 * std::atan(0.5 * lf_->width() / K(0, 0)) * 180 / M_PI,
+                    lf_->calibrated() ? "calibrated" : "guessed");
+      }
       if (lf_->grid()) {
         static int rc[2] = {0, 0};
         ImGui::InputInt2("row, col", rc);

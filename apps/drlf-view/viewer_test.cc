@@ -153,6 +153,40 @@ TEST_F(ViewerTest, TheGlRendererDrawsInTheWindowsOwnContext) {
   EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
 }
 
+// Section 9.2: "modifying the focal length using the real-time viewer until the images look
+// undistorted". Four presses of '.' lengthen the data cameras' focal length by 2^(4/8); the saved
+// view carries it, `drlf render --view` draws the same frame from it, and reopening the view in the
+// viewer restores it.
+TEST_F(ViewerTest, TheDataCamerasFocalLengthTravelsWithTheView) {
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "."}, {"key": "."}, {"key": "period"},
+                            {"key": "."}, {"drag": [[100, 100], [130, 110]]},
+                            {"drag": [[10, 100], [10, 60]], "mods": ["shift"]},
+                            {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+      "--save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_NEAR(status["data_focal_scale"].get<double>(), std::sqrt(2.0), 1e-12);
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  EXPECT_NEAR(v.data_cameras.focal_scale, std::sqrt(2.0), 1e-12);
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view view.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+  // Not a no-op: the same view on the cameras as loaded is another picture.
+  const CommandResult loaded = RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                                          "render -q sample --view view.json "
+                                          "--data-focal-scale 1 -o loaded.png");
+  ASSERT_EQ(loaded.status, 0) << loaded.err;
+  EXPECT_LT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "loaded.png"), 35.0);
+  const CommandResult again =
+      Viewer("sample --view view.json --no-ui --exit --screenshot again.png");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(testing::MaxCodeDifference(dir_.path() / "shot.png", dir_.path() / "again.png"), 0);
+}
+
 // Where the default desired camera at the viewer's frame sees `name` best: the pixel of that
 // object farthest (in pixels, L-infinity) from any other object, and the true depth there.
 struct Target {
