@@ -15,6 +15,7 @@ namespace drlf {
 std::string ToString(CoherentPath p) {
   switch (p) {
     case CoherentPath::kShiftAdd: return "shift-add";
+    case CoherentPath::kScaledShiftAdd: return "scaled shift-add";
     case CoherentPath::kHomography: return "homography";
     case CoherentPath::kReference: return "reference";
   }
@@ -48,6 +49,22 @@ std::optional<Vec2> AsTranslation(const Mat3& H) {
   return Vec2(h(0, 2), h(1, 2));
 }
 
+// H maps (x, y) to (a x + tx, b y + ty) with a, b > 0 (a scale and a shift, no rotation or
+// perspective), to within 1e-9 relative: (a, tx, b, ty).
+struct AxisMap {
+  double a, tx, b, ty;
+};
+std::optional<AxisMap> AsAxisMap(const Mat3& H) {
+  if (H(2, 2) == 0.0) return std::nullopt;
+  const Mat3 h = H / H(2, 2);
+  const double tol = 1e-9;
+  if (std::abs(h(2, 0)) > tol * 1e-3 || std::abs(h(2, 1)) > tol * 1e-3) return std::nullopt;
+  if (!(h(0, 0) > 0 && h(1, 1) > 0) || std::abs(h(0, 1)) > tol * h(0, 0) ||
+      std::abs(h(1, 0)) > tol * h(1, 1))
+    return std::nullopt;
+  return AxisMap{h(0, 0), h(0, 2), h(1, 1), h(1, 2)};
+}
+
 bool SimdCapable(const Image& image) {
   return image.format() == PixelFormat::kU8 && image.channels() >= 3 && image.size_bytes() >= 4;
 }
@@ -60,7 +77,8 @@ struct Cell {
   Mat3 H = Mat3::Identity();  // camera pixel from desired pixel
   bool constant_weight = false;
   double weight = 0.0;
-  std::optional<Vec2> shift;  // kShiftAdd: the view is the desired image shifted by this
+  std::optional<Vec2> shift;    // kShiftAdd: the view is the desired image shifted by this
+  std::optional<AxisMap> axis;  // kShiftAdd: H is a scale and a shift
   bool simd = false;
   coherent::SpanJob job;
 };
@@ -475,6 +493,87 @@ void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
   }
 }
 
+// Scratch of one thread for ScaledCellTile.
+struct ScaledScratch {
+  std::vector<float> decoded;       // one source row, columns [c0, c1], linear RGB
+  std::vector<float> rows;          // the camera's source rows resampled to the tile's columns, RGB
+  std::vector<int> i0, i1;          // per tile column: the horizontal taps, relative to c0
+  std::vector<float> fx;            // and the fraction of i1
+  std::vector<int32_t> idx0, idx1;  // per value of [va, vb]: the taps' values in `decoded`
+  std::vector<float> fv;            // and the fraction
+};
+
+// kScaledShiftAdd: one camera, whose homography is x -> a x + tx, y -> b y + ty, over a tile:
+// Image::Bilerp at (a x + tx, b y + ty), separably. Each source row the tile's rows need is
+// decoded once (its columns [c0, c1] only) and resampled horizontally to the tile's columns on
+// the view, [va, vb]; each tile row whose sample is on the view then adds w (1 - fy) and w fy of
+// its two resampled rows (contiguous: AddLerp), and w to `used` as a span. With a < 1 (a frame
+// larger than the views) there are fewer source rows than tile rows, so the horizontal pass runs
+// once per source row instead of once per tile row.
+void ScaledCellTile(const Cell& cell, Tile& tile, ScaledScratch* s) {
+  const Image& im = *cell.image;
+  const AxisMap& m = *cell.axis;
+  const int tw = tile.x1 - tile.x0, th = tile.y1 - tile.y0, W = im.width(), H = im.height();
+  s->i0.resize(tw);
+  s->i1.resize(tw);
+  s->fx.resize(tw);
+  int va = -1, vb = -1;
+  for (int i = 0; i < tw; ++i) {
+    const double sx = m.a * (tile.x0 + i) + m.tx;
+    if (!(sx >= -0.5 && sx <= W - 0.5)) continue;  // Image::Contains
+    if (va < 0) va = i;
+    vb = i;
+    const Taps t = BilerpTaps(sx, W);
+    s->i0[i] = t.i0;
+    s->i1[i] = t.i1;
+    s->fx[i] = t.f;
+  }
+  if (va < 0) return;  // a > 0: the columns on the view are [va, vb]
+  int jmin = H, jmax = -1;
+  for (int r = 0; r < th; ++r) {
+    const double sy = m.b * (tile.y0 + r) + m.ty;
+    if (!(sy >= -0.5 && sy <= H - 0.5)) continue;
+    const Taps v = BilerpTaps(sy, H);
+    jmin = std::min(jmin, v.i0);
+    jmax = std::max(jmax, v.i1);
+  }
+  if (jmax < 0) return;
+  const int c0 = s->i0[va], c1 = s->i1[vb];
+  const int64_t n = 3 * static_cast<int64_t>(c1 - c0 + 1);
+  const int64_t nv = 3 * static_cast<int64_t>(vb - va + 1);
+  const int64_t stride = nv + 3 * coherent::kPadPixels;
+  s->decoded.resize(static_cast<size_t>(n + 3 * coherent::kPadPixels));
+  s->rows.resize(static_cast<size_t>((jmax - jmin + 1) * stride));
+  const int64_t pitch = static_cast<int64_t>(W) * im.channels();
+  const uint8_t* pixels = cell.job.pixels + 3 * static_cast<int64_t>(c0);
+  s->idx0.resize(static_cast<size_t>(nv));
+  s->idx1.resize(static_cast<size_t>(nv));
+  s->fv.resize(static_cast<size_t>(nv));
+  for (int i = va; i <= vb; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const size_t k = static_cast<size_t>(3 * (i - va) + c);
+      s->idx0[k] = 3 * (s->i0[i] - c0) + c;
+      s->idx1[k] = 3 * (s->i1[i] - c0) + c;
+      s->fv[k] = s->fx[i];
+    }
+  for (int j = jmin; j <= jmax; ++j) {
+    std::fill(s->decoded.begin(), s->decoded.begin() + n, 0.0f);
+    coherent::DecodeAddRow(pixels + j * pitch, n, cell.job.lut, 1.0f, s->decoded.data());
+    coherent::ResampleRow(s->decoded.data(), s->idx0.data(), s->idx1.data(), s->fv.data(), nv,
+                          s->rows.data() + (j - jmin) * stride);
+  }
+  const float w = static_cast<float>(cell.weight);
+  for (int r = 0; r < th; ++r) {
+    const double sy = m.b * (tile.y0 + r) + m.ty;
+    if (!(sy >= -0.5 && sy <= H - 0.5)) continue;
+    const Taps v = BilerpTaps(sy, H);
+    coherent::AddLerp(s->rows.data() + (v.i0 - jmin) * stride,
+                      s->rows.data() + (v.i1 - jmin) * stride, nv, w * (1 - v.f), w * v.f,
+                      tile.acc_at(tile.y0 + r) + 3 * va);
+    tile.used_spans[r].push_back({va, vb, cell.weight});
+  }
+}
+
 // Asks for the bytes of cell's view that the general kernel will read for tile: the bounding box
 // of the view pixels its corners map to (a quad when the tile is on one side of the horizon), so
 // that the next camera's samples arrive while the current one is being added.
@@ -594,9 +693,21 @@ void PrepareConstantAperture(const DesiredCamera& camera, const HPlane& plane, F
     cell.weight = w;
     cell.job.accumulate_norm = false;
     FillSimdJob(s, &cell);
-    if (cell.simd && cell.image->channels() == 3) cell.shift = AsTranslation(cell.H);
+    if (cell.simd && cell.image->channels() == 3) {
+      cell.shift = AsTranslation(cell.H);
+      cell.axis = AsAxisMap(cell.H);
+    }
     f->cells.push_back(std::move(cell));
   });
+}
+
+// Which constant-aperture path the frame's cells take.
+CoherentPath ConstantAperturePath(const Frame& f) {
+  if (std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; }))
+    return CoherentPath::kShiftAdd;
+  if (std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.axis; }))
+    return CoherentPath::kScaledShiftAdd;
+  return CoherentPath::kShiftAdd;  // some camera takes the general kernel with its weight
 }
 
 // kHomography: per-pixel aperture centres. Every lattice cell that can weigh on a covered pixel
@@ -657,8 +768,12 @@ CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
   // Depth maps, focal surface sets and per-ray apertures (Section 4.3) are ray traced.
   if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings))
     return CoherentPath::kReference;
-  if (IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kShiftAdd;
-  return CoherentPath::kHomography;
+  if (!IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kHomography;
+  Frame f;
+  f.lf = &lf;
+  f.settings = &settings;
+  PrepareConstantAperture(camera, std::get<FocalPlane>(settings.focal).plane(), &f);
+  return ConstantAperturePath(f);
 }
 
 RenderOutput RenderCoherent(const LightField& lf, const DesiredCamera& camera,
@@ -698,10 +813,25 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
   const int wd = f.width, hd = f.height;
 
-  if (path == CoherentPath::kShiftAdd) {
+  if (path == CoherentPath::kShiftAdd || path == CoherentPath::kScaledShiftAdd) {
     PrepareConstantAperture(camera, plane, &f);
     const bool all_shifts =
         std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; });
+    if (!all_shifts && path == CoherentPath::kScaledShiftAdd) {
+      const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
+      const int tiles_y = (hd + kShiftTileRows - 1) / kShiftTileRows;
+      ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
+        const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
+        thread_local Tile tile;
+        thread_local ScaledScratch scratch;
+        tile.Reset(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
+                   ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false,
+                   !f.norm.has_value());
+        for (const Cell& cell : f.cells) ScaledCellTile(cell, tile, &scratch);
+        Finish(f, tile, &out);
+      });
+      return;
+    }
     if (all_shifts) {
       const std::vector<ShiftGroup> groups = GroupShifts(f.cells);
       const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;

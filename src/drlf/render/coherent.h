@@ -16,6 +16,11 @@
 //    centre and each camera one weight; when its homography is a pure translation (focal plane
 //    parallel to C, desired image plane parallel too) the frame is a weighted shift-and-add.
 //    Cameras whose homography is not a translation use the general kernel with that weight.
+//  - kScaledShiftAdd: as kShiftAdd, but every homography is a scale and a translation (the
+//    desired image plane parallel to C at another focal length or size than the views': the
+//    viewer's window-sized frames). Bilinear interpolation stays separable: each camera's source
+//    rows are decoded once per tile and interpolated vertically into its grid column's buffer,
+//    and each column (cameras sharing the horizontal map) is resampled horizontally once.
 //  - kHomography: the general planar case (desired camera anywhere, tilted focal plane).
 //  - kReference: non-planar focal surfaces (depth maps) fall back to RenderRayTraced.
 // Views that are not 8-bit with 3 or more channels, and image apertures, are sampled per pixel in
@@ -27,7 +32,7 @@
 
 namespace drlf {
 
-enum class CoherentPath { kShiftAdd, kHomography, kReference };
+enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kReference };
 std::string ToString(CoherentPath p);
 
 // Which path RenderCoherent takes for this frame.

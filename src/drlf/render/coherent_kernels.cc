@@ -10,6 +10,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -528,6 +529,41 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
   }
 }
 
+void ResampleRow(const float* HWY_RESTRICT src, const int32_t* HWY_RESTRICT idx0,
+                 const int32_t* HWY_RESTRICT idx1, const float* HWY_RESTRICT f, int64_t n,
+                 float* HWY_RESTRICT dst) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const int64_t N = static_cast<int64_t>(hn::Lanes(df));
+  int64_t j = 0;
+  for (; j + N <= n; j += N) {
+    const auto i0 = hn::LoadU(di, idx0 + j), i1 = hn::LoadU(di, idx1 + j);
+    // The taps of N consecutive values (at most a few pixels, fewer source pixels when the row is
+    // upsampled) mostly lie within N values of the first pixel's: one load and two in-register
+    // lookups then replace two gathers. Value j is channel j % 3 (interleaved RGB), so the
+    // smallest tap is the first pixel's channel 0 (the next pixel may share its source pixel) and
+    // the largest is among the last three values (one per channel).
+    const int32_t base = idx0[j] - static_cast<int32_t>(j % 3);
+    const int32_t top =
+        N >= 4 ? std::max({idx1[j + N - 1], idx1[j + N - 2], idx1[j + N - 3]}) : INT32_MAX;
+    hn::Vec<decltype(df)> p, q;
+    if (top - base < N) {
+      const auto window = hn::LoadU(df, src + base);
+      const auto b = hn::Set(di, base);
+      p = hn::TableLookupLanes(window, hn::IndicesFromVec(df, hn::Sub(i0, b)));
+      q = hn::TableLookupLanes(window, hn::IndicesFromVec(df, hn::Sub(i1, b)));
+    } else {
+      p = hn::GatherIndex(df, src, i0);
+      q = hn::GatherIndex(df, src, i1);
+    }
+    // e p + f q, as the scalar form computes it: (1 - f) p + f q.
+    const auto fv = hn::LoadU(df, f + j);
+    const auto e = hn::Sub(hn::Set(df, 1.0f), fv);
+    hn::StoreU(hn::MulAdd(fv, q, hn::Mul(e, p)), df, dst + j);
+  }
+  for (; j < n; ++j) dst[j] = (1 - f[j]) * src[idx0[j]] + f[j] * src[idx1[j]];
+}
+
 void AddLerp(const float* HWY_RESTRICT A, const float* HWY_RESTRICT B, int64_t n, float a, float b,
              float* HWY_RESTRICT acc) {
   const hn::ScalableTag<float> df;
@@ -590,6 +626,7 @@ namespace drlf::coherent {
 HWY_EXPORT(AccumulateBlock);
 HWY_EXPORT(StSpan);
 HWY_EXPORT(AddLerp);
+HWY_EXPORT(ResampleRow);
 HWY_EXPORT(DecodeAddRow);
 HWY_EXPORT(DecodeAddRowsMulti);
 HWY_EXPORT(FinishRow);
@@ -605,6 +642,11 @@ void StSpan(const float* S, int y, int x0, int x1, float* s, float* t) {
 
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc) {
   HWY_DYNAMIC_DISPATCH(AddLerp)(A, B, n, a, b, acc);
+}
+
+void ResampleRow(const float* src, const int32_t* idx0, const int32_t* idx1, const float* f,
+                 int64_t n, float* dst) {
+  HWY_DYNAMIC_DISPATCH(ResampleRow)(src, idx0, idx1, f, n, dst);
 }
 
 void DecodeAddRow(const uint8_t* src, int64_t n, const float* lut, float coeff, float* dst) {

@@ -103,6 +103,14 @@ void DecodeAddRowsMulti(const RowSources& rs, int64_t n, const float* lut, float
 void FinishRow(const float* acc, int64_t planar_stride, const float* used, const float* norm,
                float norm_const, bool renormalize, int n, float* rgb, float* weight);
 
+// dst[j] = (1 - f[j]) src[idx0[j]] + f[j] src[idx1[j]] for j in [0, n): a row resampled with
+// per-value taps (the scaled shift-and-add's horizontal pass, idx over interleaved RGB values).
+// Value j is channel j % 3 of its pixel: idx0[j] and idx1[j] are 3 p + j % 3 for source pixels p
+// non-decreasing along the row (a resampled row), and src is readable for one vector (16 floats)
+// past the largest tap.
+void ResampleRow(const float* src, const int32_t* idx0, const int32_t* idx1, const float* f,
+                 int64_t n, float* dst);
+
 // acc[j] += a A[j] + b B[j] for j in [0, n): one direction of a separable bilinear interpolation.
 void AddLerp(const float* A, const float* B, int64_t n, float a, float b, float* acc);
 

@@ -4,6 +4,7 @@
 #include "drlf/render/coherent.h"
 #include "drlf/render/coherent_kernels.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
 
@@ -104,6 +105,45 @@ TEST(Coherent, ShiftAddTallColumnsMatchReference) {
                          CoherentPath::kShiftAdd);
 }
 
+// The desired camera on C at another size or focal length than the views (the viewer's window):
+// every homography is a scale and a shift, and the frame is a scaled shift-and-add.
+TEST(Coherent, ScaledShiftAddUpsampledAndMinifiedMatchReference) {
+  const LightField& lf = Sample().lf;
+  const std::pair<int, int> sizes[] = {{320, 240}, {251, 187}, {100, 75}};
+  for (const auto& [w, h] : sizes) {
+    SCOPED_TRACE(fmt::format("{}x{}", w, h));
+    DesiredCameraEdit e;
+    e.size = std::pair(w, h);
+    const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+    ExpectMatchesReference(lf, cam, Settings(lf, 3.1, ApertureShape::kTent, 2),
+                           CoherentPath::kScaledShiftAdd);
+    // (Disparity 5.7: at 6.0 the 100x75 frame puts a column of samples exactly on a view's border,
+    // u = -0.5, where float and double disagree by design: see the tolerance.)
+    ExpectMatchesReference(lf, cam, Settings(lf, 5.7, ApertureShape::kDisc, 5.8),
+                           CoherentPath::kScaledShiftAdd);
+  }
+  // Off the centre of C near the grid's edge, another field of view, raw vignetting, a camera
+  // left out, a Gaussian.
+  DesiredCameraEdit e;
+  e.position_stz = Vec3(2.5, -1.25, 0);
+  e.fov_deg = 41;
+  e.size = std::pair(300, 200);
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+  RenderSettings s = Settings(lf, 5.1, ApertureShape::kGaussian, 6);
+  s.vignetting = Vignetting::kRaw;
+  s.excluded.assign(lf.size(), 0);
+  s.excluded[lf.CameraAt(3, 6)] = 1;
+  ExpectMatchesReference(lf, cam, s, CoherentPath::kScaledShiftAdd);
+  // Noise views, where every sample matters; a column taller than one buffer pass.
+  const LightField noise = MakeNoiseLightField(16, 3, 70, 50, 7);
+  DesiredCameraEdit big;
+  big.size = std::pair(157, 113);
+  const DesiredCamera ncam = MakeDesiredCamera(noise, DesiredCamera::Default(noise), big);
+  for (double disparity : {0.75, 1.0})
+    ExpectMatchesReference(noise, ncam, Settings(noise, disparity, ApertureShape::kBox, 17),
+                           CoherentPath::kScaledShiftAdd);
+}
+
 TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
   const LightField& lf = Sample().lf;
   DesiredCameraEdit e;
@@ -169,6 +209,9 @@ TEST(Coherent, EverySimdTargetMatchesReference) {
   RenderSettings general;
   general.focal = TiltedPlane(lf, 40);
   general.aperture = Aperture(ApertureShape::kTent, 5);
+  DesiredCameraEdit larger;
+  larger.size = std::pair(333, 250);  // upsampled: the scaled shift-and-add
+  const DesiredCamera scaled = MakeDesiredCamera(lf, DesiredCamera::Default(lf), larger);
   const std::vector<int64_t> targets = hwy::SupportedAndGeneratedTargets();
   for (int64_t target : targets) {
     SCOPED_TRACE(hwy::TargetName(target));
@@ -176,6 +219,8 @@ TEST(Coherent, EverySimdTargetMatchesReference) {
     hwy::GetChosenTarget().DeInit();
     ExpectMatchesReference(lf, DesiredCamera::Default(lf),
                            Settings(lf, 3.1, ApertureShape::kDisc, 4.2), CoherentPath::kShiftAdd);
+    ExpectMatchesReference(lf, scaled, Settings(lf, 3.1, ApertureShape::kDisc, 4.2),
+                           CoherentPath::kScaledShiftAdd);
     ExpectMatchesReference(lf, GeneralCamera(lf), general, CoherentPath::kHomography);
   }
   hwy::SetSupportedTargetsForTest(0);
@@ -255,6 +300,33 @@ TEST(Coherent, RenderIntoReusesTheOutputAndOverwritesEveryPixel) {
     ASSERT_EQ(wrong.weight.channels(), 1);
     EXPECT_EQ(0, std::memcmp(wrong.color.raw(), fresh.color.raw(), fresh.color.size_bytes()));
     EXPECT_EQ(0, std::memcmp(wrong.weight.raw(), fresh.weight.raw(), fresh.weight.size_bytes()));
+  }
+}
+
+// ResampleRow against its definition, for upsampled rows (the in-register lookups), a same-size
+// and a minified one (gathers where the taps spread wider than a vector).
+TEST(Coherent, ResampleRowIsTheLerpOfItsTaps) {
+  std::vector<float> src(3 * 400 + 64);
+  for (size_t i = 0; i < src.size(); ++i) src[i] = static_cast<float>((i * 7919) % 1000) / 999;
+  for (double a : {0.25, 0.502, 1.0, 1.9}) {
+    SCOPED_TRACE(a);
+    const int pixels = static_cast<int>(380 / a);
+    std::vector<int32_t> i0, i1;
+    std::vector<float> f;
+    for (int x = 0; x < pixels; ++x) {
+      const double sx = a * x + 0.37;
+      const int p = static_cast<int>(std::floor(sx));
+      for (int c = 0; c < 3; ++c) {
+        i0.push_back(3 * p + c);
+        i1.push_back(3 * (p + 1) + c);
+        f.push_back(static_cast<float>(sx - p));
+      }
+    }
+    std::vector<float> out(i0.size());
+    coherent::ResampleRow(src.data(), i0.data(), i1.data(), f.data(),
+                          static_cast<int64_t>(i0.size()), out.data());
+    for (size_t j = 0; j < out.size(); ++j)
+      ASSERT_NEAR(out[j], (1 - f[j]) * src[i0[j]] + f[j] * src[i1[j]], 1e-6) << j;
   }
 }
 
