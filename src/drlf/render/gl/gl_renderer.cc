@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <cmath>
 #include <vector>
 
@@ -19,6 +20,17 @@ std::string ToString(GlMethod m) {
   switch (m) {
     case GlMethod::kSinglePass: return "single";
     case GlMethod::kAccumulate: return "accum";
+  }
+  return "?";
+}
+
+std::string ToString(GlViewStorage s) {
+  switch (s) {
+    case GlViewStorage::kAuto: return "auto";
+    case GlViewStorage::kExact: return "exact";
+    case GlViewStorage::kSrgb8: return "srgb8";
+    case GlViewStorage::kLinear8: return "rgb8";
+    case GlViewStorage::kFloat: return "rgb32f";
   }
   return "?";
 }
@@ -149,10 +161,111 @@ struct Target {
   }
 };
 
+
+struct StorageFormat {
+  GLenum internal, pixel_format, type;
+  int channels;
+};
+
+// GL_RGB32F for the float storages: the exact path's float views and kFloat.
+StorageFormat Format(GlViewStorage st, bool u8_codes) {
+  switch (st) {
+    case GlViewStorage::kExact:
+      return u8_codes ? StorageFormat{GL_RGB8UI, GL_RGB_INTEGER, GL_UNSIGNED_BYTE, 3}
+                      : StorageFormat{GL_RGB32F, GL_RGB, GL_FLOAT, 3};
+    case GlViewStorage::kSrgb8: return {GL_SRGB8, GL_RGB, GL_UNSIGNED_BYTE, 3};
+    case GlViewStorage::kLinear8: return {GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3};
+    case GlViewStorage::kAuto:
+    case GlViewStorage::kFloat: break;
+  }
+  return {GL_RGB32F, GL_RGB, GL_FLOAT, 3};
+}
+
+void SetFilter(GLenum target, GLint filter) {
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+// How far GL's bilinear filter of storage st is from the CPU's Image::Bilerp over the given
+// decode table (linear light, largest difference): a 256x2 layer of every code (row 0) and of
+// alternating codes 0 / 255 (row 1), sampled by the views' shader code at every quarter texel
+// of row 0 and at 1024 fractions between the first two texels of row 1. This catches a driver's
+// approximate sRGB decode, a decode after filtering, 8-bit filter results and coarse sub-texel
+// weights. Leaves no GL object behind.
+double FilterError(GlViewStorage st, const float* table) {
+  const StorageFormat f = Format(st, false);
+  constexpr int kW = 256, kOutW = 1024;
+  std::vector<uint8_t> codes(kW * 2 * 3);
+  std::vector<float> values(codes.size());
+  for (int x = 0; x < kW; ++x)
+    for (int c = 0; c < 3; ++c) {
+      codes[3 * x + c] = static_cast<uint8_t>(x);
+      codes[3 * (kW + x) + c] = (x & 1) ? 255 : 0;
+    }
+  for (size_t i = 0; i < codes.size(); ++i) values[i] = table[codes[i]];
+  GLuint tex = 0, out = 0, fbo = 0, vao = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tex);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, f.internal, kW, 2, 1);
+  SetFilter(GL_TEXTURE_2D_ARRAY, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, kW, 2, 1, f.pixel_format, f.type,
+                  f.type == GL_FLOAT ? static_cast<const void*>(values.data()) : codes.data());
+  glGenTextures(1, &out);
+  glBindTexture(GL_TEXTURE_2D, out);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kOutW, 2);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, out, 0);
+  const GLuint program = Link(gl::FullScreenVertexShader(), gl::FilterProbeFragmentShader(), "probe");
+  glUseProgram(program);
+  glUniform1i(Loc(program, "views"), gl::kViewsUnit);
+  glUniform2i(Loc(program, "view_size"), kW, 2);
+  glUniform2f(Loc(program, "inv_view_size"), 1.0f / kW, 0.5f);
+  glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tex);
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glViewport(0, 0, kOutW, 2);
+  glDisable(GL_BLEND);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  std::vector<float> rgba(kOutW * 2 * 4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, kOutW, 2, GL_RGBA, GL_FLOAT, rgba.data());
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteVertexArrays(1, &vao);
+  glDeleteProgram(program);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &out);
+  glDeleteTextures(1, &tex);
+  CheckGl("the view filter probe");
+  double worst = 0;
+  for (int x = 0; x < kOutW; ++x) {
+    // Row 0 at u = x / 4 (clamped at the last texel), row 1 at u = x / 1024.
+    const double u0 = std::min(x / 4.0, kW - 1.0), u1 = x / 1024.0;
+    const int i0 = static_cast<int>(u0);
+    const double f0 = u0 - i0;
+    const double e0 = (1 - f0) * table[i0] + f0 * table[std::min(i0 + 1, kW - 1)];
+    const double e1 = (1 - u1) * table[0] + u1 * table[255];
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = std::abs(rgba[4 * x + c] - e0), d1 = std::abs(rgba[4 * (kOutW + x) + c] - e1);
+      worst = std::max({worst, d0, d1});
+      if (!(d0 == d0) || !(d1 == d1)) worst = 1;  // NaN
+    }
+  }
+  return worst;
+}
 }  // namespace
 
 struct GlRenderer::State {
-  bool u8_views = true;
+  GlViewStorage storage = GlViewStorage::kExact;
+  bool u8_codes = false;
+  std::string storage_note;
   GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0;
   GLuint single = 0, accumulate = 0, resolve = 0;
   GLuint acc_fbo = 0, out_fbo = 0;
@@ -196,7 +309,7 @@ struct GlRenderer::State {
   }
 };
 
-GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique<State>()) {
+GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), state_(std::make_unique<State>()) {
   State& s = *state_;
   if (lf.size() == 0) ThrowInvalidArgument("GlRenderer: the light field has no views");
   const int w = lf.width(), h = lf.height(), n = static_cast<int>(lf.size());
@@ -208,51 +321,81 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
         "OpenGL: {} views of {}x{} exceed this GPU's texture array limits ({} layers of {}^2)", n,
         w, h, max_layers, max_size));
 
-  // 8-bit views keep their codes (decoded through the CPU's table in the shader) when all share
-  // one encoding; anything else goes up as linear float.
+  // 8-bit views of one encoding can stay 8-bit on the GPU; anything else goes up as linear float.
   const ColorEncoding enc = lf.camera(0).image.encoding();
+  bool u8 = true;
   for (const DataCamera& cam : lf.cameras())
-    s.u8_views =
-        s.u8_views && cam.image.format() == PixelFormat::kU8 && cam.image.encoding() == enc;
+    u8 = u8 && cam.image.format() == PixelFormat::kU8 && cam.image.encoding() == enc;
+  const bool srgb = enc == ColorEncoding::kSRGB;
+  const float* lut = u8 && srgb ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
+  const GlViewStorage eight_bit = srgb ? GlViewStorage::kSrgb8 : GlViewStorage::kLinear8;
+  if ((storage == GlViewStorage::kSrgb8 || storage == GlViewStorage::kLinear8) &&
+      (!u8 || storage != eight_bit))
+    ThrowInvalidArgument("GlRenderer: storage {} needs 8-bit {} views", ToString(storage),
+                         storage == GlViewStorage::kSrgb8 ? "sRGB" : "linear");
+  if (storage == GlViewStorage::kAuto) {
+    // The first storage whose filter this driver gets within the tolerance: the 8-bit texture
+    // (3 bytes a pixel), then exact linear float (12 bytes a pixel, within a memory budget),
+    // else the shader's own filter.
+    std::vector<GlViewStorage> candidates;
+    if (u8) candidates.push_back(eight_bit);
+    const double float_bytes = 12.0 * w * h * n;
+    if (!u8 || float_bytes <= kMaxFloatViewBytes) candidates.push_back(GlViewStorage::kFloat);
+    storage = GlViewStorage::kExact;
+    for (GlViewStorage c : candidates) {
+      const double e = FilterError(c, lut);
+      s.storage_note += fmt::format("{}{}: filter off by {:.1e}", s.storage_note.empty() ? "" : "; ",
+                                    ToString(c), e);
+      if (e <= kMaxFilterError) {
+        storage = c;
+        break;
+      }
+    }
+  }
+  s.storage = storage;
+  s.u8_codes = u8;
+  const StorageFormat fmt_ = Format(storage, u8);
+  const bool exact = storage == GlViewStorage::kExact;
 
   glGenTextures(1, &s.views);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, s.u8_views ? GL_RGB8UI : GL_RGB32F, w, h, n);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, fmt_.internal, w, h, n);
+  SetFilter(GL_TEXTURE_2D_ARRAY, exact ? GL_NEAREST : GL_LINEAR);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   CheckGl("view texture array");
   std::vector<uint8_t> rgb8;
   std::vector<float> rgbf;
+  const size_t npx = static_cast<size_t>(w) * h;
   for (int i = 0; i < n; ++i) {
     const Image& img = lf.camera(i).image;
-    // Row y of the view is texel row y: texelFetch addresses it directly, no flip.
-    if (s.u8_views && img.channels() == 3) {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
-                      img.raw());
-    } else if (s.u8_views) {
-      rgb8.resize(static_cast<size_t>(w) * h * 3);
-      const auto* src = img.data<uint8_t>();
-      const int ch = img.channels();
-      for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
-        for (int c = 0; c < 3; ++c) rgb8[3 * p + c] = src[p * ch + (ch >= 3 ? c : 0)];
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
-                      rgb8.data());
-    } else {
-      rgbf.resize(static_cast<size_t>(w) * h * 3);
+    // Row y of the view is texel row y (texel centre (x + 0.5, y + 0.5) / size): no flip.
+    if (fmt_.type == GL_FLOAT) {
+      rgbf.resize(npx * 3);
       for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
           const Vec3f v = img.LinearRgbAt(x, y);
           for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
         }
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB, GL_FLOAT, rgbf.data());
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_FLOAT,
+                      rgbf.data());
+    } else if (img.channels() == 3) {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format,
+                      GL_UNSIGNED_BYTE, img.raw());
+    } else {
+      // Grey replicated to RGB, extra channels dropped, as LinearRgbAt does.
+      rgb8.resize(npx * 3);
+      const auto* src = img.data<uint8_t>();
+      const int ch = img.channels();
+      for (size_t p = 0; p < npx; ++p)
+        for (int c = 0; c < 3; ++c) rgb8[3 * p + c] = src[p * ch + (ch >= 3 ? c : 0)];
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format,
+                      GL_UNSIGNED_BYTE, rgb8.data());
     }
   }
   CheckGl("uploading the views");
 
-  // The CPU's decode table, as a uniform array of the shaders.
+  // The CPU's decode table, as a uniform array of the exact path's shaders.
   std::array<float, 256> table{};
-  const float* lut = enc == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
   std::copy_n(lut, 256, table.begin());
   // A 1x1 placeholder filter until an image aperture is used.
   const float one = 1.0f;
@@ -262,15 +405,18 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
+  const gl::ViewSampling sampling =
+      !exact ? gl::kFiltered : (u8 ? gl::kCodesFetched : gl::kFloatFetched);
   s.single =
-      Link(gl::FullScreenVertexShader(), gl::SinglePassFragmentShader(s.u8_views), "single-pass");
+      Link(gl::FullScreenVertexShader(), gl::SinglePassFragmentShader(sampling), "single-pass");
   s.accumulate =
-      Link(gl::AccumulateVertexShader(), gl::AccumulateFragmentShader(s.u8_views), "accumulation");
+      Link(gl::AccumulateVertexShader(), gl::AccumulateFragmentShader(sampling), "accumulation");
   s.resolve = Link(gl::FullScreenVertexShader(), gl::ResolveFragmentShader(), "resolve");
   for (GLuint p : {s.single, s.accumulate}) {
     glUseProgram(p);
     glUniform1i(Loc(p, "views"), gl::kViewsUnit);
-    if (s.u8_views) glUniform1fv(Loc(p, "lut"), 256, table.data());
+    if (exact && u8) glUniform1fv(Loc(p, "lut"), 256, table.data());
+    else glUniform2f(Loc(p, "inv_view_size"), 1.0f / w, 1.0f / h);
     glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
     glUniform2i(Loc(p, "view_size"), w, h);
   }
@@ -288,6 +434,9 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
 }
 
 GlRenderer::~GlRenderer() = default;
+
+GlViewStorage GlRenderer::storage() const { return state_->storage; }
+const std::string& GlRenderer::storage_note() const { return state_->storage_note; }
 
 uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
                                      GlMethod method) const {

@@ -9,10 +9,11 @@
 //    or by the lattice normaliser (raw vignetting); or
 //  - kSinglePass: one full-screen pass whose fragment shader intersects each pixel's ray with C
 //    and F and loops over the cameras of its aperture, mirroring ReconstructRay.
-// Both fetch texels with texelFetch and bilinear weights in float (GL's own filtering keeps only
-// 8 bits of sub-texel position), decode 8-bit sRGB with the same table as the CPU, and mirror
-// Aperture::Weight and Image::Bilerp 1:1 in GLSL (gl_shaders.cc), so they match RenderRayTraced to
-// float precision (docs/gl.md states the tolerance).
+// Both sample the views with GL's bilinear filter (GL_LINEAR) from a linear-light texture when
+// this driver's filter is exact enough (GlViewStorage, probed at construction), else fetch texels
+// and interpolate in float in the shader, and mirror Aperture::Weight and Image::Bilerp 1:1 in
+// GLSL (gl_shaders.cc), so they match RenderRayTraced to float precision (docs/gl.md states the
+// tolerance).
 // Planar focal surfaces only: depth-map focal surfaces throw InputError.
 
 #include <cstdint>
@@ -27,19 +28,40 @@ namespace drlf {
 enum class GlMethod { kSinglePass, kAccumulate };
 std::string ToString(GlMethod m);  // "single", "accum"
 
+// How the views are stored and filtered on the GPU (docs/gl.md, "View storage"):
+//  kSrgb8: GL_SRGB8, sRGB 8-bit views as they are; GL decodes each texel to linear before its
+//    bilinear filter (so blending stays in linear light). 3 bytes a pixel.
+//  kLinear8: GL_RGB8, linear 8-bit views, GL's bilinear filter. 3 bytes a pixel.
+//  kFloat: GL_RGB32F of the views' exact linear values (the CPU's decode), GL's filter.
+//    12 bytes a pixel.
+//  kExact: no GL filtering: the 8-bit codes (RGB8UI, decoded through the CPU's table) or linear
+//    RGB32F, four texels fetched and interpolated in float in the shader.
+//  kAuto: the first of kSrgb8 / kLinear8 (8-bit views of one encoding) and kFloat (at most
+//    kMaxFloatViewBytes) whose filter this driver gets within kMaxFilterError of the CPU's
+//    Image::Bilerp on a probe texture, else kExact. On Mesa's llvmpipe the 8-bit formats fail
+//    (an approximate sRGB decode, 1.2e-3; 8-bit filtering of GL_RGB8, 3.9e-3) and kFloat passes.
+enum class GlViewStorage { kAuto, kSrgb8, kLinear8, kFloat, kExact };
+std::string ToString(GlViewStorage s);  // "auto", "srgb8", "rgb8", "rgb32f", "exact"
+inline constexpr double kMaxFilterError = 2e-5;         // linear light, the probe's largest error
+inline constexpr double kMaxFloatViewBytes = 2.0e9;  // kAuto's budget for kFloat
+
 class GlRenderer {
  public:
   // Uploads lf's views into a texture array on the current OpenGL 4.3 core context (a GlContext
   // or the viewer's own); the context must stay current on this thread for every later call and
-  // the destructor. lf must outlive the renderer. 8-bit views stay 8-bit on the GPU (RGB8UI,
-  // decoded in the shader); 16-bit and float views go up as linear RGB32F. Throws GlError when
-  // the views do not fit (texture size or layer limits) or a GL call fails.
-  explicit GlRenderer(const LightField& lf);
+  // the destructor. lf must outlive the renderer. storage: see GlViewStorage; kSrgb8 and
+  // kLinear8 need 8-bit views of that encoding (std::invalid_argument otherwise). Throws GlError
+  // when the views do not fit (texture size or layer limits) or a GL call fails.
+  explicit GlRenderer(const LightField& lf, GlViewStorage storage = GlViewStorage::kAuto);
   ~GlRenderer();
   GlRenderer(const GlRenderer&) = delete;
   GlRenderer& operator=(const GlRenderer&) = delete;
 
   const LightField& lightfield() const { return *lf_; }
+  // The storage in use (never kAuto), and for kAuto what the probe measured, e.g.
+  // "srgb8: filter off by 1.2e-03; rgb32f: filter off by 3.6e-07" (empty when storage was given).
+  GlViewStorage storage() const;
+  const std::string& storage_note() const;
 
   // Renders one frame of the desired camera like RenderRayTraced (same cameras, weights,
   // normalisation, border rule) and reads it back. InputError for a depth-map focal surface;

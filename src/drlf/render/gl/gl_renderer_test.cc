@@ -177,6 +177,81 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   Context()->MakeCurrent();
 }
 
+// Every storage the driver can hold keeps the tolerance when kAuto picks it; kExact and kFloat
+// always hold it (their filter is float arithmetic), and kAuto says what its probe measured.
+TEST(GlRenderer, ViewStoragesMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedTestPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  const DesiredCamera cam = GeneralTestCamera(lf);
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  const GlRenderer automatic(lf);
+  std::printf("views: %s (%s)\n", ToString(automatic.storage()).c_str(),
+              automatic.storage_note().c_str());
+  EXPECT_NE(automatic.storage(), GlViewStorage::kAuto);
+  EXPECT_NE(automatic.storage_note().find("srgb8: filter off by"), std::string::npos);
+  for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact, GlViewStorage::kFloat}) {
+    const GlRenderer gl(lf, st);
+    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate})
+      testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr,
+                                     "storage " + ToString(gl.storage()) + ", " + ToString(m));
+  }
+  // The 8-bit storage of the other encoding is refused.
+  EXPECT_THROW(GlRenderer(lf, GlViewStorage::kLinear8), std::invalid_argument);
+}
+
+// GL_SRGB8 must decode each texel before the bilinear filter (the GL spec's order), so that the
+// blend is in linear light: views of alternating black and white columns sampled half-way
+// between two columns give linear 0.5, sRGB code 188. Decoding after filtering would average the
+// codes (127.5) and give linear 0.21, code 128. The lower half alternates codes 0 and 128
+// (linear 0.2158): half-way gives linear 0.1079 (code 92; 64 decoded after filtering, 137 not
+// decoded at all). Checked for every storage, kSrgb8 forced.
+TEST(GlRenderer, SrgbViewsAreDecodedBeforeFiltering) {
+  DRLF_REQUIRE_GL();
+  const LightField& base = Sample().lf;
+  std::vector<DataCamera> cams = base.cameras();
+  const int w = base.width(), h = base.height();
+  for (auto& c : cams) {
+    c.image = Image(w, h, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+    uint8_t* px = c.image.data<uint8_t>();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int k = 0; k < 3; ++k)
+          px[(static_cast<size_t>(y) * w + x) * 3 + k] = x % 2 ? (y < h / 2 ? 255 : 128) : 0;
+  }
+  const LightField lf(cams, base.grid(), base.surface());
+  // The centre camera alone (a box of one spacing), its pixels shifted by half a pixel in x:
+  // desired pixel x samples the view at x - 0.5, half-way between two columns.
+  const int centre = lf.CentreCamera();
+  Mat3 shift = Mat3::Identity();
+  shift(0, 2) = 0.5;
+  const DesiredCamera cam(Projection(shift * lf.camera(centre).projection.pixel_from_world()), w,
+                          h);
+  RenderSettings s;
+  s.focal = FocalPlane::AtDisparity(lf, 1.0);
+  s.aperture = Aperture(ApertureShape::kBox, 1);
+  for (GlViewStorage st : {GlViewStorage::kSrgb8, GlViewStorage::kAuto, GlViewStorage::kExact}) {
+    const GlRenderer gl(lf, st);
+    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+      const RenderOutput out = gl.Render(cam, s, m);
+      const std::string what = "storage " + ToString(gl.storage()) + ", " + ToString(m);
+      const float grey = SrgbU8ToLinearTable()[128] / 2;
+      for (int y = 1; y < h - 1; y += 3) {
+        if (y == h / 2 - 1 || y == h / 2) continue;  // the rows between the two halves
+        for (int x = 1; x < w - 1; x += 3) {
+          const float v = out.color.at(x, y, 0);
+          const bool top = y < h / 2;
+          ASSERT_NEAR(v, top ? 0.5f : grey, 2e-3) << what << " at " << x << "," << y;
+          // llvmpipe's approximate sRGB decode (kSrgb8) gives code 93 for the lower half.
+          ASSERT_NEAR(std::lround(255 * LinearToSrgb(v)), top ? 188 : 92, top ? 0 : 1) << what;
+        }
+      }
+    }
+  }
+}
+
 TEST(GlRenderer, RealStanfordSetMatchesReference) {
   DRLF_REQUIRE_GL();
   DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");

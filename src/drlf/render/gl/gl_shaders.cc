@@ -15,7 +15,11 @@ struct Cell { vec4 h0; vec4 h1; vec4 h2; vec4 st; };
 layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
 
 uniform ivec2 view_size;
-#if U8_VIEWS
+#if VIEWS != 2
+// The exact path: texels fetched (8-bit codes decoded through the CPU's table, or linear float)
+// and interpolated in float here, as Image::Bilerp does: no sample off [-0.5, W-0.5] x
+// [-0.5, H-0.5]; edge pixels repeated within the outer half pixel.
+#if VIEWS == 0
 uniform usampler2DArray views;
 uniform float lut[256];  // code -> linear: the CPU's decode table
 vec3 Texel(ivec3 p) {
@@ -26,9 +30,6 @@ vec3 Texel(ivec3 p) {
 uniform sampler2DArray views;
 vec3 Texel(ivec3 p) { return texelFetch(views, p, 0).rgb; }
 #endif
-
-// Image::Bilerp: no sample off [-0.5, W-0.5] x [-0.5, H-0.5]; edge pixels repeated within the
-// outer half pixel; float bilinear weights.
 bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
   if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
         uv.y <= float(view_size.y) - 0.5))
@@ -43,6 +44,22 @@ bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
   rgb = (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * d + f.x * e);
   return true;
 }
+#else
+// Image::Bilerp through GL's bilinear filter: the views are linear-light textures (GL_SRGB8*
+// decodes each texel before filtering; float and linear 8-bit are linear already) with
+// GL_LINEAR and clamp-to-edge, which repeats the edge pixels within the outer half pixel as the
+// CPU does. The border test is on the unnormalised position, as on the CPU; texel centres sit at
+// (i + 0.5) / size in GL's coordinates (pixel centres at integers in drlf's).
+uniform sampler2DArray views;
+uniform vec2 inv_view_size;
+bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
+        uv.y <= float(view_size.y) - 0.5))
+    return false;
+  rgb = textureLod(views, vec3((uv + 0.5) * inv_view_size, float(layer)), 0.0).rgb;
+  return true;
+}
+#endif
 
 // The sample of cell c's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
 bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
@@ -95,9 +112,9 @@ bool ApertureCentre(vec3 p, out vec2 st0) {
 }
 )glsl";
 
-std::string Fragment(bool u8_views, const char* body) {
-  return std::string(kVersion) + (u8_views ? "#define U8_VIEWS 1\n" : "#define U8_VIEWS 0\n") +
-         kCommon + body;
+std::string Fragment(ViewSampling views, const char* body) {
+  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
+         "\n" + kCommon + body;
 }
 
 }  // namespace
@@ -112,9 +129,9 @@ void main() {
 )glsl";
 }
 
-std::string SinglePassFragmentShader(bool u8_views) {
+std::string SinglePassFragmentShader(ViewSampling views) {
   // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk.
-  return Fragment(u8_views, R"glsl(
+  return Fragment(views, R"glsl(
 uniform int mode;  // gl::SinglePassMode
 uniform int n_cells;
 uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
@@ -196,11 +213,11 @@ void main() {
 )glsl";
 }
 
-std::string AccumulateFragmentShader(bool u8_views) {
+std::string AccumulateFragmentShader(ViewSampling views) {
   // One camera's contribution: its view, modulated by its aperture weight, added (GL_ONE, GL_ONE)
   // into RGBA32F (rgb: weighted colour, a: weight) and, per-pixel apertures on a grid, the
   // lattice normaliser into R32F.
-  return Fragment(u8_views, R"glsl(
+  return Fragment(views, R"glsl(
 uniform int constant_weight;
 uniform int accumulate_norm;
 flat in vec4 cell_h0, cell_h1, cell_h2, cell_st;
@@ -221,6 +238,22 @@ void main() {
   norm_out = accumulate_norm != 0 ? w : 0.0;
   vec3 rgb;
   acc_used = cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+}
+)glsl");
+}
+
+std::string FilterProbeFragmentShader() {
+  // Row 0 of the output samples row 0 of layer 0 at every quarter texel (clamped to the last
+  // texel), row 1 samples row 1 at x / 1024 texels: what the views' filter gives there.
+  return Fragment(kFiltered, R"glsl(
+out vec4 result;
+void main() {
+  vec2 q = gl_FragCoord.xy - 0.5;
+  vec2 uv = q.y < 0.5 ? vec2(min(q.x / 4.0, float(view_size.x - 1)), 0.0)
+                      : vec2(q.x / 1024.0, 1.0);
+  vec3 rgb = vec3(-1.0);
+  Bilerp(0, uv, rgb);
+  result = vec4(rgb, 1.0);
 }
 )glsl");
 }

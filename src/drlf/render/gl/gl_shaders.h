@@ -25,12 +25,22 @@ enum ApertureCode {
 // Values of the mode uniform of the single-pass shader.
 enum SinglePassMode { kConstantWeights = 0, kCameraList = 1, kGridWalk = 2 };
 
-// u8_views: views are RGB8UI codes decoded through the lut uniform array; otherwise linear
-// RGB32F.
+// How the fragment shaders read the views (the views uniform):
+//  kCodesFetched: RGB8UI codes, texelFetch, decoded through the lut uniform array, bilinear in
+//    the shader (4 taps);
+//  kFloatFetched: linear RGB32F, texelFetch, bilinear in the shader;
+//  kFiltered: any linear-light texture (GL_SRGB8 decodes before filtering) sampled once with
+//    GL_LINEAR and clamp-to-edge at texel centres (uv + 0.5) * inv_view_size.
+// All three keep Image::Bilerp's border rule (tested on the unnormalised position).
+enum ViewSampling { kCodesFetched = 0, kFloatFetched = 1, kFiltered = 2 };
+
 std::string FullScreenVertexShader();
-std::string SinglePassFragmentShader(bool u8_views);
+std::string SinglePassFragmentShader(ViewSampling views);
 std::string AccumulateVertexShader();
-std::string AccumulateFragmentShader(bool u8_views);
+std::string AccumulateFragmentShader(ViewSampling views);
 std::string ResolveFragmentShader();
+// Samples layer 0 of a 256x2 kFiltered view array into a 1024x2 target (gl_renderer.cc's
+// filter probe).
+std::string FilterProbeFragmentShader();
 
 }  // namespace drlf::gl
