@@ -602,9 +602,15 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
     glUniform1i(Loc(program, "constant_weight"), constant);
     glUniform1i(Loc(program, "accumulate_norm"), norm_const > 0 ? 0 : 1);
     glBindFramebuffer(GL_FRAMEBUFFER, s.acc_fbo);
+    // The normaliser target only when the normaliser varies per pixel: blending a second float
+    // target costs llvmpipe about as much as the first.
+    const bool per_pixel_norm = !(norm_const > 0);
+    const GLenum targets[2] = {GL_COLOR_ATTACHMENT0,
+                               per_pixel_norm ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
+    glDrawBuffers(2, targets);
     const float zero[4] = {0, 0, 0, 0};
     glClearBufferfv(GL_COLOR, 0, zero);
-    glClearBufferfv(GL_COLOR, 1, zero);
+    if (per_pixel_norm) glClearBufferfv(GL_COLOR, 1, zero);
     // The accumulation buffer: every camera's polygon added in a fixed order (instance order).
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
