@@ -947,6 +947,10 @@ void App::SaveCameraPath(const fs::path& file, bool overwrite) {
 void App::SetDefaultView() {
   view_ = View();
   UseDataCameras(view_.data_cameras);
+  // The fastest renderer here (docs/viewer.md): gl on a GPU, the CPU's coherent renderer on a
+  // software rasteriser or an unknown one; --renderer and a view file's renderer override it.
+  if (const std::string gpu = CurrentGlRenderer(); !gpu.empty() && !IsSoftwareRasterizer(gpu))
+    view_.renderer = ViewRenderer::kGl;
   if (lf_->default_aperture_diameter) {
     view_.aperture.shape = ApertureShape::kDisc;
     view_.aperture.size = *lf_->default_aperture_diameter;

@@ -4,6 +4,8 @@
 #include <epoxy/gl.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <vector>
 
 namespace drlf {
@@ -154,6 +156,21 @@ void GlContext::MakeCurrent() const {
   if (eglGetCurrentContext() == context_) return;
   if (!eglMakeCurrent(display_, surface_, surface_, context_))
     throw GlError(fmt::format("eglMakeCurrent failed ({})", EglErrorName(eglGetError())));
+}
+
+bool IsSoftwareRasterizer(std::string_view gl_renderer) {
+  std::string r(gl_renderer);
+  std::transform(r.begin(), r.end(), r.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* name : {"llvmpipe", "softpipe", "swrast", "software rasterizer", "lavapipe",
+                           "swiftshader", "gdi generic", "basic render driver"})
+    if (r.find(name) != std::string::npos) return true;
+  return false;
+}
+
+std::string CurrentGlRenderer() {
+  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return s ? s : "";
 }
 
 }  // namespace drlf

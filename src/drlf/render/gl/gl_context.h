@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace drlf {
 
@@ -41,5 +42,17 @@ class GlContext {
   void* surface_ = nullptr;  // EGLSurface: a 1x1 pbuffer when surfaceless contexts are missing
   std::string description_;
 };
+
+// Whether an OpenGL GL_RENDERER string names a software rasteriser (Mesa's llvmpipe, softpipe,
+// swrast ("Software Rasterizer"), lavapipe under zink, SwiftShader, Windows' "GDI Generic" and
+// "Microsoft Basic Render Driver"), where the CPU coherent renderer beats the GL paths; false for
+// a hardware GPU ("NVIDIA H100 80GB HBM3/PCIe/SSE2", "AMD Radeon RX 6800 XT (navi21, LLVM 15.0.6,
+// DRM 3.49, ...)", "Mesa Intel(R) UHD Graphics 630 (CFL GT2)"). Case-insensitive; "LLVM" alone
+// is not software (radeonsi compiles with LLVM too).
+bool IsSoftwareRasterizer(std::string_view gl_renderer);
+
+// GL_RENDERER of the OpenGL context current on this thread (EGL, GLX or any other: there must be
+// one); empty when the driver gives none.
+std::string CurrentGlRenderer();
 
 }  // namespace drlf

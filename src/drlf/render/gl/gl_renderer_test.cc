@@ -252,6 +252,25 @@ TEST(GlRenderer, SrgbViewsAreDecodedBeforeFiltering) {
   }
 }
 
+// GL_RENDERER strings of real drivers (the viewer's default renderer follows this).
+TEST(GlContext, IsSoftwareRasterizerTellsSoftwareFromGpus) {
+  for (const char* sw : {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Software Rasterizer",
+                         "Mesa X11 swrast", "zink Vulkan 1.3(llvmpipe (LLVM 15.0.6, 256 bits))",
+                         "zink (lavapipe)", "Google SwiftShader", "GDI Generic",
+                         "D3D12 (Microsoft Basic Render Driver)", "LLVMPIPE (LLVM 11.0.1, 128 bits)"})
+    EXPECT_TRUE(IsSoftwareRasterizer(sw)) << sw;
+  for (const char* gpu :
+       {"NVIDIA H100 80GB HBM3/PCIe/SSE2", "NVIDIA GeForce RTX 3080/PCIe/SSE2",
+        "AMD Radeon RX 6800 XT (navi21, LLVM 15.0.6, DRM 3.49, 6.1.0-13-amd64)",
+        "AMD Radeon Pro 5500M OpenGL Engine", "Mesa Intel(R) UHD Graphics 630 (CFL GT2)",
+        "Apple M1", "Mali-G78", "D3D12 (NVIDIA GeForce RTX 4090)", ""})
+    EXPECT_FALSE(IsSoftwareRasterizer(gpu)) << gpu;
+  if (Context()) {
+    Context()->MakeCurrent();
+    EXPECT_FALSE(CurrentGlRenderer().empty());
+  }
+}
+
 TEST(GlRenderer, RealStanfordSetMatchesReference) {
   DRLF_REQUIRE_GL();
   DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");
