@@ -266,8 +266,15 @@ struct GlRenderer::State {
   GlViewStorage storage = GlViewStorage::kExact;
   bool u8_codes = false;
   std::string storage_note;
-  GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0;
-  GLuint single = 0, accumulate = 0, resolve = 0;
+  GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0, cell_block = 0;
+  // The programs, made on first use: single-pass per mode, with the cells from the uniform
+  // block (up to block_cells of them, [mode][1]) or the storage buffer ([mode][0]); accumulation
+  // with per-pixel ([0]) or constant ([1]) weights.
+  GLuint single[3][2] = {}, accumulate[2] = {}, resolve = 0;
+  int block_cells = 0;
+  gl::ViewSampling sampling = gl::kFiltered;
+  std::array<float, 256> table{};
+  int view_w = 0, view_h = 0;
   GLuint acc_fbo = 0, out_fbo = 0;
   Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
   int width = 0, height = 0;
@@ -277,14 +284,44 @@ struct GlRenderer::State {
   State& operator=(const State&) = delete;
   // Deletes what was made (names left at 0 are ignored), also when the constructor threw.
   ~State() {
-    for (GLuint p : {single, accumulate, resolve}) glDeleteProgram(p);
+    for (GLuint p : {single[0][0], single[0][1], single[1][0], single[1][1], single[2][0],
+                     single[2][1], accumulate[0], accumulate[1], resolve})
+      glDeleteProgram(p);
     const GLuint textures[] = {views, filter, acc.texture, norm.texture, out.texture};
     glDeleteTextures(5, textures);
-    const GLuint buffers[] = {cells, corners};
-    glDeleteBuffers(2, buffers);
+    const GLuint buffers[] = {cells, corners, cell_block};
+    glDeleteBuffers(3, buffers);
     const GLuint fbos[] = {acc_fbo, out_fbo};
     glDeleteFramebuffers(2, fbos);
     glDeleteVertexArrays(1, &vao);
+  }
+
+  // Sets a views program's constant uniforms.
+  GLuint Init(GLuint p) const {
+    glUseProgram(p);
+    glUniform1i(Loc(p, "views"), gl::kViewsUnit);
+    if (sampling == gl::kCodesFetched) glUniform1fv(Loc(p, "lut"), 256, table.data());
+    if (sampling == gl::kFiltered)
+      glUniform2f(Loc(p, "inv_view_size"), 1.0f / view_w, 1.0f / view_h);
+    glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
+    glUniform2i(Loc(p, "view_size"), view_w, view_h);
+    glUseProgram(0);
+    return p;
+  }
+  GLuint Single(gl::SinglePassMode mode, bool in_block) {
+    GLuint& p = single[mode][in_block];
+    if (!p)
+      p = Init(Link(gl::FullScreenVertexShader(),
+                    gl::SinglePassFragmentShader(sampling, mode, in_block ? block_cells : 0),
+                    "single-pass"));
+    return p;
+  }
+  GLuint Accumulate(bool constant_weight) {
+    GLuint& p = accumulate[constant_weight];
+    if (!p)
+      p = Init(Link(gl::AccumulateVertexShader(),
+                    gl::AccumulateFragmentShader(sampling, constant_weight), "accumulation"));
+    return p;
   }
 
   void ResizeTargets(int w, int h) {
@@ -395,8 +432,7 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
   CheckGl("uploading the views");
 
   // The CPU's decode table, as a uniform array of the exact path's shaders.
-  std::array<float, 256> table{};
-  std::copy_n(lut, 256, table.begin());
+  std::copy_n(lut, 256, s.table.begin());
   // A 1x1 placeholder filter until an image aperture is used.
   const float one = 1.0f;
   glGenTextures(1, &s.filter);
@@ -405,21 +441,13 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
-  const gl::ViewSampling sampling =
-      !exact ? gl::kFiltered : (u8 ? gl::kCodesFetched : gl::kFloatFetched);
-  s.single =
-      Link(gl::FullScreenVertexShader(), gl::SinglePassFragmentShader(sampling), "single-pass");
-  s.accumulate =
-      Link(gl::AccumulateVertexShader(), gl::AccumulateFragmentShader(sampling), "accumulation");
+  s.sampling = !exact ? gl::kFiltered : (u8 ? gl::kCodesFetched : gl::kFloatFetched);
+  s.view_w = w;
+  s.view_h = h;
+  GLint block_bytes = 0;
+  glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &block_bytes);
+  s.block_cells = std::clamp(block_bytes / static_cast<int>(sizeof(GpuCell)), 1, 4096);
   s.resolve = Link(gl::FullScreenVertexShader(), gl::ResolveFragmentShader(), "resolve");
-  for (GLuint p : {s.single, s.accumulate}) {
-    glUseProgram(p);
-    glUniform1i(Loc(p, "views"), gl::kViewsUnit);
-    if (exact && u8) glUniform1fv(Loc(p, "lut"), 256, table.data());
-    else glUniform2f(Loc(p, "inv_view_size"), 1.0f / w, 1.0f / h);
-    glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
-    glUniform2i(Loc(p, "view_size"), w, h);
-  }
   glUseProgram(s.resolve);
   glUniform1i(Loc(s.resolve, "acc_tex"), gl::kAccUnit);
   glUniform1i(Loc(s.resolve, "norm_tex"), gl::kNormUnit);
@@ -428,6 +456,12 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
   glGenVertexArrays(1, &s.vao);  // core profile: draws need a VAO, even without attributes
   glGenBuffers(1, &s.cells);
   glGenBuffers(1, &s.corners);
+  // The uniform block is always backed in full (the GL leaves a shorter one undefined).
+  glGenBuffers(1, &s.cell_block);
+  glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(s.block_cells * sizeof(GpuCell)),
+               nullptr, GL_STREAM_DRAW);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
   glGenFramebuffers(1, &s.acc_fbo);
   glGenFramebuffers(1, &s.out_fbo);
   CheckGl("renderer set-up");
@@ -529,6 +563,13 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
                static_cast<GLsizeiptr>(std::max<size_t>(1, cells.size()) * sizeof(GpuCell)),
                cells.empty() ? nullptr : cells.data(), GL_STREAM_DRAW);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, s.cells);
+  const bool in_block = !accumulate && cells.size() <= static_cast<size_t>(s.block_cells);
+  if (in_block && !cells.empty()) {
+    glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(cells.size() * sizeof(GpuCell)),
+                    cells.data());
+    glBindBufferBase(GL_UNIFORM_BUFFER, gl::kCellsBinding, s.cell_block);
+  }
   glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
 
@@ -554,7 +595,8 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
   }
   const double sigma = ap.size() / 6.0;
-  const GLuint program = accumulate ? s.accumulate : s.single;
+  const GLuint program = accumulate ? s.Accumulate(constant)
+                                    : s.Single(static_cast<gl::SinglePassMode>(mode), in_block);
   glUseProgram(program);
   glUniform1i(Loc(program, "ap_shape"), shape);
   glUniform1f(Loc(program, "ap_half"), static_cast<float>(h));
@@ -568,7 +610,6 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   if (!accumulate) {
-    glUniform1i(Loc(program, "mode"), mode);
     glUniform1i(Loc(program, "n_cells"), static_cast<int>(cells.size()));
     glUniform1f(Loc(program, "norm_const"), static_cast<float>(norm_const));
     glUniform1i(Loc(program, "renormalize"), renormalize);
@@ -599,7 +640,6 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
         polygons.empty() ? nullptr : polygons.data(), GL_STREAM_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCornersBinding, s.corners);
     glUniform2f(Loc(program, "viewport"), static_cast<float>(wd), static_cast<float>(hd));
-    glUniform1i(Loc(program, "constant_weight"), constant);
     glUniform1i(Loc(program, "accumulate_norm"), norm_const > 0 ? 0 : 1);
     glBindFramebuffer(GL_FRAMEBUFFER, s.acc_fbo);
     // The normaliser target only when the normaliser varies per pixel: blending a second float

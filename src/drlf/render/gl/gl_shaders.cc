@@ -112,7 +112,7 @@ bool ApertureCentre(vec3 p, out vec2 st0) {
 }
 )glsl";
 
-std::string Fragment(ViewSampling views, const char* body) {
+std::string Fragment(ViewSampling views, const std::string& body) {
   return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
          "\n" + kCommon + body;
 }
@@ -129,10 +129,21 @@ void main() {
 )glsl";
 }
 
-std::string SinglePassFragmentShader(ViewSampling views) {
-  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk.
-  return Fragment(views, R"glsl(
-uniform int mode;  // gl::SinglePassMode
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, int uniform_cells) {
+  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk. The mode is compiled
+  // in: llvmpipe runs every side of a branch on a uniform, so one program per mode is faster.
+  return Fragment(views, "#define MODE " + std::to_string(static_cast<int>(mode)) +
+                             "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n" +
+                             R"glsl(
+#if UNIFORM_CELLS > 0
+// The cells as a uniform block: llvmpipe reads a uniform block at a loop index once for all the
+// pixels it shades together, where it reads the storage buffer pixel by pixel.
+layout(std140, binding = 0) uniform CellBlock { Cell ucells[UNIFORM_CELLS]; };
+Cell GetCell(int k) { return ucells[k]; }
+#else
+Cell GetCell(int k) { return cells[k]; }
+#endif
+const int mode = MODE;  // gl::SinglePassMode
 uniform int n_cells;
 uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
 uniform int renormalize;
@@ -166,18 +177,30 @@ void main() {
       for (int c = col0; c <= col1; ++c) {
         bool on_grid = c >= 0 && r >= 0 && c < grid_cols_rows.x && r < grid_cols_rows.y;
         int k = on_grid ? r * grid_cols_rows.x + c : -1;
-        vec2 st = on_grid ? cells[k].st.xy : grid_origin + st_from_grid * vec2(c, r);
+        Cell cell = GetCell(max(k, 0));
+        vec2 st = on_grid ? cell.st.xy : grid_origin + st_from_grid * vec2(c, r);
         float w = ApertureWeight(st - st0);
         norm += w;
-        if (w > 0.0 && on_grid && cells[k].st.w >= 0.0 && SampleCell(cells[k], p, rgb)) {
+        if (w > 0.0 && on_grid && cell.st.w >= 0.0 && SampleCell(cell, p, rgb)) {
           acc += w * rgb;
           used += w;
         }
       }
+  } else if (mode == 0) {
+    // Constant weights: no aperture function per pixel (a loop of its own, so that llvmpipe
+    // does not evaluate both sides of a select).
+    for (int k = 0; k < n_cells; ++k) {
+      Cell cell = GetCell(k);
+      float w = cell.st.z;
+      if (w > 0.0 && SampleCell(cell, p, rgb)) {
+        acc += w * rgb;
+        used += w;
+      }
+    }
   } else {
     for (int k = 0; k < n_cells; ++k) {
-      Cell cell = cells[k];
-      float w = mode == 0 ? cell.st.z : ApertureWeight(cell.st.xy - st0);
+      Cell cell = GetCell(k);
+      float w = ApertureWeight(cell.st.xy - st0);
       if (w > 0.0 && SampleCell(cell, p, rgb)) {
         acc += w * rgb;
         used += w;
@@ -213,12 +236,14 @@ void main() {
 )glsl";
 }
 
-std::string AccumulateFragmentShader(ViewSampling views) {
+std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight) {
   // One camera's contribution: its view, modulated by its aperture weight, added (GL_ONE, GL_ONE)
   // into RGBA32F (rgb: weighted colour, a: weight) and, per-pixel apertures on a grid, the
   // lattice normaliser into R32F.
-  return Fragment(views, R"glsl(
-uniform int constant_weight;
+  // constant_weight is compiled in: llvmpipe shades every fragment the slow way when the
+  // program holds a discard, even one on a branch that is never taken.
+  return Fragment(views, std::string("#define CONSTANT_WEIGHT ") + (constant_weight ? "1" : "0") +
+                             "\n" + R"glsl(
 uniform int accumulate_norm;
 flat in vec4 cell_h0, cell_h1, cell_h2, cell_st;
 layout(location = 0) out vec4 acc_used;
@@ -226,15 +251,14 @@ layout(location = 1) out float norm_out;
 void main() {
   vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
   Cell cell = Cell(cell_h0, cell_h1, cell_h2, cell_st);
-  float w;
-  if (constant_weight != 0) {
-    w = cell.st.z;
-  } else {
-    vec2 st0;
-    if (!ApertureCentre(p, st0)) discard;
-    w = ApertureWeight(cell.st.xy - st0);
-    if (!(w > 0.0)) discard;
-  }
+#if CONSTANT_WEIGHT
+  float w = cell.st.z;
+#else
+  vec2 st0;
+  if (!ApertureCentre(p, st0)) discard;
+  float w = ApertureWeight(cell.st.xy - st0);
+  if (!(w > 0.0)) discard;
+#endif
   norm_out = accumulate_norm != 0 ? w : 0.0;
   vec3 rgb;
   acc_used = cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
