@@ -254,14 +254,14 @@ void main() {
 #if CONSTANT_WEIGHT
   float w = cell.st.z;
 #else
+  // No discard (see above): a fragment outside the aperture adds zeros.
   vec2 st0;
-  if (!ApertureCentre(p, st0)) discard;
-  float w = ApertureWeight(cell.st.xy - st0);
-  if (!(w > 0.0)) discard;
+  float w = ApertureCentre(p, st0) ? ApertureWeight(cell.st.xy - st0) : 0.0;
+  if (!(w > 0.0)) w = 0.0;
 #endif
   norm_out = accumulate_norm != 0 ? w : 0.0;
   vec3 rgb;
-  acc_used = cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+  acc_used = w > 0.0 && cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
 }
 )glsl");
 }
