@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <string>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "drlf/math/homography.h"
@@ -161,7 +161,6 @@ struct Target {
   }
 };
 
-
 struct StorageFormat {
   GLenum internal, pixel_format, type;
   int channels;
@@ -219,7 +218,8 @@ double FilterError(GlViewStorage st, const float* table) {
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, out, 0);
-  const GLuint program = Link(gl::FullScreenVertexShader(), gl::FilterProbeFragmentShader(), "probe");
+  const GLuint program =
+      Link(gl::FullScreenVertexShader(), gl::FilterProbeFragmentShader(), "probe");
   glUseProgram(program);
   glUniform1i(Loc(program, "views"), gl::kViewsUnit);
   glUniform2i(Loc(program, "view_size"), kW, 2);
@@ -253,7 +253,8 @@ double FilterError(GlViewStorage st, const float* table) {
     const double e0 = (1 - f0) * table[i0] + f0 * table[std::min(i0 + 1, kW - 1)];
     const double e1 = (1 - u1) * table[0] + u1 * table[255];
     for (int c = 0; c < 3; ++c) {
-      const double d0 = std::abs(rgba[4 * x + c] - e0), d1 = std::abs(rgba[4 * (kOutW + x) + c] - e1);
+      const double d0 = std::abs(rgba[4 * x + c] - e0),
+                   d1 = std::abs(rgba[4 * (kOutW + x) + c] - e1);
       worst = std::max({worst, d0, d1});
       if (!(d0 == d0) || !(d1 == d1)) worst = 1;  // NaN
     }
@@ -346,7 +347,8 @@ struct GlRenderer::State {
   }
 };
 
-GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), state_(std::make_unique<State>()) {
+GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage)
+    : lf_(&lf), state_(std::make_unique<State>()) {
   State& s = *state_;
   if (lf.size() == 0) ThrowInvalidArgument("GlRenderer: the light field has no views");
   const int w = lf.width(), h = lf.height(), n = static_cast<int>(lf.size());
@@ -381,8 +383,8 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
     storage = GlViewStorage::kExact;
     for (GlViewStorage c : candidates) {
       const double e = FilterError(c, lut);
-      s.storage_note += fmt::format("{}{}: filter off by {:.1e}", s.storage_note.empty() ? "" : "; ",
-                                    ToString(c), e);
+      s.storage_note += fmt::format("{}{}: filter off by {:.1e}",
+                                    s.storage_note.empty() ? "" : "; ", ToString(c), e);
       if (e <= kMaxFilterError) {
         storage = c;
         break;
@@ -416,8 +418,8 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_FLOAT,
                       rgbf.data());
     } else if (img.channels() == 3) {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format,
-                      GL_UNSIGNED_BYTE, img.raw());
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_UNSIGNED_BYTE,
+                      img.raw());
     } else {
       // Grey replicated to RGB, extra channels dropped, as LinearRgbAt does.
       rgb8.resize(npx * 3);
@@ -425,8 +427,8 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
       const int ch = img.channels();
       for (size_t p = 0; p < npx; ++p)
         for (int c = 0; c < 3; ++c) rgb8[3 * p + c] = src[p * ch + (ch >= 3 ? c : 0)];
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format,
-                      GL_UNSIGNED_BYTE, rgb8.data());
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_UNSIGNED_BYTE,
+                      rgb8.data());
     }
   }
   CheckGl("uploading the views");
@@ -459,8 +461,8 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage) : lf_(&lf), 
   // The uniform block is always backed in full (the GL leaves a shorter one undefined).
   glGenBuffers(1, &s.cell_block);
   glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
-  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(s.block_cells * sizeof(GpuCell)),
-               nullptr, GL_STREAM_DRAW);
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(s.block_cells * sizeof(GpuCell)), nullptr,
+               GL_STREAM_DRAW);
   glBindBuffer(GL_UNIFORM_BUFFER, 0);
   glGenFramebuffers(1, &s.acc_fbo);
   glGenFramebuffers(1, &s.out_fbo);

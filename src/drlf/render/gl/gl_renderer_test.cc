@@ -254,10 +254,11 @@ TEST(GlRenderer, SrgbViewsAreDecodedBeforeFiltering) {
 
 // GL_RENDERER strings of real drivers (the viewer's default renderer follows this).
 TEST(GlContext, IsSoftwareRasterizerTellsSoftwareFromGpus) {
-  for (const char* sw : {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Software Rasterizer",
-                         "Mesa X11 swrast", "zink Vulkan 1.3(llvmpipe (LLVM 15.0.6, 256 bits))",
-                         "zink (lavapipe)", "Google SwiftShader", "GDI Generic",
-                         "D3D12 (Microsoft Basic Render Driver)", "LLVMPIPE (LLVM 11.0.1, 128 bits)"})
+  for (const char* sw :
+       {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Software Rasterizer", "Mesa X11 swrast",
+        "zink Vulkan 1.3(llvmpipe (LLVM 15.0.6, 256 bits))", "zink (lavapipe)",
+        "Google SwiftShader", "GDI Generic", "D3D12 (Microsoft Basic Render Driver)",
+        "LLVMPIPE (LLVM 11.0.1, 128 bits)"})
     EXPECT_TRUE(IsSoftwareRasterizer(sw)) << sw;
   for (const char* gpu :
        {"NVIDIA H100 80GB HBM3/PCIe/SSE2", "NVIDIA GeForce RTX 3080/PCIe/SSE2",

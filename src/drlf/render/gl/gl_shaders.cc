@@ -113,8 +113,8 @@ bool ApertureCentre(vec3 p, out vec2 st0) {
 )glsl";
 
 std::string Fragment(ViewSampling views, const std::string& body) {
-  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
-         "\n" + kCommon + body;
+  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) + "\n" +
+         kCommon + body;
 }
 
 }  // namespace
