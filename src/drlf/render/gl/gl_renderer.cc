@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -268,10 +269,11 @@ struct GlRenderer::State {
   bool u8_codes = false;
   std::string storage_note;
   GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0, cell_block = 0;
-  // The programs, made on first use: single-pass per mode, with the cells from the uniform
-  // block (up to block_cells of them, [mode][1]) or the storage buffer ([mode][0]); accumulation
-  // with per-pixel ([0]) or constant ([1]) weights.
-  GLuint single[3][2] = {}, accumulate[2] = {}, resolve = 0;
+  // The programs, made on first use, by ProgramKey: single-pass per mode, with the cells from
+  // the uniform block (up to block_cells of them) or the storage buffer; accumulation with
+  // per-pixel or constant weights; each per aperture shape.
+  std::map<int, GLuint> programs;
+  GLuint resolve = 0;
   int block_cells = 0;
   gl::ViewSampling sampling = gl::kFiltered;
   std::array<float, 256> table{};
@@ -285,9 +287,8 @@ struct GlRenderer::State {
   State& operator=(const State&) = delete;
   // Deletes what was made (names left at 0 are ignored), also when the constructor threw.
   ~State() {
-    for (GLuint p : {single[0][0], single[0][1], single[1][0], single[1][1], single[2][0],
-                     single[2][1], accumulate[0], accumulate[1], resolve})
-      glDeleteProgram(p);
+    for (const auto& [key, p] : programs) glDeleteProgram(p);
+    glDeleteProgram(resolve);
     const GLuint textures[] = {views, filter, acc.texture, norm.texture, out.texture};
     glDeleteTextures(5, textures);
     const GLuint buffers[] = {cells, corners, cell_block};
@@ -309,19 +310,20 @@ struct GlRenderer::State {
     glUseProgram(0);
     return p;
   }
-  GLuint Single(gl::SinglePassMode mode, bool in_block) {
-    GLuint& p = single[mode][in_block];
+  GLuint Single(gl::SinglePassMode mode, bool in_block, gl::ApertureCode shape) {
+    GLuint& p = programs[((0 * 3 + mode) * 2 + in_block) * 8 + shape];
     if (!p)
       p = Init(Link(gl::FullScreenVertexShader(),
-                    gl::SinglePassFragmentShader(sampling, mode, in_block ? block_cells : 0),
+                    gl::SinglePassFragmentShader(sampling, mode, shape, in_block ? block_cells : 0),
                     "single-pass"));
     return p;
   }
-  GLuint Accumulate(bool constant_weight) {
-    GLuint& p = accumulate[constant_weight];
+  GLuint Accumulate(bool constant_weight, gl::ApertureCode shape) {
+    GLuint& p = programs[1000 + constant_weight * 8 + shape];
     if (!p)
       p = Init(Link(gl::AccumulateVertexShader(),
-                    gl::AccumulateFragmentShader(sampling, constant_weight), "accumulation"));
+                    gl::AccumulateFragmentShader(sampling, constant_weight, shape),
+                    "accumulation"));
     return p;
   }
 
@@ -597,10 +599,11 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
   }
   const double sigma = ap.size() / 6.0;
-  const GLuint program = accumulate ? s.Accumulate(constant)
-                                    : s.Single(static_cast<gl::SinglePassMode>(mode), in_block);
+  const auto code = static_cast<gl::ApertureCode>(shape);
+  const GLuint program = accumulate
+                             ? s.Accumulate(constant, code)
+                             : s.Single(static_cast<gl::SinglePassMode>(mode), in_block, code);
   glUseProgram(program);
-  glUniform1i(Loc(program, "ap_shape"), shape);
   glUniform1f(Loc(program, "ap_half"), static_cast<float>(h));
   glUniform1f(Loc(program, "ap_support"), static_cast<float>(ap.support()));
   glUniform1f(Loc(program, "ap_neg_inv_two_var"), static_cast<float>(-1.0 / (2 * sigma * sigma)));

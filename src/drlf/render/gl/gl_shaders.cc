@@ -69,7 +69,7 @@ bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
 }
 
 // Aperture::Weight, unnormalised, at offset d from the aperture centre (camera spacings).
-uniform int ap_shape;  // gl::ApertureCode
+const int ap_shape = AP_SHAPE;  // gl::ApertureCode, compiled in (one program per shape)
 uniform float ap_half, ap_support, ap_neg_inv_two_var;
 uniform sampler2D ap_filter;  // kApImage: the filter's first channel, linear, R32F
 float FilterWeight(vec2 d) {
@@ -112,9 +112,9 @@ bool ApertureCentre(vec3 p, out vec2 st0) {
 }
 )glsl";
 
-std::string Fragment(ViewSampling views, const std::string& body) {
-  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) + "\n" +
-         kCommon + body;
+std::string Fragment(ViewSampling views, ApertureCode shape, const std::string& body) {
+  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
+         "\n#define AP_SHAPE " + std::to_string(static_cast<int>(shape)) + "\n" + kCommon + body;
 }
 
 }  // namespace
@@ -129,12 +129,14 @@ void main() {
 )glsl";
 }
 
-std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, int uniform_cells) {
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                     int uniform_cells) {
   // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk. The mode is compiled
   // in: llvmpipe runs every side of a branch on a uniform, so one program per mode is faster.
-  return Fragment(views, "#define MODE " + std::to_string(static_cast<int>(mode)) +
-                             "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n" +
-                             R"glsl(
+  return Fragment(views, shape,
+                  "#define MODE " + std::to_string(static_cast<int>(mode)) +
+                      "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n" +
+                      R"glsl(
 #if UNIFORM_CELLS > 0
 // The cells as a uniform block: llvmpipe reads a uniform block at a loop index once for all the
 // pixels it shades together, where it reads the storage buffer pixel by pixel.
@@ -236,14 +238,15 @@ void main() {
 )glsl";
 }
 
-std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight) {
+std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight, ApertureCode shape) {
   // One camera's contribution: its view, modulated by its aperture weight, added (GL_ONE, GL_ONE)
   // into RGBA32F (rgb: weighted colour, a: weight) and, per-pixel apertures on a grid, the
   // lattice normaliser into R32F.
   // constant_weight is compiled in: llvmpipe shades every fragment the slow way when the
   // program holds a discard, even one on a branch that is never taken.
-  return Fragment(views, std::string("#define CONSTANT_WEIGHT ") + (constant_weight ? "1" : "0") +
-                             "\n" + R"glsl(
+  return Fragment(
+      views, shape,
+      std::string("#define CONSTANT_WEIGHT ") + (constant_weight ? "1" : "0") + "\n" + R"glsl(
 uniform int accumulate_norm;
 flat in vec4 cell_h0, cell_h1, cell_h2, cell_st;
 layout(location = 0) out vec4 acc_used;
@@ -269,7 +272,7 @@ void main() {
 std::string FilterProbeFragmentShader() {
   // Row 0 of the output samples row 0 of layer 0 at every quarter texel (clamped to the last
   // texel), row 1 samples row 1 at x / 1024 texels: what the views' filter gives there.
-  return Fragment(kFiltered, R"glsl(
+  return Fragment(kFiltered, kApBox, R"glsl(
 out vec4 result;
 void main() {
   vec2 q = gl_FragCoord.xy - 0.5;

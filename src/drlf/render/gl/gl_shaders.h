@@ -35,13 +35,15 @@ enum SinglePassMode { kConstantWeights = 0, kCameraList = 1, kGridWalk = 2 };
 enum ViewSampling { kCodesFetched = 0, kFloatFetched = 1, kFiltered = 2 };
 
 std::string FullScreenVertexShader();
-// uniform_cells > 0: the cells come from a uniform block of that many cells at binding
+// The mode and the aperture shape are compiled in: llvmpipe evaluates every side of a branch on a
+// uniform. uniform_cells > 0: the cells come from a uniform block of that many cells at binding
 // kCellsBinding (much faster on llvmpipe), 0: from the Cells storage buffer.
-std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, int uniform_cells);
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                     int uniform_cells);
 std::string AccumulateVertexShader();
 // constant_weight: every fragment of a cell has the cell's weight (st.z); otherwise the aperture
 // function per pixel.
-std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight);
+std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight, ApertureCode shape);
 std::string ResolveFragmentShader();
 // Samples layer 0 of a 256x2 kFiltered view array into a 1024x2 target (gl_renderer.cc's
 // filter probe).
