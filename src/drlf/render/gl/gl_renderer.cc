@@ -412,11 +412,19 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage)
     // Row y of the view is texel row y (texel centre (x + 0.5, y + 0.5) / size): no flip.
     if (fmt_.type == GL_FLOAT) {
       rgbf.resize(npx * 3);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const Vec3f v = img.LinearRgbAt(x, y);
-          for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
-        }
+      if (u8) {
+        // 8-bit views through the decode table LinearRgbAt uses, without its per-pixel dispatch.
+        const auto* src = img.data<uint8_t>();
+        const int ch = img.channels();
+        for (size_t p = 0; p < npx; ++p)
+          for (int c = 0; c < 3; ++c) rgbf[3 * p + c] = lut[src[p * ch + (ch >= 3 ? c : 0)]];
+      } else {
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const Vec3f v = img.LinearRgbAt(x, y);
+            for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
+          }
+      }
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_FLOAT,
                       rgbf.data());
     } else if (img.channels() == 3) {
