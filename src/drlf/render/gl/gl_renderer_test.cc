@@ -4,6 +4,7 @@
 
 #include "drlf/render/gl/gl_renderer.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -200,6 +201,48 @@ TEST(GlRenderer, ViewStoragesMatchReference) {
   }
   // The 8-bit storage of the other encoding is refused.
   EXPECT_THROW(GlRenderer(lf, GlViewStorage::kLinear8), std::invalid_argument);
+}
+
+// Grey (one channel) and RGBA 8-bit views: replicated to grey and the alpha dropped, as
+// LinearRgbAt does, in every storage.
+TEST(GlRenderer, GreyAndRgbaViewsMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& base = Sample().lf;
+  const int w = base.width(), h = base.height();
+  for (int channels : {1, 4}) {
+    std::vector<DataCamera> cams = base.cameras();
+    for (auto& c : cams) {
+      Image img(w, h, channels, PixelFormat::kU8, ColorEncoding::kSRGB);
+      const auto* src = c.image.data<uint8_t>();
+      uint8_t* dst = img.data<uint8_t>();
+      for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+        for (int k = 0; k < channels; ++k)
+          dst[p * channels + k] = k < 3 ? src[p * 3 + (channels == 1 ? 1 : k)] : 77;
+      c.image = std::move(img);
+    }
+    const LightField lf(cams, base.grid(), base.surface());
+    RenderSettings s;
+    s.focal = TiltedTestPlane(lf, 40);
+    s.aperture = Aperture(ApertureShape::kTent, 5);
+    const DesiredCamera cam = GeneralTestCamera(lf);
+    const RenderOutput ref = RenderRayTraced(lf, cam, s);
+    for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact, GlViewStorage::kFloat}) {
+      const GlRenderer gl(lf, st);
+      testing::ExpectWithinTolerance(
+          gl.Render(cam, s, GlMethod::kAccumulate), ref, kMinPsnr,
+          fmt::format("{} channels, storage {}", channels, ToString(gl.storage())));
+    }
+    // The 8-bit texture itself, where the driver's filter is not exact: grey stays grey.
+    const RenderOutput srgb =
+        GlRenderer(lf, GlViewStorage::kSrgb8).Render(cam, s, GlMethod::kSinglePass);
+    if (channels == 1)
+      for (int y = 0; y < h; y += 5)
+        for (int x = 0; x < w; x += 5)
+          ASSERT_EQ(srgb.color.at(x, y, 0), srgb.color.at(x, y, 2)) << x << "," << y;
+    // Within about one 8-bit code (llvmpipe: 1.2e-3 at most, its approximate decode); a wrong
+    // repacking of the channels would be off by far more.
+    EXPECT_LT(testing::CompareRenders(srgb, ref, 4e-3).outliers, 0.001);
+  }
 }
 
 // GL_SRGB8 must decode each texel before the bilinear filter (the GL spec's order), so that the
