@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "Window (and frame) size, default 1024x768 or the view file's")
       ->type_name("WxH");
   app.add_option("--renderer", o.renderer,
-                 "coherent (CPU, default), gl or gl-accum (OpenGL in the window)")
+                 "coherent (CPU), gl or gl-accum (OpenGL in the window); default: gl on a GPU, "
+                 "coherent on a software rasteriser such as llvmpipe")
       ->type_name("NAME");
   double disparity = 0, aperture_size = 0;
   auto* fd = app.add_option("--focus-disparity", disparity,
