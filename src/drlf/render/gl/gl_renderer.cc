@@ -268,6 +268,9 @@ struct GlRenderer::State {
   GlViewStorage storage = GlViewStorage::kExact;
   bool u8_codes = false;
   std::string storage_note;
+  // The probe found this driver's filter of float textures exact (kFloat passed, or an 8-bit
+  // storage, whose filter is at least as fine): the image aperture's R32F filter uses it too.
+  bool exact_float_filter = false;
   GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0, cell_block = 0;
   // The programs, made on first use, by ProgramKey: single-pass per mode, with the cells from
   // the uniform block (up to block_cells of them) or the storage buffer; accumulation with
@@ -389,6 +392,7 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage)
                                     s.storage_note.empty() ? "" : "; ", ToString(c), e);
       if (e <= kMaxFilterError) {
         storage = c;
+        s.exact_float_filter = true;
         break;
       }
     }
@@ -592,12 +596,14 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
       case ApertureShape::kTent: shape = gl::kApTent; break;
       case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
       case ApertureShape::kDisc: shape = gl::kApDisc; break;
-      case ApertureShape::kImage: shape = gl::kApImage; break;
+      case ApertureShape::kImage:
+        shape = s.exact_float_filter ? gl::kApImageFiltered : gl::kApImage;
+        break;
     }
   glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
   glBindTexture(GL_TEXTURE_2D, s.filter);
   // Filters are small: uploaded on every frame that uses one.
-  if (shape == gl::kApImage) {
+  if (shape == gl::kApImage || shape == gl::kApImageFiltered) {
     const Image& f = *ap.filter_image();
     std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
     for (int y = 0; y < f.height(); ++y)
@@ -605,6 +611,7 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
         v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
+    SetFilter(GL_TEXTURE_2D, shape == gl::kApImageFiltered ? GL_LINEAR : GL_NEAREST);
   }
   const double sigma = ap.size() / 6.0;
   const auto code = static_cast<gl::ApertureCode>(shape);

@@ -193,11 +193,22 @@ TEST(GlRenderer, ViewStoragesMatchReference) {
               automatic.storage_note().c_str());
   EXPECT_NE(automatic.storage(), GlViewStorage::kAuto);
   EXPECT_NE(automatic.storage_note().find("srgb8: filter off by"), std::string::npos);
+  // An image aperture too: its filter goes through GL's filter where the probe passed (kAuto
+  // here), through the shader's four taps otherwise (a storage given).
+  RenderSettings image = s;
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x * (4 - y);
+  image.aperture = Aperture::FromImage(filter, 4);
+  const RenderOutput image_ref = RenderRayTraced(lf, cam, image);
   for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact, GlViewStorage::kFloat}) {
     const GlRenderer gl(lf, st);
-    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate})
-      testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr,
-                                     "storage " + ToString(gl.storage()) + ", " + ToString(m));
+    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+      const std::string what = "storage " + ToString(gl.storage()) + ", " + ToString(m);
+      testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr, what);
+      testing::ExpectWithinTolerance(gl.Render(cam, image, m), image_ref, kMinPsnr,
+                                     what + ", image aperture");
+    }
   }
   // The 8-bit storage of the other encoding is refused.
   EXPECT_THROW(GlRenderer(lf, GlViewStorage::kLinear8), std::invalid_argument);

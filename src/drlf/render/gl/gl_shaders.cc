@@ -87,6 +87,14 @@ float FilterWeight(vec2 d) {
   float e = texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, g = texelFetch(ap_filter, i1, 0).r;
   return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * e + f.x * g);
 }
+// The same through GL's bilinear filter (GL_LINEAR, clamp-to-edge): kApImageFiltered, used where
+// this driver's float filter is exact (gl_renderer.cc's probe).
+float FilterWeightFiltered(vec2 d) {
+  vec2 size = vec2(textureSize(ap_filter, 0));
+  vec2 uv = (d / ap_support + 0.5) * size - 0.5;
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= size.x - 0.5 && uv.y <= size.y - 0.5)) return 0.0;
+  return textureLod(ap_filter, (uv + 0.5) / size, 0.0).r;
+}
 float ApertureWeight(vec2 d) {
   float h = ap_half;
   // The box is half-open, [-h, h), like the CPU's.
@@ -98,6 +106,7 @@ float ApertureWeight(vec2 d) {
     case 3: return dot(d, d) < h * h ? 1.0 : 0.0;
     case 4: return FilterWeight(d);
     case 5: return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
+    case 6: return FilterWeightFiltered(d);
   }
   return 0.0;
 }

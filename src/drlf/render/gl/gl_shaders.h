@@ -20,7 +20,8 @@ enum ApertureCode {
   kApGaussian = 2,
   kApDisc = 3,
   kApImage = 4,
-  kApBilinear = 5
+  kApBilinear = 5,
+  kApImageFiltered = 6  // kApImage through GL's bilinear filter
 };
 // Values of the mode uniform of the single-pass shader.
 enum SinglePassMode { kConstantWeights = 0, kCameraList = 1, kGridWalk = 2 };
