@@ -40,6 +40,7 @@ std::string ToString(GlMethod m);  // "single", "accum"
 //    kMaxFloatViewBytes) whose filter this driver gets within kMaxFilterError of the CPU's
 //    Image::Bilerp on a probe texture, else kExact. On Mesa's llvmpipe the 8-bit formats fail
 //    (an approximate sRGB decode, 1.2e-3; 8-bit filtering of GL_RGB8, 3.9e-3) and kFloat passes.
+//    Where the probe passed, an image aperture's filter is sampled through GL's filter too.
 enum class GlViewStorage { kAuto, kSrgb8, kLinear8, kFloat, kExact };
 std::string ToString(GlViewStorage s);               // "auto", "srgb8", "rgb8", "rgb32f", "exact"
 inline constexpr double kMaxFilterError = 2e-5;      // linear light, the probe's largest error
