@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "drlf/math/homography.h"
@@ -19,6 +21,17 @@ std::string ToString(GlMethod m) {
   switch (m) {
     case GlMethod::kSinglePass: return "single";
     case GlMethod::kAccumulate: return "accum";
+  }
+  return "?";
+}
+
+std::string ToString(GlViewStorage s) {
+  switch (s) {
+    case GlViewStorage::kAuto: return "auto";
+    case GlViewStorage::kExact: return "exact";
+    case GlViewStorage::kSrgb8: return "srgb8";
+    case GlViewStorage::kLinear8: return "rgb8";
+    case GlViewStorage::kFloat: return "rgb32f";
   }
   return "?";
 }
@@ -149,12 +162,125 @@ struct Target {
   }
 };
 
+struct StorageFormat {
+  GLenum internal, pixel_format, type;
+  int channels;
+};
+
+// GL_RGB32F for the float storages: the exact path's float views and kFloat.
+StorageFormat Format(GlViewStorage st, bool u8_codes) {
+  switch (st) {
+    case GlViewStorage::kExact:
+      return u8_codes ? StorageFormat{GL_RGB8UI, GL_RGB_INTEGER, GL_UNSIGNED_BYTE, 3}
+                      : StorageFormat{GL_RGB32F, GL_RGB, GL_FLOAT, 3};
+    case GlViewStorage::kSrgb8: return {GL_SRGB8, GL_RGB, GL_UNSIGNED_BYTE, 3};
+    case GlViewStorage::kLinear8: return {GL_RGB8, GL_RGB, GL_UNSIGNED_BYTE, 3};
+    case GlViewStorage::kAuto:
+    case GlViewStorage::kFloat: break;
+  }
+  return {GL_RGB32F, GL_RGB, GL_FLOAT, 3};
+}
+
+void SetFilter(GLenum target, GLint filter) {
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+// How far GL's bilinear filter of storage st is from the CPU's Image::Bilerp over the given
+// decode table (linear light, largest difference): a 256x2 layer of every code (row 0) and of
+// alternating codes 0 / 255 (row 1), sampled by the views' shader code at every quarter texel
+// of row 0 and at 1024 fractions between the first two texels of row 1. This catches a driver's
+// approximate sRGB decode, a decode after filtering, 8-bit filter results and coarse sub-texel
+// weights. Leaves no GL object behind.
+double FilterError(GlViewStorage st, const float* table) {
+  const StorageFormat f = Format(st, false);
+  constexpr int kW = 256, kOutW = 1024;
+  std::vector<uint8_t> codes(kW * 2 * 3);
+  std::vector<float> values(codes.size());
+  for (int x = 0; x < kW; ++x)
+    for (int c = 0; c < 3; ++c) {
+      codes[3 * x + c] = static_cast<uint8_t>(x);
+      codes[3 * (kW + x) + c] = (x & 1) ? 255 : 0;
+    }
+  for (size_t i = 0; i < codes.size(); ++i) values[i] = table[codes[i]];
+  GLuint tex = 0, out = 0, fbo = 0, vao = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tex);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, f.internal, kW, 2, 1);
+  SetFilter(GL_TEXTURE_2D_ARRAY, GL_LINEAR);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, kW, 2, 1, f.pixel_format, f.type,
+                  f.type == GL_FLOAT ? static_cast<const void*>(values.data()) : codes.data());
+  glGenTextures(1, &out);
+  glBindTexture(GL_TEXTURE_2D, out);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kOutW, 2);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, out, 0);
+  const GLuint program =
+      Link(gl::FullScreenVertexShader(), gl::FilterProbeFragmentShader(), "probe");
+  glUseProgram(program);
+  glUniform1i(Loc(program, "views"), gl::kViewsUnit);
+  glUniform2i(Loc(program, "view_size"), kW, 2);
+  glUniform2f(Loc(program, "inv_view_size"), 1.0f / kW, 0.5f);
+  glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, tex);
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glViewport(0, 0, kOutW, 2);
+  glDisable(GL_BLEND);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  std::vector<float> rgba(kOutW * 2 * 4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, kOutW, 2, GL_RGBA, GL_FLOAT, rgba.data());
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glDeleteVertexArrays(1, &vao);
+  glDeleteProgram(program);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &out);
+  glDeleteTextures(1, &tex);
+  CheckGl("the view filter probe");
+  double worst = 0;
+  for (int x = 0; x < kOutW; ++x) {
+    // Row 0 at u = x / 4 (clamped at the last texel), row 1 at u = x / 1024.
+    const double u0 = std::min(x / 4.0, kW - 1.0), u1 = x / 1024.0;
+    const int i0 = static_cast<int>(u0);
+    const double f0 = u0 - i0;
+    const double e0 = (1 - f0) * table[i0] + f0 * table[std::min(i0 + 1, kW - 1)];
+    const double e1 = (1 - u1) * table[0] + u1 * table[255];
+    for (int c = 0; c < 3; ++c) {
+      const double d0 = std::abs(rgba[4 * x + c] - e0),
+                   d1 = std::abs(rgba[4 * (kOutW + x) + c] - e1);
+      worst = std::max({worst, d0, d1});
+      if (!(d0 == d0) || !(d1 == d1)) worst = 1;  // NaN
+    }
+  }
+  return worst;
+}
 }  // namespace
 
 struct GlRenderer::State {
-  bool u8_views = true;
-  GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0;
-  GLuint single = 0, accumulate = 0, resolve = 0;
+  GlViewStorage storage = GlViewStorage::kExact;
+  bool u8_codes = false;
+  std::string storage_note;
+  // The probe found this driver's filter of float textures exact (kFloat passed, or an 8-bit
+  // storage, whose filter is at least as fine): the image aperture's R32F filter uses it too.
+  bool exact_float_filter = false;
+  GLuint views = 0, filter = 0, vao = 0, cells = 0, corners = 0, cell_block = 0;
+  // The programs, made on first use, by ProgramKey: single-pass per mode, with the cells from
+  // the uniform block (up to block_cells of them) or the storage buffer; accumulation with
+  // per-pixel or constant weights; each per aperture shape.
+  std::map<int, GLuint> programs;
+  GLuint resolve = 0;
+  int block_cells = 0;
+  gl::ViewSampling sampling = gl::kFiltered;
+  std::array<float, 256> table{};
+  int view_w = 0, view_h = 0;
   GLuint acc_fbo = 0, out_fbo = 0;
   Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
   int width = 0, height = 0;
@@ -164,14 +290,44 @@ struct GlRenderer::State {
   State& operator=(const State&) = delete;
   // Deletes what was made (names left at 0 are ignored), also when the constructor threw.
   ~State() {
-    for (GLuint p : {single, accumulate, resolve}) glDeleteProgram(p);
+    for (const auto& [key, p] : programs) glDeleteProgram(p);
+    glDeleteProgram(resolve);
     const GLuint textures[] = {views, filter, acc.texture, norm.texture, out.texture};
     glDeleteTextures(5, textures);
-    const GLuint buffers[] = {cells, corners};
-    glDeleteBuffers(2, buffers);
+    const GLuint buffers[] = {cells, corners, cell_block};
+    glDeleteBuffers(3, buffers);
     const GLuint fbos[] = {acc_fbo, out_fbo};
     glDeleteFramebuffers(2, fbos);
     glDeleteVertexArrays(1, &vao);
+  }
+
+  // Sets a views program's constant uniforms.
+  GLuint Init(GLuint p) const {
+    glUseProgram(p);
+    glUniform1i(Loc(p, "views"), gl::kViewsUnit);
+    if (sampling == gl::kCodesFetched) glUniform1fv(Loc(p, "lut"), 256, table.data());
+    if (sampling == gl::kFiltered)
+      glUniform2f(Loc(p, "inv_view_size"), 1.0f / view_w, 1.0f / view_h);
+    glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
+    glUniform2i(Loc(p, "view_size"), view_w, view_h);
+    glUseProgram(0);
+    return p;
+  }
+  GLuint Single(gl::SinglePassMode mode, bool in_block, gl::ApertureCode shape) {
+    GLuint& p = programs[((0 * 3 + mode) * 2 + in_block) * 8 + shape];
+    if (!p)
+      p = Init(Link(gl::FullScreenVertexShader(),
+                    gl::SinglePassFragmentShader(sampling, mode, shape, in_block ? block_cells : 0),
+                    "single-pass"));
+    return p;
+  }
+  GLuint Accumulate(bool constant_weight, gl::ApertureCode shape) {
+    GLuint& p = programs[1000 + constant_weight * 8 + shape];
+    if (!p)
+      p = Init(Link(gl::AccumulateVertexShader(),
+                    gl::AccumulateFragmentShader(sampling, constant_weight, shape),
+                    "accumulation"));
+    return p;
   }
 
   void ResizeTargets(int w, int h) {
@@ -196,7 +352,8 @@ struct GlRenderer::State {
   }
 };
 
-GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique<State>()) {
+GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage)
+    : lf_(&lf), state_(std::make_unique<State>()) {
   State& s = *state_;
   if (lf.size() == 0) ThrowInvalidArgument("GlRenderer: the light field has no views");
   const int w = lf.width(), h = lf.height(), n = static_cast<int>(lf.size());
@@ -208,52 +365,90 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
         "OpenGL: {} views of {}x{} exceed this GPU's texture array limits ({} layers of {}^2)", n,
         w, h, max_layers, max_size));
 
-  // 8-bit views keep their codes (decoded through the CPU's table in the shader) when all share
-  // one encoding; anything else goes up as linear float.
+  // 8-bit views of one encoding can stay 8-bit on the GPU; anything else goes up as linear float.
   const ColorEncoding enc = lf.camera(0).image.encoding();
+  bool u8 = true;
   for (const DataCamera& cam : lf.cameras())
-    s.u8_views =
-        s.u8_views && cam.image.format() == PixelFormat::kU8 && cam.image.encoding() == enc;
+    u8 = u8 && cam.image.format() == PixelFormat::kU8 && cam.image.encoding() == enc;
+  const bool srgb = enc == ColorEncoding::kSRGB;
+  const float* lut = u8 && srgb ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
+  const GlViewStorage eight_bit = srgb ? GlViewStorage::kSrgb8 : GlViewStorage::kLinear8;
+  if ((storage == GlViewStorage::kSrgb8 || storage == GlViewStorage::kLinear8) &&
+      (!u8 || storage != eight_bit))
+    ThrowInvalidArgument("GlRenderer: storage {} needs 8-bit {} views", ToString(storage),
+                         storage == GlViewStorage::kSrgb8 ? "sRGB" : "linear");
+  if (storage == GlViewStorage::kAuto) {
+    // The first storage whose filter this driver gets within the tolerance: the 8-bit texture
+    // (3 bytes a pixel), then exact linear float (12 bytes a pixel, within a memory budget),
+    // else the shader's own filter.
+    std::vector<GlViewStorage> candidates;
+    if (u8) candidates.push_back(eight_bit);
+    const double float_bytes = 12.0 * w * h * n;
+    if (!u8 || float_bytes <= kMaxFloatViewBytes) candidates.push_back(GlViewStorage::kFloat);
+    storage = GlViewStorage::kExact;
+    for (GlViewStorage c : candidates) {
+      const double e = FilterError(c, lut);
+      s.storage_note += fmt::format("{}{}: filter off by {:.1e}",
+                                    s.storage_note.empty() ? "" : "; ", ToString(c), e);
+      if (e <= kMaxFilterError) {
+        storage = c;
+        s.exact_float_filter = true;
+        break;
+      }
+    }
+  }
+  s.storage = storage;
+  s.u8_codes = u8;
+  const StorageFormat fmt_ = Format(storage, u8);
+  const bool exact = storage == GlViewStorage::kExact;
 
   glGenTextures(1, &s.views);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
-  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, s.u8_views ? GL_RGB8UI : GL_RGB32F, w, h, n);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, fmt_.internal, w, h, n);
+  SetFilter(GL_TEXTURE_2D_ARRAY, exact ? GL_NEAREST : GL_LINEAR);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   CheckGl("view texture array");
   std::vector<uint8_t> rgb8;
   std::vector<float> rgbf;
+  const size_t npx = static_cast<size_t>(w) * h;
   for (int i = 0; i < n; ++i) {
     const Image& img = lf.camera(i).image;
-    // Row y of the view is texel row y: texelFetch addresses it directly, no flip.
-    if (s.u8_views && img.channels() == 3) {
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
+    // Row y of the view is texel row y (texel centre (x + 0.5, y + 0.5) / size): no flip.
+    if (fmt_.type == GL_FLOAT) {
+      rgbf.resize(npx * 3);
+      if (u8) {
+        // 8-bit views through the decode table LinearRgbAt uses, without its per-pixel dispatch.
+        const auto* src = img.data<uint8_t>();
+        const int ch = img.channels();
+        for (size_t p = 0; p < npx; ++p)
+          for (int c = 0; c < 3; ++c) rgbf[3 * p + c] = lut[src[p * ch + (ch >= 3 ? c : 0)]];
+      } else {
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x) {
+            const Vec3f v = img.LinearRgbAt(x, y);
+            for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
+          }
+      }
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_FLOAT,
+                      rgbf.data());
+    } else if (img.channels() == 3) {
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_UNSIGNED_BYTE,
                       img.raw());
-    } else if (s.u8_views) {
-      rgb8.resize(static_cast<size_t>(w) * h * 3);
+    } else {
+      // Grey replicated to RGB, extra channels dropped, as LinearRgbAt does.
+      rgb8.resize(npx * 3);
       const auto* src = img.data<uint8_t>();
       const int ch = img.channels();
-      for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+      for (size_t p = 0; p < npx; ++p)
         for (int c = 0; c < 3; ++c) rgb8[3 * p + c] = src[p * ch + (ch >= 3 ? c : 0)];
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB_INTEGER, GL_UNSIGNED_BYTE,
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, fmt_.pixel_format, GL_UNSIGNED_BYTE,
                       rgb8.data());
-    } else {
-      rgbf.resize(static_cast<size_t>(w) * h * 3);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const Vec3f v = img.LinearRgbAt(x, y);
-          for (int c = 0; c < 3; ++c) rgbf[(static_cast<size_t>(y) * w + x) * 3 + c] = v[c];
-        }
-      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, w, h, 1, GL_RGB, GL_FLOAT, rgbf.data());
     }
   }
   CheckGl("uploading the views");
 
-  // The CPU's decode table, as a uniform array of the shaders.
-  std::array<float, 256> table{};
-  const float* lut = enc == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
-  std::copy_n(lut, 256, table.begin());
+  // The CPU's decode table, as a uniform array of the exact path's shaders.
+  std::copy_n(lut, 256, s.table.begin());
   // A 1x1 placeholder filter until an image aperture is used.
   const float one = 1.0f;
   glGenTextures(1, &s.filter);
@@ -262,18 +457,13 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
 
-  s.single =
-      Link(gl::FullScreenVertexShader(), gl::SinglePassFragmentShader(s.u8_views), "single-pass");
-  s.accumulate =
-      Link(gl::AccumulateVertexShader(), gl::AccumulateFragmentShader(s.u8_views), "accumulation");
+  s.sampling = !exact ? gl::kFiltered : (u8 ? gl::kCodesFetched : gl::kFloatFetched);
+  s.view_w = w;
+  s.view_h = h;
+  GLint block_bytes = 0;
+  glGetIntegerv(GL_MAX_UNIFORM_BLOCK_SIZE, &block_bytes);
+  s.block_cells = std::clamp(block_bytes / static_cast<int>(sizeof(GpuCell)), 1, 4096);
   s.resolve = Link(gl::FullScreenVertexShader(), gl::ResolveFragmentShader(), "resolve");
-  for (GLuint p : {s.single, s.accumulate}) {
-    glUseProgram(p);
-    glUniform1i(Loc(p, "views"), gl::kViewsUnit);
-    if (s.u8_views) glUniform1fv(Loc(p, "lut"), 256, table.data());
-    glUniform1i(Loc(p, "ap_filter"), gl::kFilterUnit);
-    glUniform2i(Loc(p, "view_size"), w, h);
-  }
   glUseProgram(s.resolve);
   glUniform1i(Loc(s.resolve, "acc_tex"), gl::kAccUnit);
   glUniform1i(Loc(s.resolve, "norm_tex"), gl::kNormUnit);
@@ -282,12 +472,21 @@ GlRenderer::GlRenderer(const LightField& lf) : lf_(&lf), state_(std::make_unique
   glGenVertexArrays(1, &s.vao);  // core profile: draws need a VAO, even without attributes
   glGenBuffers(1, &s.cells);
   glGenBuffers(1, &s.corners);
+  // The uniform block is always backed in full (the GL leaves a shorter one undefined).
+  glGenBuffers(1, &s.cell_block);
+  glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(s.block_cells * sizeof(GpuCell)), nullptr,
+               GL_STREAM_DRAW);
+  glBindBuffer(GL_UNIFORM_BUFFER, 0);
   glGenFramebuffers(1, &s.acc_fbo);
   glGenFramebuffers(1, &s.out_fbo);
   CheckGl("renderer set-up");
 }
 
 GlRenderer::~GlRenderer() = default;
+
+GlViewStorage GlRenderer::storage() const { return state_->storage; }
+const std::string& GlRenderer::storage_note() const { return state_->storage_note; }
 
 uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
                                      GlMethod method) const {
@@ -380,6 +579,13 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
                static_cast<GLsizeiptr>(std::max<size_t>(1, cells.size()) * sizeof(GpuCell)),
                cells.empty() ? nullptr : cells.data(), GL_STREAM_DRAW);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, s.cells);
+  const bool in_block = !accumulate && cells.size() <= static_cast<size_t>(s.block_cells);
+  if (in_block && !cells.empty()) {
+    glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
+    glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(cells.size() * sizeof(GpuCell)),
+                    cells.data());
+    glBindBufferBase(GL_UNIFORM_BUFFER, gl::kCellsBinding, s.cell_block);
+  }
   glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
 
@@ -390,12 +596,14 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
       case ApertureShape::kTent: shape = gl::kApTent; break;
       case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
       case ApertureShape::kDisc: shape = gl::kApDisc; break;
-      case ApertureShape::kImage: shape = gl::kApImage; break;
+      case ApertureShape::kImage:
+        shape = s.exact_float_filter ? gl::kApImageFiltered : gl::kApImage;
+        break;
     }
   glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
   glBindTexture(GL_TEXTURE_2D, s.filter);
   // Filters are small: uploaded on every frame that uses one.
-  if (shape == gl::kApImage) {
+  if (shape == gl::kApImage || shape == gl::kApImageFiltered) {
     const Image& f = *ap.filter_image();
     std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
     for (int y = 0; y < f.height(); ++y)
@@ -403,11 +611,14 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
         v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
+    SetFilter(GL_TEXTURE_2D, shape == gl::kApImageFiltered ? GL_LINEAR : GL_NEAREST);
   }
   const double sigma = ap.size() / 6.0;
-  const GLuint program = accumulate ? s.accumulate : s.single;
+  const auto code = static_cast<gl::ApertureCode>(shape);
+  const GLuint program = accumulate
+                             ? s.Accumulate(constant, code)
+                             : s.Single(static_cast<gl::SinglePassMode>(mode), in_block, code);
   glUseProgram(program);
-  glUniform1i(Loc(program, "ap_shape"), shape);
   glUniform1f(Loc(program, "ap_half"), static_cast<float>(h));
   glUniform1f(Loc(program, "ap_support"), static_cast<float>(ap.support()));
   glUniform1f(Loc(program, "ap_neg_inv_two_var"), static_cast<float>(-1.0 / (2 * sigma * sigma)));
@@ -419,7 +630,6 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   if (!accumulate) {
-    glUniform1i(Loc(program, "mode"), mode);
     glUniform1i(Loc(program, "n_cells"), static_cast<int>(cells.size()));
     glUniform1f(Loc(program, "norm_const"), static_cast<float>(norm_const));
     glUniform1i(Loc(program, "renormalize"), renormalize);
@@ -450,12 +660,17 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
         polygons.empty() ? nullptr : polygons.data(), GL_STREAM_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCornersBinding, s.corners);
     glUniform2f(Loc(program, "viewport"), static_cast<float>(wd), static_cast<float>(hd));
-    glUniform1i(Loc(program, "constant_weight"), constant);
     glUniform1i(Loc(program, "accumulate_norm"), norm_const > 0 ? 0 : 1);
     glBindFramebuffer(GL_FRAMEBUFFER, s.acc_fbo);
+    // The normaliser target only when the normaliser varies per pixel: blending a second float
+    // target costs llvmpipe about as much as the first.
+    const bool per_pixel_norm = !(norm_const > 0);
+    const GLenum targets[2] = {GL_COLOR_ATTACHMENT0,
+                               per_pixel_norm ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
+    glDrawBuffers(2, targets);
     const float zero[4] = {0, 0, 0, 0};
     glClearBufferfv(GL_COLOR, 0, zero);
-    glClearBufferfv(GL_COLOR, 1, zero);
+    if (per_pixel_norm) glClearBufferfv(GL_COLOR, 1, zero);
     // The accumulation buffer: every camera's polygon added in a fixed order (instance order).
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);

@@ -4,6 +4,7 @@
 
 #include "drlf/render/gl/gl_renderer.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -175,6 +176,154 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
   EXPECT_THROW(r->Render(lf, cam, s), InputError);
   Context()->MakeCurrent();
+}
+
+// Every storage the driver can hold keeps the tolerance when kAuto picks it; kExact and kFloat
+// always hold it (their filter is float arithmetic), and kAuto says what its probe measured.
+TEST(GlRenderer, ViewStoragesMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedTestPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kTent, 5);
+  const DesiredCamera cam = GeneralTestCamera(lf);
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  const GlRenderer automatic(lf);
+  std::printf("views: %s (%s)\n", ToString(automatic.storage()).c_str(),
+              automatic.storage_note().c_str());
+  EXPECT_NE(automatic.storage(), GlViewStorage::kAuto);
+  EXPECT_NE(automatic.storage_note().find("srgb8: filter off by"), std::string::npos);
+  // An image aperture too: its filter goes through GL's filter where the probe passed (kAuto
+  // here), through the shader's four taps otherwise (a storage given).
+  RenderSettings image = s;
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x * (4 - y);
+  image.aperture = Aperture::FromImage(filter, 4);
+  const RenderOutput image_ref = RenderRayTraced(lf, cam, image);
+  for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact, GlViewStorage::kFloat}) {
+    const GlRenderer gl(lf, st);
+    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+      const std::string what = "storage " + ToString(gl.storage()) + ", " + ToString(m);
+      testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr, what);
+      testing::ExpectWithinTolerance(gl.Render(cam, image, m), image_ref, kMinPsnr,
+                                     what + ", image aperture");
+    }
+  }
+  // The 8-bit storage of the other encoding is refused.
+  EXPECT_THROW(GlRenderer(lf, GlViewStorage::kLinear8), std::invalid_argument);
+}
+
+// Grey (one channel) and RGBA 8-bit views: replicated to grey and the alpha dropped, as
+// LinearRgbAt does, in every storage.
+TEST(GlRenderer, GreyAndRgbaViewsMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& base = Sample().lf;
+  const int w = base.width(), h = base.height();
+  for (int channels : {1, 4}) {
+    std::vector<DataCamera> cams = base.cameras();
+    for (auto& c : cams) {
+      Image img(w, h, channels, PixelFormat::kU8, ColorEncoding::kSRGB);
+      const auto* src = c.image.data<uint8_t>();
+      uint8_t* dst = img.data<uint8_t>();
+      for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+        for (int k = 0; k < channels; ++k)
+          dst[p * channels + k] = k < 3 ? src[p * 3 + (channels == 1 ? 1 : k)] : 77;
+      c.image = std::move(img);
+    }
+    const LightField lf(cams, base.grid(), base.surface());
+    RenderSettings s;
+    s.focal = TiltedTestPlane(lf, 40);
+    s.aperture = Aperture(ApertureShape::kTent, 5);
+    const DesiredCamera cam = GeneralTestCamera(lf);
+    const RenderOutput ref = RenderRayTraced(lf, cam, s);
+    for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact, GlViewStorage::kFloat}) {
+      const GlRenderer gl(lf, st);
+      testing::ExpectWithinTolerance(
+          gl.Render(cam, s, GlMethod::kAccumulate), ref, kMinPsnr,
+          fmt::format("{} channels, storage {}", channels, ToString(gl.storage())));
+    }
+    // The 8-bit texture itself, where the driver's filter is not exact: grey stays grey.
+    const RenderOutput srgb =
+        GlRenderer(lf, GlViewStorage::kSrgb8).Render(cam, s, GlMethod::kSinglePass);
+    if (channels == 1)
+      for (int y = 0; y < h; y += 5)
+        for (int x = 0; x < w; x += 5)
+          ASSERT_EQ(srgb.color.at(x, y, 0), srgb.color.at(x, y, 2)) << x << "," << y;
+    // Within about one 8-bit code (llvmpipe: 1.2e-3 at most, its approximate decode); a wrong
+    // repacking of the channels would be off by far more.
+    EXPECT_LT(testing::CompareRenders(srgb, ref, 4e-3).outliers, 0.001);
+  }
+}
+
+// GL_SRGB8 must decode each texel before the bilinear filter (the GL spec's order), so that the
+// blend is in linear light: views of alternating black and white columns sampled half-way
+// between two columns give linear 0.5, sRGB code 188. Decoding after filtering would average the
+// codes (127.5) and give linear 0.21, code 128. The lower half alternates codes 0 and 128
+// (linear 0.2158): half-way gives linear 0.1079 (code 92; 64 decoded after filtering, 137 not
+// decoded at all). Checked for every storage, kSrgb8 forced.
+TEST(GlRenderer, SrgbViewsAreDecodedBeforeFiltering) {
+  DRLF_REQUIRE_GL();
+  const LightField& base = Sample().lf;
+  std::vector<DataCamera> cams = base.cameras();
+  const int w = base.width(), h = base.height();
+  for (auto& c : cams) {
+    c.image = Image(w, h, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+    uint8_t* px = c.image.data<uint8_t>();
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        for (int k = 0; k < 3; ++k)
+          px[(static_cast<size_t>(y) * w + x) * 3 + k] = x % 2 ? (y < h / 2 ? 255 : 128) : 0;
+  }
+  const LightField lf(cams, base.grid(), base.surface());
+  // The centre camera alone (a box of one spacing), its pixels shifted by half a pixel in x:
+  // desired pixel x samples the view at x - 0.5, half-way between two columns.
+  const int centre = lf.CentreCamera();
+  Mat3 shift = Mat3::Identity();
+  shift(0, 2) = 0.5;
+  const DesiredCamera cam(Projection(shift * lf.camera(centre).projection.pixel_from_world()), w,
+                          h);
+  RenderSettings s;
+  s.focal = FocalPlane::AtDisparity(lf, 1.0);
+  s.aperture = Aperture(ApertureShape::kBox, 1);
+  for (GlViewStorage st : {GlViewStorage::kSrgb8, GlViewStorage::kAuto, GlViewStorage::kExact}) {
+    const GlRenderer gl(lf, st);
+    for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+      const RenderOutput out = gl.Render(cam, s, m);
+      const std::string what = "storage " + ToString(gl.storage()) + ", " + ToString(m);
+      const float grey = SrgbU8ToLinearTable()[128] / 2;
+      for (int y = 1; y < h - 1; y += 3) {
+        if (y == h / 2 - 1 || y == h / 2) continue;  // the rows between the two halves
+        for (int x = 1; x < w - 1; x += 3) {
+          const float v = out.color.at(x, y, 0);
+          const bool top = y < h / 2;
+          ASSERT_NEAR(v, top ? 0.5f : grey, 2e-3) << what << " at " << x << "," << y;
+          // llvmpipe's approximate sRGB decode (kSrgb8) gives code 93 for the lower half.
+          ASSERT_NEAR(std::lround(255 * LinearToSrgb(v)), top ? 188 : 92, top ? 0 : 1) << what;
+        }
+      }
+    }
+  }
+}
+
+// GL_RENDERER strings of real drivers (the viewer's default renderer follows this).
+TEST(GlContext, IsSoftwareRasterizerTellsSoftwareFromGpus) {
+  for (const char* sw :
+       {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Software Rasterizer", "Mesa X11 swrast",
+        "zink Vulkan 1.3(llvmpipe (LLVM 15.0.6, 256 bits))", "zink (lavapipe)",
+        "Google SwiftShader", "GDI Generic", "D3D12 (Microsoft Basic Render Driver)",
+        "LLVMPIPE (LLVM 11.0.1, 128 bits)"})
+    EXPECT_TRUE(IsSoftwareRasterizer(sw)) << sw;
+  for (const char* gpu :
+       {"NVIDIA H100 80GB HBM3/PCIe/SSE2", "NVIDIA GeForce RTX 3080/PCIe/SSE2",
+        "AMD Radeon RX 6800 XT (navi21, LLVM 15.0.6, DRM 3.49, 6.1.0-13-amd64)",
+        "AMD Radeon Pro 5500M OpenGL Engine", "Mesa Intel(R) UHD Graphics 630 (CFL GT2)",
+        "Apple M1", "Mali-G78", "D3D12 (NVIDIA GeForce RTX 4090)", ""})
+    EXPECT_FALSE(IsSoftwareRasterizer(gpu)) << gpu;
+  if (Context()) {
+    Context()->MakeCurrent();
+    EXPECT_FALSE(CurrentGlRenderer().empty());
+  }
 }
 
 TEST(GlRenderer, RealStanfordSetMatchesReference) {

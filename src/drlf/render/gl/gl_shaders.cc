@@ -15,7 +15,11 @@ struct Cell { vec4 h0; vec4 h1; vec4 h2; vec4 st; };
 layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
 
 uniform ivec2 view_size;
-#if U8_VIEWS
+#if VIEWS != 2
+// The exact path: texels fetched (8-bit codes decoded through the CPU's table, or linear float)
+// and interpolated in float here, as Image::Bilerp does: no sample off [-0.5, W-0.5] x
+// [-0.5, H-0.5]; edge pixels repeated within the outer half pixel.
+#if VIEWS == 0
 uniform usampler2DArray views;
 uniform float lut[256];  // code -> linear: the CPU's decode table
 vec3 Texel(ivec3 p) {
@@ -26,9 +30,6 @@ vec3 Texel(ivec3 p) {
 uniform sampler2DArray views;
 vec3 Texel(ivec3 p) { return texelFetch(views, p, 0).rgb; }
 #endif
-
-// Image::Bilerp: no sample off [-0.5, W-0.5] x [-0.5, H-0.5]; edge pixels repeated within the
-// outer half pixel; float bilinear weights.
 bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
   if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
         uv.y <= float(view_size.y) - 0.5))
@@ -43,6 +44,22 @@ bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
   rgb = (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * d + f.x * e);
   return true;
 }
+#else
+// Image::Bilerp through GL's bilinear filter: the views are linear-light textures (GL_SRGB8*
+// decodes each texel before filtering; float and linear 8-bit are linear already) with
+// GL_LINEAR and clamp-to-edge, which repeats the edge pixels within the outer half pixel as the
+// CPU does. The border test is on the unnormalised position, as on the CPU; texel centres sit at
+// (i + 0.5) / size in GL's coordinates (pixel centres at integers in drlf's).
+uniform sampler2DArray views;
+uniform vec2 inv_view_size;
+bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
+        uv.y <= float(view_size.y) - 0.5))
+    return false;
+  rgb = textureLod(views, vec3((uv + 0.5) * inv_view_size, float(layer)), 0.0).rgb;
+  return true;
+}
+#endif
 
 // The sample of cell c's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
 bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
@@ -52,7 +69,7 @@ bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
 }
 
 // Aperture::Weight, unnormalised, at offset d from the aperture centre (camera spacings).
-uniform int ap_shape;  // gl::ApertureCode
+const int ap_shape = AP_SHAPE;  // gl::ApertureCode, compiled in (one program per shape)
 uniform float ap_half, ap_support, ap_neg_inv_two_var;
 uniform sampler2D ap_filter;  // kApImage: the filter's first channel, linear, R32F
 float FilterWeight(vec2 d) {
@@ -70,6 +87,14 @@ float FilterWeight(vec2 d) {
   float e = texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, g = texelFetch(ap_filter, i1, 0).r;
   return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * e + f.x * g);
 }
+// The same through GL's bilinear filter (GL_LINEAR, clamp-to-edge): kApImageFiltered, used where
+// this driver's float filter is exact (gl_renderer.cc's probe).
+float FilterWeightFiltered(vec2 d) {
+  vec2 size = vec2(textureSize(ap_filter, 0));
+  vec2 uv = (d / ap_support + 0.5) * size - 0.5;
+  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= size.x - 0.5 && uv.y <= size.y - 0.5)) return 0.0;
+  return textureLod(ap_filter, (uv + 0.5) / size, 0.0).r;
+}
 float ApertureWeight(vec2 d) {
   float h = ap_half;
   // The box is half-open, [-h, h), like the CPU's.
@@ -81,6 +106,7 @@ float ApertureWeight(vec2 d) {
     case 3: return dot(d, d) < h * h ? 1.0 : 0.0;
     case 4: return FilterWeight(d);
     case 5: return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
+    case 6: return FilterWeightFiltered(d);
   }
   return 0.0;
 }
@@ -95,9 +121,9 @@ bool ApertureCentre(vec3 p, out vec2 st0) {
 }
 )glsl";
 
-std::string Fragment(bool u8_views, const char* body) {
-  return std::string(kVersion) + (u8_views ? "#define U8_VIEWS 1\n" : "#define U8_VIEWS 0\n") +
-         kCommon + body;
+std::string Fragment(ViewSampling views, ApertureCode shape, const std::string& body) {
+  return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
+         "\n#define AP_SHAPE " + std::to_string(static_cast<int>(shape)) + "\n" + kCommon + body;
 }
 
 }  // namespace
@@ -112,10 +138,23 @@ void main() {
 )glsl";
 }
 
-std::string SinglePassFragmentShader(bool u8_views) {
-  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk.
-  return Fragment(u8_views, R"glsl(
-uniform int mode;  // gl::SinglePassMode
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                     int uniform_cells) {
+  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk. The mode is compiled
+  // in: llvmpipe runs every side of a branch on a uniform, so one program per mode is faster.
+  return Fragment(views, shape,
+                  "#define MODE " + std::to_string(static_cast<int>(mode)) +
+                      "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n" +
+                      R"glsl(
+#if UNIFORM_CELLS > 0
+// The cells as a uniform block: llvmpipe reads a uniform block at a loop index once for all the
+// pixels it shades together, where it reads the storage buffer pixel by pixel.
+layout(std140, binding = 0) uniform CellBlock { Cell ucells[UNIFORM_CELLS]; };
+Cell GetCell(int k) { return ucells[k]; }
+#else
+Cell GetCell(int k) { return cells[k]; }
+#endif
+const int mode = MODE;  // gl::SinglePassMode
 uniform int n_cells;
 uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
 uniform int renormalize;
@@ -149,18 +188,30 @@ void main() {
       for (int c = col0; c <= col1; ++c) {
         bool on_grid = c >= 0 && r >= 0 && c < grid_cols_rows.x && r < grid_cols_rows.y;
         int k = on_grid ? r * grid_cols_rows.x + c : -1;
-        vec2 st = on_grid ? cells[k].st.xy : grid_origin + st_from_grid * vec2(c, r);
+        Cell cell = GetCell(max(k, 0));
+        vec2 st = on_grid ? cell.st.xy : grid_origin + st_from_grid * vec2(c, r);
         float w = ApertureWeight(st - st0);
         norm += w;
-        if (w > 0.0 && on_grid && cells[k].st.w >= 0.0 && SampleCell(cells[k], p, rgb)) {
+        if (w > 0.0 && on_grid && cell.st.w >= 0.0 && SampleCell(cell, p, rgb)) {
           acc += w * rgb;
           used += w;
         }
       }
+  } else if (mode == 0) {
+    // Constant weights: no aperture function per pixel (a loop of its own, so that llvmpipe
+    // does not evaluate both sides of a select).
+    for (int k = 0; k < n_cells; ++k) {
+      Cell cell = GetCell(k);
+      float w = cell.st.z;
+      if (w > 0.0 && SampleCell(cell, p, rgb)) {
+        acc += w * rgb;
+        used += w;
+      }
+    }
   } else {
     for (int k = 0; k < n_cells; ++k) {
-      Cell cell = cells[k];
-      float w = mode == 0 ? cell.st.z : ApertureWeight(cell.st.xy - st0);
+      Cell cell = GetCell(k);
+      float w = ApertureWeight(cell.st.xy - st0);
       if (w > 0.0 && SampleCell(cell, p, rgb)) {
         acc += w * rgb;
         used += w;
@@ -196,12 +247,15 @@ void main() {
 )glsl";
 }
 
-std::string AccumulateFragmentShader(bool u8_views) {
+std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight, ApertureCode shape) {
   // One camera's contribution: its view, modulated by its aperture weight, added (GL_ONE, GL_ONE)
   // into RGBA32F (rgb: weighted colour, a: weight) and, per-pixel apertures on a grid, the
   // lattice normaliser into R32F.
-  return Fragment(u8_views, R"glsl(
-uniform int constant_weight;
+  // constant_weight is compiled in: llvmpipe shades every fragment the slow way when the
+  // program holds a discard, even one on a branch that is never taken.
+  return Fragment(
+      views, shape,
+      std::string("#define CONSTANT_WEIGHT ") + (constant_weight ? "1" : "0") + "\n" + R"glsl(
 uniform int accumulate_norm;
 flat in vec4 cell_h0, cell_h1, cell_h2, cell_st;
 layout(location = 0) out vec4 acc_used;
@@ -209,18 +263,33 @@ layout(location = 1) out float norm_out;
 void main() {
   vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
   Cell cell = Cell(cell_h0, cell_h1, cell_h2, cell_st);
-  float w;
-  if (constant_weight != 0) {
-    w = cell.st.z;
-  } else {
-    vec2 st0;
-    if (!ApertureCentre(p, st0)) discard;
-    w = ApertureWeight(cell.st.xy - st0);
-    if (!(w > 0.0)) discard;
-  }
+#if CONSTANT_WEIGHT
+  float w = cell.st.z;
+#else
+  // No discard (see above): a fragment outside the aperture adds zeros.
+  vec2 st0;
+  float w = ApertureCentre(p, st0) ? ApertureWeight(cell.st.xy - st0) : 0.0;
+  if (!(w > 0.0)) w = 0.0;
+#endif
   norm_out = accumulate_norm != 0 ? w : 0.0;
   vec3 rgb;
-  acc_used = cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+  acc_used = w > 0.0 && cell.st.w >= 0.0 && SampleCell(cell, p, rgb) ? vec4(w * rgb, w) : vec4(0.0);
+}
+)glsl");
+}
+
+std::string FilterProbeFragmentShader() {
+  // Row 0 of the output samples row 0 of layer 0 at every quarter texel (clamped to the last
+  // texel), row 1 samples row 1 at x / 1024 texels: what the views' filter gives there.
+  return Fragment(kFiltered, kApBox, R"glsl(
+out vec4 result;
+void main() {
+  vec2 q = gl_FragCoord.xy - 0.5;
+  vec2 uv = q.y < 0.5 ? vec2(min(q.x / 4.0, float(view_size.x - 1)), 0.0)
+                      : vec2(q.x / 1024.0, 1.0);
+  vec3 rgb = vec3(-1.0);
+  Bilerp(0, uv, rgb);
+  result = vec4(rgb, 1.0);
 }
 )glsl");
 }

@@ -20,17 +20,34 @@ enum ApertureCode {
   kApGaussian = 2,
   kApDisc = 3,
   kApImage = 4,
-  kApBilinear = 5
+  kApBilinear = 5,
+  kApImageFiltered = 6  // kApImage through GL's bilinear filter
 };
 // Values of the mode uniform of the single-pass shader.
 enum SinglePassMode { kConstantWeights = 0, kCameraList = 1, kGridWalk = 2 };
 
-// u8_views: views are RGB8UI codes decoded through the lut uniform array; otherwise linear
-// RGB32F.
+// How the fragment shaders read the views (the views uniform):
+//  kCodesFetched: RGB8UI codes, texelFetch, decoded through the lut uniform array, bilinear in
+//    the shader (4 taps);
+//  kFloatFetched: linear RGB32F, texelFetch, bilinear in the shader;
+//  kFiltered: any linear-light texture (GL_SRGB8 decodes before filtering) sampled once with
+//    GL_LINEAR and clamp-to-edge at texel centres (uv + 0.5) * inv_view_size.
+// All three keep Image::Bilerp's border rule (tested on the unnormalised position).
+enum ViewSampling { kCodesFetched = 0, kFloatFetched = 1, kFiltered = 2 };
+
 std::string FullScreenVertexShader();
-std::string SinglePassFragmentShader(bool u8_views);
+// The mode and the aperture shape are compiled in: llvmpipe evaluates every side of a branch on a
+// uniform. uniform_cells > 0: the cells come from a uniform block of that many cells at binding
+// kCellsBinding (much faster on llvmpipe), 0: from the Cells storage buffer.
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                     int uniform_cells);
 std::string AccumulateVertexShader();
-std::string AccumulateFragmentShader(bool u8_views);
+// constant_weight: every fragment of a cell has the cell's weight (st.z); otherwise the aperture
+// function per pixel.
+std::string AccumulateFragmentShader(ViewSampling views, bool constant_weight, ApertureCode shape);
 std::string ResolveFragmentShader();
+// Samples layer 0 of a 256x2 kFiltered view array into a 1024x2 target (gl_renderer.cc's
+// filter probe).
+std::string FilterProbeFragmentShader();
 
 }  // namespace drlf::gl
