@@ -772,6 +772,17 @@ TEST(Manifest, RoundTripEightBitGrid) {
   ASSERT_TRUE(back.depth_range);
   EXPECT_EQ(back.depth_range->first, 2.0);
   EXPECT_EQ(back.depth_range->second, 9.0);
+  EXPECT_FALSE(back.default_focus_depth);
+  EXPECT_FALSE(back.default_aperture_diameter);
+  // A set's default view (a light-field-renderer folder's) survives the round trip.
+  LightField with_view = lf;
+  with_view.default_focus_depth = 6.25;
+  with_view.default_aperture_diameter = 3.5;
+  WriteManifestFolder(with_view, tmp.path() / "view");
+  const LightField view_back = LoadLightField(tmp.path() / "view", Quiet());
+  EXPECT_EQ(view_back.default_focus_depth, 6.25);
+  EXPECT_EQ(view_back.default_aperture_diameter, 3.5);
+  EXPECT_EQ(view_back.provenance.default_focus.origin, Origin::kManifest);
   for (size_t i = 0; i < lf.size(); ++i) {
     const Image& a = lf.camera(i).image;
     const Image& b = back.camera(i).image;
@@ -956,6 +967,10 @@ TEST_F(ManifestInput, BadInputNamesFileAndField) {
   EXPECT_CONTAINS(m, "missing.png");
   m = Error("{\"drlf_lightfield\": 1, \"color\": \"adobe\", \"cameras\": [" + good + "]}");
   EXPECT_CONTAINS(m, "lightfield.json: color: expected \"srgb\" or \"linear\", got \"adobe\"");
+  m = Error(Doc(good, ", \"default_focus_depth\": 0"));
+  EXPECT_CONTAINS(m, "lightfield.json: default_focus_depth: expected a non-zero finite depth");
+  m = Error(Doc(good, ", \"default_aperture_diameter\": -2"));
+  EXPECT_CONTAINS(m, "lightfield.json: default_aperture_diameter: expected a diameter");
   m = Error("{\"cameras\": [" + good + "]}");
   EXPECT_CONTAINS(m, "lightfield.json: drlf_lightfield: missing");
   m = Error("{\"drlf_lightfield\": 7, \"cameras\": [" + good + "]}");

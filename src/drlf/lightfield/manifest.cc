@@ -5,6 +5,8 @@
 //    "camera_surface": {"origin": [..], "s_axis": [..], "t_axis": [..]}, (optional: fitted)
 //    "calibrated": true,                                               (optional, default true)
 //    "depth_range": [near, far],                                       (optional)
+//    "default_focus_depth": z, "default_aperture_diameter": d,         (optional: the view to
+//                                                                       show first)
 //    "cameras": [{"image": "views/view_00_00.png", "row": 0, "col": 0,
 //                 "P": [[..4..], [..4..], [..4..]]}                    (or "K", "R", "t")]}
 
@@ -64,7 +66,7 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
                                            version.dump(), kManifestVersion));
   for (const auto& [key, value] : j.items())
     if (!Known(key, {"drlf_lightfield", "color", "grid", "camera_surface", "cameras", "calibrated",
-                     "depth_range"}))
+                     "depth_range", "default_focus_depth", "default_aperture_diameter"}))
       DRLF_LOG_WARN("{}: unknown key '{}' (ignored)", in.file(), key);
 
   ReadOptions read_options;
@@ -117,6 +119,22 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
     if (!j["calibrated"].is_boolean())
       in.Fail("calibrated", fmt::format("expected true or false, got {}", Shape(j["calibrated"])));
     calibrated = j["calibrated"].get<bool>();
+  }
+  // The view the set asks to be shown first (LightField::default_focus_depth and
+  // default_aperture_diameter), as a converted light-field-renderer folder or cache states it.
+  std::optional<double> default_focus_depth, default_aperture_diameter;
+  if (j.contains("default_focus_depth")) {
+    const double z = in.Number(j["default_focus_depth"], "default_focus_depth");
+    if (!(std::isfinite(z) && z != 0))
+      in.Fail("default_focus_depth", fmt::format("expected a non-zero finite depth, got {}", z));
+    default_focus_depth = z;
+  }
+  if (j.contains("default_aperture_diameter")) {
+    const double d = in.Number(j["default_aperture_diameter"], "default_aperture_diameter");
+    if (!(d > 0 && d <= 1000))
+      in.Fail("default_aperture_diameter",
+              fmt::format("expected a diameter in (0, 1000] camera spacings, got {}", d));
+    default_aperture_diameter = d;
   }
   std::optional<std::pair<double, double>> depth_range;
   if (j.contains("depth_range")) {
@@ -227,6 +245,12 @@ LightField LoadManifest(const fs::path& path, const LoadOptions& options) {
   lf.set_calibrated(calibrated);
   lf.set_source_format("manifest");
   lf.depth_range = depth_range;
+  lf.default_focus_depth = default_focus_depth;
+  lf.default_aperture_diameter = default_aperture_diameter;
+  if (default_focus_depth || default_aperture_diameter)
+    lf.provenance.default_focus = {Origin::kManifest,
+                                   "lightfield.json default_focus_depth, "
+                                   "default_aperture_diameter"};
   return lf;
 }
 
@@ -314,6 +338,11 @@ void WriteManifestFolder(const LightField& lf, const fs::path& dir_in, bool over
         std::isfinite(lf.depth_range->second))
       text += fmt::format("  \"depth_range\": {},\n",
                           json::array({lf.depth_range->first, lf.depth_range->second}).dump());
+    if (lf.default_focus_depth && std::isfinite(*lf.default_focus_depth))
+      text += fmt::format("  \"default_focus_depth\": {},\n", json(*lf.default_focus_depth).dump());
+    if (lf.default_aperture_diameter)
+      text += fmt::format("  \"default_aperture_diameter\": {},\n",
+                          json(*lf.default_aperture_diameter).dump());
     text += "  \"cameras\": [\n";
     for (size_t i = 0; i < lf.size(); ++i) {
       const DataCamera& c = lf.camera(i);
