@@ -285,7 +285,9 @@ TEST(Coherent, RenderIntoReusesTheOutputAndOverwritesEveryPixel) {
   for (const auto& [cam, s] :
        {std::pair{on, Settings(lf, 4.0, ApertureShape::kBox, 7)}, std::pair{off, general}}) {
     const RenderOutput fresh = RenderCoherent(lf, cam, s);
-    RenderOutput out{MakeRgbImage(cam.width(), cam.height()), Image(cam.width(), cam.height(), 1)};
+    RenderOutput out;
+    out.color = MakeRgbImage(cam.width(), cam.height());
+    out.weight = Image(cam.width(), cam.height(), 1);
     for (Image* im : {&out.color, &out.weight})
       std::fill_n(im->data<float>(), im->num_values(), std::nanf(""));
     const void* storage = out.color.raw();
@@ -294,7 +296,9 @@ TEST(Coherent, RenderIntoReusesTheOutputAndOverwritesEveryPixel) {
     EXPECT_EQ(0, std::memcmp(out.color.raw(), fresh.color.raw(), fresh.color.size_bytes()));
     EXPECT_EQ(0, std::memcmp(out.weight.raw(), fresh.weight.raw(), fresh.weight.size_bytes()));
 
-    RenderOutput wrong{MakeRgbImage(7, 5), Image(cam.width(), cam.height(), 3)};
+    RenderOutput wrong;
+    wrong.color = MakeRgbImage(7, 5);
+    wrong.weight = Image(cam.width(), cam.height(), 3);
     RenderCoherent(lf, cam, s, &wrong);
     ASSERT_EQ(wrong.color.width(), cam.width());
     ASSERT_EQ(wrong.weight.channels(), 1);

@@ -143,8 +143,9 @@ RenderOutput RenderRayTraced(const LightField& lf, const DesiredCamera& camera,
                          lf.size());
   if (ChoosesPerRay(settings)) return RenderPerRay(lf, camera, settings);
   if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
-  RenderOutput out{MakeRgbImage(camera.width(), camera.height()),
-                   Image(camera.width(), camera.height(), 1)};
+  RenderOutput out;
+  out.color = MakeRgbImage(camera.width(), camera.height());
+  out.weight = Image(camera.width(), camera.height(), 1);
   // Section 7.1: for each pixel, the ray through o and (x, y), reconstructed from the cameras in
   // its aperture. Each pixel writes only its own output, so threads cannot change the result.
   ParallelFor2D(camera.width(), camera.height(), [&](int x, int y) {

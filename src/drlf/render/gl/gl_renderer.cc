@@ -706,7 +706,9 @@ RenderOutput GlRenderer::Render(const DesiredCamera& camera, const RenderSetting
   // Waits for the frame: the read-back is part of every timed frame.
   glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
   CheckGl("reading the frame back");
-  RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1)};
+  RenderOutput out;
+  out.color = MakeRgbImage(w, h);
+  out.weight = Image(w, h, 1);
   float* color = out.color.data<float>();
   float* weight = out.weight.data<float>();
   // GL's row 0 is image row 0 (pixel centres at gl_FragCoord - 0.5), so rows copy straight.
