@@ -51,7 +51,7 @@ void RunExportWeb(ExportWebOptions& opt) {
   const LightField lf = opt.view.Load(opt.input, opt.loader);
   WebExportReport r;
   try {
-    r = ExportWeb(lf, opt.view.view(), opt.output, w);
+    r = ExportWeb(lf, opt.view.ViewFor(lf), opt.output, w);
   } catch (const ParameterError& e) {
     static const std::map<std::string, std::string> kFlags = {{"max_size", "--max-size"},
                                                               {"views", "--views"},

@@ -87,6 +87,9 @@ struct ViewFlags {
   // Loads the light field (LoadInput) as the view's data cameras describe it: their focal lengths
   // scaled by --data-focal-scale or the view file's data_cameras.focal_scale.
   LightField Load(const std::string& path, const LoaderFlags& loader) const;
+  // The view with what lf states for what the command line left open: the data set's default
+  // aperture (light-field-renderer's f-stop) when neither a flag nor a view file gave one.
+  View ViewFor(const LightField& lf) const;
   // The view the command line describes (after Validate).
   const View& view() const { return view_; }
   // Whether a focus was given, by a flag or by the view file.
@@ -117,9 +120,6 @@ struct ViewFlags {
   void ApplyCamera();
   void ApplyFocus();
   void ApplyAperture();
-  // The view with what lf states for what the command line left open: the data set's default
-  // aperture (light-field-renderer's f-stop) when neither a flag nor a view file gave one.
-  View ViewFor(const LightField& lf) const;
 
   CLI::App* app_ = nullptr;
   ViewGroups groups_;

@@ -171,6 +171,20 @@ TEST_F(WebCliTest, ExportWritesTheFolderAndRefusesBadInput) {
   EXPECT_NE(ReadTextFile(Path("small/manifest.json")).find("\"dropped_views\": []"),
             std::string::npos);
 
+  // A set that states its default view (a light-field-renderer folder, converted) opens the page
+  // with its aperture, as drlf render does, unless an aperture flag is given.
+  std::string json = ReadTextFile(Path("sample/lightfield.json"));
+  json.insert(json.find('\n') + 1, "  \"default_aperture_diameter\": 3.5,\n");
+  std::ofstream(Path("sample/default-view.json")) << json;
+  r = Run("-q export-web sample/default-view.json -o defview --no-depth-map");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string data = ReadTextFile(Path("defview/drlf-data.js"));
+  EXPECT_NE(data.find("\"aperture\":{\"shape\":\"disc\",\"shrink_at_edge\":false,\"size\":3.5"),
+            std::string::npos);
+  r = Run("-q export-web sample/default-view.json -o flagview --no-depth-map --aperture-size 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(ReadTextFile(Path("flagview/drlf-data.js")).find("\"size\":2.0"), std::string::npos);
+
   const std::pair<const char*, const char*> bad[] = {
       {"--views 9x2", "--views"},
       {"--budget-mb 0.001", "--budget-mb"},
