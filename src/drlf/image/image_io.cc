@@ -89,6 +89,17 @@ Image ReadImage(const fs::path& path, const ReadOptions& options) {
   }
   const int file_channels = spec.nchannels;
   const int keep = options.force_rgb ? std::min(file_channels, 3) : file_channels;
+  // A header that claims far more pixels than its file can hold (no codec drlf reads compresses
+  // real pixels a millionfold: deflate stops near 1000:1, a flat lossless WebP near 1e5:1) is
+  // refused before its buffer is allocated: a 35-byte WebP claiming 16166x15421 took 9 s and
+  // 1.1 GB to refuse after decoding failed (found by the aperture_image fuzz target).
+  const double claimed = static_cast<double>(spec.width) * spec.height * file_channels *
+                         static_cast<double>(BytesPerChannel(format));
+  std::error_code size_error;
+  const auto file_bytes = fs::file_size(path, size_error);
+  if (!size_error && claimed > 64.0 * 1048576 && claimed > 1e6 * static_cast<double>(file_bytes))
+    ThrowInputError("{}: corrupt image: its header claims {}x{}x{} pixels from {} bytes",
+                    path.string(), spec.width, spec.height, file_channels, file_bytes);
   Image raw(spec.width, spec.height, file_channels, format);
   if (!in->read_image(0, 0, 0, file_channels, type, raw.raw())) {
     std::string err = in->geterror();

@@ -104,6 +104,29 @@ TEST(ImageIo, TruncatedFilesOfEveryFormatAreInputErrors) {
   }
 }
 
+// A header claiming far more pixels than the file holds is refused before anything is allocated:
+// a PFM written by hand claiming 20000x20000 RGB floats (4.8 GB) in 30 bytes, and the aperture
+// fuzz target's 35-byte WebP claiming 16166x15421 (fuzz/regressions/aperture_image/).
+TEST(ImageIo, HeadersClaimingHugeImagesAreRefusedBeforeAllocating) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "huge.pfm", std::ios::binary) << "PF\n20000 20000\n-1.0\n12345678";
+  const unsigned char webp[] = {0x2f, 0x25, 0x3f, 0x0f, 0x0f, 0x0f, 0x07, 0x0f, 0x0f,
+                                0x0f, 0x0f, 0x0f, 0x0f, 0x0f, 0x0f, 0x0f, 0x0f, 0x0f,
+                                0x25, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x5d,
+                                0x00, 0x93, 0x89, 0x2f, 0x2f, 0x2f, 0x47, 0x2f};
+  std::ofstream(dir.path() / "huge.webp", std::ios::binary)
+      .write(reinterpret_cast<const char*>(webp), sizeof webp);
+  for (const char* name : {"huge.pfm", "huge.webp"}) {
+    try {
+      ReadImage(dir.path() / name);
+      ADD_FAILURE() << name << ": expected InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("its header claims"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ImageIo, RefusesToOverwriteAndLeavesNoPartialFile) {
   testing::TempDir dir;
   const fs::path p = dir.path() / "out.png";
