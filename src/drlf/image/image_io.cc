@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <system_error>
 
 #include "drlf/util/atomic_file.h"
@@ -100,6 +101,14 @@ Image ReadImage(const fs::path& path, const ReadOptions& options) {
   if (!size_error && claimed > 64.0 * 1048576 && claimed > 1e6 * static_cast<double>(file_bytes))
     ThrowInputError("{}: corrupt image: its header claims {}x{}x{} pixels from {} bytes",
                     path.string(), spec.width, spec.height, file_channels, file_bytes);
+  // PFM and binary PNM store their pixels raw: a file shorter than its pixels is cut (a PFM
+  // claiming 10000000x2 in 121 bytes made OpenImageIO allocate 10 GB; the pfm fuzz target).
+  if (!size_error && std::string_view(in->format_name()) == "pnm" &&
+      claimed > static_cast<double>(file_bytes))
+    ThrowInputError(
+        "{}: truncated image: its header claims {}x{}x{} pixels ({} bytes) but the "
+        "file has {} bytes",
+        path.string(), spec.width, spec.height, file_channels, claimed, file_bytes);
   Image raw(spec.width, spec.height, file_channels, format);
   if (!in->read_image(0, 0, 0, file_channels, type, raw.raw())) {
     std::string err = in->geterror();

@@ -116,7 +116,11 @@ TEST(ImageIo, HeadersClaimingHugeImagesAreRefusedBeforeAllocating) {
                                 0x00, 0x93, 0x89, 0x2f, 0x2f, 0x2f, 0x47, 0x2f};
   std::ofstream(dir.path() / "huge.webp", std::ios::binary)
       .write(reinterpret_cast<const char*>(webp), sizeof webp);
-  for (const char* name : {"huge.pfm", "huge.webp"}) {
+  // A raw format shorter than its pixels is cut, whatever the ratio: 80 MB claimed in 120 bytes
+  // (OpenImageIO allocated 10 GB reading it; the pfm fuzz target).
+  std::ofstream(dir.path() / "cut.pfm", std::ios::binary) << "Pf\n10000000 2\n-1.0\n"
+                                                          << std::string(100, '\x3f');
+  for (const char* name : {"huge.pfm", "huge.webp", "cut.pfm"}) {
     try {
       ReadImage(dir.path() / name);
       ADD_FAILURE() << name << ": expected InputError";
