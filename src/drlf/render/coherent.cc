@@ -763,12 +763,25 @@ Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surfac
   return PlaneInducedHomography(st_from_world, camera.projection(), c);
 }
 
-CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
+namespace {
+
+// kReference, kHomography, or kShiftAdd for every constant-aperture frame (whose cells then tell
+// the shift-and-add from the scaled one: ConstantAperturePath).
+CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
   // Depth maps, focal surface sets and per-ray apertures (Section 4.3) are ray traced.
   if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings))
     return CoherentPath::kReference;
   if (!IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kHomography;
+  return CoherentPath::kShiftAdd;
+}
+
+}  // namespace
+
+CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
+                             const RenderSettings& settings) {
+  const CoherentPath path = PathBeforeCells(lf, camera, settings);
+  if (path != CoherentPath::kShiftAdd) return path;
   Frame f;
   f.lf = &lf;
   f.settings = &settings;
@@ -788,7 +801,7 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
-  const CoherentPath path = CoherentPathFor(lf, camera, settings);
+  CoherentPath path = PathBeforeCells(lf, camera, settings);
   if (path == CoherentPath::kReference) {
     *out_ptr = RenderRayTraced(lf, camera, settings);
     return;
@@ -813,39 +826,29 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
   const int wd = f.width, hd = f.height;
 
-  if (path == CoherentPath::kShiftAdd || path == CoherentPath::kScaledShiftAdd) {
+  if (path == CoherentPath::kShiftAdd) {
     PrepareConstantAperture(camera, plane, &f);
+    path = ConstantAperturePath(f);
     const bool all_shifts =
         std::all_of(f.cells.begin(), f.cells.end(), [](const Cell& c) { return c.shift; });
-    if (!all_shifts && path == CoherentPath::kScaledShiftAdd) {
-      const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
-      const int tiles_y = (hd + kShiftTileRows - 1) / kShiftTileRows;
-      ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
-        const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
-        thread_local Tile tile;
-        thread_local ScaledScratch scratch;
-        tile.Reset(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
-                   ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false,
-                   !f.norm.has_value());
-        for (const Cell& cell : f.cells) ScaledCellTile(cell, tile, &scratch);
-        Finish(f, tile, &out);
-      });
-      return;
-    }
-    if (all_shifts) {
-      const std::vector<ShiftGroup> groups = GroupShifts(f.cells);
+    if (all_shifts || path == CoherentPath::kScaledShiftAdd) {
+      const std::vector<ShiftGroup> groups =
+          all_shifts ? GroupShifts(f.cells) : std::vector<ShiftGroup>{};
       const int tiles_x = (wd + kShiftTileWidth - 1) / kShiftTileWidth;
       const int tiles_y = (hd + kShiftTileRows - 1) / kShiftTileRows;
       // Each tile adds the cameras in the same fixed order whatever thread runs it.
       ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {
         const int tx = static_cast<int>(k % tiles_x), ty = static_cast<int>(k / tiles_x);
         thread_local Tile tile;
-        thread_local ShiftScratch scratch;
         tile.Reset(tx * kShiftTileWidth, std::min(wd, (tx + 1) * kShiftTileWidth),
                    ty * kShiftTileRows, std::min(hd, (ty + 1) * kShiftTileRows), false,
                    !f.norm.has_value());
-        for (size_t g = 0; g < groups.size(); ++g) {
-          ShiftAddGroup(groups[g], tile, &scratch);
+        if (all_shifts) {
+          thread_local ShiftScratch scratch;
+          for (const ShiftGroup& g : groups) ShiftAddGroup(g, tile, &scratch);
+        } else {
+          thread_local ScaledScratch scratch;
+          for (const Cell& cell : f.cells) ScaledCellTile(cell, tile, &scratch);
         }
         Finish(f, tile, &out);
       });
