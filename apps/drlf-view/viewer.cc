@@ -166,6 +166,17 @@ void EncodeFrame(const Image& color, std::vector<uint8_t>* rgba) {
 const char* kShapeNames[] = {"box", "tent", "gaussian", "disc"};
 const ApertureShape kShapes[] = {ApertureShape::kBox, ApertureShape::kTent,
                                  ApertureShape::kGaussian, ApertureShape::kDisc};
+// The centre data camera's focal length and horizontal field of view (Section 9.2's panel).
+struct DataFocal {
+  double px = 0, fov_deg = 0;
+};
+DataFocal CentreDataFocal(const LightField& lf) {
+  Mat3 K, R;
+  Vec3 t;
+  lf.camera(lf.CentreCamera()).projection.Decompose(&K, &R, &t);
+  return {K(0, 0), 2 * std::atan(0.5 * lf.width() / K(0, 0)) * 180 / M_PI};
+}
+
 const ViewRenderer kRenderers[] = {ViewRenderer::kCoherent, ViewRenderer::kGl,
                                    ViewRenderer::kGlAccumulate};
 
@@ -501,6 +512,7 @@ class App {
   // sharing its pixels, scaled by lf_scale_.
   std::shared_ptr<const LightField> base_lf_;
   double lf_scale_ = 1.0;
+  DataFocal data_focal_;  // lf_'s centre camera, for the panel
   std::string lf_path_;
   Job<std::shared_ptr<LightField>> load_;
   std::string loading_path_;
@@ -872,6 +884,7 @@ void App::PollJobs() {
 void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
   lf_ = base_lf_ = std::move(lf);
   lf_scale_ = 1.0;
+  data_focal_ = CentreDataFocal(*lf_);
   range_ = SuggestFocusRange(*lf_);
   gl_.reset();
   const DataCamera& centre = lf_->camera(lf_->CentreCamera());
@@ -899,6 +912,7 @@ void App::UseDataCameras(const ViewDataCameras& d) {
   if (!base_lf_ || d.focal_scale == lf_scale_) return;
   lf_ = ApplyViewDataCameras(base_lf_, d);
   lf_scale_ = d.focal_scale;
+  data_focal_ = CentreDataFocal(*lf_);
   // A stated depth range moves in disparity with the focal length; an estimated one is in pixels.
   if (range_.depths) range_ = SuggestFocusRange(*lf_);
 }
@@ -907,13 +921,8 @@ void App::SetDataFocalScale(double scale) {
   if (!lf_) return;
   view_.data_cameras.focal_scale = std::clamp(scale, kMinDataFocalScale, kMaxDataFocalScale);
   UseDataCameras(view_.data_cameras);
-  const DataCamera& c = lf_->camera(lf_->CentreCamera());
-  Mat3 K, R;
-  Vec3 t;
-  c.projection.Decompose(&K, &R, &t);
   SetStatus(fmt::format("data cameras' focal length x{:.4g}: {:.1f} px, field of view {:.1f} deg",
-                        view_.data_cameras.focal_scale, K(0, 0),
-                        2 * std::atan(0.5 * lf_->width() / K(0, 0)) * 180 / M_PI));
+                        view_.data_cameras.focal_scale, data_focal_.px, data_focal_.fov_deg));
   Changed(true);  // a plane set is scored again with the new cameras
 }
 
@@ -2318,14 +2327,8 @@ void App::DrawUi() {
       float fs = static_cast<float>(view_.data_cameras.focal_scale);
       if (ImGui::SliderFloat("data f (x)", &fs, 0.25f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
         SetDataFocalScale(fs);
-      {
-        Mat3 K, R;
-        Vec3 t;
-        lf_->camera(lf_->CentreCamera()).projection.Decompose(&K, &R, &t);
-        ImGui::Text("data cameras %.0f px, %.1f deg (%s)", K(0, 0),
-                    2 * std::atan(0.5 * lf_->width() / K(0, 0)) * 180 / M_PI,
-                    lf_->calibrated() ? "calibrated" : "guessed");
-      }
+      ImGui::Text("data cameras %.0f px, %.1f deg (%s)", data_focal_.px, data_focal_.fov_deg,
+                  lf_->calibrated() ? "calibrated" : "guessed");
       if (lf_->grid()) {
         static int rc[2] = {0, 0};
         ImGui::InputInt2("row, col", rc);
