@@ -63,21 +63,25 @@ void BM_Depth80Planes(benchmark::State& state) {
 BENCHMARK(BM_Depth80Planes)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The score volume of depth's sweep alone (trimmed variance about the centre view, 30% kept,
-// Catmull-Rom), 80 planes.
+// Catmull-Rom), 80 planes. Arg: the deviation window (depth's default 1, or 0: per pixel).
 void BM_DepthSweep80Planes(benchmark::State& state) {
   const LightField& lf = BenchLightField();
   const DepthOptions d;
   ScoreOptions o = d.scores;
   o.centre_camera = lf.CentreCamera();
+  o.deviation_window = static_cast<int>(state.range(0));
   const PlaneStack stack = PlanesByDepth(lf, 14.0, 120.0, 80);
   const DesiredCamera ref = DesiredCamera::OfDataCamera(lf, lf.CentreCamera());
   for (auto _ : state) {
     ScoreVolume v = ComputeScores(lf, ref, stack, o);
     benchmark::DoNotOptimize(v.score[0].raw());
   }
-  state.SetLabel("trimmed about the view, cubic, 81 views x 80 planes x 512x512");
+  state.SetLabel(
+      fmt::format("trimmed about the view, cubic, deviation window {}, 81 views x 80 "
+                  "planes x 512x512",
+                  o.deviation_window));
 }
-BENCHMARK(BM_DepthSweep80Planes)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DepthSweep80Planes)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The 4-plane set of a multi-focal frame (what the viewer's multi-focal mode needs): scores of
 // 16 planes (or the thesis' 8, Fig. 4-15b) squashed to 4 with max, at the centre view's 512x512

@@ -4,12 +4,15 @@
 //   build/bench/drlf_depth_eval [HCI_DIR] [PLANES]
 // Methods: "plain" (plane sweep: colour variance, 7x7 box, winner-take-all), "wta" (the
 // occlusion-aware trimmed cost, parabola, weighted median r 12: the method before SGM) and "sgm"
-// (drlf depth's default).
+// (drlf depth's default). DRLF_DEPTH_EVAL_OBJECTS=1 adds each synthetic object's median error and
+// BadPix(0.07).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -38,7 +41,8 @@ DepthOptions Method(const std::string& name) {
   } else if (name == "wta-cubic") {
     o.method = DepthMethod::kWinnerTakeAll;
   } else if (name.rfind("x-", 0) == 0) {
-    // x-COST-AGG-R-P1-P2: experiments
+    // x-COST-AGG-R-P1-P2: experiments (also PF_R, PF_C, PF_S: the plane fit; WMF_R: the median's
+    // radius; MKS: median_keep_steps; DW: the deviation window; WG_LO, WG_HI: its gradients)
     char cost[32], agg[32];
     int r;
     double p1, p2;
@@ -55,6 +59,10 @@ DepthOptions Method(const std::string& name) {
     if (const char* e = std::getenv("PF_C")) o.plane_fit.colour_sigma = std::atof(e);
     if (const char* e = std::getenv("PF_S")) o.plane_fit.residual_sigma = std::atof(e);
     if (const char* e = std::getenv("WMF_R")) o.median_radius = std::atoi(e);
+    if (const char* e = std::getenv("DW")) o.scores.deviation_window = std::atoi(e);
+    if (const char* e = std::getenv("WG_LO")) o.scores.window_gradient[0] = std::atof(e);
+    if (const char* e = std::getenv("WG_HI")) o.scores.window_gradient[1] = std::atof(e);
+    if (const char* e = std::getenv("MKS")) o.median_keep_steps = std::atof(e);
   } else if (name == "sgm-robust") {
     o.scores.cost = ColorCost::kRobust;
   } else if (name == "wta-robust") {
@@ -69,6 +77,7 @@ DepthOptions Method(const std::string& name) {
   return o;
 }
 
+const Image* g_ids = nullptr;
 void Evaluate(const std::string& scene, const LightField& lf, int view, const Image& truth,
               std::pair<double, double> range, int planes) {
   static const std::vector<std::string> methods = [] {
@@ -100,6 +109,20 @@ void Evaluate(const std::string& scene, const LightField& lf, int view, const Im
     std::printf("| %s | %s | %.2f%% | %.2f%% | %.3f | %.2f s | median err %.3f |\n", scene.c_str(),
                 m.c_str(), e7.bad_pixel_percent, e3.bad_pixel_percent, e7.mse_x100, s,
                 err[err.size() / 2]);
+    if (g_ids && std::getenv("DRLF_DEPTH_EVAL_OBJECTS")) {
+      std::map<int, std::vector<float>> per;
+      for (int y = 15; y < truth.height() - 15; ++y)
+        for (int x = 15; x < truth.width() - 15; ++x)
+          per[(int)std::lround(g_ids->at(x, y, 0))].push_back(d.disparity.at(x, y, 0) -
+                                                              truth.at(x, y, 0));
+      for (auto& [id, v] : per) {
+        std::sort(v.begin(), v.end());
+        int bad = 0;
+        for (float e : v) bad += !(std::abs(e) <= 0.07f);
+        std::printf("   obj %d: %zu px, median %.3f, bad %.1f%%\n", id, v.size(), v[v.size() / 2],
+                    100.0 * bad / v.size());
+      }
+    }
     if (const char* dir = std::getenv("DRLF_DEPTH_EVAL_DUMP"); dir && *dir) {
       Image e(truth.width(), truth.height(), 1);
       for (int y = 0; y < truth.height(); ++y)
@@ -130,6 +153,7 @@ int main(int argc, char** argv) {
                       SceneKind::kDefault}) {
     const testing::DepthScene d = testing::MakeDepthScene(k);
     const double m = 0.05 * (d.max_disparity - d.min_disparity);
+    g_ids = &d.s.ids[d.view];
     Evaluate(ToString(k), d.s.lf, d.view, d.truth, {d.max_disparity + m, d.min_disparity - m},
              planes);
   }

@@ -18,7 +18,8 @@ namespace {
 struct DepthCommandOptions {
   std::string input, output, png, view, as = "disparity", range, planes = "64", truth;
   std::string method = "sgm", aggregate = "none", aggregate_radius = "4", median_radius;
-  std::string p1 = "0.02", p2 = "0.5", filter = "cubic", focus_cue = "0", focus_radius = "3";
+  std::string p1 = "0.0025", p2 = "0.25", filter = "cubic", focus_cue = "0", focus_radius = "3";
+  std::string deviation_window = "1", median_keep = "2";
   bool no_png = false, no_refine = false;
   LoaderFlags loader;
   ScoreFlags scores;
@@ -69,6 +70,11 @@ void RunDepth(DepthCommandOptions& opt) {
   if (focus_cue > 0 && method != DepthMethod::kSemiGlobal)
     ThrowUsageError("--focus-cue: needs --method sgm");
   const int focus_radius = ParseInt("--focus-radius", opt.focus_radius, 0, 64);
+  const int deviation_window =
+      ParseInt("--deviation-window", opt.deviation_window, 0, kMaxDeviationWindow);
+  const double median_keep = ParseNumber("--median-keep", opt.median_keep);
+  if (!(median_keep >= 0 && median_keep <= 1000))
+    ThrowUsageError("--median-keep: expected plane steps in [0, 1000], got '{}'", opt.median_keep);
   std::optional<CameraRef> view;
   if (!opt.view.empty()) view = ParseCameraRef("--view", opt.view);
   std::vector<CameraRef> exclude;
@@ -100,6 +106,8 @@ void RunDepth(DepthCommandOptions& opt) {
     ThrowUsageError("--filter: expected cubic or bilinear, got '{}'", opt.filter);
   d.sgm.p1 = p1;
   d.sgm.p2 = p2;
+  d.scores.deviation_window = deviation_window;
+  d.median_keep_steps = median_keep;
   d.focus_weight = focus_cue;
   d.focus_radius = focus_radius;
   if (range) {
@@ -196,10 +204,10 @@ Command AddDepthCommand(CLI::App& parent) {
                   "sgm: penalty of a one-plane change between neighbours (matching cost 1 - score "
                   "is in [0, 1])")
       ->type_name("P")
-      ->default_str("0.02");
+      ->default_str("0.0025");
   app->add_option("--p2", opt->p2, "sgm: penalty of a larger jump where the colour is constant")
       ->type_name("P")
-      ->default_str("0.5");
+      ->default_str("0.25");
   app->add_option("--filter", opt->filter,
                   "How views are sampled between pixels: cubic (Catmull-Rom; no pull towards "
                   "whole-pixel shifts) or bilinear")
@@ -229,6 +237,17 @@ Command AddDepthCommand(CLI::App& parent) {
                   "Radius of the edge-aware weighted median filter after the choice (0: none; "
                   "default: 4 with sgm, 12 with wta)")
       ->type_name("R");
+  app->add_option("--median-keep", opt->median_keep,
+                  "sgm: the median replaces only disparities more than this many plane steps "
+                  "from it (0: every pixel takes the median)")
+      ->type_name("STEPS")
+      ->default_str("2");
+  app->add_option("--deviation-window", opt->deviation_window,
+                  "Trimmed cost: where the view's texture is weak (under 3 codes per pixel), "
+                  "average each camera's deviations over a (2R+1)^2 window before ranking, so "
+                  "8-bit views are not pulled to whole-pixel disparities (0: per pixel)")
+      ->type_name("R")
+      ->default_str("1");
   app->add_option("--truth", opt->truth,
                   "Ground-truth disparity PFM: print BadPix(0.07) and MSE*100 (HCI metrics)")
       ->type_name("GT.pfm");

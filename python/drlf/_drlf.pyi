@@ -118,7 +118,8 @@ class LightField:
               filter: Literal["cubic", "bilinear"] = ...,
               exclude: CameraName | Sequence[CameraName] | None = ..., median_radius: int = ...,
               refine: bool = ..., p1: float = ..., p2: float = ..., focus_cue: float = ...,
-              focus_radius: int = ...) -> dict[str, Any]: ...
+              focus_radius: int = ..., deviation_window: int = ...,
+              median_keep: float = ...) -> dict[str, Any]: ...
     def autofocus(self, view: View | PathLike | None = ..., *,
                   depths: tuple[float, float, int] | None = ...,
                   disparities: tuple[float, float, int] | None = ...,

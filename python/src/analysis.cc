@@ -102,7 +102,7 @@ void BindAnalysis(py::module_& m) {
          const py::object& disparity_range, int planes, const std::string& cost,
          std::optional<double> keep, double tolerance, const std::string& filter,
          const py::object& exclude, int median_radius, bool refine, double p1, double p2,
-         double focus_cue, int focus_radius) {
+         double focus_cue, int focus_radius, int deviation_window, double median_keep) {
         const LightField& lf = *l.lf;
         DepthOptions d;
         d.view = view.is_none() ? lf.CentreCamera() : CameraIndex(lf, view, "view");
@@ -136,6 +136,12 @@ void BindAnalysis(py::module_& m) {
         if (focus_radius < 0 || focus_radius > 64) ThrowValue("focus_radius", "expected 0..64");
         d.focus_weight = focus_cue;
         d.focus_radius = focus_radius;
+        if (deviation_window < 0 || deviation_window > kMaxDeviationWindow)
+          ThrowValue("deviation_window", "expected 0.." + std::to_string(kMaxDeviationWindow));
+        d.scores.deviation_window = deviation_window;
+        if (!(median_keep >= 0 && median_keep <= 1000))
+          ThrowValue("median_keep", "expected 0..1000");
+        d.median_keep_steps = median_keep;
         if (!disparity_range.is_none()) {
           const auto r = disparity_range.cast<std::pair<double, double>>();
           if (!std::isfinite(r.first) || !std::isfinite(r.second) || r.first == r.second)
@@ -165,8 +171,10 @@ void BindAnalysis(py::module_& m) {
       py::arg("disparity_range") = py::none(), py::arg("planes") = 64, py::arg("cost") = "trimmed",
       py::arg("keep") = py::none(), py::arg("tolerance") = 0.03, py::arg("filter") = "cubic",
       py::arg("exclude") = py::none(), py::arg("median_radius") = -1, py::arg("refine") = true,
-      py::arg("p1") = 0.02, py::arg("p2") = 0.5, py::arg("focus_cue") = 0.0,
+      py::arg("p1") = SgmOptions().p1, py::arg("p2") = SgmOptions().p2, py::arg("focus_cue") = 0.0,
       py::arg("focus_radius") = 3,
+      py::arg("deviation_window") = DepthOptions().scores.deviation_window,
+      py::arg("median_keep") = DepthOptions().median_keep_steps,
       R"(Depth from focus (thesis Ch. 10), as `drlf depth`: the disparity map of one view.
 
 view: the camera whose depth is estimated (index, (row, col) or 'R,C'; default the centre).
@@ -174,7 +182,8 @@ method: 'sgm' (semi-global matching, default) or 'wta' (winner-take-all + weight
 disparity_range: (near, far) swept in `planes` planes; default the suggested focus range widened
 by 10% of its span. cost, keep (default 0.3), tolerance, filter ('cubic' or 'bilinear'): the
 colour cost. exclude: cameras left out. median_radius (-1: the method's default), refine, p1, p2.
-focus_cue (sgm: the share of the focus cue, 0..1; default 0), focus_radius: as `drlf depth`.
+focus_cue (sgm: the share of the focus cue, 0..1; default 0), focus_radius, deviation_window
+(default 1; 0: per-pixel deviations), median_keep (sgm, plane steps; default 2): as `drlf depth`.
 Returns a dict: disparity (H, W float32, px per camera spacing, HCI sign), depth (world units
 along the normal), confidence ([0, 1]), disparities and depths of the planes, view. The GIL is
 released while it runs.)");

@@ -326,6 +326,9 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   if (!(options.focus_weight >= 0 && options.focus_weight <= 1))
     ThrowInvalidArgument("DepthFromFocus: focus_weight must be in [0, 1], got {}",
                          options.focus_weight);
+  if (!(options.median_keep_steps >= 0 && std::isfinite(options.median_keep_steps)))
+    ThrowInvalidArgument("DepthFromFocus: median_keep_steps must be >= 0, got {}",
+                         options.median_keep_steps);
   if (options.focus_radius < 0 || options.focus_radius > 64)
     ThrowInvalidArgument("DepthFromFocus: focus_radius must be in [0, 64], got {}",
                          options.focus_radius);
@@ -413,12 +416,28 @@ DepthMap DepthFromFocus(const LightField& lf, const DepthOptions& options) {
   const int median_radius = options.median_radius >= 0                   ? options.median_radius
                             : options.method == DepthMethod::kSemiGlobal ? 4
                                                                          : 12;
-  if (median_radius > 0)
+  const double plane_step = std::abs(range.first - range.second) / (options.planes - 1);
+  if (median_radius > 0) {
+    const bool keep_inliers =
+        options.method == DepthMethod::kSemiGlobal && options.median_keep_steps > 0;
+    Image own;
+    if (keep_inliers) own = disparity;
     WeightedMedianFilter(&disparity, guide, median_radius, options.median_sigma,
                          static_cast<float>(0.5 * (range.first + range.second)));
+    if (keep_inliers) {
+      const float keep = static_cast<float>(options.median_keep_steps * plane_step);
+      ParallelFor(0, own.height(), [&](int64_t y) {
+        for (int x = 0; x < own.width(); ++x) {
+          const float d = own.at(x, static_cast<int>(y), 0);
+          float& m = disparity.at(x, static_cast<int>(y), 0);
+          if (std::isfinite(d) && std::abs(d - m) <= keep) m = d;
+        }
+      });
+    }
+  }
   if (options.method == DepthMethod::kSemiGlobal && options.plane_fit.radius > 0) {
     PlaneFitOptions pf = options.plane_fit;
-    pf.residual_sigma *= std::abs(range.first - range.second) / (options.planes - 1);
+    pf.residual_sigma *= plane_step;
     LocalPlaneFit(&disparity, out.confidence, guide, pf);
   }
   out.depth = DepthFromDisparity(lf, disparity);

@@ -53,6 +53,9 @@ struct DepthOptions {
     ScoreOptions s;
     s.keep_fraction = 0.3;
     s.filter = SampleFilter::kCubic;
+    // 3x3 windows of deviations where the view's texture is weak (ScoreOptions: without them the
+    // trimmed cost locks weakly textured surfaces of 8-bit views to integer disparities).
+    s.deviation_window = 1;
     return s;
   }();
   // Deviations are measured from the view's own colour (ScoreOptions::centre_camera = view)
@@ -72,6 +75,11 @@ struct DepthOptions {
   // default (kWinnerTakeAll: 12; kSemiGlobal: 4).
   int median_radius = -1;
   double median_sigma = 12.0;
+  // kSemiGlobal: the median replaces only the outliers, the disparities more than
+  // median_keep_steps plane steps from it; the others keep their own value (a median shifts a
+  // slanted surface by its slope times the offset of the window's weighted centre). 0: every
+  // pixel takes the median (kWinnerTakeAll always does).
+  double median_keep_steps = 2.0;
   // The focus cue (Chapter 10, kSemiGlobal only): the share, in [0, 1], of the matching cost
   // taken from the sharpness of the image refocused on each plane through the voting cameras
   // (FocusMeasure: gradient energy over a (2 focus_radius + 1)^2 window), as 1 - its ratio to the

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -21,18 +22,18 @@ namespace {
 
 // Bounds just above the figures measured (with the parameters chosen over all these scenes, see
 // docs/focus.md): a regression fails.
-// slanted 10.36% / MSE x 100 2.66 (plain sweep 33.98%)
-constexpr double SLANTED_BAD7 = 11.0, SLANTED_MSE = 2.9;
-// weak texture 24.72% / 9.80 (plain sweep 50.80%)
-constexpr double WEAK_BAD7 = 25.5, WEAK_MSE = 10.5;
-// fine occluders 17.18% / 98.8 (plain sweep 72.31%)
-constexpr double FINE_BAD7 = 18.0, FINE_MSE = 105.0;
+// slanted 0.83% / MSE x 100 2.49 (plain sweep 33.98%)
+constexpr double SLANTED_BAD7 = 1.5, SLANTED_MSE = 2.7;
+// weak texture 9.34% / 9.83 (plain sweep 50.80%)
+constexpr double WEAK_BAD7 = 10.0, WEAK_MSE = 10.5;
+// fine occluders 17.18% / 95.8 (plain sweep 72.31%)
+constexpr double FINE_BAD7 = 18.0, FINE_MSE = 100.0;
 // The estimated range, widened by 10%, covers at least 33% of the true span (fine occluders;
 // 58-99% on the others) and reaches at most 49% of the span beyond it (fine occluders).
 constexpr double RANGE_COVER = 0.3, RANGE_OUT = 0.55;
-// HCI backgammon, 9x9 views, 80 planes: 2.73%, BadPix(0.03) 3.82%, MSE x 100 5.25.
+// HCI backgammon, 9x9 views, 80 planes: 2.69%, BadPix(0.03) 3.80%, MSE x 100 5.19.
 constexpr double BG_BAD7 = 2.9, BG_BAD3 = 4.1, BG_MSE = 5.5;
-// 5x5 views, 40 planes: 2.77%, 5.31 (the plain sweep: 32.6%, 46.0).
+// 5x5 views, 40 planes: 2.76%, 5.26 (the plain sweep: 32.6%, 46.0).
 constexpr double BG5_BAD7 = 2.95, BG5_MSE = 5.6;
 
 TEST(EvaluateDisparity, CountsBadPixelsAndMseInsideTheBorder) {
@@ -105,9 +106,11 @@ struct SceneFigures {
   DisparityErrors ours7, ours3, plain7;
 };
 
-SceneFigures MeasureScene(SceneKind kind) {
+SceneFigures MeasureScene(SceneKind kind,
+                          double median_keep_steps = DepthOptions().median_keep_steps) {
   const testing::DepthScene d = testing::MakeDepthScene(kind);
   DepthOptions o;
+  o.median_keep_steps = median_keep_steps;
   o.view = d.view;
   const double m = 0.05 * (d.max_disparity - d.min_disparity);
   o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
@@ -134,6 +137,11 @@ TEST(DepthFromFocus, SlantedSurfacesScene) {
   EXPECT_LT(f.ours7.bad_pixel_percent, SLANTED_BAD7);
   EXPECT_LT(f.ours7.mse_x100, SLANTED_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+  // The weighted median replaces only the outliers (DepthOptions::median_keep_steps): where
+  // every pixel takes the median, the median's window, off-centre by its colour weights, moves a
+  // slanted surface by its slope times that offset (10.7% measured; bound 5%).
+  const SceneFigures all = MeasureScene(SceneKind::kSlanted, /*median_keep_steps=*/0.0);
+  EXPECT_GT(all.ours7.bad_pixel_percent, 5.0);
 }
 
 TEST(DepthFromFocus, WeakTextureScene) {
@@ -148,6 +156,40 @@ TEST(DepthFromFocus, FineOccludersScene) {
   EXPECT_LT(f.ours7.bad_pixel_percent, FINE_BAD7);
   EXPECT_LT(f.ours7.mse_x100, FINE_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
+// Quantisation locking (ScoreOptions::deviation_window): the weak-texture scene's pale wall (true
+// disparity 1.144; its 8-bit codes vary by about 13 over 10 px) is not pulled to the whole-pixel
+// disparity 1. With per-pixel deviations its median error is -0.070 (measured): at a whole-pixel
+// shift many samples copy the view's codes exactly and the trimmed cost keeps those zeros. With
+// the default 3x3 window where the texture is weak: -0.016.
+TEST(DepthFromFocus, WeakTextureIsNotLockedToWholePixelDisparities) {
+  const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kWeakTexture);
+  int wall = -1;
+  for (const SceneObject& obj : d.s.scene.objects())
+    if (obj.name == "pale wall") wall = obj.id;
+  ASSERT_GT(wall, 0);
+  DepthOptions o;
+  o.view = d.view;
+  const double m = 0.05 * (d.max_disparity - d.min_disparity);
+  o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
+  o.planes = 80;
+  auto wall_median_error = [&](const DepthOptions& opt) {
+    const Image est = DepthFromFocus(d.s.lf, opt).disparity;
+    std::vector<float> err;
+    for (int y = 15; y < d.truth.height() - 15; ++y)
+      for (int x = 15; x < d.truth.width() - 15; ++x)
+        if (testing::IdAt(d.s, d.view, x, y) == wall)
+          err.push_back(est.at(x, y, 0) - d.truth.at(x, y, 0));
+    std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+    return err[err.size() / 2];
+  };
+  const float windowed = wall_median_error(o);
+  o.scores.deviation_window = 0;
+  const float per_pixel = wall_median_error(o);
+  std::printf("pale wall median error: window %.3f, per pixel %.3f\n", windowed, per_pixel);
+  EXPECT_LT(std::abs(windowed), 0.025);
+  EXPECT_LT(per_pixel, -0.04);
 }
 
 // The focus measure of a linear ramp is its squared gradient (the Sobel scaled to a difference per
@@ -168,10 +210,10 @@ TEST(FocusMeasure, SquaredGradientOfARampAndNothingAtHoles) {
 }
 
 // The focus cue alone (Chapter 10: the plane whose refocused image is sharpest) recovers the
-// slanted scene's depth: BadPix(0.07) 26.1% when measured (bound 30%). A cue of the wrong sign or
+// slanted scene's depth: BadPix(0.07) 20.3% when measured (bound 30%). A cue of the wrong sign or
 // from the wrong image picks the blurriest plane, far from the surface nearly everywhere.
-// Mixed in at 0.05 it changes the correspondence cue's result by little (measured 10.66% against
-// 10.71%; docs/focus.md has every scene). Bad weights are refused.
+// Mixed in at 0.05 it changes the correspondence cue's result by little (measured 1.21% against
+// 0.83%; docs/focus.md has every scene). Bad weights are refused.
 TEST(DepthFromFocus, FocusCueAloneFindsTheSlantedSurfaces) {
   const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kSlanted);
   DepthOptions o;
@@ -221,29 +263,34 @@ TEST(EstimateDisparityRange, CoversTheTrueRangeOfEachScene) {
   }
 }
 
-// SGM propagates a confident choice into a region whose costs cannot tell the planes apart.
+// SGM propagates a confident choice into a region whose costs cannot tell the planes apart, and
+// a colour edge stops the other side's choice. The two strips' planes are 14 apart: a path pays
+// min(14 P1, P2) to change between them inside a region of one colour (0.035 with the defaults)
+// but only max(P1, P2 / (1 + |dI| / colour_scale)) = 0.0156 where it crosses the edge, so each
+// flat part keeps the plane of the strip on its side of the edge.
 TEST(SemiGlobalAggregate, PropagatesIntoFlatCostsAndStopsAtColourEdges) {
   CostVolume v;
   v.width = 40;
   v.height = 8;
-  v.planes = 6;
+  v.planes = 20;
   v.cost.assign(static_cast<size_t>(v.width) * v.height * v.planes, 0.5f);
   Image guide(v.width, v.height, 3);
   for (int y = 0; y < v.height; ++y)
     for (int x = 0; x < v.width; ++x) {
       float* c = &v.cost[(static_cast<size_t>(y) * v.width + x) * v.planes];
-      if (x < 10) c[4] = 0.0f;   // a textured strip that clearly says plane 4
-      if (x >= 30) c[1] = 0.0f;  // another, behind a colour edge at x = 25, says plane 1
+      if (x < 10) c[16] = 0.0f;  // a textured strip that clearly says plane 16
+      if (x >= 30) c[2] = 0.0f;  // another, behind a colour edge at x = 25, says plane 2
       for (int ch = 0; ch < 3; ++ch) guide.at(x, y, ch) = x < 25 ? 0.2f : 0.8f;
     }
   const CostVolume s = SemiGlobalAggregate(v, guide, {});
-  std::vector<double> disparities = {0, 1, 2, 3, 4, 5};
+  std::vector<double> disparities(v.planes);
+  for (int k = 0; k < v.planes; ++k) disparities[k] = k;
   const Image d = DisparityFromCostVolume(s, disparities, false);
   for (int y = 0; y < v.height; ++y) {
     // The flat part left of the colour edge takes the left strip's plane, the part right of it
     // the right strip's (the diagonal paths blur the edge by up to 2 px).
-    for (int x = 10; x < 23; ++x) EXPECT_EQ(d.at(x, y, 0), 4.0f) << x;
-    for (int x = 27; x < 30; ++x) EXPECT_EQ(d.at(x, y, 0), 1.0f) << x;
+    for (int x = 10; x < 23; ++x) EXPECT_EQ(d.at(x, y, 0), 16.0f) << x;
+    for (int x = 27; x < 30; ++x) EXPECT_EQ(d.at(x, y, 0), 2.0f) << x;
   }
   EXPECT_THROW(SemiGlobalAggregate(v, Image(3, 3, 3), {}), std::invalid_argument);
 }

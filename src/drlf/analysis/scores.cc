@@ -332,6 +332,139 @@ void MeanLuminanceRow(const float* a, int64_t stride, const float* o, int64_t os
   }
 }
 
+// ScoreOptions::deviation_window's share of the window at each reference pixel (row-major, padded
+// for the SIMD loads): 1 where the centre view's largest central difference, in 8-bit codes per
+// pixel of the cost space, is at most window_gradient[0], 0 from window_gradient[1] on.
+std::vector<float> WindowShares(const PlanarView& centre, const ScoreOptions& options) {
+  const int w = centre.width, h = centre.height;
+  std::vector<float> share(static_cast<size_t>(w) * h + sweep::kPadFloats, 0.0f);
+  const float lo = static_cast<float>(options.window_gradient[0]);
+  const float hi = static_cast<float>(options.window_gradient[1]);
+  ParallelFor(0, h, [&](int64_t yy) {
+    const int y = static_cast<int>(yy);
+    const size_t up = static_cast<size_t>(std::max(0, y - 1)) * w;
+    const size_t down = static_cast<size_t>(std::min(h - 1, y + 1)) * w;
+    const size_t row = static_cast<size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      const int left = std::max(0, x - 1), right = std::min(w - 1, x + 1);
+      float g = 0;
+      for (int c = 0; c < 3; ++c) {
+        const float* ch = centre.channel(c);
+        g = std::max(
+            {g, std::abs(ch[row + right] - ch[row + left]), std::abs(ch[down + x] - ch[up + x])});
+      }
+      g *= 0.5f / PlanarView::kCodeScale;  // a central difference, in codes per pixel
+      share[row + x] = hi > lo   ? std::clamp((hi - g) / (hi - lo), 0.0f, 1.0f)
+                       : g <= lo ? 1.0f
+                                 : 0.0f;
+    }
+  });
+  return share;
+}
+
+// The trimmed variance about a centre camera with ScoreOptions::deviation_window, for any
+// sampling (sample(j, k, y, out, tmp) fills voter j's planar samples of plane k at reference row
+// y, NaN where off its view, and returns false when the whole row is off it). Per task a plane and
+// a band of rows, walked row by row: each voter keeps its last 2R + 1 rows of squared deviations
+// in a ring; the row R below enters it, the row itself is smoothed where the texture is weak
+// (sweep::WindowedDeviationRow), and the voters' rows are ranked (TrimmedCostRows). The ring and
+// one row of every voter stay in cache; a band re-samples only its 2R halo rows.
+template <class SampleRow>
+void TrimmedWindowedSweep(int voters, int n, int w, int h, const PlanarView& centre,
+                          const ScoreOptions& options, const SampleRow& sample,
+                          const ScoreRowSink& sink, Progress* progress) {
+  const int R = options.deviation_window, ring = 2 * R + 1;
+  const int64_t stride = w + sweep::kPadFloats;
+  constexpr int kBand = 32;
+  const int bands = (h + kBand - 1) / kBand;
+  std::vector<int> keep(voters + 1, 1);
+  for (int m = 1; m <= voters; ++m)
+    keep[m] = std::clamp<int>(static_cast<int>(std::ceil(options.keep_fraction * m)), 1, m);
+  const int kmax = keep[voters];
+  const std::vector<float> share = WindowShares(centre, options);
+  const float neg_inv = static_cast<float>(-1.0 / (2.0 * options.tolerance * options.tolerance));
+  const std::vector<float> grey(3 * static_cast<size_t>(stride), 0.5f);
+  const bool want_mean = options.mean_luminance;
+  constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+  ParallelFor(
+      0, static_cast<int64_t>(n) * bands,
+      [&](int64_t index) {
+        const int k = static_cast<int>(index / bands), b = static_cast<int>(index % bands);
+        const int y0 = b * kBand, y1 = std::min(h, y0 + kBand);  // the band's rows
+        thread_local std::vector<float> S, D, E, macc, tmp, wtmp, cost_row, score_row, mean_row,
+            scratch;
+        S.resize(3 * static_cast<size_t>(stride));
+        D.resize(static_cast<size_t>(voters) * ring * stride);
+        E.resize(static_cast<size_t>(voters) * stride);
+        tmp.resize(stride + 4);
+        wtmp.resize(2 * (static_cast<size_t>(w) + 2 * R + sweep::kPadFloats));
+        cost_row.resize(stride);
+        score_row.resize(stride);
+        if (want_mean) {
+          mean_row.resize(stride);
+          macc.assign(static_cast<size_t>(y1 - y0) * 5 * stride, 0.0f);
+        }
+        float* const out[3] = {S.data(), S.data() + stride, S.data() + 2 * stride};
+        auto slot = [&](int j, int y) {
+          return &D[(static_cast<size_t>(j) * ring + y % ring) * stride];
+        };
+        // Voter j's squared deviations of row y into its ring.
+        auto enter = [&](int j, int y) {
+          float* drow = slot(j, y);
+          if (!sample(j, k, y, out, tmp.data())) {
+            std::fill_n(drow, w, kNaNf);
+            return;
+          }
+          sweep::SquaredDeviationRow(S.data(), stride,
+                                     centre.channel(0) + static_cast<size_t>(y) * w,
+                                     static_cast<int64_t>(centre.plane), w, drow);
+          if (want_mean && y >= y0 && y < y1)
+            sweep::VarianceAccumulate(S.data(), stride, grey.data(), stride, w,
+                                      &macc[static_cast<size_t>(y - y0) * 5 * stride], stride);
+        };
+        for (int j = 0; j < voters; ++j)
+          for (int y = std::max(0, y0 - R); y < std::min(h, y0 + R); ++y) enter(j, y);
+        for (int y = y0; y < y1; ++y) {
+          const int first = std::max(0, y - R), last = std::min(h - 1, y + R);
+          for (int j = 0; j < voters; ++j) {
+            if (y + R < h) enter(j, y + R);
+            std::array<const float*, 2 * kMaxDeviationWindow + 1> window;
+            int count = 0;
+            for (int yy = first; yy <= last; ++yy) window[count++] = slot(j, yy);
+            sweep::WindowedDeviationRow(window.data(), count, w, R,
+                                        share.data() + static_cast<size_t>(y) * w, slot(j, y),
+                                        wtmp.data(), &E[static_cast<size_t>(j) * stride]);
+          }
+          if (kmax <= sweep::kMaxKeep) {
+            sweep::TrimmedCostRows(E.data(), stride, voters, w, keep.data(), kmax,
+                                   options.min_cameras, cost_row.data());
+          } else {
+            for (int x = 0; x < w; ++x) {
+              scratch.clear();
+              for (int j = 0; j < voters; ++j)
+                if (const float v = E[j * stride + x]; v == v) scratch.push_back(v);
+              const int m = static_cast<int>(scratch.size());
+              if (m == 0 || m < options.min_cameras) {
+                cost_row[x] = kNaNf;
+                continue;
+              }
+              std::nth_element(scratch.begin(), scratch.begin() + (keep[m] - 1), scratch.end());
+              float sum = 0;
+              for (int i = 0; i < keep[m]; ++i) sum += scratch[i];
+              cost_row[x] = sum / static_cast<float>(keep[m]);
+            }
+          }
+          sweep::ScoreRow(cost_row.data(), w, neg_inv, score_row.data());
+          if (want_mean)
+            MeanLuminanceRow(&macc[static_cast<size_t>(y - y0) * 5 * stride], stride, grey.data(),
+                             stride, w, mean_row.data());
+          sink(k, y, cost_row.data(), score_row.data(), want_mean ? mean_row.data() : nullptr);
+          if (progress) progress->Advance();
+        }
+      },
+      {.grain = 1});
+}
+
 // The rectified plane sweep: every (plane, voter) homography is a pure shift, so each row of
 // samples is one blend of rows of the view with constant weights (sweep::LerpRow, CubicRow). For
 // the variance, the trimmed variance about a centre camera and the robust cost, the cost is
@@ -360,6 +493,19 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
     mode = Mode::kTrimmed;
   if (options.cost == ColorCost::kRobust && centre) mode = Mode::kRobust;
   const int kmax = keep[voters];
+  if (options.cost == ColorCost::kTrimmedVariance && centre && options.deviation_window > 0) {
+    TrimmedWindowedSweep(
+        voters, n, w, h, *centre, options,
+        [&](int j, int k, int y, float* const out[3], float* tmp) {
+          const ShiftedRow r =
+              LocateShiftedRow(views[j], shifts[k][j].x(), shifts[k][j].y(), y, cubic);
+          if (r.valid_hi < r.valid_lo) return false;
+          SampleShiftedRow(views[j], r, shifts[k][j].x(), cubic, out, tmp);
+          return true;
+        },
+        sink, progress);
+    return;
+  }
   // Accumulator rows per plane (the trimmed cost keeps every voter's deviations instead).
   const int acc_rows = mode == Mode::kVariance ? 5 : mode == Mode::kRobust ? 2 : 0;
   const float neg_inv = static_cast<float>(-1.0 / (2.0 * options.tolerance * options.tolerance));
@@ -578,6 +724,14 @@ void ComputeScoreRows(const LightField& lf, const DesiredCamera& reference,
     ThrowInvalidArgument("ComputeScores: excluded mask has {} entries for {} cameras",
                          options.excluded.size(), lf.size());
   if (!(options.tolerance > 0)) ThrowInvalidArgument("ComputeScores: tolerance must be > 0");
+  if (options.deviation_window < 0 || options.deviation_window > kMaxDeviationWindow)
+    ThrowInvalidArgument("ComputeScores: deviation_window must be in [0, {}], got {}",
+                         kMaxDeviationWindow, options.deviation_window);
+  if (!(options.window_gradient[0] >= 0 &&
+        options.window_gradient[1] >= options.window_gradient[0] &&
+        std::isfinite(options.window_gradient[1])))
+    ThrowInvalidArgument("ComputeScores: window_gradient must be 0 <= lo <= hi, got {} and {}",
+                         options.window_gradient[0], options.window_gradient[1]);
 
   const std::vector<int> voters = VotingCameras(lf, reference, options.aperture, options.excluded);
   if (options.centre_camera >= static_cast<int>(lf.size()))
@@ -637,6 +791,33 @@ void ComputeScoreRows(const LightField& lf, const DesiredCamera& reference,
   std::optional<RgbView> centre_view;
   if (options.centre_camera >= 0)
     centre_view.emplace(lf.camera(options.centre_camera).image, encoded);
+
+  if (options.cost == ColorCost::kTrimmedVariance && centre_view && options.deviation_window > 0) {
+    const PlanarView planar_centre(lf.camera(options.centre_camera).image, encoded,
+                                   /*allow_codes=*/false);
+    const bool cubic = options.filter == SampleFilter::kCubic;
+    TrimmedWindowedSweep(
+        static_cast<int>(voters.size()), n, w, h, planar_centre, options,
+        [&](int j, int k, int y, float* const out[3], float*) {
+          const Mat3& H = homographies[k][j];
+          for (int x = 0; x < w; ++x) {
+            const double hz = H(2, 0) * x + H(2, 1) * y + H(2, 2);
+            Vec3f c;
+            bool ok = hz != 0;
+            if (ok) {
+              const double u = (H(0, 0) * x + H(0, 1) * y + H(0, 2)) / hz;
+              const double vv = (H(1, 0) * x + H(1, 1) * y + H(1, 2)) / hz;
+              ok = cubic ? views[j].Bicubic(u, vv, &c) : views[j].Bilerp(u, vv, &c);
+            }
+            for (int ch = 0; ch < 3; ++ch)
+              out[ch][x] = ok ? c[ch] : std::numeric_limits<float>::quiet_NaN();
+          }
+          return true;
+        },
+        sink, progress ? &*progress : nullptr);
+    if (progress) progress->Finish();
+    return;
+  }
 
   ParallelFor(0, static_cast<int64_t>(n) * h,
               [&](int64_t index) {

@@ -11,6 +11,7 @@
 // into the reference camera (a plane-to-image homography, so this is the thesis' (f, g) texture
 // with (f, g) chosen as reference pixels).
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -87,6 +88,8 @@ enum class SampleFilter {
   kCubic,
 };
 
+inline constexpr int kMaxDeviationWindow = 8;
+
 struct ScoreOptions {
   // Cameras that vote: those under this aperture centred at the foot of the reference camera's
   // centre on C (weights only select; every selected camera counts equally). nullopt: every
@@ -112,6 +115,19 @@ struct ScoreOptions {
   // cameras, all weighted alike (Chapter 10's wide-aperture image, whose sharpness is the focus
   // cue). NaN where nothing votes.
   bool mean_luminance = false;
+  // kTrimmedVariance about a centre camera: where the centre view's texture is weak, each voter's
+  // squared deviation is replaced by its mean over a (2 deviation_window + 1)^2 window of
+  // reference pixels before the voters are ranked. Why: in an 8-bit view a weak texture changes
+  // by less than a code per pixel, so at a whole-pixel shift many samples copy the centre's code
+  // exactly, their deviations are 0, and the smallest of them (what the trimmed cost keeps) pull
+  // weakly textured surfaces to integer disparities ("quantisation locking": a pale wall at
+  // disparity 1.14 is estimated at 1.0 per pixel). Window means are rarely 0. Weak: the centre's
+  // largest central difference (over channels and both axes) g, in 8-bit codes per pixel, with
+  // the window's share 1 for g <= window_gradient[0], 0 for g >= window_gradient[1], linear
+  // between, so strong edges (thin structures) keep per-pixel deviations. 0: per pixel
+  // everywhere.
+  int deviation_window = 0;  // in [0, kMaxDeviationWindow]
+  std::array<double, 2> window_gradient = {1.0, 3.0};
 };
 
 // Costs and scores on a stack of planes, as textures over the reference camera's pixels.

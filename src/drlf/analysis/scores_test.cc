@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "drlf/analysis/analysis_testing.h"
@@ -296,6 +297,128 @@ TEST(ComputeScoreRows, MeanLuminanceIsTheRefocusedImage) {
   ComputeScoreRows(
       lf, reference, PlanesByDisparity(lf, 3.0, 6.0, 2), plain,
       [&](int, int, const float*, const float*, const float* m) { EXPECT_EQ(m, nullptr); });
+}
+
+// ScoreOptions::deviation_window against its definition, computed here per pixel from the views:
+// each voter's squared deviation from the centre camera's colour, replaced where the centre's
+// texture is weak by the mean over the voter's valid deviations in the (2R + 1)^2 window (cut at
+// the image), blended by the share (1 at a largest central difference of 1 code per pixel or
+// less, 0 from 3 on); then the mean of the 30% smallest. On the shift-only path (parallel planes)
+// and the per-pixel path (a tilted plane), with and without the focus cue's mean, for R = 1 and 2,
+// at pixels on the border, in weak texture and on edges. Also: R = 0 is the per-pixel cost, and
+// the window changes the cost where the texture is weak.
+TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
+  const SyntheticLightField& s = testing::SmallSample();
+  const LightField& lf = s.lf;
+  const int ref = lf.CentreCamera();
+  const DesiredCamera reference = DesiredCamera::OfDataCamera(lf, ref);
+  const int w = reference.width(), h = reference.height();
+  PlaneStack stack = PlanesByDisparity(lf, 3.0, 6.0, 2);
+  auto point = [&](double f, double g) {
+    const Vec4 x = stack.planes[1].world_from_fg(f, g);
+    return Vec3(x.head<3>() / x[3]);
+  };
+  const Vec3 a = point(0, 0), b = point(10, 0), c = point(0, 10);
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const FocalPlane tilted = FocalPlane::ThroughPoints(a, b + 1.5 * n, c - 1.0 * n);
+  std::vector<RgbView> views;
+  for (size_t i = 0; i < lf.size(); ++i) views.emplace_back(lf.camera(i).image, true);
+  // The share of the window at (x, y), from the centre view's codes.
+  auto share = [&](int x, int y) {
+    float g = 0;
+    auto at = [&](int xx, int yy) {
+      return views[ref].At(std::clamp(xx, 0, w - 1), std::clamp(yy, 0, h - 1));
+    };
+    for (int ch = 0; ch < 3; ++ch) {
+      g = std::max(g, std::abs(at(x + 1, y)[ch] - at(x - 1, y)[ch]));
+      g = std::max(g, std::abs(at(x, y + 1)[ch] - at(x, y - 1)[ch]));
+    }
+    g *= 0.5f * 255.0f;
+    return std::clamp((3.0f - g) / 2.0f, 0.0f, 1.0f);
+  };
+  int weak = 0, strong = 0, changed = 0;
+  for (int R : {1, 2})
+    for (int part = 0; part < 2; ++part)
+      for (bool mean : {false, true}) {
+        PlaneStack sub;
+        if (part == 0) {
+          sub = stack;
+        } else {
+          sub.planes = {tilted};
+        }
+        ScoreOptions o;
+        o.centre_camera = ref;
+        o.keep_fraction = 0.3;
+        o.filter = SampleFilter::kCubic;
+        o.deviation_window = R;
+        o.mean_luminance = mean;
+        const ScoreVolume v = ComputeScores(lf, reference, sub, o);
+        ScoreOptions per_pixel = o;
+        per_pixel.deviation_window = 0;
+        const ScoreVolume p = ComputeScores(lf, reference, sub, per_pixel);
+        for (size_t k = 0; k < sub.size(); ++k) {
+          std::vector<Mat3> H;
+          for (size_t i = 0; i < lf.size(); ++i)
+            H.push_back(PlaneInducedHomography(lf.camera(i).projection, reference.projection(),
+                                               sub.planes[k].plane()));
+          // Voter i's squared deviation at (x, y); NaN off its view.
+          auto dev = [&](size_t i, int x, int y) {
+            const Eigen::Vector3d q = H[i] * Eigen::Vector3d(x, y, 1);
+            Vec3f col;
+            if (!views[i].Bicubic(q.x() / q.z(), q.y() / q.z(), &col))
+              return std::numeric_limits<float>::quiet_NaN();
+            return (col - views[ref].At(x, y)).squaredNorm();
+          };
+          for (int y : {0, 1, 30, 59, 60, 90, 119})
+            for (int x : {0, 2, 20, 41, 80, 121, 159}) {
+              const float sh = share(x, y);
+              std::vector<float> e;
+              for (size_t i = 0; i < lf.size(); ++i) {
+                const float own = dev(i, x, y);
+                if (std::isnan(own)) continue;
+                double sum = 0;
+                int count = 0;
+                for (int yy = std::max(0, y - R); yy <= std::min(h - 1, y + R); ++yy)
+                  for (int xx = std::max(0, x - R); xx <= std::min(w - 1, x + R); ++xx)
+                    if (const float d = dev(i, xx, yy); !std::isnan(d)) {
+                      sum += d;
+                      ++count;
+                    }
+                e.push_back(own + sh * (static_cast<float>(sum / count) - own));
+              }
+              std::sort(e.begin(), e.end());
+              const size_t keep =
+                  std::clamp<size_t>(static_cast<size_t>(std::ceil(0.3 * e.size())), 1, e.size());
+              float expect = std::numeric_limits<float>::quiet_NaN();
+              if (e.size() >= 2) {
+                expect = 0;
+                for (size_t i = 0; i < keep; ++i) expect += e[i];
+                expect /= static_cast<float>(keep);
+              }
+              const float got = v.cost[k].at(x, y, 0);
+              if (std::isnan(expect)) {
+                EXPECT_TRUE(std::isnan(got));
+                continue;
+              }
+              EXPECT_NEAR(got, expect, 2e-6 + 1e-3 * expect)
+                  << "R " << R << " part " << part << " plane " << k << " at " << x << "," << y;
+              (sh > 0 ? weak : strong) += 1;
+              if (sh > 0 && std::abs(got - p.cost[k].at(x, y, 0)) > 1e-3 * expect + 1e-7) ++changed;
+              if (sh == 0) EXPECT_NEAR(got, p.cost[k].at(x, y, 0), 1e-5 * expect) << x << "," << y;
+            }
+        }
+      }
+  // Both kinds of pixel were checked, and the window did change the weak ones.
+  EXPECT_GT(weak, 20);
+  EXPECT_GT(strong, 20);
+  EXPECT_GT(changed, weak / 2);
+  ScoreOptions bad;
+  bad.centre_camera = ref;
+  bad.deviation_window = kMaxDeviationWindow + 1;
+  EXPECT_THROW(ComputeScores(lf, reference, stack, bad), std::invalid_argument);
+  bad.deviation_window = 1;
+  bad.window_gradient = {3.0, 1.0};
+  EXPECT_THROW(ComputeScores(lf, reference, stack, bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 namespace drlf {
 
 struct SgmOptions {
-  double p1 = 0.02;  // penalty of a one-plane change between neighbours, in matching-cost units
-  double p2 = 0.5;   // penalty of a larger jump inside a region of constant colour
+  double p1 = 0.0025;  // penalty of a one-plane change between neighbours, in matching-cost units
+  double p2 = 0.25;    // penalty of a larger jump inside a region of constant colour
   // Colour change (sRGB values in [0, 1], largest over the channels) that halves P2.
   double colour_scale = 0.04;
 };

@@ -428,6 +428,47 @@ void ScoreRow(const float* HWY_RESTRICT cost, int64_t n, float neg_inv_two_tol2,
   }
 }
 
+void WindowedDeviationRow(const float* const* HWY_RESTRICT rows, int nrows, int64_t n, int radius,
+                          const float* HWY_RESTRICT alpha, const float* HWY_RESTRICT own,
+                          float* HWY_RESTRICT tmp, float* HWY_RESTRICT out) {
+  const hn::ScalableTag<float> d;
+  const int64_t L = hn::Lanes(d);
+  const int64_t R = radius;
+  // The column sums (valid values and their count) of the rows, at tmp + R and tmp + cnt + R,
+  // with R zeros either side (the window is cut at the row's ends).
+  const int64_t span = n + 2 * R + kPadFloats;
+  float* sum = tmp;
+  float* cnt = tmp + span;
+  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  for (int64_t i = 0; i < R; ++i) sum[i] = cnt[i] = sum[R + n + i] = cnt[R + n + i] = 0.0f;
+  for (int64_t i = 0; i < n; i += L) {
+    auto s = zero, c = zero;
+    for (int r = 0; r < nrows; ++r) {
+      const auto v = hn::LoadU(d, rows[r] + i);
+      const auto valid = hn::Eq(v, v);
+      s = hn::Add(s, hn::IfThenElseZero(valid, v));
+      c = hn::Add(c, hn::IfThenElseZero(valid, one));
+    }
+    hn::StoreU(s, d, sum + R + i);
+    hn::StoreU(c, d, cnt + R + i);
+  }
+  // The lanes past n that the loop above wrote are read below only for outputs past n.
+  for (int64_t i = 0; i < R; ++i) sum[R + n + i] = cnt[R + n + i] = 0.0f;
+  for (int64_t i = 0; i < n; i += L) {
+    auto s = zero, c = zero;
+    for (int64_t m = 0; m <= 2 * R; ++m) {
+      s = hn::Add(s, hn::LoadU(d, sum + i + m));
+      c = hn::Add(c, hn::LoadU(d, cnt + i + m));
+    }
+    const auto p = hn::LoadU(d, own + i);
+    const auto a = hn::LoadU(d, alpha + i);
+    const auto valid = hn::Eq(p, p);
+    // p valid: it is one of the window's values, so c >= 1.
+    const auto win = hn::Div(s, hn::Max(c, one));
+    hn::StoreU(hn::IfThenElse(valid, hn::MulAdd(a, hn::Sub(win, p), p), p), d, out + i);
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace drlf::sweep
 HWY_AFTER_NAMESPACE();
@@ -450,6 +491,7 @@ HWY_EXPORT(TrimmedCostRows);
 HWY_EXPORT(RobustAccumulate);
 HWY_EXPORT(RobustFinish);
 HWY_EXPORT(ScoreRow);
+HWY_EXPORT(WindowedDeviationRow);
 
 void LerpRow(const float* a, const float* b, int64_t n, float fx, float fy, float* out) {
   HWY_DYNAMIC_DISPATCH(LerpRow)(a, b, n, fx, fy, out);
@@ -508,6 +550,11 @@ void RobustFinish(const float* acc, int64_t acc_stride, int64_t n, int min_count
 }
 void ScoreRow(const float* cost, int64_t n, float neg_inv_two_tol2, float* score) {
   HWY_DYNAMIC_DISPATCH(ScoreRow)(cost, n, neg_inv_two_tol2, score);
+}
+
+void WindowedDeviationRow(const float* const* rows, int nrows, int64_t n, int radius,
+                          const float* alpha, const float* own, float* tmp, float* out) {
+  HWY_DYNAMIC_DISPATCH(WindowedDeviationRow)(rows, nrows, n, radius, alpha, own, tmp, out);
 }
 
 }  // namespace drlf::sweep

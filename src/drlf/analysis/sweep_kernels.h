@@ -86,6 +86,15 @@ void SquaredDeviationRow(const float* s, int64_t stride, const float* centre, in
 void TrimmedCostRows(const float* e, int64_t e_stride, int voters, int64_t n, const int* keep,
                      int kmax, int min_count, float* cost);
 
+// One voter's squared deviations at a reference row, smoothed where the texture is weak
+// (ScoreOptions::deviation_window): own is the row's per-pixel deviations (NaN: no vote), rows
+// the nrows (<= 2 radius + 1) deviation rows of the window that lie in the image, own among them.
+// out[i] = own[i] + alpha[i] (mean of the window's valid values - own[i]), the window
+// (2 radius + 1) columns wide and cut at the row's ends; NaN where own[i] is NaN. tmp holds
+// 2 (n + 2 radius + kPadFloats) floats.
+void WindowedDeviationRow(const float* const* rows, int nrows, int64_t n, int radius,
+                          const float* alpha, const float* own, float* tmp, float* out);
+
 // Robust mean about a centre (ColorCost::kRobust): 2 rows (count, sum of tau e / (e + tau)).
 void RobustAccumulate(const float* s, int64_t stride, const float* centre, int64_t centre_stride,
                       int64_t n, float tau, float* acc, int64_t acc_stride);
