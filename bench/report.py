@@ -43,7 +43,10 @@ FIGURES = [
      "BM_RayTrace/5/real_time", "speedup", None),
     ("depth from focus, 81 views x 80 planes x 512x512", "BM_Depth80Planes/0/real_time", None,
      "seconds", 3.0),
-    ("its score sweep alone", "BM_DepthSweep80Planes/real_time", None, "seconds", None),
+    ("its score sweep alone (3x3 deviation windows where the texture is weak)",
+     "BM_DepthSweep80Planes/1/real_time", None, "seconds", None),
+    ("the sweep with per-pixel deviations (before the window): window vs none",
+     "BM_DepthSweep80Planes/1/real_time", "BM_DepthSweep80Planes/0/real_time", "ratio", None),
     ("4-plane multi-focal set from 16 planes, 512x512", "BM_MultiFocalSet/0/16/real_time", None,
      "ms", 100.0),
     ("4-plane multi-focal set from 8 planes (Fig. 4-15b), 512x512",
@@ -92,8 +95,8 @@ def main():
             value = ms / runs[base]["ms"]
             fig.update(baseline=base, baseline_ms=runs[base]["ms"], ratio=value)
             text = f"{ms:.3g} ms vs {runs[base]['ms']:.3g} ms: **{value:.2f}x** the time"
-            met = value <= target
-            goal = f"<= {target:g}x"
+            met = target is None or value <= target
+            goal = f"<= {target:g}x" if target else ""
         elif how == "fps":
             value = 1000.0 / ms
             fig.update(fps=value)

@@ -118,6 +118,10 @@ TEST_F(FocusCliTest, DepthRejectsBadInput) {
   ExpectError("-q depth tiny -o d2.pfm --focus-cue nan", 2, "--focus-cue");
   ExpectError("-q depth tiny -o d2.pfm --focus-cue 0.5 --method wta", 2, "--focus-cue");
   ExpectError("-q depth tiny -o d2.pfm --focus-radius 100", 2, "--focus-radius");
+  ExpectError("-q depth tiny -o d2.pfm --deviation-window 9", 2, "--deviation-window");
+  ExpectError("-q depth tiny -o d2.pfm --deviation-window -1", 2, "--deviation-window");
+  ExpectError("-q depth tiny -o d2.pfm --median-keep nan", 2, "--median-keep");
+  ExpectError("-q depth tiny -o d2.pfm --median-keep -2", 2, "--median-keep");
   EXPECT_FALSE(fs::exists(At("d2.pfm")));
   EXPECT_FALSE(fs::exists(At("d2.png")));
   ExpectError("-q evaluate-depth nothere.pfm nothere.pfm", 1, "nothere.pfm");

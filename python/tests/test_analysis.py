@@ -58,6 +58,20 @@ def test_depth_focus_cue_matches_the_cli_and_refuses_bad_weights(sample, sample_
             sample.depth(planes=8, **bad)
 
 
+def test_depth_window_and_median_keep_match_the_cli(sample, sample_dir, cli, tmp_path):
+    out = tmp_path / "w.pfm"
+    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png",
+                "--deviation-window", 0, "--median-keep", 0)
+    assert c.returncode == 0, c.stderr
+    mine = sample.depth(planes=24, deviation_window=0, median_keep=0)["disparity"]
+    assert np.array_equal(mine, drlf.read_image(out), equal_nan=True)
+    assert not np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
+    for bad in ({"deviation_window": 9}, {"deviation_window": -1}, {"median_keep": -1.0},
+                {"median_keep": float("nan")}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            sample.depth(planes=8, **bad)
+
+
 def test_autofocus_finds_the_middle_panel(sample):
     # The middle panel (z = 40) fills the centre right of the default view (synthetic.h).
     r = sample.autofocus(region=(50, 26, 20, 20), depths=(20, 80, 25))
