@@ -5,7 +5,8 @@
 // Methods: "plain" (plane sweep: colour variance, 7x7 box, winner-take-all), "wta" (the
 // occlusion-aware trimmed cost, parabola, weighted median r 12: the method before SGM) and "sgm"
 // (drlf depth's default). DRLF_DEPTH_EVAL_OBJECTS=1 adds each synthetic object's median error and
-// BadPix(0.07).
+// BadPix(0.07); DRLF_DEPTH_EVAL_VIEWS and DRLF_DEPTH_EVAL_SIZE render the synthetic scenes with
+// other grids and sizes (default 7 views of 160 px).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -151,7 +152,10 @@ int main(int argc, char** argv) {
       "|\n|---|---|---|---|---|---|\n");
   for (SceneKind k : {SceneKind::kSlanted, SceneKind::kWeakTexture, SceneKind::kFineOccluders,
                       SceneKind::kDefault}) {
-    const testing::DepthScene d = testing::MakeDepthScene(k);
+    const char* views = std::getenv("DRLF_DEPTH_EVAL_VIEWS");
+    const char* size = std::getenv("DRLF_DEPTH_EVAL_SIZE");
+    const testing::DepthScene d =
+        testing::MakeDepthScene(k, views ? std::atoi(views) : 7, size ? std::atoi(size) : 160);
     const double m = 0.05 * (d.max_disparity - d.min_disparity);
     g_ids = &d.s.ids[d.view];
     Evaluate(ToString(k), d.s.lf, d.view, d.truth, {d.max_disparity + m, d.min_disparity - m},
