@@ -303,10 +303,10 @@ TEST(ComputeScoreRows, MeanLuminanceIsTheRefocusedImage) {
 // each voter's squared deviation from the centre camera's colour, replaced where the centre's
 // texture is weak by the mean over the voter's valid deviations in the (2R + 1)^2 window (cut at
 // the image), blended by the share (1 at a largest central difference of 1 code per pixel or
-// less, 0 from 3 on); then the mean of the 30% smallest. On the shift-only path (parallel planes)
-// and the per-pixel path (a tilted plane), with and without the focus cue's mean, for R = 1 and 2,
-// at pixels on the border, in weak texture and on edges. Also: R = 0 is the per-pixel cost, and
-// the window changes the cost where the texture is weak.
+// less, 0 from 3 on); then the mean of the 30% (or 90%) smallest. On the shift-only path (parallel
+// planes) and the per-pixel path (a tilted plane), with and without the focus cue's mean, for R = 1
+// and 2, at pixels on the border, in weak texture and on edges. Also: R = 0 is the per-pixel cost,
+// and the window changes the cost where the texture is weak.
 TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
   const SyntheticLightField& s = testing::SmallSample();
   const LightField& lf = s.lf;
@@ -337,9 +337,15 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
     return std::clamp((3.0f - g) / 2.0f, 0.0f, 1.0f);
   };
   int weak = 0, strong = 0, changed = 0;
-  for (int R : {1, 2})
+  // keep 0.9: 45 of 49 cameras, more than the insertion network's 40 ranks (the scalar ranking).
+  struct Case {
+    int R;
+    double keep;
+  };
+  for (const Case cs : {Case{1, 0.3}, Case{2, 0.3}, Case{1, 0.9}})
     for (int part = 0; part < 2; ++part)
       for (bool mean : {false, true}) {
+        const int R = cs.R;
         PlaneStack sub;
         if (part == 0) {
           sub = stack;
@@ -348,7 +354,7 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
         }
         ScoreOptions o;
         o.centre_camera = ref;
-        o.keep_fraction = 0.3;
+        o.keep_fraction = cs.keep;
         o.filter = SampleFilter::kCubic;
         o.deviation_window = R;
         o.mean_luminance = mean;
@@ -387,8 +393,8 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
                 e.push_back(own + sh * (static_cast<float>(sum / count) - own));
               }
               std::sort(e.begin(), e.end());
-              const size_t keep =
-                  std::clamp<size_t>(static_cast<size_t>(std::ceil(0.3 * e.size())), 1, e.size());
+              const size_t keep = std::clamp<size_t>(
+                  static_cast<size_t>(std::ceil(cs.keep * e.size())), 1, e.size());
               float expect = std::numeric_limits<float>::quiet_NaN();
               if (e.size() >= 2) {
                 expect = 0;
@@ -401,7 +407,8 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
                 continue;
               }
               EXPECT_NEAR(got, expect, 2e-6 + 1e-3 * expect)
-                  << "R " << R << " part " << part << " plane " << k << " at " << x << "," << y;
+                  << "R " << R << " keep " << cs.keep << " part " << part << " plane " << k
+                  << " at " << x << "," << y;
               (sh > 0 ? weak : strong) += 1;
               if (sh > 0 && std::abs(got - p.cost[k].at(x, y, 0)) > 1e-3 * expect + 1e-7) ++changed;
               if (sh == 0) EXPECT_NEAR(got, p.cost[k].at(x, y, 0), 1e-5 * expect) << x << "," << y;
