@@ -43,33 +43,34 @@ def test_depth_matches_ground_truth_and_the_cli(sample, sample_dir, cli, tmp_pat
     assert np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
 
 
-def test_depth_focus_cue_matches_the_cli_and_refuses_bad_weights(sample, sample_dir, cli,
-                                                                  tmp_path):
-    out = tmp_path / "f.pfm"
-    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png",
-                "--focus-cue", 0.3, "--focus-radius", 2)
+def check_depth_option(sample, sample_dir, cli, out, flags, kwargs, bad):
+    """`drlf depth` with flags equals lf.depth(**kwargs), which differs from the default map; each
+    of the bad keyword sets is refused with a ValueError naming its first key."""
+    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png", *flags)
     assert c.returncode == 0, c.stderr
-    mine = sample.depth(planes=24, focus_cue=0.3, focus_radius=2)["disparity"]
+    mine = sample.depth(planes=24, **kwargs)["disparity"]
     assert np.array_equal(mine, drlf.read_image(out), equal_nan=True)
     assert not np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
-    for bad in ({"focus_cue": 1.5}, {"focus_cue": float("nan")}, {"focus_radius": -1},
-                {"focus_cue": 0.5, "method": "wta"}):
-        with pytest.raises(ValueError, match="focus_"):
-            sample.depth(planes=8, **bad)
+    for b in bad:
+        with pytest.raises(ValueError, match=next(iter(b))):
+            sample.depth(planes=8, **b)
+
+
+def test_depth_focus_cue_matches_the_cli_and_refuses_bad_weights(sample, sample_dir, cli,
+                                                                  tmp_path):
+    check_depth_option(sample, sample_dir, cli, tmp_path / "f.pfm",
+                       ["--focus-cue", 0.3, "--focus-radius", 2],
+                       {"focus_cue": 0.3, "focus_radius": 2},
+                       [{"focus_cue": 1.5}, {"focus_cue": float("nan")}, {"focus_radius": -1},
+                        {"focus_cue": 0.5, "method": "wta"}])
 
 
 def test_depth_window_and_median_keep_match_the_cli(sample, sample_dir, cli, tmp_path):
-    out = tmp_path / "w.pfm"
-    c = run_cli(cli, "depth", sample_dir, "-o", out, "--planes", 24, "--no-png",
-                "--deviation-window", 0, "--median-keep", 0)
-    assert c.returncode == 0, c.stderr
-    mine = sample.depth(planes=24, deviation_window=0, median_keep=0)["disparity"]
-    assert np.array_equal(mine, drlf.read_image(out), equal_nan=True)
-    assert not np.array_equal(mine, sample.depth(planes=24)["disparity"], equal_nan=True)
-    for bad in ({"deviation_window": 9}, {"deviation_window": -1}, {"median_keep": -1.0},
-                {"median_keep": float("nan")}):
-        with pytest.raises(ValueError, match=next(iter(bad))):
-            sample.depth(planes=8, **bad)
+    check_depth_option(sample, sample_dir, cli, tmp_path / "w.pfm",
+                       ["--deviation-window", 0, "--median-keep", 0],
+                       {"deviation_window": 0, "median_keep": 0},
+                       [{"deviation_window": 9}, {"deviation_window": -1}, {"median_keep": -1.0},
+                        {"median_keep": float("nan")}])
 
 
 def test_autofocus_finds_the_middle_panel(sample):
