@@ -324,7 +324,7 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
   std::vector<RgbView> views;
   for (size_t i = 0; i < lf.size(); ++i) views.emplace_back(lf.camera(i).image, true);
   // The share of the window at (x, y), from the centre view's codes.
-  auto share = [&](int x, int y) {
+  auto share = [&](int x, int y, float lo, float hi) {
     float g = 0;
     auto at = [&](int xx, int yy) {
       return views[ref].At(std::clamp(xx, 0, w - 1), std::clamp(yy, 0, h - 1));
@@ -334,15 +334,17 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
       g = std::max(g, std::abs(at(x, y + 1)[ch] - at(x, y - 1)[ch]));
     }
     g *= 0.5f * 255.0f;
-    return std::clamp((3.0f - g) / 2.0f, 0.0f, 1.0f);
+    return hi > lo ? std::clamp((hi - g) / (hi - lo), 0.0f, 1.0f) : g <= lo ? 1.0f : 0.0f;
   };
   int weak = 0, strong = 0, changed = 0;
   // keep 0.9: 45 of 49 cameras, more than the insertion network's 40 ranks (the scalar ranking).
+  // Gradients {0, 0}: only flat pixels are weak (a share of 1 or 0, no ramp).
   struct Case {
     int R;
     double keep;
+    float lo = 1, hi = 3;
   };
-  for (const Case cs : {Case{1, 0.3}, Case{2, 0.3}, Case{1, 0.9}})
+  for (const Case cs : {Case{1, 0.3}, Case{2, 0.3}, Case{1, 0.9}, Case{1, 0.3, 0, 0}})
     for (int part = 0; part < 2; ++part)
       for (bool mean : {false, true}) {
         const int R = cs.R;
@@ -357,6 +359,7 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
         o.keep_fraction = cs.keep;
         o.filter = SampleFilter::kCubic;
         o.deviation_window = R;
+        o.window_gradient = {cs.lo, cs.hi};
         o.mean_luminance = mean;
         const ScoreVolume v = ComputeScores(lf, reference, sub, o);
         ScoreOptions per_pixel = o;
@@ -377,7 +380,7 @@ TEST(ComputeScores, DeviationWindowAveragesDeviationsWhereTheTextureIsWeak) {
           };
           for (int y : {0, 1, 30, 59, 60, 90, 119})
             for (int x : {0, 2, 20, 41, 80, 121, 159}) {
-              const float sh = share(x, y);
+              const float sh = share(x, y, cs.lo, cs.hi);
               std::vector<float> e;
               for (size_t i = 0; i < lf.size(); ++i) {
                 const float own = dev(i, x, y);
