@@ -69,6 +69,17 @@ class ViewerTest : public ::testing::Test {
     return nlohmann::json::parse(testing::ReadTextFile(dir_.path() / name));
   }
 
+  // The scripted session of actions.json on the sample in a 320x240 window without panels,
+  // saving shot.png, view.json and status.json: it must exit 0 and report no error.
+  void RunScriptedSession(nlohmann::json* status) {
+    const CommandResult r = Viewer(
+        "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
+        "--save-view view.json --save-status status.json --exit");
+    ASSERT_EQ(r.status, 0) << r.err;
+    *status = ReadJson("status.json");
+    EXPECT_EQ((*status)["error"], false) << status->dump(2);
+  }
+
   TempDir dir_;
   fs::path sample_;
 };
@@ -91,10 +102,8 @@ TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender)
     {"scroll": 2, "at": [160, 120]},
     {"drag": [[200, 50], [225, 50]], "button": "right"},
     {"wait": "exact"}])");
-  const CommandResult r = Viewer(
-      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-      "--save-view view.json --save-status status.json --exit");
-  ASSERT_EQ(r.status, 0) << r.err;
+  nlohmann::json status;
+  ASSERT_NO_FATAL_FAILURE(RunScriptedSession(&status));
 
   const LightField lf = Load();
   const View v = ReadViewFile(dir_.path() / "view.json");
@@ -162,12 +171,8 @@ TEST_F(ViewerTest, TheDataCamerasFocalLengthTravelsWithTheView) {
                             {"key": "."}, {"drag": [[100, 100], [130, 110]]},
                             {"drag": [[10, 100], [10, 60]], "mods": ["shift"]},
                             {"wait": "exact"}])");
-  const CommandResult r = Viewer(
-      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-      "--save-view view.json --save-status status.json --exit");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const nlohmann::json status = ReadJson("status.json");
-  EXPECT_EQ(status["error"], false) << status.dump(2);
+  nlohmann::json status;
+  ASSERT_NO_FATAL_FAILURE(RunScriptedSession(&status));
   EXPECT_NEAR(status["data_focal_scale"].get<double>(), std::sqrt(2.0), 1e-12);
   const View v = ReadViewFile(dir_.path() / "view.json");
   EXPECT_NEAR(v.data_cameras.focal_scale, std::sqrt(2.0), 1e-12);
@@ -300,12 +305,8 @@ TEST_F(ViewerTest, ThreeClickedPointsGiveThePlaneThroughTheScenePointsUnderThem)
   }
   actions.push_back({{"wait", "exact"}});
   Write("actions.json", actions.dump());
-  const CommandResult r = Viewer(
-      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-      "--save-view view.json --save-status status.json --exit");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const nlohmann::json status = ReadJson("status.json");
-  EXPECT_EQ(status["error"], false) << status.dump(2);
+  nlohmann::json status;
+  ASSERT_NO_FATAL_FAILURE(RunScriptedSession(&status));
   EXPECT_EQ(status["focus_type"], "points");
   EXPECT_EQ(status["focus_results"].size(), 3u);
   const View v = ReadViewFile(dir_.path() / "view.json");
@@ -336,12 +337,8 @@ TEST_F(ViewerTest, MultiFocalModeRendersTheScoredPlaneSetAsDrlfRenderDoes) {
   // best planes per ray; then a pan, which moves the camera but keeps the scores.
   Write("actions.json", R"([{"wait": "exact"}, {"key": "M"}, {"wait": "exact"}, {"key": "N"},
                             {"drag": [[100, 100], [130, 110]]}, {"wait": "exact"}])");
-  const CommandResult r = Viewer(
-      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-      "--save-view view.json --save-status status.json --exit");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const nlohmann::json status = ReadJson("status.json");
-  EXPECT_EQ(status["error"], false) << status.dump(2);
+  nlohmann::json status;
+  ASSERT_NO_FATAL_FAILURE(RunScriptedSession(&status));
   EXPECT_EQ(status["focus_type"], "plane_set");
   const View v = ReadViewFile(dir_.path() / "view.json");
   const auto* set = std::get_if<FocusPlaneSet>(&v.focus);
@@ -368,12 +365,8 @@ TEST_F(ViewerTest, DepthFromFocusAndADroppedMapFocusAsDrlfDepthAndDrlfRenderDo) 
   // J: depth from focus at the centre camera, then focus on that map; saving the view writes the
   // map beside it.
   Write("actions.json", R"([{"wait": "exact"}, {"key": "J"}, {"wait": "exact"}])");
-  const CommandResult r = Viewer(
-      "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-      "--save-view view.json --save-status status.json --exit");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const nlohmann::json status = ReadJson("status.json");
-  EXPECT_EQ(status["error"], false) << status.dump(2);
+  nlohmann::json status;
+  ASSERT_NO_FATAL_FAILURE(RunScriptedSession(&status));
   EXPECT_EQ(status["focus_type"], "disparity_map");
   const View v = ReadViewFile(dir_.path() / "view.json");
   const auto* map = std::get_if<FocusMap>(&v.focus);
