@@ -106,15 +106,18 @@ struct SceneFigures {
   DisparityErrors ours7, ours3, plain7;
 };
 
-SceneFigures MeasureScene(SceneKind kind,
-                          double median_keep_steps = DepthOptions().median_keep_steps) {
-  const testing::DepthScene d = testing::MakeDepthScene(kind);
+// Depth's options for a synthetic depth scene: its view, 80 planes over the true range + 5%.
+DepthOptions SceneOptions(const testing::DepthScene& d) {
   DepthOptions o;
-  o.median_keep_steps = median_keep_steps;
   o.view = d.view;
   const double m = 0.05 * (d.max_disparity - d.min_disparity);
   o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
   o.planes = 80;
+  return o;
+}
+
+SceneFigures MeasureScene(SceneKind kind, const testing::DepthScene& d) {
+  const DepthOptions o = SceneOptions(d);
   const Image ours = DepthFromFocus(d.s.lf, o).disparity;
   SceneFigures f;
   f.ours7 = EvaluateDisparity(ours, d.truth, 0.07);
@@ -133,26 +136,32 @@ SceneFigures MeasureScene(SceneKind kind,
 // one. Bounds just above the measured figures (docs/focus.md), and at most half the plain sweep's
 // BadPix(0.07) on the same scene.
 TEST(DepthFromFocus, SlantedSurfacesScene) {
-  const SceneFigures f = MeasureScene(SceneKind::kSlanted);
+  const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kSlanted);
+  const SceneFigures f = MeasureScene(SceneKind::kSlanted, d);
   EXPECT_LT(f.ours7.bad_pixel_percent, SLANTED_BAD7);
   EXPECT_LT(f.ours7.mse_x100, SLANTED_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
   // The weighted median replaces only the outliers (DepthOptions::median_keep_steps): where
   // every pixel takes the median, the median's window, off-centre by its colour weights, moves a
   // slanted surface by its slope times that offset (10.7% measured; bound 5%).
-  const SceneFigures all = MeasureScene(SceneKind::kSlanted, /*median_keep_steps=*/0.0);
-  EXPECT_GT(all.ours7.bad_pixel_percent, 5.0);
+  DepthOptions all = SceneOptions(d);
+  all.median_keep_steps = 0;
+  const DisparityErrors e = EvaluateDisparity(DepthFromFocus(d.s.lf, all).disparity, d.truth);
+  std::printf("slanted, a median on every pixel: BadPix(0.07) %.2f%%\n", e.bad_pixel_percent);
+  EXPECT_GT(e.bad_pixel_percent, 5.0);
 }
 
 TEST(DepthFromFocus, WeakTextureScene) {
-  const SceneFigures f = MeasureScene(SceneKind::kWeakTexture);
+  const SceneFigures f =
+      MeasureScene(SceneKind::kWeakTexture, testing::MakeDepthScene(SceneKind::kWeakTexture));
   EXPECT_LT(f.ours7.bad_pixel_percent, WEAK_BAD7);
   EXPECT_LT(f.ours7.mse_x100, WEAK_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
 }
 
 TEST(DepthFromFocus, FineOccludersScene) {
-  const SceneFigures f = MeasureScene(SceneKind::kFineOccluders);
+  const SceneFigures f =
+      MeasureScene(SceneKind::kFineOccluders, testing::MakeDepthScene(SceneKind::kFineOccluders));
   EXPECT_LT(f.ours7.bad_pixel_percent, FINE_BAD7);
   EXPECT_LT(f.ours7.mse_x100, FINE_MSE);
   EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
@@ -169,11 +178,7 @@ TEST(DepthFromFocus, WeakTextureIsNotLockedToWholePixelDisparities) {
   for (const SceneObject& obj : d.s.scene.objects())
     if (obj.name == "pale wall") wall = obj.id;
   ASSERT_GT(wall, 0);
-  DepthOptions o;
-  o.view = d.view;
-  const double m = 0.05 * (d.max_disparity - d.min_disparity);
-  o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
-  o.planes = 80;
+  DepthOptions o = SceneOptions(d);
   auto wall_median_error = [&](const DepthOptions& opt) {
     const Image est = DepthFromFocus(d.s.lf, opt).disparity;
     std::vector<float> err;
@@ -216,11 +221,7 @@ TEST(FocusMeasure, SquaredGradientOfARampAndNothingAtHoles) {
 // 0.83%; docs/focus.md has every scene). Bad weights are refused.
 TEST(DepthFromFocus, FocusCueAloneFindsTheSlantedSurfaces) {
   const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kSlanted);
-  DepthOptions o;
-  o.view = d.view;
-  const double m = 0.05 * (d.max_disparity - d.min_disparity);
-  o.disparity_range = std::pair(d.max_disparity + m, d.min_disparity - m);
-  o.planes = 80;
+  DepthOptions o = SceneOptions(d);
   o.focus_weight = 1.0;
   const DisparityErrors alone = EvaluateDisparity(DepthFromFocus(d.s.lf, o).disparity, d.truth);
   o.focus_weight = 0.05;
