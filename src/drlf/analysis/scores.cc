@@ -332,6 +332,27 @@ void MeanLuminanceRow(const float* a, int64_t stride, const float* o, int64_t os
   }
 }
 
+// How many of m valid samples the trimmed variance averages: ceil(fraction m), at least 1.
+size_t KeptOf(size_t m, double fraction) {
+  return std::clamp<size_t>(static_cast<size_t>(std::ceil(fraction * m)), 1,
+                            std::max<size_t>(m, 1));
+}
+
+// KeptOf for every m in [0, voters] (keep[0] = 1).
+std::vector<int> KeepCounts(int voters, double fraction) {
+  std::vector<int> keep(voters + 1, 1);
+  for (int m = 1; m <= voters; ++m) keep[m] = static_cast<int>(KeptOf(m, fraction));
+  return keep;
+}
+
+// The mean of the keep smallest values (reorders values; 1 <= keep <= values.size()).
+float MeanOfSmallest(std::vector<float>& values, size_t keep) {
+  std::nth_element(values.begin(), values.begin() + (keep - 1), values.end());
+  float sum = 0;
+  for (size_t i = 0; i < keep; ++i) sum += values[i];
+  return sum / static_cast<float>(keep);
+}
+
 // ScoreOptions::deviation_window's share of the window at each reference pixel (row-major, padded
 // for the SIMD loads): 1 where the centre view's largest central difference, in 8-bit codes per
 // pixel of the cost space, is at most window_gradient[0], 0 from window_gradient[1] on.
@@ -377,9 +398,7 @@ void TrimmedWindowedSweep(int voters, int n, int w, int h, const PlanarView& cen
   const int64_t stride = w + sweep::kPadFloats;
   constexpr int kBand = 32;
   const int bands = (h + kBand - 1) / kBand;
-  std::vector<int> keep(voters + 1, 1);
-  for (int m = 1; m <= voters; ++m)
-    keep[m] = std::clamp<int>(static_cast<int>(std::ceil(options.keep_fraction * m)), 1, m);
+  const std::vector<int> keep = KeepCounts(voters, options.keep_fraction);
   const int kmax = keep[voters];
   const std::vector<float> share = WindowShares(centre, options);
   const float neg_inv = static_cast<float>(-1.0 / (2.0 * options.tolerance * options.tolerance));
@@ -448,10 +467,7 @@ void TrimmedWindowedSweep(int voters, int n, int w, int h, const PlanarView& cen
                 cost_row[x] = kNaNf;
                 continue;
               }
-              std::nth_element(scratch.begin(), scratch.begin() + (keep[m] - 1), scratch.end());
-              float sum = 0;
-              for (int i = 0; i < keep[m]; ++i) sum += scratch[i];
-              cost_row[x] = sum / static_cast<float>(keep[m]);
+              cost_row[x] = MeanOfSmallest(scratch, keep[m]);
             }
           }
           sweep::ScoreRow(cost_row.data(), w, neg_inv, score_row.data());
@@ -483,9 +499,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
   const int64_t stride = w + sweep::kPadFloats;
   const bool cubic = options.filter == SampleFilter::kCubic;
   // keep[m]: how many of m valid samples the trimmed variance averages.
-  std::vector<int> keep(voters + 1, 1);
-  for (int m = 1; m <= voters; ++m)
-    keep[m] = std::clamp<int>(static_cast<int>(std::ceil(options.keep_fraction * m)), 1, m);
+  const std::vector<int> keep = KeepCounts(voters, options.keep_fraction);
   enum class Mode { kVariance, kTrimmed, kRobust, kSamples };
   Mode mode = Mode::kSamples;
   if (options.cost == ColorCost::kVariance) mode = Mode::kVariance;
@@ -706,11 +720,7 @@ float ColorSampleCost(std::vector<Vec3f>& samples, ColorCost cost, double keep_f
     return *mid * *mid;
   }
   for (size_t i = 0; i < n; ++i) (*scratch)[i] = (samples[i] - median).squaredNorm();
-  const size_t keep = std::clamp<size_t>(static_cast<size_t>(std::ceil(keep_fraction * n)), 1, n);
-  std::nth_element(scratch->begin(), scratch->begin() + (keep - 1), scratch->end());
-  float sum = 0;
-  for (size_t i = 0; i < keep; ++i) sum += (*scratch)[i];
-  return sum / static_cast<float>(keep);
+  return MeanOfSmallest(*scratch, KeptOf(n, keep_fraction));
 }
 
 void ComputeScoreRows(const LightField& lf, const DesiredCamera& reference,
