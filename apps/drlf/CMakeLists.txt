@@ -8,9 +8,11 @@ add_executable(drlf
   cli_errors.cc
   cli_parse.cc
   flags_output.cc
+  flags_schema.cc
   flags_view.cc
   info.cc
   render.cc
+  schema.cc
   sweep.cc
   convert.cc
   synth.cc
@@ -53,6 +55,11 @@ if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_cache_cli_test cache_cli_test.cc drlf::synth)
   drlf_add_cli_test(drlf_view_cli_test view_cli_test.cc)
   drlf_add_cli_test(drlf_bad_input_cli_test bad_input_cli_test.cc)
+  # One table of inputs for every front end (view/schema.h): flags and view files here.
+  drlf_add_cli_test(drlf_conformance_cli_test conformance_cli_test.cc drlf::view)
+  target_compile_definitions(drlf_conformance_cli_test PRIVATE
+    DRLF_CONFORMANCE_TABLE="${PROJECT_SOURCE_DIR}/src/drlf/view/testdata/conformance.json"
+    DRLF_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
   # The exported web page in headless Chromium (software GL), against drlf render.
   drlf_add_cli_test(drlf_web_cli_test web_cli_test.cc)
 endif()

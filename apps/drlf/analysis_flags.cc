@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "drlf/util/log.h"
+#include "flags_schema.h"
 
 namespace drlf::cli {
 
@@ -43,33 +44,23 @@ std::string PlaneRange::Describe(const PlaneStack& s) const {
 }
 
 void ScoreFlags::Add(CLI::App* app) {
-  app->add_option("--cost", cost,
-                  "Colour cost of the scores: trimmed (variance of the best --keep fraction of "
-                  "the cameras about the median: robust to occluded cameras), variance (the "
-                  "thesis' plain variance) or mad (median absolute deviation)")
-      ->type_name("NAME")
-      ->default_str(cost)
-      ->group("Scores");
-  app->add_option("--keep", keep, "trimmed cost: fraction of the cameras kept, in (0, 1]")
-      ->type_name("F")
-      ->default_str(fmt::format("{:g}", default_keep))
-      ->group("Scores");
-  app->add_option("--tolerance", tolerance,
-                  "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); "
-                  "score = exp(-cost / (2 tolerance^2))")
-      ->type_name("T")
-      ->default_str(tolerance)
-      ->group("Scores");
+  AddFieldOption(app, ViewField("focus.cost"), &cost);
+  AddFieldOption(app, ViewField("focus.keep"), &keep)
+      ->default_str(fmt::format("{:g}", default_keep));
+  AddFieldOption(app, ViewField("focus.tolerance"), &tolerance);
 }
 
 void ScoreFlags::Validate() {
+  // The same names and ranges as a plane set's (view/schema.h), in this command's terms.
   try {
-    options_.cost = ColorCostFromString(cost);
-  } catch (const InputError& e) {
-    ThrowUsageError("--cost: {}", e.what());
+    options_.cost = ParseFieldEnum(ViewField("focus.cost"), kColorCostNames, cost);
+    options_.keep_fraction = keep.empty() ? default_keep : ParseFieldNumber("--keep", keep);
+    kKeepFractionSpec.Check(options_.keep_fraction, "focus.keep");
+    options_.tolerance = ParseFieldNumber("--tolerance", tolerance);
+    kToleranceSpec.Check(options_.tolerance, "focus.tolerance");
+  } catch (const ParameterError& e) {
+    throw UsageError(InFlagTerms(e));
   }
-  options_.keep_fraction = keep.empty() ? default_keep : ParsePositive("--keep", keep, 1.0);
-  options_.tolerance = ParsePositive("--tolerance", tolerance, 10.0);
 }
 
 ScoreOptions ScoreFlags::Make() const { return options_; }

@@ -72,6 +72,7 @@ Command AddIntegralViewCommand(CLI::App& parent);
 Command AddQuiltCommand(CLI::App& parent);
 Command AddLenticularCommand(CLI::App& parent);
 Command AddExportWebCommand(CLI::App& parent);
+Command AddSchemaCommand(CLI::App& parent);
 
 // ---- Paths and outputs.
 

@@ -4,36 +4,29 @@
 #include <cmath>
 
 #include "drlf/render/camera_file.h"
-#include "drlf/render/gl/gl_renderer.h"
+#include "drlf/render/gl/gl_context.h"
+#include "drlf/render/registry.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "drlf/view/view_file.h"
+#include "flags_schema.h"
 
 namespace drlf::cli {
 
 // ---- RendererFlags.
 
 void RendererFlags::Add(CLI::App* app) {
-  option_ = app->add_option(
-                   "--renderer", name,
-                   "coherent: the memory-coherent SIMD renderer (default; the reference's result "
-                   "to float precision); raytrace: the per-pixel reference (Section 7.1); gl: "
-                   "OpenGL (Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, "
-                   "each camera's polygon added into a float accumulation buffer. Both gl "
-                   "methods run headless through EGL (Mesa's llvmpipe when there is no GPU) and "
-                   "need a planar focal surface")
-                ->type_name("NAME")
-                ->default_str("coherent")
-                ->group("Rendering");
+  option_ = AddFieldOption(app, ViewField("renderer"), &name);
 }
 
 bool RendererFlags::given() const { return option_ && option_->count() > 0; }
 
 void RendererFlags::Validate() {
-  const auto r = ViewRendererFromString(name);
-  if (!r)
-    ThrowUsageError("--renderer: expected coherent, raytrace, gl or gl-accum, got '{}'", name);
-  choice_ = *r;
+  try {
+    choice_ = ParseFieldEnum(ViewField("renderer"), kViewRendererNames, name);
+  } catch (const ParameterError& e) {
+    throw UsageError(InFlagTerms(e));
+  }
 }
 
 void RendererFlags::Set(ViewRenderer r) {
@@ -43,7 +36,7 @@ void RendererFlags::Set(ViewRenderer r) {
 }
 
 const Renderer& RendererFlags::Get() const {
-  if (!renderer_) renderer_ = MakeCliRenderer(kind(), gl_accumulate());
+  if (!renderer_) renderer_ = MakeCliRenderer(choice_);
   return *renderer_;
 }
 
@@ -66,34 +59,15 @@ void RendererFlags::RenderInto(const LightField& lf, const DesiredCamera& camera
   }
 }
 
-std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate) {
-  if (kind != RendererKind::kGl) return MakeRenderer(kind);
+std::unique_ptr<Renderer> MakeCliRenderer(ViewRenderer r) {
   try {
-    return MakeGlRenderer(gl_accumulate ? GlMethod::kAccumulate : GlMethod::kSinglePass);
-  } catch (const GlError& e) {
-    ThrowInputError("--renderer gl: no OpenGL here ({}); use --renderer coherent or raytrace",
-                    e.what());
+    return MakeRendererNamed(ToString(r));  // the registry (render/registry.h)
+  } catch (const ParameterError& e) {
+    ThrowInputError("--renderer {}: {}", ToString(r), e.message());
   }
 }
 
 // ---- ViewFlags: the command line.
-
-namespace {
-
-bool IsApertureName(const std::string& s) {
-  const std::string l = Lower(s);
-  return l == "box" || l == "tent" || l == "gaussian" || l == "disc";
-}
-
-ApertureShape ShapeNamed(const std::string& s) {
-  const std::string l = Lower(s);
-  return l == "box"        ? ApertureShape::kBox
-         : l == "tent"     ? ApertureShape::kTent
-         : l == "gaussian" ? ApertureShape::kGaussian
-                           : ApertureShape::kDisc;
-}
-
-}  // namespace
 
 void ViewFlags::Add(CLI::App* app, ViewGroups g) {
   app_ = app;
@@ -112,151 +86,45 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
         ->group("View");
   if (g.renderer) renderer.Add(app);
   if (g.aperture) {
-    app->add_option("--aperture", aperture,
-                    "Aperture filter: box|tent|gaussian|disc, or a grayscale image file whose "
-                    "first channel (read as linear values) is the filter")
-        ->type_name("SHAPE|FILE")
-        ->default_str("tent")
-        ->group("Aperture");
-    app->add_option("--aperture-size", aperture_size,
-                    "Aperture support width in camera spacings (the disc's diameter, at most "
-                    "1000); the default tent of width 2 is bilinear interpolation between the 4 "
-                    "nearest cameras")
-        ->type_name("D")
-        ->default_str("2")
-        ->group("Aperture");
-    app->add_option(
-           "--vignetting", vignetting,
-           "Where the aperture reaches past the cameras: raw (image darkens) or renormalize")
-        ->type_name("MODE")
-        ->default_str("renormalize")
-        ->group("Aperture");
+    AddFieldOption(app, ViewField("aperture.shape"), &aperture);
+    AddFieldOption(app, ViewField("aperture.size"), &aperture_size);
+    AddFieldOption(app, ViewField("aperture.vignetting"), &vignetting);
   }
   if (g.camera) {
-    auto* pos =
-        app->add_option("--position", position,
-                        "Desired camera position S,T,Z: (S, T) on the camera surface in camera "
-                        "spacings (0,0 = centre), Z along its normal (negative: behind the "
-                        "cameras, positive: towards the scene)")
-            ->type_name("S,T,Z")
-            ->group("Desired camera");
-    auto* rot =
-        app->add_option("--rotate", rotate, "Rotate the desired camera by YAW,PITCH,ROLL degrees")
-            ->type_name("Y,P,R")
-            ->group("Desired camera");
-    auto* look = app->add_option("--look-at", look_at,
-                                 "Turn the desired camera to look at world point X,Y,Z")
-                     ->type_name("X,Y,Z")
-                     ->group("Desired camera");
-    auto* fovo = app->add_option("--fov", fov, "Horizontal field of view in degrees (0..180)")
-                     ->type_name("DEG")
-                     ->group("Desired camera");
-    auto* fl = app->add_option("--focal-length", focal_length, "Focal length in pixels")
-                   ->type_name("PX")
-                   ->group("Desired camera");
+    auto* pos = AddFieldOption(app, ViewField("camera.position_stz"), &position);
+    auto* rot = AddFieldOption(app, ViewField("camera.rotate_deg"), &rotate);
+    auto* look = AddFieldOption(app, ViewField("camera.look_at"), &look_at);
+    auto* fovo = AddFieldOption(app, ViewField("camera.fov_deg"), &fov);
+    auto* fl = AddFieldOption(app, ViewField("camera.focal_px"), &focal_length);
     fovo->excludes(fl);
-    auto* sz = app->add_option("--size", size,
-                               "Output size WxH in pixels (scales the intrinsics; at most 16384 "
-                               "a side and 64 megapixels)")
-                   ->type_name("WxH")
-                   ->group("Desired camera");
-    auto* of = app->add_option("--camera-of", camera_of,
-                               "Start from data camera R,C (grid row, column) or I (index): its "
-                               "pose, intrinsics and size")
-                   ->type_name("R,C")
-                   ->group("Desired camera");
-    auto* cam = app->add_option("--camera", camera_file,
-                                "Desired camera from a JSON file: {\"P\": 3x4 rows, \"width\": W, "
-                                "\"height\": H}, or K, R, t (x_cam = R x_world + t) instead of P")
-                    ->type_name("FILE")
-                    ->group("Desired camera");
+    auto* sz = AddFieldOption(app, ViewField("camera.size"), &size);
+    auto* of = AddFieldOption(app, ViewField("camera.of"), &camera_of);
+    auto* cam = AddFieldOption(app, ViewField("camera"), &camera_file);
     for (CLI::Option* o : {pos, rot, look, fovo, fl, sz, of}) cam->excludes(o);
-    app->add_option("--data-focal-scale", data_focal_scale,
-                    "Multiply every data camera's focal length by F about its principal point "
-                    "(Section 9.2: for sets whose focal length is a guess, such as plain grids; "
-                    "adjust it in drlf-view until the images look undistorted)")
-        ->type_name("F")
-        ->group("Data cameras");
+    AddFieldOption(app, ViewField("data_cameras.focal_scale"), &data_focal_scale)->default_str("");
   }
   if (g.exclude)
-    app->add_option("--exclude", exclude,
-                    "Leave data camera R,C (or index I) out of the reconstruction; repeatable")
-        ->type_name("R,C")
-        ->group("Views")
+    AddFieldOption(app, ViewField("exclude"), &exclude)
         ->expected(1)
         ->allow_extra_args(false)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   if (g.focus) {
-    app->add_option("--focus-depth", depth,
-                    "Focus on the plane parallel to the camera surface at distance Z (world "
-                    "units; 'inf' for infinity)")
-        ->type_name("Z")
-        ->group("Focus");
-    app->add_option("--focus-disparity", disparity,
-                    "Focus on the plane parallel to the camera surface with disparity D (pixels "
-                    "per unit camera spacing in the reference view)")
-        ->type_name("D")
-        ->group("Focus");
-    app->add_option("--focus-plane", plane,
-                    "Focus on the plane through point PX,PY,PZ with normal NX,NY,NZ")
-        ->expected(2)
-        ->allow_extra_args(false)
-        ->type_name("X,Y,Z")
-        ->group("Focus");
-    app->add_option("--focus-points", points, "Focus on the plane through three world points x,y,z")
-        ->expected(3)
-        ->allow_extra_args(false)
-        ->type_name("X,Y,Z")
-        ->group("Focus");
-    app->add_option("--focus-depthmap", depthmap,
-                    "Focus on a depth map: float image of camera-space z for the desired camera "
-                    "(or the --depthmap-camera)")
-        ->type_name("FILE")
-        ->group("Focus");
-    app->add_option("--focus-disparitymap", disparitymap,
-                    "Focus on a disparity map (pixels per unit camera spacing, HCI sign) for the "
-                    "desired camera (or the --depthmap-camera)")
-        ->type_name("FILE")
-        ->group("Focus");
-    app->add_option("--depthmap-camera", depthmap_camera,
-                    "The depth or disparity map belongs to data camera R,C (or index I), not to "
-                    "the desired camera")
-        ->type_name("R,C")
-        ->group("Focus");
+    AddFieldOption(app, ViewField("focus.depth"), &depth);
+    AddFieldOption(app, ViewField("focus.disparity"), &disparity);
+    AddFieldOption(app, ViewField("focus.point"), &plane)->expected(2)->allow_extra_args(false);
+    AddFieldOption(app, ViewField("focus.points"), &points)->expected(3)->allow_extra_args(false);
+    AddFieldOption(app, ViewField("focus.file"), &depthmap, "--focus-depthmap");
+    AddFieldOption(app, *FieldForFlag(Schema::kView, "--focus-disparitymap"), &disparitymap);
+    AddFieldOption(app, ViewField("focus.camera"), &depthmap_camera);
   }
   if (g.plane_set) {
-    const char* group = "Multiple focal surfaces";
-    app->add_option("--focus-planes", planes,
-                    "Multi-focal rendering (Section 4.3): score COUNT planes from depth NEAR to "
-                    "FAR (uniform in 1/z; FAR may be inf) and render every ray with its "
-                    "best-scoring plane")
-        ->type_name("NEAR:FAR:COUNT")
-        ->group(group);
-    app->add_flag("--focus-planes-disparity", planes_disparity,
-                  "Read --focus-planes as disparities (pixels per camera step) instead of depths")
-        ->group(group);
-    app->add_option("--squash-to", squash_to,
-                    "Squash the scores of the COUNT planes to K planes (Fig. 4-13) before "
-                    "rendering")
-        ->type_name("K")
-        ->group(group);
-    app->add_option("--squash-function", squash_function,
-                    "Combining function lambda of the squash: max (the thesis), mean or sum")
-        ->type_name("NAME")
-        ->default_str("max")
-        ->group(group);
-    app->add_option("--n-best", n_best,
-                    "Blend the N best-scoring planes per ray, weighted by score")
-        ->type_name("N")
-        ->default_str("1")
-        ->group(group);
-    app->add_flag("--shrink-aperture", shrink,
-                  "Shrink the aperture near the edge of the camera surface so it stays inside")
-        ->group(group);
-    app->add_option("--scores-camera", scores_camera,
-                    "Data camera R,C whose pixels carry the score textures (default: the centre)")
-        ->type_name("R,C")
-        ->group(group);
+    AddFieldOption(app, ViewField("focus.depths"), &planes);
+    AddFieldFlag(app, *FieldForFlag(Schema::kView, "--focus-planes-disparity"), &planes_disparity);
+    AddFieldOption(app, ViewField("focus.squash_to"), &squash_to)->default_str("");
+    AddFieldOption(app, ViewField("focus.squash_function"), &squash_function);
+    AddFieldOption(app, ViewField("focus.n_best"), &n_best);
+    AddFieldFlag(app, ViewField("aperture.shrink_at_edge"), &shrink);
+    AddFieldOption(app, ViewField("focus.scores_camera"), &scores_camera);
     scores.Add(app);
   }
 }
@@ -294,14 +162,14 @@ void ViewFlags::Validate() {
       renderer.Set(view_.renderer);
     }
   }
-  if (groups_.aperture) ApplyAperture();
-  if (groups_.camera) ApplyCamera();
-  if (groups_.exclude && Given("--exclude")) {
-    view_.exclude.clear();
-    for (const auto& e : exclude) view_.exclude.push_back(ParseCameraRef("--exclude", e));
-  }
-  if (groups_.focus || groups_.plane_set) ApplyFocus();
   try {
+    if (groups_.aperture) ApplyAperture();
+    if (groups_.camera) ApplyCamera();
+    if (groups_.exclude && Given("--exclude")) {
+      view_.exclude.clear();
+      for (const auto& e : exclude) view_.exclude.push_back(ParseCameraRef("--exclude", e));
+    }
+    if (groups_.focus || groups_.plane_set) ApplyFocus();
     ValidateView(view_);
   } catch (const ParameterError& e) {
     Rethrow(e, true);
@@ -317,29 +185,16 @@ void ViewFlags::ApplyAperture() {
   ViewAperture& a = view_.aperture;
   aperture_defaulted_ = view_file.empty() && !Given("--aperture") && !Given("--aperture-size");
   if (Given("--aperture") || view_file.empty()) {
-    if (IsApertureName(aperture)) {
-      a.shape = ShapeNamed(aperture);
-      a.image.clear();
-    } else {
-      std::error_code ec;
-      if (aperture.empty() || !fs::is_regular_file(aperture, ec))
-        ThrowInputError("--aperture {}: not box, tent, gaussian or disc, and no such image file",
-                        aperture);
-      a.shape = ApertureShape::kImage;
-      a.image = aperture;
+    try {
+      SetViewApertureFilter(&a, aperture);
+    } catch (const ParameterError& e) {
+      throw InputError(InFlagTerms(e));  // no such shape and no such file: bad input, status 1
     }
   }
   if (Given("--aperture-size") || view_file.empty())
-    a.size = ParseNumber("--aperture-size", aperture_size);
-  if (Given("--vignetting") || view_file.empty()) {
-    const std::string v = Lower(vignetting);
-    if (v == "raw")
-      a.vignetting = Vignetting::kRaw;
-    else if (v == "renormalize" || v == "renormalise")
-      a.vignetting = Vignetting::kRenormalize;
-    else
-      ThrowUsageError("--vignetting: expected raw or renormalize, got '{}'", vignetting);
-  }
+    a.size = ParseFieldNumber("--aperture-size", aperture_size);
+  if (Given("--vignetting") || view_file.empty())
+    a.vignetting = ParseFieldEnum(ViewField("aperture.vignetting"), kVignettingNames, vignetting);
   if (shrink) a.shrink_at_edge = true;
 }
 
@@ -356,16 +211,16 @@ void ViewFlags::ApplyCamera() {
   if (!rotate.empty()) e.rotate_deg = ParseVec3("--rotate", rotate);
   if (!look_at.empty()) e.look_at = ParseVec3("--look-at", look_at);
   if (!fov.empty()) {
-    e.fov_deg = ParseNumber("--fov", fov);
+    e.fov_deg = ParseFieldNumber("--fov", fov);
     e.focal_px.reset();
   }
   if (!focal_length.empty()) {
-    e.focal_px = ParseNumber("--focal-length", focal_length);
+    e.focal_px = ParseFieldNumber("--focal-length", focal_length);
     e.fov_deg.reset();
   }
   if (!size.empty()) e.size = ParseSize("--size", size, 1 << 30);
   if (!data_focal_scale.empty())
-    view_.data_cameras.focal_scale = ParseNumber("--data-focal-scale", data_focal_scale);
+    view_.data_cameras.focal_scale = ParseFieldNumber("--data-focal-scale", data_focal_scale);
 }
 
 LightField ViewFlags::Load(const std::string& path, const LoaderFlags& loader) const {
@@ -392,9 +247,9 @@ void ViewFlags::ApplyFocus() {
     ThrowUsageError("--focus-planes and the --focus-* flags exclude each other: give one focus");
 
   if (!depth.empty()) {
-    view_.focus = FocusDepth{ParseNumberOrInfinity("--focus-depth", depth)};
+    view_.focus = FocusDepth{ParseFieldNumber("--focus-depth", depth)};
   } else if (!disparity.empty()) {
-    view_.focus = FocusDisparity{ParseNumber("--focus-disparity", disparity)};
+    view_.focus = FocusDisparity{ParseFieldNumber("--focus-disparity", disparity)};
   } else if (!plane.empty()) {
     if (plane.size() != 2)
       ThrowUsageError("--focus-plane: expected a point and a normal, 'PX,PY,PZ NX,NY,NZ'");
@@ -432,7 +287,7 @@ void ViewFlags::ApplyFocus() {
                                          ParseNumber("--focus-planes", parts[1]))
                              : std::pair(ParseNumber("--focus-planes", parts[0]),
                                          ParseNumberOrInfinity("--focus-planes", parts[1]));
-    f.count = ParseInt("--focus-planes", parts[2], 1, 4096);
+    f.count = ParseFieldInteger("--focus-planes", parts[2], kPlaneCountSpec);
     view_.focus = f;
   }
   // The set's own flags change the set of --focus-planes or of the view file.
@@ -444,26 +299,19 @@ void ViewFlags::ApplyFocus() {
     if (planes_disparity) ThrowUsageError("--focus-planes-disparity needs --focus-planes");
     return;
   }
-  if (!squash_to.empty()) set->squash_to = ParseInt("--squash-to", squash_to, 1, 4096);
-  if (Given("--squash-function") || set_given) {
-    try {
-      set->lambda = SquashLambdaFromString(squash_function);
-    } catch (const InputError& e) {
-      ThrowUsageError("--squash-function: {}", e.what());
-    }
-  }
-  if (Given("--n-best") || set_given) set->n_best = ParseInt("--n-best", n_best, 1, 4096);
+  if (!squash_to.empty())
+    set->squash_to = ParseFieldInteger("--squash-to", squash_to, kSquashToSpec);
+  if (Given("--squash-function") || set_given)
+    set->lambda =
+        ParseFieldEnum(ViewField("focus.squash_function"), kSquashLambdaNames, squash_function);
+  if (Given("--n-best") || set_given)
+    set->n_best = ParseFieldInteger("--n-best", n_best, kNBestSpec);
   if (!scores_camera.empty()) set->scores_camera = ParseCameraRef("--scores-camera", scores_camera);
-  if (Given("--cost") || set_given) {
-    try {
-      set->cost = ColorCostFromString(scores.cost);
-    } catch (const InputError& e) {
-      ThrowUsageError("--cost: {}", e.what());
-    }
-  }
-  if (!scores.keep.empty()) set->keep = ParseNumber("--keep", scores.keep);
+  if (Given("--cost") || set_given)
+    set->cost = ParseFieldEnum(ViewField("focus.cost"), kColorCostNames, scores.cost);
+  if (!scores.keep.empty()) set->keep = ParseFieldNumber("--keep", scores.keep);
   if (Given("--tolerance") || set_given)
-    set->tolerance = ParseNumber("--tolerance", scores.tolerance);
+    set->tolerance = ParseFieldNumber("--tolerance", scores.tolerance);
 }
 
 bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }
@@ -549,13 +397,13 @@ void ValidateFocusInFlagTerms(ViewFocus focus) {
 }  // namespace
 
 double ParseFocusDepth(const std::string& text) {
-  const double z = ParseNumberOrInfinity("--focus-depth", text);
+  const double z = ParseFieldNumber("--focus-depth", text);
   ValidateFocusInFlagTerms(FocusDepth{z});
   return z;
 }
 
 double ParseFocusDisparity(const std::string& text) {
-  const double d = ParseNumber("--focus-disparity", text);
+  const double d = ParseFieldNumber("--focus-disparity", text);
   ValidateFocusInFlagTerms(FocusDisparity{d});
   return d;
 }

@@ -45,8 +45,9 @@ struct RendererFlags {
   CLI::Option* option_ = nullptr;
   mutable std::shared_ptr<Renderer> renderer_;
 };
-// A renderer of this kind; InputError naming --renderer when it cannot be made here.
-std::unique_ptr<Renderer> MakeCliRenderer(RendererKind kind, bool gl_accumulate = false);
+// A renderer of this name from the registry; InputError naming --renderer when it cannot be made
+// here.
+std::unique_ptr<Renderer> MakeCliRenderer(ViewRenderer r);
 
 // The flag groups a command takes.
 struct ViewGroups {

@@ -13,6 +13,7 @@
 
 #include "cli_common.h"
 #include "drlf/lightfield/cache.h"
+#include "drlf/render/gl/gl_registry.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   using namespace drlf::cli;
   FilterLibraryNoise();                  // one error line, even when a decoder prints its own
   drlf::RemoveTemporariesOnInterrupt();  // Ctrl-C leaves no half-written file behind
+  drlf::RegisterGlRenderers();           // gl and gl-accum join the renderer registry
   GlobalOptions& g = Globals();
   CLI::App app{
       "drlf renders new views of a light field with a movable focal surface and a variable "
@@ -104,6 +106,8 @@ int main(int argc, char** argv) {
       // Capture (Ch. 9).
       AddRectifyCommand(app),
       AddCaptureCorrectCommand(app),
+      // The fields every front end reads (docs/view.md).
+      AddSchemaCommand(app),
   };
   for (auto& c : commands) c.app->fallthrough();
 

@@ -5,6 +5,8 @@
 
 #include "cli_common.h"
 #include "drlf/util/log.h"
+#include "drlf/view/session.h"
+#include "drlf/view/view_file.h"
 #include "flags_output.h"
 #include "flags_view.h"
 
@@ -13,6 +15,7 @@ namespace {
 
 struct RenderOptions {
   std::string input, output, weights;
+  bool dry_run = false;
   LoaderFlags loader;
   ViewFlags view;  // --view, camera, focus (one surface or a plane set), aperture, renderer
   OutputFlags out;
@@ -30,14 +33,21 @@ void RunRender(RenderOptions& opt) {
   opt.out.WarnUnused(opt.output);
   // A plane set (Section 4.3) chooses its plane per ray: ray traced by every CPU renderer, and
   // beyond what OpenGL's homographies of one plane draw.
-  if (opt.view.plane_set() &&
-      (opt.view.renderer.given() || opt.view.renderer.kind() == RendererKind::kGl)) {
+  if (ViewSession::RendererOverridden(opt.view.view()) &&
+      (opt.view.renderer.given() || opt.view.renderer.kind() == RendererKind::kGl))
     DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
                   opt.view.renderer.name);
-    opt.view.renderer.Set(ViewRenderer::kRayTrace);
-  }
+  opt.view.renderer.Set(ViewSession::RendererFor(opt.view.view()));
 
   const LightField lf = opt.view.Load(opt.input, opt.loader);
+  if (opt.dry_run) {
+    // Everything checked, nothing rendered or written: the view as a view file would hold it.
+    std::printf("%s\n", ViewToJson(ViewToSave(lf, opt.view.ViewFor(lf), opt.view.MakeCamera(lf)),
+                                   fs::current_path())
+                            .dump(2)
+                            .c_str());
+    return;
+  }
   const ResolvedView view = opt.view.Resolve(lf);
   const DesiredCamera& camera = view.camera;
   DRLF_LOG_INFO("focus: {}", view.focus_description);
@@ -92,6 +102,10 @@ Command AddRenderCommand(CLI::App& parent) {
          "Also write the aperture coverage (sum of the normalised weights used, 1 inside the "
          "camera surface) as a one-channel image")
       ->type_name("FILE")
+      ->group("Output");
+  app->add_flag("--dry-run", opt->dry_run,
+                "Check the flags, the view file and the light field, print the view as --save-view "
+                "would write it, and stop: nothing is rendered or written")
       ->group("Output");
   opt->out.Add(app);
   ViewGroups groups;

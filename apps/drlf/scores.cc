@@ -30,9 +30,9 @@ void RunScores(ScoresCommandOptions& opt) {
   if (!opt.squash_to.empty()) squash = ParseInt("--squash-to", opt.squash_to, 1, 4096);
   SquashLambda lambda;
   try {
-    lambda = SquashLambdaFromString(opt.squash_function);
-  } catch (const InputError& e) {
-    ThrowUsageError("--squash-function: {}", e.what());
+    lambda = kSquashLambdaNames.Parse(opt.squash_function, "focus.squash_function");
+  } catch (const ParameterError& e) {
+    throw UsageError(InFlagTerms(e));
   }
   const int radius = ParseInt("--aggregate-radius", opt.aggregate_radius, 0, 100);
   std::optional<CameraRef> view;

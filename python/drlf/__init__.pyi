@@ -24,6 +24,7 @@ from ._drlf import (
     quilt_name as quilt_name,
     quilt_presets as quilt_presets,
     read_image as read_image,
+    schema as schema,
     set_log_level as set_log_level,
     set_threads as set_threads,
     synth as synth,

@@ -26,16 +26,14 @@ std::vector<uint8_t> ExcludedMask(const LightField& lf, const py::object& exclud
   return mask;
 }
 
-ColorCost CostNamed(const std::string& name) {
-  if (name != "variance" && name != "trimmed" && name != "mad" && name != "robust")
-    ThrowValue("cost", "expected variance, trimmed, mad or robust, got '" + name + "'");
-  return ColorCostFromString(name);
-}
-
-void CheckRange01(double v, const char* what, double max) {
-  if (!(v > 0 && v <= max))
-    ThrowValue(what, "expected a number in (0, " + std::to_string(static_cast<int>(max)) +
-                         "], got " + std::to_string(v));
+// The colour cost of the scores as every front end names and checks it (view/schema.h): a
+// ParameterError becomes a ValueError naming the keyword.
+void SetScoreCost(ScoreOptions* o, const std::string& cost, double keep, double tolerance) {
+  o->cost = kColorCostNames.Parse(cost, "focus.cost");
+  kKeepFractionSpec.Check(keep, "focus.keep");
+  kToleranceSpec.Check(tolerance, "focus.tolerance");
+  o->keep_fraction = keep;
+  o->tolerance = tolerance;
 }
 
 // The planes of a sweep: depths=(near, far, count) uniform in 1/z, disparities=(near, far,
@@ -99,62 +97,32 @@ void BindAnalysis(py::module_& m) {
   lf_class.def(
       "depth",
       [](const PyLightField& l, const py::object& view, const std::string& method,
-         const py::object& disparity_range, int planes, const std::string& cost,
+         const py::object& disparity_range, double planes, const std::string& cost,
          std::optional<double> keep, double tolerance, const std::string& filter,
          const py::object& exclude, int median_radius, bool refine, double p1, double p2,
-         double focus_cue, int focus_radius, int deviation_window, double median_keep) {
+         double focus_cue, double focus_radius, double deviation_window, double median_keep) {
         const LightField& lf = *l.lf;
         DepthOptions d;
         d.view = view.is_none() ? lf.CentreCamera() : CameraIndex(lf, view, "view");
-        if (method != "sgm" && method != "wta")
-          ThrowValue("method", "expected sgm or wta, got '" + method + "'");
-        d.method = DepthMethodFromString(method);
-        if (planes < 3 || planes > 4096) ThrowValue("planes", "expected 3..4096");
-        d.planes = planes;
-        d.scores.cost = CostNamed(cost);
-        if (keep) {
-          CheckRange01(*keep, "keep", 1);
-          d.scores.keep_fraction = *keep;
-        }
-        CheckRange01(tolerance, "tolerance", 10);
-        d.scores.tolerance = tolerance;
-        if (filter != "cubic" && filter != "bilinear")
-          ThrowValue("filter", "expected cubic or bilinear, got '" + filter + "'");
-        d.scores.filter = filter == "cubic" ? SampleFilter::kCubic : SampleFilter::kBilinear;
+        // Names and ranges as `drlf depth` checks them (view/schema.h, ValidateDepthOptions);
+        // a ParameterError becomes a ValueError naming the keyword.
+        d.method = kDepthMethodNames.Parse(method, "method");
+        d.planes = kDepthPlanesSpec.CheckedInt(planes);
+        SetScoreCost(&d.scores, cost, keep ? *keep : d.scores.keep_fraction, tolerance);
+        d.scores.filter = kSampleFilterNames.Parse(filter, "scores.filter");
         d.scores.excluded = ExcludedMask(lf, exclude);
-        if (median_radius < -1 || median_radius > 100)
-          ThrowValue("median_radius", "expected 0..100");
         d.median_radius = median_radius;
         d.refine = refine;
-        CheckRange01(p1, "p1", 1e6);
-        CheckRange01(p2, "p2", 1e6);
         d.sgm.p1 = p1;
         d.sgm.p2 = p2;
-        if (!(focus_cue >= 0 && focus_cue <= 1)) ThrowValue("focus_cue", "expected 0..1");
-        if (focus_cue > 0 && d.method != DepthMethod::kSemiGlobal)
-          ThrowValue("focus_cue", "needs method='sgm'");
-        if (focus_radius < 0 || focus_radius > 64) ThrowValue("focus_radius", "expected 0..64");
         d.focus_weight = focus_cue;
-        d.focus_radius = focus_radius;
-        if (deviation_window < 0 || deviation_window > kMaxDeviationWindow)
-          ThrowValue("deviation_window", "expected 0.." + std::to_string(kMaxDeviationWindow));
-        d.scores.deviation_window = deviation_window;
-        if (!(median_keep >= 0 && median_keep <= 1000))
-          ThrowValue("median_keep", "expected 0..1000");
+        d.focus_radius = kFocusRadiusSpec.CheckedInt(focus_radius);
+        d.scores.deviation_window = kDeviationWindowSpec.CheckedInt(deviation_window);
         d.median_keep_steps = median_keep;
-        if (!disparity_range.is_none()) {
-          const auto r = disparity_range.cast<std::pair<double, double>>();
-          if (!std::isfinite(r.first) || !std::isfinite(r.second) || r.first == r.second)
-            ThrowValue("disparity_range", "expected two different finite disparities");
-          d.disparity_range = r;
-        } else {
-          // As `drlf depth` sweeps: the suggested focus range widened by 10% of its span.
-          const FocusRange r = SuggestFocusRange(lf);
-          const double mgn = 0.1 * std::abs(r.near_disparity - r.far_disparity);
-          const bool up = r.near_disparity > r.far_disparity;
-          d.disparity_range =
-              std::pair(r.near_disparity + (up ? mgn : -mgn), r.far_disparity - (up ? mgn : -mgn));
-        }
+        if (!disparity_range.is_none())
+          d.disparity_range = disparity_range.cast<std::pair<double, double>>();
+        ValidateDepthOptions(d);
+        if (!d.disparity_range) d.disparity_range = SuggestedDepthSweep(lf);
         DepthMap out;
         {
           py::gil_scoped_release release;
@@ -312,11 +280,7 @@ sees the pixel's ray. Focus on it with lf.render(focus_disparity=r['disparity'])
         const int ref = camera.is_none() ? lf.CentreCamera() : CameraIndex(lf, camera, "camera");
         const PlaneStack stack = Planes(lf, depths, disparities, 16);
         ScoreOptions o;
-        o.cost = CostNamed(cost);
-        CheckRange01(keep, "keep", 1);
-        CheckRange01(tolerance, "tolerance", 10);
-        o.keep_fraction = keep;
-        o.tolerance = tolerance;
+        SetScoreCost(&o, cost, keep, tolerance);
         o.excluded = ExcludedMask(lf, exclude);
         ScoreVolume v;
         {
@@ -350,14 +314,8 @@ votes), depths, disparities.)");
         if (squash_to < 0 || squash_to > static_cast<int>(o.planes.size()))
           ThrowValue("squash_to", "expected 0.." + std::to_string(o.planes.size()));
         o.squash_to = squash_to;
-        if (squash_function != "max" && squash_function != "mean" && squash_function != "sum")
-          ThrowValue("squash_function", "expected max, mean or sum");
-        o.lambda = SquashLambdaFromString(squash_function);
-        o.scores.cost = CostNamed(cost);
-        CheckRange01(keep, "keep", 1);
-        CheckRange01(tolerance, "tolerance", 10);
-        o.scores.keep_fraction = keep;
-        o.scores.tolerance = tolerance;
+        o.lambda = kSquashLambdaNames.Parse(squash_function, "focus.squash_function");
+        SetScoreCost(&o.scores, cost, keep, tolerance);
         ScoredPlaneSet s;
         {
           py::gil_scoped_release release;

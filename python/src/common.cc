@@ -1,11 +1,11 @@
 #include "common.h"
 
 #include <cstring>
-#include <map>
 #include <stdexcept>
 
 #include "drlf/lightfield/cache.h"
 #include "drlf/util/error.h"
+#include "drlf/view/schema.h"
 
 namespace drlf::python {
 
@@ -116,46 +116,14 @@ void ThrowValue(const std::string& what, const std::string& message) {
 }
 
 std::string KeywordOf(const std::string& parameter) {
-  // The view file's fields and the keywords of drlf.View that set them (docs/python.md).
-  static const std::map<std::string, std::string> kKeywords = {
-      {"camera.size", "size"},
-      {"camera.fov_deg", "fov"},
-      {"camera.focal_px", "focal_length"},
-      {"camera.principal_point", "principal_point"},
-      {"camera.position_stz", "position"},
-      {"camera.rotate_deg", "rotate"},
-      {"camera.look_at", "look_at"},
-      {"camera.of", "camera_of"},
-      {"camera", "camera"},
-      {"focus.depth", "focus_depth"},
-      {"focus.disparity", "focus_disparity"},
-      {"focus.normal", "focus_plane"},
-      {"focus.point", "focus_plane"},
-      {"focus.points", "focus_points"},
-      {"focus.camera", "focus_map_camera"},
-      {"focus.depths", "focus_planes"},
-      {"focus.disparities", "focus_planes"},
-      {"focus.count", "focus_planes"},
-      {"focus.squash_to", "squash_to"},
-      {"focus.keep", "keep"},
-      {"focus.tolerance", "tolerance"},
-      {"focus.n_best", "n_best"},
-      {"focus.scores_camera", "scores_camera"},
-      {"aperture.size", "aperture_size"},
-      {"aperture.image", "aperture"},
-      {"aperture.shape", "aperture"},
-      {"aperture.vignetting", "vignetting"},
-      {"exclude", "exclude"},
-      {"renderer", "renderer"},
-      // The desired camera's own checks (ValidateDesiredCameraEdit) name its fields bare.
-      {"size", "size"},
-      {"fov_deg", "fov"},
-      {"focal_px", "focal_length"},
-      {"position_stz", "position"},
-      {"rotate_deg", "rotate"},
-  };
-  const auto it = kKeywords.find(parameter);
-  return it == kKeywords.end() ? parameter : it->second;
+  // The keyword the schema row of the parameter names (view/schema.h): a view's field, or an
+  // analysis option's. The desired camera's own checks (ValidateDesiredCameraEdit) name its
+  // fields bare ("fov_deg" for "camera.fov_deg").
+  for (const std::string& path : {parameter, "camera." + parameter})
+    for (const Schema schema : {Schema::kView, Schema::kDepth})
+      if (const SchemaField* f = FindField(schema, path); f && !f->keyword.empty())
+        return std::string(f->keyword);
+  return parameter;
 }
 
 void RegisterErrors(py::module_& m) {

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "common.h"
+#include "drlf/render/gl/gl_registry.h"
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 
@@ -22,6 +23,7 @@ PYBIND11_MODULE(_drlf, m) {
   // A library used from Python speaks only when something is wrong.
   drlf::SetLogLevel(drlf::LogLevel::kQuiet);
   RegisterErrors(m);
+  drlf::RegisterGlRenderers();
   BindLightField(m);
   BindView(m);
   BindAnalysis(m);

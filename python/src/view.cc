@@ -9,6 +9,9 @@
 #include "common.h"
 #include "drlf/lightfield/json_reader.h"
 #include "drlf/render/gl/gl_renderer.h"
+#include "drlf/render/registry.h"
+#include "drlf/view/schema.h"
+#include "drlf/view/session.h"
 #include "drlf/view/view_file.h"
 #include "view_binding.h"
 
@@ -24,6 +27,8 @@ double Number(const py::handle& v, const std::string& what) {
     if (s == "inf") return std::numeric_limits<double>::infinity();
     ThrowValue(what, "expected a number, got '" + s + "'");
   }
+  if (py::isinstance<py::bool_>(v))
+    ThrowValue(what, "expected a number, got " + py::repr(v).cast<std::string>());
   try {
     return v.cast<double>();
   } catch (const py::cast_error&) {
@@ -51,18 +56,23 @@ int Int(const py::handle& v, const std::string& what) {
   return v.cast<int>();
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
+// An integer field (view/schema.h): any real number, checked by its spec as every front end
+// checks it (so 1.5 and NaN get the same message as in a view file or on the command line).
+int IntField(const py::handle& v, const ParameterSpec& spec, const std::string& what) {
+  if (py::isinstance<py::bool_>(v) ||
+      !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) ||
+        py::hasattr(v, "__index__")))
+    ThrowValue(what, "expected an integer, got " + py::repr(v).cast<std::string>());
+  return spec.CheckedInt(v.cast<double>());
 }
 
-std::optional<ApertureShape> ShapeNamed(const std::string& name) {
-  const std::string l = Lower(name);
-  if (l == "box") return ApertureShape::kBox;
-  if (l == "tent") return ApertureShape::kTent;
-  if (l == "gaussian") return ApertureShape::kGaussian;
-  if (l == "disc") return ApertureShape::kDisc;
-  return std::nullopt;
+// An enum field by its table (any case, either spelling): ParameterError naming the field.
+template <typename E, size_t N>
+E EnumField(const py::handle& v, const EnumNames<E, N>& names, const std::string& path) {
+  if (!py::isinstance<py::str>(v))
+    throw ParameterError(
+        path, fmt::format("expected {}, got {}", names.Choices(), py::repr(v).cast<std::string>()));
+  return names.Parse(v.cast<std::string>(), path);
 }
 
 // A depth or disparity map focus from a file name or an array.
@@ -84,38 +94,15 @@ FocusPlaneSet& PlaneSet(View* v) {
 }  // namespace
 
 const std::vector<std::string>& ViewKeywords() {
-  static const std::vector<std::string> k = {"camera",
-                                             "camera_of",
-                                             "size",
-                                             "fov",
-                                             "focal_length",
-                                             "principal_point",
-                                             "position",
-                                             "rotate",
-                                             "look_at",
-                                             "focus",
-                                             "focus_depth",
-                                             "focus_disparity",
-                                             "focus_plane",
-                                             "focus_points",
-                                             "focus_depth_map",
-                                             "focus_disparity_map",
-                                             "focus_map_camera",
-                                             "focus_planes",
-                                             "planes_by_disparity",
-                                             "squash_to",
-                                             "squash_function",
-                                             "cost",
-                                             "keep",
-                                             "tolerance",
-                                             "scores_camera",
-                                             "n_best",
-                                             "shrink_aperture",
-                                             "aperture",
-                                             "aperture_size",
-                                             "vignetting",
-                                             "exclude",
-                                             "renderer"};
+  // The keyword column of the view's schema rows (view/schema.h), each once.
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> out;
+    for (const SchemaField& f : SchemaFields(Schema::kView))
+      if (!f.keyword.empty() &&
+          std::find(out.begin(), out.end(), std::string(f.keyword)) == out.end())
+        out.emplace_back(f.keyword);
+    return out;
+  }();
   return k;
 }
 
@@ -174,13 +161,13 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
     FocusPlaneSet& s = PlaneSet(&v);
     if (py::isinstance<py::int_>(o)) {
       s.range.reset();  // the suggested focus range
-      s.count = Int(o, "focus_planes");
+      s.count = IntField(o, kPlaneCountSpec, "focus_planes");
     } else {
       if (!py::isinstance<py::sequence>(o) || py::len(o) != 3)
         ThrowValue("focus_planes", "expected (near, far, count) or a count");
       const auto t = o.cast<py::sequence>();
       s.range = std::make_pair(Number(t[0], "focus_planes"), Number(t[1], "focus_planes"));
-      s.count = Int(t[2], "focus_planes");
+      s.count = IntField(t[2], kPlaneCountSpec, "focus_planes");
     }
   }
   const bool set_option = get("planes_by_disparity") || get("squash_to") ||
@@ -193,37 +180,22 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
   if (std::holds_alternative<FocusPlaneSet>(v.focus)) {
     FocusPlaneSet& s = std::get<FocusPlaneSet>(v.focus);
     if (auto o = get("planes_by_disparity")) s.by_disparity = o.cast<bool>();
-    if (auto o = get("squash_to")) s.squash_to = Int(o, "squash_to");
-    if (auto o = get("squash_function")) {
-      const std::string n = Lower(o.cast<std::string>());
-      if (n != "max" && n != "mean" && n != "sum")
-        ThrowValue("squash_function", "expected max, mean or sum, got '" + n + "'");
-      s.lambda = SquashLambdaFromString(n);
-    }
-    if (auto o = get("cost")) {
-      const std::string n = Lower(o.cast<std::string>());
-      if (n != "variance" && n != "trimmed" && n != "mad" && n != "robust")
-        ThrowValue("cost", "expected variance, trimmed, mad or robust, got '" + n + "'");
-      s.cost = ColorCostFromString(n);
-    }
+    if (auto o = get("squash_to")) s.squash_to = IntField(o, kSquashToSpec, "squash_to");
+    if (auto o = get("squash_function"))
+      s.lambda = EnumField(o, kSquashLambdaNames, "focus.squash_function");
+    if (auto o = get("cost")) s.cost = EnumField(o, kColorCostNames, "focus.cost");
     if (auto o = get("keep")) s.keep = Number(o, "keep");
     if (auto o = get("tolerance")) s.tolerance = Number(o, "tolerance");
     if (auto o = get("scores_camera")) s.scores_camera = CameraRefFrom(o, "scores_camera");
-    if (auto o = get("n_best")) s.n_best = Int(o, "n_best");
+    if (auto o = get("n_best")) s.n_best = IntField(o, kNBestSpec, "n_best");
   }
   if (auto o = get("shrink_aperture")) v.aperture.shrink_at_edge = o.cast<bool>();
 
   // Aperture.
   if (auto o = get("aperture")) {
     pv->aperture_given = true;
-    if (py::isinstance<py::str>(o) && ShapeNamed(o.cast<std::string>())) {
-      v.aperture.shape = *ShapeNamed(o.cast<std::string>());
-      v.aperture.image.clear();
-      v.aperture.filter.reset();
-    } else if (py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__")) {
-      v.aperture.shape = ApertureShape::kImage;
-      v.aperture.image = py::str(o).cast<std::string>();
-      v.aperture.filter.reset();
+    if (py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__")) {
+      SetViewApertureFilter(&v.aperture, py::str(o).cast<std::string>());
     } else {
       v.aperture.shape = ApertureShape::kImage;
       v.aperture.image.clear();
@@ -234,12 +206,8 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
     pv->aperture_given = true;
     v.aperture.size = Number(o, "aperture_size");
   }
-  if (auto o = get("vignetting")) {
-    const std::string n = Lower(o.cast<std::string>());
-    if (n != "raw" && n != "renormalize")
-      ThrowValue("vignetting", "expected raw or renormalize, got '" + n + "'");
-    v.aperture.vignetting = n == "raw" ? Vignetting::kRaw : Vignetting::kRenormalize;
-  }
+  if (auto o = get("vignetting"))
+    v.aperture.vignetting = EnumField(o, kVignettingNames, "aperture.vignetting");
 
   // Camera: a given camera or a data camera's, then the edits.
   ViewCamera& c = v.camera;
@@ -289,12 +257,7 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       for (const auto& e : o.cast<py::iterable>()) v.exclude.push_back(CameraRefFrom(e, "exclude"));
     }
   }
-  if (auto o = get("renderer")) {
-    const std::string n = o.cast<std::string>();
-    const auto r = ViewRendererFromString(n);
-    if (!r) ThrowValue("renderer", "expected coherent, raytrace, gl or gl-accum, got '" + n + "'");
-    v.renderer = *r;
-  }
+  if (auto o = get("renderer")) v.renderer = EnumField(o, kViewRendererNames, "renderer");
   ValidateView(v);  // ParameterError -> ValueError naming the keyword
 }
 
@@ -306,19 +269,9 @@ py::dict ViewDict(const View& v) {
 const Renderer& RendererFor(ViewRenderer r) {
   thread_local std::unique_ptr<Renderer> renderers[4];
   auto& slot = renderers[static_cast<int>(r)];
-  if (!slot) {
-    if (r == ViewRenderer::kGl || r == ViewRenderer::kGlAccumulate) {
-      try {
-        slot =
-            MakeGlRenderer(r == ViewRenderer::kGl ? GlMethod::kSinglePass : GlMethod::kAccumulate);
-      } catch (const GlError& e) {
-        throw std::invalid_argument(std::string("renderer: no OpenGL here (") + e.what() +
-                                    "); use renderer='coherent' or 'raytrace'");
-      }
-    } else {
-      slot = MakeRenderer(KindOf(r));
-    }
-  }
+  // From the registry (render/registry.h): ParameterError("renderer") -> ValueError naming the
+  // keyword when this build or machine has no such renderer.
+  if (!slot) slot = MakeRendererNamed(ToString(r));
   return *slot;
 }
 
@@ -327,10 +280,9 @@ View ViewForLightField(const PyView& pv, const LightField& lf) {
 }
 
 RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* resolved) {
-  // A plane set chooses its plane per ray: ray traced, as the command line does.
+  // A plane set chooses its plane per ray: ray traced, as every front end does.
   View v = view;
-  if (std::holds_alternative<FocusPlaneSet>(v.focus) && v.renderer != ViewRenderer::kRayTrace)
-    v.renderer = ViewRenderer::kRayTrace;
+  v.renderer = ViewSession::RendererFor(v);
   ResolvedView r = ResolveView(lf, v);
   RenderOutput out;
   try {
@@ -363,7 +315,47 @@ PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py:
   return pv;
 }
 
+py::list SchemaRows(const std::string& name) {
+  Schema schema;
+  if (name == "view")
+    schema = Schema::kView;
+  else if (name == "depth")
+    schema = Schema::kDepth;
+  else
+    ThrowValue("name", "expected 'view' or 'depth', got '" + name + "'");
+  static const char* kKinds[] = {"number", "integer", "enum", "flag",
+                                 "vector", "camera",  "path", "alternative"};
+  py::list rows;
+  for (const SchemaField& f : SchemaFields(schema)) {
+    py::dict d;
+    d["path"] = std::string(f.path);
+    d["flag"] = std::string(f.flag);
+    d["keyword"] = std::string(f.keyword);
+    d["kind"] = kKinds[static_cast<int>(f.kind)];
+    d["default"] = f.default_text;
+    d["help"] = std::string(f.help);
+    if (f.spec) {
+      const NumberRange& r = f.spec->range;
+      d["range"] = py::make_tuple(r.lo, r.hi, r.lo_open, r.hi_open, r.infinity, r.nonzero);
+      d["unit"] = std::string(f.spec->unit);
+      d["expected"] = f.spec->Expected();
+    }
+    if (f.kind == FieldKind::kEnum) {
+      d["names"] = f.names;
+      d["choices"] = f.choices;
+    }
+    if (f.has_widget()) d["widget"] = py::make_tuple(f.widget_lo, f.widget_hi, f.widget_log);
+    rows.append(d);
+  }
+  return rows;
+}
+
 void BindView(py::module_& m) {
+  m.def("schema", &SchemaRows, py::arg("name") = "view",
+        R"(The schema of a view ('view') or of lf.depth's options ('depth'): one dict per field with
+its view.json path, `drlf` flag, Python keyword, kind, default, help, and where they apply its
+range (lo, hi, lo_open, hi_open, inf_ok, nonzero), unit, accepted names and a widget's range. Every
+front end reads the same table (docs/view.md).)");
   py::class_<PyView>(m, "View", R"(A view: everything one render needs (docs/view.md), as
 `drlf render` takes it and view.json stores it: the desired camera, the focal surface, the
 synthetic aperture, the cameras left out and the renderer.

@@ -33,8 +33,9 @@ def test_bad_loader_option():
 @pytest.mark.parametrize("kwargs, message", [
     (dict(aperture_size=-1), r"^aperture_size: "),
     (dict(aperture_size=2000), r"^aperture_size: "),
-    (dict(fov=200), r"^fov: expected degrees strictly between 0 and 180"),
-    (dict(aperture="hexagon.png", aperture_size=0), r"^aperture_size"),
+    (dict(fov=200), r"^fov: expected an angle in \(0, 180\) degrees, got 200"),
+    (dict(aperture="Disc", aperture_size=0), r"^aperture_size"),
+    (dict(aperture="hexagon"), r"^aperture: expected box, tent, gaussian or disc, or an image"),
     (dict(vignetting="sometimes"), r"^vignetting: expected raw or renormalize"),
     (dict(renderer="vulkan"), r"^renderer: expected coherent"),
     (dict(focus_depth=0), r"^focus_depth: "),

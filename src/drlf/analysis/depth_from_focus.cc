@@ -12,6 +12,7 @@
 #include "drlf/analysis/depth_kernels.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/lightfield/disparity_range.h"
+#include "drlf/lightfield/focus_range.h"
 #include "drlf/util/buffer_allocator.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
@@ -42,6 +43,35 @@ std::pair<double, double> DefaultDisparityRange(const LightField& lf, int view) 
 }
 
 }  // namespace
+
+std::pair<double, double> SuggestedDepthSweep(const LightField& lf) {
+  const FocusRange r = SuggestFocusRange(lf);
+  const double m = 0.1 * std::abs(r.near_disparity - r.far_disparity);
+  const bool up = r.near_disparity > r.far_disparity;
+  return std::pair(r.near_disparity + (up ? m : -m), r.far_disparity - (up ? m : -m));
+}
+
+void ValidateDepthOptions(const DepthOptions& o) {
+  kDepthPlanesSpec.Check(o.planes);
+  if (o.disparity_range) {
+    const auto [a, b] = *o.disparity_range;
+    if (!(kDepthDisparitySpec.Accepts(a) && kDepthDisparitySpec.Accepts(b) && a != b))
+      ThrowParameterError("disparity_range", "{} (two different ones), got {} .. {}",
+                          kDepthDisparitySpec.Expected(), a, b);
+  }
+  kKeepFractionSpec.Check(o.scores.keep_fraction, "scores.keep_fraction");
+  kToleranceSpec.Check(o.scores.tolerance, "scores.tolerance");
+  kDeviationWindowSpec.Check(o.scores.deviation_window);
+  kAggregationRadiusSpec.Check(o.aggregation.radius);
+  if (o.median_radius != -1) kMedianRadiusSpec.Check(o.median_radius);
+  kMedianKeepSpec.Check(o.median_keep_steps);
+  kSgmPenaltySpec.Check(o.sgm.p1, "sgm.p1");
+  kSgmPenaltySpec.Check(o.sgm.p2, "sgm.p2");
+  kFocusWeightSpec.Check(o.focus_weight);
+  if (o.focus_weight > 0 && o.method != DepthMethod::kSemiGlobal)
+    ThrowParameterError("focus_weight", "the focus cue needs the sgm method");
+  kFocusRadiusSpec.Check(o.focus_radius);
+}
 
 void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide,
                    const PlaneFitOptions& o) {
@@ -127,18 +157,10 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
   });
 }
 
-std::string ToString(DepthMethod m) {
-  switch (m) {
-    case DepthMethod::kSemiGlobal: return "sgm";
-    case DepthMethod::kWinnerTakeAll: return "wta";
-  }
-  return "?";
-}
+std::string ToString(DepthMethod m) { return std::string(kDepthMethodNames.Name(m)); }
 
 DepthMethod DepthMethodFromString(const std::string& s) {
-  if (s == "sgm") return DepthMethod::kSemiGlobal;
-  if (s == "wta") return DepthMethod::kWinnerTakeAll;
-  ThrowInputError("depth method '{}': expected sgm or wta", s);
+  return kDepthMethodNames.Parse(s, "method");
 }
 
 Image DisparityFromCostVolume(const CostVolume& volume, const std::vector<double>& disparities,

@@ -15,6 +15,7 @@
 #include "drlf/analysis/sgm.h"
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
 
@@ -34,8 +35,10 @@ void LocalPlaneFit(Image* disparity, const Image& confidence, const Image& guide
                    const PlaneFitOptions& options);
 
 enum class DepthMethod { kSemiGlobal, kWinnerTakeAll };
+inline constexpr EnumNames<DepthMethod, 2> kDepthMethodNames{
+    "depth method", {{{DepthMethod::kSemiGlobal, "sgm"}, {DepthMethod::kWinnerTakeAll, "wta"}}}};
 std::string ToString(DepthMethod m);                      // "sgm", "wta"
-DepthMethod DepthMethodFromString(const std::string& s);  // InputError otherwise
+DepthMethod DepthMethodFromString(const std::string& s);  // ParameterError("method") otherwise
 
 struct DepthOptions {
   int view = -1;  // camera whose depth is estimated; -1: the centre camera
@@ -88,6 +91,28 @@ struct DepthOptions {
   double focus_weight = 0.0;
   int focus_radius = 3;
 };
+
+// The ranges of the options front ends set (util/parameter.h; view/schema.h names them).
+inline constexpr ParameterSpec kDepthPlanesSpec{"planes", {3, 4096}, "", "planes", true};
+inline constexpr ParameterSpec kDepthDisparitySpec{
+    "disparity_range", {-1e6, 1e6}, "finite disparities", ""};
+inline constexpr ParameterSpec kAggregationRadiusSpec{
+    "aggregation.radius", {0, 100}, "", "pixels", true};
+inline constexpr ParameterSpec kMedianRadiusSpec{"median_radius", {0, 100}, "", "pixels", true};
+inline constexpr ParameterSpec kMedianKeepSpec{
+    "median_keep_steps", {0, 1000}, "a distance", "plane steps"};
+inline constexpr ParameterSpec kSgmPenaltySpec{"sgm.p1", {0, 1e6, kOpen, kClosed}, "a penalty", ""};
+inline constexpr ParameterSpec kFocusWeightSpec{"focus_weight", {0, 1}, "a share", ""};
+inline constexpr ParameterSpec kFocusRadiusSpec{"focus_radius", {0, 64}, "", "pixels", true};
+
+// The one check of the options a front end sets: the ranges above, the scores' keep and
+// tolerance (scores.h), a range of two different disparities, and the focus cue only with
+// kSemiGlobal. ParameterError naming the member ("planes", "sgm.p1", "scores.keep_fraction").
+void ValidateDepthOptions(const DepthOptions& options);
+
+// The disparities the front ends (`drlf depth`, Python's lf.depth) sweep when none are given: the
+// suggested focus range (SuggestFocusRange, `drlf info`) widened by 10% of its span on both sides.
+std::pair<double, double> SuggestedDepthSweep(const LightField& lf);
 
 struct DepthMap {
   Image disparity;  // float, one channel: pixels per unit camera spacing (HCI sign)

@@ -61,38 +61,14 @@ PlaneStack PlanesByDepth(const LightField& lf, double z_near, double z_far, int 
   return PlanesByInverseDepth(lf, q);
 }
 
-std::string ToString(ColorCost c) {
-  switch (c) {
-    case ColorCost::kVariance: return "variance";
-    case ColorCost::kTrimmedVariance: return "trimmed";
-    case ColorCost::kMedianAbsoluteDeviation: return "mad";
-    case ColorCost::kRobust: return "robust";
-  }
-  return "?";
-}
+std::string ToString(ColorCost c) { return std::string(kColorCostNames.Name(c)); }
 
-ColorCost ColorCostFromString(const std::string& s) {
-  if (s == "variance") return ColorCost::kVariance;
-  if (s == "trimmed") return ColorCost::kTrimmedVariance;
-  if (s == "mad") return ColorCost::kMedianAbsoluteDeviation;
-  if (s == "robust") return ColorCost::kRobust;
-  ThrowInputError("colour cost '{}': expected variance, trimmed, mad or robust", s);
-}
+ColorCost ColorCostFromString(const std::string& s) { return kColorCostNames.Parse(s, "cost"); }
 
-std::string ToString(SquashLambda l) {
-  switch (l) {
-    case SquashLambda::kMax: return "max";
-    case SquashLambda::kMean: return "mean";
-    case SquashLambda::kSum: return "sum";
-  }
-  return "?";
-}
+std::string ToString(SquashLambda l) { return std::string(kSquashLambdaNames.Name(l)); }
 
 SquashLambda SquashLambdaFromString(const std::string& s) {
-  if (s == "max") return SquashLambda::kMax;
-  if (s == "mean") return SquashLambda::kMean;
-  if (s == "sum") return SquashLambda::kSum;
-  ThrowInputError("squash function '{}': expected max, mean or sum", s);
+  return kSquashLambdaNames.Parse(s, "squash_function");
 }
 
 namespace {

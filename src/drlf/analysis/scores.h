@@ -22,6 +22,8 @@
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
 #include "drlf/render/desired_camera.h"
+#include "drlf/util/enum_names.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
 
@@ -66,8 +68,14 @@ enum class ColorCost {
   // so locates the minimum less precisely); an occluded or mismatched camera adds at most tau.
   kRobust,
 };
+inline constexpr EnumNames<ColorCost, 4> kColorCostNames{
+    "colour cost",
+    {{{ColorCost::kVariance, "variance"},
+      {ColorCost::kTrimmedVariance, "trimmed"},
+      {ColorCost::kMedianAbsoluteDeviation, "mad"},
+      {ColorCost::kRobust, "robust"}}}};
 std::string ToString(ColorCost c);
-// "variance", "trimmed", "mad" or "robust"; InputError otherwise.
+// "variance", "trimmed", "mad" or "robust" (any case); ParameterError("cost") otherwise.
 ColorCost ColorCostFromString(const std::string& s);
 
 // Values the colour cost is computed in.
@@ -87,8 +95,16 @@ enum class SampleFilter {
   // the texture's contrast at every shift.
   kCubic,
 };
+inline constexpr EnumNames<SampleFilter, 2> kSampleFilterNames{
+    "sample filter", {{{SampleFilter::kCubic, "cubic"}, {SampleFilter::kBilinear, "bilinear"}}}};
 
 inline constexpr int kMaxDeviationWindow = 8;
+// The ranges of the options front ends set (util/parameter.h; view/schema.h names them).
+inline constexpr ParameterSpec kKeepFractionSpec{"keep", {0, 1, kOpen, kClosed}, "a fraction", ""};
+inline constexpr ParameterSpec kToleranceSpec{
+    "tolerance", {0, 10, kOpen, kClosed}, "a colour spread", ""};
+inline constexpr ParameterSpec kDeviationWindowSpec{
+    "scores.deviation_window", {0, kMaxDeviationWindow}, "", "", true};
 
 struct ScoreOptions {
   // Cameras that vote: those under this aperture centred at the foot of the reference camera's
@@ -195,6 +211,11 @@ struct CostAggregation {
   int radius = 4;     // pixels
   double eps = 1e-4;  // guided filter regulariser, on sRGB values in [0, 1]
 };
+inline constexpr EnumNames<CostAggregation::Kind, 3> kCostAggregationNames{
+    "cost aggregation",
+    {{{CostAggregation::Kind::kNone, "none"},
+      {CostAggregation::Kind::kBox, "box"},
+      {CostAggregation::Kind::kGuided, "guided"}}}};
 
 // Aggregates every cost slice (CostAggregation) and recomputes the scores from the aggregated
 // costs with `tolerance`. guide: the reference view, the volume's size (unused by kBox/kNone).
@@ -209,8 +230,11 @@ enum class SquashLambda {
   kMean,  // the average score in the group
   kSum,   // the total, clipped to 1 (rewards surfaces seen by several planes of a group)
 };
+inline constexpr EnumNames<SquashLambda, 3> kSquashLambdaNames{
+    "squash function",
+    {{{SquashLambda::kMax, "max"}, {SquashLambda::kMean, "mean"}, {SquashLambda::kSum, "sum"}}}};
 std::string ToString(SquashLambda l);
-// "max", "mean" or "sum"; InputError otherwise.
+// "max", "mean" or "sum" (any case); ParameterError("squash_function") otherwise.
 SquashLambda SquashLambdaFromString(const std::string& s);
 
 // Where the plane that stands for a group of squashed planes is put.

@@ -6,18 +6,23 @@
 
 namespace drlf {
 
-std::string ToString(ApertureShape s) {
-  switch (s) {
-    case ApertureShape::kBox: return "box";
-    case ApertureShape::kTent: return "tent";
-    case ApertureShape::kGaussian: return "gaussian";
-    case ApertureShape::kDisc: return "disc";
-    case ApertureShape::kImage: return "image";
-  }
-  return "?";
+std::string ToString(ApertureShape s) { return std::string(kApertureShapeNames.Name(s)); }
+
+std::string ToString(Vignetting v) { return std::string(kVignettingNames.Name(v)); }
+
+std::optional<ApertureShape> NamedApertureShape(std::string_view name) {
+  const auto s = kApertureShapeNames.Find(name);
+  if (s == ApertureShape::kImage) return std::nullopt;
+  return s;
 }
 
-std::string ToString(Vignetting v) { return v == Vignetting::kRaw ? "raw" : "renormalize"; }
+std::string NamedApertureShapeChoices() {
+  std::string out;
+  for (const ApertureShape s :
+       {ApertureShape::kBox, ApertureShape::kTent, ApertureShape::kGaussian, ApertureShape::kDisc})
+    out += (out.empty() ? "" : s == ApertureShape::kDisc ? " or " : ", ") + ToString(s);
+  return out;
+}
 
 namespace {
 

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "drlf/image/image.h"
 #include "drlf/math/math.h"
+#include "drlf/util/enum_names.h"
 
 namespace drlf {
 
@@ -18,6 +20,26 @@ enum class Vignetting {
   kRaw,          // weights normalised over the ideal, unbounded camera lattice: the image darkens
   kRenormalize,  // weights renormalised per pixel over the samples actually used (the fix)
 };
+
+// The names of the shapes and modes, for every reader and writer (util/enum_names.h). kImage is
+// named "image" in view files; elsewhere an image aperture is given by its file.
+inline constexpr EnumNames<ApertureShape, 6> kApertureShapeNames{
+    "aperture shape",
+    {{{ApertureShape::kBox, "box"},
+      {ApertureShape::kTent, "tent"},
+      {ApertureShape::kGaussian, "gaussian"},
+      {ApertureShape::kDisc, "disc"},
+      {ApertureShape::kDisc, "disk"},
+      {ApertureShape::kImage, "image"}}}};
+inline constexpr EnumNames<Vignetting, 3> kVignettingNames{
+    "vignetting mode",
+    {{{Vignetting::kRaw, "raw"},
+      {Vignetting::kRenormalize, "renormalize"},
+      {Vignetting::kRenormalize, "renormalise"}}}};
+// The shapes a name gives (every shape but kImage): "box", "Disc", "disk"; nullopt otherwise.
+std::optional<ApertureShape> NamedApertureShape(std::string_view name);
+// "box, tent, gaussian or disc".
+std::string NamedApertureShapeChoices();
 
 std::string ToString(ApertureShape s);
 std::string ToString(Vignetting v);

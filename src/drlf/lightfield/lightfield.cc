@@ -283,11 +283,7 @@ Projection ScaleFocalLength(const Projection& p, double scale) {
 
 namespace {
 
-void CheckFocalScale(double scale) {
-  if (!(scale >= kMinDataFocalScale && scale <= kMaxDataFocalScale))
-    throw ParameterError("focal_scale", fmt::format("expected a factor in [{}, {}], got {}",
-                                                    kMinDataFocalScale, kMaxDataFocalScale, scale));
-}
+void CheckFocalScale(double scale) { kDataFocalScaleSpec.Check(scale, "focal_scale"); }
 
 // A light field over `cameras` with lf's surface, grid and metadata, and a provenance note.
 LightField Rebuilt(const LightField& lf, std::vector<DataCamera> cameras, double scale) {

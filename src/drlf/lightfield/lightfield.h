@@ -11,6 +11,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/math/projection.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
 
@@ -224,5 +225,7 @@ LightField ScaleDataFocalLengths(LightField lf, double scale);
 std::shared_ptr<const LightField> ScaleDataFocalLengths(std::shared_ptr<const LightField> lf,
                                                         double scale);
 inline constexpr double kMinDataFocalScale = 0.01, kMaxDataFocalScale = 100.0;
+inline constexpr ParameterSpec kDataFocalScaleSpec{
+    "data_cameras.focal_scale", {kMinDataFocalScale, kMaxDataFocalScale}, "a factor", ""};
 
 }  // namespace drlf

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "drlf/math/format.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -56,23 +57,18 @@ void ValidateDesiredCameraEdit(const DesiredCameraEdit& edit) {
   }
   if (edit.fov_deg && edit.focal_px)
     ThrowParameterError("fov_deg", "the field of view and the focal length exclude each other");
-  if (edit.fov_deg && !(*edit.fov_deg > 0 && *edit.fov_deg < 180))
-    ThrowParameterError("fov_deg", "expected degrees strictly between 0 and 180, got {}",
-                        *edit.fov_deg);
-  if (edit.focal_px &&
-      !(std::isfinite(*edit.focal_px) && *edit.focal_px > 0 && *edit.focal_px <= 1e7))
-    ThrowParameterError("focal_px", "expected a positive length of at most 1e7 pixels, got {}",
-                        *edit.focal_px);
+  if (edit.fov_deg) kFovSpec.Check(*edit.fov_deg, "fov_deg");
+  if (edit.focal_px) kFocalLengthSpec.Check(*edit.focal_px, "focal_px");
   if (edit.principal_point && !edit.principal_point->allFinite())
     ThrowParameterError("principal_point", "must be finite");
-  if (edit.position_stz &&
-      !(edit.position_stz->allFinite() && edit.position_stz->cwiseAbs().maxCoeff() <= 1e6))
-    ThrowParameterError("position_stz", "expected finite values with |value| <= 1e6");
-  if (edit.rotate_deg &&
-      !(edit.rotate_deg->allFinite() && edit.rotate_deg->cwiseAbs().maxCoeff() <= 360))
-    ThrowParameterError("rotate_deg", "expected finite angles with |angle| <= 360 degrees");
-  if (edit.look_at && !(edit.look_at->allFinite() && edit.look_at->cwiseAbs().maxCoeff() <= 1e12))
-    ThrowParameterError("look_at", "expected a finite point with |value| <= 1e12");
+  const auto check_vector = [](const std::optional<Vec3>& v, const ParameterSpec& spec,
+                               const char* name) {
+    if (v && !(spec.Accepts(v->x()) && spec.Accepts(v->y()) && spec.Accepts(v->z())))
+      ThrowParameterError(name, "{}, got {}", spec.Expected(), FormatVec(*v));
+  };
+  check_vector(edit.position_stz, kPositionSpec, "position_stz");
+  check_vector(edit.rotate_deg, kRotateSpec, "rotate_deg");
+  check_vector(edit.look_at, kLookAtSpec, "look_at");
 }
 
 bool DesiredCameraEdit::empty() const {

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
 
@@ -25,6 +26,11 @@ class DesiredCamera {
   int width() const { return width_; }
   int height() const { return height_; }
   Ray RayThroughPixel(int x, int y) const { return projection_.RayThrough(x, y); }
+  // The same projection matrix, exactly, and the same size.
+  bool operator==(const DesiredCamera& o) const {
+    return width_ == o.width_ && height_ == o.height_ &&
+           projection_.pixel_from_world() == o.projection_.pixel_from_world();
+  }
 
  private:
   Projection projection_;
@@ -44,11 +50,23 @@ struct DesiredCameraEdit {
   std::optional<Vec3> rotate_deg;  // yaw (about camera y), pitch (about x), roll (about z)
   std::optional<Vec3> look_at;     // world point to look at (keeps the up direction)
   bool empty() const;              // no edit at all
+  bool operator==(const DesiredCameraEdit&) const = default;
 };
 
 // The largest desired image drlf renders: kMaxImageSide pixels a side, kMaxImagePixels in all.
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr int64_t kMaxImagePixels = int64_t{64} << 20;
+
+// The ranges of the edits (util/parameter.h; view/schema.h names them for every front end).
+inline constexpr ParameterSpec kFovSpec{
+    "camera.fov_deg", {0, 180, kOpen, kOpen}, "an angle", "degrees"};
+inline constexpr ParameterSpec kFocalLengthSpec{
+    "camera.focal_px", {0, 1e7, kOpen, kClosed}, "a positive length", "pixels"};
+inline constexpr ParameterSpec kPositionSpec{
+    "camera.position_stz", {-1e6, 1e6}, "finite values", "camera spacings"};
+inline constexpr ParameterSpec kRotateSpec{
+    "camera.rotate_deg", {-360, 360}, "finite angles", "degrees"};
+inline constexpr ParameterSpec kLookAtSpec{"camera.look_at", {-1e12, 1e12}, "a finite point", ""};
 
 // The one range check of the edits: sizes 1..kMaxImageSide a side and at most kMaxImagePixels, fov
 // strictly inside (0, 180) degrees and not together with a focal length, focal length in (0, 1e7]

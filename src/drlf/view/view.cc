@@ -9,28 +9,16 @@
 #include "drlf/math/format.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
+#include "drlf/util/overloaded.h"
+#include "drlf/view/schema.h"
 
 namespace drlf {
 namespace fs = std::filesystem;
 
-std::string ToString(ViewRenderer r) {
-  switch (r) {
-    case ViewRenderer::kCoherent: return "coherent";
-    case ViewRenderer::kRayTrace: return "raytrace";
-    case ViewRenderer::kGl: return "gl";
-    case ViewRenderer::kGlAccumulate: return "gl-accum";
-  }
-  return "?";
-}
+std::string ToString(ViewRenderer r) { return std::string(kViewRendererNames.Name(r)); }
 
 std::optional<ViewRenderer> ViewRendererFromString(const std::string& name) {
-  std::string l = name;
-  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (l == "coherent") return ViewRenderer::kCoherent;
-  if (l == "raytrace") return ViewRenderer::kRayTrace;
-  if (l == "gl" || l == "gl-single") return ViewRenderer::kGl;
-  if (l == "gl-accum") return ViewRenderer::kGlAccumulate;
-  return std::nullopt;
+  return kViewRendererNames.Find(name);
 }
 
 RendererKind KindOf(ViewRenderer r) {
@@ -43,70 +31,86 @@ RendererKind KindOf(ViewRenderer r) {
   return RendererKind::kCoherent;
 }
 
+std::string ApertureShapeRefusal(const std::string& name) {
+  return fmt::format("expected {}, or an image file, got '{}'", NamedApertureShapeChoices(), name);
+}
+
+void SetViewApertureFilter(ViewAperture* a, const std::string& shape_or_file) {
+  if (const auto shape = NamedApertureShape(shape_or_file)) {
+    a->shape = *shape;
+    a->image.clear();
+    a->filter.reset();
+    return;
+  }
+  std::error_code ec;
+  if (shape_or_file.empty() || !fs::is_regular_file(shape_or_file, ec))
+    throw ParameterError("aperture.shape", ApertureShapeRefusal(shape_or_file));
+  a->shape = ApertureShape::kImage;
+  a->image = shape_or_file;
+  a->filter.reset();
+}
+
 // ---- Validation: every range check of a view.
 
 namespace {
 
+void CheckVector(const Vec3& v, const char* parameter, const char* what) {
+  if (!(v.allFinite() && v.cwiseAbs().maxCoeff() <= 1e12))
+    ThrowParameterError(parameter, "expected {} with |value| <= 1e12", what);
+}
+
 void ValidateFocus(const ViewFocus& focus) {
-  if (const auto* f = std::get_if<FocusDepth>(&focus)) {
-    if (std::isnan(f->depth) || f->depth == -std::numeric_limits<double>::infinity())
-      ThrowParameterError("focus.depth", "expected a number or infinity, got {}", f->depth);
-    if (f->depth == 0)
-      ThrowParameterError("focus.depth",
-                          "0 lies on the camera surface; expected a non-zero distance");
-    if (std::isfinite(f->depth) && std::abs(f->depth) > 1e12)
-      ThrowParameterError("focus.depth", "{} is out of range (|depth| <= 1e12)", f->depth);
-  } else if (const auto* f = std::get_if<FocusDisparity>(&focus)) {
-    if (!(std::isfinite(f->disparity) && std::abs(f->disparity) <= 1e6))
-      ThrowParameterError("focus.disparity", "expected a finite disparity with |d| <= 1e6, got {}",
-                          f->disparity);
-  } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
-    if (!(f->point.allFinite() && f->point.cwiseAbs().maxCoeff() <= 1e12))
-      ThrowParameterError("focus.point", "expected a finite point with |value| <= 1e12");
-    if (!(f->normal.allFinite() && f->normal.cwiseAbs().maxCoeff() <= 1e12))
-      ThrowParameterError("focus.normal", "expected a finite vector with |value| <= 1e12");
-    if (f->normal.norm() == 0) ThrowParameterError("focus.normal", "the normal is zero");
-  } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
-    const auto& p = f->points;
-    for (const Vec3& v : p)
-      if (!(v.allFinite() && v.cwiseAbs().maxCoeff() <= 1e12))
-        ThrowParameterError("focus.points", "expected finite points with |value| <= 1e12");
-    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double scale = std::max((p[1] - p[0]).norm() * (p[2] - p[0]).norm(), 1e-300);
-    if (!(n.norm() > 1e-12 * scale))
-      ThrowParameterError("focus.points",
-                          "the three points are collinear (or repeat); they span no plane");
-  } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
-    if (f->file.empty() && !f->image)
-      ThrowParameterError("focus.file", "a depth or disparity map needs a file or an image");
-  } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
-    if (f->range) {
-      const auto [a, b] = *f->range;
-      if (f->by_disparity) {
-        if (!(std::isfinite(a) && std::isfinite(b) && std::abs(a) <= 1e6 && std::abs(b) <= 1e6))
-          ThrowParameterError("focus.disparities",
-                              "expected finite disparities with |d| <= 1e6, got {} .. {}", a, b);
-      } else {
-        if (!(std::isfinite(a) && a > 0 && a <= 1e12))
-          ThrowParameterError("focus.depths", "expected a near depth in (0, 1e12], got {}", a);
-        if (!(b > 0 && (b <= 1e12 || b == std::numeric_limits<double>::infinity())))
-          ThrowParameterError("focus.depths", "expected a far depth in (0, 1e12] or inf, got {}",
-                              b);
-      }
-    }
-    if (f->count < 1 || f->count > 4096)
-      ThrowParameterError("focus.count", "expected 1..4096 planes, got {}", f->count);
-    if (f->squash_to < 0 || f->squash_to > f->count)
-      ThrowParameterError("focus.squash_to", "{}: expected 1..{} (the planes scored), or 0",
-                          f->squash_to, f->count);
-    if (!(f->keep > 0 && f->keep <= 1))
-      ThrowParameterError("focus.keep", "expected a fraction in (0, 1], got {}", f->keep);
-    if (!(f->tolerance > 0 && f->tolerance <= 10))
-      ThrowParameterError("focus.tolerance", "expected a colour spread in (0, 10], got {}",
-                          f->tolerance);
-    if (f->n_best < 1 || f->n_best > 4096)
-      ThrowParameterError("focus.n_best", "expected 1..4096, got {}", f->n_best);
-  }
+  std::visit(
+      Overloaded{
+          [](const FocusDefault&) {},
+          [](const FocusDepth& f) { kFocusDepthSpec.Check(f.depth); },
+          [](const FocusDisparity& f) { kFocusDisparitySpec.Check(f.disparity); },
+          [](const FocusPlane& f) {
+            CheckVector(f.point, "focus.point", "a finite point");
+            CheckVector(f.normal, "focus.normal", "a finite vector");
+            if (f.normal.norm() == 0) ThrowParameterError("focus.normal", "the normal is zero");
+          },
+          [](const FocusPoints& f) {
+            const auto& p = f.points;
+            for (const Vec3& v : p) CheckVector(v, "focus.points", "finite points");
+            const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+            const double scale = std::max((p[1] - p[0]).norm() * (p[2] - p[0]).norm(), 1e-300);
+            if (!(n.norm() > 1e-12 * scale))
+              ThrowParameterError("focus.points",
+                                  "the three points are collinear (or repeat); they span no plane");
+          },
+          [](const FocusMap& f) {
+            if (f.file.empty() && !f.image)
+              ThrowParameterError("focus.file",
+                                  "a depth or disparity map needs a file or an image");
+          },
+          [](const FocusPlaneSet& f) {
+            if (f.range) {
+              const auto [a, b] = *f.range;
+              if (f.by_disparity) {
+                if (!(kFocusDisparitySpec.Accepts(a) && kFocusDisparitySpec.Accepts(b)))
+                  ThrowParameterError("focus.disparities", "{}, got {} .. {}",
+                                      kFocusDisparitySpec.Expected(), a, b);
+              } else {
+                if (!(std::isfinite(a) && a > 0 && a <= 1e12))
+                  ThrowParameterError("focus.depths", "expected a near depth in (0, 1e12], got {}",
+                                      a);
+                if (!(b > 0 && (b <= 1e12 || b == std::numeric_limits<double>::infinity())))
+                  ThrowParameterError("focus.depths",
+                                      "expected a far depth in (0, 1e12] or inf, got {}", b);
+              }
+            }
+            kPlaneCountSpec.Check(f.count);
+            kSquashToSpec.Check(f.squash_to);
+            if (f.squash_to > f.count)
+              ThrowParameterError("focus.squash_to", "{}: expected 1..{} (the planes scored), or 0",
+                                  f.squash_to, f.count);
+            kKeepFractionSpec.Check(f.keep, "focus.keep");
+            kToleranceSpec.Check(f.tolerance, "focus.tolerance");
+            kNBestSpec.Check(f.n_best);
+          },
+      },
+      focus);
 }
 
 }  // namespace
@@ -121,15 +125,10 @@ void ValidateView(const View& view) {
     ThrowParameterError("camera.of", "give an explicit camera or a data camera, not both");
   ValidateFocus(view.focus);
   const ViewAperture& a = view.aperture;
-  if (!(std::isfinite(a.size) && a.size > 0 && a.size <= 1000))
-    ThrowParameterError("aperture.size", "expected a width in (0, 1000] camera spacings, got {}",
-                        a.size);
+  kApertureSizeSpec.Check(a.size);
   if (a.shape == ApertureShape::kImage && a.image.empty() && !a.filter)
     ThrowParameterError("aperture.image", "an image aperture needs a filter image");
-  const double s = view.data_cameras.focal_scale;
-  if (!(s >= kMinDataFocalScale && s <= kMaxDataFocalScale))
-    ThrowParameterError("data_cameras.focal_scale", "expected a factor in [{}, {}], got {}",
-                        kMinDataFocalScale, kMaxDataFocalScale, s);
+  kDataFocalScaleSpec.Check(view.data_cameras.focal_scale);
 }
 
 namespace {
@@ -265,49 +264,65 @@ FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
 
 }  // namespace
 
+double DefaultFocusDisparity(const LightField& lf) {
+  // The data set's own default view (e.g. light-field-renderer's config.cfg), else the middle of
+  // the suggested range.
+  return lf.default_focus_depth ? lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth)
+                                : SuggestFocusRange(lf).MiddleDisparity();
+}
+
 FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
                               const ViewFocus& focus, const std::vector<uint8_t>& excluded,
                               std::string* description, std::optional<ScoredPlaneSet>* plane_set,
                               const ResolveOptions& options) {
   std::string desc;
-  FocalSurface surface;
   const DisparityModel& dm = lf.disparity_model();
-  if (const auto* f = std::get_if<FocusDepth>(&focus)) {
-    surface = FocalPlane::ParallelToSurface(lf.surface(), f->depth);
-    desc = fmt::format("plane at depth {} (disparity {:.4g})", FormatDepth(f->depth),
-                       dm.DisparityFromDepth(f->depth));
-  } else if (const auto* f = std::get_if<FocusDisparity>(&focus)) {
-    surface = FocalPlane::AtDisparity(lf, f->disparity);
-    desc = fmt::format("plane at disparity {:g} (depth {})", f->disparity,
-                       FormatDepth(dm.DepthFromDisparity(f->disparity)));
-  } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
-    surface = FocalPlane::ThroughPoint(f->point, f->normal);
-    desc =
-        fmt::format("plane through {} with normal {}", FormatVec(f->point), FormatVec(f->normal));
-  } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
-    try {
-      surface = FocalPlane::ThroughPoints(f->points[0], f->points[1], f->points[2]);
-    } catch (const std::invalid_argument& e) {
-      ThrowParameterError("focus.points", "{}", e.what());
-    }
-    desc = fmt::format("plane through {}, {}, {}", FormatVec(f->points[0]), FormatVec(f->points[1]),
-                       FormatVec(f->points[2]));
-  } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
-    surface = ResolveMap(lf, camera, *f, &desc);
-  } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
-    surface = ResolvePlaneSet(lf, *f, excluded, &desc, plane_set, options);
-  } else if (lf.default_focus_depth) {
-    // The data set's own default view (e.g. light-field-renderer's config.cfg).
-    const double z = *lf.default_focus_depth;
-    surface = FocalPlane::ParallelToSurface(lf.surface(), z);
-    desc = fmt::format("plane at depth {} (disparity {:.4g}), the data set's default focus",
-                       FormatDepth(z), dm.DisparityFromDepth(z));
-  } else {
-    const double d = SuggestFocusRange(lf).MiddleDisparity();
-    surface = FocalPlane::AtDisparity(lf, d);
-    desc = fmt::format("plane at disparity {:.4g} (depth {}), the middle of the suggested range", d,
-                       FormatDepth(dm.DepthFromDisparity(d)));
-  }
+  FocalSurface surface = std::visit(
+      Overloaded{
+          [&](const FocusDefault&) -> FocalSurface {
+            if (lf.default_focus_depth) {
+              const double z = *lf.default_focus_depth;
+              desc =
+                  fmt::format("plane at depth {} (disparity {:.4g}), the data set's default focus",
+                              FormatDepth(z), dm.DisparityFromDepth(z));
+              return FocalPlane::ParallelToSurface(lf.surface(), z);
+            }
+            const double d = DefaultFocusDisparity(lf);
+            desc = fmt::format(
+                "plane at disparity {:.4g} (depth {}), the middle of the suggested range", d,
+                FormatDepth(dm.DepthFromDisparity(d)));
+            return FocalPlane::AtDisparity(lf, d);
+          },
+          [&](const FocusDepth& f) -> FocalSurface {
+            desc = fmt::format("plane at depth {} (disparity {:.4g})", FormatDepth(f.depth),
+                               dm.DisparityFromDepth(f.depth));
+            return FocalPlane::ParallelToSurface(lf.surface(), f.depth);
+          },
+          [&](const FocusDisparity& f) -> FocalSurface {
+            desc = fmt::format("plane at disparity {:g} (depth {})", f.disparity,
+                               FormatDepth(dm.DepthFromDisparity(f.disparity)));
+            return FocalPlane::AtDisparity(lf, f.disparity);
+          },
+          [&](const FocusPlane& f) -> FocalSurface {
+            desc = fmt::format("plane through {} with normal {}", FormatVec(f.point),
+                               FormatVec(f.normal));
+            return FocalPlane::ThroughPoint(f.point, f.normal);
+          },
+          [&](const FocusPoints& f) -> FocalSurface {
+            desc = fmt::format("plane through {}, {}, {}", FormatVec(f.points[0]),
+                               FormatVec(f.points[1]), FormatVec(f.points[2]));
+            try {
+              return FocalPlane::ThroughPoints(f.points[0], f.points[1], f.points[2]);
+            } catch (const std::invalid_argument& e) {
+              ThrowParameterError("focus.points", "{}", e.what());
+            }
+          },
+          [&](const FocusMap& f) -> FocalSurface { return ResolveMap(lf, camera, f, &desc); },
+          [&](const FocusPlaneSet& f) -> FocalSurface {
+            return ResolvePlaneSet(lf, f, excluded, &desc, plane_set, options);
+          },
+      },
+      focus);
   if (description) *description = desc;
   return surface;
 }
@@ -339,9 +354,7 @@ std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view)
   return mask;
 }
 
-namespace {
-
-std::string DescribeAperture(const ViewAperture& a) {
+std::string DescribeViewAperture(const ViewAperture& a) {
   const std::string shape = a.shape != ApertureShape::kImage ? ToString(a.shape)
                             : a.filter                       ? std::string("image (in memory)")
                                        : "image " + a.image.filename().string();
@@ -349,9 +362,7 @@ std::string DescribeAperture(const ViewAperture& a) {
                      ToString(a.vignetting), a.shrink_at_edge ? ", shrinking at the edge" : "");
 }
 
-}  // namespace
-
-ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOptions& options) {
+ResolvedView ResolveViewExceptFocus(const LightField& lf, const View& view) {
   ValidateView(view);
   ResolvedView r;
   r.camera = ResolveViewCamera(lf, view.camera);
@@ -360,9 +371,16 @@ ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOp
   r.settings.vignetting = view.aperture.vignetting;
   r.settings.shrink_aperture = view.aperture.shrink_at_edge;
   if (const auto* set = std::get_if<FocusPlaneSet>(&view.focus)) r.settings.n_best = set->n_best;
+  r.aperture_description = DescribeViewAperture(view.aperture);
+  return r;
+}
+
+ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOptions& options) {
+  ResolvedView r = ResolveViewExceptFocus(lf, view);
+  std::optional<ScoredPlaneSet> plane_set;
   r.settings.focal = ResolveViewFocus(lf, r.camera, view.focus, r.settings.excluded,
-                                      &r.focus_description, &r.plane_set, options);
-  r.aperture_description = DescribeAperture(view.aperture);
+                                      &r.focus_description, &plane_set, options);
+  if (plane_set) r.plane_set = std::make_shared<const ScoredPlaneSet>(std::move(*plane_set));
   return r;
 }
 
@@ -386,9 +404,7 @@ View ViewToSave(const LightField& lf, View view, const DesiredCamera& camera) {
   // The default focus is the middle of this light field's suggested range: say which plane, so
   // the file means the same for any reader.
   if (std::holds_alternative<FocusDefault>(view.focus))
-    view.focus = FocusDisparity{
-        lf.default_focus_depth ? lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth)
-                               : SuggestFocusRange(lf).MiddleDisparity()};
+    view.focus = FocusDisparity{DefaultFocusDisparity(lf)};
   return view;
 }
 

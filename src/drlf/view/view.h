@@ -35,27 +35,35 @@ struct ViewCamera {
   std::optional<DesiredCamera> given;  // an explicit projection and size
   std::optional<CameraRef> of;         // else the pose, intrinsics and size of this data camera
   DesiredCameraEdit edit;
+  bool operator==(const ViewCamera&) const = default;
 };
 
 // Focal surfaces, as a view names them (ResolveView makes the FocalSurface).
-struct FocusDefault {};  // the plane in the middle (in disparity) of SuggestFocusRange
-struct FocusDepth {      // the plane parallel to C at this depth (+inf: the plane at infinity)
+struct FocusDefault {  // the data set's stated default focus, else the middle of SuggestFocusRange
+  bool operator==(const FocusDefault&) const = default;
+};
+struct FocusDepth {  // the plane parallel to C at this depth (+inf: the plane at infinity)
   double depth = 0;
+  bool operator==(const FocusDepth&) const = default;
 };
 struct FocusDisparity {  // the plane parallel to C with this disparity (px per camera spacing)
   double disparity = 0;
+  bool operator==(const FocusDisparity&) const = default;
 };
 struct FocusPlane {  // the plane through a point with a normal (a tilted plane, Fig. 4-7)
   Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
+  bool operator==(const FocusPlane&) const = default;
 };
 struct FocusPoints {  // the plane through three points
   std::array<Vec3, 3> points;
+  bool operator==(const FocusPoints&) const = default;
 };
 struct FocusMap {              // a depth or disparity map (the lumigraph's depth correction)
   std::filesystem::path file;  // PFM or EXR, read as linear values
   std::shared_ptr<const Image> image;  // or the map in memory (one float channel)
   bool disparity = false;              // disparity (px per camera spacing, HCI sign), not depth
   std::optional<CameraRef> camera;     // the map is seen by this data camera; else the desired one
+  bool operator==(const FocusMap&) const = default;  // an image in memory: the same image
 };
 struct FocusPlaneSet {  // Section 4.3: many planes scored, squashed to few, one chosen per ray
   // Planes parallel to C from near to far, uniform in 1/z: depths, or disparities when
@@ -70,6 +78,7 @@ struct FocusPlaneSet {  // Section 4.3: many planes scored, squashed to few, one
   double tolerance = 0.03;  // colour spread scoring exp(-1.5), in (0, 10]
   std::optional<CameraRef> scores_camera;  // whose pixels carry the scores; else the centre camera
   int n_best = 1;                          // blend the n best-scoring planes per ray
+  bool operator==(const FocusPlaneSet&) const = default;
 };
 using ViewFocus = std::variant<FocusDefault, FocusDepth, FocusDisparity, FocusPlane, FocusPoints,
                                FocusMap, FocusPlaneSet>;
@@ -81,6 +90,7 @@ struct ViewAperture {
   std::shared_ptr<const Image> filter;         // kImage: or the filter in memory
   Vignetting vignetting = Vignetting::kRenormalize;
   bool shrink_at_edge = false;  // Section 4.3: stay inside the populated cameras
+  bool operator==(const ViewAperture&) const = default;  // a filter in memory: the same image
 };
 
 // Adjustments of the data cameras the view was judged with (Section 9.2): a front end applies
@@ -90,10 +100,18 @@ struct ViewDataCameras {
   // (ScaleDataFocalLengths): for sets whose focal length is a guess, "modifying the focal length
   // using the real-time viewer until the images look undistorted".
   double focal_scale = 1.0;
+  bool operator==(const ViewDataCameras&) const = default;
 };
 
 // Which renderer draws the view (Ch. 7).
 enum class ViewRenderer { kCoherent, kRayTrace, kGl, kGlAccumulate };
+inline constexpr EnumNames<ViewRenderer, 5> kViewRendererNames{
+    "renderer",
+    {{{ViewRenderer::kCoherent, "coherent"},
+      {ViewRenderer::kRayTrace, "raytrace"},
+      {ViewRenderer::kGl, "gl"},
+      {ViewRenderer::kGl, "gl-single"},
+      {ViewRenderer::kGlAccumulate, "gl-accum"}}}};
 std::string ToString(ViewRenderer r);  // "coherent", "raytrace", "gl", "gl-accum"
 // The names ToString gives (case-insensitive; "gl-single" is "gl"); nullopt otherwise.
 std::optional<ViewRenderer> ViewRendererFromString(const std::string& name);
@@ -106,7 +124,17 @@ struct View {
   std::vector<CameraRef> exclude;  // data cameras left out of the reconstruction
   ViewRenderer renderer = ViewRenderer::kCoherent;
   ViewDataCameras data_cameras;
+  // Field by field; images in memory (a map, a filter) compare by identity.
+  bool operator==(const View&) const = default;
 };
+
+// The aperture's filter from a name or a file, as the command line, Python and the viewer take it:
+// a shape's name (kApertureShapeNames: any case, "disk" too) or the path of an existing grayscale
+// image. ParameterError("aperture.shape", "expected box, tent, gaussian or disc, or an image
+// file, got 'x'") for neither.
+void SetViewApertureFilter(ViewAperture* aperture, const std::string& shape_or_file);
+// That message, for readers that take shapes alone (view files).
+std::string ApertureShapeRefusal(const std::string& name);
 
 // The light field as the view's data cameras describe it (ViewDataCameras): lf itself when the
 // view changes nothing. ParameterError("data_cameras.focal_scale") out of [0.01, 100].
@@ -126,9 +154,10 @@ void ValidateView(const View& view);
 struct ResolvedView {
   DesiredCamera camera;
   RenderSettings settings;
-  std::string focus_description;            // "plane at depth 40 (disparity 3.2)"
-  std::string aperture_description;         // "disc aperture of size 8, renormalize vignetting"
-  std::optional<ScoredPlaneSet> plane_set;  // for a FocusPlaneSet: the scores it was built from
+  std::string focus_description;     // "plane at depth 40 (disparity 3.2)"
+  std::string aperture_description;  // "disc aperture of size 8, renormalize vignetting"
+  // For a FocusPlaneSet: the scores it was built from (shared: a session keeps it for its frames).
+  std::shared_ptr<const ScoredPlaneSet> plane_set;
 };
 
 struct ResolveOptions {
@@ -149,6 +178,12 @@ Aperture ResolveViewAperture(const ViewAperture& aperture);
 // The excluded-camera mask (empty when none). ParameterError("exclude") for a camera that does not
 // exist, or when every camera is excluded.
 std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view);
+// "disc aperture of size 8, renormalize vignetting".
+std::string DescribeViewAperture(const ViewAperture& aperture);
+// ValidateView, then the camera, the excluded mask, the aperture and its description: everything
+// but the focal surface (settings.focal is left empty), for a caller that keeps focal surfaces
+// (view/session.h).
+ResolvedView ResolveViewExceptFocus(const LightField& lf, const View& view);
 // All of it: ValidateView, then the camera, the excluded mask, the focal surface and the aperture.
 ResolvedView ResolveView(const LightField& lf, const View& view,
                          const ResolveOptions& options = {});
@@ -161,6 +196,12 @@ View WithCamera(View view, const DesiredCamera& camera);
 // spacings: light-field-renderer's f-stop) in place of its own; unchanged when lf states none.
 // Front ends apply it when neither the user nor a view file gave an aperture.
 View WithDataSetAperture(View view, const LightField& lf);
+
+// The one default-focus rule (a view whose focus is FocusDefault): the plane of the data set's
+// stated default focus depth (a light-field-renderer folder's config.cfg, a manifest's
+// default_focus_depth), else the middle in disparity of SuggestFocusRange. Every front end
+// resolves and saves a default focus through it.
+double DefaultFocusDisparity(const LightField& lf);
 
 // The view as a front end saves it after resolving it for lf: its camera replaced by `camera`
 // exactly (WithCamera) and a default focus made explicit as the disparity of the plane it chose,

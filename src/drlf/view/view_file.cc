@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "drlf/render/camera_file.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
+#include "drlf/util/overloaded.h"
+#include "drlf/view/schema.h"
 
 namespace drlf {
 namespace fs = std::filesystem;
@@ -54,6 +57,42 @@ std::string WritePath(const fs::path& p, const fs::path& base) {
   return abs.lexically_normal().generic_string();
 }
 
+// A number of a field whose range ValidateView checks: a JSON number, or "inf", "-inf" or "nan"
+// (any case), so that every value reaches the one check and its message (view/schema.h).
+double FieldNumber(const JsonReader& in, const Json& v, const std::string& where) {
+  if (v.is_string()) {
+    const std::string s = Lower(v.get<std::string>());
+    if (s == "inf" || s == "+inf" || s == "infinity")
+      return std::numeric_limits<double>::infinity();
+    if (s == "-inf" || s == "-infinity") return -std::numeric_limits<double>::infinity();
+    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  }
+  return in.Number(v, where);
+}
+
+// An integer field: any number, checked by its spec as every front end checks it.
+int FieldInteger(const JsonReader& in, const Json& v, const std::string& where,
+                 const ParameterSpec& spec) {
+  const double x = FieldNumber(in, v, where);
+  try {
+    return spec.CheckedInt(x, where);
+  } catch (const ParameterError& e) {
+    in.Fail(where, e.message());
+  }
+}
+
+// An enum field: its name in any case or spelling the table accepts.
+template <typename E, size_t N>
+E ReadEnum(const JsonReader& in, const Json& v, const std::string& where,
+           const EnumNames<E, N>& names) {
+  const std::string name = in.String(v, where);
+  try {
+    return names.Parse(name, where);
+  } catch (const ParameterError& e) {
+    in.Fail(where, e.message());
+  }
+}
+
 Json Number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return v;
@@ -90,8 +129,8 @@ ViewCamera ReadCamera(const JsonReader& in, const Json& j) {
   if (const Json* v = Find(j, "of")) cam.of = ReadCameraRef(in, *v, "camera.of");
   DesiredCameraEdit& e = cam.edit;
   if (const Json* v = Find(j, "size")) e.size = ReadSize(in, *v, "camera.size");
-  if (const Json* v = Find(j, "fov_deg")) e.fov_deg = in.Number(*v, "camera.fov_deg");
-  if (const Json* v = Find(j, "focal_px")) e.focal_px = in.Number(*v, "camera.focal_px");
+  if (const Json* v = Find(j, "fov_deg")) e.fov_deg = FieldNumber(in, *v, "camera.fov_deg");
+  if (const Json* v = Find(j, "focal_px")) e.focal_px = FieldNumber(in, *v, "camera.focal_px");
   if (const Json* v = Find(j, "principal_point"))
     e.principal_point = ReadVec2(in, *v, "camera.principal_point");
   if (const Json* v = Find(j, "position_stz"))
@@ -131,11 +170,11 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
   }
   if (type == "depth") {
     in.WarnUnknownKeys(j, where, {"type", "depth"});
-    return FocusDepth{in.NumberOrInfinity(in.Member(j, "depth", where), "focus.depth")};
+    return FocusDepth{FieldNumber(in, in.Member(j, "depth", where), "focus.depth")};
   }
   if (type == "disparity") {
     in.WarnUnknownKeys(j, where, {"type", "disparity"});
-    return FocusDisparity{in.Number(in.Member(j, "disparity", where), "focus.disparity")};
+    return FocusDisparity{FieldNumber(in, in.Member(j, "disparity", where), "focus.disparity")};
   }
   if (type == "plane") {
     in.WarnUnknownKeys(j, where, {"type", "point", "normal"});
@@ -172,27 +211,19 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
       f.range = ReadRange(in, *disparities, "focus.disparities");
       f.by_disparity = true;
     }
-    if (const Json* v = Find(j, "count")) f.count = in.Integer(*v, "focus.count", 1);
-    if (const Json* v = Find(j, "squash_to")) f.squash_to = in.Integer(*v, "focus.squash_to", 0);
-    if (const Json* v = Find(j, "squash_function")) {
-      try {
-        f.lambda = SquashLambdaFromString(in.String(*v, "focus.squash_function"));
-      } catch (const InputError& e) {
-        in.Fail("focus.squash_function", e.what());
-      }
-    }
-    if (const Json* v = Find(j, "cost")) {
-      try {
-        f.cost = ColorCostFromString(in.String(*v, "focus.cost"));
-      } catch (const InputError& e) {
-        in.Fail("focus.cost", e.what());
-      }
-    }
-    if (const Json* v = Find(j, "keep")) f.keep = in.Number(*v, "focus.keep");
-    if (const Json* v = Find(j, "tolerance")) f.tolerance = in.Number(*v, "focus.tolerance");
+    if (const Json* v = Find(j, "count"))
+      f.count = FieldInteger(in, *v, "focus.count", kPlaneCountSpec);
+    if (const Json* v = Find(j, "squash_to"))
+      f.squash_to = FieldInteger(in, *v, "focus.squash_to", kSquashToSpec);
+    if (const Json* v = Find(j, "squash_function"))
+      f.lambda = ReadEnum(in, *v, "focus.squash_function", kSquashLambdaNames);
+    if (const Json* v = Find(j, "cost")) f.cost = ReadEnum(in, *v, "focus.cost", kColorCostNames);
+    if (const Json* v = Find(j, "keep")) f.keep = FieldNumber(in, *v, "focus.keep");
+    if (const Json* v = Find(j, "tolerance")) f.tolerance = FieldNumber(in, *v, "focus.tolerance");
     if (const Json* v = Find(j, "scores_camera"))
       f.scores_camera = ReadCameraRef(in, *v, "focus.scores_camera");
-    if (const Json* v = Find(j, "n_best")) f.n_best = in.Integer(*v, "focus.n_best", 1);
+    if (const Json* v = Find(j, "n_best"))
+      f.n_best = FieldInteger(in, *v, "focus.n_best", kNBestSpec);
     return f;
   }
   in.Fail("focus.type", fmt::format("expected default, depth, disparity, plane, points, depth_map, "
@@ -202,42 +233,50 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
 
 Json FocusToJson(const ViewFocus& focus, const fs::path& base) {
   Json j = Json::object();
-  if (std::holds_alternative<FocusDefault>(focus)) {
-    j["type"] = "default";
-  } else if (const auto* f = std::get_if<FocusDepth>(&focus)) {
-    j["type"] = "depth";
-    j["depth"] = Number(f->depth);
-  } else if (const auto* f = std::get_if<FocusDisparity>(&focus)) {
-    j["type"] = "disparity";
-    j["disparity"] = f->disparity;
-  } else if (const auto* f = std::get_if<FocusPlane>(&focus)) {
-    j["type"] = "plane";
-    j["point"] = JsonFromVec3(f->point);
-    j["normal"] = JsonFromVec3(f->normal);
-  } else if (const auto* f = std::get_if<FocusPoints>(&focus)) {
-    j["type"] = "points";
-    j["points"] = {JsonFromVec3(f->points[0]), JsonFromVec3(f->points[1]),
-                   JsonFromVec3(f->points[2])};
-  } else if (const auto* f = std::get_if<FocusMap>(&focus)) {
-    if (f->file.empty())
-      ThrowParameterError("focus.file", "a map held only in memory cannot be saved in a view file");
-    j["type"] = f->disparity ? "disparity_map" : "depth_map";
-    j["file"] = WritePath(f->file, base);
-    if (f->camera) j["camera"] = CameraRefToJson(*f->camera);
-  } else if (const auto* f = std::get_if<FocusPlaneSet>(&focus)) {
-    j["type"] = "plane_set";
-    if (f->range)
-      j[f->by_disparity ? "disparities" : "depths"] = {Number(f->range->first),
-                                                       Number(f->range->second)};
-    j["count"] = f->count;
-    j["squash_to"] = f->squash_to;
-    j["squash_function"] = ToString(f->lambda);
-    j["cost"] = ToString(f->cost);
-    j["keep"] = f->keep;
-    j["tolerance"] = f->tolerance;
-    if (f->scores_camera) j["scores_camera"] = CameraRefToJson(*f->scores_camera);
-    j["n_best"] = f->n_best;
-  }
+  std::visit(Overloaded{
+                 [&](const FocusDefault&) { j["type"] = "default"; },
+                 [&](const FocusDepth& f) {
+                   j["type"] = "depth";
+                   j["depth"] = Number(f.depth);
+                 },
+                 [&](const FocusDisparity& f) {
+                   j["type"] = "disparity";
+                   j["disparity"] = f.disparity;
+                 },
+                 [&](const FocusPlane& f) {
+                   j["type"] = "plane";
+                   j["point"] = JsonFromVec3(f.point);
+                   j["normal"] = JsonFromVec3(f.normal);
+                 },
+                 [&](const FocusPoints& f) {
+                   j["type"] = "points";
+                   j["points"] = {JsonFromVec3(f.points[0]), JsonFromVec3(f.points[1]),
+                                  JsonFromVec3(f.points[2])};
+                 },
+                 [&](const FocusMap& f) {
+                   if (f.file.empty())
+                     ThrowParameterError(
+                         "focus.file", "a map held only in memory cannot be saved in a view file");
+                   j["type"] = f.disparity ? "disparity_map" : "depth_map";
+                   j["file"] = WritePath(f.file, base);
+                   if (f.camera) j["camera"] = CameraRefToJson(*f.camera);
+                 },
+                 [&](const FocusPlaneSet& f) {
+                   j["type"] = "plane_set";
+                   if (f.range)
+                     j[f.by_disparity ? "disparities" : "depths"] = {Number(f.range->first),
+                                                                     Number(f.range->second)};
+                   j["count"] = f.count;
+                   j["squash_to"] = f.squash_to;
+                   j["squash_function"] = ToString(f.lambda);
+                   j["cost"] = ToString(f.cost);
+                   j["keep"] = f.keep;
+                   j["tolerance"] = f.tolerance;
+                   if (f.scores_camera) j["scores_camera"] = CameraRefToJson(*f.scores_camera);
+                   j["n_best"] = f.n_best;
+                 },
+             },
+             focus);
   return j;
 }
 
@@ -250,34 +289,18 @@ ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& b
   const Json* image = Find(j, "image");
   if (shape && image) in.Fail(where, "give a shape or an image, not both");
   if (shape) {
-    const std::string s = Lower(in.String(*shape, "aperture.shape"));
-    if (s == "box")
-      a.shape = ApertureShape::kBox;
-    else if (s == "tent")
-      a.shape = ApertureShape::kTent;
-    else if (s == "gaussian")
-      a.shape = ApertureShape::kGaussian;
-    else if (s == "disc")
-      a.shape = ApertureShape::kDisc;
-    else
-      in.Fail("aperture.shape", fmt::format("expected box, tent, gaussian or disc, got \"{}\"",
-                                            shape->get<std::string>()));
+    const std::string s = in.String(*shape, "aperture.shape");
+    const auto named = NamedApertureShape(s);
+    if (!named) in.Fail("aperture.shape", ApertureShapeRefusal(s));
+    a.shape = *named;
   }
   if (image) {
     a.shape = ApertureShape::kImage;
     a.image = ReadPath(in, *image, "aperture.image", base);
   }
-  if (const Json* v = Find(j, "size")) a.size = in.Number(*v, "aperture.size");
-  if (const Json* v = Find(j, "vignetting")) {
-    const std::string s = Lower(in.String(*v, "aperture.vignetting"));
-    if (s == "raw")
-      a.vignetting = Vignetting::kRaw;
-    else if (s == "renormalize" || s == "renormalise")
-      a.vignetting = Vignetting::kRenormalize;
-    else
-      in.Fail("aperture.vignetting",
-              fmt::format("expected raw or renormalize, got \"{}\"", v->get<std::string>()));
-  }
+  if (const Json* v = Find(j, "size")) a.size = FieldNumber(in, *v, "aperture.size");
+  if (const Json* v = Find(j, "vignetting"))
+    a.vignetting = ReadEnum(in, *v, "aperture.vignetting", kVignettingNames);
   if (const Json* v = Find(j, "shrink_at_edge"))
     a.shrink_at_edge = in.Bool(*v, "aperture.shrink_at_edge");
   return a;
@@ -320,19 +343,13 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
     for (size_t i = 0; i < v->size(); ++i)
       view.exclude.push_back(ReadCameraRef(in, (*v)[i], fmt::format("exclude[{}]", i)));
   }
-  if (const Json* v = Find(j, "renderer")) {
-    const std::string name = in.String(*v, "renderer");
-    const auto r = ViewRendererFromString(name);
-    if (!r)
-      in.Fail("renderer",
-              fmt::format("expected coherent, raytrace, gl or gl-accum, got \"{}\"", name));
-    view.renderer = *r;
-  }
+  if (const Json* v = Find(j, "renderer"))
+    view.renderer = ReadEnum(in, *v, "renderer", kViewRendererNames);
   if (const Json* v = Find(j, "data_cameras")) {
     in.RequireObject(*v, "data_cameras");
     in.WarnUnknownKeys(*v, "data_cameras", {"focal_scale"});
     if (const Json* f = Find(*v, "focal_scale"))
-      view.data_cameras.focal_scale = in.Number(*f, "data_cameras.focal_scale");
+      view.data_cameras.focal_scale = FieldNumber(in, *f, "data_cameras.focal_scale");
   }
   try {
     ValidateView(view);

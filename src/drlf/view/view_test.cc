@@ -176,11 +176,13 @@ TEST(ViewFile, ErrorsNameTheFileAndTheJsonPath) {
   const std::pair<std::string, std::string> cases[] = {
       {R"({"camera": {}})", "drlf_view: missing"},
       {R"({"drlf_view": 2})", "drlf_view: unsupported version 2"},
-      {R"({"drlf_view": 1, "camera": {"fov_deg": 200}})", "camera.fov_deg: expected degrees"},
+      {R"({"drlf_view": 1, "camera": {"fov_deg": 200}})",
+       "camera.fov_deg: expected an angle in (0, 180) degrees, got 200"},
       {R"({"drlf_view": 1, "camera": {"P": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "width": 4,
            "height": 4}})",
        "camera.P: expected 3x4, got 3x3"},
-      {R"({"drlf_view": 1, "focus": {"type": "depth", "depth": 0}})", "focus.depth: 0 lies on"},
+      {R"({"drlf_view": 1, "focus": {"type": "depth", "depth": 0}})",
+       "focus.depth: expected a distance in [-1e+12, 1e+12] or inf but not 0, got 0"},
       {R"({"drlf_view": 1, "focus": {"type": "cylinder"}})", "focus.type: expected default"},
       {R"({"drlf_view": 1, "focus": {"type": "plane_set", "count": 4, "squash_to": 9}})",
        "focus.squash_to: 9"},
@@ -328,7 +330,7 @@ TEST(View, PlaneSetResolvesThroughTheAnalysisPipeline) {
   ASSERT_NE(set, nullptr);
   EXPECT_EQ(set->size(), 2u);
   EXPECT_EQ(r.settings.n_best, 2);
-  ASSERT_TRUE(r.plane_set.has_value());
+  ASSERT_TRUE(r.plane_set != nullptr);
   EXPECT_EQ(r.plane_set->scored_planes, 8);
   EXPECT_NE(r.focus_description.find("squashed from 8"), std::string::npos);
   // The same set built directly gives the same render.

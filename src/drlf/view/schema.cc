@@ -1,0 +1,363 @@
+#include "drlf/view/schema.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <stdexcept>
+
+#include "drlf/analysis/depth_from_focus.h"
+#include "drlf/analysis/scores.h"
+#include "drlf/aperture/aperture.h"
+#include "drlf/render/desired_camera.h"
+#include "drlf/view/view.h"
+
+namespace drlf {
+namespace {
+
+template <typename E, size_t N>
+SchemaField EnumField(std::string_view path, std::string_view flag, std::string_view keyword,
+                      const EnumNames<E, N>& table, E default_value) {
+  SchemaField f;
+  f.path = path;
+  f.flag = flag;
+  f.keyword = keyword;
+  f.kind = FieldKind::kEnum;
+  f.choices = table.Choices();
+  for (const auto& n : table.names) f.names.emplace_back(n.name);
+  f.default_text = std::string(table.Name(default_value));
+  return f;
+}
+
+SchemaField NumberField(std::string_view path, std::string_view flag, std::string_view keyword,
+                        const ParameterSpec& spec, std::string default_text) {
+  SchemaField f;
+  f.path = path;
+  f.flag = flag;
+  f.keyword = keyword;
+  f.kind = spec.integer ? FieldKind::kInteger : FieldKind::kNumber;
+  f.spec = &spec;
+  f.default_text = std::move(default_text);
+  return f;
+}
+
+SchemaField OtherField(std::string_view path, std::string_view flag, std::string_view keyword,
+                       FieldKind kind) {
+  SchemaField f;
+  f.path = path;
+  f.flag = flag;
+  f.keyword = keyword;
+  f.kind = kind;
+  return f;
+}
+
+// The rest of a row: the flag's value name, help group and help text, and a widget's range.
+SchemaField With(SchemaField f, std::string_view type_name, std::string_view group,
+                 std::string_view help, double widget_lo = 0, double widget_hi = 0,
+                 bool widget_log = false) {
+  f.type_name = type_name;
+  f.group = group;
+  f.help = help;
+  f.widget_lo = widget_lo;
+  f.widget_hi = widget_hi;
+  f.widget_log = widget_log;
+  return f;
+}
+
+std::vector<SchemaField> MakeViewFields() {
+  const FocusPlaneSet set;
+  const ViewAperture aperture;
+  return {
+      // The desired camera (Section 7.1).
+      With(OtherField("camera.of", "--camera-of", "camera_of", FieldKind::kCamera), "R,C",
+           "Desired camera",
+           "Start from data camera R,C (grid row, column) or I (index): its pose, intrinsics and "
+           "size"),
+      With(OtherField("camera.size", "--size", "size", FieldKind::kVector), "WxH", "Desired camera",
+           "Output size WxH in pixels (scales the intrinsics; at most 16384 a side and 64 "
+           "megapixels)"),
+      With(NumberField("camera.fov_deg", "--fov", "fov", kFovSpec, ""), "DEG", "Desired camera",
+           "Horizontal field of view in degrees (0..180)", 5, 150),
+      With(NumberField("camera.focal_px", "--focal-length", "focal_length", kFocalLengthSpec, ""),
+           "PX", "Desired camera", "Focal length in pixels"),
+      With(OtherField("camera.principal_point", "", "principal_point", FieldKind::kVector), "X,Y",
+           "Desired camera", "Principal point in pixels"),
+      With(OtherField("camera.position_stz", "--position", "position", FieldKind::kVector), "S,T,Z",
+           "Desired camera",
+           "Desired camera position S,T,Z: (S, T) on the camera surface in camera spacings (0,0 = "
+           "centre), Z along its normal (negative: behind the cameras, positive: towards the "
+           "scene)"),
+      With(OtherField("camera.rotate_deg", "--rotate", "rotate", FieldKind::kVector), "Y,P,R",
+           "Desired camera", "Rotate the desired camera by YAW,PITCH,ROLL degrees"),
+      With(OtherField("camera.look_at", "--look-at", "look_at", FieldKind::kVector), "X,Y,Z",
+           "Desired camera", "Turn the desired camera to look at world point X,Y,Z"),
+      With(OtherField("camera", "--camera", "camera", FieldKind::kPath), "FILE", "Desired camera",
+           "Desired camera from a JSON file: {\"P\": 3x4 rows, \"width\": W, \"height\": H}, or "
+           "K, R, t (x_cam = R x_world + t) instead of P"),
+      // The data cameras (Section 9.2).
+      With(NumberField("data_cameras.focal_scale", "--data-focal-scale", "", kDataFocalScaleSpec,
+                       "1"),
+           "F", "Data cameras",
+           "Multiply every data camera's focal length by F about its principal point (Section "
+           "9.2: for sets whose focal length is a guess, such as plain grids; adjust it in "
+           "drlf-view until the images look undistorted)",
+           0.25, 4, true),
+      // The focal surface (Section 4.2).
+      With(OtherField("focus.type", "", "focus", FieldKind::kAlternative), "TYPE", "Focus",
+           "default, depth, disparity, plane, points, depth_map, disparity_map or plane_set; "
+           "default: the data set's stated default focus, else the middle of the suggested range"),
+      With(NumberField("focus.depth", "--focus-depth", "focus_depth", kFocusDepthSpec, ""), "Z",
+           "Focus",
+           "Focus on the plane parallel to the camera surface at distance Z (world units; 'inf' "
+           "for infinity)"),
+      With(NumberField("focus.disparity", "--focus-disparity", "focus_disparity",
+                       kFocusDisparitySpec, ""),
+           "D", "Focus",
+           "Focus on the plane parallel to the camera surface with disparity D (pixels per unit "
+           "camera spacing in the reference view)"),
+      With(OtherField("focus.point", "--focus-plane", "focus_plane", FieldKind::kVector), "X,Y,Z",
+           "Focus", "Focus on the plane through point PX,PY,PZ with normal NX,NY,NZ"),
+      With(OtherField("focus.normal", "--focus-plane", "focus_plane", FieldKind::kVector), "X,Y,Z",
+           "Focus", "The normal of the plane of --focus-plane"),
+      With(OtherField("focus.points", "--focus-points", "focus_points", FieldKind::kVector),
+           "X,Y,Z", "Focus", "Focus on the plane through three world points x,y,z"),
+      With(OtherField("focus.file", "--focus-depthmap", "focus_depth_map", FieldKind::kPath),
+           "FILE", "Focus",
+           "Focus on a depth map: float image of camera-space z for the desired camera (or the "
+           "--depthmap-camera)"),
+      With(
+          OtherField("focus.file", "--focus-disparitymap", "focus_disparity_map", FieldKind::kPath),
+          "FILE", "Focus",
+          "Focus on a disparity map (pixels per unit camera spacing, HCI sign) for the desired "
+          "camera (or the --depthmap-camera)"),
+      With(OtherField("focus.camera", "--depthmap-camera", "focus_map_camera", FieldKind::kCamera),
+           "R,C", "Focus",
+           "The depth or disparity map belongs to data camera R,C (or index I), not to the "
+           "desired camera"),
+      // A scored plane set (Section 4.3).
+      With(OtherField("focus.depths", "--focus-planes", "focus_planes", FieldKind::kVector),
+           "NEAR:FAR:COUNT", "Multiple focal surfaces",
+           "Multi-focal rendering (Section 4.3): score COUNT planes from depth NEAR to FAR "
+           "(uniform in 1/z; FAR may be inf) and render every ray with its best-scoring plane"),
+      With(OtherField("focus.disparities", "--focus-planes", "focus_planes", FieldKind::kVector),
+           "NEAR:FAR:COUNT", "Multiple focal surfaces",
+           "A plane set's range as disparities (with --focus-planes-disparity)"),
+      With(OtherField("focus.disparities", "--focus-planes-disparity", "planes_by_disparity",
+                      FieldKind::kFlag),
+           "", "Multiple focal surfaces",
+           "Read --focus-planes as disparities (pixels per camera step) instead of depths"),
+      With(NumberField("focus.count", "--focus-planes", "focus_planes", kPlaneCountSpec,
+                       std::to_string(set.count)),
+           "COUNT", "Multiple focal surfaces", "The number of planes scored", 2, 64),
+      With(NumberField("focus.squash_to", "--squash-to", "squash_to", kSquashToSpec, "0"), "K",
+           "Multiple focal surfaces",
+           "Squash the scores of the COUNT planes to K planes (Fig. 4-13) before rendering", 1, 16),
+      With(EnumField("focus.squash_function", "--squash-function", "squash_function",
+                     kSquashLambdaNames, set.lambda),
+           "NAME", "Multiple focal surfaces",
+           "Combining function lambda of the squash: max (the thesis), mean or sum"),
+      With(EnumField("focus.cost", "--cost", "cost", kColorCostNames, set.cost), "NAME", "Scores",
+           "Colour cost of the scores: trimmed (variance of the best --keep fraction of the "
+           "cameras about the median: robust to occluded cameras), variance (the thesis' plain "
+           "variance), mad (median absolute deviation) or robust"),
+      With(NumberField("focus.keep", "--keep", "keep", kKeepFractionSpec,
+                       fmt::format("{:g}", set.keep)),
+           "F", "Scores", "trimmed cost: fraction of the cameras kept, in (0, 1]", 0.05, 1),
+      With(NumberField("focus.tolerance", "--tolerance", "tolerance", kToleranceSpec,
+                       fmt::format("{:g}", set.tolerance)),
+           "T", "Scores",
+           "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
+           "exp(-cost / (2 tolerance^2))",
+           0.005, 0.3, true),
+      With(
+          OtherField("focus.scores_camera", "--scores-camera", "scores_camera", FieldKind::kCamera),
+          "R,C", "Multiple focal surfaces",
+          "Data camera R,C whose pixels carry the score textures (default: the centre)"),
+      With(
+          NumberField("focus.n_best", "--n-best", "n_best", kNBestSpec, std::to_string(set.n_best)),
+          "N", "Multiple focal surfaces",
+          "Blend the N best-scoring planes per ray, weighted by score", 1, 4),
+      // The synthetic aperture (Section 4.1).
+      With(EnumField("aperture.shape", "--aperture", "aperture", kApertureShapeNames,
+                     aperture.shape),
+           "SHAPE|FILE", "Aperture",
+           "Aperture filter: box|tent|gaussian|disc, or a grayscale image file whose first "
+           "channel (read as linear values) is the filter"),
+      With(NumberField("aperture.size", "--aperture-size", "aperture_size", kApertureSizeSpec,
+                       fmt::format("{:g}", aperture.size)),
+           "D", "Aperture",
+           "Aperture support width in camera spacings (the disc's diameter, at most 1000); the "
+           "default tent of width 2 is bilinear interpolation between the 4 nearest cameras",
+           0.5, 40, true),
+      With(OtherField("aperture.image", "--aperture", "aperture", FieldKind::kPath), "FILE",
+           "Aperture", "A grayscale image whose first channel (linear) is the filter"),
+      With(EnumField("aperture.vignetting", "--vignetting", "vignetting", kVignettingNames,
+                     aperture.vignetting),
+           "MODE", "Aperture",
+           "Where the aperture reaches past the cameras: raw (image darkens) or renormalize"),
+      With(OtherField("aperture.shrink_at_edge", "--shrink-aperture", "shrink_aperture",
+                      FieldKind::kFlag),
+           "", "Multiple focal surfaces",
+           "Shrink the aperture near the edge of the camera surface so it stays inside"),
+      // The cameras left out, and the renderer (Ch. 7).
+      With(OtherField("exclude", "--exclude", "exclude", FieldKind::kCamera), "R,C", "Views",
+           "Leave data camera R,C (or index I) out of the reconstruction; repeatable"),
+      With(EnumField("renderer", "--renderer", "renderer", kViewRendererNames,
+                     ViewRenderer::kCoherent),
+           "NAME", "Rendering",
+           "coherent: the memory-coherent SIMD renderer (default; the reference's result to "
+           "float precision); raytrace: the per-pixel reference (Section 7.1); gl: OpenGL "
+           "(Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, each camera's "
+           "polygon added into a float accumulation buffer. Both gl methods run headless through "
+           "EGL (Mesa's llvmpipe when there is no GPU) and need a planar focal surface"),
+  };
+}
+
+std::vector<SchemaField> MakeDepthFields() {
+  const DepthOptions d;
+  return {
+      With(OtherField("view", "--view", "view", FieldKind::kCamera), "R,C", "",
+           "Data camera R,C (or index I) to estimate (default: centre)"),
+      With(EnumField("method", "--method", "method", kDepthMethodNames, d.method), "sgm|wta", "",
+           "sgm: semi-global matching over the cost volume (colour-adaptive penalties), parabola "
+           "refinement, weighted median r 4; wta: winner-take-all per pixel, parabola, weighted "
+           "median r 12 (the method before SGM)"),
+      With(OtherField("disparity_range", "--range", "disparity_range", FieldKind::kVector), "A:B",
+           "", "Disparities to sweep, NEAR:FAR (default: the suggested focus range + 10%)"),
+      With(NumberField("planes", "--planes", "planes", kDepthPlanesSpec, std::to_string(d.planes)),
+           "N", "", "Number of planes in the sweep"),
+      With(EnumField("scores.cost", "--cost", "cost", kColorCostNames, d.scores.cost), "NAME",
+           "Scores",
+           "Colour cost of the scores: trimmed (variance of the best --keep fraction of the "
+           "cameras about the median: robust to occluded cameras), variance (the thesis' plain "
+           "variance), mad (median absolute deviation) or robust"),
+      With(NumberField("scores.keep_fraction", "--keep", "keep", kKeepFractionSpec,
+                       fmt::format("{:g}", d.scores.keep_fraction)),
+           "F", "Scores", "trimmed cost: fraction of the cameras kept, in (0, 1]"),
+      With(NumberField("scores.tolerance", "--tolerance", "tolerance", kToleranceSpec,
+                       fmt::format("{:g}", d.scores.tolerance)),
+           "T", "Scores",
+           "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
+           "exp(-cost / (2 tolerance^2))"),
+      With(EnumField("scores.filter", "--filter", "filter", kSampleFilterNames, d.scores.filter),
+           "cubic|bilinear", "",
+           "How views are sampled between pixels: cubic (Catmull-Rom; no pull towards whole-pixel "
+           "shifts) or bilinear"),
+      With(NumberField("sgm.p1", "--p1", "p1", kSgmPenaltySpec, fmt::format("{:g}", d.sgm.p1)), "P",
+           "",
+           "sgm: penalty of a one-plane change between neighbours (matching cost 1 - score is in "
+           "[0, 1])"),
+      With(NumberField("sgm.p2", "--p2", "p2", kSgmPenaltySpec, fmt::format("{:g}", d.sgm.p2)), "P",
+           "", "sgm: penalty of a larger jump where the colour is constant"),
+      With(NumberField("focus_weight", "--focus-cue", "focus_cue", kFocusWeightSpec,
+                       fmt::format("{:g}", d.focus_weight)),
+           "W", "",
+           "sgm: share of the matching cost taken from the focus cue (Chapter 10: the gradient "
+           "energy of the image refocused on each plane); 0 uses the correspondence cue alone. "
+           "Off by default: on the test scenes it did not help (docs/focus.md)"),
+      With(NumberField("focus_radius", "--focus-radius", "focus_radius", kFocusRadiusSpec,
+                       std::to_string(d.focus_radius)),
+           "R", "", "Window radius of the focus cue's gradient energy"),
+      With(OtherField("refine", "--no-refine", "refine", FieldKind::kFlag), "", "",
+           "Keep the winning plane's disparity (no parabola between planes)"),
+      With(EnumField("aggregation.kind", "--aggregate", "aggregate", kCostAggregationNames,
+                     d.aggregation.kind),
+           "KIND", "", "Cost aggregation before the choice: none, box or guided (guided filter)"),
+      With(NumberField("aggregation.radius", "--aggregate-radius", "aggregate_radius",
+                       kAggregationRadiusSpec, "4"),
+           "R", "", "Aggregation window radius"),
+      With(NumberField("median_radius", "--median-radius", "median_radius", kMedianRadiusSpec, ""),
+           "R", "",
+           "Radius of the edge-aware weighted median filter after the choice (0: none; default: "
+           "4 with sgm, 12 with wta)"),
+      With(NumberField("median_keep_steps", "--median-keep", "median_keep", kMedianKeepSpec,
+                       fmt::format("{:g}", d.median_keep_steps)),
+           "STEPS", "",
+           "sgm: the median replaces only disparities more than this many plane steps from it (0: "
+           "every pixel takes the median)"),
+      With(NumberField("scores.deviation_window", "--deviation-window", "deviation_window",
+                       kDeviationWindowSpec, std::to_string(d.scores.deviation_window)),
+           "R", "",
+           "Trimmed cost: where the view's texture is weak (under 3 codes per pixel), average "
+           "each camera's deviations over a (2R+1)^2 window before ranking, so 8-bit views are "
+           "not pulled to whole-pixel disparities (0: per pixel)"),
+      With(OtherField("exclude", "--exclude", "exclude", FieldKind::kCamera), "R,C", "",
+           "Leave data camera R,C out of the scores; repeatable"),
+  };
+}
+
+template <typename Pred>
+const SchemaField* FindIf(Schema schema, Pred pred) {
+  for (const SchemaField& f : SchemaFields(schema))
+    if (pred(f)) return &f;
+  return nullptr;
+}
+
+std::string KindName(FieldKind k) {
+  switch (k) {
+    case FieldKind::kNumber: return "number";
+    case FieldKind::kInteger: return "integer";
+    case FieldKind::kEnum: return "name";
+    case FieldKind::kFlag: return "on/off";
+    case FieldKind::kVector: return "numbers";
+    case FieldKind::kCamera: return "camera";
+    case FieldKind::kPath: return "file";
+    case FieldKind::kAlternative: return "name";
+  }
+  return "?";
+}
+
+// Markdown table cells: no '|' inside.
+std::string Cell(std::string_view s) {
+  std::string out;
+  for (const char c : s) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+}  // namespace
+
+const std::vector<SchemaField>& SchemaFields(Schema schema) {
+  static const std::vector<SchemaField> view = MakeViewFields();
+  static const std::vector<SchemaField> depth = MakeDepthFields();
+  return schema == Schema::kView ? view : depth;
+}
+
+const SchemaField* FindField(Schema schema, std::string_view path) {
+  return FindIf(schema, [&](const SchemaField& f) { return f.path == path; });
+}
+
+const SchemaField& Field(Schema schema, std::string_view path) {
+  if (const SchemaField* f = FindField(schema, path)) return *f;
+  throw std::logic_error(fmt::format("schema: no field {}", path));
+}
+
+const SchemaField* FieldForFlag(Schema schema, std::string_view flag) {
+  return FindIf(schema, [&](const SchemaField& f) { return !flag.empty() && f.flag == flag; });
+}
+
+const SchemaField* FieldForKeyword(Schema schema, std::string_view keyword) {
+  return FindIf(schema,
+                [&](const SchemaField& f) { return !keyword.empty() && f.keyword == keyword; });
+}
+
+std::string SchemaMarkdown(Schema schema) {
+  std::string out =
+      "| field | flag | Python | kind | default | range or names | what it does |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const SchemaField& f : SchemaFields(schema)) {
+    std::string range;
+    if (f.spec)
+      range = f.spec->RangeText() + (f.spec->unit.empty() ? "" : " " + std::string(f.spec->unit));
+    if (f.kind == FieldKind::kEnum) {
+      for (const std::string& n : f.names) range += (range.empty() ? "" : ", ") + n;
+    }
+    const auto code = [](std::string_view s) {
+      return s.empty() ? std::string() : "`" + std::string(s) + "`";
+    };
+    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", code(f.path), code(f.flag),
+                       code(f.keyword), KindName(f.kind), Cell(f.default_text), Cell(range),
+                       Cell(f.help));
+  }
+  return out;
+}
+
+}  // namespace drlf

@@ -1,0 +1,87 @@
+#pragma once
+// The schema of a view and of the analysis options: one row per field, which every front end
+// walks. A row names the field three ways (its path in view.json, the `drlf` flag, the Python
+// keyword), and gives its kind, default, range and unit (through the ParameterSpec its library
+// layer checks it with), the names of an enum (through the layer's EnumNames table: any case,
+// British and American spellings), the help text and the range of a widget that sets it. From
+// it come:
+//   - the CLI's flags: registration, help, defaults, and the flag named in an error
+//     (apps/drlf/flags_view.cc, FlagForParameter);
+//   - Python's keyword arguments and the keyword named in a ValueError (python/src/common.cc);
+//   - the viewer's widget ranges and the web page's input ranges;
+//   - the tables of docs/view.md and docs/cli.md (`drlf schema --markdown`; a test keeps the docs
+//     equal to it) and the check of python/drlf/_drlf.pyi.
+// The library's checks (ValidateView, ValidateDepthOptions) use the same specs, so a range is
+// stated once. To add a field: its member in the struct, its spec beside the struct if it is
+// numeric, one row here, and its reading and writing in view_file.cc (docs/architecture.md).
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "drlf/lightfield/lightfield.h"
+#include "drlf/util/enum_names.h"
+#include "drlf/util/parameter.h"
+
+namespace drlf {
+
+enum class FieldKind {
+  kNumber,       // a real number (ParameterSpec)
+  kInteger,      // a whole number (ParameterSpec)
+  kEnum,         // one of `names`
+  kFlag,         // on or off
+  kVector,       // numbers (a point, a size, a range), checked by the library
+  kCamera,       // a data camera: "R,C" or an index
+  kPath,         // a file
+  kAlternative,  // a field whose value picks an alternative of a variant (focus.type)
+};
+
+struct SchemaField {
+  std::string_view path;     // in view.json, or the options struct's member ("sgm.p1")
+  std::string_view flag;     // the `drlf` flag; "" when the CLI has none
+  std::string_view keyword;  // the Python keyword argument; "" when Python has none
+  FieldKind kind = FieldKind::kNumber;
+  const ParameterSpec* spec = nullptr;  // kNumber, kInteger: the range the library checks
+  std::string choices;                  // kEnum: "box, tent, gaussian or disc"
+  std::vector<std::string> names;       // kEnum: every accepted spelling (lower case)
+  std::string default_text;             // as help texts show it ("2", "renormalize"); "" none
+  std::string_view type_name;           // the flag's value in --help ("D", "NAME")
+  std::string_view group;               // the --help group ("Aperture")
+  std::string_view help;                // one or two sentences: what it does, its unit
+  // A widget's range (viewer sliders, page inputs); log: a logarithmic slider. Within the spec.
+  double widget_lo = 0, widget_hi = 0;
+  bool widget_log = false;
+
+  bool has_widget() const { return widget_hi > widget_lo; }
+};
+
+// The option sets.
+enum class Schema { kView, kDepth };
+
+// The rows of a set, in the order of docs/view.md (kView) and `drlf depth --help` (kDepth).
+const std::vector<SchemaField>& SchemaFields(Schema schema);
+// The row with this path in the set; nullptr for none.
+const SchemaField* FindField(Schema schema, std::string_view path);
+// The row; std::logic_error for a path the set does not have (a programming error).
+const SchemaField& Field(Schema schema, std::string_view path);
+// The row a flag or a keyword names; nullptr for none.
+const SchemaField* FieldForFlag(Schema schema, std::string_view flag);
+const SchemaField* FieldForKeyword(Schema schema, std::string_view keyword);
+
+// The table of a set as Markdown (docs/view.md, docs/cli.md): path, flag, keyword, kind,
+// default, range or names, help.
+std::string SchemaMarkdown(Schema schema);
+
+// The ranges of the view's own fields (the camera's are in render/desired_camera.h).
+inline constexpr ParameterSpec kApertureSizeSpec{
+    "aperture.size", {0, 1000, kOpen, kClosed}, "a width", "camera spacings"};
+inline constexpr ParameterSpec kFocusDepthSpec{
+    "focus.depth", {-1e12, 1e12, kClosed, kClosed, true, true}, "a distance", ""};
+inline constexpr ParameterSpec kFocusDisparitySpec{
+    "focus.disparity", {-1e6, 1e6}, "a finite disparity", "pixels per camera spacing"};
+inline constexpr ParameterSpec kPlaneCountSpec{"focus.count", {1, 4096}, "", "planes", true};
+inline constexpr ParameterSpec kSquashToSpec{"focus.squash_to", {0, 4096}, "", "planes", true};
+inline constexpr ParameterSpec kNBestSpec{"focus.n_best", {1, 4096}, "", "planes", true};
+
+}  // namespace drlf

@@ -1,0 +1,65 @@
+#include "drlf/view/session.h"
+
+#include "drlf/render/registry.h"
+
+namespace drlf {
+
+namespace {
+
+// Whether the focal surface of `focus` depends on the desired camera: a map without a camera
+// of its own is seen by the desired camera.
+bool FocusNeedsCamera(const ViewFocus& focus) {
+  const auto* map = std::get_if<FocusMap>(&focus);
+  return map && !map->camera;
+}
+
+}  // namespace
+
+ViewSession::ViewSession(std::shared_ptr<const LightField> lf) : lf_(std::move(lf)) {
+  if (!lf_) ThrowInvalidArgument("ViewSession: no light field");
+}
+
+ViewRenderer ViewSession::RendererFor(const View& view) {
+  return std::holds_alternative<FocusPlaneSet>(view.focus) ? ViewRenderer::kRayTrace
+                                                           : view.renderer;
+}
+
+ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& options) {
+  const LightField& lf = *lf_;
+  ResolvedView r = ResolveViewExceptFocus(lf, view);
+  const std::optional<DesiredCamera> camera =
+      FocusNeedsCamera(view.focus) ? std::optional(r.camera) : std::nullopt;
+  if (!(focus_cache_ && focus_cache_->focus == view.focus &&
+        focus_cache_->excluded == r.settings.excluded && focus_cache_->camera == camera)) {
+    focus_cache_.reset();
+    FocusCache c{view.focus, r.settings.excluded, camera, {}, {}, {}};
+    std::optional<ScoredPlaneSet> plane_set;
+    c.surface = ResolveViewFocus(lf, r.camera, view.focus, r.settings.excluded, &c.description,
+                                 &plane_set, options);
+    if (plane_set) c.plane_set = std::make_shared<const ScoredPlaneSet>(std::move(*plane_set));
+    focus_cache_ = std::move(c);
+  }
+  r.settings.focal = focus_cache_->surface;
+  r.focus_description = focus_cache_->description;
+  r.plane_set = focus_cache_->plane_set;
+  return r;
+}
+
+const Renderer& ViewSession::renderer(ViewRenderer r) {
+  auto& slot = renderers_[r];
+  if (!slot) slot = MakeRendererNamed(ToString(r));
+  return *slot;
+}
+
+void ViewSession::RenderInto(const ResolvedView& resolved, ViewRenderer r, RenderOutput* out) {
+  renderer(r).RenderInto(*lf_, resolved.camera, resolved.settings, out);
+}
+
+RenderOutput ViewSession::Render(const View& view, const ResolveOptions& options) {
+  const ResolvedView resolved = Resolve(view, options);
+  RenderOutput out;
+  RenderInto(resolved, RendererFor(view), &out);
+  return out;
+}
+
+}  // namespace drlf
