@@ -21,6 +21,7 @@
 #include "drlf/util/parallel.h"
 #include "drlf/util/staged_folder.h"
 #include "drlf/view/view_file.h"
+#include "drlf/web/web_glsl_files.h"  // generated at build time from src/drlf/render/gl/
 #include "drlf/web/web_page_files.h"  // generated at build time from src/drlf/web/page/
 
 namespace drlf {
@@ -30,10 +31,28 @@ using OJson = nlohmann::ordered_json;
 
 std::string ToString(WebImageFormat f) { return f == WebImageFormat::kJpeg ? "jpeg" : "png"; }
 
+namespace {
+
+// A page shader with the GLSL it shares with the OpenGL renderer (render/gl/aperture.glsl) spliced
+// in at its line `#include "aperture.glsl"` (GLSL has no #include).
+std::string SpliceSharedGlsl(std::string text) {
+  for (const auto& f : web_glsl::kFiles) {
+    const std::string line = fmt::format("#include \"{}\"\n", f.name);
+    const size_t at = text.find(line);
+    if (at != std::string::npos)
+      text.replace(at, line.size(), reinterpret_cast<const char*>(f.data), f.size);
+  }
+  return text;
+}
+
+}  // namespace
+
 std::vector<WebPageFile> WebPageSources() {
   std::vector<WebPageFile> out;
-  for (const auto& f : web_page::kFiles)
-    out.push_back({f.name, std::string(reinterpret_cast<const char*>(f.data), f.size)});
+  for (const auto& f : web_page::kFiles) {
+    std::string content(reinterpret_cast<const char*>(f.data), f.size);
+    out.push_back({f.name, SpliceSharedGlsl(std::move(content))});
+  }
   return out;
 }
 

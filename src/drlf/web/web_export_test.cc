@@ -260,5 +260,21 @@ TEST(WebExport, PageSourcesAreCompiledIn) {
     EXPECT_EQ(std::count(names.begin(), names.end(), n), 1) << n;
 }
 
+// The fragment shader carries the aperture GLSL it shares with the OpenGL renderer
+// (render/gl/aperture.glsl), spliced in where its #include line stood.
+TEST(WebExport, FragmentShaderCarriesTheSharedApertureGlsl) {
+  std::string frag;
+  for (const auto& f : WebPageSources())
+    if (f.name == "render.frag.glsl") frag = f.content;
+  ASSERT_FALSE(frag.empty());
+  EXPECT_EQ(frag.find("#include \""), std::string::npos);
+  EXPECT_EQ(frag.rfind("#version 300 es\n", 0), 0u);
+  for (const char* f : {"float ApertureWeight(vec2 d)", "bool ApertureCentre(vec3 p, out vec2 st0)",
+                        "float WalkGrid(", "void WalkCameraList("})
+    EXPECT_NE(frag.find(f), std::string::npos) << f;
+  // The page's own cell reads come before the walks that call them.
+  EXPECT_LT(frag.find("Cell GridCell("), frag.find("float WalkGrid("));
+}
+
 }  // namespace
 }  // namespace drlf

@@ -1,5 +1,10 @@
 #include "drlf/render/gl/gl_shaders.h"
 
+#include <iterator>
+#include <string_view>
+
+#include "drlf/render/gl/gl_glsl_files.h"  // generated at build time: aperture.glsl
+
 namespace drlf::gl {
 namespace {
 
@@ -68,62 +73,25 @@ bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
   return Bilerp(int(c.st.w), h.xy / h.z, rgb);
 }
 
-// Aperture::Weight, unnormalised, at offset d from the aperture centre (camera spacings).
+// Which Aperture::Weight the shared aperture text evaluates (aperture.glsl).
 const int ap_shape = AP_SHAPE;  // gl::ApertureCode, compiled in (one program per shape)
-uniform float ap_half, ap_support, ap_neg_inv_two_var;
-uniform sampler2D ap_filter;  // kApImage: the filter's first channel, linear, R32F
-float FilterWeight(vec2 d) {
-  ivec2 size = textureSize(ap_filter, 0);
-  vec2 uv = (d / ap_support + 0.5) * vec2(size) - 0.5;
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(size.x) - 0.5 &&
-        uv.y <= float(size.y) - 0.5))
-    return 0.0;
-  ivec2 last = size - 1;
-  vec2 c = clamp(uv, vec2(0.0), vec2(last));
-  ivec2 i0 = min(ivec2(c), last);
-  ivec2 i1 = min(i0 + 1, last);
-  vec2 f = c - vec2(i0);
-  float a = texelFetch(ap_filter, i0, 0).r, b = texelFetch(ap_filter, ivec2(i1.x, i0.y), 0).r;
-  float e = texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, g = texelFetch(ap_filter, i1, 0).r;
-  return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * e + f.x * g);
-}
-// The same through GL's bilinear filter (GL_LINEAR, clamp-to-edge): kApImageFiltered, used where
-// this driver's float filter is exact (gl_renderer.cc's probe).
-float FilterWeightFiltered(vec2 d) {
-  vec2 size = vec2(textureSize(ap_filter, 0));
-  vec2 uv = (d / ap_support + 0.5) * size - 0.5;
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= size.x - 0.5 && uv.y <= size.y - 0.5)) return 0.0;
-  return textureLod(ap_filter, (uv + 0.5) / size, 0.0).r;
-}
-float ApertureWeight(vec2 d) {
-  float h = ap_half;
-  // The box is half-open, [-h, h), like the CPU's.
-  if (!(d.x >= -h && d.x < h && d.y >= -h && d.y < h)) return 0.0;
-  switch (ap_shape) {
-    case 0: return 1.0;
-    case 1: return (1.0 - abs(d.x) / h) * (1.0 - abs(d.y) / h);
-    case 2: return exp(dot(d, d) * ap_neg_inv_two_var);
-    case 3: return dot(d, d) < h * h ? 1.0 : 0.0;
-    case 4: return FilterWeight(d);
-    case 5: return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
-    case 6: return FilterWeightFiltered(d);
-  }
-  return 0.0;
-}
-
-// Where desired pixel p's ray crosses C: the aperture centre (homography st from pixel).
-uniform mat3 st_from_pixel;
-bool ApertureCentre(vec3 p, out vec2 st0) {
-  vec3 g = st_from_pixel * p;
-  if (g.z == 0.0) return false;
-  st0 = g.xy / g.z;
-  return true;
-}
 )glsl";
 
-std::string Fragment(ViewSampling views, ApertureCode shape, const std::string& body) {
+// The shared aperture text, compiled in (the one file of gl_glsl_files.h).
+static_assert(std::size(gl_glsl::kFiles) == 1);
+std::string_view ApertureSource() {
+  return {reinterpret_cast<const char*>(gl_glsl::kFiles[0].data), gl_glsl::kFiles[0].size};
+}
+
+// A fragment shader: the views' sampling and the aperture (kCommon, then aperture.glsl), with
+// `defines` before them and `hooks` (what aperture.glsl's walks read the cells through) between
+// them, then `body`.
+std::string Fragment(ViewSampling views, ApertureCode shape, const std::string& body,
+                     const std::string& defines = "", const std::string& hooks = "") {
   return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
-         "\n#define AP_SHAPE " + std::to_string(static_cast<int>(shape)) + "\n" + kCommon + body;
+         "\n#define AP_SHAPE " + std::to_string(static_cast<int>(shape)) +
+         "\n#define APERTURE_FILTER\n" + defines + kCommon + hooks + std::string(ApertureSource()) +
+         body;
 }
 
 }  // namespace
@@ -140,12 +108,13 @@ void main() {
 
 std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
                                      int uniform_cells) {
-  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk. The mode is compiled
-  // in: llvmpipe runs every side of a branch on a uniform, so one program per mode is faster.
-  return Fragment(views, shape,
-                  "#define MODE " + std::to_string(static_cast<int>(mode)) +
-                      "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n" +
-                      R"glsl(
+  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk (aperture.glsl). The mode
+  // is compiled in: llvmpipe runs every side of a branch on a uniform, so one program per mode is
+  // faster.
+  const std::string defines = "#define APERTURE_WALK\n#define MODE " +
+                              std::to_string(static_cast<int>(mode)) + "\n#define UNIFORM_CELLS " +
+                              std::to_string(uniform_cells) + "\n";
+  const std::string hooks = R"glsl(
 #if UNIFORM_CELLS > 0
 // The cells as a uniform block: llvmpipe reads a uniform block at a loop index once for all the
 // pixels it shades together, where it reads the storage buffer pixel by pixel.
@@ -154,16 +123,22 @@ Cell GetCell(int k) { return ucells[k]; }
 #else
 Cell GetCell(int k) { return cells[k]; }
 #endif
+// What aperture.glsl's walks read: a cell off the grid is an empty lattice position; the grid's
+// own cells carry their st (the camera's, or the lattice position for an empty one) and a layer
+// < 0 where there is nothing to sample.
+Cell ListCell(int k) { return GetCell(k); }
+Cell GridCell(int k, vec2 lattice) {
+  Cell c = GetCell(max(k, 0));
+  if (k < 0) c.st = vec4(lattice, 0.0, -1.0);
+  return c;
+}
+vec2 CellSt(Cell c) { return c.st.xy; }
+bool HasCamera(Cell c) { return c.st.w >= 0.0; }
+)glsl";
+  return Fragment(views, shape, R"glsl(
 const int mode = MODE;  // gl::SinglePassMode
-uniform int n_cells;
 uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
 uniform int renormalize;
-// kGridWalk: cells[] holds the grid row-major (rows x cols); cells off the grid are empty lattice
-// positions at st_from_grid.
-uniform ivec2 grid_cols_rows;
-uniform vec2 grid_origin;   // st of grid (0, 0)
-uniform mat2 st_from_grid;  // columns: st per column step, per row step
-uniform mat2 grid_from_st;
 out vec4 result;
 
 void main() {
@@ -173,33 +148,12 @@ void main() {
   float used = 0.0, norm = norm_const;
   vec2 st0 = vec2(0.0);
   if (mode != 0 && !ApertureCentre(p, st0)) return;
-  vec3 rgb;
   if (mode == 2) {
-    norm = 0.0;
-    float h = ap_half;
-    vec2 c00 = grid_from_st * (st0 + vec2(-h, -h) - grid_origin);
-    vec2 c10 = grid_from_st * (st0 + vec2(h, -h) - grid_origin);
-    vec2 c01 = grid_from_st * (st0 + vec2(-h, h) - grid_origin);
-    vec2 c11 = grid_from_st * (st0 + vec2(h, h) - grid_origin);
-    vec2 lo = min(min(c00, c10), min(c01, c11)), hi = max(max(c00, c10), max(c01, c11));
-    int col0 = int(floor(lo.x)) - 1, col1 = int(ceil(hi.x)) + 1;
-    int row0 = int(floor(lo.y)) - 1, row1 = int(ceil(hi.y)) + 1;
-    for (int r = row0; r <= row1; ++r)
-      for (int c = col0; c <= col1; ++c) {
-        bool on_grid = c >= 0 && r >= 0 && c < grid_cols_rows.x && r < grid_cols_rows.y;
-        int k = on_grid ? r * grid_cols_rows.x + c : -1;
-        Cell cell = GetCell(max(k, 0));
-        vec2 st = on_grid ? cell.st.xy : grid_origin + st_from_grid * vec2(c, r);
-        float w = ApertureWeight(st - st0);
-        norm += w;
-        if (w > 0.0 && on_grid && cell.st.w >= 0.0 && SampleCell(cell, p, rgb)) {
-          acc += w * rgb;
-          used += w;
-        }
-      }
+    norm = WalkGrid(p, st0, acc, used);
   } else if (mode == 0) {
     // Constant weights: no aperture function per pixel (a loop of its own, so that llvmpipe
     // does not evaluate both sides of a select).
+    vec3 rgb;
     for (int k = 0; k < n_cells; ++k) {
       Cell cell = GetCell(k);
       float w = cell.st.z;
@@ -209,19 +163,13 @@ void main() {
       }
     }
   } else {
-    for (int k = 0; k < n_cells; ++k) {
-      Cell cell = GetCell(k);
-      float w = ApertureWeight(cell.st.xy - st0);
-      if (w > 0.0 && SampleCell(cell, p, rgb)) {
-        acc += w * rgb;
-        used += w;
-      }
-    }
+    WalkCameraList(p, st0, acc, used);
   }
   if (!(used > 0.0) || !(norm > 0.0)) return;
   result = vec4(acc / (renormalize != 0 ? used : norm), used / norm);
 }
-)glsl");
+)glsl",
+                  defines, hooks);
 }
 
 std::string AccumulateVertexShader() {

@@ -1,8 +1,9 @@
 #pragma once
 // GLSL sources of the OpenGL renderer (Section 7.3). The shared part mirrors the CPU's per-ray
-// math 1:1: Image::Bilerp (border rule and clamping), the 8-bit decode table, Aperture::Weight
-// for every shape, the aperture centre (where the desired ray crosses C) and the per-camera
-// homography M(C->D) of Section 7.3.
+// math 1:1: Image::Bilerp (border rule and clamping), the 8-bit decode table, the per-camera
+// homography M(C->D) of Section 7.3 and, from aperture.glsl (the text the web page's shader
+// shares), Aperture::Weight for every shape, the aperture centre (where the desired ray crosses
+// C) and ForEachApertureCamera's walk.
 
 #include <string>
 
