@@ -90,6 +90,36 @@ TEST(Aperture, ImageFilterFollowsItsPixels) {
   EXPECT_THROW(Aperture::FromImage(Image(2, 2, 1), 3.0), std::invalid_argument);
 }
 
+// The image filter's formula, written out: its pixels stretched over the support square (pixel
+// centres at ((i + 0.5) / W - 1/2) delta), bilinear between them, the edge repeated in the outer
+// half pixel, nothing outside the half-open square. The SIMD kernels have no image form (the
+// coherent renderer calls Weight), so this is what pins it; the GL shaders are checked against it.
+TEST(Aperture, ImageWeightIsItsFilterBilinearOverTheSupport) {
+  Image f(5, 3, 1);  // symmetric in neither axis nor about the diagonal
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) f.at(x, y, 0) = 1.0f + x + 0.37f * y * y;
+  for (double size : {2.5, 4.4}) {
+    const Aperture a = Aperture::FromImage(f, size);
+    const auto xc = [&](double i) { return ((i + 0.5) / 5 - 0.5) * size; };
+    const auto yc = [&](double j) { return ((j + 0.5) / 3 - 0.5) * size; };
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 5; ++i) EXPECT_NEAR(a.Weight(xc(i), yc(j)), f.at(i, j, 0), 1e-6);
+    // A quarter of the way from pixel (1, 0) to (2, 1), bilinear.
+    const double bilinear = 0.75 * 0.75 * f.at(1, 0, 0) + 0.25 * 0.75 * f.at(2, 0, 0) +
+                            0.75 * 0.25 * f.at(1, 1, 0) + 0.25 * 0.25 * f.at(2, 1, 0);
+    EXPECT_NEAR(a.Weight(xc(1.25), yc(0.25)), bilinear, 1e-6);
+    // The outer half pixel repeats the edge; the square is half-open.
+    EXPECT_NEAR(a.Weight(xc(-0.4), yc(2.3)), f.at(0, 2, 0), 1e-6);
+    EXPECT_NEAR(a.Weight(-0.5 * size, yc(1)), f.at(0, 1, 0), 1e-6);
+    EXPECT_EQ(a.Weight(0.5 * size, yc(1)), 0.0);
+    EXPECT_EQ(a.Weight(xc(2), -0.5 * size - 1e-9), 0.0);
+  }
+  // Narrower than one camera spacing it degenerates to the bilinear tent, as every shape does.
+  const Aperture tiny = Aperture::FromImage(f, 0.6);
+  EXPECT_TRUE(tiny.degenerate());
+  EXPECT_DOUBLE_EQ(tiny.Weight(0.25, -0.5), 0.75 * 0.5);
+}
+
 TEST(Aperture, RejectsBadSizes) {
   EXPECT_THROW(Aperture(ApertureShape::kBox, 0.0), std::invalid_argument);
   EXPECT_THROW(Aperture(ApertureShape::kBox, -2.0), std::invalid_argument);

@@ -3,4 +3,5 @@ drlf_add_library(NAME render
   LINK drlf::focal drlf::aperture hwy::hwy)
 drlf_add_test(NAME render_test SRCS render_test.cc LINK drlf::render drlf::synth)
 drlf_add_test(NAME coherent_test SRCS coherent_test.cc LINK drlf::render drlf::synth drlf::lightfield)
+drlf_add_test(NAME aperture_kernels_test SRCS aperture_kernels_test.cc LINK drlf::render drlf::synth)
 add_subdirectory(gl)
