@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "drlf/lightfield/loaders.h"
+#include "drlf/render/aperture_testing.h"
 #include "drlf/render/render_testing.h"
 #include "drlf/testing/testing.h"
 
@@ -135,6 +136,34 @@ TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
   const LightField unstructured(std::move(cams), std::nullopt, lf.surface());
   s.aperture = Aperture(ApertureShape::kGaussian, 4);
   ExpectMatchesReference(unstructured, GeneralTestCamera(unstructured), s, "unstructured");
+}
+
+// The weights of aperture.glsl (the GLSL the web page shares) against Aperture::Weight for every
+// shape, at sizes below and above one camera spacing, with both methods: one camera seen from
+// behind C, each pixel's weight its aperture weight (aperture_testing.h). The single pass takes
+// the camera list, the accumulation its per-pixel weights; the image aperture goes through GL's
+// filter (kAuto, where the probe passed) and the shader's four taps (kExact).
+TEST(GlRenderer, ApertureWeightsMatchApertureWeightForEveryShape) {
+  DRLF_REQUIRE_GL();
+  Image filter(5, 3, 1);  // symmetric in neither axis nor about the diagonal
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x + 0.37f * y * y;
+  std::vector<Aperture> apertures;
+  for (ApertureShape shape :
+       {ApertureShape::kBox, ApertureShape::kTent, ApertureShape::kGaussian, ApertureShape::kDisc})
+    for (double size : {0.5, 1.3, 2.5, 6.0}) apertures.emplace_back(shape, size);
+  for (double size : {0.6, 4.4}) apertures.push_back(Aperture::FromImage(filter, size));
+  for (const Aperture& a : apertures) {
+    const testing::ApertureFrame f(a);
+    for (GlViewStorage st : {GlViewStorage::kAuto, GlViewStorage::kExact}) {
+      if (st == GlViewStorage::kExact && a.shape() != ApertureShape::kImage) continue;
+      const GlRenderer gl(f.lf, st);
+      for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate})
+        testing::ExpectFrameWeights(f, gl.Render(f.camera, f.settings, m), 1e-5,
+                                    fmt::format("{} {}, {}, {}", ToString(a.shape()), a.size(),
+                                                ToString(gl.storage()), ToString(m)));
+    }
+  }
 }
 
 TEST(GlRenderer, FramesAreIndependentAndTheUploadIsKept) {
