@@ -262,6 +262,103 @@ double FilterError(GlViewStorage st, const float* table) {
   }
   return worst;
 }
+
+// The frames the OpenGL renderer draws: one focal plane, one aperture per frame.
+void CheckFrameSettings(const LightField& lf, const RenderSettings& settings) {
+  if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
+    ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
+                         lf.size());
+  if (!std::holds_alternative<FocalPlane>(settings.focal))
+    ThrowParameterError(
+        "renderer",
+        "the OpenGL renderer needs a single focal plane: {} not planar, so Section 7.3's "
+        "homographies do not apply",
+        AsSet(settings.focal) ? "a focal surface set is" : "a depth-map focal surface is");
+  if (ChoosesPerRay(settings))
+    ThrowParameterError("renderer",
+                        "the OpenGL renderer draws one aperture per frame: a shrinking or "
+                        "per-pixel aperture needs a CPU renderer");
+}
+
+// One frame's cells, as RenderCoherent prepares them: constant weights when the desired camera
+// sits on C (every ray has the same aperture centre), per-pixel weights otherwise.
+struct FrameCells {
+  std::vector<GpuCell> cells;
+  // kAccumulate: each cell's polygon R_K (homogeneous desired pixels, strip order).
+  std::vector<std::array<std::array<float, 4>, 4>> polygons;
+  bool constant = false;  // the desired camera on C
+  gl::SinglePassMode mode = gl::kCameraList;
+  double norm_const = 0;      // 0: per pixel (lattice walk)
+  Mat3 S = Mat3::Identity();  // st from desired pixel (identity when constant)
+};
+
+FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
+                        const RenderSettings& settings, bool accumulate) {
+  const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
+  const Aperture& ap = settings.aperture;
+  const int wd = camera.width(), hd = camera.height();
+  const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
+  const auto homography = [&](int i) {
+    return PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
+  };
+  FrameCells f;
+  std::vector<GpuCell>& cells = f.cells;
+  std::vector<std::array<std::array<float, 4>, 4>>& polygons = f.polygons;
+  f.constant = IsOnSurface(lf.surface(), camera.projection().centre());
+  if (!f.constant) f.S = StFromDesiredPixel(camera, lf.surface());
+  const Mat3 pixel_from_st = f.constant ? Mat3::Identity() : Mat3(f.S.inverse());
+  const double h = ap.half_width();
+  // Polygons a little larger than R_K: the shader decides each pixel with the exact weight.
+  const double grow = 1e-4 * (1 + h);
+  const auto add_general = [&](int i, const Vec2& st) {
+    const bool sampled = i >= 0 && !excluded(i);
+    Mat3 H;
+    if (sampled) H = homography(i);
+    cells.push_back(MakeCell(sampled ? &H : nullptr, st, 0.0, sampled ? i : -1));
+    if (accumulate)
+      polygons.push_back(Polygon(pixel_from_st, (st.array() - (h + grow)).matrix(),
+                                 (st.array() + (h + grow)).matrix(), wd, hd));
+  };
+  if (f.constant) {
+    f.mode = gl::kConstantWeights;
+    const Vec2 st0 = lf.surface().st_from_world(camera.projection().centre());
+    f.norm_const = ForEachApertureCamera(lf, st0, ap, settings.excluded, [&](int i, double w) {
+      const Mat3 H = homography(i);
+      cells.push_back(MakeCell(&H, lf.camera(i).st, w, i));
+      if (accumulate) {
+        // R_K is the whole image; the view's footprint in it bounds the pixels it reaches.
+        const double e = 1e-3;
+        const Mat3 Hinv = H.inverse();
+        polygons.push_back(Hinv.allFinite()
+                               ? Polygon(Hinv, Vec2(-0.5 - e, -0.5 - e),
+                                         Vec2(lf.width() - 0.5 + e, lf.height() - 0.5 + e), wd, hd)
+                               : Polygon(Mat3::Zero(), Vec2::Zero(), Vec2::Zero(), wd, hd));
+      }
+    });
+  } else if (lf.grid() && !accumulate) {
+    f.mode = gl::kGridWalk;
+    for (int r = 0; r < lf.grid()->rows; ++r)
+      for (int c = 0; c < lf.grid()->cols; ++c) {
+        const int i = lf.CameraAt(r, c);
+        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
+      }
+  } else if (lf.grid()) {
+    // Every lattice cell that can weigh on a pixel with a sample (RenderCoherent's argument: a
+    // border of 2h + 1 cells around the grid); unpopulated ones add only to the normaliser.
+    const int border = static_cast<int>(std::ceil(2 * h)) + 1;
+    for (int r = -border; r < lf.grid()->rows + border; ++r)
+      for (int c = -border; c < lf.grid()->cols + border; ++c) {
+        const int i = lf.CameraAt(r, c);
+        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
+      }
+  } else {
+    f.norm_const = ap.Integral();
+    for (size_t i = 0; i < lf.size(); ++i)
+      if (!excluded(static_cast<int>(i))) add_general(static_cast<int>(i), lf.camera(i).st);
+  }
+  return f;
+}
+
 }  // namespace
 
 struct GlRenderer::State {
@@ -349,6 +446,120 @@ struct GlRenderer::State {
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw GlError("OpenGL: the RGBA32F output framebuffer is incomplete");
     CheckGl("render targets");
+  }
+
+  // Uploads the frame's cells into the storage buffer and, for a single pass of at most
+  // block_cells cells, the uniform block, which it returns whether it used.
+  bool UploadCells(const std::vector<GpuCell>& frame_cells, bool accumulate) {
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, cells);
+    glBufferData(GL_SHADER_STORAGE_BUFFER,
+                 static_cast<GLsizeiptr>(std::max<size_t>(1, frame_cells.size()) * sizeof(GpuCell)),
+                 frame_cells.empty() ? nullptr : frame_cells.data(), GL_STREAM_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, cells);
+    const bool in_block = !accumulate && frame_cells.size() <= static_cast<size_t>(block_cells);
+    if (in_block && !frame_cells.empty()) {
+      glBindBuffer(GL_UNIFORM_BUFFER, cell_block);
+      glBufferSubData(GL_UNIFORM_BUFFER, 0,
+                      static_cast<GLsizeiptr>(frame_cells.size() * sizeof(GpuCell)),
+                      frame_cells.data());
+      glBindBufferBase(GL_UNIFORM_BUFFER, gl::kCellsBinding, cell_block);
+    }
+    return in_block;
+  }
+
+  // The aperture's code in the shaders, with the filter image of an image aperture uploaded
+  // (filters are small: on every frame that uses one) and bound to kFilterUnit.
+  gl::ApertureCode BindAperture(const Aperture& ap) {
+    gl::ApertureCode shape = gl::kApBilinear;
+    if (!ap.degenerate()) switch (ap.shape()) {
+        case ApertureShape::kBox: shape = gl::kApBox; break;
+        case ApertureShape::kTent: shape = gl::kApTent; break;
+        case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
+        case ApertureShape::kDisc: shape = gl::kApDisc; break;
+        case ApertureShape::kImage:
+          shape = exact_float_filter ? gl::kApImageFiltered : gl::kApImage;
+          break;
+      }
+    glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
+    glBindTexture(GL_TEXTURE_2D, filter);
+    if (shape == gl::kApImage || shape == gl::kApImageFiltered) {
+      const Image& f = *ap.filter_image();
+      std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
+      for (int y = 0; y < f.height(); ++y)
+        for (int x = 0; x < f.width(); ++x)
+          v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
+      SetFilter(GL_TEXTURE_2D, shape == gl::kApImageFiltered ? GL_LINEAR : GL_NEAREST);
+    }
+    return shape;
+  }
+
+  // The single pass: one full-screen triangle into out_fbo (program in use).
+  void DrawSinglePass(GLuint program, const LightField& lf, const FrameCells& f, int renormalize) {
+    glUniform1i(Loc(program, "n_cells"), static_cast<int>(f.cells.size()));
+    glUniform1f(Loc(program, "norm_const"), static_cast<float>(f.norm_const));
+    glUniform1i(Loc(program, "renormalize"), renormalize);
+    if (f.mode == gl::kGridWalk) {
+      const Vec2 o = lf.st_from_grid(0, 0);
+      const Vec2 col = lf.st_from_grid(1, 0) - o, row = lf.st_from_grid(0, 1) - o;
+      Eigen::Matrix2d G;
+      G << col, row;
+      const Eigen::Matrix2d Gi = G.inverse();
+      const float st_from_grid[4] = {static_cast<float>(G(0, 0)), static_cast<float>(G(1, 0)),
+                                     static_cast<float>(G(0, 1)), static_cast<float>(G(1, 1))};
+      const float grid_from_st[4] = {static_cast<float>(Gi(0, 0)), static_cast<float>(Gi(1, 0)),
+                                     static_cast<float>(Gi(0, 1)), static_cast<float>(Gi(1, 1))};
+      glUniform2i(Loc(program, "grid_cols_rows"), lf.grid()->cols, lf.grid()->rows);
+      glUniform2f(Loc(program, "grid_origin"), static_cast<float>(o.x()),
+                  static_cast<float>(o.y()));
+      glUniformMatrix2fv(Loc(program, "st_from_grid"), 1, GL_FALSE, st_from_grid);  // columns
+      glUniformMatrix2fv(Loc(program, "grid_from_st"), 1, GL_FALSE, grid_from_st);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    glDisable(GL_BLEND);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  // The accumulation buffer: every cell's polygon added into acc_fbo (program in use), then the
+  // resolve pass into out_fbo.
+  void DrawAccumulated(GLuint program, const FrameCells& f, int renormalize, int wd, int hd) {
+    const auto& polygons = f.polygons;
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, corners);
+    glBufferData(
+        GL_SHADER_STORAGE_BUFFER,
+        static_cast<GLsizeiptr>(std::max<size_t>(1, polygons.size()) * sizeof(polygons[0])),
+        polygons.empty() ? nullptr : polygons.data(), GL_STREAM_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCornersBinding, corners);
+    glUniform2f(Loc(program, "viewport"), static_cast<float>(wd), static_cast<float>(hd));
+    glUniform1i(Loc(program, "accumulate_norm"), f.norm_const > 0 ? 0 : 1);
+    glBindFramebuffer(GL_FRAMEBUFFER, acc_fbo);
+    // The normaliser target only when the normaliser varies per pixel: blending a second float
+    // target costs llvmpipe about as much as the first.
+    const bool per_pixel_norm = !(f.norm_const > 0);
+    const GLenum targets[2] = {GL_COLOR_ATTACHMENT0,
+                               per_pixel_norm ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
+    glDrawBuffers(2, targets);
+    const float zero[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, zero);
+    if (per_pixel_norm) glClearBufferfv(GL_COLOR, 1, zero);
+    // Every camera's polygon added in a fixed order (instance order).
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_FUNC_ADD);
+    glBlendFunc(GL_ONE, GL_ONE);
+    if (!polygons.empty())
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(polygons.size()));
+    glDisable(GL_BLEND);
+    // Resolve: Section 4.1's normalisation.
+    glUseProgram(resolve);
+    glUniform1f(Loc(resolve, "norm_const"), static_cast<float>(f.norm_const));
+    glUniform1i(Loc(resolve, "renormalize"), renormalize);
+    glActiveTexture(GL_TEXTURE0 + gl::kAccUnit);
+    glBindTexture(GL_TEXTURE_2D, acc.texture);
+    glActiveTexture(GL_TEXTURE0 + gl::kNormUnit);
+    glBindTexture(GL_TEXTURE_2D, norm.texture);
+    glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 };
 
@@ -492,203 +703,36 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
                                      GlMethod method) const {
   State& s = *state_;
   const LightField& lf = *lf_;
-  if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
-    ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
-                         lf.size());
-  if (!std::holds_alternative<FocalPlane>(settings.focal))
-    ThrowParameterError(
-        "renderer",
-        "the OpenGL renderer needs a single focal plane: {} not planar, so Section 7.3's "
-        "homographies do not apply",
-        AsSet(settings.focal) ? "a focal surface set is" : "a depth-map focal surface is");
-  if (ChoosesPerRay(settings))
-    ThrowParameterError("renderer",
-                        "the OpenGL renderer draws one aperture per frame: a shrinking or "
-                        "per-pixel aperture needs a CPU renderer");
-  const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
-  const Aperture& ap = settings.aperture;
-  const int wd = camera.width(), hd = camera.height();
-  const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
-  const auto homography = [&](int i) {
-    return PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
-  };
-
-  // The cells of this frame, as RenderCoherent prepares them: constant weights when the desired
-  // camera sits on C (every ray has the same aperture centre), per-pixel weights otherwise.
-  std::vector<GpuCell> cells;
-  std::vector<std::array<std::array<float, 4>, 4>> polygons;
-  const bool constant = IsOnSurface(lf.surface(), camera.projection().centre());
+  CheckFrameSettings(lf, settings);
   const bool accumulate = method == GlMethod::kAccumulate;
-  double norm_const = 0;  // 0: per pixel (lattice walk)
-  const Mat3 S = constant ? Mat3::Identity() : StFromDesiredPixel(camera, lf.surface());
-  const Mat3 pixel_from_st = constant ? Mat3::Identity() : Mat3(S.inverse());
-  const double h = ap.half_width();
-  // Polygons a little larger than R_K: the shader decides each pixel with the exact weight.
-  const double grow = 1e-4 * (1 + h);
-  const auto add_general = [&](int i, const Vec2& st) {
-    const bool sampled = i >= 0 && !excluded(i);
-    Mat3 H;
-    if (sampled) H = homography(i);
-    cells.push_back(MakeCell(sampled ? &H : nullptr, st, 0.0, sampled ? i : -1));
-    if (accumulate)
-      polygons.push_back(Polygon(pixel_from_st, (st.array() - (h + grow)).matrix(),
-                                 (st.array() + (h + grow)).matrix(), wd, hd));
-  };
-  int mode = gl::kCameraList;
-  if (constant) {
-    mode = gl::kConstantWeights;
-    const Vec2 st0 = lf.surface().st_from_world(camera.projection().centre());
-    norm_const = ForEachApertureCamera(lf, st0, ap, settings.excluded, [&](int i, double w) {
-      const Mat3 H = homography(i);
-      cells.push_back(MakeCell(&H, lf.camera(i).st, w, i));
-      if (accumulate) {
-        // R_K is the whole image; the view's footprint in it bounds the pixels it reaches.
-        const double e = 1e-3;
-        const Mat3 Hinv = H.inverse();
-        polygons.push_back(Hinv.allFinite()
-                               ? Polygon(Hinv, Vec2(-0.5 - e, -0.5 - e),
-                                         Vec2(lf.width() - 0.5 + e, lf.height() - 0.5 + e), wd, hd)
-                               : Polygon(Mat3::Zero(), Vec2::Zero(), Vec2::Zero(), wd, hd));
-      }
-    });
-  } else if (lf.grid() && !accumulate) {
-    mode = gl::kGridWalk;
-    for (int r = 0; r < lf.grid()->rows; ++r)
-      for (int c = 0; c < lf.grid()->cols; ++c) {
-        const int i = lf.CameraAt(r, c);
-        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
-      }
-  } else if (lf.grid()) {
-    // Every lattice cell that can weigh on a pixel with a sample (RenderCoherent's argument: a
-    // border of 2h + 1 cells around the grid); unpopulated ones add only to the normaliser.
-    const int border = static_cast<int>(std::ceil(2 * h)) + 1;
-    for (int r = -border; r < lf.grid()->rows + border; ++r)
-      for (int c = -border; c < lf.grid()->cols + border; ++c) {
-        const int i = lf.CameraAt(r, c);
-        add_general(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
-      }
-  } else {
-    norm_const = ap.Integral();
-    for (size_t i = 0; i < lf.size(); ++i)
-      if (!excluded(static_cast<int>(i))) add_general(static_cast<int>(i), lf.camera(i).st);
-  }
+  const FrameCells f = PrepareCells(lf, camera, settings, accumulate);
+  const int wd = camera.width(), hd = camera.height();
 
   s.ResizeTargets(wd, hd);
-  glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.cells);
-  glBufferData(GL_SHADER_STORAGE_BUFFER,
-               static_cast<GLsizeiptr>(std::max<size_t>(1, cells.size()) * sizeof(GpuCell)),
-               cells.empty() ? nullptr : cells.data(), GL_STREAM_DRAW);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCellsBinding, s.cells);
-  const bool in_block = !accumulate && cells.size() <= static_cast<size_t>(s.block_cells);
-  if (in_block && !cells.empty()) {
-    glBindBuffer(GL_UNIFORM_BUFFER, s.cell_block);
-    glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(cells.size() * sizeof(GpuCell)),
-                    cells.data());
-    glBindBufferBase(GL_UNIFORM_BUFFER, gl::kCellsBinding, s.cell_block);
-  }
+  const bool in_block = s.UploadCells(f.cells, accumulate);
   glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
-
-  // The aperture (Aperture::Weight's parameters; the filter image as a texture).
-  int shape = gl::kApBilinear;
-  if (!ap.degenerate()) switch (ap.shape()) {
-      case ApertureShape::kBox: shape = gl::kApBox; break;
-      case ApertureShape::kTent: shape = gl::kApTent; break;
-      case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
-      case ApertureShape::kDisc: shape = gl::kApDisc; break;
-      case ApertureShape::kImage:
-        shape = s.exact_float_filter ? gl::kApImageFiltered : gl::kApImage;
-        break;
-    }
-  glActiveTexture(GL_TEXTURE0 + gl::kFilterUnit);
-  glBindTexture(GL_TEXTURE_2D, s.filter);
-  // Filters are small: uploaded on every frame that uses one.
-  if (shape == gl::kApImage || shape == gl::kApImageFiltered) {
-    const Image& f = *ap.filter_image();
-    std::vector<float> v(static_cast<size_t>(f.width()) * f.height());
-    for (int y = 0; y < f.height(); ++y)
-      for (int x = 0; x < f.width(); ++x)
-        v[static_cast<size_t>(y) * f.width() + x] = f.LinearAt(x, y, 0);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, f.width(), f.height(), 0, GL_RED, GL_FLOAT, v.data());
-    SetFilter(GL_TEXTURE_2D, shape == gl::kApImageFiltered ? GL_LINEAR : GL_NEAREST);
-  }
-  const double sigma = ap.size() / 6.0;
-  const auto code = static_cast<gl::ApertureCode>(shape);
-  const GLuint program = accumulate
-                             ? s.Accumulate(constant, code)
-                             : s.Single(static_cast<gl::SinglePassMode>(mode), in_block, code);
+  const Aperture& ap = settings.aperture;
+  const gl::ApertureCode code = s.BindAperture(ap);
+  const GLuint program =
+      accumulate ? s.Accumulate(f.constant, code) : s.Single(f.mode, in_block, code);
   glUseProgram(program);
-  glUniform1f(Loc(program, "ap_half"), static_cast<float>(h));
+  // Aperture::Weight's parameters (aperture.glsl).
+  const double sigma = ap.size() / 6.0;
+  glUniform1f(Loc(program, "ap_half"), static_cast<float>(ap.half_width()));
   glUniform1f(Loc(program, "ap_support"), static_cast<float>(ap.support()));
   glUniform1f(Loc(program, "ap_neg_inv_two_var"), static_cast<float>(-1.0 / (2 * sigma * sigma)));
-  SetMat3(Loc(program, "st_from_pixel"), S);
+  SetMat3(Loc(program, "st_from_pixel"), f.S);
   const int renormalize = settings.vignetting == Vignetting::kRenormalize;
 
   glBindVertexArray(s.vao);
   glViewport(0, 0, wd, hd);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
-  if (!accumulate) {
-    glUniform1i(Loc(program, "n_cells"), static_cast<int>(cells.size()));
-    glUniform1f(Loc(program, "norm_const"), static_cast<float>(norm_const));
-    glUniform1i(Loc(program, "renormalize"), renormalize);
-    if (mode == gl::kGridWalk) {
-      const Vec2 o = lf.st_from_grid(0, 0);
-      const Vec2 col = lf.st_from_grid(1, 0) - o, row = lf.st_from_grid(0, 1) - o;
-      Eigen::Matrix2d G;
-      G << col, row;
-      const Eigen::Matrix2d Gi = G.inverse();
-      const float st_from_grid[4] = {static_cast<float>(G(0, 0)), static_cast<float>(G(1, 0)),
-                                     static_cast<float>(G(0, 1)), static_cast<float>(G(1, 1))};
-      const float grid_from_st[4] = {static_cast<float>(Gi(0, 0)), static_cast<float>(Gi(1, 0)),
-                                     static_cast<float>(Gi(0, 1)), static_cast<float>(Gi(1, 1))};
-      glUniform2i(Loc(program, "grid_cols_rows"), lf.grid()->cols, lf.grid()->rows);
-      glUniform2f(Loc(program, "grid_origin"), static_cast<float>(o.x()),
-                  static_cast<float>(o.y()));
-      glUniformMatrix2fv(Loc(program, "st_from_grid"), 1, GL_FALSE, st_from_grid);  // columns
-      glUniformMatrix2fv(Loc(program, "grid_from_st"), 1, GL_FALSE, grid_from_st);
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, s.out_fbo);
-    glDisable(GL_BLEND);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  } else {
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.corners);
-    glBufferData(
-        GL_SHADER_STORAGE_BUFFER,
-        static_cast<GLsizeiptr>(std::max<size_t>(1, polygons.size()) * sizeof(polygons[0])),
-        polygons.empty() ? nullptr : polygons.data(), GL_STREAM_DRAW);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gl::kCornersBinding, s.corners);
-    glUniform2f(Loc(program, "viewport"), static_cast<float>(wd), static_cast<float>(hd));
-    glUniform1i(Loc(program, "accumulate_norm"), norm_const > 0 ? 0 : 1);
-    glBindFramebuffer(GL_FRAMEBUFFER, s.acc_fbo);
-    // The normaliser target only when the normaliser varies per pixel: blending a second float
-    // target costs llvmpipe about as much as the first.
-    const bool per_pixel_norm = !(norm_const > 0);
-    const GLenum targets[2] = {GL_COLOR_ATTACHMENT0,
-                               per_pixel_norm ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
-    glDrawBuffers(2, targets);
-    const float zero[4] = {0, 0, 0, 0};
-    glClearBufferfv(GL_COLOR, 0, zero);
-    if (per_pixel_norm) glClearBufferfv(GL_COLOR, 1, zero);
-    // The accumulation buffer: every camera's polygon added in a fixed order (instance order).
-    glEnable(GL_BLEND);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE);
-    if (!polygons.empty())
-      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(polygons.size()));
-    glDisable(GL_BLEND);
-    // Resolve: Section 4.1's normalisation.
-    glUseProgram(s.resolve);
-    glUniform1f(Loc(s.resolve, "norm_const"), static_cast<float>(norm_const));
-    glUniform1i(Loc(s.resolve, "renormalize"), renormalize);
-    glActiveTexture(GL_TEXTURE0 + gl::kAccUnit);
-    glBindTexture(GL_TEXTURE_2D, s.acc.texture);
-    glActiveTexture(GL_TEXTURE0 + gl::kNormUnit);
-    glBindTexture(GL_TEXTURE_2D, s.norm.texture);
-    glBindFramebuffer(GL_FRAMEBUFFER, s.out_fbo);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
+  if (!accumulate)
+    s.DrawSinglePass(program, lf, f, renormalize);
+  else
+    s.DrawAccumulated(program, f, renormalize, wd, hd);
   glBindVertexArray(0);
   glUseProgram(0);
   CheckGl(accumulate ? "the accumulation pass" : "the single pass");
