@@ -227,10 +227,10 @@ Mat34 ScaledProjection(const Mat34& P, double kx, double ky) {
   return A * P;
 }
 
-}  // namespace
-
-WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path& dir,
-                          const WebExportOptions& options) {
+// ExportWeb's request: ParameterError for options out of range and for a view the page cannot
+// draw, OutputExistsError for a folder in the way (ExportWeb's contract).
+void CheckExportRequest(const LightField& lf, const View& view, const fs::path& dir,
+                        const WebExportOptions& options) {
   if (lf.size() == 0) ThrowInvalidArgument("ExportWeb: the light field has no views");
   if (options.max_size < 16 || options.max_size > 16384)
     ThrowParameterError("max_size", "expected 16..16384 pixels, got {}", options.max_size);
@@ -271,48 +271,46 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
                         "the web page draws one focal plane (parallel or tilted), not a "
                         "depth map or a plane set");
   CheckOutputFolder(dir, {options.overwrite, "drlf-data.js"});
+}
 
-  const ResolvedView resolved = ResolveView(lf, view);
-  const DesiredCamera default_camera = DesiredCamera::Default(lf);
+// The views as the page gets them: which are kept, the atlas layout, each view's tile and each
+// atlas as a script.
+struct Atlases {
+  Selection sel;
+  Layout layout;
+  std::vector<std::vector<uint8_t>> tiles;
+  std::vector<std::string> atlas_js;
+};
 
-  WebExportReport report;
-  report.budget_bytes = options.budget_bytes;
-  report.source_width = lf.width();
-  report.source_height = lf.height();
-  report.source_views = static_cast<int>(lf.size());
-  report.source_grid = lf.grid();
-
-  // The page's own files first: their weight comes off the budget before the views'.
-  const std::vector<WebPageFile> page = WebPageSources();
-  int64_t page_bytes = 0;
-  for (const auto& f : page) page_bytes += static_cast<int64_t>(f.content.size());
-
-  StagedFolder staged(dir, {options.overwrite, "drlf-data.js"});
-  const fs::path& out_dir = staged.path();
+// Encodes the atlases (through files in out_dir, removed again) and, while the folder would
+// exceed the budget with page_bytes of page sources, shrinks the views, then keeps fewer of
+// them; each step is a note in report, with the atlases' bytes.
+Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t page_bytes,
+                  const fs::path& out_dir, WebExportReport* report) {
   const std::string ext = options.format == WebImageFormat::kJpeg ? ".jpg" : ".png";
   const std::string mime = options.format == WebImageFormat::kJpeg ? "image/jpeg" : "image/png";
-
   // Start from what was asked; shrink the views, then drop views, until the folder fits.
   double scale =
       std::min(1.0, options.max_size / static_cast<double>(std::max(lf.width(), lf.height())));
   int rows = lf.grid() ? (options.views ? options.views->rows : lf.grid()->rows) : 0;
   int cols = lf.grid() ? (options.views ? options.views->cols : lf.grid()->cols) : 0;
   if (scale < 1)
-    report.notes.push_back(fmt::format("views resized from {}x{} to at most {} pixels a side",
-                                       lf.width(), lf.height(), options.max_size));
+    report->notes.push_back(fmt::format("views resized from {}x{} to at most {} pixels a side",
+                                        lf.width(), lf.height(), options.max_size));
   if (options.views && (rows < lf.grid()->rows || cols < lf.grid()->cols))
-    report.notes.push_back(fmt::format("views subsampled to {}x{} of {}x{} as asked", rows, cols,
-                                       lf.grid()->rows, lf.grid()->cols));
+    report->notes.push_back(fmt::format("views subsampled to {}x{} of {}x{} as asked", rows, cols,
+                                        lf.grid()->rows, lf.grid()->cols));
   // The metadata and depth map: a generous estimate per camera plus the map.
   const auto other_bytes = [&](int n, int w, int h) {
     return page_bytes + 4096 + int64_t{900} * n +
            (options.depth_map ? int64_t{w} * h * 2 * 4 / 3 + 1024 : 0);
   };
 
-  Selection sel;
-  Layout layout;
-  std::vector<std::vector<uint8_t>> tiles;
-  std::vector<std::string> atlas_js;
+  Atlases out;
+  Selection& sel = out.sel;
+  Layout& layout = out.layout;
+  std::vector<std::vector<uint8_t>>& tiles = out.tiles;
+  std::vector<std::string>& atlas_js = out.atlas_js;
   for (int attempt = 0;; ++attempt) {
     sel = Select(lf, rows, cols);
     const int n = static_cast<int>(sel.cameras.size());
@@ -354,7 +352,7 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       atlas_bytes += static_cast<int64_t>(atlas_js.back().size());
     }
     const int64_t total = atlas_bytes + other_bytes(n, w, h);
-    report.atlas_bytes = atlas_bytes;
+    report->atlas_bytes = atlas_bytes;
     if (total <= options.budget_bytes) break;
     const double available = static_cast<double>(options.budget_bytes - other_bytes(n, w, h));
     if (available <= 0 || attempt > 12)
@@ -368,7 +366,7 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       if (std::max(lf.width(), lf.height()) * new_scale < 8)
         ThrowParameterError("budget_bytes", "{:.1f} MiB is too small for {} views",
                             options.budget_bytes / 1048576.0, n);
-      report.notes.push_back(
+      report->notes.push_back(
           fmt::format("{:.1f} MiB over the budget of {:.1f} MiB: views resized from {}x{} to {}x{}",
                       total / 1048576.0, options.budget_bytes / 1048576.0, w, h,
                       std::lround(lf.width() * new_scale), std::lround(lf.height() * new_scale)));
@@ -385,7 +383,7 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       const double side_scale =
           kMinBudgetSide / static_cast<double>(std::max(lf.width(), lf.height()));
       const double new_scale = std::min(scale, std::max(side_scale, scale * f));
-      report.notes.push_back(fmt::format(
+      report->notes.push_back(fmt::format(
           "{:.1f} MiB over the budget of {:.1f} MiB: views subsampled from {}x{} to {}x{} and "
           "resized from {}x{} to {}x{}",
           total / 1048576.0, options.budget_bytes / 1048576.0, rows, cols, new_rows, new_cols, w, h,
@@ -395,12 +393,17 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       scale = new_scale;
     }
   }
+  return out;
+}
 
-  // The exported light field: the kept views at their page size, with their projections scaled
-  // to match, on the source's camera surface (so st keeps the source's camera spacing and a view
-  // file means the same on both).
+// The exported light field: the kept views at their page size, with their projections scaled
+// to match, on the source's camera surface (so st keeps the source's camera spacing and a view
+// file means the same on both).
+LightField PageLightField(const LightField& lf, const Atlases& atlases) {
+  const Selection& sel = atlases.sel;
+  const std::vector<std::vector<uint8_t>>& tiles = atlases.tiles;
   const int n = static_cast<int>(sel.cameras.size());
-  const int w = layout.tile_w, h = layout.tile_h;
+  const int w = atlases.layout.tile_w, h = atlases.layout.tile_h;
   const double kx = w / static_cast<double>(lf.width()), ky = h / static_cast<double>(lf.height());
   std::vector<DataCamera> cams(n);
   for (int k = 0; k < n; ++k) {
@@ -415,25 +418,16 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
   LightField web(std::move(cams), sel.grid, lf.surface());
   web.depth_range = lf.depth_range;
   web.set_calibrated(lf.calibrated());
+  return web;
+}
 
-  report.view_width = w;
-  report.view_height = h;
-  report.kept_views = n;
-  report.kept_grid = sel.grid;
-  report.atlases = layout.atlases;
-  report.atlas_width = layout.atlas_w;
-  report.atlas_height = layout.atlas_h;
-  {
-    std::vector<uint8_t> kept(lf.size(), 0);
-    for (int i : sel.cameras) kept[i] = 1;
-    for (size_t i = 0; i < lf.size(); ++i)
-      if (!kept[i]) report.dropped_views.push_back(CameraName(lf, static_cast<int>(i)));
-  }
-
-  // Click-to-focus: the reference view's depth from focus (Ch. 10), as inverse depths q = 1/z
-  // quantised to 16 bits (code 0: unknown).
+// Click-to-focus: the reference view's depth from focus (Ch. 10), as inverse depths q = 1/z
+// quantised to 16 bits (code 0: unknown); null without one (a note in report when it failed).
+OJson DepthMapJson(const LightField& web, const WebExportOptions& options,
+                   WebExportReport* report) {
   OJson depth_json = nullptr;
-  if (options.depth_map && n >= 2) {
+  if (options.depth_map && web.size() >= 2) {
+    const int w = web.width(), h = web.height();
     DepthOptions d;
     d.view = web.CentreCamera();
     d.planes = options.depth_planes;
@@ -473,12 +467,22 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
       }
     } catch (const InputError& e) {
       DRLF_LOG_WARN("no click-to-focus depth map: {}", e.what());
-      report.notes.push_back(fmt::format("no click-to-focus depth map: {}", e.what()));
+      report->notes.push_back(fmt::format("no click-to-focus depth map: {}", e.what()));
     }
   }
+  return depth_json;
+}
 
-  // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
-  // the grid lattice, the disparity model, the suggested focus range and the opening view.
+// The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
+// the grid lattice, the disparity model, the suggested focus range, the opening view, the
+// depth map and the views left out.
+OJson PageData(const LightField& lf, const LightField& web, const Atlases& atlases,
+               const WebExportOptions& options, const View& view, const ResolvedView& resolved,
+               const DesiredCamera& default_camera, const fs::path& dir, const OJson& depth_json,
+               const std::vector<std::string>& dropped_views) {
+  const Layout& layout = atlases.layout;
+  const std::vector<int>& source_camera = atlases.sel.cameras;  // each kept view's index in lf
+  const int n = static_cast<int>(source_camera.size()), w = layout.tile_w, h = layout.tile_h;
   OJson data;
   data["drlf_web"] = 1;
   data["name"] = lf.source_format();
@@ -495,7 +499,7 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
     const DataCamera& c = web.camera(k);
     const int a = k / layout.per_atlas, slot = k % layout.per_atlas;
     cameras.push_back(
-        {{"name", CameraName(lf, sel.cameras[k])},
+        {{"name", CameraName(lf, source_camera[k])},
          {"grid", c.grid ? OJson{c.grid->row, c.grid->col} : OJson(nullptr)},
          {"st", Vec2Json(c.st)},
          {"P", Mat34Json(c.pixel_from_world())},
@@ -557,12 +561,22 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
     data["view"] = ViewToJson(opening, dir);
   }
   data["depth_map"] = depth_json;
-  data["dropped_views"] = report.dropped_views;
+  data["dropped_views"] = dropped_views;
+  return data;
+}
 
-  // Write everything into the staging folder.
+// Writes the page's files, the metadata and the atlases into out_dir (each file's size in
+// report), then manifest.json.
+void WritePage(const fs::path& out_dir, const std::vector<WebPageFile>& page, const OJson& data,
+               const Atlases& atlases, const WebExportOptions& options, bool depth_map,
+               WebExportReport* report) {
+  const Layout& layout = atlases.layout;
+  const Selection& sel = atlases.sel;
+  const std::vector<std::string>& atlas_js = atlases.atlas_js;
+  const int n = static_cast<int>(sel.cameras.size()), w = layout.tile_w, h = layout.tile_h;
   const auto add = [&](const std::string& name, const std::string& text) {
     WriteText(out_dir / name, text);
-    report.files.emplace_back(name, static_cast<int64_t>(text.size()));
+    report->files.emplace_back(name, static_cast<int64_t>(text.size()));
   };
   for (const auto& f : page)
     if (f.name.size() < 5 || f.name.substr(f.name.size() - 5) != ".glsl") add(f.name, f.content);
@@ -584,15 +598,15 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
   for (int a = 0; a < layout.atlases; ++a) add(fmt::format("atlas-{}.js", a), atlas_js[a]);
 
   int64_t total = 0;
-  for (const auto& [name, bytes] : report.files) total += bytes;
+  for (const auto& [name, bytes] : report->files) total += bytes;
   OJson manifest;
   manifest["drlf_web"] = 1;
   manifest["budget_bytes"] = options.budget_bytes;
   manifest["files"] = OJson::object();
-  for (const auto& [name, bytes] : report.files) manifest["files"][name] = bytes;
+  for (const auto& [name, bytes] : report->files) manifest["files"][name] = bytes;
   // manifest.json itself is small; count it approximately before it exists.
   total += 2048;
-  report.total_bytes = total;
+  report->total_bytes = total;
   manifest["total_bytes"] = total;
   manifest["source"] = data["source"];
   manifest["kept"] = {{"views", n},
@@ -605,10 +619,53 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
                          {"width", layout.atlas_w},
                          {"height", layout.atlas_h},
                          {"max_texture_size", options.max_texture_size}};
-  manifest["dropped_views"] = report.dropped_views;
-  manifest["notes"] = report.notes;
-  manifest["depth_map"] = !depth_json.is_null();
+  manifest["dropped_views"] = report->dropped_views;
+  manifest["notes"] = report->notes;
+  manifest["depth_map"] = depth_map;
   WriteText(out_dir / "manifest.json", manifest.dump(2) + "\n");
+}
+
+}  // namespace
+
+WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path& dir,
+                          const WebExportOptions& options) {
+  CheckExportRequest(lf, view, dir, options);
+  const ResolvedView resolved = ResolveView(lf, view);
+  const DesiredCamera default_camera = DesiredCamera::Default(lf);
+
+  WebExportReport report;
+  report.budget_bytes = options.budget_bytes;
+  report.source_width = lf.width();
+  report.source_height = lf.height();
+  report.source_views = static_cast<int>(lf.size());
+  report.source_grid = lf.grid();
+
+  // The page's own files first: their weight comes off the budget before the views'.
+  const std::vector<WebPageFile> page = WebPageSources();
+  int64_t page_bytes = 0;
+  for (const auto& f : page) page_bytes += static_cast<int64_t>(f.content.size());
+
+  StagedFolder staged(dir, {options.overwrite, "drlf-data.js"});
+  const Atlases atlases = FitBudget(lf, options, page_bytes, staged.path(), &report);
+  const LightField web = PageLightField(lf, atlases);
+  report.view_width = atlases.layout.tile_w;
+  report.view_height = atlases.layout.tile_h;
+  report.kept_views = static_cast<int>(atlases.sel.cameras.size());
+  report.kept_grid = atlases.sel.grid;
+  report.atlases = atlases.layout.atlases;
+  report.atlas_width = atlases.layout.atlas_w;
+  report.atlas_height = atlases.layout.atlas_h;
+  {
+    std::vector<uint8_t> kept(lf.size(), 0);
+    for (int i : atlases.sel.cameras) kept[i] = 1;
+    for (size_t i = 0; i < lf.size(); ++i)
+      if (!kept[i]) report.dropped_views.push_back(CameraName(lf, static_cast<int>(i)));
+  }
+
+  const OJson depth_json = DepthMapJson(web, options, &report);
+  const OJson data = PageData(lf, web, atlases, options, view, resolved, default_camera, dir,
+                              depth_json, report.dropped_views);
+  WritePage(staged.path(), page, data, atlases, options, !depth_json.is_null(), &report);
   staged.Commit();
   return report;
 }
