@@ -33,8 +33,8 @@ std::string ToString(WebImageFormat f) { return f == WebImageFormat::kJpeg ? "jp
 
 namespace {
 
-// A page shader with the GLSL it shares with the OpenGL renderer (render/gl/aperture.glsl) spliced
-// in at its line `#include "aperture.glsl"` (GLSL has no #include).
+// A page shader with the GLSL it shares with the OpenGL renderer (render/gl/bilerp.glsl and
+// aperture.glsl) spliced in at its lines `#include "NAME"` (GLSL has no #include).
 std::string SpliceSharedGlsl(std::string text) {
   for (const auto& f : web_glsl::kFiles) {
     const std::string line = fmt::format("#include \"{}\"\n", f.name);

@@ -70,8 +70,8 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const std::fil
                           const WebExportOptions& options);
 
 // The page's source files as compiled into the library and written into the folder: name
-// ("index.html", "drlf-web.js", ...) and content, render.frag.glsl with the aperture GLSL it
-// shares with the OpenGL renderer (src/drlf/render/gl/aperture.glsl) spliced in.
+// ("index.html", "drlf-web.js", ...) and content, render.frag.glsl with the GLSL it shares with
+// the OpenGL renderer (src/drlf/render/gl/bilerp.glsl and aperture.glsl) spliced in.
 struct WebPageFile {
   std::string name;
   std::string content;

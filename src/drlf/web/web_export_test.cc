@@ -260,8 +260,8 @@ TEST(WebExport, PageSourcesAreCompiledIn) {
     EXPECT_EQ(std::count(names.begin(), names.end(), n), 1) << n;
 }
 
-// The fragment shader carries the aperture GLSL it shares with the OpenGL renderer
-// (render/gl/aperture.glsl), spliced in where its #include line stood.
+// The fragment shader carries the GLSL it shares with the OpenGL renderer (render/gl/bilerp.glsl
+// and aperture.glsl), spliced in where its #include lines stood.
 TEST(WebExport, FragmentShaderCarriesTheSharedApertureGlsl) {
   std::string frag;
   for (const auto& f : WebPageSources())
@@ -269,10 +269,12 @@ TEST(WebExport, FragmentShaderCarriesTheSharedApertureGlsl) {
   ASSERT_FALSE(frag.empty());
   EXPECT_EQ(frag.find("#include \""), std::string::npos);
   EXPECT_EQ(frag.rfind("#version 300 es\n", 0), 0u);
-  for (const char* f : {"float ApertureWeight(vec2 d)", "bool ApertureCentre(vec3 p, out vec2 st0)",
-                        "float WalkGrid(", "void WalkCameraList("})
+  for (const char* f :
+       {"bool BilerpTaps(", "float ApertureWeight(vec2 d)",
+        "bool ApertureCentre(vec3 p, out vec2 st0)", "float WalkGrid(", "void WalkCameraList("})
     EXPECT_NE(frag.find(f), std::string::npos) << f;
-  // The page's own cell reads come before the walks that call them.
+  // Each shared function comes before the page's code that calls it, and the reverse.
+  EXPECT_LT(frag.find("bool BilerpTaps("), frag.find("bool Bilerp(ivec2 tile"));
   EXPECT_LT(frag.find("Cell GridCell("), frag.find("float WalkGrid("));
 }
 

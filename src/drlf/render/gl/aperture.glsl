@@ -6,7 +6,7 @@
 // page/render.frag.glsl, GLSL ES 3.00 under the page's highp defaults), so it uses only what both
 // languages have.
 //
-// The including shader defines before this text:
+// The including shader splices bilerp.glsl in first and defines before this text:
 //   ap_shape         int, a gl::ApertureCode: 0 box, 1 tent, 2 gaussian, 3 disc, 4 image (four
 //                    taps), 5 the degenerate bilinear tent, 6 image through GL's filter (a
 //                    constant in GL, one program per shape; a uniform on the page);
@@ -26,30 +26,24 @@ uniform float ap_half, ap_neg_inv_two_var;
 
 #ifdef APERTURE_FILTER
 // The image filter (Aperture::ImageWeight): its first channel, linear, as an R32F texture
-// stretched over the support square, bilinear, no weight off it.
+// stretched over the support square, bilinear (bilerp.glsl), no weight off it.
 uniform float ap_support;
 uniform sampler2D ap_filter;
 float FilterWeight(vec2 d) {
   ivec2 size = textureSize(ap_filter, 0);
   vec2 uv = (d / ap_support + 0.5) * vec2(size) - 0.5;
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(size.x) - 0.5 &&
-        uv.y <= float(size.y) - 0.5))
-    return 0.0;
-  ivec2 last = size - 1;
-  vec2 c = clamp(uv, vec2(0.0), vec2(last));
-  ivec2 i0 = min(ivec2(c), last);
-  ivec2 i1 = min(i0 + 1, last);
-  vec2 f = c - vec2(i0);
-  float a = texelFetch(ap_filter, i0, 0).r, b = texelFetch(ap_filter, ivec2(i1.x, i0.y), 0).r;
-  float e = texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, g = texelFetch(ap_filter, i1, 0).r;
-  return (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * e + f.x * g);
+  ivec2 i0, i1;
+  vec2 f;
+  if (!BilerpTaps(uv, size, i0, i1, f)) return 0.0;
+  return Bilinear(texelFetch(ap_filter, i0, 0).r, texelFetch(ap_filter, ivec2(i1.x, i0.y), 0).r,
+                  texelFetch(ap_filter, ivec2(i0.x, i1.y), 0).r, texelFetch(ap_filter, i1, 0).r, f);
 }
 // The same through GL's bilinear filter (GL_LINEAR, clamp-to-edge): ap_shape 6, used where the
 // driver's float filter is exact (gl_renderer.cc's probe).
 float FilterWeightFiltered(vec2 d) {
   vec2 size = vec2(textureSize(ap_filter, 0));
   vec2 uv = (d / ap_support + 0.5) * size - 0.5;
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= size.x - 0.5 && uv.y <= size.y - 0.5)) return 0.0;
+  if (!OnImage(uv, size)) return 0.0;
   return textureLod(ap_filter, (uv + 0.5) / size, 0.0).r;
 }
 #endif

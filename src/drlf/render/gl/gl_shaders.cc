@@ -1,9 +1,11 @@
 #include "drlf/render/gl/gl_shaders.h"
 
+#include <algorithm>
 #include <iterator>
 #include <string_view>
 
-#include "drlf/render/gl/gl_glsl_files.h"  // generated at build time: aperture.glsl
+#include "drlf/render/gl/gl_glsl_files.h"  // generated at build time: bilerp.glsl, aperture.glsl
+#include "drlf/util/error.h"
 
 namespace drlf::gl {
 namespace {
@@ -22,8 +24,7 @@ layout(std430, binding = 0) readonly buffer Cells { Cell cells[]; };
 uniform ivec2 view_size;
 #if VIEWS != 2
 // The exact path: texels fetched (8-bit codes decoded through the CPU's table, or linear float)
-// and interpolated in float here, as Image::Bilerp does: no sample off [-0.5, W-0.5] x
-// [-0.5, H-0.5]; edge pixels repeated within the outer half pixel.
+// and interpolated in float here, as Image::Bilerp does (bilerp.glsl).
 #if VIEWS == 0
 uniform usampler2DArray views;
 uniform float lut[256];  // code -> linear: the CPU's decode table
@@ -36,17 +37,11 @@ uniform sampler2DArray views;
 vec3 Texel(ivec3 p) { return texelFetch(views, p, 0).rgb; }
 #endif
 bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
-        uv.y <= float(view_size.y) - 0.5))
-    return false;
-  ivec2 last = view_size - 1;
-  vec2 c = clamp(uv, vec2(0.0), vec2(last));
-  ivec2 i0 = min(ivec2(c), last);
-  ivec2 i1 = min(i0 + 1, last);
-  vec2 f = c - vec2(i0);
-  vec3 a = Texel(ivec3(i0.x, i0.y, layer)), b = Texel(ivec3(i1.x, i0.y, layer));
-  vec3 d = Texel(ivec3(i0.x, i1.y, layer)), e = Texel(ivec3(i1.x, i1.y, layer));
-  rgb = (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * d + f.x * e);
+  ivec2 i0, i1;
+  vec2 f;
+  if (!BilerpTaps(uv, view_size, i0, i1, f)) return false;
+  rgb = Bilinear(Texel(ivec3(i0, layer)), Texel(ivec3(i1.x, i0.y, layer)),
+                 Texel(ivec3(i0.x, i1.y, layer)), Texel(ivec3(i1, layer)), f);
   return true;
 }
 #else
@@ -58,9 +53,7 @@ bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
 uniform sampler2DArray views;
 uniform vec2 inv_view_size;
 bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
-        uv.y <= float(view_size.y) - 0.5))
-    return false;
+  if (!OnImage(uv, vec2(view_size))) return false;
   rgb = textureLod(views, vec3((uv + 0.5) * inv_view_size, float(layer)), 0.0).rgb;
   return true;
 }
@@ -77,21 +70,23 @@ bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
 const int ap_shape = AP_SHAPE;  // gl::ApertureCode, compiled in (one program per shape)
 )glsl";
 
-// The shared aperture text, compiled in (the one file of gl_glsl_files.h).
-static_assert(std::size(gl_glsl::kFiles) == 1);
-std::string_view ApertureSource() {
-  return {reinterpret_cast<const char*>(gl_glsl::kFiles[0].data), gl_glsl::kFiles[0].size};
+// A GLSL text shared with the web page, as compiled in (gl_glsl_files.h).
+std::string Shared(std::string_view name) {
+  const auto* f = std::find_if(std::begin(gl_glsl::kFiles), std::end(gl_glsl::kFiles),
+                               [&](const auto& e) { return name == e.name; });
+  DRLF_CHECK(f != std::end(gl_glsl::kFiles));
+  return {reinterpret_cast<const char*>(f->data), f->size};
 }
 
-// A fragment shader: the views' sampling and the aperture (kCommon, then aperture.glsl), with
-// `defines` before them and `hooks` (what aperture.glsl's walks read the cells through) between
-// them, then `body`.
+// A fragment shader: Image::Bilerp's rule (bilerp.glsl), the views' sampling (kCommon) and the
+// aperture (aperture.glsl), with `defines` before them and `hooks` (what aperture.glsl's walks
+// read the cells through) before the aperture, then `body`.
 std::string Fragment(ViewSampling views, ApertureCode shape, const std::string& body,
                      const std::string& defines = "", const std::string& hooks = "") {
   return std::string(kVersion) + "#define VIEWS " + std::to_string(static_cast<int>(views)) +
          "\n#define AP_SHAPE " + std::to_string(static_cast<int>(shape)) +
-         "\n#define APERTURE_FILTER\n" + defines + kCommon + hooks + std::string(ApertureSource()) +
-         body;
+         "\n#define APERTURE_FILTER\n" + defines + Shared("bilerp.glsl") + kCommon + hooks +
+         Shared("aperture.glsl") + body;
 }
 
 }  // namespace

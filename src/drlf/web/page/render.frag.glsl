@@ -25,22 +25,19 @@ uniform int renormalize;
 uniform int ap_shape;       // 0 box, 1 tent, 2 gaussian, 3 disc, 5 the degenerate bilinear tent
 out vec4 result;
 
+// Image::Bilerp's border rule, taps and blend, shared with the OpenGL renderer: web_export.cc
+// splices src/drlf/render/gl/bilerp.glsl in here (GLSL has no #include).
+#include "bilerp.glsl"
+
 vec3 Texel(ivec2 tile, int layer, ivec2 q) { return texelFetch(atlases, ivec3(tile + q, layer), 0).rgb; }
 
-// Image::Bilerp: no sample off [-0.5, W-0.5] x [-0.5, H-0.5]; the edge repeated in the outer half
-// pixel.
+// The view in its atlas tile, bilinear in linear light (Image::Bilerp).
 bool Bilerp(ivec2 tile, int layer, vec2 uv, out vec3 rgb) {
-  if (!(uv.x >= -0.5 && uv.y >= -0.5 && uv.x <= float(view_size.x) - 0.5 &&
-        uv.y <= float(view_size.y) - 0.5))
-    return false;
-  ivec2 last = view_size - 1;
-  vec2 c = clamp(uv, vec2(0.0), vec2(last));
-  ivec2 i0 = min(ivec2(c), last);
-  ivec2 i1 = min(i0 + 1, last);
-  vec2 f = c - vec2(i0);
-  vec3 a = Texel(tile, layer, i0), b = Texel(tile, layer, ivec2(i1.x, i0.y));
-  vec3 d = Texel(tile, layer, ivec2(i0.x, i1.y)), e = Texel(tile, layer, i1);
-  rgb = (1.0 - f.y) * ((1.0 - f.x) * a + f.x * b) + f.y * ((1.0 - f.x) * d + f.x * e);
+  ivec2 i0, i1;
+  vec2 f;
+  if (!BilerpTaps(uv, view_size, i0, i1, f)) return false;
+  rgb = Bilinear(Texel(tile, layer, i0), Texel(tile, layer, ivec2(i1.x, i0.y)),
+                 Texel(tile, layer, ivec2(i0.x, i1.y)), Texel(tile, layer, i1), f);
   return true;
 }
 
