@@ -227,10 +227,7 @@ LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
     K << f, 0, 0.5 * (width - 1) + f * b * dc / focus, 0, f,
         0.5 * (height - 1) + f * b * dr / focus, 0, 0, 1;
     const Vec3 centre(b * dc, b * dr, 0.0);
-    cameras[k].image = std::move(images[k]);
-    cameras[k].grid = GridIndex{r, c};
-    cameras[k].projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
-    cameras[k].name = paths[k].string();
+    cameras[k] = internal::GridCamera(std::move(images[k]), {r, c}, K, centre, paths[k].string());
   }
   LightField lf(std::move(cameras), GridShape{ny, nx});
   lf.set_calibrated(true);

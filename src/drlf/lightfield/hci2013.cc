@@ -50,10 +50,7 @@ std::vector<DataCamera> MakeCameras(const GridGeometry& g, std::vector<Image> im
     K << g.focal_px, 0, 0.5 * (width - 1) + g.shift_h * dc, 0, g.focal_px,
         0.5 * (height - 1) + g.shift_v * dr, 0, 0, 1;
     const Vec3 centre(g.baseline_h * dc, g.baseline_v * dr, 0.0);
-    cameras[k].image = std::move(images[k]);
-    cameras[k].grid = GridIndex{r, c};
-    cameras[k].projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
-    cameras[k].name = names[k];
+    cameras[k] = internal::GridCamera(std::move(images[k]), {r, c}, K, centre, names[k]);
   }
   return cameras;
 }

@@ -208,19 +208,8 @@ LightField LoadLightFieldRenderer(const fs::path& folder, const LoadOptions& opt
     DRLF_LOG_WARN("{}: ignoring {} image(s) not named like light-field-renderer views, e.g. {}",
                   folder.string(), others.size(), others[0].filename().string());
 
-  std::vector<GridIndex> named;
-  std::vector<fs::path> files;
-  for (const auto& v : views) {
-    named.push_back({v.name.row, v.name.col});
-    files.push_back(v.path);
-  }
-  const internal::GridPlacement placement = internal::PlaceOnGrid(named, files, folder);
-  internal::WarnAboutHoles(placement, folder);
+  const internal::GridPlacement placement = internal::PlaceViewsOnGrid(views, folder);
   const GridShape grid = placement.grid;
-  for (size_t i = 0; i < views.size(); ++i) {
-    views[i].name.row = placement.index[i].row;
-    views[i].name.col = placement.index[i].col;
-  }
   // Reorder the grid so that the column grows with x (right) and the row with y (down).
   const bool flip_cols = Slope(
                              views, [](const LfrView& v) { return v.name.col; },
@@ -250,10 +239,8 @@ LightField LoadLightFieldRenderer(const fs::path& folder, const LoadOptions& opt
     Mat3 K;
     K << f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1;
     const Vec3 centre(n.x_mm / 1000.0, n.y_mm / 1000.0, 0.0);
-    cameras[i].image = std::move(images[i]);
-    cameras[i].grid = GridIndex{n.row, n.col};
-    cameras[i].projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
-    cameras[i].name = views[i].path.string();
+    cameras[i] = internal::GridCamera(std::move(images[i]), {n.row, n.col}, K, centre,
+                                      views[i].path.string());
   }
   LightField lf(std::move(cameras), grid);
   lf.set_calibrated(true);

@@ -259,6 +259,16 @@ Mat3 ShiftOnlyIntrinsics(int width, int height) {
   return K;
 }
 
+DataCamera GridCamera(Image image, GridIndex index, const Mat3& K, const Vec3& centre,
+                      std::string name) {
+  DataCamera camera;
+  camera.image = std::move(image);
+  camera.grid = index;
+  camera.projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
+  camera.name = std::move(name);
+  return camera;
+}
+
 void RequireFolder(const fs::path& folder, std::string_view what) {
   std::error_code ec;
   if (!fs::exists(folder, ec)) ThrowInputError("{}: no such folder", folder.string());

@@ -74,6 +74,24 @@ GridPlacement PlaceOnGrid(const std::vector<GridIndex>& named,
                           const std::filesystem::path& folder);
 // Warns, naming up to 8 of the holes in named indices, when the placement has any.
 void WarnAboutHoles(const GridPlacement& placement, const std::filesystem::path& folder);
+// PlaceOnGrid and WarnAboutHoles for views (each with .path and a .name holding the named .row and
+// .col); each view's name then holds its placed row and col.
+template <typename View>
+GridPlacement PlaceViewsOnGrid(std::vector<View>& views, const std::filesystem::path& folder) {
+  std::vector<GridIndex> named;
+  std::vector<std::filesystem::path> files;
+  for (const auto& v : views) {
+    named.push_back({v.name.row, v.name.col});
+    files.push_back(v.path);
+  }
+  GridPlacement placement = PlaceOnGrid(named, files, folder);
+  WarnAboutHoles(placement, folder);
+  for (size_t i = 0; i < views.size(); ++i) {
+    views[i].name.row = placement.index[i].row;
+    views[i].name.col = placement.index[i].col;
+  }
+  return placement;
+}
 // How the placed grid relates to the named one, for provenance: "17x17 grid", or "9x9 grid: every
 // 2nd row and column of the names' grid, from row 0, col 0; 1 absent camera".
 std::string DescribePlacement(const GridPlacement& placement);
@@ -81,6 +99,11 @@ std::string DescribePlacement(const GridPlacement& placement);
 // Intrinsics of an uncalibrated, rectified view (as ShiftOnlyProjection): f = max(width, height),
 // principal point at the image centre.
 Mat3 ShiftOnlyIntrinsics(int width, int height);
+
+// A data camera of a grid set: its decoded view, grid index and a pinhole at centre with
+// intrinsics K looking down +z (no rotation), named `name` (its file) in messages.
+DataCamera GridCamera(Image image, GridIndex index, const Mat3& K, const Vec3& centre,
+                      std::string name);
 
 // Throws InputError naming folder unless it is an existing folder; what says which format.
 void RequireFolder(const std::filesystem::path& folder, std::string_view what);

@@ -101,18 +101,7 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
 
   // Regular subsets (every k-th row or column, a crop) load as the smaller grid; the cells of it
   // that no name gives are absent cameras.
-  std::vector<GridIndex> named;
-  std::vector<fs::path> files;
-  for (const auto& v : views) {
-    named.push_back({v.name.row, v.name.col});
-    files.push_back(v.path);
-  }
-  const internal::GridPlacement placement = internal::PlaceOnGrid(named, files, folder);
-  internal::WarnAboutHoles(placement, folder);
-  for (size_t i = 0; i < views.size(); ++i) {
-    views[i].name.row = placement.index[i].row;
-    views[i].name.col = placement.index[i].col;
-  }
+  const internal::GridPlacement placement = internal::PlaceViewsOnGrid(views, folder);
   const int rows = placement.grid.rows, cols = placement.grid.cols;
   const GridShape grid = placement.grid;
 
@@ -168,10 +157,8 @@ LightField LoadStanford(const fs::path& folder, const LoadOptions& options) {
                                          sign_y * (name.y - mean.y()) / scale, 0)
                                   : Vec3(placement.col_step * (name.col - 0.5 * (cols - 1)),
                                          placement.row_step * (name.row - 0.5 * (rows - 1)), 0);
-    cameras[i].image = std::move(images[i]);
-    cameras[i].grid = GridIndex{name.row, name.col};
-    cameras[i].projection = Projection::FromKRt(K, Mat3::Identity(), -centre);
-    cameras[i].name = views[i].path.string();
+    cameras[i] = internal::GridCamera(std::move(images[i]), {name.row, name.col}, K, centre,
+                                      views[i].path.string());
   }
   LightField lf(std::move(cameras), grid);
   lf.set_calibrated(false);
