@@ -13,6 +13,7 @@
 #include "drlf/analysis/analysis_testing.h"
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/disparity_range.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -360,9 +361,7 @@ TEST(WeightedMedianFilter, RepeatsExactlyWithinAProcess) {
 // HCI backgammon: centre-view disparity against the benchmark's ground truth, in its metrics.
 TEST(DepthFromFocus, HciBackgammonBeatsPlainPlaneSweep) {
   DRLF_REQUIRE_SHARED_DATA(dir, "hci-backgammon");
-  LoadOptions lo;
-  lo.show_progress = false;
-  const LightField lf = LoadLightField(dir, lo);
+  const LightField lf = LoadLightField(dir, testing::Quiet());
   const Image truth = ReadImage(dir / "gt_disp_lowres.pfm");
   // To keep the test short: the 5x5 views at even rows and columns (the full 9x9 baseline) and 40
   // planes over the benchmark's disparity range.
@@ -388,9 +387,7 @@ TEST(DepthFromFocus, HciBackgammonBeatsPlainPlaneSweep) {
 // The README's figure: all 9x9 views, 80 planes over the benchmark's range -2..1.
 TEST(DepthFromFocus, HciBackgammonReadmeFigure) {
   DRLF_REQUIRE_SHARED_DATA(dir, "hci-backgammon");
-  LoadOptions lo;
-  lo.show_progress = false;
-  const LightField lf = LoadLightField(dir, lo);
+  const LightField lf = LoadLightField(dir, testing::Quiet());
   const Image truth = ReadImage(dir / "gt_disp_lowres.pfm");
   DepthOptions o;
   o.disparity_range = std::pair(-2.0, 1.0);

@@ -12,6 +12,7 @@
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/render/render_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
@@ -73,15 +74,10 @@ TEST(Quilt, QuiltOfTheSampleLoadsBackAsItsViews) {
   testing::TempDir dir;
   const auto path = dir.path() / (QuiltFileStem("sample", 4, 2, 4.0 / 3.0) + ".png");
   WriteImage(path, quilt);
-
-  LoadOptions lo;
-  lo.show_progress = false;
-  const LightField back = LoadLightField(path, lo);
+  const LightField back = LoadLightField(path, testing::Quiet());
   EXPECT_EQ(DetectFormat(path), LightFieldFormat::kQuilt);
   ASSERT_EQ(back.size(), 8u);
-  ASSERT_TRUE(back.grid());
-  EXPECT_EQ(back.grid()->rows, 1);
-  EXPECT_EQ(back.grid()->cols, 8);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(back, 1, 8));
   EXPECT_EQ(back.width(), 80);
   EXPECT_EQ(back.height(), 60);
 

@@ -18,8 +18,6 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <fstream>
@@ -27,10 +25,13 @@
 
 #include "drlf/focal/focal_surface.h"
 #include "drlf/image/image_io.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/render/desired_camera.h"
 #include "drlf/render/render.h"
+#include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
+#include "drlf/testing/log_capture.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
 
@@ -44,26 +45,13 @@ constexpr int kW = 48, kH = 36;                 // of 48x36 pixels
 constexpr double kLensMm = 30, kSensorMm = 36;  // f = 30 / 36 * 48 = 40 px
 constexpr double kFocalPx = kLensMm / kSensorMm * kW;
 
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "in: " << (haystack)
-
-LoadOptions Quiet() {
-  LoadOptions o;
-  o.show_progress = false;
-  return o;
-}
+using testing::Quiet;
 
 // The sample, with a field of view that makes f = lens / sensor x width as the names state it.
 const SyntheticLightField& Sample() {
   static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = kN;
-    o.cols = kN;
-    o.width = kW;
-    o.height = kH;
-    o.supersample = 1;
+    SyntheticOptions o = testing::SampleOptions(kN, kN, kW, kH, 1);
     o.fov_deg = 2.0 * std::atan(0.5 * kSensorMm / kLensMm) * 180.0 / M_PI;
-    o.show_progress = false;
     return MakeSyntheticLightField(o);
   }();
   return s;
@@ -81,22 +69,7 @@ const LightField& Reference() {
   return lf;
 }
 
-// Captures spdlog output while alive.
-class LogCapture {
- public:
-  LogCapture()
-      : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(stream_)),
-        old_(spdlog::default_logger()) {
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink_));
-  }
-  ~LogCapture() { spdlog::set_default_logger(old_); }
-  std::string str() const { return stream_.str(); }
-
- private:
-  std::ostringstream stream_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-  std::shared_ptr<spdlog::logger> old_;
-};
+using testing::LogCapture;
 
 // Renders lf from a desired camera with the intrinsics of data camera (row, col), placed `offset`
 // camera spacings from it along s and t, focused on the plane of disparity d (pixels per spacing),
@@ -174,9 +147,7 @@ TEST(StanfordFormat, EveryOtherRowAndColumnLoadsAsTheSmallerGrid) {
   auto even = [](int r, int c) { return r % 2 == 0 && c % 2 == 0; };
   WriteStanford(tmp.path(), even);
   const LightField lf = LoadLightField(tmp.path(), Quiet());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, 3);
-  EXPECT_EQ(lf.grid()->cols, 3);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, 3, 3));
   ASSERT_EQ(lf.size(), 9u);
   // One world unit is one step of the names' grid: the cameras are 2 apart, as in the sample.
   EXPECT_NEAR(lf.surface().s_axis().norm(), 2.0, 1e-9);
@@ -196,9 +167,7 @@ TEST(StanfordFormat, CropLoadsWithItsOffset) {
   auto top = [](int r, int c) { return r <= 2 && c >= 1; };  // rows 0-2, columns 1-4
   WriteStanford(tmp.path(), top);
   const LightField lf = LoadLightField(tmp.path(), Quiet());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, 3);
-  EXPECT_EQ(lf.grid()->cols, 4);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, 3, 4));
   EXPECT_NEAR(lf.surface().s_axis().norm(), 1.0, 1e-9);
   // Placed column 0 is the names' column 1.
   EXPECT_CONTAINS(fs::path(lf.camera(lf.CameraAt(0, 0)).name).filename().string(), "out_00_01_");
@@ -212,9 +181,7 @@ TEST(StanfordFormat, IsolatedHolesAreAbsentCamerasWithAWarning) {
   WriteStanford(tmp.path(), most);
   LogCapture log;
   const LightField lf = LoadLightField(tmp.path(), Quiet());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   EXPECT_EQ(lf.size(), static_cast<size_t>(kN * kN - 2));
   EXPECT_EQ(lf.CameraAt(2, 3), -1);
   EXPECT_EQ(lf.CameraAt(0, 0), -1);
@@ -257,9 +224,7 @@ TEST(LightFieldRendererFormat, NamesGiveTheCamerasAndConfigTheDefaultView) {
   const LightField lf = LoadLightField(tmp.path(), Quiet());
   EXPECT_EQ(lf.source_format(), "lfr");
   EXPECT_TRUE(lf.calibrated());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   // Reordered so that row 0 is the top and column 0 the left: the sample's camera (r, c) at
   // (c - 2, r - 2) baselines, in metres.
   const double b = kBaselineMm / 1000.0;
@@ -331,9 +296,7 @@ TEST(Hci2013Format, NumberedViewsWithCfg) {
   EXPECT_EQ(DetectFormat(tmp.path()), LightFieldFormat::kHci2013);
   const LightField lf = LoadLightField(tmp.path(), Quiet());
   EXPECT_EQ(lf.source_format(), "hci2013");
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   EXPECT_NEAR(lf.surface().s_axis().norm(), 0.02, 1e-12);
   EXPECT_NEAR(lf.disparity_model().alpha, kFocalPx * 0.02, 1e-9);
   EXPECT_NEAR(lf.disparity_model().beta, 0.0, 1e-9);  // no horopter: parallel cameras
@@ -418,9 +381,7 @@ TEST(Hci2013Format, Hdf5File) {
   WriteHdf5(file, 0.02, kFocalPx, 0.0);
   EXPECT_EQ(DetectFormat(file), LightFieldFormat::kHci2013);
   const LightField lf = LoadLightField(file, Quiet());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   EXPECT_EQ(lf.width(), kW);
   EXPECT_EQ(lf.height(), kH);
   EXPECT_NEAR(lf.surface().s_axis().norm(), 0.02, 1e-12);
@@ -467,9 +428,7 @@ TEST(HciFormat, WithoutParametersCfg) {
   EXPECT_EQ(DetectFormat(tmp.path()), LightFieldFormat::kHci);
   const LightField lf = LoadLightField(tmp.path(), Quiet());
   EXPECT_EQ(lf.size(), static_cast<size_t>(kN * kN));
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   EXPECT_FALSE(lf.calibrated());
   // The benchmark's sign: nearer is larger disparity, disparity 0 at infinity without the cfg.
   EXPECT_GT(lf.disparity_model().alpha, 0);
@@ -491,9 +450,7 @@ TEST(GridFormat, SquareCountOfUnnamedViewsIsGuessed) {
   std::ofstream(tmp.path() / "notes.json") << "{}";
   std::ofstream(tmp.path() / "camera.cfg") << "x = 1\n";
   const LightField lf = LoadLightField(tmp.path(), Quiet());
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, kN);
-  EXPECT_EQ(lf.grid()->cols, kN);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, kN, kN));
   EXPECT_EQ(lf.provenance.grid.origin, Origin::kGuessed);
   EXPECT_CONTAINS(lf.provenance.grid.detail, "row-major");
   // img10.png is the tenth view (natural order): row 1, col 4.

@@ -1,15 +1,15 @@
 #include "drlf/lightfield/loaders.h"
 
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "drlf/image/image_io.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/lightfield/loaders_internal.h"
+#include "drlf/testing/log_capture.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
 
@@ -17,11 +17,7 @@ namespace drlf {
 namespace {
 namespace fs = std::filesystem;
 
-LoadOptions Quiet() {
-  LoadOptions o;
-  o.show_progress = false;
-  return o;
-}
+using testing::Quiet;
 
 // The message of the InputError fn throws (a failure if it throws none); it must be one line.
 template <typename Fn>
@@ -36,9 +32,6 @@ std::string InputErrorOf(Fn&& fn) {
   ADD_FAILURE() << "expected an InputError";
   return "";
 }
-
-#define EXPECT_CONTAINS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "in: " << (haystack)
 
 // A deterministic noisy 8-bit sRGB image (noise keeps PNGs large enough to truncate meaningfully).
 Image Pattern(int w, int h, int seed) {
@@ -62,22 +55,7 @@ std::vector<std::string> Listing(const fs::path& dir) {
   return names;
 }
 
-// Captures spdlog output while alive.
-class LogCapture {
- public:
-  LogCapture()
-      : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(stream_)),
-        old_(spdlog::default_logger()) {
-    spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", sink_));
-  }
-  ~LogCapture() { spdlog::set_default_logger(old_); }
-  std::string str() const { return stream_.str(); }
-
- private:
-  std::ostringstream stream_;
-  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
-  std::shared_ptr<spdlog::logger> old_;
-};
+using testing::LogCapture;
 
 // Mean absolute linear-RGB difference per channel.
 double Diff(const Vec3f& a, const Vec3f& b) { return (a - b).cwiseAbs().sum() / 3.0; }
@@ -223,9 +201,7 @@ TEST(SharedData, StanfordLegoKnights) {
   EXPECT_EQ(DetectFormat(dir), LightFieldFormat::kStanford);
   const LightField& lf = SharedLightField(dir);
   ASSERT_EQ(lf.size(), 289u);
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, 17);
-  EXPECT_EQ(lf.grid()->cols, 17);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, 17, 17));
   EXPECT_EQ(lf.width(), 256);
   EXPECT_EQ(lf.height(), 256);
   EXPECT_FALSE(lf.calibrated());
@@ -308,9 +284,7 @@ TEST(SharedData, HciBackgammon) {
   EXPECT_EQ(DetectFormat(dir), LightFieldFormat::kHci);
   const LightField& lf = SharedLightField(dir);
   ASSERT_EQ(lf.size(), 81u);
-  ASSERT_TRUE(lf.grid());
-  EXPECT_EQ(lf.grid()->rows, 9);
-  EXPECT_EQ(lf.grid()->cols, 9);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectGrid(lf, 9, 9));
   EXPECT_EQ(lf.width(), 512);
   EXPECT_EQ(lf.height(), 512);
   EXPECT_TRUE(lf.calibrated());
