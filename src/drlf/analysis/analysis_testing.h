@@ -5,37 +5,19 @@
 #include <cmath>
 #include <vector>
 
+#include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
 
 namespace drlf::testing {
 
 // The built-in sample at 7x7 views of 160x120 (shared by a test binary's tests).
 inline const SyntheticLightField& SmallSample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 7;
-    o.cols = 7;
-    o.width = 160;
-    o.height = 120;
-    o.supersample = 2;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
+  static const SyntheticLightField s = MakeSample(7, 7, 160, 120, 2);
   return s;
 }
 
-// The built-in sample at 7x7 views of 320x240 (its default view size), for tests that compare
-// renders with exact views: at this size bilinear resampling keeps its textures.
-inline const SyntheticLightField& FullSizeSample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 7;
-    o.cols = 7;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
-  return s;
-}
+// FullSizeSample() (synth_testing.h): the sample at 7x7 views of 320x240, for tests that compare
+// renders with exact views.
 
 // A depth test scene (synth/synthetic.h, SceneKind) at 7x7 views of 160x160, with the centre
 // view's exact disparity (HCI sign) from the ray caster's depth.
@@ -47,11 +29,7 @@ struct DepthScene {
 };
 inline DepthScene MakeDepthScene(SceneKind kind, int views = 7, int size = 160) {
   DepthScene d;
-  SyntheticOptions o;
-  o.rows = o.cols = views;
-  o.width = o.height = size;
-  o.supersample = 3;
-  o.show_progress = false;
+  SyntheticOptions o = SampleOptions(views, views, size, size, 3);
   o.scene = kind;
   d.s = MakeSyntheticLightField(o);
   d.view = d.s.lf.CentreCamera();
@@ -81,19 +59,13 @@ inline int NearestPlane(const std::vector<double>& inverse_depths, double q) {
 
 // Object id seen at pixel (x, y) of view `cam` (clamped to the image).
 inline int IdAt(const SyntheticLightField& s, int cam, int x, int y) {
-  x = std::clamp(x, 0, s.lf.width() - 1);
-  y = std::clamp(y, 0, s.lf.height() - 1);
-  return static_cast<int>(std::lround(s.ids[cam].at(x, y, 0)));
+  return IdAt(s.ids[cam], x, y);
 }
 
 // True when every pixel within `radius` of (x, y) in view `cam` sees the same object: away from
 // silhouettes, where occlusion decides.
 inline bool InsideObject(const SyntheticLightField& s, int cam, int x, int y, int radius) {
-  const int id = IdAt(s, cam, x, y);
-  for (int dy = -radius; dy <= radius; ++dy)
-    for (int dx = -radius; dx <= radius; ++dx)
-      if (IdAt(s, cam, x + dx, y + dy) != id) return false;
-  return true;
+  return Interior(s.ids[cam], x, y, IdAt(s, cam, x, y), radius);
 }
 
 // Pixels of view `view` whose surface point every camera within `radius` grid steps sees

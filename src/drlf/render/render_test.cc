@@ -6,7 +6,9 @@
 
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/parallel.h"
@@ -15,16 +17,7 @@ namespace drlf {
 namespace {
 
 // The built-in sample with fewer cameras (7x7 of 320x240), shared by the tests below.
-const SyntheticLightField& Sample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 7;
-    o.cols = 7;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
-  return s;
-}
+const SyntheticLightField& Sample() { return testing::FullSizeSample(); }
 
 std::vector<uint8_t> ExcludeOnly(const LightField& lf, int index) {
   std::vector<uint8_t> e(lf.size(), 0);
@@ -32,54 +25,12 @@ std::vector<uint8_t> ExcludeOnly(const LightField& lf, int index) {
   return e;
 }
 
-// Pixels of view `view` that see object `id`, away from its silhouette (3x3 neighbourhood the
-// same object), and that every camera within `radius` grid steps also sees unoccluded, so the
-// comparison measures reconstruction, not occlusion.
-std::vector<uint8_t> VisibleMask(const SyntheticLightField& s, int view, int id, int radius) {
-  const LightField& lf = s.lf;
-  const int w = lf.width(), h = lf.height();
-  const Projection& P = lf.camera(view).projection;
-  const GridIndex g = *lf.camera(view).grid;
-  auto id_at = [&](int cam, int x, int y) {
-    x = std::clamp(x, 0, w - 1);
-    y = std::clamp(y, 0, h - 1);
-    return static_cast<int>(std::lround(s.ids[cam].at(x, y, 0)));
-  };
-  std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      bool ok = true;
-      for (int dy = -1; dy <= 1 && ok; ++dy)
-        for (int dx = -1; dx <= 1 && ok; ++dx) ok = id_at(view, x + dx, y + dy) == id;
-      if (!ok) continue;
-      const Vec3 p = P.Unproject(x, y, s.depth[view].at(x, y, 0));
-      for (int r = g.row - radius; r <= g.row + radius && ok; ++r)
-        for (int c = g.col - radius; c <= g.col + radius && ok; ++c) {
-          const int cam = lf.CameraAt(r, c);
-          if (cam < 0) continue;
-          const auto uv = lf.camera(cam).projection.Project(p);
-          if (!uv) {
-            ok = false;
-            break;
-          }
-          const int ux = static_cast<int>(std::lround(uv->x())),
-                    uy = static_cast<int>(std::lround(uv->y()));
-          for (int dy = -1; dy <= 1 && ok; ++dy)
-            for (int dx = -1; dx <= 1 && ok; ++dx) ok = id_at(cam, ux + dx, uy + dy) == id;
-        }
-      mask[static_cast<size_t>(y) * w + x] = ok;
-    }
-  return mask;
-}
-
 size_t Count(const std::vector<uint8_t>& m) { return std::count(m.begin(), m.end(), 1); }
 
 TEST(RayTrace, RefocusAtPlaneDepthReproducesHeldOutView) {
   const SyntheticLightField& s = Sample();
   const LightField& lf = s.lf;
-  const int held = lf.CameraAt(3, 4);
-  const SceneObject& panel = s.scene.Object("middle panel");
-  const std::vector<uint8_t> mask = VisibleMask(s, held, panel.id, 2);
+  const auto [held, panel, mask] = testing::SeeObject(s, 3, 4, "middle panel", 2);
   ASSERT_GT(Count(mask), 8000u) << "the middle panel should be widely visible";
 
   RenderSettings settings;
@@ -103,9 +54,7 @@ TEST(RayTrace, RefocusAtPlaneDepthReproducesHeldOutView) {
 TEST(RayTrace, TiltedFocalPlaneBeatsEveryFrontoParallelPlane) {
   const SyntheticLightField& s = Sample();
   const LightField& lf = s.lf;
-  const int view = lf.CameraAt(4, 4);
-  const SceneObject& tilted = s.scene.Object("tilted panel");
-  const std::vector<uint8_t> mask = VisibleMask(s, view, tilted.id, 2);
+  const auto [view, tilted, mask] = testing::SeeObject(s, 4, 4, "tilted panel", 2);
   ASSERT_GT(Count(mask), 2000u);
   RenderSettings settings;
   settings.aperture = Aperture(ApertureShape::kTent, 6.0);  // wide: shallow depth of field
@@ -133,9 +82,7 @@ TEST(RayTrace, TiltedFocalPlaneBeatsEveryFrontoParallelPlane) {
 TEST(RayTrace, RenormalisationRemovesVignettingAtTheEdge) {
   const SyntheticLightField& s = Sample();
   const LightField& lf = s.lf;
-  const int corner = lf.CameraAt(0, 0);
-  const SceneObject& wall = s.scene.Object("back wall");
-  const std::vector<uint8_t> mask = VisibleMask(s, corner, wall.id, 0);
+  const auto [corner, wall, mask] = testing::SeeObject(s, 0, 0, "back wall", 0);
   ASSERT_GT(Count(mask), 4000u);
   RenderSettings settings;
   settings.aperture = Aperture(ApertureShape::kBox, 5.0);
@@ -167,35 +114,10 @@ TEST(RayTrace, WideApertureSeesThroughTheOccluder) {
   const int view = lf.CameraAt(4, 4);
   const SceneObject& occ = s.scene.Object("occluder");
   const SceneObject& panel = s.scene.Object("middle panel");
-  // Pixels where the reference view sees the occluder, and the panel lies behind it.
-  const Projection& P = lf.camera(view).projection;
-  std::vector<uint8_t> mask(static_cast<size_t>(lf.width()) * lf.height(), 0);
-  for (int y = 0; y < lf.height(); ++y)
-    for (int x = 0; x < lf.width(); ++x) {
-      if (std::lround(s.ids[view].at(x, y, 0)) != occ.id) continue;
-      // The point of the panel plane along the same ray: it must be on the panel (traced
-      // without the occluder by starting the ray just past it).
-      const Ray r = P.RayThrough(x, y);
-      Vec3f rgb;
-      double lambda;
-      int id;
-      const Ray past{r.At(s.depth[view].at(x, y, 0) + 0.5), r.d};
-      mask[static_cast<size_t>(y) * lf.width() + x] =
-          s.scene.Trace(past, &rgb, &lambda, &id) && id == panel.id;
-    }
+  // Pixels where the reference view sees the occluder, and the panel lies behind it (traced
+  // without the occluder by starting the ray just past it), and what the panel looks like there.
+  const auto [mask, behind] = testing::LookBehind(s, view, occ.id, panel.id);
   ASSERT_GT(Count(mask), 200u);
-  // What the panel looks like there: trace past the occluder at every pixel.
-  Image behind = MakeRgbImage(lf.width(), lf.height());
-  for (int y = 0; y < lf.height(); ++y)
-    for (int x = 0; x < lf.width(); ++x) {
-      if (!mask[static_cast<size_t>(y) * lf.width() + x]) continue;
-      const Ray r = P.RayThrough(x, y);
-      Vec3f rgb;
-      double lambda;
-      int id;
-      s.scene.Trace({r.At(s.depth[view].at(x, y, 0) + 0.5), r.d}, &rgb, &lambda, &id);
-      for (int c = 0; c < 3; ++c) behind.at(x, y, c) = rgb[c];
-    }
   RenderSettings settings;
   settings.focal = FocalPlane::ParallelToSurface(lf.surface(), panel.point.z());
   const DesiredCamera cam = DesiredCamera::OfDataCamera(lf, view);
@@ -277,9 +199,7 @@ TEST(RayTrace, DefaultCameraSitsAtTheCentreOfTheCameraSurface) {
 // the horizontal ones follow x - d (c - c0) to a quarter pixel.
 TEST(RayTrace, HciLeaveOneOutWithGroundTruthDisparity) {
   DRLF_REQUIRE_SHARED_DATA(dir, "hci-backgammon");
-  LoadOptions lo;
-  lo.show_progress = false;
-  const LightField lf = LoadLightField(dir, lo);
+  const LightField lf = LoadLightField(dir, testing::Quiet());
   const int centre = lf.CameraAt(4, 4);
   const Image disparity = ReadImage(dir / "gt_disp_lowres.pfm", ReadOptions{std::nullopt, false});
   const DesiredCamera cam = DesiredCamera::OfDataCamera(lf, centre);

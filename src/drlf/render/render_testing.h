@@ -13,20 +13,14 @@
 
 #include "drlf/image/metrics.h"
 #include "drlf/render/render.h"
+#include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
 
 namespace drlf::testing {
 
 // The built-in sample at rows x cols views of width x height, one ray per pixel.
 inline SyntheticLightField MakeRenderSample(int rows, int cols, int width, int height) {
-  SyntheticOptions o;
-  o.rows = rows;
-  o.cols = cols;
-  o.width = width;
-  o.height = height;
-  o.supersample = 1;
-  o.show_progress = false;
-  return MakeSyntheticLightField(o);
+  return MakeSample(rows, cols, width, height, 1);
 }
 
 // How far a render is from the reference.

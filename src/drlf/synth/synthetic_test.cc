@@ -14,7 +14,9 @@
 #include "drlf/image/color.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/lightfield/lightfield_testing.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/synth/synth_testing.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
@@ -24,30 +26,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Small sets: two rays a side unless a test asks for more.
 SyntheticOptions Small(int rows, int cols, int width, int height, int supersample = 2) {
-  SyntheticOptions o;
-  o.rows = rows;
-  o.cols = cols;
-  o.width = width;
-  o.height = height;
-  o.supersample = supersample;
-  o.show_progress = false;
-  return o;
+  return testing::SampleOptions(rows, cols, width, height, supersample);
 }
 
-int IdAt(const Image& ids, int x, int y) {
-  x = std::clamp(x, 0, ids.width() - 1);
-  y = std::clamp(y, 0, ids.height() - 1);
-  return static_cast<int>(std::lround(ids.at(x, y, 0)));
-}
-
-// True when the (2r+1)^2 neighbourhood of (x, y) in ids is all object id.
-bool Interior(const Image& ids, int x, int y, int id, int r = 1) {
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx)
-      if (IdAt(ids, x + dx, y + dy) != id) return false;
-  return true;
-}
+using testing::IdAt;
+using testing::Interior;
 
 int Count(const Image& ids, int id) {
   int n = 0;
@@ -489,36 +474,11 @@ TEST(SyntheticScene, TexturesAreBandLimited) {
 // The renderer's tests (render/render_test.cc) use a 7x7 set of 320x240 views of the default
 // scene. The tests below check that the scene supports them, with a minimal refocus of their
 // own: bilinear samples of the neighbouring views at a focal plane, weighted by an aperture.
-const SyntheticLightField& Sample7x7() {
-  static const SyntheticLightField s = MakeSyntheticLightField(Small(7, 7, 320, 240, 3));
-  return s;
-}
+const SyntheticLightField& Sample7x7() { return testing::FullSizeSample(); }
 
 // Pixels of view `view` that see object `id` away from its silhouette and that every camera
-// within `radius` grid steps also sees there, unoccluded (as render_test.cc's VisibleMask).
-std::vector<uint8_t> VisibleMask(const SyntheticLightField& s, int view, int id, int radius) {
-  const LightField& lf = s.lf;
-  const int w = lf.width(), h = lf.height();
-  const Projection& P = lf.camera(view).projection;
-  const GridIndex g = *lf.camera(view).grid;
-  std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!Interior(s.ids[view], x, y, id)) continue;
-      const Vec3 p = P.Unproject(x, y, s.depth[view].at(x, y, 0));
-      bool ok = true;
-      for (int r = g.row - radius; r <= g.row + radius && ok; ++r)
-        for (int c = g.col - radius; c <= g.col + radius && ok; ++c) {
-          const int cam = lf.CameraAt(r, c);
-          if (cam < 0) continue;
-          const Vec2 q = lf.camera(cam).projection.Project(p).value();
-          ok = Interior(s.ids[cam], static_cast<int>(std::lround(q.x())),
-                        static_cast<int>(std::lround(q.y())), id);
-        }
-      mask[static_cast<size_t>(y) * w + x] = ok;
-    }
-  return mask;
-}
+// within `radius` grid steps also sees there, unoccluded (the mask render_test.cc uses).
+using testing::VisibleMask;
 
 size_t CountMask(const std::vector<uint8_t>& m) { return std::count(m.begin(), m.end(), 1); }
 
@@ -571,9 +531,7 @@ HPlane FrontoParallel(double z) { return HPlane::FromPointNormal(Vec3(0, 0, z), 
 TEST(SyntheticLightField, RefocusAtThePanelDepthReproducesAHeldOutView) {
   const SyntheticLightField& s = Sample7x7();
   const LightField& lf = s.lf;
-  const int held = lf.CameraAt(3, 4);
-  const SceneObject& panel = s.scene.Object("middle panel");
-  const std::vector<uint8_t> mask = VisibleMask(s, held, panel.id, 2);
+  const auto [held, panel, mask] = testing::SeeObject(s, 3, 4, "middle panel", 2);
   ASSERT_GT(CountMask(mask), 8000u) << "the middle panel should be widely visible";
   const Image& truth = lf.camera(held).image;
   const double z = panel.point.z();
@@ -592,9 +550,7 @@ TEST(SyntheticLightField, RefocusAtThePanelDepthReproducesAHeldOutView) {
 TEST(SyntheticLightField, TiltedFocalPlaneBeatsFrontoParallelPlanes) {
   const SyntheticLightField& s = Sample7x7();
   const LightField& lf = s.lf;
-  const int view = lf.CameraAt(4, 4);
-  const SceneObject& tilted = s.scene.Object("tilted panel");
-  const std::vector<uint8_t> mask = VisibleMask(s, view, tilted.id, 2);
+  const auto [view, tilted, mask] = testing::SeeObject(s, 4, 4, "tilted panel", 2);
   ASSERT_GT(CountMask(mask), 2000u);
   const Image& truth = lf.camera(view).image;
   const double on_panel = Psnr(
@@ -622,24 +578,8 @@ TEST(SyntheticLightField, WideApertureSeesThroughTheOccluder) {
   const LightField& lf = s.lf;
   const int view = lf.CameraAt(4, 4);
   const int occ = s.scene.Object("occluder").id, panel = s.scene.Object("middle panel").id;
-  const Projection& P = lf.camera(view).projection;
-  const int w = lf.width(), h = lf.height();
-  std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
-  Image behind = MakeRgbImage(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (IdAt(s.ids[view], x, y) != occ) continue;
-      // What the pixel would see without the post: trace on from just past it.
-      const Ray r = P.RayThrough(x, y);
-      Vec3f rgb;
-      double lambda;
-      int id;
-      if (!s.scene.Trace({r.At(s.depth[view].at(x, y, 0) + 0.5), r.d}, &rgb, &lambda, &id) ||
-          id != panel)
-        continue;
-      mask[static_cast<size_t>(y) * w + x] = 1;
-      for (int ch = 0; ch < 3; ++ch) behind.at(x, y, ch) = rgb[ch];
-    }
+  // What the pixels that see the post would see without it: traced on from just past it.
+  const auto [mask, behind] = testing::LookBehind(s, view, occ, panel);
   ASSERT_GT(CountMask(mask), 1000u);
   const HPlane focal = FrontoParallel(s.scene.Object("middle panel").point.z());
   const double narrow = Psnr(Refocus(lf, view, focal, 0, Tent(2), false), behind, &mask);
@@ -673,10 +613,7 @@ TEST(SyntheticLightField, WriteThenLoadReproducesThePixels) {
   int entries = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(tmp.path())) ++entries;
   EXPECT_EQ(entries, 1);
-
-  LoadOptions lo;
-  lo.show_progress = false;
-  const LightField back = LoadManifest(dir / "lightfield.json", lo);
+  const LightField back = LoadManifest(dir / "lightfield.json", testing::Quiet());
   ASSERT_EQ(back.size(), s.lf.size());
   ASSERT_TRUE(back.grid().has_value());
   EXPECT_EQ(back.grid()->rows, 2);

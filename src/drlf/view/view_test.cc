@@ -7,6 +7,7 @@
 
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/view/view_file.h"
@@ -18,15 +19,7 @@ namespace fs = std::filesystem;
 
 // The built-in sample at 5x5 views of 64x48: small, fast, with exact depth maps.
 const SyntheticLightField& Sample() {
-  static const SyntheticLightField s = [] {
-    SyntheticOptions o;
-    o.rows = 5;
-    o.cols = 5;
-    o.width = 64;
-    o.height = 48;
-    o.show_progress = false;
-    return MakeSyntheticLightField(o);
-  }();
+  static const SyntheticLightField s = testing::MakeSample(5, 5, 64, 48);
   return s;
 }
 
