@@ -22,22 +22,8 @@ class DngWriter {
     b.push_back(0);
     Add(tag, 2, b.size(), b);
   }
-  void Rational(uint16_t tag, const std::vector<double>& v) {
-    std::vector<uint32_t> r;
-    for (double x : v) {
-      r.push_back(static_cast<uint32_t>(std::lround(x * 1000000)));
-      r.push_back(1000000);
-    }
-    Add(tag, 5, v.size(), Bytes(r));
-  }
-  void SRational(uint16_t tag, const std::vector<double>& v) {
-    std::vector<int32_t> r;
-    for (double x : v) {
-      r.push_back(static_cast<int32_t>(std::lround(x * 1000000)));
-      r.push_back(1000000);
-    }
-    Add(tag, 10, v.size(), Bytes(r));
-  }
+  void Rational(uint16_t tag, const std::vector<double>& v) { Fractions<uint32_t>(tag, 5, v); }
+  void SRational(uint16_t tag, const std::vector<double>& v) { Fractions<int32_t>(tag, 10, v); }
   // Writes the file with `codes` (width x height, row-major) as its one strip.
   void Write(const fs::path& path, int width, int height, const std::vector<uint16_t>& codes) {
     Long(254, {0});
@@ -100,6 +86,17 @@ class DngWriter {
       for (size_t k = 0; k < sizeof(T); ++k) b.push_back(static_cast<uint8_t>(u >> (8 * k)));
     }
     return b;
+  }
+  // TIFF RATIONAL (type 5, T = uint32_t) or SRATIONAL (type 10, int32_t) values: numerator and
+  // denominator, to a millionth.
+  template <typename T>
+  void Fractions(uint16_t tag, uint16_t type, const std::vector<double>& v) {
+    std::vector<T> r;
+    for (double x : v) {
+      r.push_back(static_cast<T>(std::lround(x * 1000000)));
+      r.push_back(1000000);
+    }
+    Add(tag, type, v.size(), Bytes(r));
   }
   static void Put16(std::vector<uint8_t>* o, uint16_t v) {
     o->push_back(v & 0xff);

@@ -32,6 +32,12 @@ void Write(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
+// Expects out to read `text` and to be all there is in its folder.
+void ExpectAlone(const fs::path& out, const std::string& text) {
+  EXPECT_EQ(testing::ReadTextFile(out), text);
+  EXPECT_EQ(Listing(out.parent_path()), std::vector<std::string>{out.filename().string()});
+}
+
 TEST(AtomicFile, TargetAppearsOnlyOnCommit) {
   testing::TempDir dir;
   const fs::path out = dir.path() / "out.png";
@@ -88,13 +94,11 @@ TEST(AtomicFile, RefusesAnExistingTargetAndLeavesItIntact) {
   }
   EXPECT_THROW(CheckWritable(out, false), OutputExistsError);
   EXPECT_THROW(WriteFileAtomically(out, "new", false), OutputExistsError);
-  EXPECT_EQ(testing::ReadTextFile(out), "precious");
-  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  ExpectAlone(out, "precious");
   // With overwrite it is replaced.
   CheckWritable(out, true);
   WriteFileAtomically(out, "new", true);
-  EXPECT_EQ(testing::ReadTextFile(out), "new");
-  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  ExpectAlone(out, "new");
 }
 
 TEST(AtomicFile, ATargetThatAppearsMeanwhileIsNotClobbered) {
@@ -106,16 +110,14 @@ TEST(AtomicFile, ATargetThatAppearsMeanwhileIsNotClobbered) {
     Write(out, "someone else's");  // appears after the constructor's check
     EXPECT_THROW(file.Commit(), OutputExistsError);
   }
-  EXPECT_EQ(testing::ReadTextFile(out), "someone else's");
-  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  ExpectAlone(out, "someone else's");
   // With overwrite the commit replaces it.
   {
     AtomicFile file(out, true);
     Write(file.temp_path(), "mine");
     file.Commit();
   }
-  EXPECT_EQ(testing::ReadTextFile(out), "mine");
-  EXPECT_EQ(Listing(dir.path()), std::vector<std::string>{"out.txt"});
+  ExpectAlone(out, "mine");
 }
 
 TEST(AtomicFile, CommitWithoutWritingIsAnInputError) {
