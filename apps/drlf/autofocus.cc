@@ -82,7 +82,7 @@ Command AddAutofocusCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "autofocus",
       "Auto-focus: the plane of most high-frequency energy (Ch. 10); --pixel: click-to-focus");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  AddLightFieldArgument(app, &opt->input);
   app->add_option("--region", opt->region, "Measure only this region X,Y,W,H of the view")
       ->type_name("X,Y,W,H");
   app->add_option("--pixel", opt->pixel,
@@ -92,9 +92,8 @@ Command AddAutofocusCommand(CLI::App& parent) {
                   "Planes NEAR:FAR:COUNT as depths (default: 32 over the suggested range)")
       ->type_name("NEAR:FAR:COUNT");
   app->add_flag("--disparity", opt->planes.as_disparity, "Read --planes as disparities");
-  app->add_option("--n-best", opt->n_best, "How many best planes to list (for --focus-planes)")
-      ->type_name("N")
-      ->default_str("4");
+  AddValueOption(app, "--n-best", &opt->n_best, "How many best planes to list (for --focus-planes)",
+                 "N");
   // Auto-focus needs a shallow depth of field: a wide disc by default.
   opt->view.aperture = "disc";
   opt->view.aperture_size = "6";

@@ -364,9 +364,7 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
                   "RAF, ORF, RW2, ... through LibRaw) or one-channel 8/16-bit PGM, PNG, TIFF, "
                   "EXR/PFM mosaics")
       ->required();
-  app->add_option("-o,--output", opt->output, "Output folder of corrected PNGs + summary.png")
-      ->type_name("DIR")
-      ->required();
+  AddOutputOption(app, &opt->output, "Output folder of corrected PNGs + summary.png", "DIR");
   app->add_option("--dark", opt->dark,
                   "Dark frames (folder, or one file), averaged into the master "
                   "dark that is subtracted; hot pixels are found in it")
@@ -377,52 +375,41 @@ Command AddCaptureCorrectCommand(CLI::App& parent) {
       ->type_name("FILE");
   app->add_option("--flat-dark", opt->flat_dark, "Dark frames for the flat (default: --dark)")
       ->type_name("DIR");
-  app->add_option(
-         "--flat-target", opt->flat_target,
-         "Value the flat field maps to (the thesis' arbitrary colour value), as a fraction "
-         "of full scale; default: the flat's median (camera raw files: its green median)")
-      ->type_name("V")
-      ->default_str("median");
+  AddValueOption(app, "--flat-target", &opt->flat_target,
+                 "Value the flat field maps to (the thesis' arbitrary colour value), as a fraction "
+                 "of full scale; default: the flat's median (camera raw files: its green median)",
+                 "V");
   app->add_option("--bayer", opt->bayer,
                   "Bayer layout of a plain mosaic: rggb, bggr, grbg (the thesis' gRBG), gbrg; "
                   "none: grey frames. Camera raw files state their own (a different --bayer is "
                   "ignored with a warning)")
       ->type_name("LAYOUT");
-  app->add_option("--demosaic", opt->demosaic,
-                  "auto (dht for camera raw files, directional for plain mosaics), 2x2 (the "
-                  "thesis' filter), bilinear, malvar, edge-aware (OpenCV), directional (drlf's "
-                  "edge-directed residual interpolation), or LibRaw's vng, ppg, ahd, dcb, dht, "
-                  "aahd")
-      ->type_name("METHOD")
-      ->default_str("auto");
-  app->add_option("--white-balance", opt->white_balance,
-                  "Channel multipliers applied before demosaicing: auto (as-shot for camera raw "
-                  "files, none for plain mosaics), as-shot, daylight (from the colour matrix), "
-                  "none, or R,G,B numbers")
-      ->type_name("WB")
-      ->default_str("auto");
-  app->add_option("--color", opt->color,
-                  "Colour of camera raw output: srgb (the file's camera-to-sRGB matrix applied "
-                  "in linear light) or camera (the camera's native primaries, white-balanced)")
-      ->type_name("SPACE")
-      ->default_str("srgb");
+  AddValueOption(app, "--demosaic", &opt->demosaic,
+                 "auto (dht for camera raw files, directional for plain mosaics), 2x2 (the "
+                 "thesis' filter), bilinear, malvar, edge-aware (OpenCV), directional (drlf's "
+                 "edge-directed residual interpolation), or LibRaw's vng, ppg, ahd, dcb, dht, "
+                 "aahd",
+                 "METHOD");
+  AddValueOption(app, "--white-balance", &opt->white_balance,
+                 "Channel multipliers applied before demosaicing: auto (as-shot for camera raw "
+                 "files, none for plain mosaics), as-shot, daylight (from the colour matrix), "
+                 "none, or R,G,B numbers",
+                 "WB");
+  AddValueOption(app, "--color", &opt->color,
+                 "Colour of camera raw output: srgb (the file's camera-to-sRGB matrix applied "
+                 "in linear light) or camera (the camera's native primaries, white-balanced)",
+                 "SPACE");
   app->add_option("--size", opt->size, "Resample the output to WxH")->type_name("WxH");
   app->add_option("--scale", opt->scale, "Resample the output by this factor (0.5: half size)")
       ->type_name("S");
-  app->add_option("--filter", opt->filter, "OpenImageIO resampling filter")
-      ->type_name("NAME")
-      ->default_str("lanczos3");
-  app->add_option("--hot-sigma", opt->hot_sigma,
-                  "A dark pixel this many robust sigmas above the median is hot")
-      ->type_name("K")
-      ->default_str("6");
+  AddValueOption(app, "--filter", &opt->filter, "OpenImageIO resampling filter", "NAME");
+  AddValueOption(app, "--hot-sigma", &opt->hot_sigma,
+                 "A dark pixel this many robust sigmas above the median is hot", "K");
   app->add_option("--impulse-threshold", opt->impulse,
                   "Also repair pixels beyond all same-colour neighbours by this much (fraction of "
                   "full scale), for frames without darks")
       ->type_name("T");
-  app->add_option("--bits", opt->bits, "Output PNG bits: 8 or 16")
-      ->type_name("B")
-      ->default_str("16");
+  AddValueOption(app, "--bits", &opt->bits, "Output PNG bits: 8 or 16", "B");
   app->add_flag("--no-summary", opt->no_summary, "Do not write summary.png");
   app->footer(
       R"(Each frame becomes (raw - dark) * target / (flat - dark); hot pixels of the master dark and

@@ -34,6 +34,12 @@ void RequireExists(const fs::path& path, const std::string& what) {
 
 FolderPolicy OutputFolderPolicy() { return {Globals().force, ""}; }
 
+WriteOptions OutputImageOptions() {
+  WriteOptions w;
+  w.overwrite = Globals().force;
+  return w;
+}
+
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void OnInterrupt(int) { g_interrupted = 1; }
@@ -45,6 +51,22 @@ void CatchInterrupts() {
 }
 
 bool Interrupted() { return g_interrupted != 0; }
+
+// ---- Registering flags.
+
+CLI::Option* AddLightFieldArgument(CLI::App* app, std::string* input, const std::string& help) {
+  return app->add_option("LF", *input, help)->required();
+}
+
+CLI::Option* AddOutputOption(CLI::App* app, std::string* output, const std::string& help,
+                             const std::string& type_name) {
+  return app->add_option("-o,--output", *output, help)->type_name(type_name)->required();
+}
+
+CLI::Option* AddValueOption(CLI::App* app, const std::string& name, std::string* value,
+                            const std::string& help, const std::string& type_name) {
+  return app->add_option(name, *value, help)->type_name(type_name)->default_str(*value);
+}
 
 // ---- Loading.
 

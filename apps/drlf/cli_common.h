@@ -81,11 +81,26 @@ void RequireExists(const fs::path& path, const std::string& what);
 // existing folder is replaced. Check early (before long work) with
 // CheckOutputFolder(dir, OutputFolderPolicy()).
 FolderPolicy OutputFolderPolicy();
+// Options for writing an output file: an existing one is replaced only with --force.
+WriteOptions OutputImageOptions();
 
 // From now on SIGINT and SIGTERM only set a flag that long loops poll with Interrupted(), so they
 // can stop cleanly and remove what they staged. Used by `sweep`.
 void CatchInterrupts();
 bool Interrupted();
+
+// ---- Registering flags: the patterns every subcommand repeats.
+
+// The positional light field argument LF (required), into *input.
+CLI::Option* AddLightFieldArgument(
+    CLI::App* app, std::string* input,
+    const std::string& help = "Light field folder or lightfield.json");
+// -o,--output (required), shown in the help as type_name.
+CLI::Option* AddOutputOption(CLI::App* app, std::string* output, const std::string& help,
+                             const std::string& type_name);
+// An option with a value, shown in the help as type_name with its default: what *value holds now.
+CLI::Option* AddValueOption(CLI::App* app, const std::string& name, std::string* value,
+                            const std::string& help, const std::string& type_name);
 
 // ---- Loading.
 

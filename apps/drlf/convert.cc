@@ -49,10 +49,8 @@ Command AddConvertCommand(CLI::App& parent) {
   auto opt = std::make_shared<ConvertOptions>();
   CLI::App* app = parent.add_subcommand(
       "convert", "Rewrite a light field as a drlf folder (lightfield.json + views/view_RR_CC.png)");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
-  app->add_option("-o,--output", opt->output, "Output folder (must not exist, unless --force)")
-      ->type_name("DIR")
-      ->required();
+  AddLightFieldArgument(app, &opt->input);
+  AddOutputOption(app, &opt->output, "Output folder (must not exist, unless --force)", "DIR");
   app->add_flag("--cache", opt->cache,
                 "Also write DIR/lightfield.drlfcache, the decoded views memory-mapped on the next "
                 "open (many times faster than decoding; drlf opens it instead of the images)");

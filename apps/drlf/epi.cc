@@ -283,13 +283,12 @@ Command AddEpiCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "epi",
       "Epipolar plane images (ray-space slices) of a light field, and their reparameterization");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
-  app->add_option(
-         "-o,--output", opt->output,
-         "The EPI: one image row per camera of the line, left (top) camera first, the "
-         "pixels of the image line unchanged. With several lines, OUT_v<V>.ext for the others")
-      ->type_name("OUT")
-      ->required()
+  AddLightFieldArgument(app, &opt->input);
+  AddOutputOption(
+      app, &opt->output,
+      "The EPI: one image row per camera of the line, left (top) camera first, the "
+      "pixels of the image line unchanged. With several lines, OUT_v<V>.ext for the others",
+      "OUT")
       ->group("Output");
   app->add_option("--row", opt->row, "Grid row T of the cameras (an s-u slice)")
       ->type_name("T")
@@ -334,9 +333,8 @@ Command AddEpiCommand(CLI::App& parent) {
          "Print the disparity (and slope du/ds = -disparity) of the features at these columns")
       ->type_name("U,...")
       ->group("Reparameterization");
-  app->add_option("--search", opt->search, "Disparity range searched by --feature and --measure")
-      ->type_name("MIN:MAX")
-      ->default_str("-4:4")
+  AddValueOption(app, "--search", &opt->search,
+                 "Disparity range searched by --feature and --measure", "MIN:MAX")
       ->group("Reparameterization");
   opt->loader.Add(app);
   app->footer(

@@ -58,8 +58,7 @@ void RunEvaluate(EvaluateOptions& opt) {
             picture.at(x, y, c) = on ? 1.0f : 0.0f;
         }
       }
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   WriteImage(opt.error_map, picture, w);
   DRLF_LOG_INFO("wrote {}", opt.error_map);
 }
@@ -74,12 +73,8 @@ Command AddEvaluateDepthCommand(CLI::App& parent) {
   app->add_option("DEPTH", opt->estimate, "Estimated disparity (PFM or EXR)")->required();
   app->add_option("GT", opt->truth, "Ground-truth disparity (PFM or EXR), the same size")
       ->required();
-  app->add_option("--threshold", opt->threshold, "BadPix threshold in pixels")
-      ->type_name("T")
-      ->default_str("0.07");
-  app->add_option("--border", opt->border, "Pixels left out at each edge")
-      ->type_name("N")
-      ->default_str("15");
+  AddValueOption(app, "--threshold", &opt->threshold, "BadPix threshold in pixels", "T");
+  AddValueOption(app, "--border", &opt->border, "Pixels left out at each edge", "N");
   app->add_option("--error-map", opt->error_map,
                   "The error picture: |error| from 0 to the threshold colour-mapped, bad pixels "
                   "magenta (default: DEPTH_error.png beside DEPTH)")

@@ -91,38 +91,28 @@ Command AddExportWebCommand(CLI::App& parent) {
   auto opt = std::make_shared<ExportWebOptions>();
   CLI::App* app = parent.add_subcommand(
       "export-web", "Write a self-contained WebGL2 web page that refocuses the light field");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
-  app->add_option("-o,--output", opt->output,
+  AddLightFieldArgument(app, &opt->input);
+  AddOutputOption(app, &opt->output,
                   "Output folder (index.html, its scripts, the view atlases, manifest.json); must "
-                  "not exist unless --force")
-      ->type_name("DIR")
-      ->required();
-  app->add_option("--max-size", opt->max_size,
-                  "Longest side of a view in the page, pixels (views are resized in linear light)")
-      ->type_name("PX")
-      ->default_str("1024");
+                  "not exist unless --force",
+                  "DIR");
+  AddValueOption(app, "--max-size", &opt->max_size,
+                 "Longest side of a view in the page, pixels (views are resized in linear light)",
+                 "PX");
   app->add_option("--views", opt->views,
                   "Keep ROWSxCOLS views of the grid, spread evenly over it (corners kept)")
       ->type_name("RxC");
-  app->add_option("--budget-mb", opt->budget_mb,
-                  "Download budget in MiB: the views are resized, then subsampled, until the "
-                  "folder fits; what was dropped is printed and recorded in manifest.json")
-      ->type_name("N")
-      ->default_str("32");
-  app->add_option("--image-format", opt->format, "Atlas images: jpeg (smaller) or png (lossless)")
-      ->type_name("jpeg|png")
-      ->default_str("jpeg");
-  app->add_option("--quality", opt->quality, "JPEG quality, 1..100")
-      ->type_name("Q")
-      ->default_str("90");
-  app->add_option("--max-texture", opt->max_texture,
-                  "Largest atlas side in pixels (WebGL2 guarantees 4096)")
-      ->type_name("PX")
-      ->default_str("4096");
-  app->add_option("--depth-planes", opt->depth_planes,
-                  "Planes of the depth-from-focus sweep behind click-to-focus")
-      ->type_name("N")
-      ->default_str("48");
+  AddValueOption(app, "--budget-mb", &opt->budget_mb,
+                 "Download budget in MiB: the views are resized, then subsampled, until the "
+                 "folder fits; what was dropped is printed and recorded in manifest.json",
+                 "N");
+  AddValueOption(app, "--image-format", &opt->format,
+                 "Atlas images: jpeg (smaller) or png (lossless)", "jpeg|png");
+  AddValueOption(app, "--quality", &opt->quality, "JPEG quality, 1..100", "Q");
+  AddValueOption(app, "--max-texture", &opt->max_texture,
+                 "Largest atlas side in pixels (WebGL2 guarantees 4096)", "PX");
+  AddValueOption(app, "--depth-planes", &opt->depth_planes,
+                 "Planes of the depth-from-focus sweep behind click-to-focus", "N");
   app->add_flag("--no-depth-map", opt->no_depth_map,
                 "Skip the click-to-focus depth map (faster export; clicks then do nothing)");
   ViewGroups groups;

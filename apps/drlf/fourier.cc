@@ -105,19 +105,15 @@ Command AddFourierCommand(CLI::App& parent) {
       "fourier",
       "Reproduce Figures 6-1 and 6-2 (frequency-domain analysis, Appendix A) panel by panel");
   app->add_option("FIGURE", opt->figure, "fig6-1 or fig6-2")->required();
-  app->add_option("-o,--output", opt->output,
+  AddOutputOption(app, &opt->output,
                   "Output folder: panel-a.png .. panel-f.png with axes, panel-*-pixels.png, "
-                  "figure.png, measures.json")
-      ->type_name("DIR")
-      ->required();
+                  "figure.png, measures.json",
+                  "DIR");
   app->add_option("--format", opt->format, "png or pdf for the plotted panels")->default_str("png");
-  app->add_option("--rows-step", opt->rows_step,
-                  "Camera-surface sampling: keep every N-th row (DownsampleEpi nh)")
-      ->type_name("N")
-      ->default_str("16");
-  app->add_option("--cols-step", opt->cols_step, "Image sampling: keep every N-th column (nw)")
-      ->type_name("N")
-      ->default_str("2");
+  AddValueOption(app, "--rows-step", &opt->rows_step,
+                 "Camera-surface sampling: keep every N-th row (DownsampleEpi nh)", "N");
+  AddValueOption(app, "--cols-step", &opt->cols_step, "Image sampling: keep every N-th column (nw)",
+                 "N");
   app->footer(
       R"(Figure 6-1: one feature slightly off the focal plane; the prefilter route (red box, then the
 separable blue box) blurs it, the sheared reconstruction filter recovers it. Figure 6-2: two

@@ -186,7 +186,7 @@ Command AddInfoCommand(CLI::App& parent) {
   auto opt = std::make_shared<InfoOptions>();
   CLI::App* app = parent.add_subcommand(
       "info", "Describe a light field: cameras, grid, calibration, focus range");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  AddLightFieldArgument(app, &opt->input);
   app->add_flag("--json", opt->json, "Print machine-readable JSON instead of text");
   opt->loader.Add(app);
   app->footer(R"(Examples:

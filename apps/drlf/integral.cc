@@ -38,6 +38,18 @@ QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flag
   }
 }
 
+void AddCameraLineFlags(CLI::App* app, const std::string& group, std::string* from, std::string* to,
+                        ViewFlags* view, LoaderFlags* loader) {
+  app->add_option("--from", *from, "First camera's s (default: the light field's left edge)")
+      ->group(group);
+  app->add_option("--to", *to, "Last camera's s (default: the right edge)")->group(group);
+  ViewGroups groups;
+  groups.camera = false;  // the views' cameras span the camera surface
+  groups.exclude = false;
+  view->Add(app, groups);
+  loader->Add(app);
+}
+
 // The lens array from --lens and its overrides; shared with integral-view and lenticular.
 LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& layout,
                                  const std::string& pitch, const std::string& focal,
@@ -155,8 +167,7 @@ void RunIntegral(IntegralCliOptions& opt) {
         "most sub-image pixels see past the camera surface (black): move the sheet nearer the "
         "cameras (--place) or use a lens with a narrower view (--lens-focal)");
 
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   w.dpi = array.spec().dpi;
   WriteImagesAtomically({{out, &print, w}});
   WritePrintInfo(PrintInfoPath(out), {array.spec(), placement, stats.side}, true);
@@ -172,12 +183,11 @@ Command AddIntegralCommand(CLI::App& parent) {
   auto opt = std::make_shared<IntegralCliOptions>();
   CLI::App* app = parent.add_subcommand(
       "integral", "Render an integral photograph to print under a fly's-eye lens array (Ch. 8)");
-  app->add_option("LF", opt->input, "Light field folder, lightfield.json or quilt")->required();
-  app->add_option("-o,--output", opt->output,
+  AddLightFieldArgument(app, &opt->input, "Light field folder, lightfield.json or quilt");
+  AddOutputOption(app, &opt->output,
                   "The print: PNG or TIFF (with the dpi in the file); PRINT.json beside it "
-                  "records the lens and placement for integral-view")
-      ->type_name("PRINT")
-      ->required()
+                  "records the lens and placement for integral-view",
+                  "PRINT")
       ->group("Output");
   app->add_option("--pdf", opt->pdf, "Also write a one-page PDF at true size")
       ->type_name("FILE")

@@ -27,5 +27,10 @@ LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& lay
 QuiltCameraOptions ViewCameraOptions(const LightField& lf, const ViewFlags& flags,
                                      const ResolvedView& view, const std::string& from,
                                      const std::string& to);
+// The flags of a quilt's or a lenticular print's line of cameras: --from and --to (in group), then
+// the view flags without the camera's and the excluded views' (the views' cameras span the camera
+// surface) and the loader flags.
+void AddCameraLineFlags(CLI::App* app, const std::string& group, std::string* from, std::string* to,
+                        ViewFlags* view, LoaderFlags* loader);
 
 }  // namespace drlf::cli

@@ -68,8 +68,7 @@ void RunView(ViewCliOptions& opt) {
   DRLF_LOG_INFO("eye at ({:.4g}, {:.4g}, {:.4g}) mm: {} of {} lenslets zoned{}", eye.x(), eye.y(),
                 eye.z(), zoned, array.size(), opt.blockers ? " (blocked)" : "");
   const Image seen = PaintLensletView(view, array, scale);
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   WriteImagesAtomically({{opt.output, &seen, w}});
 
   if (!opt.animate.empty()) {
@@ -92,9 +91,7 @@ Command AddIntegralViewCommand(CLI::App& parent) {
       "integral-view", "Simulate what an eye sees through a lens array laid on a print");
   app->add_option("PRINT", opt->print, "The print (drlf integral's output or any image)")
       ->required();
-  app->add_option("-o,--output", opt->output, "The view: the sheet seen straight on")
-      ->type_name("SEEN")
-      ->required()
+  AddOutputOption(app, &opt->output, "The view: the sheet seen straight on", "SEEN")
       ->group("Output");
   app->add_option("--eye", opt->eye,
                   "Eye position in mm from the sheet centre: x right, y down, z towards the "

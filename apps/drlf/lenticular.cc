@@ -56,8 +56,7 @@ void RunLenticular(LenticularCliOptions& opt) {
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), view.focus_description);
     print = RenderLenticular(lf, array, n, co, view.settings, opt.view.renderer.Get());
   }
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   w.dpi = array.spec().dpi;
   WriteImagesAtomically({{opt.output, &print, w}});
   if (!opt.pdf.empty()) WritePrintPdf(opt.pdf, print, array.spec().dpi, Globals().force);
@@ -72,16 +71,11 @@ Command AddLenticularCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "lenticular", "Interlace views for a lenticular sheet, or print its pitch test strip");
   app->add_option("LF", opt->input, "Light field folder, lightfield.json or quilt");
-  app->add_option("-o,--output", opt->output, "The print: PNG or TIFF with the dpi in the file")
-      ->type_name("PRINT")
-      ->required()
+  AddOutputOption(app, &opt->output, "The print: PNG or TIFF with the dpi in the file", "PRINT")
       ->group("Output");
   app->add_option("--pdf", opt->pdf, "Also write a one-page PDF at true size")->group("Output");
   app->add_option("--views", opt->views, "Number of views (default: printed pixels per lens)")
       ->group("Views");
-  app->add_option("--from", opt->from, "First camera's s (default: the light field's left edge)")
-      ->group("Views");
-  app->add_option("--to", opt->to, "Last camera's s (default: the right edge)")->group("Views");
   app->add_flag("--test-strip", opt->test_strip,
                 "Print the pitch calibration strip: bands interlaced at nominal +- k * step lpi")
       ->group("Test strip");
@@ -90,11 +84,7 @@ Command AddLenticularCommand(CLI::App& parent) {
   app->add_option("--bands", opt->bands, "Bands each side of the nominal pitch (default 5)")
       ->group("Test strip");
   AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
-  ViewGroups groups;
-  groups.camera = false;  // the views' cameras span the camera surface
-  groups.exclude = false;
-  opt->view.Add(app, groups);
-  opt->loader.Add(app);
+  AddCameraLineFlags(app, "Views", &opt->from, &opt->to, &opt->view, &opt->loader);
   app->footer(
       R"(Printers and sheets never agree exactly on the pitch: print the test strip first, look through
 the sheet, and use the pitch of the band that looks flat (--pitch 25.4/LPI) for the real print.

@@ -54,8 +54,7 @@ void RunQuilt(QuiltCliOptions& opt) {
                 layout.tile_width(), layout.tile_height(), co.focus_depth, focus);
   const Renderer& renderer = opt.view.renderer.Get();
   const Image quilt = RenderQuilt(lf, layout, cameras, settings, renderer, !Globals().quiet);
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   WriteImagesAtomically({{out, &quilt, w}});
   DRLF_LOG_INFO("wrote {}", out.string());
 }
@@ -65,11 +64,10 @@ void RunQuilt(QuiltCliOptions& opt) {
 Command AddQuiltCommand(CLI::App& parent) {
   auto opt = std::make_shared<QuiltCliOptions>();
   CLI::App* app = parent.add_subcommand("quilt", "Render a Looking Glass quilt");
-  app->add_option("LF", opt->input, "Light field folder, lightfield.json or quilt")->required();
-  app->add_option("-o,--output", opt->output,
-                  "Output stem; _qs<cols>x<rows>a<aspect>.png is appended (.jpg kept if given)")
-      ->type_name("STEM")
-      ->required()
+  AddLightFieldArgument(app, &opt->input, "Light field folder, lightfield.json or quilt");
+  AddOutputOption(app, &opt->output,
+                  "Output stem; _qs<cols>x<rows>a<aspect>.png is appended (.jpg kept if given)",
+                  "STEM")
       ->group("Output");
   std::string names;
   for (const auto& p : QuiltPresets()) names += (names.empty() ? "" : ", ") + p.name;
@@ -79,14 +77,7 @@ Command AddQuiltCommand(CLI::App& parent) {
   app->add_option("--size", opt->size, "Override the quilt size WxH in pixels")->group("Quilt");
   app->add_option("--aspect", opt->aspect, "Override the display aspect (width / height)")
       ->group("Quilt");
-  app->add_option("--from", opt->from, "First camera's s (default: the light field's left edge)")
-      ->group("Quilt");
-  app->add_option("--to", opt->to, "Last camera's s (default: the right edge)")->group("Quilt");
-  ViewGroups groups;
-  groups.camera = false;  // the views' cameras span the camera surface
-  groups.exclude = false;
-  opt->view.Add(app, groups);
-  opt->loader.Add(app);
+  AddCameraLineFlags(app, "Quilt", &opt->from, &opt->to, &opt->view, &opt->loader);
   app->footer(
       R"(Views from a horizontal line of camera positions (view 0 leftmost, the bottom-left tile), all
 converging on the focal plane, which becomes the display's plane. drlf reads quilts back as 1 x N

@@ -60,8 +60,7 @@ void RunRadiance(RadianceCommandOptions& opt) {
     std::printf("smoothest radiance image: plane %d, depth %s\n", best,
                 FormatDepth(stack.depth(best)).c_str());
   const Image picture = Montage(rows, false, 8);
-  WriteOptions w;
-  w.overwrite = Globals().force;
+  WriteOptions w = OutputImageOptions();
   WriteImage(opt.output, picture, w);
   DRLF_LOG_INFO("wrote {} ({} radiance images, nearest at the top)", opt.output, rows.size());
 }
@@ -72,22 +71,19 @@ Command AddRadianceCommand(CLI::App& parent) {
   auto opt = std::make_shared<RadianceCommandOptions>();
   CLI::App* app = parent.add_subcommand(
       "radiance", "Radiance images of one desired ray over several depths (Fig. 4-12)");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  AddLightFieldArgument(app, &opt->input);
   app->add_option("--pixel", opt->pixel, "The desired ray: pixel X,Y of the desired camera")
       ->type_name("X,Y")
       ->required();
-  app->add_option("-o,--output", opt->output,
+  AddOutputOption(app, &opt->output,
                   "Picture: one row per depth, the radiance image (one cell per camera) and its "
-                  "colour cube")
-      ->type_name("OUT.png")
-      ->required();
+                  "colour cube",
+                  "OUT.png");
   app->add_option("--depths", opt->planes.text,
                   "Depths NEAR:FAR:COUNT (uniform in 1/z; default: 6 over the suggested range)")
       ->type_name("NEAR:FAR:COUNT");
   app->add_flag("--disparity", opt->planes.as_disparity, "Read --depths as disparities");
-  app->add_option("--cell", opt->cell, "Pixels per camera cell in the picture")
-      ->type_name("N")
-      ->default_str("16");
+  AddValueOption(app, "--cell", &opt->cell, "Pixels per camera cell in the picture", "N");
   ViewGroups groups;
   groups.focus = false;
   groups.view_file = false;

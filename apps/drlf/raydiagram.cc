@@ -135,9 +135,7 @@ Command AddRayDiagramCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "raydiagram",
       "Synthetic ray-space diagrams of point features (thesis Fig. 5-1, Eqs. 5.1-5.3)");
-  app->add_option("-o,--output", opt->output, "Figure (.png or .pdf)")
-      ->type_name("FIG")
-      ->required();
+  AddOutputOption(app, &opt->output, "Figure (.png or .pdf)", "FIG");
   app->add_option("--apertures", opt->apertures,
                   "Up to three aperture extents along s (camera-line units) for panels e-g")
       ->type_name("A,B,C")

@@ -108,11 +108,9 @@ Command AddScoresCommand(CLI::App& parent) {
   auto opt = std::make_shared<ScoresCommandOptions>();
   CLI::App* app = parent.add_subcommand(
       "scores", "Focus scores on many planes, squashed to a few, as score textures (Sec. 4.3)");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
-  app->add_option("-o,--output", opt->output,
-                  "Output folder: scores.json, score_KK.exr/.png per plane, best_plane.png")
-      ->type_name("DIR")
-      ->required();
+  AddLightFieldArgument(app, &opt->input);
+  AddOutputOption(app, &opt->output,
+                  "Output folder: scores.json, score_KK.exr/.png per plane, best_plane.png", "DIR");
   app->add_option("--planes", opt->planes.text,
                   "Planes NEAR:FAR:COUNT as depths (uniform in 1/z; FAR may be inf); default: 64 "
                   "planes over the suggested focus range")
@@ -120,18 +118,15 @@ Command AddScoresCommand(CLI::App& parent) {
   app->add_flag("--disparity", opt->planes.as_disparity, "Read --planes as disparities");
   app->add_option("--squash-to", opt->squash_to, "Squash the scores to K planes (Fig. 4-13)")
       ->type_name("K");
-  app->add_option("--squash-function", opt->squash_function,
-                  "Combining function lambda: max (the thesis), mean or sum")
-      ->type_name("NAME")
-      ->default_str("max");
+  AddValueOption(app, "--squash-function", &opt->squash_function,
+                 "Combining function lambda: max (the thesis), mean or sum", "NAME");
   app->add_option("--view", opt->view,
                   "Data camera R,C whose pixels carry the textures (default: the centre)")
       ->type_name("R,C");
-  app->add_option("--aggregate-radius", opt->aggregate_radius,
-                  "Guided-filter aggregation of the costs over this radius before scoring (0: "
-                  "none)")
-      ->type_name("R")
-      ->default_str("0");
+  AddValueOption(app, "--aggregate-radius", &opt->aggregate_radius,
+                 "Guided-filter aggregation of the costs over this radius before scoring (0: "
+                 "none)",
+                 "R");
   app->add_option("--exclude", opt->exclude, "Leave data camera R,C out; repeatable")
       ->type_name("R,C")
       ->expected(1)

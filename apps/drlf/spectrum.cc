@@ -106,10 +106,8 @@ Command AddSpectrumCommand(CLI::App& parent) {
       parent.add_subcommand("spectrum", "Power spectrum of an EPI image (thesis Ch. 6)");
   app->add_option("EPI", opt->input, "An EPI image (rows: cameras), e.g. from `drlf epi`")
       ->required();
-  app->add_option("-o,--output", opt->output,
-                  "Figure: the EPI and its centred log power spectrum (.png or .pdf)")
-      ->type_name("OUT")
-      ->required();
+  AddOutputOption(app, &opt->output,
+                  "Figure: the EPI and its centred log power spectrum (.png or .pdf)", "OUT");
   app->add_option(
          "--disparity", opt->disparities,
          "Draw the lines k_s = d k_u on which features of these disparities put their energy")

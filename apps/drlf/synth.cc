@@ -86,18 +86,13 @@ Command AddSynthCommand(CLI::App& parent) {
       "synth", "Write the built-in sample: a deep procedural scene seen by a grid of cameras");
   app->add_option("-o,--output", opt->output, "Output folder (must not exist, unless --force)")
       ->type_name("DIR");
-  app->add_option("--rows", opt->rows, "Camera rows (1..64)")->type_name("N")->default_str("16");
-  app->add_option("--cols", opt->cols, "Camera columns (1..64)")->type_name("N")->default_str("16");
-  app->add_option("--size", opt->size, "View size WxH in pixels")
-      ->type_name("WxH")
-      ->default_str("320x240");
-  app->add_option("--supersample", opt->supersample,
-                  "Ray-cast samples per pixel along each axis (1..8)")
-      ->type_name("N")
-      ->default_str("3");
-  app->add_option("--fov", opt->fov, "Horizontal field of view of every camera, degrees")
-      ->type_name("DEG")
-      ->default_str("50");
+  AddValueOption(app, "--rows", &opt->rows, "Camera rows (1..64)", "N");
+  AddValueOption(app, "--cols", &opt->cols, "Camera columns (1..64)", "N");
+  AddValueOption(app, "--size", &opt->size, "View size WxH in pixels", "WxH");
+  AddValueOption(app, "--supersample", &opt->supersample,
+                 "Ray-cast samples per pixel along each axis (1..8)", "N");
+  AddValueOption(app, "--fov", &opt->fov, "Horizontal field of view of every camera, degrees",
+                 "DEG");
   app->add_flag(
       "--list-objects", opt->list_objects,
       "Print the scene's objects (id, kind, name, point, normal; tab-separated) and exit");
