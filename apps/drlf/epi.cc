@@ -22,29 +22,30 @@ struct EpiOptions {
   LoaderFlags loader;
 };
 
-// Comma-separated integers in [lo, hi].
-std::vector<int> ParseIntList(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::vector<int> out;
+// Comma-separated values, each parsed by parse(flag, piece).
+template <typename Parse>
+auto ParseList(const std::string& flag, const std::string& text, Parse&& parse) {
+  std::vector<decltype(parse(flag, text))> out;
   size_t start = 0;
   while (start <= text.size()) {
     const size_t comma = text.find(',', start);
-    out.push_back(ParseInt(flag, text.substr(start, comma - start), lo, hi));
+    out.push_back(parse(flag, text.substr(start, comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return out;
 }
 
+// Comma-separated integers in [lo, hi].
+std::vector<int> ParseIntList(const std::string& flag, const std::string& text, int lo, int hi) {
+  return ParseList(flag, text, [&](const std::string& f, const std::string& t) {
+    return ParseInt(f, t, lo, hi);
+  });
+}
+
 std::vector<double> ParseNumberList(const std::string& flag, const std::string& text) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    out.push_back(ParseNumber(flag, text.substr(start, comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
+  return ParseList(flag, text,
+                   [](const std::string& f, const std::string& t) { return ParseNumber(f, t); });
 }
 
 // OUT for the first pixel line, OUT_v<V>.ext (or _u<U>) for further ones.
@@ -73,7 +74,19 @@ PlotAxes EpiAxes(const Epi& epi, const std::string& title) {
   return ax;
 }
 
-void RunEpi(EpiOptions& opt) {
+// The command line, parsed and checked before the light field is read.
+struct EpiRequest {
+  bool by_row = true;  // an s-u slice (--row with --v), else a t-v one (--col with --u)
+  EpiAxis axis = EpiAxis::kSU;
+  int line = 0;
+  std::vector<int> pixels;
+  std::optional<double> disparity, depth;
+  std::vector<double> features, tilt, measure;
+  SlopeSearch search;
+};
+
+// --row/--col and --v/--u: which slice, and which pixel lines of it.
+void ParseSlice(const EpiOptions& opt, EpiRequest* q) {
   const bool by_row = !opt.row.empty();
   if (by_row == !opt.col.empty())
     ThrowUsageError("give either --row T (with --v) or --col S (with --u)");
@@ -83,6 +96,14 @@ void RunEpi(EpiOptions& opt) {
   if (by_row ? !opt.u.empty() : !opt.v.empty())
     ThrowUsageError("{}",
                     by_row ? "--u goes with --col, not --row" : "--v goes with --row, not --col");
+  q->by_row = by_row;
+  q->axis = by_row ? EpiAxis::kSU : EpiAxis::kTV;
+}
+
+EpiRequest ParseEpiFlags(const EpiOptions& opt) {
+  EpiRequest q;
+  ParseSlice(opt, &q);
+  const bool by_row = q.by_row;
   const int given = !opt.focus_disparity.empty() + !opt.focus_depth.empty() + !opt.feature.empty() +
                     !opt.tilt.empty();
   if (given > 1)
@@ -90,42 +111,40 @@ void RunEpi(EpiOptions& opt) {
   if (!opt.sheared.empty() && given == 0)
     ThrowUsageError(
         "--sheared needs a focal plane: --focus-disparity, --focus-depth, --feature or --tilt");
-  const int line = ParseInt(by_row ? "--row" : "--col", by_row ? opt.row : opt.col, 0, 100000);
-  const std::vector<int> pixels =
-      ParseIntList(by_row ? "--v" : "--u", by_row ? opt.v : opt.u, 0, 1000000);
-  if (pixels.size() > 3) ThrowUsageError("{}: at most three lines", by_row ? "--v" : "--u");
-  std::optional<double> disparity, depth;
-  std::vector<double> features, tilt, measure;
-  if (!opt.focus_disparity.empty()) disparity = ParseFocusDisparity(opt.focus_disparity);
-  if (!opt.focus_depth.empty()) depth = ParseFocusDepth(opt.focus_depth);
+  q.line = ParseInt(by_row ? "--row" : "--col", by_row ? opt.row : opt.col, 0, 100000);
+  q.pixels = ParseIntList(by_row ? "--v" : "--u", by_row ? opt.v : opt.u, 0, 1000000);
+  if (q.pixels.size() > 3) ThrowUsageError("{}: at most three lines", by_row ? "--v" : "--u");
+  if (!opt.focus_disparity.empty()) q.disparity = ParseFocusDisparity(opt.focus_disparity);
+  if (!opt.focus_depth.empty()) q.depth = ParseFocusDepth(opt.focus_depth);
   if (!opt.feature.empty()) {
-    features = ParseNumberList("--feature", opt.feature);
-    if (features.size() > 2)
+    q.features = ParseNumberList("--feature", opt.feature);
+    if (q.features.size() > 2)
       ThrowUsageError("--feature: one column U, or two U1,U2 for a tilted plane");
   }
   if (!opt.tilt.empty()) {
-    tilt = ParseNumberList("--tilt", opt.tilt);
-    if (tilt.size() != 2) ThrowUsageError("--tilt: expected D_LEFT,D_RIGHT, got '{}'", opt.tilt);
+    q.tilt = ParseNumberList("--tilt", opt.tilt);
+    if (q.tilt.size() != 2) ThrowUsageError("--tilt: expected D_LEFT,D_RIGHT, got '{}'", opt.tilt);
   }
-  if (!opt.measure.empty()) measure = ParseNumberList("--measure", opt.measure);
-  SlopeSearch search;
-  {
-    const size_t colon = opt.search.find(':');
-    if (colon == std::string::npos)
-      ThrowUsageError("--search: expected MIN:MAX, got '{}'", opt.search);
-    search.min_disparity = ParseNumber("--search", opt.search.substr(0, colon));
-    search.max_disparity = ParseNumber("--search", opt.search.substr(colon + 1));
-    if (!(search.max_disparity > search.min_disparity) ||
-        search.max_disparity - search.min_disparity > 1000)
-      ThrowUsageError("--search: expected MIN < MAX, got '{}'", opt.search);
-  }
-  const EpiAxis axis = by_row ? EpiAxis::kSU : EpiAxis::kTV;
+  if (!opt.measure.empty()) q.measure = ParseNumberList("--measure", opt.measure);
+  const size_t colon = opt.search.find(':');
+  if (colon == std::string::npos)
+    ThrowUsageError("--search: expected MIN:MAX, got '{}'", opt.search);
+  q.search.min_disparity = ParseNumber("--search", opt.search.substr(0, colon));
+  q.search.max_disparity = ParseNumber("--search", opt.search.substr(colon + 1));
+  if (!(q.search.max_disparity > q.search.min_disparity) ||
+      q.search.max_disparity - q.search.min_disparity > 1000)
+    ThrowUsageError("--search: expected MIN < MAX, got '{}'", opt.search);
+  return q;
+}
+
+// Every output must be writable and named once.
+void CheckEpiOutputs(const EpiOptions& opt, const EpiRequest& q) {
   std::vector<fs::path> outputs;
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    outputs.push_back(OutputFor(opt.output, i, {axis, line, pixels[i]}));
+  for (size_t i = 0; i < q.pixels.size(); ++i) {
+    outputs.push_back(OutputFor(opt.output, i, {q.axis, q.line, q.pixels[i]}));
     CheckImageOutput("-o", outputs.back());
     if (!opt.sheared.empty()) {
-      outputs.push_back(OutputFor(opt.sheared, i, {axis, line, pixels[i]}));
+      outputs.push_back(OutputFor(opt.sheared, i, {q.axis, q.line, q.pixels[i]}));
       CheckImageOutput("--sheared", outputs.back());
     }
   }
@@ -138,53 +157,140 @@ void RunEpi(EpiOptions& opt) {
     for (size_t j = 0; j < i; ++j)
       if (outputs[i].lexically_normal() == outputs[j].lexically_normal())
         ThrowUsageError("{}: given twice as an output", outputs[i].string());
+}
 
-  const LightField lf = LoadInput(opt.input, opt.loader);
-  std::vector<Epi> epis;
-  for (int p : pixels) epis.push_back(ExtractEpi(lf, {axis, line, p}));
-  const Epi& first = epis[0];
-  for (double u : features)
-    if (!(u >= 0 && u <= first.image.width() - 1))
-      ThrowUsageError("--feature {}: outside the EPI's columns 0..{}", u, first.image.width() - 1);
-
-  // The focal line, named by a disparity, a depth, the features it should make vertical, or the
-  // disparities at the EPI's two ends (a tilted plane).
+// The focal line, named by a disparity, a depth, the features it should make vertical, or the
+// disparities at the EPI's two ends (a tilted plane); none when no flag names one. *text says
+// which, for the log and the figure.
+std::optional<EpiFocus> ChooseFocus(const LightField& lf, const Epi& first, const EpiRequest& q,
+                                    const std::string& search_text, std::string* text) {
   std::optional<EpiFocus> focus;
-  std::string focus_text;
-  if (disparity) {
-    focus = EpiFocus{*disparity};
-    focus_text = fmt::format("focal plane at disparity {:.3f}", *disparity);
-  } else if (depth) {
-    focus = EpiFocus{lf.disparity_model().DisparityFromDepth(*depth)};
-    focus_text = fmt::format("focal plane at depth {} (disparity {:.3f})", FormatDepth(*depth),
-                             focus->disparity);
-  } else if (!features.empty()) {
+  if (q.disparity) {
+    focus = EpiFocus{*q.disparity};
+    *text = fmt::format("focal plane at disparity {:.3f}", *q.disparity);
+  } else if (q.depth) {
+    focus = EpiFocus{lf.disparity_model().DisparityFromDepth(*q.depth)};
+    *text = fmt::format("focal plane at depth {} (disparity {:.3f})", FormatDepth(*q.depth),
+                        focus->disparity);
+  } else if (!q.features.empty()) {
+    const std::vector<double>& features = q.features;
     std::vector<double> d;
     for (double u : features) {
-      const SlopeEstimate e = MeasureEpiDisparity(first, u, search);
+      const SlopeEstimate e = MeasureEpiDisparity(first, u, q.search);
       if (!e.valid)
         ThrowInputError(
             "--feature {}: no clear EPI line there (no texture, or a slope outside --search {})", u,
-            opt.search);
+            search_text);
       DRLF_LOG_INFO("feature at u = {:g}: disparity {:.3f} (slope du/ds = {:.3f})", u, e.disparity,
                     -e.disparity);
       d.push_back(e.disparity);
     }
     focus = features.size() == 1 ? EpiFocus{d[0]}
                                  : EpiFocus::Through(features[0], d[0], features[1], d[1]);
-    focus_text = features.size() == 1
-                     ? fmt::format("focal plane through the feature at {:g} (disparity {:.3f})",
-                                   features[0], d[0])
-                     : fmt::format("tilted focal plane through the features at {:g} and {:g}",
-                                   features[0], features[1]);
-  } else if (!tilt.empty()) {
-    focus = EpiFocus::Through(0, tilt[0], first.image.width() - 1, tilt[1]);
-    focus_text = fmt::format("tilted focal plane, disparity {:g} to {:g}", tilt[0], tilt[1]);
+    *text = features.size() == 1
+                ? fmt::format("focal plane through the feature at {:g} (disparity {:.3f})",
+                              features[0], d[0])
+                : fmt::format("tilted focal plane through the features at {:g} and {:g}",
+                              features[0], features[1]);
+  } else if (!q.tilt.empty()) {
+    focus = EpiFocus::Through(0, q.tilt[0], first.image.width() - 1, q.tilt[1]);
+    *text = fmt::format("tilted focal plane, disparity {:g} to {:g}", q.tilt[0], q.tilt[1]);
   }
+  return focus;
+}
+
+// Fig. 5-3a: three views of the line (first, reference, last) with the pixel lines used.
+void AddViewPanels(const LightField& lf, const Epi& first, const EpiRequest& q, PlotFigure* fig) {
+  const bool by_row = q.by_row;
+  const std::vector<int>& pixels = q.pixels;
+  const std::vector<size_t> rows = {0, static_cast<size_t>(first.reference_row),
+                                    first.cameras.size() - 1};
+  for (size_t r : rows) {
+    const DataCamera& cam = lf.camera(first.cameras[r]);
+    PlotAxes ax;
+    ax.title = fmt::format("view at {} = {:.2f}", by_row ? "s" : "t", first.s[r]);
+    ax.x_label = "x (pixels)";
+    ax.y_label = "y (pixels)";
+    ax.y_down = true;
+    ax.equal_aspect = true;
+    ax.raster = PlotRaster{cam.image, -0.5, lf.width() - 0.5, -0.5, lf.height() - 0.5, true};
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      PlotSeries s;
+      s.points = by_row
+                     ? std::vector<Vec2>{Vec2(-0.5, pixels[i]), Vec2(lf.width() - 0.5, pixels[i])}
+                     : std::vector<Vec2>{Vec2(pixels[i], -0.5), Vec2(pixels[i], lf.height() - 0.5)};
+      s.color = LineColor(i);
+      s.label = fmt::format("{} = {}", by_row ? "v" : "u", pixels[i]);
+      ax.series.push_back(s);
+    }
+    ax.legend = r == rows.front();
+    fig->panels.push_back(ax);
+  }
+}
+
+// Fig. 5-3b-d: the EPIs; Fig. 5-4: the same reparameterized, on a row of their own.
+void AddEpiPanels(const std::vector<Epi>& epis, const std::vector<Epi>& reparam,
+                  const EpiRequest& q, PlotFigure* fig) {
+  const char* axis = q.by_row ? "v" : "u";
+  for (size_t i = 0; i < epis.size(); ++i) {
+    PlotAxes ax = EpiAxes(epis[i], fmt::format("EPI at {} = {}", axis, q.pixels[i]));
+    PlotSeries edge;  // a coloured rule under the title ties it to its line in the views
+    edge.points = {Vec2(-0.5, epis[i].s.front()), Vec2(-0.5, epis[i].s.back())};
+    edge.color = LineColor(i);
+    edge.width = 6;
+    ax.series.push_back(edge);
+    fig->panels.push_back(ax);
+  }
+  if (!reparam.empty())  // blank panels, so the reparameterized EPIs start a new row
+    while (fig->panels.size() % 3 != 0) fig->panels.push_back(PlotAxes{});
+  for (size_t i = 0; i < reparam.size(); ++i) {
+    PlotAxes ax = EpiAxes(reparam[i], fmt::format("reparameterized, {} = {}", axis, q.pixels[i]));
+    ax.title += q.features.empty() ? "" : " (features dashed)";
+    for (double u : q.features) {
+      PlotSeries s;
+      s.points = {Vec2(u, reparam[i].s.front()), Vec2(u, reparam[i].s.back())};
+      s.color = {1, 1, 0};
+      s.dashed = true;
+      s.width = 1;
+      ax.series.push_back(s);
+    }
+    fig->panels.push_back(ax);
+  }
+}
+
+PlotFigure EpiFigure(const LightField& lf, const EpiOptions& opt, const EpiRequest& q,
+                     const std::vector<Epi>& epis, const std::vector<Epi>& reparam,
+                     const std::string& focus_text) {
+  const Epi& first = epis[0];
+  PlotFigure fig;
+  fig.title = fmt::format("{}: {}", fs::path(opt.input).filename().string(), Describe(first.slice));
+  fig.columns = 3;
+  fig.panel_width = 330;
+  fig.panel_height = 300;
+  AddViewPanels(lf, first, q, &fig);
+  AddEpiPanels(epis, reparam, q, &fig);
+  if (!focus_text.empty()) fig.title += "; bottom: " + focus_text;
+  return fig;
+}
+
+void RunEpi(EpiOptions& opt) {
+  const EpiRequest q = ParseEpiFlags(opt);
+  CheckEpiOutputs(opt, q);
+
+  const LightField lf = LoadInput(opt.input, opt.loader);
+  std::vector<Epi> epis;
+  for (int p : q.pixels) epis.push_back(ExtractEpi(lf, {q.axis, q.line, p}));
+  const Epi& first = epis[0];
+  for (double u : q.features)
+    if (!(u >= 0 && u <= first.image.width() - 1))
+      ThrowUsageError("--feature {}: outside the EPI's columns 0..{}", u, first.image.width() - 1);
+
+  std::string focus_text;
+  const std::optional<EpiFocus> focus = ChooseFocus(lf, first, q, opt.search, &focus_text);
   if (focus) DRLF_LOG_INFO("{}", focus_text);
 
-  for (double u : measure) {
-    const SlopeEstimate e = MeasureEpiDisparity(first, u, search);
+  for (double u : q.measure) {
+    const SlopeEstimate e = MeasureEpiDisparity(first, u, q.search);
     fmt::print("u {:g}: disparity {:.4f}  slope du/ds {:.4f}  cost {:.3g}  texture {:.3g}{}\n", u,
                e.disparity, -e.disparity, e.cost, e.contrast, e.valid ? "" : "  (unreliable)");
   }
@@ -204,63 +310,7 @@ void RunEpi(EpiOptions& opt) {
   }
 
   if (!opt.figure.empty()) {
-    PlotFigure fig;
-    fig.title =
-        fmt::format("{}: {}", fs::path(opt.input).filename().string(), Describe(first.slice));
-    fig.columns = 3;
-    fig.panel_width = 330;
-    fig.panel_height = 300;
-    // Fig. 5-3a: three views of the line with the lines used.
-    const std::vector<size_t> rows = {0, static_cast<size_t>(first.reference_row),
-                                      first.cameras.size() - 1};
-    for (size_t r : rows) {
-      const DataCamera& cam = lf.camera(first.cameras[r]);
-      PlotAxes ax;
-      ax.title = fmt::format("view at {} = {:.2f}", by_row ? "s" : "t", first.s[r]);
-      ax.x_label = "x (pixels)";
-      ax.y_label = "y (pixels)";
-      ax.y_down = true;
-      ax.equal_aspect = true;
-      ax.raster = PlotRaster{cam.image, -0.5, lf.width() - 0.5, -0.5, lf.height() - 0.5, true};
-      for (size_t i = 0; i < pixels.size(); ++i) {
-        PlotSeries s;
-        s.points =
-            by_row ? std::vector<Vec2>{Vec2(-0.5, pixels[i]), Vec2(lf.width() - 0.5, pixels[i])}
-                   : std::vector<Vec2>{Vec2(pixels[i], -0.5), Vec2(pixels[i], lf.height() - 0.5)};
-        s.color = LineColor(i);
-        s.label = fmt::format("{} = {}", by_row ? "v" : "u", pixels[i]);
-        ax.series.push_back(s);
-      }
-      ax.legend = r == rows.front();
-      fig.panels.push_back(ax);
-    }
-    // Fig. 5-3b-d: the EPIs; Fig. 5-4: the same reparameterized.
-    for (size_t i = 0; i < epis.size(); ++i) {
-      PlotAxes ax = EpiAxes(epis[i], fmt::format("EPI at {} = {}", by_row ? "v" : "u", pixels[i]));
-      PlotSeries edge;  // a coloured rule under the title ties it to its line in the views
-      edge.points = {Vec2(-0.5, epis[i].s.front()), Vec2(-0.5, epis[i].s.back())};
-      edge.color = LineColor(i);
-      edge.width = 6;
-      ax.series.push_back(edge);
-      fig.panels.push_back(ax);
-    }
-    if (!reparam.empty())  // blank panels, so the reparameterized EPIs start a new row
-      while (fig.panels.size() % 3 != 0) fig.panels.push_back(PlotAxes{});
-    for (size_t i = 0; i < reparam.size(); ++i) {
-      PlotAxes ax = EpiAxes(reparam[i],
-                            fmt::format("reparameterized, {} = {}", by_row ? "v" : "u", pixels[i]));
-      ax.title += features.empty() ? "" : " (features dashed)";
-      for (double u : features) {
-        PlotSeries s;
-        s.points = {Vec2(u, reparam[i].s.front()), Vec2(u, reparam[i].s.back())};
-        s.color = {1, 1, 0};
-        s.dashed = true;
-        s.width = 1;
-        ax.series.push_back(s);
-      }
-      fig.panels.push_back(ax);
-    }
-    if (!focus_text.empty()) fig.title += "; bottom: " + focus_text;
+    const PlotFigure fig = EpiFigure(lf, opt, q, epis, reparam, focus_text);
     WriteImagesAtomically(images);
     try {
       SaveFigure(fig, opt.figure, Globals().force);
