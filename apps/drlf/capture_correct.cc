@@ -142,49 +142,59 @@ std::optional<Vec3> ParseMultipliers(const std::string& text) {
   return v;
 }
 
-void RunCaptureCorrect(CaptureCorrectOptions& opt) {
+// The flags of capture-correct, parsed and checked before any frame is read.
+struct CorrectFlags {
   std::optional<BayerPattern> bayer;
-  if (!opt.bayer.empty()) {
-    bayer = ParseBayerPattern(opt.bayer);
-    if (!bayer) ThrowUsageError("--bayer: expected rggb, bggr, grbg or gbrg, got '{}'", opt.bayer);
-  }
   std::optional<DemosaicMethod> method;
+  std::optional<Vec3> wb_numbers;  // --white-balance R,G,B
+  double hot_sigma = 6;
+  std::optional<double> impulse, flat_target, scale;
+  std::optional<std::pair<int, int>> size;
+  int bits = 16;
+};
+
+CorrectFlags ParseCorrectFlags(const CaptureCorrectOptions& opt) {
+  CorrectFlags p;
+  if (!opt.bayer.empty()) {
+    p.bayer = ParseBayerPattern(opt.bayer);
+    if (!p.bayer)
+      ThrowUsageError("--bayer: expected rggb, bggr, grbg or gbrg, got '{}'", opt.bayer);
+  }
   if (opt.demosaic != "auto") {
-    method = ParseDemosaicMethod(opt.demosaic);
-    if (!method)
+    p.method = ParseDemosaicMethod(opt.demosaic);
+    if (!p.method)
       ThrowUsageError(
           "--demosaic: expected auto, 2x2, bilinear, malvar, edge-aware, directional, vng, ppg, "
           "ahd, dcb, dht or aahd, got '{}'",
           opt.demosaic);
   }
-  std::optional<Vec3> wb_numbers;
   const std::string& wb = opt.white_balance;
   if (wb != "auto" && wb != "as-shot" && wb != "daylight" && wb != "none") {
-    wb_numbers = ParseMultipliers(wb);
-    if (!wb_numbers)
+    p.wb_numbers = ParseMultipliers(wb);
+    if (!p.wb_numbers)
       ThrowUsageError(
           "--white-balance: expected auto, as-shot, daylight, none or R,G,B multipliers, got '{}'",
           wb);
   }
   if (opt.color != "srgb" && opt.color != "camera")
     ThrowUsageError("--color: expected srgb or camera, got '{}'", opt.color);
-  const double hot_sigma = ParsePositive("--hot-sigma", opt.hot_sigma, 1000);
-  std::optional<double> impulse, flat_target, scale;
-  if (!opt.impulse.empty()) impulse = ParsePositive("--impulse-threshold", opt.impulse, 1);
+  p.hot_sigma = ParsePositive("--hot-sigma", opt.hot_sigma, 1000);
+  if (!opt.impulse.empty()) p.impulse = ParsePositive("--impulse-threshold", opt.impulse, 1);
   if (opt.flat_target != "median")
-    flat_target = ParsePositive("--flat-target", opt.flat_target, 1e6);
-  std::optional<std::pair<int, int>> size;
+    p.flat_target = ParsePositive("--flat-target", opt.flat_target, 1e6);
   if (!opt.size.empty() && !opt.scale.empty())
     ThrowUsageError("--size and --scale exclude each other");
-  if (!opt.size.empty()) size = ParseSize("--size", opt.size, 1 << 15);
-  if (!opt.scale.empty()) scale = ParsePositive("--scale", opt.scale, 16);
-  const int bits = ParseInt("--bits", opt.bits, 8, 16);
-  if (bits != 8 && bits != 16) ThrowUsageError("--bits: expected 8 or 16, got '{}'", opt.bits);
+  if (!opt.size.empty()) p.size = ParseSize("--size", opt.size, 1 << 15);
+  if (!opt.scale.empty()) p.scale = ParsePositive("--scale", opt.scale, 16);
+  p.bits = ParseInt("--bits", opt.bits, 8, 16);
+  if (p.bits != 8 && p.bits != 16) ThrowUsageError("--bits: expected 8 or 16, got '{}'", opt.bits);
   if (!opt.flat_dark.empty() && opt.flat.empty()) ThrowUsageError("--flat-dark needs --flat");
-  CheckOutputFolder(opt.output, OutputFolderPolicy());
+  return p;
+}
 
-  // The calibration files (--dark, --flat, --flat-dark, or the files of those folders) are never
-  // frames, even when they sit in RAW_DIR.
+// The frames of RAW_DIR. The calibration files (--dark, --flat, --flat-dark, or the files of those
+// folders) are never frames, even when they sit in RAW_DIR.
+std::vector<fs::path> FramesToCorrect(const CaptureCorrectOptions& opt) {
   std::vector<fs::path> calibration;
   for (const auto& [flag, path] : {std::pair{"--dark", opt.dark}, std::pair{"--flat", opt.flat},
                                    std::pair{"--flat-dark", opt.flat_dark}})
@@ -197,90 +207,160 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   });
   if (frames.empty())
     ThrowInputError("RAW_DIR {}: no frames besides the dark and flat files", opt.input);
+  return frames;
+}
+
+// The first frame, and what it says about the others and the colour steps.
+struct FirstFrame {
   FrameKind kind;
-  kind.camera_raw = IsCameraRawPath(frames[0]);
-  Image first;
+  Image mosaic;
   Vec3 multipliers = Vec3::Ones();
   Mat3 srgb_from_camera = Mat3::Identity();
-  if (kind.camera_raw) {
-    CameraRawFrame f = ReadCameraRaw(frames[0]);
-    kind.pattern = f.pattern;
-    if (bayer && *bayer != f.pattern)
-      DRLF_LOG_WARN("--bayer {}: {} states the layout {}, which is used", ToString(*bayer),
-                    frames[0].string(), ToString(f.pattern));
-    bayer = f.pattern;
-    if (wb == "auto" || wb == "as-shot") {
-      multipliers = f.as_shot_white_balance;
-      if (!f.has_as_shot_white_balance)
-        DRLF_LOG_WARN("{}: no as-shot white balance in the file; using daylight",
-                      frames[0].string());
-    } else if (wb == "daylight") {
-      multipliers = f.daylight_white_balance;
-    } else if (wb_numbers) {
-      multipliers = *wb_numbers;
-    }
-    if (opt.color == "srgb") {
-      srgb_from_camera = f.srgb_from_camera;
-      if (!f.has_color_matrix)
-        DRLF_LOG_WARN("{}: LibRaw knows no colour matrix for {} {}; colours stay the camera's",
-                      frames[0].string(), f.make, f.model);
-    }
-    DRLF_LOG_INFO(
-        "{}: {} {}, {}x{}, layout {}, black {}/{}/{}/{}, white {}, white balance {:.3f} {:.3f} "
-        "{:.3f}",
-        frames[0].string(), f.make, f.model, f.mosaic.width(), f.mosaic.height(),
-        ToString(f.pattern), f.black[0], f.black[1], f.black[2], f.black[3], f.white,
-        multipliers[0], multipliers[1], multipliers[2]);
-    first = std::move(f.mosaic);
-  } else {
-    if (wb == "as-shot" || wb == "daylight")
-      ThrowUsageError("--white-balance {}: only camera raw files state one; {} is a plain mosaic",
-                      wb, frames[0].string());
-    if (opt.color == "camera")
-      DRLF_LOG_WARN("--color camera: plain mosaics have no colour matrix; it changes nothing");
-    if (wb_numbers) {
-      if (!bayer) ThrowUsageError("--white-balance {} needs --bayer", wb);
-      multipliers = *wb_numbers;
-    }
-    first = ReadRawFrame(frames[0]);
+};
+
+// A camera raw first frame states its layout (which replaces --bayer), white balance and colour
+// matrix.
+FirstFrame ReadFirstCameraRaw(const fs::path& path, const CaptureCorrectOptions& opt,
+                              CorrectFlags* p) {
+  const std::string& wb = opt.white_balance;
+  FirstFrame first;
+  first.kind.camera_raw = true;
+  CameraRawFrame f = ReadCameraRaw(path);
+  first.kind.pattern = f.pattern;
+  if (p->bayer && *p->bayer != f.pattern)
+    DRLF_LOG_WARN("--bayer {}: {} states the layout {}, which is used", ToString(*p->bayer),
+                  path.string(), ToString(f.pattern));
+  p->bayer = f.pattern;
+  if (wb == "auto" || wb == "as-shot") {
+    first.multipliers = f.as_shot_white_balance;
+    if (!f.has_as_shot_white_balance)
+      DRLF_LOG_WARN("{}: no as-shot white balance in the file; using daylight", path.string());
+  } else if (wb == "daylight") {
+    first.multipliers = f.daylight_white_balance;
+  } else if (p->wb_numbers) {
+    first.multipliers = *p->wb_numbers;
   }
+  if (opt.color == "srgb") {
+    first.srgb_from_camera = f.srgb_from_camera;
+    if (!f.has_color_matrix)
+      DRLF_LOG_WARN("{}: LibRaw knows no colour matrix for {} {}; colours stay the camera's",
+                    path.string(), f.make, f.model);
+  }
+  const Vec3& m = first.multipliers;
+  DRLF_LOG_INFO(
+      "{}: {} {}, {}x{}, layout {}, black {}/{}/{}/{}, white {}, white balance {:.3f} {:.3f} "
+      "{:.3f}",
+      path.string(), f.make, f.model, f.mosaic.width(), f.mosaic.height(), ToString(f.pattern),
+      f.black[0], f.black[1], f.black[2], f.black[3], f.white, m[0], m[1], m[2]);
+  first.mosaic = std::move(f.mosaic);
+  return first;
+}
+
+FirstFrame ReadFirstFrame(const fs::path& path, const CaptureCorrectOptions& opt, CorrectFlags* p) {
+  if (IsCameraRawPath(path)) return ReadFirstCameraRaw(path, opt, p);
+  const std::string& wb = opt.white_balance;
+  FirstFrame first;
+  if (wb == "as-shot" || wb == "daylight")
+    ThrowUsageError("--white-balance {}: only camera raw files state one; {} is a plain mosaic", wb,
+                    path.string());
+  if (opt.color == "camera")
+    DRLF_LOG_WARN("--color camera: plain mosaics have no colour matrix; it changes nothing");
+  if (p->wb_numbers) {
+    if (!p->bayer) ThrowUsageError("--white-balance {} needs --bayer", wb);
+    first.multipliers = *p->wb_numbers;
+  }
+  first.mosaic = ReadRawFrame(path);
+  return first;
+}
+
+// The master dark, the flat-field gain and the pixels to repair in every frame.
+struct Calibration {
+  Image dark, gain;
+  std::vector<uint8_t> defects;
+};
+
+Calibration MakeCalibration(const CaptureCorrectOptions& opt, const CorrectFlags& p,
+                            const FrameKind& kind, int w, int h) {
+  Calibration c{Image(w, h, 1), Image(w, h, 1), std::vector<uint8_t>(static_cast<size_t>(w) * h)};
+  if (!opt.dark.empty()) {
+    c.dark = AverageOf("--dark", opt.dark, kind, w, h);
+    c.defects = DetectHotPixels(c.dark, p.hot_sigma);
+    DRLF_LOG_INFO("--dark: {} hot pixels", std::count(c.defects.begin(), c.defects.end(), 1));
+  }
+  for (size_t i = 0; i < c.gain.num_values(); ++i) c.gain.data<float>()[i] = 1.0f;
+  if (!opt.flat.empty()) {
+    const Image flat_dark =
+        opt.flat_dark.empty() ? c.dark : AverageOf("--flat-dark", opt.flat_dark, kind, w, h);
+    const Image flat = SubtractDark(AverageOf("--flat", opt.flat, kind, w, h), flat_dark);
+    // Camera raw: the target is what the flat's green maps to (its colours keep their balance).
+    const double target = p.flat_target     ? *p.flat_target
+                          : kind.camera_raw ? ColourMedian(flat, kind.pattern, 1)
+                                            : MedianValue(flat);
+    std::vector<uint8_t> dead;
+    c.gain = FlatFieldGain(flat, target, 0.05, &dead);
+    // A camera raw file's white balance and matrix expect the sensor's own colour balance.
+    if (kind.camera_raw) KeepColourBalance(&c.gain, flat, kind.pattern);
+    for (size_t i = 0; i < dead.size(); ++i) c.defects[i] |= dead[i];
+    DRLF_LOG_INFO("--flat: target {:.4f}, {} pixels too dark to correct", target,
+                  std::count(dead.begin(), dead.end(), 1));
+  }
+  return c;
+}
+
+// The summary of the first frame: raw | master dark | flat gain | defects | corrected mosaic |
+// demosaiced | resampled (when resampled).
+std::vector<Image> SummaryTiles(const Image& raw, const Calibration& cal,
+                                const std::vector<uint8_t>& mask, const Image& corrected,
+                                const Image& rgb, const Image* resampled) {
+  std::vector<Image> tiles;
+  const auto [rlo, rhi] = Range(raw);
+  tiles.push_back(Tile(raw, rlo, rhi));
+  const auto [dlo, dhi] = Range(cal.dark);
+  tiles.push_back(Tile(cal.dark, dlo, dhi + 1e-6f));
+  const auto [glo, ghi] = Range(cal.gain);
+  tiles.push_back(Tile(cal.gain, glo, ghi + 1e-6f));
+  Image m(raw.width(), raw.height(), 1);
+  for (size_t k = 0; k < mask.size(); ++k) m.data<float>()[k] = mask[k];
+  tiles.push_back(Tile(m, 0.0f, 1.0f));
+  const auto [clo, chi] = Range(corrected);
+  tiles.push_back(Tile(corrected, clo, chi));
+  Image shown = rgb;
+  ClampValues(&shown);
+  tiles.push_back(shown);
+  if (resampled) tiles.push_back(*resampled);
+  return tiles;
+}
+
+void RunCaptureCorrect(CaptureCorrectOptions& opt) {
+  CorrectFlags p = ParseCorrectFlags(opt);
+  CheckOutputFolder(opt.output, OutputFolderPolicy());
+
+  const std::vector<fs::path> frames = FramesToCorrect(opt);
+  const FirstFrame first_frame = ReadFirstFrame(frames[0], opt, &p);
+  const FrameKind& kind = first_frame.kind;
+  const Image& first = first_frame.mosaic;
+  const Vec3& multipliers = first_frame.multipliers;
+  const Mat3& srgb_from_camera = first_frame.srgb_from_camera;
+  const std::optional<BayerPattern>& bayer = p.bayer;
+  const auto& impulse = p.impulse;
   // LibRaw's algorithms for camera raw files (DHT measured best of them), drlf's directional
   // method for plain mosaics.
-  if (!method) method = kind.camera_raw ? DemosaicMethod::kDht : DemosaicMethod::kDirectional;
+  const DemosaicMethod method = p.method          ? *p.method
+                                : kind.camera_raw ? DemosaicMethod::kDht
+                                                  : DemosaicMethod::kDirectional;
   const bool balance = (multipliers - Vec3::Ones()).cwiseAbs().maxCoeff() > 0;
   const bool use_matrix = !srgb_from_camera.isIdentity(0.0);
   const int w = first.width(), h = first.height();
 
-  Image dark(w, h, 1);
-  std::vector<uint8_t> defects(static_cast<size_t>(w) * h, 0);
-  if (!opt.dark.empty()) {
-    dark = AverageOf("--dark", opt.dark, kind, w, h);
-    defects = DetectHotPixels(dark, hot_sigma);
-    DRLF_LOG_INFO("--dark: {} hot pixels", std::count(defects.begin(), defects.end(), 1));
-  }
-  Image gain(w, h, 1);
-  for (size_t i = 0; i < gain.num_values(); ++i) gain.data<float>()[i] = 1.0f;
-  if (!opt.flat.empty()) {
-    const Image flat_dark =
-        opt.flat_dark.empty() ? dark : AverageOf("--flat-dark", opt.flat_dark, kind, w, h);
-    const Image flat = SubtractDark(AverageOf("--flat", opt.flat, kind, w, h), flat_dark);
-    // Camera raw: the target is what the flat's green maps to (its colours keep their balance).
-    const double target = flat_target       ? *flat_target
-                          : kind.camera_raw ? ColourMedian(flat, kind.pattern, 1)
-                                            : MedianValue(flat);
-    std::vector<uint8_t> dead;
-    gain = FlatFieldGain(flat, target, 0.05, &dead);
-    // A camera raw file's white balance and matrix expect the sensor's own colour balance.
-    if (kind.camera_raw) KeepColourBalance(&gain, flat, kind.pattern);
-    for (size_t i = 0; i < dead.size(); ++i) defects[i] |= dead[i];
-    DRLF_LOG_INFO("--flat: target {:.4f}, {} pixels too dark to correct", target,
-                  std::count(dead.begin(), dead.end(), 1));
-  }
+  const Calibration cal = MakeCalibration(opt, p, kind, w, h);
+  const Image& dark = cal.dark;
+  const Image& gain = cal.gain;
+  const std::vector<uint8_t>& defects = cal.defects;
   int out_w = w, out_h = h;
-  if (size) std::tie(out_w, out_h) = *size;
-  if (scale) {
-    out_w = std::max(1, static_cast<int>(std::lround(w * *scale)));
-    out_h = std::max(1, static_cast<int>(std::lround(h * *scale)));
+  if (p.size) std::tie(out_w, out_h) = *p.size;
+  if (p.scale) {
+    out_w = std::max(1, static_cast<int>(std::lround(w * *p.scale)));
+    out_h = std::max(1, static_cast<int>(std::lround(h * *p.scale)));
   }
 
   StagedFolder staged(opt.output, OutputFolderPolicy());
@@ -307,7 +387,7 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
         // white; flat-fielded values may legitimately pass 1 and are kept.
         if (opt.flat.empty()) ClampValues(&balanced, 0.0f, 1.0f);
       }
-      rgb = Demosaic(balanced, *bayer, *method);
+      rgb = Demosaic(balanced, *bayer, method);
       if (use_matrix) rgb = ApplyColorMatrix(rgb, srgb_from_camera);
     } else {
       rgb = Tile(corrected, 0.0f, 1.0f);
@@ -315,26 +395,11 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
     Image final_image = (out_w != w || out_h != h) ? Resample(rgb, out_w, out_h, opt.filter) : rgb;
     ClampValues(&final_image);
     WriteOptions wo;
-    wo.bits = bits;
+    wo.bits = p.bits;
     WriteImage(staged.path() / (frames[i].stem().string() + ".png"), final_image, wo);
     if (i == 0 && !opt.no_summary) {
-      // raw | master dark | flat gain | defects | corrected mosaic | demosaiced | resampled
-      std::vector<Image> tiles;
-      const auto [rlo, rhi] = Range(raw);
-      tiles.push_back(Tile(raw, rlo, rhi));
-      const auto [dlo, dhi] = Range(dark);
-      tiles.push_back(Tile(dark, dlo, dhi + 1e-6f));
-      const auto [glo, ghi] = Range(gain);
-      tiles.push_back(Tile(gain, glo, ghi + 1e-6f));
-      Image m(w, h, 1);
-      for (size_t k = 0; k < mask.size(); ++k) m.data<float>()[k] = mask[k];
-      tiles.push_back(Tile(m, 0.0f, 1.0f));
-      const auto [clo, chi] = Range(corrected);
-      tiles.push_back(Tile(corrected, clo, chi));
-      Image shown = rgb;
-      ClampValues(&shown);
-      tiles.push_back(shown);
-      if (out_w != w || out_h != h) tiles.push_back(final_image);
+      std::vector<Image> tiles = SummaryTiles(raw, cal, mask, corrected, rgb,
+                                              out_w != w || out_h != h ? &final_image : nullptr);
       std::lock_guard lock(summary_mutex);
       summary = std::move(tiles);
     }
@@ -347,7 +412,7 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
   }
   staged.Commit();
   DRLF_LOG_INFO("wrote {} frames ({}x{}{}{}) to {}; {} pixels repaired{}", frames.size(), out_w,
-                out_h, bayer ? ", demosaiced " + ToString(*method) : ", grey",
+                out_h, bayer ? ", demosaiced " + ToString(method) : ", grey",
                 kind.camera_raw ? (use_matrix ? ", sRGB" : ", camera colours") : "", opt.output,
                 repaired.load(), opt.no_summary ? "" : "; summary.png shows the steps");
 }
