@@ -96,8 +96,7 @@ master dark (H, W) subtracted, then the flat field's gain applied, where gain = 
 (flat - dark) per pixel (flat_target: the dark-subtracted flat's median by default). float32
 (H, W). Average several darks with numpy first (the master dark).)");
 
-  py::class_<PyLightField, std::shared_ptr<PyLightField>> lf_class(
-      m.attr("LightField").cast<py::class_<PyLightField, std::shared_ptr<PyLightField>>>());
+  LightFieldClass lf_class = LightFieldClassOf(m);
   lf_class.def(
       "rectify",
       [](const PyLightField& l, std::optional<double> focal_px, bool per_view) {

@@ -29,6 +29,11 @@ struct PyLightField {
   std::string cache;              // the .drlfcache it was memory-mapped from, if any
   double data_focal_scale = 1.0;  // its data cameras' focal lengths times this (Section 9.2)
 };
+using LightFieldClass = py::class_<PyLightField, std::shared_ptr<PyLightField>>;
+// The module's LightField class (bound by BindLightField), for the other areas to add methods to.
+inline LightFieldClass LightFieldClassOf(py::module_& m) {
+  return m.attr("LightField").cast<LightFieldClass>();
+}
 
 // A read-only NumPy array onto an image's pixels, without a copy: (H, W, C) of uint8, uint16 or
 // float32 as stored. `base` (the object that owns the pixels) becomes the array's base.

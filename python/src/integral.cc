@@ -110,12 +110,64 @@ std::optional<double> Finite(const char* what, std::optional<double> v) {
   return v;
 }
 
-// The line of cameras of a quilt or a lenticular print: on the view's camera row when the caller
-// gave a view, else on the middle row (drlf quilt's and drlf lenticular's rule).
-QuiltCameraOptions CameraLineFor(const LightField& lf, const ResolvedView& r, bool names_camera,
-                                 std::optional<double> s_min, std::optional<double> s_max) {
-  return QuiltCameraOptionsForView(lf, r.settings.focal, names_camera ? &r.camera : nullptr, s_min,
-                                   s_max);
+// The view of a quilt or a lenticular print (the camera keywords refused), with the first and last
+// camera's s checked.
+View ViewForCameraLine(const char* function, const PyLightField& l, const py::object& view,
+                       const py::dict& kw, std::optional<double> s_min,
+                       std::optional<double> s_max) {
+  Finite("s_min", s_min);
+  Finite("s_max", s_max);
+  RejectCameraKeywords(function, kw);
+  return ViewForLightField(ViewFromKeywords(l, view, kw), *l.lf);
+}
+
+// The view resolved, and the line of cameras of a quilt or a lenticular print: on the view's
+// camera row when the caller gave a view, else on the middle row (drlf quilt's and drlf
+// lenticular's rule).
+struct CameraLine {
+  ResolvedView resolved;
+  QuiltCameraOptions cameras;
+};
+CameraLine ResolveCameraLine(const LightField& lf, const View& v, bool names_camera,
+                             std::optional<double> s_min, std::optional<double> s_max) {
+  CameraLine line{ResolveView(lf, v), {}};
+  const ResolvedView& r = line.resolved;
+  line.cameras = QuiltCameraOptionsForView(lf, r.settings.focal, names_camera ? &r.camera : nullptr,
+                                           s_min, s_max);
+  return line;
+}
+
+// The quilt layout of a device preset with the keywords' overrides (drlf quilt's --tiles, --size,
+// --aspect); ValueError naming the keyword.
+QuiltLayout QuiltLayoutFrom(const std::string& device, std::optional<int> columns,
+                            std::optional<int> rows, std::optional<int> width,
+                            std::optional<int> height, std::optional<double> aspect) {
+  const auto preset = FindQuiltPreset(device);
+  if (!preset) {
+    std::string names;
+    for (const auto& p : QuiltPresets()) names += (names.empty() ? "" : ", ") + p.name;
+    ThrowValue("device", "unknown device '" + device + "' (presets: " + names + ")");
+  }
+  QuiltLayout layout = QuiltLayoutOf(*preset);
+  auto count = [](const char* what, int v, int max) {
+    if (v < 1 || v > max) ThrowValue(what, fmt::format("expected 1 to {}, got {}", max, v));
+    return v;
+  };
+  if (columns) layout.cols = count("columns", *columns, 100);
+  if (rows) layout.rows = count("rows", *rows, 100);
+  if (width) layout.width = count("width", *width, 32768);
+  if (height) layout.height = count("height", *height, 32768);
+  if (aspect) {
+    if (!(std::isfinite(*aspect) && *aspect > 0 && *aspect <= 100))
+      ThrowValue("aspect", fmt::format("expected a number in (0, 100], got {:g}", *aspect));
+    layout.aspect = *aspect;
+  }
+  try {
+    ValidateQuiltLayout(layout);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(std::string("columns, rows, width, height: ") + e.what());
+  }
+  return layout;
 }
 
 constexpr const char* kLensKeywords =
@@ -125,12 +177,8 @@ drlf.lens_arrays()), with overrides layout ('hex', 'square', 'lenticular'), pitc
 lens_focal (mm, the sheet's thickness), sheet=(width, height) in mm (default 100x75) and dpi, as
 drlf integral's --lens, --layout, --pitch, --lens-focal, --sheet and --dpi.)";
 
-}  // namespace
-
-void BindIntegral(py::module_& m) {
-  py::class_<PyLightField, std::shared_ptr<PyLightField>> lf_class(
-      m.attr("LightField").cast<py::class_<PyLightField, std::shared_ptr<PyLightField>>>());
-
+// LightField.integral.
+void DefIntegral(LightFieldClass& lf_class) {
   lf_class.def(
       "integral",
       [](const PyLightField& l, const py::object& view, const std::string& lens,
@@ -195,7 +243,10 @@ surface where the focus meets the central view's axis, so objects in focus appea
 surface. array_width: the sheet's width in world units (default: the camera's field of view there).
 )") + kLensKeywords)
           .c_str());
+}
 
+// LightField.quilt.
+void DefQuilt(LightFieldClass& lf_class) {
   lf_class.def(
       "quilt",
       [](const PyLightField& l, const py::object& view, const std::string& device,
@@ -203,48 +254,21 @@ surface. array_width: the sheet's width in world units (default: the camera's fi
          std::optional<int> height, std::optional<double> aspect, std::optional<double> s_min,
          std::optional<double> s_max, const py::kwargs& kw) {
         const LightField& lf = *l.lf;
-        const auto preset = FindQuiltPreset(device);
-        if (!preset) {
-          std::string names;
-          for (const auto& p : QuiltPresets()) names += (names.empty() ? "" : ", ") + p.name;
-          ThrowValue("device", "unknown device '" + device + "' (presets: " + names + ")");
-        }
-        QuiltLayout layout = QuiltLayoutOf(*preset);
-        auto count = [](const char* what, int v, int max) {
-          if (v < 1 || v > max) ThrowValue(what, fmt::format("expected 1 to {}, got {}", max, v));
-          return v;
-        };
-        if (columns) layout.cols = count("columns", *columns, 100);
-        if (rows) layout.rows = count("rows", *rows, 100);
-        if (width) layout.width = count("width", *width, 32768);
-        if (height) layout.height = count("height", *height, 32768);
-        if (aspect) {
-          if (!(std::isfinite(*aspect) && *aspect > 0 && *aspect <= 100))
-            ThrowValue("aspect", fmt::format("expected a number in (0, 100], got {:g}", *aspect));
-          layout.aspect = *aspect;
-        }
-        try {
-          ValidateQuiltLayout(layout);
-        } catch (const InputError& e) {
-          throw std::invalid_argument(std::string("columns, rows, width, height: ") + e.what());
-        }
-        Finite("s_min", s_min);
-        Finite("s_max", s_max);
-        RejectCameraKeywords("quilt", kw);
-        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
+        const QuiltLayout layout = QuiltLayoutFrom(device, columns, rows, width, height, aspect);
+        const View v = ViewForCameraLine("quilt", l, view, kw, s_min, s_max);
         Image quilt;
         {
           py::gil_scoped_release release;
-          const ResolvedView r = ResolveView(lf, v);
-          const QuiltCameraOptions co = CameraLineFor(lf, r, !view.is_none(), s_min, s_max);
+          const CameraLine line = ResolveCameraLine(lf, v, !view.is_none(), s_min, s_max);
           std::vector<DesiredCamera> cameras;
           try {
-            cameras = QuiltCameras(lf, layout, co);
+            cameras = QuiltCameras(lf, layout, line.cameras);
           } catch (const InputError& e) {
             throw std::invalid_argument(std::string("s_min, s_max: ") + e.what());
           }
           quilt = Rendered([&] {
-            return RenderQuilt(lf, layout, cameras, r.settings, RendererFor(v.renderer), false);
+            return RenderQuilt(lf, layout, cameras, line.resolved.settings, RendererFor(v.renderer),
+                               false);
           });
         }
         return TakeImage(std::move(quilt), false);
@@ -268,7 +292,10 @@ None, with drlf.View's keywords but not the camera's: TypeError) gives the focus
 renderer; given a view, the views lie on its camera's row of the camera surface, else on the
 middle row. ValueError naming the keyword for a bad value, and 'focus' for a
 focus that meets the central axis at infinity. The GIL is released while rendering.)");
+}
 
+// LightField.lenticular and drlf.lenticular_test_strip.
+void DefLenticular(py::module_& m, LightFieldClass& lf_class) {
   lf_class.def(
       "lenticular",
       [](const PyLightField& l, const py::object& view, const std::string& lens,
@@ -283,17 +310,14 @@ focus that meets the central axis at infinity. The GIL is released while renderi
         if (views && (*views < 2 || *views > 256))
           ThrowValue("views", fmt::format("expected 2 to 256 views, got {}", *views));
         const int n = views ? *views : DefaultLenticularViews(array);
-        Finite("s_min", s_min);
-        Finite("s_max", s_max);
-        RejectCameraKeywords("lenticular", kw);
-        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
+        const View v = ViewForCameraLine("lenticular", l, view, kw, s_min, s_max);
         Image print;
         {
           py::gil_scoped_release release;
-          const ResolvedView r = ResolveView(lf, v);
-          const QuiltCameraOptions co = CameraLineFor(lf, r, !view.is_none(), s_min, s_max);
+          const CameraLine line = ResolveCameraLine(lf, v, !view.is_none(), s_min, s_max);
           print = Rendered([&] {
-            return RenderLenticular(lf, array, n, co, r.settings, RendererFor(v.renderer));
+            return RenderLenticular(lf, array, n, line.cameras, line.resolved.settings,
+                                    RendererFor(v.renderer));
           });
         }
         return TakeImage(std::move(print), false);
@@ -348,7 +372,53 @@ at that pitch, labelled; lpi lists the bands' pitches top to bottom. Seen throug
 band at the sheet's true pitch looks flat.
 )") + kLensKeywords)
           .c_str());
+}
 
+// The print of integral_view: a file (with the sidecar drlf integral wrote beside it, into *info)
+// or an array.
+Image ReadPrintArgument(const py::object& print_in, std::optional<PrintInfo>* info) {
+  if (py::isinstance<py::str>(print_in) || py::hasattr(print_in, "__fspath__")) {
+    const fs::path path = py::str(print_in).cast<std::string>();
+    py::gil_scoped_release release;
+    if (!fs::exists(path)) throw InputError(path.string() + ": the print does not exist");
+    if (fs::exists(PrintInfoPath(path))) *info = ReadPrintInfo(PrintInfoPath(path));
+    return ReadImage(path);
+  }
+  return FloatImageFromArray(print_in, "print", 3);
+}
+
+using Triple = std::tuple<double, double, double>;
+
+// integral_view's eye: infinitely far in direction, else at eye_world (through the print's
+// placement), else at eye_mm on the sheet; ValueError naming the keyword.
+Eye EyeFrom(const Triple& eye_mm, const std::optional<Triple>& eye_world,
+            const std::optional<Triple>& direction, const std::optional<PrintInfo>& info) {
+  auto vec = [](const Triple& v) { return Vec3(std::get<0>(v), std::get<1>(v), std::get<2>(v)); };
+  if (direction) {
+    const Vec3 d = vec(*direction);
+    if (!(d.allFinite() && d.z() > 0))
+      ThrowValue("direction", "expected a finite direction towards the viewer (z > 0)");
+    return Eye::InDirection(d);
+  }
+  if (eye_world) {
+    if (!info)
+      ThrowValue("eye_world",
+                 "needs the print's placement: a print file with the .json "
+                 "drlf integral writes beside it");
+    const Vec3 w = vec(*eye_world);
+    if (!w.allFinite()) ThrowValue("eye_world", "expected a finite point");
+    const Eye eye = Eye::At(info->placement.SheetFromWorld(w));
+    if (!(eye.v.z() > 0)) ThrowValue("eye_world", "the eye must be in front of the sheet");
+    return eye;
+  }
+  const Vec3 e = vec(eye_mm);
+  if (!(e.allFinite() && e.z() > 0))
+    ThrowValue("eye", "the eye must be in front of the sheet (z > 0 mm)");
+  return Eye::At(e);
+}
+
+// drlf.integral_view.
+void DefIntegralView(py::module_& m) {
   m.def(
       "integral_view",
       [](const py::object& print_in, const std::optional<std::string>& lens,
@@ -358,18 +428,8 @@ band at the sheet's true pitch looks flat.
          std::optional<std::tuple<double, double, double>> eye_world,
          std::optional<std::tuple<double, double, double>> direction, bool blockers, double scale,
          bool lenslets) {
-        // The print: a file (with the sidecar drlf integral wrote beside it) or an array.
-        Image print;
         std::optional<PrintInfo> info;
-        if (py::isinstance<py::str>(print_in) || py::hasattr(print_in, "__fspath__")) {
-          const fs::path path = py::str(print_in).cast<std::string>();
-          py::gil_scoped_release release;
-          if (!fs::exists(path)) throw InputError(path.string() + ": the print does not exist");
-          if (fs::exists(PrintInfoPath(path))) info = ReadPrintInfo(PrintInfoPath(path));
-          print = ReadImage(path);
-        } else {
-          print = FloatImageFromArray(print_in, "print", 3);
-        }
+        const Image print = ReadPrintArgument(print_in, &info);
         LensArray array;
         if (lens) {
           array = LensArrayFrom(*lens, layout, pitch, lens_focal, sheet, dpi);
@@ -386,27 +446,7 @@ band at the sheet's true pitch looks flat.
         }
         if (!(std::isfinite(scale) && scale > 0 && scale <= 100))
           ThrowValue("scale", fmt::format("expected pixels per mm in (0, 100], got {:g}", scale));
-        Eye eye;
-        if (direction) {
-          const Vec3 d(std::get<0>(*direction), std::get<1>(*direction), std::get<2>(*direction));
-          if (!(d.allFinite() && d.z() > 0))
-            ThrowValue("direction", "expected a finite direction towards the viewer (z > 0)");
-          eye = Eye::InDirection(d);
-        } else if (eye_world) {
-          if (!info)
-            ThrowValue("eye_world",
-                       "needs the print's placement: a print file with the .json "
-                       "drlf integral writes beside it");
-          const Vec3 w(std::get<0>(*eye_world), std::get<1>(*eye_world), std::get<2>(*eye_world));
-          if (!w.allFinite()) ThrowValue("eye_world", "expected a finite point");
-          eye = Eye::At(info->placement.SheetFromWorld(w));
-          if (!(eye.v.z() > 0)) ThrowValue("eye_world", "the eye must be in front of the sheet");
-        } else {
-          const Vec3 e(std::get<0>(eye_mm), std::get<1>(eye_mm), std::get<2>(eye_mm));
-          if (!(e.allFinite() && e.z() > 0))
-            ThrowValue("eye", "the eye must be in front of the sheet (z > 0 mm)");
-          eye = Eye::At(e);
-        }
+        const Eye eye = EyeFrom(eye_mm, eye_world, direction, info);
         if (print.width() != array.print_width() || print.height() != array.print_height())
           ThrowValue("print",
                      fmt::format("{} x {} pixels, but the lens array's print ({} at {:g} "
@@ -454,7 +494,10 @@ given. eye=(x, y, z) mm from the sheet centre (x right, y down, z towards the vi
 direction=(x, y, z): an eye infinitely far that way. Walk the eye for an animation.
 )") + kLensKeywords)
           .c_str());
+}
 
+// drlf.quilt_name, drlf.quilt_presets and drlf.lens_arrays.
+void DefPresets(py::module_& m) {
   m.def(
       "quilt_name",
       [](const std::string& stem, int columns, int rows, double aspect) {
@@ -486,6 +529,17 @@ direction=(x, y, z): an eye infinitely far that way. Walk the eye for an animati
         return d;
       },
       "The lens array presets: name -> dict(description, layout, pitch, lens_focal, sheet, dpi).");
+}
+
+}  // namespace
+
+void BindIntegral(py::module_& m) {
+  LightFieldClass lf_class = LightFieldClassOf(m);
+  DefIntegral(lf_class);
+  DefQuilt(lf_class);
+  DefLenticular(m, lf_class);
+  DefIntegralView(m);
+  DefPresets(m);
 }
 
 }  // namespace drlf::python

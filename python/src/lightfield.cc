@@ -105,9 +105,8 @@ struct PyCamera {
   const DataCamera& cam() const { return lf->camera(index); }
 };
 
-}  // namespace
-
-void BindLightField(py::module_& m) {
+// DisparityModel, CameraSurface and Camera: the geometry a LightField hands out.
+void BindGeometry(py::module_& m) {
   py::class_<DisparityModel>(m, "DisparityModel", R"(The relation d = alpha q + beta between
 disparity d (pixels per camera spacing, HCI sign) and the inverse distance q = 1/z of a plane
 parallel to the camera surface (docs/conventions.md).)")
@@ -158,15 +157,19 @@ origin + s * s_axis + t * t_axis; |s_axis| = |t_axis| = one camera spacing (thes
       .def("__repr__", [](const PyCamera& c) {
         return "<drlf.Camera " + std::to_string(c.index) + " '" + c.cam().name + "'>";
       });
+}
 
-  py::class_<PyLightField, std::shared_ptr<PyLightField>>(m, "LightField", R"(A loaded light field
+constexpr const char* kLightFieldDoc = R"(A loaded light field
 (thesis Ch. 3): data cameras D(s, t) on a camera surface, each with its image and projection.
 
 Open one with drlf.open(path). Views are read-only NumPy arrays onto the library's own storage
 (for a .drlfcache, onto the memory-mapped file): no copy is made, and each array keeps the light
-field alive.)")
-      .def_property_readonly(
-          "path", [](const PyLightField& l) { return l.path; }, "What drlf.open was given.")
+field alive.)";
+
+// The LightField's read-only description: where it came from, its size, grid and geometry.
+void DefLightFieldProperties(LightFieldClass& c) {
+  c.def_property_readonly(
+       "path", [](const PyLightField& l) { return l.path; }, "What drlf.open was given.")
       .def_property_readonly(
           "cache",
           [](const PyLightField& l) -> py::object {
@@ -235,14 +238,18 @@ field alive.)")
               out.append(PyCamera{l.lf, static_cast<int>(i)});
             return out;
           },
-          "The data cameras (list of Camera), in row-major grid order for grids.")
-      .def(
-          "camera_index",
-          [](const PyLightField& l, const py::object& ref) {
-            return CameraIndex(*l.lf, ref, "camera");
-          },
-          py::arg("camera"),
-          "Index of a camera named by an index, (row, col) or 'R,C'; ValueError if none.")
+          "The data cameras (list of Camera), in row-major grid order for grids.");
+}
+
+// Its views (without a copy), a scaled copy, the cache writer and pickling.
+void DefLightFieldMethods(LightFieldClass& c) {
+  c.def(
+       "camera_index",
+       [](const PyLightField& l, const py::object& ref) {
+         return CameraIndex(*l.lf, ref, "camera");
+       },
+       py::arg("camera"),
+       "Index of a camera named by an index, (row, col) or 'R,C'; ValueError if none.")
       .def(
           "view",
           [](const py::object& self, const py::object& ref) {
@@ -305,7 +312,10 @@ differs from the light field's factor raise ValueError. ValueError unless 0.01 <
                               py::make_tuple(l.cache.empty() ? l.path : l.cache,
                                              l.cache.empty() ? l.options : py::dict()));
       });
+}
 
+// drlf.open, read_image, write_image and synth.
+void BindFunctions(py::module_& m) {
   m.def("open", &Open, py::arg("path"), R"(Opens a light field, as `drlf LF ...` reads one.
 
 path: a folder (Stanford, HCI, old HCI, light-field-renderer, plain grid, or one holding
@@ -383,6 +393,16 @@ FileExistsError when the file exists and not overwrite.)");
 exactly; `drlf synth`) as a drlf folder: lightfield.json, views/, depth/depth_RR_CC.pfm
 (camera-space z) and scene.json. scene: 'default', 'slanted', 'weak-texture' or
 'fine-occluders'. size: (width, height).)");
+}
+
+}  // namespace
+
+void BindLightField(py::module_& m) {
+  BindGeometry(m);
+  LightFieldClass c(m, "LightField", kLightFieldDoc);
+  DefLightFieldProperties(c);
+  DefLightFieldMethods(c);
+  BindFunctions(m);
 }
 
 }  // namespace drlf::python

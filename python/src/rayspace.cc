@@ -40,8 +40,7 @@ py::array GridArray(const Grid& g) {
 }  // namespace
 
 void BindRaySpace(py::module_& m) {
-  py::class_<PyLightField, std::shared_ptr<PyLightField>> lf_class(
-      m.attr("LightField").cast<py::class_<PyLightField, std::shared_ptr<PyLightField>>>());
+  LightFieldClass lf_class = LightFieldClassOf(m);
   lf_class.def(
       "epi",
       [](const PyLightField& l, std::optional<int> row, std::optional<int> v,
