@@ -293,22 +293,17 @@ std::string ToString(SceneObject::Kind kind) {
   return "?";
 }
 
-SyntheticScene SyntheticScene::Default() { return Make(SceneKind::kDefault); }
+namespace {
 
-SyntheticScene SyntheticScene::Make(SceneKind kind) {
-  SyntheticScene scene;
-  std::vector<Primitive> prims;
+// Adds the objects of a scene with their primitives, ids 1, 2, ... in the order added.
+class SceneBuilder {
+ public:
+  SceneBuilder(std::vector<SceneObject>* objects, std::vector<Primitive>* prims)
+      : objects_(objects), prims_(prims) {}
 
-  auto add_object = [&](SceneObject obj, Primitive prim) {
-    obj.id = static_cast<int>(scene.objects_.size()) + 1;
-    prim.id = obj.id;
-    ComputeBounds(&prim);
-    scene.objects_.push_back(std::move(obj));
-    prims.push_back(prim);
-  };
   // A rectangle with centre c, in-plane unit axes u (image x) and v (image y), half sizes hu, hv.
-  auto panel = [&](const std::string& name, const Vec3& c, const Vec3& u, const Vec3& v, double hu,
-                   double hv, const Texture& tex) {
+  void Panel(const std::string& name, const Vec3& c, const Vec3& u, const Vec3& v, double hu,
+             double hv, const Texture& tex) {
     Vec3 n = u.cross(v).normalized();
     if (n.z() > 0) n = -n;  // face the cameras
     SceneObject obj;
@@ -328,9 +323,9 @@ SyntheticScene SyntheticScene::Make(SceneKind kind) {
     p.half = Vec3(hu, hv, 0);
     p.z_ref = c.z();
     p.texture = tex;
-    add_object(obj, p);
-  };
-  auto box = [&](const std::string& name, const Vec3& c, const Vec3& half, const Texture& tex) {
+    Add(obj, p);
+  }
+  void Box(const std::string& name, const Vec3& c, const Vec3& half, const Texture& tex) {
     SceneObject obj;
     obj.kind = SceneObject::Kind::kBox;
     obj.name = name;
@@ -343,9 +338,9 @@ SyntheticScene SyntheticScene::Make(SceneKind kind) {
     p.half = half;
     p.shaded = true;
     p.texture = tex;
-    add_object(obj, p);
-  };
-  auto sphere = [&](const std::string& name, const Vec3& c, double r, const Texture& tex) {
+    Add(obj, p);
+  }
+  void Sphere(const std::string& name, const Vec3& c, double r, const Texture& tex) {
     SceneObject obj;
     obj.kind = SceneObject::Kind::kSphere;
     obj.name = name;
@@ -358,203 +353,226 @@ SyntheticScene SyntheticScene::Make(SceneKind kind) {
     p.radius = r;
     p.shaded = true;
     p.texture = tex;
-    add_object(obj, p);
-  };
+    Add(obj, p);
+  }
 
+ private:
+  void Add(SceneObject obj, Primitive prim) {
+    obj.id = static_cast<int>(objects_->size()) + 1;
+    prim.id = obj.id;
+    ComputeBounds(&prim);
+    objects_->push_back(std::move(obj));
+    prims_->push_back(prim);
+  }
+
+  std::vector<SceneObject>* objects_;
+  std::vector<Primitive>* prims_;
+};
+
+// SceneKind::kDefault. Wavelengths below are in world units; at depth z a world unit spans about
+// 343 / z pixels of a default view. Shortest waves are about 28 px in the centre view, except on
+// the middle panel (below). Blue wall at z = 110 (3.1 px per unit); 800 x 800 units, far beyond
+// every view's frustum.
+void AddDefaultScene(SceneBuilder* to) {
   const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
-  switch (kind) {
-    case SceneKind::kDefault: {
-      // Wavelengths below are in world units; at depth z a world unit spans about 343 / z pixels of
-      // a default view. Shortest waves are about 28 px in the centre view, except on the middle
-      // panel (below). Blue wall at z = 110 (3.1 px per unit); 800 x 800 units, far beyond every
-      // view's frustum.
-      panel("back wall", Vec3(0, 0, 110), ex, ey, 400, 400,
+  to->Panel("back wall", Vec3(0, 0, 110), ex, ey, 400, 400,
             MakeTexture({0.10, 0.20, 0.50}, {0.55, 0.80, 1.00},
                         {{9.0, Dir2(20), 0.12, 0.3},
                          {13.0, Dir2(105), 0.12, 1.9},
                          {21.0, Dir2(60), 0.11, 4.1},
                          {37.0, Dir2(150), 0.10, 2.6}}));
 
-      // Red-to-yellow panel at z = 40 (8.6 px per unit), 17.5 x 13 units. Its two shortest waves
-      // (about 6.3 and 7.2 px, the finest texture of the scene) make a refocus only 15% off its
-      // depth (about 1.1 px of disparity error per camera step) clearly worse, about 31 dB against
-      // 45 dB at its depth for a held-out view rebuilt from its 8 neighbours (render_test.cc asks
-      // for < 32 and >= 40); longer waves could not tell so small an error apart.
-      panel("middle panel", Vec3(2.25, 0.5, 40), ex, ey, 8.75, 6.5,
+  // Red-to-yellow panel at z = 40 (8.6 px per unit), 17.5 x 13 units. Its two shortest waves
+  // (about 6.3 and 7.2 px, the finest texture of the scene) make a refocus only 15% off its
+  // depth (about 1.1 px of disparity error per camera step) clearly worse, about 31 dB against
+  // 45 dB at its depth for a held-out view rebuilt from its 8 neighbours (render_test.cc asks
+  // for < 32 and >= 40); longer waves could not tell so small an error apart.
+  to->Panel("middle panel", Vec3(2.25, 0.5, 40), ex, ey, 8.75, 6.5,
             MakeTexture({0.40, 0.035, 0.025}, {0.95, 0.72, 0.38},
                         {{0.74, Dir2(35), 0.17, 0.0},
                          {0.84, Dir2(118), 0.15, 2.2},
                          {3.0, Dir2(75), 0.07, 4.4},
                          {5.8, Dir2(165), 0.06, 1.1}}));
 
-      // Green panel whose normal is rotated 55 degrees about y: from (x, z) = (-5, 25) on the right
-      // to (-36.5, 70) on the left, 18 units tall. u points to the image's right (towards the
-      // cameras). With the z_ref / z scaling the centre view sees about 1.6 px per unit of u and
-      // 7.2 px per unit of v; aspect 6 keeps u-wavelengths above ~30 px there.
-      {
-        const double tilt = Radians(55.0);
-        const Vec3 u(std::cos(tilt), 0, -std::sin(tilt));
-        const Vec3 near_end(-5.0, 0.5, 25.0);
-        const double half_u = 45.0 / std::sin(tilt) / 2;
-        panel("tilted panel", near_end - half_u * u, u, ey, half_u, 9.0,
+  // Green panel whose normal is rotated 55 degrees about y: from (x, z) = (-5, 25) on the right
+  // to (-36.5, 70) on the left, 18 units tall. u points to the image's right (towards the
+  // cameras). With the z_ref / z scaling the centre view sees about 1.6 px per unit of u and
+  // 7.2 px per unit of v; aspect 6 keeps u-wavelengths above ~30 px there.
+  {
+    const double tilt = Radians(55.0);
+    const Vec3 u(std::cos(tilt), 0, -std::sin(tilt));
+    const Vec3 near_end(-5.0, 0.5, 25.0);
+    const double half_u = 45.0 / std::sin(tilt) / 2;
+    to->Panel("tilted panel", near_end - half_u * u, u, ey, half_u, 9.0,
               MakeTexture({0.06, 0.30, 0.08}, {0.65, 0.95, 0.35},
                           {{3.0, Dir2(20), 0.12, 0.7},
                            {4.1, Dir2(100), 0.12, 3.3},
                            {5.7, Dir2(60), 0.11, 5.0},
                            {8.5, Dir2(150), 0.10, 1.4}},
                           Vec3(6, 1, 1)));
-      }
+  }
 
-      // Violet post at z 14.8-15.2 (23 px per unit), 0.9 wide, taller than any view: about 6% of
-      // the centre view, in front of the left half of the middle panel. Thin in z, so that a ray
-      // resumed half a unit past its front face is past it. Its texture runs along y.
-      box("occluder", Vec3(-1.05, 0, 15), Vec3(0.45, 20, 0.2),
+  // Violet post at z 14.8-15.2 (23 px per unit), 0.9 wide, taller than any view: about 6% of
+  // the centre view, in front of the left half of the middle panel. Thin in z, so that a ray
+  // resumed half a unit past its front face is past it. Its texture runs along y.
+  to->Box("occluder", Vec3(-1.05, 0, 15), Vec3(0.45, 20, 0.2),
           MakeTexture({0.22, 0.08, 0.50}, {0.82, 0.68, 1.00},
                       {{1.3, Vec3(0.1, 1, 0), 0.16, 0.4},
                        {2.1, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
                        {3.7, Vec3(0.3, 1, -0.2), 0.14, 5.3}}));
 
-      // Solid textures for boxes and spheres; stretched along z (aspect) where side faces are seen
-      // obliquely.
-      const Vec3 d1(1, 0.35, 0.2), d2(-0.3, 1, 0.45), d3(0.5, -0.6, 1), d4(0.8, 0.7, -0.5);
-      box("box 1", Vec3(18, 6, 54.5), Vec3(3.5, 3.5, 3.5),
-          MakeTexture({0.50, 0.40, 0.02}, {1.00, 0.95, 0.45},
-                      {{4.5, d1, 0.12, 0.2},
-                       {6.2, d2, 0.12, 1.7},
-                       {8.8, d3, 0.11, 3.9},
-                       {13, d4, 0.1, 5.5}},
-                      Vec3(1, 1, 4)));
-      box("box 2", Vec3(5, 7.5, 24), Vec3(1.8, 1.8, 1.8),
-          MakeTexture({0.02, 0.32, 0.38}, {0.45, 0.95, 0.95},
-                      {{2.0, d2, 0.12, 0.9},
-                       {2.8, d3, 0.12, 2.4},
-                       {3.9, d4, 0.11, 4.6},
-                       {5.6, d1, 0.1, 0.1}},
-                      Vec3(1, 1, 3)));
-      sphere("sphere 1", Vec3(10.8, -5.7, 30), 2.5,
-             MakeTexture({0.50, 0.05, 0.35}, {1.00, 0.55, 0.85},
-                         {{2.5, d3, 0.12, 1.3},
-                          {3.4, d1, 0.12, 3.1},
-                          {4.8, d4, 0.11, 0.6},
-                          {6.9, d2, 0.1, 4.2}}));
-      sphere("sphere 2", Vec3(5, -20, 80), 6.0,
-             MakeTexture({0.35, 0.17, 0.05}, {0.97, 0.80, 0.52},
-                         {{6.5, d4, 0.12, 2.0},
-                          {8.9, d2, 0.12, 0.5},
-                          {12.5, d1, 0.11, 3.6},
-                          {18, d3, 0.1, 5.9}}));
+  // Solid textures for boxes and spheres; stretched along z (aspect) where side faces are seen
+  // obliquely.
+  const Vec3 d1(1, 0.35, 0.2), d2(-0.3, 1, 0.45), d3(0.5, -0.6, 1), d4(0.8, 0.7, -0.5);
+  to->Box(
+      "box 1", Vec3(18, 6, 54.5), Vec3(3.5, 3.5, 3.5),
+      MakeTexture(
+          {0.50, 0.40, 0.02}, {1.00, 0.95, 0.45},
+          {{4.5, d1, 0.12, 0.2}, {6.2, d2, 0.12, 1.7}, {8.8, d3, 0.11, 3.9}, {13, d4, 0.1, 5.5}},
+          Vec3(1, 1, 4)));
+  to->Box(
+      "box 2", Vec3(5, 7.5, 24), Vec3(1.8, 1.8, 1.8),
+      MakeTexture(
+          {0.02, 0.32, 0.38}, {0.45, 0.95, 0.95},
+          {{2.0, d2, 0.12, 0.9}, {2.8, d3, 0.12, 2.4}, {3.9, d4, 0.11, 4.6}, {5.6, d1, 0.1, 0.1}},
+          Vec3(1, 1, 3)));
+  to->Sphere(
+      "sphere 1", Vec3(10.8, -5.7, 30), 2.5,
+      MakeTexture(
+          {0.50, 0.05, 0.35}, {1.00, 0.55, 0.85},
+          {{2.5, d3, 0.12, 1.3}, {3.4, d1, 0.12, 3.1}, {4.8, d4, 0.11, 0.6}, {6.9, d2, 0.1, 4.2}}));
+  to->Sphere(
+      "sphere 2", Vec3(5, -20, 80), 6.0,
+      MakeTexture(
+          {0.35, 0.17, 0.05}, {0.97, 0.80, 0.52},
+          {{6.5, d4, 0.12, 2.0}, {8.9, d2, 0.12, 0.5}, {12.5, d1, 0.11, 3.6}, {18, d3, 0.1, 5.9}}));
+}
 
-      break;
-    }
-    case SceneKind::kSlanted: {
-      // Large smooth slanted surfaces over a wide disparity range: a wall rotated about two axes
-      // (depths about 60 to 170 where seen), a floor seen at a grazing angle (depths 25 to 150
-      // over the view's lower half), a large sphere (z 31-49) and a slanted panel (z 26-34).
-      // Moderate, band-limited textures of several wavelengths.
-      const double a = Radians(30.0), b = Radians(18.0);
-      const Vec3 wu(std::cos(a), 0, std::sin(a));
-      const Vec3 wv = Vec3(0, std::cos(b), std::sin(b)).normalized();
-      panel("slanted wall", Vec3(0, 10, 115), wu, (wv - wv.dot(wu) * wu).normalized(), 120, 130,
+// SceneKind::kSlanted. Large smooth slanted surfaces over a wide disparity range: a wall rotated
+// about two axes (depths about 60 to 170 where seen), a floor seen at a grazing angle (depths 25 to
+// 150 over the view's lower half), a large sphere (z 31-49) and a slanted panel (z 26-34).
+// Moderate, band-limited textures of several wavelengths.
+void AddSlantedScene(SceneBuilder* to) {
+  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
+  const double a = Radians(30.0), b = Radians(18.0);
+  const Vec3 wu(std::cos(a), 0, std::sin(a));
+  const Vec3 wv = Vec3(0, std::cos(b), std::sin(b)).normalized();
+  to->Panel("slanted wall", Vec3(0, 10, 115), wu, (wv - wv.dot(wu) * wu).normalized(), 120, 130,
             MakeTexture({0.35, 0.25, 0.15}, {0.95, 0.85, 0.60},
                         {{5.0, Dir2(15), 0.14, 0.4},
                          {7.5, Dir2(100), 0.12, 2.1},
                          {12.0, Dir2(55), 0.12, 4.0},
                          {21.0, Dir2(140), 0.10, 1.3}}));
-      // The floor: y = 12 - 0.05 z for z in 25..150, seen at a grazing angle.
-      const Vec3 fv = Vec3(0, -0.05, 1).normalized();
-      panel("floor", Vec3(0, 12 - 0.05 * 87.5, 87.5), ex, fv, 60, 62.5 / fv.z(),
+  // The floor: y = 12 - 0.05 z for z in 25..150, seen at a grazing angle.
+  const Vec3 fv = Vec3(0, -0.05, 1).normalized();
+  to->Panel("floor", Vec3(0, 12 - 0.05 * 87.5, 87.5), ex, fv, 60, 62.5 / fv.z(),
             MakeTexture({0.10, 0.30, 0.25}, {0.55, 0.90, 0.75},
                         {{4.0, Dir2(10), 0.13, 0.9},
                          {5.5, Dir2(80), 0.13, 3.4},
                          {8.0, Dir2(130), 0.12, 5.1},
                          {12.0, Dir2(45), 0.10, 2.2}},
                         Vec3(1, 10, 1)));
-      sphere("big sphere", Vec3(-6, -2, 40), 9.0,
+  to->Sphere("big sphere", Vec3(-6, -2, 40), 9.0,
              MakeTexture({0.45, 0.10, 0.10}, {1.00, 0.65, 0.50},
                          {{2.2, Vec3(1, 0.3, 0.2), 0.13, 1.0},
                           {3.1, Vec3(-0.2, 1, 0.4), 0.13, 2.5},
                           {4.4, Vec3(0.4, -0.5, 1), 0.12, 4.2},
                           {6.5, Vec3(0.7, 0.6, -0.4), 0.10, 0.3}}));
-      {
-        const double t = Radians(-40.0);
-        panel("slanted panel", Vec3(9, -3, 30), Vec3(std::cos(t), 0, -std::sin(t)), ey, 5.5, 6.0,
+  {
+    const double t = Radians(-40.0);
+    to->Panel("slanted panel", Vec3(9, -3, 30), Vec3(std::cos(t), 0, -std::sin(t)), ey, 5.5, 6.0,
               MakeTexture({0.20, 0.15, 0.45}, {0.75, 0.70, 1.00},
                           {{1.1, Dir2(30), 0.14, 0.2},
                            {1.6, Dir2(120), 0.13, 1.8},
                            {2.5, Dir2(75), 0.12, 3.3},
                            {3.9, Dir2(165), 0.10, 5.6}}));
-      }
-      break;
-    }
-    case SceneKind::kWeakTexture: {
-      // Weakly textured surfaces: a far wall (z = 150), a slanted board (z 44-66), a box and a
-      // sphere whose colours vary by about 13 sRGB codes peak to peak, with one strongly
-      // textured panel (z = 32) as the only easy surface.
-      panel("pale wall", Vec3(0, 0, 150), ex, ey, 500, 500,
-            MakeTexture({0.72, 0.74, 0.76}, {0.77, 0.79, 0.81},
-                        {{9.0, Dir2(30), 0.18, 0.5},
-                         {15.0, Dir2(110), 0.16, 2.2},
-                         {25.0, Dir2(70), 0.16, 4.0}}));
-      {
-        const double t = Radians(50.0);
-        panel("pale board", Vec3(-8, 2, 55), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 12,
-              MakeTexture({0.55, 0.50, 0.42}, {0.61, 0.56, 0.48},
-                          {{3.0, Dir2(20), 0.17, 0.1},
-                           {5.0, Dir2(100), 0.17, 1.7},
-                           {8.0, Dir2(60), 0.16, 3.9}},
-                          Vec3(3, 1, 1)));
-      }
-      box("pale box", Vec3(9, 5, 38), Vec3(4, 4, 4),
+  }
+}
+
+// SceneKind::kWeakTexture. Weakly textured surfaces: a far wall (z = 150), a slanted board (z
+// 44-66), a box and a sphere whose colours vary by about 13 sRGB codes peak to peak, with one
+// strongly textured panel (z = 32) as the only easy surface.
+void AddWeakTextureScene(SceneBuilder* to) {
+  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
+  to->Panel(
+      "pale wall", Vec3(0, 0, 150), ex, ey, 500, 500,
+      MakeTexture(
+          {0.72, 0.74, 0.76}, {0.77, 0.79, 0.81},
+          {{9.0, Dir2(30), 0.18, 0.5}, {15.0, Dir2(110), 0.16, 2.2}, {25.0, Dir2(70), 0.16, 4.0}}));
+  {
+    const double t = Radians(50.0);
+    to->Panel(
+        "pale board", Vec3(-8, 2, 55), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 12,
+        MakeTexture(
+            {0.55, 0.50, 0.42}, {0.61, 0.56, 0.48},
+            {{3.0, Dir2(20), 0.17, 0.1}, {5.0, Dir2(100), 0.17, 1.7}, {8.0, Dir2(60), 0.16, 3.9}},
+            Vec3(3, 1, 1)));
+  }
+  to->Box("pale box", Vec3(9, 5, 38), Vec3(4, 4, 4),
           MakeTexture({0.35, 0.45, 0.55}, {0.41, 0.51, 0.61},
                       {{2.5, Vec3(1, 0.3, 0.2), 0.17, 0.7},
                        {4.0, Vec3(-0.2, 1, 0.4), 0.17, 2.9},
                        {6.0, Vec3(0.4, -0.5, 1), 0.16, 5.0}}));
-      sphere("pale sphere", Vec3(6, -7, 45), 5.0,
+  to->Sphere("pale sphere", Vec3(6, -7, 45), 5.0,
              MakeTexture({0.60, 0.40, 0.35}, {0.66, 0.46, 0.41},
                          {{2.0, Vec3(1, 0.3, 0.2), 0.17, 1.2},
                           {3.3, Vec3(-0.2, 1, 0.4), 0.17, 0.4},
                           {5.1, Vec3(0.4, -0.5, 1), 0.16, 2.6}}));
-      panel("textured panel", Vec3(-6, -6, 32), ex, ey, 3.5, 3.0,
+  to->Panel("textured panel", Vec3(-6, -6, 32), ex, ey, 3.5, 3.0,
             MakeTexture({0.05, 0.15, 0.45}, {0.85, 0.95, 1.00},
                         {{0.9, Dir2(35), 0.15, 0.0},
                          {1.3, Dir2(118), 0.15, 2.2},
                          {2.2, Dir2(75), 0.12, 4.4},
                          {3.5, Dir2(165), 0.08, 1.1}}));
-      break;
-    }
-    case SceneKind::kFineOccluders: {
-      // Thin occluders in front of textured surfaces: a fence of six vertical bars (about 2 px
-      // wide in a 160-px view of 50 degrees) at z = 28, two horizontal rails, and a thin post at
-      // z = 22, over a slanted textured panel (z 53-67) and a far wall (z = 120).
-      panel("far wall", Vec3(0, 0, 120), ex, ey, 400, 400,
+}
+
+// SceneKind::kFineOccluders. Thin occluders in front of textured surfaces: a fence of six vertical
+// bars (about 2 px wide in a 160-px view of 50 degrees) at z = 28, two horizontal rails, and a thin
+// post at z = 22, over a slanted textured panel (z 53-67) and a far wall (z = 120).
+void AddFineOccludersScene(SceneBuilder* to) {
+  const Vec3 ex = Vec3::UnitX(), ey = Vec3::UnitY();
+  to->Panel("far wall", Vec3(0, 0, 120), ex, ey, 400, 400,
             MakeTexture({0.15, 0.35, 0.15}, {0.70, 0.95, 0.55},
                         {{6.0, Dir2(25), 0.13, 0.6},
                          {9.5, Dir2(105), 0.13, 2.0},
                          {15.0, Dir2(65), 0.12, 3.7},
                          {26.0, Dir2(150), 0.10, 5.2}}));
-      {
-        const double t = Radians(30.0);
-        panel("back panel", Vec3(4, 1, 60), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 11,
+  {
+    const double t = Radians(30.0);
+    to->Panel("back panel", Vec3(4, 1, 60), Vec3(std::cos(t), 0, -std::sin(t)), ey, 14, 11,
               MakeTexture({0.45, 0.20, 0.05}, {1.00, 0.80, 0.45},
                           {{2.0, Dir2(20), 0.13, 0.4},
                            {3.0, Dir2(95), 0.13, 2.6},
                            {4.7, Dir2(55), 0.12, 4.9},
                            {7.4, Dir2(140), 0.10, 1.5}}));
-      }
-      const Texture bars = MakeTexture({0.75, 0.70, 0.80}, {0.25, 0.20, 0.35},
-                                       {{1.5, Vec3(0.1, 1, 0), 0.16, 0.4},
-                                        {2.3, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
-                                        {3.9, Vec3(0.3, 1, -0.2), 0.14, 5.3}});
-      for (int i = 0; i < 6; ++i)
-        box(fmt::format("bar {}", i + 1), Vec3(-9.0 + 3.6 * i, 0, 28), Vec3(0.17, 20, 0.15), bars);
-      for (int i = 0; i < 2; ++i)
-        box(fmt::format("rail {}", i + 1), Vec3(0, -4.5 + 8.0 * i, 27.5), Vec3(20, 0.15, 0.15),
+  }
+  const Texture bars = MakeTexture({0.75, 0.70, 0.80}, {0.25, 0.20, 0.35},
+                                   {{1.5, Vec3(0.1, 1, 0), 0.16, 0.4},
+                                    {2.3, Vec3(-0.2, 1, 0.3), 0.15, 2.7},
+                                    {3.9, Vec3(0.3, 1, -0.2), 0.14, 5.3}});
+  for (int i = 0; i < 6; ++i)
+    to->Box(fmt::format("bar {}", i + 1), Vec3(-9.0 + 3.6 * i, 0, 28), Vec3(0.17, 20, 0.15), bars);
+  for (int i = 0; i < 2; ++i)
+    to->Box(fmt::format("rail {}", i + 1), Vec3(0, -4.5 + 8.0 * i, 27.5), Vec3(20, 0.15, 0.15),
             bars);
-      box("post", Vec3(3.2, 0, 22), Vec3(0.14, 20, 0.1),
+  to->Box("post", Vec3(3.2, 0, 22), Vec3(0.14, 20, 0.1),
           MakeTexture({0.9, 0.3, 0.3}, {0.4, 0.05, 0.05},
                       {{1.1, Vec3(0, 1, 0), 0.2, 0.0}, {2.0, Vec3(0, 1, 0.2), 0.2, 1.0}}));
-      break;
-    }
+}
+
+}  // namespace
+
+SyntheticScene SyntheticScene::Default() { return Make(SceneKind::kDefault); }
+
+SyntheticScene SyntheticScene::Make(SceneKind kind) {
+  SyntheticScene scene;
+  std::vector<Primitive> prims;
+  SceneBuilder builder(&scene.objects_, &prims);
+  switch (kind) {
+    case SceneKind::kDefault: AddDefaultScene(&builder); break;
+    case SceneKind::kSlanted: AddSlantedScene(&builder); break;
+    case SceneKind::kWeakTexture: AddWeakTextureScene(&builder); break;
+    case SceneKind::kFineOccluders: AddFineOccludersScene(&builder); break;
   }
 
   scene.min_depth_ = kInf;
