@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "drlf/integral/presets_internal.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -88,12 +89,7 @@ const std::vector<LensArraySpec>& LensArrayPresets() {
 }
 
 std::optional<LensArraySpec> FindLensArrayPreset(const std::string& name) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  for (const auto& p : LensArrayPresets())
-    if (p.name == lower) return p;
-  return std::nullopt;
+  return internal::FindPresetNamed(LensArrayPresets(), name);
 }
 
 LensArray::LensArray(const LensArraySpec& spec) : spec_(spec) {

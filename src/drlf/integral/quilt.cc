@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "drlf/integral/presets_internal.h"
 #include "drlf/util/error.h"
 #include "drlf/util/progress.h"
 
@@ -46,12 +47,7 @@ QuiltCameraOptions QuiltCameraOptionsForView(const LightField& lf, const FocalSu
 }
 
 std::optional<QuiltPreset> FindQuiltPreset(const std::string& name) {
-  std::string lower = name;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  for (const auto& p : QuiltPresets())
-    if (p.name == lower) return p;
-  return std::nullopt;
+  return internal::FindPresetNamed(QuiltPresets(), name);
 }
 
 void ValidateQuiltLayout(const QuiltLayout& l) {
