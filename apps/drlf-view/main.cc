@@ -7,37 +7,23 @@
 
 #include "drlf/util/log.h"
 #include "drlf/view/view.h"
+#include "keymap.h"
 #include "viewer.h"
 
 namespace {
 
-constexpr const char* kFooter =
+// The footer of --help: what the viewer opens, its keys and mouse (the key map's lines), scripted
+// mode and examples.
+constexpr const char* kOpens =
     R"(Opens any light field drlf reads (a folder of any format drlf knows, a lightfield.json, an
 HDF5 or quilt file, a .drlfcache, or the folder holding one), on a worker thread with a progress
 bar; anything drlf's loaders refuse shows as a message in the window. Drop a folder or file on the
 window, or type its path in the panel, to open another; drop a view .json to apply it.
 
-Navigation (thesis Section 9.3), in camera spacings of the data set:
-  left-drag            move perpendicular to the view direction, 0.02 spacings per pixel
-  shift + drag up/down move into / out of the scene, 0.05 spacings per pixel
-  right-drag           rotate about the eye, 0.2 degrees per pixel (O: about the clicked point)
-  W S A D Q E          forward, back, left, right, down, up by 0.25 spacings; arrows turn 2 degrees
-  R                    reset to the centre of the camera surface;  C, [ ]  snap to a data camera
-Focus and aperture:
-  wheel, + -           focus nearer / farther;  T  tilted plane (angles in the panel)
-  L                    tilted plane through the next three clicked points (Fig. 4-7)
-  M                    multi-focal (a scored plane set) on / off;  N  blend the 1..4 best planes
-  J                    depth from focus, then focus on its disparity map (or drop a .pfm / .exr)
-  I                    look inside: radiance image, colour cube and EPI of the ray under the cursor
-  B, Space             camera path: add the view as a key view;  play / stop (export in the panel)
-  left click           click-to-focus (Section 7.4);  ctrl + left-drag  auto-focus on the rectangle
-  1 2 3 4              aperture box, tent, gaussian, disc;  Z X, shift + wheel  aperture size
-  K                    inset of the camera surface: the aperture's cameras and their weights
-  V                    raw / renormalised vignetting;  ctrl + wheel  field of view
-Keep what you see:
-  P or F12             screenshot (PNG at window size);  ctrl+S / ctrl+O  save / load the view file
-  F1 or H              every shortcut;  Tab  hide the panels;  ctrl+Q  quit
-docs/viewer.md has the details.
+Keys and mouse (F1 or H shows them in the window), in camera spacings of the data set (thesis
+Section 9.3):
+)";
+constexpr const char* kScriptsAndExamples = R"(docs/viewer.md has the details.
 
 Scripted mode (tests, figures): --script actions.json runs a list of actions through the same
 input handlers as the mouse and keyboard, e.g.
@@ -150,7 +136,7 @@ int main(int argc, char** argv) {
   bool quiet = false, verbose = false;
   app.add_flag("-q,--quiet", quiet, "Warnings and errors only");
   app.add_flag("-v,--verbose", verbose, "Debug output");
-  app.footer(kFooter);
+  app.footer(std::string(kOpens) + drlf::viewer::KeyHelpText() + kScriptsAndExamples);
   try {
     app.parse(argc, argv);
     if (!size.empty()) {

@@ -1,0 +1,307 @@
+// drlf-view's main panel (top left: open, camera, focus, depth map, aperture, camera path, view
+// file), the windows over the frame in their order, and the frame's statistics.
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app.h"
+
+namespace drlf::viewer {
+
+// The panels in the order ImGui stacks them (later ones on top).
+void App::DrawUi() {
+  DrawMainPanel();
+  const bool lf = model_.lf != nullptr;
+  if (lf && model_.focus_mode == FocusMode::kPlaneSet && scores_.show) scores_.Draw(model_.fb_w);
+  if (lf && inset_.show)
+    inset_.Draw(model_, look_, model_.focus_mode == FocusMode::kPlaneSet && scores_.show);
+  DrawOverlays();
+  DrawStats();
+}
+
+void App::DrawMainPanel() {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(340, 0), ImVec2(340, 1e6f));
+  ImGui::Begin("drlf-view", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  DrawLoadSection();
+  if (const LightField* lf = model_.lf.get()) {
+    ImGui::Text("%zu views of %dx%d, %s", lf->size(), lf->width(), lf->height(),
+                lf->source_format().c_str());
+    int r = 0;
+    while (kRenderers[r] != model_.view.renderer && r < 2) ++r;
+    const char* names[] = {"coherent (CPU)", "gl", "gl-accum"};
+    if (ImGui::Combo("renderer", &r, names, gl43_ ? 3 : 1)) {
+      model_.view.renderer = kRenderers[r];
+      model_.Changed();
+    }
+    DrawCameraSection();
+    DrawFocusSection();
+    DrawDepthMapSection();
+    DrawApertureSection();
+    DrawCameraPathSection();
+    DrawViewFileSection();
+  } else if (!load_.running()) {
+    ImGui::TextWrapped("Drop a light field folder or file on the window, or type its path above.");
+  }
+  ImGui::TextDisabled("F1: help   Tab: hide panels");
+  ImGui::End();
+}
+
+// The light field's path, the load's progress, the status message.
+void App::DrawLoadSection() {
+  ImGui::InputText("##path", path_field_, sizeof path_field_);
+  ImGui::SameLine();
+  if (ImGui::Button("Open")) StartLoad(path_field_);
+  if (load_.running()) {
+    int64_t done = 0, total = 0;
+    LoadProgress(&done, &total);
+    ImGui::ProgressBar(total > 0 ? static_cast<float>(done) / total : 0.0f, ImVec2(-1, 0),
+                       total > 0 ? fmt::format("{}/{} views", done, total).c_str() : "opening");
+  }
+  if (!status_.text.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text,
+                          status_.error ? ImVec4(1, 0.45f, 0.4f, 1) : ImVec4(0.8f, 0.9f, 1, 1));
+    ImGui::TextWrapped("%s", status_.text.c_str());
+    ImGui::PopStyleColor();
+  }
+}
+
+void App::DrawCameraSection() {
+  if (!ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ViewModel& m = model_;
+  const Vec3 stz = PositionStz(*m.lf, m.nav.centre());
+  ImGui::Text("at s %.3f  t %.3f  z %.3f spacings", stz.x(), stz.y(), stz.z());
+  float fov = static_cast<float>(m.nav.fov_deg());
+  if (ImGui::SliderFloat("fov (deg)", &fov, 5, 120, "%.1f")) {
+    m.nav.set_fov_deg(fov);
+    m.Changed();
+  }
+  if (ImGui::Button("Reset (R)")) OnKey(GLFW_KEY_R, GLFW_PRESS, 0);
+  ImGui::SameLine();
+  if (ImGui::Button("Nearest camera (C)")) OnKey(GLFW_KEY_C, GLFW_PRESS, 0);
+  ImGui::Checkbox("rotate about the clicked point (O)", &m.rotate_about_point);
+  if (m.rotate_about_point && m.pivot)
+    ImGui::Text("about (%.3g, %.3g, %.3g)", m.pivot->x(), m.pivot->y(), m.pivot->z());
+  // Section 9.2: on a set whose focal length is a guess, adjust it until the images look
+  // undistorted (move into the scene, turn: straight lines stay straight, parallax right).
+  float fs = static_cast<float>(m.view.data_cameras.focal_scale);
+  if (ImGui::SliderFloat("data f (x)", &fs, 0.25f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+    m.SetDataFocalScale(fs);
+  ImGui::Text("data cameras %.0f px, %.1f deg (%s)", m.data_focal.px, m.data_focal.fov_deg,
+              m.lf->calibrated() ? "calibrated" : "guessed");
+  if (m.lf->grid()) {
+    static int rc[2] = {0, 0};
+    ImGui::InputInt2("row, col", rc);
+    ImGui::SameLine();
+    if (ImGui::Button("Snap")) m.SnapTo(m.lf->CameraAt(rc[0], rc[1]));
+  }
+}
+
+void App::DrawFocusSection() {
+  if (!ImGui::CollapsingHeader("Focus", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ViewModel& m = model_;
+  if (m.focus_mode == FocusMode::kFile) ImGui::TextUnformatted("the view file's focal surface");
+  float d = static_cast<float>(m.focus_disparity);
+  const float lo = static_cast<float>(std::min(m.range.near_disparity, m.range.far_disparity));
+  const float hi = static_cast<float>(std::max(m.range.near_disparity, m.range.far_disparity));
+  if (ImGui::SliderFloat("disparity", &d, lo, hi, "%.3f px")) m.SetFocusDisparity(d);
+  const double z = m.lf->disparity_model().DepthFromDisparity(m.focus_disparity);
+  ImGui::Text("depth %s", std::isfinite(z) ? fmt::format("{:.4g}", z).c_str() : "inf");
+  if (ImGui::Checkbox("tilted plane (T)", &m.tilted)) m.SetFocusMode(FocusMode::kPlane);
+  if (m.tilted && m.focus_mode == FocusMode::kPlane) {
+    float a = static_cast<float>(m.tilt_t_deg), b = static_cast<float>(m.tilt_s_deg);
+    bool c = ImGui::SliderFloat("about t (deg)", &a, -80, 80, "%.1f");
+    c |= ImGui::SliderFloat("about s (deg)", &b, -80, 80, "%.1f");
+    if (c) {
+      m.tilt_t_deg = a;
+      m.tilt_s_deg = b;
+      m.UpdateFocusFromUi();
+    }
+  }
+  if (ImGui::Button("Auto-focus view (F)")) OnKey(GLFW_KEY_F, GLFW_PRESS, 0);
+  ImGui::SameLine();
+  if (ImGui::Button(m.picking_points ? "Cancel 3 points (L)" : "Plane by 3 clicks (L)"))
+    m.StartPickingPoints();
+  if (m.picking_points)
+    ImGui::Text("click point %zu of 3", m.picking.size() + 1);
+  else if (m.focus_mode == FocusMode::kPoints)
+    ImGui::TextUnformatted("the plane through the three clicked points");
+  if (focus_job_.running()) {
+    ImGui::SameLine();
+    ImGui::TextUnformatted("searching...");
+  }
+  // Section 4.3: many planes scored at the centre camera's pixels, squashed to a few, each ray
+  // drawn with its best plane (or its n best blended by score).
+  bool multi = m.focus_mode == FocusMode::kPlaneSet;
+  if (ImGui::Checkbox("multi-focal (M)", &multi))
+    m.SetFocusMode(multi ? FocusMode::kPlaneSet : FocusMode::kPlane);
+  if (multi) DrawPlaneSetControls();
+}
+
+// The multi-focal set's parameters, the score view's switch, the set as the library describes it.
+void App::DrawPlaneSetControls() {
+  FocusPlaneSet s = model_.plane_set;
+  bool c = ImGui::SliderInt("planes scored", &s.count, 2, 64);
+  s.squash_to = std::min(s.squash_to, s.count);
+  c |= ImGui::SliderInt("squash to", &s.squash_to, 0, s.count, s.squash_to ? "%d" : "all");
+  int lambda = static_cast<int>(s.lambda);
+  const char* lambdas[] = {"max", "mean", "sum"};
+  if (ImGui::Combo("squash with", &lambda, lambdas, 3)) {
+    s.lambda = static_cast<SquashLambda>(lambda);
+    c = true;
+  }
+  c |= ImGui::SliderInt("n-best (N)", &s.n_best, 1, 4);
+  // The colour cost of the scores (ScoreOptions): variance is the thesis' and the fast one.
+  const ColorCost costs[] = {ColorCost::kVariance, ColorCost::kTrimmedVariance,
+                             ColorCost::kMedianAbsoluteDeviation, ColorCost::kRobust};
+  const char* cost_names[] = {"variance (fast)", "trimmed (slow)", "mad (slow)", "robust (slow)"};
+  int cost = 0;
+  for (int i = 0; i < 4; ++i)
+    if (costs[i] == s.cost) cost = i;
+  if (ImGui::Combo("colour cost", &cost, cost_names, 4)) {
+    s.cost = costs[cost];
+    c = true;
+  }
+  if (c) {
+    model_.plane_set = s;
+    model_.SetFocusMode(FocusMode::kPlaneSet);
+  }
+  ImGui::Checkbox("score view", &scores_.show);
+  if (scores_.scores) ImGui::TextWrapped("%s", scores_.scores->Describe().c_str());
+}
+
+// A depth or disparity map as the focal surface: a PFM or EXR file (or drop one on the window),
+// or depth from focus at the centre camera.
+void App::DrawDepthMapSection() {
+  if (!ImGui::CollapsingHeader("Depth map")) return;
+  ViewModel& m = model_;
+  ImGui::InputText("map file", m.map_field, sizeof m.map_field);
+  int kind = m.map_is_disparity ? 0 : 1;
+  const char* kinds[] = {"disparity", "depth"};
+  if (ImGui::Combo("holds", &kind, kinds, 2)) m.map_is_disparity = kind == 0;
+  ImGui::InputText("seen by (R,C)", m.map_camera_field, sizeof m.map_camera_field);
+  if (ImGui::Button("Focus on the map")) m.FocusOnMapFile(m.map_field);
+  ImGui::SameLine();
+  if (ImGui::Button("Depth from focus (J)")) StartDepthFromFocus();
+  if (depth_job_.running()) ImGui::TextUnformatted("estimating depth...");
+  if (m.focus_mode == FocusMode::kMap)
+    ImGui::TextUnformatted(m.map.file.empty() ? "focused on the estimated map"
+                                              : "focused on the map file");
+}
+
+void App::DrawApertureSection() {
+  if (!ImGui::CollapsingHeader("Aperture", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ViewModel& m = model_;
+  int s = 1;
+  for (int i = 0; i < 4; ++i)
+    if (kShapes[i] == m.view.aperture.shape) s = i;
+  if (m.view.aperture.shape == ApertureShape::kImage) ImGui::TextUnformatted("image aperture");
+  if (ImGui::Combo("shape", &s, kShapeNames, 4)) {
+    m.view.aperture.shape = kShapes[s];
+    m.Changed();
+  }
+  float size = static_cast<float>(m.view.aperture.size);
+  if (ImGui::SliderFloat("size", &size, 0.5f, 40.0f, "%.2f spacings",
+                         ImGuiSliderFlags_Logarithmic)) {
+    m.view.aperture.size = size;
+    m.Changed();
+  }
+  ImGui::InputText("##apimage", m.aperture_field, sizeof m.aperture_field);
+  ImGui::SameLine();
+  if (ImGui::Button("Image aperture")) m.SetImageAperture(m.aperture_field);
+  ImGui::Checkbox("camera-surface inset (K)", &inset_.show);
+  bool raw = m.view.aperture.vignetting == Vignetting::kRaw;
+  if (ImGui::Checkbox("raw vignetting (V)", &raw)) {
+    m.view.aperture.vignetting = raw ? Vignetting::kRaw : Vignetting::kRenormalize;
+    m.Changed();
+  }
+}
+
+void App::DrawCameraPathSection() {
+  if (!ImGui::CollapsingHeader("Camera path")) return;
+  CameraPathState& p = path_;
+  ImGui::Text("%zu key views, %.1f s", p.keys.size(),
+              PathDuration(p.keys.size(), p.seconds_per_key));
+  if (ImGui::Button("Add key view (B)")) AddKeyView();
+  ImGui::SameLine();
+  if (ImGui::Button(p.playing ? "Stop (Space)" : "Play (Space)"))
+    OnKey(GLFW_KEY_SPACE, GLFW_PRESS, 0);
+  ImGui::SameLine();
+  if (ImGui::Button("Clear")) {
+    p.keys.clear();
+    p.playing = false;
+  }
+  ImGui::SliderFloat("s per key", &p.seconds_per_key, 0.1f, 20.0f, "%.1f",
+                     ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("fps", &p.fps, 1, 60, "%.0f");
+  ImGui::InputText("##pathfile", p.file_field, sizeof p.file_field);
+  ImGui::SameLine();
+  if (ImGui::Button("Save##path")) SaveCameraPath(p.file_field, true);
+  ImGui::SameLine();
+  if (ImGui::Button("Load##path")) LoadCameraPath(p.file_field);
+  ImGui::InputText("##export", p.export_field, sizeof p.export_field);
+  ImGui::SameLine();
+  if (ImGui::Button("Export")) StartExport(p.export_field, p.export_force);
+  ImGui::Checkbox("overwrite", &p.export_force);
+  ImGui::SameLine();
+  ImGui::TextDisabled("a folder of PNGs, or .mp4");
+  if (p.export_job.running())
+    ImGui::ProgressBar(p.export_total > 0 ? static_cast<float>(*p.export_done) / p.export_total : 0,
+                       ImVec2(-1, 0),
+                       fmt::format("{}/{} frames", p.export_done->load(), p.export_total).c_str());
+}
+
+void App::DrawViewFileSection() {
+  if (!ImGui::CollapsingHeader("View file")) return;
+  ImGui::InputText("##view", view_field_, sizeof view_field_);
+  if (ImGui::Button("Save (ctrl+S)")) SaveView(view_field_, true);
+  ImGui::SameLine();
+  if (ImGui::Button("Load (ctrl+O)")) LoadViewFile(view_field_);
+  ImGui::SameLine();
+  if (ImGui::Button("Screenshot (P)")) OnKey(GLFW_KEY_P, GLFW_PRESS, 0);
+}
+
+// Over the frame: the points picked so far (three-point mode), look inside and its pixel.
+void App::DrawOverlays() {
+  if (!model_.lf) return;
+  if (model_.picking_points) {  // the points picked so far, where they are seen
+    const DesiredCamera camera = model_.FrameCamera();
+    for (const Vec3& p : model_.picking)
+      if (const auto px = camera.projection().Project(p))
+        ImGui::GetForegroundDrawList()->AddCircleFilled(
+            ImVec2(static_cast<float>(px->x()) + 0.5f, static_cast<float>(px->y()) + 0.5f), 4,
+            IM_COL32(80, 255, 120, 255));
+  }
+  if (look_.on) {
+    look_.Draw(model_.fb_w, model_.fb_h);
+    look_.DrawMarker();
+  }
+}
+
+// Frame time and renderer, always on screen with the panels; the auto-focus rectangle.
+void App::DrawStats() {
+  ImGui::SetNextWindowPos(
+      ImVec2(static_cast<float>(model_.fb_w) - 8, static_cast<float>(model_.fb_h) - 8),
+      ImGuiCond_Always, ImVec2(1, 1));
+  ImGui::SetNextWindowBgAlpha(0.55f);
+  ImGui::Begin("##stats", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing);
+  ImGui::Text("%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(model_.view.renderer).c_str(),
+              render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
+              shown_scale_ == 1.0 && shown_stride_ == 1
+                  ? (shown_gen_ == model_.generation ? " | exact" : "")
+                  : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
+                                shown_stride_ > 1 ? ", 1/4 cameras" : "")
+                        .c_str());
+  ImGui::End();
+  if (drag_ == DragMode::kRegion) {
+    ImGui::GetForegroundDrawList()->AddRect(ImVec2(press_x_, press_y_), ImVec2(last_x_, last_y_),
+                                            IM_COL32(255, 220, 0, 255), 0, 0, 2);
+  }
+}
+
+}  // namespace drlf::viewer

@@ -1,0 +1,137 @@
+#include "render_worker.h"
+
+#include <epoxy/gl.h>
+// GLFW after epoxy, which provides the GL declarations.
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+
+#include "drlf/image/color.h"
+#include "drlf/render/bench_suite.h"
+#include "drlf/render/coherent.h"
+#include "drlf/util/parallel.h"
+#include "view_model.h"
+
+namespace drlf::viewer {
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void WakeUiThread() { glfwPostEmptyEvent(); }
+
+// Below the steepest part of the curve (12.92 codes per unit near 0) a step of the table moves
+// the code by under 0.05.
+const uint8_t* SrgbEncodeTable() {
+  static const std::vector<uint8_t> table = [] {
+    std::vector<uint8_t> t(65536);
+    for (int i = 0; i < 65536; ++i)
+      t[i] = static_cast<uint8_t>(EncodeToCode(i / 65535.0f, ColorEncoding::kSRGB, 255));
+    return t;
+  }();
+  return table.data();
+}
+
+void EncodeFrame(const Image& color, std::vector<uint8_t>* rgba) {
+  const int w = color.width(), h = color.height();
+  rgba->resize(static_cast<size_t>(w) * h * 4);
+  const uint8_t* lut = SrgbEncodeTable();
+  ParallelFor(0, h, [&](int64_t y) {
+    const float* src = color.data<float>() + static_cast<size_t>(y) * w * 3;
+    uint8_t* dst = rgba->data() + static_cast<size_t>(y) * w * 4;
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        const float v = std::clamp(src[3 * x + c], 0.0f, 1.0f);
+        dst[4 * x + c] = lut[static_cast<int>(v * 65535.0f + 0.5f)];
+      }
+      dst[4 * x + 3] = 255;
+    }
+  });
+}
+
+RenderWorker::RenderWorker() : thread_([this] { Loop(); }) {}
+
+RenderWorker::~RenderWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void RenderWorker::Submit(RenderRequest r) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = std::move(r);
+  }
+  cv_.notify_all();
+}
+
+bool RenderWorker::busy() const {
+  std::lock_guard lock(mutex_);
+  return pending_.has_value() || working_;
+}
+
+bool RenderWorker::Take(RenderResult* into) {
+  std::lock_guard lock(mutex_);
+  if (!done_) return false;
+  std::swap(*into, ready_);
+  done_ = false;
+  return true;
+}
+
+void RenderWorker::Wait() {
+  std::unique_lock lock(mutex_);
+  idle_cv_.wait(lock, [&] { return !pending_ && !working_; });
+}
+
+void RenderWorker::Loop() {
+  RenderResult work;
+  FrameFocusCache cache;
+  for (;;) {
+    RenderRequest req;
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [&] { return stop_ || pending_; });
+      if (stop_) return;
+      req = std::move(*pending_);
+      pending_.reset();
+      working_ = true;
+    }
+    const auto t0 = Clock::now();
+    work.error.clear();
+    try {
+      DesiredCamera camera;
+      RenderSettings settings;
+      ResolveFrameByHand(req.lf, req.view, req.focus_serial, req.camera_stride, &cache, &camera,
+                         &settings);
+      work.scores = cache.scores;
+      work.focal = cache.focal;
+      work.path = ToString(CoherentPathFor(*req.lf, camera, settings));
+      work.cameras = CamerasInAperture(*req.lf, camera, settings);
+      RenderCoherent(*req.lf, camera, settings, &work.out);
+      EncodeFrame(work.out.color, &work.rgba);
+    } catch (const std::exception& e) {
+      work.error = e.what();
+      cache.focal.reset();
+      cache.scores.reset();
+      work.scores.reset();
+      work.focal.reset();
+    }
+    work.generation = req.generation;
+    work.scale = req.scale;
+    work.camera_stride = req.camera_stride;
+    work.ms = MsSince(t0);
+    {
+      std::lock_guard lock(mutex_);
+      std::swap(work, ready_);
+      done_ = true;
+      working_ = false;
+    }
+    idle_cv_.notify_all();
+    WakeUiThread();
+  }
+}
+
+}  // namespace drlf::viewer

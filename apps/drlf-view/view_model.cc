@@ -1,0 +1,516 @@
+#include "view_model.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <variant>
+
+#include "drlf/image/image_io.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/render/gl/gl_context.h"
+#include "drlf/view/view_file.h"
+
+namespace drlf::viewer {
+namespace fs = std::filesystem;
+
+const char* FocusTypeName(const ViewFocus& f) {
+  static const char* kNames[] = {"default", "depth",     "disparity", "plane",
+                                 "points",  "depth_map", "plane_set"};
+  if (const auto* m = std::get_if<FocusMap>(&f))
+    return m->disparity ? "disparity_map" : "depth_map";
+  return kNames[f.index()];
+}
+
+std::optional<ApertureShape> ApertureShapeFromName(const std::string& name) {
+  for (int i = 0; i < 4; ++i)
+    if (name == kShapeNames[i]) return kShapes[i];
+  return std::nullopt;
+}
+
+DataFocal CentreDataFocal(const LightField& lf) {
+  Mat3 K, R;
+  Vec3 t;
+  lf.camera(lf.CentreCamera()).projection.Decompose(&K, &R, &t);
+  return {K(0, 0), 2 * std::atan(0.5 * lf.width() / K(0, 0)) * 180 / M_PI};
+}
+
+void ResolveFrameByHand(const std::shared_ptr<const LightField>& lf, const View& view,
+                        uint64_t focus_serial, int camera_stride, FrameFocusCache* cache,
+                        DesiredCamera* camera_out, RenderSettings* settings_out) {
+  ValidateView(view);
+  const DesiredCamera camera = ResolveViewCamera(*lf, view.camera);
+  RenderSettings settings;
+  settings.excluded = ResolveViewExcluded(*lf, view);
+  // A plane set is scored once per focus, not once per frame; a depth map seen by the desired
+  // camera follows the camera.
+  const auto* map = std::get_if<FocusMap>(&view.focus);
+  if (!cache->focal || cache->focus_serial != focus_serial || cache->lf != lf.get() ||
+      (map && !map->camera)) {
+    std::string description;
+    std::optional<ScoredPlaneSet> set;
+    cache->focal = std::make_shared<const FocalSurface>(
+        ResolveViewFocus(*lf, camera, view.focus, settings.excluded, &description, &set));
+    cache->scores = set ? std::make_shared<const ScoredPlaneSet>(std::move(*set)) : nullptr;
+    cache->focus_serial = focus_serial;
+    cache->lf = lf.get();
+  }
+  settings.focal = *cache->focal;
+  if (camera_stride > 1) {
+    // Fewer cameras (after the focal surface, which a plane set scores with them all): keep the
+    // grid's cameras on the stride's lattice through the camera nearest the aperture centre, so
+    // the centre of the aperture keeps its camera.
+    const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
+    const auto st = lf->surface().Intersect(ray);
+    const int anchor = NearestDataCamera(*lf, st ? *st : Vec2::Zero());
+    const auto& a = lf->camera(anchor).grid;
+    if (settings.excluded.empty()) settings.excluded.assign(lf->size(), 0);
+    for (size_t i = 0; i < lf->size(); ++i) {
+      const auto& g = lf->camera(i).grid;
+      if (a && g &&
+          ((g->row - a->row) % camera_stride != 0 || (g->col - a->col) % camera_stride != 0))
+        settings.excluded[i] = 1;
+    }
+  }
+  settings.aperture = ResolveViewAperture(view.aperture);
+  settings.vignetting = view.aperture.vignetting;
+  settings.shrink_aperture = view.aperture.shrink_at_edge;
+  if (const auto* set = std::get_if<FocusPlaneSet>(&view.focus)) settings.n_best = set->n_best;
+  *camera_out = camera;
+  *settings_out = std::move(settings);
+}
+
+void StatusLog::Set(const std::string& s, bool is_error) {
+  text = s;
+  error = is_error;
+  messages.push_back(s);
+  if (is_error) std::fprintf(stderr, "drlf-view: %s\n", s.c_str());
+}
+
+// ---- The light field and its view.
+
+void ViewModel::SetLightField(std::shared_ptr<const LightField> loaded) {
+  lf = base_lf = std::move(loaded);
+  lf_scale = 1.0;
+  data_focal = CentreDataFocal(*lf);
+  range = SuggestFocusRange(*lf);
+  const DataCamera& centre = lf->camera(lf->CentreCamera());
+  std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
+                (centre.grid ? CameraRef::AtGrid(centre.grid->row, centre.grid->col)
+                             : CameraRef::AtIndex(lf->CentreCamera()))
+                    .ToString()
+                    .c_str());
+}
+
+void ViewModel::UseDataCameras(const ViewDataCameras& d) {
+  if (!base_lf || d.focal_scale == lf_scale) return;
+  lf = ApplyViewDataCameras(base_lf, d);
+  lf_scale = d.focal_scale;
+  data_focal = CentreDataFocal(*lf);
+  // A stated depth range moves in disparity with the focal length; an estimated one is in pixels.
+  if (range.depths) range = SuggestFocusRange(*lf);
+}
+
+void ViewModel::SetDataFocalScale(double scale) {
+  if (!lf) return;
+  view.data_cameras.focal_scale = std::clamp(scale, kMinDataFocalScale, kMaxDataFocalScale);
+  UseDataCameras(view.data_cameras);
+  status->Set(fmt::format("data cameras' focal length x{:.4g}: {:.1f} px, field of view {:.1f} deg",
+                          view.data_cameras.focal_scale, data_focal.px, data_focal.fov_deg));
+  Changed(true);  // a plane set is scored again with the new cameras
+}
+
+void ViewModel::SetDefaultView() {
+  view = View();
+  UseDataCameras(view.data_cameras);
+  // The fastest renderer here (docs/viewer.md): gl on a GPU, the CPU's coherent renderer on a
+  // software rasteriser or an unknown one; --renderer and a view file's renderer override it.
+  if (const std::string gpu = CurrentGlRenderer(); !gpu.empty() && !IsSoftwareRasterizer(gpu))
+    view.renderer = ViewRenderer::kGl;
+  if (lf->default_aperture_diameter) {
+    view.aperture.shape = ApertureShape::kDisc;
+    view.aperture.size = *lf->default_aperture_diameter;
+  }
+  nav = NavCamera(DesiredCamera::Default(*lf));
+  tilted = false;
+  tilt_s_deg = tilt_t_deg = 0;
+  focus_mode = FocusMode::kPlane;
+  picking_points = false;
+  picking.clear();
+  pivot.reset();
+  SetFocusDisparity(lf->default_focus_depth
+                        ? lf->disparity_model().DisparityFromDepth(*lf->default_focus_depth)
+                        : range.MiddleDisparity());
+  if (!options.renderer.empty()) view.renderer = *ViewRendererFromString(options.renderer);
+  if (!options.aperture_shape.empty()) {
+    if (const auto shape = ApertureShapeFromName(options.aperture_shape))
+      view.aperture.shape = *shape;
+    else
+      SetImageAperture(options.aperture_shape, /*quiet=*/true);
+  }
+  if (options.aperture_size) view.aperture.size = *options.aperture_size;
+  if (options.focus_disparity) SetFocusDisparity(*options.focus_disparity);
+}
+
+void ViewModel::AdoptView(const View& v) {
+  try {
+    ValidateView(v);
+    UseDataCameras(v.data_cameras);  // a data camera's intrinsics are the scaled ones
+    const DesiredCamera camera = ResolveViewCamera(*lf, v.camera);
+    view = v;
+    nav = NavCamera(camera);
+    // An image aperture's file is read once here, not by every frame's render.
+    if (view.aperture.shape == ApertureShape::kImage && !view.aperture.filter)
+      view.aperture.filter = std::make_shared<const Image>(
+          ReadImage(view.aperture.image, ReadOptions{ColorEncoding::kLinear, false}));
+    tilted = false;
+    if (const auto* d = std::get_if<FocusDisparity>(&v.focus)) {
+      SetFocusDisparity(d->disparity);
+    } else if (const auto* z = std::get_if<FocusDepth>(&v.focus)) {
+      SetFocusDisparity(lf->disparity_model().DisparityFromDepth(z->depth));
+    } else if (std::holds_alternative<FocusDefault>(v.focus)) {
+      SetFocusDisparity(range.MiddleDisparity());
+    } else if (const auto* p = std::get_if<FocusPoints>(&v.focus)) {
+      points = p->points;
+      SetFocusMode(FocusMode::kPoints);
+    } else if (const auto* set = std::get_if<FocusPlaneSet>(&v.focus)) {
+      plane_set = *set;  // the panel's multi-focal controls start from the file's
+      SetFocusMode(FocusMode::kPlaneSet);
+      Changed(true);
+    } else if (const auto* m = std::get_if<FocusMap>(&v.focus)) {
+      map = *m;
+      if (!m->file.empty()) std::snprintf(map_field, sizeof map_field, "%s", m->file.c_str());
+      map_is_disparity = m->disparity;
+      std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
+                    m->camera ? m->camera->ToString().c_str() : "");
+      SetFocusMode(FocusMode::kMap);
+    } else {
+      focus_mode = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
+      Changed(true);
+    }
+    // Flags given with --view override its fields, as on the command line.
+    if (!options.renderer.empty()) view.renderer = *ViewRendererFromString(options.renderer);
+    if (options.aperture_size) view.aperture.size = *options.aperture_size;
+    if (options.focus_disparity) SetFocusDisparity(*options.focus_disparity);
+    Changed();
+  } catch (const std::exception& e) {
+    status->Set(std::string("view: ") + e.what(), true);
+  }
+}
+
+void ViewModel::ApplyKey(const KeyView& k) {
+  bool focus_changed = true;
+  try {
+    focus_changed = ViewToJson(k.view, {})["focus"] != ViewToJson(view, {})["focus"];
+  } catch (const std::exception&) {  // a map in memory: compare nothing, resolve again
+  }
+  nav = k.camera;
+  view = k.view;
+  // The panel follows the key's focus (view.focus is already the key's).
+  if (const auto* d = std::get_if<FocusDisparity>(&k.view.focus)) {
+    focus_disparity = d->disparity;
+    focus_mode = FocusMode::kPlane;
+    tilted = false;
+  } else if (const auto* p = std::get_if<FocusPoints>(&k.view.focus)) {
+    points = p->points;
+    focus_mode = FocusMode::kPoints;
+  } else if (const auto* set = std::get_if<FocusPlaneSet>(&k.view.focus)) {
+    plane_set = *set;
+    focus_mode = FocusMode::kPlaneSet;
+  } else if (const auto* m = std::get_if<FocusMap>(&k.view.focus)) {
+    map = *m;
+    focus_mode = FocusMode::kMap;
+  } else {
+    focus_mode = FocusMode::kFile;
+  }
+  Changed(focus_changed);
+}
+
+// ---- Focus.
+
+// The focus of the UI: a plane parallel to C at a disparity, or a tilted plane (Fig. 4-7) through
+// the point at that plane's depth on C's normal above the desired camera, its normal turned from
+// C's by two angles, about C's t axis (towards s) and about its s axis.
+void ViewModel::UpdateFocusFromUi() {
+  if (!lf) return;
+  switch (focus_mode) {
+    case FocusMode::kFile: Changed(true); return;  // view.focus as the file gave it
+    case FocusMode::kPoints:
+      view.focus = FocusPoints{points};
+      Changed(true);
+      return;
+    case FocusMode::kPlaneSet: {
+      // Only n_best changed: the same scores, blended differently (no rescoring).
+      const auto* old = std::get_if<FocusPlaneSet>(&view.focus);
+      const FocusPlaneSet& s = plane_set;
+      const bool same_scores =
+          old && old->range == s.range && old->by_disparity == s.by_disparity &&
+          old->count == s.count && old->squash_to == s.squash_to && old->lambda == s.lambda &&
+          old->cost == s.cost && old->keep == s.keep && old->tolerance == s.tolerance &&
+          old->scores_camera == s.scores_camera;
+      view.focus = plane_set;
+      Changed(!same_scores);
+      return;
+    }
+    case FocusMode::kMap:
+      view.focus = map;
+      Changed(true);
+      return;
+    case FocusMode::kPlane: break;
+  }
+  if (!tilted || (tilt_s_deg == 0 && tilt_t_deg == 0)) {
+    view.focus = FocusDisparity{focus_disparity};
+  } else {
+    const CameraSurface& c = lf->surface();
+    const double z = lf->disparity_model().DepthFromDisparity(focus_disparity);
+    if (!std::isfinite(z) || z <= 0) {
+      view.focus = FocusDisparity{focus_disparity};
+      status->Set("a tilted plane needs a finite depth in front of the cameras", true);
+    } else {
+      const Vec2 st = c.st_from_world(nav.centre());
+      const Vec3 point = c.world_from_st(st) + z * c.normal();
+      const double a = tilt_t_deg * M_PI / 180, b = tilt_s_deg * M_PI / 180;
+      const Vec3 s = c.s_axis().normalized(), t = c.normal().cross(s).normalized();
+      const Vec3 n = (std::cos(a) * std::cos(b)) * c.normal() + std::sin(a) * s +
+                     std::cos(a) * std::sin(b) * t;
+      view.focus = FocusPlane{point, n.normalized()};
+    }
+  }
+  Changed(true);
+}
+
+void ViewModel::SetFocusDisparity(double d) {
+  if (!std::isfinite(d)) return;
+  focus_disparity = std::clamp(d, -1e6, 1e6);
+  focus_mode = FocusMode::kPlane;  // a disparity is a plane (tilted when tilted)
+  UpdateFocusFromUi();
+}
+
+void ViewModel::SetFocusMode(FocusMode mode) {
+  focus_mode = mode;
+  UpdateFocusFromUi();
+}
+
+void ViewModel::FocusStep(double notches) {
+  const double step = (range.near_disparity - range.far_disparity) / 64.0;
+  SetFocusDisparity(focus_disparity + notches * (step == 0 ? 0.1 : step));
+}
+
+void ViewModel::Changed(bool focus_changed) {
+  ++generation;
+  if (focus_changed) ++focus_serial;
+}
+
+void ViewModel::CameraMoved() {
+  if (tilted && focus_mode == FocusMode::kPlane) UpdateFocusFromUi();
+  Changed();
+}
+
+void ViewModel::Move(const Vec3& step) {
+  nav.MoveInCameraFrame(step, CameraSpacing(*lf));
+  CameraMoved();
+}
+
+void ViewModel::Turn(double yaw_deg, double pitch_deg) {
+  nav.Rotate(yaw_deg, pitch_deg);
+  CameraMoved();
+}
+
+void ViewModel::ToggleRotateAboutPoint() {
+  rotate_about_point = !rotate_about_point;
+  status->Set(rotate_about_point ? (pivot ? "right-drag rotates about the clicked point"
+                                          : "right-drag rotates about the point you click")
+                                 : "right-drag rotates about the eye");
+}
+
+void ViewModel::ToggleTiltedPlane() {
+  tilted = !tilted;
+  SetFocusMode(FocusMode::kPlane);
+}
+
+void ViewModel::ToggleMultiFocal() {
+  SetFocusMode(focus_mode == FocusMode::kPlaneSet ? FocusMode::kPlane : FocusMode::kPlaneSet);
+  status->Set(focus_mode == FocusMode::kPlaneSet ? "multi-focal: scoring the planes..."
+                                                 : "multi-focal off");
+}
+
+void ViewModel::StepNBest() {
+  plane_set.n_best = plane_set.n_best % 4 + 1;
+  if (focus_mode != FocusMode::kPlaneSet) status->Set("multi-focal: scoring the planes...");
+  SetFocusMode(FocusMode::kPlaneSet);
+  status->Set(fmt::format("multi-focal: each ray blends its {} best plane{}", plane_set.n_best,
+                          plane_set.n_best == 1 ? "" : "s"));
+}
+
+// Three-point mode (Fig. 4-7): each click's ray meets the scene where click-to-focus finds it;
+// the third point sets the plane through the three.
+void ViewModel::StartPickingPoints() {
+  picking_points = !picking_points;
+  picking.clear();
+  status->Set(picking_points ? "tilted plane: click three points of the scene"
+                             : "tilted plane by three points: cancelled");
+}
+
+void ViewModel::PickedPoint(const Vec3& p_world, double disparity, double x, double y,
+                            bool finite) {
+  if (!finite) {
+    status->Set(fmt::format("tilted plane: the ray at ({:.0f}, {:.0f}) meets nothing in front of "
+                            "the cameras; click another point",
+                            x, y),
+                true);
+    return;
+  }
+  picking.push_back(p_world);
+  if (picking.size() < 3) {
+    SetFocusDisparity(disparity);  // focus on each point as it is picked
+    status->Set(fmt::format("tilted plane: point {} of 3 at ({:.4g}, {:.4g}, {:.4g})",
+                            picking.size(), p_world.x(), p_world.y(), p_world.z()));
+    return;
+  }
+  const Vec3 n = (picking[1] - picking[0]).cross(picking[2] - picking[0]);
+  const double scale =
+      std::max({(picking[1] - picking[0]).squaredNorm(), (picking[2] - picking[0]).squaredNorm(),
+                (picking[2] - picking[1]).squaredNorm()});
+  if (!(n.squaredNorm() > 1e-12 * scale * scale)) {
+    picking.pop_back();
+    status->Set("tilted plane: the three points lie on a line; click another third point", true);
+    return;
+  }
+  std::copy(picking.begin(), picking.end(), points.begin());
+  picking_points = false;
+  picking.clear();
+  SetFocusMode(FocusMode::kPoints);
+  status->Set(
+      fmt::format("tilted plane through ({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, {:.4g}), "
+                  "({:.4g}, {:.4g}, {:.4g})",
+                  points[0].x(), points[0].y(), points[0].z(), points[1].x(), points[1].y(),
+                  points[1].z(), points[2].x(), points[2].y(), points[2].z()));
+}
+
+// Depth and disparity maps: the lumigraph's depth correction as a focal surface.
+void ViewModel::FocusOnMap(FocusMap m) {
+  if (!lf) return;
+  try {
+    std::string description;
+    (void)ResolveViewFocus(*lf, FrameCamera(), m, {}, &description);
+    map = std::move(m);
+    SetFocusMode(FocusMode::kMap);
+    status->Set("focus: " + description);
+  } catch (const std::exception& e) {
+    status->Set(std::string("map focus: ") + e.what(), true);
+  }
+}
+
+void ViewModel::FocusOnMapFile(const fs::path& file) {
+  std::snprintf(map_field, sizeof map_field, "%s", file.c_str());
+  FocusMap m;
+  m.file = file;
+  m.disparity = map_is_disparity;
+  const std::string camera = map_camera_field;
+  if (camera.find_first_not_of(' ') != std::string::npos) {
+    m.camera = CameraRef::Parse(camera);
+    if (!m.camera) {
+      status->Set(fmt::format("map focus: camera '{}': expected R,C or an index", camera), true);
+      return;
+    }
+  }
+  FocusOnMap(m);
+}
+
+// ---- Camera and aperture.
+
+void ViewModel::SnapTo(int i) {
+  if (!lf || i < 0 || i >= static_cast<int>(lf->size())) return;
+  nav = NavCamera(DesiredCamera::OfDataCamera(*lf, i));
+  const DataCamera& cam = lf->camera(i);
+  status->Set(cam.grid ? fmt::format("at data camera {},{}", cam.grid->row, cam.grid->col)
+                       : fmt::format("at data camera {}", i));
+  Changed();
+}
+
+void ViewModel::SnapStep(int by) {
+  const int n = static_cast<int>(lf->size());
+  SnapTo((NearestCamera() + (by > 0 ? 1 : n - 1)) % n);
+}
+
+void ViewModel::StepDataFocal(int steps) {
+  SetDataFocalScale(view.data_cameras.focal_scale * std::pow(kDataFocalStep, steps));
+}
+
+void ViewModel::ResetCamera() {
+  const double fov = NavCamera(DesiredCamera::Default(*lf)).fov_deg();
+  nav = NavCamera(DesiredCamera::Default(*lf));
+  nav.set_fov_deg(fov);
+  status->Set("reset to the centre of the camera surface");
+  Changed();
+}
+
+int ViewModel::NearestCamera() const {
+  return NearestDataCamera(*lf, lf->surface().st_from_world(nav.centre()));
+}
+
+void ViewModel::SetApertureShape(ApertureShape shape) {
+  view.aperture.shape = shape;
+  Changed();
+}
+
+void ViewModel::ScaleAperture(double factor) {
+  view.aperture.size = std::clamp(view.aperture.size * factor, 0.5, 1000.0);
+  Changed();
+}
+
+void ViewModel::ToggleVignetting() {
+  view.aperture.vignetting =
+      view.aperture.vignetting == Vignetting::kRaw ? Vignetting::kRenormalize : Vignetting::kRaw;
+  Changed();
+}
+
+void ViewModel::NextRenderer() {
+  int i = 0;
+  while (kRenderers[i] != view.renderer && i < 2) ++i;
+  view.renderer = kRenderers[(i + 1) % 3];
+  Changed();
+}
+
+void ViewModel::SetImageAperture(const fs::path& file, bool quiet) {
+  std::snprintf(aperture_field, sizeof aperture_field, "%s", file.c_str());
+  ViewAperture a = view.aperture;
+  a.shape = ApertureShape::kImage;
+  a.image = file;
+  a.filter.reset();
+  try {
+    // Read once (a missing or unreadable file is a message), kept in memory for the renders;
+    // the file name is what a saved view names.
+    a.filter =
+        std::make_shared<const Image>(ReadImage(file, ReadOptions{ColorEncoding::kLinear, false}));
+    (void)ResolveViewAperture(a);  // an all-zero filter is refused here
+    view.aperture = a;
+    if (!quiet) status->Set("aperture: the image " + file.string());
+    Changed();
+  } catch (const std::exception& e) {
+    status->Set(std::string("aperture: ") + e.what(), true);
+  }
+}
+
+// ---- The frame.
+
+DesiredCamera ViewModel::FrameCamera(double scale) const {
+  const int w = std::max(1, static_cast<int>(std::lround(fb_w * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(fb_h * scale)));
+  return nav.At(w, h);
+}
+
+View ViewModel::ViewOfFrame(double scale) const { return WithCamera(view, FrameCamera(scale)); }
+
+bool ViewModel::ExcludedOrReport(std::vector<uint8_t>* excluded) {
+  try {
+    *excluded = ResolveViewExcluded(*lf, view);
+    return true;
+  } catch (const std::exception& e) {
+    status->Set(e.what(), true);
+    return false;
+  }
+}
+
+}  // namespace drlf::viewer
