@@ -29,8 +29,8 @@ Scripted mode (tests, figures): --script actions.json runs a list of actions thr
 input handlers as the mouse and keyboard, e.g.
   [{"drag": [[200, 150], [250, 130]]}, {"drag": [[10, 300], [10, 260]], "mods": ["shift"]},
    {"click": [160, 120]}, {"drag": [[20, 20], [60, 50]], "mods": ["ctrl"]},
-   {"scroll": 2}, {"key": "W"}, {"drop": "some/folder"}, {"hover": [100, 80]}, {"wait": 200},
-   {"wait": "exact"}]
+   {"scroll": 2}, {"key": "W"}, {"action": "forward"}, {"drop": "some/folder"},
+   {"hover": [100, 80]}, {"wait": 200}, {"wait": "exact"}]
 then waits for the exact frame and writes --screenshot, --save-view and --save-status.
 
 Examples:

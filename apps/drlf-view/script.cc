@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "drlf/util/error.h"
+#include "keymap.h"
 
 namespace drlf::viewer {
 namespace {
@@ -151,12 +152,22 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
       if (a.contains("at")) Point(c, a["at"], "at", &e.x, &e.y);
       e.mods = Mods(c, a);
       events.push_back(e);
-    } else if (a.contains("key")) {
-      if (!a["key"].is_string()) c.Fail("key", "expected a key name such as \"W\" or \"F1\"");
+    } else if (a.contains("key") || a.contains("action")) {
       e.type = ScriptEvent::Type::kKey;
-      e.key = KeyFromName(a["key"].get<std::string>());
-      if (e.key < 0) c.Fail("key", "unknown key \"" + a["key"].get<std::string>() + "\"");
-      e.mods = Mods(c, a);
+      if (a.contains("key")) {
+        if (!a["key"].is_string()) c.Fail("key", "expected a key name such as \"W\" or \"F1\"");
+        e.key = KeyFromName(a["key"].get<std::string>());
+        if (e.key < 0) c.Fail("key", "unknown key \"" + a["key"].get<std::string>() + "\"");
+        e.mods = Mods(c, a);
+      } else {
+        // An action of the key map, by name: its first key, with the modifiers it asks for.
+        const Json& n = a["action"];
+        const KeyAction* k = n.is_string() ? FindKeyAction(n.get<std::string>()) : nullptr;
+        if (!k || k->keys[0].key == 0)
+          c.Fail("action", "unknown action " + n.dump() + " (drlf-view --help lists the keys)");
+        e.key = k->keys[0].key;
+        e.mods = k->keys[0].mods;
+      }
       const int repeat = a.value("repeat", 1);
       if (repeat < 1 || repeat > 1000) c.Fail("repeat", "expected 1..1000 presses");
       for (int k = 0; k < repeat; ++k) events.push_back(e);
@@ -186,7 +197,7 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
       }
       events.push_back(e);
     } else {
-      c.Fail("", "expected one of drag, click, hover, scroll, key, drop, wait");
+      c.Fail("", "expected one of drag, click, hover, scroll, key, action, drop, wait");
     }
   }
   return events;

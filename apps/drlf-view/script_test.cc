@@ -3,7 +3,11 @@
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 #include "drlf/util/error.h"
+#include "keymap.h"
 
 namespace drlf::viewer {
 namespace {
@@ -51,6 +55,52 @@ TEST(Script, ReadsEveryKindOfAction) {
   EXPECT_EQ(e[8].type, T::kWaitMs);
   EXPECT_EQ(e[9].type, T::kWaitExact);
   EXPECT_EQ(e[9].action, 6);
+}
+
+// {"action": name} presses the key map's key of that action, with the modifiers it asks for.
+TEST(Script, AnActionOfTheKeyMapPressesItsKey) {
+  const auto e = ParseScript(
+      R"([{"action": "forward", "repeat": 2}, {"action": "save_view"}, {"action": "help"}])",
+      "a.json");
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_EQ(e[0].type, T::kKey);
+  EXPECT_EQ(e[0].key, GLFW_KEY_W);
+  EXPECT_EQ(e[1].key, GLFW_KEY_W);
+  EXPECT_EQ(e[2].key, GLFW_KEY_S);
+  EXPECT_EQ(e[2].mods, GLFW_MOD_CONTROL);
+  EXPECT_EQ(e[3].key, GLFW_KEY_F1);
+  EXPECT_EQ(FindKeyAction(e[2].key, e[2].mods), FindKeyAction("save_view"));
+  try {
+    ParseScript(R"([{"action": "fly"}])", "a.json");
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_STREQ(err.what(),
+                 "a.json: [0].action: unknown action \"fly\" (drlf-view --help lists the keys)");
+  }
+}
+
+// Every action has a name of its own, a key that runs it and a line of help; the key map's
+// modifiers come first (ctrl+S saves, S moves back).
+TEST(Script, TheKeyMapNamesEveryActionOnce) {
+  std::set<std::string> names;
+  for (const KeyAction& a : KeyMap()) {
+    if (!a.run) {
+      EXPECT_EQ(a.keys[0].key, 0);
+      EXPECT_NE(a.help_keys, nullptr);
+      continue;
+    }
+    EXPECT_TRUE(names.insert(a.name).second) << a.name;
+    EXPECT_NE(a.keys[0].key, 0) << a.name;
+    for (const KeyChord& c : a.keys) {
+      if (c.key == 0) continue;
+      EXPECT_EQ(FindKeyAction(c.key, c.mods), &a) << a.name;
+    }
+  }
+  EXPECT_EQ(FindKeyAction(GLFW_KEY_S, 0), FindKeyAction("back"));
+  EXPECT_EQ(FindKeyAction(GLFW_KEY_W, GLFW_MOD_CONTROL), FindKeyAction("forward"));
+  EXPECT_EQ(FindKeyAction(GLFW_KEY_Q, GLFW_MOD_CONTROL | GLFW_MOD_SHIFT), FindKeyAction("quit"));
+  EXPECT_EQ(FindKeyAction(GLFW_KEY_Y, 0), nullptr);
+  EXPECT_EQ(KeyMap().front().help_keys, std::string("left-drag"));
 }
 
 TEST(Script, NamesTheFileAndActionOfAnError) {
