@@ -348,7 +348,6 @@ void App::RequestFrame(bool force) {
   r.lf = m.lf;
   r.view = m.ViewOfFrame(scale);
   r.generation = m.generation;
-  r.focus_serial = m.focus_serial;
   r.scale = scale;
   r.camera_stride = stride;
   worker_->Submit(std::move(r));
@@ -363,8 +362,9 @@ bool App::RenderGl(double scale) {
     if (!gl_ || gl_lf_ != model_.lf.get()) {
       gl_ = std::make_unique<GlRenderer>(*model_.lf);
       gl_lf_ = model_.lf.get();
+      gl_session_.emplace(model_.lf);
     }
-    const ResolvedView r = ResolveView(*model_.lf, model_.ViewOfFrame(scale));
+    const ResolvedView r = gl_session_->Resolve(model_.ViewOfFrame(scale));
     if (scale == 1) focal_ = std::make_shared<const FocalSurface>(r.settings.focal);
     const GlMethod method = model_.view.renderer == ViewRenderer::kGlAccumulate
                                 ? GlMethod::kAccumulate

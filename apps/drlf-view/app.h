@@ -19,6 +19,7 @@
 #include "display.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/render/gl/gl_renderer.h"
+#include "drlf/view/session.h"
 #include "keymap.h"
 #include "panels.h"
 #include "render_worker.h"
@@ -166,7 +167,8 @@ class App {
   double last_exact_ms_ = 0, last_render_ms_ = 0, frame_ms_ = 0;
   std::string render_path_;
   bool render_error_ = false;
-  std::unique_ptr<GlRenderer> gl_;
+  std::unique_ptr<GlRenderer> gl_;  // in the window's own context
+  std::optional<ViewSession> gl_session_;  // the gl frames' views, resolved
   const LightField* gl_lf_ = nullptr;
   std::shared_ptr<const FocalSurface> focal_;  // the exact frame's focal surface
 

@@ -10,9 +10,9 @@
 
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/json_reader.h"
-#include "drlf/render/render.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
+#include "drlf/view/session.h"
 #include "drlf/view/view_file.h"
 
 namespace drlf::viewer {
@@ -25,10 +25,11 @@ KeyView InterpolateKeys(const KeyView& a, const KeyView& b, double f) {
   const auto* da = std::get_if<FocusDisparity>(&a.view.focus);
   const auto* db = std::get_if<FocusDisparity>(&b.view.focus);
   if (da && db) k.view.focus = FocusDisparity{(1 - f) * da->disparity + f * db->disparity};
+  // Apertures alike but for their size: the size moves between them.
   const ViewAperture &pa = a.view.aperture, &pb = b.view.aperture;
-  if (pa.shape == pb.shape && pa.vignetting == pb.vignetting && pa.image == pb.image &&
-      pa.shrink_at_edge == pb.shrink_at_edge)
-    k.view.aperture.size = (1 - f) * pa.size + f * pb.size;
+  ViewAperture pa_sized = pa;
+  pa_sized.size = pb.size;
+  if (pa_sized == pb) k.view.aperture.size = (1 - f) * pa.size + f * pb.size;
   return k;
 }
 
@@ -68,7 +69,7 @@ void CheckExportTarget(const std::filesystem::path& target, bool overwrite) {
     ThrowInputError("{}: its folder {} does not exist", target.string(), parent.string());
 }
 
-int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
+int ExportCameraPath(std::shared_ptr<const LightField> lf, const std::vector<KeyView>& keys,
                      const std::filesystem::path& target, const PathExportOptions& o) {
   namespace fs = std::filesystem;
   if (keys.empty()) ThrowInputError("{}: the camera path has no key views", target.string());
@@ -82,6 +83,7 @@ int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
       parent / fmt::format(".{}.tmp-{}", target.filename().string(), static_cast<int>(getpid()));
   fs::remove_all(tmp);
   fs::create_directories(tmp);
+  ViewSession session(std::move(lf));
   try {
     for (int k = 0; k < frames; ++k) {
       if (o.cancel && *o.cancel) ThrowInputError("{}: export cancelled", target.string());
@@ -89,8 +91,7 @@ int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
       View v = WithCamera(kv.view, kv.camera.At(o.width, o.height));
       if (v.renderer == ViewRenderer::kGl || v.renderer == ViewRenderer::kGlAccumulate)
         v.renderer = ViewRenderer::kCoherent;
-      const ResolvedView r = ResolveView(lf, v);
-      const RenderOutput out = MakeRenderer(KindOf(v.renderer))->Render(lf, r.camera, r.settings);
+      const RenderOutput out = session.Render(v);
       const std::string name = fmt::format("frame_{:04d}", k);
       WriteImage(tmp / (name + ".png"), out.color);
       if (!mp4) WriteViewFile(tmp / (name + ".json"), v, false);

@@ -55,7 +55,8 @@ struct PathExportOptions {
 // OutputExistsError when it exists and overwrite is false, InputError naming it when its folder
 // does not exist or an .mp4 target is a folder.
 void CheckExportTarget(const std::filesystem::path& target, bool overwrite);
-int ExportCameraPath(const LightField& lf, const std::vector<KeyView>& keys,
+// The frames are rendered through one ViewSession (a plane set is scored once for the path).
+int ExportCameraPath(std::shared_ptr<const LightField> lf, const std::vector<KeyView>& keys,
                      const std::filesystem::path& target, const PathExportOptions& options);
 
 // A camera path file (docs/viewer.md, "Camera paths"):

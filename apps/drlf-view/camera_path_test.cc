@@ -15,6 +15,10 @@ namespace drlf::viewer {
 namespace {
 
 const LightField& Sample() { return TestSample(); }
+std::shared_ptr<const LightField> SharedSample() {
+  static const auto lf = std::make_shared<const LightField>(TestSample());
+  return lf;
+}
 
 KeyView Key(const Vec3& move, double yaw_deg, double disparity, double aperture) {
   KeyView k;
@@ -110,15 +114,15 @@ TEST(CameraPath, AnExportThatFailsOrExistsLeavesNothingNew) {
   o.height = 24;
   std::atomic<int> done{0};
   o.done = &done;
-  EXPECT_EQ(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), 3);
+  EXPECT_EQ(ExportCameraPath(SharedSample(), keys, dir.path() / "frames", o), 3);
   EXPECT_EQ(done, 3);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "frames" / "frame_0002.json"));
   // An existing target without overwrite: refused, untouched.
-  EXPECT_THROW(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), OutputExistsError);
+  EXPECT_THROW(ExportCameraPath(SharedSample(), keys, dir.path() / "frames", o), OutputExistsError);
   // Cancelled (as when the window closes): no target, no temporary.
   std::atomic<bool> cancel{true};
   o.cancel = &cancel;
-  EXPECT_THROW(ExportCameraPath(Sample(), keys, dir.path() / "other", o), InputError);
+  EXPECT_THROW(ExportCameraPath(SharedSample(), keys, dir.path() / "other", o), InputError);
   size_t entries = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
     ++entries;
@@ -129,7 +133,7 @@ TEST(CameraPath, AnExportThatFailsOrExistsLeavesNothingNew) {
   cancel = false;
   o.overwrite = true;
   o.seconds_per_key = 0.5;
-  EXPECT_EQ(ExportCameraPath(Sample(), keys, dir.path() / "frames", o), 2);
+  EXPECT_EQ(ExportCameraPath(SharedSample(), keys, dir.path() / "frames", o), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "frames" / "frame_0002.png"));
 }
 

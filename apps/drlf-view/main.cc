@@ -3,14 +3,29 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include "drlf/util/log.h"
+#include "drlf/view/schema.h"
 #include "drlf/view/view.h"
 #include "keymap.h"
 #include "viewer.h"
 
 namespace {
+
+// A number checked by its library spec (util/parameter.h): the message every front end gives.
+CLI::Validator SpecValidator(const drlf::ParameterSpec& spec) {
+  return CLI::Validator(
+      [&spec](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return "expected a number, got '" + text + "'";
+        return spec.Accepts(v) ? std::string() : spec.Refusal(v);
+      },
+      spec.RangeText());
+}
 
 // The footer of --help: what the viewer opens, its keys and mouse (the key map's lines), scripted
 // mode and examples.
@@ -64,16 +79,24 @@ int main(int argc, char** argv) {
   double disparity = 0, aperture_size = 0;
   auto* fd = app.add_option("--focus-disparity", disparity,
                             "Focal plane's disparity, px per camera spacing")
-                 ->type_name("D");
+                 ->type_name("D")
+                 ->check(SpecValidator(drlf::kFocusDisparitySpec));
+  // The aperture's flags as drlf's: names, ranges and messages from the schema (view/schema.h).
   app.add_option("--aperture", o.aperture_shape,
-                 "Aperture shape: box, tent, gaussian or disc, or a grayscale image file whose "
-                 "first channel (read as linear values) is the filter")
+                 std::string(drlf::Field(drlf::Schema::kView, "aperture.shape").help))
       ->type_name("SHAPE|FILE")
-      ->check(CLI::IsMember({"box", "tent", "gaussian", "disc"}) | CLI::ExistingFile);
+      ->check(CLI::Validator(
+          [](std::string& name) {
+            std::error_code ec;
+            if (drlf::NamedApertureShape(name) || std::filesystem::is_regular_file(name, ec))
+              return std::string();
+            return drlf::ApertureShapeRefusal(name);
+          },
+          "SHAPE|FILE"));
   auto* as = app.add_option("--aperture-size", aperture_size,
-                            "Aperture width in camera spacings (a disc's diameter)")
+                            std::string(drlf::Field(drlf::Schema::kView, "aperture.size").help))
                  ->type_name("S")
-                 ->check(CLI::Range(0.01, 1000.0));
+                 ->check(SpecValidator(drlf::kApertureSizeSpec));
   app.add_flag("--no-ui", o.hide_ui, "Start with the panels hidden (Tab shows them)");
   app.add_option("--preview-ms", o.preview_ms,
                  "While you drag, render previews (fewer pixels, fewer cameras) aimed at this many "
@@ -150,8 +173,8 @@ int main(int argc, char** argv) {
       o.height = h;
     }
     if (!o.renderer.empty() && !drlf::ViewRendererFromString(o.renderer))
-      throw CLI::ValidationError("--renderer",
-                                 "expected coherent, gl or gl-accum, got '" + o.renderer + "'");
+      throw CLI::ValidationError("--renderer", "expected " + drlf::kViewRendererNames.Choices() +
+                                                   ", got '" + o.renderer + "'");
     if (!o.renderer.empty() &&
         *drlf::ViewRendererFromString(o.renderer) == drlf::ViewRenderer::kRayTrace)
       throw CLI::ValidationError("--renderer",

@@ -335,7 +335,7 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
                           cancel = path_.export_cancel]() mutable -> std::string {
     o.done = done.get();
     o.cancel = cancel.get();
-    const int n = ExportCameraPath(*lf, keys, target, o);
+    const int n = ExportCameraPath(lf, keys, target, o);
     return fmt::format("exported {} frames to {}", n, target.string());
   });
   return true;

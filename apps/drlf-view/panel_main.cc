@@ -8,8 +8,30 @@
 #include <cmath>
 
 #include "app.h"
+#include "drlf/view/schema.h"
 
 namespace drlf::viewer {
+namespace {
+
+// A slider over a view field's widget range, as its schema row gives it (view/schema.h): the
+// same range every front end shows for the field.
+bool FieldSlider(const char* label, const char* path, double* value, const char* format) {
+  const SchemaField& f = Field(Schema::kView, path);
+  float v = static_cast<float>(*value);
+  const bool changed =
+      ImGui::SliderFloat(label, &v, static_cast<float>(f.widget_lo), static_cast<float>(f.widget_hi),
+                         format, f.widget_log ? ImGuiSliderFlags_Logarithmic : 0);
+  if (changed) *value = v;
+  return changed;
+}
+
+bool FieldSlider(const char* label, const char* path, int* value, int hi = 0) {
+  const SchemaField& f = Field(Schema::kView, path);
+  return ImGui::SliderInt(label, value, static_cast<int>(f.widget_lo),
+                          hi > 0 ? hi : static_cast<int>(f.widget_hi));
+}
+
+}  // namespace
 
 // The panels in the order ImGui stacks them (later ones on top).
 void App::DrawUi() {
@@ -74,8 +96,8 @@ void App::DrawCameraSection() {
   ViewModel& m = model_;
   const Vec3 stz = PositionStz(*m.lf, m.nav.centre());
   ImGui::Text("at s %.3f  t %.3f  z %.3f spacings", stz.x(), stz.y(), stz.z());
-  float fov = static_cast<float>(m.nav.fov_deg());
-  if (ImGui::SliderFloat("fov (deg)", &fov, 5, 120, "%.1f")) {
+  double fov = m.nav.fov_deg();
+  if (FieldSlider("fov (deg)", "camera.fov_deg", &fov, "%.1f")) {
     m.nav.set_fov_deg(fov);
     m.Changed();
   }
@@ -87,9 +109,8 @@ void App::DrawCameraSection() {
     ImGui::Text("about (%.3g, %.3g, %.3g)", m.pivot->x(), m.pivot->y(), m.pivot->z());
   // Section 9.2: on a set whose focal length is a guess, adjust it until the images look
   // undistorted (move into the scene, turn: straight lines stay straight, parallax right).
-  float fs = static_cast<float>(m.view.data_cameras.focal_scale);
-  if (ImGui::SliderFloat("data f (x)", &fs, 0.25f, 4.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
-    m.SetDataFocalScale(fs);
+  double fs = m.view.data_cameras.focal_scale;
+  if (FieldSlider("data f (x)", "data_cameras.focal_scale", &fs, "%.3f")) m.SetDataFocalScale(fs);
   ImGui::Text("data cameras %.0f px, %.1f deg (%s)", m.data_focal.px, m.data_focal.fov_deg,
               m.lf->calibrated() ? "calibrated" : "guessed");
   if (m.lf->grid()) {
@@ -144,7 +165,7 @@ void App::DrawFocusSection() {
 // The multi-focal set's parameters, the score view's switch, the set as the library describes it.
 void App::DrawPlaneSetControls() {
   FocusPlaneSet s = model_.plane_set;
-  bool c = ImGui::SliderInt("planes scored", &s.count, 2, 64);
+  bool c = FieldSlider("planes scored", "focus.count", &s.count);
   s.squash_to = std::min(s.squash_to, s.count);
   c |= ImGui::SliderInt("squash to", &s.squash_to, 0, s.count, s.squash_to ? "%d" : "all");
   int lambda = static_cast<int>(s.lambda);
@@ -153,7 +174,7 @@ void App::DrawPlaneSetControls() {
     s.lambda = static_cast<SquashLambda>(lambda);
     c = true;
   }
-  c |= ImGui::SliderInt("n-best (N)", &s.n_best, 1, 4);
+  c |= FieldSlider("n-best (N)", "focus.n_best", &s.n_best);
   // The colour cost of the scores (ScoreOptions): variance is the thesis' and the fast one.
   const ColorCost costs[] = {ColorCost::kVariance, ColorCost::kTrimmedVariance,
                              ColorCost::kMedianAbsoluteDeviation, ColorCost::kRobust};
@@ -199,16 +220,11 @@ void App::DrawApertureSection() {
   for (int i = 0; i < 4; ++i)
     if (kShapes[i] == m.view.aperture.shape) s = i;
   if (m.view.aperture.shape == ApertureShape::kImage) ImGui::TextUnformatted("image aperture");
-  if (ImGui::Combo("shape", &s, kShapeNames, 4)) {
+  if (ImGui::Combo("shape", &s, ShapeNames(), 4)) {
     m.view.aperture.shape = kShapes[s];
     m.Changed();
   }
-  float size = static_cast<float>(m.view.aperture.size);
-  if (ImGui::SliderFloat("size", &size, 0.5f, 40.0f, "%.2f spacings",
-                         ImGuiSliderFlags_Logarithmic)) {
-    m.view.aperture.size = size;
-    m.Changed();
-  }
+  if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
   ImGui::InputText("##apimage", m.aperture_field, sizeof m.aperture_field);
   ImGui::SameLine();
   if (ImGui::Button("Image aperture")) m.SetImageAperture(m.aperture_field);

@@ -10,6 +10,7 @@
 #include "drlf/render/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/util/parallel.h"
+#include "drlf/view/session.h"
 #include "view_model.h"
 
 namespace drlf::viewer {
@@ -88,7 +89,10 @@ void RenderWorker::Wait() {
 
 void RenderWorker::Loop() {
   RenderResult work;
-  FrameFocusCache cache;
+  // The view session of the light field shown: it keeps the focal surface while the focus is the
+  // same (a plane set is scored once per focus, a depth map read once; one the desired camera
+  // sees follows the camera).
+  std::optional<ViewSession> session;
   for (;;) {
     RenderRequest req;
     {
@@ -102,20 +106,18 @@ void RenderWorker::Loop() {
     const auto t0 = Clock::now();
     work.error.clear();
     try {
-      DesiredCamera camera;
-      RenderSettings settings;
-      ResolveFrameByHand(req.lf, req.view, req.focus_serial, req.camera_stride, &cache, &camera,
-                         &settings);
-      work.scores = cache.scores;
-      work.focal = cache.focal;
-      work.path = ToString(CoherentPathFor(*req.lf, camera, settings));
-      work.cameras = CamerasInAperture(*req.lf, camera, settings);
-      RenderCoherent(*req.lf, camera, settings, &work.out);
+      if (!session || session->shared_light_field() != req.lf) session.emplace(req.lf);
+      ResolvedView r = session->Resolve(req.view);
+      ExcludeOffStride(*req.lf, r.camera, req.camera_stride, &r.settings.excluded);
+      work.scores = r.plane_set;
+      work.focal = std::make_shared<const FocalSurface>(r.settings.focal);
+      work.path = ToString(CoherentPathFor(*req.lf, r.camera, r.settings));
+      work.cameras = CamerasInAperture(*req.lf, r.camera, r.settings);
+      session->RenderInto(r, ViewRenderer::kCoherent, &work.out);
       EncodeFrame(work.out.color, &work.rgba);
     } catch (const std::exception& e) {
       work.error = e.what();
-      cache.focal.reset();
-      cache.scores.reset();
+      session.reset();
       work.scores.reset();
       work.focal.reset();
     }

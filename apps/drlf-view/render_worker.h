@@ -43,7 +43,6 @@ struct RenderRequest {
   std::shared_ptr<const LightField> lf;
   View view;  // its camera given explicitly (the frame's camera, possibly reduced)
   uint64_t generation = 0;
-  uint64_t focus_serial = 0;
   double scale = 1;
   int camera_stride = 1;  // a preview with every camera_stride-th camera of the grid in s and t
 };

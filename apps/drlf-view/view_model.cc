@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <variant>
@@ -10,6 +11,7 @@
 #include "drlf/image/image_io.h"
 #include "drlf/lightfield/focus_range.h"
 #include "drlf/render/gl/gl_context.h"
+#include "drlf/util/overloaded.h"
 #include "drlf/view/view_file.h"
 
 namespace drlf::viewer {
@@ -23,10 +25,13 @@ const char* FocusTypeName(const ViewFocus& f) {
   return kNames[f.index()];
 }
 
-std::optional<ApertureShape> ApertureShapeFromName(const std::string& name) {
-  for (int i = 0; i < 4; ++i)
-    if (name == kShapeNames[i]) return kShapes[i];
-  return std::nullopt;
+const char* const* ShapeNames() {
+  static const auto names = [] {
+    std::array<const char*, 4> n{};
+    for (int i = 0; i < 4; ++i) n[i] = kApertureShapeNames.Name(kShapes[i]).data();
+    return n;
+  }();
+  return names.data();
 }
 
 DataFocal CentreDataFocal(const LightField& lf) {
@@ -36,49 +41,20 @@ DataFocal CentreDataFocal(const LightField& lf) {
   return {K(0, 0), 2 * std::atan(0.5 * lf.width() / K(0, 0)) * 180 / M_PI};
 }
 
-void ResolveFrameByHand(const std::shared_ptr<const LightField>& lf, const View& view,
-                        uint64_t focus_serial, int camera_stride, FrameFocusCache* cache,
-                        DesiredCamera* camera_out, RenderSettings* settings_out) {
-  ValidateView(view);
-  const DesiredCamera camera = ResolveViewCamera(*lf, view.camera);
-  RenderSettings settings;
-  settings.excluded = ResolveViewExcluded(*lf, view);
-  // A plane set is scored once per focus, not once per frame; a depth map seen by the desired
-  // camera follows the camera.
-  const auto* map = std::get_if<FocusMap>(&view.focus);
-  if (!cache->focal || cache->focus_serial != focus_serial || cache->lf != lf.get() ||
-      (map && !map->camera)) {
-    std::string description;
-    std::optional<ScoredPlaneSet> set;
-    cache->focal = std::make_shared<const FocalSurface>(
-        ResolveViewFocus(*lf, camera, view.focus, settings.excluded, &description, &set));
-    cache->scores = set ? std::make_shared<const ScoredPlaneSet>(std::move(*set)) : nullptr;
-    cache->focus_serial = focus_serial;
-    cache->lf = lf.get();
+void ExcludeOffStride(const LightField& lf, const DesiredCamera& camera, int camera_stride,
+                      std::vector<uint8_t>* excluded) {
+  if (camera_stride <= 1) return;
+  const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
+  const auto st = lf.surface().Intersect(ray);
+  const int anchor = NearestDataCamera(lf, st ? *st : Vec2::Zero());
+  const auto& a = lf.camera(anchor).grid;
+  if (excluded->empty()) excluded->assign(lf.size(), 0);
+  for (size_t i = 0; i < lf.size(); ++i) {
+    const auto& g = lf.camera(i).grid;
+    if (a && g &&
+        ((g->row - a->row) % camera_stride != 0 || (g->col - a->col) % camera_stride != 0))
+      (*excluded)[i] = 1;
   }
-  settings.focal = *cache->focal;
-  if (camera_stride > 1) {
-    // Fewer cameras (after the focal surface, which a plane set scores with them all): keep the
-    // grid's cameras on the stride's lattice through the camera nearest the aperture centre, so
-    // the centre of the aperture keeps its camera.
-    const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
-    const auto st = lf->surface().Intersect(ray);
-    const int anchor = NearestDataCamera(*lf, st ? *st : Vec2::Zero());
-    const auto& a = lf->camera(anchor).grid;
-    if (settings.excluded.empty()) settings.excluded.assign(lf->size(), 0);
-    for (size_t i = 0; i < lf->size(); ++i) {
-      const auto& g = lf->camera(i).grid;
-      if (a && g &&
-          ((g->row - a->row) % camera_stride != 0 || (g->col - a->col) % camera_stride != 0))
-        settings.excluded[i] = 1;
-    }
-  }
-  settings.aperture = ResolveViewAperture(view.aperture);
-  settings.vignetting = view.aperture.vignetting;
-  settings.shrink_aperture = view.aperture.shrink_at_edge;
-  if (const auto* set = std::get_if<FocusPlaneSet>(&view.focus)) settings.n_best = set->n_best;
-  *camera_out = camera;
-  *settings_out = std::move(settings);
 }
 
 void StatusLog::Set(const std::string& s, bool is_error) {
@@ -118,7 +94,7 @@ void ViewModel::SetDataFocalScale(double scale) {
   UseDataCameras(view.data_cameras);
   status->Set(fmt::format("data cameras' focal length x{:.4g}: {:.1f} px, field of view {:.1f} deg",
                           view.data_cameras.focal_scale, data_focal.px, data_focal.fov_deg));
-  Changed(true);  // a plane set is scored again with the new cameras
+  Changed();  // a plane set is scored again with the new cameras
 }
 
 void ViewModel::SetDefaultView() {
@@ -139,12 +115,10 @@ void ViewModel::SetDefaultView() {
   picking_points = false;
   picking.clear();
   pivot.reset();
-  SetFocusDisparity(lf->default_focus_depth
-                        ? lf->disparity_model().DisparityFromDepth(*lf->default_focus_depth)
-                        : range.MiddleDisparity());
+  SetFocusDisparity(DefaultFocusDisparity(*lf));  // the data set's stated default, else the middle
   if (!options.renderer.empty()) view.renderer = *ViewRendererFromString(options.renderer);
   if (!options.aperture_shape.empty()) {
-    if (const auto shape = ApertureShapeFromName(options.aperture_shape))
+    if (const auto shape = NamedApertureShape(options.aperture_shape))
       view.aperture.shape = *shape;
     else
       SetImageAperture(options.aperture_shape, /*quiet=*/true);
@@ -165,30 +139,37 @@ void ViewModel::AdoptView(const View& v) {
       view.aperture.filter = std::make_shared<const Image>(
           ReadImage(view.aperture.image, ReadOptions{ColorEncoding::kLinear, false}));
     tilted = false;
-    if (const auto* d = std::get_if<FocusDisparity>(&v.focus)) {
-      SetFocusDisparity(d->disparity);
-    } else if (const auto* z = std::get_if<FocusDepth>(&v.focus)) {
-      SetFocusDisparity(lf->disparity_model().DisparityFromDepth(z->depth));
-    } else if (std::holds_alternative<FocusDefault>(v.focus)) {
-      SetFocusDisparity(range.MiddleDisparity());
-    } else if (const auto* p = std::get_if<FocusPoints>(&v.focus)) {
-      points = p->points;
-      SetFocusMode(FocusMode::kPoints);
-    } else if (const auto* set = std::get_if<FocusPlaneSet>(&v.focus)) {
-      plane_set = *set;  // the panel's multi-focal controls start from the file's
-      SetFocusMode(FocusMode::kPlaneSet);
-      Changed(true);
-    } else if (const auto* m = std::get_if<FocusMap>(&v.focus)) {
-      map = *m;
-      if (!m->file.empty()) std::snprintf(map_field, sizeof map_field, "%s", m->file.c_str());
-      map_is_disparity = m->disparity;
-      std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
-                    m->camera ? m->camera->ToString().c_str() : "");
-      SetFocusMode(FocusMode::kMap);
-    } else {
-      focus_mode = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
-      Changed(true);
-    }
+    std::visit(
+        Overloaded{
+            [&](const FocusDisparity& d) { SetFocusDisparity(d.disparity); },
+            [&](const FocusDepth& z) {
+              SetFocusDisparity(lf->disparity_model().DisparityFromDepth(z.depth));
+            },
+            // The one default-focus rule: the data set's stated default, else the middle.
+            [&](const FocusDefault&) { SetFocusDisparity(DefaultFocusDisparity(*lf)); },
+            [&](const FocusPoints& p) {
+              points = p.points;
+              SetFocusMode(FocusMode::kPoints);
+            },
+            [&](const FocusPlaneSet& set) {
+              plane_set = set;  // the panel's multi-focal controls start from the file's
+              SetFocusMode(FocusMode::kPlaneSet);
+              Changed();
+            },
+            [&](const FocusMap& m) {
+              map = m;
+              if (!m.file.empty()) std::snprintf(map_field, sizeof map_field, "%s", m.file.c_str());
+              map_is_disparity = m.disparity;
+              std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
+                            m.camera ? m.camera->ToString().c_str() : "");
+              SetFocusMode(FocusMode::kMap);
+            },
+            [&](const FocusPlane&) {
+              focus_mode = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
+              Changed();
+            },
+        },
+        v.focus);
     // Flags given with --view override its fields, as on the command line.
     if (!options.renderer.empty()) view.renderer = *ViewRendererFromString(options.renderer);
     if (options.aperture_size) view.aperture.size = *options.aperture_size;
@@ -200,11 +181,7 @@ void ViewModel::AdoptView(const View& v) {
 }
 
 void ViewModel::ApplyKey(const KeyView& k) {
-  bool focus_changed = true;
-  try {
-    focus_changed = ViewToJson(k.view, {})["focus"] != ViewToJson(view, {})["focus"];
-  } catch (const std::exception&) {  // a map in memory: compare nothing, resolve again
-  }
+  // (The render worker's session resolves the focus again only when it differs.)
   nav = k.camera;
   view = k.view;
   // The panel follows the key's focus (view.focus is already the key's).
@@ -224,7 +201,7 @@ void ViewModel::ApplyKey(const KeyView& k) {
   } else {
     focus_mode = FocusMode::kFile;
   }
-  Changed(focus_changed);
+  Changed();
 }
 
 // ---- Focus.
@@ -235,27 +212,20 @@ void ViewModel::ApplyKey(const KeyView& k) {
 void ViewModel::UpdateFocusFromUi() {
   if (!lf) return;
   switch (focus_mode) {
-    case FocusMode::kFile: Changed(true); return;  // view.focus as the file gave it
+    case FocusMode::kFile: Changed(); return;  // view.focus as the file gave it
     case FocusMode::kPoints:
       view.focus = FocusPoints{points};
-      Changed(true);
+      Changed();
       return;
     case FocusMode::kPlaneSet: {
-      // Only n_best changed: the same scores, blended differently (no rescoring).
-      const auto* old = std::get_if<FocusPlaneSet>(&view.focus);
-      const FocusPlaneSet& s = plane_set;
-      const bool same_scores =
-          old && old->range == s.range && old->by_disparity == s.by_disparity &&
-          old->count == s.count && old->squash_to == s.squash_to && old->lambda == s.lambda &&
-          old->cost == s.cost && old->keep == s.keep && old->tolerance == s.tolerance &&
-          old->scores_camera == s.scores_camera;
+      // The session scores the set again only when more than n_best changed.
       view.focus = plane_set;
-      Changed(!same_scores);
+      Changed();
       return;
     }
     case FocusMode::kMap:
       view.focus = map;
-      Changed(true);
+      Changed();
       return;
     case FocusMode::kPlane: break;
   }
@@ -277,7 +247,7 @@ void ViewModel::UpdateFocusFromUi() {
       view.focus = FocusPlane{point, n.normalized()};
     }
   }
-  Changed(true);
+  Changed();
 }
 
 void ViewModel::SetFocusDisparity(double d) {
@@ -297,10 +267,7 @@ void ViewModel::FocusStep(double notches) {
   SetFocusDisparity(focus_disparity + notches * (step == 0 ? 0.1 : step));
 }
 
-void ViewModel::Changed(bool focus_changed) {
-  ++generation;
-  if (focus_changed) ++focus_serial;
-}
+void ViewModel::Changed() { ++generation; }
 
 void ViewModel::CameraMoved() {
   if (tilted && focus_mode == FocusMode::kPlane) UpdateFocusFromUi();

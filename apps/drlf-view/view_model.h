@@ -31,17 +31,14 @@ enum class FocusMode { kPlane, kPoints, kPlaneSet, kMap, kFile };
 // The name of a view's focus type, as view.json writes it.
 const char* FocusTypeName(const ViewFocus& f);
 
-// The aperture shapes of the keys 1 2 3 4 and the panel's list, and their names.
-inline const char* const kShapeNames[] = {"box", "tent", "gaussian", "disc"};
+// The aperture shapes of the keys 1 2 3 4 and the panel's list, and their names (the library's,
+// kApertureShapeNames).
 inline constexpr ApertureShape kShapes[] = {ApertureShape::kBox, ApertureShape::kTent,
                                             ApertureShape::kGaussian, ApertureShape::kDisc};
+const char* const* ShapeNames();
 // The renderers G steps through and the panel lists.
 inline constexpr ViewRenderer kRenderers[] = {ViewRenderer::kCoherent, ViewRenderer::kGl,
                                               ViewRenderer::kGlAccumulate};
-
-// The viewer's own parsing of an aperture name (--aperture): one of kShapeNames, else nullopt
-// (the name is then an image file).
-std::optional<ApertureShape> ApertureShapeFromName(const std::string& name);
 
 // The centre data camera's focal length and horizontal field of view (Section 9.2's panel).
 struct DataFocal {
@@ -49,24 +46,12 @@ struct DataFocal {
 };
 DataFocal CentreDataFocal(const LightField& lf);
 
-// What the render worker keeps between frames: the focal surface (and a plane set's scores) of
-// the last focus it resolved.
-struct FrameFocusCache {
-  std::shared_ptr<const FocalSurface> focal;
-  std::shared_ptr<const ScoredPlaneSet> scores;
-  uint64_t focus_serial = ~uint64_t{0};
-  const LightField* lf = nullptr;
-};
-
-// The viewer's hand-built resolution of a frame's view (what ResolveView does, with two
-// differences): the focal surface is resolved again only when focus_serial or the light field
-// changes (a plane set is scored once per focus, not once per frame; a depth map seen by the
-// desired camera follows the camera), and camera_stride > 1 leaves out the grid's cameras off
-// the stride's lattice through the camera nearest the aperture centre (a preview). Throws what
-// the view's checks and ResolveView* throw.
-void ResolveFrameByHand(const std::shared_ptr<const LightField>& lf, const View& view,
-                        uint64_t focus_serial, int camera_stride, FrameFocusCache* cache,
-                        DesiredCamera* camera, RenderSettings* settings);
+// A preview with fewer cameras: with camera_stride > 1, the grid's cameras off the stride's
+// lattice through the camera nearest the aperture centre are added to *excluded (after the focal
+// surface, which a plane set scores with them all), so the centre of the aperture keeps its
+// camera.
+void ExcludeOffStride(const LightField& lf, const DesiredCamera& camera, int camera_stride,
+                      std::vector<uint8_t>* excluded);
 
 // The status line and every message shown (scripted mode saves them).
 struct StatusLog {
@@ -96,8 +81,9 @@ struct ViewModel {
   void SetFocusMode(FocusMode mode);
   // Focus nearer (notches > 0) or farther, 1/64 of the suggested focus range a notch.
   void FocusStep(double notches);
-  // A new frame is due (and the focal surface is resolved again when focus_changed).
-  void Changed(bool focus_changed = false);
+  // A new frame is due. (The render worker's ViewSession resolves the focal surface again when
+  // the focus, the excluded cameras or the camera a map depends on differ.)
+  void Changed();
   // After the camera moved: a tilted plane follows it.
   void CameraMoved();
   // The keys' steps: a move by `step` camera spacings in the camera's own frame (x right, y
@@ -161,7 +147,7 @@ struct ViewModel {
   NavCamera nav;
   FocusRange range;
   int fb_w = 0, fb_h = 0;  // the window's frame size
-  uint64_t generation = 1, focus_serial = 1;
+  uint64_t generation = 1;
 
   // The focus controls.
   bool tilted = false;

@@ -76,7 +76,7 @@ std::vector<SchemaField> MakeViewFields() {
            "Output size WxH in pixels (scales the intrinsics; at most 16384 a side and 64 "
            "megapixels)"),
       With(NumberField("camera.fov_deg", "--fov", "fov", kFovSpec, ""), "DEG", "Desired camera",
-           "Horizontal field of view in degrees (0..180)", 5, 150),
+           "Horizontal field of view in degrees (0..180)", 5, 120),
       With(NumberField("camera.focal_px", "--focal-length", "focal_length", kFocalLengthSpec, ""),
            "PX", "Desired camera", "Focal length in pixels"),
       With(OtherField("camera.principal_point", "", "principal_point", FieldKind::kVector), "X,Y",

@@ -13,6 +13,13 @@ bool FocusNeedsCamera(const ViewFocus& focus) {
   return map && !map->camera;
 }
 
+// The focus as its focal surface depends on it: a plane set's n_best blends the same scores
+// (RenderSettings::n_best), so it is left out.
+ViewFocus SurfaceKey(ViewFocus focus) {
+  if (auto* set = std::get_if<FocusPlaneSet>(&focus)) set->n_best = 1;
+  return focus;
+}
+
 }  // namespace
 
 ViewSession::ViewSession(std::shared_ptr<const LightField> lf) : lf_(std::move(lf)) {
@@ -29,10 +36,11 @@ ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& option
   ResolvedView r = ResolveViewExceptFocus(lf, view);
   const std::optional<DesiredCamera> camera =
       FocusNeedsCamera(view.focus) ? std::optional(r.camera) : std::nullopt;
-  if (!(focus_cache_ && focus_cache_->focus == view.focus &&
+  const ViewFocus key = SurfaceKey(view.focus);
+  if (!(focus_cache_ && focus_cache_->focus == key &&
         focus_cache_->excluded == r.settings.excluded && focus_cache_->camera == camera)) {
     focus_cache_.reset();
-    FocusCache c{view.focus, r.settings.excluded, camera, {}, {}, {}};
+    FocusCache c{key, r.settings.excluded, camera, {}, {}, {}};
     std::optional<ScoredPlaneSet> plane_set;
     c.surface = ResolveViewFocus(lf, r.camera, view.focus, r.settings.excluded, &c.description,
                                  &plane_set, options);
@@ -40,7 +48,7 @@ ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& option
     focus_cache_ = std::move(c);
   }
   r.settings.focal = focus_cache_->surface;
-  r.focus_description = focus_cache_->description;
+  r.focus_description = focus_cache_->description + NBestNote(view.focus);
   r.plane_set = focus_cache_->plane_set;
   return r;
 }

@@ -256,7 +256,7 @@ FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
       FormatDepth(mf.planes.depth(n - 1)), mf.planes.disparities[n - 1], range_note,
       lf.camera(mf.reference_camera).name);
   ScoredPlaneSet built = BuildFocalSurfaceSet(lf, mf);
-  *desc = built.Describe() + (f.n_best > 1 ? fmt::format(", {} best blended", f.n_best) : "");
+  *desc = built.Describe();  // ResolveView adds the blend (NBestNote): n_best is the render's
   FocalSurface surface = built.set;
   if (plane_set) *plane_set = std::move(built);
   return surface;
@@ -362,6 +362,11 @@ std::string DescribeViewAperture(const ViewAperture& a) {
                      ToString(a.vignetting), a.shrink_at_edge ? ", shrinking at the edge" : "");
 }
 
+std::string NBestNote(const ViewFocus& focus) {
+  const auto* set = std::get_if<FocusPlaneSet>(&focus);
+  return set && set->n_best > 1 ? fmt::format(", {} best blended", set->n_best) : "";
+}
+
 ResolvedView ResolveViewExceptFocus(const LightField& lf, const View& view) {
   ValidateView(view);
   ResolvedView r;
@@ -380,6 +385,7 @@ ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOp
   std::optional<ScoredPlaneSet> plane_set;
   r.settings.focal = ResolveViewFocus(lf, r.camera, view.focus, r.settings.excluded,
                                       &r.focus_description, &plane_set, options);
+  r.focus_description += NBestNote(view.focus);
   if (plane_set) r.plane_set = std::make_shared<const ScoredPlaneSet>(std::move(*plane_set));
   return r;
 }

@@ -178,6 +178,8 @@ Aperture ResolveViewAperture(const ViewAperture& aperture);
 // The excluded-camera mask (empty when none). ParameterError("exclude") for a camera that does not
 // exist, or when every camera is excluded.
 std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view);
+// ", 3 best blended" for a plane set that blends its n best planes, else "".
+std::string NBestNote(const ViewFocus& focus);
 // "disc aperture of size 8, renormalize vignetting".
 std::string DescribeViewAperture(const ViewAperture& aperture);
 // ValidateView, then the camera, the excluded mask, the aperture and its description: everything
