@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "drlf/capture/rectify.h"
+#include "drlf/math/rotation.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 

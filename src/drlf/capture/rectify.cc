@@ -15,6 +15,7 @@
 
 #include "drlf/capture/capture_internal.h"
 #include "drlf/image/color.h"
+#include "drlf/math/rotation.h"
 #include "drlf/render/render.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
@@ -355,17 +356,6 @@ Solution RefineRobust(const std::vector<NeighbourMatches>& matches, int num_view
 }
 
 }  // namespace
-
-Vec3 RotationVector(const Mat3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Mat3 RotationFromVector(const Vec3& w) {
-  const double angle = w.norm();
-  if (angle < 1e-15) return Mat3::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
 
 std::vector<NeighbourMatches> MatchNeighbours(const std::vector<Image>& views, GridShape grid,
                                               const MatchOptions& options) {

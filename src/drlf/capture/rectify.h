@@ -130,9 +130,4 @@ struct FocusSweep {
 FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double aperture,
                         int coarse_steps = 21, bool show_progress = true);
 
-// Axis-angle vector (radians) of a rotation matrix.
-Vec3 RotationVector(const Mat3& R);
-// Rotation matrix of an axis-angle vector (radians).
-Mat3 RotationFromVector(const Vec3& w);
-
 }  // namespace drlf

@@ -9,6 +9,7 @@
 
 #include "drlf/capture/rectify.h"
 #include "drlf/lightfield/loaders.h"
+#include "drlf/math/rotation.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
