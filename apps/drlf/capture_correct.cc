@@ -17,6 +17,7 @@
 #include "drlf/capture/camera_raw.h"
 #include "drlf/capture/demosaic.h"
 #include "drlf/capture/raw.h"
+#include "drlf/image/resample.h"
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"

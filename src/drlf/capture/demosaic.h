@@ -1,6 +1,6 @@
 #pragma once
 // Bayer mosaics and demosaicing (thesis Section 9.1: a gRBG sensor, a 2x2 colour interpolation
-// filter, then resampling to the renderer's size).
+// filter, then resampling to the renderer's size: image/resample.h).
 
 #include <optional>
 #include <string>
@@ -61,11 +61,5 @@ bool IsLibRawMethod(DemosaicMethod m);
 // in [0, max(1, largest value)] to 1/65535 of that range and clip negative values to 0. Throws
 // std::invalid_argument for a non-raw image or one smaller than 2x2.
 Image Demosaic(const Image& mosaic, BayerPattern pattern, DemosaicMethod method);
-
-// Resamples any image to width x height with OpenImageIO's ImageBufAlgo::resize and the named
-// filter ("lanczos3", "blackman-harris", "gaussian", "box", "triangle", ... ; OIIO's defaults
-// widen the filter when shrinking, so downsampling is anti-aliased). Returns a float image in
-// linear light with the input's channels. Throws std::invalid_argument for bad sizes or filter.
-Image Resample(const Image& image, int width, int height, const std::string& filter = "lanczos3");
 
 }  // namespace drlf

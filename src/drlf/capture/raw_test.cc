@@ -13,6 +13,7 @@
 #include "drlf/capture/raw.h"
 #include "drlf/image/image_io.h"
 #include "drlf/image/metrics.h"
+#include "drlf/image/resample.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
 #include "drlf/util/error.h"
