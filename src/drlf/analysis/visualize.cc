@@ -79,22 +79,6 @@ void PaintImage(cairo_t* cr, const Image& srgb8, double x, double y) {
   cairo_surface_destroy(s);
 }
 
-// An 8-bit sRGB copy of any image (for painting).
-Image ToSrgb8(const Image& image) {
-  if (image.format() == PixelFormat::kU8 && image.encoding() == ColorEncoding::kSRGB &&
-      image.channels() == 3)
-    return image;
-  Image out = NewSrgb(image.width(), image.height());
-  for (int y = 0; y < image.height(); ++y)
-    for (int x = 0; x < image.width(); ++x) {
-      const Vec3f c = image.LinearRgbAt(x, y);
-      for (int k = 0; k < 3; ++k)
-        out.data<uint8_t>()[(static_cast<size_t>(y) * image.width() + x) * 3 + k] =
-            static_cast<uint8_t>(EncodeToCode(c[k], ColorEncoding::kSRGB, 255));
-    }
-  return out;
-}
-
 }  // namespace
 
 Image ColorMapped(const Image& scalar, double lo, double hi, ColorMapKind kind) {

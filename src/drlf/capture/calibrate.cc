@@ -16,9 +16,8 @@ cv::Mat GreyU8(const Image& image) {
   cv::Mat g(image.height(), image.width(), CV_8UC1);
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
-      const Vec3f c = image.LinearRgbAt(x, y);
-      const float l = 0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z();
-      g.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(LinearToSrgb(l) * 255.0f + 0.5f);
+      const float e = EncodedLuminance(image.LinearRgbAt(x, y));
+      g.at<uint8_t>(y, x) = cv::saturate_cast<uint8_t>(e * 255.0f + 0.5f);
     }
   return g;
 }

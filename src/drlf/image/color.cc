@@ -1,5 +1,7 @@
 #include "drlf/image/color.h"
 
+#include "drlf/image/image.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -63,6 +65,32 @@ uint32_t EncodeToCode(float linear, ColorEncoding encoding, uint32_t max_code) {
   const float v =
       encoding == ColorEncoding::kSRGB ? LinearToSrgb(linear) : std::clamp(linear, 0.0f, 1.0f);
   return static_cast<uint32_t>(std::lround(v * static_cast<float>(max_code)));
+}
+
+Image ToSrgb8(const Image& image) {
+  if (image.format() == PixelFormat::kU8 && image.encoding() == ColorEncoding::kSRGB &&
+      image.channels() == 3)
+    return image;
+  Image out(image.width(), image.height(), 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+  uint8_t* o = out.data<uint8_t>();
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Vec3f c = image.LinearRgbAt(x, y);
+      for (int k = 0; k < 3; ++k)
+        o[(static_cast<size_t>(y) * image.width() + x) * 3 + k] =
+            static_cast<uint8_t>(EncodeToCode(c[k], ColorEncoding::kSRGB, 255));
+    }
+  return out;
+}
+
+const uint8_t* LinearU16ToSrgbU8Table() {
+  static const std::vector<uint8_t> table = [] {
+    std::vector<uint8_t> t(65536);
+    for (int i = 0; i < 65536; ++i)
+      t[i] = static_cast<uint8_t>(EncodeToCode(i / 65535.0f, ColorEncoding::kSRGB, 255));
+    return t;
+  }();
+  return table.data();
 }
 
 }  // namespace drlf

@@ -5,7 +5,12 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <limits>
+#include <vector>
+
+#include "drlf/image/image.h"
 
 namespace drlf {
 
@@ -57,4 +62,87 @@ TEST(Color, U8TablesHold16SignificantBitsOfTheTransferFunction) {
   }
 }
 
+}  // namespace drlf
+
+namespace drlf {
+namespace {
+
+// The 8-bit sRGB copy of an image: every channel as EncodeToCode gives it (the scalar formula of
+// web/web_export.cc's MakeTile, EncodeToCode(max(0, v), kSRGB, 255), is the same code for every
+// float, NaN and negatives included), grey for one channel, 8-bit sRGB RGB kept as it is.
+TEST(ToSrgb8, IsEncodeToCodeOfEveryChannel) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float special[] = {-1.0f, -0.0f, 0.0f, 1e-30f, 0.0031308f, 0.5f, 1.0f, 2.0f, nan, inf};
+  Image im(64, 33, 3);
+  uint32_t bits = 0x3a000000u;
+  for (size_t i = 0; i < im.num_values(); ++i) {
+    bits = bits * 1664525u + 1013904223u;
+    im.data<float>()[i] =
+        i < 30 ? special[i % 10] : std::bit_cast<float>(0x30000000u + bits % 0x10000000u);
+  }
+  const Image out = ToSrgb8(im);
+  ASSERT_EQ(out.format(), PixelFormat::kU8);
+  ASSERT_EQ(out.encoding(), ColorEncoding::kSRGB);
+  ASSERT_EQ(out.channels(), 3);
+  for (size_t i = 0; i < im.num_values(); ++i) {
+    const float v = im.data<float>()[i];
+    ASSERT_EQ(out.data<uint8_t>()[i], EncodeToCode(v, ColorEncoding::kSRGB, 255)) << v;
+    ASSERT_EQ(out.data<uint8_t>()[i], EncodeToCode(std::max(0.0f, v), ColorEncoding::kSRGB, 255));
+  }
+  Image grey(5, 4, 1);
+  for (size_t i = 0; i < grey.num_values(); ++i) grey.data<float>()[i] = 0.05f * i;
+  const Image g = ToSrgb8(grey);
+  ASSERT_EQ(g.channels(), 3);
+  for (size_t i = 0; i < grey.num_values(); ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(g.data<uint8_t>()[3 * i + k],
+                EncodeToCode(grey.data<float>()[i], ColorEncoding::kSRGB, 255));
+  const Image same = ToSrgb8(out);
+  EXPECT_EQ(std::memcmp(same.data<uint8_t>(), out.data<uint8_t>(), out.size_bytes()), 0);
+}
+
+// The table encoder is, for every float, what apps/drlf-view/viewer.cc's SrgbEncodeTable lookup
+// gives (EncodeFrame and DisplayCodes: lut[int(clamp(v, 0, 1) * 65535 + 0.5)] over a table of
+// EncodeToCode(i / 65535)), NaN aside (black here, undefined there); and within one code of the
+// exact encoding, which it misses only next to a rounding boundary.
+TEST(LinearToSrgbU8ViaTable, IsTheViewersLookupAndNearlyExact) {
+  std::vector<uint8_t> viewer(65536);
+  for (int i = 0; i < 65536; ++i)
+    viewer[i] = static_cast<uint8_t>(EncodeToCode(i / 65535.0f, ColorEncoding::kSRGB, 255));
+  const uint8_t* table = LinearU16ToSrgbU8Table();
+  ASSERT_EQ(std::memcmp(table, viewer.data(), viewer.size()), 0);
+  auto viewer_code = [&](float v) {
+    return viewer[static_cast<int>(std::clamp(v, 0.0f, 1.0f) * 65535.0f + 0.5f)];
+  };
+  int64_t n = 0, off = 0;
+  // Every float in [0, 1] with its 7 low bits dropped (8.3 million), and values around it.
+  for (uint32_t b = 0; b <= 0x3f800000u; b += 128) {
+    const float v = std::bit_cast<float>(b);
+    ASSERT_EQ(LinearToSrgbU8ViaTable(v), viewer_code(v)) << v;
+    const uint32_t exact = EncodeToCode(v, ColorEncoding::kSRGB, 255);
+    const int d = static_cast<int>(LinearToSrgbU8ViaTable(v)) - static_cast<int>(exact);
+    ASSERT_LE(std::abs(d), 1) << v;
+    off += d != 0;
+    ++n;
+  }
+  std::printf("table encoding: %lld of %lld floats in [0, 1] one code off the exact encoding\n",
+              static_cast<long long>(off), static_cast<long long>(n));
+  for (float v : {-1.0f, -0.0f, 1.0f, 1.5f, std::numeric_limits<float>::infinity()})
+    EXPECT_EQ(LinearToSrgbU8ViaTable(v), viewer_code(v)) << v;
+  EXPECT_EQ(LinearToSrgbU8ViaTable(std::numeric_limits<float>::quiet_NaN()), 0);
+}
+
+TEST(Luminance, IsRec709InLinearLight) {
+  EXPECT_EQ(Luminance(1, 0, 0), 0.2126f);
+  EXPECT_EQ(Luminance(0, 1, 0), 0.7152f);
+  EXPECT_EQ(Luminance(0, 0, 1), 0.0722f);
+  const Vec3f c(0.3f, 0.6f, 0.1f);
+  EXPECT_EQ(Luminance(c), 0.2126f * 0.3f + 0.7152f * 0.6f + 0.0722f * 0.1f);
+  EXPECT_EQ(EncodedLuminance(c), LinearToSrgb(Luminance(c)));
+  EXPECT_EQ(EncodedLuminance(Vec3f(2, 2, 2)), 1.0f);
+  EXPECT_EQ(EncodedLuminance(Vec3f(-1, 0, 0)), 0.0f);
+}
+
+}  // namespace
 }  // namespace drlf
