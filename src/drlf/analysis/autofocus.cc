@@ -1,8 +1,5 @@
 #include "drlf/analysis/autofocus.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,32 +9,6 @@
 #include "drlf/util/progress.h"
 
 namespace drlf {
-
-double GradientEnergy(const Image& image, const std::optional<PixelRegion>& region,
-                      const Image* weight) {
-  const PixelRegion r =
-      ClipRegion(region.value_or(PixelRegion{0, 0, image.width(), image.height()}), image.width(),
-                 image.height());
-  if (r.width < 3 || r.height < 3) return 0.0;
-  if (weight && (weight->width() != image.width() || weight->height() != image.height()))
-    ThrowInvalidArgument("GradientEnergy: weight image size differs");
-  const cv::Mat luma = EncodedLumaMat(image);
-  const cv::Mat roi = luma(cv::Rect(r.x, r.y, r.width, r.height));
-  cv::Mat gx, gy;
-  cv::Sobel(roi, gx, CV_32F, 1, 0, 3);
-  cv::Sobel(roi, gy, CV_32F, 0, 1, 3);
-  double sum = 0;
-  size_t count = 0;
-  // The outermost ring's Sobel response reads the border extrapolation: leave it out.
-  for (int y = 1; y < r.height - 1; ++y)
-    for (int x = 1; x < r.width - 1; ++x) {
-      if (weight && !(weight->at(r.x + x, r.y + y, 0) > 0)) continue;
-      const float a = gx.at<float>(y, x), b = gy.at<float>(y, x);
-      sum += static_cast<double>(a) * a + static_cast<double>(b) * b;
-      ++count;
-    }
-  return count ? sum / count : 0.0;
-}
 
 AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                           const PlaneStack& planes, const AutoFocusOptions& options) {

@@ -4,8 +4,9 @@
 //
 // Auto-focus renders a sweep of focal planes with a wide aperture, so that only structure very
 // near each plane is sharp, and measures the high-frequency energy (gradient magnitude) of each
-// image or of a region of it: the plane with the most energy is the auto-focus plane, and the n
-// best (local maxima of the energy) are the planes for a multi-focal render (Section 4.3).
+// image or of a region of it (image/metrics.h's GradientEnergy, Sobel stencil): the plane with
+// the most energy is the auto-focus plane, and the n best (local maxima of the energy) are the
+// planes for a multi-focal render (Section 4.3).
 //
 // Click-to-focus finds, for one pixel of the desired view, the plane on which the cameras agree
 // best about the colour seen through a small window around the pixel (the score of Section 4.3
@@ -16,15 +17,10 @@
 
 #include "drlf/analysis/sampling.h"
 #include "drlf/analysis/scores.h"
+#include "drlf/image/metrics.h"
 #include "drlf/render/render.h"
 
 namespace drlf {
-
-// Mean squared gradient magnitude (3x3 Sobel on the sRGB-encoded luminance, OpenCV) over the
-// region (the whole image when nullopt); pixels with `weight` <= 0 (when given, same size) and the
-// outermost pixel ring are left out. 0 for an empty region.
-double GradientEnergy(const Image& image, const std::optional<PixelRegion>& region = std::nullopt,
-                      const Image* weight = nullptr);
 
 struct AutoFocusOptions {
   Aperture aperture = Aperture(ApertureShape::kDisc, 6.0);  // wide: a shallow depth of field

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include <random>
+
 #include "drlf/analysis/analysis_testing.h"
 
 namespace drlf {
@@ -16,6 +20,62 @@ TEST(GradientEnergy, UnitStepHasTheSobelEnergy) {
       for (int c = 0; c < 3; ++c) img.at(x, y, c) = 1.0f;
   EXPECT_NEAR(GradientEnergy(img), 4.0, 1e-6);
   EXPECT_NEAR(GradientEnergy(img, PixelRegion{0, 0, 4, 10}), 0.0, 1e-12);
+}
+
+// Auto-focus' measure as it was written here before it moved to image/metrics.h: the 3x3 Sobel of
+// the encoded luminance over the region, without its outer ring and the pixels of no weight.
+double FormerGradientEnergy(const Image& image, const std::optional<PixelRegion>& region,
+                            const Image* weight) {
+  const PixelRegion r =
+      ClipRegion(region.value_or(PixelRegion{0, 0, image.width(), image.height()}), image.width(),
+                 image.height());
+  if (r.width < 3 || r.height < 3) return 0.0;
+  const cv::Mat luma = EncodedLumaMat(image);
+  const cv::Mat roi = luma(cv::Rect(r.x, r.y, r.width, r.height));
+  cv::Mat gx, gy;
+  cv::Sobel(roi, gx, CV_32F, 1, 0, 3);
+  cv::Sobel(roi, gy, CV_32F, 0, 1, 3);
+  double sum = 0;
+  size_t count = 0;
+  for (int y = 1; y < r.height - 1; ++y)
+    for (int x = 1; x < r.width - 1; ++x) {
+      if (weight && !(weight->at(r.x + x, r.y + y, 0) > 0)) continue;
+      const float a = gx.at<float>(y, x), b = gy.at<float>(y, x);
+      sum += static_cast<double>(a) * a + static_cast<double>(b) * b;
+      ++count;
+    }
+  return count ? sum / count : 0.0;
+}
+
+// The measure gives auto-focus the very numbers it gave before it moved: on random images of
+// many widths (OpenCV's SIMD body and scalar tail), with regions and weights, and on renders.
+TEST(GradientEnergy, IsAutoFocusMeasureBitForBit) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int w = 3 + static_cast<int>(rng() % 60), h = 3 + static_cast<int>(rng() % 20);
+    Image im(w, h, 3), weight(w, h, 1);
+    for (size_t i = 0; i < im.num_values(); ++i) im.data<float>()[i] = 1.2f * u(rng) - 0.1f;
+    for (size_t i = 0; i < weight.num_values(); ++i) weight.data<float>()[i] = u(rng) - 0.2f;
+    const PixelRegion region{static_cast<int>(rng() % 5) - 1, static_cast<int>(rng() % 5) - 1,
+                             static_cast<int>(rng() % (w + 2)), static_cast<int>(rng() % (h + 2))};
+    EXPECT_EQ(GradientEnergy(im), FormerGradientEnergy(im, std::nullopt, nullptr));
+    EXPECT_EQ(GradientEnergy(im, region), FormerGradientEnergy(im, region, nullptr));
+    EXPECT_EQ(GradientEnergy(im, region, &weight), FormerGradientEnergy(im, region, &weight));
+  }
+  const SyntheticLightField& s = testing::SmallSample();
+  const DesiredCamera cam = DesiredCamera::OfDataCamera(s.lf, s.lf.CameraAt(3, 3));
+  const PlaneStack stack = PlanesByDepth(s.lf, 14.0, 120.0, 4);
+  RenderSettings settings;
+  settings.aperture = Aperture(ApertureShape::kDisc, 6.0);
+  for (size_t k = 0; k < stack.size(); ++k) {
+    settings.focal = stack.planes[k];
+    const RenderOutput r = RenderRayTraced(s.lf, cam, settings);
+    EXPECT_EQ(GradientEnergy(r.color, std::nullopt, &r.weight),
+              FormerGradientEnergy(r.color, std::nullopt, &r.weight));
+    EXPECT_EQ(GradientEnergy(r.color, PixelRegion{37, 21, 61, 45}),
+              FormerGradientEnergy(r.color, PixelRegion{37, 21, 61, 45}, nullptr));
+  }
 }
 
 // Chapter 10: on a region, the plane with the most high-frequency energy is within one step of

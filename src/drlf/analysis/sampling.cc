@@ -6,12 +6,6 @@
 
 namespace drlf {
 
-PixelRegion ClipRegion(const PixelRegion& r, int width, int height) {
-  const int x0 = std::clamp(r.x, 0, width), y0 = std::clamp(r.y, 0, height);
-  const int x1 = std::clamp(r.x + r.width, 0, width), y1 = std::clamp(r.y + r.height, 0, height);
-  return {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
-}
-
 DesiredCamera CropCamera(const DesiredCamera& camera, const PixelRegion& region) {
   if (region.width <= 0 || region.height <= 0)
     ThrowInvalidArgument("CropCamera: empty region {}x{}", region.width, region.height);

@@ -14,13 +14,6 @@
 
 namespace drlf {
 
-// A rectangle of pixels of a desired camera.
-struct PixelRegion {
-  int x = 0, y = 0, width = 0, height = 0;
-};
-// The region clipped to a width x height image (may become empty).
-PixelRegion ClipRegion(const PixelRegion& region, int width, int height);
-
 // The desired camera that sees only `region` of `camera`: same centre and orientation, the
 // principal point moved so that its pixel (0, 0) is the region's (x, y). Throws
 // std::invalid_argument for an empty region.

@@ -14,7 +14,7 @@
 #include <unordered_map>
 
 #include "drlf/capture/capture_internal.h"
-#include "drlf/image/color.h"
+#include "drlf/image/metrics.h"
 #include "drlf/math/rotation.h"
 #include "drlf/render/render.h"
 #include "drlf/util/error.h"
@@ -628,29 +628,21 @@ Image WarpToRectified(const Image& view, const Rectification& r, int i) {
   return out;
 }
 
-double GradientEnergy(const Image& image) {
+namespace {
+
+// Sharpness of a refocus: the central-difference gradient energy over the inner 80% of the image
+// (the border, where apertures thin out, left out).
+double RefocusSharpness(const Image& image) {
   const int w = image.width(), h = image.height();
   if (w < 3 || h < 3) ThrowInvalidArgument("GradientEnergy: image smaller than 3x3");
-  std::vector<float> lum(static_cast<size_t>(w) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Vec3f c = image.LinearRgbAt(x, y);
-      lum[static_cast<size_t>(y) * w + x] =
-          LinearToSrgb(std::clamp(0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z(), 0.0f, 1.0f));
-    }
+  // Pixels x0..x1, y0..y1 are measured: the interior of the region one pixel wider around them.
   const int x0 = std::max(1, w / 10), x1 = std::min(w - 2, w - 1 - w / 10);
   const int y0 = std::max(1, h / 10), y1 = std::min(h - 2, h - 1 - h / 10);
-  double sum = 0;
-  int64_t n = 0;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const double gx = 0.5 * (lum[y * w + x + 1] - lum[y * w + x - 1]);
-      const double gy = 0.5 * (lum[(y + 1) * w + x] - lum[(y - 1) * w + x]);
-      sum += gx * gx + gy * gy;
-      ++n;
-    }
-  return sum / std::max<int64_t>(n, 1);
+  return GradientEnergy(image, PixelRegion{x0 - 1, y0 - 1, x1 - x0 + 3, y1 - y0 + 3}, nullptr,
+                        GradientStencil::kCentralDifference);
 }
+
+}  // namespace
 
 FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double aperture,
                         int coarse_steps, bool show_progress) {
@@ -666,7 +658,7 @@ FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double apert
   auto render = [&](double d) {
     settings.focal = FocalPlane::AtDisparity(lf, d);
     RenderOutput r = RenderRayTraced(lf, camera, settings);
-    const double e = GradientEnergy(r.color);
+    const double e = RefocusSharpness(r.color);
     out.disparities.push_back(d);
     out.energies.push_back(e);
     if (out.disparities.size() == 1 || e > out.best_energy) {

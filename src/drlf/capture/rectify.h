@@ -113,15 +113,13 @@ LightField RectifiedLightField(std::vector<Image> views, const Rectification& r)
 // pixel are black): for looking at the result, or for tools that want shift-only views.
 Image WarpToRectified(const Image& view, const Rectification& r, int i);
 
-// Sharpness of an image: the mean squared central-difference gradient of its sRGB-encoded
-// luminance over the inner 80% of the image (the border, where apertures thin out, left out).
-double GradientEnergy(const Image& image);
-
 // A focus sweep of wide-aperture refocuses, as a check of how well a light field's cameras
 // agree: rendered from DesiredCamera::Default with a disc aperture of the given diameter (camera
 // spacings) on planes parallel to the camera surface at each disparity.
 struct FocusSweep {
-  std::vector<double> disparities, energies;  // GradientEnergy per disparity
+  // Per disparity: the refocus' GradientEnergy (image/metrics.h, central differences) over the
+  // inner 80% of the image (the border, where apertures thin out, left out).
+  std::vector<double> disparities, energies;
   double best_disparity = 0, best_energy = 0;
   Image best;  // the sharpest refocus (linear RGB)
 };

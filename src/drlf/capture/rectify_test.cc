@@ -8,6 +8,7 @@
 #include <random>
 
 #include "drlf/capture/rectify.h"
+#include "drlf/image/metrics.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/math/rotation.h"
 #include "drlf/synth/synthetic.h"
@@ -278,6 +279,58 @@ TEST(Rectify, ToysCaptureLosesItsVerticalDisparity) {
   std::printf("toys 4x6 refocus (disc 3): gradient energy %.6f -> %.6f\n", plain.best_energy,
               rectified.best_energy);
   EXPECT_GT(rectified.best_energy, 1.25 * plain.best_energy);  // measured x1.38
+}
+
+// The refocus sweep's sharpness as it was written in rectify.cc before it moved to
+// image/metrics.h: central differences of the encoded luminance over the inner 80% of the image.
+double FormerRefocusEnergy(const Image& image) {
+  const int w = image.width(), h = image.height();
+  std::vector<float> lum(static_cast<size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3f c = image.LinearRgbAt(x, y);
+      lum[static_cast<size_t>(y) * w + x] =
+          LinearToSrgb(std::clamp(0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z(), 0.0f, 1.0f));
+    }
+  const int x0 = std::max(1, w / 10), x1 = std::min(w - 2, w - 1 - w / 10);
+  const int y0 = std::max(1, h / 10), y1 = std::min(h - 2, h - 1 - h / 10);
+  double sum = 0;
+  int64_t n = 0;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const double gx = 0.5 * (lum[y * w + x + 1] - lum[y * w + x - 1]);
+      const double gy = 0.5 * (lum[(y + 1) * w + x] - lum[(y - 1) * w + x]);
+      sum += gx * gx + gy * gy;
+      ++n;
+    }
+  return sum / std::max<int64_t>(n, 1);
+}
+
+// SweepRefocus measures every refocus with the numbers it gave before the measure moved.
+TEST(Rectify, SweepEnergiesAreTheFormerMeasureBitForBit) {
+  SyntheticOptions so;
+  so.rows = so.cols = 3;
+  so.width = 97;  // odd sizes: the inner 80% is not symmetric
+  so.height = 61;
+  so.show_progress = false;
+  const SyntheticLightField s = MakeSyntheticLightField(so);
+  const FocusSweep sweep = SweepRefocus(s.lf, 3.0, 2.0, 5, false);
+  ASSERT_EQ(sweep.energies.size(), 15u);
+  EXPECT_GT(sweep.best_energy, 0.0);
+  EXPECT_EQ(sweep.best_energy, FormerRefocusEnergy(sweep.best));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int w = 3 + static_cast<int>(rng() % 40), h = 3 + static_cast<int>(rng() % 40);
+    Image im(w, h, 3);
+    for (size_t i = 0; i < im.num_values(); ++i) im.data<float>()[i] = u(rng);
+    const int x0 = std::max(1, w / 10), x1 = std::min(w - 2, w - 1 - w / 10);
+    const int y0 = std::max(1, h / 10), y1 = std::min(h - 2, h - 1 - h / 10);
+    EXPECT_EQ(GradientEnergy(im, PixelRegion{x0 - 1, y0 - 1, x1 - x0 + 3, y1 - y0 + 3}, nullptr,
+                             GradientStencil::kCentralDifference),
+              FormerRefocusEnergy(im))
+        << w << "x" << h;
+  }
 }
 
 TEST(Rectify, TooFewMatchesIsAnInputError) {

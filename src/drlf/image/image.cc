@@ -69,6 +69,12 @@ void Image::UpdateLut() {
   if (format_ == PixelFormat::kU16 && srgb) lut_ = SrgbU16ToLinearTable();
 }
 
+PixelRegion ClipRegion(const PixelRegion& r, int width, int height) {
+  const int x0 = std::clamp(r.x, 0, width), y0 = std::clamp(r.y, 0, height);
+  const int x1 = std::clamp(r.x + r.width, 0, width), y1 = std::clamp(r.y + r.height, 0, height);
+  return {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+}
+
 Image Image::ToLinearFloat() const {
   Image out(width_, height_, channels_, PixelFormat::kF32, ColorEncoding::kLinear);
   float* o = out.data<float>();

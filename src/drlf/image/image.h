@@ -140,6 +140,13 @@ class Image {
   const float* lut_ = nullptr;
 };
 
+// A rectangle of pixels: columns [x, x + width), rows [y, y + height).
+struct PixelRegion {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+// The region clipped to a width x height image (may become empty).
+PixelRegion ClipRegion(const PixelRegion& region, int width, int height);
+
 // A float RGB image in linear light: the renderers' output.
 inline Image MakeRgbImage(int width, int height) { return Image(width, height, 3); }
 

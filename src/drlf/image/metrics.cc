@@ -1,5 +1,8 @@
 #include "drlf/image/metrics.h"
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <limits>
 
@@ -50,6 +53,45 @@ Vec3f MeanColor(const Image& a, const std::vector<uint8_t>* mask) {
     }
   if (n == 0) return Vec3f::Zero();
   return (sum / static_cast<double>(n)).cast<float>();
+}
+
+double GradientEnergy(const Image& image, const std::optional<PixelRegion>& region,
+                      const Image* weight, GradientStencil stencil) {
+  const PixelRegion r =
+      ClipRegion(region.value_or(PixelRegion{0, 0, image.width(), image.height()}), image.width(),
+                 image.height());
+  if (r.width < 3 || r.height < 3) return 0.0;
+  if (weight && (weight->width() != image.width() || weight->height() != image.height()))
+    ThrowInvalidArgument("GradientEnergy: weight image size differs");
+  cv::Mat luma(r.height, r.width, CV_32F);
+  for (int y = 0; y < r.height; ++y) {
+    float* row = luma.ptr<float>(y);
+    for (int x = 0; x < r.width; ++x)
+      row[x] = EncodedLuminance(image.LinearRgbAt(r.x + x, r.y + y));
+  }
+  cv::Mat gx, gy;
+  if (stencil == GradientStencil::kSobel) {
+    // OpenCV's float Sobel sums the taps in an order of its own (and another in the SIMD lanes
+    // than in a row's tail): kept, so that the energies stay the ones it gave.
+    cv::Sobel(luma, gx, CV_32F, 1, 0, 3);
+    cv::Sobel(luma, gy, CV_32F, 0, 1, 3);
+  }
+  double sum = 0;
+  size_t count = 0;
+  for (int y = 1; y < r.height - 1; ++y)
+    for (int x = 1; x < r.width - 1; ++x) {
+      if (weight && !(weight->at(r.x + x, r.y + y, 0) > 0)) continue;
+      if (stencil == GradientStencil::kSobel) {
+        const float a = gx.at<float>(y, x), b = gy.at<float>(y, x);
+        sum += static_cast<double>(a) * a + static_cast<double>(b) * b;
+      } else {
+        const double a = 0.5 * (luma.at<float>(y, x + 1) - luma.at<float>(y, x - 1));
+        const double b = 0.5 * (luma.at<float>(y + 1, x) - luma.at<float>(y - 1, x));
+        sum += a * a + b * b;
+      }
+      ++count;
+    }
+  return count ? sum / count : 0.0;
 }
 
 }  // namespace drlf
