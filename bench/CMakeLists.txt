@@ -1,6 +1,6 @@
 # Google Benchmark suite (speed is measured here, never by timed assertions in tests).
 add_executable(drlf_bench render_bench.cc)
-target_link_libraries(drlf_bench PRIVATE drlf::render drlf::synth benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(drlf_bench PRIVATE drlf::render drlf::bench_suite drlf::synth benchmark::benchmark benchmark::benchmark_main)
 target_compile_options(drlf_bench PRIVATE ${DRLF_WARNINGS})
 add_executable(drlf_analysis_bench analysis_bench.cc)
 target_link_libraries(drlf_analysis_bench PRIVATE drlf::analysis drlf::synth benchmark::benchmark benchmark::benchmark_main)

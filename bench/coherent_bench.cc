@@ -17,7 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "bench_common.h"
-#include "drlf/render/bench_suite.h"
+#include "drlf/benchsuite/bench_suite.h"
 #include "drlf/render/coherent.h"
 
 namespace drlf {

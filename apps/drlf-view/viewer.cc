@@ -43,7 +43,6 @@
 #include "drlf/lightfield/focus_range.h"
 #include "drlf/lightfield/loaders.h"
 #include "drlf/rayspace/epi.h"
-#include "drlf/render/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/render/gl/gl_context.h"
 #include "drlf/render/gl/gl_renderer.h"

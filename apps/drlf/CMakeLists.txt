@@ -32,7 +32,7 @@ add_executable(drlf
   quilt.cc
   lenticular.cc
   export_web.cc)
-target_link_libraries(drlf PRIVATE drlf::render drlf::render_gl drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth drlf::view drlf::web
+target_link_libraries(drlf PRIVATE drlf::render drlf::render_gl drlf::bench_suite drlf::analysis drlf::rayspace drlf::capture drlf::integral drlf::synth drlf::view drlf::web
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(drlf PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
 target_compile_definitions(drlf PRIVATE DRLF_VERSION="${PROJECT_VERSION}")

@@ -10,7 +10,7 @@
 #include <set>
 
 #include "cli_common.h"
-#include "drlf/render/bench_suite.h"
+#include "drlf/benchsuite/bench_suite.h"
 #include "drlf/render/coherent.h"
 #include "drlf/util/log.h"
 #include "flags_view.h"

@@ -14,3 +14,5 @@ add_subdirectory(view)
 add_subdirectory(web)
 add_subdirectory(synth)
 add_subdirectory(testing)
+# Not a layer: the benchmark configurations that drlf bench and bench/ time (on drlf::render).
+add_subdirectory(benchsuite)

@@ -11,6 +11,16 @@
 
 namespace drlf {
 
+int CamerasInAperture(const LightField& lf, const DesiredCamera& camera,
+                      const RenderSettings& settings) {
+  const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
+  const auto st0 = lf.surface().Intersect(ray);
+  if (!st0) return 0;
+  int n = 0;
+  ForEachApertureCamera(lf, *st0, settings.aperture, settings.excluded, [&](int, double) { ++n; });
+  return n;
+}
+
 std::string ToString(RendererKind k) {
   switch (k) {
     case RendererKind::kRayTrace: return "raytrace";

@@ -102,6 +102,11 @@ double ForEachApertureCamera(const LightField& lf, const Vec2& st0, const Apertu
   return aperture.Integral();
 }
 
+// Number of cameras with non-zero weight for the frame's central pixel (the desired camera's
+// pixel (width / 2, height / 2)); 0 when its ray misses C.
+int CamerasInAperture(const LightField& lf, const DesiredCamera& camera,
+                      const RenderSettings& settings);
+
 // Reconstructs one desired ray (Section 4.1): intersect it with C (aperture centre) and F (focal
 // point), project the focal point into every data camera inside the aperture, sample bilinearly,
 // weight and sum. Samples off a data image carry no weight. Returns false when the ray misses C

@@ -1,19 +1,8 @@
-#include "drlf/render/bench_suite.h"
+#include "drlf/benchsuite/bench_suite.h"
 
 #include <algorithm>
 
 namespace drlf {
-
-int CamerasInAperture(const LightField& lf, const DesiredCamera& camera,
-                      const RenderSettings& settings) {
-  const Ray ray = camera.RayThroughPixel(camera.width() / 2, camera.height() / 2);
-  const auto st0 = lf.surface().Intersect(ray);
-  if (!st0) return 0;
-  int n = 0;
-  ForEachApertureCamera(lf, *st0, settings.aperture, settings.excluded, [&](int, double) { ++n; });
-  return n;
-}
-
 namespace {
 
 BenchConfig Make(const LightField& lf, std::string name, const DesiredCamera& camera,

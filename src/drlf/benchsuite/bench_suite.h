@@ -1,6 +1,7 @@
 #pragma once
 // The standard renderer benchmark configurations, shared by `drlf bench` and bench/ so both time
-// the same frames: the cases the fast renderers are judged on (docs/performance.md).
+// the same frames: the cases the fast renderers are judged on (docs/performance.md). Not a layer
+// of the library: drlf::bench_suite sits on drlf::render and only the benchmarks link it.
 
 #include <string>
 #include <vector>
@@ -13,7 +14,7 @@ struct BenchConfig {
   std::string name;  // e.g. "shift-full", "general-tent5"
   DesiredCamera camera;
   RenderSettings settings;
-  int cameras_in_aperture = 0;  // at the centre of the frame
+  int cameras_in_aperture = 0;  // at the centre of the frame (render.h: CamerasInAperture)
 };
 
 // focus_disparity: the focal plane's disparity (pixels per camera spacing) for every config.
@@ -28,9 +29,5 @@ std::vector<BenchConfig> StandardBenchSuite(const LightField& lf, double focus_d
 // Box apertures of odd widths 1, 3, 5, ... up to the grid's size around the centre camera, on the
 // shift-and-add path: frame time against the number of cameras in the aperture (Section 7.3).
 std::vector<BenchConfig> ApertureScalingSuite(const LightField& lf, double focus_disparity);
-
-// Number of cameras with non-zero weight for the frame's central pixel.
-int CamerasInAperture(const LightField& lf, const DesiredCamera& camera,
-                      const RenderSettings& settings);
 
 }  // namespace drlf
