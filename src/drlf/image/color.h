@@ -50,10 +50,9 @@ inline uint8_t LinearToSrgbU8ViaTable(float linear) {
 }
 
 // Rec. 709 luminance of linear RGB (sRGB's primaries), evaluated in float in this order.
-inline float Luminance(float r, float g, float b) {
-  return 0.2126f * r + 0.7152f * g + 0.0722f * b;
+inline float Luminance(const Vec3f& rgb) {
+  return 0.2126f * rgb.x() + 0.7152f * rgb.y() + 0.0722f * rgb.z();
 }
-inline float Luminance(const Vec3f& rgb) { return Luminance(rgb.x(), rgb.y(), rgb.z()); }
 // The luminance clamped to [0, 1] and sRGB-encoded (a perceptually even grey in [0, 1]).
 inline float EncodedLuminance(const Vec3f& rgb) {
   return LinearToSrgb(std::clamp(Luminance(rgb), 0.0f, 1.0f));

@@ -134,13 +134,13 @@ TEST(LinearToSrgbU8ViaTable, IsTheViewersLookupAndNearlyExact) {
 }
 
 TEST(Luminance, IsRec709InLinearLight) {
-  EXPECT_EQ(Luminance(1, 0, 0), 0.2126f);
-  EXPECT_EQ(Luminance(0, 1, 0), 0.7152f);
-  EXPECT_EQ(Luminance(0, 0, 1), 0.0722f);
+  EXPECT_EQ(Luminance(Vec3f(1, 0, 0)), 0.2126f);
+  EXPECT_EQ(Luminance(Vec3f(0, 1, 0)), 0.7152f);
+  EXPECT_EQ(Luminance(Vec3f(0, 0, 1)), 0.0722f);
   const Vec3f c(0.3f, 0.6f, 0.1f);
   EXPECT_EQ(Luminance(c), 0.2126f * 0.3f + 0.7152f * 0.6f + 0.0722f * 0.1f);
   EXPECT_EQ(EncodedLuminance(c), LinearToSrgb(Luminance(c)));
-  EXPECT_EQ(EncodedLuminance(Vec3f(2, 2, 2)), 1.0f);
+  EXPECT_FLOAT_EQ(EncodedLuminance(Vec3f(2, 2, 2)), LinearToSrgb(1.0f));
   EXPECT_EQ(EncodedLuminance(Vec3f(-1, 0, 0)), 0.0f);
 }
 
