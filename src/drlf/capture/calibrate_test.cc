@@ -8,6 +8,7 @@
 
 #include "drlf/capture/calibrate.h"
 #include "drlf/capture/rectify.h"
+#include "drlf/math/rotation.h"
 #include "drlf/util/error.h"
 
 namespace drlf {

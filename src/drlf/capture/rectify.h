@@ -15,6 +15,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/math/rotation.h"  // RotationVector, RotationFromVector: once declared here
 
 namespace drlf {
 
