@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "app.h"
-#include "drlf/render/bench_suite.h"
+#include "drlf/render/render.h"
 
 namespace drlf::viewer {
 

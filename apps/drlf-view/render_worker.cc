@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "drlf/image/color.h"
-#include "drlf/render/bench_suite.h"
+#include "drlf/render/render.h"
 #include "drlf/render/coherent.h"
 #include "drlf/util/parallel.h"
 #include "drlf/view/session.h"

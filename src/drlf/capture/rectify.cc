@@ -14,7 +14,8 @@
 #include <unordered_map>
 
 #include "drlf/capture/capture_internal.h"
-#include "drlf/image/color.h"
+#include "drlf/image/metrics.h"
+#include "drlf/math/rotation.h"
 #include "drlf/render/render.h"
 #include "drlf/util/error.h"
 #include "drlf/util/log.h"
@@ -356,17 +357,6 @@ Solution RefineRobust(const std::vector<NeighbourMatches>& matches, int num_view
 
 }  // namespace
 
-Vec3 RotationVector(const Mat3& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
-Mat3 RotationFromVector(const Vec3& w) {
-  const double angle = w.norm();
-  if (angle < 1e-15) return Mat3::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
-}
-
 std::vector<NeighbourMatches> MatchNeighbours(const std::vector<Image>& views, GridShape grid,
                                               const MatchOptions& options) {
   if (grid.rows < 1 || grid.cols < 1 || static_cast<size_t>(grid.rows) * grid.cols != views.size())
@@ -638,29 +628,21 @@ Image WarpToRectified(const Image& view, const Rectification& r, int i) {
   return out;
 }
 
-double GradientEnergy(const Image& image) {
+namespace {
+
+// Sharpness of a refocus: the central-difference gradient energy over the inner 80% of the image
+// (the border, where apertures thin out, left out).
+double RefocusSharpness(const Image& image) {
   const int w = image.width(), h = image.height();
   if (w < 3 || h < 3) ThrowInvalidArgument("GradientEnergy: image smaller than 3x3");
-  std::vector<float> lum(static_cast<size_t>(w) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const Vec3f c = image.LinearRgbAt(x, y);
-      lum[static_cast<size_t>(y) * w + x] =
-          LinearToSrgb(std::clamp(0.2126f * c.x() + 0.7152f * c.y() + 0.0722f * c.z(), 0.0f, 1.0f));
-    }
+  // Pixels x0..x1, y0..y1 are measured: the interior of the region one pixel wider around them.
   const int x0 = std::max(1, w / 10), x1 = std::min(w - 2, w - 1 - w / 10);
   const int y0 = std::max(1, h / 10), y1 = std::min(h - 2, h - 1 - h / 10);
-  double sum = 0;
-  int64_t n = 0;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      const double gx = 0.5 * (lum[y * w + x + 1] - lum[y * w + x - 1]);
-      const double gy = 0.5 * (lum[(y + 1) * w + x] - lum[(y - 1) * w + x]);
-      sum += gx * gx + gy * gy;
-      ++n;
-    }
-  return sum / std::max<int64_t>(n, 1);
+  return GradientEnergy(image, PixelRegion{x0 - 1, y0 - 1, x1 - x0 + 3, y1 - y0 + 3}, nullptr,
+                        GradientStencil::kCentralDifference);
 }
+
+}  // namespace
 
 FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double aperture,
                         int coarse_steps, bool show_progress) {
@@ -676,7 +658,7 @@ FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double apert
   auto render = [&](double d) {
     settings.focal = FocalPlane::AtDisparity(lf, d);
     RenderOutput r = RenderRayTraced(lf, camera, settings);
-    const double e = GradientEnergy(r.color);
+    const double e = RefocusSharpness(r.color);
     out.disparities.push_back(d);
     out.energies.push_back(e);
     if (out.disparities.size() == 1 || e > out.best_energy) {

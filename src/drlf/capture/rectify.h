@@ -15,6 +15,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/math/rotation.h"  // RotationVector, RotationFromVector: once declared here
 
 namespace drlf {
 
@@ -113,15 +114,13 @@ LightField RectifiedLightField(std::vector<Image> views, const Rectification& r)
 // pixel are black): for looking at the result, or for tools that want shift-only views.
 Image WarpToRectified(const Image& view, const Rectification& r, int i);
 
-// Sharpness of an image: the mean squared central-difference gradient of its sRGB-encoded
-// luminance over the inner 80% of the image (the border, where apertures thin out, left out).
-double GradientEnergy(const Image& image);
-
 // A focus sweep of wide-aperture refocuses, as a check of how well a light field's cameras
 // agree: rendered from DesiredCamera::Default with a disc aperture of the given diameter (camera
 // spacings) on planes parallel to the camera surface at each disparity.
 struct FocusSweep {
-  std::vector<double> disparities, energies;  // GradientEnergy per disparity
+  // Per disparity: the refocus' GradientEnergy (image/metrics.h, central differences) over the
+  // inner 80% of the image (the border, where apertures thin out, left out).
+  std::vector<double> disparities, energies;
   double best_disparity = 0, best_energy = 0;
   Image best;  // the sharpest refocus (linear RGB)
 };
@@ -129,10 +128,5 @@ struct FocusSweep {
 // the sharpest). Throws std::invalid_argument for non-positive arguments.
 FocusSweep SweepRefocus(const LightField& lf, double max_disparity, double aperture,
                         int coarse_steps = 21, bool show_progress = true);
-
-// Axis-angle vector (radians) of a rotation matrix.
-Vec3 RotationVector(const Mat3& R);
-// Rotation matrix of an axis-angle vector (radians).
-Mat3 RotationFromVector(const Vec3& w);
 
 }  // namespace drlf
