@@ -12,6 +12,11 @@ foreach(file IN LISTS files)
   if(file MATCHES "_test\\.cc$" OR file MATCHES "/src/drlf/testing/")
     continue()
   endif()
+  # The schema (view/schema.cc) is the one table that names each field's flag, keyword and help
+  # for every front end; it throws no message of its own.
+  if(file MATCHES "/src/drlf/view/schema\\.cc$")
+    continue()
+  endif()
   math(EXPR checked "${checked} + 1")
   file(STRINGS "${file}" lines)
   set(n 0)

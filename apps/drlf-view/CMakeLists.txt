@@ -33,6 +33,7 @@ if(DRLF_BUILD_TESTS)
     LINK drlf_view_app drlf::synth nlohmann_json::nlohmann_json)
   target_compile_definitions(drlf_view_test PRIVATE
     DRLF_VIEW_BINARY="$<TARGET_FILE:drlf-view>" DRLF_CLI_BINARY="$<TARGET_FILE:drlf>"
-    DRLF_XVFB_RUN="$<$<BOOL:${DRLF_XVFB_RUN}>:${DRLF_XVFB_RUN}>")
+    DRLF_XVFB_RUN="$<$<BOOL:${DRLF_XVFB_RUN}>:${DRLF_XVFB_RUN}>"
+    DRLF_CONFORMANCE_TABLE="${PROJECT_SOURCE_DIR}/src/drlf/view/testdata/conformance.json")
   add_dependencies(drlf_view_test drlf-view drlf)
 endif()

@@ -465,6 +465,15 @@ bool App::StepScript() {
       OnKey(e.key, GLFW_RELEASE, e.mods);
       break;
     case T::kDrop: OnDrop(e.paths); break;
+    case T::kSet:
+      // Through the view file's reader: a refused value is the message every front end gives.
+      try {
+        model_.AdoptView(WithViewFileField(model_.ViewOfFrame(), e.paths[0],
+                                           nlohmann::json::parse(e.value), "set"));
+      } catch (const InputError& err) {
+        SetStatus(err.what(), true);
+      }
+      break;
     case T::kWaitMs:
       wait_until_ = Clock::now() + std::chrono::microseconds(static_cast<int64_t>(e.ms * 1000));
       break;

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "drlf/analysis/visualize.h"
+#include "drlf/image/color.h"
 #include "panels.h"
 #include "render_worker.h"
 
@@ -15,13 +16,11 @@ namespace {
 std::vector<uint8_t> DisplayCodes(const Image& img) {
   const int w = img.width(), h = img.height(), n = img.channels();
   std::vector<uint8_t> out(static_cast<size_t>(w) * h * 3);
-  const uint8_t* lut = SrgbEncodeTable();
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const float v = std::clamp(img.LinearAt(x, y, std::min(c, n - 1)), 0.0f, 1.0f);
-        out[(static_cast<size_t>(y) * w + x) * 3 + c] = lut[static_cast<int>(v * 65535.0f + 0.5f)];
-      }
+      for (int c = 0; c < 3; ++c)
+        out[(static_cast<size_t>(y) * w + x) * 3 + c] =
+            LinearToSrgbU8ViaTable(img.LinearAt(x, y, std::min(c, n - 1)));
   return out;
 }
 

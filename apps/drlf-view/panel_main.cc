@@ -18,9 +18,9 @@ namespace {
 bool FieldSlider(const char* label, const char* path, double* value, const char* format) {
   const SchemaField& f = Field(Schema::kView, path);
   float v = static_cast<float>(*value);
-  const bool changed =
-      ImGui::SliderFloat(label, &v, static_cast<float>(f.widget_lo), static_cast<float>(f.widget_hi),
-                         format, f.widget_log ? ImGuiSliderFlags_Logarithmic : 0);
+  const bool changed = ImGui::SliderFloat(label, &v, static_cast<float>(f.widget_lo),
+                                          static_cast<float>(f.widget_hi), format,
+                                          f.widget_log ? ImGuiSliderFlags_Logarithmic : 0);
   if (changed) *value = v;
   return changed;
 }
@@ -225,6 +225,9 @@ void App::DrawApertureSection() {
     m.Changed();
   }
   if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
+  if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();
+  if (FieldSlider("angle", "aperture.angle_deg", &m.view.aperture.angle_deg, "%.0f deg"))
+    m.Changed();
   ImGui::InputText("##apimage", m.aperture_field, sizeof m.aperture_field);
   ImGui::SameLine();
   if (ImGui::Button("Image aperture")) m.SetImageAperture(m.aperture_field);

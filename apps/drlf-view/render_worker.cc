@@ -7,8 +7,8 @@
 #include <algorithm>
 
 #include "drlf/image/color.h"
-#include "drlf/render/render.h"
 #include "drlf/render/coherent.h"
+#include "drlf/render/render.h"
 #include "drlf/util/parallel.h"
 #include "drlf/view/session.h"
 #include "view_model.h"
@@ -21,30 +21,14 @@ double MsSince(Clock::time_point t0) {
 
 void WakeUiThread() { glfwPostEmptyEvent(); }
 
-// Below the steepest part of the curve (12.92 codes per unit near 0) a step of the table moves
-// the code by under 0.05.
-const uint8_t* SrgbEncodeTable() {
-  static const std::vector<uint8_t> table = [] {
-    std::vector<uint8_t> t(65536);
-    for (int i = 0; i < 65536; ++i)
-      t[i] = static_cast<uint8_t>(EncodeToCode(i / 65535.0f, ColorEncoding::kSRGB, 255));
-    return t;
-  }();
-  return table.data();
-}
-
 void EncodeFrame(const Image& color, std::vector<uint8_t>* rgba) {
   const int w = color.width(), h = color.height();
   rgba->resize(static_cast<size_t>(w) * h * 4);
-  const uint8_t* lut = SrgbEncodeTable();
   ParallelFor(0, h, [&](int64_t y) {
     const float* src = color.data<float>() + static_cast<size_t>(y) * w * 3;
     uint8_t* dst = rgba->data() + static_cast<size_t>(y) * w * 4;
     for (int x = 0; x < w; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        const float v = std::clamp(src[3 * x + c], 0.0f, 1.0f);
-        dst[4 * x + c] = lut[static_cast<int>(v * 65535.0f + 0.5f)];
-      }
+      for (int c = 0; c < 3; ++c) dst[4 * x + c] = LinearToSrgbU8ViaTable(src[3 * x + c]);
       dst[4 * x + 3] = 255;
     }
   });

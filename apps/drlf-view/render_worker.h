@@ -32,11 +32,8 @@ double MsSince(Clock::time_point t0);
 // Wakes the UI thread's event wait (GLFW allows this from any thread).
 void WakeUiThread();
 
-// Linear light to 8-bit sRGB codes through a table over 2^16 steps of [0, 1] (the code of
-// linear value v is table[round(v * 65535)], v clamped to [0, 1]).
-const uint8_t* SrgbEncodeTable();
-
-// The frame as RGBA8 sRGB codes (what the window shows; a quarter of the float upload).
+// The frame as RGBA8 sRGB codes (what the window shows; a quarter of the float upload), through
+// image/color.h's table encoder LinearToSrgbU8ViaTable.
 void EncodeFrame(const Image& color, std::vector<uint8_t>* rgba);
 
 struct RenderRequest {

@@ -185,6 +185,14 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
         c.Fail("drop", "expected a path or a list of paths");
       }
       events.push_back(e);
+    } else if (a.contains("set")) {
+      // A field of the view by its path in view.json (view/schema.h), as a widget sets it.
+      if (!a["set"].is_string() || !a.contains("value"))
+        c.Fail("set", "expected {\"set\": \"aperture.size\", \"value\": 4}");
+      e.type = ScriptEvent::Type::kSet;
+      e.paths = {a["set"].get<std::string>()};
+      e.value = a["value"].dump();
+      events.push_back(e);
     } else if (a.contains("wait")) {
       const Json& w = a["wait"];
       if (w.is_number() && w.get<double>() >= 0 && w.get<double>() <= 60000) {
@@ -197,7 +205,7 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
       }
       events.push_back(e);
     } else {
-      c.Fail("", "expected one of drag, click, hover, scroll, key, action, drop, wait");
+      c.Fail("", "expected one of drag, click, hover, scroll, key, action, drop, set, wait");
     }
   }
   return events;

@@ -59,6 +59,13 @@ class ViewerTest : public ::testing::Test {
         std::string("-a -s '-screen 0 1280x1024x24' ") + DRLF_VIEW_BINARY + " " + args);
   }
 
+  // The default desired camera at the window's frame size (what a scripted session shows).
+  static DesiredCamera WindowCamera(const LightField& lf) {
+    DesiredCameraEdit edit;
+    edit.size = std::pair{kW, kH};
+    return MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  }
+
   LightField Load() {
     LoadOptions o;
     o.show_progress = false;
@@ -232,9 +239,7 @@ Target FindObject(const SyntheticScene& scene, const DesiredCamera& camera,
 TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
   const LightField lf = Load();
   const SyntheticScene scene = SyntheticScene::Default();
-  DesiredCameraEdit edit;
-  edit.size = std::pair{kW, kH};
-  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  const DesiredCamera camera = WindowCamera(lf);
   // Click the middle panel (z = 40) and drag a rectangle over the front of box 2 (z 22 to 26).
   const Target panel = FindObject(scene, camera, "middle panel");
   const Target box = FindObject(scene, camera, "box 2");
@@ -291,9 +296,7 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
 TEST_F(ViewerTest, ThreeClickedPointsGiveThePlaneThroughTheScenePointsUnderThem) {
   const LightField lf = Load();
   const SyntheticScene scene = SyntheticScene::Default();
-  DesiredCameraEdit edit;
-  edit.size = std::pair{kW, kH};
-  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  const DesiredCamera camera = WindowCamera(lf);
   // Fig. 4-7: L, then clicks on three objects at different depths (z 40, 22 and 110).
   const std::vector<Target> targets = {FindObject(scene, camera, "middle panel"),
                                        FindObject(scene, camera, "box 2"),
@@ -408,9 +411,7 @@ TEST_F(ViewerTest, DepthFromFocusAndADroppedMapFocusAsDrlfDepthAndDrlfRenderDo) 
 TEST_F(ViewerTest, LookInsideShowsTheRadianceImageAndTheEpiOfTheRayUnderTheCursor) {
   const LightField lf = Load();
   const SyntheticScene scene = SyntheticScene::Default();
-  DesiredCameraEdit edit;
-  edit.size = std::pair{kW, kH};
-  const DesiredCamera camera = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  const DesiredCamera camera = WindowCamera(lf);
   // Focus on the middle panel (z = 40) and look inside a ray that meets it.
   const Target panel = FindObject(scene, camera, "middle panel");
   const double d = lf.disparity_model().DisparityFromDepth(40);
@@ -671,6 +672,57 @@ TEST_F(ViewerTest, AMissingLightFieldOnTheCommandLineIsAMessageNotACrash) {
   const nlohmann::json status = ReadJson("status.json");
   EXPECT_EQ(status["error"], true);
   EXPECT_EQ(status["status"], "cannot open no-such-folder: no-such-folder: no such file or folder");
+}
+
+}  // namespace
+}  // namespace drlf::viewer
+
+namespace drlf::viewer {
+namespace {
+
+// The conformance table (src/drlf/view/testdata/conformance.json) through the viewer's scripted
+// session: each input set as a widget sets it ({"set": PATH, "value": V}), accepted or refused as
+// the table says, refused with the message of the view file's reader (which the command line's
+// flags and Python give too: conformance_cli_test.cc, test_conformance.py).
+TEST_F(ViewerTest, ScriptedSetsAcceptAndRefuseTheConformanceTableAsEveryFrontEnd) {
+  std::ifstream in(DRLF_CONFORMANCE_TABLE);
+  ASSERT_TRUE(in) << DRLF_CONFORMANCE_TABLE;
+  const nlohmann::json table = nlohmann::json::parse(in)["inputs"];
+  nlohmann::json actions = nlohmann::json::array({{{"wait", "exact"}}});
+  std::vector<std::string> expected;
+  for (const auto& input : table) {
+    std::string path = input["field"];
+    nlohmann::json value = input["value"];
+    if (path.rfind("focus.", 0) == 0) {  // a field of a focus: the whole focus it belongs to
+      const std::string key = path.substr(6);
+      nlohmann::json focus =
+          input.value("plane_set", false)
+              ? nlohmann::json{{"type", "plane_set"}, {"depths", {10, 100}}, {"count", 4}}
+              : nlohmann::json{{"type", key}};
+      focus[key] = value;
+      path = "focus";
+      value = focus;
+    }
+    actions.push_back({{"set", path}, {"value", value}});
+    try {
+      (void)WithViewFileField(View{}, path, value, "set");
+      EXPECT_TRUE(input["accept"].get<bool>()) << input.dump() << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_FALSE(input["accept"].get<bool>()) << input.dump() << ": " << e.what();
+      expected.push_back(e.what());
+    }
+  }
+  actions.push_back({{"wait", "exact"}});
+  Write("actions.json", actions.dump());
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  std::vector<std::string> refused;
+  for (const auto& m : status["messages"])
+    if (m.get<std::string>().rfind("set: ", 0) == 0) refused.push_back(m);
+  EXPECT_EQ(refused, expected) << status.dump(1) << "\n" << actions.dump().substr(0, 400);
+  EXPECT_GT(expected.size(), 20u);
 }
 
 }  // namespace

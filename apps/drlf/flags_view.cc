@@ -88,6 +88,8 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
   if (g.aperture) {
     AddFieldOption(app, ViewField("aperture.shape"), &aperture);
     AddFieldOption(app, ViewField("aperture.size"), &aperture_size);
+    AddFieldOption(app, ViewField("aperture.aspect"), &aperture_aspect)->default_str("1");
+    AddFieldOption(app, ViewField("aperture.angle_deg"), &aperture_angle)->default_str("0");
     AddFieldOption(app, ViewField("aperture.vignetting"), &vignetting);
   }
   if (g.camera) {
@@ -193,6 +195,8 @@ void ViewFlags::ApplyAperture() {
   }
   if (Given("--aperture-size") || view_file.empty())
     a.size = ParseFieldNumber("--aperture-size", aperture_size);
+  if (!aperture_aspect.empty()) a.aspect = ParseFieldNumber("--aperture-aspect", aperture_aspect);
+  if (!aperture_angle.empty()) a.angle_deg = ParseFieldNumber("--aperture-angle", aperture_angle);
   if (Given("--vignetting") || view_file.empty())
     a.vignetting = ParseFieldEnum(ViewField("aperture.vignetting"), kVignettingNames, vignetting);
   if (shrink) a.shrink_at_edge = true;

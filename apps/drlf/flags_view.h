@@ -78,6 +78,7 @@ struct ViewFlags {
   bool planes_disparity = false, shrink = false;
   // Aperture and views.
   std::string aperture = "tent", aperture_size = "2", vignetting = "renormalize";
+  std::string aperture_aspect, aperture_angle;
   std::vector<std::string> exclude;
   RendererFlags renderer;
 

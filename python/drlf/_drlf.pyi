@@ -67,6 +67,8 @@ class View:
         shrink_aperture: bool | None = ...,
         aperture: str | PathLike | npt.ArrayLike | None = ...,
         aperture_size: float | None = ...,
+        aperture_aspect: float | None = ...,
+        aperture_angle: float | None = ...,
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: CameraName | Sequence[CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
@@ -188,14 +190,8 @@ def integral_view(print: npt.ArrayLike | PathLike, *, lens: str | None = ...,
                   direction: tuple[float, float, float] | None = ..., blockers: bool = ...,
                   scale: float = ..., lenslets: Literal[False] = ...) -> FloatArray: ...
 @overload
-def integral_view(print: npt.ArrayLike | PathLike, *, lens: str | None = ...,
-                  layout: str | None = ..., pitch: float | None = ...,
-                  lens_focal: float | None = ..., sheet: tuple[float, float] | None = ...,
-                  dpi: float | None = ..., eye: tuple[float, float, float] = ...,
-                  eye_world: tuple[float, float, float] | None = ...,
-                  direction: tuple[float, float, float] | None = ..., blockers: bool = ...,
-                  scale: float = ..., lenslets: Literal[True]
-                  ) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]: ...
+def integral_view(print: npt.ArrayLike | PathLike, *, lenslets: Literal[True],
+                  **options: Any) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]: ...
 def lenticular_test_strip(*, lens: str = ..., layout: str | None = ..., pitch: float | None = ...,
                           lens_focal: float | None = ...,
                           sheet: tuple[float, float] | None = ..., dpi: float | None = ...,

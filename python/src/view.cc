@@ -202,6 +202,14 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       v.aperture.filter = std::make_shared<const Image>(FloatImageFromArray(o, "aperture"));
     }
   }
+  if (auto o = get("aperture_aspect")) {
+    pv->aperture_given = true;
+    v.aperture.aspect = Number(o, "aperture_aspect");
+  }
+  if (auto o = get("aperture_angle")) {
+    pv->aperture_given = true;
+    v.aperture.angle_deg = Number(o, "aperture_angle");
+  }
   if (auto o = get("aperture_size")) {
     pv->aperture_given = true;
     v.aperture.size = Number(o, "aperture_size");
@@ -372,7 +380,9 @@ Keywords (every one optional; the names of `drlf render`'s flags):
   squash_to, squash_function ('max', 'mean', 'sum'), cost ('trimmed', 'variance', 'mad',
   'robust'), keep, tolerance, scores_camera, n_best, shrink_aperture
   aperture ('box', 'tent', 'gaussian', 'disc', an image file or a 2-D array: the filter),
-  aperture_size (support width in camera spacings), vignetting ('renormalize' or 'raw')
+  aperture_size (support width in camera spacings), aperture_aspect (an elliptical aperture's
+  height / width, in [0.01, 1]) and aperture_angle (its width's angle from s towards t, degrees),
+  vignetting ('renormalize' or 'raw')
   exclude (cameras left out), renderer ('coherent', 'raytrace', 'gl', 'gl-accum')
 Bad values raise ValueError naming the keyword; unknown keywords TypeError.)")
       .def(py::init([](const py::kwargs& kw) {

@@ -87,8 +87,30 @@ double Aperture::ImageWeight(double x, double y) const {
   return c[0];
 }
 
-double Aperture::LatticeSum(double ox, double oy) const {
+Aperture Aperture::Elliptical(double aspect, double angle_deg) const {
+  if (!(aspect > 0 && aspect <= 1))
+    ThrowInvalidArgument("aperture aspect must be in (0, 1], got {}", aspect);
+  if (!std::isfinite(angle_deg)) ThrowInvalidArgument("aperture angle must be finite");
+  Aperture a = *this;
+  a.integral_ = integral_ / aspect_ * aspect;  // the round filter's, times the new aspect
+  a.aspect_ = aspect;
+  a.angle_deg_ = angle_deg;
+  a.cos_ = std::cos(Radians(angle_deg));
+  a.sin_ = std::sin(Radians(angle_deg));
+  a.elliptical_ = aspect != 1 || angle_deg != 0;
+  if (!a.elliptical_) a.cos_ = 1, a.sin_ = 0;
+  return a;
+}
+
+double Aperture::reach() const {
   const double h = half_width();
+  if (!elliptical() || shape_ == ApertureShape::kDisc) return h;  // inside the round disc
+  const double c = std::abs(cos_), s = std::abs(sin_);
+  return std::max(h * c + aspect_ * h * s, h * s + aspect_ * h * c);
+}
+
+double Aperture::LatticeSum(double ox, double oy) const {
+  const double h = reach();
   // Lattice points ox + i inside [-h, h): i from ceil(-h - ox) to floor(h - ox).
   const int i0 = static_cast<int>(std::ceil(-h - ox)), i1 = static_cast<int>(std::floor(h - ox));
   const int j0 = static_cast<int>(std::ceil(-h - oy)), j1 = static_cast<int>(std::floor(h - oy));

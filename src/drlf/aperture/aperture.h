@@ -61,17 +61,42 @@ class Aperture {
   // all-zero image.
   static Aperture FromImage(const Image& filter, double size);
 
+  // An elliptical, turned copy of this filter (Section 4.1's filters need not be round): its
+  // height is `aspect` times its width, aspect in (0, 1], and its width runs at angle_deg from the
+  // camera surface's s axis towards t. The weight at offset (x, y) is the round filter's at
+  // (u, v / aspect), (u, v) being (x, y) turned by -angle_deg; the integral scales by aspect.
+  // aspect 1 and angle 0 give this filter unchanged. A degenerate aperture stays bilinear. Throws
+  // std::invalid_argument for an aspect outside (0, 1] or a non-finite angle.
+  Aperture Elliptical(double aspect, double angle_deg) const;
+
   ApertureShape shape() const { return shape_; }
+  double aspect() const { return aspect_; }
+  double angle_deg() const { return angle_deg_; }
+  // Whether the filter is turned or squashed (and not degenerate): Weight transforms its offsets.
+  bool elliptical() const { return elliptical_ && !degenerate(); }
+  // The rows of the map from an offset (x, y) to the round filter's (u, v / aspect):
+  // u = frame_u . (x, y), v / aspect = frame_v . (x, y). For renderers that mirror Weight.
+  Vec2 frame_u() const { return Vec2(cos_, sin_); }
+  Vec2 frame_v() const { return Vec2(-sin_ / aspect_, cos_ / aspect_); }
   // The size asked for (delta, in camera spacings; the disc's diameter).
   double size() const { return size_; }
   // The support actually used: size(), or 2 for the degenerate bilinear case.
   double support() const { return degenerate() ? 2.0 : size_; }
   bool degenerate() const { return size_ < MinSize(shape_); }
   double half_width() const { return 0.5 * support(); }
+  // Half the side of the axis-aligned square that holds the support: half_width(), or for an
+  // elliptical box, tent, Gaussian or image filter the reach of its turned rectangle. The walks
+  // over the cameras under an aperture use it.
+  double reach() const;
 
   // Kernel value at offset (x, y) from the aperture centre, unnormalised; 0 outside the support.
   // The box is half-open, [-d/2, d/2), so an integer width covers exactly that many cameras.
   double Weight(double x, double y) const {
+    if (elliptical()) {
+      const double u = cos_ * x + sin_ * y, v = (cos_ * y - sin_ * x) / aspect_;
+      x = u;
+      y = v;
+    }
     const double h = half_width();
     if (!(x >= -h && x < h && y >= -h && y < h)) return 0.0;
     if (degenerate()) return (1.0 - std::abs(x)) * (1.0 - std::abs(y));
@@ -105,6 +130,8 @@ class Aperture {
   ApertureShape shape_ = ApertureShape::kTent;
   double size_ = 2.0;
   double integral_ = 4.0;
+  double aspect_ = 1.0, angle_deg_ = 0.0, cos_ = 1.0, sin_ = 0.0;
+  bool elliptical_ = false;
   std::shared_ptr<const Image> filter_;
 };
 

@@ -129,3 +129,48 @@ TEST(Aperture, RejectsBadSizes) {
 
 }  // namespace
 }  // namespace drlf
+
+namespace drlf {
+namespace {
+
+// Aperture::Elliptical: the round filter's weight at the offset turned by -angle with its height
+// stretched by 1 / aspect; the integral times aspect; every point of the support inside reach().
+TEST(Aperture, EllipticalIsTheRoundFilterAtTheTurnedSquashedOffset) {
+  for (const ApertureShape shape : {ApertureShape::kBox, ApertureShape::kTent,
+                                    ApertureShape::kGaussian, ApertureShape::kDisc}) {
+    for (const double angle : {0.0, 30.0, -75.0, 90.0}) {
+      SCOPED_TRACE(ToString(shape) + " at " + std::to_string(angle));
+      const Aperture round(shape, 5);
+      const Aperture e = round.Elliptical(0.3, angle);
+      EXPECT_TRUE(e.elliptical());
+      EXPECT_NEAR(e.Integral(), 0.3 * round.Integral(), 1e-12 * round.Integral());
+      const double c = std::cos(angle * kPi / 180), s = std::sin(angle * kPi / 180);
+      double on = 0;
+      for (double y = -4; y <= 4; y += 0.37)
+        for (double x = -4; x <= 4; x += 0.41) {
+          const double u = c * x + s * y, v = (-s * x + c * y) / 0.3;
+          EXPECT_DOUBLE_EQ(e.Weight(x, y), round.Weight(u, v)) << x << "," << y;
+          if (e.Weight(x, y) > 0) {
+            ++on;
+            EXPECT_LE(std::max(std::abs(x), std::abs(y)), e.reach() + 1e-12) << x << "," << y;
+          }
+        }
+      EXPECT_GT(on, 10);
+    }
+  }
+  // Its lattice sum and integral are those of the squashed filter: the numeric integral agrees.
+  const Aperture e = Aperture(ApertureShape::kGaussian, 6).Elliptical(0.5, 20);
+  double sum = 0;
+  const double step = 0.02;
+  for (double y = -e.reach(); y < e.reach(); y += step)
+    for (double x = -e.reach(); x < e.reach(); x += step) sum += e.Weight(x, y) * step * step;
+  EXPECT_NEAR(sum, e.Integral(), 0.01 * e.Integral());
+  // 1 and 0 are the round filter; the degenerate aperture stays bilinear.
+  EXPECT_FALSE(Aperture(ApertureShape::kDisc, 5).Elliptical(1, 0).elliptical());
+  EXPECT_FALSE(Aperture(ApertureShape::kDisc, 1).Elliptical(0.5, 10).elliptical());
+  EXPECT_THROW(Aperture(ApertureShape::kDisc, 5).Elliptical(0, 0), std::invalid_argument);
+  EXPECT_THROW(Aperture(ApertureShape::kDisc, 5).Elliptical(1.5, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drlf

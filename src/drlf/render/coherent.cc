@@ -644,6 +644,11 @@ void FillSimdJob(const RenderSettings& settings, Cell* cell) {
   job.cam_s = static_cast<float>(cell->st.x());
   job.cam_t = static_cast<float>(cell->st.y());
   job.half = static_cast<float>(ap.half_width());
+  job.elliptical = ap.elliptical();
+  job.frame_u[0] = static_cast<float>(ap.frame_u().x());
+  job.frame_u[1] = static_cast<float>(ap.frame_u().y());
+  job.frame_v[0] = static_cast<float>(ap.frame_v().x());
+  job.frame_v[1] = static_cast<float>(ap.frame_v().y());
   bool shape_ok = true;
   if (ap.degenerate()) {
     job.shape = coherent::WeightShape::kBilinear;
@@ -734,7 +739,7 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
   if (lf.grid()) {
     // A pixel with any sample lies within h of a camera, and the cells weighing on it within h of
     // that pixel: a border of 2h + 1 cells around the grid holds them all.
-    const int border = static_cast<int>(std::ceil(2 * s.aperture.half_width())) + 1;
+    const int border = static_cast<int>(std::ceil(2 * s.aperture.reach())) + 1;
     for (int r = -border; r < lf.grid()->rows + border; ++r)
       for (int c = -border; c < lf.grid()->cols + border; ++c) {
         const int i = lf.CameraAt(r, c);
@@ -862,7 +867,7 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   const bool per_pixel_weights = path == CoherentPath::kHomography;
   const int tiles_x = (wd + kTileWidth - 1) / kTileWidth;
   const int tiles_y = (hd + kTileHeight - 1) / kTileHeight;
-  const double h = settings.aperture.half_width();
+  const double h = settings.aperture.reach();
   float S[9];
   ToFloat(f.S, S);
   ParallelFor(0, static_cast<int64_t>(tiles_x) * tiles_y, [&](int64_t k) {

@@ -28,6 +28,12 @@ namespace hn = hwy::HWY_NAMESPACE;
 // Aperture::Weight for a vector of offsets (dx, dy) from the aperture centre, in camera spacings.
 template <class D, class V>
 HWY_INLINE V ApertureWeight(D d, const SpanJob& job, V dx, V dy) {
+  if (job.elliptical) {
+    const V u = hn::MulAdd(hn::Set(d, job.frame_u[0]), dx, hn::Mul(hn::Set(d, job.frame_u[1]), dy));
+    const V v = hn::MulAdd(hn::Set(d, job.frame_v[0]), dx, hn::Mul(hn::Set(d, job.frame_v[1]), dy));
+    dx = u;
+    dy = v;
+  }
   const V h = hn::Set(d, job.half);
   const V nh = hn::Neg(h);
   const auto inside = hn::And(hn::And(dx >= nh, dx < h), hn::And(dy >= nh, dy < h));

@@ -36,7 +36,11 @@ struct SpanJob {
   WeightShape shape = WeightShape::kBox;
   float half = 1.0f;             // half the support width
   float neg_inv_two_var = 0.0f;  // Gaussian: -1 / (2 sigma^2)
-  bool accumulate_norm = true;   // add the weight to norm (every lattice cell, sampled or not)
+  // An elliptical aperture (Aperture::Elliptical): offsets (dx, dy) are first mapped to the round
+  // filter's (frame_u . d, frame_v . d).
+  bool elliptical = false;
+  float frame_u[2] = {1, 0}, frame_v[2] = {0, 1};
+  bool accumulate_norm = true;  // add the weight to norm (every lattice cell, sampled or not)
 };
 
 // Where a block's results go, each pointer at its first pixel: planar linear RGB

@@ -445,3 +445,33 @@ TEST(Coherent, RealStanfordSetMatchesReference) {
 
 }  // namespace
 }  // namespace drlf
+
+namespace drlf {
+namespace {
+
+// An elliptical, turned aperture (Aperture::Elliptical) through every path: the SIMD kernels'
+// per-pixel weights (a camera off C), the constant weights of a camera on C, raw and
+// renormalised, every shape; each equal to the reference ray tracer.
+TEST(Coherent, EllipticalTurnedAperturesMatchReference) {
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedPlane(lf, 40);
+  for (const ApertureShape shape : {ApertureShape::kBox, ApertureShape::kTent,
+                                    ApertureShape::kGaussian, ApertureShape::kDisc}) {
+    SCOPED_TRACE(ToString(shape));
+    s.aperture = Aperture(shape, 6).Elliptical(0.4, 30);
+    s.vignetting = Vignetting::kRenormalize;
+    ExpectMatchesReference(lf, GeneralCamera(lf), s, CoherentPath::kHomography);
+    s.vignetting = Vignetting::kRaw;
+    ExpectMatchesReference(lf, GeneralCamera(lf), s, CoherentPath::kHomography);
+  }
+  // The ellipse changes the picture (else the test above could not fail).
+  s.aperture = Aperture(ApertureShape::kDisc, 6);
+  const RenderOutput round = RenderRayTraced(lf, GeneralCamera(lf), s);
+  s.aperture = Aperture(ApertureShape::kDisc, 6).Elliptical(0.4, 30);
+  const RenderOutput ellipse = RenderRayTraced(lf, GeneralCamera(lf), s);
+  EXPECT_LT(Psnr(round.color, ellipse.color), 40.0);
+}
+
+}  // namespace
+}  // namespace drlf

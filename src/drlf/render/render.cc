@@ -51,7 +51,7 @@ StBounds PopulatedBounds(const LightField& lf, const std::vector<uint8_t>& exclu
 Aperture Resized(const Aperture& a, double size) {
   // Image apertures keep their filter: only analytic shapes are resized.
   if (a.shape() == ApertureShape::kImage || size == a.size()) return a;
-  return Aperture(a.shape(), size);
+  return Aperture(a.shape(), size).Elliptical(a.aspect(), a.angle_deg());
 }
 
 // Section 4.3: a focal surface (of a set) and an aperture chosen per ray, then Section 7.1's

@@ -63,7 +63,7 @@ struct RenderOutput {
 template <typename Fn>
 double ForEachApertureCamera(const LightField& lf, const Vec2& st0, const Aperture& aperture,
                              const std::vector<uint8_t>& excluded, Fn&& fn) {
-  const double h = aperture.half_width();
+  const double h = aperture.reach();
   if (lf.grid()) {
     // Walk the grid cells whose lattice position lies in the support square (+1 cell of slack for
     // non-axis-aligned lattices); the weight uses each camera's actual st.

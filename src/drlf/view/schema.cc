@@ -188,6 +188,18 @@ std::vector<SchemaField> MakeViewFields() {
            "Aperture support width in camera spacings (the disc's diameter, at most 1000); the "
            "default tent of width 2 is bilinear interpolation between the 4 nearest cameras",
            0.5, 40, true),
+      With(NumberField("aperture.aspect", "--aperture-aspect", "aperture_aspect",
+                       kApertureAspectSpec, fmt::format("{:g}", aperture.aspect)),
+           "A", "Aperture",
+           "An elliptical aperture: its height is A times its width (--aperture-size), A in "
+           "[0.01, 1]; every shape is squashed alike (a box becomes a rectangle)",
+           0.05, 1),
+      With(NumberField("aperture.angle_deg", "--aperture-angle", "aperture_angle",
+                       kApertureAngleSpec, fmt::format("{:g}", aperture.angle_deg)),
+           "DEG", "Aperture",
+           "The angle of an elliptical aperture's width from the camera surface's s axis towards "
+           "t, in degrees",
+           -90, 90),
       With(OtherField("aperture.image", "--aperture", "aperture", FieldKind::kPath), "FILE",
            "Aperture", "A grayscale image whose first channel (linear) is the filter"),
       With(EnumField("aperture.vignetting", "--vignetting", "vignetting", kVignettingNames,

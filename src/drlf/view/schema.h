@@ -76,6 +76,10 @@ std::string SchemaMarkdown(Schema schema);
 // The ranges of the view's own fields (the camera's are in render/desired_camera.h).
 inline constexpr ParameterSpec kApertureSizeSpec{
     "aperture.size", {0, 1000, kOpen, kClosed}, "a width", "camera spacings"};
+inline constexpr ParameterSpec kApertureAspectSpec{
+    "aperture.aspect", {0.01, 1}, "a ratio of height to width", ""};
+inline constexpr ParameterSpec kApertureAngleSpec{
+    "aperture.angle_deg", {-180, 180}, "an angle", "degrees"};
 inline constexpr ParameterSpec kFocusDepthSpec{
     "focus.depth", {-1e12, 1e12, kClosed, kClosed, true, true}, "a distance", ""};
 inline constexpr ParameterSpec kFocusDisparitySpec{

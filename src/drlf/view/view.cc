@@ -126,6 +126,8 @@ void ValidateView(const View& view) {
   ValidateFocus(view.focus);
   const ViewAperture& a = view.aperture;
   kApertureSizeSpec.Check(a.size);
+  kApertureAspectSpec.Check(a.aspect);
+  kApertureAngleSpec.Check(a.angle_deg);
   if (a.shape == ApertureShape::kImage && a.image.empty() && !a.filter)
     ThrowParameterError("aperture.image", "an image aperture needs a filter image");
   kDataFocalScaleSpec.Check(view.data_cameras.focal_scale);
@@ -328,6 +330,10 @@ FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
 }
 
 Aperture ResolveViewAperture(const ViewAperture& a) {
+  return ResolveRoundAperture(a).Elliptical(a.aspect, a.angle_deg);
+}
+
+Aperture ResolveRoundAperture(const ViewAperture& a) {
   if (a.shape != ApertureShape::kImage) return Aperture(a.shape, a.size);
   if (a.filter) {
     try {
@@ -358,7 +364,11 @@ std::string DescribeViewAperture(const ViewAperture& a) {
   const std::string shape = a.shape != ApertureShape::kImage ? ToString(a.shape)
                             : a.filter                       ? std::string("image (in memory)")
                                        : "image " + a.image.filename().string();
-  return fmt::format("{} aperture of size {:g}, {} vignetting{}", shape, a.size,
+  const std::string ellipse =
+      a.aspect != 1 || a.angle_deg != 0
+          ? fmt::format(", elliptical {:g}:1 at {:g} degrees", 1 / a.aspect, a.angle_deg)
+          : "";
+  return fmt::format("{} aperture of size {:g}{}, {} vignetting{}", shape, a.size, ellipse,
                      ToString(a.vignetting), a.shrink_at_edge ? ", shrinking at the edge" : "");
 }
 

@@ -86,8 +86,11 @@ using ViewFocus = std::variant<FocusDefault, FocusDepth, FocusDisparity, FocusPl
 struct ViewAperture {
   ApertureShape shape = ApertureShape::kTent;  // kImage: the filter is `image` or `filter`
   double size = 2.0;                           // support width in camera spacings
-  std::filesystem::path image;                 // kImage: a grayscale image file, read as linear
-  std::shared_ptr<const Image> filter;         // kImage: or the filter in memory
+  // An elliptical, turned filter (Aperture::Elliptical): height / width in (0, 1], and the angle
+  // of its width from the s axis towards t, in degrees. 1 and 0: the round filter.
+  double aspect = 1.0, angle_deg = 0.0;
+  std::filesystem::path image;          // kImage: a grayscale image file, read as linear
+  std::shared_ptr<const Image> filter;  // kImage: or the filter in memory
   Vignetting vignetting = Vignetting::kRenormalize;
   bool shrink_at_edge = false;  // Section 4.3: stay inside the populated cameras
   bool operator==(const ViewAperture&) const = default;  // a filter in memory: the same image
@@ -175,6 +178,8 @@ FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
                               const ResolveOptions& options = {});
 // The aperture filter of the view (reads an image aperture's file).
 Aperture ResolveViewAperture(const ViewAperture& aperture);
+// The same filter before its ellipse (aspect and angle): what the shape and size alone give.
+Aperture ResolveRoundAperture(const ViewAperture& aperture);
 // The excluded-camera mask (empty when none). ParameterError("exclude") for a camera that does not
 // exist, or when every camera is excluded.
 std::vector<uint8_t> ResolveViewExcluded(const LightField& lf, const View& view);

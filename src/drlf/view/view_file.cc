@@ -283,7 +283,8 @@ Json FocusToJson(const ViewFocus& focus, const fs::path& base) {
 ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& base) {
   const std::string where = "aperture";
   in.RequireObject(j, where);
-  in.WarnUnknownKeys(j, where, {"shape", "image", "size", "vignetting", "shrink_at_edge"});
+  in.WarnUnknownKeys(
+      j, where, {"shape", "image", "size", "aspect", "angle_deg", "vignetting", "shrink_at_edge"});
   ViewAperture a;
   const Json* shape = Find(j, "shape");
   const Json* image = Find(j, "image");
@@ -299,6 +300,8 @@ ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& b
     a.image = ReadPath(in, *image, "aperture.image", base);
   }
   if (const Json* v = Find(j, "size")) a.size = FieldNumber(in, *v, "aperture.size");
+  if (const Json* v = Find(j, "aspect")) a.aspect = FieldNumber(in, *v, "aperture.aspect");
+  if (const Json* v = Find(j, "angle_deg")) a.angle_deg = FieldNumber(in, *v, "aperture.angle_deg");
   if (const Json* v = Find(j, "vignetting"))
     a.vignetting = ReadEnum(in, *v, "aperture.vignetting", kVignettingNames);
   if (const Json* v = Find(j, "shrink_at_edge"))
@@ -317,6 +320,11 @@ Json ApertureToJson(const ViewAperture& a, const fs::path& base) {
     j["shape"] = ToString(a.shape);
   }
   j["size"] = a.size;
+  // Only for an elliptical filter: files of round ones stay as they were.
+  if (a.aspect != 1 || a.angle_deg != 0) {
+    j["aspect"] = a.aspect;
+    j["angle_deg"] = a.angle_deg;
+  }
   j["vignetting"] = ToString(a.vignetting);
   j["shrink_at_edge"] = a.shrink_at_edge;
   return j;
@@ -374,6 +382,20 @@ nlohmann::ordered_json ViewToJson(const View& view, const fs::path& base) {
   if (view.data_cameras.focal_scale != 1.0)
     j["data_cameras"] = {{"focal_scale", view.data_cameras.focal_scale}};
   return j;
+}
+
+View WithViewFileField(const View& view, const std::string& path, const Json& value,
+                       const std::string& name) {
+  Json j = Json::parse(ViewToJson(view, fs::path()).dump());
+  Json* node = &j;
+  size_t start = 0;
+  for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', start)) {
+    node = &(*node)[path.substr(start, dot - start)];
+    if (!node->is_object()) *node = Json::object();
+    start = dot + 1;
+  }
+  (*node)[path.substr(start)] = value;
+  return ViewFromJson(JsonReader(name), j, fs::current_path());
 }
 
 View ReadViewFile(const fs::path& file) {

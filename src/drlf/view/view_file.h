@@ -22,6 +22,13 @@ inline constexpr int kViewFileVersion = 1;
 // The view in j. Relative file names (depth maps, aperture images) are taken relative to
 // base_dir. InputError "<file>: <json path>: <what>".
 View ViewFromJson(const JsonReader& in, const Json& j, const std::filesystem::path& base_dir);
+
+// The view with one field (its path in view.json, "aperture.size", or a whole group, "focus")
+// given a JSON value, read back through ViewFromJson: the same names, ranges and messages as a
+// view file, `name` standing for the file ("set: aperture.size: expected ..."). For front ends
+// that set fields one by one (drlf-view's scripts). InputError; the view itself is unchanged.
+View WithViewFileField(const View& view, const std::string& path, const Json& value,
+                       const std::string& name);
 // The view as JSON, file names relative to base_dir where they lie below it. A given camera is
 // written as its P, width and height, exactly (reading it back gives the same camera bit for bit).
 // ParameterError for what a file cannot hold (a depth map or aperture filter held only in memory).

@@ -259,6 +259,10 @@ void CheckExportRequest(const LightField& lf, const View& view, const fs::path& 
   if (view.aperture.shape == ApertureShape::kImage)
     ThrowParameterError("aperture.shape",
                         "the web page draws box, tent, gaussian and disc apertures, not an image");
+  if (view.aperture.aspect != 1 || view.aperture.angle_deg != 0)
+    ThrowParameterError("aperture.aspect",
+                        "the web page draws round apertures; render an elliptical one with drlf "
+                        "render or drlf-view");
   if (view.aperture.shrink_at_edge)
     ThrowParameterError("aperture.shrink_at_edge",
                         "the web page draws one aperture per frame; it cannot shrink per ray");

@@ -23,6 +23,12 @@
 // Aperture::Weight's parameters: half the support (1 for the degenerate aperture; the page's
 // subsampled lattice passes its spacing) and the Gaussian's -1 / (2 sigma^2), sigma = delta / 6.
 uniform float ap_half, ap_neg_inv_two_var;
+// An elliptical aperture (Aperture::Elliptical): an offset d is first mapped to the round
+// filter's, (frame_u . d, frame_v . d) (ap_frame's columns), and the walks reach ap_reach
+// (Aperture::reach). ap_elliptical false (a uniform's default): the round filter.
+uniform bool ap_elliptical;
+uniform mat2 ap_frame;
+uniform float ap_reach;
 
 #ifdef APERTURE_FILTER
 // The image filter (Aperture::ImageWeight): its first channel, linear, as an R32F texture
@@ -50,6 +56,7 @@ float FilterWeightFiltered(vec2 d) {
 
 // Aperture::Weight, unnormalised, at offset d from the aperture centre (camera spacings).
 float ApertureWeight(vec2 d) {
+  if (ap_elliptical) d = d * ap_frame;
   float h = ap_half;
   // The box is half-open, [-h, h), like the CPU's.
   if (!(d.x >= -h && d.x < h && d.y >= -h && d.y < h)) return 0.0;
@@ -106,7 +113,7 @@ void WalkCameraList(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
 // and returns the lattice normaliser, the weights of every cell.
 float WalkGrid(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
   float norm = 0.0;
-  float h = ap_half;
+  float h = ap_elliptical ? ap_reach : ap_half;
   vec2 c00 = grid_from_st * (st0 + vec2(-h, -h) - grid_origin);
   vec2 c10 = grid_from_st * (st0 + vec2(h, -h) - grid_origin);
   vec2 c01 = grid_from_st * (st0 + vec2(-h, h) - grid_origin);

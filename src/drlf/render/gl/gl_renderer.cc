@@ -307,7 +307,7 @@ FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
   f.constant = IsOnSurface(lf.surface(), camera.projection().centre());
   if (!f.constant) f.S = StFromDesiredPixel(camera, lf.surface());
   const Mat3 pixel_from_st = f.constant ? Mat3::Identity() : Mat3(f.S.inverse());
-  const double h = ap.half_width();
+  const double h = ap.reach();  // the square that holds the (turned) support
   // Polygons a little larger than R_K: the shader decides each pixel with the exact weight.
   const double grow = 1e-4 * (1 + h);
   const auto add_general = [&](int i, const Vec2& st) {
@@ -720,6 +720,12 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   // Aperture::Weight's parameters (aperture.glsl).
   const double sigma = ap.size() / 6.0;
   glUniform1f(Loc(program, "ap_half"), static_cast<float>(ap.half_width()));
+  glUniform1i(Loc(program, "ap_elliptical"), ap.elliptical() ? 1 : 0);
+  const float frame[4] = {
+      static_cast<float>(ap.frame_u().x()), static_cast<float>(ap.frame_u().y()),
+      static_cast<float>(ap.frame_v().x()), static_cast<float>(ap.frame_v().y())};
+  glUniformMatrix2fv(Loc(program, "ap_frame"), 1, GL_FALSE, frame);  // columns frame_u, frame_v
+  glUniform1f(Loc(program, "ap_reach"), static_cast<float>(ap.reach()));
   glUniform1f(Loc(program, "ap_support"), static_cast<float>(ap.support()));
   glUniform1f(Loc(program, "ap_neg_inv_two_var"), static_cast<float>(-1.0 / (2 * sigma * sigma)));
   SetMat3(Loc(program, "st_from_pixel"), f.S);

@@ -117,6 +117,23 @@ TEST(GlRenderer, GeneralCaseMatchesReference) {
   ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general bilinear");
 }
 
+// An elliptical, turned aperture (Aperture::Elliptical) through aperture.glsl's ap_frame and
+// ap_reach: off C (per-pixel weights) and on C (constant weights), both methods.
+TEST(GlRenderer, EllipticalTurnedAperturesMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = Sample().lf;
+  RenderSettings s;
+  s.focal = TiltedTestPlane(lf, 40);
+  s.aperture = Aperture(ApertureShape::kDisc, 6).Elliptical(0.4, 30);
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general elliptical disc");
+  s.aperture = Aperture(ApertureShape::kBox, 6).Elliptical(0.5, -60);
+  s.vignetting = Vignetting::kRaw;
+  ExpectMatchesReference(lf, GeneralTestCamera(lf), s, "general elliptical box raw");
+  RenderSettings p = PlaneSettings(lf, 3.1, ApertureShape::kGaussian, 6);
+  p.aperture = p.aperture.Elliptical(0.3, 45);
+  ExpectMatchesReference(lf, DesiredCamera::Default(lf), p, "on C elliptical gaussian");
+}
+
 TEST(GlRenderer, ImageApertureFloatViewsAndUnstructuredCamerasMatchReference) {
   DRLF_REQUIRE_GL();
   const LightField& lf = Sample().lf;
