@@ -88,12 +88,8 @@ py::array Stack(std::vector<Image>& images) {
   return out;
 }
 
-}  // namespace
-
-void BindAnalysis(py::module_& m) {
-  py::class_<PyLightField, std::shared_ptr<PyLightField>> lf_class(
-      m.attr("LightField").cast<py::class_<PyLightField, std::shared_ptr<PyLightField>>>());
-
+// Depth from focus (Ch. 10) and its evaluation: lf.depth, drlf.evaluate_disparity.
+void BindDepth(py::module_& m, LightFieldClass& lf_class) {
   lf_class.def(
       "depth",
       [](const PyLightField& l, const py::object& view, const std::string& method,
@@ -179,7 +175,10 @@ released while it runs.)");
 percentage of pixels whose disparity is off by more than threshold (BadPix) and the mean squared
 error times 100, without a `border` pixel frame; non-finite pixels count as bad and are left out
 of the MSE. Returns {'bad_pixel_percent', 'mse_x100', 'pixels'}.)");
+}
 
+// Auto-focus and click-to-focus (Ch. 10): lf.autofocus, lf.click_to_focus.
+void BindFocus(LightFieldClass& lf_class) {
   lf_class.def(
       "autofocus",
       [](const PyLightField& l, const py::object& view, const py::object& depths,
@@ -270,7 +269,10 @@ render).)");
 the plane on which the cameras agree best about pixel (x, y) of the desired view. Returns
 {'depth', 'disparity', 'point' (world), 'plane', 'cost' (per plane)}, or None when no camera
 sees the pixel's ray. Focus on it with lf.render(focus_disparity=r['disparity']).)");
+}
 
+// Focus scores and the multi-focal plane set (Section 4.3): lf.scores, lf.focal_surface_set.
+void BindScores(LightFieldClass& lf_class) {
   lf_class.def(
       "scores",
       [](const PyLightField& l, const py::object& camera, const py::object& depths,
@@ -338,6 +340,15 @@ votes), depths, disparities.)");
 data camera's pixels (default the centre one) and squashed to squash_to (0: keep all) with
 squash_function. Returns {'depths', 'disparities', 'score' (planes, H, W), 'description'}. To
 render with such a set, pass focus_planes=(near, far, count), squash_to=... to render().)");
+}
+
+}  // namespace
+
+void BindAnalysis(py::module_& m) {
+  LightFieldClass lf_class = LightFieldClassOf(m);
+  BindDepth(m, lf_class);
+  BindFocus(lf_class);
+  BindScores(lf_class);
 }
 
 }  // namespace drlf::python
