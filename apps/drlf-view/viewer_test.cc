@@ -727,3 +727,41 @@ TEST_F(ViewerTest, ScriptedSetsAcceptAndRefuseTheConformanceTableAsEveryFrontEnd
 
 }  // namespace
 }  // namespace drlf::viewer
+
+namespace drlf::viewer {
+namespace {
+
+// A view whose focus is "default" on a set that states its own default focus (a manifest's
+// default_focus_depth): the window draws the stated plane, as `drlf render` of the same view file
+// does (the one rule, DefaultFocusDisparity), not the middle of the suggested range.
+TEST_F(ViewerTest, ADefaultFocusOnASetThatStatesOneIsThatPlaneAsInDrlfRender) {
+  const fs::path manifest = dir_.path() / "sample" / "lightfield.json";
+  nlohmann::json m = nlohmann::json::parse(testing::ReadTextFile(manifest));
+  m["default_focus_depth"] = 30.0;
+  Write("sample/lightfield.json", m.dump());
+  Write("v.json", R"({"drlf_view": 1, "focus": {"type": "default"},
+                      "aperture": {"shape": "disc", "size": 4}, "camera": {"size": [320, 240]}})");
+  const CommandResult r = Viewer(
+      "sample --view v.json --no-ui --exit --screenshot shot.png --save-view saved.json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const LightField lf = Load();
+  ASSERT_TRUE(lf.default_focus_depth.has_value());
+  const View saved = ReadViewFile(dir_.path() / "saved.json");
+  const auto* d = std::get_if<FocusDisparity>(&saved.focus);
+  ASSERT_NE(d, nullptr);
+  EXPECT_NEAR(d->disparity, lf.disparity_model().DisparityFromDepth(30.0), 1e-9);
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY, "render -q sample --view v.json -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+  // The middle of the suggested range is another picture: the test would see the old rule.
+  const double middle = SuggestFocusRange(lf).MiddleDisparity();
+  const CommandResult mid = RunCommand(
+      dir_.path(), DRLF_CLI_BINARY,
+      fmt::format("render -q sample --view v.json --focus-disparity {} -o mid.png", middle));
+  ASSERT_EQ(mid.status, 0) << mid.err;
+  EXPECT_LT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "mid.png"), 40.0);
+}
+
+}  // namespace
+}  // namespace drlf::viewer
