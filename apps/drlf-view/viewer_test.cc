@@ -741,8 +741,8 @@ TEST_F(ViewerTest, ADefaultFocusOnASetThatStatesOneIsThatPlaneAsInDrlfRender) {
   Write("sample/lightfield.json", m.dump());
   Write("v.json", R"({"drlf_view": 1, "focus": {"type": "default"},
                       "aperture": {"shape": "disc", "size": 4}, "camera": {"size": [320, 240]}})");
-  const CommandResult r = Viewer(
-      "sample --view v.json --no-ui --exit --screenshot shot.png --save-view saved.json");
+  const CommandResult r =
+      Viewer("sample --view v.json --no-ui --exit --screenshot shot.png --save-view saved.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const LightField lf = Load();
   ASSERT_TRUE(lf.default_focus_depth.has_value());

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -249,6 +250,20 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
   auto default_run = std::async(std::launch::async, [] {
     return OpenPage(dir_->path(), "default", PageUrl("web"), Path("default.shot.png"));
   });
+  // A set that states its own default focus (a manifest's default_focus_depth): the page opens on
+  // that plane, as `drlf render` of the set's default view draws it (DefaultFocusDisparity).
+  fs::copy(Path("sample"), Path("stated"), fs::copy_options::recursive);
+  nlohmann::json manifest = nlohmann::json::parse(ReadTextFile(Path("stated/lightfield.json")));
+  manifest["default_focus_depth"] = 30.0;
+  std::ofstream(Path("stated/lightfield.json")) << manifest.dump();
+  for (const char* args : {"-q export-web stated -o web-stated --image-format png --no-depth-map",
+                           "-q render stated -o stated.png", "-q render sample -o middle.png"}) {
+    const auto r = Run(args);
+    ASSERT_EQ(r.status, 0) << args << ": " << r.err;
+  }
+  auto stated_run = std::async(std::launch::async, [] {
+    return OpenPage(dir_->path(), "stated", PageUrl("web-stated"), Path("stated.shot.png"));
+  });
   auto no_webgl_run = std::async(std::launch::async, [] {
     return OpenPage(dir_->path(), "nowebgl", PageUrl("web"), Path("nowebgl.shot.png"),
                     "--disable-webgl --disable-3d-apis");
@@ -280,6 +295,18 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
         Psnr(RenderArea(Path("default.shot.png")), ReadImage(Path("page-view.png")));
     std::printf("default view: page vs drlf render of its copied view: PSNR %.2f dB\n", psnr);
     EXPECT_GE(psnr, kMinPsnrJpeg);
+  }
+  {
+    SCOPED_TRACE("a set's stated default focus");
+    const Browse b = stated_run.get();
+    ASSERT_EQ(b.status, 0) << b.log;
+    ASSERT_NE(b.dom.find("data-state=\"ready\""), std::string::npos) << b.dom.substr(0, 2000);
+    const Image shot = RenderArea(Path("stated.shot.png"));
+    const double psnr = Psnr(shot, ReadImage(Path("stated.png")));
+    std::printf("stated default focus: page vs drlf render: PSNR %.2f dB\n", psnr);
+    EXPECT_GE(psnr, kMinPsnrPng);
+    // The middle of the suggested range (the sample's default) is another picture.
+    EXPECT_LT(Psnr(shot, ReadImage(Path("middle.png"))), 40.0);
   }
   {
     SCOPED_TRACE("no WebGL2");
