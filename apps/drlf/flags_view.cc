@@ -8,6 +8,7 @@
 #include "drlf/render/registry.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
+#include "drlf/view/session.h"
 #include "drlf/view/view_file.h"
 #include "flags_schema.h"
 
@@ -316,6 +317,14 @@ void ViewFlags::ApplyFocus() {
   if (!scores.keep.empty()) set->keep = ParseFieldNumber("--keep", scores.keep);
   if (Given("--tolerance") || set_given)
     set->tolerance = ParseFieldNumber("--tolerance", scores.tolerance);
+}
+
+void ViewFlags::UseSessionRenderer() {
+  const ViewRenderer r = ViewSession::RendererFor(view_);
+  if (r != view_.renderer && (renderer.given() || renderer.kind() == RendererKind::kGl))
+    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
+                  renderer.name);
+  renderer.Set(r);
 }
 
 bool ViewFlags::focus_given() const { return !std::holds_alternative<FocusDefault>(view_.focus); }

@@ -97,6 +97,9 @@ struct ViewFlags {
   // Whether a focus was given, by a flag or by the view file.
   bool focus_given() const;
   bool plane_set() const { return std::holds_alternative<FocusPlaneSet>(view_.focus); }
+  // The renderer the view is drawn with (ViewSession::RendererFor: a plane set is ray traced),
+  // with a warning when that is not the one --renderer named.
+  void UseSessionRenderer();
 
   // The view for lf: camera, excluded mask, focal surface (scoring a plane set with a progress
   // bar) and aperture. Errors name the flag or the view file that gave the bad value.

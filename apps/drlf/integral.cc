@@ -106,10 +106,7 @@ namespace {
 
 void RunIntegral(IntegralCliOptions& opt) {
   opt.view.Validate();
-  if (opt.view.plane_set() && opt.view.renderer.given())
-    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
-                  opt.view.renderer.name);
-  if (opt.view.plane_set()) opt.view.renderer.Set(ViewRenderer::kRayTrace);
+  opt.view.UseSessionRenderer();
   const LensArray array =
       MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
   if (array.layout() == LensLayout::kLenticular)

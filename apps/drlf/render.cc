@@ -5,7 +5,6 @@
 
 #include "cli_common.h"
 #include "drlf/util/log.h"
-#include "drlf/view/session.h"
 #include "drlf/view/view_file.h"
 #include "flags_output.h"
 #include "flags_view.h"
@@ -33,11 +32,7 @@ void RunRender(RenderOptions& opt) {
   opt.out.WarnUnused(opt.output);
   // A plane set (Section 4.3) chooses its plane per ray: ray traced by every CPU renderer, and
   // beyond what OpenGL's homographies of one plane draw.
-  if (ViewSession::RendererOverridden(opt.view.view()) &&
-      (opt.view.renderer.given() || opt.view.renderer.kind() == RendererKind::kGl))
-    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
-                  opt.view.renderer.name);
-  opt.view.renderer.Set(ViewSession::RendererFor(opt.view.view()));
+  opt.view.UseSessionRenderer();
 
   const LightField lf = opt.view.Load(opt.input, opt.loader);
   if (opt.dry_run) {

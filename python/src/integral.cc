@@ -13,6 +13,7 @@
 #include "drlf/integral/quilt.h"
 #include "drlf/integral/simulate.h"
 #include "drlf/render/gl/gl_context.h"
+#include "drlf/view/session.h"
 #include "view_binding.h"
 
 namespace drlf::python {
@@ -91,7 +92,7 @@ void RejectCameraKeywords(const char* function, const py::dict& kw) {
 // The view as the autostereoscopic commands render it: a plane set (Section 4.3) is ray traced.
 View ViewForPrints(const PyLightField& l, const py::object& view, const py::dict& kw) {
   View v = ViewForLightField(ViewFromKeywords(l, view, kw), *l.lf);
-  if (std::holds_alternative<FocusPlaneSet>(v.focus)) v.renderer = ViewRenderer::kRayTrace;
+  v.renderer = ViewSession::RendererFor(v);
   return v;
 }
 
