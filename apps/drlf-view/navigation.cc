@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "drlf/math/rotation.h"
+
 namespace drlf::viewer {
 namespace {
 double Radians(double deg) { return deg * M_PI / 180.0; }
@@ -29,11 +31,8 @@ NavCamera NavCamera::Interpolate(const NavCamera& a, const NavCamera& b, double 
   c.aspect_ = (1 - f) * a.aspect_ + f * b.aspect_;
   c.ppx_frac_ = (1 - f) * a.ppx_frac_ + f * b.ppx_frac_;
   c.ppy_offset_ = (1 - f) * a.ppy_offset_ + f * b.ppy_offset_;
-  // Slerp the rotations; a reflection (det -1) is split off as a flip of the camera's z axis.
-  Mat3 flip = Mat3::Identity();
-  if (a.R_.determinant() < 0) flip(2, 2) = -1;
-  const Eigen::Quaterniond qa(Mat3(flip * a.R_)), qb(Mat3(flip * b.R_));
-  c.R_ = flip * qa.slerp(f, qb).toRotationMatrix();
+  // Slerp the rotations (a reflection is split off as a flip of the camera's z axis).
+  c.R_ = SlerpRotation(a.R_, b.R_, f);
   return c;
 }
 
