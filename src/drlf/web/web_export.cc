@@ -20,6 +20,7 @@
 #include "drlf/util/log.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/staged_folder.h"
+#include "drlf/view/schema.h"
 #include "drlf/view/view_file.h"
 #include "drlf/web/web_glsl_files.h"  // generated at build time from src/drlf/render/gl/
 #include "drlf/web/web_page_files.h"  // generated at build time from src/drlf/web/page/
@@ -547,6 +548,12 @@ OJson PageData(const LightField& lf, const LightField& web, const Atlases& atlas
   }
   const DisparityModel& model = lf.disparity_model();
   data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};
+  {
+    // The aperture slider's range as every front end's (view/schema.h): from the row's widget
+    // minimum to its spec's maximum, logarithmic.
+    const SchemaField& size = Field(Schema::kView, "aperture.size");
+    data["ranges"] = {{"aperture_size", {size.widget_lo, size.spec->range.hi}}};
+  }
   {
     const FocusRange range = SuggestFocusRange(lf);
     data["focus_range_q"] = {model.InverseDistanceFromDisparity(range.near_disparity),

@@ -418,9 +418,12 @@
     const lo = Math.min(a, b), hi = Math.max(a, b), pad = 0.25 * (hi - lo || 1);
     return {lo: lo - pad, hi: hi + pad};
   })();
-  const sizeMax = Math.max(4, 2 * stExtent.span);
-  const sizeFromSlider = (v) => Math.exp(Math.log(0.5) + (Math.log(sizeMax) - Math.log(0.5)) * v / 1000);
-  const sliderFromSize = (s) => 1000 * (Math.log(s) - Math.log(0.5)) / (Math.log(sizeMax) - Math.log(0.5));
+  // The aperture slider: logarithmic from the schema's widget minimum (data.ranges, the range every
+  // front end shows) to twice the camera surface's extent, within the schema's maximum.
+  const [sizeMin, sizeLimit] = D.ranges.aperture_size;
+  const sizeMax = Math.min(sizeLimit, Math.max(4, 2 * stExtent.span));
+  const sizeFromSlider = (v) => Math.exp(Math.log(sizeMin) + (Math.log(sizeMax) - Math.log(sizeMin)) * v / 1000);
+  const sliderFromSize = (s) => 1000 * (Math.log(s) - Math.log(sizeMin)) / (Math.log(sizeMax) - Math.log(sizeMin));
   const fmt = (v, d = 3) => (Math.abs(v) < 1e-9 ? (0).toFixed(d)
     : Math.abs(v) >= 1000 || Math.abs(v) < 0.01 ? v.toExponential(2) : v.toFixed(d));
   function cameraStz() {
