@@ -167,7 +167,7 @@ class App {
   double last_exact_ms_ = 0, last_render_ms_ = 0, frame_ms_ = 0;
   std::string render_path_;
   bool render_error_ = false;
-  std::unique_ptr<GlRenderer> gl_;  // in the window's own context
+  std::unique_ptr<GlRenderer> gl_;         // in the window's own context
   std::optional<ViewSession> gl_session_;  // the gl frames' views, resolved
   const LightField* gl_lf_ = nullptr;
   std::shared_ptr<const FocalSurface> focal_;  // the exact frame's focal surface

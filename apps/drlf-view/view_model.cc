@@ -139,37 +139,38 @@ void ViewModel::AdoptView(const View& v) {
       view.aperture.filter = std::make_shared<const Image>(
           ReadImage(view.aperture.image, ReadOptions{ColorEncoding::kLinear, false}));
     tilted = false;
-    std::visit(
-        Overloaded{
-            [&](const FocusDisparity& d) { SetFocusDisparity(d.disparity); },
-            [&](const FocusDepth& z) {
-              SetFocusDisparity(lf->disparity_model().DisparityFromDepth(z.depth));
-            },
-            // The one default-focus rule: the data set's stated default, else the middle.
-            [&](const FocusDefault&) { SetFocusDisparity(DefaultFocusDisparity(*lf)); },
-            [&](const FocusPoints& p) {
-              points = p.points;
-              SetFocusMode(FocusMode::kPoints);
-            },
-            [&](const FocusPlaneSet& set) {
-              plane_set = set;  // the panel's multi-focal controls start from the file's
-              SetFocusMode(FocusMode::kPlaneSet);
-              Changed();
-            },
-            [&](const FocusMap& m) {
-              map = m;
-              if (!m.file.empty()) std::snprintf(map_field, sizeof map_field, "%s", m.file.c_str());
-              map_is_disparity = m.disparity;
-              std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
-                            m.camera ? m.camera->ToString().c_str() : "");
-              SetFocusMode(FocusMode::kMap);
-            },
-            [&](const FocusPlane&) {
-              focus_mode = FocusMode::kFile;  // a plane by point and normal: drawn as the file says
-              Changed();
-            },
-        },
-        v.focus);
+    std::visit(Overloaded{
+                   [&](const FocusDisparity& d) { SetFocusDisparity(d.disparity); },
+                   [&](const FocusDepth& z) {
+                     SetFocusDisparity(lf->disparity_model().DisparityFromDepth(z.depth));
+                   },
+                   // The one default-focus rule: the data set's stated default, else the middle.
+                   [&](const FocusDefault&) { SetFocusDisparity(DefaultFocusDisparity(*lf)); },
+                   [&](const FocusPoints& p) {
+                     points = p.points;
+                     SetFocusMode(FocusMode::kPoints);
+                   },
+                   [&](const FocusPlaneSet& set) {
+                     plane_set = set;  // the panel's multi-focal controls start from the file's
+                     SetFocusMode(FocusMode::kPlaneSet);
+                     Changed();
+                   },
+                   [&](const FocusMap& m) {
+                     map = m;
+                     if (!m.file.empty())
+                       std::snprintf(map_field, sizeof map_field, "%s", m.file.c_str());
+                     map_is_disparity = m.disparity;
+                     std::snprintf(map_camera_field, sizeof map_camera_field, "%s",
+                                   m.camera ? m.camera->ToString().c_str() : "");
+                     SetFocusMode(FocusMode::kMap);
+                   },
+                   [&](const FocusPlane&) {
+                     focus_mode =
+                         FocusMode::kFile;  // a plane by point and normal: drawn as the file says
+                     Changed();
+                   },
+               },
+               v.focus);
     // Flags given with --view override its fields, as on the command line.
     if (!options.renderer.empty()) view.renderer = *ViewRendererFromString(options.renderer);
     if (options.aperture_size) view.aperture.size = *options.aperture_size;
