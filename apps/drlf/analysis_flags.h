@@ -8,6 +8,7 @@
 #include "cli_common.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/analysis/scores.h"
+#include "flags_schema.h"
 
 namespace drlf::cli {
 
@@ -24,7 +25,9 @@ struct PlaneRange {
 
 // --cost, --keep, --tolerance: the colour cost of the scores.
 struct ScoreFlags {
-  std::string cost = "trimmed", keep, tolerance = "0.03";
+  // Defaults: a plane set's schema rows (view/schema.h); keep's is the command's (default_keep).
+  std::string cost = ViewField("focus.cost").default_text, keep;
+  std::string tolerance = ViewField("focus.tolerance").default_text;
   double default_keep = 0.5;
   void Add(CLI::App* app);
   void Validate();

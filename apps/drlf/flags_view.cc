@@ -89,8 +89,8 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
   if (g.aperture) {
     AddFieldOption(app, ViewField("aperture.shape"), &aperture);
     AddFieldOption(app, ViewField("aperture.size"), &aperture_size);
-    AddFieldOption(app, ViewField("aperture.aspect"), &aperture_aspect)->default_str("1");
-    AddFieldOption(app, ViewField("aperture.angle_deg"), &aperture_angle)->default_str("0");
+    AddFieldOption(app, ViewField("aperture.aspect"), &aperture_aspect);
+    AddFieldOption(app, ViewField("aperture.angle_deg"), &aperture_angle);
     AddFieldOption(app, ViewField("aperture.vignetting"), &vignetting);
   }
   if (g.camera) {

@@ -17,6 +17,7 @@
 #include "analysis_flags.h"
 #include "cli_common.h"
 #include "drlf/view/view.h"
+#include "flags_schema.h"
 
 namespace drlf::cli {
 
@@ -73,11 +74,16 @@ struct ViewFlags {
   std::string depth, disparity, depthmap, disparitymap, depthmap_camera;
   std::vector<std::string> plane, points;
   // Scored plane set (Section 4.3).
-  std::string planes, squash_to, squash_function = "max", n_best = "1", scores_camera;
+  // Defaults: the schema rows' (view/schema.h).
+  std::string planes, squash_to, scores_camera;
+  std::string squash_function = ViewField("focus.squash_function").default_text;
+  std::string n_best = ViewField("focus.n_best").default_text;
   ScoreFlags scores;  // --cost, --keep, --tolerance
   bool planes_disparity = false, shrink = false;
   // Aperture and views.
-  std::string aperture = "tent", aperture_size = "2", vignetting = "renormalize";
+  std::string aperture = ViewField("aperture.shape").default_text;
+  std::string aperture_size = ViewField("aperture.size").default_text;
+  std::string vignetting = ViewField("aperture.vignetting").default_text;
   std::string aperture_aspect, aperture_angle;
   std::vector<std::string> exclude;
   RendererFlags renderer;

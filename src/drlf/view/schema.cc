@@ -63,6 +63,16 @@ SchemaField With(SchemaField f, std::string_view type_name, std::string_view gro
   return f;
 }
 
+// The colour cost's fields, the same in a plane set and in the depth options.
+constexpr const char* kCostHelp =
+    "Colour cost of the scores: trimmed (variance of the best --keep fraction of the cameras "
+    "about the median: robust to occluded cameras), variance (the thesis' plain variance), mad "
+    "(median absolute deviation) or robust";
+constexpr const char* kKeepHelp = "trimmed cost: fraction of the cameras kept, in (0, 1]";
+constexpr const char* kToleranceHelp =
+    "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
+    "exp(-cost / (2 tolerance^2))";
+
 std::vector<SchemaField> MakeViewFields() {
   const FocusPlaneSet set;
   const ViewAperture aperture;
@@ -156,18 +166,13 @@ std::vector<SchemaField> MakeViewFields() {
            "NAME", "Multiple focal surfaces",
            "Combining function lambda of the squash: max (the thesis), mean or sum"),
       With(EnumField("focus.cost", "--cost", "cost", kColorCostNames, set.cost), "NAME", "Scores",
-           "Colour cost of the scores: trimmed (variance of the best --keep fraction of the "
-           "cameras about the median: robust to occluded cameras), variance (the thesis' plain "
-           "variance), mad (median absolute deviation) or robust"),
+           kCostHelp),
       With(NumberField("focus.keep", "--keep", "keep", kKeepFractionSpec,
                        fmt::format("{:g}", set.keep)),
-           "F", "Scores", "trimmed cost: fraction of the cameras kept, in (0, 1]", 0.05, 1),
+           "F", "Scores", kKeepHelp, 0.05, 1),
       With(NumberField("focus.tolerance", "--tolerance", "tolerance", kToleranceSpec,
                        fmt::format("{:g}", set.tolerance)),
-           "T", "Scores",
-           "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
-           "exp(-cost / (2 tolerance^2))",
-           0.005, 0.3, true),
+           "T", "Scores", kToleranceHelp, 0.005, 0.3, true),
       With(
           OtherField("focus.scores_camera", "--scores-camera", "scores_camera", FieldKind::kCamera),
           "R,C", "Multiple focal surfaces",
@@ -238,18 +243,13 @@ std::vector<SchemaField> MakeDepthFields() {
       With(NumberField("planes", "--planes", "planes", kDepthPlanesSpec, std::to_string(d.planes)),
            "N", "", "Number of planes in the sweep"),
       With(EnumField("scores.cost", "--cost", "cost", kColorCostNames, d.scores.cost), "NAME",
-           "Scores",
-           "Colour cost of the scores: trimmed (variance of the best --keep fraction of the "
-           "cameras about the median: robust to occluded cameras), variance (the thesis' plain "
-           "variance), mad (median absolute deviation) or robust"),
+           "Scores", kCostHelp),
       With(NumberField("scores.keep_fraction", "--keep", "keep", kKeepFractionSpec,
                        fmt::format("{:g}", d.scores.keep_fraction)),
-           "F", "Scores", "trimmed cost: fraction of the cameras kept, in (0, 1]"),
+           "F", "Scores", kKeepHelp),
       With(NumberField("scores.tolerance", "--tolerance", "tolerance", kToleranceSpec,
                        fmt::format("{:g}", d.scores.tolerance)),
-           "T", "Scores",
-           "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
-           "exp(-cost / (2 tolerance^2))"),
+           "T", "Scores", kToleranceHelp),
       With(EnumField("scores.filter", "--filter", "filter", kSampleFilterNames, d.scores.filter),
            "cubic|bilinear", "",
            "How views are sampled between pixels: cubic (Catmull-Rom; no pull towards whole-pixel "
