@@ -9,13 +9,15 @@
 #include "cli_common.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/util/log.h"
+#include "flags_schema.h"
 #include "flags_view.h"
 
 namespace drlf::cli {
 namespace {
 
 struct AutofocusCommandOptions {
-  std::string input, region, pixel, n_best = "4";
+  std::string input, region, pixel,
+      n_best = Field(Schema::kAutofocus, "autofocus.n_best").default_text;
   PlaneRange planes;
   ViewFlags view;
   LoaderFlags loader;
@@ -24,14 +26,14 @@ struct AutofocusCommandOptions {
 void RunAutofocus(AutofocusCommandOptions& opt) {
   opt.planes.Validate("--planes");
   opt.view.Validate();
-  const int n_best = ParseInt("--n-best", opt.n_best, 1, 4096);
+  const int n_best = ParseFieldInteger("--n-best", opt.n_best, kAutoFocusNBestSpec);
   std::optional<PixelRegion> region;
   std::optional<Vec2> pixel;
   if (!opt.region.empty()) region = ParseRegion("--region", opt.region);
   if (!opt.pixel.empty()) pixel = ParsePixel("--pixel", opt.pixel);
   const LightField lf = opt.view.Load(opt.input, opt.loader);
   const DesiredCamera camera = opt.view.MakeCamera(lf);
-  const PlaneStack stack = opt.planes.Make(lf, 32);
+  const PlaneStack stack = opt.planes.Make(lf, kAutoFocusPlanes);
   DRLF_LOG_INFO("sweeping {}", opt.planes.Describe(stack));
 
   if (pixel) {
@@ -83,26 +85,24 @@ Command AddAutofocusCommand(CLI::App& parent) {
       "autofocus",
       "Auto-focus: the plane of most high-frequency energy (Ch. 10); --pixel: click-to-focus");
   AddLightFieldArgument(app, &opt->input);
-  app->add_option("--region", opt->region, "Measure only this region X,Y,W,H of the view")
-      ->type_name("X,Y,W,H");
-  app->add_option("--pixel", opt->pixel,
-                  "Click-to-focus: the depth and 3-D point that bring pixel X,Y into focus")
-      ->type_name("X,Y");
-  app->add_option("--planes", opt->planes.text,
-                  "Planes NEAR:FAR:COUNT as depths (default: 32 over the suggested range)")
-      ->type_name("NEAR:FAR:COUNT");
-  app->add_flag("--disparity", opt->planes.as_disparity, "Read --planes as disparities");
-  AddValueOption(app, "--n-best", &opt->n_best, "How many best planes to list (for --focus-planes)",
-                 "N");
-  // Auto-focus needs a shallow depth of field: a wide disc by default.
-  opt->view.aperture = "disc";
-  opt->view.aperture_size = "6";
+  const auto field = [](std::string_view path) -> const SchemaField& {
+    return Field(Schema::kAutofocus, path);
+  };
+  AddFieldOption(app, field("autofocus.region"), &opt->region);
+  AddFieldOption(app, field("autofocus.pixel"), &opt->pixel);
+  AddFieldOption(app, field("autofocus.planes"), &opt->planes.text);
+  AddFieldFlag(app, field("autofocus.disparities"), &opt->planes.as_disparity);
+  AddFieldOption(app, field("autofocus.n_best"), &opt->n_best);
+  // Auto-focus needs a shallow depth of field: AutoFocusOptions' wide aperture by default.
+  const Aperture wide = AutoFocusOptions().aperture;
+  opt->view.aperture = ToString(wide.shape());
+  opt->view.aperture_size = fmt::format("{:g}", wide.size());
   ViewGroups groups;
   groups.focus = false;
   groups.view_file = false;
   opt->view.Add(app, groups);
-  app->get_option("--aperture")->default_str("disc");
-  app->get_option("--aperture-size")->default_str("6");
+  app->get_option("--aperture")->default_str(opt->view.aperture);
+  app->get_option("--aperture-size")->default_str(opt->view.aperture_size);
   opt->loader.Add(app);
   app->footer(R"(Examples:
   drlf autofocus sample                                   # the whole view

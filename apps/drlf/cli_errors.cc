@@ -7,9 +7,8 @@ namespace drlf::cli {
 std::string FlagForParameter(const std::string& parameter) {
   // View fields (the keys of view.json) and the analysis options, by the flag their schema row
   // names (view/schema.h); then the loader's own.
-  for (const Schema schema : {Schema::kView, Schema::kDepth})
-    if (const SchemaField* f = FindField(schema, parameter); f && !f->flag.empty())
-      return std::string(f->flag);
+  if (const SchemaField* f = FindFieldInAnySet(parameter); f && !f->flag.empty())
+    return std::string(f->flag);
   if (parameter == "grid") return "--grid";
   return {};
 }

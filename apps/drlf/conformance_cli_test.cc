@@ -122,6 +122,9 @@ TEST_F(ConformanceTest, TheDocsTablesAreTheSchema) {
   const testing::CommandResult depth = Run("schema depth");
   ASSERT_EQ(depth.status, 0) << depth.err;
   EXPECT_EQ(DocsTable("cli.md", "depth"), depth.out);
+  const testing::CommandResult autofocus = Run("schema autofocus");
+  ASSERT_EQ(autofocus.status, 0) << autofocus.err;
+  EXPECT_EQ(DocsTable("cli.md", "autofocus"), autofocus.out);
   EXPECT_NE(view.out.find("| `aperture.size` | `--aperture-size` | `aperture_size` |"),
             std::string::npos)
       << view.out;

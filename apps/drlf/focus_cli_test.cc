@@ -170,6 +170,10 @@ TEST_F(FocusCliTest, AutofocusAndClickToFocus) {
   EXPECT_NE(c.out.find("point ("), std::string::npos) << c.out;
   ExpectError("-q autofocus tiny --region 1,2,3", 2, "--region");
   ExpectError("-q autofocus tiny --pixel 500,30", 1, "--pixel");
+  // The ranges of its schema rows (Schema::kAutofocus), in the flag's terms: the same message as
+  // Python's (python/tests/test_errors.py).
+  ExpectError("-q autofocus tiny --n-best 0", 2, "--n-best: expected 1..4096 planes, got 0");
+  ExpectError("-q autofocus tiny --n-best 2.5", 2, "--n-best: expected 1..4096 planes, got 2.5");
 }
 
 TEST_F(FocusCliTest, RadianceColumn) {

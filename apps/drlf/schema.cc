@@ -1,5 +1,6 @@
-// drlf schema [view|depth]: the schema every front end reads (view/schema.h) as a Markdown table
-// (the tables of docs/view.md and docs/cli.md are this output; a test keeps them equal) or JSON.
+// drlf schema [view|depth|autofocus]: the schema every front end reads (view/schema.h) as a
+// Markdown table (the tables of docs/view.md and docs/cli.md are this output; a test keeps them
+// equal) or JSON.
 
 #include <cstdio>
 #include <memory>
@@ -36,10 +37,9 @@ nlohmann::ordered_json SchemaJson(Schema schema) {
 }
 
 void RunSchema(const SchemaCommandOptions& opt) {
-  const Schema schema = opt.set == "depth" ? Schema::kDepth : Schema::kView;
-  if (opt.set != "view" && opt.set != "depth")
-    ThrowUsageError("SET: expected view or depth, got '{}'", opt.set);
-  const std::string text = opt.json ? SchemaJson(schema).dump(2) + "\n" : SchemaMarkdown(schema);
+  const auto schema = kSchemaNames.Find(opt.set);
+  if (!schema) ThrowUsageError("SET: expected {}, got '{}'", kSchemaNames.Choices(), opt.set);
+  const std::string text = opt.json ? SchemaJson(*schema).dump(2) + "\n" : SchemaMarkdown(*schema);
   std::fputs(text.c_str(), stdout);
 }
 
@@ -49,9 +49,10 @@ Command AddSchemaCommand(CLI::App& parent) {
   auto opt = std::make_shared<SchemaCommandOptions>();
   CLI::App* app = parent.add_subcommand(
       "schema",
-      "Print the fields of a view (view) or of drlf depth's options (depth): path in view.json, "
-      "flag, Python keyword, default, range and names; what every front end reads");
-  app->add_option("SET", opt->set, "view or depth")->default_str("view");
+      "Print the fields of a view (view) or of an analysis command's options (depth, autofocus): "
+      "path in view.json, flag, Python keyword, default, range and names; what every front end "
+      "reads");
+  app->add_option("SET", opt->set, kSchemaNames.Choices())->default_str("view");
   app->add_flag("--json", opt->json, "JSON instead of a Markdown table");
   app->footer(R"(Examples:
   drlf schema                 # the table of docs/view.md

@@ -131,12 +131,17 @@ void BindDepth(py::module_& m, LightFieldClass& lf_class) {
         result["view"] = d.view;
         return result;
       },
-      py::arg("view") = py::none(), py::kw_only(), py::arg("method") = "sgm",
-      py::arg("disparity_range") = py::none(), py::arg("planes") = 64, py::arg("cost") = "trimmed",
-      py::arg("keep") = py::none(), py::arg("tolerance") = 0.03, py::arg("filter") = "cubic",
-      py::arg("exclude") = py::none(), py::arg("median_radius") = -1, py::arg("refine") = true,
-      py::arg("p1") = SgmOptions().p1, py::arg("p2") = SgmOptions().p2, py::arg("focus_cue") = 0.0,
-      py::arg("focus_radius") = 3,
+      // The defaults are DepthOptions' own, as `drlf depth` shows them (Schema::kDepth).
+      py::arg("view") = py::none(), py::kw_only(),
+      py::arg("method") = std::string(kDepthMethodNames.Name(DepthOptions().method)),
+      py::arg("disparity_range") = py::none(), py::arg("planes") = DepthOptions().planes,
+      py::arg("cost") = std::string(kColorCostNames.Name(DepthOptions().scores.cost)),
+      py::arg("keep") = py::none(), py::arg("tolerance") = DepthOptions().scores.tolerance,
+      py::arg("filter") = std::string(kSampleFilterNames.Name(DepthOptions().scores.filter)),
+      py::arg("exclude") = py::none(), py::arg("median_radius") = DepthOptions().median_radius,
+      py::arg("refine") = DepthOptions().refine, py::arg("p1") = DepthOptions().sgm.p1,
+      py::arg("p2") = DepthOptions().sgm.p2, py::arg("focus_cue") = DepthOptions().focus_weight,
+      py::arg("focus_radius") = DepthOptions().focus_radius,
       py::arg("deviation_window") = DepthOptions().scores.deviation_window,
       py::arg("median_keep") = DepthOptions().median_keep_steps,
       R"(Depth from focus (thesis Ch. 10), as `drlf depth`: the disparity map of one view.
@@ -186,14 +191,14 @@ void BindFocus(LightFieldClass& lf_class) {
          const py::kwargs& kw) {
         const LightField& lf = *l.lf;
         PyView pv = ViewFromKeywords(l, view, kw);
-        // Auto-focus needs a shallow depth of field: a disc of 6 unless an aperture is given.
+        // Auto-focus needs a shallow depth of field: AutoFocusOptions' wide aperture unless one
+        // is given.
         if (!pv.aperture_given) {
-          pv.view.aperture.shape = ApertureShape::kDisc;
-          pv.view.aperture.size = 6;
+          pv.view.aperture.shape = AutoFocusOptions().aperture.shape();
+          pv.view.aperture.size = AutoFocusOptions().aperture.size();
         }
-        if (n_best < 1 || n_best > 4096) ThrowValue("n_best", "expected 1..4096");
         const DesiredCamera camera = ResolveViewCamera(lf, pv.view.camera);
-        const PlaneStack stack = Planes(lf, depths, disparities, 32);
+        const PlaneStack stack = Planes(lf, depths, disparities, kAutoFocusPlanes);
         AutoFocusOptions o;
         o.aperture = ResolveViewAperture(pv.view.aperture);
         o.vignetting = pv.view.aperture.vignetting;
@@ -208,7 +213,7 @@ void BindFocus(LightFieldClass& lf_class) {
                                      std::to_string(camera.height()) + " view");
           o.region = reg;
         }
-        o.n_best = n_best;
+        o.n_best = kAutoFocusNBestSpec.CheckedInt(n_best);
         AutoFocusResult r;
         {
           py::gil_scoped_release release;
@@ -223,7 +228,8 @@ void BindFocus(LightFieldClass& lf_class) {
         return d;
       },
       py::arg("view") = py::none(), py::kw_only(), py::arg("depths") = py::none(),
-      py::arg("disparities") = py::none(), py::arg("region") = py::none(), py::arg("n_best") = 4,
+      py::arg("disparities") = py::none(), py::arg("region") = py::none(),
+      py::arg("n_best") = AutoFocusOptions().n_best,
       R"(Auto-focus (thesis Ch. 10), as `drlf autofocus`: renders a sweep
 of planes with a wide aperture (a disc of 6 unless the view gives one) and measures each image's
 gradient energy. Planes: depths=(near, far, count) uniform in 1/z, disparities=(near, far,
@@ -244,7 +250,7 @@ render).)");
         if (!(x >= 0 && y >= 0 && x <= camera.width() - 1 && y <= camera.height() - 1))
           ThrowValue("pixel", "outside the " + std::to_string(camera.width()) + "x" +
                                   std::to_string(camera.height()) + " view");
-        const PlaneStack stack = Planes(lf, depths, disparities, 32);
+        const PlaneStack stack = Planes(lf, depths, disparities, kAutoFocusPlanes);
         if (stack.size() < 3) ThrowValue("planes", "click-to-focus needs at least 3 planes");
         ClickFocusOptions co;
         co.scores.excluded = ResolveViewExcluded(lf, pv.view);
@@ -265,7 +271,8 @@ render).)");
       },
       py::arg("x"), py::arg("y"), py::arg("view") = py::none(), py::kw_only(),
       py::arg("depths") = py::none(), py::arg("disparities") = py::none(),
-      py::arg("window_radius") = 3, R"(Click-to-focus (Section 7.4), as `drlf autofocus --pixel`:
+      py::arg("window_radius") = ClickFocusOptions().window_radius,
+      R"(Click-to-focus (Section 7.4), as `drlf autofocus --pixel`:
 the plane on which the cameras agree best about pixel (x, y) of the desired view. Returns
 {'depth', 'disparity', 'point' (world), 'plane', 'cost' (per plane)}, or None when no camera
 sees the pixel's ray. Focus on it with lf.render(focus_disparity=r['disparity']).)");

@@ -120,9 +120,8 @@ std::string KeywordOf(const std::string& parameter) {
   // analysis option's. The desired camera's own checks (ValidateDesiredCameraEdit) name its
   // fields bare ("fov_deg" for "camera.fov_deg").
   for (const std::string& path : {parameter, "camera." + parameter})
-    for (const Schema schema : {Schema::kView, Schema::kDepth})
-      if (const SchemaField* f = FindField(schema, path); f && !f->keyword.empty())
-        return std::string(f->keyword);
+    if (const SchemaField* f = FindFieldInAnySet(path); f && !f->keyword.empty())
+      return std::string(f->keyword);
   return parameter;
 }
 

@@ -86,6 +86,31 @@ FocusMap MapFocus(const py::handle& v, bool disparity, const std::string& what) 
   return f;
 }
 
+// Whether the row's keyword is its own (not shared with another row, as focus_planes is).
+bool OwnsKeyword(const SchemaField& f) {
+  int n = 0;
+  for (const SchemaField& g : SchemaFields(Schema::kView)) n += g.keyword == f.keyword;
+  return !f.keyword.empty() && n == 1;
+}
+
+// A Python scalar as the JSON a row's member takes (a number, a name, a flag); other values get
+// the message a view file gives for them.
+Json JsonOfScalar(const py::handle& v, const SchemaField& f) {
+  if (py::isinstance<py::bool_>(v)) return Json(v.cast<bool>());
+  if (py::isinstance<py::str>(v)) return Json(v.cast<std::string>());
+  if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__")) {
+    const double x = v.cast<double>();
+    return std::abs(x) < 9e15 ? Json(v.cast<int64_t>()) : Json(x);
+  }
+  if (py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")) return Json(v.cast<double>());
+  throw ParameterError(std::string(f.path),
+                       "expected " +
+                           std::string(f.kind == FieldKind::kEnum   ? f.choices
+                                       : f.kind == FieldKind::kFlag ? "True or False"
+                                                                    : "a number") +
+                           ", got " + py::repr(v).cast<std::string>());
+}
+
 FocusPlaneSet& PlaneSet(View* v) {
   if (!std::holds_alternative<FocusPlaneSet>(v->focus)) v->focus = FocusPlaneSet{};
   return std::get<FocusPlaneSet>(v->focus);
@@ -170,9 +195,9 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       s.count = IntField(t[2], kPlaneCountSpec, "focus_planes");
     }
   }
-  const bool set_option = get("planes_by_disparity") || get("squash_to") ||
-                          get("squash_function") || get("cost") || get("keep") ||
-                          get("tolerance") || get("scores_camera") || get("n_best");
+  bool set_option = get("planes_by_disparity") || get("scores_camera");
+  for (const SchemaField* f : MemberFields("focus"))
+    set_option |= bool(get(std::string(f->keyword).c_str()));
   if (set_option && !std::holds_alternative<FocusPlaneSet>(v.focus))
     throw py::value_error(
         "focus_planes: planes_by_disparity, squash_to, squash_function, cost, keep, tolerance, "
@@ -180,16 +205,8 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
   if (std::holds_alternative<FocusPlaneSet>(v.focus)) {
     FocusPlaneSet& s = std::get<FocusPlaneSet>(v.focus);
     if (auto o = get("planes_by_disparity")) s.by_disparity = o.cast<bool>();
-    if (auto o = get("squash_to")) s.squash_to = IntField(o, kSquashToSpec, "squash_to");
-    if (auto o = get("squash_function"))
-      s.lambda = EnumField(o, kSquashLambdaNames, "focus.squash_function");
-    if (auto o = get("cost")) s.cost = EnumField(o, kColorCostNames, "focus.cost");
-    if (auto o = get("keep")) s.keep = Number(o, "keep");
-    if (auto o = get("tolerance")) s.tolerance = Number(o, "tolerance");
     if (auto o = get("scores_camera")) s.scores_camera = CameraRefFrom(o, "scores_camera");
-    if (auto o = get("n_best")) s.n_best = IntField(o, kNBestSpec, "n_best");
   }
-  if (auto o = get("shrink_aperture")) v.aperture.shrink_at_edge = o.cast<bool>();
 
   // Aperture.
   if (auto o = get("aperture")) {
@@ -202,20 +219,16 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       v.aperture.filter = std::make_shared<const Image>(FloatImageFromArray(o, "aperture"));
     }
   }
-  if (auto o = get("aperture_aspect")) {
-    pv->aperture_given = true;
-    v.aperture.aspect = Number(o, "aperture_aspect");
+  // The scalar members (view/schema.h): each set through its row, as a view file sets it. A
+  // keyword that several rows share (focus_planes, aperture) is the structure's, above.
+  for (const SchemaField& f : SchemaFields(Schema::kView)) {
+    if (!f.member || !OwnsKeyword(f)) continue;
+    const py::object o = get(std::string(f.keyword).c_str());
+    if (!o) continue;
+    f.member.set(v, JsonOfScalar(o, f));
+    // The numbers of the aperture describe its filter: the data set's own aperture is not used.
+    if (f.path.starts_with("aperture.") && f.kind == FieldKind::kNumber) pv->aperture_given = true;
   }
-  if (auto o = get("aperture_angle")) {
-    pv->aperture_given = true;
-    v.aperture.angle_deg = Number(o, "aperture_angle");
-  }
-  if (auto o = get("aperture_size")) {
-    pv->aperture_given = true;
-    v.aperture.size = Number(o, "aperture_size");
-  }
-  if (auto o = get("vignetting"))
-    v.aperture.vignetting = EnumField(o, kVignettingNames, "aperture.vignetting");
 
   // Camera: a given camera or a data camera's, then the edits.
   ViewCamera& c = v.camera;
@@ -250,8 +263,6 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
     const auto t = o.cast<py::sequence>();
     c.edit.size = std::make_pair(Int(t[0], "size"), Int(t[1], "size"));
   }
-  if (auto o = get("fov")) c.edit.fov_deg = Number(o, "fov");
-  if (auto o = get("focal_length")) c.edit.focal_px = Number(o, "focal_length");
   if (auto o = get("principal_point")) c.edit.principal_point = Vector2(o, "principal_point");
   if (auto o = get("position")) c.edit.position_stz = Vector3(o, "position");
   if (auto o = get("rotate")) c.edit.rotate_deg = Vector3(o, "rotate");
@@ -265,7 +276,6 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       for (const auto& e : o.cast<py::iterable>()) v.exclude.push_back(CameraRefFrom(e, "exclude"));
     }
   }
-  if (auto o = get("renderer")) v.renderer = EnumField(o, kViewRendererNames, "renderer");
   ValidateView(v);  // ParameterError -> ValueError naming the keyword
 }
 

@@ -104,3 +104,8 @@ def test_analysis_arguments(sample):
         sample.epi(row=8, v=0)
     with pytest.raises(ValueError, match="region"):
         sample.autofocus(region=(90, 0, 20, 20))
+    # The ranges of the autofocus rows (Schema::kAutofocus), as `drlf autofocus --n-best 0` says.
+    with pytest.raises(ValueError, match=r"^n_best: expected 1\.\.4096 planes, got 0$"):
+        sample.autofocus(n_best=0)
+    with pytest.raises(ValueError, match=r"^window_radius: expected 0\.\.64 pixels, got 65$"):
+        sample.click_to_focus(10, 10, window_radius=65)

@@ -13,6 +13,7 @@ namespace drlf {
 AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                           const PlaneStack& planes, const AutoFocusOptions& options) {
   if (planes.size() == 0) ThrowInvalidArgument("AutoFocus: the plane stack is empty");
+  kAutoFocusNBestSpec.Check(options.n_best);
   DesiredCamera view = camera;
   if (options.region) {
     const PixelRegion r = ClipRegion(*options.region, camera.width(), camera.height());
@@ -59,6 +60,7 @@ AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
 ClickFocus ClickToFocus(const LightField& lf, const DesiredCamera& camera, double x, double y,
                         const PlaneStack& planes, const ClickFocusOptions& options) {
   if (planes.size() < 3) ThrowInvalidArgument("ClickToFocus: need >= 3 planes");
+  kClickFocusWindowSpec.Check(options.window_radius);
   if (!(x >= -0.5 && y >= -0.5 && x <= camera.width() - 0.5 && y <= camera.height() - 0.5))
     ThrowInvalidArgument("ClickToFocus: pixel ({}, {}) is outside the {}x{} view", x, y,
                          camera.width(), camera.height());

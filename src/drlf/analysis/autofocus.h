@@ -19,8 +19,18 @@
 #include "drlf/analysis/scores.h"
 #include "drlf/image/metrics.h"
 #include "drlf/render/render.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
+
+// The planes a front end sweeps when none are given (over the suggested focus range), and the
+// ranges of the options (view/schema.h's Schema::kAutofocus rows; AutoFocus and ClickToFocus
+// check them).
+inline constexpr int kAutoFocusPlanes = 32;
+inline constexpr ParameterSpec kAutoFocusNBestSpec{
+    "autofocus.n_best", {1, 4096}, "", "planes", true};
+inline constexpr ParameterSpec kClickFocusWindowSpec{
+    "autofocus.window_radius", {0, 64}, "", "pixels", true};
 
 struct AutoFocusOptions {
   Aperture aperture = Aperture(ApertureShape::kDisc, 6.0);  // wide: a shallow depth of field
@@ -41,7 +51,8 @@ struct AutoFocusResult {
 };
 
 // Sweeps the planes (only the region is rendered when one is given). Throws
-// std::invalid_argument for an empty stack or a region outside the view.
+// std::invalid_argument for an empty stack or a region outside the view, ParameterError for an
+// n_best outside kAutoFocusNBestSpec.
 AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                           const PlaneStack& planes, const AutoFocusOptions& options);
 
@@ -62,7 +73,8 @@ struct ClickFocus {
 };
 
 // The focus that brings pixel (x, y) of the desired camera into focus. Throws
-// std::invalid_argument for a pixel outside the view or fewer than 3 planes.
+// std::invalid_argument for a pixel outside the view or fewer than 3 planes, ParameterError for a
+// window radius outside kClickFocusWindowSpec.
 ClickFocus ClickToFocus(const LightField& lf, const DesiredCamera& camera, double x, double y,
                         const PlaneStack& planes, const ClickFocusOptions& options = {});
 

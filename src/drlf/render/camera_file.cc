@@ -5,7 +5,7 @@
 namespace drlf {
 
 DesiredCamera ReadDesiredCamera(const JsonReader& in, const Json& j, const std::string& where,
-                                std::initializer_list<const char*> also_known) {
+                                const std::vector<std::string>& also_known) {
   in.RequireObject(j, where);
   std::vector<std::string> known = {"P", "K", "R", "t", "width", "height"};
   known.insert(known.end(), also_known.begin(), also_known.end());

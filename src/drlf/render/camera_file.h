@@ -4,6 +4,8 @@
 // of view files (view/view_file.h) are read by the same function.
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "drlf/lightfield/json_reader.h"
 #include "drlf/render/desired_camera.h"
@@ -14,7 +16,7 @@ namespace drlf {
 // projection or size (1..kMaxImageSide pixels a side). Keys other than P, K, R, t, width, height
 // and those in also_known are warned about.
 DesiredCamera ReadDesiredCamera(const JsonReader& in, const Json& object, const std::string& where,
-                                std::initializer_list<const char*> also_known = {});
+                                const std::vector<std::string>& also_known = {});
 // A whole camera file.
 DesiredCamera ReadCameraFile(const std::filesystem::path& file);
 // {"P": ..., "width": W, "height": H}: P exactly, so reading it back gives the same camera.

@@ -70,7 +70,13 @@ struct EnumNames {
     for (size_t i = 0; i < N; ++i) total += IsCanonical(i);
     for (size_t i = 0; i < N; ++i) {
       if (!IsCanonical(i)) continue;
-      if (count > 0) out += count + 1 == total ? " " + std::string(conjunction) + " " : ", ";
+      if (count > 0 && count + 1 == total) {
+        out += ' ';
+        out += conjunction;
+        out += ' ';
+      } else if (count > 0) {
+        out += ", ";
+      }
       out += names[i].name;
       ++count;
     }

@@ -3,41 +3,120 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 
+#include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/aperture/aperture.h"
 #include "drlf/render/desired_camera.h"
+#include "drlf/util/error.h"
 #include "drlf/view/view.h"
 
 namespace drlf {
 namespace {
 
-template <typename E, size_t N>
-SchemaField EnumField(std::string_view path, std::string_view flag, std::string_view keyword,
-                      const EnumNames<E, N>& table, E default_value) {
-  SchemaField f;
-  f.path = path;
-  f.flag = flag;
-  f.keyword = keyword;
-  f.kind = FieldKind::kEnum;
-  f.choices = table.Choices();
-  for (const auto& n : table.names) f.names.emplace_back(n.name);
-  f.default_text = std::string(table.Name(default_value));
-  return f;
+// The members of a view that rows name (ViewMember). A Ref finds the member in a view: a
+// function View& -> T*, nullptr where the view has none (a plane set's option on another focus).
+
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
-SchemaField NumberField(std::string_view path, std::string_view flag, std::string_view keyword,
-                        const ParameterSpec& spec, std::string default_text) {
-  SchemaField f;
-  f.path = path;
-  f.flag = flag;
-  f.keyword = keyword;
-  f.kind = spec.integer ? FieldKind::kInteger : FieldKind::kNumber;
-  f.spec = &spec;
-  f.default_text = std::move(default_text);
-  return f;
+}  // namespace
+
+double NumberFromJson(const Json& v, std::string_view path) {
+  if (v.is_string()) {
+    const std::string s = Lower(v.get<std::string>());
+    if (s == "inf" || s == "+inf" || s == "infinity")
+      return std::numeric_limits<double>::infinity();
+    if (s == "-inf" || s == "-infinity") return -std::numeric_limits<double>::infinity();
+    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  }
+  if (!v.is_number() || v.is_boolean())
+    ThrowParameterError(std::string(path), "expected a number, got {}", JsonShape(v));
+  return v.get<double>();
+}
+
+namespace {
+
+Json NumberToJson(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
+}
+
+// A member read and written through `read` and `write`; with omit_default, left out of files
+// while it has the default view's value (files of views without it stay as they were).
+template <typename Ref, typename Read, typename Write>
+ViewMember MakeMember(Ref ref, Read read, Write write, bool omit_default = false) {
+  using Value = std::remove_pointer_t<std::invoke_result_t<Ref, View&>>;
+  std::optional<Value> omitted;
+  if (omit_default) {
+    View defaults;
+    if (const Value* x = ref(defaults)) omitted = *x;
+  }
+  ViewMember m;
+  m.get = [=](const View& view) -> std::optional<Json> {
+    const Value* x = ref(const_cast<View&>(view));
+    if (!x || (omitted && *x == *omitted)) return std::nullopt;
+    if constexpr (IsOptional<Value>::value) {
+      if (!*x) return std::nullopt;
+      return write(**x);
+    } else {
+      return write(*x);
+    }
+  };
+  m.set = [=](View& view, const Json& v) {
+    Value* x = ref(view);
+    if (x) *x = read(v);
+    return x != nullptr;
+  };
+  return m;
+}
+
+template <typename Ref>
+ViewMember NumberMember(std::string_view path, const ParameterSpec& spec, Ref ref,
+                        bool omit_default) {
+  if (spec.integer)
+    return MakeMember(
+        ref, [path, &spec](const Json& v) { return spec.CheckedInt(NumberFromJson(v, path)); },
+        [](int x) { return Json(x); }, omit_default);
+  return MakeMember(
+      ref, [path](const Json& v) { return NumberFromJson(v, path); }, NumberToJson, omit_default);
+}
+
+template <typename E, size_t N, typename Ref>
+ViewMember EnumMember(std::string_view path, const EnumNames<E, N>& table, Ref ref) {
+  return MakeMember(
+      ref,
+      [path, &table](const Json& v) {
+        if (!v.is_string())
+          ThrowParameterError(std::string(path), "expected {}, got {}", table.Choices(),
+                              JsonShape(v));
+        return table.Parse(v.get<std::string>(), std::string(path));
+      },
+      [&table](E e) { return Json(std::string(table.Name(e))); });
+}
+
+template <typename Ref>
+ViewMember FlagMember(std::string_view path, Ref ref) {
+  return MakeMember(
+      ref,
+      [path](const Json& v) {
+        if (!v.is_boolean())
+          ThrowParameterError(std::string(path), "expected true or false, got {}", JsonShape(v));
+        return v.get<bool>();
+      },
+      [](bool b) { return Json(b); });
 }
 
 SchemaField OtherField(std::string_view path, std::string_view flag, std::string_view keyword,
@@ -48,6 +127,45 @@ SchemaField OtherField(std::string_view path, std::string_view flag, std::string
   f.keyword = keyword;
   f.kind = kind;
   return f;
+}
+
+template <typename E, size_t N, typename Ref = std::nullptr_t>
+SchemaField EnumField(std::string_view path, std::string_view flag, std::string_view keyword,
+                      const EnumNames<E, N>& table, E default_value, Ref ref = nullptr) {
+  SchemaField f = OtherField(path, flag, keyword, FieldKind::kEnum);
+  f.choices = table.Choices();
+  for (const auto& n : table.names) f.names.emplace_back(n.name);
+  f.default_text = std::string(table.Name(default_value));
+  if constexpr (!std::is_same_v<Ref, std::nullptr_t>) f.member = EnumMember(path, table, ref);
+  return f;
+}
+
+template <typename Ref = std::nullptr_t>
+SchemaField NumberField(std::string_view path, std::string_view flag, std::string_view keyword,
+                        const ParameterSpec& spec, std::string default_text, Ref ref = nullptr,
+                        bool omit_default = false) {
+  SchemaField f =
+      OtherField(path, flag, keyword, spec.integer ? FieldKind::kInteger : FieldKind::kNumber);
+  f.spec = &spec;
+  f.default_text = std::move(default_text);
+  if constexpr (!std::is_same_v<Ref, std::nullptr_t>)
+    f.member = NumberMember(path, spec, ref, omit_default);
+  return f;
+}
+
+template <typename Ref>
+SchemaField FlagField(std::string_view path, std::string_view flag, std::string_view keyword,
+                      Ref ref) {
+  SchemaField f = OtherField(path, flag, keyword, FieldKind::kFlag);
+  f.member = FlagMember(path, ref);
+  return f;
+}
+
+// A plane set's member: nullptr while the focus is another kind.
+template <typename T>
+T* InPlaneSet(View& v, T FocusPlaneSet::*member) {
+  auto* set = std::get_if<FocusPlaneSet>(&v.focus);
+  return set ? &(set->*member) : nullptr;
 }
 
 // The rest of a row: the flag's value name, help group and help text, and a widget's range.
@@ -85,9 +203,11 @@ std::vector<SchemaField> MakeViewFields() {
       With(OtherField("camera.size", "--size", "size", FieldKind::kVector), "WxH", "Desired camera",
            "Output size WxH in pixels (scales the intrinsics; at most 16384 a side and 64 "
            "megapixels)"),
-      With(NumberField("camera.fov_deg", "--fov", "fov", kFovSpec, ""), "DEG", "Desired camera",
-           "Horizontal field of view in degrees (0..180)", 5, 120),
-      With(NumberField("camera.focal_px", "--focal-length", "focal_length", kFocalLengthSpec, ""),
+      With(NumberField("camera.fov_deg", "--fov", "fov", kFovSpec, "",
+                       [](View& v) { return &v.camera.edit.fov_deg; }),
+           "DEG", "Desired camera", "Horizontal field of view in degrees (0..180)", 5, 120),
+      With(NumberField("camera.focal_px", "--focal-length", "focal_length", kFocalLengthSpec, "",
+                       [](View& v) { return &v.camera.edit.focal_px; }),
            "PX", "Desired camera", "Focal length in pixels"),
       With(OtherField("camera.principal_point", "", "principal_point", FieldKind::kVector), "X,Y",
            "Desired camera", "Principal point in pixels"),
@@ -104,8 +224,9 @@ std::vector<SchemaField> MakeViewFields() {
            "Desired camera from a JSON file: {\"P\": 3x4 rows, \"width\": W, \"height\": H}, or "
            "K, R, t (x_cam = R x_world + t) instead of P"),
       // The data cameras (Section 9.2).
-      With(NumberField("data_cameras.focal_scale", "--data-focal-scale", "", kDataFocalScaleSpec,
-                       "1"),
+      With(NumberField(
+               "data_cameras.focal_scale", "--data-focal-scale", "", kDataFocalScaleSpec, "1",
+               [](View& v) { return &v.data_cameras.focal_scale; }, true),
            "F", "Data cameras",
            "Multiply every data camera's focal length by F about its principal point (Section "
            "9.2: for sets whose focal length is a guess, such as plain grids; adjust it in "
@@ -156,51 +277,62 @@ std::vector<SchemaField> MakeViewFields() {
            "", "Multiple focal surfaces",
            "Read --focus-planes as disparities (pixels per camera step) instead of depths"),
       With(NumberField("focus.count", "--focus-planes", "focus_planes", kPlaneCountSpec,
-                       std::to_string(set.count)),
+                       std::to_string(set.count),
+                       [](View& v) { return InPlaneSet(v, &FocusPlaneSet::count); }),
            "COUNT", "Multiple focal surfaces", "The number of planes scored", 2, 64),
-      With(NumberField("focus.squash_to", "--squash-to", "squash_to", kSquashToSpec, "0"), "K",
-           "Multiple focal surfaces",
+      With(NumberField("focus.squash_to", "--squash-to", "squash_to", kSquashToSpec, "0",
+                       [](View& v) { return InPlaneSet(v, &FocusPlaneSet::squash_to); }),
+           "K", "Multiple focal surfaces",
            "Squash the scores of the COUNT planes to K planes (Fig. 4-13) before rendering", 1, 16),
       With(EnumField("focus.squash_function", "--squash-function", "squash_function",
-                     kSquashLambdaNames, set.lambda),
+                     kSquashLambdaNames, set.lambda,
+                     [](View& v) { return InPlaneSet(v, &FocusPlaneSet::lambda); }),
            "NAME", "Multiple focal surfaces",
            "Combining function lambda of the squash: max (the thesis), mean or sum"),
-      With(EnumField("focus.cost", "--cost", "cost", kColorCostNames, set.cost), "NAME", "Scores",
-           kCostHelp),
+      With(EnumField("focus.cost", "--cost", "cost", kColorCostNames, set.cost,
+                     [](View& v) { return InPlaneSet(v, &FocusPlaneSet::cost); }),
+           "NAME", "Scores", kCostHelp),
       With(NumberField("focus.keep", "--keep", "keep", kKeepFractionSpec,
-                       fmt::format("{:g}", set.keep)),
+                       fmt::format("{:g}", set.keep),
+                       [](View& v) { return InPlaneSet(v, &FocusPlaneSet::keep); }),
            "F", "Scores", kKeepHelp, 0.05, 1),
       With(NumberField("focus.tolerance", "--tolerance", "tolerance", kToleranceSpec,
-                       fmt::format("{:g}", set.tolerance)),
+                       fmt::format("{:g}", set.tolerance),
+                       [](View& v) { return InPlaneSet(v, &FocusPlaneSet::tolerance); }),
            "T", "Scores", kToleranceHelp, 0.005, 0.3, true),
       With(
           OtherField("focus.scores_camera", "--scores-camera", "scores_camera", FieldKind::kCamera),
           "R,C", "Multiple focal surfaces",
           "Data camera R,C whose pixels carry the score textures (default: the centre)"),
-      With(
-          NumberField("focus.n_best", "--n-best", "n_best", kNBestSpec, std::to_string(set.n_best)),
-          "N", "Multiple focal surfaces",
-          "Blend the N best-scoring planes per ray, weighted by score", 1, 4),
+      With(NumberField("focus.n_best", "--n-best", "n_best", kNBestSpec, std::to_string(set.n_best),
+                       [](View& v) { return InPlaneSet(v, &FocusPlaneSet::n_best); }),
+           "N", "Multiple focal surfaces",
+           "Blend the N best-scoring planes per ray, weighted by score", 1, 4),
       // The synthetic aperture (Section 4.1).
       With(EnumField("aperture.shape", "--aperture", "aperture", kApertureShapeNames,
                      aperture.shape),
            "SHAPE|FILE", "Aperture",
            "Aperture filter: box|tent|gaussian|disc, or a grayscale image file whose first "
            "channel (read as linear values) is the filter"),
-      With(NumberField("aperture.size", "--aperture-size", "aperture_size", kApertureSizeSpec,
-                       fmt::format("{:g}", aperture.size)),
-           "D", "Aperture",
-           "Aperture support width in camera spacings (the disc's diameter, at most 1000); the "
-           "default tent of width 2 is bilinear interpolation between the 4 nearest cameras",
-           0.5, 40, true),
-      With(NumberField("aperture.aspect", "--aperture-aspect", "aperture_aspect",
-                       kApertureAspectSpec, fmt::format("{:g}", aperture.aspect)),
+      With(
+          NumberField("aperture.size", "--aperture-size", "aperture_size", kApertureSizeSpec,
+                      fmt::format("{:g}", aperture.size), [](View& v) { return &v.aperture.size; }),
+          "D", "Aperture",
+          "Aperture support width in camera spacings (the disc's diameter, at most 1000); the "
+          "default tent of width 2 is bilinear interpolation between the 4 nearest cameras",
+          0.5, 40, true),
+      With(NumberField(
+               "aperture.aspect", "--aperture-aspect", "aperture_aspect", kApertureAspectSpec,
+               fmt::format("{:g}", aperture.aspect), [](View& v) { return &v.aperture.aspect; },
+               true),
            "A", "Aperture",
            "An elliptical aperture: its height is A times its width (--aperture-size), A in "
            "[0.01, 1]; every shape is squashed alike (a box becomes a rectangle)",
            0.05, 1),
-      With(NumberField("aperture.angle_deg", "--aperture-angle", "aperture_angle",
-                       kApertureAngleSpec, fmt::format("{:g}", aperture.angle_deg)),
+      With(NumberField(
+               "aperture.angle_deg", "--aperture-angle", "aperture_angle", kApertureAngleSpec,
+               fmt::format("{:g}", aperture.angle_deg),
+               [](View& v) { return &v.aperture.angle_deg; }, true),
            "DEG", "Aperture",
            "The angle of an elliptical aperture's width from the camera surface's s axis towards "
            "t, in degrees",
@@ -208,18 +340,18 @@ std::vector<SchemaField> MakeViewFields() {
       With(OtherField("aperture.image", "--aperture", "aperture", FieldKind::kPath), "FILE",
            "Aperture", "A grayscale image whose first channel (linear) is the filter"),
       With(EnumField("aperture.vignetting", "--vignetting", "vignetting", kVignettingNames,
-                     aperture.vignetting),
+                     aperture.vignetting, [](View& v) { return &v.aperture.vignetting; }),
            "MODE", "Aperture",
            "Where the aperture reaches past the cameras: raw (image darkens) or renormalize"),
-      With(OtherField("aperture.shrink_at_edge", "--shrink-aperture", "shrink_aperture",
-                      FieldKind::kFlag),
+      With(FlagField("aperture.shrink_at_edge", "--shrink-aperture", "shrink_aperture",
+                     [](View& v) { return &v.aperture.shrink_at_edge; }),
            "", "Multiple focal surfaces",
            "Shrink the aperture near the edge of the camera surface so it stays inside"),
       // The cameras left out, and the renderer (Ch. 7).
       With(OtherField("exclude", "--exclude", "exclude", FieldKind::kCamera), "R,C", "Views",
            "Leave data camera R,C (or index I) out of the reconstruction; repeatable"),
       With(EnumField("renderer", "--renderer", "renderer", kViewRendererNames,
-                     ViewRenderer::kCoherent),
+                     ViewRenderer::kCoherent, [](View& v) { return &v.renderer; }),
            "NAME", "Rendering",
            "coherent: the memory-coherent SIMD renderer (default; the reference's result to "
            "float precision); raytrace: the per-pixel reference (Section 7.1); gl: OpenGL "
@@ -297,6 +429,29 @@ std::vector<SchemaField> MakeDepthFields() {
   };
 }
 
+std::vector<SchemaField> MakeAutofocusFields() {
+  const AutoFocusOptions a;
+  static const std::string planes_help = fmt::format(
+      "Planes NEAR:FAR:COUNT as depths (default: {} over the suggested range)", kAutoFocusPlanes);
+  return {
+      With(OtherField("autofocus.region", "--region", "region", FieldKind::kVector), "X,Y,W,H", "",
+           "Measure only this region X,Y,W,H of the view"),
+      With(OtherField("autofocus.pixel", "--pixel", "", FieldKind::kVector), "X,Y", "",
+           "Click-to-focus: the depth and 3-D point that bring pixel X,Y into focus"),
+      With(OtherField("autofocus.planes", "--planes", "depths", FieldKind::kVector),
+           "NEAR:FAR:COUNT", "", planes_help),
+      With(OtherField("autofocus.disparities", "--disparity", "disparities", FieldKind::kFlag), "",
+           "", "Read --planes as disparities"),
+      With(NumberField("autofocus.n_best", "--n-best", "n_best", kAutoFocusNBestSpec,
+                       std::to_string(a.n_best)),
+           "N", "", "How many best planes to list (for --focus-planes)"),
+      With(NumberField("autofocus.window_radius", "", "window_radius", kClickFocusWindowSpec,
+                       std::to_string(ClickFocusOptions().window_radius)),
+           "R", "",
+           "Click-to-focus: the colour costs of a (2R+1)^2 window around the pixel are summed"),
+  };
+}
+
 template <typename Pred>
 const SchemaField* FindIf(Schema schema, Pred pred) {
   for (const SchemaField& f : SchemaFields(schema))
@@ -330,7 +485,19 @@ std::string Cell(std::string_view s) {
 const std::vector<SchemaField>& SchemaFields(Schema schema) {
   static const std::vector<SchemaField> view = MakeViewFields();
   static const std::vector<SchemaField> depth = MakeDepthFields();
-  return schema == Schema::kView ? view : depth;
+  static const std::vector<SchemaField> autofocus = MakeAutofocusFields();
+  switch (schema) {
+    case Schema::kView: return view;
+    case Schema::kDepth: return depth;
+    case Schema::kAutofocus: return autofocus;
+  }
+  throw std::logic_error("schema: no such set");
+}
+
+const SchemaField* FindFieldInAnySet(std::string_view path) {
+  for (const auto& n : kSchemaNames.names)
+    if (const SchemaField* f = FindField(n.value, path)) return f;
+  return nullptr;
 }
 
 const SchemaField* FindField(Schema schema, std::string_view path) {
@@ -351,6 +518,24 @@ const SchemaField* FieldForKeyword(Schema schema, std::string_view keyword) {
                 [&](const SchemaField& f) { return !keyword.empty() && f.keyword == keyword; });
 }
 
+std::vector<const SchemaField*> MemberFields(std::string_view prefix) {
+  std::vector<const SchemaField*> out;
+  for (const SchemaField& f : SchemaFields(Schema::kView)) {
+    if (!f.member) continue;
+    const size_t dot = f.path.rfind('.');
+    const std::string_view parent = dot == std::string_view::npos ? "" : f.path.substr(0, dot);
+    if (parent == prefix) out.push_back(&f);
+  }
+  return out;
+}
+
+std::vector<std::string> MemberKeys(std::string_view prefix) {
+  std::vector<std::string> keys;
+  for (const SchemaField* f : MemberFields(prefix))
+    keys.emplace_back(f->path.substr(prefix.empty() ? 0 : prefix.size() + 1));
+  return keys;
+}
+
 std::string SchemaMarkdown(Schema schema) {
   std::string out =
       "| field | flag | Python | kind | default | range or names | what it does |\n"
@@ -358,12 +543,14 @@ std::string SchemaMarkdown(Schema schema) {
   for (const SchemaField& f : SchemaFields(schema)) {
     std::string range;
     if (f.spec)
-      range = f.spec->RangeText() + (f.spec->unit.empty() ? "" : " " + std::string(f.spec->unit));
+      range = f.spec->unit.empty() ? f.spec->RangeText()
+                                   : fmt::format("{} {}", f.spec->RangeText(), f.spec->unit);
     if (f.kind == FieldKind::kEnum) {
-      for (const std::string& n : f.names) range += (range.empty() ? "" : ", ") + n;
+      for (const std::string& n : f.names)
+        range = range.empty() ? n : fmt::format("{}, {}", range, n);
     }
     const auto code = [](std::string_view s) {
-      return s.empty() ? std::string() : "`" + std::string(s) + "`";
+      return s.empty() ? std::string() : fmt::format("`{}`", s);
     };
     out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", code(f.path), code(f.flag),
                        code(f.keyword), KindName(f.kind), Cell(f.default_text), Cell(range),

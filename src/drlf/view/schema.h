@@ -12,19 +12,24 @@
 //   - the tables of docs/view.md and docs/cli.md (`drlf schema --markdown`; a test keeps the docs
 //     equal to it) and the check of python/drlf/_drlf.pyi.
 // The library's checks (ValidateView, ValidateDepthOptions) use the same specs, so a range is
-// stated once. To add a field: its member in the struct, its spec beside the struct if it is
-// numeric, one row here, and its reading and writing in view_file.cc (docs/architecture.md).
+// stated once. To add a scalar field of a view: its member in the struct, its spec beside the
+// struct if it is numeric, its check in ValidateView, and one row here that names the member
+// (the view file, Python and the viewer's scripts then read and write it; docs/architecture.md).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "drlf/lightfield/json_reader.h"
 #include "drlf/lightfield/lightfield.h"
 #include "drlf/util/enum_names.h"
 #include "drlf/util/parameter.h"
 
 namespace drlf {
+
+struct View;
 
 enum class FieldKind {
   kNumber,       // a real number (ParameterSpec)
@@ -35,6 +40,22 @@ enum class FieldKind {
   kCamera,       // a data camera: "R,C" or an index
   kPath,         // a file
   kAlternative,  // a field whose value picks an alternative of a variant (focus.type)
+};
+
+// Where a scalar field of a view (a number, whole number, name or flag held in one member) lives,
+// so that the view file's reader and writer, Python's keywords and the viewer's scripts handle it
+// from its row alone. Values travel as JSON: a number (or "inf", "-inf", "nan" in any case), a
+// name, true or false.
+struct ViewMember {
+  // The value to write, or nullopt where this view has none (a plane set's option while the focus
+  // is another kind) or where files leave it out (a field at its default that says so).
+  std::function<std::optional<Json>(const View&)> get;
+  // Sets the value; false where the view has no place for it. ParameterError naming the row's
+  // path for a value of the wrong type, a name not in the table or a number that is not whole;
+  // the range is ValidateView's to check.
+  std::function<bool(View&, const Json&)> set;
+
+  explicit operator bool() const { return static_cast<bool>(set); }
 };
 
 struct SchemaField {
@@ -52,12 +73,16 @@ struct SchemaField {
   // A widget's range (viewer sliders, page inputs); log: a logarithmic slider. Within the spec.
   double widget_lo = 0, widget_hi = 0;
   bool widget_log = false;
+  ViewMember member;  // Schema::kView scalars held in one member; empty for the others
 
   bool has_widget() const { return widget_hi > widget_lo; }
 };
 
-// The option sets.
-enum class Schema { kView, kDepth };
+// The option sets, and their names (`drlf schema NAME`, the docs' table markers).
+enum class Schema { kView, kDepth, kAutofocus };
+inline constexpr EnumNames<Schema, 3> kSchemaNames{
+    "option set",
+    {{{Schema::kView, "view"}, {Schema::kDepth, "depth"}, {Schema::kAutofocus, "autofocus"}}}};
 
 // The rows of a set, in the order of docs/view.md (kView) and `drlf depth --help` (kDepth).
 const std::vector<SchemaField>& SchemaFields(Schema schema);
@@ -65,9 +90,21 @@ const std::vector<SchemaField>& SchemaFields(Schema schema);
 const SchemaField* FindField(Schema schema, std::string_view path);
 // The row; std::logic_error for a path the set does not have (a programming error).
 const SchemaField& Field(Schema schema, std::string_view path);
+// The row of this path in any set (a ParameterError's parameter); nullptr for none.
+const SchemaField* FindFieldInAnySet(std::string_view path);
 // The row a flag or a keyword names; nullptr for none.
 const SchemaField* FieldForFlag(Schema schema, std::string_view flag);
 const SchemaField* FieldForKeyword(Schema schema, std::string_view keyword);
+
+// The rows of Schema::kView with a member (ViewMember) whose path is PREFIX.KEY (PREFIX "" for the
+// top level), e.g. "aperture" gives size, aspect, angle_deg, vignetting, shrink_at_edge.
+std::vector<const SchemaField*> MemberFields(std::string_view prefix);
+// Their keys (the part after PREFIX.), for a reader's list of known keys.
+std::vector<std::string> MemberKeys(std::string_view prefix);
+
+// A number as every front end takes it: a JSON number, or "inf", "-inf", "nan" in any case, so
+// that every value reaches the range check and its one message. ParameterError(path) otherwise.
+double NumberFromJson(const Json& v, std::string_view path);
 
 // The table of a set as Markdown (docs/view.md, docs/cli.md): path, flag, keyword, kind,
 // default, range or names, help.

@@ -60,36 +60,48 @@ std::string WritePath(const fs::path& p, const fs::path& base) {
 // A number of a field whose range ValidateView checks: a JSON number, or "inf", "-inf" or "nan"
 // (any case), so that every value reaches the one check and its message (view/schema.h).
 double FieldNumber(const JsonReader& in, const Json& v, const std::string& where) {
-  if (v.is_string()) {
-    const std::string s = Lower(v.get<std::string>());
-    if (s == "inf" || s == "+inf" || s == "infinity")
-      return std::numeric_limits<double>::infinity();
-    if (s == "-inf" || s == "-infinity") return -std::numeric_limits<double>::infinity();
-    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-  }
-  return in.Number(v, where);
-}
-
-// An integer field: any number, checked by its spec as every front end checks it.
-int FieldInteger(const JsonReader& in, const Json& v, const std::string& where,
-                 const ParameterSpec& spec) {
-  const double x = FieldNumber(in, v, where);
   try {
-    return spec.CheckedInt(x, where);
+    return NumberFromJson(v, where);
   } catch (const ParameterError& e) {
     in.Fail(where, e.message());
   }
 }
 
-// An enum field: its name in any case or spelling the table accepts.
-template <typename E, size_t N>
-E ReadEnum(const JsonReader& in, const Json& v, const std::string& where,
-           const EnumNames<E, N>& names) {
-  const std::string name = in.String(v, where);
-  try {
-    return names.Parse(name, where);
-  } catch (const ParameterError& e) {
-    in.Fail(where, e.message());
+// The keys of an object the reader knows: its structural ones and its rows' members.
+std::vector<std::string> Keys(std::vector<std::string> structural, std::string_view prefix) {
+  for (std::string& k : MemberKeys(prefix)) structural.push_back(std::move(k));
+  return structural;
+}
+
+// The scalar members under PREFIX (view/schema.h: one row each) that OBJECT holds, set in *view.
+// A key the view has no place for (a plane set's option under another focus) is left, as the
+// reader's warning about unknown keys has said.
+void ReadMembers(const JsonReader& in, const Json& object, std::string_view prefix, View* view) {
+  for (const SchemaField* f : MemberFields(prefix)) {
+    const auto it =
+        object.find(std::string(f->path.substr(prefix.empty() ? 0 : prefix.size() + 1)));
+    if (it == object.end()) continue;
+    try {
+      f->member.set(*view, *it);
+    } catch (const ParameterError& e) {
+      in.Fail(e.parameter(), e.message());
+    }
+  }
+}
+
+// The scalar members of a view into its file: those of the top level into *top, the others into
+// their objects in *nested (created where the view had none; their keys stay sorted, as the
+// structure's are).
+void WriteMembers(const View& view, nlohmann::ordered_json* top, Json* nested) {
+  for (const SchemaField& f : SchemaFields(Schema::kView)) {
+    if (!f.member) continue;
+    const std::optional<Json> value = f.member.get(view);
+    if (!value) continue;
+    const size_t dot = f.path.find('.');
+    if (dot == std::string_view::npos)
+      (*top)[std::string(f.path)] = *value;
+    else
+      (*nested)[std::string(f.path.substr(0, dot))][std::string(f.path.substr(dot + 1))] = *value;
   }
 }
 
@@ -110,27 +122,23 @@ Vec2 ReadVec2(const JsonReader& in, const Json& v, const std::string& where) {
   return Vec2(in.Number(v[0], where + "[0]"), in.Number(v[1], where + "[1]"));
 }
 
-constexpr const char* kEditKeys[] = {
-    "of",           "size",       "fov_deg", "focal_px", "principal_point",
-    "position_stz", "rotate_deg", "look_at"};
+// The camera's keys besides its members (fov_deg, focal_px).
+std::vector<std::string> CameraKeys() {
+  return Keys({"of", "size", "principal_point", "position_stz", "rotate_deg", "look_at"}, "camera");
+}
 
 ViewCamera ReadCamera(const JsonReader& in, const Json& j) {
   const std::string where = "camera";
   in.RequireObject(j, where);
   ViewCamera cam;
   if (JsonReader::HasProjection(j) || j.contains("width") || j.contains("height")) {
-    cam.given = ReadDesiredCamera(in, j, where,
-                                  {"of", "size", "fov_deg", "focal_px", "principal_point",
-                                   "position_stz", "rotate_deg", "look_at"});
+    cam.given = ReadDesiredCamera(in, j, where, CameraKeys());
   } else {
-    in.WarnUnknownKeys(j, where,
-                       std::vector<std::string>(std::begin(kEditKeys), std::end(kEditKeys)));
+    in.WarnUnknownKeys(j, where, CameraKeys());
   }
   if (const Json* v = Find(j, "of")) cam.of = ReadCameraRef(in, *v, "camera.of");
   DesiredCameraEdit& e = cam.edit;
   if (const Json* v = Find(j, "size")) e.size = ReadSize(in, *v, "camera.size");
-  if (const Json* v = Find(j, "fov_deg")) e.fov_deg = FieldNumber(in, *v, "camera.fov_deg");
-  if (const Json* v = Find(j, "focal_px")) e.focal_px = FieldNumber(in, *v, "camera.focal_px");
   if (const Json* v = Find(j, "principal_point"))
     e.principal_point = ReadVec2(in, *v, "camera.principal_point");
   if (const Json* v = Find(j, "position_stz"))
@@ -145,8 +153,6 @@ Json CameraToJson(const ViewCamera& cam) {
   if (cam.of) j["of"] = CameraRefToJson(*cam.of);
   const DesiredCameraEdit& e = cam.edit;
   if (e.size) j["size"] = {e.size->first, e.size->second};
-  if (e.fov_deg) j["fov_deg"] = *e.fov_deg;
-  if (e.focal_px) j["focal_px"] = *e.focal_px;
   if (e.principal_point) j["principal_point"] = {e.principal_point->x(), e.principal_point->y()};
   if (e.position_stz) j["position_stz"] = JsonFromVec3(*e.position_stz);
   if (e.rotate_deg) j["rotate_deg"] = JsonFromVec3(*e.rotate_deg);
@@ -199,9 +205,7 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
     return f;
   }
   if (type == "plane_set") {
-    in.WarnUnknownKeys(j, where,
-                       {"type", "depths", "disparities", "count", "squash_to", "squash_function",
-                        "cost", "keep", "tolerance", "scores_camera", "n_best"});
+    in.WarnUnknownKeys(j, where, Keys({"type", "depths", "disparities", "scores_camera"}, "focus"));
     FocusPlaneSet f;
     const Json* depths = Find(j, "depths");
     const Json* disparities = Find(j, "disparities");
@@ -211,20 +215,9 @@ ViewFocus ReadFocus(const JsonReader& in, const Json& j, const fs::path& base) {
       f.range = ReadRange(in, *disparities, "focus.disparities");
       f.by_disparity = true;
     }
-    if (const Json* v = Find(j, "count"))
-      f.count = FieldInteger(in, *v, "focus.count", kPlaneCountSpec);
-    if (const Json* v = Find(j, "squash_to"))
-      f.squash_to = FieldInteger(in, *v, "focus.squash_to", kSquashToSpec);
-    if (const Json* v = Find(j, "squash_function"))
-      f.lambda = ReadEnum(in, *v, "focus.squash_function", kSquashLambdaNames);
-    if (const Json* v = Find(j, "cost")) f.cost = ReadEnum(in, *v, "focus.cost", kColorCostNames);
-    if (const Json* v = Find(j, "keep")) f.keep = FieldNumber(in, *v, "focus.keep");
-    if (const Json* v = Find(j, "tolerance")) f.tolerance = FieldNumber(in, *v, "focus.tolerance");
     if (const Json* v = Find(j, "scores_camera"))
       f.scores_camera = ReadCameraRef(in, *v, "focus.scores_camera");
-    if (const Json* v = Find(j, "n_best"))
-      f.n_best = FieldInteger(in, *v, "focus.n_best", kNBestSpec);
-    return f;
+    return f;  // its scalars are members (ReadMembers)
   }
   in.Fail("focus.type", fmt::format("expected default, depth, disparity, plane, points, depth_map, "
                                     "disparity_map or plane_set, got \"{}\"",
@@ -266,14 +259,7 @@ Json FocusToJson(const ViewFocus& focus, const fs::path& base) {
                    if (f.range)
                      j[f.by_disparity ? "disparities" : "depths"] = {Number(f.range->first),
                                                                      Number(f.range->second)};
-                   j["count"] = f.count;
-                   j["squash_to"] = f.squash_to;
-                   j["squash_function"] = ToString(f.lambda);
-                   j["cost"] = ToString(f.cost);
-                   j["keep"] = f.keep;
-                   j["tolerance"] = f.tolerance;
                    if (f.scores_camera) j["scores_camera"] = CameraRefToJson(*f.scores_camera);
-                   j["n_best"] = f.n_best;
                  },
              },
              focus);
@@ -283,8 +269,7 @@ Json FocusToJson(const ViewFocus& focus, const fs::path& base) {
 ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& base) {
   const std::string where = "aperture";
   in.RequireObject(j, where);
-  in.WarnUnknownKeys(
-      j, where, {"shape", "image", "size", "aspect", "angle_deg", "vignetting", "shrink_at_edge"});
+  in.WarnUnknownKeys(j, where, Keys({"shape", "image"}, "aperture"));
   ViewAperture a;
   const Json* shape = Find(j, "shape");
   const Json* image = Find(j, "image");
@@ -299,14 +284,7 @@ ViewAperture ReadAperture(const JsonReader& in, const Json& j, const fs::path& b
     a.shape = ApertureShape::kImage;
     a.image = ReadPath(in, *image, "aperture.image", base);
   }
-  if (const Json* v = Find(j, "size")) a.size = FieldNumber(in, *v, "aperture.size");
-  if (const Json* v = Find(j, "aspect")) a.aspect = FieldNumber(in, *v, "aperture.aspect");
-  if (const Json* v = Find(j, "angle_deg")) a.angle_deg = FieldNumber(in, *v, "aperture.angle_deg");
-  if (const Json* v = Find(j, "vignetting"))
-    a.vignetting = ReadEnum(in, *v, "aperture.vignetting", kVignettingNames);
-  if (const Json* v = Find(j, "shrink_at_edge"))
-    a.shrink_at_edge = in.Bool(*v, "aperture.shrink_at_edge");
-  return a;
+  return a;  // its scalars are members (ReadMembers)
 }
 
 Json ApertureToJson(const ViewAperture& a, const fs::path& base) {
@@ -319,15 +297,7 @@ Json ApertureToJson(const ViewAperture& a, const fs::path& base) {
   } else {
     j["shape"] = ToString(a.shape);
   }
-  j["size"] = a.size;
-  // Only for an elliptical filter: files of round ones stay as they were.
-  if (a.aspect != 1 || a.angle_deg != 0) {
-    j["aspect"] = a.aspect;
-    j["angle_deg"] = a.angle_deg;
-  }
-  j["vignetting"] = ToString(a.vignetting);
-  j["shrink_at_edge"] = a.shrink_at_edge;
-  return j;
+  return j;  // its scalars are members (WriteMembers)
 }
 
 }  // namespace
@@ -341,23 +311,24 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
     in.Fail("drlf_view", fmt::format("unsupported version {} (this drlf reads version {})",
                                      version.dump(), kViewFileVersion));
   in.WarnUnknownKeys(
-      j, "", {"drlf_view", "camera", "focus", "aperture", "exclude", "renderer", "data_cameras"});
+      j, "", Keys({"drlf_view", "camera", "focus", "aperture", "exclude", "data_cameras"}, ""));
   View view;
+  // The structure (which focus, which aperture), then the scalar members that fill it.
   if (const Json* v = Find(j, "camera")) view.camera = ReadCamera(in, *v);
   if (const Json* v = Find(j, "focus")) view.focus = ReadFocus(in, *v, base);
   if (const Json* v = Find(j, "aperture")) view.aperture = ReadAperture(in, *v, base);
+  ReadMembers(in, j, "", &view);
+  for (const char* object : {"camera", "focus", "aperture"})
+    if (const Json* v = Find(j, object)) ReadMembers(in, *v, object, &view);
   if (const Json* v = Find(j, "exclude")) {
     if (!v->is_array()) in.Fail("exclude", fmt::format("expected an array, got {}", JsonShape(*v)));
     for (size_t i = 0; i < v->size(); ++i)
       view.exclude.push_back(ReadCameraRef(in, (*v)[i], fmt::format("exclude[{}]", i)));
   }
-  if (const Json* v = Find(j, "renderer"))
-    view.renderer = ReadEnum(in, *v, "renderer", kViewRendererNames);
   if (const Json* v = Find(j, "data_cameras")) {
     in.RequireObject(*v, "data_cameras");
-    in.WarnUnknownKeys(*v, "data_cameras", {"focal_scale"});
-    if (const Json* f = Find(*v, "focal_scale"))
-      view.data_cameras.focal_scale = FieldNumber(in, *f, "data_cameras.focal_scale");
+    in.WarnUnknownKeys(*v, "data_cameras", MemberKeys("data_cameras"));
+    ReadMembers(in, *v, "data_cameras", &view);
   }
   try {
     ValidateView(view);
@@ -368,19 +339,22 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
 }
 
 nlohmann::ordered_json ViewToJson(const View& view, const fs::path& base) {
+  // The structure, then the scalar members that fill it (view/schema.h).
+  Json nested = {{"camera", CameraToJson(view.camera)},
+                 {"focus", FocusToJson(view.focus, base)},
+                 {"aperture", ApertureToJson(view.aperture, base)}};
+  nlohmann::ordered_json top;
+  WriteMembers(view, &top, &nested);
   nlohmann::ordered_json j;
   j["drlf_view"] = kViewFileVersion;
-  j["camera"] = CameraToJson(view.camera);
-  j["focus"] = FocusToJson(view.focus, base);
-  j["aperture"] = ApertureToJson(view.aperture, base);
+  for (const char* object : {"camera", "focus", "aperture"}) j[object] = nested[object];
   Json exclude = Json::array();
   for (const CameraRef& r : view.exclude) exclude.push_back(CameraRefToJson(r));
   j["exclude"] = exclude;
-  j["renderer"] = ToString(view.renderer);
-  // Only when it changes something: files of views judged with the loaded cameras stay as they
-  // were.
-  if (view.data_cameras.focal_scale != 1.0)
-    j["data_cameras"] = {{"focal_scale", view.data_cameras.focal_scale}};
+  for (auto& [key, value] : top.items()) j[key] = value;  // the renderer
+  // Objects only a member makes (data_cameras, only when not at its default): last.
+  for (auto& [key, value] : nested.items())
+    if (!j.contains(key)) j[key] = value;
   return j;
 }
 
