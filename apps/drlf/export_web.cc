@@ -48,10 +48,11 @@ void RunExportWeb(ExportWebOptions& opt) {
   w.show_progress = true;
   CheckOutputFolder(opt.output, {w.overwrite, "drlf-data.js"});
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  // The view resolved through a session of the light field, as every front end resolves one.
+  ViewSession session(std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
   WebExportReport r;
   try {
-    r = ExportWeb(lf, opt.view.ViewFor(lf), opt.output, w);
+    r = ExportWeb(session, opt.view.ViewFor(session.light_field()), opt.output, w);
   } catch (const ParameterError& e) {
     static const std::map<std::string, std::string> kFlags = {{"max_size", "--max-size"},
                                                               {"views", "--views"},

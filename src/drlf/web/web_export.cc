@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -481,10 +482,11 @@ OJson DepthMapJson(const LightField& web, const WebExportOptions& options,
 // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
 // the grid lattice, the disparity model, the suggested focus range, the opening view, the
 // depth map and the views left out.
-OJson PageData(const LightField& lf, const LightField& web, const Atlases& atlases,
+OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlases,
                const WebExportOptions& options, const View& view, const ResolvedView& resolved,
                const DesiredCamera& default_camera, const fs::path& dir, const OJson& depth_json,
                const std::vector<std::string>& dropped_views) {
+  const LightField& lf = session.light_field();
   const Layout& layout = atlases.layout;
   const std::vector<int>& source_camera = atlases.sel.cameras;  // each kept view's index in lf
   const int n = static_cast<int>(source_camera.size()), w = layout.tile_w, h = layout.tile_h;
@@ -563,10 +565,12 @@ OJson PageData(const LightField& lf, const LightField& web, const Atlases& atlas
                             {"width", default_camera.width()},
                             {"height", default_camera.height()}};
   {
-    // The opening view, as a view file (the page reads view files), and the default focus.
-    std::string desc;
-    const FocalSurface def = ResolveViewFocus(lf, resolved.camera, FocusDefault{}, {}, &desc);
-    const HPlane& dp = std::get<FocalPlane>(def).plane();
+    // The opening view, as a view file (the page reads view files), and the default focus (the
+    // session's one rule, for the view's camera).
+    View default_view = view;
+    default_view.focus = FocusDefault{};
+    const ResolvedView def = session.Resolve(default_view);
+    const HPlane& dp = std::get<FocalPlane>(def.settings.focal).plane();
     data["default_focus_plane"] = {dp.pi.x(), dp.pi.y(), dp.pi.z(), dp.pi.w()};
     View opening = WithCamera(view, resolved.camera);
     data["view"] = ViewToJson(opening, dir);
@@ -640,8 +644,16 @@ void WritePage(const fs::path& out_dir, const std::vector<WebPageFile>& page, co
 
 WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path& dir,
                           const WebExportOptions& options) {
+  // A session over lf, which it does not own: lf outlives the call.
+  ViewSession session(std::shared_ptr<const LightField>(std::shared_ptr<const LightField>(), &lf));
+  return ExportWeb(session, view, dir, options);
+}
+
+WebExportReport ExportWeb(ViewSession& session, const View& view, const fs::path& dir,
+                          const WebExportOptions& options) {
+  const LightField& lf = session.light_field();
   CheckExportRequest(lf, view, dir, options);
-  const ResolvedView resolved = ResolveView(lf, view);
+  const ResolvedView resolved = session.Resolve(view);
   const DesiredCamera default_camera = DesiredCamera::Default(lf);
 
   WebExportReport report;
@@ -674,7 +686,7 @@ WebExportReport ExportWeb(const LightField& lf, const View& view, const fs::path
   }
 
   const OJson depth_json = DepthMapJson(web, options, &report);
-  const OJson data = PageData(lf, web, atlases, options, view, resolved, default_camera, dir,
+  const OJson data = PageData(session, web, atlases, options, view, resolved, default_camera, dir,
                               depth_json, report.dropped_views);
   WritePage(staged.path(), page, data, atlases, options, !depth_json.is_null(), &report);
   staged.Commit();

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/view/session.h"
 #include "drlf/view/view.h"
 
 namespace drlf {
@@ -67,6 +68,10 @@ struct WebExportReport {
 // smallest export does not fit. OutputExistsError when dir exists and holds files, unless
 // options.overwrite.
 WebExportReport ExportWeb(const LightField& lf, const View& view, const std::filesystem::path& dir,
+                          const WebExportOptions& options);
+// The same through a view session of the light field (view/session.h), which resolves the view and
+// the default focus as every front end resolves them (the overload above makes one over lf).
+WebExportReport ExportWeb(ViewSession& session, const View& view, const std::filesystem::path& dir,
                           const WebExportOptions& options);
 
 // The page's source files as compiled into the library and written into the folder: name
