@@ -125,9 +125,10 @@ Command AddExportWebCommand(CLI::App& parent) {
   app->footer(
       R"(The page opens at the view given (--view, or the focus and aperture flags; otherwise the data
 set's default view) and renders it in a WebGL2 fragment shader with the ray model of
-`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape
-and size, a tilted focal plane, and "Copy view", whose view.json `drlf render LF --view` renders
-the same. It works opened from disk or from any static server; docs/web.md has the details.
+`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape,
+size, aspect and angle (round or elliptical), a tilted focal plane, and "Copy view", whose
+view.json `drlf render LF --view` renders the same. It works opened from disk or from any static
+server; docs/web.md has the details.
 
 Examples:
   drlf synth -o sample

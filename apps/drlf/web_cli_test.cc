@@ -1,8 +1,9 @@
 // End-to-end test of `drlf export-web` in a real browser: headless Chromium (software GL through
 // ANGLE's SwiftShader) opens the exported page of the built-in sample at given views (through the
 // URL: index.html#view=<view.json>), and each screenshot's render area must match `drlf render`
-// of the same view file. A page without WebGL2 must say so. Skipped only where no Chromium is
-// installed (scripts/setup.sh installs Debian's `chromium`), and failed there under
+// of the same view file, round apertures and elliptical, turned ones alike (the latter clearly not
+// the round aperture's picture). A page without WebGL2 must say so. Skipped only where no Chromium
+// is installed (scripts/setup.sh installs Debian's `chromium`), and failed there under
 // DRLF_REQUIRE_TOOLS (CI).
 
 #include <gtest/gtest.h>
@@ -147,6 +148,17 @@ class WebCliTest : public testing::CliFixture<WebCliTest> {
   }
   static std::string PageUrl(const std::string& folder, const std::string& hash = "") {
     return "file://" + fs::absolute(Path(folder) / "index.html").string() + hash;
+  }
+  // For looking at them: DRLF_WEB_TEST_SHOTS=DIR keeps the screenshots and view files.
+  static void KeepShots() {
+    const char* keep = std::getenv("DRLF_WEB_TEST_SHOTS");
+    if (!keep) return;
+    fs::create_directories(keep);
+    for (const auto& e : fs::directory_iterator(dir_->path()))
+      if (e.path().string().find(".shot.png") != std::string::npos ||
+          e.path().extension() == ".json")
+        fs::copy_file(e.path(), fs::path(keep) / e.path().filename(),
+                      fs::copy_options::overwrite_existing);
   }
 };
 
@@ -315,15 +327,69 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
     EXPECT_NE(b.dom.find("data-state=\"no-webgl2\""), std::string::npos) << b.dom.substr(0, 2000);
     EXPECT_NE(b.dom.find("needs WebGL2"), std::string::npos);
   }
-  // For looking at them: DRLF_WEB_TEST_SHOTS=DIR keeps the screenshots.
-  if (const char* keep = std::getenv("DRLF_WEB_TEST_SHOTS")) {
-    fs::create_directories(keep);
-    for (const auto& e : fs::directory_iterator(dir_->path()))
-      if (e.path().string().find(".shot.png") != std::string::npos ||
-          e.path().extension() == ".json")
-        fs::copy_file(e.path(), fs::path(keep) / e.path().filename(),
-                      fs::copy_options::overwrite_existing);
+  KeepShots();
+}
+
+// An elliptical, turned aperture (Aperture::Elliptical, through aperture.glsl's ap_frame and
+// ap_reach): the export's view opens the page on a disc squashed to 0.4 and turned by 30 degrees,
+// and a view file in the address gives a box squashed to 0.25 and turned by -50 degrees (its
+// turned rectangle widens the grid walk's reach). Each page matches drlf render of the same view
+// as closely as the round ones do, and is clearly not the round aperture's picture; the page's
+// view file keeps the ellipse.
+TEST_F(WebCliTest, PageDrawsAnEllipticalAperture) {
+  if (Chromium().empty())
+    DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_TOOLS",
+                      "no Chromium (/usr/bin/chromium; set DRLF_CHROMIUM): the browser test "
+                      "cannot run");
+  const std::string disc = " --focus-depth 18 --aperture disc --aperture-size 6";
+  const std::string disc_ellipse = disc + " --aperture-aspect 0.4 --aperture-angle 30";
+  const std::string box = " --focus-depth 90 --aperture box --aperture-size 5";
+  const std::string box_ellipse = box + " --aperture-aspect 0.25 --aperture-angle -50";
+  for (const std::string& args :
+       {"-q export-web sample -o web-ellipse --image-format png --no-depth-map" + disc_ellipse,
+        "-q render sample -o ellipse-disc.png" + disc_ellipse,
+        "-q render sample -o round-disc.png" + disc,
+        "-q render sample -o ellipse-box.png --save-view ellipse-box.json" + box_ellipse,
+        "-q render sample -o round-box.png" + box}) {
+    const auto r = Run(args);
+    ASSERT_EQ(r.status, 0) << args << ": " << r.err;
   }
+  const std::string hash = "#view=" + UrlEncode(ReadTextFile(Path("ellipse-box.json")));
+  auto disc_run = std::async(std::launch::async, [] {
+    return OpenPage(dir_->path(), "ellipse-disc", PageUrl("web-ellipse"),
+                    Path("ellipse-disc.shot.png"));
+  });
+  auto box_run = std::async(std::launch::async, [=] {
+    return OpenPage(dir_->path(), "ellipse-box", PageUrl("web-ellipse", hash),
+                    Path("ellipse-box.shot.png"));
+  });
+  for (auto [name, run] : {std::pair<const char*, std::future<Browse>*>{"ellipse-disc", &disc_run},
+                           {"ellipse-box", &box_run}}) {
+    const std::string n = name;
+    SCOPED_TRACE(n);
+    const Browse b = run->get();
+    ASSERT_EQ(b.status, 0) << b.log;
+    ASSERT_NE(b.dom.find("data-state=\"ready\""), std::string::npos)
+        << "the page did not draw: " << b.dom.substr(0, 2000);
+    const Image shot = RenderArea(Path(n + ".shot.png"));
+    const double psnr = Psnr(shot, ReadImage(Path(n + ".png")));
+    const std::string round = "round" + n.substr(n.find('-'));
+    const double round_psnr = Psnr(shot, ReadImage(Path(round + ".png")));
+    std::printf(
+        "%s: page vs drlf render: PSNR %.2f dB (at least %.0f); vs the round aperture's "
+        "render: %.2f dB\n",
+        name, psnr, kMinPsnrPng, round_psnr);
+    EXPECT_GE(psnr, kMinPsnrPng);
+    EXPECT_LT(round_psnr, 35.0);
+    const std::string view = PageView(b.dom);
+    EXPECT_NE(view.find(n == "ellipse-disc" ? "\"aspect\": 0.4" : "\"aspect\": 0.25"),
+              std::string::npos)
+        << view;
+    EXPECT_NE(view.find(n == "ellipse-disc" ? "\"angle_deg\": 30" : "\"angle_deg\": -50"),
+              std::string::npos)
+        << view;
+  }
+  KeepShots();
 }
 
 }  // namespace

@@ -261,10 +261,6 @@ void CheckExportRequest(const LightField& lf, const View& view, const fs::path& 
   if (view.aperture.shape == ApertureShape::kImage)
     ThrowParameterError("aperture.shape",
                         "the web page draws box, tent, gaussian and disc apertures, not an image");
-  if (view.aperture.aspect != 1 || view.aperture.angle_deg != 0)
-    ThrowParameterError("aperture.aspect",
-                        "the web page draws round apertures; render an elliptical one with drlf "
-                        "render or drlf-view");
   if (view.aperture.shrink_at_edge)
     ThrowParameterError("aperture.shrink_at_edge",
                         "the web page draws one aperture per frame; it cannot shrink per ray");
@@ -479,8 +475,37 @@ OJson DepthMapJson(const LightField& web, const WebExportOptions& options,
   return depth_json;
 }
 
+// The view fields whose values the page reads from a view file or sets with its inputs, each with
+// a range in the schema (view/schema.h).
+constexpr const char* kPageRangeFields[] = {"focus.depth", "focus.disparity", "aperture.size",
+                                            "aperture.aspect", "aperture.angle_deg"};
+
+// Their ranges as every front end's (data.ranges, keyed by the row's path): the spec's bounds,
+// open or closed, whether it takes inf and 0, and what it expects (ParameterSpec::Expected, the
+// library's words, for the page's refusal of a view file), and the row's widget range where it has
+// one (the page's sliders).
+OJson PageRanges() {
+  OJson ranges = OJson::object();
+  for (const char* path : kPageRangeFields) {
+    const SchemaField& f = Field(Schema::kView, path);
+    const NumberRange& r = f.spec->range;
+    OJson j = {{"lo", r.lo},
+               {"hi", r.hi},
+               {"lo_open", r.lo_open},
+               {"hi_open", r.hi_open},
+               {"infinity", r.infinity},
+               {"nonzero", r.nonzero},
+               {"expected", f.spec->Expected()}};
+    if (f.has_widget())
+      j["widget"] = {{"lo", f.widget_lo}, {"hi", f.widget_hi}, {"log", f.widget_log}};
+    ranges[std::string(path)] = j;
+  }
+  return ranges;
+}
+
 // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
-// the grid lattice, the disparity model, the suggested focus range, the opening view, the
+// the grid lattice, the disparity model, the schema's ranges of the fields the page reads and
+// sets, the suggested focus range, the opening view (with its aperture's aspect and angle), the
 // depth map and the views left out.
 OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlases,
                const WebExportOptions& options, const View& view, const ResolvedView& resolved,
@@ -550,12 +575,7 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
   }
   const DisparityModel& model = lf.disparity_model();
   data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};
-  {
-    // The aperture slider's range as every front end's (view/schema.h): from the row's widget
-    // minimum to its spec's maximum, logarithmic.
-    const SchemaField& size = Field(Schema::kView, "aperture.size");
-    data["ranges"] = {{"aperture_size", {size.widget_lo, size.spec->range.hi}}};
-  }
+  data["ranges"] = PageRanges();
   {
     const FocusRange range = SuggestFocusRange(lf);
     data["focus_range_q"] = {model.InverseDistanceFromDisparity(range.near_disparity),

@@ -62,11 +62,11 @@ struct WebExportReport {
 
 // Writes the page of lf at `view` into the folder dir, which appears whole or not at all
 // (StagedFolder). The view must resolve to one focal plane (parallel or tilted) and an analytic
-// aperture (box, tent, gaussian, disc), with no excluded cameras: ParameterError naming "focus",
-// "aperture.shape" or "exclude" otherwise. ParameterError("max_size", "views", "budget_bytes",
-// "jpeg_quality", "max_texture_size") for values out of range, and "budget_bytes" when even the
-// smallest export does not fit. OutputExistsError when dir exists and holds files, unless
-// options.overwrite.
+// aperture (box, tent, gaussian, disc; round or elliptical and turned), with no excluded cameras:
+// ParameterError naming "focus", "aperture.shape" or "exclude" otherwise.
+// ParameterError("max_size", "views", "budget_bytes", "jpeg_quality", "max_texture_size") for
+// values out of range, and "budget_bytes" when even the smallest export does not fit.
+// OutputExistsError when dir exists and holds files, unless options.overwrite.
 WebExportReport ExportWeb(const LightField& lf, const View& view, const std::filesystem::path& dir,
                           const WebExportOptions& options);
 // The same through a view session of the light field (view/session.h), which resolves the view and

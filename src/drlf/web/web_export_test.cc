@@ -8,6 +8,7 @@
 #include "drlf/image/image_io.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/testing/testing.h"
+#include "drlf/view/schema.h"
 
 namespace drlf {
 namespace {
@@ -247,6 +248,62 @@ TEST(WebExport, DepthMapForClickToFocusFollowsTheScene) {
     }
   EXPECT_GT(known, w * h / 2);
   EXPECT_GT(good, known * 7 / 10);
+}
+
+// The page's ranges are the schema's (data.ranges, keyed by the row's path): the spec's bounds
+// and words, and the widget range where the row has one. An elliptical, turned aperture is
+// exported (no longer refused) and opens the page: the view file in the data keeps it.
+TEST(WebExport, RangesComeFromTheSchemaAndAnEllipticalApertureOpensThePage) {
+  testing::TempDir tmp;
+  View view;
+  view.aperture.shape = ApertureShape::kDisc;
+  view.aperture.size = 6;
+  view.aperture.aspect = 0.4;
+  view.aperture.angle_deg = 30;
+  ExportWeb(Sample().lf, view, tmp.path() / "web", Fast());
+  const Json data = ScriptJson(tmp.path() / "web" / "drlf-data.js");
+  const Json& ap = data["view"]["aperture"];
+  EXPECT_EQ(ap["aspect"].get<double>(), 0.4);
+  EXPECT_EQ(ap["angle_deg"].get<double>(), 30);
+  const Json& ranges = data["ranges"];
+  for (const char* path : {"focus.depth", "focus.disparity", "aperture.size", "aperture.aspect",
+                           "aperture.angle_deg"}) {
+    SCOPED_TRACE(path);
+    const SchemaField& f = Field(Schema::kView, path);
+    ASSERT_TRUE(ranges.contains(path));
+    const Json& r = ranges[path];
+    EXPECT_EQ(r["lo"].get<double>(), f.spec->range.lo);
+    EXPECT_EQ(r["hi"].get<double>(), f.spec->range.hi);
+    EXPECT_EQ(r["lo_open"].get<bool>(), f.spec->range.lo_open);
+    EXPECT_EQ(r["hi_open"].get<bool>(), f.spec->range.hi_open);
+    EXPECT_EQ(r["infinity"].get<bool>(), f.spec->range.infinity);
+    EXPECT_EQ(r["nonzero"].get<bool>(), f.spec->range.nonzero);
+    EXPECT_EQ(r["expected"].get<std::string>(), f.spec->Expected());
+    EXPECT_EQ(r.contains("widget"), f.has_widget());
+    if (f.has_widget()) {
+      EXPECT_EQ(r["widget"]["lo"].get<double>(), f.widget_lo);
+      EXPECT_EQ(r["widget"]["hi"].get<double>(), f.widget_hi);
+      EXPECT_EQ(r["widget"]["log"].get<bool>(), f.widget_log);
+    }
+  }
+  // The sliders the schema gives a widget range: the aperture's size, aspect and angle.
+  for (const char* path : {"aperture.size", "aperture.aspect", "aperture.angle_deg"})
+    EXPECT_TRUE(ranges[path].contains("widget")) << path;
+  // The page has no range of its own for them: its inputs get theirs from data.ranges.
+  std::string html, js;
+  for (const auto& f : WebPageSources()) {
+    if (f.name == "index.html") html = f.content;
+    if (f.name == "drlf-web.js") js = f.content;
+  }
+  for (const char* id : {"focus", "aperture-size", "aperture-aspect", "aperture-angle"}) {
+    const size_t at = html.find(std::string("<input id=\"") + id + "\"");
+    ASSERT_NE(at, std::string::npos) << id;
+    const std::string input = html.substr(at, html.find('>', at) - at);
+    EXPECT_EQ(input.find("min="), std::string::npos) << input;
+    EXPECT_EQ(input.find("max="), std::string::npos) << input;
+  }
+  for (const char* path : {"'aperture.size'", "'aperture.aspect'", "'aperture.angle_deg'"})
+    EXPECT_NE(js.find(path), std::string::npos) << path;
 }
 
 TEST(WebExport, PageSourcesAreCompiledIn) {

@@ -110,8 +110,26 @@
     camera: null,
     plane: null,        // homogeneous focal plane
     focusSpec: null,    // the view file's focus as given, until the user changes it
-    aperture: {shape: 'tent', size: 2, vignetting: 'renormalize'},
+    aperture: {shape: 'tent', size: 2, aspect: 1, angle_deg: 0, vignetting: 'renormalize'},
   };
+
+  // ---- The schema's ranges (data.ranges, from view/schema.h, keyed by the field's path in
+  // view.json): for every field the page reads from a view file or sets with an input, the range
+  // the library checks (bounds open or closed, inf, 0) with its words for a value outside it, and
+  // the widget range of a slider where the schema gives one.
+  const R = D.ranges;
+  function inRange(path, v) {
+    const r = R[path];
+    if (typeof v !== 'number' || isNaN(v)) return false;
+    if (v === Infinity) return r.infinity;
+    if (r.nonzero && v === 0) return false;
+    return (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < r.hi : v <= r.hi);
+  }
+  // ParameterSpec::Check: the library's refusal, naming the field.
+  function checkField(path, v) {
+    if (!inRange(path, v)) viewError(`${path}: ${R[path].expected}, got ${v}`);
+    return v;
+  }
 
   // The focus as the controls see it: q = 1/z of the plane where the desired camera's principal
   // axis meets it, and its tilt about C's s and t axes.
@@ -163,8 +181,14 @@
     let plane;
     switch (f.type) {
       case 'default': plane = D.default_focus_plane; break;
-      case 'depth': plane = (f.depth === 'inf' || f.depth === Infinity) ? [0, 0, 0, 1] : parallelPlane(1 / f.depth); break;
-      case 'disparity': plane = parallelPlane((f.disparity - model.beta) / model.alpha); break;
+      case 'depth': {
+        const z = checkField('focus.depth', f.depth === 'inf' ? Infinity : f.depth);
+        plane = z === Infinity ? [0, 0, 0, 1] : parallelPlane(1 / z);
+        break;
+      }
+      case 'disparity':
+        plane = parallelPlane((checkField('focus.disparity', f.disparity) - model.beta) / model.alpha);
+        break;
       case 'plane': plane = fromPointNormal(f.point, unit3(f.normal)); break;
       case 'points': {
         const [p0, p1, p2] = f.points;
@@ -176,13 +200,16 @@
     const ap = v.aperture || {};
     const shape = ap.shape || 'tent';
     if (!['box', 'tent', 'gaussian', 'disc'].includes(shape)) viewError('aperture: the page draws box, tent, gaussian and disc');
-    const size = ap.size === undefined ? 2 : ap.size;
-    if (!(size > 0 && size <= 1000)) viewError('aperture.size: expected (0, 1000]');
+    const size = checkField('aperture.size', ap.size === undefined ? 2 : ap.size);
+    // An elliptical, turned aperture (Aperture::Elliptical): height / width, and the angle of its
+    // width from the camera surface's s axis towards t.
+    const aspect = checkField('aperture.aspect', ap.aspect === undefined ? 1 : ap.aspect);
+    const angle = checkField('aperture.angle_deg', ap.angle_deg === undefined ? 0 : ap.angle_deg);
     if (v.exclude && v.exclude.length) viewError('exclude: the page draws every exported view');
     state.camera = camera;
     state.plane = plane;
     state.focusSpec = f.type === 'default' ? null : f;
-    state.aperture = {shape, size, vignetting: ap.vignetting || 'renormalize'};
+    state.aperture = {shape, size, aspect, angle_deg: angle, vignetting: ap.vignetting || 'renormalize'};
     syncControls();
     requestDraw();
   }
@@ -202,12 +229,16 @@
         focus = {type: 'plane', point: add3(cam.c, scale3(f, lambda)), normal: nn};
       }
     }
+    const a = state.aperture;
+    const aperture = {shape: a.shape, size: a.size};
+    // Only for an elliptical filter, as view files write it (view_file.cc).
+    if (a.aspect !== 1 || a.angle_deg !== 0) Object.assign(aperture, {aspect: a.aspect, angle_deg: a.angle_deg});
+    Object.assign(aperture, {vignetting: a.vignetting, shrink_at_edge: false});
     return {
       drlf_view: 1,
       camera: {P: cam.P, width: cam.width, height: cam.height},
       focus,
-      aperture: {shape: state.aperture.shape, size: state.aperture.size,
-        vignetting: state.aperture.vignetting, shrink_at_edge: false},
+      aperture,
       renderer: 'coherent',
     };
   }
@@ -242,7 +273,8 @@
   }
   for (const name of ['atlases', 'cells', 'view_size', 'canvas_size', 'mode', 'n_cells',
     'norm_const', 'renormalize', 'grid_cols_rows', 'grid_origin', 'st_from_grid',
-    'grid_from_st', 'st_from_pixel', 'ap_shape', 'ap_half', 'ap_neg_inv_two_var'])
+    'grid_from_st', 'st_from_pixel', 'ap_shape', 'ap_half', 'ap_neg_inv_two_var', 'ap_elliptical',
+    'ap_frame', 'ap_reach'])
     U[name] = gl.getUniformLocation(program, name);
   const vao = gl.createVertexArray();
   const maxLayers = gl.getParameter(gl.MAX_ARRAY_TEXTURE_LAYERS);
@@ -272,9 +304,10 @@
   const atlasTex = gl.createTexture();
   let atlasesReady = false;
 
-  // Aperture::Integral for camera lists (midpoint rule on 512^2, as aperture.cc).
+  // Aperture::Integral for camera lists (midpoint rule on 512^2, as aperture.cc), and the ellipse
+  // (Aperture::Elliptical: frame_u, frame_v and reach, as gl_renderer.cc passes them).
   function apertureParams() {
-    const {shape, size} = state.aperture;
+    const {shape, size, aspect, angle_deg} = state.aperture;
     // Aperture::MinSize, in spacings of the exported lattice: an aperture too small to hold one
     // of its cameras for every ray becomes bilinear between the nearest (the classic light
     // field); on a full grid exactly the CPU's rule, on a subsampled one its analogue.
@@ -304,8 +337,22 @@
           for (let i = 0; i < n; ++i) integral += weight(-h + (i + 0.5) * step, -h + (j + 0.5) * step);
         integral *= step * step;
       }
+      // The round filter's integral times the aspect (Aperture::Elliptical, which scales it for a
+      // degenerate aperture too).
+      integral *= aspect;
     }
-    return {code, h, negInvTwoVar: -1 / (2 * sigma * sigma), integral};
+    // A degenerate aperture stays bilinear (Aperture::elliptical()).
+    const elliptical = (aspect !== 1 || angle_deg !== 0) && !degenerate;
+    const rad = angle_deg * Math.PI / 180;
+    const cos = elliptical ? Math.cos(rad) : 1, sin = elliptical ? Math.sin(rad) : 0;
+    // The rows of the map from an offset to the round filter's: u = frame_u . d,
+    // v / aspect = frame_v . d (Aperture::frame_u, frame_v).
+    const frame = [cos, sin, -sin / aspect, cos / aspect];
+    // Aperture::reach: the half side of the square that holds the turned support (the disc's
+    // ellipse stays inside the round disc).
+    const c = Math.abs(cos), s = Math.abs(sin);
+    const reach = !elliptical || code === 3 ? h : Math.max(h * c + aspect * h * s, h * s + aspect * h * c);
+    return {code, h, negInvTwoVar: -1 / (2 * sigma * sigma), integral, elliptical, frame, reach};
   }
 
   let frames = 0, pending = false;
@@ -349,6 +396,9 @@
     gl.uniform1i(U.ap_shape, ap.code);
     gl.uniform1f(U.ap_half, ap.h);
     gl.uniform1f(U.ap_neg_inv_two_var, ap.negInvTwoVar);
+    gl.uniform1i(U.ap_elliptical, ap.elliptical ? 1 : 0);
+    gl.uniformMatrix2fv(U.ap_frame, false, ap.frame);  // columns frame_u, frame_v
+    gl.uniform1f(U.ap_reach, ap.reach);
     gl.uniform1i(U.renormalize, state.aperture.vignetting === 'raw' ? 0 : 1);
     const Sm = matMul(S.st_from_world, worldFromPixel(cam, surfacePlane));
     const ss = maxAbs(Sm) || 1;
@@ -411,19 +461,36 @@
     console.log('drlf-bench ' + text);
   }
 
-  // ---- Controls.
+  // ---- Controls. Each input's min, max and step are set here: from the schema's ranges
+  // (data.ranges) for the fields it sets, from the data where the range depends on it.
+  //
+  // The focus slider: 1000 positions, uniform in inverse depth over the light field's suggested
+  // focus range and its depth map's range, a quarter wider on each side (data dependent: no schema
+  // row bounds it; focus.depth takes any depth, or inf).
   const qRange = (() => {
     let [a, b] = D.focus_range_q;
     if (D.depth_map) { a = Math.min(a, D.depth_map.q_min); b = Math.max(b, D.depth_map.q_max); }
     const lo = Math.min(a, b), hi = Math.max(a, b), pad = 0.25 * (hi - lo || 1);
     return {lo: lo - pad, hi: hi + pad};
   })();
-  // The aperture slider: logarithmic from the schema's widget minimum (data.ranges, the range every
-  // front end shows) to twice the camera surface's extent, within the schema's maximum.
-  const [sizeMin, sizeLimit] = D.ranges.aperture_size;
-  const sizeMax = Math.min(sizeLimit, Math.max(4, 2 * stExtent.span));
+  // The aperture slider: 1000 positions, logarithmic from the schema's widget minimum to twice the
+  // camera surface's extent (data dependent), within the schema's maximum.
+  const sizeRange = R['aperture.size'];
+  const sizeMin = sizeRange.widget.lo;
+  const sizeMax = Math.min(sizeRange.hi, Math.max(4, 2 * stExtent.span));
   const sizeFromSlider = (v) => Math.exp(Math.log(sizeMin) + (Math.log(sizeMax) - Math.log(sizeMin)) * v / 1000);
   const sliderFromSize = (s) => 1000 * (Math.log(s) - Math.log(sizeMin)) / (Math.log(sizeMax) - Math.log(sizeMin));
+  const setRange = (id, min, max, step) => Object.assign($(id), {min: String(min), max: String(max), step: String(step)});
+  setRange('focus', 0, 1000, 1);
+  setRange('aperture-size', 0, 1000, 1);
+  // The aspect and angle sliders: linear over the schema rows' widget ranges, in steps of a power
+  // of ten near a thousandth of the range.
+  for (const [id, path] of [['aperture-aspect', 'aperture.aspect'], ['aperture-angle', 'aperture.angle_deg']]) {
+    const w = R[path].widget;
+    setRange(id, w.lo, w.hi, Math.pow(10, Math.floor(Math.log10((w.hi - w.lo) / 1000))));
+  }
+  // The tilt and camera distance sliders keep the page's own ranges (index.html): no schema row has
+  // one (they set focus.normal and the camera's position, vectors).
   const fmt = (v, d = 3) => (Math.abs(v) < 1e-9 ? (0).toFixed(d)
     : Math.abs(v) >= 1000 || Math.abs(v) < 0.01 ? v.toExponential(2) : v.toFixed(d));
   function cameraStz() {
@@ -438,6 +505,8 @@
     $('tilt-s-value').textContent = f.a.toFixed(1);
     $('tilt-t-value').textContent = f.b.toFixed(1);
     $('aperture-size-value').textContent = `${fmt(state.aperture.size, 2)} camera spacings`;
+    $('aperture-aspect-value').textContent = fmt(state.aperture.aspect, 2);
+    $('aperture-angle-value').textContent = state.aperture.angle_deg.toFixed(1);
     const p = cameraStz();
     $('camera-z-value').textContent = `${fmt(p.z, 2)} (s, t = ${fmt(p.st[0], 2)}, ${fmt(p.st[1], 2)})`;
   }
@@ -448,6 +517,8 @@
     $('tilt-t').value = String(f.b);
     $('aperture-shape').value = state.aperture.shape;
     $('aperture-size').value = String(Math.round(sliderFromSize(state.aperture.size)));
+    $('aperture-aspect').value = String(state.aperture.aspect);
+    $('aperture-angle').value = String(state.aperture.angle_deg);
     $('vignetting').value = state.aperture.vignetting;
     $('camera-z').value = String(cameraStz().z);
     syncLabels();
@@ -466,6 +537,8 @@
     });
   $('aperture-shape').addEventListener('change', () => { state.aperture.shape = $('aperture-shape').value; requestDraw(); });
   $('aperture-size').addEventListener('input', () => { state.aperture.size = sizeFromSlider(Number($('aperture-size').value)); requestDraw(); });
+  $('aperture-aspect').addEventListener('input', () => { state.aperture.aspect = Number($('aperture-aspect').value); requestDraw(); });
+  $('aperture-angle').addEventListener('input', () => { state.aperture.angle_deg = Number($('aperture-angle').value); requestDraw(); });
   $('vignetting').addEventListener('change', () => { state.aperture.vignetting = $('vignetting').value; requestDraw(); });
   $('camera-z').addEventListener('input', () => {
     const p = cameraStz();
