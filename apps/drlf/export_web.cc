@@ -48,10 +48,11 @@ void RunExportWeb(ExportWebOptions& opt) {
   w.show_progress = true;
   CheckOutputFolder(opt.output, {w.overwrite, "drlf-data.js"});
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  // The view resolved through a session of the light field, as every front end resolves one.
+  ViewSession session(std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
   WebExportReport r;
   try {
-    r = ExportWeb(lf, opt.view.ViewFor(lf), opt.output, w);
+    r = ExportWeb(session, opt.view.ViewFor(session.light_field()), opt.output, w);
   } catch (const ParameterError& e) {
     static const std::map<std::string, std::string> kFlags = {{"max_size", "--max-size"},
                                                               {"views", "--views"},
@@ -124,9 +125,10 @@ Command AddExportWebCommand(CLI::App& parent) {
   app->footer(
       R"(The page opens at the view given (--view, or the focus and aperture flags; otherwise the data
 set's default view) and renders it in a WebGL2 fragment shader with the ray model of
-`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape
-and size, a tilted focal plane, and "Copy view", whose view.json `drlf render LF --view` renders
-the same. It works opened from disk or from any static server; docs/web.md has the details.
+`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape,
+size, aspect and angle (round or elliptical), a tilted focal plane, and "Copy view", whose
+view.json `drlf render LF --view` renders the same. It works opened from disk or from any static
+server; docs/web.md has the details.
 
 Examples:
   drlf synth -o sample
