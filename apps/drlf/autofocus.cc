@@ -78,11 +78,9 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
 }  // namespace
 
 Command AddAutofocusCommand(CLI::App& parent) {
-  auto opt = std::make_shared<AutofocusCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "autofocus",
+  auto [app, opt] = NewLightFieldSubcommand<AutofocusCommandOptions>(
+      parent, "autofocus",
       "Auto-focus: the plane of most high-frequency energy (Ch. 10); --pixel: click-to-focus");
-  AddLightFieldArgument(app, &opt->input);
   app->add_option("--region", opt->region, "Measure only this region X,Y,W,H of the view")
       ->type_name("X,Y,W,H");
   app->add_option("--pixel", opt->pixel,

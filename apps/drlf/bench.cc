@@ -188,9 +188,8 @@ void RunBench(BenchOptions& opt) {
 }  // namespace
 
 Command AddBenchCommand(CLI::App& parent) {
-  auto opt = std::make_shared<BenchOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "bench", "Time a renderer on a light field: one JSON line per configuration");
+  auto [app, opt] = NewSubcommand<BenchOptions>(
+      parent, "bench", "Time a renderer on a light field: one JSON line per configuration");
   opt->app = app;
   app->add_option("LF", opt->input, "Light field folder, lightfield.json or .drlfcache")
       ->required();

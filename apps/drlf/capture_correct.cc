@@ -421,9 +421,8 @@ void RunCaptureCorrect(CaptureCorrectOptions& opt) {
 }  // namespace
 
 Command AddCaptureCorrectCommand(CLI::App& parent) {
-  auto opt = std::make_shared<CaptureCorrectOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "capture-correct",
+  auto [app, opt] = NewSubcommand<CaptureCorrectOptions>(
+      parent, "capture-correct",
       "Raw frames to views (thesis 9.1): dark frames, flat field, hot pixels, demosaic, resize");
   app->add_option("RAW_DIR", opt->input,
                   "Folder of raw frames, or one frame: camera raw files (DNG, CR2, CR3, NEF, ARW, "

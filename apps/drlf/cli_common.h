@@ -11,6 +11,7 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -93,15 +94,40 @@ bool Interrupted();
 // ---- Registering flags: the patterns every subcommand repeats.
 
 // The positional light field argument LF (required), into *input.
-CLI::Option* AddLightFieldArgument(
-    CLI::App* app, std::string* input,
-    const std::string& help = "Light field folder or lightfield.json");
+inline constexpr const char* kLightFieldHelp = "Light field folder or lightfield.json";
+CLI::Option* AddLightFieldArgument(CLI::App* app, std::string* input,
+                                   const std::string& help = kLightFieldHelp);
 // -o,--output (required), shown in the help as type_name.
 CLI::Option* AddOutputOption(CLI::App* app, std::string* output, const std::string& help,
                              const std::string& type_name);
 // An option with a value, shown in the help as type_name with its default: what *value holds now.
 CLI::Option* AddValueOption(CLI::App* app, const std::string& name, std::string* value,
                             const std::string& help, const std::string& type_name);
+
+// A new subcommand of parent and the options its flags write into, shared with its run function.
+// Every Add*Command opens with it:
+//   auto [app, opt] = NewSubcommand<XOptions>(parent, "x", "What x does");
+//   ... flags into opt ...
+//   return {app, [opt] { RunX(*opt); }};
+template <typename Options>
+struct NewCommand {
+  CLI::App* app;
+  std::shared_ptr<Options> opt;
+};
+template <typename Options>
+NewCommand<Options> NewSubcommand(CLI::App& parent, const std::string& name,
+                                  const std::string& description) {
+  return {parent.add_subcommand(name, description), std::make_shared<Options>()};
+}
+// The same for a subcommand that reads a light field: its first argument is LF, into opt->input.
+template <typename Options>
+NewCommand<Options> NewLightFieldSubcommand(CLI::App& parent, const std::string& name,
+                                            const std::string& description,
+                                            const std::string& lf_help = kLightFieldHelp) {
+  NewCommand<Options> c = NewSubcommand<Options>(parent, name, description);
+  AddLightFieldArgument(c.app, &c.opt->input, lf_help);
+  return c;
+}
 
 // ---- Loading.
 

@@ -46,10 +46,9 @@ void RunConvert(ConvertOptions& opt) {
 }  // namespace
 
 Command AddConvertCommand(CLI::App& parent) {
-  auto opt = std::make_shared<ConvertOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "convert", "Rewrite a light field as a drlf folder (lightfield.json + views/view_RR_CC.png)");
-  AddLightFieldArgument(app, &opt->input);
+  auto [app, opt] = NewLightFieldSubcommand<ConvertOptions>(
+      parent, "convert",
+      "Rewrite a light field as a drlf folder (lightfield.json + views/view_RR_CC.png)");
   AddOutputOption(app, &opt->output, "Output folder (must not exist, unless --force)", "DIR");
   app->add_flag("--cache", opt->cache,
                 "Also write DIR/lightfield.drlfcache, the decoded views memory-mapped on the next "

@@ -152,10 +152,9 @@ void RunDepth(DepthCommandOptions& opt) {
 }  // namespace
 
 Command AddDepthCommand(CLI::App& parent) {
-  auto opt = std::make_shared<DepthCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "depth", "Depth from focus: a disparity or depth map of one view from the focus scores");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  auto [app, opt] = NewLightFieldSubcommand<DepthCommandOptions>(
+      parent, "depth",
+      "Depth from focus: a disparity or depth map of one view from the focus scores");
   app->add_option("-o,--output", opt->output, "Output PFM (or EXR): one float channel")
       ->type_name("OUT.pfm")
       ->required();

@@ -329,11 +329,9 @@ void RunEpi(EpiOptions& opt) {
 }  // namespace
 
 Command AddEpiCommand(CLI::App& parent) {
-  auto opt = std::make_shared<EpiOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "epi",
+  auto [app, opt] = NewLightFieldSubcommand<EpiOptions>(
+      parent, "epi",
       "Epipolar plane images (ray-space slices) of a light field, and their reparameterization");
-  AddLightFieldArgument(app, &opt->input);
   AddOutputOption(
       app, &opt->output,
       "The EPI: one image row per camera of the line, left (top) camera first, the "

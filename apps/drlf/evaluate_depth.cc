@@ -66,9 +66,8 @@ void RunEvaluate(EvaluateOptions& opt) {
 }  // namespace
 
 Command AddEvaluateDepthCommand(CLI::App& parent) {
-  auto opt = std::make_shared<EvaluateOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "evaluate-depth",
+  auto [app, opt] = NewSubcommand<EvaluateOptions>(
+      parent, "evaluate-depth",
       "BadPix and MSE*100 of a disparity map against ground truth (HCI benchmark metrics)");
   app->add_option("DEPTH", opt->estimate, "Estimated disparity (PFM or EXR)")->required();
   app->add_option("GT", opt->truth, "Ground-truth disparity (PFM or EXR), the same size")

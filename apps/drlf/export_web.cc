@@ -88,10 +88,9 @@ void RunExportWeb(ExportWebOptions& opt) {
 }  // namespace
 
 Command AddExportWebCommand(CLI::App& parent) {
-  auto opt = std::make_shared<ExportWebOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "export-web", "Write a self-contained WebGL2 web page that refocuses the light field");
-  AddLightFieldArgument(app, &opt->input);
+  auto [app, opt] = NewLightFieldSubcommand<ExportWebOptions>(
+      parent, "export-web",
+      "Write a self-contained WebGL2 web page that refocuses the light field");
   AddOutputOption(app, &opt->output,
                   "Output folder (index.html, its scripts, the view atlases, manifest.json); must "
                   "not exist unless --force",

@@ -100,9 +100,8 @@ void RunFourier(FourierOptions& opt) {
 }  // namespace
 
 Command AddFourierCommand(CLI::App& parent) {
-  auto opt = std::make_shared<FourierOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "fourier",
+  auto [app, opt] = NewSubcommand<FourierOptions>(
+      parent, "fourier",
       "Reproduce Figures 6-1 and 6-2 (frequency-domain analysis, Appendix A) panel by panel");
   app->add_option("FIGURE", opt->figure, "fig6-1 or fig6-2")->required();
   AddOutputOption(app, &opt->output,

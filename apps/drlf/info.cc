@@ -183,10 +183,8 @@ void RunInfo(const InfoOptions& opt) {
 }  // namespace
 
 Command AddInfoCommand(CLI::App& parent) {
-  auto opt = std::make_shared<InfoOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "info", "Describe a light field: cameras, grid, calibration, focus range");
-  AddLightFieldArgument(app, &opt->input);
+  auto [app, opt] = NewLightFieldSubcommand<InfoOptions>(
+      parent, "info", "Describe a light field: cameras, grid, calibration, focus range");
   app->add_flag("--json", opt->json, "Print machine-readable JSON instead of text");
   opt->loader.Add(app);
   app->footer(R"(Examples:

@@ -177,10 +177,10 @@ void RunIntegral(IntegralCliOptions& opt) {
 }  // namespace
 
 Command AddIntegralCommand(CLI::App& parent) {
-  auto opt = std::make_shared<IntegralCliOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "integral", "Render an integral photograph to print under a fly's-eye lens array (Ch. 8)");
-  AddLightFieldArgument(app, &opt->input, "Light field folder, lightfield.json or quilt");
+  auto [app, opt] = NewLightFieldSubcommand<IntegralCliOptions>(
+      parent, "integral",
+      "Render an integral photograph to print under a fly's-eye lens array (Ch. 8)",
+      "Light field folder, lightfield.json or quilt");
   AddOutputOption(app, &opt->output,
                   "The print: PNG or TIFF (with the dpi in the file); PRINT.json beside it "
                   "records the lens and placement for integral-view",

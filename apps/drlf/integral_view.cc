@@ -86,9 +86,8 @@ void RunView(ViewCliOptions& opt) {
 }  // namespace
 
 Command AddIntegralViewCommand(CLI::App& parent) {
-  auto opt = std::make_shared<ViewCliOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "integral-view", "Simulate what an eye sees through a lens array laid on a print");
+  auto [app, opt] = NewSubcommand<ViewCliOptions>(
+      parent, "integral-view", "Simulate what an eye sees through a lens array laid on a print");
   app->add_option("PRINT", opt->print, "The print (drlf integral's output or any image)")
       ->required();
   AddOutputOption(app, &opt->output, "The view: the sheet seen straight on", "SEEN")

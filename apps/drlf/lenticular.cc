@@ -67,9 +67,9 @@ void RunLenticular(LenticularCliOptions& opt) {
 }  // namespace
 
 Command AddLenticularCommand(CLI::App& parent) {
-  auto opt = std::make_shared<LenticularCliOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "lenticular", "Interlace views for a lenticular sheet, or print its pitch test strip");
+  auto [app, opt] = NewSubcommand<LenticularCliOptions>(
+      parent, "lenticular",
+      "Interlace views for a lenticular sheet, or print its pitch test strip");
   app->add_option("LF", opt->input, "Light field folder, lightfield.json or quilt");
   AddOutputOption(app, &opt->output, "The print: PNG or TIFF with the dpi in the file", "PRINT")
       ->group("Output");

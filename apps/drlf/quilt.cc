@@ -62,9 +62,9 @@ void RunQuilt(QuiltCliOptions& opt) {
 }  // namespace
 
 Command AddQuiltCommand(CLI::App& parent) {
-  auto opt = std::make_shared<QuiltCliOptions>();
-  CLI::App* app = parent.add_subcommand("quilt", "Render a Looking Glass quilt");
-  AddLightFieldArgument(app, &opt->input, "Light field folder, lightfield.json or quilt");
+  auto [app, opt] =
+      NewLightFieldSubcommand<QuiltCliOptions>(parent, "quilt", "Render a Looking Glass quilt",
+                                               "Light field folder, lightfield.json or quilt");
   AddOutputOption(app, &opt->output,
                   "Output stem; _qs<cols>x<rows>a<aspect>.png is appended (.jpg kept if given)",
                   "STEM")

@@ -68,10 +68,8 @@ void RunRadiance(RadianceCommandOptions& opt) {
 }  // namespace
 
 Command AddRadianceCommand(CLI::App& parent) {
-  auto opt = std::make_shared<RadianceCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "radiance", "Radiance images of one desired ray over several depths (Fig. 4-12)");
-  AddLightFieldArgument(app, &opt->input);
+  auto [app, opt] = NewLightFieldSubcommand<RadianceCommandOptions>(
+      parent, "radiance", "Radiance images of one desired ray over several depths (Fig. 4-12)");
   app->add_option("--pixel", opt->pixel, "The desired ray: pixel X,Y of the desired camera")
       ->type_name("X,Y")
       ->required();

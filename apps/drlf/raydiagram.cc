@@ -131,9 +131,8 @@ void RunDiagram(DiagramOptions& opt) {
 }  // namespace
 
 Command AddRayDiagramCommand(CLI::App& parent) {
-  auto opt = std::make_shared<DiagramOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "raydiagram",
+  auto [app, opt] = NewSubcommand<DiagramOptions>(
+      parent, "raydiagram",
       "Synthetic ray-space diagrams of point features (thesis Fig. 5-1, Eqs. 5.1-5.3)");
   AddOutputOption(app, &opt->output, "Figure (.png or .pdf)", "FIG");
   app->add_option("--apertures", opt->apertures,

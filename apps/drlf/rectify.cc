@@ -176,9 +176,8 @@ void RunRectify(RectifyCliOptions& opt) {
 }  // namespace
 
 Command AddRectifyCommand(CLI::App& parent) {
-  auto opt = std::make_shared<RectifyCliOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "rectify",
+  auto [app, opt] = NewSubcommand<RectifyCliOptions>(
+      parent, "rectify",
       "Two-axis rectification of a grid capture (thesis 9.2): one P per camera, unit spacing");
   app->add_option("IMAGES", opt->input, "Folder of grid views (or any light field drlf reads)")
       ->required();

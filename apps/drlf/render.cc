@@ -81,10 +81,8 @@ void RunRender(RenderOptions& opt) {
 }  // namespace
 
 Command AddRenderCommand(CLI::App& parent) {
-  auto opt = std::make_shared<RenderOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "render", "Render a view with a chosen focal surface, aperture and desired camera");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  auto [app, opt] = NewLightFieldSubcommand<RenderOptions>(
+      parent, "render", "Render a view with a chosen focal surface, aperture and desired camera");
   app->add_option(
          "-o,--output", opt->output,
          "Output image; the format follows the extension (.png .jpg .tif .exr .pfm; EXR and "

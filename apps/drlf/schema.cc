@@ -46,9 +46,8 @@ void RunSchema(const SchemaCommandOptions& opt) {
 }  // namespace
 
 Command AddSchemaCommand(CLI::App& parent) {
-  auto opt = std::make_shared<SchemaCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "schema",
+  auto [app, opt] = NewSubcommand<SchemaCommandOptions>(
+      parent, "schema",
       "Print the fields of a view (view) or of drlf depth's options (depth): path in view.json, "
       "flag, Python keyword, default, range and names; what every front end reads");
   app->add_option("SET", opt->set, "view or depth")->default_str("view");

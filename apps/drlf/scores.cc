@@ -105,10 +105,9 @@ void RunScores(ScoresCommandOptions& opt) {
 }  // namespace
 
 Command AddScoresCommand(CLI::App& parent) {
-  auto opt = std::make_shared<ScoresCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "scores", "Focus scores on many planes, squashed to a few, as score textures (Sec. 4.3)");
-  AddLightFieldArgument(app, &opt->input);
+  auto [app, opt] = NewLightFieldSubcommand<ScoresCommandOptions>(
+      parent, "scores",
+      "Focus scores on many planes, squashed to a few, as score textures (Sec. 4.3)");
   AddOutputOption(app, &opt->output,
                   "Output folder: scores.json, score_KK.exr/.png per plane, best_plane.png", "DIR");
   app->add_option("--planes", opt->planes.text,

@@ -101,9 +101,8 @@ void RunSpectrum(SpectrumOptions& opt) {
 }  // namespace
 
 Command AddSpectrumCommand(CLI::App& parent) {
-  auto opt = std::make_shared<SpectrumOptions>();
-  CLI::App* app =
-      parent.add_subcommand("spectrum", "Power spectrum of an EPI image (thesis Ch. 6)");
+  auto [app, opt] = NewSubcommand<SpectrumOptions>(parent, "spectrum",
+                                                   "Power spectrum of an EPI image (thesis Ch. 6)");
   app->add_option("EPI", opt->input, "An EPI image (rows: cameras), e.g. from `drlf epi`")
       ->required();
   AddOutputOption(app, &opt->output,

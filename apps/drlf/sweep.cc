@@ -275,10 +275,9 @@ void RunSweep(SweepOptions& opt) {
 }  // namespace
 
 Command AddSweepCommand(CLI::App& parent) {
-  auto opt = std::make_shared<SweepOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "sweep", "Render a focal stack over a depth or disparity range, with a GIF and MP4 of it");
-  app->add_option("LF", opt->input, "Light field folder or lightfield.json")->required();
+  auto [app, opt] = NewLightFieldSubcommand<SweepOptions>(
+      parent, "sweep",
+      "Render a focal stack over a depth or disparity range, with a GIF and MP4 of it");
   app->add_option(
          "-o,--output", opt->output,
          "Output folder (created; holds frame_000.png ..., sweep.json, sweep.gif, sweep.mp4)")

@@ -81,9 +81,9 @@ void RunSynth(SynthOptions& opt) {
 }  // namespace
 
 Command AddSynthCommand(CLI::App& parent) {
-  auto opt = std::make_shared<SynthOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "synth", "Write the built-in sample: a deep procedural scene seen by a grid of cameras");
+  auto [app, opt] = NewSubcommand<SynthOptions>(
+      parent, "synth",
+      "Write the built-in sample: a deep procedural scene seen by a grid of cameras");
   app->add_option("-o,--output", opt->output, "Output folder (must not exist, unless --force)")
       ->type_name("DIR");
   AddValueOption(app, "--rows", &opt->rows, "Camera rows (1..64)", "N");
