@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "drlf/math/homography.h"
@@ -286,6 +287,207 @@ struct ShiftScratch {
   std::vector<ClampedTap> clamped;
 };
 
+// What the steps of ShiftAddGroup share: the group's views and the tile's footprint on them.
+struct GroupGeometry {
+  int wc = 0;            // the views' width
+  int ox = 0;            // floor of the group's horizontal shift
+  float fx = 0;          // its fraction
+  int gxa = 0, gxb = 0;  // interior: x + ox and x + ox + 1 both on the view
+  int sc0 = 0, sc1 = 0;  // source columns any pixel of the tile reads
+  int64_t n = 0;         // floats in a buffer row: RGB of source columns [sc0, sc1]
+  int64_t vpitch = 0;    // floats from one buffer row to the next
+  size_t row_bytes = 0;  // bytes of a view row
+};
+
+GroupGeometry GeometryOf(const ShiftGroup& group, const Tile& tile) {
+  GroupGeometry g;
+  g.wc = group.cells.front()->image->width();
+  g.ox = group.ox;
+  g.fx = group.fx;
+  // The rest of the views' footprint is at most two pixels per row (where Bilerp clamps at the
+  // border).
+  g.gxa = -g.ox;
+  g.gxb = g.wc - 2 - g.ox;
+  g.sc0 = std::max(0, tile.x0 + g.ox);
+  g.sc1 = std::min(g.wc - 1, tile.x1 + g.ox);
+  g.n = 3 * static_cast<int64_t>(g.sc1 - g.sc0 + 1);
+  g.vpitch = g.n + 3 * coherent::kPadPixels;
+  g.row_bytes = static_cast<size_t>(g.wc) * 3;
+  return g;
+}
+
+// The tile rows whose sample is on a view of height hc shifted vertically by ty (Image::Contains,
+// v = y + ty): one run [ya, yb], empty when yb < ya, as v grows with y. Its ends are found near
+// their real-number values with the test itself.
+std::pair<int, int> RowsOnView(const Tile& tile, double ty, int hc) {
+  const auto contains = [&](int y) {
+    const double v = y + ty;
+    return v >= -0.5 && v <= hc - 0.5;
+  };
+  const auto near = [&](double y) {
+    return static_cast<int>(std::clamp(y, tile.y0 - 1.0, static_cast<double>(tile.y1)));
+  };
+  int ya = std::max(tile.y0, near(std::ceil(-0.5 - ty)));
+  while (ya > tile.y0 && contains(ya - 1)) --ya;
+  while (ya < tile.y1 && !contains(ya)) ++ya;
+  int yb = std::min(tile.y1 - 1, near(std::floor(hc - 0.5 - ty)));
+  while (yb < tile.y1 - 1 && contains(yb + 1)) ++yb;
+  while (yb >= ya && !contains(yb)) --yb;
+  return {ya, yb};
+}
+
+// The group's cameras on the tile, into scratch: the sum of their weights per tile row, their
+// fast rows and their clamped taps, which each tile row adds camera by camera, in the cameras'
+// order.
+void PrepareCameras(const ShiftGroup& group, const Tile& tile, const GroupGeometry& g,
+                    ShiftScratch* scratch) {
+  scratch->weight.assign(tile.y1 - tile.y0, 0.0);
+  scratch->fast.clear();
+  scratch->clamped.clear();
+  const size_t col_bytes = 3 * static_cast<size_t>(g.sc0);
+  for (const Cell* cell_ptr : group.cells) {
+    const Cell& cell = *cell_ptr;
+    const Image& img = *cell.image;
+    const int hc = img.height();
+    const double ty = cell.shift->y();
+    const int iy = static_cast<int>(std::floor(ty));
+    const float fy_fast = static_cast<float>(ty - iy);
+    const float w = static_cast<float>(cell.weight);
+    const uint8_t* base = img.data<uint8_t>() + col_bytes;
+    FastRows fast{&cell, iy, w, fy_fast, 0, base, hc - 1};
+    const auto [ya, yb] = RowsOnView(tile, ty, hc);
+    for (int y = ya; y <= yb; ++y) scratch->weight[y - tile.y0] += cell.weight;
+    // Fast rows: y + iy and y + iy + 1 both on the view.
+    const int fa = std::max(ya, -iy), fb = std::min(yb, hc - 2 - iy);
+    if (fa <= fb) {
+      const int bits = fb - fa + 1;
+      fast.rows = (bits == 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1) << (fa - tile.y0);
+    }
+    for (int y = ya; y <= yb; ++y) {
+      if (y >= fa && y <= fb) {
+        y = fb;
+        continue;
+      }
+      const auto [iy0, iy1, fy] = BilerpTaps(y + ty, hc);
+      for (const auto& [r, c] : {std::pair{iy0, w * (1 - fy)}, std::pair{iy1, w * fy}})
+        if (c != 0.0f) scratch->clamped.push_back({y, base + r * g.row_bytes, cell.job.lut, c});
+    }
+    if (fast.rows) scratch->fast.push_back(fast);
+  }
+  std::stable_sort(scratch->clamped.begin(), scratch->clamped.end(),
+                   [](const ClampedTap& p, const ClampedTap& q) { return p.y < q.y; });
+}
+
+// Chunks of consecutive cameras with one decoding table, as large as kMaxSources allows and of
+// balanced sizes: the more views a call streams at once, the better the memory system keeps up.
+// A long run of cameras with one vertical fraction forms its own chunk, whose weighted sum is then
+// interpolated once.
+void MakeChunks(const std::vector<FastRows>& fast, std::vector<FastChunk>* chunks) {
+  chunks->clear();
+  constexpr size_t kMax = coherent::kMaxSources;
+  for (size_t k0 = 0; k0 < fast.size();) {
+    const float* lut = fast[k0].cell->job.lut;
+    size_t run = k0 + 1, same = k0 + 1;
+    while (run < fast.size() && fast[run].cell->job.lut == lut) ++run;
+    while (same < run && same - k0 < kMax && fast[same].fy == fast[k0].fy) ++same;
+    const bool one_fraction = same - k0 >= kMax / 2;
+    const size_t pieces = (run - k0 + kMax - 1) / kMax;
+    const size_t k1 = one_fraction ? same : k0 + (run - k0 + pieces - 1) / pieces;
+    FastChunk chunk{k0, k1, one_fraction && k1 - k0 > 1, 0};
+    for (size_t k = k0; k < k1; ++k) chunk.rows |= fast[k].rows;
+    chunks->push_back(chunk);
+    k0 = k1;
+  }
+}
+
+// The border pixels of the tile: the same taps into the buffer when the group's cameras agree on
+// whether the sample is on the view (each decides with its own shift), else camera by camera.
+// Returns how many there are.
+int FindBorderPixels(const ShiftGroup& group, const Tile& tile, const GroupGeometry& g,
+                     std::array<BorderPixel, 4>* border) {
+  int borders = 0;
+  for (int x : {g.gxa - 2, g.gxa - 1, g.gxb + 1, g.gxb + 2}) {
+    if (x < tile.x0 || x >= tile.x1) continue;
+    int on = 0;
+    for (const Cell* cell : group.cells) {
+      const double u = x + cell->shift->x();
+      on += u >= -0.5 && u <= g.wc - 0.5;
+    }
+    if (on == 0) continue;
+    BorderPixel& p = (*border)[borders++];
+    p.x = x;
+    p.mode = on == static_cast<int>(group.cells.size()) ? BorderPixel::Mode::kShared
+                                                        : BorderPixel::Mode::kPerCamera;
+    const auto [ix0, ix1, gx] = BilerpTaps(x + group.tx, g.wc);
+    p.ix0 = ix0;
+    p.ix1 = ix1;
+    p.gx = gx;
+  }
+  return borders;
+}
+
+// Border pixel p of tile row y, into acc (its RGB) and used: from the complete buffer row vrow
+// when shared (wsum: the row's sum of weights), else Image::Bilerp camera by camera.
+inline void AddBorderPixel(const ShiftGroup& group, const GroupGeometry& g, const BorderPixel& p,
+                           int y, const float* vrow, double wsum, float* acc, float* used) {
+  if (p.mode == BorderPixel::Mode::kShared) {
+    for (int c = 0; c < 3; ++c)
+      acc[c] += (1 - p.gx) * vrow[3 * (p.ix0 - g.sc0) + c] + p.gx * vrow[3 * (p.ix1 - g.sc0) + c];
+    *used += static_cast<float>(wsum);
+    return;
+  }
+  for (const Cell* cell : group.cells) {
+    const double u = p.x + cell->shift->x();
+    if (!(u >= -0.5 && u <= g.wc - 0.5)) continue;
+    const Image& img = *cell->image;
+    const int hc = img.height();
+    const double v = y + cell->shift->y();
+    if (!(v >= -0.5 && v <= hc - 0.5)) continue;
+    const auto [ix0, ix1, gx] = BilerpTaps(u, g.wc);
+    const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
+    const uint8_t* r0 = img.data<uint8_t>() + iy0 * g.row_bytes;
+    const uint8_t* r1 = img.data<uint8_t>() + iy1 * g.row_bytes;
+    const float* lut = cell->job.lut;
+    const float w = static_cast<float>(cell->weight);
+    for (int c = 0; c < 3; ++c) {
+      const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
+      const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
+      acc[c] += w * ((1 - fy) * top + fy * bottom);
+    }
+    *used += w;
+  }
+}
+
+// Step y of the walk down the tile (b = y - tile.y0, th its rows): every chunk whose cameras have
+// fast rows at y or y - 1 adds their source rows y + iy to buffer rows y (vy) and y - 1 (vy_above);
+// the first chunk sets row y rather than adding to it.
+inline void AddFastRows(const std::vector<FastRows>& fast, const std::vector<FastChunk>& chunks,
+                        int y, int b, int th, const GroupGeometry& g, float* vy, float* vy_above,
+                        coherent::RowSources& rs) {
+  const int64_t ahead = static_cast<int64_t>(g.row_bytes);  // each camera's next row
+  for (size_t ci = 0; ci < chunks.size(); ++ci) {
+    const FastChunk& chunk = chunks[ci];
+    const bool set = ci == 0;  // sets row y, so every step of it runs
+    if (!set && !((chunk.rows >> b) & 1) && !(b > 0 && ((chunk.rows >> (b - 1)) & 1))) continue;
+    rs.count = static_cast<int>(chunk.end - chunk.begin);
+    rs.shared = chunk.one_fraction;
+    rs.a = 1 - fast[chunk.begin].fy;
+    rs.b = fast[chunk.begin].fy;
+    for (int s = 0; s < rs.count; ++s) {
+      const FastRows& c = fast[chunk.begin + s];
+      const bool here = b < th && ((c.rows >> b) & 1);
+      const bool above = b > 0 && ((c.rows >> (b - 1)) & 1);
+      rs.c0[s] = here ? c.w * (1 - c.fy) : 0.0f;
+      rs.c1[s] = above ? c.w * c.fy : 0.0f;
+      rs.w[s] = here ? c.w : 0.0f;
+      rs.shared = rs.shared && here == above;
+      rs.src[s] = c.base + std::clamp(y + c.iy, 0, c.last_row) * g.row_bytes;
+    }
+    coherent::DecodeAddRowsMulti(rs, g.n, fast[chunk.begin].cell->job.lut, vy, vy_above, set,
+                                 ahead);
+  }
+}
+
 // The shift-and-add of one group of views over a tile (Section 7.2 with constant weights): the
 // source rows the tile needs are decoded once into linear float and interpolated vertically
 // with each camera's weight and fraction into the group's buffer row, which is interpolated
@@ -301,194 +503,45 @@ struct ShiftScratch {
 // tile. So the buffer is two rows that stay in the L1 cache while the group's views stream past.
 void ShiftAddGroup(const ShiftGroup& group, Tile& tile, ShiftScratch* scratch) {
   static_assert(kShiftTileRows <= 64, "FastRows::rows is a 64-bit mask");
-  const Image& first = *group.cells.front()->image;
-  const int wc = first.width();
-  const int ox = group.ox;
-  const float fx = group.fx;
-  const int th = tile.y1 - tile.y0;
-  // Interior: x + ox and x + ox + 1 both on the view. The rest of the views' footprint is at
-  // most two pixels per row (where Bilerp clamps at the border).
-  const int gxa = -ox, gxb = wc - 2 - ox;
-  // Source columns any pixel of the tile reads.
-  const int sc0 = std::max(0, tile.x0 + ox), sc1 = std::min(wc - 1, tile.x1 + ox);
-  if (sc0 > sc1) return;
-  const int64_t n = 3 * static_cast<int64_t>(sc1 - sc0 + 1);
-  const int64_t vpitch = n + 3 * coherent::kPadPixels;
-  scratch->vertical.resize(static_cast<size_t>(2 * vpitch));
+  const GroupGeometry g = GeometryOf(group, tile);
+  if (g.sc0 > g.sc1) return;
+  scratch->vertical.resize(static_cast<size_t>(2 * g.vpitch));
   // Buffer row y (y0 - 1 and y1 take the spill of the first and last step and are dropped).
-  const auto vertical = [&](int y) { return scratch->vertical.data() + (y & 1) * vpitch; };
-  scratch->weight.assign(th, 0.0);
-  scratch->fast.clear();
-  scratch->clamped.clear();
-  const size_t row_bytes = static_cast<size_t>(wc) * 3;
-  const size_t col_bytes = 3 * static_cast<size_t>(sc0);
-  for (const Cell* cell_ptr : group.cells) {
-    const Cell& cell = *cell_ptr;
-    const Image& img = *cell.image;
-    const int hc = img.height();
-    const double ty = cell.shift->y();
-    const int iy = static_cast<int>(std::floor(ty));
-    const float fy_fast = static_cast<float>(ty - iy);
-    const float w = static_cast<float>(cell.weight);
-    const uint8_t* base = img.data<uint8_t>() + col_bytes;
-    FastRows fast{&cell, iy, w, fy_fast, 0, base, hc - 1};
-    // The tile rows whose sample is on the view (Image::Contains, v = y + ty): one run [ya, yb],
-    // as v grows with y. Its ends are found near their real-number values with the test itself.
-    const auto contains = [&](int y) {
-      const double v = y + ty;
-      return v >= -0.5 && v <= hc - 0.5;
-    };
-    const auto near = [&](double y) {
-      return static_cast<int>(std::clamp(y, tile.y0 - 1.0, static_cast<double>(tile.y1)));
-    };
-    int ya = std::max(tile.y0, near(std::ceil(-0.5 - ty)));
-    while (ya > tile.y0 && contains(ya - 1)) --ya;
-    while (ya < tile.y1 && !contains(ya)) ++ya;
-    int yb = std::min(tile.y1 - 1, near(std::floor(hc - 0.5 - ty)));
-    while (yb < tile.y1 - 1 && contains(yb + 1)) ++yb;
-    while (yb >= ya && !contains(yb)) --yb;
-    for (int y = ya; y <= yb; ++y) scratch->weight[y - tile.y0] += cell.weight;
-    // Fast rows: y + iy and y + iy + 1 both on the view.
-    const int fa = std::max(ya, -iy), fb = std::min(yb, hc - 2 - iy);
-    if (fa <= fb) {
-      const int bits = fb - fa + 1;
-      fast.rows = (bits == 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1) << (fa - tile.y0);
-    }
-    for (int y = ya; y <= yb; ++y) {
-      if (y >= fa && y <= fb) {
-        y = fb;
-        continue;
-      }
-      const auto [iy0, iy1, fy] = BilerpTaps(y + ty, hc);
-      for (const auto& [r, c] : {std::pair{iy0, w * (1 - fy)}, std::pair{iy1, w * fy}})
-        if (c != 0.0f) scratch->clamped.push_back({y, base + r * row_bytes, cell.job.lut, c});
-    }
-    if (fast.rows) scratch->fast.push_back(fast);
-  }
-  // Each tile row adds its clamped taps camera by camera, in the cameras' order.
-  std::stable_sort(scratch->clamped.begin(), scratch->clamped.end(),
-                   [](const ClampedTap& p, const ClampedTap& q) { return p.y < q.y; });
-
-  // Chunks of consecutive cameras with one decoding table, as large as kMaxSources allows and
-  // of balanced sizes: the more views a call streams at once, the better the memory system keeps
-  // up. A long run of cameras with one vertical fraction forms its own chunk, whose weighted sum
-  // is then interpolated once.
-  const std::vector<FastRows>& fast = scratch->fast;
-  std::vector<FastChunk>& chunks = scratch->chunks;
-  chunks.clear();
-  constexpr size_t kMax = coherent::kMaxSources;
-  for (size_t k0 = 0; k0 < fast.size();) {
-    const float* lut = fast[k0].cell->job.lut;
-    size_t run = k0 + 1, same = k0 + 1;
-    while (run < fast.size() && fast[run].cell->job.lut == lut) ++run;
-    while (same < run && same - k0 < kMax && fast[same].fy == fast[k0].fy) ++same;
-    const bool one_fraction = same - k0 >= kMax / 2;
-    const size_t pieces = (run - k0 + kMax - 1) / kMax;
-    const size_t k1 = one_fraction ? same : k0 + (run - k0 + pieces - 1) / pieces;
-    FastChunk chunk{k0, k1, one_fraction && k1 - k0 > 1, 0};
-    for (size_t k = k0; k < k1; ++k) chunk.rows |= fast[k].rows;
-    chunks.push_back(chunk);
-    k0 = k1;
-  }
-
-  // The border pixels: the same taps into the buffer when the group's cameras agree on whether
-  // the sample is on the view (each decides with its own shift), else camera by camera.
+  const auto vertical = [&](int y) { return scratch->vertical.data() + (y & 1) * g.vpitch; };
+  PrepareCameras(group, tile, g, scratch);
+  MakeChunks(scratch->fast, &scratch->chunks);
   std::array<BorderPixel, 4> border;
-  int borders = 0;
-  for (int x : {gxa - 2, gxa - 1, gxb + 1, gxb + 2}) {
-    if (x < tile.x0 || x >= tile.x1) continue;
-    int on = 0;
-    for (const Cell* cell : group.cells) {
-      const double u = x + cell->shift->x();
-      on += u >= -0.5 && u <= wc - 0.5;
-    }
-    if (on == 0) continue;
-    BorderPixel& p = border[borders++];
-    p.x = x;
-    p.mode = on == static_cast<int>(group.cells.size()) ? BorderPixel::Mode::kShared
-                                                        : BorderPixel::Mode::kPerCamera;
-    const auto [ix0, ix1, gx] = BilerpTaps(x + group.tx, wc);
-    p.ix0 = ix0;
-    p.ix1 = ix1;
-    p.gx = gx;
-  }
+  const int borders = FindBorderPixels(group, tile, g, &border);
 
-  const int xa = std::max(tile.x0, gxa), xb = std::min(tile.x1 - 1, gxb);
+  const int xa = std::max(tile.x0, g.gxa), xb = std::min(tile.x1 - 1, g.gxb);
   auto tap = scratch->clamped.cbegin();
   // Buffer row y is complete: the clamped taps, then into the tile.
   const auto finish_row = [&](int y) {
     float* vrow = vertical(y);
     for (; tap != scratch->clamped.cend() && tap->y == y; ++tap)
-      coherent::DecodeAddRow(tap->src, n, tap->lut, tap->coeff, vrow);
+      coherent::DecodeAddRow(tap->src, g.n, tap->lut, tap->coeff, vrow);
     const double wsum = scratch->weight[y - tile.y0];
     if (wsum == 0) return;
     float* acc = tile.acc_at(y);
     float* used = tile.used_at(y);
     for (int k = 0; k < borders; ++k) {
-      const BorderPixel& p = border[k];
-      const int i = p.x - tile.x0;
-      if (p.mode == BorderPixel::Mode::kShared) {
-        for (int c = 0; c < 3; ++c)
-          acc[3 * i + c] +=
-              (1 - p.gx) * vrow[3 * (p.ix0 - sc0) + c] + p.gx * vrow[3 * (p.ix1 - sc0) + c];
-        used[i] += static_cast<float>(wsum);
-        continue;
-      }
-      for (const Cell* cell : group.cells) {
-        const double u = p.x + cell->shift->x();
-        if (!(u >= -0.5 && u <= wc - 0.5)) continue;
-        const Image& img = *cell->image;
-        const int hc = img.height();
-        const double v = y + cell->shift->y();
-        if (!(v >= -0.5 && v <= hc - 0.5)) continue;
-        const auto [ix0, ix1, gx] = BilerpTaps(u, wc);
-        const auto [iy0, iy1, fy] = BilerpTaps(v, hc);
-        const uint8_t* r0 = img.data<uint8_t>() + iy0 * row_bytes;
-        const uint8_t* r1 = img.data<uint8_t>() + iy1 * row_bytes;
-        const float* lut = cell->job.lut;
-        const float w = static_cast<float>(cell->weight);
-        for (int c = 0; c < 3; ++c) {
-          const float top = (1 - gx) * lut[r0[3 * ix0 + c]] + gx * lut[r0[3 * ix1 + c]];
-          const float bottom = (1 - gx) * lut[r1[3 * ix0 + c]] + gx * lut[r1[3 * ix1 + c]];
-          acc[3 * i + c] += w * ((1 - fy) * top + fy * bottom);
-        }
-        used[i] += w;
-      }
+      const int i = border[k].x - tile.x0;
+      AddBorderPixel(group, g, border[k], y, vrow, wsum, acc + 3 * i, used + i);
     }
     if (xa <= xb) {
-      const float* src = vrow + 3 * (xa + ox - sc0);
-      coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - fx, fx,
+      const float* src = vrow + 3 * (xa + g.ox - g.sc0);
+      coherent::AddLerp(src, src + 3, 3 * static_cast<int64_t>(xb - xa + 1), 1 - g.fx, g.fx,
                         acc + 3 * (xa - tile.x0));
       tile.used_spans[y - tile.y0].push_back({xa - tile.x0, xb - tile.x0, wsum});
     }
   };
 
-  const int64_t ahead = static_cast<int64_t>(row_bytes);  // each camera's next row
+  const int th = tile.y1 - tile.y0;
   coherent::RowSources rs;
   for (int y = tile.y0; y <= tile.y1; ++y) {
-    const int b = y - tile.y0;
-    if (chunks.empty()) std::fill_n(vertical(y), vpitch, 0.0f);
-    for (size_t ci = 0; ci < chunks.size(); ++ci) {
-      const FastChunk& chunk = chunks[ci];
-      const bool set = ci == 0;  // sets row y, so every step of it runs
-      if (!set && !((chunk.rows >> b) & 1) && !(b > 0 && ((chunk.rows >> (b - 1)) & 1))) continue;
-      rs.count = static_cast<int>(chunk.end - chunk.begin);
-      rs.shared = chunk.one_fraction;
-      rs.a = 1 - fast[chunk.begin].fy;
-      rs.b = fast[chunk.begin].fy;
-      for (int s = 0; s < rs.count; ++s) {
-        const FastRows& c = fast[chunk.begin + s];
-        const bool here = b < th && ((c.rows >> b) & 1);
-        const bool above = b > 0 && ((c.rows >> (b - 1)) & 1);
-        rs.c0[s] = here ? c.w * (1 - c.fy) : 0.0f;
-        rs.c1[s] = above ? c.w * c.fy : 0.0f;
-        rs.w[s] = here ? c.w : 0.0f;
-        rs.shared = rs.shared && here == above;
-        rs.src[s] = c.base + std::clamp(y + c.iy, 0, c.last_row) * row_bytes;
-      }
-      coherent::DecodeAddRowsMulti(rs, n, fast[chunk.begin].cell->job.lut, vertical(y),
-                                   vertical(y - 1), set, ahead);
-    }
+    if (scratch->chunks.empty()) std::fill_n(vertical(y), g.vpitch, 0.0f);
+    AddFastRows(scratch->fast, scratch->chunks, y, y - tile.y0, th, g, vertical(y), vertical(y - 1),
+                rs);
     if (y > tile.y0) finish_row(y - 1);
   }
 }
