@@ -2,6 +2,7 @@
 
 #include <libraw/libraw.h>
 #include <algorithm>
+#include <array>
 #include <cctype>
 
 #include <memory>
@@ -463,9 +464,14 @@ Image DemosaicLibRaw(const Image& m, BayerPattern p, DemosaicMethod method) {
   return out;
 }
 
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
+// The value of values whose ToString is text, ignoring case.
+template <typename T, typename Values>
+std::optional<T> ParseName(const std::string& text, const Values& values) {
+  std::string t = text;
+  std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+  for (T v : values)
+    if (t == ToString(v)) return v;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -481,11 +487,8 @@ std::string ToString(BayerPattern p) {
 }
 
 std::optional<BayerPattern> ParseBayerPattern(const std::string& text) {
-  const std::string t = Lower(text);
-  for (BayerPattern p :
-       {BayerPattern::kRGGB, BayerPattern::kBGGR, BayerPattern::kGRBG, BayerPattern::kGBRG})
-    if (t == ToString(p)) return p;
-  return std::nullopt;
+  return ParseName<BayerPattern>(text, std::array{BayerPattern::kRGGB, BayerPattern::kBGGR,
+                                                  BayerPattern::kGRBG, BayerPattern::kGBRG});
 }
 
 std::string ToString(DemosaicMethod m) {
@@ -506,10 +509,7 @@ std::string ToString(DemosaicMethod m) {
 }
 
 std::optional<DemosaicMethod> ParseDemosaicMethod(const std::string& text) {
-  const std::string t = Lower(text);
-  for (DemosaicMethod m : AllDemosaicMethods())
-    if (t == ToString(m)) return m;
-  return std::nullopt;
+  return ParseName<DemosaicMethod>(text, AllDemosaicMethods());
 }
 
 const std::vector<DemosaicMethod>& AllDemosaicMethods() {
