@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -306,57 +307,37 @@ class SceneBuilder {
              double hv, const Texture& tex) {
     Vec3 n = u.cross(v).normalized();
     if (n.z() > 0) n = -n;  // face the cameras
-    SceneObject obj;
-    obj.kind = SceneObject::Kind::kPlane;
-    obj.name = name;
-    obj.point = c;
-    obj.normal = n;
-    obj.u_axis = u;
-    obj.v_axis = v;
-    obj.half_size = Vec3(hu, hv, 0);
-    Primitive p;
-    p.shape = Primitive::Shape::kPanel;
-    p.centre = c;
+    auto [obj, p] = Make(SceneObject::Kind::kPlane, Primitive::Shape::kPanel, name, c, n, tex);
+    obj.u_axis = p.u_axis = u;
+    obj.v_axis = p.v_axis = v;
+    obj.half_size = p.half = Vec3(hu, hv, 0);
     p.normal = n;
-    p.u_axis = u;
-    p.v_axis = v;
-    p.half = Vec3(hu, hv, 0);
     p.z_ref = c.z();
-    p.texture = tex;
     Add(obj, p);
   }
   void Box(const std::string& name, const Vec3& c, const Vec3& half, const Texture& tex) {
-    SceneObject obj;
-    obj.kind = SceneObject::Kind::kBox;
-    obj.name = name;
-    obj.point = c;
-    obj.normal = -Vec3::UnitZ();
-    obj.half_size = half;
-    Primitive p;
-    p.shape = Primitive::Shape::kBox;
-    p.centre = c;
-    p.half = half;
+    auto [obj, p] =
+        Make(SceneObject::Kind::kBox, Primitive::Shape::kBox, name, c, -Vec3::UnitZ(), tex);
+    obj.half_size = p.half = half;
     p.shaded = true;
-    p.texture = tex;
     Add(obj, p);
   }
   void Sphere(const std::string& name, const Vec3& c, double r, const Texture& tex) {
-    SceneObject obj;
-    obj.kind = SceneObject::Kind::kSphere;
-    obj.name = name;
-    obj.point = c;
-    obj.normal = -Vec3::UnitZ();
-    obj.radius = r;
-    Primitive p;
-    p.shape = Primitive::Shape::kSphere;
-    p.centre = c;
-    p.radius = r;
+    auto [obj, p] =
+        Make(SceneObject::Kind::kSphere, Primitive::Shape::kSphere, name, c, -Vec3::UnitZ(), tex);
+    obj.radius = p.radius = r;
     p.shaded = true;
-    p.texture = tex;
     Add(obj, p);
   }
 
  private:
+  // An object centred at c with the given normal, and its primitive: all but their size.
+  static std::pair<SceneObject, Primitive> Make(SceneObject::Kind kind, Primitive::Shape shape,
+                                                const std::string& name, const Vec3& c,
+                                                const Vec3& normal, const Texture& tex) {
+    return {SceneObject{.kind = kind, .name = name, .point = c, .normal = normal},
+            Primitive{.shape = shape, .centre = c, .texture = tex}};
+  }
   void Add(SceneObject obj, Primitive prim) {
     obj.id = static_cast<int>(objects_->size()) + 1;
     prim.id = obj.id;
