@@ -47,32 +47,30 @@ RenderSettings Settings(const LightField& lf, double disparity, ApertureShape sh
   return testing::PlaneSettings(lf, disparity, shape, size);
 }
 
+// A focal plane at disparity and an analytic aperture, rendered by shift-and-add.
+void ExpectShiftAddMatches(const LightField& lf, const DesiredCamera& cam, double disparity,
+                           ApertureShape shape, double size) {
+  ExpectMatchesReference(lf, cam, Settings(lf, disparity, shape, size), CoherentPath::kShiftAdd);
+}
+
 TEST(Coherent, ShiftAddFullApertureMatchesReference) {
   const LightField& lf = Sample().lf;
   const DesiredCamera cam = DesiredCamera::Default(lf);
-  ExpectMatchesReference(lf, cam, Settings(lf, 343.0 / 40, ApertureShape::kBox, 9),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 343.0 / 40, ApertureShape::kBox, 9);
 }
 
 TEST(Coherent, ShiftAddDiscAndGaussianMatchReference) {
   const LightField& lf = Sample().lf;
   const DesiredCamera cam = DesiredCamera::Default(lf);
-  ExpectMatchesReference(lf, cam, Settings(lf, 3.1, ApertureShape::kDisc, 4.2),
-                         CoherentPath::kShiftAdd);
-  ExpectMatchesReference(lf, cam, Settings(lf, 6.0, ApertureShape::kGaussian, 5),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 3.1, ApertureShape::kDisc, 4.2);
+  ExpectShiftAddMatches(lf, cam, 6.0, ApertureShape::kGaussian, 5);
 }
 
 TEST(Coherent, ShiftAddOffCentreRawVignettingAndExclusionMatchReference) {
   const LightField& lf = Sample().lf;
-  DesiredCameraEdit e;
-  e.position_stz = Vec3(2.5, -1.25, 0);  // on C, between cameras, near the grid's edge
-  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  RenderSettings s = Settings(lf, 5.1, ApertureShape::kTent, 6);
-  s.vignetting = Vignetting::kRaw;
-  s.excluded.assign(lf.size(), 0);
-  s.excluded[lf.CameraAt(3, 6)] = 1;
-  ExpectMatchesReference(lf, cam, s, CoherentPath::kShiftAdd);
+  ExpectMatchesReference(lf, testing::OffCentreTestCamera(lf),
+                         testing::RawSettingsWithoutOneCamera(lf, 5.1, ApertureShape::kTent, 6),
+                         CoherentPath::kShiftAdd);
 }
 
 TEST(Coherent, ShiftAddIntegerShiftsMatchReference) {
@@ -81,14 +79,11 @@ TEST(Coherent, ShiftAddIntegerShiftsMatchReference) {
   // view's border, u = W - 0.5, where float and double disagree by design: see the tolerance.)
   const LightField& lf = Sample().lf;
   const DesiredCamera cam = DesiredCamera::Default(lf);
-  ExpectMatchesReference(lf, cam, Settings(lf, 2.0, ApertureShape::kBox, 5),
-                         CoherentPath::kShiftAdd);
-  ExpectMatchesReference(lf, cam, Settings(lf, 3.0, ApertureShape::kTent, 7),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 2.0, ApertureShape::kBox, 5);
+  ExpectShiftAddMatches(lf, cam, 3.0, ApertureShape::kTent, 7);
   // Every camera of a grid column with one vertical fraction: one class, whose sum is
   // interpolated once (DecodeAddRowsMulti's shared form).
-  ExpectMatchesReference(lf, cam, Settings(lf, 2.0, ApertureShape::kBox, 9),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 2.0, ApertureShape::kBox, 9);
 }
 
 TEST(Coherent, ShiftAddTallColumnsMatchReference) {
@@ -99,10 +94,8 @@ TEST(Coherent, ShiftAddTallColumnsMatchReference) {
   const LightField lf = MakeNoiseLightField(16, 3, 70, 50, 7);
   const DesiredCamera cam = DesiredCamera::Default(lf);
   for (double disparity : {0.75, 1.0, 0.3})
-    ExpectMatchesReference(lf, cam, Settings(lf, disparity, ApertureShape::kBox, 17),
-                           CoherentPath::kShiftAdd);
-  ExpectMatchesReference(lf, cam, Settings(lf, 0.6, ApertureShape::kTent, 9),
-                         CoherentPath::kShiftAdd);
+    ExpectShiftAddMatches(lf, cam, disparity, ApertureShape::kBox, 17);
+  ExpectShiftAddMatches(lf, cam, 0.6, ApertureShape::kTent, 9);
 }
 
 // The desired camera on C at another size or focal length than the views (the viewer's window):
@@ -125,15 +118,11 @@ TEST(Coherent, ScaledShiftAddUpsampledAndMinifiedMatchReference) {
   // Off the centre of C near the grid's edge, another field of view, raw vignetting, a camera
   // left out, a Gaussian.
   DesiredCameraEdit e;
-  e.position_stz = Vec3(2.5, -1.25, 0);
   e.fov_deg = 41;
   e.size = std::pair(300, 200);
-  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  RenderSettings s = Settings(lf, 5.1, ApertureShape::kGaussian, 6);
-  s.vignetting = Vignetting::kRaw;
-  s.excluded.assign(lf.size(), 0);
-  s.excluded[lf.CameraAt(3, 6)] = 1;
-  ExpectMatchesReference(lf, cam, s, CoherentPath::kScaledShiftAdd);
+  ExpectMatchesReference(lf, testing::OffCentreTestCamera(lf, e),
+                         testing::RawSettingsWithoutOneCamera(lf, 5.1, ApertureShape::kGaussian, 6),
+                         CoherentPath::kScaledShiftAdd);
   // Noise views, where every sample matters; a column taller than one buffer pass.
   const LightField noise = MakeNoiseLightField(16, 3, 70, 50, 7);
   DesiredCameraEdit big;
@@ -149,8 +138,7 @@ TEST(Coherent, RotatedCameraOnSurfaceUsesGeneralKernelWithConstantWeights) {
   DesiredCameraEdit e;
   e.rotate_deg = Vec3(4, -3, 2);
   const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  ExpectMatchesReference(lf, cam, Settings(lf, 8.0, ApertureShape::kBox, 4),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 8.0, ApertureShape::kBox, 4);
 }
 
 // The general case of the issue: desired camera behind C and rotated, tilted focal plane, tent.
@@ -435,8 +423,7 @@ TEST(Coherent, RealStanfordSetMatchesReference) {
   const LightField lf = LoadLightField(dir, o);
   const DesiredCamera cam = DesiredCamera::Default(lf);
   // Full aperture on the camera plane: the shift-and-add path over all 289 views.
-  ExpectMatchesReference(lf, cam, Settings(lf, 1.0, ApertureShape::kBox, 17),
-                         CoherentPath::kShiftAdd);
+  ExpectShiftAddMatches(lf, cam, 1.0, ApertureShape::kBox, 17);
   RenderSettings s;
   s.focal = FocalPlane::AtDisparity(lf, 1.5);
   s.aperture = Aperture(ApertureShape::kTent, 5);

@@ -94,6 +94,22 @@ inline RenderSettings PlaneSettings(const LightField& lf, double disparity, Aper
   return s;
 }
 
+// On C between cameras near the grid's edge (2.5, -1.25), with the rest of e.
+inline DesiredCamera OffCentreTestCamera(const LightField& lf, DesiredCameraEdit e = {}) {
+  e.position_stz = Vec3(2.5, -1.25, 0);
+  return MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
+}
+
+// PlaneSettings with raw vignetting and camera (3, 6) left out.
+inline RenderSettings RawSettingsWithoutOneCamera(const LightField& lf, double disparity,
+                                                  ApertureShape shape, double size) {
+  RenderSettings s = PlaneSettings(lf, disparity, shape, size);
+  s.vignetting = Vignetting::kRaw;
+  s.excluded.assign(lf.size(), 0);
+  s.excluded[lf.CameraAt(3, 6)] = 1;
+  return s;
+}
+
 // The general case of issue 5: the desired camera 6 spacings behind C, off centre and rotated.
 inline DesiredCamera GeneralTestCamera(const LightField& lf) {
   DesiredCameraEdit e;

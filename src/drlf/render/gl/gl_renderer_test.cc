@@ -80,13 +80,8 @@ TEST(GlRenderer, ShiftAndAddWithBoxDiscAndGaussianMatchesReference) {
 TEST(GlRenderer, OffCentreRawVignettingAndExcludedCameraMatchReference) {
   DRLF_REQUIRE_GL();
   const LightField& lf = Sample().lf;
-  DesiredCameraEdit e;
-  e.position_stz = Vec3(2.5, -1.25, 0);  // on C, between cameras, near the grid's edge
-  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), e);
-  RenderSettings s = PlaneSettings(lf, 5.1, ApertureShape::kTent, 6);
-  s.vignetting = Vignetting::kRaw;
-  s.excluded.assign(lf.size(), 0);
-  s.excluded[lf.CameraAt(3, 6)] = 1;
+  const DesiredCamera cam = testing::OffCentreTestCamera(lf);
+  const RenderSettings s = testing::RawSettingsWithoutOneCamera(lf, 5.1, ApertureShape::kTent, 6);
   ExpectMatchesReference(lf, cam, s, "off-centre raw tent 6");
   // Raw vignetting darkens: the weight image must show it (the aperture hangs off the grid).
   const RenderOutput out = GlRenderer(lf).Render(cam, s, GlMethod::kSinglePass);
