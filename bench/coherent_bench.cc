@@ -29,6 +29,10 @@ using bench::kFocusDisparity;
 // The machine is shared: with --benchmark_repetitions=N the minimum over repetitions is the
 // figure least disturbed by other processes.
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+// Every benchmark here: milliseconds of real time (the work is parallel), with that minimum.
+void MillisecondsAndMin(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+}
 
 const std::vector<BenchConfig>& Suite() {
   static const std::vector<BenchConfig> s = StandardBenchSuite(BenchLightField(), kFocusDisparity);
@@ -67,12 +71,7 @@ void BM_MemoryRead(benchmark::State& state) {
                           static_cast<int64_t>(lf.camera(0).image.size_bytes()));
   state.counters["views"] = n;
 }
-BENCHMARK(BM_MemoryRead)
-    ->Arg(289)
-    ->Arg(13)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->ComputeStatistics("min", Min);
+BENCHMARK(BM_MemoryRead)->Arg(289)->Arg(13)->Apply(MillisecondsAndMin);
 
 // The baseline: shift-and-sum refocus with OpenCV. Each view is warped (cv::warpAffine, bilinear,
 // constant border) by its shift into an 8-bit stripe and added to a float accumulator
@@ -132,50 +131,39 @@ void BM_OpenCvShiftSum(benchmark::State& state) {
   state.counters["cameras"] = static_cast<double>(views.size());
 }
 // 0: shift-full (289 views), 1: shift-disc13.
-BENCHMARK(BM_OpenCvShiftSum)
-    ->Arg(0)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->ComputeStatistics("min", Min);
+BENCHMARK(BM_OpenCvShiftSum)->Arg(0)->Arg(1)->Apply(MillisecondsAndMin);
+
+// Renders config frame after frame, as many as the state asks for.
+void RenderFrames(benchmark::State& state, const BenchConfig& config) {
+  RenderOutput out;  // reused frame to frame, as the OpenCV baseline reuses its accumulator
+  for (auto _ : state) {
+    RenderCoherent(BenchLightField(), config.camera, config.settings, &out);
+    benchmark::DoNotOptimize(out.color.raw());
+  }
+  state.counters["cameras"] = config.cameras_in_aperture;
+}
 
 void BM_Coherent(benchmark::State& state) {
   const BenchConfig& config = Suite()[state.range(0)];
-  RenderOutput out;  // reused frame to frame, as the OpenCV baseline reuses its accumulator
-  for (auto _ : state) {
-    RenderCoherent(BenchLightField(), config.camera, config.settings, &out);
-    benchmark::DoNotOptimize(out.color.raw());
-  }
+  RenderFrames(state, config);
   state.SetLabel(config.name + " (" +
                  ToString(CoherentPathFor(BenchLightField(), config.camera, config.settings)) +
                  ")");
-  state.counters["cameras"] = config.cameras_in_aperture;
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Coherent)
-    ->DenseRange(0, 2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->ComputeStatistics("min", Min);
+BENCHMARK(BM_Coherent)->DenseRange(0, 2)->Apply(MillisecondsAndMin);
 
 void BM_CoherentScaling(benchmark::State& state) {
   const BenchConfig& config = Scaling()[state.range(0)];
-  RenderOutput out;  // reused frame to frame, as the OpenCV baseline reuses its accumulator
-  for (auto _ : state) {
-    RenderCoherent(BenchLightField(), config.camera, config.settings, &out);
-    benchmark::DoNotOptimize(out.color.raw());
-  }
+  RenderFrames(state, config);
   state.SetLabel(config.name);
   state.SetComplexityN(config.cameras_in_aperture);
-  state.counters["cameras"] = config.cameras_in_aperture;
 }
 // Box widths 1, 3, ..., 17: 1 to 289 cameras. The oN fit reports ms per camera and its RMS error.
 BENCHMARK(BM_CoherentScaling)
     ->DenseRange(0, 8)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->ComputeStatistics("min", Min)
+    ->Apply(MillisecondsAndMin)
     ->Complexity(benchmark::oN);
 
 }  // namespace
