@@ -131,6 +131,16 @@ SceneFigures MeasureScene(SceneKind kind, const testing::DepthScene& d) {
   return f;
 }
 
+// MeasureScene, then its bounds: BadPix(0.07) and MSE x100 below max_bad7 and max_mse, and at most
+// half the plain sweep's BadPix(0.07).
+void ExpectSceneWithinBounds(SceneKind kind, const testing::DepthScene& d, double max_bad7,
+                             double max_mse) {
+  const SceneFigures f = MeasureScene(kind, d);
+  EXPECT_LT(f.ours7.bad_pixel_percent, max_bad7);
+  EXPECT_LT(f.ours7.mse_x100, max_mse);
+  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+}
+
 // The synthetic depth scenes (synth/synthetic.h, SceneKind; 7x7 views of 160x160, exact ground
 // truth from the ray caster), 80 planes over the true range + 5%. The parameters were chosen over
 // these scenes, the built-in sample and HCI backgammon together (bench/depth_eval.cc), not on
@@ -138,10 +148,7 @@ SceneFigures MeasureScene(SceneKind kind, const testing::DepthScene& d) {
 // BadPix(0.07) on the same scene.
 TEST(DepthFromFocus, SlantedSurfacesScene) {
   const testing::DepthScene d = testing::MakeDepthScene(SceneKind::kSlanted);
-  const SceneFigures f = MeasureScene(SceneKind::kSlanted, d);
-  EXPECT_LT(f.ours7.bad_pixel_percent, SLANTED_BAD7);
-  EXPECT_LT(f.ours7.mse_x100, SLANTED_MSE);
-  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+  ExpectSceneWithinBounds(SceneKind::kSlanted, d, SLANTED_BAD7, SLANTED_MSE);
   // The weighted median replaces only the outliers (DepthOptions::median_keep_steps): where
   // every pixel takes the median, the median's window, off-centre by its colour weights, moves a
   // slanted surface by its slope times that offset (10.7% measured; bound 5%).
@@ -153,19 +160,13 @@ TEST(DepthFromFocus, SlantedSurfacesScene) {
 }
 
 TEST(DepthFromFocus, WeakTextureScene) {
-  const SceneFigures f =
-      MeasureScene(SceneKind::kWeakTexture, testing::MakeDepthScene(SceneKind::kWeakTexture));
-  EXPECT_LT(f.ours7.bad_pixel_percent, WEAK_BAD7);
-  EXPECT_LT(f.ours7.mse_x100, WEAK_MSE);
-  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+  ExpectSceneWithinBounds(SceneKind::kWeakTexture, testing::MakeDepthScene(SceneKind::kWeakTexture),
+                          WEAK_BAD7, WEAK_MSE);
 }
 
 TEST(DepthFromFocus, FineOccludersScene) {
-  const SceneFigures f =
-      MeasureScene(SceneKind::kFineOccluders, testing::MakeDepthScene(SceneKind::kFineOccluders));
-  EXPECT_LT(f.ours7.bad_pixel_percent, FINE_BAD7);
-  EXPECT_LT(f.ours7.mse_x100, FINE_MSE);
-  EXPECT_LT(f.ours7.bad_pixel_percent, 0.5 * f.plain7.bad_pixel_percent);
+  ExpectSceneWithinBounds(SceneKind::kFineOccluders,
+                          testing::MakeDepthScene(SceneKind::kFineOccluders), FINE_BAD7, FINE_MSE);
 }
 
 // Quantisation locking (ScoreOptions::deviation_window): the weak-texture scene's pale wall (true
