@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_testing.h"
 #include "drlf/image/image_io.h"
 #include "drlf/testing/testing.h"
 
@@ -19,24 +20,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class FocusCliTest : public ::testing::Test {
+// The suite's folder holds `tiny` (cli_testing.h).
+class FocusCliTest : public testing::CliFixture<FocusCliTest> {
  protected:
   using Output = testing::CommandResult;
 
-  static void SetUpTestSuite() {
-    tmp_ = new testing::TempDir();
-    ASSERT_EQ(Drlf("-q synth -o tiny --rows 4 --cols 4 --size 80x60 --supersample 1").status, 0);
-  }
-  static void TearDownTestSuite() { delete tmp_; }
-
-  static fs::path At(const std::string& name) { return tmp_->path() / name; }
+  static fs::path At(const std::string& name) { return Path(name); }
 
   static std::string Slurp(const fs::path& p) { return testing::ReadTextFile(p); }
 
-  // Runs the drlf binary with args in the temporary folder.
-  static Output Drlf(const std::string& args) {
-    return testing::RunCommand(tmp_->path(), DRLF_CLI_BINARY, args);
-  }
+  // Runs the drlf binary with args in the suite's folder.
+  static Output Drlf(const std::string& args) { return Run(args); }
 
   // A failure: the status, one line on stderr that names `mention`.
   static void ExpectError(const std::string& args, int status, const std::string& mention) {
@@ -45,11 +39,7 @@ class FocusCliTest : public ::testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(mention), std::string::npos) << args << "\n" << r.err;
   }
-
-  static testing::TempDir* tmp_;
 };
-
-testing::TempDir* FocusCliTest::tmp_ = nullptr;
 
 TEST_F(FocusCliTest, HelpTeachesByExample) {
   for (const char* cmd : {"scores --help", "depth --help", "evaluate-depth --help",
