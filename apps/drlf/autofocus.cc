@@ -80,11 +80,9 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
 }  // namespace
 
 Command AddAutofocusCommand(CLI::App& parent) {
-  auto opt = std::make_shared<AutofocusCommandOptions>();
-  CLI::App* app = parent.add_subcommand(
-      "autofocus",
+  auto [app, opt] = NewLightFieldSubcommand<AutofocusCommandOptions>(
+      parent, "autofocus",
       "Auto-focus: the plane of most high-frequency energy (Ch. 10); --pixel: click-to-focus");
-  AddLightFieldArgument(app, &opt->input);
   const auto field = [](std::string_view path) -> const SchemaField& {
     return Field(Schema::kAutofocus, path);
   };
