@@ -44,15 +44,18 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // Median milliseconds per frame over n frames, after one warm-up frame, into one output as a
-// viewer's frame loop renders.
-double TimeFrames(const RendererFlags& renderer, const LightField& lf, const BenchConfig& c,
-                  int n) {
+// viewer's frame loop renders: the session's renderer drawing an already resolved view, so that
+// resolving it is not timed.
+double TimeFrames(CliViewSession& session, const BenchConfig& c, int n) {
+  ResolvedView view;
+  view.camera = c.camera;
+  view.settings = c.settings;
   RenderOutput out;
-  renderer.RenderInto(lf, c.camera, c.settings, &out);
+  session.RenderInto(view, &out);
   std::vector<double> ms;
   for (int i = 0; i < n; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    renderer.RenderInto(lf, c.camera, c.settings, &out);
+    session.RenderInto(view, &out);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
@@ -118,7 +121,9 @@ void RunBench(BenchOptions& opt) {
   const int frames = ParseInt("--frames", opt.frames, 1, 100000);
   const double rss0 = ResidentBytes().second;
   const auto t_load = std::chrono::steady_clock::now();
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  CliViewSession session(opt.view,
+                         std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+  const LightField& lf = session.light_field();
   const double load_ms = MsSince(t_load);
   // A memory-mapped cache opens lazily: reading every byte once makes the figure comparable
   // with decoding, which also leaves every view in memory.
@@ -134,23 +139,20 @@ void RunBench(BenchOptions& opt) {
          {"open_and_read_ms", std::round((load_ms + MsSince(t_touch)) * 1000) / 1000},
          {"checksum", sum % 997}});
   const RendererFlags& renderer = opt.view.renderer;
-  renderer.Get();  // make the renderer (an OpenGL context) before timing
+  session.renderer();  // make the renderer (an OpenGL context) before timing
   // Decoding's temporaries are gone: restart the peak so it measures rendering (Linux >= 4.0).
   const double rss_loaded = ResidentBytes().second;
   { std::ofstream("/proc/self/clear_refs") << "5"; }
 
   std::vector<BenchConfig> suite, scaling;
   if (CustomFrame(*opt.app)) {
+    // The frame drlf render draws for the same flags.
+    ResolvedView view = session.Resolve();
     BenchConfig c;
-    c.name = "custom";
-    c.camera = opt.view.MakeCamera(lf);
-    std::string focus;
-    c.settings.focal = opt.view.MakeFocus(lf, c.camera, &focus);
-    c.settings.aperture = opt.view.MakeAperture();
-    c.settings.vignetting = opt.view.vignetting_mode();
-    c.settings.excluded = opt.view.MakeExcluded(lf);
+    c.camera = view.camera;
+    c.settings = std::move(view.settings);
     c.cameras_in_aperture = CamerasInAperture(lf, c.camera, c.settings);
-    c.name = fmt::format("custom: {}, {}", focus, opt.view.DescribeAperture());
+    c.name = fmt::format("custom: {}, {}", view.focus_description, view.aperture_description);
     suite.push_back(std::move(c));
   } else {
     const double d = SuggestFocusRange(lf).MiddleDisparity();
@@ -161,13 +163,13 @@ void RunBench(BenchOptions& opt) {
   }
   size_t output_bytes = 0;
   for (const auto& c : suite) {
-    Print(Line(c, renderer, lf, TimeFrames(renderer, lf, c, frames), frames));
+    Print(Line(c, renderer, lf, TimeFrames(session, c, frames), frames));
     output_bytes = std::max(output_bytes, static_cast<size_t>(c.camera.width()) *
                                               c.camera.height() * 4 * sizeof(float));
   }
   std::vector<std::pair<double, double>> pts;
   for (const auto& c : scaling) {
-    const double ms = TimeFrames(renderer, lf, c, frames);
+    const double ms = TimeFrames(session, c, frames);
     Print(Line(c, renderer, lf, ms, frames));
     pts.emplace_back(c.cameras_in_aperture, ms);
   }

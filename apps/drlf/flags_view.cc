@@ -5,7 +5,6 @@
 
 #include "drlf/render/camera_file.h"
 #include "drlf/render/gl/gl_context.h"
-#include "drlf/render/registry.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "drlf/view/session.h"
@@ -33,39 +32,6 @@ void RendererFlags::Validate() {
 void RendererFlags::Set(ViewRenderer r) {
   choice_ = r;
   name = ToString(r);
-  renderer_.reset();
-}
-
-const Renderer& RendererFlags::Get() const {
-  if (!renderer_) renderer_ = MakeCliRenderer(choice_);
-  return *renderer_;
-}
-
-RenderOutput RendererFlags::Render(const LightField& lf, const DesiredCamera& camera,
-                                   const RenderSettings& settings) const {
-  RenderOutput out;
-  RenderInto(lf, camera, settings, &out);
-  return out;
-}
-
-void RendererFlags::RenderInto(const LightField& lf, const DesiredCamera& camera,
-                               const RenderSettings& settings, RenderOutput* out) const {
-  try {
-    Get().RenderInto(lf, camera, settings, out);
-  } catch (const GlError& e) {  // e.g. views beyond the GPU's texture limits
-    ThrowInputError("--renderer {}: {}", name, e.what());
-  } catch (const ParameterError& e) {
-    if (e.parameter() != "renderer") throw;
-    ThrowInputError("--renderer {}: {} (use --renderer coherent or raytrace)", name, e.message());
-  }
-}
-
-std::unique_ptr<Renderer> MakeCliRenderer(ViewRenderer r) {
-  try {
-    return MakeRendererNamed(ToString(r));  // the registry (render/registry.h)
-  } catch (const ParameterError& e) {
-    ThrowInputError("--renderer {}: {}", ToString(r), e.message());
-  }
 }
 
 // ---- ViewFlags: the command line.
@@ -336,16 +302,6 @@ View ViewFlags::ViewFor(const LightField& lf) const {
   return WithDataSetAperture(view_, lf);
 }
 
-ResolvedView ViewFlags::Resolve(const LightField& lf) const {
-  try {
-    ResolveOptions o;
-    o.show_progress = !Globals().quiet;
-    return ResolveView(lf, ViewFor(lf), o);
-  } catch (const ParameterError& e) {
-    Rethrow(e, false);
-  }
-}
-
 DesiredCamera ViewFlags::MakeCamera(const LightField& lf) const {
   try {
     return ResolveViewCamera(lf, view_.camera);
@@ -370,29 +326,55 @@ std::vector<uint8_t> ViewFlags::MakeExcluded(const LightField& lf) const {
   }
 }
 
-FocalSurface ViewFlags::MakeFocus(const LightField& lf, const DesiredCamera& camera,
-                                  std::string* description) const {
-  try {
-    ResolveOptions o;
-    o.show_progress = !Globals().quiet;
-    return ResolveViewFocus(lf, camera, view_.focus, MakeExcluded(lf), description, nullptr, o);
-  } catch (const ParameterError& e) {
-    Rethrow(e, false);
-  }
-}
-
-std::string ViewFlags::DescribeAperture() const {
-  const ViewAperture& a = view_.aperture;
-  const std::string shape =
-      a.shape != ApertureShape::kImage ? ToString(a.shape) : "image " + a.image.filename().string();
-  return fmt::format("{} aperture of size {:g}, {} vignetting", shape, a.size,
-                     ToString(a.vignetting));
-}
-
 void ViewFlags::SaveView(const LightField& lf, const ResolvedView& resolved) const {
   if (save_view.empty()) return;
   WriteViewFile(save_view, ViewToSave(lf, ViewFor(lf), resolved.camera), Globals().force);
   DRLF_LOG_INFO("wrote the view to {}", save_view);
+}
+
+// ---- CliViewSession.
+
+CliViewSession::CliViewSession(const ViewFlags& flags, std::shared_ptr<const LightField> lf)
+    : flags_(flags), session_(std::move(lf)) {}
+
+ResolvedView CliViewSession::Resolve() { return Resolve(flags_.ViewFor(light_field())); }
+
+ResolvedView CliViewSession::Resolve(const View& view) {
+  try {
+    ResolveOptions o;
+    o.show_progress = !Globals().quiet;
+    return session_.Resolve(view, o);
+  } catch (const ParameterError& e) {
+    flags_.Rethrow(e, false);
+  }
+}
+
+const Renderer& CliViewSession::renderer() {
+  const ViewRenderer r = flags_.renderer.choice();
+  try {
+    return session_.renderer(r);  // the registry (render/registry.h)
+  } catch (const ParameterError& e) {
+    ThrowInputError("--renderer {}: {}", ToString(r), e.message());
+  }
+}
+
+void CliViewSession::RenderInto(const ResolvedView& view, RenderOutput* out) {
+  renderer();  // made, or refused naming --renderer
+  try {
+    session_.RenderInto(view, flags_.renderer.choice(), out);
+  } catch (const GlError& e) {  // e.g. views beyond the GPU's texture limits
+    ThrowInputError("--renderer {}: {}", flags_.renderer.name, e.what());
+  } catch (const ParameterError& e) {
+    if (e.parameter() != "renderer") throw;
+    ThrowInputError("--renderer {}: {} (use --renderer coherent or raytrace)", flags_.renderer.name,
+                    e.message());
+  }
+}
+
+RenderOutput CliViewSession::Render(const ResolvedView& view) {
+  RenderOutput out;
+  RenderInto(view, &out);
+  return out;
 }
 
 namespace {

@@ -16,6 +16,7 @@
 
 #include "analysis_flags.h"
 #include "cli_common.h"
+#include "drlf/view/session.h"
 #include "drlf/view/view.h"
 #include "flags_schema.h"
 
@@ -32,23 +33,11 @@ struct RendererFlags {
   ViewRenderer choice() const { return choice_; }
   RendererKind kind() const { return KindOf(choice_); }
   bool gl_accumulate() const { return choice_ == ViewRenderer::kGlAccumulate; }
-  // Renders with the chosen renderer, made on first use and kept (an OpenGL context is made once
-  // per command). InputError naming --renderer when the OpenGL renderer cannot get an EGL context
-  // or cannot draw these settings.
-  RenderOutput Render(const LightField& lf, const DesiredCamera& camera,
-                      const RenderSettings& settings) const;
-  void RenderInto(const LightField& lf, const DesiredCamera& camera, const RenderSettings& settings,
-                  RenderOutput* out) const;
-  const Renderer& Get() const;
 
  private:
   ViewRenderer choice_ = ViewRenderer::kCoherent;
   CLI::Option* option_ = nullptr;
-  mutable std::shared_ptr<Renderer> renderer_;
 };
-// A renderer of this name from the registry; InputError naming --renderer when it cannot be made
-// here.
-std::unique_ptr<Renderer> MakeCliRenderer(ViewRenderer r);
 
 // The flag groups a command takes.
 struct ViewGroups {
@@ -107,23 +96,19 @@ struct ViewFlags {
   // with a warning when that is not the one --renderer named.
   void UseSessionRenderer();
 
-  // The view for lf: camera, excluded mask, focal surface (scoring a plane set with a progress
-  // bar) and aperture. Errors name the flag or the view file that gave the bad value.
-  ResolvedView Resolve(const LightField& lf) const;
-  // Parts of it, for commands that need only some.
+  // Parts of the view for lf, for commands that do not render it (CliViewSession resolves and
+  // renders a view). Errors name the flag or the view file that gave the bad value.
   DesiredCamera MakeCamera(const LightField& lf) const;
   Aperture MakeAperture() const;
   Vignetting vignetting_mode() const { return view_.aperture.vignetting; }
   std::vector<uint8_t> MakeExcluded(const LightField& lf) const;
-  FocalSurface MakeFocus(const LightField& lf, const DesiredCamera& camera,
-                         std::string* description) const;
-  std::string DescribeAperture() const;
 
   // Writes --save-view (when given): the view with its camera as resolved (exactly), and the
   // default focus made explicit, so `--view` of the file renders the same frame bit for bit.
   void SaveView(const LightField& lf, const ResolvedView& resolved) const;
 
  private:
+  friend class CliViewSession;
   bool Given(const char* flag) const;
   // A ParameterError from the library in the terms of whoever gave the value: the flag, or the
   // view file when no flag gave that field.
@@ -136,6 +121,37 @@ struct ViewFlags {
   ViewGroups groups_;
   View view_;
   bool aperture_defaulted_ = false;  // no aperture flag and no view file
+};
+
+// The session a command renders its views through (view/session.h), one per run: the light field
+// the flags loaded, its focal surface kept while a view's focus stays the same and the renderer
+// made once (an OpenGL context once per command), with the library's errors in flag terms.
+class CliViewSession {
+ public:
+  CliViewSession(const ViewFlags& flags, std::shared_ptr<const LightField> lf);
+
+  const LightField& light_field() const { return session_.light_field(); }
+  ViewSession& session() { return session_; }
+
+  // The view the command line describes for the light field (ViewFlags::ViewFor), resolved: camera,
+  // excluded mask, focal surface (scoring a plane set with a progress bar) and aperture. Errors
+  // name the flag or the view file that gave the bad value.
+  ResolvedView Resolve();
+  // Another view of the command's (a sweep's frame: the command line's view with its own focus).
+  ResolvedView Resolve(const View& view);
+
+  // The renderer the flags chose (--renderer or the view file's; the ray tracer for a plane set
+  // after ViewFlags::UseSessionRenderer), made on first use and kept. InputError naming
+  // --renderer when it cannot be made here (no OpenGL).
+  const Renderer& renderer();
+  // Renders a resolved view with it (reusing *out's images). InputError naming --renderer when the
+  // OpenGL renderer cannot get an EGL context or cannot draw these settings.
+  void RenderInto(const ResolvedView& view, RenderOutput* out);
+  RenderOutput Render(const ResolvedView& view);
+
+ private:
+  const ViewFlags& flags_;
+  ViewSession session_;
 };
 
 // --focus-depth and --focus-disparity for commands that take only a plane parallel to C (epi):

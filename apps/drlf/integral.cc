@@ -120,13 +120,15 @@ void RunIntegral(IntegralCliOptions& opt) {
   std::optional<double> width;
   if (!opt.width.empty()) width = ParsePositive("--array-width", opt.width, 1e9);
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  CliViewSession session(opt.view,
+                         std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+  const LightField& lf = session.light_field();
   DRLF_LOG_INFO("lens array {}", array.Describe());
   // The view: with --view, its camera places the sheet (Section 9.3: the viewer's camera feeds
   // the autostereoscopic renderer); otherwise the default view does. With a plane set (Section
   // 4.3) every print pixel's ray takes its best-scoring plane; the plane the camera's central ray
   // picks places the sheet.
-  const ResolvedView view = opt.view.Resolve(lf);
+  const ResolvedView view = session.Resolve();
   const RenderSettings& settings = view.settings;
   const std::string& focus = view.focus_description;
   ArrayPlacement placement;
@@ -147,7 +149,7 @@ void RunIntegral(IntegralCliOptions& opt) {
   DRLF_LOG_INFO("focus: {}; sheet at {} ({:.4g} world units wide)", focus,
                 FormatVec(placement.centre), placement.world_per_mm * array.spec().width_mm);
 
-  const Renderer& renderer = opt.view.renderer.Get();
+  const Renderer& renderer = session.renderer();
   IntegralOptions io;
   io.show_progress = !Globals().quiet;
   // One OpenGL context serves one thread; the CPU renderers take lenslets concurrently.

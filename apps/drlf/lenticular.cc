@@ -50,11 +50,13 @@ void RunLenticular(LenticularCliOptions& opt) {
     opt.view.Validate();
     const int n =
         opt.views.empty() ? DefaultLenticularViews(array) : ParseInt("--views", opt.views, 2, 256);
-    const LightField lf = opt.view.Load(opt.input, opt.loader);
-    const ResolvedView view = opt.view.Resolve(lf);
+    CliViewSession session(
+        opt.view, std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+    const LightField& lf = session.light_field();
+    const ResolvedView view = session.Resolve();
     const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
     DRLF_LOG_INFO("{} views for {} ({})", n, array.Describe(), view.focus_description);
-    print = RenderLenticular(lf, array, n, co, view.settings, opt.view.renderer.Get());
+    print = RenderLenticular(lf, array, n, co, view.settings, session.renderer());
   }
   WriteOptions w = OutputImageOptions();
   w.dpi = array.spec().dpi;

@@ -44,15 +44,17 @@ void RunQuilt(QuiltCliOptions& opt) {
       (QuiltFileStem(stem.filename().string(), layout.cols, layout.rows, layout.aspect) + ext);
   CheckImageOutput("-o", out);
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
-  const ResolvedView view = opt.view.Resolve(lf);
+  CliViewSession session(opt.view,
+                         std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+  const LightField& lf = session.light_field();
+  const ResolvedView view = session.Resolve();
   const RenderSettings& settings = view.settings;
   const std::string& focus = view.focus_description;
   const QuiltCameraOptions co = ViewCameraOptions(lf, opt.view, view, opt.from, opt.to);
   const auto cameras = QuiltCameras(lf, layout, co);
   DRLF_LOG_INFO("{} views of {}x{} converging at {:.4g} camera spacings ({})", layout.views(),
                 layout.tile_width(), layout.tile_height(), co.focus_depth, focus);
-  const Renderer& renderer = opt.view.renderer.Get();
+  const Renderer& renderer = session.renderer();
   const Image quilt = RenderQuilt(lf, layout, cameras, settings, renderer, !Globals().quiet);
   WriteOptions w = OutputImageOptions();
   WriteImagesAtomically({{out, &quilt, w}});

@@ -34,7 +34,9 @@ void RunRender(RenderOptions& opt) {
   // beyond what OpenGL's homographies of one plane draw.
   opt.view.UseSessionRenderer();
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  CliViewSession session(opt.view,
+                         std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+  const LightField& lf = session.light_field();
   if (opt.dry_run) {
     // Everything checked, nothing rendered or written: the view as a view file would hold it.
     std::printf("%s\n", ViewToJson(ViewToSave(lf, opt.view.ViewFor(lf), opt.view.MakeCamera(lf)),
@@ -43,7 +45,7 @@ void RunRender(RenderOptions& opt) {
                             .c_str());
     return;
   }
-  const ResolvedView view = opt.view.Resolve(lf);
+  const ResolvedView view = session.Resolve();
   const DesiredCamera& camera = view.camera;
   DRLF_LOG_INFO("focus: {}", view.focus_description);
   DRLF_LOG_INFO("aperture: {}", view.aperture_description);
@@ -51,7 +53,7 @@ void RunRender(RenderOptions& opt) {
                 FormatVec(camera.projection().centre()));
 
   const auto start = std::chrono::steady_clock::now();
-  const RenderOutput result = opt.view.renderer.Render(lf, camera, view.settings);
+  const RenderOutput result = session.Render(view);
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   DRLF_LOG_INFO("rendered {}x{} in {:.3f} s", camera.width(), camera.height(), secs);

@@ -38,7 +38,7 @@ struct SweepOptions {
 
 struct Frame {
   double depth = 0, disparity = 0;
-  FocalPlane plane;
+  ViewFocus focus;  // the plane parallel to C at that depth or disparity
 };
 
 std::vector<std::string> SplitColon(const std::string& s) {
@@ -70,8 +70,7 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
     for (int i = 0; i < n; ++i) {
       const double q = qn + (qf - qn) * Fraction(i, n);
       const double z = q == 0 ? std::numeric_limits<double>::infinity() : 1.0 / q;
-      frames.push_back({z, lf.disparity_model().DisparityFromDepth(z),
-                        FocalPlane::ParallelToSurface(lf.surface(), z)});
+      frames.push_back({z, lf.disparity_model().DisparityFromDepth(z), FocusDepth{z}});
     }
     *mode = "depths";
     return frames;
@@ -96,8 +95,7 @@ std::vector<Frame> PlanFrames(const SweepOptions& opt, const LightField& lf, std
   }
   for (int i = 0; i < n; ++i) {
     const double d = a + (b - a) * Fraction(i, n);
-    frames.push_back(
-        {lf.disparity_model().DepthFromDisparity(d), d, FocalPlane::AtDisparity(lf, d)});
+    frames.push_back({lf.disparity_model().DepthFromDisparity(d), d, FocusDisparity{d}});
   }
   *mode = "disparities";
   return frames;
@@ -197,15 +195,25 @@ void RunSweep(SweepOptions& opt) {
   const int fps = ParseInt("--fps", opt.fps, 1, 120);
   CheckOutputFolder(opt.output, OutputFolderPolicy());
 
-  const LightField lf = opt.view.Load(opt.input, opt.loader);
+  // One session for the frames: the renderer (an OpenGL context) is made once.
+  CliViewSession session(opt.view,
+                         std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
+  const LightField& lf = session.light_field();
   std::string mode;
   const std::vector<Frame> frames = PlanFrames(opt, lf, &mode);
-  const DesiredCamera camera = opt.view.MakeCamera(lf);
-  RenderSettings settings;
-  settings.aperture = opt.view.MakeAperture();
-  settings.vignetting = opt.view.vignetting_mode();
-  settings.excluded = opt.view.MakeExcluded(lf);
-  DRLF_LOG_INFO("aperture: {}", opt.view.DescribeAperture());
+  // Frame i is the command line's view with the sweep's plane i as its focus.
+  const View view = opt.view.ViewFor(lf);
+  auto frame_view = [&](size_t i) {
+    View v = view;
+    v.focus = frames[i].focus;
+    return v;
+  };
+  // The first frame checks the view before anything is written; its camera and aperture are every
+  // frame's.
+  const ResolvedView first = session.Resolve(frame_view(0));
+  const DesiredCamera& camera = first.camera;
+  const RenderSettings& settings = first.settings;
+  DRLF_LOG_INFO("aperture: {}", first.aperture_description);
 
   const int digits = std::max<int>(3, static_cast<int>(std::to_string(frames.size() - 1).size()));
   auto frame_name = [&](size_t i) { return fmt::format("frame_{:0{}d}.png", i, digits); };
@@ -222,8 +230,7 @@ void RunSweep(SweepOptions& opt) {
     for (size_t i = 0; i < frames.size(); ++i) {
       // Stop between frames on Ctrl-C, so that the staged folder is removed (no partial output).
       if (Interrupted()) ThrowInputError("interrupted; {} left unchanged", opt.output);
-      settings.focal = frames[i].plane;
-      const RenderOutput result = opt.view.renderer.Render(lf, camera, settings);
+      const RenderOutput result = session.Render(session.Resolve(frame_view(i)));
       WriteImage(staged.path() / frame_name(i), result.color, write);
       list.push_back({{"index", i},
                       {"file", frame_name(i)},
@@ -245,7 +252,7 @@ void RunSweep(SweepOptions& opt) {
   nlohmann::json j;
   j["light_field"] = opt.input;
   j["range"] = mode;
-  const ViewAperture& va = opt.view.view().aperture;
+  const ViewAperture& va = view.aperture;
   j["aperture"] = {
       {"shape", va.shape == ApertureShape::kImage ? va.image.string() : ToString(va.shape)},
       {"size", settings.aperture.size()},
