@@ -48,6 +48,7 @@ void RunLenticular(LenticularCliOptions& opt) {
   } else {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
     opt.view.Validate();
+    opt.view.UseSessionRenderer();  // a plane set (a view file's) is ray traced
     const int n =
         opt.views.empty() ? DefaultLenticularViews(array) : ParseInt("--views", opt.views, 2, 256);
     CliViewSession session(

@@ -89,13 +89,6 @@ void RejectCameraKeywords(const char* function, const py::dict& kw) {
                            "view file) whose camera places them");
 }
 
-// The view as the autostereoscopic commands render it: a plane set (Section 4.3) is ray traced.
-View ViewForPrints(const PyLightField& l, const py::object& view, const py::dict& kw) {
-  View v = ViewForLightField(ViewFromKeywords(l, view, kw), *l.lf);
-  v.renderer = ViewSession::RendererFor(v);
-  return v;
-}
-
 // Runs a render; an OpenGL failure is a bad renderer argument, as in LightField.render.
 template <typename F>
 Image Rendered(F&& render) {
@@ -129,12 +122,12 @@ struct CameraLine {
   ResolvedView resolved;
   QuiltCameraOptions cameras;
 };
-CameraLine ResolveCameraLine(const LightField& lf, const View& v, bool names_camera,
+CameraLine ResolveCameraLine(ViewSession& session, const View& v, bool names_camera,
                              std::optional<double> s_min, std::optional<double> s_max) {
-  CameraLine line{ResolveView(lf, v), {}};
+  CameraLine line{session.Resolve(v), {}};
   const ResolvedView& r = line.resolved;
-  line.cameras = QuiltCameraOptionsForView(lf, r.settings.focal, names_camera ? &r.camera : nullptr,
-                                           s_min, s_max);
+  line.cameras = QuiltCameraOptionsForView(session.light_field(), r.settings.focal,
+                                           names_camera ? &r.camera : nullptr, s_min, s_max);
   return line;
 }
 
@@ -200,11 +193,15 @@ void DefIntegral(LightFieldClass& lf_class) {
         }
         RejectCameraKeywords("integral", kw);
         const bool names_camera = !view.is_none();
-        const View v = ViewForPrints(l, view, kw);
+        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
         Image print;
         {
           py::gil_scoped_release release;
-          const ResolvedView r = ResolveView(lf, v);
+          // As every front end renders a view: through a session (a plane set, Section 4.3, is ray
+          // traced).
+          ViewSession session(l.lf);
+          const ViewRenderer renderer = ViewSession::RendererFor(v);
+          const ResolvedView r = session.Resolve(v);
           ArrayPlacement placement;
           try {
             placement = PlacementForView(lf, array, r.settings.focal,
@@ -217,10 +214,9 @@ void DefIntegral(LightFieldClass& lf_class) {
           IntegralOptions io;
           io.show_progress = false;
           // One OpenGL context serves one thread; the CPU renderers take lenslets concurrently.
-          io.parallel_lenslets =
-              v.renderer != ViewRenderer::kGl && v.renderer != ViewRenderer::kGlAccumulate;
+          io.parallel_lenslets = KindOf(renderer) != RendererKind::kGl;
           print = Rendered([&] {
-            return RenderIntegral(lf, array, placement, r.settings, RendererFor(v.renderer), io);
+            return RenderIntegral(lf, array, placement, r.settings, session.renderer(renderer), io);
           });
         }
         return TakeImage(std::move(print), false);
@@ -260,7 +256,8 @@ void DefQuilt(LightFieldClass& lf_class) {
         Image quilt;
         {
           py::gil_scoped_release release;
-          const CameraLine line = ResolveCameraLine(lf, v, !view.is_none(), s_min, s_max);
+          ViewSession session(l.lf);
+          const CameraLine line = ResolveCameraLine(session, v, !view.is_none(), s_min, s_max);
           std::vector<DesiredCamera> cameras;
           try {
             cameras = QuiltCameras(lf, layout, line.cameras);
@@ -268,8 +265,8 @@ void DefQuilt(LightFieldClass& lf_class) {
             throw std::invalid_argument(std::string("s_min, s_max: ") + e.what());
           }
           quilt = Rendered([&] {
-            return RenderQuilt(lf, layout, cameras, line.resolved.settings, RendererFor(v.renderer),
-                               false);
+            return RenderQuilt(lf, layout, cameras, line.resolved.settings,
+                               session.renderer(ViewSession::RendererFor(v)), false);
           });
         }
         return TakeImage(std::move(quilt), false);
@@ -315,10 +312,11 @@ void DefLenticular(py::module_& m, LightFieldClass& lf_class) {
         Image print;
         {
           py::gil_scoped_release release;
-          const CameraLine line = ResolveCameraLine(lf, v, !view.is_none(), s_min, s_max);
+          ViewSession session(l.lf);
+          const CameraLine line = ResolveCameraLine(session, v, !view.is_none(), s_min, s_max);
           print = Rendered([&] {
             return RenderLenticular(lf, array, n, line.cameras, line.resolved.settings,
-                                    RendererFor(v.renderer));
+                                    session.renderer(ViewSession::RendererFor(v)));
           });
         }
         return TakeImage(std::move(print), false);
