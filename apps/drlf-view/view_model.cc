@@ -18,11 +18,14 @@ namespace drlf::viewer {
 namespace fs = std::filesystem;
 
 const char* FocusTypeName(const ViewFocus& f) {
-  static const char* kNames[] = {"default", "depth",     "disparity", "plane",
-                                 "points",  "depth_map", "plane_set"};
-  if (const auto* m = std::get_if<FocusMap>(&f))
-    return m->disparity ? "disparity_map" : "depth_map";
-  return kNames[f.index()];
+  return std::visit(
+      Overloaded{
+          [](const FocusDefault&) { return "default"; }, [](const FocusDepth&) { return "depth"; },
+          [](const FocusDisparity&) { return "disparity"; },
+          [](const FocusPlane&) { return "plane"; }, [](const FocusPoints&) { return "points"; },
+          [](const FocusMap& m) { return m.disparity ? "disparity_map" : "depth_map"; },
+          [](const FocusPlaneSet&) { return "plane_set"; }},
+      f);
 }
 
 const char* const* ShapeNames() {
@@ -186,22 +189,28 @@ void ViewModel::ApplyKey(const KeyView& k) {
   nav = k.camera;
   view = k.view;
   // The panel follows the key's focus (view.focus is already the key's).
-  if (const auto* d = std::get_if<FocusDisparity>(&k.view.focus)) {
-    focus_disparity = d->disparity;
-    focus_mode = FocusMode::kPlane;
-    tilted = false;
-  } else if (const auto* p = std::get_if<FocusPoints>(&k.view.focus)) {
-    points = p->points;
-    focus_mode = FocusMode::kPoints;
-  } else if (const auto* set = std::get_if<FocusPlaneSet>(&k.view.focus)) {
-    plane_set = *set;
-    focus_mode = FocusMode::kPlaneSet;
-  } else if (const auto* m = std::get_if<FocusMap>(&k.view.focus)) {
-    map = *m;
-    focus_mode = FocusMode::kMap;
-  } else {
-    focus_mode = FocusMode::kFile;
-  }
+  std::visit(Overloaded{[&](const FocusDisparity& d) {
+                          focus_disparity = d.disparity;
+                          focus_mode = FocusMode::kPlane;
+                          tilted = false;
+                        },
+                        [&](const FocusPoints& p) {
+                          points = p.points;
+                          focus_mode = FocusMode::kPoints;
+                        },
+                        [&](const FocusPlaneSet& set) {
+                          plane_set = set;
+                          focus_mode = FocusMode::kPlaneSet;
+                        },
+                        [&](const FocusMap& m) {
+                          map = m;
+                          focus_mode = FocusMode::kMap;
+                        },
+                        // Shown as the file's focus (the panel has no control for them).
+                        [&](const FocusDefault&) { focus_mode = FocusMode::kFile; },
+                        [&](const FocusDepth&) { focus_mode = FocusMode::kFile; },
+                        [&](const FocusPlane&) { focus_mode = FocusMode::kFile; }},
+             k.view.focus);
   Changed();
 }
 

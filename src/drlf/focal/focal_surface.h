@@ -12,6 +12,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/overloaded.h"
 
 namespace drlf {
 
@@ -130,20 +131,27 @@ class FocalSurfaceSet {
 using FocalSurface = std::variant<FocalPlane, std::shared_ptr<const DepthMapSurface>,
                                   std::shared_ptr<const FocalSurfaceSet>>;
 
-// One-line dispatch over the closed family.
+// One-line dispatch over the closed family (every alternative handled: a new one is a compile
+// error here).
 inline std::optional<Vec4> Intersect(const FocalSurface& surface, const Ray& ray) {
-  if (const auto* p = std::get_if<FocalPlane>(&surface)) return p->Intersect(ray);
-  if (const auto* m = std::get_if<std::shared_ptr<const DepthMapSurface>>(&surface))
-    return (*m)->Intersect(ray);
-  return std::get<std::shared_ptr<const FocalSurfaceSet>>(surface)->Intersect(ray);
+  return std::visit(
+      Overloaded{
+          [&](const FocalPlane& p) { return p.Intersect(ray); },
+          [&](const std::shared_ptr<const DepthMapSurface>& m) { return m->Intersect(ray); },
+          [&](const std::shared_ptr<const FocalSurfaceSet>& s) { return s->Intersect(ray); }},
+      surface);
 }
 
 // T_F; for a set, that of its first plane (a set has no single (f, g) parameterisation).
 inline Vec4 WorldFromFg(const FocalSurface& surface, double f, double g) {
-  if (const auto* p = std::get_if<FocalPlane>(&surface)) return p->world_from_fg(f, g);
-  if (const auto* m = std::get_if<std::shared_ptr<const DepthMapSurface>>(&surface))
-    return (*m)->world_from_fg(f, g);
-  return std::get<std::shared_ptr<const FocalSurfaceSet>>(surface)->plane(0).world_from_fg(f, g);
+  return std::visit(Overloaded{[&](const FocalPlane& p) { return p.world_from_fg(f, g); },
+                               [&](const std::shared_ptr<const DepthMapSurface>& m) {
+                                 return m->world_from_fg(f, g);
+                               },
+                               [&](const std::shared_ptr<const FocalSurfaceSet>& s) {
+                                 return s->plane(0).world_from_fg(f, g);
+                               }},
+                    surface);
 }
 
 // The set, or nullptr when the surface is a single plane or depth map.

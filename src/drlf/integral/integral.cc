@@ -16,6 +16,7 @@
 #include "drlf/lightfield/json_reader.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
+#include "drlf/util/overloaded.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
 
@@ -28,30 +29,36 @@ std::string ToString(SceneSide side) {
 
 SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placement) {
   const Vec3 into = placement.rotation.row(2).transpose();
-  if (const auto* plane = std::get_if<FocalPlane>(&focal)) {
-    const double lambda = plane->plane().Lambda(Ray{placement.centre, into});
-    return std::isfinite(lambda) && lambda < 0 ? SceneSide::kInFront : SceneSide::kBehind;
-  }
-  // A focal surface set: the side of its plane nearest the sheet along the sheet's axis (the
-  // plane the sheet sits on when it is placed on the focus).
-  if (const FocalSurfaceSet* set = AsSet(focal)) {
-    size_t nearest = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < set->size(); ++k) {
-      const double lambda = std::abs(set->plane(k).plane().Lambda(Ray{placement.centre, into}));
-      if (lambda < best) {
-        best = lambda;
-        nearest = k;
-      }
-    }
-    return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
-  }
-  // A depth map: the side of the point its reference camera sees at the middle of its depths.
-  const auto& map = *std::get<std::shared_ptr<const DepthMapSurface>>(focal);
-  const Vec3 p =
-      map.reference().Unproject(0.5 * (map.depth().width() - 1), 0.5 * (map.depth().height() - 1),
-                                0.5 * (map.min_depth() + map.max_depth()));
-  return into.dot(p - placement.centre) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
+  const Ray axis{placement.centre, into};
+  return std::visit(
+      Overloaded{
+          [&](const FocalPlane& plane) {
+            const double lambda = plane.plane().Lambda(axis);
+            return std::isfinite(lambda) && lambda < 0 ? SceneSide::kInFront : SceneSide::kBehind;
+          },
+          // A focal surface set: the side of its plane nearest the sheet along the sheet's axis
+          // (the plane the sheet sits on when it is placed on the focus).
+          [&](const std::shared_ptr<const FocalSurfaceSet>& set) {
+            size_t nearest = 0;
+            double best = std::numeric_limits<double>::infinity();
+            for (size_t k = 0; k < set->size(); ++k) {
+              const double lambda = std::abs(set->plane(k).plane().Lambda(axis));
+              if (lambda < best) {
+                best = lambda;
+                nearest = k;
+              }
+            }
+            return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
+          },
+          // A depth map: the side of the point its reference camera sees at the middle of its
+          // depths.
+          [&](const std::shared_ptr<const DepthMapSurface>& map) {
+            const Vec3 p = map->reference().Unproject(0.5 * (map->depth().width() - 1),
+                                                      0.5 * (map->depth().height() - 1),
+                                                      0.5 * (map->min_depth() + map->max_depth()));
+            return into.dot(p - placement.centre) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
+          }},
+      focal);
 }
 
 namespace {
