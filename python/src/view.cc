@@ -334,13 +334,7 @@ PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py:
 }
 
 py::list SchemaRows(const std::string& name) {
-  Schema schema;
-  if (name == "view")
-    schema = Schema::kView;
-  else if (name == "depth")
-    schema = Schema::kDepth;
-  else
-    ThrowValue("name", "expected 'view' or 'depth', got '" + name + "'");
+  const Schema schema = kSchemaNames.Parse(name, "name");
   static const char* kKinds[] = {"number", "integer", "enum", "flag",
                                  "vector", "camera",  "path", "alternative"};
   py::list rows;
@@ -368,9 +362,14 @@ py::list SchemaRows(const std::string& name) {
   return rows;
 }
 
+namespace {
+void BindRendering(py::module_& m);
+}  // namespace
+
 void BindView(py::module_& m) {
   m.def("schema", &SchemaRows, py::arg("name") = "view",
-        R"(The schema of a view ('view') or of lf.depth's options ('depth'): one dict per field with
+        R"(The schema of a view ('view'), of lf.depth's options ('depth') or of lf.autofocus' and
+lf.click_to_focus' ('autofocus'): one dict per field with
 its view.json path, `drlf` flag, Python keyword, kind, default, help, and where they apply its
 range (lo, hi, lo_open, hi_open, inf_ok, nonzero), unit, accepted names and a widget's range. Every
 front end reads the same table (docs/view.md).)");
@@ -470,7 +469,13 @@ file's): view.replace(aperture_size=3).)")
             pv.aperture_given = t[1].cast<bool>();
             return pv;
           }));
+  BindRendering(m);
+}
 
+namespace {
+
+// LightField.render and the renders of many views (every one through a ViewSession).
+void BindRendering(py::module_& m) {
   py::class_<PyLightField, std::shared_ptr<PyLightField>> lf_class(
       m.attr("LightField").cast<py::class_<PyLightField, std::shared_ptr<PyLightField>>>());
   lf_class.def(
@@ -546,5 +551,7 @@ the disparity chosen, so saving it and rendering the file gives the same frame a
       py::arg("lf"), py::arg("view"), py::arg("repeats"),
       "Seconds per render of the same view, timed in C++ (the benchmark's baseline).");
 }
+
+}  // namespace
 
 }  // namespace drlf::python

@@ -94,8 +94,21 @@ def test_keywords_and_enum_names_are_the_schemas():
     assert row("aperture.size")["range"][:4] == (0.0, 1000.0, True, False)
     depth = {r["keyword"]: r for r in drlf.schema("depth")}
     assert depth["planes"]["default"] == "64"
-    with pytest.raises(ValueError, match="expected 'view' or 'depth'"):
+    with pytest.raises(ValueError, match="^name: expected view, depth or autofocus, got 'nope'"):
         drlf.schema("nope")
+
+
+def test_autofocus_keywords_and_defaults_are_the_schemas():
+    """lf.autofocus and lf.click_to_focus take the autofocus rows' keywords, with their defaults."""
+    import re
+    docs = drlf.LightField.autofocus.__doc__ + drlf.LightField.click_to_focus.__doc__
+    for r in drlf.schema("autofocus"):
+        if not r["keyword"]:
+            continue
+        m = re.search(r"\b%s: [^=,)]+?(?: = ([^,)]+))?[,)]" % r["keyword"], docs)
+        assert m, f"lf.autofocus/click_to_focus take no {r['keyword']}"
+        if r["default"]:
+            assert m.group(1) == r["default"], (r["keyword"], m.group(1), r["default"])
 
 
 def test_core_stub_view_keywords_are_the_schemas():

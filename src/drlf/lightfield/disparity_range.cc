@@ -60,16 +60,11 @@ bool Normalise(std::array<float, kPatchSize>* p) {
 
 }  // namespace
 
-std::optional<DisparityRangeEstimate> EstimateDisparityRange(const LightField& lf, int reference) {
-  if (lf.size() < 2) return std::nullopt;
-  const int ref = reference < 0 ? lf.CentreCamera() : reference;
-  if (ref >= static_cast<int>(lf.size()))
-    ThrowInvalidArgument("EstimateDisparityRange: no camera {}", ref);
-  const DataCamera& rc = lf.camera(ref);
-  const int W = rc.image.width(), H = rc.image.height();
-  if (W < 24 || H < 24) return std::nullopt;
+namespace {
 
-  // The outer cameras: smallest and largest s, smallest and largest t (distinct from ref).
+// The outer cameras: smallest and largest s, smallest and largest t (distinct from ref).
+std::vector<int> OuterCameras(const LightField& lf, int ref) {
+  const DataCamera& rc = lf.camera(ref);
   std::vector<int> outer;
   for (int axis = 0; axis < 2; ++axis) {
     int lo = ref, hi = ref;
@@ -85,23 +80,19 @@ std::optional<DisparityRangeEstimate> EstimateDisparityRange(const LightField& l
     for (int c : {lo, hi})
       if (c != ref && std::find(outer.begin(), outer.end(), c) == outer.end()) outer.push_back(c);
   }
-  if (outer.empty()) return std::nullopt;
+  return outer;
+}
 
-  const Gray g(rc.image);
-  std::vector<Gray> views;
-  for (int c : outer) {
-    if (lf.camera(c).image.width() < 24 || lf.camera(c).image.height() < 24) return std::nullopt;
-    views.emplace_back(lf.camera(c).image);
-  }
+struct Point {
+  int x, y;
+  float strength;
+};
 
-  // Textured points: per cell, the pixel with the largest least eigenvalue of the structure
-  // tensor (Shi and Tomasi), kept when it is at least 2% of the 90th percentile over cells.
+// Textured points: per cell, the pixel with the largest least eigenvalue of the structure
+// tensor (Shi and Tomasi), the strongest of each cell.
+std::vector<Point> CellPoints(const Gray& g, int W, int H) {
   const int margin = kPatch + 4;
   const int cell = std::max(12, std::min(W, H) / 20);
-  struct Point {
-    int x, y;
-    float strength;
-  };
   std::vector<Point> cells;
   for (int cy = margin; cy + cell <= H - margin; cy += cell)
     for (int cx = margin; cx + cell <= W - margin; cx += cell) {
@@ -123,6 +114,32 @@ std::optional<DisparityRangeEstimate> EstimateDisparityRange(const LightField& l
         }
       if (best.strength > 0) cells.push_back(best);
     }
+  return cells;
+}
+
+}  // namespace
+
+std::optional<DisparityRangeEstimate> EstimateDisparityRange(const LightField& lf, int reference) {
+  if (lf.size() < 2) return std::nullopt;
+  const int ref = reference < 0 ? lf.CentreCamera() : reference;
+  if (ref >= static_cast<int>(lf.size()))
+    ThrowInvalidArgument("EstimateDisparityRange: no camera {}", ref);
+  const DataCamera& rc = lf.camera(ref);
+  const int W = rc.image.width(), H = rc.image.height();
+  if (W < 24 || H < 24) return std::nullopt;
+
+  const std::vector<int> outer = OuterCameras(lf, ref);
+  if (outer.empty()) return std::nullopt;
+
+  const Gray g(rc.image);
+  std::vector<Gray> views;
+  for (int c : outer) {
+    if (lf.camera(c).image.width() < 24 || lf.camera(c).image.height() < 24) return std::nullopt;
+    views.emplace_back(lf.camera(c).image);
+  }
+
+  // Textured points, kept when at least 2% of the 90th percentile over cells.
+  const std::vector<Point> cells = CellPoints(g, W, H);
   if (cells.empty()) return std::nullopt;
   std::vector<float> strengths;
   for (const Point& p : cells) strengths.push_back(p.strength);
