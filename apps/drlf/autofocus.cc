@@ -108,7 +108,7 @@ Command AddAutofocusCommand(CLI::App& parent) {
   drlf autofocus sample --pixel 160,120                   # click-to-focus
   drlf autofocus ../shared/data/stanford-lego-knights-17x17 --planes 3:-1:24 --disparity \
       --aperture-size 10)");
-  return {app, [opt] { RunAutofocus(*opt); }};
+  return {app, [opt = opt] { RunAutofocus(*opt); }};
 }
 
 }  // namespace drlf::cli

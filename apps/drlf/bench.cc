@@ -218,7 +218,7 @@ Examples:
   drlf bench sample --renderer gl-accum              # OpenGL, accumulation-buffer method
   drlf bench sample --focus-disparity 0.75 --aperture disc --aperture-size 4 --frames 50
   drlf --threads 1 bench sample --renderer raytrace --frames 3)");
-  return {app, [opt] { RunBench(*opt); }};
+  return {app, [opt = opt] { RunBench(*opt); }};
 }
 
 }  // namespace drlf::cli

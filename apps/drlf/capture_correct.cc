@@ -494,7 +494,7 @@ Examples:
   drlf capture-correct dng/ --dark dng_darks/ --flat flat.dng -o views
   drlf capture-correct nef/ --demosaic ahd --white-balance daylight --color camera -o views
   drlf rectify views --grid 16x16 -o lf)");
-  return {app, [opt] { RunCaptureCorrect(*opt); }};
+  return {app, [opt = opt] { RunCaptureCorrect(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -67,7 +67,7 @@ Examples:
   drlf convert ../shared/data/stanford-lego-knights-17x17 -o knights.drlfcache
   drlf render knights.drlfcache -o knights.png --focus-disparity 1 --aperture disc --aperture-size 8
   drlf info toys)");
-  return {app, [opt] { RunConvert(*opt); }};
+  return {app, [opt = opt] { RunConvert(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -200,7 +200,7 @@ Command AddDepthCommand(CLI::App& parent) {
   drlf depth sample -o plain.pfm --method wta --cost variance --aggregate box \
       --aggregate-radius 3 --median-radius 0 --no-refine --filter bilinear  # the plain sweep
   drlf evaluate-depth backgammon.pfm ../shared/data/hci-backgammon/gt_disp_lowres.pfm)");
-  return {app, [opt] { RunDepth(*opt); }};
+  return {app, [opt = opt] { RunDepth(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -397,7 +397,7 @@ Examples:
       --sheared epi_sheared.png --figure fig5-4.png
   drlf epi ../shared/data/hci-backgammon --row 4 --v 260 -o epi.png --feature 90,350 --sheared tilted.png
   drlf epi sample --col 8 --u 160 -o tv.png --focus-depth 40 --sheared tv_focused.png)");
-  return {app, [opt] { RunEpi(*opt); }};
+  return {app, [opt = opt] { RunEpi(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -82,7 +82,7 @@ Command AddEvaluateDepthCommand(CLI::App& parent) {
   app->footer(R"(Examples:
   drlf evaluate-depth backgammon.pfm ../shared/data/hci-backgammon/gt_disp_lowres.pfm
   drlf evaluate-depth backgammon.pfm gt.pfm --threshold 0.03 --error-map errors.png)");
-  return {app, [opt] { RunEvaluate(*opt); }};
+  return {app, [opt = opt] { RunEvaluate(*opt); }};
 }
 
 }  // namespace drlf::cli

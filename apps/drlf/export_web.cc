@@ -137,7 +137,7 @@ Examples:
   drlf export-web ../shared/data/stanford-lego-knights-17x17 -o knights-web --views 9x9 \
       --max-size 256 --budget-mb 8
   drlf export-web sample -o web-png --image-format png              # lossless atlases)");
-  return {app, [opt] { RunExportWeb(*opt); }};
+  return {app, [opt = opt] { RunExportWeb(*opt); }};
 }
 
 }  // namespace drlf::cli

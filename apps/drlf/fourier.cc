@@ -123,7 +123,7 @@ Examples:
   drlf fourier fig6-1 -o fig6-1
   drlf fourier fig6-2 -o fig6-2 --format pdf
   drlf fourier fig6-1 -o coarse --rows-step 32)");
-  return {app, [opt] { RunFourier(*opt); }};
+  return {app, [opt = opt] { RunFourier(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -198,7 +198,7 @@ The suggested focus range comes from the data set's known depth range when it ha
 is a disparity range derived from the image size. `drlf render` focuses in its middle by default,
 or on the data set's own default focus when it states one. "where from" says, for each quantity,
 whether the file names, a cfg, a manifest or HDF5 attributes stated it, or it was guessed.)");
-  return {app, [opt] { RunInfo(*opt); }};
+  return {app, [opt = opt] { RunInfo(*opt); }};
 }
 
 }  // namespace drlf::cli

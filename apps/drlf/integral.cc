@@ -225,7 +225,7 @@ Examples:
   drlf integral sample -o allfocus.png --focus-planes 14:120:16 --squash-to 4   # multi-focal
   drlf integral sample -o seen.png --view v.json            # the sheet where the view's camera looks
   drlf integral-view print.png --eye 0,0,300 -o seen.png --animate walk.gif)");
-  return {app, [opt] { RunIntegral(*opt); }};
+  return {app, [opt = opt] { RunIntegral(*opt); }};
 }
 
 }  // namespace drlf::cli

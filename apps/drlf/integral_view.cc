@@ -125,7 +125,7 @@ Examples:
   drlf integral-view print.png -o seen.png --eye-world 1,0,0    # from data camera position x=1
   drlf integral-view print.png -o seen.png --animate walk.gif --sweep 80 --frames 30
   drlf integral-view scan.png --lens hex300 --dpi 300 -o seen.png)");
-  return {app, [opt] { RunView(*opt); }};
+  return {app, [opt = opt] { RunView(*opt); }};
 }
 
 }  // namespace drlf::cli

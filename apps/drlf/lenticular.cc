@@ -96,7 +96,7 @@ Examples:
   drlf lenticular -o strip.png --test-strip --lens lpi60 --step 0.05
   drlf lenticular sample -o print.png --lens lpi60 --focus-depth 40          # 10 views at 600 dpi
   drlf lenticular sample -o print.tif --lens lpi75 --pitch 0.33889 --views 8 --focus-depth 40 --pdf print.pdf)");
-  return {app, [opt] { RunLenticular(*opt); }};
+  return {app, [opt = opt] { RunLenticular(*opt); }};
 }
 
 }  // namespace drlf::cli

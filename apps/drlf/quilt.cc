@@ -91,7 +91,7 @@ Examples:
   drlf quilt sample -o big --device 16-landscape --focus-depth 40 --aperture-size 3
   drlf quilt sample -o q --tiles 5x9 --size 4096x4096 --aspect 0.75 --from -5 --to 5 --focus-depth 30
   drlf info sample_qs8x6a0.75.png)");
-  return {app, [opt] { RunQuilt(*opt); }};
+  return {app, [opt = opt] { RunQuilt(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -91,7 +91,7 @@ Command AddRadianceCommand(CLI::App& parent) {
   app->footer(R"(Examples:
   drlf radiance sample --pixel 160,120 -o column.png --depths 20:110:5
   drlf radiance sample --pixel 40,60 -o column.png --depths 30:3:6 --disparity --camera-of 7,7)");
-  return {app, [opt] { RunRadiance(*opt); }};
+  return {app, [opt = opt] { RunRadiance(*opt); }};
 }
 
 }  // namespace drlf::cli

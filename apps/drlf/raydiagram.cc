@@ -149,7 +149,7 @@ A wider aperture averages more rows: points off the focal line blur, points on i
 Examples:
   drlf raydiagram -o fig5-1.png
   drlf raydiagram -o fig5-1.pdf --apertures 0.05,0.4,1.2)");
-  return {app, [opt] { RunDiagram(*opt); }};
+  return {app, [opt = opt] { RunDiagram(*opt); }};
 }
 
 }  // namespace drlf::cli

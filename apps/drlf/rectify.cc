@@ -228,7 +228,7 @@ Examples:
   drlf rectify captures/ --grid 32x32 --pattern 'img*.png' --focal-px 820 -o rect
   drlf rectify captures/ --grid 16x16 --common-rotation --warp -o rect-warped
   drlf render toys-rect -o toys.png --focus-disparity 8 --aperture disc --aperture-size 8)");
-  return {app, [opt] { RunRectify(*opt); }};
+  return {app, [opt = opt] { RunRectify(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -137,7 +137,7 @@ Examples:
   drlf render sample -o c.png --view v.json --aperture-size 3 # the view with a smaller aperture
   drlf render sample -o allfocus2.png --focus-planes 24:3:32 --focus-planes-disparity \
       --squash-to 8 --n-best 2 --shrink-aperture --aperture gaussian --aperture-size 4)");
-  return {app, [opt] { RunRender(*opt); }};
+  return {app, [opt = opt] { RunRender(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -56,7 +56,7 @@ Command AddSchemaCommand(CLI::App& parent) {
   app->footer(R"(Examples:
   drlf schema                 # the table of docs/view.md
   drlf schema depth --json)");
-  return {app, [opt] { RunSchema(*opt); }};
+  return {app, [opt = opt] { RunSchema(*opt); }};
 }
 
 }  // namespace drlf::cli

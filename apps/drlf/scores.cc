@@ -137,7 +137,7 @@ Command AddScoresCommand(CLI::App& parent) {
   drlf scores sample -o scores --planes 14:120:64 --squash-to 4     # Fig. 4-13 and 4-14
   drlf scores sample -o scores_mean --planes 14:120:16 --squash-to 4 --squash-function mean
   drlf scores ../shared/data/hci-backgammon -o hci-scores --planes 1:-2:32 --disparity)");
-  return {app, [opt] { RunScores(*opt); }};
+  return {app, [opt = opt] { RunScores(*opt); }};
 }
 
 }  // namespace drlf::cli

@@ -127,7 +127,7 @@ Examples:
   drlf epi ../shared/data/hci-backgammon --row 4 --v 260 -o epi.png
   drlf spectrum epi.png -o spectrum.png --disparity -1.5,0,0.5
   drlf spectrum epi.png -o spectrum.pdf --raw spectrum.exr)");
-  return {app, [opt] { RunSpectrum(*opt); }};
+  return {app, [opt = opt] { RunSpectrum(*opt); }};
 }
 
 }  // namespace drlf::cli

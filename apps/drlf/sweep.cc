@@ -326,7 +326,7 @@ Examples:
   drlf sweep sample -o stack --view v.json --depths 14:110:24   # a view file's camera and aperture
   drlf sweep ../shared/data/hci-backgammon -o hci-stack --disparities 1:-2:16 \
       --aperture gaussian --aperture-size 6)");
-  return {app, [opt] { RunSweep(*opt); }};
+  return {app, [opt = opt] { RunSweep(*opt); }};
 }
 
 }  // namespace drlf::cli

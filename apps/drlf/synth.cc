@@ -105,7 +105,7 @@ Examples:
   drlf synth -o sample                                   # 16x16 views of 320x240
   drlf synth -o tiny --rows 4 --cols 4 --size 80x60      # seconds; what the tests use
   drlf synth --list-objects                              # planes to pass to --focus-plane)");
-  return {app, [opt] { RunSynth(*opt); }};
+  return {app, [opt = opt] { RunSynth(*opt); }};
 }
 
 }  // namespace drlf::cli
