@@ -61,14 +61,11 @@ LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& lay
     ThrowUsageError("--lens: unknown lens array '{}' (presets: {})", lens, names);
   }
   if (!layout.empty()) {
-    if (layout == "hex")
-      spec->layout = LensLayout::kHex;
-    else if (layout == "square")
-      spec->layout = LensLayout::kSquare;
-    else if (layout == "lenticular")
-      spec->layout = LensLayout::kLenticular;
-    else
-      ThrowUsageError("--layout: expected hex, square or lenticular, got '{}'", layout);
+    try {
+      spec->layout = kLensLayoutNames.Parse(layout, "layout");
+    } catch (const ParameterError& e) {
+      ThrowUsageError("--layout: {}", e.message());
+    }
     spec->name = "custom";
   }
   if (!pitch.empty()) spec->pitch_mm = ParsePositive("--pitch", pitch, 1000);

@@ -97,6 +97,9 @@ TEST_F(IntegralCliTest, BadInputIsOneLineAndLeavesNothing) {
                 "--squash-to"},
            Case{"integral tiny -o bad11.png --focus-depth 40 --renderer nosuch", 2, "--renderer"},
            Case{"quilt tiny -o bad12 --focus-depth 40 --renderer nosuch", 2, "--renderer"},
+           // The layout's names are kLensLayoutNames' (any case), as in Python and print files.
+           Case{"integral tiny -o bad13.png --lens hex300 --layout hexagonal --focus-depth 40", 2,
+                "--layout: expected hex, square or lenticular, got 'hexagonal'"},
        }) {
     const Result r = Run(c.args);
     EXPECT_EQ(r.status, c.status) << c.args << "\n" << r.err;

@@ -42,14 +42,7 @@ LensArray LensArrayFrom(const std::string& lens, const std::optional<std::string
                            fmt::format("{:g}", v));
   };
   if (layout) {
-    if (*layout == "hex")
-      spec->layout = LensLayout::kHex;
-    else if (*layout == "square")
-      spec->layout = LensLayout::kSquare;
-    else if (*layout == "lenticular")
-      spec->layout = LensLayout::kLenticular;
-    else
-      ThrowValue("layout", "expected 'hex', 'square' or 'lenticular', got '" + *layout + "'");
+    spec->layout = kLensLayoutNames.Parse(*layout, "layout");  // ValueError naming it
     spec->name = "custom";
   }
   if (pitch) {

@@ -154,7 +154,7 @@ def test_lenticular_test_strip_equals_cli(cli, tmp_path):
     (dict(pitch=-0.3), ValueError, r"^pitch: expected a number in \(0, 1000\]"),
     (dict(sheet=(0, 10)), ValueError, r"^sheet: "),
     (dict(dpi=1e6), ValueError, r"^dpi: "),
-    (dict(layout="hexagonal"), ValueError, r"^layout: expected 'hex', 'square' or 'lenticular'"),
+    (dict(layout="hexagonal"), ValueError, r"^layout: expected hex, square or lenticular, got 'hexagonal'$"),
     (dict(pitch=50), ValueError, r"^lens: "),  # a lens wider than the 20 mm sheet
     (dict(focus_depth=float("inf")), ValueError, r"^focus: "),
     (dict(look_at=(0, 0, 1)), TypeError, r"camera keyword 'look_at'"),

@@ -288,14 +288,11 @@ PrintInfo ReadPrintInfo(const fs::path& json) {
                      {"name", "layout", "pitch_mm", "focal_mm", "width_mm", "height_mm", "dpi"});
   info.lens.name = in.String(in.Member(l, "name", "lens"), "lens.name");
   const std::string layout = in.String(in.Member(l, "layout", "lens"), "lens.layout");
-  if (layout == "hex")
-    info.lens.layout = LensLayout::kHex;
-  else if (layout == "square")
-    info.lens.layout = LensLayout::kSquare;
-  else if (layout == "lenticular")
-    info.lens.layout = LensLayout::kLenticular;
-  else
-    in.Fail("lens.layout", fmt::format("expected hex, square or lenticular, got '{}'", layout));
+  try {
+    info.lens.layout = kLensLayoutNames.Parse(layout, "lens.layout");
+  } catch (const ParameterError& e) {
+    in.Fail("lens.layout", e.message());
+  }
   info.lens.pitch_mm = in.Number(in.Member(l, "pitch_mm", "lens"), "lens.pitch_mm");
   info.lens.focal_mm = in.Number(in.Member(l, "focal_mm", "lens"), "lens.focal_mm");
   info.lens.width_mm = in.Number(in.Member(l, "width_mm", "lens"), "lens.width_mm");

@@ -47,14 +47,7 @@ LensArraySpec LensArraySpec::Custom(LensLayout layout, double pitch_mm, double f
   return s;
 }
 
-std::string ToString(LensLayout layout) {
-  switch (layout) {
-    case LensLayout::kHex: return "hex";
-    case LensLayout::kSquare: return "square";
-    case LensLayout::kLenticular: return "lenticular";
-  }
-  return "?";
-}
+std::string ToString(LensLayout layout) { return std::string(kLensLayoutNames.Name(layout)); }
 
 const std::vector<LensArraySpec>& LensArrayPresets() {
   // The thesis (Section 9.3) prints at 300 dpi for a Fresnel Technologies #300 hexagonal array of

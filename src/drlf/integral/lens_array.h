@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "drlf/math/math.h"
+#include "drlf/util/enum_names.h"
 
 namespace drlf {
 
@@ -22,7 +23,12 @@ enum class LensLayout {
   kSquare,      // square packing
   kLenticular,  // vertical cylindrical lenses: parallax along x only
 };
-std::string ToString(LensLayout layout);
+inline constexpr EnumNames<LensLayout, 3> kLensLayoutNames{
+    "lens layout",
+    {{{LensLayout::kHex, "hex"},
+      {LensLayout::kSquare, "square"},
+      {LensLayout::kLenticular, "lenticular"}}}};
+std::string ToString(LensLayout layout);  // its name in kLensLayoutNames
 
 // What a lens array is, in real units.
 struct LensArraySpec {
