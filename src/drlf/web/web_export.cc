@@ -503,6 +503,35 @@ OJson PageRanges() {
   return ranges;
 }
 
+// The names the page reads in a view file for its enum fields, each spelling the library's table
+// takes (lower case, aliases such as disk and renormalise) to its canonical name, with the choices
+// its refusal lists; and the defaults of the aperture's fields, which the page fills in where a
+// view file leaves them out. From the schema rows, so the page parses and defaults as view files do.
+template <typename E, size_t N>
+OJson PageNames(const EnumNames<E, N>& table) {
+  OJson names = OJson::object();
+  for (const auto& n : table.names) {
+    std::string lower(n.name);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    names[lower] = std::string(table.Name(n.value));
+  }
+  return {{"choices", table.Choices()}, {"names", names}};
+}
+
+OJson PageDefaults() {
+  OJson defaults = OJson::object();
+  for (const char* path : {"aperture.shape", "aperture.size", "aperture.aspect",
+                           "aperture.angle_deg", "aperture.vignetting"}) {
+    const SchemaField& f = Field(Schema::kView, path);
+    if (f.kind == FieldKind::kEnum)
+      defaults[path] = f.default_text;
+    else
+      defaults[path] = std::stod(f.default_text);
+  }
+  return defaults;
+}
+
 // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
 // the grid lattice, the disparity model, the schema's ranges of the fields the page reads and
 // sets, the suggested focus range, the opening view (with its aperture's aspect and angle), the
@@ -576,6 +605,9 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
   const DisparityModel& model = lf.disparity_model();
   data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};
   data["ranges"] = PageRanges();
+  data["names"] = {{"aperture.shape", PageNames(kApertureShapeNames)},
+                   {"aperture.vignetting", PageNames(kVignettingNames)}};
+  data["defaults"] = PageDefaults();
   {
     const FocusRange range = SuggestFocusRange(lf);
     data["focus_range_q"] = {model.InverseDistanceFromDisparity(range.near_disparity),

@@ -304,6 +304,25 @@ TEST(WebExport, RangesComeFromTheSchemaAndAnEllipticalApertureOpensThePage) {
   }
   for (const char* path : {"'aperture.size'", "'aperture.aspect'", "'aperture.angle_deg'"})
     EXPECT_NE(js.find(path), std::string::npos) << path;
+
+  // The names and defaults the page reads a view file with are the library's: every spelling of
+  // the tables (any case, aliases) to its canonical name, and the defaults of a View.
+  const Json& names = data["names"];
+  for (const auto& n : kApertureShapeNames.names)
+    EXPECT_EQ(names["aperture.shape"]["names"][std::string(n.name)],
+              std::string(kApertureShapeNames.Name(n.value)));
+  EXPECT_EQ(names["aperture.shape"]["names"]["disk"], "disc");
+  EXPECT_EQ(names["aperture.vignetting"]["names"]["renormalise"], "renormalize");
+  EXPECT_EQ(names["aperture.vignetting"]["choices"], kVignettingNames.Choices());
+  const ViewAperture defaults;
+  const Json& d = data["defaults"];
+  EXPECT_EQ(d["aperture.shape"], ToString(defaults.shape));
+  EXPECT_EQ(d["aperture.size"].get<double>(), defaults.size);
+  EXPECT_EQ(d["aperture.aspect"].get<double>(), defaults.aspect);
+  EXPECT_EQ(d["aperture.angle_deg"].get<double>(), defaults.angle_deg);
+  EXPECT_EQ(d["aperture.vignetting"], ToString(defaults.vignetting));
+  // Nor lists of names of its own: the selects are filled from data.names.
+  EXPECT_EQ(html.find("<option"), std::string::npos);
 }
 
 TEST(WebExport, PageSourcesAreCompiledIn) {

@@ -110,7 +110,7 @@
     camera: null,
     plane: null,        // homogeneous focal plane
     focusSpec: null,    // the view file's focus as given, until the user changes it
-    aperture: {shape: 'tent', size: 2, aspect: 1, angle_deg: 0, vignetting: 'renormalize'},
+    aperture: null,     // {shape, size, aspect, angle_deg, vignetting}, set from the opening view
   };
 
   // ---- The schema's ranges (data.ranges, from view/schema.h, keyed by the field's path in
@@ -130,6 +130,15 @@
     if (!inRange(path, v)) viewError(`${path}: ${R[path].expected}, got ${v}`);
     return v;
   }
+  // An enum field's name as the library's table reads it (any case, aliases: data.names), and a
+  // field's default where a view file leaves it out (data.defaults, the schema's).
+  function nameOf(path, v) {
+    const t = D.names[path];
+    const n = typeof v === 'string' ? t.names[v.toLowerCase()] : undefined;
+    if (!n) viewError(`${path}: expected ${t.choices}, got '${v}'`);
+    return n;
+  }
+  const given = (v, path) => (v === undefined ? D.defaults[path] : v);
 
   // The focus as the controls see it: q = 1/z of the plane where the desired camera's principal
   // axis meets it, and its tilt about C's s and t axes.
@@ -198,18 +207,19 @@
       default: viewError('focus: the page draws one focal plane, not "' + f.type + '"');
     }
     const ap = v.aperture || {};
-    const shape = ap.shape || 'tent';
-    if (!['box', 'tent', 'gaussian', 'disc'].includes(shape)) viewError('aperture: the page draws box, tent, gaussian and disc');
-    const size = checkField('aperture.size', ap.size === undefined ? 2 : ap.size);
+    if (ap.image !== undefined) viewError('aperture.image: the page draws the named shapes, not a filter image');
+    const shape = nameOf('aperture.shape', given(ap.shape, 'aperture.shape'));
+    const size = checkField('aperture.size', given(ap.size, 'aperture.size'));
     // An elliptical, turned aperture (Aperture::Elliptical): height / width, and the angle of its
     // width from the camera surface's s axis towards t.
-    const aspect = checkField('aperture.aspect', ap.aspect === undefined ? 1 : ap.aspect);
-    const angle = checkField('aperture.angle_deg', ap.angle_deg === undefined ? 0 : ap.angle_deg);
+    const aspect = checkField('aperture.aspect', given(ap.aspect, 'aperture.aspect'));
+    const angle = checkField('aperture.angle_deg', given(ap.angle_deg, 'aperture.angle_deg'));
+    const vignetting = nameOf('aperture.vignetting', given(ap.vignetting, 'aperture.vignetting'));
     if (v.exclude && v.exclude.length) viewError('exclude: the page draws every exported view');
     state.camera = camera;
     state.plane = plane;
     state.focusSpec = f.type === 'default' ? null : f;
-    state.aperture = {shape, size, aspect, angle_deg: angle, vignetting: ap.vignetting || 'renormalize'};
+    state.aperture = {shape, size, aspect, angle_deg: angle, vignetting};
     syncControls();
     requestDraw();
   }
@@ -231,8 +241,10 @@
     }
     const a = state.aperture;
     const aperture = {shape: a.shape, size: a.size};
-    // Only for an elliptical filter, as view files write it (view_file.cc).
-    if (a.aspect !== 1 || a.angle_deg !== 0) Object.assign(aperture, {aspect: a.aspect, angle_deg: a.angle_deg});
+    // Each of the ellipse's fields only when not at its default, as view files write them
+    // (view_file.cc: rows that files leave out at their default).
+    if (a.aspect !== D.defaults['aperture.aspect']) aperture.aspect = a.aspect;
+    if (a.angle_deg !== D.defaults['aperture.angle_deg']) aperture.angle_deg = a.angle_deg;
     Object.assign(aperture, {vignetting: a.vignetting, shrink_at_edge: false});
     return {
       drlf_view: 1,
@@ -677,6 +689,10 @@
       }));
     return Promise.all(jobs);
   }
+
+  // The selects' options: the canonical names of the library's tables (data.names).
+  for (const [id, path] of [['aperture-shape', 'aperture.shape'], ['vignetting', 'aperture.vignetting']])
+    for (const n of new Set(Object.values(D.names[path].names))) $(id).add(new Option(n, n));
 
   let initial = D.view;
   const params = new URLSearchParams(location.hash.slice(1));
