@@ -22,7 +22,18 @@ through its lens array), ``lf.quilt`` (a Looking Glass quilt) and ``lf.lenticula
 ``drlf.batch`` runs one task per light field or frame on a Dask cluster (docs/python.md).
 """
 
-import numpy as _np
+try:
+    from ._drlf import __version__
+except ModuleNotFoundError as _e:
+    if _e.name != __name__ + "._drlf":
+        raise
+    import os as _os
+
+    raise ImportError(
+        f"drlf's compiled core (drlf._drlf) is not built beside {_os.path.dirname(__file__)}: "
+        "build it with `bash scripts/build.sh drlf_python` and put build/python on PYTHONPATH, "
+        "or install the package with `pip install --no-build-isolation .` (docs/python.md)"
+    ) from None
 
 from ._drlf import (  # noqa: F401  (re-exported)
     Camera,
@@ -49,6 +60,8 @@ from ._drlf import (  # noqa: F401  (re-exported)
     set_log_level,
     set_threads,
     synth,
+    to_linear,
+    to_srgb,
     write_image,
 )
 
@@ -75,6 +88,7 @@ __all__ = [
     "set_log_level",
     "set_threads",
     "synth",
+    "to_linear",
     "to_srgb",
     "write_image",
 ]
@@ -83,12 +97,3 @@ __all__ = [
 def _reopen(path, options):
     """Unpickles a LightField: drlf.open by name (a .drlfcache is memory-mapped again)."""
     return open(path, **options)
-
-
-def to_srgb(linear):
-    """Encodes linear light (any shape, float) with the sRGB transfer function (IEC 61966-2-1).
-
-    Values are clipped to [0, 1]; the result is float in [0, 1], ready for matplotlib's imshow.
-    """
-    x = _np.clip(_np.asarray(linear, dtype=_np.float32), 0.0, 1.0)
-    return _np.where(x <= 0.0031308, 12.92 * x, 1.055 * _np.power(x, 1.0 / 2.4) - 0.055)

@@ -1,8 +1,5 @@
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
 from ._drlf import (
     Camera as Camera,
     CameraSurface as CameraSurface,
@@ -28,8 +25,9 @@ from ._drlf import (
     set_log_level as set_log_level,
     set_threads as set_threads,
     synth as synth,
+    to_linear as to_linear,
+    to_srgb as to_srgb,
     write_image as write_image,
 )
 
 def _reopen(path: str, options: dict[str, Any]) -> LightField: ...
-def to_srgb(linear: npt.ArrayLike) -> npt.NDArray[np.float32]: ...

@@ -1,5 +1,6 @@
 #include "common.h"
 
+#include <climits>
 #include <cstring>
 #include <stdexcept>
 
@@ -84,12 +85,26 @@ Image ImageFromArray(const py::handle& array, const std::string& what, ColorEnco
   return image;
 }
 
+std::optional<long long> IndexOf(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return std::nullopt;
+  PyObject* index = PyNumber_Index(value.ptr());
+  if (!index) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  int overflow = 0;
+  const long long i = PyLong_AsLongLongAndOverflow(index, &overflow);
+  Py_DECREF(index);
+  if (overflow) return overflow > 0 ? LLONG_MAX : LLONG_MIN;
+  return i;
+}
+
 CameraRef CameraRefFrom(const py::handle& value, const std::string& what) {
   if (py::isinstance<py::bool_>(value)) ThrowValue(what, "expected a camera, got a bool");
-  if (py::isinstance<py::int_>(value)) {
-    const long i = value.cast<long>();
-    if (i < 0) ThrowValue(what, "expected a camera index >= 0, got " + std::to_string(i));
-    return CameraRef::AtIndex(static_cast<int>(i));
+  if (const auto i = IndexOf(value)) {
+    if (*i < 0) ThrowValue(what, "expected a camera index >= 0, got " + std::to_string(*i));
+    if (*i > INT_MAX) ThrowValue(what, "expected a camera index, got " + std::to_string(*i));
+    return CameraRef::AtIndex(static_cast<int>(*i));
   }
   if (py::isinstance<py::str>(value)) {
     const std::string s = value.cast<std::string>();
@@ -98,10 +113,9 @@ CameraRef CameraRefFrom(const py::handle& value, const std::string& what) {
   }
   if (py::isinstance<py::sequence>(value) && py::len(value) == 2) {
     const auto seq = value.cast<py::sequence>();
-    if (py::isinstance<py::int_>(seq[0]) && py::isinstance<py::int_>(seq[1])) {
-      const long r = seq[0].cast<long>(), c = seq[1].cast<long>();
-      if (r >= 0 && c >= 0) return CameraRef::AtGrid(static_cast<int>(r), static_cast<int>(c));
-    }
+    const auto r = IndexOf(seq[0]), c = IndexOf(seq[1]);
+    if (r && c && *r >= 0 && *c >= 0 && *r <= INT_MAX && *c <= INT_MAX)
+      return CameraRef::AtGrid(static_cast<int>(*r), static_cast<int>(*c));
   }
   ThrowValue(what, "expected a camera: an index, (row, col) or 'R,C', got " +
                        py::repr(value).cast<std::string>());

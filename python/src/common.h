@@ -47,7 +47,13 @@ Image FloatImageFromArray(const py::handle& array, const std::string& what, int 
 // A light-field image from a view array: uint8 / uint16 codes in `encoding`, or float32.
 Image ImageFromArray(const py::handle& array, const std::string& what, ColorEncoding encoding);
 
-// A camera named as Python names one: an index, a (row, col) tuple or the string "R,C" / "I".
+// The value of an integer-like object (a Python int, a NumPy integer scalar or 0-d integer array:
+// anything with __index__), or nullopt for anything else, bools included.
+std::optional<long long> IndexOf(const py::handle& value);
+inline bool IsInteger(const py::handle& value) { return IndexOf(value).has_value(); }
+
+// A camera named as Python names one: an index, a (row, col) pair (tuple, list or array; integers
+// of any integer type) or the string "R,C" / "I".
 // ValueError naming `what` otherwise.
 CameraRef CameraRefFrom(const py::handle& value, const std::string& what);
 // Resolved against lf (ValueError naming `what` when it does not exist).
@@ -62,10 +68,13 @@ std::string KeywordOf(const std::string& parameter);
 
 void RegisterErrors(py::module_& m);
 void BindLightField(py::module_& m);
+// LightField.from_arrays, LightField.array and lf[r, c] (arrays.cc).
+void DefLightFieldArrays(LightFieldClass& c);
 void BindView(py::module_& m);
 void BindAnalysis(py::module_& m);
 void BindRaySpace(py::module_& m);
 void BindIntegral(py::module_& m);
 void BindCapture(py::module_& m);
+void BindColour(py::module_& m);
 
 }  // namespace drlf::python

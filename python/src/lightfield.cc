@@ -346,7 +346,16 @@ to bottom. OSError naming the file when it cannot be read.)");
   m.def(
       "write_image",
       [](const fs::path& path, const py::array& array, int bits, bool overwrite) {
-        Image image = FloatImageFromArray(array, "image");
+        // Integer arrays are sRGB codes (as lf.view gives them), written as they are; floats are
+        // linear light.
+        const char kind = array.dtype().kind();
+        if (kind != 'f' && !array.dtype().is(py::dtype::of<uint8_t>()) &&
+            !array.dtype().is(py::dtype::of<uint16_t>()))
+          throw py::type_error("write_image(): image: expected float linear values or uint8 / "
+                               "uint16 sRGB codes, got " +
+                               py::str(array.dtype()).cast<std::string>());
+        Image image = kind == 'f' ? FloatImageFromArray(array, "image")
+                                  : ImageFromArray(array, "image", ColorEncoding::kSRGB);
         WriteOptions o;
         o.bits = bits;
         o.overwrite = overwrite;
@@ -354,8 +363,11 @@ to bottom. OSError naming the file when it cannot be read.)");
         WriteImage(path, image, o);
       },
       py::arg("path"), py::arg("image"), py::arg("bits") = 8, py::arg("overwrite") = false,
-      R"(Writes a linear-light float image (H, W) or (H, W, C) atomically; the format follows the
-extension (PNG/JPEG/TIFF are sRGB-encoded with `bits` 8 or 16, EXR and PFM hold linear float).
+      R"(Writes an image (H, W) or (H, W, C) atomically; the format follows the extension
+(PNG/JPEG/TIFF are sRGB-encoded with `bits` 8 or 16, EXR and PFM hold linear float).
+image: float values are linear light (a render); uint8 and uint16 values are sRGB codes, already
+encoded (a view of an 'srgb' light field), and an 8-bit file gets the same codes back, so
+write_image('v.png', lf.view(0)) writes the view as stored. TypeError for other dtypes;
 FileExistsError when the file exists and not overwrite.)");
 
   m.def(
@@ -402,6 +414,7 @@ void BindLightField(py::module_& m) {
   LightFieldClass c(m, "LightField", kLightFieldDoc);
   DefLightFieldProperties(c);
   DefLightFieldMethods(c);
+  DefLightFieldArrays(c);
   BindFunctions(m);
 }
 

@@ -30,6 +30,7 @@ PYBIND11_MODULE(_drlf, m) {
   BindRaySpace(m);
   BindIntegral(m);
   BindCapture(m);
+  BindColour(m);
 
   m.def(
       "set_threads",

@@ -3,6 +3,7 @@
 #include <pybind11/eigen.h>
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <mutex>
 
@@ -51,9 +52,10 @@ Vec2 Vector2(const py::handle& v, const std::string& what) {
 }
 
 int Int(const py::handle& v, const std::string& what) {
-  if (py::isinstance<py::bool_>(v) || !py::isinstance<py::int_>(v))
-    ThrowValue(what, "expected an integer, got " + py::repr(v).cast<std::string>());
-  return v.cast<int>();
+  const auto i = IndexOf(v);
+  if (!i) ThrowValue(what, "expected an integer, got " + py::repr(v).cast<std::string>());
+  if (*i < INT_MIN || *i > INT_MAX) ThrowValue(what, "expected an integer, got " + std::to_string(*i));
+  return static_cast<int>(*i);
 }
 
 // An integer field (view/schema.h): any real number, checked by its spec as every front end
@@ -184,7 +186,7 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
   }
   if (auto o = get("focus_planes")) {
     FocusPlaneSet& s = PlaneSet(&v);
-    if (py::isinstance<py::int_>(o)) {
+    if (IsInteger(o)) {
       s.range.reset();  // the suggested focus range
       s.count = IntField(o, kPlaneCountSpec, "focus_planes");
     } else {
@@ -270,7 +272,7 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
 
   if (auto o = get("exclude")) {
     v.exclude.clear();
-    if (py::isinstance<py::str>(o) || py::isinstance<py::int_>(o)) {
+    if (py::isinstance<py::str>(o) || IsInteger(o)) {
       v.exclude.push_back(CameraRefFrom(o, "exclude"));
     } else {
       for (const auto& e : o.cast<py::iterable>()) v.exclude.push_back(CameraRefFrom(e, "exclude"));
