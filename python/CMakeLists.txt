@@ -24,7 +24,7 @@ target_compile_options(drlf_python PRIVATE ${DRLF_WARNINGS})
 target_compile_definitions(drlf_python PRIVATE DRLF_VERSION="${PROJECT_VERSION}")
 
 # The pure-Python files, copied into the build tree (configure_file re-copies when they change).
-set(DRLF_PYTHON_FILES __init__.py __main__.py batch.py __init__.pyi _drlf.pyi batch.pyi py.typed)
+set(DRLF_PYTHON_FILES __init__.py __main__.py _signatures.py batch.py __init__.pyi _drlf.pyi batch.pyi py.typed)
 foreach(f IN LISTS DRLF_PYTHON_FILES)
   configure_file(drlf/${f} ${DRLF_PYTHON_DIR}/${f} COPYONLY)
 endforeach()

@@ -15,7 +15,7 @@ packages=(
   libhdf5-dev
   libepoxy-dev libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev libimgui-dev
   xvfb xauth
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed python3-mypy
   chromium
   "$@"
 )

@@ -35,7 +35,8 @@ except ModuleNotFoundError as _e:
         "or install the package with `pip install --no-build-isolation .` (docs/python.md)"
     ) from None
 
-from ._drlf import (  # noqa: F401  (re-exported)
+from . import _drlf  # noqa: E402
+from ._drlf import (  # noqa: F401,E402  (re-exported)
     Camera,
     CameraSurface,
     DisparityModel,
@@ -92,6 +93,11 @@ __all__ = [
     "to_srgb",
     "write_image",
 ]
+
+from . import _signatures  # noqa: E402
+
+# inspect.signature and help() then show the core's parameters (a second import leaves them).
+_drlf._install_text_signatures(_signatures.rewrite)
 
 
 def _reopen(path, options):

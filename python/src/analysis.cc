@@ -134,7 +134,7 @@ void BindDepth(py::module_& m, LightFieldClass& lf_class) {
       // The defaults are DepthOptions' own, as `drlf depth` shows them (Schema::kDepth).
       py::arg("view") = py::none(), py::kw_only(),
       py::arg("method") = std::string(kDepthMethodNames.Name(DepthOptions().method)),
-      py::arg("disparity_range") = py::none(), py::arg("planes") = DepthOptions().planes,
+      py::arg("range") = py::none(), py::arg("planes") = DepthOptions().planes,
       py::arg("cost") = std::string(kColorCostNames.Name(DepthOptions().scores.cost)),
       py::arg("keep") = py::none(), py::arg("tolerance") = DepthOptions().scores.tolerance,
       py::arg("filter") = std::string(kSampleFilterNames.Name(DepthOptions().scores.filter)),
@@ -148,7 +148,7 @@ void BindDepth(py::module_& m, LightFieldClass& lf_class) {
 
 view: the camera whose depth is estimated (index, (row, col) or 'R,C'; default the centre).
 method: 'sgm' (semi-global matching, default) or 'wta' (winner-take-all + weighted median).
-disparity_range: (near, far) swept in `planes` planes; default the suggested focus range widened
+range: the disparities (near, far) swept in `planes` planes (`drlf depth --range`); default the suggested focus range widened
 by 10% of its span. cost, keep (default 0.3), tolerance, filter ('cubic' or 'bilinear'): the
 colour cost. exclude: cameras left out. median_radius (-1: the method's default), refine, p1, p2.
 focus_cue (sgm: the share of the focus cue, 0..1; default 0), focus_radius, deviation_window

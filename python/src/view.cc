@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <climits>
+#include <cstring>
 #include <cmath>
 #include <mutex>
 
@@ -113,6 +114,28 @@ Json JsonOfScalar(const py::handle& v, const SchemaField& f) {
                            ", got " + py::repr(v).cast<std::string>());
 }
 
+py::object Warnings() { return py::module_::import("warnings"); }
+
+// A filter array passes light: every weight finite and >= 0, some > 0 (Aperture::FromImage
+// says the last).
+void CheckFilterWeights(const Image& filter) {
+  const float* p = filter.data<float>();
+  for (int y = 0; y < filter.height(); ++y)
+    for (int x = 0; x < filter.width(); ++x)
+      for (int c = 0; c < filter.channels(); ++c) {
+        const float w = p[(static_cast<size_t>(y) * filter.width() + x) * filter.channels() + c];
+        const std::string at = " at (" + std::to_string(y) + ", " + std::to_string(x) + ")";
+        if (!std::isfinite(w))
+          ThrowValue("aperture", "the filter array has " +
+                                     std::string(std::isnan(w) ? "NaN" : "an infinite value") +
+                                     at + ": expected finite weights >= 0");
+        if (w < 0)
+          ThrowValue("aperture", "the filter array has a negative weight, " +
+                                     py::repr(py::float_(w)).cast<std::string>() + "," + at +
+                                     ": expected weights >= 0");
+      }
+}
+
 FocusPlaneSet& PlaneSet(View* v) {
   if (!std::holds_alternative<FocusPlaneSet>(v->focus)) v->focus = FocusPlaneSet{};
   return std::get<FocusPlaneSet>(v->focus);
@@ -133,17 +156,42 @@ const std::vector<std::string>& ViewKeywords() {
   return k;
 }
 
-void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
+// The keywords of the view before the rule flag -> keyword (schema.h), each a deprecated alias of
+// its row's keyword now.
+constexpr std::pair<const char*, const char*> kDeprecatedKeywords[] = {
+    {"focus_depth_map", "focus_depthmap"},
+    {"focus_disparity_map", "focus_disparitymap"},
+    {"focus_map_camera", "depthmap_camera"},
+    {"planes_by_disparity", "focus_planes_disparity"}};
+
+py::dict WithoutDeprecatedKeywords(const py::dict& given) {
+  py::dict kw;
+  for (const auto& [key, value] : given) {
+    std::string k = key.cast<std::string>();
+    for (const auto& [old_name, name] : kDeprecatedKeywords)
+      if (k == old_name) {
+        if (given.contains(name)) throw py::type_error("View got both " + k + " and " + name);
+        Warnings().attr("warn")(k + " is deprecated: use " + name,
+                                py::module_::import("builtins").attr("DeprecationWarning"), 3);
+        k = name;
+      }
+    kw[py::str(k)] = value;
+  }
+  return kw;
+}
+
+void ApplyViewKeywords(PyView* pv, const py::dict& given) {
   View& v = pv->view;
+  const py::dict kw = WithoutDeprecatedKeywords(given);
   // The focus first (a plane set's options apply to it), then the rest, in any order.
   int focus_given = 0;
   for (const char* k : {"focus", "focus_depth", "focus_disparity", "focus_plane", "focus_points",
-                        "focus_depth_map", "focus_disparity_map", "focus_planes"})
+                        "focus_depthmap", "focus_disparitymap", "focus_planes"})
     if (kw.contains(k) && !kw[k].is_none()) ++focus_given;
   if (focus_given > 1)
     throw py::value_error(
         "focus: give at most one of focus_depth, focus_disparity, focus_plane, "
-        "focus_points, focus_depth_map, focus_disparity_map, focus_planes");
+        "focus_points, focus_depthmap, focus_disparitymap, focus_planes");
   for (const auto& [key, value] : kw) {
     const std::string k = key.cast<std::string>();
     if (std::find(ViewKeywords().begin(), ViewKeywords().end(), k) == ViewKeywords().end())
@@ -177,12 +225,12 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
     for (int i = 0; i < 3; ++i) p.points[i] = Vector3(s[i], "focus_points");
     v.focus = p;
   }
-  if (auto o = get("focus_depth_map")) v.focus = MapFocus(o, false, "focus_depth_map");
-  if (auto o = get("focus_disparity_map")) v.focus = MapFocus(o, true, "focus_disparity_map");
-  if (auto o = get("focus_map_camera")) {
+  if (auto o = get("focus_depthmap")) v.focus = MapFocus(o, false, "focus_depthmap");
+  if (auto o = get("focus_disparitymap")) v.focus = MapFocus(o, true, "focus_disparitymap");
+  if (auto o = get("depthmap_camera")) {
     if (!std::holds_alternative<FocusMap>(v.focus))
-      ThrowValue("focus_map_camera", "needs focus_depth_map or focus_disparity_map");
-    std::get<FocusMap>(v.focus).camera = CameraRefFrom(o, "focus_map_camera");
+      ThrowValue("depthmap_camera", "needs focus_depthmap or focus_disparitymap");
+    std::get<FocusMap>(v.focus).camera = CameraRefFrom(o, "depthmap_camera");
   }
   if (auto o = get("focus_planes")) {
     FocusPlaneSet& s = PlaneSet(&v);
@@ -197,16 +245,16 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
       s.count = IntField(t[2], kPlaneCountSpec, "focus_planes");
     }
   }
-  bool set_option = get("planes_by_disparity") || get("scores_camera");
+  bool set_option = get("focus_planes_disparity") || get("scores_camera");
   for (const SchemaField* f : MemberFields("focus"))
     set_option |= bool(get(std::string(f->keyword).c_str()));
   if (set_option && !std::holds_alternative<FocusPlaneSet>(v.focus))
     throw py::value_error(
-        "focus_planes: planes_by_disparity, squash_to, squash_function, cost, keep, tolerance, "
+        "focus_planes: focus_planes_disparity, squash_to, squash_function, cost, keep, tolerance, "
         "scores_camera and n_best describe a plane set; give focus_planes");
   if (std::holds_alternative<FocusPlaneSet>(v.focus)) {
     FocusPlaneSet& s = std::get<FocusPlaneSet>(v.focus);
-    if (auto o = get("planes_by_disparity")) s.by_disparity = o.cast<bool>();
+    if (auto o = get("focus_planes_disparity")) s.by_disparity = o.cast<bool>();
     if (auto o = get("scores_camera")) s.scores_camera = CameraRefFrom(o, "scores_camera");
   }
 
@@ -218,7 +266,9 @@ void ApplyViewKeywords(PyView* pv, const py::dict& kw) {
     } else {
       v.aperture.shape = ApertureShape::kImage;
       v.aperture.image.clear();
-      v.aperture.filter = std::make_shared<const Image>(FloatImageFromArray(o, "aperture"));
+      auto filter = std::make_shared<const Image>(FloatImageFromArray(o, "aperture"));
+      CheckFilterWeights(*filter);
+      v.aperture.filter = std::move(filter);
     }
   }
   // The scalar members (view/schema.h): each set through its row, as a view file sets it. A
@@ -299,11 +349,23 @@ View ViewForLightField(const PyView& pv, const LightField& lf) {
   return pv.aperture_given ? pv.view : WithDataSetAperture(pv.view, lf);
 }
 
+ResolvedView ResolveViewForPython(const LightField& lf, const View& view) {
+  try {
+    return ResolveView(lf, view);
+  } catch (const ParameterError& e) {
+    // Both map keywords fill focus.file (view/schema.h): name the one given.
+    const auto* m = std::get_if<FocusMap>(&view.focus);
+    if (e.parameter() == "focus.file" && m && m->disparity)
+      throw py::value_error("focus_disparitymap: " + e.message());
+    throw;
+  }
+}
+
 RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* resolved) {
   // A plane set chooses its plane per ray: ray traced, as every front end does.
   View v = view;
   v.renderer = ViewSession::RendererFor(v);
-  ResolvedView r = ResolveView(lf, v);
+  ResolvedView r = ResolveViewForPython(lf, v);
   RenderOutput out;
   try {
     RendererFor(v.renderer).RenderInto(lf, r.camera, r.settings, &out);
@@ -320,8 +382,11 @@ PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py:
     if (py::isinstance<py::str>(view) || py::hasattr(view, "__fspath__")) {
       pv.view = ReadViewFile(py::str(view).cast<std::string>());
       pv.aperture_given = true;
-    } else {
+    } else if (py::isinstance<PyView>(view)) {
       pv = view.cast<PyView>();
+    } else {
+      throw py::type_error("view: expected a drlf.View, a view file's path or None, got " +
+                           py::repr(view.get_type()).cast<std::string>());
     }
   }
   if (py::len(kw) > 0) ApplyViewKeywords(&pv, kw);
@@ -334,6 +399,86 @@ PyView ViewFromKeywords(const PyLightField& l, const py::object& view, const py:
         s, l.data_focal_scale, s));
   return pv;
 }
+
+namespace {
+
+// A view's arrays (an aperture filter, a focus map given as an array) apart from the rest, which
+// a view file holds: for pickling and comparing views.
+constexpr const char* kInMemory = "<in memory>";
+struct ViewArrays {
+  std::shared_ptr<const Image> filter, map;
+};
+
+View WithoutArrays(View v, ViewArrays* arrays) {
+  if (v.aperture.filter) {
+    arrays->filter = std::move(v.aperture.filter);
+    v.aperture.filter.reset();
+    v.aperture.image = kInMemory;
+  }
+  if (auto* m = std::get_if<FocusMap>(&v.focus); m && m->image) {
+    arrays->map = std::move(m->image);
+    m->image.reset();
+    m->file = kInMemory;
+  }
+  return v;
+}
+
+View WithArrays(View v, const ViewArrays& arrays) {
+  if (arrays.filter) {
+    v.aperture.image.clear();
+    v.aperture.filter = arrays.filter;
+  }
+  if (auto* m = std::get_if<FocusMap>(&v.focus); m && arrays.map) {
+    m->file.clear();
+    m->image = arrays.map;
+  }
+  return v;
+}
+
+bool SamePixels(const std::shared_ptr<const Image>& a, const std::shared_ptr<const Image>& b) {
+  if (!a || !b) return a == b;
+  return a->width() == b->width() && a->height() == b->height() &&
+         a->channels() == b->channels() && a->format() == b->format() &&
+         std::memcmp(a->raw(), b->raw(), a->size_bytes()) == 0;
+}
+
+bool ViewsEqual(const PyView& a, const PyView& b) {
+  ViewArrays x, y;
+  return a.aperture_given == b.aperture_given &&
+         WithoutArrays(a.view, &x) == WithoutArrays(b.view, &y) && SamePixels(x.filter, y.filter) &&
+         SamePixels(x.map, y.map);
+}
+
+View ViewFromText(const std::string& text) {
+  return ViewFromJson(JsonReader("view"), Json::parse(text), fs::path());
+}
+
+py::tuple PickleView(const PyView& pv) {
+  ViewArrays arrays;
+  const View v = WithoutArrays(pv.view, &arrays);
+  auto array = [](const std::shared_ptr<const Image>& im) -> py::object {
+    if (!im) return py::none();
+    return TakeImage(Image(*im), false);
+  };
+  return py::make_tuple(ViewToJson(v, fs::path()).dump(), pv.aperture_given, array(arrays.filter),
+                        array(arrays.map));
+}
+
+PyView UnpickleView(const py::tuple& t) {
+  PyView pv;
+  ViewArrays arrays;
+  if (t.size() == 4) {
+    if (!t[2].is_none())
+      arrays.filter = std::make_shared<const Image>(FloatImageFromArray(t[2], "aperture"));
+    if (!t[3].is_none())
+      arrays.map = std::make_shared<const Image>(FloatImageFromArray(t[3], "focus", 1));
+  }
+  pv.view = WithArrays(ViewFromText(t[0].cast<std::string>()), arrays);
+  pv.aperture_given = t[1].cast<bool>();
+  return pv;
+}
+
+}  // namespace
 
 py::list SchemaRows(const std::string& name) {
   const Schema schema = kSchemaNames.Parse(name, "name");
@@ -385,9 +530,9 @@ Keywords (every one optional; the names of `drlf render`'s flags):
   position=(s, t, z) (camera spacings), rotate=(yaw, pitch, roll) (degrees), look_at=(x, y, z)
   focus_depth (world units, 'inf'), focus_disparity (px per camera spacing, HCI sign),
   focus_plane=(point, normal), focus_points=(p0, p1, p2),
-  focus_depth_map / focus_disparity_map (a PFM/EXR file or a float (H, W) array),
-  focus_map_camera (the data camera that sees the map; else the desired camera),
-  focus_planes=(near, far, count) or count (Section 4.3 plane set) with planes_by_disparity,
+  focus_depthmap / focus_disparitymap (a PFM/EXR file or a float (H, W) array),
+  depthmap_camera (the data camera that sees the map; else the desired camera),
+  focus_planes=(near, far, count) or count (Section 4.3 plane set) with focus_planes_disparity,
   squash_to, squash_function ('max', 'mean', 'sum'), cost ('trimmed', 'variance', 'mad',
   'robust'), keep, tolerance, scores_camera, n_best, shrink_aperture
   aperture ('box', 'tent', 'gaussian', 'disc', an image file or a 2-D array: the filter),
@@ -395,6 +540,9 @@ Keywords (every one optional; the names of `drlf render`'s flags):
   height / width, in [0.01, 1]) and aperture_angle (its width's angle from s towards t, degrees),
   vignetting ('renormalize' or 'raw')
   exclude (cameras left out), renderer ('coherent', 'raytrace', 'gl', 'gl-accum')
+Every keyword is its flag without the dashes, '-' read '_' (--focus-depthmap: focus_depthmap).
+focus_depth_map, focus_disparity_map, focus_map_camera and planes_by_disparity, the names before
+that rule, still work and warn (DeprecationWarning).
 Bad values raise ValueError naming the keyword; unknown keywords TypeError.)")
       .def(py::init([](const py::kwargs& kw) {
              PyView pv;
@@ -459,18 +607,32 @@ file's): view.replace(aperture_size=3).)")
                return std::string("drlf.View(<with in-memory arrays>)");
              }
            })
-      .def(py::pickle(
-          [](const PyView& pv) {
-            return py::make_tuple(ViewToJson(pv.view, fs::path()).dump(), pv.aperture_given);
-          },
-          [](const py::tuple& t) {
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            const std::string text =
+                py::module_::import("json").attr("dumps")(d).cast<std::string>();
             PyView pv;
-            const std::string text = t[0].cast<std::string>();
-            const JsonReader reader("view");
-            pv.view = ViewFromJson(reader, Json::parse(text), fs::path());
-            pv.aperture_given = t[1].cast<bool>();
+            try {
+              pv.view = ViewFromText(text);
+            } catch (const InputError& e) {
+              throw py::value_error(e.what());
+            }
+            pv.aperture_given = true;
             return pv;
-          }));
+          },
+          py::arg("d"), R"(The view a dict holds as view.json holds it (to_dict's inverse, as
+View.load reads a file): View.from_dict(v.to_dict()) == v for a view with an aperture. ValueError
+"view: <json path>: ..." for a bad field.)")
+      .def(
+          "__eq__",
+          [](const PyView& a, const py::object& b) -> py::object {
+            if (!py::isinstance<PyView>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(ViewsEqual(a, b.cast<const PyView&>()));
+          },
+          py::arg("other"), R"(Whether two views render the same: every field equal, arrays by
+their values, and both or neither giving an aperture (a view without one takes the data set's).)")
+      .def(py::pickle(&PickleView, &UnpickleView));
   BindRendering(m);
 }
 
@@ -512,7 +674,7 @@ The GIL is released while rendering.)");
         ResolvedView r;
         {
           py::gil_scoped_release release;
-          r = ResolveView(*l.lf, ViewForLightField(pv, *l.lf));
+          r = ResolveViewForPython(*l.lf, ViewForLightField(pv, *l.lf));
         }
         out.view = ViewToSave(*l.lf, ViewForLightField(pv, *l.lf), r.camera);
         out.view.data_cameras.focal_scale = l.data_focal_scale;

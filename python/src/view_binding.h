@@ -27,6 +27,8 @@ View ViewForLightField(const PyView& view, const LightField& lf);
 // The renderer of that kind, made once per thread and kind (an OpenGL context belongs to its
 // thread). ValueError("renderer: no OpenGL here ...") where OpenGL cannot be had.
 const Renderer& RendererFor(ViewRenderer renderer);
+// ResolveView, a ParameterError of a disparity map naming focus_disparitymap (ValueError).
+ResolvedView ResolveViewForPython(const LightField& lf, const View& view);
 // ResolveView and render with the view's renderer (made once per thread); *resolved when given.
 RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* resolved);
 

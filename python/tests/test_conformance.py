@@ -122,6 +122,14 @@ def test_core_stub_view_keywords_are_the_schemas():
     stub = {a.arg: a.annotation for a in init.args.kwonlyargs}
     rows = drlf.schema("view")
     assert set(stub) == {r["keyword"] for r in rows if r["keyword"]}
+    # The other functions that take the view's keywords list them too (render twice: overloads).
+    from drlf._signatures import VIEW_KEYWORD_FUNCTIONS
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    for qualname in VIEW_KEYWORD_FUNCTIONS:
+        cls, name = qualname.split(".")
+        for f in (n for n in classes[cls].body if isinstance(n, ast.FunctionDef) and n.name == name):
+            kwonly = {a.arg for a in f.args.kwonlyargs} - {"weights"}
+            assert kwonly == set(stub), qualname
     for r in rows:
         if r["kind"] != "enum" or r["keyword"] == "aperture":
             continue

@@ -85,8 +85,8 @@ def test_view_files(tmp_path):
 def test_arrays_of_the_wrong_shape(sample):
     import numpy as np
 
-    with pytest.raises(ValueError, match="focus_depth_map: expected 1 channel"):
-        drlf.View(focus_depth_map=np.ones((4, 4, 3)))
+    with pytest.raises(ValueError, match="focus_depthmap: expected 1 channel"):
+        drlf.View(focus_depthmap=np.ones((4, 4, 3)))
     with pytest.raises(ValueError, match="aperture: expected an array of shape"):
         drlf.View(aperture=np.ones(5))
     with pytest.raises(ValueError, match="truth: expected the estimate's size"):

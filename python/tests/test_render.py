@@ -97,9 +97,9 @@ def test_depth_map_array_is_the_same_focus_as_its_file(sample, sample_dir):
     depth_file = os.path.join(sample_dir, "depth", "depth_03_04.pfm")
     depth = drlf.read_image(depth_file)
     assert depth.shape == (72, 96) and depth.dtype == np.float32
-    a = sample.render(camera_of=(3, 4), focus_depth_map=depth, focus_map_camera=(3, 4),
+    a = sample.render(camera_of=(3, 4), focus_depthmap=depth, depthmap_camera=(3, 4),
                       aperture_size=4)
-    b = sample.render(camera_of=(3, 4), focus_depth_map=depth_file, focus_map_camera=(3, 4),
+    b = sample.render(camera_of=(3, 4), focus_depthmap=depth_file, depthmap_camera=(3, 4),
                       aperture_size=4)
     assert np.array_equal(a, b)
 

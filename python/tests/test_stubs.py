@@ -3,6 +3,10 @@ core, every public method and property of its classes, and every name drlf expor
 
 import ast
 import os
+import subprocess
+import sys
+
+import pytest
 
 import drlf
 from drlf import _drlf
@@ -33,3 +37,17 @@ def test_package_stub_reexports_every_exported_name():
              for a in n.names}
     names |= {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
     assert set(drlf.__all__) - names == set()
+
+
+def test_a_stub_checker_accepts_the_stubs(tmp_path):
+    """mypy's stubtest (Debian's python3-mypy) compares every stub with the module at run time:
+    names, signatures (the text signatures drlf/_signatures.py installs), read-only properties.
+    What it cannot see is in stubtest-allowlist.txt, with the reason."""
+    pytest.importorskip("mypy.stubtest")
+    allowlist = os.path.join(os.path.dirname(os.path.abspath(__file__)), "stubtest-allowlist.txt")
+    # (mypy's cache goes to cwd, the test's own folder)
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(drlf.__file__)))
+    p = subprocess.run([sys.executable, "-m", "mypy.stubtest", "drlf", "--allowlist", allowlist],
+                       env=env, capture_output=True, text=True, stdin=subprocess.DEVNULL, cwd=tmp_path,
+                       timeout=300)
+    assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-2000:]

@@ -251,16 +251,16 @@ std::vector<SchemaField> MakeViewFields() {
            "Focus", "The normal of the plane of --focus-plane"),
       With(OtherField("focus.points", "--focus-points", "focus_points", FieldKind::kVector),
            "X,Y,Z", "Focus", "Focus on the plane through three world points x,y,z"),
-      With(OtherField("focus.file", "--focus-depthmap", "focus_depth_map", FieldKind::kPath),
+      With(OtherField("focus.file", "--focus-depthmap", "focus_depthmap", FieldKind::kPath),
            "FILE", "Focus",
            "Focus on a depth map: float image of camera-space z for the desired camera (or the "
            "--depthmap-camera)"),
       With(
-          OtherField("focus.file", "--focus-disparitymap", "focus_disparity_map", FieldKind::kPath),
+          OtherField("focus.file", "--focus-disparitymap", "focus_disparitymap", FieldKind::kPath),
           "FILE", "Focus",
           "Focus on a disparity map (pixels per unit camera spacing, HCI sign) for the desired "
           "camera (or the --depthmap-camera)"),
-      With(OtherField("focus.camera", "--depthmap-camera", "focus_map_camera", FieldKind::kCamera),
+      With(OtherField("focus.camera", "--depthmap-camera", "depthmap_camera", FieldKind::kCamera),
            "R,C", "Focus",
            "The depth or disparity map belongs to data camera R,C (or index I), not to the "
            "desired camera"),
@@ -272,7 +272,7 @@ std::vector<SchemaField> MakeViewFields() {
       With(OtherField("focus.disparities", "--focus-planes", "focus_planes", FieldKind::kVector),
            "NEAR:FAR:COUNT", "Multiple focal surfaces",
            "A plane set's range as disparities (with --focus-planes-disparity)"),
-      With(OtherField("focus.disparities", "--focus-planes-disparity", "planes_by_disparity",
+      With(OtherField("focus.disparities", "--focus-planes-disparity", "focus_planes_disparity",
                       FieldKind::kFlag),
            "", "Multiple focal surfaces",
            "Read --focus-planes as disparities (pixels per camera step) instead of depths"),
@@ -370,7 +370,7 @@ std::vector<SchemaField> MakeDepthFields() {
            "sgm: semi-global matching over the cost volume (colour-adaptive penalties), parabola "
            "refinement, weighted median r 4; wta: winner-take-all per pixel, parabola, weighted "
            "median r 12 (the method before SGM)"),
-      With(OtherField("disparity_range", "--range", "disparity_range", FieldKind::kVector), "A:B",
+      With(OtherField("disparity_range", "--range", "range", FieldKind::kVector), "A:B",
            "", "Disparities to sweep, NEAR:FAR (default: the suggested focus range + 10%)"),
       With(NumberField("planes", "--planes", "planes", kDepthPlanesSpec, std::to_string(d.planes)),
            "N", "", "Number of planes in the sweep"),

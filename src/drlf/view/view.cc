@@ -208,9 +208,14 @@ FocalSurface ResolveMap(const LightField& lf, const DesiredCamera& camera, const
           name);
     map = FirstChannel(raw);
   }
-  if (map.width() != w || map.height() != h)
+  if (map.width() != w || map.height() != h) {
+    // A map given in memory is an argument of the caller's, not a file: a parameter error.
+    if (f.image)
+      ThrowParameterError("focus.file", "the map is {}x{}, but the {} is {}x{}", map.width(),
+                          map.height(), owner, w, h);
     ThrowInputError("{}: the map is {}x{}, but the {} is {}x{}", name, map.width(), map.height(),
                     owner, w, h);
+  }
   FocalSurface surface;
   try {
     if (!f.disparity)
