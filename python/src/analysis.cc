@@ -119,11 +119,7 @@ void BindDepth(py::module_& m, LightFieldClass& lf_class) {
           d.disparity_range = disparity_range.cast<std::pair<double, double>>();
         ValidateDepthOptions(d);
         if (!d.disparity_range) d.disparity_range = SuggestedDepthSweep(lf);
-        DepthMap out;
-        {
-          py::gil_scoped_release release;
-          out = DepthFromFocus(lf, d);
-        }
+        DepthMap out = RunInterruptible([&] { return DepthFromFocus(lf, d); });
         py::dict result = PlanesDict(out.planes);
         result["disparity"] = TakeImage(std::move(out.disparity));
         result["depth"] = TakeImage(std::move(out.depth));
@@ -155,7 +151,7 @@ focus_cue (sgm: the share of the focus cue, 0..1; default 0), focus_radius, devi
 (default 1; 0: per-pixel deviations), median_keep (sgm, plane steps; default 2): as `drlf depth`.
 Returns a dict: disparity (H, W float32, px per camera spacing, HCI sign), depth (world units
 along the normal), confidence ([0, 1]), disparities and depths of the planes, view. The GIL is
-released while it runs.)");
+released while it runs; Ctrl-C stops it between rows (KeyboardInterrupt).)");
 
   m.def(
       "evaluate_disparity",

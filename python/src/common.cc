@@ -1,6 +1,8 @@
 #include "common.h"
 
+#include <csignal>
 #include <climits>
+#include <mutex>
 #include <cstring>
 #include <stdexcept>
 
@@ -123,6 +125,50 @@ CameraRef CameraRefFrom(const py::handle& value, const std::string& what) {
 
 int CameraIndex(const LightField& lf, const py::handle& value, const std::string& what) {
   return ResolveCameraRef(lf, CameraRefFrom(value, what), what);
+}
+
+namespace {
+
+std::mutex g_interrupt_mutex;
+int g_interrupt_scopes = 0;
+struct sigaction g_python_sigint;  // Python's handler, chained to and restored
+
+extern "C" void OnSigint(int signal) {
+  RequestCancel();
+  if (g_python_sigint.sa_handler != SIG_DFL && g_python_sigint.sa_handler != SIG_IGN)
+    g_python_sigint.sa_handler(signal);
+}
+
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  std::lock_guard<std::mutex> lock(g_interrupt_mutex);
+  if (g_interrupt_scopes++ > 0) return;
+  ClearCancel();
+  struct sigaction ours = {};
+  ours.sa_handler = OnSigint;
+  sigemptyset(&ours.sa_mask);
+  sigaction(SIGINT, &ours, &g_python_sigint);
+  // Where Python does not handle SIGINT (SIG_DFL, SIG_IGN, or a handler of its own taking
+  // siginfo), leave it as it was.
+  if (g_python_sigint.sa_handler == SIG_DFL || g_python_sigint.sa_handler == SIG_IGN ||
+      (g_python_sigint.sa_flags & SA_SIGINFO))
+    sigaction(SIGINT, &g_python_sigint, nullptr);
+}
+
+InterruptScope::~InterruptScope() {
+  std::lock_guard<std::mutex> lock(g_interrupt_mutex);
+  if (--g_interrupt_scopes > 0) return;
+  struct sigaction now;
+  sigaction(SIGINT, nullptr, &now);
+  if (now.sa_handler == OnSigint) sigaction(SIGINT, &g_python_sigint, nullptr);
+  ClearCancel();
+}
+
+void ThrowInterrupt() {
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
 }
 
 void ThrowValue(const std::string& what, const std::string& message) {

@@ -15,6 +15,7 @@
 #include "drlf/image/image.h"
 #include "drlf/lightfield/camera_ref.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/parallel.h"
 
 namespace drlf::python {
 
@@ -58,6 +59,31 @@ inline bool IsInteger(const py::handle& value) { return IndexOf(value).has_value
 CameraRef CameraRefFrom(const py::handle& value, const std::string& what);
 // Resolved against lf (ValueError naming `what` when it does not exist).
 int CameraIndex(const LightField& lf, const py::handle& value, const std::string& what);
+
+// While alive, Ctrl-C (SIGINT) also asks drlf's parallel loops to stop (RequestCancel, between a
+// render's tiles or a sweep's rows): Python's own handler still runs, so KeyboardInterrupt is
+// raised where RunInterruptible catches the Cancelled. Construct with the GIL held. Nests and
+// overlaps across threads; the handler is Python's again when the last one ends.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+};
+// Raises the pending KeyboardInterrupt (PyErr_CheckSignals), or a new one off the main thread.
+[[noreturn]] void ThrowInterrupt();
+// fn() with the GIL released, in an InterruptScope: KeyboardInterrupt when Ctrl-C stops it.
+template <typename Fn>
+auto RunInterruptible(Fn&& fn) {
+  InterruptScope scope;
+  try {
+    py::gil_scoped_release release;
+    return fn();
+  } catch (const Cancelled&) {
+    ThrowInterrupt();
+  }
+}
 
 // A ValueError "what: message".
 [[noreturn]] void ThrowValue(const std::string& what, const std::string& message);

@@ -647,11 +647,8 @@ void BindRendering(py::module_& m) {
       [](const PyLightField& l, const py::object& view, bool weights, const py::kwargs& kw) {
         const PyView pv = ViewFromKeywords(l, view, kw);
         const View v = ViewForLightField(pv, *l.lf);
-        RenderOutput out;
-        {
-          py::gil_scoped_release release;
-          out = RenderView(*l.lf, v, nullptr);
-        }
+        // Ctrl-C stops it between tiles (KeyboardInterrupt).
+        RenderOutput out = RunInterruptible([&] { return RenderView(*l.lf, v, nullptr); });
         py::array color = TakeImage(std::move(out.color), false);
         if (!weights) return py::object(color);
         return py::object(py::make_tuple(color, TakeImage(std::move(out.weight))));
@@ -665,7 +662,7 @@ and lf.render(View.load('v.json')) both work. As on the command line, the data s
 aperture applies when neither a view nor an aperture keyword gives one, and a plane set
 (focus_planes) is ray traced.
 weights=True returns (rgb, weight): the fraction of the aperture that found samples, (H, W).
-The GIL is released while rendering.)");
+The GIL is released while rendering; Ctrl-C stops a render between tiles (KeyboardInterrupt).)");
   lf_class.def(
       "resolve_view",
       [](const PyLightField& l, const py::object& view, const py::kwargs& kw) {
