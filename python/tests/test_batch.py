@@ -208,3 +208,22 @@ def test_a_script_on_a_local_cluster(tmp_path, guarded):
         last = p.stderr.strip().splitlines()[-1]
         assert last.startswith(f"RuntimeError: {script}:4: batch.local_client is started where") \
             and 'under `if __name__ == "__main__":`' in last, p.stderr[-3000:]
+
+
+def test_the_docs_start_clusters_only_under_the_main_guard():
+    """Every Python block of docs/python.md that starts a local cluster does so under
+    `if __name__ == "__main__":`, so that it runs when pasted into a script."""
+    import ast
+    import re
+    from conftest import ROOT
+    with open(os.path.join(ROOT, "docs", "python.md")) as f:
+        blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+    checked = 0
+    for block in blocks:
+        tree = ast.parse(block)
+        guards = [n for n in ast.walk(tree) if isinstance(n, ast.If) and batch._is_main_guard(n.test)]
+        for call in ast.walk(tree):
+            if isinstance(call, ast.Call) and getattr(call.func, "attr", "") == "local_client":
+                assert any(g.lineno <= call.lineno <= g.end_lineno for g in guards), block
+                checked += 1
+    assert checked >= 1
