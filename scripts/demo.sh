@@ -2,7 +2,8 @@
 # The drlf demo: installs what is missing, builds the command line (Release), writes the built-in
 # sample light field and renders the effects of the thesis with it (Isaksen 2000, Ch. 4):
 # near and far focus, a tilted focal plane, a wide aperture that sees through the occluder,
-# vignetting raw vs renormalised, and a focal sweep with its GIF and MP4.
+# vignetting raw vs renormalised, a focal sweep with its GIF and MP4, and one render from Python
+# (the module drlf, built beside the command line; docs/python.md).
 #
 #   bash scripts/demo.sh [--force] [OUTDIR]       (default OUTDIR: demo-output)
 #
@@ -39,8 +40,10 @@ fi
 
 echo "== setup and build (Release)"
 bash scripts/setup.sh
-bash scripts/build.sh drlf
+bash scripts/build.sh drlf drlf_python
 drlf=build/apps/drlf/drlf
+# The interpreter the module was built for (CMake's Python3_EXECUTABLE).
+python=$(sed -n 's/^_Python3_EXECUTABLE:INTERNAL=//p' build/CMakeCache.txt)
 
 mkdir -p "$out"
 touch "$out/$marker"
@@ -80,6 +83,9 @@ corner=(--position 5,4,-15 --aperture gaussian --aperture-size 10 --focus-depth 
 step "a focal sweep from depth 14 to 110 (uniform in disparity), disc aperture 8"
 "$drlf" sweep "$sample" -o "$out/sweep" --depths 14:110:24 --aperture disc --aperture-size 8
 
+step "the same near focus from Python: one line, the same picture"
+PYTHONPATH=build/python "${python:-python3}" -c "import drlf, numpy as np; lf = drlf.open('$sample'); drlf.write_image('$out/python_focus_near.png', lf.render(focus_depth=15, aperture='disc', aperture_size=6)); print('python_focus_near.png is focus_near.png:', np.array_equal(*(drlf.read_image(f'$out/{n}.png', linear=False) for n in ('python_focus_near', 'focus_near'))))"
+
 echo
 echo "Done. Everything is in $out/:"
 echo "  sample/                       the light field (lightfield.json, views/, depth/, scene.json)"
@@ -91,3 +97,4 @@ echo "  see_through.png               a wide aperture sees past the occluder"
 echo "  vignetting_raw.png            raw weights darken where the aperture leaves the cameras"
 echo "  vignetting_renormalized.png   renormalised weights (vignetting_weights.png: the coverage)"
 echo "  sweep/                        focal stack frames, sweep.json, sweep.gif, sweep.mp4"
+echo "  python_focus_near.png         focus_near.png again, rendered from Python"
