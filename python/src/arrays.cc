@@ -72,8 +72,9 @@ std::vector<std::vector<py::array>> ViewGrid(const py::handle& views) {
   return grid;
 }
 
-// The image of one view array: the array's own pixels (Image::View, kept alive by `owner`) when its
-// dtype is uint8, uint16 or float32 and it is C-contiguous; else a float32 copy (other floats).
+// The image of one view array: the array's own pixels (Image::View, kept alive by a reference to
+// the array) when its dtype is uint8, uint16 or float32 and it is C-contiguous; else a copy (a
+// strided array's codes or values as they are, other floats as float32).
 Image ViewImage(const py::array& a, ColorEncoding encoding, const std::string& where) {
   const int h = static_cast<int>(a.shape(0)), w = static_cast<int>(a.shape(1));
   const int c = static_cast<int>(a.shape(2));
@@ -95,15 +96,12 @@ Image ViewImage(const py::array& a, ColorEncoding encoding, const std::string& w
     });
     return Image::View(w, h, c, *f, encoding, std::move(owner), const_cast<void*>(a.data()));
   }
-  const auto copy = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  // A copy: of a strided array's codes or values as they are, or of other floats as float32.
   Image image(w, h, c, f ? *f : PixelFormat::kF32, encoding);
-  if (f && *f != PixelFormat::kF32) {
-    // A strided integer array: copied as it is, codes kept.
-    py::array dense = py::array::ensure(a, py::array::c_style);
-    std::memcpy(image.raw(), dense.data(), image.size_bytes());
-  } else {
-    std::memcpy(image.raw(), copy.data(), image.size_bytes());
-  }
+  const py::array dense =
+      f ? py::array::ensure(a, py::array::c_style)
+        : py::array(py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a));
+  std::memcpy(image.raw(), dense.data(), image.size_bytes());
   return image;
 }
 
@@ -304,6 +302,13 @@ py::object GetItem(const py::object& self, const py::object& key) {
 }  // namespace
 
 void DefLightFieldArrays(LightFieldClass& c) {
+  c.def(py::init([](const py::args&, const py::kwargs&) -> std::shared_ptr<PyLightField> {
+          throw py::type_error(
+              "LightField(): open one with drlf.open(path), or make one of arrays with "
+              "drlf.LightField.from_arrays(views, ...)");
+        }),
+        "LightField is not constructed directly: drlf.open(path) reads one, "
+        "LightField.from_arrays(views) makes one of NumPy arrays (TypeError).");
   c.def_static("from_arrays", &FromArrays, py::arg("views"), py::kw_only(),
                py::arg("baseline") = py::none(), py::arg("focal_length") = py::none(),
                py::arg("projections") = py::none(), py::arg("encoding") = py::none(),

@@ -300,7 +300,8 @@ differs from the light field's factor raise ValueError. ValueError unless 0.01 <
              std::string grid = l.lf->grid() ? std::to_string(l.lf->grid()->rows) + "x" +
                                                    std::to_string(l.lf->grid()->cols)
                                              : std::to_string(l.lf->size());
-             return "<drlf.LightField '" + l.path + "' " + grid + " views of " +
+             const std::string where = l.path.empty() ? "in memory" : "'" + l.path + "'";
+             return "<drlf.LightField " + where + " " + grid + " views of " +
                     std::to_string(l.lf->width()) + "x" + std::to_string(l.lf->height()) + " (" +
                     l.lf->source_format() + (l.cache.empty() ? "" : ", memory-mapped") + ")>";
            })

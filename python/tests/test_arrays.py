@@ -118,6 +118,11 @@ def test_from_arrays_lists_encodings_and_copies():
     u16 = np.full((1, 2, 4, 4, 3), 65535, np.uint16)
     lf = drlf.LightField.from_arrays(u16, encoding="linear")
     np.testing.assert_allclose(lf.render(aperture="box", aperture_size=3), 1.0, atol=1e-6)
+    # A strided uint8 array is copied, codes kept.
+    codes = np.random.default_rng(2).integers(0, 256, (2, 2, 8, 10, 3), dtype=np.uint8)
+    lf = drlf.LightField.from_arrays(codes[:, :, ::2, ::2])
+    assert lf.encoding == "srgb" and not np.shares_memory(lf[1, 1], codes)
+    np.testing.assert_array_equal(lf[1, 1], codes[1, 1, ::2, ::2])
     # (rows, cols, H, W): one channel.
     assert drlf.LightField.from_arrays(np.zeros((2, 2, 5, 6), np.float32))[0, 0].shape == (5, 6, 1)
 
@@ -194,3 +199,11 @@ def test_array_of_a_cache_is_the_mapped_file_and_lf_indexes_like_it(sample, tmp_
     # A decoded set holds each view apart: its lf.array is an equal, read-only copy.
     assert not np.shares_memory(sample.array, sample.view(0))
     np.testing.assert_array_equal(sample.array, a)
+
+
+def test_the_light_field_constructor_says_how_to_make_one():
+    with pytest.raises(TypeError, match=r"^LightField\(\): open one with drlf.open\(path\), or make "
+                                        r"one of arrays with drlf.LightField.from_arrays"):
+        drlf.LightField()  # was "No constructor defined!"
+    lf = drlf.LightField.from_arrays(np.zeros((2, 3, 4, 5, 3), np.float32))
+    assert repr(lf) == "<drlf.LightField in memory 2x3 views of 5x4 (arrays)>"
