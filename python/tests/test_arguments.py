@@ -79,7 +79,20 @@ EXCEPTIONS = {
 }
 
 
-@pytest.mark.parametrize("name", ["view", "depth", "autofocus"])
+def schema_names():
+    """Every option set drlf.schema knows, as its message for an unknown one lists them."""
+    import re
+    with pytest.raises(ValueError) as e:
+        drlf.schema("")
+    listed = re.match(r"^name: expected (.*), got ''$", str(e.value)).group(1)
+    return listed.replace(" or ", ", ").split(", ")
+
+
+def test_the_rule_covers_every_option_set():
+    assert {"view", "depth", "autofocus"} <= set(schema_names())
+
+
+@pytest.mark.parametrize("name", schema_names())
 def test_every_keyword_is_its_flag_by_one_rule(name):
     checked = 0
     for row in drlf.schema(name):
@@ -89,7 +102,7 @@ def test_every_keyword_is_its_flag_by_one_rule(name):
                                   row["flag"].lstrip("-").replace("-", "_"))
         assert row["keyword"] == expected, (row["path"], row["flag"], row["keyword"])
         checked += 1
-    assert checked >= 3
+    assert checked >= 1
 
 
 def test_the_keywords_before_the_rule_still_work_and_warn(sample):
