@@ -8,6 +8,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -114,17 +115,21 @@ std::string DocsTable(const std::string& page, const std::string& set) {
 }
 
 TEST_F(ConformanceTest, TheDocsTablesAreTheSchema) {
-  // docs/view.md and docs/cli.md show `drlf schema`: a field added to the schema and not to the
-  // docs fails here (paste the command's output between the markers).
+  // The docs show `drlf schema SET` for every set: a field added to the schema and not to the
+  // docs fails here (paste the command's output between the markers), and so does a new set.
+  const std::map<std::string, std::string> docs = {{"view", "view.md"},
+                                                   {"depth", "cli.md"},
+                                                   {"autofocus", "cli.md"},
+                                                   {"integral", "integral.md"},
+                                                   {"export", "web.md"}};
+  for (const auto& n : kSchemaNames.names) {
+    const std::string set(n.name);
+    ASSERT_TRUE(docs.count(set)) << "no docs page for the schema set " << set;
+    const testing::CommandResult r = Run("schema " + set);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(DocsTable(docs.at(set), set), r.out) << set;
+  }
   const testing::CommandResult view = Run("schema view");
-  ASSERT_EQ(view.status, 0) << view.err;
-  EXPECT_EQ(DocsTable("view.md", "view"), view.out);
-  const testing::CommandResult depth = Run("schema depth");
-  ASSERT_EQ(depth.status, 0) << depth.err;
-  EXPECT_EQ(DocsTable("cli.md", "depth"), depth.out);
-  const testing::CommandResult autofocus = Run("schema autofocus");
-  ASSERT_EQ(autofocus.status, 0) << autofocus.err;
-  EXPECT_EQ(DocsTable("cli.md", "autofocus"), autofocus.out);
   EXPECT_NE(view.out.find("| `aperture.size` | `--aperture-size` | `aperture_size` |"),
             std::string::npos)
       << view.out;

@@ -1,49 +1,58 @@
 // drlf export-web LF -o DIR: the light field as a self-contained WebGL2 refocusing page
 // (docs/web.md), written by drlf::ExportWeb (src/drlf/web).
 
-#include <map>
 #include <memory>
 
 #include "cli_common.h"
 #include "drlf/util/log.h"
 #include "drlf/web/web_export.h"
+#include "flags_schema.h"
 #include "flags_view.h"
 
 namespace drlf::cli {
 namespace {
 
 struct ExportWebOptions {
-  std::string input, output, max_size = "1024", views, budget_mb = "32", format = "jpeg",
-                             quality = "90", max_texture = "4096", depth_planes = "48";
+  std::string input, output, max_size, views, budget_mb, format, quality, max_texture, depth_planes;
   bool no_depth_map = false;
   LoaderFlags loader;
   ViewFlags view;
 };
 
-void RunExportWeb(ExportWebOptions& opt) {
-  opt.view.Validate();
+const SchemaField& ExportField(std::string_view path) { return Field(Schema::kExport, path); }
+
+// The options from their flags: the library checks the ranges (Schema::kExport's specs) and main
+// reports its ParameterError in flag terms.
+WebExportOptions ExportOptionsFromFlags(const ExportWebOptions& opt) {
   WebExportOptions w;
-  w.max_size = ParseInt("--max-size", opt.max_size, 16, 16384);
-  w.max_texture_size = ParseInt("--max-texture", opt.max_texture, 256, 16384);
-  w.jpeg_quality = ParseInt("--quality", opt.quality, 1, 100);
-  w.depth_planes = ParseInt("--depth-planes", opt.depth_planes, 3, 1024);
+  const auto integer = [](std::string_view path, const std::string& text, int* to) {
+    const SchemaField& f = ExportField(path);
+    if (!text.empty()) *to = ParseFieldInteger(std::string(f.flag), text, *f.spec);
+  };
+  integer("export.max_size", opt.max_size, &w.max_size);
+  integer("export.max_texture_size", opt.max_texture, &w.max_texture_size);
+  integer("export.jpeg_quality", opt.quality, &w.jpeg_quality);
+  integer("export.depth_planes", opt.depth_planes, &w.depth_planes);
   w.depth_map = !opt.no_depth_map;
-  const double mb = ParsePositive("--budget-mb", opt.budget_mb, 1e6);
-  if (mb < 0.0625)
-    ThrowUsageError("--budget-mb {}: expected at least 0.0625 (64 KiB)", opt.budget_mb);
-  w.budget_bytes = static_cast<int64_t>(mb * 1048576.0);
-  if (opt.format == "jpeg" || opt.format == "jpg")
-    w.format = WebImageFormat::kJpeg;
-  else if (opt.format == "png")
-    w.format = WebImageFormat::kPng;
-  else
-    ThrowUsageError("--image-format: expected jpeg or png, got '{}'", opt.format);
+  if (!opt.budget_mb.empty()) {
+    const double mb = ParseFieldNumber("--budget-mb", opt.budget_mb);
+    kWebBudgetSpec.Check(mb);  // before the bytes are a whole number
+    w.budget_bytes = static_cast<int64_t>(mb * 1048576.0);
+  }
+  if (!opt.format.empty())
+    w.format = ParseFieldEnum(ExportField("export.format"), kWebImageFormatNames, opt.format);
   if (!opt.views.empty()) {
     const size_t x = opt.views.find('x');
     if (x == std::string::npos) ThrowUsageError("--views: expected ROWSxCOLS, got '{}'", opt.views);
-    w.views = GridShape{ParseInt("--views", opt.views.substr(0, x), 1, 4096),
-                        ParseInt("--views", opt.views.substr(x + 1), 1, 4096)};
+    w.views = GridShape{ParseFieldInteger("--views", opt.views.substr(0, x), kWebViewsSpec),
+                        ParseFieldInteger("--views", opt.views.substr(x + 1), kWebViewsSpec)};
   }
+  return w;
+}
+
+void RunExportWeb(ExportWebOptions& opt) {
+  opt.view.Validate();
+  WebExportOptions w = ExportOptionsFromFlags(opt);
   w.overwrite = Globals().force;
   w.show_progress = true;
   CheckOutputFolder(opt.output, {w.overwrite, "drlf-data.js"});
@@ -54,17 +63,10 @@ void RunExportWeb(ExportWebOptions& opt) {
   try {
     r = ExportWeb(session, opt.view.ViewFor(session.light_field()), opt.output, w);
   } catch (const ParameterError& e) {
-    static const std::map<std::string, std::string> kFlags = {{"max_size", "--max-size"},
-                                                              {"views", "--views"},
-                                                              {"budget_bytes", "--budget-mb"},
-                                                              {"jpeg_quality", "--quality"},
-                                                              {"max_texture_size", "--max-texture"},
-                                                              {"aperture.shape", "--aperture"},
-                                                              {"aperture.shrink_at_edge", "--view"},
-                                                              {"focus", "the focus"}};
-    const auto it = kFlags.find(e.parameter());
-    if (it == kFlags.end()) throw;
-    throw InputError(it->second + ": " + e.message());
+    // The view's fields that export-web has no flag for: they came from --view.
+    if (e.parameter() == "aperture.shrink_at_edge") throw InputError("--view: " + e.message());
+    if (e.parameter() == "focus") throw InputError("the focus: " + e.message());
+    throw;
   }
   if (Globals().quiet) return;
   std::printf("wrote %s: %.2f MiB of a %.2f MiB budget (%d files)\n", opt.output.c_str(),
@@ -96,25 +98,15 @@ Command AddExportWebCommand(CLI::App& parent) {
                   "Output folder (index.html, its scripts, the view atlases, manifest.json); must "
                   "not exist unless --force",
                   "DIR");
-  AddValueOption(app, "--max-size", &opt->max_size,
-                 "Longest side of a view in the page, pixels (views are resized in linear light)",
-                 "PX");
-  app->add_option("--views", opt->views,
-                  "Keep ROWSxCOLS views of the grid, spread evenly over it (corners kept)")
-      ->type_name("RxC");
-  AddValueOption(app, "--budget-mb", &opt->budget_mb,
-                 "Download budget in MiB: the views are resized, then subsampled, until the "
-                 "folder fits; what was dropped is printed and recorded in manifest.json",
-                 "N");
-  AddValueOption(app, "--image-format", &opt->format,
-                 "Atlas images: jpeg (smaller) or png (lossless)", "jpeg|png");
-  AddValueOption(app, "--quality", &opt->quality, "JPEG quality, 1..100", "Q");
-  AddValueOption(app, "--max-texture", &opt->max_texture,
-                 "Largest atlas side in pixels (WebGL2 guarantees 4096)", "PX");
-  AddValueOption(app, "--depth-planes", &opt->depth_planes,
-                 "Planes of the depth-from-focus sweep behind click-to-focus", "N");
-  app->add_flag("--no-depth-map", opt->no_depth_map,
-                "Skip the click-to-focus depth map (faster export; clicks then do nothing)");
+  for (const auto& [path, value] : {std::pair{"export.max_size", &opt->max_size},
+                                    {"export.views", &opt->views},
+                                    {"export.budget_mb", &opt->budget_mb},
+                                    {"export.format", &opt->format},
+                                    {"export.jpeg_quality", &opt->quality},
+                                    {"export.max_texture_size", &opt->max_texture},
+                                    {"export.depth_planes", &opt->depth_planes}})
+    AddFieldOption(app, ExportField(path), value);
+  AddFieldFlag(app, ExportField("export.depth_map"), &opt->no_depth_map);
   ViewGroups groups;
   groups.plane_set = false;
   groups.exclude = false;

@@ -7,6 +7,7 @@
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "flags_output.h"
+#include "flags_schema.h"
 #include "flags_view.h"
 #include "integral_flags.h"
 
@@ -14,7 +15,8 @@ namespace drlf::cli {
 namespace {
 
 struct IntegralCliOptions {
-  std::string input, output, lens = "hex300", place, width, pitch, focal, sheet, dpi, layout, pdf;
+  std::string input, output, place, width, pdf;
+  LensFlags lens;
   LoaderFlags loader;
   // --view (whose camera places the sheet), focus, plane sets (Section 4.3), aperture, renderer.
   ViewFlags view;
@@ -50,53 +52,38 @@ void AddCameraLineFlags(CLI::App* app, const std::string& group, std::string* fr
   loader->Add(app);
 }
 
-// The lens array from --lens and its overrides; shared with integral-view and lenticular.
-LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& layout,
-                                 const std::string& pitch, const std::string& focal,
-                                 const std::string& sheet, const std::string& dpi) {
-  auto spec = FindLensArrayPreset(lens);
-  if (!spec) {
-    std::string names;
-    for (const auto& p : LensArrayPresets()) names += (names.empty() ? "" : ", ") + p.name;
-    ThrowUsageError("--lens: unknown lens array '{}' (presets: {})", lens, names);
-  }
-  if (!layout.empty()) {
-    try {
-      spec->layout = kLensLayoutNames.Parse(layout, "layout");
-    } catch (const ParameterError& e) {
-      ThrowUsageError("--layout: {}", e.message());
-    }
-    spec->name = "custom";
-  }
-  if (!pitch.empty()) spec->pitch_mm = ParsePositive("--pitch", pitch, 1000);
-  if (!focal.empty()) spec->focal_mm = ParsePositive("--lens-focal", focal, 1000);
+void LensFlags::Add(CLI::App* app, const std::string& preset) {
+  lens = preset;
+  const auto field = [](std::string_view path) -> const SchemaField& {
+    return Field(Schema::kIntegral, path);
+  };
+  CLI::Option* o = AddFieldOption(app, field("lens"), &lens);
+  o->description(fmt::format("{}: {}", field("lens").help, field("lens").choices));
+  if (preset.empty())
+    o->default_str("");
+  else
+    o->default_str(preset);
+  AddFieldOption(app, field("lens.layout"), &layout);
+  AddFieldOption(app, field("lens.pitch_mm"), &pitch);
+  AddFieldOption(app, field("lens.focal_mm"), &focal);
+  AddFieldOption(app, field("lens.sheet_mm"), &sheet);
+  AddFieldOption(app, field("lens.dpi"), &dpi);
+}
+
+LensArray LensFlags::Make() const {
+  LensArrayRequest r;
+  r.preset = lens;
+  if (!layout.empty()) r.layout = layout;
+  if (!pitch.empty()) r.pitch_mm = ParseFieldNumber("--pitch", pitch);
+  if (!focal.empty()) r.focal_mm = ParseFieldNumber("--lens-focal", focal);
+  if (!dpi.empty()) r.dpi = ParseFieldNumber("--dpi", dpi);
   if (!sheet.empty()) {
     const auto at = sheet.find('x');
     if (at == std::string::npos) ThrowUsageError("--sheet: expected WxH in mm, got '{}'", sheet);
-    spec->width_mm = ParsePositive("--sheet", sheet.substr(0, at), 5000);
-    spec->height_mm = ParsePositive("--sheet", sheet.substr(at + 1), 5000);
+    r.sheet_mm = {ParseFieldNumber("--sheet", sheet.substr(0, at)),
+                  ParseFieldNumber("--sheet", sheet.substr(at + 1))};
   }
-  if (!dpi.empty()) spec->dpi = ParsePositive("--dpi", dpi, 20000);
-  return LensArray(*spec);
-}
-
-void AddLensFlags(CLI::App* app, std::string* lens, std::string* layout, std::string* pitch,
-                  std::string* focal, std::string* sheet, std::string* dpi) {
-  std::string names;
-  for (const auto& p : LensArrayPresets()) names += (names.empty() ? "" : ", ") + p.name;
-  app->add_option("--lens", *lens, "Lens array preset: " + names)->group("Lens array");
-  app->add_option("--layout", *layout, "Override the layout: hex, square or lenticular")
-      ->group("Lens array");
-  app->add_option("--pitch", *pitch, "Override the lens pitch, mm")
-      ->type_name("MM")
-      ->group("Lens array");
-  app->add_option("--lens-focal", *focal, "Override the lens focal length (= thickness), mm")
-      ->type_name("MM")
-      ->group("Lens array");
-  app->add_option("--sheet", *sheet, "Sheet size WxH in mm (default 100x75)")
-      ->type_name("WxH")
-      ->group("Lens array");
-  app->add_option("--dpi", *dpi, "Print resolution, dots per inch")->group("Lens array");
+  return LensArray(ResolveLensArray(r));
 }
 
 namespace {
@@ -104,10 +91,9 @@ namespace {
 void RunIntegral(IntegralCliOptions& opt) {
   opt.view.Validate();
   opt.view.UseSessionRenderer();
-  const LensArray array =
-      MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
+  const LensArray array = opt.lens.Make();
   if (array.layout() == LensLayout::kLenticular)
-    ThrowUsageError("--lens {}: a lenticular sheet; use `drlf lenticular` for it", opt.lens);
+    ThrowUsageError("--lens {}: a lenticular sheet; use `drlf lenticular` for it", opt.lens.lens);
   CheckImageOutput("-o", opt.output);
   const fs::path out(opt.output);
   CheckWritable(PrintInfoPath(out), Globals().force);
@@ -115,7 +101,7 @@ void RunIntegral(IntegralCliOptions& opt) {
   std::optional<Vec3> place;
   if (!opt.place.empty()) place = ParseVec3("--place", opt.place, 1e9);
   std::optional<double> width;
-  if (!opt.width.empty()) width = ParsePositive("--array-width", opt.width, 1e9);
+  if (!opt.width.empty()) width = ParseFieldNumber("--array-width", opt.width);
 
   CliViewSession session(opt.view,
                          std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
@@ -188,16 +174,9 @@ Command AddIntegralCommand(CLI::App& parent) {
   app->add_option("--pdf", opt->pdf, "Also write a one-page PDF at true size")
       ->type_name("FILE")
       ->group("Output");
-  app->add_option("--place", opt->place,
-                  "Sheet centre S,T,Z: (s, t) on the camera surface and Z camera spacings along "
-                  "its normal (default: 0,0 on the focal plane)")
-      ->type_name("S,T,Z")
-      ->group("Lens array");
-  app->add_option("--array-width", opt->width,
-                  "Width of the sheet in world units (default: the centre view's field of view)")
-      ->type_name("W")
-      ->group("Lens array");
-  AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
+  AddFieldOption(app, Field(Schema::kIntegral, "integral.place"), &opt->place);
+  AddFieldOption(app, Field(Schema::kIntegral, "integral.array_width"), &opt->width);
+  opt->lens.Add(app, "hex300");
   ViewGroups groups;
   groups.camera = false;  // the lens array places the cameras; --view's camera places the array
   groups.exclude = false;

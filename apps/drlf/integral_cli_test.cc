@@ -83,9 +83,11 @@ TEST_F(IntegralCliTest, BadInputIsOneLineAndLeavesNothing) {
     std::string says;
   };
   for (const Case& c : {
-           Case{"integral tiny -o bad1.png --lens nosuch --focus-depth 40", 2, "--lens"},
+           Case{"integral tiny -o bad1.png --lens nosuch --focus-depth 40", 1,
+                "--lens: unknown lens array 'nosuch' (presets: hex300, "},
            Case{"integral tiny -o bad2.png --lens lpi60 --focus-depth 40", 2, "lenticular"},
-           Case{"integral tiny -o bad3.png --lens hex300 --pitch -1", 2, "--pitch"},
+           Case{"integral tiny -o bad3.png --lens hex300 --pitch -1", 1,
+                "--pitch: expected a pitch in (0, 1000] mm, got -1"},
            Case{"integral tiny -o bad4.png --lens hex300 --sheet 1x1", 1, "no whole lens"},
            Case{"integral missing -o bad5.png --focus-depth 40", 1, "missing"},
            Case{"integral-view missing.png -o bad6.png --lens hex300", 1, "missing.png"},
@@ -98,7 +100,7 @@ TEST_F(IntegralCliTest, BadInputIsOneLineAndLeavesNothing) {
            Case{"integral tiny -o bad11.png --focus-depth 40 --renderer nosuch", 2, "--renderer"},
            Case{"quilt tiny -o bad12 --focus-depth 40 --renderer nosuch", 2, "--renderer"},
            // The layout's names are kLensLayoutNames' (any case), as in Python and print files.
-           Case{"integral tiny -o bad13.png --lens hex300 --layout hexagonal --focus-depth 40", 2,
+           Case{"integral tiny -o bad13.png --lens hex300 --layout hexagonal --focus-depth 40", 1,
                 "--layout: expected hex, square or lenticular, got 'hexagonal'"},
        }) {
     const Result r = Run(c.args);

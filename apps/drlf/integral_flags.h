@@ -11,14 +11,18 @@
 
 namespace drlf::cli {
 
-// --lens PRESET with --layout, --pitch, --lens-focal, --sheet and --dpi overrides.
-void AddLensFlags(CLI::App* app, std::string* lens, std::string* layout, std::string* pitch,
-                  std::string* focal, std::string* sheet, std::string* dpi);
-// The array those flags name; UsageError for an unknown preset or a malformed value, InputError
-// for a lens array that cannot be made (LensArray's checks).
-LensArray MakeLensArrayFromFlags(const std::string& lens, const std::string& layout,
-                                 const std::string& pitch, const std::string& focal,
-                                 const std::string& sheet, const std::string& dpi);
+// --lens PRESET with --layout, --pitch, --lens-focal, --sheet and --dpi overrides: the lens rows
+// of Schema::kIntegral.
+struct LensFlags {
+  std::string lens, layout, pitch, focal, sheet, dpi;
+  // Registers the flags; `preset` is the command's default (also shown in --help), "" for none.
+  void Add(CLI::App* app, const std::string& preset);
+  bool given() const { return !lens.empty(); }
+  // The array they name (ResolveLensArray, then LensArray): UsageError for text that is no
+  // number, ParameterError (reported in flag terms) for a preset or value the library refuses,
+  // InputError for a lens array that cannot be made.
+  LensArray Make() const;
+};
 
 // The cameras of a quilt's or a lenticular print's views (QuiltCameraOptionsForView): converging
 // where the focus meets the default view's axis, from --from to --to along s (default: the light

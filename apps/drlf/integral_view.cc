@@ -17,7 +17,7 @@ namespace {
 struct ViewCliOptions {
   std::string print, output, eye = "0,0,300", eye_world, scale = "4", animate, sweep = "60",
                              frames = "24";
-  std::string lens, layout, pitch, focal, sheet, dpi;
+  LensFlags lens;
   bool blockers = false;
 };
 
@@ -37,8 +37,8 @@ void RunView(ViewCliOptions& opt) {
   std::optional<PrintInfo> info;
   if (fs::exists(PrintInfoPath(opt.print))) info = ReadPrintInfo(PrintInfoPath(opt.print));
   LensArray array;
-  if (!opt.lens.empty()) {
-    array = MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
+  if (opt.lens.given()) {
+    array = opt.lens.Make();
   } else if (info) {
     array = LensArray(info->lens);
   } else {
@@ -112,7 +112,7 @@ Command AddIntegralViewCommand(CLI::App& parent) {
       ->group("Output");
   app->add_option("--sweep", opt->sweep, "Width of the walk in mm (default 60)")->group("Output");
   app->add_option("--frames", opt->frames, "Frames of the walk (default 24)")->group("Output");
-  AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
+  opt->lens.Add(app, "");
   app->footer(
       R"(Each lenslet shows, as a whole, the print pixel where the line through its principal point,
 parallel to the eye's direction, meets the print. Past the viewing range that pixel lies under

@@ -9,6 +9,7 @@
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/log.h"
 #include "flags_output.h"
+#include "flags_schema.h"
 #include "flags_view.h"
 #include "integral_flags.h"
 
@@ -16,8 +17,8 @@ namespace drlf::cli {
 namespace {
 
 struct LenticularCliOptions {
-  std::string input, output, views, pdf, lens = "lpi60", layout, pitch, focal, sheet, dpi, from, to,
-                                         step = "0.1", bands = "5";
+  std::string input, output, views, pdf, from, to, step = "0.1", bands = "5";
+  LensFlags lens;
   bool test_strip = false;
   LoaderFlags loader;
   ViewFlags view;  // --view, focus, aperture, renderer
@@ -26,11 +27,10 @@ struct LenticularCliOptions {
 void RunLenticular(LenticularCliOptions& opt) {
   CheckImageOutput("-o", opt.output);
   if (!opt.pdf.empty()) CheckWritable(opt.pdf, Globals().force);
-  LensArray array =
-      MakeLensArrayFromFlags(opt.lens, opt.layout, opt.pitch, opt.focal, opt.sheet, opt.dpi);
+  LensArray array = opt.lens.Make();
   if (array.layout() != LensLayout::kLenticular)
     ThrowUsageError("--lens {}: not a lenticular sheet (use drlf integral for fly's-eye arrays)",
-                    opt.lens);
+                    opt.lens.lens);
   Image print;
   if (opt.test_strip) {
     if (!opt.input.empty())
@@ -49,8 +49,8 @@ void RunLenticular(LenticularCliOptions& opt) {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
     opt.view.Validate();
     opt.view.UseSessionRenderer();  // a plane set (a view file's) is ray traced
-    const int n =
-        opt.views.empty() ? DefaultLenticularViews(array) : ParseInt("--views", opt.views, 2, 256);
+    const int n = opt.views.empty() ? DefaultLenticularViews(array)
+                                    : ParseFieldInteger("--views", opt.views, kLenticularViewsSpec);
     CliViewSession session(
         opt.view, std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
     const LightField& lf = session.light_field();
@@ -77,8 +77,7 @@ Command AddLenticularCommand(CLI::App& parent) {
   AddOutputOption(app, &opt->output, "The print: PNG or TIFF with the dpi in the file", "PRINT")
       ->group("Output");
   app->add_option("--pdf", opt->pdf, "Also write a one-page PDF at true size")->group("Output");
-  app->add_option("--views", opt->views, "Number of views (default: printed pixels per lens)")
-      ->group("Views");
+  AddFieldOption(app, Field(Schema::kIntegral, "lenticular.views"), &opt->views);
   app->add_flag("--test-strip", opt->test_strip,
                 "Print the pitch calibration strip: bands interlaced at nominal +- k * step lpi")
       ->group("Test strip");
@@ -86,7 +85,7 @@ Command AddLenticularCommand(CLI::App& parent) {
       ->group("Test strip");
   app->add_option("--bands", opt->bands, "Bands each side of the nominal pitch (default 5)")
       ->group("Test strip");
-  AddLensFlags(app, &opt->lens, &opt->layout, &opt->pitch, &opt->focal, &opt->sheet, &opt->dpi);
+  opt->lens.Add(app, "lpi60");
   AddCameraLineFlags(app, "Views", &opt->from, &opt->to, &opt->view, &opt->loader);
   app->footer(
       R"(Printers and sheets never agree exactly on the pitch: print the test strip first, look through

@@ -1,6 +1,6 @@
-// drlf schema [view|depth|autofocus]: the schema every front end reads (view/schema.h) as a
-// Markdown table (the tables of docs/view.md and docs/cli.md are this output; a test keeps them
-// equal) or JSON.
+// drlf schema [view|depth|autofocus|integral|export]: the schema every front end reads
+// (view/schema.h) as a Markdown table (the tables of docs/view.md and docs/cli.md are this output;
+// a test keeps them equal) or JSON.
 
 #include <cstdio>
 #include <memory>
@@ -48,7 +48,8 @@ void RunSchema(const SchemaCommandOptions& opt) {
 Command AddSchemaCommand(CLI::App& parent) {
   auto [app, opt] = NewSubcommand<SchemaCommandOptions>(
       parent, "schema",
-      "Print the fields of a view (view) or of an analysis command's options (depth, autofocus): "
+      "Print the fields of a view (view) or of a command's options (depth, autofocus, integral, "
+      "export): "
       "path in view.json, flag, Python keyword, default, range and names; what every front end "
       "reads");
   app->add_option("SET", opt->set, kSchemaNames.Choices())->default_str("view");

@@ -30,41 +30,18 @@ using OptPair = std::optional<std::pair<double, double>>;
 LensArray LensArrayFrom(const std::string& lens, const std::optional<std::string>& layout,
                         std::optional<double> pitch, std::optional<double> lens_focal,
                         const OptPair& sheet, std::optional<double> dpi) {
-  auto spec = FindLensArrayPreset(lens);
-  if (!spec) {
-    std::string names;
-    for (const auto& p : LensArrayPresets()) names += (names.empty() ? "" : ", ") + p.name;
-    ThrowValue("lens", "unknown lens array '" + lens + "' (presets: " + names + ")");
-  }
-  auto in_range = [](const char* what, double v, double max) {
-    if (!(std::isfinite(v) && v > 0 && v <= max))
-      ThrowValue(what, "expected a number in (0, " + fmt::format("{:g}", max) + "], got " +
-                           fmt::format("{:g}", v));
-  };
-  if (layout) {
-    spec->layout = kLensLayoutNames.Parse(*layout, "layout");  // ValueError naming it
-    spec->name = "custom";
-  }
-  if (pitch) {
-    in_range("pitch", *pitch, 1000);
-    spec->pitch_mm = *pitch;
-  }
-  if (lens_focal) {
-    in_range("lens_focal", *lens_focal, 1000);
-    spec->focal_mm = *lens_focal;
-  }
-  if (sheet) {
-    in_range("sheet", sheet->first, 5000);
-    in_range("sheet", sheet->second, 5000);
-    spec->width_mm = sheet->first;
-    spec->height_mm = sheet->second;
-  }
-  if (dpi) {
-    in_range("dpi", *dpi, 20000);
-    spec->dpi = *dpi;
-  }
+  // The library resolves and checks the request (Schema::kIntegral's specs); its ParameterError
+  // becomes a ValueError naming the keyword its row gives.
+  LensArrayRequest request;
+  request.preset = lens;
+  request.layout = layout;
+  request.pitch_mm = pitch;
+  request.focal_mm = lens_focal;
+  request.dpi = dpi;
+  request.sheet_mm = sheet;
+  const LensArraySpec spec = ResolveLensArray(request);
   try {
-    return LensArray(*spec);
+    return LensArray(spec);
   } catch (const InputError& e) {
     throw std::invalid_argument(std::string("lens: ") + e.what());
   }
@@ -177,13 +154,9 @@ void DefIntegral(LightFieldClass& lf_class) {
         const LensArray array = LensArrayFrom(lens, layout, pitch, lens_focal, sheet, dpi);
         if (array.layout() == LensLayout::kLenticular)
           ThrowValue("lens", "a lenticular sheet; use LightField.lenticular for it");
-        if (array_width && !(*array_width > 0 && std::isfinite(*array_width)))
-          ThrowValue("array_width", "expected a positive width in world units");
+        // The library checks them (kArrayWidthSpec, "integral.place") before it renders.
         std::optional<Vec3> stz;
-        if (place) {
-          stz = Vec3(std::get<0>(*place), std::get<1>(*place), std::get<2>(*place));
-          if (!stz->allFinite()) ThrowValue("place", "expected finite (s, t, z)");
-        }
+        if (place) stz = Vec3(std::get<0>(*place), std::get<1>(*place), std::get<2>(*place));
         RejectCameraKeywords("integral", kw);
         const bool names_camera = !view.is_none();
         const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
@@ -298,8 +271,7 @@ void DefLenticular(py::module_& m, LightFieldClass& lf_class) {
         const LensArray array = LensArrayFrom(lens, layout, pitch, lens_focal, sheet, dpi);
         if (array.layout() != LensLayout::kLenticular)
           ThrowValue("lens", "'" + lens + "' is not a lenticular sheet (use LightField.integral)");
-        if (views && (*views < 2 || *views > 256))
-          ThrowValue("views", fmt::format("expected 2 to 256 views, got {}", *views));
+        if (views) kLenticularViewsSpec.Check(*views);
         const int n = views ? *views : DefaultLenticularViews(array);
         const View v = ViewForCameraLine("lenticular", l, view, kw, s_min, s_max);
         Image print;

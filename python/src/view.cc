@@ -368,8 +368,9 @@ void BindRendering(py::module_& m);
 
 void BindView(py::module_& m) {
   m.def("schema", &SchemaRows, py::arg("name") = "view",
-        R"(The schema of a view ('view'), of lf.depth's options ('depth') or of lf.autofocus' and
-lf.click_to_focus' ('autofocus'): one dict per field with
+        R"(The schema of a view ('view'), of lf.depth's options ('depth'), of lf.autofocus' and
+lf.click_to_focus' ('autofocus'), of the lens arrays and sheet placement of lf.integral and
+lf.lenticular ('integral') or of `drlf export-web` ('export'): one dict per field with
 its view.json path, `drlf` flag, Python keyword, kind, default, help, and where they apply its
 range (lo, hi, lo_open, hi_open, inf_ok, nonzero), unit, accepted names and a widget's range. Every
 front end reads the same table (docs/view.md).)");

@@ -94,7 +94,7 @@ def test_keywords_and_enum_names_are_the_schemas():
     assert row("aperture.size")["range"][:4] == (0.0, 1000.0, True, False)
     depth = {r["keyword"]: r for r in drlf.schema("depth")}
     assert depth["planes"]["default"] == "64"
-    with pytest.raises(ValueError, match="^name: expected view, depth or autofocus, got 'nope'"):
+    with pytest.raises(ValueError, match="^name: expected view, depth, autofocus, integral or export, got 'nope'"):
         drlf.schema("nope")
 
 

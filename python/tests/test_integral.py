@@ -150,8 +150,8 @@ def test_lenticular_test_strip_equals_cli(cli, tmp_path):
 @pytest.mark.parametrize("kwargs, error, message", [
     (dict(lens="hex300"), ValueError, r"^lens: 'hex300' is not a lenticular sheet"),
     (dict(lens="lpi9999"), ValueError, r"^lens: unknown lens array 'lpi9999' \(presets: hex300"),
-    (dict(views=1), ValueError, r"^views: expected 2 to 256 views, got 1"),
-    (dict(pitch=-0.3), ValueError, r"^pitch: expected a number in \(0, 1000\]"),
+    (dict(views=1), ValueError, r"^views: expected 2\.\.256 views, got 1$"),
+    (dict(pitch=-0.3), ValueError, r"^pitch: expected a pitch in \(0, 1000\] mm, got -0.3$"),
     (dict(sheet=(0, 10)), ValueError, r"^sheet: "),
     (dict(dpi=1e6), ValueError, r"^dpi: "),
     (dict(layout="hexagonal"), ValueError, r"^layout: expected hex, square or lenticular, got 'hexagonal'$"),

@@ -69,8 +69,7 @@ double WorldPerMm(const LensArray& array, const DesiredCamera& camera, const Vec
                   std::optional<double> width_world) {
   const double sheet_w = array.spec().width_mm, sheet_h = array.spec().height_mm;
   if (width_world) {
-    if (!(std::isfinite(*width_world) && *width_world > 0))
-      ThrowInputError("array width must be a positive number of world units, got {}", *width_world);
+    kArrayWidthSpec.Check(*width_world);
     return *width_world / sheet_w;
   }
   Mat3 K, R;
@@ -86,11 +85,13 @@ double WorldPerMm(const LensArray& array, const DesiredCamera& camera, const Vec
 
 ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
                                 const Vec3& position_stz, std::optional<double> width_world) {
-  if (!position_stz.allFinite()) ThrowInputError("array position must be finite");
+  if (!position_stz.allFinite())
+    ThrowParameterError("integral.place", "expected finite s, t and z, got ({}, {}, {})",
+                        position_stz.x(), position_stz.y(), position_stz.z());
   if (position_stz.z() == 0)
-    ThrowInputError(
-        "array position: distance 0 puts the sheet on the camera surface; give a non-zero "
-        "distance along its normal");
+    ThrowParameterError("integral.place",
+                        "distance 0 puts the sheet on the camera surface; give a non-zero "
+                        "distance along its normal");
   const DesiredCamera camera = DesiredCamera::Default(lf);
   Mat3 K, R;
   Vec3 t;

@@ -22,6 +22,11 @@
 
 namespace drlf {
 
+// The width of a print's sheet in world units, where a caller gives it (PlacementForView's
+// width_world); its row in Schema::kIntegral.
+inline constexpr ParameterSpec kArrayWidthSpec{
+    "integral.array_width", {0, 1e9, kOpen, kClosed}, "a width", "world units"};
+
 // Where the scene of interest lies relative to the sheet, seen from the viewer.
 enum class SceneSide {
   kBehind,   // the array is in front of the object: the object appears behind the display
@@ -38,7 +43,8 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
 // camera (DesiredCamera::Default), centred at (s, t) on C and `distance` camera spacings along C's
 // normal (position_stz, as --position), and as large as the default camera's field of view at that
 // depth (the whole sheet inside it) unless width_world gives the sheet's width in world units.
-// InputError for a zero distance, a non-finite position or a non-positive width.
+// ParameterError("integral.place") for a zero distance or a non-finite position, and
+// kArrayWidthSpec's for a width outside it.
 ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
                                 const Vec3& position_stz, std::optional<double> width_world);
 
@@ -46,7 +52,7 @@ ArrayPlacement DefaultPlacement(const LightField& lf, const LensArray& array,
 // camera feeds the autostereoscopic renderer): facing the camera with its orientation, centred on
 // its principal axis at `distance` world units of depth along it, and as large as its field of view
 // there unless width_world gives the sheet's width. InputError for a non-positive or non-finite
-// distance or width.
+// distance; kArrayWidthSpec's ParameterError for a width outside it.
 ArrayPlacement PlacementFromCamera(const LensArray& array, const DesiredCamera& camera,
                                    double distance, std::optional<double> width_world);
 

@@ -28,9 +28,9 @@ LensArraySpec Preset(std::string name, std::string description, LensLayout layou
   return s;
 }
 
-void RequirePositive(const std::string& array, const char* field, double v) {
-  if (!(std::isfinite(v) && v > 0))
-    ThrowInputError("lens array {}: {} must be a positive number, got {}", array, field, v);
+void RequireInRange(const std::string& array, const char* field, const ParameterSpec& spec,
+                    double v) {
+  if (!spec.Accepts(v)) ThrowInputError("lens array {}: {}: {}", array, field, spec.Refusal(v));
 }
 
 }  // namespace
@@ -85,17 +85,39 @@ std::optional<LensArraySpec> FindLensArrayPreset(const std::string& name) {
   return internal::FindPresetNamed(LensArrayPresets(), name);
 }
 
+LensArraySpec ResolveLensArray(const LensArrayRequest& request) {
+  std::optional<LensArraySpec> spec = FindLensArrayPreset(request.preset);
+  if (!spec) {
+    std::string names;
+    for (const auto& p : LensArrayPresets()) names += (names.empty() ? "" : ", ") + p.name;
+    ThrowParameterError("lens", "unknown lens array '{}' (presets: {})", request.preset, names);
+  }
+  if (request.layout) {
+    spec->layout = kLensLayoutNames.Parse(*request.layout, "lens.layout");
+    spec->name = "custom";
+  }
+  const auto set = [](const std::optional<double>& v, const ParameterSpec& range, double* to) {
+    if (!v) return;
+    range.Check(*v);
+    *to = *v;
+  };
+  set(request.pitch_mm, kLensPitchSpec, &spec->pitch_mm);
+  set(request.focal_mm, kLensFocalSpec, &spec->focal_mm);
+  set(request.dpi, kLensDpiSpec, &spec->dpi);
+  if (request.sheet_mm) {
+    set(request.sheet_mm->first, kLensSheetSpec, &spec->width_mm);
+    set(request.sheet_mm->second, kLensSheetSpec, &spec->height_mm);
+  }
+  return *spec;
+}
+
 LensArray::LensArray(const LensArraySpec& spec) : spec_(spec) {
   const std::string& n = spec.name;
-  RequirePositive(n, "pitch", spec.pitch_mm);
-  RequirePositive(n, "focal length", spec.focal_mm);
-  RequirePositive(n, "sheet width", spec.width_mm);
-  RequirePositive(n, "sheet height", spec.height_mm);
-  RequirePositive(n, "dpi", spec.dpi);
-  if (spec.dpi > 20000) ThrowInputError("lens array {}: {} dpi is beyond any printer", n, spec.dpi);
-  if (spec.width_mm > 5000 || spec.height_mm > 5000)
-    ThrowInputError("lens array {}: sheet {} x {} mm is larger than 5 m", n, spec.width_mm,
-                    spec.height_mm);
+  RequireInRange(n, "pitch", kLensPitchSpec, spec.pitch_mm);
+  RequireInRange(n, "focal length", kLensFocalSpec, spec.focal_mm);
+  RequireInRange(n, "sheet width", kLensSheetSpec, spec.width_mm);
+  RequireInRange(n, "sheet height", kLensSheetSpec, spec.height_mm);
+  RequireInRange(n, "dpi", kLensDpiSpec, spec.dpi);
   const double ppm = px_per_mm();
   if (spec.pitch_mm * ppm < 2)
     ThrowInputError(

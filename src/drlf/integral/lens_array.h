@@ -11,10 +11,12 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "drlf/math/math.h"
 #include "drlf/util/enum_names.h"
+#include "drlf/util/parameter.h"
 
 namespace drlf {
 
@@ -45,11 +47,35 @@ struct LensArraySpec {
                               double height_mm, double dpi);
 };
 
+// The ranges of a lens array's figures. LensArray checks them, and the front ends read them
+// (view/schema.h, Schema::kIntegral) for their help texts and messages.
+inline constexpr ParameterSpec kLensPitchSpec{
+    "lens.pitch_mm", {0, 1000, kOpen, kClosed}, "a pitch", "mm"};
+inline constexpr ParameterSpec kLensFocalSpec{
+    "lens.focal_mm", {0, 1000, kOpen, kClosed}, "a focal length", "mm"};
+inline constexpr ParameterSpec kLensSheetSpec{
+    "lens.sheet_mm", {0, 5000, kOpen, kClosed}, "a side", "mm"};
+inline constexpr ParameterSpec kLensDpiSpec{
+    "lens.dpi", {0, 20000, kOpen, kClosed}, "a print resolution", "dpi"};
+
+// A preset and what a caller changes of it (drlf integral's lens flags, Python's lens keywords).
+struct LensArrayRequest {
+  std::string preset = "hex300";
+  std::optional<std::string> layout;  // a name of kLensLayoutNames; the array is then "custom"
+  std::optional<double> pitch_mm, focal_mm, dpi;
+  std::optional<std::pair<double, double>> sheet_mm;  // width, height
+};
+
 // The presets: "hex300" (the thesis' Fresnel Technologies #300), a few fly's-eye arrays and common
 // lenticular sheets. Sheet sizes are defaults that a caller may change.
 const std::vector<LensArraySpec>& LensArrayPresets();
 // The preset of that name (case-insensitive), or nullopt.
 std::optional<LensArraySpec> FindLensArrayPreset(const std::string& name);
+
+// The spec a request asks for: ParameterError naming "lens" (no such preset; the message lists
+// them), "lens.layout" (a name not in kLensLayoutNames), or the spec of a figure outside its range
+// (kLensPitchSpec, ...). The array's own checks (a sheet without a whole lens) are LensArray's.
+LensArraySpec ResolveLensArray(const LensArrayRequest& request);
 
 // A validated lens array with its lenslet lattice, centred on the sheet. Lenslets are those whose
 // whole cell lies on the sheet, indexed row-major (row 0 at the top). Lenticular arrays have one
@@ -57,8 +83,9 @@ std::optional<LensArraySpec> FindLensArrayPreset(const std::string& name);
 class LensArray {
  public:
   LensArray() = default;
-  // Throws InputError naming the bad field for non-finite or non-positive values, a sheet smaller
-  // than one lens, a pitch under two print pixels, or more than 50 million lenslets.
+  // Throws InputError naming the bad field for a figure outside its range (kLensPitchSpec, ...),
+  // a sheet smaller than one lens, a pitch under two print pixels, or more than 50 million
+  // lenslets.
   explicit LensArray(const LensArraySpec& spec);
 
   const LensArraySpec& spec() const { return spec_; }

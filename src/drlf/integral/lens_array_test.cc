@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "drlf/util/error.h"
 
@@ -141,6 +145,82 @@ TEST(LensArray, BadSpecsAreInputErrors) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("dpi"), std::string::npos) << e.what();
+  }
+}
+
+// The parameter and message of a request ResolveLensArray refuses; "" when it accepts it.
+std::string Refusal(const LensArrayRequest& r) {
+  try {
+    ResolveLensArray(r);
+    return "";
+  } catch (const ParameterError& e) {
+    return e.parameter() + ": " + e.message();
+  }
+}
+
+TEST(LensArray, ARequestIsCheckedAgainstTheSpecsAtTheirBounds) {
+  // Each figure just inside and just outside its spec, NaN and infinity: accepted or refused with
+  // the spec's own message (the one every front end shows), the parameter its spec names.
+  struct Figure {
+    const ParameterSpec& spec;
+    std::optional<double> LensArrayRequest::*member;
+  };
+  for (const Figure& f : {Figure{kLensPitchSpec, &LensArrayRequest::pitch_mm},
+                          Figure{kLensFocalSpec, &LensArrayRequest::focal_mm},
+                          Figure{kLensDpiSpec, &LensArrayRequest::dpi}}) {
+    const double hi = f.spec.range.hi;
+    for (const double v : {hi, hi * 0.5, 1e-9}) {
+      LensArrayRequest r;
+      r.*f.member = v;
+      EXPECT_EQ(Refusal(r), "") << f.spec.name << " " << v;
+    }
+    for (const double v : {0.0, -1.0, hi * (1 + 1e-9), double(NAN), double(INFINITY)}) {
+      LensArrayRequest r;
+      r.*f.member = v;
+      EXPECT_EQ(Refusal(r), std::string(f.spec.name) + ": " + f.spec.Refusal(v)) << v;
+    }
+  }
+  LensArrayRequest sheet;
+  sheet.sheet_mm = std::pair{5000.0, 5000.0};
+  EXPECT_EQ(Refusal(sheet), "");
+  sheet.sheet_mm = std::pair{20.0, 5000.5};
+  EXPECT_EQ(Refusal(sheet), "lens.sheet_mm: expected a side in (0, 5000] mm, got 5000.5");
+  EXPECT_EQ(kLensPitchSpec.Refusal(-1), "expected a pitch in (0, 1000] mm, got -1");
+
+  // A preset by any case; an unknown one lists the presets; a layout makes the array custom.
+  LensArrayRequest named;
+  named.preset = "LPI60";
+  EXPECT_EQ(ResolveLensArray(named).name, "lpi60");
+  named.preset = "lpi61";
+  EXPECT_EQ(Refusal(named).rfind("lens: unknown lens array 'lpi61' (presets: hex300, hex1mm", 0),
+            0u)
+      << Refusal(named);
+  named.preset = "hex300";
+  named.layout = "Square";
+  const LensArraySpec square = ResolveLensArray(named);
+  EXPECT_EQ(square.layout, LensLayout::kSquare);
+  EXPECT_EQ(square.name, "custom");
+  EXPECT_NEAR(square.pitch_mm, FindLensArrayPreset("hex300")->pitch_mm, 0);
+  named.layout = "hexagonal";
+  EXPECT_EQ(Refusal(named), "lens.layout: expected hex, square or lenticular, got 'hexagonal'");
+  // The figures given replace the preset's and nothing else.
+  LensArrayRequest changed;
+  changed.preset = "hex1mm";
+  changed.focal_mm = 2.5;
+  changed.sheet_mm = std::pair{30.0, 20.0};
+  const LensArraySpec c = ResolveLensArray(changed);
+  EXPECT_EQ(c.focal_mm, 2.5);
+  EXPECT_EQ(c.width_mm, 30);
+  EXPECT_EQ(c.height_mm, 20);
+  EXPECT_EQ(c.pitch_mm, 1);
+  EXPECT_EQ(c.dpi, 600);
+  // LensArray itself holds every spec to the same ranges.
+  try {
+    LensArray(Spec(LensLayout::kHex, 1, 3, 10, 10, 20001));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "lens array custom: dpi: expected a print resolution in (0, 20000] dpi, got 20001");
   }
 }
 

@@ -66,8 +66,7 @@ QuiltLayout LenticularViewLayout(const LensArray& array, int views) {
 Image RenderLenticular(const LightField& lf, const LensArray& array, int views,
                        const QuiltCameraOptions& options, const RenderSettings& settings,
                        const Renderer& renderer) {
-  if (views < 2 || views > 256)
-    ThrowParameterError("views", "expected 2 to 256 views, got {}", views);
+  kLenticularViewsSpec.Check(views);
   if (array.layout() != LensLayout::kLenticular)
     ThrowInputError("lens array {} is {}, not lenticular", array.spec().name,
                     ToString(array.layout()));

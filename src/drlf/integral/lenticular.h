@@ -24,6 +24,10 @@ Image InterlaceLenticular(const std::vector<Image>& views, const LensArray& arra
 // Which view (0..n-1) the interlace puts at sheet x (mm), or -1 off the lenses.
 int InterlacedViewAt(const LensArray& array, double x_mm, int n);
 
+// The number of views a lenticular print interlaces (its row in Schema::kIntegral).
+inline constexpr ParameterSpec kLenticularViewsSpec{
+    "lenticular.views", {2, 256}, "", "views", true};
+
 // The number of views a lenticular print interlaces by default: the printed pixels per lens
 // (rounded, at least 2).
 int DefaultLenticularViews(const LensArray& array);
@@ -34,8 +38,8 @@ QuiltLayout LenticularViewLayout(const LensArray& array, int views);
 
 // The lenticular print of a light field (as drlf lenticular makes it): `views` views from
 // QuiltCameras(lf, LenticularViewLayout(array, views), options), rendered with renderer and
-// settings one after the other, interlaced (InterlaceLenticular). ParameterError("views") for
-// fewer than 2 or more than 256 views; InputError as QuiltCameras and InterlaceLenticular.
+// settings one after the other, interlaced (InterlaceLenticular). kLenticularViewsSpec's
+// ParameterError for a count outside it; InputError as QuiltCameras and InterlaceLenticular.
 Image RenderLenticular(const LightField& lf, const LensArray& array, int views,
                        const QuiltCameraOptions& options, const RenderSettings& settings,
                        const Renderer& renderer);

@@ -161,7 +161,8 @@ TEST(Lenticular, RenderNeedsTwoViewsAndALenticularSheet) {
     RenderLenticular(s.lf, sheet, 1, co, settings, *renderer);
     FAIL() << "expected a ParameterError";
   } catch (const ParameterError& e) {
-    EXPECT_EQ(e.parameter(), "views");
+    EXPECT_EQ(e.parameter(), "lenticular.views");
+    EXPECT_EQ(e.message(), "expected 2..256 views, got 1");
   }
   EXPECT_THROW(
       RenderLenticular(s.lf, LensArray(*FindLensArrayPreset("hex300")), 4, co, settings, *renderer),

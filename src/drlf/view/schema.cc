@@ -12,8 +12,12 @@
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/aperture/aperture.h"
+#include "drlf/integral/integral.h"
+#include "drlf/integral/lens_array.h"
+#include "drlf/integral/lenticular.h"
 #include "drlf/render/desired_camera.h"
 #include "drlf/util/error.h"
+#include "drlf/view/export_options.h"
 #include "drlf/view/view.h"
 
 namespace drlf {
@@ -452,6 +456,81 @@ std::vector<SchemaField> MakeAutofocusFields() {
   };
 }
 
+std::vector<SchemaField> MakeIntegralFields() {
+  SchemaField lens = OtherField("lens", "--lens", "lens", FieldKind::kEnum);
+  for (const LensArraySpec& p : LensArrayPresets()) {
+    lens.names.push_back(p.name);
+    lens.choices += (lens.choices.empty() ? "" : ", ") + p.name;
+  }
+  lens.default_text = "hex300";
+  SchemaField layout =
+      EnumField("lens.layout", "--layout", "layout", kLensLayoutNames, LensLayout::kHex);
+  layout.default_text.clear();  // the preset's
+  SchemaField sheet = OtherField("lens.sheet_mm", "--sheet", "sheet", FieldKind::kVector);
+  sheet.spec = &kLensSheetSpec;
+  sheet.default_text = "100x75";
+  return {
+      With(std::move(lens), "PRESET", "Lens array",
+           "The lens array (Ch. 8): a preset (hex300 is the thesis' array), which the fields "
+           "below change"),
+      With(std::move(layout), "NAME", "Lens array",
+           "Layout in place of the preset's: hex (fly's-eye, hexagonal), square or lenticular"),
+      With(NumberField("lens.pitch_mm", "--pitch", "pitch", kLensPitchSpec, ""), "MM", "Lens array",
+           "Lens pitch in mm, in place of the preset's (a lenticular sheet: the lens width)"),
+      With(NumberField("lens.focal_mm", "--lens-focal", "lens_focal", kLensFocalSpec, ""), "MM",
+           "Lens array",
+           "Lens focal length (= the sheet's thickness) in mm, in place of the preset's"),
+      With(std::move(sheet), "WxH", "Lens array", "The sheet's width and height, mm"),
+      With(NumberField("lens.dpi", "--dpi", "dpi", kLensDpiSpec, ""), "DPI", "Lens array",
+           "Print resolution in dots per inch, in place of the preset's"),
+      With(OtherField("integral.place", "--place", "place", FieldKind::kVector), "S,T,Z",
+           "Placement",
+           "The sheet's centre at (s, t) on the camera surface and Z camera spacings along its "
+           "normal, facing it (default: where the focus meets the view's axis)"),
+      With(NumberField("integral.array_width", "--array-width", "array_width", kArrayWidthSpec, ""),
+           "W", "Placement",
+           "The sheet's width in world units (default: as wide as the view's field of view at the "
+           "sheet)"),
+      With(NumberField("lenticular.views", "--views", "views", kLenticularViewsSpec, ""), "N",
+           "Views", "A lenticular print's number of views (default: the printed pixels per lens)"),
+  };
+}
+
+// The web page export has no Python keywords: Python writes no page.
+std::vector<SchemaField> MakeExportFields() {
+  const WebExportOptions w;
+  SchemaField views = OtherField("export.views", "--views", "", FieldKind::kVector);
+  views.spec = &kWebViewsSpec;
+  SchemaField budget =
+      NumberField("export.budget_mb", "--budget-mb", "", kWebBudgetSpec,
+                  fmt::format("{:g}", static_cast<double>(w.budget_bytes) / 1048576.0));
+  return {
+      With(NumberField("export.max_size", "--max-size", "", kWebMaxSizeSpec,
+                       std::to_string(w.max_size)),
+           "PX", "",
+           "Longest side of a view in the page, pixels (views are resized in linear light)"),
+      With(std::move(views), "RxC", "",
+           "Keep ROWSxCOLS views of the grid, spread evenly over it (corners kept)"),
+      With(std::move(budget), "N", "",
+           "Download budget in MiB: the views are resized, then subsampled, until the folder "
+           "fits; what was dropped is printed and recorded in manifest.json"),
+      With(EnumField("export.format", "--image-format", "", kWebImageFormatNames, w.format),
+           "jpeg|png", "", "Atlas images: jpeg (smaller) or png (lossless)"),
+      With(NumberField("export.jpeg_quality", "--quality", "", kWebQualitySpec,
+                       std::to_string(w.jpeg_quality)),
+           "Q", "", "JPEG quality"),
+      With(NumberField("export.max_texture_size", "--max-texture", "", kWebMaxTextureSpec,
+                       std::to_string(w.max_texture_size)),
+           "PX", "",
+           "Largest atlas side in pixels (WebGL2 guarantees 2048; 4096 is all but universal)"),
+      With(NumberField("export.depth_planes", "--depth-planes", "", kWebDepthPlanesSpec,
+                       std::to_string(w.depth_planes)),
+           "N", "", "Planes of the depth-from-focus sweep behind click-to-focus"),
+      With(OtherField("export.depth_map", "--no-depth-map", "", FieldKind::kFlag), "", "",
+           "Skip the click-to-focus depth map (faster export; clicks then do nothing)"),
+  };
+}
+
 template <typename Pred>
 const SchemaField* FindIf(Schema schema, Pred pred) {
   for (const SchemaField& f : SchemaFields(schema))
@@ -486,10 +565,14 @@ const std::vector<SchemaField>& SchemaFields(Schema schema) {
   static const std::vector<SchemaField> view = MakeViewFields();
   static const std::vector<SchemaField> depth = MakeDepthFields();
   static const std::vector<SchemaField> autofocus = MakeAutofocusFields();
+  static const std::vector<SchemaField> integral = MakeIntegralFields();
+  static const std::vector<SchemaField> web_export = MakeExportFields();
   switch (schema) {
     case Schema::kView: return view;
     case Schema::kDepth: return depth;
     case Schema::kAutofocus: return autofocus;
+    case Schema::kIntegral: return integral;
+    case Schema::kExport: return web_export;
   }
   throw std::logic_error("schema: no such set");
 }

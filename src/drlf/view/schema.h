@@ -79,12 +79,17 @@ struct SchemaField {
 };
 
 // The option sets, and their names (`drlf schema NAME`, the docs' table markers).
-enum class Schema { kView, kDepth, kAutofocus };
-inline constexpr EnumNames<Schema, 3> kSchemaNames{
-    "option set",
-    {{{Schema::kView, "view"}, {Schema::kDepth, "depth"}, {Schema::kAutofocus, "autofocus"}}}};
+enum class Schema { kView, kDepth, kAutofocus, kIntegral, kExport };
+inline constexpr EnumNames<Schema, 5> kSchemaNames{"option set",
+                                                   {{{Schema::kView, "view"},
+                                                     {Schema::kDepth, "depth"},
+                                                     {Schema::kAutofocus, "autofocus"},
+                                                     {Schema::kIntegral, "integral"},
+                                                     {Schema::kExport, "export"}}}};
 
 // The rows of a set, in the order of docs/view.md (kView) and `drlf depth --help` (kDepth).
+// kIntegral: the lens array and the sheet's placement of the autostereoscopic outputs (integral,
+// integral-view, lenticular); kExport: the web page export's own options.
 const std::vector<SchemaField>& SchemaFields(Schema schema);
 // The row with this path in the set; nullptr for none.
 const SchemaField* FindField(Schema schema, std::string_view path);

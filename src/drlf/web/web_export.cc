@@ -31,7 +31,7 @@ namespace drlf {
 namespace fs = std::filesystem;
 using OJson = nlohmann::ordered_json;
 
-std::string ToString(WebImageFormat f) { return f == WebImageFormat::kJpeg ? "jpeg" : "png"; }
+std::string ToString(WebImageFormat f) { return std::string(kWebImageFormatNames.Name(f)); }
 
 namespace {
 
@@ -234,24 +234,21 @@ Mat34 ScaledProjection(const Mat34& P, double kx, double ky) {
 void CheckExportRequest(const LightField& lf, const View& view, const fs::path& dir,
                         const WebExportOptions& options) {
   if (lf.size() == 0) ThrowInvalidArgument("ExportWeb: the light field has no views");
-  if (options.max_size < 16 || options.max_size > 16384)
-    ThrowParameterError("max_size", "expected 16..16384 pixels, got {}", options.max_size);
-  if (options.max_texture_size < 256 || options.max_texture_size > 16384)
-    ThrowParameterError("max_texture_size", "expected 256..16384 pixels, got {}",
-                        options.max_texture_size);
-  if (options.jpeg_quality < 1 || options.jpeg_quality > 100)
-    ThrowParameterError("jpeg_quality", "expected 1..100, got {}", options.jpeg_quality);
-  if (options.budget_bytes < (int64_t{64} << 10))
-    ThrowParameterError("budget_bytes", "expected at least 64 KiB, got {} bytes",
-                        options.budget_bytes);
+  kWebMaxSizeSpec.Check(options.max_size);
+  kWebMaxTextureSpec.Check(options.max_texture_size);
+  kWebQualitySpec.Check(options.jpeg_quality);
+  kWebDepthPlanesSpec.Check(options.depth_planes);
+  kWebBudgetSpec.Check(static_cast<double>(options.budget_bytes) / 1048576.0);
   if (options.views) {
+    const std::string views(kWebViewsSpec.name);
     if (!lf.grid())
-      ThrowParameterError("views",
+      ThrowParameterError(views,
                           "the light field is not a grid, so its views cannot be "
                           "subsampled by rows and columns");
-    if (options.views->rows < 1 || options.views->cols < 1 ||
-        options.views->rows > lf.grid()->rows || options.views->cols > lf.grid()->cols)
-      ThrowParameterError("views", "expected 1..{} rows and 1..{} columns, got {}x{}",
+    kWebViewsSpec.Check(options.views->rows);
+    kWebViewsSpec.Check(options.views->cols);
+    if (options.views->rows > lf.grid()->rows || options.views->cols > lf.grid()->cols)
+      ThrowParameterError(views, "expected 1..{} rows and 1..{} columns, got {}x{}",
                           lf.grid()->rows, lf.grid()->cols, options.views->rows,
                           options.views->cols);
   }
@@ -319,7 +316,8 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
     const int w = std::max(1, static_cast<int>(std::lround(lf.width() * scale)));
     const int h = std::max(1, static_cast<int>(std::lround(lf.height() * scale)));
     if (std::max(w, h) > options.max_texture_size)
-      ThrowParameterError("max_size", "views of {}x{} exceed the atlas limit of {} pixels", w, h,
+      ThrowParameterError(std::string(kWebMaxSizeSpec.name),
+                          "views of {}x{} exceed the atlas limit of {} pixels", w, h,
                           options.max_texture_size);
     layout = MakeLayout(n, w, h, options.max_texture_size);
     tiles.assign(n, {});
@@ -358,7 +356,7 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
     if (total <= options.budget_bytes) break;
     const double available = static_cast<double>(options.budget_bytes - other_bytes(n, w, h));
     if (available <= 0 || attempt > 12)
-      ThrowParameterError("budget_bytes",
+      ThrowParameterError(std::string(kWebBudgetSpec.name),
                           "{:.1f} MiB cannot hold even {} views of {}x{} ({:.1f} MiB)",
                           options.budget_bytes / 1048576.0, n, w, h, total / 1048576.0);
     // Bytes grow with the pixel count: shrink both sides by the square root of the excess.
@@ -366,7 +364,8 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
     if (std::max(w, h) * f >= kMinBudgetSide || !lf.grid() || (rows <= 2 && cols <= 2)) {
       const double new_scale = scale * std::min(f, 0.95);
       if (std::max(lf.width(), lf.height()) * new_scale < 8)
-        ThrowParameterError("budget_bytes", "{:.1f} MiB is too small for {} views",
+        ThrowParameterError(std::string(kWebBudgetSpec.name),
+                            "{:.1f} MiB is too small for {} views",
                             options.budget_bytes / 1048576.0, n);
       report->notes.push_back(
           fmt::format("{:.1f} MiB over the budget of {:.1f} MiB: views resized from {}x{} to {}x{}",
@@ -506,7 +505,8 @@ OJson PageRanges() {
 // The names the page reads in a view file for its enum fields, each spelling the library's table
 // takes (lower case, aliases such as disk and renormalise) to its canonical name, with the choices
 // its refusal lists; and the defaults of the aperture's fields, which the page fills in where a
-// view file leaves them out. From the schema rows, so the page parses and defaults as view files do.
+// view file leaves them out. From the schema rows, so the page parses and defaults as view files
+// do.
 template <typename E, size_t N>
 OJson PageNames(const EnumNames<E, N>& table) {
   OJson names = OJson::object();

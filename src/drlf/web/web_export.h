@@ -17,33 +17,13 @@
 #include <vector>
 
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/view/export_options.h"
 #include "drlf/view/session.h"
 #include "drlf/view/view.h"
 
 namespace drlf {
 
-enum class WebImageFormat { kJpeg, kPng };
-std::string ToString(WebImageFormat f);  // "jpeg", "png"
-
-struct WebExportOptions {
-  // The longest side of a view in the page, in pixels (views are resized in linear light).
-  int max_size = 1024;
-  // Keep this many rows and columns of the grid, evenly spread over it (corners kept); nullopt:
-  // every view. Only for grid light fields.
-  std::optional<GridShape> views;
-  // The download budget in bytes: what the folder may weigh in all. Views are resized, then
-  // subsampled, until the folder fits.
-  int64_t budget_bytes = int64_t{32} << 20;
-  WebImageFormat format = WebImageFormat::kJpeg;
-  int jpeg_quality = 90;  // 1..100
-  // The largest atlas side: WebGL2 guarantees MAX_TEXTURE_SIZE >= 4096.
-  int max_texture_size = 4096;
-  // Precompute the click-to-focus depth map (depth from focus of the reference view).
-  bool depth_map = true;
-  int depth_planes = 48;
-  bool overwrite = false;  // replace an existing folder
-  bool show_progress = false;
-};
+std::string ToString(WebImageFormat f);  // its name in kWebImageFormatNames: "jpeg", "png"
 
 // What the export wrote and what it left out, also recorded in the folder's manifest.json.
 struct WebExportReport {
@@ -64,8 +44,8 @@ struct WebExportReport {
 // (StagedFolder). The view must resolve to one focal plane (parallel or tilted) and an analytic
 // aperture (box, tent, gaussian, disc; round or elliptical and turned), with no excluded cameras:
 // ParameterError naming "focus", "aperture.shape" or "exclude" otherwise.
-// ParameterError("max_size", "views", "budget_bytes", "jpeg_quality", "max_texture_size") for
-// values out of range, and "budget_bytes" when even the smallest export does not fit.
+// ParameterError naming the option's spec (view/export_options.h: "export.max_size", ...) for
+// values out of range, and "export.budget_mb" when even the smallest export does not fit.
 // OutputExistsError when dir exists and holds files, unless options.overwrite.
 WebExportReport ExportWeb(const LightField& lf, const View& view, const std::filesystem::path& dir,
                           const WebExportOptions& options);
