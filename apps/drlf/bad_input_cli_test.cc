@@ -68,47 +68,50 @@ struct Case {
   std::vector<std::string> outputs;           // files the command would write: none may exist after
 };
 
-std::vector<Case> Catalogue() {
-  const auto nothing = [](const fs::path&) {};
-  auto tiny = [](const fs::path& d) { CopyTiny(d / "lf"); };
-  auto with_manifest = [](std::function<void(std::string*)> edit) {
-    return [edit](const fs::path& d) {
-      CopyTiny(d / "lf");
-      std::string m = ReadBytes(d / "lf" / "lightfield.json");
-      edit(&m);
-      WriteBytes(d / "lf" / "lightfield.json", m);
-    };
+// The writers of a case's inputs, and what they share.
+const auto nothing = [](const fs::path&) {};
+const auto tiny = [](const fs::path& d) { CopyTiny(d / "lf"); };
+const auto with_manifest = [](std::function<void(std::string*)> edit) {
+  return [edit](const fs::path& d) {
+    CopyTiny(d / "lf");
+    std::string m = ReadBytes(d / "lf" / "lightfield.json");
+    edit(&m);
+    WriteBytes(d / "lf" / "lightfield.json", m);
   };
-  auto with_view = [](const std::string& file, std::function<void(std::string*)> edit) {
-    return [file, edit](const fs::path& d) {
-      CopyTiny(d / "lf");
-      std::string bytes = ReadBytes(d / "lf" / "views" / file);
-      edit(&bytes);
-      WriteBytes(d / "lf" / "views" / file, bytes);
-    };
+};
+const auto with_view = [](const std::string& file, std::function<void(std::string*)> edit) {
+  return [file, edit](const fs::path& d) {
+    CopyTiny(d / "lf");
+    std::string bytes = ReadBytes(d / "lf" / "views" / file);
+    edit(&bytes);
+    WriteBytes(d / "lf" / "views" / file, bytes);
   };
-  auto hci = [](const std::string& cfg) {
-    return [cfg](const fs::path& d) {
-      fs::create_directories(d / "hci");
-      for (int k = 0; k < 9; ++k) {
-        Image v(16, 8, 3);
-        v.at(k, 3, 1) = 1.0f;
-        WriteImage(d / "hci" / ("input_Cam00" + std::to_string(k) + ".png"), v);
-      }
-      WriteBytes(d / "hci" / "parameters.cfg", cfg);
-    };
+};
+const auto hci = [](const std::string& cfg) {
+  return [cfg](const fs::path& d) {
+    fs::create_directories(d / "hci");
+    for (int k = 0; k < 9; ++k) {
+      Image v(16, 8, 3);
+      v.at(k, 3, 1) = 1.0f;
+      WriteImage(d / "hci" / ("input_Cam00" + std::to_string(k) + ".png"), v);
+    }
+    WriteBytes(d / "hci" / "parameters.cfg", cfg);
   };
-  const std::string good_cfg =
-      "[intrinsics]\nfocal_length_mm = 50\nimage_resolution_x_px = 16\nimage_resolution_y_px = "
-      "8\nsensor_size_mm = 32\n[extrinsics]\nnum_cams_x = 3\nnum_cams_y = 3\nbaseline_mm = "
-      "20\nfocus_distance_m = 4\n[meta]\ndisp_min = -1\ndisp_max = 1\n";
-  auto view_file = [](const std::string& json) {
-    return [json](const fs::path& d) {
-      CopyTiny(d / "lf");
-      WriteBytes(d / "v.json", json);
-    };
+};
+const std::string good_cfg =
+    "[intrinsics]\nfocal_length_mm = 50\nimage_resolution_x_px = 16\nimage_resolution_y_px = "
+    "8\nsensor_size_mm = 32\n[extrinsics]\nnum_cams_x = 3\nnum_cams_y = 3\nbaseline_mm = "
+    "20\nfocus_distance_m = 4\n[meta]\ndisp_min = -1\ndisp_max = 1\n";
+const auto view_file = [](const std::string& json) {
+  return [json](const fs::path& d) {
+    CopyTiny(d / "lf");
+    WriteBytes(d / "v.json", json);
   };
-  const std::vector<std::string> png = {"out.png"};
+};
+const std::vector<std::string> png = {"out.png"};
+
+// Light fields, manifests and HCI folders.
+std::vector<Case> DataCases() {
   std::vector<Case> c;
   // Light fields: paths, folders, view files.
   c.push_back({"a light field that does not exist", nothing, "render nowhere -o out.png", 1,
@@ -197,6 +200,11 @@ std::vector<Case> Catalogue() {
                  return s;
                }()),
                "render hci -o out.png", 1, "hci", png});
+  return c;
+}
+
+std::vector<Case> FileAndFlagCases() {
+  std::vector<Case> c;
   // View and camera files.
   c.push_back({"a view file that is not JSON", view_file("{\"drlf_view\": 1, \"camera\": "),
                "render lf --view v.json -o out.png", 1, "v.json", png});
@@ -277,6 +285,12 @@ std::vector<Case> Catalogue() {
                1,
                "out.png",
                {}});
+  return c;
+}
+
+std::vector<Case> Catalogue() {
+  std::vector<Case> c = DataCases();
+  for (Case& more : FileAndFlagCases()) c.push_back(std::move(more));
   return c;
 }
 

@@ -457,6 +457,69 @@ void TrimmedWindowedSweep(int voters, int n, int w, int h, const PlanarView& cen
       {.grain = 1});
 }
 
+// The variance accumulators of a code (8-bit) view's shifted row: the interior sampled and
+// accumulated in one pass (no row of samples is stored), the edges one by one.
+void VarianceAccumulateCodes(const PlanarView& view, const ShiftedRow& r, double tx, bool cubic,
+                             int w, const float* off, int64_t ostride, float* a, int64_t stride) {
+  sweep::LerpVarianceAccumulateU8(view.code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0,
+                                  static_cast<int64_t>(view.plane), w, r.hi - r.lo + 1, r.fx, r.fy,
+                                  PlanarView::kCodeScale, off + r.lo, ostride, a + r.lo, stride);
+  for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
+    if (x == r.lo) {
+      x = r.hi;
+      continue;
+    }
+    float rgb[3];
+    if (!view.Sample(x + tx, r.vy, cubic, rgb)) continue;
+    float e = 0;
+    a[x] += 1.0f;
+    for (int c = 0; c < 3; ++c) {
+      const float dev = rgb[c] - off[c * ostride + x];
+      a[(c + 1) * stride + x] += dev;
+      e += dev * dev;
+    }
+    a[4 * stride + x] += e;
+  }
+}
+
+// The cost of each pixel of row y from every voter's samples S (3 rows a voter, NaN: no vote),
+// by ColorSampleCost.
+void SampleCostRow(const float* S, int64_t stride, int voters, int w, int y,
+                   const std::optional<PlanarView>& centre, const ScoreOptions& options,
+                   float* cost_row) {
+  thread_local std::vector<Vec3f> samples;
+  thread_local std::vector<float> scratch;
+  for (int x = 0; x < w; ++x) {
+    samples.clear();
+    for (int j = 0; j < voters; ++j) {
+      const float r = S[3 * j * stride + x];
+      if (r == r) samples.emplace_back(r, S[(3 * j + 1) * stride + x], S[(3 * j + 2) * stride + x]);
+    }
+    Vec3f c;
+    if (centre) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      c = Vec3f(centre->channel(0)[i], centre->channel(1)[i], centre->channel(2)[i]);
+    }
+    cost_row[x] = ColorSampleCost(samples, options.cost, options.keep_fraction, options.min_cameras,
+                                  &scratch, centre ? &c : nullptr, options.tolerance);
+  }
+}
+
+// The luminance of the voters' mean colour per pixel (NaN where none voted).
+void SampleMeanLuminanceRow(const float* S, int64_t stride, int voters, int w, float* mean_row) {
+  for (int x = 0; x < w; ++x) {
+    float sum[3] = {0, 0, 0};
+    int count = 0;
+    for (int j = 0; j < voters; ++j) {
+      if (!(S[3 * j * stride + x] == S[3 * j * stride + x])) continue;
+      for (int c = 0; c < 3; ++c) sum[c] += S[(3 * j + c) * stride + x];
+      ++count;
+    }
+    mean_row[x] = count > 0 ? Luminance(sum[0] / count, sum[1] / count, sum[2] / count)
+                            : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
 // The rectified plane sweep: every (plane, voter) homography is a pure shift, so each row of
 // samples is one blend of rows of the view with constant weights (sweep::LerpRow, CubicRow). For
 // the variance, the trimmed variance about a centre camera and the robust cost, the cost is
@@ -533,30 +596,6 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
         }
         const float* off = crow ? crow : grey.data();  // the variance's offset
         const int64_t ostride = crow ? cstride : stride;
-        // The variance of a code view: the interior is sampled and accumulated in one pass (no
-        // row of samples is stored), the edges one by one.
-        auto variance_u8 = [&](int j, const ShiftedRow& r, double tx, float* a) {
-          sweep::LerpVarianceAccumulateU8(
-              views[j].code_channel(0) + static_cast<size_t>(r.y0) * w + r.x0,
-              static_cast<int64_t>(views[j].plane), w, r.hi - r.lo + 1, r.fx, r.fy,
-              PlanarView::kCodeScale, off + r.lo, ostride, a + r.lo, stride);
-          for (int x = r.valid_lo; x <= r.valid_hi; ++x) {
-            if (x == r.lo) {
-              x = r.hi;
-              continue;
-            }
-            float rgb[3];
-            if (!views[j].Sample(x + tx, r.vy, cubic, rgb)) continue;
-            float e = 0;
-            a[x] += 1.0f;
-            for (int c = 0; c < 3; ++c) {
-              const float dev = rgb[c] - off[c * ostride + x];
-              a[(c + 1) * stride + x] += dev;
-              e += dev * dev;
-            }
-            a[4 * stride + x] += e;
-          }
-        };
         // Voter j's samples of plane k, into the plane's accumulators or deviations.
         auto one = [&](int j, int k, const ShiftedRow& r) {
           float* base = mode == Mode::kSamples ? &S[(3 * j) * stride] : S.data();
@@ -571,7 +610,7 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
             if (mode != Mode::kSamples) return;
           }
           if (mode == Mode::kVariance && views[j].is_codes() && !r.cubic_row && r.hi >= r.lo) {
-            variance_u8(j, r, tx, a);
+            VarianceAccumulateCodes(views[j], r, tx, cubic, w, off, ostride, a, stride);
             return;
           }
           SampleShiftedRow(views[j], r, tx, cubic, out, tmp.data());
@@ -609,45 +648,16 @@ void ComputeScoresShiftOnly(const std::vector<PlanarView>& views,
             case Mode::kRobust:
               sweep::RobustFinish(a, stride, w, options.min_cameras, cost_row.data());
               break;
-            case Mode::kSamples: {
-              thread_local std::vector<Vec3f> samples;
-              thread_local std::vector<float> scratch;
-              for (int x = 0; x < w; ++x) {
-                samples.clear();
-                for (int j = 0; j < voters; ++j) {
-                  const float r = S[3 * j * stride + x];
-                  if (r == r)
-                    samples.emplace_back(r, S[(3 * j + 1) * stride + x],
-                                         S[(3 * j + 2) * stride + x]);
-                }
-                Vec3f c;
-                if (centre) {
-                  const size_t i = static_cast<size_t>(y) * w + x;
-                  c = Vec3f(centre->channel(0)[i], centre->channel(1)[i], centre->channel(2)[i]);
-                }
-                cost_row[x] = ColorSampleCost(samples, options.cost, options.keep_fraction,
-                                              options.min_cameras, &scratch, centre ? &c : nullptr,
-                                              options.tolerance);
-              }
+            case Mode::kSamples:
+              SampleCostRow(S.data(), stride, voters, w, y, centre, options, cost_row.data());
               break;
-            }
           }
           sweep::ScoreRow(cost_row.data(), w, neg_inv, score_row.data());
           if (want_mean) {
             if (mode == Mode::kVariance) {
               MeanLuminanceRow(a, stride, off, ostride, w, mean_row.data());
             } else if (mode == Mode::kSamples) {
-              for (int x = 0; x < w; ++x) {
-                float sum[3] = {0, 0, 0};
-                int count = 0;
-                for (int j = 0; j < voters; ++j) {
-                  if (!(S[3 * j * stride + x] == S[3 * j * stride + x])) continue;
-                  for (int c = 0; c < 3; ++c) sum[c] += S[(3 * j + c) * stride + x];
-                  ++count;
-                }
-                mean_row[x] = count > 0 ? Luminance(sum[0] / count, sum[1] / count, sum[2] / count)
-                                        : std::numeric_limits<float>::quiet_NaN();
-              }
+              SampleMeanLuminanceRow(S.data(), stride, voters, w, mean_row.data());
             } else {
               MeanLuminanceRow(&macc[(k - k0) * mean_plane], stride, grey.data(), stride, w,
                                mean_row.data());

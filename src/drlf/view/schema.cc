@@ -195,9 +195,8 @@ constexpr const char* kToleranceHelp =
     "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
     "exp(-cost / (2 tolerance^2))";
 
-std::vector<SchemaField> MakeViewFields() {
-  const FocusPlaneSet set;
-  const ViewAperture aperture;
+// The desired camera (Section 7.1) and the data cameras (Section 9.2).
+std::vector<SchemaField> MakeCameraFields() {
   return {
       // The desired camera (Section 7.1).
       With(OtherField("camera.of", "--camera-of", "camera_of", FieldKind::kCamera), "R,C",
@@ -236,6 +235,13 @@ std::vector<SchemaField> MakeViewFields() {
            "9.2: for sets whose focal length is a guess, such as plain grids; adjust it in "
            "drlf-view until the images look undistorted)",
            0.25, 4, true),
+  };
+}
+
+// The focal surface (Section 4.2) and a scored plane set (Section 4.3).
+std::vector<SchemaField> MakeFocusFields() {
+  const FocusPlaneSet set;
+  return {
       // The focal surface (Section 4.2).
       With(OtherField("focus.type", "", "focus", FieldKind::kAlternative), "TYPE", "Focus",
            "default, depth, disparity, plane, points, depth_map, disparity_map or plane_set; "
@@ -312,6 +318,13 @@ std::vector<SchemaField> MakeViewFields() {
                        [](View& v) { return InPlaneSet(v, &FocusPlaneSet::n_best); }),
            "N", "Multiple focal surfaces",
            "Blend the N best-scoring planes per ray, weighted by score", 1, 4),
+  };
+}
+
+// The synthetic aperture (Section 4.1), the cameras left out and the renderer (Ch. 7).
+std::vector<SchemaField> MakeApertureFields() {
+  const ViewAperture aperture;
+  return {
       // The synthetic aperture (Section 4.1).
       With(EnumField("aperture.shape", "--aperture", "aperture", kApertureShapeNames,
                      aperture.shape),
@@ -363,6 +376,16 @@ std::vector<SchemaField> MakeViewFields() {
            "polygon added into a float accumulation buffer. Both gl methods run headless through "
            "EGL (Mesa's llvmpipe when there is no GPU) and need a planar focal surface"),
   };
+}
+
+std::vector<SchemaField> MakeViewFields() {
+  std::vector<SchemaField> fields = MakeCameraFields();
+  for (auto make : {MakeFocusFields, MakeApertureFields}) {
+    std::vector<SchemaField> more = make();
+    fields.insert(fields.end(), std::make_move_iterator(more.begin()),
+                  std::make_move_iterator(more.end()));
+  }
+  return fields;
 }
 
 std::vector<SchemaField> MakeDepthFields() {
