@@ -12,8 +12,12 @@
 #include "drlf/analysis/depth_from_focus.h"
 #include "drlf/analysis/scores.h"
 #include "drlf/aperture/aperture.h"
+#include "drlf/integral/integral.h"
+#include "drlf/integral/lens_array.h"
+#include "drlf/integral/lenticular.h"
 #include "drlf/render/desired_camera.h"
 #include "drlf/util/error.h"
+#include "drlf/view/export_options.h"
 #include "drlf/view/view.h"
 
 namespace drlf {
@@ -191,9 +195,8 @@ constexpr const char* kToleranceHelp =
     "Colour spread (sRGB, per channel) at which the score falls to exp(-1.5); score = "
     "exp(-cost / (2 tolerance^2))";
 
-std::vector<SchemaField> MakeViewFields() {
-  const FocusPlaneSet set;
-  const ViewAperture aperture;
+// The desired camera (Section 7.1) and the data cameras (Section 9.2).
+std::vector<SchemaField> MakeCameraFields() {
   return {
       // The desired camera (Section 7.1).
       With(OtherField("camera.of", "--camera-of", "camera_of", FieldKind::kCamera), "R,C",
@@ -232,6 +235,13 @@ std::vector<SchemaField> MakeViewFields() {
            "9.2: for sets whose focal length is a guess, such as plain grids; adjust it in "
            "drlf-view until the images look undistorted)",
            0.25, 4, true),
+  };
+}
+
+// The focal surface (Section 4.2) and a scored plane set (Section 4.3).
+std::vector<SchemaField> MakeFocusFields() {
+  const FocusPlaneSet set;
+  return {
       // The focal surface (Section 4.2).
       With(OtherField("focus.type", "", "focus", FieldKind::kAlternative), "TYPE", "Focus",
            "default, depth, disparity, plane, points, depth_map, disparity_map or plane_set; "
@@ -308,6 +318,13 @@ std::vector<SchemaField> MakeViewFields() {
                        [](View& v) { return InPlaneSet(v, &FocusPlaneSet::n_best); }),
            "N", "Multiple focal surfaces",
            "Blend the N best-scoring planes per ray, weighted by score", 1, 4),
+  };
+}
+
+// The synthetic aperture (Section 4.1), the cameras left out and the renderer (Ch. 7).
+std::vector<SchemaField> MakeApertureFields() {
+  const ViewAperture aperture;
+  return {
       // The synthetic aperture (Section 4.1).
       With(EnumField("aperture.shape", "--aperture", "aperture", kApertureShapeNames,
                      aperture.shape),
@@ -359,6 +376,16 @@ std::vector<SchemaField> MakeViewFields() {
            "polygon added into a float accumulation buffer. Both gl methods run headless through "
            "EGL (Mesa's llvmpipe when there is no GPU) and need a planar focal surface"),
   };
+}
+
+std::vector<SchemaField> MakeViewFields() {
+  std::vector<SchemaField> fields = MakeCameraFields();
+  for (auto make : {MakeFocusFields, MakeApertureFields}) {
+    std::vector<SchemaField> more = make();
+    fields.insert(fields.end(), std::make_move_iterator(more.begin()),
+                  std::make_move_iterator(more.end()));
+  }
+  return fields;
 }
 
 std::vector<SchemaField> MakeDepthFields() {
@@ -452,6 +479,81 @@ std::vector<SchemaField> MakeAutofocusFields() {
   };
 }
 
+std::vector<SchemaField> MakeIntegralFields() {
+  SchemaField lens = OtherField("lens", "--lens", "lens", FieldKind::kEnum);
+  for (const LensArraySpec& p : LensArrayPresets()) {
+    lens.names.push_back(p.name);
+    lens.choices += (lens.choices.empty() ? "" : ", ") + p.name;
+  }
+  lens.default_text = "hex300";
+  SchemaField layout =
+      EnumField("lens.layout", "--layout", "layout", kLensLayoutNames, LensLayout::kHex);
+  layout.default_text.clear();  // the preset's
+  SchemaField sheet = OtherField("lens.sheet_mm", "--sheet", "sheet", FieldKind::kVector);
+  sheet.spec = &kLensSheetSpec;
+  sheet.default_text = "100x75";
+  return {
+      With(std::move(lens), "PRESET", "Lens array",
+           "The lens array (Ch. 8): a preset (hex300 is the thesis' array), which the fields "
+           "below change"),
+      With(std::move(layout), "NAME", "Lens array",
+           "Layout in place of the preset's: hex (fly's-eye, hexagonal), square or lenticular"),
+      With(NumberField("lens.pitch_mm", "--pitch", "pitch", kLensPitchSpec, ""), "MM", "Lens array",
+           "Lens pitch in mm, in place of the preset's (a lenticular sheet: the lens width)"),
+      With(NumberField("lens.focal_mm", "--lens-focal", "lens_focal", kLensFocalSpec, ""), "MM",
+           "Lens array",
+           "Lens focal length (= the sheet's thickness) in mm, in place of the preset's"),
+      With(std::move(sheet), "WxH", "Lens array", "The sheet's width and height, mm"),
+      With(NumberField("lens.dpi", "--dpi", "dpi", kLensDpiSpec, ""), "DPI", "Lens array",
+           "Print resolution in dots per inch, in place of the preset's"),
+      With(OtherField("integral.place", "--place", "place", FieldKind::kVector), "S,T,Z",
+           "Placement",
+           "The sheet's centre at (s, t) on the camera surface and Z camera spacings along its "
+           "normal, facing it (default: where the focus meets the view's axis)"),
+      With(NumberField("integral.array_width", "--array-width", "array_width", kArrayWidthSpec, ""),
+           "W", "Placement",
+           "The sheet's width in world units (default: as wide as the view's field of view at the "
+           "sheet)"),
+      With(NumberField("lenticular.views", "--views", "views", kLenticularViewsSpec, ""), "N",
+           "Views", "A lenticular print's number of views (default: the printed pixels per lens)"),
+  };
+}
+
+// The web page export has no Python keywords: Python writes no page.
+std::vector<SchemaField> MakeExportFields() {
+  const WebExportOptions w;
+  SchemaField views = OtherField("export.views", "--views", "", FieldKind::kVector);
+  views.spec = &kWebViewsSpec;
+  SchemaField budget =
+      NumberField("export.budget_mb", "--budget-mb", "", kWebBudgetSpec,
+                  fmt::format("{:g}", static_cast<double>(w.budget_bytes) / 1048576.0));
+  return {
+      With(NumberField("export.max_size", "--max-size", "", kWebMaxSizeSpec,
+                       std::to_string(w.max_size)),
+           "PX", "",
+           "Longest side of a view in the page, pixels (views are resized in linear light)"),
+      With(std::move(views), "RxC", "",
+           "Keep ROWSxCOLS views of the grid, spread evenly over it (corners kept)"),
+      With(std::move(budget), "N", "",
+           "Download budget in MiB: the views are resized, then subsampled, until the folder "
+           "fits; what was dropped is printed and recorded in manifest.json"),
+      With(EnumField("export.format", "--image-format", "", kWebImageFormatNames, w.format),
+           "jpeg|png", "", "Atlas images: jpeg (smaller) or png (lossless)"),
+      With(NumberField("export.jpeg_quality", "--quality", "", kWebQualitySpec,
+                       std::to_string(w.jpeg_quality)),
+           "Q", "", "JPEG quality"),
+      With(NumberField("export.max_texture_size", "--max-texture", "", kWebMaxTextureSpec,
+                       std::to_string(w.max_texture_size)),
+           "PX", "",
+           "Largest atlas side in pixels (WebGL2 guarantees 2048; 4096 is all but universal)"),
+      With(NumberField("export.depth_planes", "--depth-planes", "", kWebDepthPlanesSpec,
+                       std::to_string(w.depth_planes)),
+           "N", "", "Planes of the depth-from-focus sweep behind click-to-focus"),
+      With(OtherField("export.depth_map", "--no-depth-map", "", FieldKind::kFlag), "", "",
+           "Skip the click-to-focus depth map (faster export; clicks then do nothing)"),
+  };
+}
+
 template <typename Pred>
 const SchemaField* FindIf(Schema schema, Pred pred) {
   for (const SchemaField& f : SchemaFields(schema))
@@ -486,10 +588,14 @@ const std::vector<SchemaField>& SchemaFields(Schema schema) {
   static const std::vector<SchemaField> view = MakeViewFields();
   static const std::vector<SchemaField> depth = MakeDepthFields();
   static const std::vector<SchemaField> autofocus = MakeAutofocusFields();
+  static const std::vector<SchemaField> integral = MakeIntegralFields();
+  static const std::vector<SchemaField> web_export = MakeExportFields();
   switch (schema) {
     case Schema::kView: return view;
     case Schema::kDepth: return depth;
     case Schema::kAutofocus: return autofocus;
+    case Schema::kIntegral: return integral;
+    case Schema::kExport: return web_export;
   }
   throw std::logic_error("schema: no such set");
 }
