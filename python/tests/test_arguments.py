@@ -90,19 +90,19 @@ def schema_names():
 
 def test_the_rule_covers_every_option_set():
     assert {"view", "depth", "autofocus"} <= set(schema_names())
+    pairs = sum(1 for name in schema_names() for row in drlf.schema(name)
+                if row["flag"] and row["keyword"])
+    assert pairs > 40  # the rule below is held over each (a set without keywords has none)
 
 
 @pytest.mark.parametrize("name", schema_names())
 def test_every_keyword_is_its_flag_by_one_rule(name):
-    checked = 0
     for row in drlf.schema(name):
         if not (row["flag"] and row["keyword"]):
             continue
         expected = EXCEPTIONS.get((name, row["flag"]),
                                   row["flag"].lstrip("-").replace("-", "_"))
         assert row["keyword"] == expected, (row["path"], row["flag"], row["keyword"])
-        checked += 1
-    assert checked >= 1
 
 
 def test_the_keywords_before_the_rule_still_work_and_warn(sample):
