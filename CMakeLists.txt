@@ -49,6 +49,8 @@ find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# poses_bounds.npy (LLFF): xtensor's NumPy .npy reader.
+find_package(xtensor REQUIRED)
 find_package(CLI11 QUIET)
 find_package(Threads REQUIRED)
 find_package(hwy REQUIRED)

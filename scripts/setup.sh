@@ -12,7 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg libcairo2-dev
   libopencv-dev libraw-dev
-  libhdf5-dev
+  libhdf5-dev libxtensor-dev
   libepoxy-dev libegl-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev libimgui-dev
   xvfb xauth
   pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed

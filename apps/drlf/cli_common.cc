@@ -71,8 +71,7 @@ CLI::Option* AddValueOption(CLI::App* app, const std::string& name, std::string*
 // ---- Loading.
 
 void LoaderFlags::Add(CLI::App* app) {
-  app->add_option("--format", format,
-                  "Light field format: auto|manifest|stanford|hci|hci2013|lfr|grid|quilt")
+  app->add_option("--format", format, "Light field format: " + LightFieldFormatNames())
       ->type_name("FMT")
       ->default_str("auto")
       ->group("Loading");
@@ -83,6 +82,16 @@ void LoaderFlags::Add(CLI::App* app) {
   app->add_option("--pattern", pattern,
                   "Only files matching this glob, for plain grids (e.g. 'lowtoys*.png')")
       ->type_name("GLOB")
+      ->group("Loading");
+  app->add_option("--data-fov", data_fov,
+                  "The data cameras' horizontal field of view, for pose lists (poses/*.json), "
+                  "which state none (--fov is the desired camera's)")
+      ->type_name("DEG")
+      ->group("Loading");
+  app->add_option("--downscale", downscale,
+                  "LLFF: open images_K (the views downscaled by K; default: images/ up to 2048 "
+                  "pixels, else the smallest images_K within it)")
+      ->type_name("K")
       ->group("Loading");
 }
 
@@ -96,6 +105,8 @@ LoadOptions LoaderFlags::Resolve() const {
     o.grid = GridShape{rows, cols};
   }
   o.pattern = pattern;
+  if (!data_fov.empty()) o.fov_deg = ParseNumber("--data-fov", data_fov);
+  if (!downscale.empty()) o.downscale = ParseInt("--downscale", downscale, 2, 64);
   o.show_progress = !Globals().quiet;
   return o;
 }

@@ -133,8 +133,10 @@ NewCommand<Options> NewLightFieldSubcommand(CLI::App& parent, const std::string&
 
 struct LoaderFlags {
   std::string format = "auto";
-  std::string grid;     // "ROWSxCOLS"
-  std::string pattern;  // glob for plain grids
+  std::string grid;       // "ROWSxCOLS"
+  std::string pattern;    // glob for plain grids
+  std::string data_fov;   // pose lists: the data cameras' field of view, degrees
+  std::string downscale;  // LLFF: images_K
   void Add(CLI::App* app);
   LoadOptions Resolve() const;  // UsageError for bad values
 };

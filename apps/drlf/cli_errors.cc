@@ -10,6 +10,7 @@ std::string FlagForParameter(const std::string& parameter) {
   if (const SchemaField* f = FindFieldInAnySet(parameter); f && !f->flag.empty())
     return std::string(f->flag);
   if (parameter == "grid") return "--grid";
+  if (parameter == "data_cameras.fov_deg") return "--data-fov";
   return {};
 }
 

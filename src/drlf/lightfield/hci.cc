@@ -120,6 +120,37 @@ HciParameters ReadHciParameters(const fs::path& cfg) {
 
 namespace {
 
+// The views input_Cam000..(rows x cols - 1) that are there, row-major, and their grid indices.
+// A subset of the grid (the 33-view star that depth networks take as input, a cross) opens with
+// the other cameras absent, as Stanford folders with holes do, with the same warning.
+void PresentViews(const fs::path& folder, int rows, int cols, std::vector<fs::path>* paths,
+                  std::vector<GridIndex>* index) {
+  internal::GridPlacement placement;
+  placement.grid = GridShape{rows, cols};
+  std::error_code ec;
+  for (int k = 0; k < rows * cols; ++k) {
+    const fs::path path = folder / fmt::format("input_Cam{:03d}.png", k);
+    if (fs::is_regular_file(path, ec)) {
+      paths->push_back(path);
+      index->push_back({k / cols, k % cols});
+    } else {
+      placement.holes.push_back({k / cols, k % cols});
+    }
+  }
+  if (paths->empty())
+    ThrowInputError("{}: none of the {}x{} views input_CamNNN.png is there", folder.string(), rows,
+                    cols);
+  // Only the last views missing is a count that does not match the grid, not a subset of it.
+  const int present = static_cast<int>(paths->size());
+  if (present < rows * cols &&
+      paths->back().filename() == fmt::format("input_Cam{:03d}.png", present - 1))
+    ThrowInputError(
+        "{}: {}x{} views expected but only input_Cam000..{:03d}.png are there: the grid does not "
+        "match the views (missing view input_Cam{:03d}.png)",
+        folder.string(), cols, rows, present - 1, present);
+  internal::WarnAboutHoles(placement, folder);
+}
+
 // Many copies of the benchmark carry only the views and the ground truth. The views are then a
 // square grid, row-major, with the benchmark's disparity sign; without the cfg the cameras are
 // shift-only, so disparity 0 is at infinity instead of the (unknown) focus distance and depths
@@ -137,21 +168,16 @@ LightField LoadHciWithoutParameters(const fs::path& folder, const LoadOptions& o
         "square grid (expected 81 for the benchmark's 9x9)",
         folder.string(), std::max(count - 1, 0));
   std::vector<fs::path> paths;
-  std::error_code ec;
-  for (int k = 0; k < count; ++k) {
-    paths.push_back(folder / fmt::format("input_Cam{:03d}.png", k));
-    if (!fs::is_regular_file(paths.back(), ec))
-      ThrowInputError("{}: missing view {} ({} of the {}x{} views)", folder.string(),
-                      paths.back().filename().string(), k, side, side);
-  }
+  std::vector<GridIndex> index;
+  PresentViews(folder, side, side, &paths, &index);
   std::vector<Image> images = internal::DecodeViews(paths, options);
   const int width = images[0].width(), height = images[0].height();
   const GridShape grid{side, side};
-  std::vector<DataCamera> cameras(count);
-  for (int k = 0; k < count; ++k) {
+  std::vector<DataCamera> cameras(paths.size());
+  for (size_t k = 0; k < paths.size(); ++k) {
     cameras[k].image = std::move(images[k]);
-    cameras[k].grid = GridIndex{k / side, k % side};
-    cameras[k].projection = ShiftOnlyProjection(k / side, k % side, grid, width, height);
+    cameras[k].grid = index[k];
+    cameras[k].projection = ShiftOnlyProjection(index[k].row, index[k].col, grid, width, height);
     cameras[k].name = paths[k].string();
   }
   LightField lf(std::move(cameras), grid);
@@ -185,13 +211,8 @@ LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
   const int nx = params.num_cams_x, ny = params.num_cams_y;
   const int n = nx * ny;
   std::vector<fs::path> paths;
-  std::error_code ec;
-  for (int k = 0; k < n; ++k) {
-    paths.push_back(folder / fmt::format("input_Cam{:03d}.png", k));
-    if (!fs::is_regular_file(paths.back(), ec))
-      ThrowInputError("{}: missing view {} ({} of the {}x{} views in parameters.cfg)",
-                      folder.string(), paths.back().filename().string(), k, nx, ny);
-  }
+  std::vector<GridIndex> index;
+  PresentViews(folder, ny, nx, &paths, &index);
   int extra = 0;
   for (const auto& p : internal::ListImageFiles(folder)) {
     int k = 0;
@@ -219,9 +240,9 @@ LightField LoadHci(const fs::path& folder, const LoadOptions& options) {
   const double b = params.baseline_mm / 1000.0;
   const double focus = params.focus_distance_m;
   const double c0 = 0.5 * (nx - 1), r0 = 0.5 * (ny - 1);
-  std::vector<DataCamera> cameras(n);
-  for (int k = 0; k < n; ++k) {
-    const int r = k / nx, c = k % nx;
+  std::vector<DataCamera> cameras(paths.size());
+  for (size_t k = 0; k < paths.size(); ++k) {
+    const int r = index[k].row, c = index[k].col;
     const double dc = c - c0, dr = r - r0;
     Mat3 K;
     K << f, 0, 0.5 * (width - 1) + f * b * dc / focus, 0, f,

@@ -311,9 +311,10 @@ bool ParseHciViewName(const fs::path& path, int* k) {
 
 namespace {
 constexpr LightFieldFormat kAllFormats[] = {
-    LightFieldFormat::kAuto, LightFieldFormat::kManifest, LightFieldFormat::kStanford,
-    LightFieldFormat::kHci,  LightFieldFormat::kHci2013,  LightFieldFormat::kLightFieldRenderer,
-    LightFieldFormat::kGrid, LightFieldFormat::kQuilt};
+    LightFieldFormat::kAuto,   LightFieldFormat::kManifest, LightFieldFormat::kStanford,
+    LightFieldFormat::kHci,    LightFieldFormat::kHci2013,  LightFieldFormat::kLightFieldRenderer,
+    LightFieldFormat::kGrid,   LightFieldFormat::kQuilt,    LightFieldFormat::kLlff,
+    LightFieldFormat::kColmap, LightFieldFormat::kPoseList};
 
 // Whether the folder holds an old-HCI cfg (one mentioning cams_h) beside views named by number.
 std::optional<fs::path> Hci2013Cfg(const fs::path& folder, const std::vector<fs::path>& images) {
@@ -344,6 +345,9 @@ std::string ToString(LightFieldFormat f) {
     case LightFieldFormat::kLightFieldRenderer: return "lfr";
     case LightFieldFormat::kGrid: return "grid";
     case LightFieldFormat::kQuilt: return "quilt";
+    case LightFieldFormat::kLlff: return "llff";
+    case LightFieldFormat::kColmap: return "colmap";
+    case LightFieldFormat::kPoseList: return "poses";
   }
   return "?";
 }
@@ -368,7 +372,8 @@ LightFieldFormat DetectFormat(const fs::path& path) {
   if (!fs::exists(path, ec)) ThrowInputError("{}: no such file or folder", path.string());
   if (!fs::is_directory(path, ec)) {
     const std::string ext = internal::Lower(path.extension().string());
-    if (ext == ".json") return LightFieldFormat::kManifest;
+    if (ext == ".json")
+      return IsPoseList(path) ? LightFieldFormat::kPoseList : LightFieldFormat::kManifest;
     if (ext == ".h5" || ext == ".hdf5") return LightFieldFormat::kHci2013;
     if (ParseQuiltName(path)) return LightFieldFormat::kQuilt;
     ThrowInputError(
@@ -377,6 +382,17 @@ LightFieldFormat DetectFormat(const fs::path& path) {
         path.string());
   }
   if (fs::is_regular_file(path / "lightfield.json", ec)) return LightFieldFormat::kManifest;
+  // Posed captures: their pose files name them.
+  if (fs::is_regular_file(path / "poses_bounds.npy", ec)) return LightFieldFormat::kLlff;
+  for (const fs::path& dir : {path / "sparse" / "0", path / "sparse", path})
+    for (const char* ext : {".txt", ".bin"})
+      if (fs::is_regular_file(dir / (std::string("cameras") + ext), ec) &&
+          fs::is_regular_file(dir / (std::string("images") + ext), ec))
+        return LightFieldFormat::kColmap;
+  if (fs::is_directory(path / "poses", ec))
+    for (const auto& e : fs::directory_iterator(path / "poses", ec))
+      if (internal::Lower(e.path().extension().string()) == ".json" && IsPoseList(e.path()))
+        return LightFieldFormat::kPoseList;
   const std::vector<fs::path> images = internal::ListImageFiles(path);
   if (images.empty())
     ThrowInputError("{}: no images found (png, jpg, tif, exr, pfm, bmp)", path.string());
@@ -426,6 +442,9 @@ LightField LoadLightField(const fs::path& path, const LoadOptions& options) {
     case LightFieldFormat::kLightFieldRenderer: return LoadLightFieldRenderer(path, options);
     case LightFieldFormat::kGrid: return LoadGrid(path, options);
     case LightFieldFormat::kQuilt: return LoadQuilt(path, options);
+    case LightFieldFormat::kLlff: return LoadLlff(path, options);
+    case LightFieldFormat::kColmap: return LoadColmap(path, options);
+    case LightFieldFormat::kPoseList: return LoadPoseList(path, options);
     case LightFieldFormat::kAuto: break;
   }
   ThrowInvalidArgument("LoadLightField: unresolved format");

@@ -20,6 +20,9 @@ enum class LightFieldFormat {
   kLightFieldRenderer,  // light-field-renderer's Blender exports (+ config.cfg)
   kGrid,
   kQuilt,
+  kLlff,      // poses_bounds.npy with images/ or images_K/ (posed, not a grid)
+  kColmap,    // a COLMAP sparse model (sparse/0/cameras, images, points3D; text or binary)
+  kPoseList,  // a JSON pose list (airborne optical sectioning's poses/*.json)
 };
 
 struct LoadOptions {
@@ -29,6 +32,10 @@ struct LoadOptions {
   std::optional<GridShape> grid;
   std::string pattern;        // glob-like filter for plain grids, e.g. "lowtoys*.png"
   bool show_progress = true;  // progress bar on stderr while decoding
+  // Pose lists state no intrinsics: the cameras' horizontal field of view, degrees.
+  std::optional<double> fov_deg;
+  // LLFF: open images_K (the views downscaled by K) instead of the folder chosen by default.
+  std::optional<int> downscale;
 };
 
 // Loads a light field from a folder (Stanford, HCI, old HCI, light-field-renderer, plain grid, or
@@ -62,6 +69,24 @@ LightField LoadLightFieldRenderer(const std::filesystem::path& folder,
 // (0000.png..) with a cfg giving cams_h, cams_v, baseline and focal length, or one of its HDF5
 // files (/LF with the attributes dH, dV, focalLength, shift, xRes, yRes, sRes, tRes, channels).
 LightField LoadHci2013(const std::filesystem::path& path, const LoadOptions& options = {});
+
+// Posed captures (FORMATS.md): cameras off any grid, each with its own projection, on the plane
+// fitted to their centres. LLFF: poses_bounds.npy (N x 17: a 3x5 [R | c | hwf] in LLFF's axes,
+// near and far) with images/ (views up to 2048 pixels) or images_K/ (options.downscale, else the
+// smallest within 2048), intrinsics scaled to the folder used, the bounds as the depth range.
+LightField LoadLlff(const std::filesystem::path& folder, const LoadOptions& options = {});
+// COLMAP sparse models in folder/sparse/0, folder/sparse or folder (text or binary), views in
+// folder/images: SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL and OPENCV cameras (distorted
+// views resampled to their pinholes), the other models refused; the 3-D points give the depth
+// range. Views must share one size.
+LightField LoadColmap(const std::filesystem::path& folder, const LoadOptions& options = {});
+// Pose lists: {"images": [{"imagefile", "M3x4"}]} (numbers may be strings), M3x4 world to
+// camera in OpenCV's axes (x right, y down, z forward); path is the .json or a folder holding
+// poses/*.json; views in root/images, matched by stem when the extension differs (with a warning).
+// options.fov_deg is required (ParameterError("data_cameras.fov_deg") without it).
+LightField LoadPoseList(const std::filesystem::path& path, const LoadOptions& options = {});
+// Whether a .json file is a pose list (it names "images" and "M3x4" near its start).
+bool IsPoseList(const std::filesystem::path& json_file);
 
 // A light-field-renderer view name, as parsed.
 struct LightFieldRendererName {

@@ -639,12 +639,22 @@ TEST(HciLoader, SmallSetAndBadInput) {
   EXPECT_NEAR(lf.disparity_model().DisparityFromInverseDistance(1.0 / 4.0), 0.0, 1e-9);
   const auto before = Listing(dir);
 
-  // The first missing view is named.
+  // Missing views are absent cameras (a subset such as the 33-view star), named in a warning as
+  // Stanford folders' holes are; the others keep their cells and projections.
   fs::rename(dir / "input_Cam004.png", dir / "a.bak");
   fs::rename(dir / "input_Cam007.png", dir / "b.bak");
-  std::string m = InputErrorOf([&] { LoadLightField(dir, Quiet()); });
-  EXPECT_CONTAINS(m, "input_Cam004.png");
-  EXPECT_CONTAINS(m, dir.string());
+  {
+    LogCapture log;
+    const LightField holes = LoadLightField(dir, Quiet());
+    EXPECT_EQ(holes.size(), 7u);
+    EXPECT_EQ(holes.CameraAt(1, 1), -1);
+    EXPECT_EQ(holes.CameraAt(2, 1), -1);
+    const int i = holes.CameraAt(0, 2);
+    ASSERT_GE(i, 0);
+    EXPECT_LT((holes.camera(i).centre() - Vec3(0.02, -0.02, 0)).norm(), 1e-12);
+    EXPECT_CONTAINS(log.str(), "no view for 2 of the 3x3 grid's cells");
+    EXPECT_CONTAINS(log.str(), "(row 1, col 1), (row 2, col 1)");
+  }
   fs::rename(dir / "a.bak", dir / "input_Cam004.png");
   fs::rename(dir / "b.bak", dir / "input_Cam007.png");
 
@@ -663,7 +673,7 @@ TEST(HciLoader, SmallSetAndBadInput) {
     std::string no_baseline = cfg;
     no_baseline.replace(no_baseline.find("baseline_mm = 20.0"), 18, "");
     std::ofstream(dir / "parameters.cfg", std::ios::trunc) << no_baseline;
-    m = InputErrorOf([&] { LoadHci(dir, Quiet()); });
+    std::string m = InputErrorOf([&] { LoadHci(dir, Quiet()); });
     EXPECT_CONTAINS(m, "parameters.cfg");
     EXPECT_CONTAINS(m, "baseline_mm");
     std::string bad_number = cfg;
