@@ -169,6 +169,40 @@ TEST_F(CliTest, SquareCountOfUnnamedViewsWarnsHowToOverride) {
   EXPECT_NE(r.err.find("give --grid ROWSxCOLS to override"), std::string::npos) << r.err;
 }
 
+// A plain grid of views states no calibration: info speaks in disparity (pixels per camera
+// spacing) and prints no depth, in text and in JSON; the sample, calibrated, prints depths.
+TEST_F(CliTest, InfoOnAShiftOnlySetPrintsNoDepth) {
+  const fs::path dir = Path("plain_grid");
+  fs::create_directories(dir);
+  for (int k = 0; k < 16; ++k)
+    fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
+                  dir / fmt::format("shot{}.png", k + 1));
+  Result r = Run("info plain_grid --grid 4x4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("focus range      disparities"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pixels per camera spacing"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the depth of a disparity is unknown"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("depths "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(depth "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("behind the camera surface"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("= d"), std::string::npos) << r.out;
+  r = Run("info plain_grid --grid 4x4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["calibrated"].get<bool>());
+  EXPECT_FALSE(j["disparity_model"]["depth_known"].get<bool>());
+  EXPECT_TRUE(j["focus_range"]["depths"][0].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["depths"][1].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_depth"].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_disparity"].is_number());
+  r = Run("info tiny --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["disparity_model"]["depth_known"].get<bool>());
+  EXPECT_TRUE(j["focus_range"]["depths"][0].is_number()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_depth"].is_number()) << j.dump(2);
+}
+
 TEST_F(CliTest, RenderWritesPngOfTheRightSize) {
   const Result r = Run("render tiny -o plain.png --focus-depth 40");
   ASSERT_EQ(r.status, 0) << r.err;

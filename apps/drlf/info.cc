@@ -43,8 +43,28 @@ std::vector<std::pair<const char*, const Provenance*>> ProvenanceEntries(const L
           {"default_focus", &p.default_focus}};
 }
 
+// A depth where the disparity model knows depths (DisparityModel::depth_known), else null.
+nlohmann::json JsonDepth(const DisparityModel& dm, double z) {
+  return dm.depth_known() ? JsonNumber(z) : nlohmann::json(nullptr);
+}
+
+// The disparity model's line: the fit where depths are known, the guess named where not.
+std::string DisparityModelLine(const DisparityModel& dm) {
+  if (!dm.depth_known())
+    return fmt::format(
+        "disparity only (d: pixels per camera spacing); no calibration, so the depth of a "
+        "disparity is unknown (the guess d = {:.6g} / z puts the plane at infinity at d = 0)",
+        dm.alpha);
+  const double beta = std::abs(dm.beta) < 1e-12 * std::abs(dm.alpha) ? 0.0 : std::abs(dm.beta);
+  return fmt::format(
+      "d = {:.6g} / z {} {:.6g}  (d: pixels per camera spacing, z: distance from the camera "
+      "surface)",
+      dm.alpha, dm.beta < 0 ? '-' : '+', beta);
+}
+
 void RunInfo(const InfoOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
+  const DisparityModel& dm = lf.disparity_model();
   const FocusRange range = SuggestFocusRange(lf);
   const CameraSurface& surface = lf.surface();
   const int ref = lf.CentreCamera();
@@ -80,24 +100,22 @@ void RunInfo(const InfoOptions& opt) {
       r["col"] = ref_cam.grid->col;
     }
     j["reference_camera"] = r;
-    j["disparity_model"] = {{"alpha", lf.disparity_model().alpha},
-                            {"beta", lf.disparity_model().beta}};
+    j["disparity_model"] = {{"alpha", dm.alpha}, {"beta", dm.beta}, {"depth_known", dm.depth_known()}};
     nlohmann::json f;
     f["source"] = range.source;
     f["disparities"] = {range.near_disparity, range.far_disparity};
     f["depths"] =
         range.depths
             ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
-            : nlohmann::json{
-                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-                  JsonNumber(lf.disparity_model().DepthFromDisparity(range.far_disparity))};
+            : nlohmann::json{JsonDepth(dm, dm.DepthFromDisparity(range.near_disparity)),
+                             JsonDepth(dm, dm.DepthFromDisparity(range.far_disparity))};
     if (lf.default_focus_depth) {
-      f["default_disparity"] = lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth);
-      f["default_depth"] = JsonNumber(*lf.default_focus_depth);
+      f["default_disparity"] = dm.DisparityFromDepth(*lf.default_focus_depth);
+      f["default_depth"] = JsonDepth(dm, *lf.default_focus_depth);
       f["default_source"] = "data set";
     } else {
       f["default_disparity"] = middle;
-      f["default_depth"] = JsonNumber(lf.disparity_model().DepthFromDisparity(middle));
+      f["default_depth"] = JsonDepth(dm, dm.DepthFromDisparity(middle));
       f["default_source"] = "middle of the range";
     }
     f["default_aperture_diameter"] = lf.default_aperture_diameter
@@ -136,37 +154,38 @@ void RunInfo(const InfoOptions& opt) {
              FormatVec(surface.normal()));
   fmt::print("reference camera {} {}, st ({:.4g}, {:.4g}), centre {}\n", CameraLabel(lf, ref),
              ref_cam.name, ref_cam.st.x(), ref_cam.st.y(), FormatVec(ref_cam.centre()));
-  fmt::print(
-      "disparity model  d = {:.6g} / z {} {:.6g}  (d: pixels per camera spacing, z: distance from "
-      "the camera surface)\n",
-      lf.disparity_model().alpha, lf.disparity_model().beta < 0 ? '-' : '+',
-      std::abs(lf.disparity_model().beta) < 1e-12 * std::abs(lf.disparity_model().alpha)
-          ? 0.0
-          : std::abs(lf.disparity_model().beta));
-  if (range.depths) {
+  fmt::print("disparity model  {}\n", DisparityModelLine(dm));
+  if (!dm.depth_known()) {
+    fmt::print(
+        "focus range      disparities {:.4g} .. {:.4g} pixels per camera spacing  (from the {})\n",
+        range.near_disparity, range.far_disparity, range.source);
+  } else if (range.depths) {
     fmt::print("focus range      depths {} .. {}  =  disparities {:.4g} .. {:.4g}  (from the {})\n",
                FormatDepth(range.depths->first), FormatDepth(range.depths->second),
                range.near_disparity, range.far_disparity, range.source);
   } else {
     fmt::print("focus range      disparities {:.4g} .. {:.4g}  =  depths {} .. {}  (from the {})\n",
                range.near_disparity, range.far_disparity,
-               FormatDepth(lf.disparity_model().DepthFromDisparity(range.near_disparity)),
-               FormatDepth(lf.disparity_model().DepthFromDisparity(range.far_disparity)),
+               FormatDepth(dm.DepthFromDisparity(range.near_disparity)),
+               FormatDepth(dm.DepthFromDisparity(range.far_disparity)),
                range.source);
   }
   fmt::print("                 {}{}\n", range.explanation, range.depths ? "" : " (`drlf sweep`)");
-  if (lf.default_focus_depth)
+  const std::string aperture_note =
+      lf.default_aperture_diameter
+          ? fmt::format("; its aperture: a disc {:.4g} camera spacings wide",
+                        *lf.default_aperture_diameter)
+          : std::string();
+  if (lf.default_focus_depth && dm.depth_known())
     fmt::print("default focus    depth {} (disparity {:.4g}), the data set's own{}\n",
-               FormatDepth(*lf.default_focus_depth),
-               lf.disparity_model().DisparityFromDepth(*lf.default_focus_depth),
-               lf.default_aperture_diameter
-                   ? fmt::format("; its aperture: a disc {:.4g} camera spacings wide",
-                                 *lf.default_aperture_diameter)
-                   : std::string());
+               FormatDepth(*lf.default_focus_depth), dm.DisparityFromDepth(*lf.default_focus_depth),
+               aperture_note);
+  else if (lf.default_focus_depth)
+    fmt::print("default focus    disparity {:.4g}, the data set's own{}\n",
+               dm.DisparityFromDepth(*lf.default_focus_depth), aperture_note);
   else
-    fmt::print(
-        "default focus    disparity {:.4g} (depth {}), the middle of the range in disparity\n",
-        middle, FormatDepth(lf.disparity_model().DepthFromDisparity(middle)));
+    fmt::print("default focus    disparity {:.4g}{}, the middle of the range in disparity\n", middle,
+               DepthNote(dm, middle));
   // Where each quantity came from: the file names, a cfg, a manifest, or guessed.
   const char* labels[] = {"grid",     "positions",   "focal length",
                           "baseline", "depth range", "default focus"};

@@ -12,7 +12,9 @@ namespace drlf {
 FocusRange SuggestFocusRange(const LightField& lf) {
   FocusRange r;
   const DisparityModel& dm = lf.disparity_model();
-  if (lf.depth_range && std::isfinite(lf.depth_range->first) && lf.depth_range->first > 0) {
+  // A depth range counts only where depths mean something (DisparityModel::depth_known).
+  if (dm.depth_known() && lf.depth_range && std::isfinite(lf.depth_range->first) &&
+      lf.depth_range->first > 0) {
     r.depths = lf.depth_range;
     r.near_disparity = dm.DisparityFromDepth(lf.depth_range->first);
     r.far_disparity = dm.DisparityFromDepth(lf.depth_range->second);
@@ -57,7 +59,7 @@ FocusRange SuggestFocusRange(const LightField& lf) {
   r.explanation = fmt::format(
       "the scene's depth is unknown; this is +-width/(8*{:g}) px, the disparity at which a point "
       "moves by 1/8 of the image width between the outermost views; a focal sweep over it finds "
-      "the depths of interest",
+      "where the scene is",
       span);
   return r;
 }

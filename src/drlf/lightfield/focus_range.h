@@ -13,7 +13,8 @@ namespace drlf {
 struct FocusRange {
   // Disparities at the near and far end, pixels per unit camera spacing (HCI sign).
   double near_disparity = 0, far_disparity = 0;
-  // Depths from the camera surface when the light field knows its scene's depth range.
+  // Depths from the camera surface when the light field knows its scene's depth range (never for
+  // a set without calibration: DisparityModel::depth_known).
   std::optional<std::pair<double, double>> depths;
   std::string source;       // "data set", "estimated" (EstimateDisparityRange) or "image size"
   std::string explanation;  // one sentence saying how the range was chosen

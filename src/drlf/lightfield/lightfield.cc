@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "drlf/math/format.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -244,8 +245,16 @@ void LightField::Finish(std::optional<CameraSurface> surface) {
     const double q1 = 1.0 / (10.0 * surface_.s_axis().norm());
     const double d0 = disparity_at_q(0.0);
     const double d1 = disparity_at_q(q1);
-    if (std::abs(d1 - d0) > 1e-12) disparity_ = {(d1 - d0) / q1, d0};
+    if (std::abs(d1 - d0) > 1e-12) {
+      disparity_.alpha = (d1 - d0) / q1;
+      disparity_.beta = d0;
+    }
   }
+}
+
+std::string DepthNote(const DisparityModel& model, double d) {
+  if (!model.depth_known()) return "";
+  return fmt::format(" (depth {})", FormatDepth(model.DepthFromDisparity(d)));
 }
 
 HPlane LightField::PlaneAtDisparity(double d) const {

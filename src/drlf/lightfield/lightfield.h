@@ -85,9 +85,21 @@ struct GridShape {
 // Relation between disparity d (pixels per unit camera spacing, HCI sign: a point at disparity d
 // in the reference view moves by -d pixels per unit step in s) and the inverse distance q = 1/z of
 // the plane parallel to C: d = alpha q + beta. Uncalibrated (shift-only) sets have beta = 0.
+//
+// Where a set states no calibration (Stanford's rectified grids, decoded Lytro views, plain grids:
+// cameras assumed on a unit grid with f_px = max(width, height)), alpha and beta are a guess: the
+// set's plane at infinity is unknown (its beta is not 0 in general), so the depths and inverse
+// distances this model gives are invented and may even come out in the wrong order. Only
+// disparity (pixels per camera spacing) and st (camera spacings) mean anything there.
+// depth_known() is the one rule that says which: every depth shown, printed or used to place a
+// pivot goes through it. Disparity is signed either way: a negative disparity is a plane beyond
+// the model's plane at infinity, which the renderers reach homogeneously.
 struct DisparityModel {
   double alpha = 1.0;
   double beta = 0.0;
+  // False for a set that states no calibration (LightField::set_calibrated(false)).
+  bool metric = true;
+  bool depth_known() const { return metric; }
   double InverseDistanceFromDisparity(double d) const { return (d - beta) / alpha; }
   double DisparityFromInverseDistance(double q) const { return alpha * q + beta; }
   // Depth z (distance from C along its normal, world units) of the plane of disparity d: +inf for
@@ -101,6 +113,10 @@ struct DisparityModel {
     return DisparityFromInverseDistance(std::isfinite(z) ? 1.0 / z : 0.0);
   }
 };
+
+// " (depth Z)" for the plane of disparity d where the model knows depths, "" where it does not:
+// how a message names a plane's depth beside its disparity.
+std::string DepthNote(const DisparityModel& model, double d);
 
 // Where one quantity of a loaded light field came from, for `drlf info`.
 enum class Origin {
@@ -167,9 +183,10 @@ class LightField {
   // The plane parallel to C at distance z (world units) along the normal.
   HPlane PlaneAtDepth(double z) const;
 
-  // Whether the cameras come from a calibration (metric) or were assumed (shift-only grid).
-  bool calibrated() const { return calibrated_; }
-  void set_calibrated(bool c) { calibrated_ = c; }
+  // Whether the cameras come from a calibration (metric) or were assumed (shift-only grid): the
+  // disparity model's depth_known(), the one rule for whether depths mean anything.
+  bool calibrated() const { return disparity_.depth_known(); }
+  void set_calibrated(bool c) { disparity_.metric = c; }
   // Free-form description of where the data came from ("stanford", "hci", "grid", "manifest").
   const std::string& source_format() const { return source_format_; }
   void set_source_format(std::string s) { source_format_ = std::move(s); }
@@ -199,7 +216,6 @@ class LightField {
   Vec2 grid_origin_ = Vec2::Zero(), grid_col_ = Vec2::UnitX(), grid_row_ = Vec2::UnitY();
   Eigen::Matrix2d grid_inv_ = Eigen::Matrix2d::Identity();
   DisparityModel disparity_;
-  bool calibrated_ = true;
   std::string source_format_ = "memory";
 };
 

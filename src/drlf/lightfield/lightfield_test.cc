@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 
+#include "drlf/lightfield/focus_range.h"
 #include "drlf/util/error.h"
 
 namespace drlf {
@@ -174,6 +175,29 @@ TEST(LightField, GridIndexOutsideGridIsInputError) {
   auto cameras = ShiftOnlyGrid(2, 2, 4, 4);
   cameras[0].grid = GridIndex{2, 0};
   EXPECT_THROW(LightField(std::move(cameras), GridShape{2, 2}), InputError);
+}
+
+// One rule for whether depths mean anything: a set that states no calibration (shift-only) has a
+// disparity model whose depth_known() is false, kept through the focal-length rescale; its
+// suggested focus range carries no depths even when a depth range is set, and messages name no
+// depth beside a disparity. A calibrated set does.
+TEST(DisparityModel, DepthIsKnownOnlyWhereTheSetStatesItsCalibration) {
+  LightField guess(ShiftOnlyGrid(3, 3, 8, 6), GridShape{3, 3});
+  guess.set_calibrated(false);
+  EXPECT_FALSE(guess.calibrated());
+  EXPECT_FALSE(guess.disparity_model().depth_known());
+  EXPECT_FALSE(ScaleDataFocalLengths(guess, 1.5).disparity_model().depth_known());
+  guess.depth_range = std::make_pair(10.0, 20.0);
+  const FocusRange r = SuggestFocusRange(guess);
+  EXPECT_FALSE(r.depths);
+  EXPECT_NE(r.source, "data set");
+  EXPECT_EQ(DepthNote(guess.disparity_model(), 0.5), "");
+  LightField metric(ShiftOnlyGrid(3, 3, 8, 6), GridShape{3, 3});
+  metric.set_calibrated(true);
+  EXPECT_TRUE(metric.disparity_model().depth_known());
+  metric.depth_range = std::make_pair(10.0, 20.0);
+  EXPECT_TRUE(SuggestFocusRange(metric).depths);
+  EXPECT_NE(DepthNote(metric.disparity_model(), 0.5).find("depth "), std::string::npos);
 }
 
 }  // namespace
