@@ -61,57 +61,78 @@ Vec4 FocalPlane::world_from_fg(double f, double g) const {
   return Homogeneous(origin_ + f * f_axis_ + g * g_axis_);
 }
 
+namespace {
+
+// A one-channel float copy of a map (any pixel format, read as linear values).
+Image FloatMap(Image map) {
+  if (map.empty()) ThrowInvalidArgument("depth map is empty");
+  if (map.format() == PixelFormat::kF32 && map.channels() == 1) return map;
+  Image d(map.width(), map.height(), 1);
+  for (int y = 0; y < d.height(); ++y)
+    for (int x = 0; x < d.width(); ++x) d.at(x, y, 0) = map.LinearAt(x, y, 0);
+  return d;
+}
+
+}  // namespace
+
 DepthMapSurface::DepthMapSurface(const Projection& reference, Image depth)
-    : reference_(reference), depth_(std::move(depth)) {
-  if (depth_.empty()) ThrowInvalidArgument("depth map is empty");
-  if (depth_.format() != PixelFormat::kF32 || depth_.channels() != 1) {
-    Image d(depth_.width(), depth_.height(), 1);
-    for (int y = 0; y < d.height(); ++y)
-      for (int x = 0; x < d.width(); ++x) d.at(x, y, 0) = depth_.LinearAt(x, y, 0);
-    depth_ = std::move(d);
-  }
+    : reference_(reference), q_(FloatMap(std::move(depth))) {
+  float* p = q_.data<float>();
+  for (size_t i = 0; i < q_.num_values(); ++i)
+    p[i] = std::isfinite(p[i]) && p[i] > 0 ? 1.0f / p[i] : std::numeric_limits<float>::quiet_NaN();
+  Finish("depth map has no valid (finite, positive) depth");
+}
+
+DepthMapSurface::DepthMapSurface(const Projection& reference, Image inverse_depth, int)
+    : reference_(reference), q_(std::move(inverse_depth)) {
+  Finish("disparity map has no finite disparity");
+}
+
+void DepthMapSurface::Finish(const char* empty_message) {
   std::vector<float> valid;
-  valid.reserve(static_cast<size_t>(depth_.width()) * depth_.height());
-  float* p = depth_.data<float>();
-  for (size_t i = 0; i < depth_.num_values(); ++i) {
-    if (std::isfinite(p[i]) && p[i] > 0) {
-      valid.push_back(p[i]);
-    } else {
-      p[i] = std::numeric_limits<float>::quiet_NaN();  // a hole
-    }
-  }
-  if (valid.empty()) ThrowInvalidArgument("depth map has no valid (finite, positive) depth");
+  valid.reserve(q_.num_values());
+  const float* p = q_.data<float>();
+  for (size_t i = 0; i < q_.num_values(); ++i)
+    if (std::isfinite(p[i])) valid.push_back(p[i]);
+  if (valid.empty()) ThrowInvalidArgument("{}", empty_message);
   const auto [lo, hi] = std::minmax_element(valid.begin(), valid.end());
-  min_depth_ = *lo;
-  max_depth_ = *hi;
+  min_q_ = *lo;
+  max_q_ = *hi;
   std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
-  median_depth_ = valid[valid.size() / 2];
+  median_q_ = valid[valid.size() / 2];
 }
 
 DepthMapSurface DepthMapSurface::FromDisparity(const LightField& lf, const Projection& reference,
                                                const Image& disparity) {
-  Image depth(disparity.width(), disparity.height(), 1);
+  Image q = FloatMap(disparity);
   const DisparityModel& m = lf.disparity_model();
-  // Distances from C along its normal; for the reference cameras of a rectified set (principal
-  // axis along the normal, centre on C) that is camera-space z.
-  for (int y = 0; y < depth.height(); ++y)
-    for (int x = 0; x < depth.width(); ++x) {
-      const double q = m.InverseDistanceFromDisparity(disparity.LinearAt(x, y, 0));
-      depth.at(x, y, 0) =
-          q > 0 ? static_cast<float>(1.0 / q) : std::numeric_limits<float>::quiet_NaN();
-    }
-  return DepthMapSurface(reference, std::move(depth));
+  // Inverse distances from C along its normal; for the reference cameras of a rectified set
+  // (principal axis along the normal, centre on C) that is camera-space 1/z. Every finite
+  // disparity is kept, signed: q <= 0 is the plane at infinity or beyond it.
+  float* p = q.data<float>();
+  for (size_t i = 0; i < q.num_values(); ++i)
+    p[i] = std::isfinite(p[i]) ? static_cast<float>(m.InverseDistanceFromDisparity(p[i]))
+                               : std::numeric_limits<float>::quiet_NaN();
+  return DepthMapSurface(reference, std::move(q), 0);
 }
 
-double DepthMapSurface::DepthAt(double x, double y) const {
-  const int w = depth_.width(), h = depth_.height();
+Image DepthMapSurface::depth() const {
+  Image z(q_.width(), q_.height(), 1);
+  const float* p = q_.data<float>();
+  float* o = z.data<float>();
+  for (size_t i = 0; i < q_.num_values(); ++i)
+    o[i] = p[i] > 0 ? 1.0f / p[i] : std::numeric_limits<float>::quiet_NaN();
+  return z;
+}
+
+double DepthMapSurface::InverseDepthAt(double x, double y) const {
+  const int w = q_.width(), h = q_.height();
   if (!(x >= -0.5 && y >= -0.5 && x <= w - 0.5 && y <= h - 0.5)) return std::nan("");
   const double cx = std::clamp(x, 0.0, w - 1.0), cy = std::clamp(y, 0.0, h - 1.0);
   const int x0 = std::min(static_cast<int>(cx), w - 1), y0 = std::min(static_cast<int>(cy), h - 1);
   const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
   const double fx = cx - x0, fy = cy - y0;
-  const double taps[4] = {depth_.at(x0, y0, 0), depth_.at(x1, y0, 0), depth_.at(x0, y1, 0),
-                          depth_.at(x1, y1, 0)};
+  const double taps[4] = {q_.at(x0, y0, 0), q_.at(x1, y0, 0), q_.at(x0, y1, 0), q_.at(x1, y1, 0)};
   const double wts[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
   double sum = 0, wsum = 0;
   for (int i = 0; i < 4; ++i)
@@ -123,10 +144,19 @@ double DepthMapSurface::DepthAt(double x, double y) const {
   return wsum > 0 ? sum / wsum : std::nan("");
 }
 
+// The homogeneous point at inverse depth q on the reference ray through pixel (x, y): c + D p / q
+// scaled by q, so that q = 0 is the point at infinity and q < 0 a point beyond it.
+Vec4 DepthMapSurface::PointAt(double x, double y, double q) const {
+  const Vec3 d = reference_.world_direction_from_pixel() * Vec3(x, y, 1.0);
+  Vec4 X;
+  X << q * reference_.centre() + d, q;
+  return X;
+}
+
 Vec4 DepthMapSurface::world_from_fg(double f, double g) const {
-  double z = DepthAt(f, g);
-  if (!std::isfinite(z)) z = median_depth_;
-  return Homogeneous(reference_.Unproject(f, g, z));
+  double q = InverseDepthAt(f, g);
+  if (!std::isfinite(q)) q = median_q_;
+  return PointAt(f, g, q);
 }
 
 std::optional<Vec4> DepthMapSurface::Intersect(const Ray& ray) const {
@@ -135,63 +165,66 @@ std::optional<Vec4> DepthMapSurface::Intersect(const Ray& ray) const {
   if ((ray.o - reference_.centre()).norm() < 1e-9 * scale) {
     const auto px = reference_.Project(Homogeneous(ray.o + ray.d));
     if (!px) return std::nullopt;
-    double z = DepthAt(px->x(), px->y());
-    if (!std::isfinite(z)) z = median_depth_;
-    return Homogeneous(reference_.Unproject(px->x(), px->y(), z));
+    return world_from_fg(px->x(), px->y());
   }
-  // March from the point at min depth to max depth (depths along the reference axis), in steps
-  // of about half a reference pixel, and refine the first crossing by bisection.
+  // The ray's points by their inverse depth q along the reference axis: X(q) = q r o + (1 - q d_o)
+  // d (homogeneous, r = the depth change per unit of the ray's parameter, d_o the origin's depth).
+  // X(1/z) is the point at depth z, X(0) the ray's point at infinity, and X(q < 0) lies beyond it;
+  // the reference sees X(q) at a pixel that moves linearly with q. March from the nearest inverse
+  // depth of the map to the farthest, in steps of about half a reference pixel, and refine the
+  // first crossing by bisection.
   const double d_o = reference_.Depth(ray.o);
-  const double d_rate = reference_.Depth(ray.o + ray.d) - d_o;  // depth change per unit lambda
-  auto fallback = [&]() -> std::optional<Vec4> {
-    if (std::abs(d_rate) < 1e-15) return std::nullopt;
-    return Homogeneous(ray.At((median_depth_ - d_o) / d_rate));
+  const double rate = reference_.Depth(ray.o + ray.d) - d_o;
+  if (std::abs(rate) < 1e-15) return std::nullopt;
+  auto point = [&](double q) -> Vec4 {
+    Vec4 X;
+    X << q * rate * ray.o + (1 - q * d_o) * ray.d, q * rate;
+    return X;
   };
-  if (std::abs(d_rate) < 1e-15) return std::nullopt;
-  double l0 = (min_depth_ * 0.999 - d_o) / d_rate;
-  double l1 = (max_depth_ * 1.001 - d_o) / d_rate;
-  if (l0 > l1) std::swap(l0, l1);
-  l0 = std::max(l0, 0.0);
-  if (l1 <= l0) return fallback();
-  auto residual = [&](double l, bool* ok) {
-    const Vec3 p = ray.At(l);
-    const auto px = reference_.Project(p);
+  const Vec4 fallback = point(median_q_);
+  const double margin = 1e-3 * std::max({std::abs(max_q_), std::abs(min_q_), 1e-12});
+  double q0 = max_q_ + margin, q1 = min_q_ - margin;
+  // A ray leaving in front of C (d_o > 0) does not reach the points between it and C.
+  if (d_o > 0) q0 = std::min(q0, 1.0 / d_o);
+  if (q0 <= q1) return fallback;
+  auto residual = [&](double q, bool* ok) {
+    const auto px = reference_.Project(point(q));
     if (!px) {
       *ok = false;
       return 0.0;
     }
-    const double z = DepthAt(px->x(), px->y());
-    *ok = std::isfinite(z);
-    return reference_.Depth(p) - z;  // < 0: in front of the surface
+    const double qm = InverseDepthAt(px->x(), px->y());
+    *ok = std::isfinite(qm);
+    return q - qm;  // > 0: in front of the surface
   };
-  const auto p0 = reference_.Project(ray.At(l0)), p1 = reference_.Project(ray.At(l1));
-  if (!p0 || !p1) return fallback();
-  const double pixels = std::min(4.0 * (depth_.width() + depth_.height()), (*p1 - *p0).norm());
+  const auto p0 = reference_.Project(point(q0)), p1 = reference_.Project(point(q1));
+  if (!p0 || !p1) return fallback;
+  const double pixels = std::min(4.0 * (q_.width() + q_.height()), (*p1 - *p0).norm());
   const int steps = std::max(2, static_cast<int>(std::ceil(2.0 * pixels)));
   bool ok_prev = false;
-  double r_prev = residual(l0, &ok_prev), l_prev = l0;
+  double r_prev = residual(q0, &ok_prev), q_prev = q0;
   for (int i = 1; i <= steps; ++i) {
-    const double l = l0 + (l1 - l0) * i / steps;
+    const double q = q0 + (q1 - q0) * i / steps;
     bool ok = false;
-    const double r = residual(l, &ok);
-    if (ok && ok_prev && r_prev < 0 && r >= 0) {
-      double a = l_prev, b = l;
+    const double r = residual(q, &ok);
+    if (ok && ok_prev && r_prev > 0 && r <= 0) {
+      double a = q_prev, b = q;
       for (int k = 0; k < 30; ++k) {
         const double m = 0.5 * (a + b);
         bool okm = false;
         const double rm = residual(m, &okm);
-        if (okm && rm < 0)
+        if (okm && rm > 0)
           a = m;
         else
           b = m;
       }
-      return Homogeneous(ray.At(0.5 * (a + b)));
+      return point(0.5 * (a + b));
     }
     ok_prev = ok;
     r_prev = r;
-    l_prev = l;
+    q_prev = q;
   }
-  return fallback();
+  return fallback;
 }
 
 // ---- FocalSurfaceSet (Section 4.3).

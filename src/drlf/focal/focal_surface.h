@@ -60,26 +60,42 @@ class DepthMapSurface {
   // Throws std::invalid_argument when no valid depth remains.
   DepthMapSurface(const Projection& reference, Image depth);
   // From disparity in pixels per unit camera spacing (HCI sign) of the light field's cameras,
-  // converted to depth with lf's disparity model.
+  // converted to inverse depth with lf's disparity model. Every finite disparity is kept, negative
+  // ones too (a plane beyond the model's plane at infinity: the disparity model's depths are a
+  // guess in a set without calibration, but its disparities are not). Throws
+  // std::invalid_argument when no finite disparity remains.
   static DepthMapSurface FromDisparity(const LightField& lf, const Projection& reference,
                                        const Image& disparity);
 
   const Projection& reference() const { return reference_; }
-  const Image& depth() const { return depth_; }
-  double min_depth() const { return min_depth_; }
-  double max_depth() const { return max_depth_; }
+  int width() const { return q_.width(); }
+  int height() const { return q_.height(); }
+  // The map as inverse depth q = 1/z along the reference axis (NaN: a hole; q <= 0: at infinity
+  // or beyond it), and its range and median over the valid pixels.
+  const Image& inverse_depth() const { return q_; }
+  double min_inverse_depth() const { return min_q_; }
+  double max_inverse_depth() const { return max_q_; }
+  double median_inverse_depth() const { return median_q_; }
+  // The map as depth (NaN where q <= 0 or a hole).
+  Image depth() const;
 
   Vec4 world_from_fg(double f, double g) const;
-  // Nearest intersection in front of the ray's origin; for a ray from the reference centre this is
-  // a lookup. Where the ray misses the map, the point at the map's median depth on the ray.
+  // The homogeneous point at inverse depth q on the reference ray through pixel (x, y) (q = 0: the
+  // ray's point at infinity; q < 0: beyond it).
+  Vec4 PointAt(double x, double y, double q) const;
+  // Nearest intersection along the ray (nearest by inverse depth, so beyond the plane at infinity
+  // last); for a ray from the reference centre this is a lookup. Where the ray misses the map,
+  // the point at the map's median inverse depth on the ray.
   std::optional<Vec4> Intersect(const Ray& ray) const;
 
  private:
-  double DepthAt(double x, double y) const;  // bilinear over valid neighbours, NaN if none
+  DepthMapSurface(const Projection& reference, Image inverse_depth, int);
+  void Finish(const char* empty_message);
+  double InverseDepthAt(double x, double y) const;  // bilinear over valid neighbours, NaN if none
 
   Projection reference_;
-  Image depth_;
-  double min_depth_ = 0, max_depth_ = 0, median_depth_ = 0;
+  Image q_;  // inverse depth
+  double min_q_ = 0, max_q_ = 0, median_q_ = 0;
 };
 
 // A scored set of focal planes (thesis Section 4.3, Fig. 4-9 to 4-15): every desired ray is

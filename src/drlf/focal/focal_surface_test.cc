@@ -78,7 +78,8 @@ TEST(DepthMapSurface, LookupFromReferenceAndMarchFromElsewhere) {
   // From the reference centre: a lookup.
   const auto a = Intersect(FocalSurface(surface), ref.RayThrough(10, 20));
   ASSERT_TRUE(a);
-  EXPECT_NEAR(ref.Depth(a->head<3>() / a->w()), 20, 1e-9);
+  // The map is kept as float inverse depth: to a float's precision.
+  EXPECT_NEAR(ref.Depth(a->head<3>() / a->w()), 20, 20 * 1e-7);
   // From another camera: the march finds the surface point that the reference sees.
   const Projection& other = lf.camera(lf.CameraAt(1, 0)).projection;
   for (int x : {5, 20, 50, 60}) {
@@ -95,7 +96,7 @@ TEST(DepthMapSurface, LookupFromReferenceAndMarchFromElsewhere) {
   for (int y = 0; y < 48; ++y)
     for (int x = 0; x < 64; ++x) disp.at(x, y, 0) = 64.f / 16.f;
   const DepthMapSurface from_disp = DepthMapSurface::FromDisparity(lf, ref, disp);
-  EXPECT_NEAR(from_disp.min_depth(), 16, 1e-6);
+  EXPECT_NEAR(from_disp.max_inverse_depth(), 1.0 / 16, 1e-9);
   EXPECT_THROW(DepthMapSurface(ref, Image(4, 4, 1)), std::invalid_argument);  // all holes
 }
 

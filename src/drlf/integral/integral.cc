@@ -51,12 +51,12 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
             return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
           },
           // A depth map: the side of the point its reference camera sees at the middle of its
-          // depths.
+          // inverse depths (homogeneous: it may lie at infinity or beyond).
           [&](const std::shared_ptr<const DepthMapSurface>& map) {
-            const Vec3 p = map->reference().Unproject(0.5 * (map->depth().width() - 1),
-                                                      0.5 * (map->depth().height() - 1),
-                                                      0.5 * (map->min_depth() + map->max_depth()));
-            return into.dot(p - placement.centre) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
+            const Vec4 x = map->PointAt(0.5 * (map->width() - 1), 0.5 * (map->height() - 1),
+                                        0.5 * (map->min_inverse_depth() + map->max_inverse_depth()));
+            const double side = into.dot(x.head<3>() - x.w() * placement.centre);
+            return (x.w() < 0 ? -side : side) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
           }},
       focal);
 }

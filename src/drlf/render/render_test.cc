@@ -192,6 +192,66 @@ TEST(RayTrace, DefaultCameraSitsAtTheCentreOfTheCameraSurface) {
   EXPECT_THROW(RenderRayTraced(lf, cam, bad), std::invalid_argument);
 }
 
+// A 5x5 shift-only set (no calibration: the disparity model is the guess d = f / z) of textured
+// 48x40 views.
+LightField ShiftOnlySet() {
+  const GridShape grid{5, 5};
+  std::vector<DataCamera> cams;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int c = 0; c < grid.cols; ++c) {
+      DataCamera cam;
+      cam.image = MakeRgbImage(48, 40);
+      for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 48; ++x)
+          for (int ch = 0; ch < 3; ++ch)
+            cam.image.at(x, y, ch) =
+                0.5f + 0.4f * std::sin(0.7f * x + 1.3f * y + 2.1f * ch + 0.9f * r + 0.4f * c);
+      cam.grid = GridIndex{r, c};
+      cam.projection = ShiftOnlyProjection(r, c, grid, 48, 40);
+      cams.push_back(std::move(cam));
+    }
+  LightField lf(std::move(cams), grid);
+  lf.set_calibrated(false);
+  return lf;
+}
+
+// Signed disparity maps: a constant map of disparity d focuses where the plane at disparity d
+// does, for d beyond the model's plane at infinity (d < 0), at it (d = 0) and before it, seen
+// from a desired camera off the map's reference (so rays are intersected by the march).
+TEST(RayTrace, AConstantDisparityMapOfAnySignIsThePlaneAtThatDisparity) {
+  const LightField lf = ShiftOnlySet();
+  ASSERT_FALSE(lf.disparity_model().depth_known());
+  const Projection& ref = lf.camera(lf.CentreCamera()).projection;
+  DesiredCameraEdit edit;
+  edit.position_stz = Vec3(0.35, -0.2, 0.0);
+  const DesiredCamera cam = MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
+  for (const double d : {-0.25, -1.5, 0.0, 0.8}) {
+    Image map(48, 40, 1);
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 48; ++x) map.at(x, y, 0) = static_cast<float>(d);
+    RenderSettings s;
+    s.aperture = Aperture(ApertureShape::kTent, 2.0);
+    s.focal = FocalPlane::AtDisparity(lf, d);
+    const Image plane = RenderRayTraced(lf, cam, s).color;
+    s.focal = std::make_shared<const DepthMapSurface>(DepthMapSurface::FromDisparity(lf, ref, map));
+    const Image mapped = RenderRayTraced(lf, cam, s).color;
+    double worst = 0;
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 48; ++x)
+        for (int ch = 0; ch < 3; ++ch)
+          worst = std::max(worst, static_cast<double>(std::abs(mapped.at(x, y, ch) -
+                                                               plane.at(x, y, ch))));
+    EXPECT_LT(worst, 1e-4) << "disparity " << d;
+  }
+  // A map of holes only is refused; one finite (negative) disparity is enough.
+  Image holes(48, 40, 1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 48; ++x) holes.at(x, y, 0) = std::nanf("");
+  EXPECT_THROW(DepthMapSurface::FromDisparity(lf, ref, holes), std::invalid_argument);
+  holes.at(3, 3, 0) = -0.25f;
+  EXPECT_NO_THROW(DepthMapSurface::FromDisparity(lf, ref, holes));
+}
+
 // Leave-one-out on the HCI benchmark: the centre view rebuilt from its neighbours, with the
 // ground-truth disparity map as the focal surface (the lumigraph's depth correction). Only the
 // centre row is used: in the shared backgammon sample the vertical neighbours do not follow the
