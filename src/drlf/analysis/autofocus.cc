@@ -10,6 +10,50 @@
 
 namespace drlf {
 
+namespace {
+
+// The tiles of a subsample over a w x h view: tiles_x x tiles_y squares spread evenly (the whole
+// view when it is smaller than the lattice).
+std::vector<PixelRegion> SubsampleTiles(const AutoFocusSubsample& s, int w, int h) {
+  if (s.tiles_x < 1 || s.tiles_y < 1 || s.tile < 3 || s.coarse_step < 1)
+    ThrowInvalidArgument("AutoFocus: a subsample needs >= 1 tile each way, tiles of >= 3 pixels "
+                         "and a coarse step >= 1");
+  if (s.tiles_x * s.tile >= w || s.tiles_y * s.tile >= h) return {PixelRegion{0, 0, w, h}};
+  std::vector<PixelRegion> tiles;
+  for (int j = 0; j < s.tiles_y; ++j)
+    for (int i = 0; i < s.tiles_x; ++i) {
+      // Tile centres at (i + 0.5) / tiles_x of the view.
+      const int x = static_cast<int>(std::lround((i + 0.5) * w / s.tiles_x - 0.5 * s.tile));
+      const int y = static_cast<int>(std::lround((j + 0.5) * h / s.tiles_y - 0.5 * s.tile));
+      tiles.push_back(ClipRegion({x, y, s.tile, s.tile}, w, h));
+    }
+  return tiles;
+}
+
+// Chapter 10: the n best planes for a multi-focal render are the peaks of the energy curve (over
+// the scored planes, in order), then the other scored planes by energy.
+std::vector<int> BestPlanes(const std::vector<double>& energy, int n_best) {
+  std::vector<int> scored;
+  for (int k = 0; k < static_cast<int>(energy.size()); ++k)
+    if (std::isfinite(energy[k])) scored.push_back(k);
+  const int n = static_cast<int>(scored.size());
+  std::vector<int> peaks, rest;
+  for (int j = 0; j < n; ++j) {
+    const double e = energy[scored[j]];
+    const bool left = j == 0 || e > energy[scored[j - 1]];
+    const bool right = j == n - 1 || e >= energy[scored[j + 1]];
+    (left && right ? peaks : rest).push_back(scored[j]);
+  }
+  auto by_energy = [&](int a, int b) { return energy[a] > energy[b]; };
+  std::stable_sort(peaks.begin(), peaks.end(), by_energy);
+  std::stable_sort(rest.begin(), rest.end(), by_energy);
+  peaks.insert(peaks.end(), rest.begin(), rest.end());
+  peaks.resize(std::min<size_t>(peaks.size(), std::max(0, n_best)));
+  return peaks;
+}
+
+}  // namespace
+
 AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                           const PlaneStack& planes, const AutoFocusOptions& options) {
   if (planes.size() == 0) ThrowInvalidArgument("AutoFocus: the plane stack is empty");
@@ -23,37 +67,56 @@ AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                            options.region->y, camera.width(), camera.height());
     view = CropCamera(camera, r);  // only the region is rendered
   }
+  // The views rendered: the whole (region of the) view, or the subsample's tiles.
+  std::vector<DesiredCamera> views;
+  if (options.subsample) {
+    for (const PixelRegion& t : SubsampleTiles(*options.subsample, view.width(), view.height()))
+      views.push_back(CropCamera(view, t));
+  } else {
+    views.push_back(view);
+  }
+  const int n = static_cast<int>(planes.size());
   AutoFocusResult out;
   out.planes = planes;
+  out.energy.assign(n, std::numeric_limits<double>::quiet_NaN());
   RenderSettings settings;
   settings.aperture = options.aperture;
   settings.vignetting = options.vignetting;
   settings.excluded = options.excluded;
   std::optional<Progress> progress;
-  if (options.show_progress) progress.emplace("auto-focus", static_cast<int64_t>(planes.size()));
-  for (size_t k = 0; k < planes.size(); ++k) {
+  if (options.show_progress) progress.emplace("auto-focus", static_cast<int64_t>(n));
+  auto score = [&](int k) {
+    if (std::isfinite(out.energy[k])) return;
     settings.focal = planes.planes[k];
-    const RenderOutput r = RenderRayTraced(lf, view, settings);
-    out.energy.push_back(GradientEnergy(r.color, std::nullopt, &r.weight));
+    double sum = 0;  // the tiles' mean energy, weighted by their pixels
+    int64_t pixels = 0;
+    for (const DesiredCamera& v : views) {
+      const RenderOutput r = RenderRayTraced(lf, v, settings);
+      const int64_t p = static_cast<int64_t>(v.width()) * v.height();
+      sum += p * GradientEnergy(r.color, std::nullopt, &r.weight);
+      pixels += p;
+    }
+    out.energy[k] = sum / std::max<int64_t>(1, pixels);
     if (progress) progress->Advance();
+  };
+  if (!options.subsample) {
+    for (int k = 0; k < n; ++k) score(k);
+  } else {
+    // Coarse: every step-th plane and the last; then every plane within a step of the best.
+    const int step = options.subsample->coarse_step;
+    for (int k = 0; k < n; k += step) score(k);
+    score(n - 1);
+    int coarse = 0;
+    for (int k = 0; k < n; ++k)
+      if (std::isfinite(out.energy[k]) && !(out.energy[k] <= out.energy[coarse])) coarse = k;
+    for (int k = std::max(0, coarse - step + 1); k <= std::min(n - 1, coarse + step - 1); ++k)
+      score(k);
   }
   if (progress) progress->Finish();
-  const int n = static_cast<int>(planes.size());
-  out.best =
-      static_cast<int>(std::max_element(out.energy.begin(), out.energy.end()) - out.energy.begin());
-  // Chapter 10: the n best planes for a multi-focal render are the peaks of the energy curve.
-  std::vector<int> peaks, rest;
-  for (int k = 0; k < n; ++k) {
-    const bool left = k == 0 || out.energy[k] > out.energy[k - 1];
-    const bool right = k == n - 1 || out.energy[k] >= out.energy[k + 1];
-    (left && right ? peaks : rest).push_back(k);
-  }
-  auto by_energy = [&](int a, int b) { return out.energy[a] > out.energy[b]; };
-  std::stable_sort(peaks.begin(), peaks.end(), by_energy);
-  std::stable_sort(rest.begin(), rest.end(), by_energy);
-  peaks.insert(peaks.end(), rest.begin(), rest.end());
-  peaks.resize(std::min<size_t>(peaks.size(), std::max(0, options.n_best)));
-  out.n_best = peaks;
+  for (int k = 0; k < n; ++k)
+    if (std::isfinite(out.energy[k]) && (out.best < 0 || out.energy[k] > out.energy[out.best]))
+      out.best = k;
+  out.n_best = BestPlanes(out.energy, options.n_best);
   return out;
 }
 

@@ -32,25 +32,40 @@ inline constexpr ParameterSpec kAutoFocusNBestSpec{
 inline constexpr ParameterSpec kClickFocusWindowSpec{
     "autofocus.window_radius", {0, 64}, "", "pixels", true};
 
+// A faster sweep (the viewer's F on the whole view): the energy of a subsample of the view, tiles
+// of tile x tile pixels on a tiles_x x tiles_y lattice spread over it at full resolution (the
+// high frequencies are what is measured), first on every coarse_step-th plane, then on every
+// plane within coarse_step of the best of those. Its best plane is the exhaustive sweep's
+// within a plane (tested on the sample and the knights), for about a tenth of its pixels and
+// half its planes.
+struct AutoFocusSubsample {
+  int tiles_x = 6, tiles_y = 4;
+  int tile = 32;  // pixels
+  int coarse_step = 4;
+};
+
 struct AutoFocusOptions {
   Aperture aperture = Aperture(ApertureShape::kDisc, 6.0);  // wide: a shallow depth of field
   Vignetting vignetting = Vignetting::kRenormalize;
   std::vector<uint8_t> excluded;
   std::optional<PixelRegion> region;  // nullopt: the whole view
   int n_best = 4;
+  // nullopt: every plane over every pixel (of the region).
+  std::optional<AutoFocusSubsample> subsample;
   bool show_progress = false;
 };
 
 struct AutoFocusResult {
   PlaneStack planes;
-  std::vector<double> energy;  // per plane
+  std::vector<double> energy;  // per plane (NaN: not scored, with a subsample)
   int best = -1;               // plane of most energy
   // Up to n_best planes, most energy first: the local maxima of the energy curve, then (when too
   // few) the remaining planes by energy.
   std::vector<int> n_best;
 };
 
-// Sweeps the planes (only the region is rendered when one is given). Throws
+// Sweeps the planes (only the region is rendered when one is given; with a subsample, only its
+// tiles and the planes it scores: n_best then ranks the scored planes). Throws
 // std::invalid_argument for an empty stack or a region outside the view, ParameterError for an
 // n_best outside kAutoFocusNBestSpec.
 AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,

@@ -7,6 +7,9 @@
 #include <random>
 
 #include "drlf/analysis/analysis_testing.h"
+#include "drlf/lightfield/focus_range.h"
+#include "drlf/lightfield/loaders.h"
+#include "drlf/testing/testing.h"
 
 namespace drlf {
 namespace {
@@ -150,6 +153,45 @@ TEST(ClickToFocus, ReturnsTheSurfacePointUnderThePixel) {
   }
   EXPECT_EQ(clicked, 4);
   EXPECT_THROW(ClickToFocus(lf, cam, -5, 3, stack), std::invalid_argument);
+}
+
+// The subsampled sweep (the viewer's F) picks the exhaustive sweep's plane within one, on the
+// sample and on the knights, over the whole view and over its suggested focus range; and it
+// renders fewer planes.
+void ExpectSubsampleMatchesExhaustive(const LightField& lf, const DesiredCamera& cam,
+                                      const char* name) {
+  const FocusRange range = SuggestFocusRange(lf);
+  const PlaneStack stack =
+      PlanesByDisparity(lf, range.near_disparity, range.far_disparity, kAutoFocusPlanes);
+  AutoFocusOptions o;
+  const AutoFocusResult full = AutoFocus(lf, cam, stack, o);
+  o.subsample = AutoFocusSubsample{};
+  const AutoFocusResult fast = AutoFocus(lf, cam, stack, o);
+  int scored = 0;
+  for (const double e : fast.energy) scored += std::isfinite(e);
+  std::printf("%s: exhaustive plane %d (disparity %.3f), subsampled plane %d (disparity %.3f), "
+              "%d of %d planes scored\n",
+              name, full.best, stack.disparities[full.best], fast.best,
+              stack.disparities[fast.best], scored, kAutoFocusPlanes);
+  EXPECT_LE(std::abs(fast.best - full.best), 1) << name;
+  EXPECT_LE(scored, kAutoFocusPlanes / 2) << name;
+  ASSERT_FALSE(fast.n_best.empty());
+  EXPECT_EQ(fast.n_best[0], fast.best);
+}
+
+TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheSample) {
+  const SyntheticLightField& s = testing::SmallSample();
+  ExpectSubsampleMatchesExhaustive(
+      s.lf, DesiredCamera::OfDataCamera(s.lf, s.lf.CameraAt(3, 3)), "sample");
+}
+
+TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheKnights) {
+  DRLF_REQUIRE_SHARED_DATA(dir, "stanford-lego-knights-17x17");
+  LoadOptions lo;
+  lo.show_progress = false;
+  const LightField lf = LoadLightField(dir, lo);
+  ExpectSubsampleMatchesExhaustive(lf, DesiredCamera::OfDataCamera(lf, lf.CentreCamera()),
+                                   "knights");
 }
 
 }  // namespace
