@@ -8,7 +8,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # The window's parts: app (the glue: window, loop, frames), view_model (what is shown), keymap
 # (the one key table), render_worker, display, input, outputs, bench, and a file per panel.
 add_library(drlf_view_app STATIC app.cc bench.cc camera_path.cc display.cc input.cc keymap.cc
-  look_inside.cc navigation.cc outputs.cc panel_help.cc panel_inset.cc panel_look_inside.cc
+  layout.cc look_inside.cc navigation.cc outputs.cc panel_help.cc panel_inset.cc panel_look_inside.cc
   panel_main.cc panel_scores.cc render_worker.cc script.cc view_model.cc viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis

@@ -34,8 +34,6 @@ void OnProgress(const std::string&, int64_t done, int64_t total) {
 // when the aperture holds at least this many, with renormalised vignetting (raw weights would
 // darken by the cameras left out).
 constexpr int kFewerCamerasMin = 32;
-// Input counts as active this long after the last event.
-constexpr double kInputSettleMs = 150.0;
 
 App* AppOf(GLFWwindow* w) { return static_cast<App*>(glfwGetWindowUserPointer(w)); }
 
@@ -50,22 +48,29 @@ void ToFramebuffer(GLFWwindow* w, double* x, double* y) {
   }
 }
 
+// Whether the cursor is over a widget: ImGui says so, or (a move and a press in one frame,
+// before ImGui's hover catches up) it lies on a window the last frame drew.
+bool CursorOverUi(GLFWwindow* w, double* x, double* y) {
+  glfwGetCursorPos(w, x, y);
+  ToFramebuffer(w, x, y);
+  return ImGui::GetIO().WantCaptureMouse || AppOf(w)->OverUi(*x, *y);
+}
+
 void MouseButtonCallback(GLFWwindow* w, int button, int action, int mods) {
   ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
   // A press over a panel belongs to ImGui; a release always reaches the app (ending its drag).
-  if (action == GLFW_PRESS && ImGui::GetIO().WantCaptureMouse) return;
   double x, y;
-  glfwGetCursorPos(w, &x, &y);
-  ToFramebuffer(w, &x, &y);
+  if (CursorOverUi(w, &x, &y) && action == GLFW_PRESS) return;
   AppOf(w)->OnMouseButton(button, action, mods, x, y);
 }
 void CursorCallback(GLFWwindow* w, double x, double y) {
   ToFramebuffer(w, &x, &y);
-  AppOf(w)->OnCursor(x, y, ImGui::GetIO().WantCaptureMouse);
+  AppOf(w)->OnCursor(x, y, ImGui::GetIO().WantCaptureMouse || AppOf(w)->OverUi(x, y));
 }
 void ScrollCallback(GLFWwindow* w, double dx, double dy) {
   ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
-  if (ImGui::GetIO().WantCaptureMouse) return;
+  double x, y;
+  if (CursorOverUi(w, &x, &y)) return;
   int mods = 0;
   if (glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT))
     mods |= GLFW_MOD_SHIFT;
@@ -124,6 +129,7 @@ bool App::InitWindow() {
     return false;
   }
   int w = opt_.width > 0 ? opt_.width : 1024, h = opt_.height > 0 ? opt_.height : 768;
+  bool frame_size = false;  // w x h is the frame's, not the window's
   if (!opt_.view_file.empty() && opt_.width == 0) {
     // Open at the view file's frame size when it names one, so the frame is the file's.
     try {
@@ -131,12 +137,20 @@ bool App::InitWindow() {
       if (v.camera.given) {
         w = v.camera.given->width();
         h = v.camera.given->height();
+        frame_size = true;
       } else if (v.camera.edit.size) {
         std::tie(w, h) = *v.camera.edit.size;
+        frame_size = true;
       }
     } catch (const std::exception&) {
       // Reported when the view is applied.
     }
+  }
+  // The docked panel: kDefaultPanelWidth, or 40% of a narrow window; beside a view file's frame.
+  panel_w_ = ClampPanelWidth(std::min(kDefaultPanelWidth, 0.4f * w), w);
+  if (frame_size && !opt_.hide_ui) {
+    panel_w_ = kDefaultPanelWidth;
+    w += static_cast<int>(panel_w_);
   }
   glfwWindowHint(GLFW_VISIBLE, GLFW_TRUE);
   glfwWindowHint(GLFW_RESIZABLE, opt_.bench ? GLFW_FALSE : GLFW_TRUE);
@@ -164,8 +178,7 @@ bool App::InitWindow() {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // leave no imgui.ini behind
-  ImGui::StyleColorsDark();
-  ImGui::GetStyle().Alpha = 0.92f;
+  ImGui::StyleColorsDark();  // opaque windows: none lies over the frame's centre (layout.h)
   ImGui_ImplGlfw_InitForOpenGL(window_, /*install_callbacks=*/false);
   ImGui_ImplOpenGL3_Init("#version 410");
   glfwSetMouseButtonCallback(window_, MouseButtonCallback);
@@ -262,14 +275,13 @@ void App::PollFocusJob() {
   } else {
     focus_results_.push_back(f);
     const bool finite = std::isfinite(f.depth) && f.p_world.allFinite();
-    if (f.kind == "click" && finite) model_.pivot = f.p_world;
     if (f.kind == "click" && model_.picking_points) {
       model_.PickedPoint(f.p_world, f.disparity, f.x, f.y, finite);
     } else {
       model_.SetFocusDisparity(f.disparity);
-      SetStatus(fmt::format("{}: focus at disparity {:.4g} (depth {:.4g})",
+      SetStatus(fmt::format("{}: focus at disparity {:.4g}{}",
                             f.kind == "click" ? "click-to-focus" : "auto-focus", f.disparity,
-                            f.depth));
+                            DepthNote(model_.lf->disparity_model(), f.disparity)));
     }
   }
 }
@@ -295,7 +307,7 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
 
 bool App::Busy() const {
   return load_.running() || focus_job_.running() || depth_job_.running() ||
-         path_.export_job.running();
+         path_.export_job.running() || !pending_shot_.empty() || AutoFocusDue();
 }
 
 bool App::ExactOnScreen() const {
@@ -429,14 +441,38 @@ void App::UploadFrame(const RenderResult& r) {
   shown_stride_ = r.camera_stride;
 }
 
+void App::UpdateLayout() {
+  glfwGetFramebufferSize(window_, &win_w_, &win_h_);
+  const float panel =
+      panel_collapsed_ ? kCollapsedPanelWidth : ClampPanelWidth(panel_w_, win_w_);
+  frame_x_ = show_ui_ ? std::min(static_cast<int>(std::lround(panel)), std::max(0, win_w_ - 1)) : 0;
+  model_.fb_w = std::max(1, win_w_ - frame_x_);
+  model_.fb_h = std::max(1, win_h_);
+}
+
+UiRect App::FrameRect() const {
+  return {static_cast<float>(frame_x_), 0, static_cast<float>(model_.fb_w),
+          static_cast<float>(model_.fb_h)};
+}
+
+bool App::OverUi(double x, double y) const {
+  if (show_ui_ && x < frame_x_) return true;  // the docked panel
+  return PointOverUi(static_cast<float>(x), static_cast<float>(y));
+}
+
 void App::DrawWindow(bool help) {
   ImGui_ImplOpenGL3_NewFrame();
   ImGui_ImplGlfw_NewFrame();
+  if (script_mouse_) {  // a script's mouse instead of the pointer's
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(static_cast<float>(script_mx_), static_cast<float>(script_my_));
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = script_down_[b];
+  }
   ImGui::NewFrame();
   if (show_ui_) DrawUi();
-  if (help) DrawHelpWindow(model_.fb_w, model_.fb_h, &show_help_);
+  if (help) DrawHelpWindow(win_w_, win_h_, &show_help_);
   ImGui::Render();
-  display_.Draw(model_.fb_w, model_.fb_h, model_.lf && shown_gen_ > 0);
+  display_.Draw(frame_x_, model_.fb_w, model_.fb_h, win_w_, win_h_, model_.lf && shown_gen_ > 0);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
@@ -455,9 +491,24 @@ bool App::StepScript() {
     script_pos_ = script_.size();
     return false;
   }
+  const bool mouse = e.type == T::kPress || e.type == T::kMove || e.type == T::kRelease;
+  if (mouse) {  // ImGui sees the script's mouse (DrawWindow)
+    script_mouse_ = true;
+    script_mx_ = e.x;
+    script_my_ = e.y;
+    if (e.button >= 0 && e.button < 3 && e.type != T::kMove)
+      script_down_[e.button] = e.type == T::kPress;
+  }
+  // P waits for the exact frame, as the window's key does (pending_shot_).
+  if (e.type == T::kKey && !ExactOnScreen())
+    if (const KeyAction* a = FindKeyAction(e.key, e.mods); a && std::string(a->name) == "screenshot")
+      return true;
   switch (e.type) {
-    case T::kPress: OnMouseButton(e.button, GLFW_PRESS, e.mods, e.x, e.y); break;
-    case T::kMove: OnCursor(e.x, e.y); break;
+    // As the window's callbacks: a press on a widget is the widget's, a release always the app's.
+    case T::kPress:
+      if (!OverUi(e.x, e.y)) OnMouseButton(e.button, GLFW_PRESS, e.mods, e.x, e.y);
+      break;
+    case T::kMove: OnCursor(e.x, e.y, OverUi(e.x, e.y)); break;
     case T::kRelease: OnMouseButton(e.button, GLFW_RELEASE, e.mods, e.x, e.y); break;
     case T::kScroll: OnScroll(e.scroll, e.mods); break;
     case T::kKey:
@@ -551,7 +602,7 @@ int App::Run() {
       glfwWaitEventsTimeout(timeout);
     else
       glfwPollEvents();
-    glfwGetFramebufferSize(window_, &model_.fb_w, &model_.fb_h);
+    UpdateLayout();
     if (model_.fb_w != display_.width() || model_.fb_h != display_.height()) {
       if (shown_scale_ == 1.0 && shown_gen_ == model_.generation)
         model_.Changed();  // a resize is a new frame
@@ -559,10 +610,16 @@ int App::Run() {
     PollJobs();
     const bool scripting = !script_.empty() && StepScript();
     StepPlayback();
+    CheckOnData();
+    StepContinuousAutoFocus();
     if (worker_->Take(&frame_)) UploadFrame(frame_);
     RequestFrame();
     if (look_.on && model_.lf && ExactOnScreen() && focal_) look_.Update(model_, *focal_);
     DrawWindow(show_help_);
+    if (!pending_shot_.empty() && (ExactOnScreen() || !model_.lf || render_error_)) {
+      Screenshot(pending_shot_, false);  // P: the exact frame, as drawn
+      pending_shot_.clear();
+    }
     if (!script_.empty() || opt_.exit) StepScriptedOutputs(scripting, &final_frame);
     glfwSwapBuffers(window_);
     frame_ms_ = 0.9 * frame_ms_ + 0.1 * MsSince(t0);

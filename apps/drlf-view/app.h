@@ -17,10 +17,12 @@
 
 #include "camera_path.h"
 #include "display.h"
+#include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/sampling.h"
 #include "drlf/render/gl/gl_renderer.h"
 #include "drlf/view/session.h"
 #include "keymap.h"
+#include "layout.h"
 #include "panels.h"
 #include "render_worker.h"
 #include "script.h"
@@ -30,6 +32,9 @@
 namespace drlf::viewer {
 
 enum class DragMode { kNone, kPan, kDolly, kRotate, kRegion };
+
+// Input counts as active this long after the last event.
+inline constexpr double kInputSettleMs = 150.0;
 
 // A focus search's result (click-to-focus or auto-focus on a rectangle).
 struct FocusResult {
@@ -41,6 +46,11 @@ struct FocusResult {
   PixelRegion region;               // region
   double plane_step_disparity = 0;  // spacing of the swept planes
 };
+
+// Auto-focus on a rectangle of the frame (ctrl-drag; F: the whole frame): a rectangle of more
+// than four times a subsample's pixels is swept on the subsample (AutoFocusSubsample).
+AutoFocusOptions ViewerAutoFocusOptions(const PixelRegion& region, Vignetting vignetting,
+                                        std::vector<uint8_t> excluded);
 
 // The light field's load: views read so far of the total (0 of 0 until the loader says).
 void LoadProgress(int64_t* done, int64_t* total);
@@ -70,7 +80,8 @@ class App {
   int Run();
 
   // The input handlers, called by the GLFW callbacks (after ImGui has had its say) and by the
-  // script with the same arguments. Positions are in framebuffer pixels.
+  // script with the same arguments. Positions are in the window's framebuffer pixels; the
+  // handlers take them to the frame's (the frame starts at the docked panel's right edge).
   void OnMouseButton(int button, int action, int mods, double x, double y);
   // over_ui: the cursor is over a panel (it then moves no look-inside ray).
   void OnCursor(double x, double y, bool over_ui = false);
@@ -81,9 +92,15 @@ class App {
   // The key map (keymap.cc): every key's action, in the order the help lists them.
   static const std::vector<KeyAction> kKeyActions;
 
+  // Whether a window point is over the panels or a window (a press there is the widget's).
+  bool OverUi(double x, double y) const;
+
  private:
   // app.cc: the window, the loop, the jobs, the frames.
   bool InitWindow();
+  // The window's size, the panel's width, and the frame's place and size (model_.fb_w, fb_h).
+  void UpdateLayout();
+  UiRect FrameRect() const;
   void StartLoad(const std::string& path);
   void PollJobs();
   void PollFocusJob();
@@ -101,6 +118,12 @@ class App {
   void SetStatus(const std::string& s, bool error = false) { status_.Set(s, error); }
 
   // input.cc: focus searches (analysis/autofocus.h) and depth from focus, on their own threads.
+  void StartDrag(double x, double y);
+  void CheckOnData();
+  // Continuous auto-focus (U): once input settles with the camera somewhere new, F again.
+  bool AutoFocusDue() const;
+  void ToggleContinuousAutoFocus();
+  void StepContinuousAutoFocus();
   void FocusAtPixel(double x, double y);
   void RegionFocus(PixelRegion region);
   void StartDepthFromFocus();
@@ -137,6 +160,7 @@ class App {
 
   // bench.cc.
   int RunBench();
+  void BenchAutoFocus();
 
   ViewerOptions opt_;
   GLFWwindow* window_ = nullptr;
@@ -182,8 +206,30 @@ class App {
   DragMode drag_ = DragMode::kNone;
   double press_x_ = 0, press_y_ = 0, last_x_ = 0, last_y_ = 0;
   bool moved_ = false;
+  double drag_rate_ = 0;  // the drag's rate, from its start (StartDrag)
+  // Whether the camera is over the data (CheckOnData): the generation checked, the fewest
+  // cameras in the aperture seen and how many views were checked (status.json), off the data.
+  uint64_t checked_gen_ = 0;
+  int aperture_min_ = 0, aperture_checks_ = 0;
+  bool off_data_ = false;
   Clock::time_point last_input_ = Clock::now() - std::chrono::seconds(10);
   bool show_ui_ = true, show_help_ = false;
+  // Layout (layout.h): the window's framebuffer size, the docked panel's width and whether it is
+  // collapsed, the frame's left edge (the panel's right edge; 0 without the panels).
+  int win_w_ = 0, win_h_ = 0, frame_x_ = 0;
+  float panel_w_ = kDefaultPanelWidth;
+  bool panel_collapsed_ = false;
+  // A script's mouse, which ImGui sees instead of the pointer's (so a scripted click on a widget
+  // works the widget), while a script has moved it.
+  bool script_mouse_ = false;
+  double script_mx_ = 0, script_my_ = 0;
+  bool script_down_[3] = {false, false, false};
+  // Continuous auto-focus: on, and the pose it last focused from.
+  bool continuous_af_ = false;
+  Vec3 af_centre_ = Vec3::Constant(std::nan(""));
+  Mat3 af_rotation_ = Mat3::Zero();
+  // P: the screenshot's file, taken once the exact frame is drawn.
+  std::string pending_shot_;
   char path_field_[1024] = "";
   char view_field_[1024] = "view.json";
 

@@ -41,10 +41,12 @@ int App::RunBench() {
   const View base = m.view;
   const NavCamera base_nav = m.nav;
   for (const BenchConfig& c : BenchConfigs()) {
-    glfwSetWindowSize(window_, c.w, c.h);
+    // The frame c.w x c.h, beside the docked panel when the panels show.
+    UpdateLayout();
+    glfwSetWindowSize(window_, c.w + frame_x_, c.h);
     for (int i = 0; i < 50; ++i) {  // let the window manager (or Xvfb) apply the size
       glfwPollEvents();
-      glfwGetFramebufferSize(window_, &m.fb_w, &m.fb_h);
+      UpdateLayout();
       if (m.fb_w == c.w && m.fb_h == c.h) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
@@ -94,7 +96,40 @@ int App::RunBench() {
     std::printf("%s\n", j.dump().c_str());
     std::fflush(stdout);
   }
+  BenchAutoFocus();
   return 0;
+}
+
+// Auto-focus of the whole frame (F) at the last configuration's size: the exhaustive sweep and
+// the subsampled one the viewer runs, timed in the same run, one JSON line.
+void App::BenchAutoFocus() {
+  ViewModel& m = model_;
+  const DesiredCamera camera = m.FrameCamera();
+  const PlaneStack stack = PlanesByDisparity(*m.lf, m.range.near_disparity, m.range.far_disparity,
+                                             kAutoFocusPlanes);
+  AutoFocusOptions o =
+      ViewerAutoFocusOptions(PixelRegion{0, 0, m.fb_w, m.fb_h}, m.view.aperture.vignetting, {});
+  const std::optional<AutoFocusSubsample> sub = o.subsample;
+  o.subsample.reset();
+  auto t0 = Clock::now();
+  const AutoFocusResult full = AutoFocus(*m.lf, camera, stack, o);
+  const double full_ms = MsSince(t0);
+  o.subsample = sub;
+  t0 = Clock::now();
+  const AutoFocusResult fast = AutoFocus(*m.lf, camera, stack, o);
+  const double fast_ms = MsSince(t0);
+  nlohmann::ordered_json j;
+  j["config"] = fmt::format("autofocus-{}x{}", m.fb_w, m.fb_h);
+  j["planes"] = kAutoFocusPlanes;
+  j["subsampled"] = sub.has_value();
+  j["exhaustive_ms"] = std::round(full_ms);
+  j["subsampled_ms"] = std::round(fast_ms);
+  j["speedup"] = std::round(10 * full_ms / std::max(1e-3, fast_ms)) / 10;
+  j["exhaustive_disparity"] = stack.disparities[full.best];
+  j["subsampled_disparity"] = stack.disparities[fast.best];
+  j["planes_apart"] = std::abs(full.best - fast.best);
+  std::printf("%s\n", j.dump().c_str());
+  std::fflush(stdout);
 }
 
 }  // namespace drlf::viewer

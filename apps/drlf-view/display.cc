@@ -90,14 +90,16 @@ void Display::ShowGlTexture(GLuint texture, int w, int h) {
   tex_h_ = h;
 }
 
-void Display::Draw(int w, int h, bool show) {
+void Display::Draw(int x, int w, int h, int window_w, int window_h, bool show) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glViewport(0, 0, w, h);
+  glViewport(0, 0, window_w, window_h);
   glDisable(GL_BLEND);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_SCISSOR_TEST);
   glClearColor(0.08f, 0.08f, 0.09f, 1);
   glClear(GL_COLOR_BUFFER_BIT);
+  // GL's rows count from the bottom: the frame fills the window's height.
+  glViewport(x, window_h - h, w, h);
   if (show && tex_w_ > 0) {
     glUseProgram(program_);
     glActiveTexture(GL_TEXTURE0);

@@ -19,8 +19,9 @@ class Display {
   void Upload(int w, int h, const uint8_t* rgba);
   // The gl renderers' frame: their texture of linear light (owned by the renderer), w x h.
   void ShowGlTexture(GLuint texture, int w, int h);
-  // Clears the window's w x h framebuffer and draws the frame into it when show is set.
-  void Draw(int w, int h, bool show);
+  // Clears the window's window_w x window_h framebuffer and draws the frame, when show is set, into
+  // its w x h pixels from column x (the docked panel's right edge).
+  void Draw(int x, int w, int h, int window_w, int window_h, bool show);
 
   int width() const { return tex_w_; }
   int height() const { return tex_h_; }

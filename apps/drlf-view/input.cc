@@ -18,14 +18,28 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Click-to-focus and auto-focus sweep this many planes over the suggested focus range, uniform in
-// disparity (docs/viewer.md).
-constexpr int kFocusPlanes = 32;
+// Click-to-focus and auto-focus sweep the library's kAutoFocusPlanes over the suggested focus
+// range, uniform in disparity (docs/viewer.md).
+constexpr int kFocusPlanes = kAutoFocusPlanes;
 
 }  // namespace
 
+AutoFocusOptions ViewerAutoFocusOptions(const PixelRegion& region, Vignetting vignetting,
+                                        std::vector<uint8_t> excluded) {
+  AutoFocusOptions o;  // Ch. 10: a wide disc, so only structure near each plane is sharp
+  o.vignetting = vignetting;
+  o.excluded = std::move(excluded);
+  o.region = region;
+  const AutoFocusSubsample sub;
+  if (static_cast<int64_t>(region.width) * region.height >
+      4LL * sub.tiles_x * sub.tiles_y * sub.tile * sub.tile)
+    o.subsample = sub;
+  return o;
+}
+
 void App::OnMouseButton(int button, int action, int mods, double x, double y) {
   last_input_ = Clock::now();
+  x -= frame_x_;  // the frame's pixels
   if (action == GLFW_PRESS) {
     if (!model_.lf || drag_ != DragMode::kNone) return;
     press_x_ = last_x_ = x;
@@ -37,6 +51,7 @@ void App::OnMouseButton(int button, int action, int mods, double x, double y) {
                                         : DragMode::kPan;
     else if (button == GLFW_MOUSE_BUTTON_RIGHT)
       drag_ = DragMode::kRotate;
+    StartDrag(x, y);
     return;
   }
   if (action != GLFW_RELEASE || drag_ == DragMode::kNone) return;
@@ -56,6 +71,7 @@ void App::OnMouseButton(int button, int action, int mods, double x, double y) {
 }
 
 void App::OnCursor(double x, double y, bool over_ui) {
+  x -= frame_x_;  // the frame's pixels
   if (!over_ui || drag_ != DragMode::kNone) {
     look_.hover_x = x;
     look_.hover_y = y;
@@ -69,10 +85,10 @@ void App::OnCursor(double x, double y, bool over_ui) {
   const double spacing = CameraSpacing(*m.lf);
   switch (drag_) {
     case DragMode::kPan: m.nav.Pan(dx, dy, spacing); break;
-    case DragMode::kDolly: m.nav.Dolly(dy, spacing); break;
+    case DragMode::kDolly: m.nav.Dolly(dy, drag_rate_, spacing); break;
     case DragMode::kRotate:
       if (m.rotate_about_point && m.pivot)
-        m.nav.RotateAboutByDrag(*m.pivot, dx, dy);
+        m.nav.RotateAboutByDrag(*m.pivot, dx, dy, drag_rate_);
       else
         m.nav.RotateByDrag(dx, dy);
       break;
@@ -84,6 +100,69 @@ void App::OnCursor(double x, double y, bool over_ui) {
     m.UpdateFocusFromUi();
   last_x_ = x;
   last_y_ = y;
+}
+
+// The rates a drag keeps from its start (Section 7.4): an orbit about the focal surface's point
+// under the cursor, swinging the camera across the grid over the window's width; a move into
+// the scene, half the way to the focus over the window's height.
+void App::StartDrag(double x, double y) {
+  ViewModel& m = model_;
+  const double spacing = CameraSpacing(*m.lf), extent = GridExtent(*m.lf);
+  if (drag_ == DragMode::kDolly)
+    drag_rate_ = DollySpacingsPerPixel(m.FocusDistanceSpacings(), extent, m.fb_h);
+  if (drag_ != DragMode::kRotate || !m.rotate_about_point) return;
+  // The exact frame's focal surface when it is of the current view, else the slider's plane
+  // (the focus just changed: its frame is on the way).
+  m.pivot = m.FocalPointUnder(x, y, ExactOnScreen() ? focal_.get() : nullptr);
+  if (!m.pivot) {
+    SetStatus("rotate about a point: the focus is at infinity there, so this turns about the eye");
+    return;
+  }
+  const double distance = (*m.pivot - m.nav.centre()).norm() / spacing;
+  drag_rate_ = OrbitDegreesPerPixel(distance, extent, m.fb_w);
+  SetStatus(fmt::format(
+      "rotating about the focal surface's point under ({:.0f}, {:.0f}), {:.4g} spacings away", x,
+      y, distance));
+}
+
+// After every change of the view: whether the frame's central ray still crosses C where the
+// aperture holds a camera; when it stops, the status says so and names the key that comes back.
+void App::CheckOnData() {
+  if (!model_.lf || checked_gen_ == model_.generation) return;
+  checked_gen_ = model_.generation;
+  const int n = model_.CamerasInApertureNow();
+  if (n < 0) return;
+  aperture_min_ = aperture_checks_ == 0 ? n : std::min(aperture_min_, n);
+  ++aperture_checks_;
+  if (n == 0 && !off_data_) {
+    const KeyAction* back = FindKeyAction("back_to_data");
+    SetStatus(fmt::format("the camera has left the data: no camera in the aperture ({} brings it "
+                          "back)",
+                          back && back->help_keys ? back->help_keys : "R"),
+              true);
+  }
+  off_data_ = n == 0;
+}
+
+bool App::AutoFocusDue() const {
+  const ViewModel& m = model_;
+  return continuous_af_ && m.lf && m.focus_mode == FocusMode::kPlane && !m.tilted &&
+         drag_ == DragMode::kNone && !focus_job_.running() &&
+         !(m.nav.centre() == af_centre_ && m.nav.rotation() == af_rotation_);
+}
+
+void App::ToggleContinuousAutoFocus() {
+  continuous_af_ = !continuous_af_;
+  af_centre_ = Vec3::Constant(std::nan(""));  // due at once
+  SetStatus(continuous_af_ ? "continuous auto-focus: on (the whole view, when the camera rests)"
+                           : "continuous auto-focus: off");
+}
+
+void App::StepContinuousAutoFocus() {
+  if (!AutoFocusDue() || MsSince(last_input_) < 2 * kInputSettleMs) return;
+  af_centre_ = model_.nav.centre();
+  af_rotation_ = model_.nav.rotation();
+  RegionFocus(PixelRegion{0, 0, model_.fb_w, model_.fb_h});
 }
 
 void App::OnScroll(double steps, int mods) {
@@ -180,11 +259,8 @@ void App::RegionFocus(PixelRegion region) {
   focus_job_.Start([lf = model_.lf, camera, region, excluded, vignetting, range = model_.range] {
     const PlaneStack stack =
         PlanesByDisparity(*lf, range.near_disparity, range.far_disparity, kFocusPlanes);
-    AutoFocusOptions o;  // Ch. 10: a wide disc, so only structure near each plane is sharp
-    o.vignetting = vignetting;
-    o.excluded = excluded;
-    o.region = region;
-    const AutoFocusResult a = AutoFocus(*lf, camera, stack, o);
+    const AutoFocusResult a =
+        AutoFocus(*lf, camera, stack, ViewerAutoFocusOptions(region, vignetting, excluded));
     FocusResult r;
     r.kind = "region";
     r.found = a.best >= 0;

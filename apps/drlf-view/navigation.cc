@@ -72,29 +72,84 @@ void NavCamera::RotateAbout(const Vec3& pivot_world, double yaw_deg, double pitc
   centre_ = pivot_world + Q * (centre_ - pivot_world);
 }
 
+namespace {
+
+Mat3 EulerYxz(const Vec3& ypr_deg) {
+  const double y = Radians(ypr_deg.x()), p = Radians(ypr_deg.y()), r = Radians(ypr_deg.z());
+  Mat3 ry, rx, rz;
+  ry << std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y);
+  rx << 1, 0, 0, 0, std::cos(p), -std::sin(p), 0, std::sin(p), std::cos(p);
+  rz << std::cos(r), -std::sin(r), 0, std::sin(r), std::cos(r), 0, 0, 0, 1;
+  return ry * rx * rz;
+}
+
+}  // namespace
+
+Vec3 NavCamera::YawPitchRoll(const Mat3& reference) const {
+  // A = reference R^T = R_y R_x R_z: A(1,2) = -sin(pitch), A(0,2) / A(2,2) = tan(yaw),
+  // A(1,0) / A(1,1) = tan(roll).
+  const Mat3 A = reference * R_.transpose();
+  return Vec3(Degrees(std::atan2(A(0, 2), A(2, 2))),
+              Degrees(std::asin(std::clamp(-A(1, 2), -1.0, 1.0))),
+              Degrees(std::atan2(A(1, 0), A(1, 1))));
+}
+
+void NavCamera::SetYawPitchRoll(const Mat3& reference, const Vec3& ypr_deg) {
+  R_ = EulerYxz(ypr_deg).transpose() * reference;
+}
+
 void NavCamera::Pan(double dx, double dy, double spacing) {
   MoveInCameraFrame(Vec3(-kPanSpacingsPerPixel * dx, -kPanSpacingsPerPixel * dy, 0), spacing);
 }
 
-void NavCamera::Dolly(double dy, double spacing) {
-  MoveInCameraFrame(Vec3(0, 0, -kDollySpacingsPerPixel * dy), spacing);
+void NavCamera::Dolly(double dy, double spacings_per_pixel, double spacing) {
+  MoveInCameraFrame(Vec3(0, 0, -spacings_per_pixel * dy), spacing);
 }
 
 void NavCamera::RotateByDrag(double dx, double dy) {
   Rotate(-kRotateDegreesPerPixel * dx, kRotateDegreesPerPixel * dy);
 }
 
-void NavCamera::RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy) {
-  RotateAbout(pivot_world, -kRotateDegreesPerPixel * dx, kRotateDegreesPerPixel * dy);
+void NavCamera::RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy,
+                                  double degrees_per_pixel) {
+  RotateAbout(pivot_world, -degrees_per_pixel * dx, degrees_per_pixel * dy);
 }
 
 void NavCamera::set_fov_deg(double fov) { fov_deg_ = std::clamp(fov, 1.0, 170.0); }
 
 double CameraSpacing(const LightField& lf) { return lf.surface().s_axis().norm(); }
 
+double GridExtent(const LightField& lf) {
+  if (lf.size() == 0) return 1;
+  Vec2 lo = lf.camera(0).st, hi = lo;
+  for (const DataCamera& c : lf.cameras()) {
+    lo = lo.cwiseMin(c.st);
+    hi = hi.cwiseMax(c.st);
+  }
+  return std::max(1.0, (hi - lo).maxCoeff());
+}
+
+double OrbitDegreesPerPixel(double distance, double extent, int width) {
+  // The chord the camera sweeps is 2 d sin(a / 2) for a turn of a about a pivot d away.
+  const double d = std::max(std::abs(distance), 0.5 * extent);
+  return Degrees(2 * std::asin(std::min(1.0, 0.5 * extent / d))) / std::max(1, width);
+}
+
+double DollySpacingsPerPixel(double focus_distance, double extent, int height) {
+  const double d =
+      std::isfinite(focus_distance) ? std::clamp(std::abs(focus_distance), extent, 100 * extent)
+                                    : 10 * extent;
+  return kDollyFocusFractionPerWindow * d / std::max(1, height);
+}
+
 Vec3 PositionStz(const LightField& lf, const Vec3& centre) {
   const Vec2 st = lf.surface().st_from_world(centre);
   return Vec3(st.x(), st.y(), lf.surface().Distance(centre) / CameraSpacing(lf));
+}
+
+Vec3 WorldFromStz(const LightField& lf, const Vec3& stz) {
+  return lf.surface().world_from_st(stz.head<2>()) +
+         stz.z() * CameraSpacing(lf) * lf.surface().normal();
 }
 
 int NearestDataCamera(const LightField& lf, const Vec2& st) {

@@ -17,9 +17,11 @@
 namespace drlf::viewer {
 
 // How far input moves the camera. The documented amounts (docs/viewer.md).
-inline constexpr double kPanSpacingsPerPixel = 0.02;    // left-drag: 50 pixels per camera spacing
-inline constexpr double kDollySpacingsPerPixel = 0.05;  // shift + vertical drag
-inline constexpr double kRotateDegreesPerPixel = 0.2;   // right-drag
+inline constexpr double kPanSpacingsPerPixel = 0.02;   // left-drag: 50 pixels per camera spacing
+inline constexpr double kRotateDegreesPerPixel = 0.2;  // right-drag about the eye
+// Shift + vertical drag: a drag over the window's height moves the camera this fraction of the
+// distance to the focus (DollySpacingsPerPixel).
+inline constexpr double kDollyFocusFractionPerWindow = 0.5;
 inline constexpr double kKeyStepSpacings = 0.25;        // W A S D Q E, one press
 inline constexpr double kKeyStepDegrees = 2.0;          // arrow keys, one press
 // , and . : the data cameras' focal length (Section 9.2) times 2^(-1/8) or 2^(1/8), one press.
@@ -50,18 +52,27 @@ class NavCamera {
   // the scene follows the cursor.
   //  - Pan: the camera moves by -kPanSpacingsPerPixel * (dx, dy) spacings along its right and down
   //    axes (drag right: the camera moves left).
-  //  - Dolly: dragging up (dy < 0) moves it forward by kDollySpacingsPerPixel * -dy spacings.
+  //  - Dolly: dragging up (dy < 0) moves it forward by spacings_per_pixel * -dy spacings.
   //  - Rotate: yaw -kRotateDegreesPerPixel * dx and pitch +kRotateDegreesPerPixel * dy degrees
   //    (drag right: the view turns left).
+  //  - Rotate about a point: the same at degrees_per_pixel (OrbitDegreesPerPixel).
   void Pan(double dx, double dy, double spacing);
-  void Dolly(double dy, double spacing);
+  void Dolly(double dy, double spacings_per_pixel, double spacing);
   void RotateByDrag(double dx, double dy);
-  void RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy);
+  void RotateAboutByDrag(const Vec3& pivot_world, double dx, double dy, double degrees_per_pixel);
 
   // The camera a fraction f in [0, 1] of the way from a to b: the centre, field of view and the
   // other intrinsics linearly, the orientation by spherical linear interpolation (a reflection
   // of a left-handed set, the same in both, is kept).
   static NavCamera Interpolate(const NavCamera& a, const NavCamera& b, double f);
+
+  // The orientation as yaw, pitch and roll in degrees from `reference` (a cam_from_world, e.g. the
+  // default camera's): cam_from_world = (R_y(yaw) R_x(pitch) R_z(roll))^T reference, yaw and
+  // pitch as Rotate turns them (right, up), roll about the view axis (positive: clockwise on
+  // screen). SetYawPitchRoll sets it so (the handedness of reference kept).
+  Vec3 YawPitchRoll(const Mat3& reference) const;
+  void SetYawPitchRoll(const Mat3& reference, const Vec3& ypr_deg);
+  void set_centre(const Vec3& c) { centre_ = c; }
 
   double fov_deg() const { return fov_deg_; }
   void set_fov_deg(double fov);  // clamped to [1, 170]
@@ -79,9 +90,25 @@ class NavCamera {
 
 // The camera spacing of lf in world units (the length of C's s axis).
 double CameraSpacing(const LightField& lf);
+// The extent of the data cameras on C, in camera spacings: the larger side of the box of their
+// (s, t); at least 1.
+double GridExtent(const LightField& lf);
+
+// Section 7.4's rotation about a point: the degrees per pixel at which a drag across the window
+// (width pixels) swings a camera `distance` spacings from the pivot across `extent` spacings (the
+// camera grid), so that the camera stays over the data however far away the pivot is.
+double OrbitDegreesPerPixel(double distance, double extent, int width);
+// Into the scene (shift + vertical drag): the spacings per pixel at which a drag over the
+// window's height (pixels) moves kDollyFocusFractionPerWindow of the distance to the focus
+// (spacings; its absolute value: in a set without calibration a plane beyond the model's plane
+// at infinity has a negative one). The distance is clamped to [extent, 100 extent], and taken
+// as 10 extents when it is not finite (focus at infinity).
+double DollySpacingsPerPixel(double focus_distance, double extent, int height);
 // Where a camera centre lies relative to C: (s, t) and the distance along the normal, all in
 // camera spacings (the `position_stz` of a view file).
 Vec3 PositionStz(const LightField& lf, const Vec3& centre);
+// The world point at (s, t) on C and z spacings along its normal (PositionStz's inverse).
+Vec3 WorldFromStz(const LightField& lf, const Vec3& stz);
 // The data camera nearest to the point (s, t) on C.
 int NearestDataCamera(const LightField& lf, const Vec2& st);
 

@@ -41,9 +41,36 @@ TEST(NavCamera, DragsMoveByTheDocumentedAmounts) {
   EXPECT_NEAR(d.x(), -50 * kPanSpacingsPerPixel, 1e-12);
   EXPECT_NEAR(d.y(), 20 * kPanSpacingsPerPixel, 1e-12);
   EXPECT_NEAR(d.z(), 0, 1e-12);
-  nav.Dolly(-40, spacing);  // drag up 40 px: 2 spacings into the scene
+  nav.Dolly(-40, 0.05, spacing);  // drag up 40 px at 0.05 spacings/px: 2 into the scene
   d = PositionStz(lf, nav.centre()) - start;
-  EXPECT_NEAR(d.z(), 40 * kDollySpacingsPerPixel, 1e-12);
+  EXPECT_NEAR(d.z(), 2, 1e-12);
+}
+
+TEST(NavCamera, IntoTheSceneMovesAFractionOfTheFocusDistanceWithinTheGridsSize) {
+  // A drag over the window's height: half the way to the focus, whatever its distance...
+  EXPECT_NEAR(DollySpacingsPerPixel(40, 8, 400) * 400, 20, 1e-12);
+  EXPECT_NEAR(DollySpacingsPerPixel(1000, 16, 400) * 400, 500, 1e-12);
+  // ...signed distances count by their size (a plane beyond the model's infinity)...
+  EXPECT_NEAR(DollySpacingsPerPixel(-1000, 16, 400), DollySpacingsPerPixel(1000, 16, 400), 1e-12);
+  // ...but never less than the grid nor more than 100 grids; at infinity, 10 grids.
+  EXPECT_NEAR(DollySpacingsPerPixel(0.5, 8, 400) * 400, 4, 1e-12);
+  EXPECT_NEAR(DollySpacingsPerPixel(1e9, 8, 400) * 400, 400, 1e-9);
+  EXPECT_NEAR(DollySpacingsPerPixel(INFINITY, 8, 400) * 400, 40, 1e-12);
+}
+
+TEST(NavCamera, ADragAcrossTheWindowSwingsTheCameraAcrossTheGrid) {
+  const LightField& lf = Sample();  // 4x4: an extent of 3 spacings
+  ASSERT_NEAR(GridExtent(lf), 3, 1e-9);
+  for (const double distance : {5.0, 40.0, 700.0, -700.0}) {
+    NavCamera nav(DesiredCamera::Default(lf));
+    const Vec3 pivot = nav.centre() + std::abs(distance) * Vec3::UnitZ();
+    const Vec3 c0 = nav.centre();
+    const int width = 640;
+    const double rate = OrbitDegreesPerPixel(distance, GridExtent(lf), width);
+    for (int k = 0; k < 64; ++k) nav.RotateAboutByDrag(pivot, -width / 64.0, 0, rate);
+    // The chord the camera travelled is the grid's extent, not hundreds of spacings.
+    EXPECT_NEAR((nav.centre() - c0).norm(), GridExtent(lf), 1e-6) << distance;
+  }
 }
 
 TEST(NavCamera, RightDragTurnsAboutTheEye) {
@@ -70,13 +97,38 @@ TEST(NavCamera, RotatingAboutAPointKeepsItAtItsPixelAndDistance) {
   const DesiredCamera before = nav.At(64, 48);
   const Vec2 px = *before.projection().Project(pivot);
   const double dist = (nav.centre() - pivot).norm();
-  nav.RotateAboutByDrag(pivot, 60, -25);  // 12 degrees of yaw, 5 of pitch
+  nav.RotateAboutByDrag(pivot, 60, -25, 0.2);  // 12 degrees of yaw, 5 of pitch
   const DesiredCamera after = nav.At(64, 48);
   const Vec2 px2 = *after.projection().Project(pivot);
   EXPECT_NEAR((px2 - px).norm(), 0, 1e-9);
   EXPECT_NEAR((nav.centre() - pivot).norm(), dist, 1e-9);
   // The camera really moved: 12 degrees about a point 40 units away is about 8 units.
   EXPECT_GT((nav.centre() - before.projection().centre()).norm(), 7.0);
+}
+
+TEST(NavCamera, PoseFieldsRoundTripAndYawPitchAreTheTurnsOfTheKeys) {
+  const LightField& lf = Sample();
+  const NavCamera home(DesiredCamera::Default(lf));
+  NavCamera nav = home;
+  nav.Rotate(12, 0);
+  nav.Rotate(0, -7);  // yaw then pitch, as a right-drag turns
+  const Vec3 ypr = nav.YawPitchRoll(home.rotation());
+  EXPECT_NEAR(ypr.x(), 12, 1e-9);
+  EXPECT_NEAR(ypr.y(), -7, 1e-9);
+  EXPECT_NEAR(ypr.z(), 0, 1e-9);
+  NavCamera set = home;
+  set.SetYawPitchRoll(home.rotation(), Vec3(-30, 20, 15));
+  EXPECT_NEAR((set.YawPitchRoll(home.rotation()) - Vec3(-30, 20, 15)).norm(), 0, 1e-9);
+  EXPECT_NEAR(set.rotation().determinant(), home.rotation().determinant(), 1e-12);
+  // Roll turns the camera's x axis (right) towards its y axis (down): clockwise on screen.
+  NavCamera rolled = home;
+  rolled.SetYawPitchRoll(home.rotation(), Vec3(0, 0, 90));
+  const Vec3 right = rolled.rotation().row(0).transpose();
+  const Vec3 down0 = home.rotation().row(1).transpose();
+  EXPECT_NEAR((right - down0).norm(), 0, 1e-9);
+  // s, t, z back and forth.
+  const Vec3 stz(1.25, -0.5, 3);
+  EXPECT_NEAR((PositionStz(lf, WorldFromStz(lf, stz)) - stz).norm(), 0, 1e-9);
 }
 
 TEST(NearestDataCamera, FindsTheClosestOnTheSurface) {

@@ -79,7 +79,7 @@ std::optional<fs::path> WriteViewAndMap(const fs::path& path, View v, bool overw
 // ---- The window's outputs.
 
 void App::Screenshot(const fs::path& path, bool overwrite) {
-  const Image img = ReadBackBuffer(model_.fb_w, model_.fb_h);
+  const Image img = ReadBackBuffer(win_w_, win_h_);  // the window: the frame and the panels
   try {
     WriteOptions w;
     w.overwrite = overwrite;
@@ -90,7 +90,9 @@ void App::Screenshot(const fs::path& path, bool overwrite) {
   }
 }
 
-void App::ScreenshotNow() { Screenshot(ScreenshotName(), false); }
+// Taken by the frame loop once the exact frame is drawn (a frame drawn before the key may be a
+// preview, and the back buffer after a swap holds none).
+void App::ScreenshotNow() { pending_shot_ = ScreenshotName(); }
 
 void App::SaveView(const fs::path& path, bool overwrite) {
   if (!model_.lf) return;
@@ -182,6 +184,15 @@ void App::SaveStatus(const fs::path& path) {
   j["picked_points"] = picked;
   j["key_views"] = path_.keys.size();
   j["cameras_in_aperture"] = cameras_full_;
+  // The fewest cameras the aperture held over every view shown since the light field opened.
+  j["cameras_in_aperture_min"] = aperture_min_;
+  j["views_checked"] = aperture_checks_;
+  // The layout as the last frame drew it: the frame and every window, in window pixels.
+  j["frame_rect"] = {frame_x_, 0, model_.fb_w, model_.fb_h};
+  OrderedJson windows = OrderedJson::array();
+  for (const UiWindow& w : VisibleWindows())
+    windows.push_back({{"name", w.name}, {"rect", {w.rect.x, w.rect.y, w.rect.w, w.rect.h}}});
+  j["windows"] = windows;
   OrderedJson previews = OrderedJson::array();
   for (const auto& p : previews_)
     previews.push_back({{"scale", p[0]},

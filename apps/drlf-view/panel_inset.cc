@@ -50,11 +50,16 @@ bool ApertureInset::Cameras(const ViewModel& m, const LookInsideView& look, Vec2
 // The camera surface (Fig. 4-1): every data camera as a dot at its (s, t), those in the aperture
 // as squares whose brightness is their weight, the aperture's support around where the ray
 // crosses C.
-void ApertureInset::Draw(const ViewModel& m, const LookInsideView& look, bool scores_shown) {
-  // Top right, left of the score view when that is shown.
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(m.fb_w) - (scores_shown ? 300 : 8), 8),
-                          ImGuiCond_Always, ImVec2(1, 0));
+void ApertureInset::Draw(const ViewModel& m, const LookInsideView& look, const UiRect& frame) {
+  ImGui::SetNextWindowPos(ImVec2(frame.x + 8, frame.y + frame.h - 8), ImGuiCond_FirstUseEver,
+                          ImVec2(0, 1));
   ImGui::Begin("Camera surface (K)", &show, ImGuiWindowFlags_AlwaysAutoResize);
+  // Never over the pixel whose ray it shows (the look-inside pixel, else the frame's centre).
+  std::vector<std::pair<float, float>> avoid = {
+      {frame.x + 0.5f * frame.w, frame.y + 0.5f * frame.h}};
+  if (look.on && look.look.valid)
+    avoid.emplace_back(frame.x + static_cast<float>(look.x), frame.y + static_cast<float>(look.y));
+  KeepOff(frame, avoid);
   Vec2 st0;
   std::vector<Camera> used;
   if (!Cameras(m, look, &st0, &used)) {
@@ -70,7 +75,7 @@ void ApertureInset::Draw(const ViewModel& m, const LookInsideView& look, bool sc
   const double h = InsetAperture(m).half_width();
   lo = lo.cwiseMin(st0 - Vec2(h, h)) - Vec2(0.5, 0.5);
   hi = hi.cwiseMax(st0 + Vec2(h, h)) + Vec2(0.5, 0.5);
-  const float size = 220;
+  const float size = std::clamp(0.3f * std::min(frame.w, frame.h), 90.0f, 220.0f);
   const double scale = size / std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   auto at = [&](const Vec2& st) {
@@ -100,10 +105,12 @@ void ApertureInset::Draw(const ViewModel& m, const LookInsideView& look, bool sc
   dl->AddLine(ImVec2(c0.x - 5, c0.y), ImVec2(c0.x + 5, c0.y), IM_COL32(255, 80, 80, 255), 1.5f);
   dl->AddLine(ImVec2(c0.x, c0.y - 5), ImVec2(c0.x, c0.y + 5), IM_COL32(255, 80, 80, 255), 1.5f);
   ImGui::Dummy(ImVec2(size, size));
-  ImGui::Text("%zu cameras at (s, t) = (%.2f, %.2f); largest weight %.3g", used.size(), st0.x(),
-              st0.y(), top);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + std::max(size, 200.0f));
+  ImGui::TextWrapped("%zu cameras at (s, t) = (%.2f, %.2f); largest weight %.3g", used.size(),
+                     st0.x(), st0.y(), top);
   ImGui::TextUnformatted(look.on && look.look.valid ? "for the look-inside ray"
                                                     : "for the frame's central ray");
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 

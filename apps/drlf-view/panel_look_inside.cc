@@ -81,10 +81,14 @@ void LookInsideView::Release() {
   if (textures_[0]) glDeleteTextures(4, textures_);
 }
 
-void LookInsideView::Draw(int fb_w, int fb_h) {
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w) - 8, static_cast<float>(fb_h) - 40),
-                          ImGuiCond_Always, ImVec2(1, 1));
+void LookInsideView::Draw(const UiRect& frame) {
+  ImGui::SetNextWindowPos(ImVec2(frame.x + frame.w - 8, frame.y + frame.h - 8),
+                          ImGuiCond_FirstUseEver, ImVec2(1, 1));
   ImGui::Begin("Look inside (I)", &on, ImGuiWindowFlags_AlwaysAutoResize);
+  // Never over the pixel it shows, nor the frame's centre. (The cursor may come onto it: over a
+  // window the cursor moves no look-inside ray, so the window stays to be used.)
+  KeepOff(frame, {{frame.x + static_cast<float>(x), frame.y + static_cast<float>(y)},
+                  {frame.x + 0.5f * frame.w, frame.y + 0.5f * frame.h}});
   if (!look.valid) {
     ImGui::TextUnformatted(look.error.empty() ? "waiting for the exact frame" : look.error.c_str());
     ImGui::End();
@@ -103,7 +107,7 @@ void LookInsideView::Draw(int fb_w, int fb_h) {
     const EpiSlice& sl = look.epi.slice;
     ImGui::Text("EPI: camera row %d, image row %d (u %.1f marked)", sl.line, sl.pixel, look.epi_u);
     // Each camera's row drawn 4 pixels tall, the width scaled to 320 pixels.
-    const float w = 320, row_h = 4;
+    const float w = std::clamp(0.4f * frame.w, 120.0f, 320.0f), row_h = 4;
     for (int i = 2; i < 4; ++i) {
       const ImVec2 at = ImGui::GetCursorScreenPos();
       const float h = row_h * sizes_[i][1];
@@ -123,10 +127,10 @@ void LookInsideView::Draw(int fb_w, int fb_h) {
   ImGui::End();
 }
 
-void LookInsideView::DrawMarker() const {
+void LookInsideView::DrawMarker(float frame_x) const {
   if (!look.valid) return;
   ImDrawList* dl = ImGui::GetForegroundDrawList();
-  const ImVec2 c(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+  const ImVec2 c(frame_x + static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
   dl->AddCircle(c, 6, IM_COL32(255, 220, 0, 255), 16, 1.5f);
   dl->AddLine(ImVec2(c.x - 10, c.y), ImVec2(c.x - 4, c.y), IM_COL32(255, 220, 0, 255), 1.5f);
   dl->AddLine(ImVec2(c.x + 4, c.y), ImVec2(c.x + 10, c.y), IM_COL32(255, 220, 0, 255), 1.5f);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "app.h"
+#include "drlf/math/format.h"
 #include "drlf/view/schema.h"
 
 namespace drlf::viewer {
@@ -33,21 +34,40 @@ bool FieldSlider(const char* label, const char* path, int* value, int hi = 0) {
 
 }  // namespace
 
-// The panels in the order ImGui stacks them (later ones on top).
+// The panels in the order ImGui stacks them (later ones on top): the docked panel, then the
+// floating windows over the frame, each kept off the frame's centre and the pixel it describes.
 void App::DrawUi() {
   DrawMainPanel();
   const bool lf = model_.lf != nullptr;
-  if (lf && model_.focus_mode == FocusMode::kPlaneSet && scores_.show) scores_.Draw(model_.fb_w);
-  if (lf && inset_.show)
-    inset_.Draw(model_, look_, model_.focus_mode == FocusMode::kPlaneSet && scores_.show);
+  const UiRect frame = FrameRect();
+  if (lf && model_.focus_mode == FocusMode::kPlaneSet && scores_.show) scores_.Draw(frame);
+  if (lf && inset_.show) inset_.Draw(model_, look_, frame);
   DrawOverlays();
-  DrawStats();
 }
 
 void App::DrawMainPanel() {
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSizeConstraints(ImVec2(340, 0), ImVec2(340, 1e6f));
-  ImGui::Begin("drlf-view", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  const float h = static_cast<float>(win_h_);
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  if (panel_collapsed_) {  // a strip with the button that opens the panel
+    ImGui::SetNextWindowSize(ImVec2(kCollapsedPanelWidth, h), ImGuiCond_Always);
+    ImGui::Begin("##panel_strip", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    if (ImGui::SmallButton(">")) panel_collapsed_ = false;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("show the panel");
+    ImGui::End();
+    return;
+  }
+  // Docked at the left, the window's height; its right edge resizes it (the frame follows).
+  ImGui::SetNextWindowSize(ImVec2(ClampPanelWidth(panel_w_, win_w_), h), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(kMinPanelWidth, h),
+                                      ImVec2(ClampPanelWidth(1e6f, win_w_), h));
+  ImGui::Begin("drlf-view", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoBringToFrontOnFocus);
+  panel_w_ = ImGui::GetWindowWidth();
+  ImGui::PushItemWidth(-ImGui::GetFontSize() * 7.5f);  // room for the widgets' labels
+  if (ImGui::SmallButton("<")) panel_collapsed_ = true;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("collapse the panel (Tab hides every window)");
+  ImGui::SameLine();
   DrawLoadSection();
   if (const LightField* lf = model_.lf.get()) {
     ImGui::Text("%zu views of %dx%d, %s", lf->size(), lf->width(), lf->height(),
@@ -69,12 +89,18 @@ void App::DrawMainPanel() {
     ImGui::TextWrapped("Drop a light field folder or file on the window, or type its path above.");
   }
   ImGui::TextDisabled("F1: help   Tab: hide panels");
+  DrawStats();
+  ImGui::PopItemWidth();
   ImGui::End();
 }
 
 // The light field's path, the load's progress, the status message.
 void App::DrawLoadSection() {
-  ImGui::InputText("##path", path_field_, sizeof path_field_);
+  ImGui::SetNextItemWidth(-60);
+  // Enter in the field opens it, as the button does.
+  if (ImGui::InputText("##path", path_field_, sizeof path_field_,
+                       ImGuiInputTextFlags_EnterReturnsTrue))
+    StartLoad(path_field_);
   ImGui::SameLine();
   if (ImGui::Button("Open")) StartLoad(path_field_);
   if (load_.running()) {
@@ -94,8 +120,25 @@ void App::DrawLoadSection() {
 void App::DrawCameraSection() {
   if (!ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ViewModel& m = model_;
+  // The pose, editable: (s, t, z) in camera spacings, and yaw, pitch, roll in degrees from the
+  // default camera's orientation (NavCamera::YawPitchRoll); Enter applies a field.
   const Vec3 stz = PositionStz(*m.lf, m.nav.centre());
-  ImGui::Text("at s %.3f  t %.3f  z %.3f spacings", stz.x(), stz.y(), stz.z());
+  float at[3] = {static_cast<float>(stz.x()), static_cast<float>(stz.y()),
+                 static_cast<float>(stz.z())};
+  if (ImGui::InputFloat3("s t z", at, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue)) {
+    m.nav.set_centre(WorldFromStz(*m.lf, Vec3(at[0], at[1], at[2])));
+    m.CameraMoved();
+  }
+  const Mat3 home = NavCamera(DesiredCamera::Default(*m.lf)).rotation();
+  const Vec3 ypr = m.nav.YawPitchRoll(home);
+  float turn[3] = {static_cast<float>(ypr.x()), static_cast<float>(ypr.y()),
+                   static_cast<float>(ypr.z())};
+  if (ImGui::InputFloat3("yaw pitch roll", turn, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue)) {
+    m.nav.SetYawPitchRoll(home, Vec3(turn[0], turn[1], turn[2]));
+    m.CameraMoved();
+  }
+  if (off_data_)
+    ImGui::TextColored(ImVec4(1, 0.45f, 0.4f, 1), "off the data: no camera in the aperture (Home)");
   double fov = m.nav.fov_deg();
   if (FieldSlider("fov (deg)", "camera.fov_deg", &fov, "%.1f")) {
     m.nav.set_fov_deg(fov);
@@ -104,9 +147,12 @@ void App::DrawCameraSection() {
   if (ImGui::Button("Reset (R)")) OnKey(GLFW_KEY_R, GLFW_PRESS, 0);
   ImGui::SameLine();
   if (ImGui::Button("Nearest camera (C)")) OnKey(GLFW_KEY_C, GLFW_PRESS, 0);
-  ImGui::Checkbox("rotate about the clicked point (O)", &m.rotate_about_point);
+  ImGui::SameLine();
+  if (ImGui::Button("Back (Home)")) OnKey(GLFW_KEY_HOME, GLFW_PRESS, 0);
+  ImGui::Checkbox("orbit the focus under the cursor (O)", &m.rotate_about_point);
   if (m.rotate_about_point && m.pivot)
-    ImGui::Text("about (%.3g, %.3g, %.3g)", m.pivot->x(), m.pivot->y(), m.pivot->z());
+    ImGui::Text("last pivot %.4g spacings away",
+                (*m.pivot - m.nav.centre()).norm() / CameraSpacing(*m.lf));
   // Section 9.2: on a set whose focal length is a guess, adjust it until the images look
   // undistorted (move into the scene, turn: straight lines stay straight, parallax right).
   double fs = m.view.data_cameras.focal_scale;
@@ -128,9 +174,25 @@ void App::DrawFocusSection() {
   float d = static_cast<float>(m.focus_disparity);
   const float lo = static_cast<float>(std::min(m.range.near_disparity, m.range.far_disparity));
   const float hi = static_cast<float>(std::max(m.range.near_disparity, m.range.far_disparity));
-  if (ImGui::SliderFloat("disparity", &d, lo, hi, "%.3f px")) m.SetFocusDisparity(d);
-  const double z = m.lf->disparity_model().DepthFromDisparity(m.focus_disparity);
-  ImGui::Text("depth %s", std::isfinite(z) ? fmt::format("{:.4g}", z).c_str() : "inf");
+  // While a map, a plane set or the view file's surface is the focus, the slider's disparity is
+  // not in use: the slider offers a plane ("focus on a plane").
+  const bool plane = m.focus_mode == FocusMode::kPlane;
+  if (ImGui::SliderFloat(plane ? "disparity" : "plane at", &d, lo, hi,
+                         plane ? "%.3f px" : "(not in use)"))
+    m.SetFocusDisparity(d);
+  // Depth only where the set states its calibration (DisparityModel::depth_known).
+  const DisparityModel& dm = m.lf->disparity_model();
+  if (!plane)
+    ImGui::TextDisabled("the focus is the %s", m.focus_mode == FocusMode::kMap ? "depth map"
+                                               : m.focus_mode == FocusMode::kPlaneSet
+                                                   ? "multi-focal set"
+                                               : m.focus_mode == FocusMode::kPoints
+                                                   ? "three-point plane"
+                                                   : "view file's surface");
+  else if (dm.depth_known())
+    ImGui::Text("depth %s", FormatDepth(dm.DepthFromDisparity(m.focus_disparity)).c_str());
+  else
+    ImGui::TextDisabled("depth unknown: no calibration");
   if (ImGui::Checkbox("tilted plane (T)", &m.tilted)) m.SetFocusMode(FocusMode::kPlane);
   if (m.tilted && m.focus_mode == FocusMode::kPlane) {
     float a = static_cast<float>(m.tilt_t_deg), b = static_cast<float>(m.tilt_s_deg);
@@ -144,6 +206,7 @@ void App::DrawFocusSection() {
   }
   if (ImGui::Button("Auto-focus view (F)")) OnKey(GLFW_KEY_F, GLFW_PRESS, 0);
   ImGui::SameLine();
+  if (bool c = continuous_af_; ImGui::Checkbox("continuous (U)", &c)) ToggleContinuousAutoFocus();
   if (ImGui::Button(m.picking_points ? "Cancel 3 points (L)" : "Plane by 3 clicks (L)"))
     m.StartPickingPoints();
   if (m.picking_points)
@@ -216,13 +279,19 @@ void App::DrawDepthMapSection() {
 void App::DrawApertureSection() {
   if (!ImGui::CollapsingHeader("Aperture", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ViewModel& m = model_;
-  int s = 1;
+  // The shape box names the shape in use: "image" while an image aperture is (no shape of the
+  // list is then selected).
+  const bool image = m.view.aperture.shape == ApertureShape::kImage;
+  int s = -1;
   for (int i = 0; i < 4; ++i)
     if (kShapes[i] == m.view.aperture.shape) s = i;
-  if (m.view.aperture.shape == ApertureShape::kImage) ImGui::TextUnformatted("image aperture");
-  if (ImGui::Combo("shape", &s, ShapeNames(), 4)) {
-    m.view.aperture.shape = kShapes[s];
-    m.Changed();
+  if (ImGui::BeginCombo("shape", image ? "image" : s >= 0 ? ShapeNames()[s] : "?")) {
+    for (int i = 0; i < 4; ++i)
+      if (ImGui::Selectable(ShapeNames()[i], i == s)) {
+        m.view.aperture.shape = kShapes[i];
+        m.Changed();
+      }
+    ImGui::EndCombo();
   }
   if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
   if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();
@@ -283,43 +352,48 @@ void App::DrawViewFileSection() {
   if (ImGui::Button("Screenshot (P)")) OnKey(GLFW_KEY_P, GLFW_PRESS, 0);
 }
 
-// Over the frame: the points picked so far (three-point mode), look inside and its pixel.
+// Over the frame: the points picked so far (three-point mode), look inside and its pixel, the
+// auto-focus rectangle.
 void App::DrawOverlays() {
   if (!model_.lf) return;
+  const float fx = static_cast<float>(frame_x_);
   if (model_.picking_points) {  // the points picked so far, where they are seen
     const DesiredCamera camera = model_.FrameCamera();
     for (const Vec3& p : model_.picking)
       if (const auto px = camera.projection().Project(p))
-        ImGui::GetForegroundDrawList()->AddCircleFilled(
-            ImVec2(static_cast<float>(px->x()) + 0.5f, static_cast<float>(px->y()) + 0.5f), 4,
+        ImGui::GetBackgroundDrawList()->AddCircleFilled(
+            ImVec2(fx + static_cast<float>(px->x()) + 0.5f, static_cast<float>(px->y()) + 0.5f), 4,
             IM_COL32(80, 255, 120, 255));
   }
   if (look_.on) {
-    look_.Draw(model_.fb_w, model_.fb_h);
-    look_.DrawMarker();
+    look_.Draw(FrameRect());
+    look_.DrawMarker(fx);
+  }
+  if (drag_ == DragMode::kRegion) {  // the auto-focus rectangle being dragged
+    ImGui::GetForegroundDrawList()->AddRect(
+        ImVec2(fx + static_cast<float>(press_x_), static_cast<float>(press_y_)),
+        ImVec2(fx + static_cast<float>(last_x_), static_cast<float>(last_y_)),
+        IM_COL32(255, 220, 0, 255), 0, 0, 2);
   }
 }
 
-// Frame time and renderer, always on screen with the panels; the auto-focus rectangle.
+// Frame time and renderer, at the panel's foot.
 void App::DrawStats() {
-  ImGui::SetNextWindowPos(
-      ImVec2(static_cast<float>(model_.fb_w) - 8, static_cast<float>(model_.fb_h) - 8),
-      ImGuiCond_Always, ImVec2(1, 1));
-  ImGui::SetNextWindowBgAlpha(0.55f);
-  ImGui::Begin("##stats", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoFocusOnAppearing);
-  ImGui::Text("%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(model_.view.renderer).c_str(),
-              render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
-              shown_scale_ == 1.0 && shown_stride_ == 1
-                  ? (shown_gen_ == model_.generation ? " | exact" : "")
-                  : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
-                                shown_stride_ > 1 ? ", 1/4 cameras" : "")
-                        .c_str());
-  ImGui::End();
-  if (drag_ == DragMode::kRegion) {
-    ImGui::GetForegroundDrawList()->AddRect(ImVec2(press_x_, press_y_), ImVec2(last_x_, last_y_),
-                                            IM_COL32(255, 220, 0, 255), 0, 0, 2);
+  ImGui::Separator();
+  if (!model_.lf) {
+    ImGui::TextDisabled("no light field open");
+  } else {
+    const bool exact = shown_scale_ == 1.0 && shown_stride_ == 1;
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped(
+        "%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(model_.view.renderer).c_str(),
+        render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
+        shown_gen_ == 0 ? " | rendering"
+        : exact         ? (shown_gen_ == model_.generation ? " | exact" : "")
+                        : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
+                              shown_stride_ > 1 ? ", 1/4 cameras" : "")
+                      .c_str());
+    ImGui::PopStyleColor();
   }
 }
 

@@ -62,9 +62,11 @@ void ScoreView::Release() {
     glDeleteTextures(static_cast<GLsizei>(textures_.size()), textures_.data());
 }
 
-void ScoreView::Draw(int fb_w) {
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w) - 8, 8), ImGuiCond_Always, ImVec2(1, 0));
+void ScoreView::Draw(const UiRect& frame) {
+  ImGui::SetNextWindowPos(ImVec2(frame.x + frame.w - 8, frame.y + 8), ImGuiCond_FirstUseEver,
+                          ImVec2(1, 0));
   ImGui::Begin("Scores", &show, ImGuiWindowFlags_AlwaysAutoResize);
+  KeepOff(frame, {{frame.x + 0.5f * frame.w, frame.y + 0.5f * frame.h}});
   if (!scores || textures_.empty()) {
     ImGui::TextUnformatted("scoring...");
     ImGui::End();
@@ -80,7 +82,7 @@ void ScoreView::Draw(int fb_w) {
   if (plane_ < 0)
     ImGui::TextUnformatted("best plane per pixel (blue: plane 0, nearest)");
   else if (plane_ < static_cast<int>(v.inverse_depths.size()))
-    ImGui::Text("plane %d at depth %.4g (white: likely)", plane_, 1.0 / v.inverse_depths[plane_]);
+    ImGui::Text("plane %d (white: likely)", plane_);
   ImGui::End();
 }
 

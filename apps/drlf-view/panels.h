@@ -12,6 +12,7 @@
 
 #include "drlf/analysis/multifocal.h"
 #include "drlf/aperture/aperture.h"
+#include "layout.h"
 #include "look_inside.h"
 #include "view_model.h"
 
@@ -23,8 +24,8 @@ class ScoreView {
  public:
   // Makes the textures of a new set (none for nullptr).
   void Update(std::shared_ptr<const ScoredPlaneSet> scores);
-  // The window, at the top right of a window fb_w pixels wide.
-  void Draw(int fb_w);
+  // The window, at first at the top right of the frame, kept off its centre (layout.h).
+  void Draw(const UiRect& frame);
   void Release();
 
   std::shared_ptr<const ScoredPlaneSet> scores;  // the set shown
@@ -49,9 +50,10 @@ class LookInsideView {
     on = !on;
     gen_ = 0;
   }
-  // The window, at the bottom right of a fb_w x fb_h window, and the looked-at pixel's marker.
-  void Draw(int fb_w, int fb_h);
-  void DrawMarker() const;
+  // The window, at first at the bottom right of the frame, kept off the looked-at pixel and the
+  // frame's centre (layout.h); and the looked-at pixel's marker (the frame from column frame_x).
+  void Draw(const UiRect& frame);
+  void DrawMarker(float frame_x) const;
   void Release();
 
   bool on = false;
@@ -76,8 +78,9 @@ class ApertureInset {
   // central pixel) and where that ray crosses C; false when it does not cross C.
   bool Cameras(const ViewModel& model, const LookInsideView& look, Vec2* st0,
                std::vector<Camera>* cameras) const;
-  // The window at the top right (left of the score view when scores_shown).
-  void Draw(const ViewModel& model, const LookInsideView& look, bool scores_shown);
+  // The window, at first at the bottom left of the frame, kept off the frame's centre and the
+  // inset's pixel (layout.h).
+  void Draw(const ViewModel& model, const LookInsideView& look, const UiRect& frame);
 
   bool show = false;
 
@@ -89,8 +92,8 @@ class ApertureInset {
   mutable Aperture aperture_;
 };
 
-// The help window (F1): the key map's lines, centred in a fb_w x fb_h window; *open is cleared
-// when it is closed.
+// The help window (F1): the key map's lines, opaque, centred in a fb_w x fb_h window; *open is
+// cleared when it is closed.
 void DrawHelpWindow(int fb_w, int fb_h, bool* open);
 
 }  // namespace drlf::viewer

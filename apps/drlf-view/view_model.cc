@@ -296,9 +296,74 @@ void ViewModel::Turn(double yaw_deg, double pitch_deg) {
 
 void ViewModel::ToggleRotateAboutPoint() {
   rotate_about_point = !rotate_about_point;
-  status->Set(rotate_about_point ? (pivot ? "right-drag rotates about the clicked point"
-                                          : "right-drag rotates about the point you click")
-                                 : "right-drag rotates about the eye");
+  status->Set(rotate_about_point
+                  ? "right-drag rotates about the focal surface's point under the cursor"
+                  : "right-drag rotates about the eye");
+}
+
+std::optional<Vec3> ViewModel::FocalPointUnder(double x, double y,
+                                               const FocalSurface* focal) const {
+  if (!lf) return std::nullopt;
+  const Ray ray = FrameCamera().projection().RayThrough(x, y);
+  const std::optional<Vec4> X =
+      focal ? Intersect(*focal, ray) : FocalPlane::AtDisparity(*lf, focus_disparity).Intersect(ray);
+  if (!X || !(std::abs(X->w()) > 1e-12 * X->head<3>().norm())) return std::nullopt;
+  const Vec3 p = X->head<3>() / X->w();
+  // Farther than a million spacings is the plane at infinity for an orbit.
+  if (!p.allFinite() || (p - nav.centre()).norm() > 1e6 * CameraSpacing(*lf)) return std::nullopt;
+  return p;
+}
+
+double ViewModel::FocusDistanceSpacings() const {
+  const double z = lf->disparity_model().DepthFromDisparity(focus_disparity);
+  return (z - lf->surface().Distance(nav.centre())) / CameraSpacing(*lf);
+}
+
+int ViewModel::CamerasInApertureNow() const {
+  if (!lf) return -1;
+  const DesiredCamera camera = FrameCamera();
+  const auto st0 =
+      lf->surface().Intersect(camera.RayThroughPixel(camera.width() / 2, camera.height() / 2));
+  if (!st0) return 0;
+  try {
+    int n = 0;
+    ForEachApertureCamera(*lf, *st0, ResolveViewAperture(view.aperture),
+                          ResolveViewExcluded(*lf, view), [&](int, double) { ++n; });
+    return n;
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+void ViewModel::BackToData() {
+  const DesiredCamera camera = FrameCamera();
+  const auto st =
+      lf->surface().Intersect(camera.RayThroughPixel(camera.width() / 2, camera.height() / 2));
+  if (!st) {
+    ResetCamera();
+    return;
+  }
+  Vec2 lo = lf->camera(0).st, hi = lo;
+  for (const DataCamera& c : lf->cameras()) {
+    lo = lo.cwiseMin(c.st);
+    hi = hi.cwiseMax(c.st);
+  }
+  auto move_to = [&](const Vec2& target) {
+    const Vec2 d = target - *st;
+    nav.MoveInCameraFrame(nav.rotation() * (d.x() * lf->surface().s_axis() +
+                                            d.y() * lf->surface().t_axis()),
+                          1.0);
+  };
+  const NavCamera before = nav;
+  const Vec2 inside = st->cwiseMax(lo).cwiseMin(hi);
+  move_to(inside);
+  if (CamerasInApertureNow() == 0) {
+    nav = before;
+    move_to(lf->camera(NearestDataCamera(*lf, inside)).st);
+  }
+  status->Set(fmt::format("back over the data: {} cameras in the aperture",
+                          std::max(0, CamerasInApertureNow())));
+  CameraMoved();
 }
 
 void ViewModel::ToggleTiltedPlane() {

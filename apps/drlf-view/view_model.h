@@ -90,8 +90,25 @@ struct ViewModel {
   // down, z forward), a turn by yaw and pitch degrees.
   void Move(const Vec3& step);
   void Turn(double yaw_deg, double pitch_deg);
-  // Right-drag about the clicked point (pivot) or the eye.
+  // Right-drag about the focal surface's point under the cursor where the drag starts (Section
+  // 7.4), or about the eye.
   void ToggleRotateAboutPoint();
+  // The point where the frame's ray through pixel (x, y) meets the focal surface (focal: the
+  // exact frame's; nullptr: the plane at the slider's disparity); nullopt where it meets none or
+  // meets it at infinity. A plane beyond the model's plane at infinity (a negative disparity in
+  // a set without calibration) meets it behind the camera, which an orbit keeps at its pixel.
+  std::optional<Vec3> FocalPointUnder(double x, double y, const FocalSurface* focal) const;
+  // The distance from the camera to the slider's focal plane along C's normal, in camera
+  // spacings (the set's own units; with the disparity model's guess where it states no
+  // calibration, which is what the frames are rendered with). Infinite at the plane at infinity.
+  double FocusDistanceSpacings() const;
+  // Cameras with weight in the aperture at the frame's central ray (0: the camera has left the
+  // data); -1 when the view's aperture or excluded cameras do not resolve.
+  int CamerasInApertureNow() const;
+  // Back over the data after the camera left it: moved parallel to C until the frame's central
+  // ray crosses C within the cameras' box (at the nearest camera if the aperture still holds
+  // none), its orientation kept; reset when the ray is parallel to C.
+  void BackToData();
   // Section 9.2: the data cameras' focal lengths times `scale` (the loaded set's, base_lf's).
   void SetDataFocalScale(double scale);
   void UseDataCameras(const ViewDataCameras& d);
@@ -175,7 +192,7 @@ struct ViewModel {
   char aperture_field[1024] = "";  // the image aperture's file
 
   bool rotate_about_point = false;  // right-drag orbits pivot (Fig. 9-1's "Rotate About...")
-  std::optional<Vec3> pivot;        // where the last click-to-focus met the scene
+  std::optional<Vec3> pivot;        // the focal surface's point under the cursor at the drag's start
 };
 
 }  // namespace drlf::viewer
