@@ -25,6 +25,7 @@ ScoredPlaneSet BuildFocalSurfaceSet(const LightField& lf, const MultiFocalOption
   ScoredPlaneSet out;
   out.scored_planes = n;
   out.lambda = options.lambda;
+  out.model = lf.disparity_model();
   out.volume =
       ComputeScores(lf, DesiredCamera::OfDataCamera(lf, ref), options.planes, options.scores);
   const int k = options.squash_to > 0 ? options.squash_to : n;
@@ -35,18 +36,20 @@ ScoredPlaneSet BuildFocalSurfaceSet(const LightField& lf, const MultiFocalOption
 
 std::string ScoredPlaneSet::Describe() const {
   std::string depths;
+  const bool known = model.depth_known();
   for (size_t i = 0; i < volume.size(); ++i) {
-    const std::string z = i < volume.inverse_depths.size()
-                              ? FormatDepth(1.0 / volume.inverse_depths[i])
-                              : fmt::format("plane {}", i);
+    const double q = i < volume.inverse_depths.size() ? volume.inverse_depths[i] : 0;
+    const std::string z = i >= volume.inverse_depths.size() ? fmt::format("plane {}", i)
+                          : known ? FormatDepth(1.0 / q)
+                                  : fmt::format("{:.4g}", model.DisparityFromInverseDistance(q));
     depths += (i ? ", " : "") + z;
   }
   const int k = static_cast<int>(volume.size());
-  return fmt::format("{} planes{} at depths {}", k,
+  return fmt::format("{} planes{} at {} {}", k,
                      k < scored_planes ? fmt::format(" (squashed from {} with {})", scored_planes,
                                                      ToString(lambda))
                                        : "",
-                     depths);
+                     known ? "depths" : "disparities", depths);
 }
 
 }  // namespace drlf

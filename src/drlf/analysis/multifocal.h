@@ -34,7 +34,9 @@ struct ScoredPlaneSet {
   ScoreVolume volume;                        // the (squashed) volume the set was made from
   int scored_planes = 0;                     // planes scored before the squash
   SquashLambda lambda = SquashLambda::kMax;  // the squash's combining function
-  // "4 planes (squashed from 16 with max) at depths 15.2, 24.1, 40.3, 90.9".
+  DisparityModel model;                      // the light field's (its depths may be unknown)
+  // "4 planes (squashed from 16 with max) at depths 15.2, 24.1, 40.3, 90.9"; "at disparities
+  // ..." (pixels per camera spacing) where the model knows no depth (depth_known()).
   std::string Describe() const;
 };
 
