@@ -19,8 +19,7 @@ const std::vector<KeyAction> App::kKeyActions = {
      "rotate about the eye (0.2 degrees/px), or about the focus under the cursor (O)", true,
      nullptr},
     {"rotate_about_point", {{GLFW_KEY_O}}, "O",
-     "right-drag about the eye / about the focal surface's point under the cursor (the "
-     "window's width swings the camera across the grid)", true,
+     "right-drag about the eye / the focus under the cursor (across the frame: the grid)", true,
      [](App& a, int) { a.model_.ToggleRotateAboutPoint(); }},
     {"", {}, "left click", "click-to-focus on that pixel (Section 7.4)", true, nullptr},
     {"", {}, "ctrl + left-drag", "auto-focus on the rectangle (Ch. 10)", true, nullptr},

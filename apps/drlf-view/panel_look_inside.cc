@@ -94,8 +94,13 @@ void LookInsideView::Draw(const UiRect& frame) {
     ImGui::End();
     return;
   }
-  auto image = [&](int i, float w, float h) {
-    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])), ImVec2(w, h));
+  // The text wraps at the pictures' width, so the window stays narrower than half the frame
+  // (layout.h keeps it off the frame's centre, which a wider window could not leave).
+  const float w = std::clamp(0.4f * frame.w, 120.0f, 320.0f);
+  const float wrap = std::max(w, static_cast<float>(sizes_[0][0] + sizes_[1][0]) + 8);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+  auto image = [&](int i, float iw, float ih) {
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])), ImVec2(iw, ih));
   };
   ImGui::Text("pixel (%.0f, %.0f): %d of %zu cameras see its focal point", x, y, look.cameras_seen,
               look.radiance.valid.size());
@@ -106,8 +111,8 @@ void LookInsideView::Draw(const UiRect& frame) {
   if (look.epi_valid) {
     const EpiSlice& sl = look.epi.slice;
     ImGui::Text("EPI: camera row %d, image row %d (u %.1f marked)", sl.line, sl.pixel, look.epi_u);
-    // Each camera's row drawn 4 pixels tall, the width scaled to 320 pixels.
-    const float w = std::clamp(0.4f * frame.w, 120.0f, 320.0f), row_h = 4;
+    // Each camera's row drawn 4 pixels tall, the width scaled to w (at most 320 pixels).
+    const float row_h = 4;
     for (int i = 2; i < 4; ++i) {
       const ImVec2 at = ImGui::GetCursorScreenPos();
       const float h = row_h * sizes_[i][1];
@@ -124,6 +129,7 @@ void LookInsideView::Draw(const UiRect& frame) {
   } else {
     ImGui::TextUnformatted("EPI: the focal point is outside the row's nearest camera");
   }
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 

@@ -893,14 +893,15 @@ TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
   EXPECT_GT(minus, 1.25 * plus);  // 1.4 times, measured
 }
 
-// A click that lands on a widget of the panel (the path field, the title) is the widget's: no
-// focus search runs; the same click on the frame focuses there (in the frame's pixels).
+// A click that lands on a widget of the panel (the title, the path field, the field-of-view
+// slider) is the widget's: no focus search runs, and the slider takes it (the script's mouse is
+// ImGui's); the same click on the frame focuses there (in the frame's pixels).
 TEST_F(ViewerTest, AClickOnAWidgetChangesNoFocus) {
   Write("actions.json", R"([{"wait": "exact"}, {"click": [60, 12]}, {"click": [100, 40]},
-    {"click": [120, 200]}, {"wait": "exact"}, {"click": [500, 230]}, {"wait": "exact"}])");
+    {"click": [120, 198]}, {"wait": "exact"}, {"click": [500, 230]}, {"wait": "exact"}])");
   const CommandResult r = Viewer(
       "sample --size 800x480 --script actions.json --screenshot clicks.png "
-      "--save-status status.json --exit");
+      "--save-status status.json --save-view view.json --exit");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json status = ReadJson("status.json");
   const nlohmann::json& results = status["focus_results"];
@@ -908,6 +909,14 @@ TEST_F(ViewerTest, AClickOnAWidgetChangesNoFocus) {
   const double frame_x = status["frame_rect"][0].get<double>();
   EXPECT_GT(frame_x, 200);
   EXPECT_NEAR(results[0]["pixel"][0].get<double>(), 500 - frame_x, 1e-9) << results.dump(2);
+  // The slider moved the field of view off the reference camera's 50 degrees.
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  ASSERT_TRUE(v.camera.given);
+  Mat3 K, R;
+  Vec3 t;
+  v.camera.given->projection().Decompose(&K, &R, &t);
+  const double fov = 2 * std::atan(0.5 * v.camera.given->width() / K(0, 0)) * 180 / M_PI;
+  EXPECT_GT(std::abs(fov - 50), 1.0) << fov;
 }
 
 // The docked panel lies beside the frame, never over it, and no window covers the frame's centre
