@@ -189,9 +189,14 @@ void App::DrawFocusSection() {
                                                : m.focus_mode == FocusMode::kPoints
                                                    ? "three-point plane"
                                                    : "view file's surface");
-  else if (dm.depth_known())
-    ImGui::Text("depth %s", FormatDepth(dm.DepthFromDisparity(m.focus_disparity)).c_str());
-  else
+  else if (dm.depth_known()) {
+    // The focus distance in the data's own (world) units, editable: Enter focuses there.
+    float z = static_cast<float>(dm.DepthFromDisparity(m.focus_disparity));
+    if (ImGui::InputFloat("focus distance", &z, 0, 0, "%.4g",
+                          ImGuiInputTextFlags_EnterReturnsTrue) &&
+        std::isfinite(z) && z != 0)
+      m.SetFocusDisparity(dm.DisparityFromDepth(z));
+  } else
     ImGui::TextDisabled("depth unknown: no calibration");
   if (ImGui::Checkbox("tilted plane (T)", &m.tilted)) m.SetFocusMode(FocusMode::kPlane);
   if (m.tilted && m.focus_mode == FocusMode::kPlane) {
@@ -294,6 +299,8 @@ void App::DrawApertureSection() {
     ImGui::EndCombo();
   }
   if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
+  if (m.lf->disparity_model().depth_known())  // in the data's units where it is calibrated
+    ImGui::TextDisabled("= %.4g world units across", m.view.aperture.size * CameraSpacing(*m.lf));
   if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();
   if (FieldSlider("angle", "aperture.angle_deg", &m.view.aperture.angle_deg, "%.0f deg"))
     m.Changed();

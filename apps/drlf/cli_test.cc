@@ -51,6 +51,15 @@ class CliTest : public ::testing::Test {
     return testing::RunCommand(dir_->path(), DRLF_CLI_BINARY, args);
   }
 
+  // The sample's 16 views as shot1.png ... shot16.png in a folder: a plain grid, no calibration.
+  static void PlainGrid(const std::string& name) {
+    const fs::path dir = Path(name);
+    fs::create_directories(dir);
+    for (int k = 0; k < 16; ++k)
+      fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
+                    dir / fmt::format("shot{}.png", k + 1));
+  }
+
   // Nothing with a temporary name is left in the folder after a failure.
   static void ExpectNoTemporaries() {
     for (const auto& e : fs::directory_iterator(dir_->path())) {
@@ -157,11 +166,7 @@ TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
 }
 
 TEST_F(CliTest, SquareCountOfUnnamedViewsWarnsHowToOverride) {
-  const fs::path dir = Path("square");
-  fs::create_directories(dir);
-  for (int k = 0; k < 16; ++k)
-    fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
-                  dir / fmt::format("shot{}.png", k + 1));
+  PlainGrid("square");
   const Result r = Run("info square");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("4 x 4 grid"), std::string::npos) << r.out;
@@ -172,11 +177,7 @@ TEST_F(CliTest, SquareCountOfUnnamedViewsWarnsHowToOverride) {
 // A plain grid of views states no calibration: info speaks in disparity (pixels per camera
 // spacing) and prints no depth, in text and in JSON; the sample, calibrated, prints depths.
 TEST_F(CliTest, InfoOnAShiftOnlySetPrintsNoDepth) {
-  const fs::path dir = Path("plain_grid");
-  fs::create_directories(dir);
-  for (int k = 0; k < 16; ++k)
-    fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
-                  dir / fmt::format("shot{}.png", k + 1));
+  PlainGrid("plain_grid");
   Result r = Run("info plain_grid --grid 4x4");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("focus range      disparities"), std::string::npos) << r.out;
