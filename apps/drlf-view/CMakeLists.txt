@@ -12,7 +12,7 @@ add_library(drlf_view_app STATIC app.cc bench.cc camera_path.cc display.cc input
   panel_main.cc panel_scores.cc render_worker.cc script.cc view_model.cc viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
-  drlf::rayspace
+  drlf::rayspace drlf::integral
   PkgConfig::IMGUI PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(drlf_view_app PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})
 
@@ -29,7 +29,7 @@ if(DRLF_BUILD_TESTS)
   # scripts/setup.sh; only a machine without it skips these, saying so (a failure under
   # DRLF_REQUIRE_GL, as in CI).
   find_program(DRLF_XVFB_RUN xvfb-run)
-  drlf_add_test(NAME drlf_view_test SRCS viewer_test.cc
+  drlf_add_test(NAME drlf_view_test SRCS viewer_test.cc viewer_layout_test.cc
     LINK drlf_view_app drlf::synth nlohmann_json::nlohmann_json)
   target_compile_definitions(drlf_view_test PRIVATE
     DRLF_VIEW_BINARY="$<TARGET_FILE:drlf-view>" DRLF_CLI_BINARY="$<TARGET_FILE:drlf>"

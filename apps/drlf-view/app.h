@@ -155,6 +155,7 @@ class App {
   void LoadCameraPath(const std::filesystem::path& file);
   void SaveCameraPath(const std::filesystem::path& file, bool overwrite);
   bool StartExport(const std::filesystem::path& target, bool overwrite);
+  void ExportQuilt(const std::filesystem::path& target, bool overwrite);
   // The outputs of scripted mode, after the script's exact frame.
   void WriteScriptOutputs();
 
@@ -174,6 +175,8 @@ class App {
   std::optional<View> pending_view_;             // --view: applied to the first light field loaded
   Job<std::shared_ptr<const Image>> depth_job_;  // depth from focus
   Job<FocusResult> focus_job_;
+  Job<std::string> quilt_job_;  // ctrl+E: the view as a quilt
+  char quilt_field_[1024] = "view.png";
   std::vector<FocusResult> focus_results_;
 
   // Frames.

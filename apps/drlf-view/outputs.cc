@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "drlf/image/image_io.h"
+#include "drlf/integral/quilt.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/view/view_file.h"
@@ -350,6 +351,31 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
     return fmt::format("exported {} frames to {}", n, target.string());
   });
   return true;
+}
+
+// The current view as a Looking Glass quilt (the "portrait" preset, as drlf quilt makes it by
+// default): views along C's s axis converging where the focus meets the central ray, written
+// as <stem>_qs<cols>x<rows>a<aspect>.png beside the name in the panel, on the export's thread.
+void App::ExportQuilt(const fs::path& target, bool overwrite) {
+  if (!model_.lf || quilt_job_.running()) return;
+  const View view = model_.ViewOfFrame();
+  SetStatus("quilt: rendering its views...");
+  quilt_job_.Start([lf = model_.lf, view, target, overwrite]() -> std::string {
+    ViewSession session(lf);
+    const ResolvedView rv = session.Resolve(view);
+    const QuiltLayout layout = QuiltLayoutOf(*FindQuiltPreset("portrait"));
+    const fs::path out = QuiltOutputPath(target, layout);
+    const QuiltCameraOptions co = QuiltCameraOptionsForView(*lf, rv.settings.focal, nullptr);
+    ViewRenderer r = ViewSession::RendererFor(view);
+    if (r == ViewRenderer::kGl || r == ViewRenderer::kGlAccumulate) r = ViewRenderer::kCoherent;
+    const Image quilt = RenderQuilt(*lf, layout, QuiltCameras(*lf, layout, co), rv.settings,
+                                    session.renderer(r), /*show_progress=*/false);
+    WriteOptions w;
+    w.overwrite = overwrite;
+    WriteImage(out, quilt, w);
+    return fmt::format("wrote the quilt {} ({} views converging at {:.4g} spacings)",
+                       out.string(), layout.views(), co.focus_depth);
+  });
 }
 
 }  // namespace drlf::viewer

@@ -34,15 +34,7 @@ void RunQuilt(QuiltCliOptions& opt) {
   if (!opt.aspect.empty()) layout.aspect = ParsePositive("--aspect", opt.aspect, 100);
   ValidateQuiltLayout(layout);
   // The output is a stem: the Looking Glass software reads the grid and aspect from the name.
-  fs::path stem(opt.output);
-  std::string ext = stem.extension().string();
-  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg")
-    stem.replace_extension();
-  else
-    ext = ".png";
-  const fs::path out =
-      stem.parent_path() /
-      (QuiltFileStem(stem.filename().string(), layout.cols, layout.rows, layout.aspect) + ext);
+  const fs::path out = QuiltOutputPath(opt.output, layout);
   CheckImageOutput("-o", out);
 
   CliViewSession session(opt.view,

@@ -136,4 +136,16 @@ Image RenderQuilt(const LightField& lf, const QuiltLayout& layout,
   return quilt;
 }
 
+std::filesystem::path QuiltOutputPath(const std::filesystem::path& output,
+                                      const QuiltLayout& layout) {
+  std::filesystem::path stem = output;
+  std::string ext = stem.extension().string();
+  if (ext == ".png" || ext == ".jpg" || ext == ".jpeg")
+    stem.replace_extension();
+  else
+    ext = ".png";
+  return stem.parent_path() /
+         (QuiltFileStem(stem.filename().string(), layout.cols, layout.rows, layout.aspect) + ext);
+}
+
 }  // namespace drlf

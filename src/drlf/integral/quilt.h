@@ -3,6 +3,7 @@
 // converging on one focal plane, tiled cols x rows with view 0 (the leftmost camera) at the bottom
 // left, in a file named <stem>_qs<cols>x<rows>a<aspect>. drlf reads them back (LoadQuilt).
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,11 @@ struct QuiltLayout {
 QuiltLayout QuiltLayoutOf(const QuiltPreset& preset);
 // Throws InputError for a grid or size that leaves tiles under 2 pixels or a non-positive aspect.
 void ValidateQuiltLayout(const QuiltLayout& layout);
+// The file a quilt of this layout is written to for an output named `output`: its stem with
+// _qs<cols>x<rows>a<aspect> appended (QuiltFileStem: the Looking Glass software reads the grid
+// and aspect from the name), its extension kept when .png, .jpg or .jpeg, else .png.
+std::filesystem::path QuiltOutputPath(const std::filesystem::path& output,
+                                      const QuiltLayout& layout);
 
 struct QuiltCameraOptions {
   // Camera positions along C's s axis, in camera spacings: view 0 at s_min, the last at s_max
