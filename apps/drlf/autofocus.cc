@@ -46,9 +46,13 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
     co.scores.excluded = opt.view.MakeExcluded(lf);
     const ClickFocus f = ClickToFocus(lf, camera, pixel->x(), pixel->y(), stack, co);
     if (!f.found) ThrowInputError("--pixel {}: no camera sees this pixel's ray", opt.pixel);
-    std::printf("pixel (%g, %g): depth %s, disparity %.4g, point (%.4g, %.4g, %.4g)\n", pixel->x(),
-                pixel->y(), FormatDepth(f.depth).c_str(), f.disparity, f.p_world.x(), f.p_world.y(),
-                f.p_world.z());
+    if (lf.disparity_model().depth_known())
+      std::printf("pixel (%g, %g): depth %s, disparity %.4g, point (%.4g, %.4g, %.4g)\n",
+                  pixel->x(), pixel->y(), FormatDepth(f.depth).c_str(), f.disparity, f.p_world.x(),
+                  f.p_world.y(), f.p_world.z());
+    else  // no calibration: the depth and the point are the disparity model's guess
+      std::printf("pixel (%g, %g): disparity %.4g (depth unknown: no calibration)\n", pixel->x(),
+                  pixel->y(), f.disparity);
     std::printf("focus on it: drlf render %s -o focused.png --focus-disparity %.4g\n",
                 opt.input.c_str(), f.disparity);
     return;
@@ -62,19 +66,27 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
   o.show_progress = true;
   const AutoFocusResult r = AutoFocus(lf, camera, stack, o);
   const double top = *std::max_element(r.energy.begin(), r.energy.end());
+  // Depths only where the set states its calibration (DisparityModel::depth_known).
+  const bool known = lf.disparity_model().depth_known();
+  auto depth = [&](size_t k) { return known ? FormatDepth(stack.depth(k)) : std::string("-"); };
   std::printf("plane  depth        disparity  gradient energy\n");
   for (size_t k = 0; k < stack.size(); ++k) {
     const int bar = top > 0 ? static_cast<int>(std::lround(30 * r.energy[k] / top)) : 0;
-    std::printf("%5zu  %-11s  %9.4g  %10.4g %s%s\n", k, FormatDepth(stack.depth(k)).c_str(),
-                stack.disparities[k], r.energy[k], std::string(bar, '#').c_str(),
+    std::printf("%5zu  %-11s  %9.4g  %10.4g %s%s\n", k, depth(k).c_str(), stack.disparities[k],
+                r.energy[k], std::string(bar, '#').c_str(),
                 static_cast<int>(k) == r.best ? "  <- auto-focus" : "");
   }
   std::string best;
   for (int k : r.n_best)
-    best += fmt::format("{}{}", best.empty() ? "" : ", ", FormatDepth(stack.depth(k)));
-  std::printf("auto-focus: depth %s (disparity %.4g); %zu best planes: %s\n",
-              FormatDepth(stack.depth(r.best)).c_str(), stack.disparities[r.best], r.n_best.size(),
-              best.c_str());
+    best += fmt::format("{}{}", best.empty() ? "" : ", ",
+                        known ? depth(k) : fmt::format("{:.4g}", stack.disparities[k]));
+  if (known)
+    std::printf("auto-focus: depth %s (disparity %.4g); %zu best planes: %s\n", depth(r.best).c_str(),
+                stack.disparities[r.best], r.n_best.size(), best.c_str());
+  else
+    std::printf("auto-focus: disparity %.4g (depth unknown: no calibration); %zu best planes at "
+                "disparities %s\n",
+                stack.disparities[r.best], r.n_best.size(), best.c_str());
 }
 
 }  // namespace

@@ -196,6 +196,12 @@ TEST_F(CliTest, InfoOnAShiftOnlySetPrintsNoDepth) {
   EXPECT_TRUE(j["focus_range"]["depths"][1].is_null()) << j.dump(2);
   EXPECT_TRUE(j["focus_range"]["default_depth"].is_null()) << j.dump(2);
   EXPECT_TRUE(j["focus_range"]["default_disparity"].is_number());
+  // drlf autofocus on it: the sweep's table and result in disparity, no depth.
+  r = Run("-q autofocus plain_grid --grid 4x4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("auto-focus: disparity"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("depth unknown: no calibration"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("behind the camera surface"), std::string::npos) << r.out;
   r = Run("info tiny --json");
   ASSERT_EQ(r.status, 0) << r.err;
   j = nlohmann::json::parse(r.out);
