@@ -10,6 +10,7 @@
 
 #include "app.h"
 #include "drlf/image/image_io.h"
+#include "drlf/integral/quilt.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/view/view_file.h"
@@ -79,7 +80,7 @@ std::optional<fs::path> WriteViewAndMap(const fs::path& path, View v, bool overw
 // ---- The window's outputs.
 
 void App::Screenshot(const fs::path& path, bool overwrite) {
-  const Image img = ReadBackBuffer(model_.fb_w, model_.fb_h);
+  const Image img = ReadBackBuffer(win_w_, win_h_);  // the window: the frame and the panels
   try {
     WriteOptions w;
     w.overwrite = overwrite;
@@ -90,7 +91,9 @@ void App::Screenshot(const fs::path& path, bool overwrite) {
   }
 }
 
-void App::ScreenshotNow() { Screenshot(ScreenshotName(), false); }
+// Taken by the frame loop once the exact frame is drawn (a frame drawn before the key may be a
+// preview, and the back buffer after a swap holds none).
+void App::ScreenshotNow() { pending_shot_ = ScreenshotName(); }
 
 void App::SaveView(const fs::path& path, bool overwrite) {
   if (!model_.lf) return;
@@ -182,6 +185,15 @@ void App::SaveStatus(const fs::path& path) {
   j["picked_points"] = picked;
   j["key_views"] = path_.keys.size();
   j["cameras_in_aperture"] = cameras_full_;
+  // The fewest cameras the aperture held over every view shown since the light field opened.
+  j["cameras_in_aperture_min"] = aperture_min_;
+  j["views_checked"] = aperture_checks_;
+  // The layout as the last frame drew it: the frame and every window, in window pixels.
+  j["frame_rect"] = {frame_x_, 0, model_.fb_w, model_.fb_h};
+  OrderedJson windows = OrderedJson::array();
+  for (const UiWindow& w : VisibleWindows())
+    windows.push_back({{"name", w.name}, {"rect", {w.rect.x, w.rect.y, w.rect.w, w.rect.h}}});
+  j["windows"] = windows;
   OrderedJson previews = OrderedJson::array();
   for (const auto& p : previews_)
     previews.push_back({{"scale", p[0]},
@@ -339,6 +351,31 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
     return fmt::format("exported {} frames to {}", n, target.string());
   });
   return true;
+}
+
+// The current view as a Looking Glass quilt (the "portrait" preset, as drlf quilt makes it by
+// default): views along C's s axis converging where the focus meets the central ray, written
+// as <stem>_qs<cols>x<rows>a<aspect>.png beside the name in the panel, on the export's thread.
+void App::ExportQuilt(const fs::path& target, bool overwrite) {
+  if (!model_.lf || quilt_job_.running()) return;
+  const View view = model_.ViewOfFrame();
+  SetStatus("quilt: rendering its views...");
+  quilt_job_.Start([lf = model_.lf, view, target, overwrite]() -> std::string {
+    ViewSession session(lf);
+    const ResolvedView rv = session.Resolve(view);
+    const QuiltLayout layout = QuiltLayoutOf(*FindQuiltPreset("portrait"));
+    const fs::path out = QuiltOutputPath(target, layout);
+    const QuiltCameraOptions co = QuiltCameraOptionsForView(*lf, rv.settings.focal, nullptr);
+    ViewRenderer r = ViewSession::RendererFor(view);
+    if (r == ViewRenderer::kGl || r == ViewRenderer::kGlAccumulate) r = ViewRenderer::kCoherent;
+    const Image quilt = RenderQuilt(*lf, layout, QuiltCameras(*lf, layout, co), rv.settings,
+                                    session.renderer(r), /*show_progress=*/false);
+    WriteOptions w;
+    w.overwrite = overwrite;
+    WriteImage(out, quilt, w);
+    return fmt::format("wrote the quilt {} ({} views converging at {:.4g} spacings)",
+                       out.string(), layout.views(), co.focus_depth);
+  });
 }
 
 }  // namespace drlf::viewer

@@ -81,17 +81,26 @@ void LookInsideView::Release() {
   if (textures_[0]) glDeleteTextures(4, textures_);
 }
 
-void LookInsideView::Draw(int fb_w, int fb_h) {
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(fb_w) - 8, static_cast<float>(fb_h) - 40),
-                          ImGuiCond_Always, ImVec2(1, 1));
+void LookInsideView::Draw(const UiRect& frame) {
+  ImGui::SetNextWindowPos(ImVec2(frame.x + frame.w - 8, frame.y + frame.h - 8),
+                          ImGuiCond_FirstUseEver, ImVec2(1, 1));
   ImGui::Begin("Look inside (I)", &on, ImGuiWindowFlags_AlwaysAutoResize);
+  // Never over the pixel it shows, nor the frame's centre. (The cursor may come onto it: over a
+  // window the cursor moves no look-inside ray, so the window stays to be used.)
+  KeepOff(frame, {{frame.x + static_cast<float>(x), frame.y + static_cast<float>(y)},
+                  {frame.x + 0.5f * frame.w, frame.y + 0.5f * frame.h}});
   if (!look.valid) {
     ImGui::TextUnformatted(look.error.empty() ? "waiting for the exact frame" : look.error.c_str());
     ImGui::End();
     return;
   }
-  auto image = [&](int i, float w, float h) {
-    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])), ImVec2(w, h));
+  // The text wraps at the pictures' width, so the window stays narrower than half the frame
+  // (layout.h keeps it off the frame's centre, which a wider window could not leave).
+  const float w = std::clamp(0.4f * frame.w, 120.0f, 320.0f);
+  const float wrap = std::max(w, static_cast<float>(sizes_[0][0] + sizes_[1][0]) + 8);
+  ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
+  auto image = [&](int i, float iw, float ih) {
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])), ImVec2(iw, ih));
   };
   ImGui::Text("pixel (%.0f, %.0f): %d of %zu cameras see its focal point", x, y, look.cameras_seen,
               look.radiance.valid.size());
@@ -102,8 +111,8 @@ void LookInsideView::Draw(int fb_w, int fb_h) {
   if (look.epi_valid) {
     const EpiSlice& sl = look.epi.slice;
     ImGui::Text("EPI: camera row %d, image row %d (u %.1f marked)", sl.line, sl.pixel, look.epi_u);
-    // Each camera's row drawn 4 pixels tall, the width scaled to 320 pixels.
-    const float w = 320, row_h = 4;
+    // Each camera's row drawn 4 pixels tall, the width scaled to w (at most 320 pixels).
+    const float row_h = 4;
     for (int i = 2; i < 4; ++i) {
       const ImVec2 at = ImGui::GetCursorScreenPos();
       const float h = row_h * sizes_[i][1];
@@ -120,13 +129,14 @@ void LookInsideView::Draw(int fb_w, int fb_h) {
   } else {
     ImGui::TextUnformatted("EPI: the focal point is outside the row's nearest camera");
   }
+  ImGui::PopTextWrapPos();
   ImGui::End();
 }
 
-void LookInsideView::DrawMarker() const {
+void LookInsideView::DrawMarker(float frame_x) const {
   if (!look.valid) return;
   ImDrawList* dl = ImGui::GetForegroundDrawList();
-  const ImVec2 c(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+  const ImVec2 c(frame_x + static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
   dl->AddCircle(c, 6, IM_COL32(255, 220, 0, 255), 16, 1.5f);
   dl->AddLine(ImVec2(c.x - 10, c.y), ImVec2(c.x - 4, c.y), IM_COL32(255, 220, 0, 255), 1.5f);
   dl->AddLine(ImVec2(c.x + 4, c.y), ImVec2(c.x + 10, c.y), IM_COL32(255, 220, 0, 255), 1.5f);

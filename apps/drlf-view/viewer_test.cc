@@ -22,81 +22,10 @@
 #include "drlf/testing/testing.h"
 #include "drlf/view/view_file.h"
 #include "navigation.h"
+#include "viewer_window_testing.h"
 
 namespace drlf::viewer {
 namespace {
-
-namespace fs = std::filesystem;
-using testing::CommandResult;
-using testing::RunCommand;
-using testing::TempDir;
-
-// The viewer's frame in these tests: twice the sample's 160x120 views.
-constexpr int kW = 320, kH = 240;
-
-class ViewerTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (std::string(DRLF_XVFB_RUN).empty())
-      DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_GL",
-                        "xvfb-run is not installed (scripts/setup.sh installs it)");
-    // A small built-in sample: 8x8 views of 160x120, exact depth (src/drlf/synth).
-    const CommandResult r =
-        RunCommand(dir_.path(), DRLF_CLI_BINARY,
-                   "synth -q -o sample --rows 8 --cols 8 --size 160x120 --supersample 1");
-    ASSERT_EQ(r.status, 0) << r.err;
-    sample_ = dir_.path() / "sample";
-  }
-
-  void Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_.path() / name) << text;
-  }
-
-  // Runs drlf-view in a fresh X server of its own.
-  CommandResult Viewer(const std::string& args) {
-    return RunCommand(
-        dir_.path(), DRLF_XVFB_RUN,
-        std::string("-a -s '-screen 0 1280x1024x24' ") + DRLF_VIEW_BINARY + " " + args);
-  }
-
-  // The default desired camera at the window's frame size (what a scripted session shows).
-  static DesiredCamera WindowCamera(const LightField& lf) {
-    DesiredCameraEdit edit;
-    edit.size = std::pair{kW, kH};
-    return MakeDesiredCamera(lf, DesiredCamera::Default(lf), edit);
-  }
-
-  LightField Load() {
-    LoadOptions o;
-    o.show_progress = false;
-    return LoadLightField(sample_, o);
-  }
-
-  nlohmann::json ReadJson(const std::string& name) {
-    return nlohmann::json::parse(testing::ReadTextFile(dir_.path() / name));
-  }
-
-  // The scripted session of actions.json on the sample in a 320x240 window without panels,
-  // saving shot.png, view.json and status.json: it must exit 0 and report no error.
-  void RunScriptedSession(nlohmann::json* status) {
-    const CommandResult r = Viewer(
-        "sample --size 320x240 --no-ui --script actions.json --screenshot shot.png "
-        "--save-view view.json --save-status status.json --exit");
-    ASSERT_EQ(r.status, 0) << r.err;
-    *status = ReadJson("status.json");
-    EXPECT_EQ((*status)["error"], false) << status->dump(2);
-  }
-
-  TempDir dir_;
-  fs::path sample_;
-};
-
-// PSNR of two 8-bit files on their codes (sRGB values in [0, 1]).
-double FilePsnr(const fs::path& a, const fs::path& b) {
-  ReadOptions o;
-  o.encoding = ColorEncoding::kLinear;  // the codes themselves, / 255
-  return Psnr(ReadImage(a, o), ReadImage(b, o));
-}
 
 TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender) {
   // Pan 50 px right and 20 up, dolly 40 px up, D and E once, two wheel notches, then turn right
@@ -122,7 +51,12 @@ TEST_F(ViewerTest, ScriptedSessionMovesTheDocumentedAmountsAndMatchesDrlfRender)
   const Vec3 stz = PositionStz(lf, p.centre());
   EXPECT_NEAR(stz.x(), -50 * kPanSpacingsPerPixel + kKeyStepSpacings, 1e-9);  // -1 + 0.25
   EXPECT_NEAR(stz.y(), 20 * kPanSpacingsPerPixel - kKeyStepSpacings, 1e-9);   // 0.4 - 0.25
-  EXPECT_NEAR(stz.z(), 40 * kDollySpacingsPerPixel, 1e-9);                    // 2
+  // Into the scene: half the way to the focus (the middle of the suggested range) over the
+  // frame's height, from where the drag started (on C).
+  const FocusRange start = SuggestFocusRange(lf);
+  const double focus_distance =
+      lf.disparity_model().DepthFromDisparity(start.MiddleDisparity()) / CameraSpacing(lf);
+  EXPECT_NEAR(stz.z(), 40 * DollySpacingsPerPixel(focus_distance, GridExtent(lf), kH), 1e-9);
   // The right-drag turned the view left by 25 * 0.2 = 5 degrees about the eye (y stays up).
   const Vec3 f = p.forward();
   EXPECT_NEAR(std::atan2(f.x(), f.z()) * 180 / M_PI, -25 * kRotateDegreesPerPixel, 1e-6);
@@ -251,12 +185,13 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
              {{"click", {panel.x, panel.y}}},
              {{"wait", "exact"}},
              {{"drag", {{box.x - 12, box.y - 12}, {box.x + 12, box.y + 12}}}, {"mods", {"ctrl"}}},
-             // Then orbit 10 degrees about the clicked point (O, right-drag).
+             // Then orbit about the focus (the box's plane) under the clicked pixel (O, then a
+             // right-drag from it): no click needed.
              {{"key", "O"}},
-             {{"drag", {{100, 100}, {150, 100}}}, {"button", "right"}}})
+             {{"drag", {{panel.x, panel.y}, {panel.x + 100, panel.y}}}, {"button", "right"}}})
             .dump());
   const CommandResult r = Viewer(
-      "sample --size 320x240 --script actions.json --save-status status.json "
+      "sample --size 320x240 --no-ui --script actions.json --save-status status.json "
       "--save-view view.json --exit");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json status = ReadJson("status.json");
@@ -280,14 +215,16 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
   EXPECT_LE(d, m.DisparityFromDepth(b.point.z() - b.half_size.z()) + step / 2);
   // The view file keeps the last focus: the box's.
   const View saved = ReadViewFile(dir_.path() / "view.json");
-  // The orbit kept the clicked point at the clicked pixel and moved the camera off C's centre.
+  // The orbit kept the focal plane's point under the drag's first pixel at that pixel, and
+  // swung the camera 100 / 320 of the grid's 7 spacings off C's centre.
   ASSERT_TRUE(saved.camera.given);
-  const nlohmann::json& pt = click["point"];
-  const Vec3 p_world(pt[0].get<double>(), pt[1].get<double>(), pt[2].get<double>());
-  const Vec2 seen = *saved.camera.given->projection().Project(p_world);
+  const std::optional<Vec4> pivot = FocalPlane::AtDisparity(lf, d).Intersect(
+      camera.projection().RayThrough(panel.x, panel.y));
+  ASSERT_TRUE(pivot);
+  const Vec2 seen = *saved.camera.given->projection().Project(*pivot);
   EXPECT_NEAR(seen.x(), panel.x, 1e-6);
   EXPECT_NEAR(seen.y(), panel.y, 1e-6);
-  EXPECT_GT(saved.camera.given->projection().centre().norm(), 1.0);
+  EXPECT_NEAR(saved.camera.given->projection().centre().norm(), 100.0 / kW * 7, 0.2);
   const auto* focus = std::get_if<FocusDisparity>(&saved.focus);
   ASSERT_NE(focus, nullptr);
   EXPECT_DOUBLE_EQ(focus->disparity, region["disparity"].get<double>());
@@ -421,7 +358,8 @@ TEST_F(ViewerTest, LookInsideShowsTheRadianceImageAndTheEpiOfTheRayUnderTheCurso
                                                {{"wait", "exact"}}})
                             .dump());
   const CommandResult r = Viewer(fmt::format(
-      "sample --size 320x240 --focus-disparity {:.17g} --script actions.json --save-view view.json "
+      "sample --size 320x240 --no-ui --focus-disparity {:.17g} --script actions.json "
+      "--save-view view.json "
       "--save-status status.json --save-epi epi.pfm --exit",
       d));
   ASSERT_EQ(r.status, 0) << r.err;

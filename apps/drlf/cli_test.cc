@@ -51,6 +51,15 @@ class CliTest : public ::testing::Test {
     return testing::RunCommand(dir_->path(), DRLF_CLI_BINARY, args);
   }
 
+  // The sample's 16 views as shot1.png ... shot16.png in a folder: a plain grid, no calibration.
+  static void PlainGrid(const std::string& name) {
+    const fs::path dir = Path(name);
+    fs::create_directories(dir);
+    for (int k = 0; k < 16; ++k)
+      fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
+                    dir / fmt::format("shot{}.png", k + 1));
+  }
+
   // Nothing with a temporary name is left in the folder after a failure.
   static void ExpectNoTemporaries() {
     for (const auto& e : fs::directory_iterator(dir_->path())) {
@@ -157,16 +166,48 @@ TEST_F(CliTest, LightFieldRendererFolderStatesItsCalibrationAndDefaultView) {
 }
 
 TEST_F(CliTest, SquareCountOfUnnamedViewsWarnsHowToOverride) {
-  const fs::path dir = Path("square");
-  fs::create_directories(dir);
-  for (int k = 0; k < 16; ++k)
-    fs::copy_file(Path(fmt::format("tiny/views/view_{:02d}_{:02d}.png", k / 4, k % 4)),
-                  dir / fmt::format("shot{}.png", k + 1));
+  PlainGrid("square");
   const Result r = Run("info square");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("4 x 4 grid"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("taken as a 4x4 grid, row-major"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("give --grid ROWSxCOLS to override"), std::string::npos) << r.err;
+}
+
+// A plain grid of views states no calibration: info speaks in disparity (pixels per camera
+// spacing) and prints no depth, in text and in JSON; the sample, calibrated, prints depths.
+TEST_F(CliTest, InfoOnAShiftOnlySetPrintsNoDepth) {
+  PlainGrid("plain_grid");
+  Result r = Run("info plain_grid --grid 4x4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("focus range      disparities"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pixels per camera spacing"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the depth of a disparity is unknown"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("depths "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(depth "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("behind the camera surface"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("= d"), std::string::npos) << r.out;
+  r = Run("info plain_grid --grid 4x4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["calibrated"].get<bool>());
+  EXPECT_FALSE(j["disparity_model"]["depth_known"].get<bool>());
+  EXPECT_TRUE(j["focus_range"]["depths"][0].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["depths"][1].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_depth"].is_null()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_disparity"].is_number());
+  // drlf autofocus on it: the sweep's table and result in disparity, no depth.
+  r = Run("-q autofocus plain_grid --grid 4x4");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("auto-focus: disparity"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("depth unknown: no calibration"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("behind the camera surface"), std::string::npos) << r.out;
+  r = Run("info tiny --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["disparity_model"]["depth_known"].get<bool>());
+  EXPECT_TRUE(j["focus_range"]["depths"][0].is_number()) << j.dump(2);
+  EXPECT_TRUE(j["focus_range"]["default_depth"].is_number()) << j.dump(2);
 }
 
 TEST_F(CliTest, RenderWritesPngOfTheRightSize) {
