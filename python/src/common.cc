@@ -179,6 +179,7 @@ std::string KeywordOf(const std::string& parameter) {
   // The keyword the schema row of the parameter names (view/schema.h): a view's field, or an
   // analysis option's. The desired camera's own checks (ValidateDesiredCameraEdit) name its
   // fields bare ("fov_deg" for "camera.fov_deg").
+  if (parameter == "data_cameras.fov_deg") return "data_fov";  // drlf.open's, as --data-fov
   for (const std::string& path : {parameter, "camera." + parameter})
     if (const SchemaField* f = FindFieldInAnySet(path); f && !f->keyword.empty())
       return std::string(f->keyword);

@@ -48,6 +48,13 @@ LoadOptions LoadOptionsFrom(const py::dict& kw) {
       o.pattern = value.cast<std::string>();
     } else if (k == "progress") {
       o.show_progress = value.cast<bool>();
+    } else if (k == "data_fov") {  // pose lists: the library checks it (data_cameras.fov_deg)
+      if (!value.is_none()) o.fov_deg = value.cast<double>();
+    } else if (k == "downscale") {  // LLFF: images_K
+      if (value.is_none()) continue;
+      const int d = value.cast<int>();
+      if (d < 2 || d > 64) ThrowValue("downscale", "expected 2..64, got " + std::to_string(d));
+      o.downscale = d;
     } else {
       throw py::type_error("open() got an unexpected keyword argument '" + k +
                            "' (loader options: format, grid, pattern, progress)");
@@ -322,9 +329,12 @@ void BindFunctions(py::module_& m) {
 path: a folder (Stanford, HCI, old HCI, light-field-renderer, plain grid, or one holding
 lightfield.json), a lightfield.json, an HDF5 file, a quilt, or a .drlfcache (memory-mapped; a
 folder with lightfield.drlfcache beside its manifest is memory-mapped too).
-Loader options (keywords): format ('auto', 'manifest', 'stanford', 'hci', 'hci2013', 'lfr',
-'grid', 'quilt'), grid ('ROWSxCOLS' or (rows, cols)) and pattern (a glob) for plain grids,
-progress (a progress bar on stderr while decoding; default False).
+Posed captures: an LLFF folder (poses_bounds.npy), a COLMAP project (sparse/0) or a pose list
+(poses/*.json; give data_fov). Loader options (keywords): format ('auto', 'manifest',
+'stanford', 'hci', 'hci2013', 'lfr', 'grid', 'quilt', 'llff', 'colmap', 'poses'), grid
+('ROWSxCOLS' or (rows, cols)) and pattern (a glob) for plain grids, data_fov (pose lists: the
+cameras' horizontal field of view, degrees), downscale (LLFF: open images_K), progress (a
+progress bar on stderr while decoding; default False).
 Raises FileNotFoundError when path does not exist, OSError for unreadable or malformed data,
 ValueError for a bad option.)");
   m.def(
