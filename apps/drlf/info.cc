@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,33 @@
 
 namespace drlf::cli {
 namespace {
+
+// How well the camera surface of an unstructured set holds its cameras, in camera spacings: the
+// RMS spread of their (s, t), the RMS distance of their centres from the surface, and the mean
+// angle between their viewing directions and its normal.
+struct SurfaceFit {
+  double spread_s = 0, spread_t = 0, residual = 0, angle_deg = 0;
+};
+SurfaceFit FitOf(const LightField& lf) {
+  SurfaceFit f;
+  const CameraSurface& c = lf.surface();
+  const double spacing = c.s_axis().norm();
+  Vec2 mean = Vec2::Zero();
+  for (const DataCamera& cam : lf.cameras()) mean += cam.st;
+  mean /= static_cast<double>(lf.size());
+  for (const DataCamera& cam : lf.cameras()) {
+    f.spread_s += std::pow(cam.st.x() - mean.x(), 2);
+    f.spread_t += std::pow(cam.st.y() - mean.y(), 2);
+    f.residual += std::pow(c.Distance(cam.centre()) / spacing, 2);
+    f.angle_deg += std::acos(std::clamp(c.normal().dot(cam.projection.forward()), -1.0, 1.0));
+  }
+  const double n = static_cast<double>(lf.size());
+  f.spread_s = std::sqrt(f.spread_s / n);
+  f.spread_t = std::sqrt(f.spread_t / n);
+  f.residual = std::sqrt(f.residual / n);
+  f.angle_deg = f.angle_deg / n * 180.0 / kPi;
+  return f;
+}
 
 struct InfoOptions {
   std::string input;
@@ -91,6 +119,13 @@ void RunInfo(const InfoOptions& opt) {
                     {"s_axis", JsonVec(surface.s_axis())},
                     {"t_axis", JsonVec(surface.t_axis())},
                     {"normal", JsonVec(surface.normal())}};
+    if (!lf.grid()) {
+      const SurfaceFit fit = FitOf(lf);
+      j["surface"]["fit"] = {{"spread_s", fit.spread_s},
+                             {"spread_t", fit.spread_t},
+                             {"residual", fit.residual},
+                             {"view_angle_deg", fit.angle_deg}};
+    }
     nlohmann::json r = {{"index", ref},
                         {"name", ref_cam.name},
                         {"st", JsonVec(ref_cam.st)},
@@ -100,7 +135,8 @@ void RunInfo(const InfoOptions& opt) {
       r["col"] = ref_cam.grid->col;
     }
     j["reference_camera"] = r;
-    j["disparity_model"] = {{"alpha", dm.alpha}, {"beta", dm.beta}, {"depth_known", dm.depth_known()}};
+    j["disparity_model"] = {
+        {"alpha", dm.alpha}, {"beta", dm.beta}, {"depth_known", dm.depth_known()}};
     nlohmann::json f;
     f["source"] = range.source;
     f["disparities"] = {range.near_disparity, range.far_disparity};
@@ -152,6 +188,13 @@ void RunInfo(const InfoOptions& opt) {
   fmt::print("camera surface   origin {}, s axis {}, t axis {}, normal {}\n",
              FormatVec(surface.origin()), FormatVec(surface.s_axis()), FormatVec(surface.t_axis()),
              FormatVec(surface.normal()));
+  if (!lf.grid()) {
+    const SurfaceFit fit = FitOf(lf);
+    fmt::print(
+        "camera layout    {:.3g} x {:.3g} camera spacings (s x t, RMS spread), {:.3g} spacings "
+        "RMS off the surface; views {:.1f} degrees from its normal on average\n",
+        fit.spread_s, fit.spread_t, fit.residual, fit.angle_deg);
+  }
   fmt::print("reference camera {} {}, st ({:.4g}, {:.4g}), centre {}\n", CameraLabel(lf, ref),
              ref_cam.name, ref_cam.st.x(), ref_cam.st.y(), FormatVec(ref_cam.centre()));
   fmt::print("disparity model  {}\n", DisparityModelLine(dm));
@@ -167,8 +210,7 @@ void RunInfo(const InfoOptions& opt) {
     fmt::print("focus range      disparities {:.4g} .. {:.4g}  =  depths {} .. {}  (from the {})\n",
                range.near_disparity, range.far_disparity,
                FormatDepth(dm.DepthFromDisparity(range.near_disparity)),
-               FormatDepth(dm.DepthFromDisparity(range.far_disparity)),
-               range.source);
+               FormatDepth(dm.DepthFromDisparity(range.far_disparity)), range.source);
   }
   fmt::print("                 {}{}\n", range.explanation, range.depths ? "" : " (`drlf sweep`)");
   const std::string aperture_note =
@@ -184,8 +226,8 @@ void RunInfo(const InfoOptions& opt) {
     fmt::print("default focus    disparity {:.4g}, the data set's own{}\n",
                dm.DisparityFromDepth(*lf.default_focus_depth), aperture_note);
   else
-    fmt::print("default focus    disparity {:.4g}{}, the middle of the range in disparity\n", middle,
-               DepthNote(dm, middle));
+    fmt::print("default focus    disparity {:.4g}{}, the middle of the range in disparity\n",
+               middle, DepthNote(dm, middle));
   // Where each quantity came from: the file names, a cfg, a manifest, or guessed.
   const char* labels[] = {"grid",     "positions",   "focal length",
                           "baseline", "depth range", "default focus"};

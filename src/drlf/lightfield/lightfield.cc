@@ -63,6 +63,20 @@ HPlane CameraSurface::ParallelPlaneAtInverseDistance(double q) const {
   return {Vec4(q * normal_.x(), q * normal_.y(), q * normal_.z(), -q * normal_.dot(origin_) - 1.0)};
 }
 
+double CameraSurface::MedianSpacing(const std::vector<Vec3>& centres) {
+  const size_t n = centres.size();
+  if (n < 2) return 1.0;
+  std::vector<double> nn;
+  for (size_t i = 0; i < n; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < n; ++j)
+      if (i != j) best = std::min(best, (centres[i] - centres[j]).norm());
+    nn.push_back(best);
+  }
+  std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
+  return nn[nn.size() / 2] > 0 ? nn[nn.size() / 2] : 1.0;
+}
+
 CameraSurface CameraSurface::Fit(const std::vector<Vec3>& centres,
                                  const std::vector<std::optional<GridIndex>>& grid) {
   const size_t n = centres.size();
@@ -108,18 +122,7 @@ CameraSurface CameraSurface::Fit(const std::vector<Vec3>& centres,
   Mat3 cov = Mat3::Zero();
   for (const auto& c : centres) cov += (c - mean) * (c - mean).transpose();
   Eigen::SelfAdjointEigenSolver<Mat3> es(cov);
-  double spacing = 1.0;
-  if (n >= 2) {
-    std::vector<double> nn;
-    for (size_t i = 0; i < n; ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t j = 0; j < n; ++j)
-        if (i != j) best = std::min(best, (centres[i] - centres[j]).norm());
-      nn.push_back(best);
-    }
-    std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
-    spacing = nn[nn.size() / 2] > 0 ? nn[nn.size() / 2] : 1.0;
-  }
+  const double spacing = MedianSpacing(centres);
   return CameraSurface(mean, es.eigenvectors().col(2) * spacing,
                        es.eigenvectors().col(1) * spacing);
 }

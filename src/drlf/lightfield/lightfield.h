@@ -68,6 +68,9 @@ class CameraSurface {
   // grid indices: a PCA plane, spacing from the median nearest-neighbour distance.
   static CameraSurface Fit(const std::vector<Vec3>& centres,
                            const std::vector<std::optional<GridIndex>>& grid);
+  // The camera spacing of centres off any grid: the median distance from a centre to its nearest
+  // neighbour (1 for fewer than two centres or coinciding ones).
+  static double MedianSpacing(const std::vector<Vec3>& centres);
 
  private:
   Vec3 origin_ = Vec3::Zero();

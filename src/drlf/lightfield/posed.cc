@@ -122,18 +122,7 @@ CameraSurface FitPosedSurface(const std::vector<PosedView>& views, const std::st
     normal = es.eigenvectors().col(0);
     if (normal.dot(forward) < 0) normal = -normal;
   }
-  double spacing = 1;
-  if (n >= 2) {
-    std::vector<double> nn;
-    for (size_t i = 0; i < n; ++i) {
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t j = 0; j < n; ++j)
-        if (i != j) best = std::min(best, (centres[i] - centres[j]).norm());
-      nn.push_back(best);
-    }
-    std::nth_element(nn.begin(), nn.begin() + nn.size() / 2, nn.end());
-    if (nn[nn.size() / 2] > 0) spacing = nn[nn.size() / 2];
-  }
+  const double spacing = CameraSurface::MedianSpacing(centres);
   Vec3 s = right - right.dot(normal) * normal;
   if (s.norm() < 1e-6) s = normal.unitOrthogonal();
   s.normalize();
