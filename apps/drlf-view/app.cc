@@ -256,8 +256,8 @@ void App::PollJobs() {
     }
   }
   std::string exported;
-  if (quilt_job_.Poll(&exported, &error)) SetStatus(error.empty() ? exported : "quilt: " + error,
-                                                    !error.empty());
+  if (quilt_job_.Poll(&exported, &error))
+    SetStatus(error.empty() ? exported : "quilt: " + error, !error.empty());
   if (path_.export_job.Poll(&exported, &error)) {
     if (!error.empty())
       SetStatus("export: " + error, true);
@@ -447,8 +447,7 @@ void App::UploadFrame(const RenderResult& r) {
 
 void App::UpdateLayout() {
   glfwGetFramebufferSize(window_, &win_w_, &win_h_);
-  const float panel =
-      panel_collapsed_ ? kCollapsedPanelWidth : ClampPanelWidth(panel_w_, win_w_);
+  const float panel = panel_collapsed_ ? kCollapsedPanelWidth : ClampPanelWidth(panel_w_, win_w_);
   frame_x_ = show_ui_ ? std::min(static_cast<int>(std::lround(panel)), std::max(0, win_w_ - 1)) : 0;
   model_.fb_w = std::max(1, win_w_ - frame_x_);
   model_.fb_h = std::max(1, win_h_);
@@ -505,7 +504,8 @@ bool App::StepScript() {
   }
   // P waits for the exact frame, as the window's key does (pending_shot_).
   if (e.type == T::kKey && !ExactOnScreen())
-    if (const KeyAction* a = FindKeyAction(e.key, e.mods); a && std::string(a->name) == "screenshot")
+    if (const KeyAction* a = FindKeyAction(e.key, e.mods);
+        a && std::string(a->name) == "screenshot")
       return true;
   switch (e.type) {
     // As the window's callbacks: a press on a widget is the widget's, a release always the app's.

@@ -105,8 +105,8 @@ int App::RunBench() {
 void App::BenchAutoFocus() {
   ViewModel& m = model_;
   const DesiredCamera camera = m.FrameCamera();
-  const PlaneStack stack = PlanesByDisparity(*m.lf, m.range.near_disparity, m.range.far_disparity,
-                                             kAutoFocusPlanes);
+  const PlaneStack stack =
+      PlanesByDisparity(*m.lf, m.range.near_disparity, m.range.far_disparity, kAutoFocusPlanes);
   AutoFocusOptions o =
       ViewerAutoFocusOptions(PixelRegion{0, 0, m.fb_w, m.fb_h}, m.view.aperture.vignetting, {});
   const std::optional<AutoFocusSubsample> sub = o.subsample;

@@ -121,8 +121,8 @@ void App::StartDrag(double x, double y) {
   const double distance = (*m.pivot - m.nav.centre()).norm() / spacing;
   drag_rate_ = OrbitDegreesPerPixel(distance, extent, m.fb_w);
   SetStatus(fmt::format(
-      "rotating about the focal surface's point under ({:.0f}, {:.0f}), {:.4g} spacings away", x,
-      y, distance));
+      "rotating about the focal surface's point under ({:.0f}, {:.0f}), {:.4g} spacings away", x, y,
+      distance));
 }
 
 // After every change of the view: whether the frame's central ray still crosses C where the

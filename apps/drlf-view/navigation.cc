@@ -136,9 +136,9 @@ double OrbitDegreesPerPixel(double distance, double extent, int width) {
 }
 
 double DollySpacingsPerPixel(double focus_distance, double extent, int height) {
-  const double d =
-      std::isfinite(focus_distance) ? std::clamp(std::abs(focus_distance), extent, 100 * extent)
-                                    : 10 * extent;
+  const double d = std::isfinite(focus_distance)
+                       ? std::clamp(std::abs(focus_distance), extent, 100 * extent)
+                       : 10 * extent;
   return kDollyFocusFractionPerWindow * d / std::max(1, height);
 }
 

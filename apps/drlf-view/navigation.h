@@ -22,8 +22,8 @@ inline constexpr double kRotateDegreesPerPixel = 0.2;  // right-drag about the e
 // Shift + vertical drag: a drag over the window's height moves the camera this fraction of the
 // distance to the focus (DollySpacingsPerPixel).
 inline constexpr double kDollyFocusFractionPerWindow = 0.5;
-inline constexpr double kKeyStepSpacings = 0.25;        // W A S D Q E, one press
-inline constexpr double kKeyStepDegrees = 2.0;          // arrow keys, one press
+inline constexpr double kKeyStepSpacings = 0.25;  // W A S D Q E, one press
+inline constexpr double kKeyStepDegrees = 2.0;    // arrow keys, one press
 // , and . : the data cameras' focal length (Section 9.2) times 2^(-1/8) or 2^(1/8), one press.
 inline const double kDataFocalStep = std::exp2(1.0 / 8);
 

@@ -373,8 +373,8 @@ void App::ExportQuilt(const fs::path& target, bool overwrite) {
     WriteOptions w;
     w.overwrite = overwrite;
     WriteImage(out, quilt, w);
-    return fmt::format("wrote the quilt {} ({} views converging at {:.4g} spacings)",
-                       out.string(), layout.views(), co.focus_depth);
+    return fmt::format("wrote the quilt {} ({} views converging at {:.4g} spacings)", out.string(),
+                       layout.views(), co.focus_depth);
   });
 }
 

@@ -100,7 +100,8 @@ void LookInsideView::Draw(const UiRect& frame) {
   const float wrap = std::max(w, static_cast<float>(sizes_[0][0] + sizes_[1][0]) + 8);
   ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + wrap);
   auto image = [&](int i, float iw, float ih) {
-    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])), ImVec2(iw, ih));
+    ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(textures_[i])),
+                 ImVec2(iw, ih));
   };
   ImGui::Text("pixel (%.0f, %.0f): %d of %zu cameras see its focal point", x, y, look.cameras_seen,
               look.radiance.valid.size());

@@ -183,12 +183,11 @@ void App::DrawFocusSection() {
   // Depth only where the set states its calibration (DisparityModel::depth_known).
   const DisparityModel& dm = m.lf->disparity_model();
   if (!plane)
-    ImGui::TextDisabled("the focus is the %s", m.focus_mode == FocusMode::kMap ? "depth map"
-                                               : m.focus_mode == FocusMode::kPlaneSet
-                                                   ? "multi-focal set"
-                                               : m.focus_mode == FocusMode::kPoints
-                                                   ? "three-point plane"
-                                                   : "view file's surface");
+    ImGui::TextDisabled("the focus is the %s",
+                        m.focus_mode == FocusMode::kMap        ? "depth map"
+                        : m.focus_mode == FocusMode::kPlaneSet ? "multi-focal set"
+                        : m.focus_mode == FocusMode::kPoints   ? "three-point plane"
+                                                               : "view file's surface");
   else if (dm.depth_known()) {
     // The focus distance in the data's own (world) units, editable: Enter focuses there.
     float z = static_cast<float>(dm.DepthFromDisparity(m.focus_disparity));
@@ -398,14 +397,14 @@ void App::DrawStats() {
   } else {
     const bool exact = shown_scale_ == 1.0 && shown_stride_ == 1;
     ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
-    ImGui::TextWrapped(
-        "%s%s%s | frame %.1f ms | render %.1f ms%s", ToString(model_.view.renderer).c_str(),
-        render_path_.empty() ? "" : " ", render_path_.c_str(), frame_ms_, last_render_ms_,
-        shown_gen_ == 0 ? " | rendering"
-        : exact         ? (shown_gen_ == model_.generation ? " | exact" : "")
-                        : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
-                              shown_stride_ > 1 ? ", 1/4 cameras" : "")
-                      .c_str());
+    ImGui::TextWrapped("%s%s%s | frame %.1f ms | render %.1f ms%s",
+                       ToString(model_.view.renderer).c_str(), render_path_.empty() ? "" : " ",
+                       render_path_.c_str(), frame_ms_, last_render_ms_,
+                       shown_gen_ == 0 ? " | rendering"
+                       : exact         ? (shown_gen_ == model_.generation ? " | exact" : "")
+                                       : fmt::format(" | preview {:.0f}%{}", 100 * shown_scale_,
+                                             shown_stride_ > 1 ? ", 1/4 cameras" : "")
+                                     .c_str());
     ImGui::PopStyleColor();
   }
 }

@@ -350,9 +350,8 @@ void ViewModel::BackToData() {
   }
   auto move_to = [&](const Vec2& target) {
     const Vec2 d = target - *st;
-    nav.MoveInCameraFrame(nav.rotation() * (d.x() * lf->surface().s_axis() +
-                                            d.y() * lf->surface().t_axis()),
-                          1.0);
+    nav.MoveInCameraFrame(
+        nav.rotation() * (d.x() * lf->surface().s_axis() + d.y() * lf->surface().t_axis()), 1.0);
   };
   const NavCamera before = nav;
   const Vec2 inside = st->cwiseMax(lo).cwiseMin(hi);

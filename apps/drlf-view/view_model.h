@@ -192,7 +192,7 @@ struct ViewModel {
   char aperture_field[1024] = "";  // the image aperture's file
 
   bool rotate_about_point = false;  // right-drag orbits pivot (Fig. 9-1's "Rotate About...")
-  std::optional<Vec3> pivot;        // the focal surface's point under the cursor at the drag's start
+  std::optional<Vec3> pivot;  // the focal surface's point under the cursor at the drag's start
 };
 
 }  // namespace drlf::viewer
