@@ -77,8 +77,9 @@ TEST_F(ViewerTest, LeavingTheDataIsSaidAndOneKeyComesBack) {
   const nlohmann::json status = ReadJson("status.json");
   bool left = false;
   for (const auto& m : status["messages"])
-    left |= m.get<std::string>().find("left the data: no camera in the aperture (Home brings it "
-                                      "back)") != std::string::npos;
+    left |= m.get<std::string>().find(
+                "left the data: no camera in the aperture (Home brings it "
+                "back)") != std::string::npos;
   EXPECT_TRUE(left) << status["messages"].dump(2);
   EXPECT_EQ(status["cameras_in_aperture_min"], 0);
   EXPECT_GT(status["cameras_in_aperture"].get<int>(), 0) << status.dump(2);
@@ -126,11 +127,11 @@ TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
     EXPECT_EQ(status["error"], false) << status.dump(2);
     EXPECT_EQ(status["focus_type"], "disparity_map") << status.dump(2);
   }
-  const CommandResult plane = RunCommand(
-      dir_.path(), DRLF_CLI_BINARY,
-      fmt::format("render -q {} --size 256x256 --aperture disc --aperture-size 8 "
-                  "--focus-disparity -0.25 -o plane.png",
-                  knights.string()));
+  const CommandResult plane =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                 fmt::format("render -q {} --size 256x256 --aperture disc --aperture-size 8 "
+                             "--focus-disparity -0.25 -o plane.png",
+                             knights.string()));
   ASSERT_EQ(plane.status, 0) << plane.err;
   EXPECT_GT(FilePsnr(dir_.path() / "minus.png", dir_.path() / "plane.png"), 40.0);
   const PixelRegion near = kNearKnights;

@@ -218,8 +218,8 @@ TEST_F(ViewerTest, ClickToFocusAndRectangleAutoFocusFindTheObjectsDepth) {
   // The orbit kept the focal plane's point under the drag's first pixel at that pixel, and
   // swung the camera 100 / 320 of the grid's 7 spacings off C's centre.
   ASSERT_TRUE(saved.camera.given);
-  const std::optional<Vec4> pivot = FocalPlane::AtDisparity(lf, d).Intersect(
-      camera.projection().RayThrough(panel.x, panel.y));
+  const std::optional<Vec4> pivot =
+      FocalPlane::AtDisparity(lf, d).Intersect(camera.projection().RayThrough(panel.x, panel.y));
   ASSERT_TRUE(pivot);
   const Vec2 seen = *saved.camera.given->projection().Project(*pivot);
   EXPECT_NEAR(seen.x(), panel.x, 1e-6);
@@ -357,11 +357,11 @@ TEST_F(ViewerTest, LookInsideShowsTheRadianceImageAndTheEpiOfTheRayUnderTheCurso
                                                {{"key", "I"}},
                                                {{"wait", "exact"}}})
                             .dump());
-  const CommandResult r = Viewer(fmt::format(
-      "sample --size 320x240 --no-ui --focus-disparity {:.17g} --script actions.json "
-      "--save-view view.json "
-      "--save-status status.json --save-epi epi.pfm --exit",
-      d));
+  const CommandResult r = Viewer(
+      fmt::format("sample --size 320x240 --no-ui --focus-disparity {:.17g} --script actions.json "
+                  "--save-view view.json "
+                  "--save-status status.json --save-epi epi.pfm --exit",
+                  d));
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json status = ReadJson("status.json");
   ASSERT_TRUE(status.contains("look_inside")) << status.dump(2);

@@ -81,12 +81,13 @@ void RunAutofocus(AutofocusCommandOptions& opt) {
     best += fmt::format("{}{}", best.empty() ? "" : ", ",
                         known ? depth(k) : fmt::format("{:.4g}", stack.disparities[k]));
   if (known)
-    std::printf("auto-focus: depth %s (disparity %.4g); %zu best planes: %s\n", depth(r.best).c_str(),
-                stack.disparities[r.best], r.n_best.size(), best.c_str());
+    std::printf("auto-focus: depth %s (disparity %.4g); %zu best planes: %s\n",
+                depth(r.best).c_str(), stack.disparities[r.best], r.n_best.size(), best.c_str());
   else
-    std::printf("auto-focus: disparity %.4g (depth unknown: no calibration); %zu best planes at "
-                "disparities %s\n",
-                stack.disparities[r.best], r.n_best.size(), best.c_str());
+    std::printf(
+        "auto-focus: disparity %.4g (depth unknown: no calibration); %zu best planes at "
+        "disparities %s\n",
+        stack.disparities[r.best], r.n_best.size(), best.c_str());
 }
 
 }  // namespace

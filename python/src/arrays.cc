@@ -50,7 +50,8 @@ std::vector<std::vector<py::array>> ViewGrid(const py::handle& views) {
       if (!py::isinstance<py::sequence>(row) || py::isinstance<py::array>(row) ||
           py::isinstance<py::str>(row))
         ThrowValue("views", "expected a list of rows, each a list of (H, W, C) arrays; row " +
-                                std::to_string(r) + " is " + py::repr(row.get_type()).cast<std::string>());
+                                std::to_string(r) + " is " +
+                                py::repr(row.get_type()).cast<std::string>());
       grid.emplace_back();
       const auto cols = py::reinterpret_borrow<py::sequence>(row);
       for (size_t c = 0; c < cols.size(); ++c)
@@ -58,9 +59,10 @@ std::vector<std::vector<py::array>> ViewGrid(const py::handle& views) {
             as_view(cols[c], "view (" + std::to_string(r) + ", " + std::to_string(c) + ")"));
     }
   } else {
-    throw py::type_error("from_arrays(): views: expected a (rows, cols, H, W, C) array or a list "
-                         "of rows of (H, W, C) arrays, got " +
-                         py::repr(views.get_type()).cast<std::string>());
+    throw py::type_error(
+        "from_arrays(): views: expected a (rows, cols, H, W, C) array or a list "
+        "of rows of (H, W, C) arrays, got " +
+        py::repr(views.get_type()).cast<std::string>());
   }
   if (grid.empty() || grid[0].empty()) ThrowValue("views", "expected at least one view");
   for (size_t r = 0; r < grid.size(); ++r)
@@ -112,9 +114,8 @@ Projection GivenProjection(const py::handle& projections, int rows, int cols, in
   const bool flat_shape =
       p && p.ndim() == 3 && p.shape(0) == rows * cols && p.shape(1) == 3 && p.shape(2) == 4;
   if (!grid_shape && !flat_shape)
-    ThrowValue("projections", "expected a (" + std::to_string(rows) + ", " +
-                                  std::to_string(cols) + ", 3, 4) or (" +
-                                  std::to_string(rows * cols) +
+    ThrowValue("projections", "expected a (" + std::to_string(rows) + ", " + std::to_string(cols) +
+                                  ", 3, 4) or (" + std::to_string(rows * cols) +
                                   ", 3, 4) array of pixel_from_world matrices");
   const double* m = p.data() + 12 * (static_cast<ssize_t>(r) * cols + c);
   Mat34 P;
@@ -141,7 +142,8 @@ double PositiveNumber(const py::handle& v, const std::string& what, const char* 
                          py::repr(v.get_type()).cast<std::string>());
   const double x = v.cast<double>();
   if (!std::isfinite(x) || x <= 0)
-    ThrowValue(what, std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
+    ThrowValue(what,
+               std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
   return x;
 }
 
@@ -164,15 +166,13 @@ std::shared_ptr<PyLightField> FromArrays(const py::object& views, const py::obje
       ThrowValue("encoding", "expected 'srgb' or 'linear', got '" + *encoding_name + "'");
   }
   if (!projections.is_none() && (!baseline.is_none() || !focal_length.is_none()))
-    throw py::type_error(
-        "from_arrays(): give projections, or baseline and focal_length, not both");
+    throw py::type_error("from_arrays(): give projections, or baseline and focal_length, not both");
   const double spacing =
       baseline.is_none() ? 1.0 : PositiveNumber(baseline, "baseline", "a camera spacing > 0");
   const std::optional<double> focal =
-      focal_length.is_none()
-          ? std::nullopt
-          : std::optional<double>(
-                PositiveNumber(focal_length, "focal_length", "a focal length in pixels > 0"));
+      focal_length.is_none() ? std::nullopt
+                             : std::optional<double>(PositiveNumber(
+                                   focal_length, "focal_length", "a focal length in pixels > 0"));
 
   std::vector<DataCamera> cameras;
   const GridShape grid{rows, cols};
@@ -259,8 +259,8 @@ py::array Array(const py::object& self) {
   });
   if (!same_format) ThrowValue("array", "the views differ in pixel format or channels");
   if (const auto step = EvenSpacing(lf)) {
-    const std::vector<ssize_t> strides = {*step * g->cols, *step, bpc * im0.width() * im0.channels(),
-                                          bpc * im0.channels(), bpc};
+    const std::vector<ssize_t> strides = {
+        *step * g->cols, *step, bpc * im0.width() * im0.channels(), bpc * im0.channels(), bpc};
     py::array a(first.dtype(), shape, strides, im0.raw(), self);
     py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return a;

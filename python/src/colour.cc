@@ -39,8 +39,10 @@ py::array_t<float> ToLinear(const py::handle& values) {
                                  [lut](uint16_t v) { return lut[v]; }));
   }
   if (a.dtype().kind() != 'f')
-    throw py::type_error("to_linear(): expected uint8 or uint16 sRGB codes or float sRGB values in "
-                         "[0, 1], got " + DtypeName(a));
+    throw py::type_error(
+        "to_linear(): expected uint8 or uint16 sRGB codes or float sRGB values in "
+        "[0, 1], got " +
+        DtypeName(a));
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   return Map(f, std::make_pair(static_cast<const float*>(nullptr),
                                [](float v) { return SrgbToLinear(v); }));
@@ -50,11 +52,11 @@ py::array_t<float> ToSrgb(const py::handle& values) {
   py::array a = py::array::ensure(values);
   if (!a) throw py::type_error("to_srgb(): expected an array of linear values");
   if (a.dtype().kind() != 'f')
-    throw py::type_error(
-        "to_srgb(): expected float linear values, got " + DtypeName(a) +
-        (a.dtype().kind() == 'u' ? " codes, which are already encoded (a view of an 'srgb' light "
-                                   "field: show it as it is, or drlf.to_linear() it first)"
-                                 : ""));
+    throw py::type_error("to_srgb(): expected float linear values, got " + DtypeName(a) +
+                         (a.dtype().kind() == 'u'
+                              ? " codes, which are already encoded (a view of an 'srgb' light "
+                                "field: show it as it is, or drlf.to_linear() it first)"
+                              : ""));
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
   return Map(f, std::make_pair(static_cast<const float*>(nullptr),
                                [](float v) { return LinearToSrgb(v); }));

@@ -1,9 +1,9 @@
 #include "common.h"
 
-#include <csignal>
 #include <climits>
-#include <mutex>
+#include <csignal>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include "drlf/lightfield/cache.h"

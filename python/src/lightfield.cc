@@ -362,9 +362,10 @@ to bottom. OSError naming the file when it cannot be read.)");
         const char kind = array.dtype().kind();
         if (kind != 'f' && !array.dtype().is(py::dtype::of<uint8_t>()) &&
             !array.dtype().is(py::dtype::of<uint16_t>()))
-          throw py::type_error("write_image(): image: expected float linear values or uint8 / "
-                               "uint16 sRGB codes, got " +
-                               py::str(array.dtype()).cast<std::string>());
+          throw py::type_error(
+              "write_image(): image: expected float linear values or uint8 / "
+              "uint16 sRGB codes, got " +
+              py::str(array.dtype()).cast<std::string>());
         Image image = kind == 'f' ? FloatImageFromArray(array, "image")
                                   : ImageFromArray(array, "image", ColorEncoding::kSRGB);
         WriteOptions o;

@@ -16,7 +16,8 @@ std::unique_ptr<ThreadLimit> g_thread_limit;
 
 // The function behind a class attribute (a method, a static method), or nullptr for others.
 PyObject* FunctionOf(PyObject* attribute) {
-  if (PyInstanceMethod_Check(attribute)) attribute = PyInstanceMethod_GET_FUNCTION(attribute);
+  if (PyInstanceMethod_Check(attribute))
+    attribute = PyInstanceMethod_GET_FUNCTION(attribute);
   else if (PyObject_TypeCheck(attribute, &PyStaticMethod_Type))
     attribute = py::handle(attribute).attr("__func__").ptr();
   return PyCFunction_Check(attribute) ? attribute : nullptr;
@@ -72,7 +73,8 @@ PYBIND11_MODULE(_drlf, m) {
   m.def(
       "_install_text_signatures",
       [m](const py::function& rewrite) mutable { InstallTextSignatures(m, rewrite); },
-      py::arg("rewrite"), "Gives every function and class of the core its text signature "
+      py::arg("rewrite"),
+      "Gives every function and class of the core its text signature "
       "(drlf/_signatures.py; called once by drlf/__init__.py).");
   m.def(
       "set_threads",

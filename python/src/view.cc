@@ -4,8 +4,8 @@
 
 #include <chrono>
 #include <climits>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <mutex>
 
 #include "common.h"
@@ -55,7 +55,8 @@ Vec2 Vector2(const py::handle& v, const std::string& what) {
 int Int(const py::handle& v, const std::string& what) {
   const auto i = IndexOf(v);
   if (!i) ThrowValue(what, "expected an integer, got " + py::repr(v).cast<std::string>());
-  if (*i < INT_MIN || *i > INT_MAX) ThrowValue(what, "expected an integer, got " + std::to_string(*i));
+  if (*i < INT_MIN || *i > INT_MAX)
+    ThrowValue(what, "expected an integer, got " + std::to_string(*i));
   return static_cast<int>(*i);
 }
 
@@ -127,8 +128,8 @@ void CheckFilterWeights(const Image& filter) {
         const std::string at = " at (" + std::to_string(y) + ", " + std::to_string(x) + ")";
         if (!std::isfinite(w))
           ThrowValue("aperture", "the filter array has " +
-                                     std::string(std::isnan(w) ? "NaN" : "an infinite value") +
-                                     at + ": expected finite weights >= 0");
+                                     std::string(std::isnan(w) ? "NaN" : "an infinite value") + at +
+                                     ": expected finite weights >= 0");
         if (w < 0)
           ThrowValue("aperture", "the filter array has a negative weight, " +
                                      py::repr(py::float_(w)).cast<std::string>() + "," + at +
@@ -437,9 +438,8 @@ View WithArrays(View v, const ViewArrays& arrays) {
 
 bool SamePixels(const std::shared_ptr<const Image>& a, const std::shared_ptr<const Image>& b) {
   if (!a || !b) return a == b;
-  return a->width() == b->width() && a->height() == b->height() &&
-         a->channels() == b->channels() && a->format() == b->format() &&
-         std::memcmp(a->raw(), b->raw(), a->size_bytes()) == 0;
+  return a->width() == b->width() && a->height() == b->height() && a->channels() == b->channels() &&
+         a->format() == b->format() && std::memcmp(a->raw(), b->raw(), a->size_bytes()) == 0;
 }
 
 bool ViewsEqual(const PyView& a, const PyView& b) {
@@ -628,7 +628,8 @@ View.load reads a file): View.from_dict(v.to_dict()) == v for a view with an ape
       .def(
           "__eq__",
           [](const PyView& a, const py::object& b) -> py::object {
-            if (!py::isinstance<PyView>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            if (!py::isinstance<PyView>(b))
+              return py::reinterpret_borrow<py::object>(Py_NotImplemented);
             return py::bool_(ViewsEqual(a, b.cast<const PyView&>()));
           },
           py::arg("other"), R"(Whether two views render the same: every field equal, arrays by

@@ -16,8 +16,9 @@ namespace {
 // view when it is smaller than the lattice).
 std::vector<PixelRegion> SubsampleTiles(const AutoFocusSubsample& s, int w, int h) {
   if (s.tiles_x < 1 || s.tiles_y < 1 || s.tile < 3 || s.coarse_step < 1)
-    ThrowInvalidArgument("AutoFocus: a subsample needs >= 1 tile each way, tiles of >= 3 pixels "
-                         "and a coarse step >= 1");
+    ThrowInvalidArgument(
+        "AutoFocus: a subsample needs >= 1 tile each way, tiles of >= 3 pixels "
+        "and a coarse step >= 1");
   if (s.tiles_x * s.tile >= w || s.tiles_y * s.tile >= h) return {PixelRegion{0, 0, w, h}};
   std::vector<PixelRegion> tiles;
   for (int j = 0; j < s.tiles_y; ++j)

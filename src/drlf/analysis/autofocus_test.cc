@@ -169,10 +169,11 @@ void ExpectSubsampleMatchesExhaustive(const LightField& lf, const DesiredCamera&
   const AutoFocusResult fast = AutoFocus(lf, cam, stack, o);
   int scored = 0;
   for (const double e : fast.energy) scored += std::isfinite(e);
-  std::printf("%s: exhaustive plane %d (disparity %.3f), subsampled plane %d (disparity %.3f), "
-              "%d of %d planes scored\n",
-              name, full.best, stack.disparities[full.best], fast.best,
-              stack.disparities[fast.best], scored, kAutoFocusPlanes);
+  std::printf(
+      "%s: exhaustive plane %d (disparity %.3f), subsampled plane %d (disparity %.3f), "
+      "%d of %d planes scored\n",
+      name, full.best, stack.disparities[full.best], fast.best, stack.disparities[fast.best],
+      scored, kAutoFocusPlanes);
   EXPECT_LE(std::abs(fast.best - full.best), 1) << name;
   EXPECT_LE(scored, kAutoFocusPlanes / 2) << name;
   ASSERT_FALSE(fast.n_best.empty());
@@ -181,8 +182,8 @@ void ExpectSubsampleMatchesExhaustive(const LightField& lf, const DesiredCamera&
 
 TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheSample) {
   const SyntheticLightField& s = testing::SmallSample();
-  ExpectSubsampleMatchesExhaustive(
-      s.lf, DesiredCamera::OfDataCamera(s.lf, s.lf.CameraAt(3, 3)), "sample");
+  ExpectSubsampleMatchesExhaustive(s.lf, DesiredCamera::OfDataCamera(s.lf, s.lf.CameraAt(3, 3)),
+                                   "sample");
 }
 
 TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheKnights) {

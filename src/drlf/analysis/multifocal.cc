@@ -40,7 +40,7 @@ std::string ScoredPlaneSet::Describe() const {
   for (size_t i = 0; i < volume.size(); ++i) {
     const double q = i < volume.inverse_depths.size() ? volume.inverse_depths[i] : 0;
     const std::string z = i >= volume.inverse_depths.size() ? fmt::format("plane {}", i)
-                          : known ? FormatDepth(1.0 / q)
+                          : known                           ? FormatDepth(1.0 / q)
                                   : fmt::format("{:.4g}", model.DisparityFromInverseDistance(q));
     depths += (i ? ", " : "") + z;
   }

@@ -31,33 +31,34 @@ SceneSide FindSceneSide(const FocalSurface& focal, const ArrayPlacement& placeme
   const Vec3 into = placement.rotation.row(2).transpose();
   const Ray axis{placement.centre, into};
   return std::visit(
-      Overloaded{
-          [&](const FocalPlane& plane) {
-            const double lambda = plane.plane().Lambda(axis);
-            return std::isfinite(lambda) && lambda < 0 ? SceneSide::kInFront : SceneSide::kBehind;
-          },
-          // A focal surface set: the side of its plane nearest the sheet along the sheet's axis
-          // (the plane the sheet sits on when it is placed on the focus).
-          [&](const std::shared_ptr<const FocalSurfaceSet>& set) {
-            size_t nearest = 0;
-            double best = std::numeric_limits<double>::infinity();
-            for (size_t k = 0; k < set->size(); ++k) {
-              const double lambda = std::abs(set->plane(k).plane().Lambda(axis));
-              if (lambda < best) {
-                best = lambda;
-                nearest = k;
-              }
-            }
-            return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
-          },
-          // A depth map: the side of the point its reference camera sees at the middle of its
-          // inverse depths (homogeneous: it may lie at infinity or beyond).
-          [&](const std::shared_ptr<const DepthMapSurface>& map) {
-            const Vec4 x = map->PointAt(0.5 * (map->width() - 1), 0.5 * (map->height() - 1),
-                                        0.5 * (map->min_inverse_depth() + map->max_inverse_depth()));
-            const double side = into.dot(x.head<3>() - x.w() * placement.centre);
-            return (x.w() < 0 ? -side : side) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
-          }},
+      Overloaded{[&](const FocalPlane& plane) {
+                   const double lambda = plane.plane().Lambda(axis);
+                   return std::isfinite(lambda) && lambda < 0 ? SceneSide::kInFront
+                                                              : SceneSide::kBehind;
+                 },
+                 // A focal surface set: the side of its plane nearest the sheet along the sheet's
+                 // axis (the plane the sheet sits on when it is placed on the focus).
+                 [&](const std::shared_ptr<const FocalSurfaceSet>& set) {
+                   size_t nearest = 0;
+                   double best = std::numeric_limits<double>::infinity();
+                   for (size_t k = 0; k < set->size(); ++k) {
+                     const double lambda = std::abs(set->plane(k).plane().Lambda(axis));
+                     if (lambda < best) {
+                       best = lambda;
+                       nearest = k;
+                     }
+                   }
+                   return FindSceneSide(FocalSurface(set->plane(nearest)), placement);
+                 },
+                 // A depth map: the side of the point its reference camera sees at the middle of
+                 // its inverse depths (homogeneous: it may lie at infinity or beyond).
+                 [&](const std::shared_ptr<const DepthMapSurface>& map) {
+                   const Vec4 x =
+                       map->PointAt(0.5 * (map->width() - 1), 0.5 * (map->height() - 1),
+                                    0.5 * (map->min_inverse_depth() + map->max_inverse_depth()));
+                   const double side = into.dot(x.head<3>() - x.w() * placement.centre);
+                   return (x.w() < 0 ? -side : side) < 0 ? SceneSide::kInFront : SceneSide::kBehind;
+                 }},
       focal);
 }
 

@@ -239,8 +239,8 @@ TEST(RayTrace, AConstantDisparityMapOfAnySignIsThePlaneAtThatDisparity) {
     for (int y = 0; y < 40; ++y)
       for (int x = 0; x < 48; ++x)
         for (int ch = 0; ch < 3; ++ch)
-          worst = std::max(worst, static_cast<double>(std::abs(mapped.at(x, y, ch) -
-                                                               plane.at(x, y, ch))));
+          worst = std::max(worst,
+                           static_cast<double>(std::abs(mapped.at(x, y, ch) - plane.at(x, y, ch))));
     EXPECT_LT(worst, 1e-4) << "disparity " << d;
   }
   // A map of holes only is refused; one finite (negative) disparity is enough.

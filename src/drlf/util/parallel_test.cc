@@ -22,13 +22,12 @@ TEST(Parallel, ACancelDuringALoopStopsItEarly) {
   // Index 10 asks for the cancellation (as a signal handler would); the loop stops long before
   // its end and throws on the calling thread.
   std::atomic<int64_t> calls{0};
-  EXPECT_THROW(ParallelFor(
-                   0, 1'000'000,
-                   [&](int64_t i) {
-                     ++calls;
-                     if (i == 10) RequestCancel();
-                   },
-                   {.grain = 100}),
+  EXPECT_THROW(ParallelFor(0, 1'000'000,
+                           [&](int64_t i) {
+                             ++calls;
+                             if (i == 10) RequestCancel();
+                           },
+                           {.grain = 100}),
                Cancelled);
   ClearCancel();
   EXPECT_LT(calls.load(), 1'000'000);

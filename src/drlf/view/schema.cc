@@ -261,15 +261,14 @@ std::vector<SchemaField> MakeFocusFields() {
            "Focus", "The normal of the plane of --focus-plane"),
       With(OtherField("focus.points", "--focus-points", "focus_points", FieldKind::kVector),
            "X,Y,Z", "Focus", "Focus on the plane through three world points x,y,z"),
-      With(OtherField("focus.file", "--focus-depthmap", "focus_depthmap", FieldKind::kPath),
-           "FILE", "Focus",
+      With(OtherField("focus.file", "--focus-depthmap", "focus_depthmap", FieldKind::kPath), "FILE",
+           "Focus",
            "Focus on a depth map: float image of camera-space z for the desired camera (or the "
            "--depthmap-camera)"),
-      With(
-          OtherField("focus.file", "--focus-disparitymap", "focus_disparitymap", FieldKind::kPath),
-          "FILE", "Focus",
-          "Focus on a disparity map (pixels per unit camera spacing, HCI sign) for the desired "
-          "camera (or the --depthmap-camera)"),
+      With(OtherField("focus.file", "--focus-disparitymap", "focus_disparitymap", FieldKind::kPath),
+           "FILE", "Focus",
+           "Focus on a disparity map (pixels per unit camera spacing, HCI sign) for the desired "
+           "camera (or the --depthmap-camera)"),
       With(OtherField("focus.camera", "--depthmap-camera", "depthmap_camera", FieldKind::kCamera),
            "R,C", "Focus",
            "The depth or disparity map belongs to data camera R,C (or index I), not to the "
@@ -397,8 +396,8 @@ std::vector<SchemaField> MakeDepthFields() {
            "sgm: semi-global matching over the cost volume (colour-adaptive penalties), parabola "
            "refinement, weighted median r 4; wta: winner-take-all per pixel, parabola, weighted "
            "median r 12 (the method before SGM)"),
-      With(OtherField("disparity_range", "--range", "range", FieldKind::kVector), "A:B",
-           "", "Disparities to sweep, NEAR:FAR (default: the suggested focus range + 10%)"),
+      With(OtherField("disparity_range", "--range", "range", FieldKind::kVector), "A:B", "",
+           "Disparities to sweep, NEAR:FAR (default: the suggested focus range + 10%)"),
       With(NumberField("planes", "--planes", "planes", kDepthPlanesSpec, std::to_string(d.planes)),
            "N", "", "Number of planes in the sweep"),
       With(EnumField("scores.cost", "--cost", "cost", kColorCostNames, d.scores.cost), "NAME",

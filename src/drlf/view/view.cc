@@ -256,11 +256,11 @@ FocalSurface ResolvePlaneSet(const LightField& lf, const FocusPlaneSet& f,
   mf.squash_to = f.squash_to;
   mf.lambda = f.lambda;
   const size_t n = mf.planes.size();
-  DRLF_LOG_INFO("scoring {} planes from disparity {:.4g}{} to {:.4g}{}{} at the pixels of camera {}",
-                n, mf.planes.disparities[0], DepthNote(lf.disparity_model(), mf.planes.disparities[0]),
-                mf.planes.disparities[n - 1],
-                DepthNote(lf.disparity_model(), mf.planes.disparities[n - 1]), range_note,
-                lf.camera(mf.reference_camera).name);
+  DRLF_LOG_INFO(
+      "scoring {} planes from disparity {:.4g}{} to {:.4g}{}{} at the pixels of camera {}", n,
+      mf.planes.disparities[0], DepthNote(lf.disparity_model(), mf.planes.disparities[0]),
+      mf.planes.disparities[n - 1], DepthNote(lf.disparity_model(), mf.planes.disparities[n - 1]),
+      range_note, lf.camera(mf.reference_camera).name);
   ScoredPlaneSet built = BuildFocalSurfaceSet(lf, mf);
   *desc = built.Describe();  // ResolveView adds the blend (NBestNote): n_best is the render's
   FocalSurface surface = built.set;
@@ -304,7 +304,8 @@ FocalSurface ResolveViewFocus(const LightField& lf, const DesiredCamera& camera,
             return FocalPlane::ParallelToSurface(lf.surface(), f.depth);
           },
           [&](const FocusDisparity& f) -> FocalSurface {
-            desc = fmt::format("plane at disparity {:g}{}", f.disparity, DepthNote(dm, f.disparity));
+            desc =
+                fmt::format("plane at disparity {:g}{}", f.disparity, DepthNote(dm, f.disparity));
             return FocalPlane::AtDisparity(lf, f.disparity);
           },
           [&](const FocusPlane& f) -> FocalSurface {
