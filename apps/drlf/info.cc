@@ -228,6 +228,10 @@ void RunInfo(const InfoOptions& opt) {
   else
     fmt::print("default focus    disparity {:.4g}{}, the middle of the range in disparity\n",
                middle, DepthNote(dm, middle));
+  if (lf.default_aperture_diameter && !lf.default_focus_depth)
+    fmt::print("default aperture a disc {:.4g} camera spacings wide{}\n",
+               *lf.default_aperture_diameter,
+               lf.grid() ? "" : ", reaching the 4 cameras nearest the mean pose");
   // Where each quantity came from: the file names, a cfg, a manifest, or guessed.
   const char* labels[] = {"grid",     "positions",   "focal length",
                           "baseline", "depth range", "default focus"};

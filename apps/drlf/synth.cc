@@ -12,7 +12,8 @@ namespace drlf::cli {
 namespace {
 
 struct SynthOptions {
-  std::string output, rows = "16", cols = "16", size = "320x240", supersample = "3", fov = "50";
+  std::string output, rows = "16", cols = "16", size = "320x240", supersample = "3", fov = "50",
+                     layout = "grid", seed = "1";
   bool list_objects = false;
 };
 
@@ -47,6 +48,11 @@ void RunSynth(SynthOptions& opt) {
   }
   if (opt.output.empty()) ThrowUsageError("-o,--output is required (or pass --list-objects)");
   SyntheticOptions s;
+  const auto layout = kCameraLayoutNames.Find(opt.layout);
+  if (!layout)
+    ThrowUsageError("--layout: expected {}, got '{}'", kCameraLayoutNames.Choices(), opt.layout);
+  s.layout = *layout;
+  s.seed = static_cast<uint32_t>(ParseInt("--seed", opt.seed, 0, 1 << 30));
   s.rows = ParseInt("--rows", opt.rows, 1, 64);
   s.cols = ParseInt("--cols", opt.cols, 1, 64);
   const auto [w, h] = ParseSize("--size", opt.size, 4096);
@@ -74,8 +80,14 @@ void RunSynth(SynthOptions& opt) {
   StagedFolder staged(opt.output, OutputFolderPolicy());
   WriteSyntheticLightField(sample, staged.path(), /*overwrite=*/false);
   staged.Commit();
-  DRLF_LOG_INFO("wrote the sample light field (lightfield.json, views/, depth/, scene.json) to {}",
-                opt.output);
+  if (s.layout == CameraLayout::kGrid)
+    DRLF_LOG_INFO("wrote the sample light field (lightfield.json, views/, depth/, scene.json) to {}",
+                  opt.output);
+  else
+    DRLF_LOG_INFO(
+        "wrote a {} posed capture (images/, poses_bounds.npy, sparse/0/*.txt, depth/, scene.json) "
+        "to {}; it opens as LLFF (or as COLMAP with --format colmap)",
+        opt.layout, opt.output);
 }
 
 }  // namespace
@@ -86,7 +98,12 @@ Command AddSynthCommand(CLI::App& parent) {
       "Write the built-in sample: a deep procedural scene seen by a grid of cameras");
   app->add_option("-o,--output", opt->output, "Output folder (must not exist, unless --force)")
       ->type_name("DIR");
-  AddValueOption(app, "--rows", &opt->rows, "Camera rows (1..64)", "N");
+  AddValueOption(app, "--layout", &opt->layout,
+                 "Where the cameras stand: grid (the sample), jittered (a hand-placed rig), "
+                 "handheld (a phone swept in an arc) or flight (a drone's survey passes)",
+                 "NAME");
+  AddValueOption(app, "--seed", &opt->seed, "Random seed of the posed layouts' offsets", "N");
+  AddValueOption(app, "--rows", &opt->rows, "Camera rows (1..64; flight: passes)", "N");
   AddValueOption(app, "--cols", &opt->cols, "Camera columns (1..64)", "N");
   AddValueOption(app, "--size", &opt->size, "View size WxH in pixels", "WxH");
   AddValueOption(app, "--supersample", &opt->supersample,
@@ -101,9 +118,16 @@ Command AddSynthCommand(CLI::App& parent) {
 unit is one camera spacing. The folder holds lightfield.json, views/, depth/depth_RR_CC.pfm
 (ground-truth camera-space depth) and scene.json.
 
+The posed layouts (jittered, handheld, flight) move and turn each camera off the grid (offsets of
+a few tenths of a unit and a few degrees; handheld bends the grid onto an arc looking at the
+scene's middle depth) and are written as a capture is: images/view_NNN.png, LLFF's
+poses_bounds.npy, a COLMAP text model in sparse/0 (points from the depth maps) and
+depth/view_NNN.pfm, scene.json with each camera's pose. Same scene, exact truth.
+
 Examples:
   drlf synth -o sample                                   # 16x16 views of 320x240
   drlf synth -o tiny --rows 4 --cols 4 --size 80x60      # seconds; what the tests use
+  drlf synth -o arc --layout handheld --rows 5 --cols 7 # a hand-held sweep, as LLFF + COLMAP
   drlf synth --list-objects                              # planes to pass to --focus-plane)");
   return {app, [opt = opt] { RunSynth(*opt); }};
 }

@@ -385,8 +385,11 @@ FileExistsError when the file exists and not overwrite.)");
   m.def(
       "synth",
       [](const fs::path& path, const std::string& scene, int rows, int cols,
-         std::pair<int, int> size, int supersample, bool overwrite) {
+         std::pair<int, int> size, int supersample, bool overwrite, const std::string& layout,
+         uint32_t seed) {
         SyntheticOptions s;
+        s.layout = kCameraLayoutNames.Parse(layout, "layout");
+        s.seed = seed;
         s.rows = rows;
         s.cols = cols;
         s.width = size.first;
@@ -413,10 +416,12 @@ FileExistsError when the file exists and not overwrite.)");
       },
       py::arg("path"), py::arg("scene") = "default", py::arg("rows") = 16, py::arg("cols") = 16,
       py::arg("size") = std::pair<int, int>(320, 240), py::arg("supersample") = 3,
-      py::arg("overwrite") = false, R"(Writes the built-in sample (a procedural scene ray cast
-exactly; `drlf synth`) as a drlf folder: lightfield.json, views/, depth/depth_RR_CC.pfm
-(camera-space z) and scene.json. scene: 'default', 'slanted', 'weak-texture' or
-'fine-occluders'. size: (width, height).)");
+      py::arg("overwrite") = false, py::arg("layout") = "grid", py::arg("seed") = 1,
+      R"(Writes the built-in sample (a procedural scene ray cast exactly; `drlf synth`) as a drlf
+folder: lightfield.json, views/, depth/depth_RR_CC.pfm (camera-space z) and scene.json. scene:
+'default', 'slanted', 'weak-texture' or 'fine-occluders'. size: (width, height). layout: 'grid',
+or a posed capture ('jittered', 'handheld', 'flight'; offsets from seed) written as LLFF and
+COLMAP text: images/, poses_bounds.npy, sparse/0/, depth/view_NNN.pfm, scene.json.)");
 }
 
 }  // namespace

@@ -11,3 +11,4 @@ drlf_add_test(NAME multifocal_test SRCS multifocal_test.cc LINK drlf::analysis d
 drlf_add_test(NAME autofocus_test SRCS autofocus_test.cc LINK drlf::analysis drlf::synth)
 drlf_add_test(NAME depth_from_focus_test SRCS depth_from_focus_test.cc LINK drlf::analysis drlf::synth)
 drlf_add_test(NAME visualize_test SRCS visualize_test.cc LINK drlf::analysis)
+drlf_add_test(NAME posed_truth_test SRCS posed_truth_test.cc LINK drlf::analysis drlf::synth drlf::view)

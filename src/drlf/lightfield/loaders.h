@@ -85,6 +85,37 @@ LightField LoadColmap(const std::filesystem::path& folder, const LoadOptions& op
 // poses/*.json; views in root/images, matched by stem when the extension differs (with a warning).
 // options.fov_deg is required (ParameterError("data_cameras.fov_deg") without it).
 LightField LoadPoseList(const std::filesystem::path& path, const LoadOptions& options = {});
+// The camera surface of posed cameras (what the three loaders above give): the least-squares
+// plane through the centres (its normal their direction of least spread, facing the views), or,
+// where the centres lie along a line (a drone's flight, a slider), the plane through that line
+// facing the cameras' mean viewing direction. s follows the cameras' mean right (image x)
+// direction and t their down (image y); one unit is the median nearest-neighbour spacing. Warns,
+// naming `where`, when the cameras are far from any plane or look away from it. rotations are
+// world to camera (drlf's frame), one per centre (std::invalid_argument otherwise).
+CameraSurface FitPosedSurface(const std::vector<Mat3>& rotations, const std::vector<Vec3>& centres,
+                              const std::string& where);
+
+// The default aperture of posed cameras (LightField::default_aperture_diameter, a disc): the
+// diameter, in camera spacings, of the disc about the cameras' mean centre (where the default
+// desired camera stands) that reaches its nearest `count` cameras, with 5% to spare; at least 2
+// (a grid's nearest neighbours).
+double NearestCamerasAperture(const LightField& lf, int count = 4);
+
+// Writers of posed captures, as LLFF's and COLMAP's tools write them, so that any light field
+// whose cameras are pinholes (no skew) can be read back by LoadLlff and LoadColmap. Views are
+// named by `image_names` (one per camera, in the cameras' order), which the caller writes into
+// the images/ folder. InputError when a camera is not a pinhole or the folder cannot be written.
+//  - LLFF: folder/poses_bounds.npy, with each camera's near and far bounds (LLFF needs
+//    fx = fy and the principal point at the image centre; InputError otherwise).
+//  - COLMAP text: folder/sparse/0/cameras.txt (one PINHOLE camera per distinct intrinsics),
+//    images.txt (the world-to-camera quaternion and translation) and points3D.txt (the points
+//    with their sRGB colours; no tracks).
+void WriteLlffPoses(const LightField& lf, const std::filesystem::path& folder,
+                    const std::vector<std::pair<double, double>>& bounds);
+void WriteColmapText(const LightField& lf, const std::filesystem::path& folder,
+                     const std::vector<std::string>& image_names, const std::vector<Vec3>& points,
+                     const std::vector<Vec3f>& colours);
+
 // Whether a .json file is a pose list (it names "images" and "M3x4" near its start).
 bool IsPoseList(const std::filesystem::path& json_file);
 

@@ -39,6 +39,81 @@
 
 namespace drlf {
 namespace fs = std::filesystem;
+
+// The camera surface of posed cameras: the least-squares plane through their centres (its normal
+// the centres' direction of least spread), or, where the centres lie along a line (a drone's
+// flight, a slider), the plane through that line facing the cameras' mean viewing direction.
+// Its s axis follows the cameras' mean right (image x) direction and t their down (image y), so
+// (s, t) read like a grid's columns and rows; the spacing is the median distance from a camera
+// to its nearest neighbour. Warns where the cameras are far from any plane or look away from it.
+CameraSurface FitPosedSurface(const std::vector<Mat3>& rotations, const std::vector<Vec3>& centres,
+                              const std::string& where) {
+  const size_t n = centres.size();
+  if (n == 0 || rotations.size() != n)
+    ThrowInvalidArgument("FitPosedSurface: {} rotations for {} centres", rotations.size(), n);
+  Vec3 mean = Vec3::Zero(), forward = Vec3::Zero(), right = Vec3::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    mean += centres[i];
+    forward += rotations[i].row(2).transpose();
+    right += rotations[i].row(0).transpose();
+  }
+  mean /= static_cast<double>(n);
+  forward.normalize();
+  Mat3 cov = Mat3::Zero();
+  for (const Vec3& c : centres) cov += (c - mean) * (c - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(cov);
+  const Vec3 ev = es.eigenvalues().cwiseMax(0.0);
+  Vec3 normal;
+  // Along a line: the second spread under a tenth of the first, or under a fifth with the
+  // least-spread direction across the views (a line of cameras whose heights wobble).
+  const double across = std::abs(es.eigenvectors().col(0).dot(forward));
+  if (n < 3 || ev[1] < 0.01 * ev[2] || (ev[1] < 0.04 * ev[2] && across < 0.5)) {
+    const Vec3 line = es.eigenvectors().col(2);
+    normal = forward - forward.dot(line) * line;
+    if (normal.norm() < 1e-6) ThrowInputError("{}: the cameras look along their own line", where);
+    normal.normalize();
+  } else {
+    normal = es.eigenvectors().col(0);
+    if (normal.dot(forward) < 0) normal = -normal;
+  }
+  const double spacing = CameraSurface::MedianSpacing(centres);
+  Vec3 s = right - right.dot(normal) * normal;
+  if (s.norm() < 1e-6) s = normal.unitOrthogonal();
+  s.normalize();
+  const Vec3 t = normal.cross(s);
+  // How well a plane holds them, and whether they face it.
+  double residual = 0, spread = std::sqrt(ev[2] / n);
+  for (const Vec3& c : centres) residual += std::pow(normal.dot(c - mean), 2);
+  residual = std::sqrt(residual / n);
+  double facing = 0;
+  for (const Mat3& R : rotations) facing += normal.dot(R.row(2).transpose());
+  facing /= static_cast<double>(n);
+  if (n >= 3 && residual > 0.25 * spread)
+    DRLF_LOG_WARN(
+        "{}: the cameras lie {:.3g} units off their fitted plane on average (spread {:.3g}): not "
+        "a camera surface (cameras all around an object?); renders through a wide aperture mix "
+        "views from very different directions",
+        where, residual, spread);
+  if (facing < 0.7)
+    DRLF_LOG_WARN(
+        "{}: the cameras look up to {:.0f} degrees away from the camera surface's normal on "
+        "average; a forward-facing capture looks along it",
+        where, std::acos(std::clamp(facing, -1.0, 1.0)) * 180 / kPi);
+  return CameraSurface(mean, s * spacing, t * spacing);
+}
+
+double NearestCamerasAperture(const LightField& lf, int count) {
+  Vec3 mean = Vec3::Zero();
+  for (const DataCamera& c : lf.cameras()) mean += c.projection.centre();
+  mean /= static_cast<double>(lf.size());
+  const Vec2 st = lf.surface().st_from_world(mean);
+  std::vector<double> d;
+  for (const DataCamera& c : lf.cameras()) d.push_back((c.st - st).norm());
+  std::sort(d.begin(), d.end());
+  const double reach = d[std::min<size_t>(std::max(count, 1), d.size()) - 1];
+  return std::max(2.0, 2.1 * reach);
+}
+
 namespace {
 
 // A pinhole camera with an optional lens distortion (COLMAP's models), in drlf's pixel frame.
@@ -87,65 +162,15 @@ struct PosedView {
   Vec3 t = Vec3::Zero();
 };
 
-// The camera surface of posed cameras: the least-squares plane through their centres (its normal
-// the centres' direction of least spread), or, where the centres lie along a line (a drone's
-// flight, a slider), the plane through that line facing the cameras' mean viewing direction.
-// Its s axis follows the cameras' mean right (image x) direction and t their down (image y), so
-// (s, t) read like a grid's columns and rows; the spacing is the median distance from a camera
-// to its nearest neighbour. Warns where the cameras are far from any plane or look away from it.
-CameraSurface FitPosedSurface(const std::vector<PosedView>& views, const std::string& where) {
-  const size_t n = views.size();
+// FitPosedSurface over the views' poses.
+CameraSurface SurfaceOfViews(const std::vector<PosedView>& views, const std::string& where) {
+  std::vector<Mat3> rotations;
   std::vector<Vec3> centres;
-  Vec3 mean = Vec3::Zero(), forward = Vec3::Zero(), right = Vec3::Zero();
   for (const PosedView& v : views) {
+    rotations.push_back(v.R);
     centres.push_back(-v.R.transpose() * v.t);
-    mean += centres.back();
-    forward += v.R.row(2).transpose();
-    right += v.R.row(0).transpose();
   }
-  mean /= static_cast<double>(n);
-  forward.normalize();
-  Mat3 cov = Mat3::Zero();
-  for (const Vec3& c : centres) cov += (c - mean) * (c - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Mat3> es(cov);
-  const Vec3 ev = es.eigenvalues().cwiseMax(0.0);
-  Vec3 normal;
-  // Along a line: the second spread under a tenth of the first, or under a fifth with the
-  // least-spread direction across the views (a line of cameras whose heights wobble).
-  const double across = std::abs(es.eigenvectors().col(0).dot(forward));
-  if (n < 3 || ev[1] < 0.01 * ev[2] || (ev[1] < 0.04 * ev[2] && across < 0.5)) {
-    const Vec3 line = es.eigenvectors().col(2);
-    normal = forward - forward.dot(line) * line;
-    if (normal.norm() < 1e-6) ThrowInputError("{}: the cameras look along their own line", where);
-    normal.normalize();
-  } else {
-    normal = es.eigenvectors().col(0);
-    if (normal.dot(forward) < 0) normal = -normal;
-  }
-  const double spacing = CameraSurface::MedianSpacing(centres);
-  Vec3 s = right - right.dot(normal) * normal;
-  if (s.norm() < 1e-6) s = normal.unitOrthogonal();
-  s.normalize();
-  const Vec3 t = normal.cross(s);
-  // How well a plane holds them, and whether they face it.
-  double residual = 0, spread = std::sqrt(ev[2] / n);
-  for (const Vec3& c : centres) residual += std::pow(normal.dot(c - mean), 2);
-  residual = std::sqrt(residual / n);
-  double facing = 0;
-  for (const PosedView& v : views) facing += normal.dot(v.R.row(2).transpose());
-  facing /= static_cast<double>(n);
-  if (n >= 3 && residual > 0.25 * spread)
-    DRLF_LOG_WARN(
-        "{}: the cameras lie {:.3g} units off their fitted plane on average (spread {:.3g}): not "
-        "a camera surface (cameras all around an object?); renders through a wide aperture mix "
-        "views from very different directions",
-        where, residual, spread);
-  if (facing < 0.7)
-    DRLF_LOG_WARN(
-        "{}: the cameras look up to {:.0f} degrees away from the camera surface's normal on "
-        "average; a forward-facing capture looks along it",
-        where, std::acos(std::clamp(facing, -1.0, 1.0)) * 180 / kPi);
-  return CameraSurface(mean, s * spacing, t * spacing);
+  return FitPosedSurface(rotations, centres, where);
 }
 
 // Decodes the views, undistorts those whose model says so, and makes the light field: cameras in
@@ -167,8 +192,9 @@ LightField MakePosedLightField(const std::vector<PosedView>& views, const LoadOp
     c.projection = Projection::FromKRt(m.K(), views[i].R, views[i].t);
     c.name = paths[i].string();
   }
-  LightField lf(std::move(cameras), std::nullopt, FitPosedSurface(views, format));
+  LightField lf(std::move(cameras), std::nullopt, SurfaceOfViews(views, format));
   lf.set_calibrated(true);
+  lf.default_aperture_diameter = NearestCamerasAperture(lf);
   lf.set_source_format(format);
   return lf;
 }

@@ -1,5 +1,7 @@
 #include "drlf/render/desired_camera.h"
 
+#include <Eigen/SVD>
+
 #include <cmath>
 
 #include "drlf/math/format.h"
@@ -34,6 +36,24 @@ DesiredCamera DesiredCamera::Default(const LightField& lf) {
   Mat3 K, R;
   Vec3 t;
   ref.projection.Decompose(&K, &R, &t);
+  if (!lf.grid()) {
+    // Posed cameras: the mean pose, the mean of the centres and the rotation nearest the mean of
+    // the rotations (the chordal L2 mean: the sum's orthogonal factor, Hartley et al. 2013).
+    Vec3 centre = Vec3::Zero();
+    Mat3 sum = Mat3::Zero();
+    for (const auto& c : lf.cameras()) {
+      Mat3 Kc, Rc;
+      Vec3 tc;
+      c.projection.Decompose(&Kc, &Rc, &tc);
+      centre += c.projection.centre();
+      sum += Rc;
+    }
+    centre /= static_cast<double>(lf.size());
+    const Eigen::JacobiSVD<Mat3> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 mean = svd.matrixU() * svd.matrixV().transpose();
+    if (mean.determinant() * R.determinant() < 0) mean = R;  // mixed handedness: keep the centre's
+    return DesiredCamera(Compose(K, mean, centre), ref.image.width(), ref.image.height());
+  }
   // The centre of the camera surface: the middle of the cameras' st extent.
   Vec2 lo = lf.camera(0).st, hi = lo;
   for (const auto& c : lf.cameras()) {

@@ -16,8 +16,9 @@ class DesiredCamera {
   // non-positive size.
   DesiredCamera(const Projection& projection, int width, int height);
 
-  // The default view: at the centre of the camera surface, with the reference (centre) data
-  // camera's orientation, intrinsics and resolution.
+  // The default view, with the reference (centre) data camera's intrinsics and resolution: on a
+  // grid, at the centre of the camera surface with the reference camera's orientation; for posed
+  // cameras (no grid), at their mean pose (mean centre, chordal mean rotation).
   static DesiredCamera Default(const LightField& lf);
   // The pose, intrinsics and size of data camera i.
   static DesiredCamera OfDataCamera(const LightField& lf, int i);

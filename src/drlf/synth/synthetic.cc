@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "drlf/image/color.h"
+#include "drlf/lightfield/loaders.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
@@ -815,6 +816,29 @@ Image EncodeSrgbU8(const Image& linear) {
 
 }  // namespace
 
+namespace {
+
+// The range of distances from the camera surface of the surface points the views see.
+std::pair<double, double> SeenDepthRange(const SyntheticLightField& s) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (size_t i = 0; i < s.lf.size(); ++i) {
+    const Projection& P = s.lf.camera(i).projection;
+    const Image& z = s.depth[i];
+    for (int y = 0; y < z.height(); ++y)
+      for (int x = 0; x < z.width(); ++x) {
+        const double depth = z.at(x, y, 0);
+        if (!std::isfinite(depth)) continue;
+        const double d = s.lf.surface().Distance(P.Unproject(x, y, depth));
+        lo = std::min(lo, d);
+        hi = std::max(hi, d);
+      }
+  }
+  if (!(hi > lo)) return {s.scene.min_depth(), s.scene.max_depth()};
+  return {lo, hi};
+}
+
+}  // namespace
+
 SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options) {
   if (options.rows <= 0 || options.cols <= 0)
     ThrowInvalidArgument("synthetic light field: grid must be positive, got {}x{}", options.rows,
@@ -832,29 +856,50 @@ SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options) {
   SyntheticLightField s;
   s.scene = SyntheticScene::Make(options.scene);
   s.options = options;
+  const bool grid = options.layout == CameraLayout::kGrid;
+  const std::vector<SyntheticPose> poses = SyntheticPoses(options);
   const int n = options.rows * options.cols;
   std::vector<DataCamera> cameras(n);
   s.depth.resize(n);
   s.ids.resize(n);
   std::optional<Progress> progress;
   if (options.show_progress) progress.emplace(fmt::format("rendering {} views", n), n);
+  const Mat3 K = SyntheticIntrinsics(options);
   ParallelFor(0, n, [&](int64_t i) {
     const int row = static_cast<int>(i / options.cols), col = static_cast<int>(i % options.cols);
-    const Vec3 centre(col - 0.5 * (options.cols - 1), row - 0.5 * (options.rows - 1), 0.0);
     DataCamera& cam = cameras[i];
-    cam.projection = SyntheticCamera(options, centre);
-    cam.grid = GridIndex{row, col};
-    cam.name = fmt::format("synth {:02d}_{:02d}", row, col);
+    cam.projection = Projection::FromKRt(K, poses[i].R, -poses[i].R * poses[i].centre);
+    if (grid) {
+      cam.grid = GridIndex{row, col};
+      cam.name = fmt::format("synth {:02d}_{:02d}", row, col);
+    } else {
+      cam.name = fmt::format("view_{:0{}d}", i, n > 1000 ? 4 : 3);
+    }
     const Image linear = s.scene.RenderView(cam.projection, options.width, options.height,
                                             options.supersample, &s.depth[i], &s.ids[i]);
     cam.image = EncodeSrgbU8(linear);
     if (progress) progress->Advance();
   });
   if (progress) progress->Finish();
-  s.lf = LightField(std::move(cameras), GridShape{options.rows, options.cols});
+  if (grid) {
+    s.lf = LightField(std::move(cameras), GridShape{options.rows, options.cols});
+    s.lf.depth_range = std::make_pair(s.scene.min_depth(), s.scene.max_depth());
+  } else {
+    std::vector<Mat3> rotations;
+    std::vector<Vec3> centres;
+    for (const SyntheticPose& p : poses) {
+      rotations.push_back(p.R);
+      centres.push_back(p.centre);
+    }
+    s.lf = LightField(std::move(cameras), std::nullopt,
+                      FitPosedSurface(rotations, centres,
+                                      fmt::format("synthetic {} layout",
+                                                  kCameraLayoutNames.Name(options.layout))));
+    s.lf.depth_range = SeenDepthRange(s);
+    s.lf.default_aperture_diameter = NearestCamerasAperture(s.lf);
+  }
   s.lf.set_source_format("synthetic");
   s.lf.set_calibrated(true);
-  s.lf.depth_range = std::make_pair(s.scene.min_depth(), s.scene.max_depth());
   return s;
 }
 

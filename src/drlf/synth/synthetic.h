@@ -30,6 +30,7 @@
 
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/util/enum_names.h"
 
 namespace drlf {
 
@@ -103,7 +104,29 @@ class SyntheticScene {
   double min_depth_ = 0, max_depth_ = 0;
 };
 
+// Where the cameras stand (thesis Ch. 3: each data camera has its own projection; a grid is one
+// case). Units are camera spacings; the scene is the same for all (synthetic.cc, SyntheticPoses):
+//   kGrid      rows x cols on the plane z = 0, one unit apart, all looking down +z (the sample)
+//   kJittered  the grid's cameras moved by up to 0.3 units across and 0.1 along z, each turned by
+//              up to 3 degrees about a random axis (a hand-placed rig)
+//   kHandheld  a forward-facing arc, as a phone moved by hand: the grid's extent bent onto a sphere
+//              about the scene's middle depth (in disparity), each camera looking at its centre,
+//              then shaken by up to 0.25 units and 2 degrees
+//   kFlight    a drone's survey: rows passes of cols cameras one unit apart (serpentine order),
+//              looking down +z at the scene, the altitude wobbling by 0.15 units, the heading by
+//              4 degrees and pitch and roll by 1.5 (rows = 1: one straight line)
+// Only kGrid has grid indices; the others are posed sets (written as LLFF and COLMAP).
+enum class CameraLayout { kGrid, kJittered, kHandheld, kFlight };
+inline constexpr EnumNames<CameraLayout, 4> kCameraLayoutNames{
+    "camera layout",
+    {{{CameraLayout::kGrid, "grid"},
+      {CameraLayout::kJittered, "jittered"},
+      {CameraLayout::kHandheld, "handheld"},
+      {CameraLayout::kFlight, "flight"}}}};
+
 struct SyntheticOptions {
+  CameraLayout layout = CameraLayout::kGrid;
+  uint32_t seed = 1;  // the posed layouts' random offsets (std::mt19937)
   int rows = 16, cols = 16;
   int width = 320, height = 240;
   double fov_deg = 50.0;  // horizontal field of view of every camera
@@ -126,15 +149,29 @@ Mat3 SyntheticIntrinsics(const SyntheticOptions& options);
 // Projection of the synthetic camera at world centre c, looking down +z (identity rotation).
 Projection SyntheticCamera(const SyntheticOptions& options, const Vec3& centre);
 
+// One camera's pose: R world to camera (drlf's frame: x right, y down, z forward) and its centre.
+struct SyntheticPose {
+  Mat3 R = Mat3::Identity();
+  Vec3 centre = Vec3::Zero();
+};
+// The layout's rows x cols poses, in the order of the set's cameras (row-major; kFlight in flight
+// order). Deterministic for a given options.seed.
+std::vector<SyntheticPose> SyntheticPoses(const SyntheticOptions& options);
+
 // Renders the whole set in parallel (progress on stderr when show_progress). Camera (row, col)
 // sits at (col - (cols-1)/2, row - (rows-1)/2, 0) and is named "synth RR_CC". The result does
 // not depend on the thread count. Throws std::invalid_argument for non-positive rows, cols,
-// sizes or supersample, or a field of view outside (0, 180) degrees.
+// sizes or supersample, or a field of view outside (0, 180) degrees. A posed layout's cameras
+// (named "view_NNN") have no grid and sit on the surface the posed loaders fit
+// (FitPosedSurface); its depth range is that of the surfaces the views see.
 SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options = {});
 
 // Writes the set as a drlf folder (lightfield.json + views/) plus depth/depth_RR_CC.pfm (camera-
 // space z, one channel) and a scene.json naming the objects (name, kind, id, point, normal and
-// extents) and the depth range. Refuses an existing non-empty dir unless overwrite (InputError).
+// extents) and the depth range. A posed layout is written as a capture is: images/view_NNN.png,
+// LLFF's poses_bounds.npy (each view's nearest and farthest depth as its bounds) and a COLMAP
+// text model in sparse/0 (points sampled from the depth maps), with depth/view_NNN.pfm and
+// scene.json (the layout and each camera's centre and rotation besides). Refuses an existing non-empty dir unless overwrite (InputError).
 // Everything is written to a temporary sibling folder first and renamed, so a failure leaves no
 // partial folder behind.
 void WriteSyntheticLightField(const SyntheticLightField& s, const std::filesystem::path& dir,
