@@ -105,7 +105,7 @@ App::~App() {
   depth_job_.Join();
   *path_.export_cancel = true;
   path_.export_job.Join();
-  quilt_job_.Join();
+  print_job_.Join();
   if (window_) {
     glfwMakeContextCurrent(window_);
     gl_.reset();
@@ -256,8 +256,8 @@ void App::PollJobs() {
     }
   }
   std::string exported;
-  if (quilt_job_.Poll(&exported, &error))
-    SetStatus(error.empty() ? exported : "quilt: " + error, !error.empty());
+  if (print_job_.Poll(&exported, &error))
+    SetStatus(error.empty() ? exported : "export: " + error, !error.empty());
   if (path_.export_job.Poll(&exported, &error)) {
     if (!error.empty())
       SetStatus("export: " + error, true);
@@ -310,7 +310,7 @@ void App::ApplyLoaded(std::shared_ptr<LightField> lf) {
 
 bool App::Busy() const {
   return load_.running() || focus_job_.running() || depth_job_.running() ||
-         path_.export_job.running() || quilt_job_.running() || !pending_shot_.empty() ||
+         path_.export_job.running() || print_job_.running() || !pending_shot_.empty() ||
          AutoFocusDue();
 }
 

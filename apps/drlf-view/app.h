@@ -19,6 +19,7 @@
 #include "display.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/sampling.h"
+#include "drlf/integral/lens_array.h"
 #include "drlf/render/gl/gl_renderer.h"
 #include "drlf/view/session.h"
 #include "keymap.h"
@@ -155,7 +156,11 @@ class App {
   void LoadCameraPath(const std::filesystem::path& file);
   void SaveCameraPath(const std::filesystem::path& file, bool overwrite);
   bool StartExport(const std::filesystem::path& target, bool overwrite);
+  // prints.cc: the view as a quilt, an integral photograph or a lenticular print.
   void ExportQuilt(const std::filesystem::path& target, bool overwrite);
+  void ExportIntegral(const std::filesystem::path& target, bool overwrite);
+  void ExportLenticular(const std::filesystem::path& target, bool overwrite);
+  void DrawExportSection();
   // The outputs of scripted mode, after the script's exact frame.
   void WriteScriptOutputs();
 
@@ -175,8 +180,15 @@ class App {
   std::optional<View> pending_view_;             // --view: applied to the first light field loaded
   Job<std::shared_ptr<const Image>> depth_job_;  // depth from focus
   Job<FocusResult> focus_job_;
-  Job<std::string> quilt_job_;  // ctrl+E: the view as a quilt
+  // The exports of the view (prints.cc): ctrl+E a quilt, ctrl+I an integral photograph, ctrl+L a
+  // lenticular print, one at a time; their files and lens arrays (drlf integral's and drlf
+  // lenticular's defaults).
+  Job<std::string> print_job_;
   char quilt_field_[1024] = "view.png";
+  char integral_field_[1024] = "integral.png";
+  char lenticular_field_[1024] = "lenticular.png";
+  std::string integral_lens_ = LensArrayRequest{}.preset;
+  std::string lenticular_lens_ = "lpi60";
   std::vector<FocusResult> focus_results_;
 
   // Frames.

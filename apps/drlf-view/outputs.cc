@@ -10,7 +10,6 @@
 
 #include "app.h"
 #include "drlf/image/image_io.h"
-#include "drlf/integral/quilt.h"
 #include "drlf/util/atomic_file.h"
 #include "drlf/util/error.h"
 #include "drlf/view/view_file.h"
@@ -130,13 +129,14 @@ namespace {
 
 using OrderedJson = nlohmann::ordered_json;
 
-OrderedJson FocusResultsJson(const std::vector<FocusResult>& results) {
+// Each result's disparity, and its depth where the light field knows depths (null where not).
+OrderedJson FocusResultsJson(const std::vector<FocusResult>& results, bool depth_known) {
   OrderedJson focus = OrderedJson::array();
   for (const FocusResult& f : results) {
     OrderedJson r;
     r["kind"] = f.kind;
     r["disparity"] = f.disparity;
-    r["depth"] = f.depth;
+    r["depth"] = depth_known ? OrderedJson(f.depth) : OrderedJson();
     r["plane_step_disparity"] = f.plane_step_disparity;
     if (f.kind == "click") {
       r["pixel"] = {f.x, f.y};
@@ -220,7 +220,8 @@ void App::SaveStatus(const fs::path& path) {
   }
   if (look_.on && look_.look.valid) j["look_inside"] = LookInsideJson(look_);
   j["exact_frame_ms"] = last_exact_ms_;
-  j["focus_results"] = FocusResultsJson(focus_results_);
+  j["focus_results"] =
+      FocusResultsJson(focus_results_, m.lf && m.lf->disparity_model().depth_known());
   try {
     AtomicFile file(path, opt_.force);
     std::ofstream(file.temp_path()) << j.dump(2) << "\n";
@@ -351,31 +352,6 @@ bool App::StartExport(const fs::path& target, bool overwrite) {
     return fmt::format("exported {} frames to {}", n, target.string());
   });
   return true;
-}
-
-// The current view as a Looking Glass quilt (the "portrait" preset, as drlf quilt makes it by
-// default): views along C's s axis converging where the focus meets the central ray, written
-// as <stem>_qs<cols>x<rows>a<aspect>.png beside the name in the panel, on the export's thread.
-void App::ExportQuilt(const fs::path& target, bool overwrite) {
-  if (!model_.lf || quilt_job_.running()) return;
-  const View view = model_.ViewOfFrame();
-  SetStatus("quilt: rendering its views...");
-  quilt_job_.Start([lf = model_.lf, view, target, overwrite]() -> std::string {
-    ViewSession session(lf);
-    const ResolvedView rv = session.Resolve(view);
-    const QuiltLayout layout = QuiltLayoutOf(*FindQuiltPreset("portrait"));
-    const fs::path out = QuiltOutputPath(target, layout);
-    const QuiltCameraOptions co = QuiltCameraOptionsForView(*lf, rv.settings.focal, nullptr);
-    ViewRenderer r = ViewSession::RendererFor(view);
-    if (r == ViewRenderer::kGl || r == ViewRenderer::kGlAccumulate) r = ViewRenderer::kCoherent;
-    const Image quilt = RenderQuilt(*lf, layout, QuiltCameras(*lf, layout, co), rv.settings,
-                                    session.renderer(r), /*show_progress=*/false);
-    WriteOptions w;
-    w.overwrite = overwrite;
-    WriteImage(out, quilt, w);
-    return fmt::format("wrote the quilt {} ({} views converging at {:.4g} spacings)", out.string(),
-                       layout.views(), co.focus_depth);
-  });
 }
 
 }  // namespace drlf::viewer

@@ -85,6 +85,7 @@ void App::DrawMainPanel() {
     DrawApertureSection();
     DrawCameraPathSection();
     DrawViewFileSection();
+    DrawExportSection();
   } else if (!load_.running()) {
     ImGui::TextWrapped("Drop a light field folder or file on the window, or type its path above.");
   }
@@ -356,12 +357,6 @@ void App::DrawViewFileSection() {
   if (ImGui::Button("Load (ctrl+O)")) LoadViewFile(view_field_);
   ImGui::SameLine();
   if (ImGui::Button("Screenshot (P)")) OnKey(GLFW_KEY_P, GLFW_PRESS, 0);
-  // The view as a Looking Glass quilt (drlf quilt's portrait preset); drlf integral and drlf
-  // lenticular take the saved view file.
-  ImGui::InputText("##quilt", quilt_field_, sizeof quilt_field_);
-  ImGui::SameLine();
-  if (ImGui::Button("Quilt (ctrl+E)")) ExportQuilt(quilt_field_, true);
-  if (quilt_job_.running()) ImGui::TextUnformatted("rendering the quilt's views...");
 }
 
 // Over the frame: the points picked so far (three-point mode), look inside and its pixel, the

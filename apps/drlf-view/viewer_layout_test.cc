@@ -250,5 +250,35 @@ TEST_F(ViewerTest, TheViewExportsAsTheQuiltDrlfQuiltWrites) {
             0);
 }
 
+// ctrl+I and ctrl+L (export_integral, export_lenticular): the view as an integral photograph and
+// as a lenticular print from the window, the very files `drlf integral --view` and `drlf
+// lenticular --view` write for the saved view (its camera places the sheet and the views' row),
+// the print's sidecar too.
+TEST_F(ViewerTest, TheViewExportsAsThePrintsDrlfIntegralAndLenticularWrite) {
+  Write("actions.json", R"([{"wait": "exact"}, {"scroll": 3}, {"key": "D", "repeat": 2},
+      {"wait": "exact"}, {"action": "export_integral"}, {"wait": "exact"},
+      {"action": "export_lenticular"}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --save-view view.json "
+      "--save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  const std::string messages = status["messages"].dump();
+  EXPECT_NE(messages.find("wrote the integral photograph integral.png"), std::string::npos)
+      << messages;
+  EXPECT_NE(messages.find("wrote the lenticular print lenticular.png"), std::string::npos)
+      << messages;
+  for (const char* command : {"integral -q sample --view view.json -o ref_integral.png",
+                              "lenticular -q sample --view view.json -o ref_lenticular.png"}) {
+    const CommandResult ref = RunCommand(dir_.path(), DRLF_CLI_BINARY, command);
+    ASSERT_EQ(ref.status, 0) << command << ": " << ref.err;
+  }
+  for (const char* name : {"integral.png", "integral.png.json", "lenticular.png"})
+    EXPECT_EQ(testing::ReadTextFile(dir_.path() / name),
+              testing::ReadTextFile(dir_.path() / ("ref_" + std::string(name))))
+        << name;
+}
+
 }  // namespace
 }  // namespace drlf::viewer
