@@ -9,7 +9,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # (the one key table), render_worker, display, input, outputs, bench, and a file per panel.
 add_library(drlf_view_app STATIC app.cc bench.cc camera_path.cc display.cc input.cc keymap.cc
   layout.cc look_inside.cc navigation.cc outputs.cc panel_help.cc panel_inset.cc panel_look_inside.cc
-  panel_main.cc panel_scores.cc prints.cc render_worker.cc script.cc view_model.cc viewer.cc)
+  panel_main.cc panel_scores.cc prints.cc render_worker.cc script.cc view_model.cc viewer.cc widgets.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
   drlf::rayspace drlf::integral

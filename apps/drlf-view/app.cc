@@ -529,6 +529,7 @@ bool App::StepScript() {
         SetStatus(err.what(), true);
       }
       break;
+    case T::kWidget: RunWidgetAction(e.paths[0], e.value); break;
     case T::kWaitMs:
       wait_until_ = Clock::now() + std::chrono::microseconds(static_cast<int64_t>(e.ms * 1000));
       break;

@@ -92,6 +92,8 @@ class App {
 
   // The key map (keymap.cc): every key's action, in the order the help lists them.
   static const std::vector<KeyAction> kKeyActions;
+  // The panel's widgets by name, for scripts (widgets.cc).
+  static const std::vector<WidgetAction> kWidgetActions;
 
   // Whether a window point is over the panels or a window (a press there is the widget's).
   bool OverUi(double x, double y) const;
@@ -114,6 +116,8 @@ class App {
   bool ExactOnScreen() const;
   bool Busy() const;
   bool StepScript();
+  // A script's {"action": name, "value": V} for a widget (widgets.cc).
+  void RunWidgetAction(const std::string& name, const std::string& value);
   // After the script: the camera path export, then (on the exact frame) the outputs.
   void StepScriptedOutputs(bool scripting, bool* final_frame);
   void SetStatus(const std::string& s, bool error = false) { status_.Set(s, error); }

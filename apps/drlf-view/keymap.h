@@ -4,6 +4,8 @@
 // scripts name ({"action": "forward"}). Adding a key is adding a row (App::kKeyActions in
 // keymap.cc). The mouse's inputs are rows without keys, so that the help lists them in place.
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +37,20 @@ const std::vector<KeyAction>& KeyMap();
 const KeyAction* FindKeyAction(int key, int mods);
 // The action named name (nullptr when none is).
 const KeyAction* FindKeyAction(const std::string& name);
+// The panel's widgets that are not fields of the view, in the same name space: a script's
+// {"action": name, "value": V} sets one as the panel does (App::kWidgetActions in widgets.cc;
+// the view's fields are {"set": path, "value": V}). No name is both a key's and a widget's.
+struct WidgetAction {
+  const char* name;
+  const char* value;  // what V is ("[s, t, z]", "BOOL", "FILE", ...)
+  const char* help;   // the widget
+  bool needs_lf;      // refused until a light field is open
+  // Sets it; InputError (or json's type errors) for a value it refuses.
+  void (*set)(App&, const nlohmann::json& value);
+};
+const std::vector<WidgetAction>& WidgetMap();
+const WidgetAction* FindWidgetAction(const std::string& name);
+
 // The help's lines: (inputs, what they do).
 std::vector<std::pair<std::string, std::string>> KeyHelpLines();
 // The lines as `drlf-view --help` prints them, each ending in a newline.

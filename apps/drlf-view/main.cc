@@ -46,6 +46,8 @@ input handlers as the mouse and keyboard, e.g.
    {"click": [160, 120]}, {"drag": [[20, 20], [60, 50]], "mods": ["ctrl"]},
    {"scroll": 2}, {"key": "W"}, {"action": "forward"}, {"drop": "some/folder"},
    {"hover": [100, 80]}, {"wait": 200}, {"wait": "exact"}]
+and sets the panel's widgets and the view's fields, e.g.
+  {"action": "tilt_angles", "value": [20, -10]}, {"set": "aperture.size", "value": 4}
 then waits for the exact frame and writes --screenshot, --save-view and --save-status.
 
 Examples:

@@ -142,6 +142,11 @@ double DollySpacingsPerPixel(double focus_distance, double extent, int height) {
   return kDollyFocusFractionPerWindow * d / std::max(1, height);
 }
 
+double KeyDollySpacings(double focus_distance, double extent) {
+  return std::max(kKeyStepSpacings,
+                  DollySpacingsPerPixel(focus_distance, extent, 1) / kKeyDollyPressesPerWindow);
+}
+
 Vec3 PositionStz(const LightField& lf, const Vec3& centre) {
   const Vec2 st = lf.surface().st_from_world(centre);
   return Vec3(st.x(), st.y(), lf.surface().Distance(centre) / CameraSpacing(lf));

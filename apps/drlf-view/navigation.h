@@ -22,8 +22,11 @@ inline constexpr double kRotateDegreesPerPixel = 0.2;  // right-drag about the e
 // Shift + vertical drag: a drag over the window's height moves the camera this fraction of the
 // distance to the focus (DollySpacingsPerPixel).
 inline constexpr double kDollyFocusFractionPerWindow = 0.5;
-inline constexpr double kKeyStepSpacings = 0.25;  // W A S D Q E, one press
-inline constexpr double kKeyStepDegrees = 2.0;    // arrow keys, one press
+inline constexpr double kKeyStepSpacings = 0.25;  // A D Q E, one press; W S at least this
+// W / S: a press moves as a shift-drag over 1/kKeyDollyPressesPerWindow of the window's height
+// (KeyDollySpacings).
+inline constexpr double kKeyDollyPressesPerWindow = 20;
+inline constexpr double kKeyStepDegrees = 2.0;  // arrow keys, one press
 // , and . : the data cameras' focal length (Section 9.2) times 2^(-1/8) or 2^(1/8), one press.
 inline const double kDataFocalStep = std::exp2(1.0 / 8);
 
@@ -104,6 +107,10 @@ double OrbitDegreesPerPixel(double distance, double extent, int width);
 // at infinity has a negative one). The distance is clamped to [extent, 100 extent], and taken
 // as 10 extents when it is not finite (focus at infinity).
 double DollySpacingsPerPixel(double focus_distance, double extent, int height);
+// Into the scene by a key (W, S): the spacings one press moves, as a shift-drag over
+// 1/kKeyDollyPressesPerWindow of the window's height (so 20 presses go half the way to the
+// focus), and at least kKeyStepSpacings.
+double KeyDollySpacings(double focus_distance, double extent);
 // Where a camera centre lies relative to C: (s, t) and the distance along the normal, all in
 // camera spacings (the `position_stz` of a view file).
 Vec3 PositionStz(const LightField& lf, const Vec3& centre);

@@ -58,6 +58,15 @@ TEST(NavCamera, IntoTheSceneMovesAFractionOfTheFocusDistanceWithinTheGridsSize) 
   EXPECT_NEAR(DollySpacingsPerPixel(INFINITY, 8, 400) * 400, 40, 1e-12);
 }
 
+TEST(NavCamera, AKeyPressIntoTheSceneIsATwentiethOfADragOverTheWindow) {
+  // W on the knights, focused some 400 spacings away: 10 spacings a press (20 presses: half way).
+  EXPECT_NEAR(KeyDollySpacings(400, 16), 10, 1e-12);
+  EXPECT_NEAR(KeyDollySpacings(-400, 16), 10, 1e-12);
+  // At infinity 10 grids' worth (4 a press on a grid of 16), never less than 0.25 spacings.
+  EXPECT_NEAR(KeyDollySpacings(INFINITY, 16), 4, 1e-12);
+  EXPECT_NEAR(KeyDollySpacings(2, 3), kKeyStepSpacings, 1e-12);
+}
+
 TEST(NavCamera, ADragAcrossTheWindowSwingsTheCameraAcrossTheGrid) {
   const LightField& lf = Sample();  // 4x4: an extent of 3 spacings
   ASSERT_NEAR(GridExtent(lf), 3, 1e-9);

@@ -301,6 +301,13 @@ void App::DrawApertureSection() {
   if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
   if (m.lf->disparity_model().depth_known())  // in the data's units where it is calibrated
     ImGui::TextDisabled("= %.4g world units across", m.view.aperture.size * CameraSpacing(*m.lf));
+  // As a lens's f-number (focus distance / width), editable: Enter sizes the aperture to it.
+  if (const std::optional<double> n = m.FNumber()) {
+    float f = static_cast<float>(*n);
+    if (ImGui::InputFloat("f-number (focus / width)", &f, 0, 0, "f/%.3g",
+                          ImGuiInputTextFlags_EnterReturnsTrue))
+      m.SetFNumber(f);
+  }
   if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();
   if (FieldSlider("angle", "aperture.angle_deg", &m.view.aperture.angle_deg, "%.0f deg"))
     m.Changed();

@@ -159,10 +159,23 @@ std::vector<ScriptEvent> ParseScript(const std::string& text, const std::string&
         e.key = KeyFromName(a["key"].get<std::string>());
         if (e.key < 0) c.Fail("key", "unknown key \"" + a["key"].get<std::string>() + "\"");
         e.mods = Mods(c, a);
+      } else if (a.contains("value")) {
+        // A panel widget by name, set to the value (widgets.cc).
+        const Json& n = a["action"];
+        if (!n.is_string() || !FindWidgetAction(n.get<std::string>()))
+          c.Fail("action", "no panel widget named " + n.dump() +
+                               " takes a value (docs/viewer.md lists them)");
+        e.type = ScriptEvent::Type::kWidget;
+        e.paths = {n.get<std::string>()};
+        e.value = a["value"].dump();
+        events.push_back(e);
+        continue;
       } else {
         // An action of the key map, by name: its first key, with the modifiers it asks for.
         const Json& n = a["action"];
         const KeyAction* k = n.is_string() ? FindKeyAction(n.get<std::string>()) : nullptr;
+        if (n.is_string() && FindWidgetAction(n.get<std::string>()))
+          c.Fail("action", "the widget " + n.dump() + " needs a \"value\"");
         if (!k || k->keys[0].key == 0)
           c.Fail("action", "unknown action " + n.dump() + " (drlf-view --help lists the keys)");
         e.key = k->keys[0].key;

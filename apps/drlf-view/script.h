@@ -10,7 +10,18 @@
 namespace drlf::viewer {
 
 struct ScriptEvent {
-  enum class Type { kPress, kMove, kRelease, kScroll, kKey, kDrop, kWaitMs, kWaitExact, kSet };
+  enum class Type {
+    kPress,
+    kMove,
+    kRelease,
+    kScroll,
+    kKey,
+    kDrop,
+    kWaitMs,
+    kWaitExact,
+    kSet,
+    kWidget
+  };
   Type type = Type::kWaitExact;
   double x = 0, y = 0;             // cursor position (window pixels) for mouse events
   int button = 0;                  // GLFW_MOUSE_BUTTON_*
@@ -18,8 +29,8 @@ struct ScriptEvent {
   int key = 0;                     // GLFW_KEY_*
   double scroll = 0;               // wheel steps, positive away from the user
   double ms = 0;                   // kWaitMs
-  std::vector<std::string> paths;  // kDrop; kSet: the view field's path
-  std::string value;               // kSet: the field's value, as JSON text
+  std::vector<std::string> paths;  // kDrop; kSet: the view field's path; kWidget: its name
+  std::string value;               // kSet, kWidget: the value, as JSON text
   int action = 0;  // index of the action in the file this event comes from, for messages
 };
 

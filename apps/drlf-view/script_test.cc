@@ -2,6 +2,7 @@
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <set>
 #include <string>
@@ -114,6 +115,32 @@ TEST(Script, NamesTheFileAndActionOfAnError) {
   EXPECT_THROW(ParseScript("[{\"fly\": 1}]", "a.json"), InputError);
   EXPECT_THROW(ParseScript("[{\"drag\": [[1, 2]]}]", "a.json"), InputError);
   EXPECT_THROW(ParseScript("not json", "a.json"), InputError);
+}
+
+// The panel's widgets share the key map's name space: {"action": name, "value": V}, each name
+// once and none a key's; a widget without a value, or a value for a key, is refused by name.
+TEST(Script, APanelWidgetTakesItsValueByName) {
+  std::set<std::string> names;
+  for (const KeyAction& a : KeyMap())
+    if (a.run) names.insert(a.name);
+  for (const WidgetAction& w : WidgetMap()) {
+    EXPECT_TRUE(names.insert(w.name).second) << w.name;
+    EXPECT_NE(w.set, nullptr) << w.name;
+    EXPECT_EQ(FindWidgetAction(w.name), &w);
+  }
+  const auto e = ParseScript(R"([{"action": "tilt_angles", "value": [10, -5]}])", "a.json");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].type, T::kWidget);
+  EXPECT_EQ(e[0].paths, std::vector<std::string>{"tilt_angles"});
+  EXPECT_EQ(nlohmann::json::parse(e[0].value), nlohmann::json::parse("[10, -5]"));
+  try {
+    ParseScript(R"([{"action": "tilt_angles"}])", "a.json");
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_STREQ(err.what(), "a.json: [0].action: the widget \"tilt_angles\" needs a \"value\"");
+  }
+  EXPECT_THROW(ParseScript(R"([{"action": "forward", "value": 1}])", "a.json"), InputError);
+  EXPECT_THROW(ParseScript(R"([{"action": "nope", "value": 1}])", "a.json"), InputError);
 }
 
 }  // namespace

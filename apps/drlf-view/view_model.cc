@@ -319,6 +319,10 @@ double ViewModel::FocusDistanceSpacings() const {
   return (z - lf->surface().Distance(nav.centre())) / CameraSpacing(*lf);
 }
 
+double ViewModel::KeyDollySpacings() const {
+  return viewer::KeyDollySpacings(FocusDistanceSpacings(), GridExtent(*lf));
+}
+
 int ViewModel::CamerasInApertureNow() const {
   if (!lf) return -1;
   const DesiredCamera camera = FrameCamera();
@@ -499,6 +503,25 @@ void ViewModel::SetApertureShape(ApertureShape shape) {
 void ViewModel::ScaleAperture(double factor) {
   view.aperture.size = std::clamp(view.aperture.size * factor, 0.5, 1000.0);
   Changed();
+}
+
+std::optional<double> ViewModel::FNumber() const {
+  if (!lf || !lf->disparity_model().depth_known() || focus_mode != FocusMode::kPlane || tilted)
+    return std::nullopt;
+  const double z = std::abs(lf->disparity_model().DepthFromDisparity(focus_disparity));
+  const double width = view.aperture.size * CameraSpacing(*lf);
+  if (!std::isfinite(z) || !(width > 0)) return std::nullopt;
+  return z / width;
+}
+
+bool ViewModel::SetFNumber(double n) {
+  const std::optional<double> now = FNumber();
+  if (!now || !(n > 0) || !std::isfinite(n)) return false;
+  const double size = view.aperture.size * *now / n;
+  if (!(size >= 0.5 && size <= 1000)) return false;
+  view.aperture.size = size;
+  Changed();
+  return true;
 }
 
 void ViewModel::ToggleVignetting() {

@@ -102,6 +102,8 @@ struct ViewModel {
   // spacings (the set's own units; with the disparity model's guess where it states no
   // calibration, which is what the frames are rendered with). Infinite at the plane at infinity.
   double FocusDistanceSpacings() const;
+  // W / S: one press's move into the scene (KeyDollySpacings of the distance to the focus).
+  double KeyDollySpacings() const;
   // Cameras with weight in the aperture at the frame's central ray (0: the camera has left the
   // data); -1 when the view's aperture or excluded cameras do not resolve.
   int CamerasInApertureNow() const;
@@ -125,6 +127,13 @@ struct ViewModel {
   // The aperture's size times factor, within [0.5, 1000] spacings.
   void ScaleAperture(double factor);
   void ToggleVignetting();
+  // The aperture as a lens's f-number, where the set knows depths (DisparityModel::depth_known)
+  // and the focus is a plane parallel to C at a finite distance z: N = z / A, A the aperture's
+  // width in world units (the focal cone's N: a lens of width A focused at z). nullopt elsewhere.
+  std::optional<double> FNumber() const;
+  // The aperture sized to f-number n; false (nothing changed) where FNumber has none, n <= 0 or
+  // the width falls outside ScaleAperture's 0.5 to 1000 spacings.
+  bool SetFNumber(double n);
   // The next of kRenderers.
   void NextRenderer();
   // The focus keys: the tilted plane on or off, multi-focal on or off, the next n-best (1..4).

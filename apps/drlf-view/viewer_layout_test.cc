@@ -280,5 +280,46 @@ TEST_F(ViewerTest, TheViewExportsAsThePrintsDrlfIntegralAndLenticularWrite) {
         << name;
 }
 
+// The panel's widgets from a script ({"action": name, "value": V}): the pose and orientation
+// fields, the focus distance and f-number (the sample is calibrated) and the tilted plane's
+// angles set the view as the panel does; a value a widget refuses is a message naming it.
+TEST_F(ViewerTest, AScriptSetsThePanelsWidgets) {
+  Write("actions.json", R"([{"wait": "exact"},
+      {"action": "integral_lens", "value": "lpi60"},
+      {"action": "pose", "value": [1.5, -0.5, 0]},
+      {"action": "orientation", "value": [3, -2, 1]},
+      {"action": "focus_distance", "value": 30},
+      {"action": "f_number", "value": 4},
+      {"action": "tilt_angles", "value": [20, -10]},
+      {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --save-view view.json "
+      "--save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_NE(status["messages"].dump().find("integral_lens: no fly's-eye array preset named "
+                                           "'lpi60'"),
+            std::string::npos)
+      << status.dump(2);
+  const LightField lf = Load();
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  // The aperture: 30 / 4 world units wide.
+  EXPECT_NEAR(v.aperture.size * CameraSpacing(lf), 30.0 / 4, 1e-9);
+  // The tilted plane through the point 30 units above the camera on C's normal, turned 20
+  // degrees about t and -10 about s.
+  const auto* plane = std::get_if<FocusPlane>(&v.focus);
+  ASSERT_NE(plane, nullptr) << ReadJson("view.json").dump(2);
+  const Vec3 above = WorldFromStz(lf, Vec3(1.5, -0.5, 0)) + 30 * lf.surface().normal();
+  EXPECT_LT((plane->point - above).norm(), 1e-6) << plane->point.transpose();
+  const double deg = std::acos(-1.0) / 180;
+  EXPECT_NEAR(plane->normal.normalized().dot(lf.surface().normal()),
+              std::cos(20 * deg) * std::cos(10 * deg), 1e-9);
+  // The camera: where the pose field put it, turned as the orientation field says.
+  const DesiredCamera camera = ResolveView(lf, v).camera;
+  EXPECT_LT((camera.projection().centre() - WorldFromStz(lf, Vec3(1.5, -0.5, 0))).norm(), 1e-6);
+  const Mat3 home = NavCamera(DesiredCamera::Default(lf)).rotation();
+  EXPECT_LT((NavCamera(camera).YawPitchRoll(home) - Vec3(3, -2, 1)).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace drlf::viewer

@@ -472,7 +472,7 @@ TEST_F(ViewerTest, AnImageApertureRendersAsDrlfRenderDoes) {
 }
 
 TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
-  // Key view 1 at the centre, key view 2 one spacing forward (W x 4) and two focus notches
+  // Key view 1 at the centre, key view 2 four presses forward (W x 4) and two focus notches
   // nearer; at 4 frames per second and 1 s per key the path has 5 frames.
   Write("actions.json", R"([{"wait": "exact"}, {"key": "B"}, {"key": "W", "repeat": 4},
                             {"scroll": 2}, {"key": "B"}, {"wait": "exact"}])");
@@ -491,6 +491,11 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
   const FocusRange range = SuggestFocusRange(lf);
   const double d0 = range.MiddleDisparity();
   const double d1 = d0 + 2 * (range.near_disparity - range.far_disparity) / 64;
+  // Four W presses, each 1/40 of the way to the focus left.
+  const double focus_distance = lf.disparity_model().DepthFromDisparity(d0) / CameraSpacing(lf);
+  double z4 = 0;
+  for (int i = 0; i < 4; ++i) z4 += KeyDollySpacings(focus_distance - z4, GridExtent(lf));
+  EXPECT_GT(z4, 4 * kKeyStepSpacings);
   for (int k = 0; k < 5; ++k) {
     const fs::path png = dir_.path() / "frames" / fmt::format("frame_{:04d}.png", k);
     const fs::path json = dir_.path() / "frames" / fmt::format("frame_{:04d}.json", k);
@@ -499,7 +504,7 @@ TEST_F(ViewerTest, ACameraPathExportsItsInterpolatedViewsAsFramesAndAsMp4) {
     ASSERT_TRUE(v.camera.given);
     // The interpolated key view: k/4 of the way, in position and in focus.
     const Vec3 stz = PositionStz(lf, v.camera.given->projection().centre());
-    EXPECT_NEAR(stz.z(), k / 4.0 * 4 * kKeyStepSpacings, 1e-9);
+    EXPECT_NEAR(stz.z(), k / 4.0 * z4, 1e-9);
     EXPECT_NEAR(std::get<FocusDisparity>(v.focus).disparity, d0 + k / 4.0 * (d1 - d0), 1e-9);
     if (k % 2 == 0) {  // each such frame is `drlf render --view` of its view
       const CommandResult ref = RunCommand(
