@@ -304,8 +304,7 @@ void App::DrawApertureSection() {
   // As a lens's f-number (focus distance / width), editable: Enter sizes the aperture to it.
   if (const std::optional<double> n = m.FNumber()) {
     float f = static_cast<float>(*n);
-    if (ImGui::InputFloat("f-number (focus / width)", &f, 0, 0, "f/%.3g",
-                          ImGuiInputTextFlags_EnterReturnsTrue))
+    if (ImGui::InputFloat("f-number", &f, 0, 0, "f/%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
       m.SetFNumber(f);
   }
   if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();

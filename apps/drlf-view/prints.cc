@@ -155,6 +155,9 @@ void App::ExportLenticular(const fs::path& target, bool overwrite) {
 // view, each with its file (and lens array), written over an existing file.
 void App::DrawExportSection() {
   if (!ImGui::CollapsingHeader("Export (quilt, integral, lenticular)")) return;
+  // The file fields half the panel's width, their buttons beside them.
+  const float field = 0.5f * ImGui::GetContentRegionAvail().x;
+  ImGui::SetNextItemWidth(field);
   ImGui::InputText("##quilt", quilt_field_, sizeof quilt_field_);
   ImGui::SameLine();
   if (ImGui::Button("Quilt (ctrl+E)")) ExportQuilt(quilt_field_, true);
@@ -166,10 +169,12 @@ void App::DrawExportSection() {
       ImGui::EndCombo();
     }
   };
+  ImGui::SetNextItemWidth(field);
   ImGui::InputText("##integral", integral_field_, sizeof integral_field_);
   ImGui::SameLine();
   if (ImGui::Button("Integral (ctrl+I)")) ExportIntegral(integral_field_, true);
   lens_combo("lens array##integral", false, &integral_lens_);
+  ImGui::SetNextItemWidth(field);
   ImGui::InputText("##lenticular", lenticular_field_, sizeof lenticular_field_);
   ImGui::SameLine();
   if (ImGui::Button("Lenticular (ctrl+L)")) ExportLenticular(lenticular_field_, true);

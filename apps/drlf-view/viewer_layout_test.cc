@@ -321,5 +321,21 @@ TEST_F(ViewerTest, AScriptSetsThePanelsWidgets) {
   EXPECT_LT((NavCamera(camera).YawPitchRoll(home) - Vec3(3, -2, 1)).norm(), 1e-6);
 }
 
+// P in a script right after a move saves the exact frame of the moved view (it waits for it, as
+// the window's key does), not the frame on screen when the key came: the same picture as the
+// final --screenshot.
+TEST_F(ViewerTest, PInAScriptSavesTheExactFrameOfTheViewItFollows) {
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "D", "repeat": 4}, {"scroll": 3},
+      {"key": "P"}, {"wait": "exact"}])");
+  const CommandResult r =
+      Viewer("sample --size 320x240 --no-ui --script actions.json --screenshot shot.png --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<fs::path> shots;
+  for (const auto& e : fs::directory_iterator(dir_.path()))
+    if (e.path().filename().string().rfind("drlf-view-", 0) == 0) shots.push_back(e.path());
+  ASSERT_EQ(shots.size(), 1u);
+  EXPECT_EQ(testing::MaxCodeDifference(shots[0], dir_.path() / "shot.png"), 0);
+}
+
 }  // namespace
 }  // namespace drlf::viewer

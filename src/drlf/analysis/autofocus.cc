@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "drlf/util/error.h"
+#include "drlf/util/parallel.h"
 #include "drlf/util/progress.h"
 
 namespace drlf {
@@ -14,21 +15,25 @@ namespace {
 
 // The tiles of a subsample over a w x h view: tiles_x x tiles_y squares spread evenly (the whole
 // view when it is smaller than the lattice).
-std::vector<PixelRegion> SubsampleTiles(const AutoFocusSubsample& s, int w, int h) {
-  if (s.tiles_x < 1 || s.tiles_y < 1 || s.tile < 3 || s.coarse_step < 1)
-    ThrowInvalidArgument(
-        "AutoFocus: a subsample needs >= 1 tile each way, tiles of >= 3 pixels "
-        "and a coarse step >= 1");
-  if (s.tiles_x * s.tile >= w || s.tiles_y * s.tile >= h) return {PixelRegion{0, 0, w, h}};
+std::vector<PixelRegion> SubsampleTiles(int tiles_x, int tiles_y, int tile, int w, int h) {
+  if (tiles_x * tile >= w || tiles_y * tile >= h) return {PixelRegion{0, 0, w, h}};
   std::vector<PixelRegion> tiles;
-  for (int j = 0; j < s.tiles_y; ++j)
-    for (int i = 0; i < s.tiles_x; ++i) {
+  for (int j = 0; j < tiles_y; ++j)
+    for (int i = 0; i < tiles_x; ++i) {
       // Tile centres at (i + 0.5) / tiles_x of the view.
-      const int x = static_cast<int>(std::lround((i + 0.5) * w / s.tiles_x - 0.5 * s.tile));
-      const int y = static_cast<int>(std::lround((j + 0.5) * h / s.tiles_y - 0.5 * s.tile));
-      tiles.push_back(ClipRegion({x, y, s.tile, s.tile}, w, h));
+      const int x = static_cast<int>(std::lround((i + 0.5) * w / tiles_x - 0.5 * tile));
+      const int y = static_cast<int>(std::lround((j + 0.5) * h / tiles_y - 0.5 * tile));
+      tiles.push_back(ClipRegion({x, y, tile, tile}, w, h));
     }
   return tiles;
+}
+
+void CheckSubsample(const AutoFocusSubsample& s) {
+  if (s.tiles_x < 1 || s.tiles_y < 1 || s.tile < 3 || s.coarse_step < 1 || s.refine_tiles_x < 1 ||
+      s.refine_tiles_y < 1 || s.refine_tile < 3 || s.refine_radius < 0)
+    ThrowInvalidArgument(
+        "AutoFocus: a subsample needs >= 1 tile each way, tiles of >= 3 pixels, a coarse step "
+        ">= 1 and a refine radius >= 0");
 }
 
 // Chapter 10: the n best planes for a multi-focal render are the peaks of the energy curve (over
@@ -68,11 +73,19 @@ AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
                            options.region->y, camera.width(), camera.height());
     view = CropCamera(camera, r);  // only the region is rendered
   }
-  // The views rendered: the whole (region of the) view, or the subsample's tiles.
-  std::vector<DesiredCamera> views;
-  if (options.subsample) {
-    for (const PixelRegion& t : SubsampleTiles(*options.subsample, view.width(), view.height()))
+  // The views rendered: the whole (region of the) view, or the subsample's tiles (its coarse
+  // lattice; refine: the denser one, none when the coarse lattice is the whole view).
+  std::vector<DesiredCamera> views, refine;
+  const std::optional<AutoFocusSubsample>& sub = options.subsample;
+  if (sub) {
+    CheckSubsample(*sub);
+    for (const PixelRegion& t :
+         SubsampleTiles(sub->tiles_x, sub->tiles_y, sub->tile, view.width(), view.height()))
       views.push_back(CropCamera(view, t));
+    if (views.size() > 1)
+      for (const PixelRegion& t : SubsampleTiles(sub->refine_tiles_x, sub->refine_tiles_y,
+                                                 sub->refine_tile, view.width(), view.height()))
+        refine.push_back(CropCamera(view, t));
   } else {
     views.push_back(view);
   }
@@ -86,38 +99,83 @@ AutoFocusResult AutoFocus(const LightField& lf, const DesiredCamera& camera,
   settings.excluded = options.excluded;
   std::optional<Progress> progress;
   if (options.show_progress) progress.emplace("auto-focus", static_cast<int64_t>(n));
-  auto score = [&](int k) {
-    if (std::isfinite(out.energy[k])) return;
-    settings.focal = planes.planes[k];
-    double sum = 0;  // the tiles' mean energy, weighted by their pixels
+  // Per plane, the energy summed over a lattice's pixels and their count: the coarse lattice's
+  // (or the whole view's) and the refining one's.
+  struct Sum {
+    bool done = false;
+    double energy = 0;
     int64_t pixels = 0;
-    for (const DesiredCamera& v : views) {
-      const RenderOutput r = RenderRayTraced(lf, v, settings);
-      const int64_t p = static_cast<int64_t>(v.width()) * v.height();
-      sum += p * GradientEnergy(r.color, std::nullopt, &r.weight);
-      pixels += p;
+  };
+  std::vector<Sum> coarse(n), fine(n);
+  auto render = [&](const std::vector<DesiredCamera>& tiles, int k, Sum* sum) {
+    if (sum->done) return;
+    settings.focal = planes.planes[k];
+    // The tiles side by side (each small), their energies summed in order.
+    std::vector<double> energy(tiles.size());
+    ParallelFor(0, static_cast<int64_t>(tiles.size()), [&](int64_t i) {
+      const RenderOutput r = RenderRayTraced(lf, tiles[i], settings);
+      energy[i] = GradientEnergy(r.color, std::nullopt, &r.weight);
+    });
+    for (size_t i = 0; i < tiles.size(); ++i) {
+      const int64_t p = static_cast<int64_t>(tiles[i].width()) * tiles[i].height();
+      sum->energy += p * energy[i];
+      sum->pixels += p;
     }
-    out.energy[k] = sum / std::max<int64_t>(1, pixels);
+    sum->done = true;
+  };
+  auto score = [&](int k) {  // the coarse lattice (or the whole view)
+    if (coarse[k].done) return;
+    render(views, k, &coarse[k]);
+    out.energy[k] = coarse[k].energy / std::max<int64_t>(1, coarse[k].pixels);
     if (progress) progress->Advance();
   };
-  if (!options.subsample) {
+  auto refined = [&](int k) {  // both lattices together
+    score(k);
+    render(refine, k, &fine[k]);
+    out.energy[k] = (coarse[k].energy + fine[k].energy) /
+                    std::max<int64_t>(1, coarse[k].pixels + fine[k].pixels);
+    return out.energy[k];
+  };
+  if (!sub) {
     for (int k = 0; k < n; ++k) score(k);
-  } else {
-    // Coarse: every step-th plane and the last; then every plane within a step of the best.
-    const int step = options.subsample->coarse_step;
-    for (int k = 0; k < n; k += step) score(k);
-    score(n - 1);
-    int coarse = 0;
     for (int k = 0; k < n; ++k)
-      if (std::isfinite(out.energy[k]) && !(out.energy[k] <= out.energy[coarse])) coarse = k;
-    for (int k = std::max(0, coarse - step + 1); k <= std::min(n - 1, coarse + step - 1); ++k)
-      score(k);
+      if (out.best < 0 || out.energy[k] > out.energy[out.best]) out.best = k;
+  } else {
+    // Coarse: every step-th plane and the last.
+    for (int k = 0; k < n; k += sub->coarse_step) score(k);
+    score(n - 1);
+    int c = 0;
+    for (int k = 0; k < n; ++k)
+      if (std::isfinite(out.energy[k]) && !(out.energy[k] <= out.energy[c])) c = k;
+    // Refine within the radius, then outwards, every second plane, while the best is at an end
+    // of what is refined; last, the best plane's neighbours.
+    int lo = std::max(0, c - sub->refine_radius), hi = std::min(n - 1, c + sub->refine_radius);
+    for (int k = lo; k <= hi; ++k) refined(k);
+    auto best_refined = [&] {
+      out.best = -1;
+      for (int k = lo; k <= hi; ++k)
+        if (fine[k].done && (out.best < 0 || out.energy[k] > out.energy[out.best])) out.best = k;
+    };
+    for (best_refined();; best_refined()) {
+      if (out.best == lo && lo > 0)
+        refined(lo = std::max(0, lo - 2));
+      else if (out.best == hi && hi < n - 1)
+        refined(hi = std::min(n - 1, hi + 2));
+      else
+        break;
+    }
+    for (const int k : {out.best - 1, out.best + 1})
+      if (k >= lo && k <= hi) refined(k);
+    best_refined();
   }
   if (progress) progress->Finish();
-  for (int k = 0; k < n; ++k)
-    if (std::isfinite(out.energy[k]) && (out.best < 0 || out.energy[k] > out.energy[out.best]))
-      out.best = k;
   out.n_best = BestPlanes(out.energy, options.n_best);
+  // The best plane first (a subsample's coarse-only planes carry another estimate).
+  if (out.n_best.empty() || out.n_best[0] != out.best) {
+    std::erase(out.n_best, out.best);
+    out.n_best.insert(out.n_best.begin(), out.best);
+    out.n_best.resize(std::min<size_t>(out.n_best.size(), options.n_best));
+  }
   return out;
 }
 

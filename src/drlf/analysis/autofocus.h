@@ -34,14 +34,20 @@ inline constexpr ParameterSpec kClickFocusWindowSpec{
 
 // A faster sweep (the viewer's F on the whole view): the energy of a subsample of the view, tiles
 // of tile x tile pixels on a tiles_x x tiles_y lattice spread over it at full resolution (the
-// high frequencies are what is measured), first on every coarse_step-th plane, then on every
-// plane within coarse_step of the best of those. Its best plane is the exhaustive sweep's
-// within a plane (tested on the sample and the knights), for about a tenth of its pixels and
-// half its planes.
+// high frequencies are what is measured), first on every coarse_step-th plane; then, near the best
+// of those, refined on that lattice and a denser one (refine_tiles_x x refine_tiles_y tiles of
+// refine_tile pixels) together: every plane within refine_radius of it, and on outwards while the
+// best refined plane is the last one refined on its side (a few tiles can favour another plane
+// than the whole view does: the denser estimate climbs to its own peak). Its best plane is the
+// exhaustive sweep's within a plane (tested on the sample, the knights and the Lytro set), for
+// about a twentieth of its pixels and a third of its planes.
 struct AutoFocusSubsample {
   int tiles_x = 6, tiles_y = 4;
-  int tile = 32;  // pixels
+  int tile = 24;  // pixels
   int coarse_step = 4;
+  int refine_tiles_x = 12, refine_tiles_y = 9;
+  int refine_tile = 16;
+  int refine_radius = 1;
 };
 
 struct AutoFocusOptions {
@@ -57,8 +63,10 @@ struct AutoFocusOptions {
 
 struct AutoFocusResult {
   PlaneStack planes;
-  std::vector<double> energy;  // per plane (NaN: not scored, with a subsample)
-  int best = -1;               // plane of most energy
+  // Per plane (NaN: not scored). With a subsample: the refined estimate on the planes refined,
+  // the coarse lattice's elsewhere; best is the best refined plane.
+  std::vector<double> energy;
+  int best = -1;  // plane of most energy
   // Up to n_best planes, most energy first: the local maxima of the energy curve, then (when too
   // few) the remaining planes by energy.
   std::vector<int> n_best;

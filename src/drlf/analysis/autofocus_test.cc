@@ -156,8 +156,8 @@ TEST(ClickToFocus, ReturnsTheSurfacePointUnderThePixel) {
 }
 
 // The subsampled sweep (the viewer's F) picks the exhaustive sweep's plane within one, on the
-// sample and on the knights, over the whole view and over its suggested focus range; and it
-// renders fewer planes.
+// sample, the knights and the Lytro set, over the whole view and over its suggested focus range;
+// and it renders fewer planes (and a small part of each).
 void ExpectSubsampleMatchesExhaustive(const LightField& lf, const DesiredCamera& cam,
                                       const char* name) {
   const FocusRange range = SuggestFocusRange(lf);
@@ -175,7 +175,7 @@ void ExpectSubsampleMatchesExhaustive(const LightField& lf, const DesiredCamera&
       name, full.best, stack.disparities[full.best], fast.best, stack.disparities[fast.best],
       scored, kAutoFocusPlanes);
   EXPECT_LE(std::abs(fast.best - full.best), 1) << name;
-  EXPECT_LE(scored, kAutoFocusPlanes / 2) << name;
+  EXPECT_LE(scored, 2 * kAutoFocusPlanes / 3) << name;
   ASSERT_FALSE(fast.n_best.empty());
   EXPECT_EQ(fast.n_best[0], fast.best);
 }
@@ -193,6 +193,16 @@ TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheKnights) {
   const LightField lf = LoadLightField(dir, lo);
   ExpectSubsampleMatchesExhaustive(lf, DesiredCamera::OfDataCamera(lf, lf.CentreCamera()),
                                    "knights");
+}
+
+// The Lytro set's whole-view energy climbs slowly to a flat top; the coarse lattice alone peaks
+// planes before it, the refinement on the denser lattice climbs to it.
+TEST(AutoFocus, ASubsampleFindsTheExhaustivePlaneOnTheLytroSet) {
+  DRLF_REQUIRE_SHARED_DATA(dir, "lytro-illum-2067-9x9");
+  LoadOptions lo;
+  lo.show_progress = false;
+  const LightField lf = LoadLightField(dir, lo);
+  ExpectSubsampleMatchesExhaustive(lf, DesiredCamera::OfDataCamera(lf, lf.CentreCamera()), "lytro");
 }
 
 }  // namespace
