@@ -109,15 +109,16 @@ void WriteConstantMap(const fs::path& file, float d) {
 
 // Depth-map focus keeps negative disparities: on the knights (no calibration), a map of -0.25
 // (dropped on the window) is accepted, renders as the plane at -0.25 does, and sharpens the near
-// knights against a map of +0.25.
+// knights against a map of +0.25. A click-to-focus before it reports a disparity and no depth.
 TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
   REQUIRE_KNIGHTS(knights);
   WriteConstantMap(dir_.path() / "minus.pfm", -0.25f);
   WriteConstantMap(dir_.path() / "plus.pfm", 0.25f);
   for (const char* name : {"minus", "plus"}) {
-    Write("actions.json", fmt::format(R"([{{"wait": "exact"}}, {{"drop": ["{}.pfm"]}},
-                                          {{"wait": "exact"}}])",
-                                      name));
+    Write("actions.json",
+          fmt::format(R"([{{"wait": "exact"}}, {{"click": [128, 128]}}, {{"wait": "exact"}},
+                          {{"drop": ["{}.pfm"]}}, {{"wait": "exact"}}])",
+                      name));
     const CommandResult r = Viewer(fmt::format(
         "{} --size 256x256 --no-ui --aperture disc --aperture-size 8 --script actions.json "
         "--screenshot {}.png --save-status {}.json --exit",
@@ -126,6 +127,10 @@ TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
     const nlohmann::json status = ReadJson(std::string(name) + ".json");
     EXPECT_EQ(status["error"], false) << status.dump(2);
     EXPECT_EQ(status["focus_type"], "disparity_map") << status.dump(2);
+    // The click-to-focus before the drop: a disparity, and no depth (the set knows none).
+    ASSERT_EQ(status["focus_results"].size(), 1u) << status.dump(2);
+    EXPECT_TRUE(status["focus_results"][0]["disparity"].is_number()) << status.dump(2);
+    EXPECT_TRUE(status["focus_results"][0]["depth"].is_null()) << status.dump(2);
   }
   const CommandResult plane =
       RunCommand(dir_.path(), DRLF_CLI_BINARY,

@@ -40,7 +40,7 @@ inline constexpr ParameterSpec kClickFocusWindowSpec{
 // best refined plane is the last one refined on its side (a few tiles can favour another plane
 // than the whole view does: the denser estimate climbs to its own peak). Its best plane is the
 // exhaustive sweep's within a plane (tested on the sample, the knights and the Lytro set), for
-// about a twentieth of its pixels and a third of its planes.
+// a few percent of its pixels and about half its planes.
 struct AutoFocusSubsample {
   int tiles_x = 6, tiles_y = 4;
   int tile = 24;  // pixels
