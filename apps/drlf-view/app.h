@@ -19,6 +19,7 @@
 #include "display.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/sampling.h"
+#include "drlf/integral/lens_array.h"
 #include "drlf/render/gl/gl_renderer.h"
 #include "drlf/view/session.h"
 #include "keymap.h"
@@ -91,6 +92,8 @@ class App {
 
   // The key map (keymap.cc): every key's action, in the order the help lists them.
   static const std::vector<KeyAction> kKeyActions;
+  // The panel's widgets by name, for scripts (widgets.cc).
+  static const std::vector<WidgetAction> kWidgetActions;
 
   // Whether a window point is over the panels or a window (a press there is the widget's).
   bool OverUi(double x, double y) const;
@@ -113,6 +116,8 @@ class App {
   bool ExactOnScreen() const;
   bool Busy() const;
   bool StepScript();
+  // A script's {"action": name, "value": V} for a widget (widgets.cc).
+  void RunWidgetAction(const std::string& name, const std::string& value);
   // After the script: the camera path export, then (on the exact frame) the outputs.
   void StepScriptedOutputs(bool scripting, bool* final_frame);
   void SetStatus(const std::string& s, bool error = false) { status_.Set(s, error); }
@@ -155,7 +160,11 @@ class App {
   void LoadCameraPath(const std::filesystem::path& file);
   void SaveCameraPath(const std::filesystem::path& file, bool overwrite);
   bool StartExport(const std::filesystem::path& target, bool overwrite);
+  // prints.cc: the view as a quilt, an integral photograph or a lenticular print.
   void ExportQuilt(const std::filesystem::path& target, bool overwrite);
+  void ExportIntegral(const std::filesystem::path& target, bool overwrite);
+  void ExportLenticular(const std::filesystem::path& target, bool overwrite);
+  void DrawExportSection();
   // The outputs of scripted mode, after the script's exact frame.
   void WriteScriptOutputs();
 
@@ -175,8 +184,15 @@ class App {
   std::optional<View> pending_view_;             // --view: applied to the first light field loaded
   Job<std::shared_ptr<const Image>> depth_job_;  // depth from focus
   Job<FocusResult> focus_job_;
-  Job<std::string> quilt_job_;  // ctrl+E: the view as a quilt
+  // The exports of the view (prints.cc): ctrl+E a quilt, ctrl+I an integral photograph, ctrl+L a
+  // lenticular print, one at a time; their files and lens arrays (drlf integral's and drlf
+  // lenticular's defaults).
+  Job<std::string> print_job_;
   char quilt_field_[1024] = "view.png";
+  char integral_field_[1024] = "integral.png";
+  char lenticular_field_[1024] = "lenticular.png";
+  std::string integral_lens_ = LensArrayRequest{}.preset;
+  std::string lenticular_lens_ = "lpi60";
   std::vector<FocusResult> focus_results_;
 
   // Frames.

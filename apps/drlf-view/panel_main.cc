@@ -85,6 +85,7 @@ void App::DrawMainPanel() {
     DrawApertureSection();
     DrawCameraPathSection();
     DrawViewFileSection();
+    DrawExportSection();
   } else if (!load_.running()) {
     ImGui::TextWrapped("Drop a light field folder or file on the window, or type its path above.");
   }
@@ -300,6 +301,12 @@ void App::DrawApertureSection() {
   if (FieldSlider("size", "aperture.size", &m.view.aperture.size, "%.2f spacings")) m.Changed();
   if (m.lf->disparity_model().depth_known())  // in the data's units where it is calibrated
     ImGui::TextDisabled("= %.4g world units across", m.view.aperture.size * CameraSpacing(*m.lf));
+  // As a lens's f-number (focus distance / width), editable: Enter sizes the aperture to it.
+  if (const std::optional<double> n = m.FNumber()) {
+    float f = static_cast<float>(*n);
+    if (ImGui::InputFloat("f-number", &f, 0, 0, "f/%.3g", ImGuiInputTextFlags_EnterReturnsTrue))
+      m.SetFNumber(f);
+  }
   if (FieldSlider("aspect", "aperture.aspect", &m.view.aperture.aspect, "%.2f")) m.Changed();
   if (FieldSlider("angle", "aperture.angle_deg", &m.view.aperture.angle_deg, "%.0f deg"))
     m.Changed();
@@ -356,12 +363,6 @@ void App::DrawViewFileSection() {
   if (ImGui::Button("Load (ctrl+O)")) LoadViewFile(view_field_);
   ImGui::SameLine();
   if (ImGui::Button("Screenshot (P)")) OnKey(GLFW_KEY_P, GLFW_PRESS, 0);
-  // The view as a Looking Glass quilt (drlf quilt's portrait preset); drlf integral and drlf
-  // lenticular take the saved view file.
-  ImGui::InputText("##quilt", quilt_field_, sizeof quilt_field_);
-  ImGui::SameLine();
-  if (ImGui::Button("Quilt (ctrl+E)")) ExportQuilt(quilt_field_, true);
-  if (quilt_job_.running()) ImGui::TextUnformatted("rendering the quilt's views...");
 }
 
 // Over the frame: the points picked so far (three-point mode), look inside and its pixel, the

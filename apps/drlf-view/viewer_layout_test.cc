@@ -109,15 +109,16 @@ void WriteConstantMap(const fs::path& file, float d) {
 
 // Depth-map focus keeps negative disparities: on the knights (no calibration), a map of -0.25
 // (dropped on the window) is accepted, renders as the plane at -0.25 does, and sharpens the near
-// knights against a map of +0.25.
+// knights against a map of +0.25. A click-to-focus before it reports a disparity and no depth.
 TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
   REQUIRE_KNIGHTS(knights);
   WriteConstantMap(dir_.path() / "minus.pfm", -0.25f);
   WriteConstantMap(dir_.path() / "plus.pfm", 0.25f);
   for (const char* name : {"minus", "plus"}) {
-    Write("actions.json", fmt::format(R"([{{"wait": "exact"}}, {{"drop": ["{}.pfm"]}},
-                                          {{"wait": "exact"}}])",
-                                      name));
+    Write("actions.json",
+          fmt::format(R"([{{"wait": "exact"}}, {{"click": [128, 128]}}, {{"wait": "exact"}},
+                          {{"drop": ["{}.pfm"]}}, {{"wait": "exact"}}])",
+                      name));
     const CommandResult r = Viewer(fmt::format(
         "{} --size 256x256 --no-ui --aperture disc --aperture-size 8 --script actions.json "
         "--screenshot {}.png --save-status {}.json --exit",
@@ -126,6 +127,10 @@ TEST_F(ViewerTest, ANegativeDisparityMapOnTheKnightsSharpensTheNearKnights) {
     const nlohmann::json status = ReadJson(std::string(name) + ".json");
     EXPECT_EQ(status["error"], false) << status.dump(2);
     EXPECT_EQ(status["focus_type"], "disparity_map") << status.dump(2);
+    // The click-to-focus before the drop: a disparity, and no depth (the set knows none).
+    ASSERT_EQ(status["focus_results"].size(), 1u) << status.dump(2);
+    EXPECT_TRUE(status["focus_results"][0]["disparity"].is_number()) << status.dump(2);
+    EXPECT_TRUE(status["focus_results"][0]["depth"].is_null()) << status.dump(2);
   }
   const CommandResult plane =
       RunCommand(dir_.path(), DRLF_CLI_BINARY,
@@ -248,6 +253,93 @@ TEST_F(ViewerTest, TheViewExportsAsTheQuiltDrlfQuiltWrites) {
   EXPECT_EQ(testing::MaxCodeDifference(dir_.path() / "view_qs8x6a0.75.png",
                                        dir_.path() / "ref_qs8x6a0.75.png"),
             0);
+}
+
+// ctrl+I and ctrl+L (export_integral, export_lenticular): the view as an integral photograph and
+// as a lenticular print from the window, the very files `drlf integral --view` and `drlf
+// lenticular --view` write for the saved view (its camera places the sheet and the views' row),
+// the print's sidecar too.
+TEST_F(ViewerTest, TheViewExportsAsThePrintsDrlfIntegralAndLenticularWrite) {
+  Write("actions.json", R"([{"wait": "exact"}, {"scroll": 3}, {"key": "D", "repeat": 2},
+      {"wait": "exact"}, {"action": "export_integral"}, {"wait": "exact"},
+      {"action": "export_lenticular"}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --save-view view.json "
+      "--save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  const std::string messages = status["messages"].dump();
+  EXPECT_NE(messages.find("wrote the integral photograph integral.png"), std::string::npos)
+      << messages;
+  EXPECT_NE(messages.find("wrote the lenticular print lenticular.png"), std::string::npos)
+      << messages;
+  for (const char* command : {"integral -q sample --view view.json -o ref_integral.png",
+                              "lenticular -q sample --view view.json -o ref_lenticular.png"}) {
+    const CommandResult ref = RunCommand(dir_.path(), DRLF_CLI_BINARY, command);
+    ASSERT_EQ(ref.status, 0) << command << ": " << ref.err;
+  }
+  for (const char* name : {"integral.png", "integral.png.json", "lenticular.png"})
+    EXPECT_EQ(testing::ReadTextFile(dir_.path() / name),
+              testing::ReadTextFile(dir_.path() / ("ref_" + std::string(name))))
+        << name;
+}
+
+// The panel's widgets from a script ({"action": name, "value": V}): the pose and orientation
+// fields, the focus distance and f-number (the sample is calibrated) and the tilted plane's
+// angles set the view as the panel does; a value a widget refuses is a message naming it.
+TEST_F(ViewerTest, AScriptSetsThePanelsWidgets) {
+  Write("actions.json", R"([{"wait": "exact"},
+      {"action": "integral_lens", "value": "lpi60"},
+      {"action": "pose", "value": [1.5, -0.5, 0]},
+      {"action": "orientation", "value": [3, -2, 1]},
+      {"action": "focus_distance", "value": 30},
+      {"action": "f_number", "value": 4},
+      {"action": "tilt_angles", "value": [20, -10]},
+      {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --script actions.json --save-view view.json "
+      "--save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_NE(status["messages"].dump().find("integral_lens: no fly's-eye array preset named "
+                                           "'lpi60'"),
+            std::string::npos)
+      << status.dump(2);
+  const LightField lf = Load();
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  // The aperture: 30 / 4 world units wide.
+  EXPECT_NEAR(v.aperture.size * CameraSpacing(lf), 30.0 / 4, 1e-9);
+  // The tilted plane through the point 30 units above the camera on C's normal, turned 20
+  // degrees about t and -10 about s.
+  const auto* plane = std::get_if<FocusPlane>(&v.focus);
+  ASSERT_NE(plane, nullptr) << ReadJson("view.json").dump(2);
+  const Vec3 above = WorldFromStz(lf, Vec3(1.5, -0.5, 0)) + 30 * lf.surface().normal();
+  EXPECT_LT((plane->point - above).norm(), 1e-6) << plane->point.transpose();
+  const double deg = std::acos(-1.0) / 180;
+  EXPECT_NEAR(plane->normal.normalized().dot(lf.surface().normal()),
+              std::cos(20 * deg) * std::cos(10 * deg), 1e-9);
+  // The camera: where the pose field put it, turned as the orientation field says.
+  const DesiredCamera camera = ResolveView(lf, v).camera;
+  EXPECT_LT((camera.projection().centre() - WorldFromStz(lf, Vec3(1.5, -0.5, 0))).norm(), 1e-6);
+  const Mat3 home = NavCamera(DesiredCamera::Default(lf)).rotation();
+  EXPECT_LT((NavCamera(camera).YawPitchRoll(home) - Vec3(3, -2, 1)).norm(), 1e-6);
+}
+
+// P in a script right after a move saves the exact frame of the moved view (it waits for it, as
+// the window's key does), not the frame on screen when the key came: the same picture as the
+// final --screenshot.
+TEST_F(ViewerTest, PInAScriptSavesTheExactFrameOfTheViewItFollows) {
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "D", "repeat": 4}, {"scroll": 3},
+      {"key": "P"}, {"wait": "exact"}])");
+  const CommandResult r =
+      Viewer("sample --size 320x240 --no-ui --script actions.json --screenshot shot.png --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<fs::path> shots;
+  for (const auto& e : fs::directory_iterator(dir_.path()))
+    if (e.path().filename().string().rfind("drlf-view-", 0) == 0) shots.push_back(e.path());
+  ASSERT_EQ(shots.size(), 1u);
+  EXPECT_EQ(testing::MaxCodeDifference(shots[0], dir_.path() / "shot.png"), 0);
 }
 
 }  // namespace
