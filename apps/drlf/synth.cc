@@ -13,7 +13,7 @@ namespace {
 
 struct SynthOptions {
   std::string output, rows = "16", cols = "16", size = "320x240", supersample = "3", fov = "50",
-                     layout = "grid", seed = "1";
+                      layout = "grid", seed = "1";
   bool list_objects = false;
 };
 
@@ -81,8 +81,9 @@ void RunSynth(SynthOptions& opt) {
   WriteSyntheticLightField(sample, staged.path(), /*overwrite=*/false);
   staged.Commit();
   if (s.layout == CameraLayout::kGrid)
-    DRLF_LOG_INFO("wrote the sample light field (lightfield.json, views/, depth/, scene.json) to {}",
-                  opt.output);
+    DRLF_LOG_INFO(
+        "wrote the sample light field (lightfield.json, views/, depth/, scene.json) to {}",
+        opt.output);
   else
     DRLF_LOG_INFO(
         "wrote a {} posed capture (images/, poses_bounds.npy, sparse/0/*.txt, depth/, scene.json) "

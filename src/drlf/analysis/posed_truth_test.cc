@@ -82,10 +82,12 @@ std::vector<uint8_t> UnoccludedInterior(const SyntheticLightField& s, int held,
       const Vec3 X = P.Unproject(x, y, z);
       for (size_t j = 0; j < s.lf.size() && keep; ++j) {
         const DataCamera& c = s.lf.camera(j);
-        if (static_cast<int>(j) == held || !(aperture.Weight(c.st.x() - st.x(), c.st.y() - st.y()) > 0))
+        if (static_cast<int>(j) == held ||
+            !(aperture.Weight(c.st.x() - st.x(), c.st.y() - st.y()) > 0))
           continue;
         const Vec2 p = *c.projection.Project(X);
-        const int px = static_cast<int>(std::lround(p.x())), py = static_cast<int>(std::lround(p.y()));
+        const int px = static_cast<int>(std::lround(p.x())),
+                  py = static_cast<int>(std::lround(p.y()));
         if (px < 0 || py < 0 || px >= kW || py >= kH) continue;  // outside that view: no vote
         const double seen = s.depth[j].at(px, py, 0);
         keep = std::abs(seen - c.projection.Depth(X)) < 0.01 * c.projection.Depth(X);
@@ -170,7 +172,8 @@ TEST(PosedSynthetic, WrittenCaptureLoadsBackAsLlffAndColmap) {
   EXPECT_TRUE(fs::exists(out / "images" / "view_000.png"));
   EXPECT_TRUE(fs::exists(out / "depth" / "view_005.pfm"));
   EXPECT_EQ(DetectFormat(out), LightFieldFormat::kLlff);
-  for (const LightField& lf : {LoadLlff(out, testing::Quiet()), LoadColmap(out, testing::Quiet())}) {
+  for (const LightField& lf :
+       {LoadLlff(out, testing::Quiet()), LoadColmap(out, testing::Quiet())}) {
     ASSERT_EQ(lf.size(), s.lf.size());
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-4, 4), z(10, 100);
@@ -179,9 +182,9 @@ TEST(PosedSynthetic, WrittenCaptureLoadsBackAsLlffAndColmap) {
                 1e-9);
       for (int k = 0; k < 10; ++k) {
         const Vec3 p(u(rng), u(rng), z(rng));
-        EXPECT_LT((*lf.camera(i).projection.Project(p) - *s.lf.camera(i).projection.Project(p))
-                      .norm(),
-                  1e-6)
+        EXPECT_LT(
+            (*lf.camera(i).projection.Project(p) - *s.lf.camera(i).projection.Project(p)).norm(),
+            1e-6)
             << lf.source_format() << " camera " << i;
       }
       const Image& a = lf.camera(i).image;

@@ -171,9 +171,9 @@ SyntheticLightField MakeSyntheticLightField(const SyntheticOptions& options = {}
 // extents) and the depth range. A posed layout is written as a capture is: images/view_NNN.png,
 // LLFF's poses_bounds.npy (each view's nearest and farthest depth as its bounds) and a COLMAP
 // text model in sparse/0 (points sampled from the depth maps), with depth/view_NNN.pfm and
-// scene.json (the layout and each camera's centre and rotation besides). Refuses an existing non-empty dir unless overwrite (InputError).
-// Everything is written to a temporary sibling folder first and renamed, so a failure leaves no
-// partial folder behind.
+// scene.json (the layout and each camera's centre and rotation besides). Refuses an existing
+// non-empty dir unless overwrite (InputError). Everything is written to a temporary sibling folder
+// first and renamed, so a failure leaves no partial folder behind.
 void WriteSyntheticLightField(const SyntheticLightField& s, const std::filesystem::path& dir,
                               bool overwrite = false);
 

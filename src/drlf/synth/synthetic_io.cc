@@ -44,16 +44,17 @@ nlohmann::json SceneJson(const SyntheticLightField& s) {
     objects.push_back(std::move(j));
   }
   const SyntheticOptions& opt = s.options;
-  nlohmann::json j = {{"generator", "drlf synthetic scene"},
-          {"frame", "x right, y down, z forward; one unit = one camera spacing"},
-          {"grid", {{"rows", opt.rows}, {"cols", opt.cols}}},
-          {"width", opt.width},
-          {"height", opt.height},
-          {"fov_deg", opt.fov_deg},
-          {"supersample", opt.supersample},
-          {"depth_range", {s.scene.min_depth(), s.scene.max_depth()}},
-          {"depth_maps", "depth/depth_RR_CC.pfm: camera-space z per pixel centre, inf on a miss"},
-          {"objects", objects}};
+  nlohmann::json j = {
+      {"generator", "drlf synthetic scene"},
+      {"frame", "x right, y down, z forward; one unit = one camera spacing"},
+      {"grid", {{"rows", opt.rows}, {"cols", opt.cols}}},
+      {"width", opt.width},
+      {"height", opt.height},
+      {"fov_deg", opt.fov_deg},
+      {"supersample", opt.supersample},
+      {"depth_range", {s.scene.min_depth(), s.scene.max_depth()}},
+      {"depth_maps", "depth/depth_RR_CC.pfm: camera-space z per pixel centre, inf on a miss"},
+      {"objects", objects}};
   j["layout"] = std::string(kCameraLayoutNames.Name(opt.layout));
   if (opt.layout != CameraLayout::kGrid) {
     j.erase("grid");
@@ -66,9 +67,8 @@ nlohmann::json SceneJson(const SyntheticLightField& s) {
       c.projection.Decompose(&K, &R, &t);
       nlohmann::json rows = nlohmann::json::array();
       for (int r = 0; r < 3; ++r) rows.push_back({R(r, 0), R(r, 1), R(r, 2)});
-      cams.push_back({{"name", c.name},
-                      {"centre", ToJson(c.projection.centre())},
-                      {"world_to_camera", rows}});
+      cams.push_back(
+          {{"name", c.name}, {"centre", ToJson(c.projection.centre())}, {"world_to_camera", rows}});
     }
     j["cameras"] = cams;
   }
@@ -82,7 +82,6 @@ void WriteText(const fs::path& path, const std::string& text) {
   if (!out) ThrowInputError("{}: cannot write file", path.string());
 }
 
-
 // A posed layout, as a capture is written: images/, LLFF's poses_bounds.npy, COLMAP's text model.
 void WritePosed(const SyntheticLightField& s, const fs::path& tmp) {
   const LightField& lf = s.lf;
@@ -95,9 +94,8 @@ void WritePosed(const SyntheticLightField& s, const fs::path& tmp) {
   WriteOptions wo;
   wo.overwrite = true;
   // About 4000 points in all for COLMAP's points3D, from every view's depth map.
-  const int stride = std::max(
-      1, static_cast<int>(std::sqrt(static_cast<double>(lf.size()) * lf.width() * lf.height() /
-                                    4000.0)));
+  const int stride = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(lf.size()) *
+                                                            lf.width() * lf.height() / 4000.0)));
   for (size_t i = 0; i < lf.size(); ++i) {
     const DataCamera& cam = lf.camera(i);
     names.push_back(cam.name + ".png");
@@ -136,9 +134,9 @@ void WriteSyntheticLightField(const SyntheticLightField& s, const fs::path& dir_
                          lf.size());
   // Assembled whole in a staging folder and only then put in place; an existing folder is only
   // replaced when asked to and when it is a drlf light field folder.
-  StagedFolder staged(dir_in, {overwrite, s.options.layout == CameraLayout::kGrid
-                                              ? "lightfield.json"
-                                              : "scene.json"});
+  StagedFolder staged(
+      dir_in,
+      {overwrite, s.options.layout == CameraLayout::kGrid ? "lightfield.json" : "scene.json"});
   const fs::path& tmp = staged.path();
   try {
     if (s.options.layout == CameraLayout::kGrid) {
@@ -149,8 +147,8 @@ void WriteSyntheticLightField(const SyntheticLightField& s, const fs::path& dir_
       for (size_t i = 0; i < lf.size(); ++i) {
         const DataCamera& cam = lf.camera(i);
         const GridIndex g = cam.grid.value_or(GridIndex{0, static_cast<int>(i)});
-        WriteImage(tmp / "depth" / fmt::format("depth_{:02d}_{:02d}.pfm", g.row, g.col),
-                   s.depth[i], wo);
+        WriteImage(tmp / "depth" / fmt::format("depth_{:02d}_{:02d}.pfm", g.row, g.col), s.depth[i],
+                   wo);
       }
     } else {
       WritePosed(s, tmp);
