@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,6 +94,22 @@ class SyntheticScene {
   // std::invalid_argument for non-positive sizes or supersample.
   Image RenderView(const Projection& camera, int width, int height, int supersample,
                    Image* depth = nullptr, Image* ids = nullptr) const;
+
+  // A true thin lens focused on a plane: what a synthetic aperture approximates with its data
+  // cameras (Section 4.1), with the aperture sampled densely (lens.samples^2 strata over its
+  // support, each with its own point of the pixel, so the pixel is box filtered as RenderView's
+  // are). For each desired ray the pupil is centred where the ray crosses lens.surface, and each
+  // pupil point's ray through the ray's focal point is weighted by lens.weight at its (s, t)
+  // offset. Linear RGB. std::invalid_argument for a non-positive size, no samples or a weight
+  // that is zero on the support.
+  struct ThinLens {
+    CameraSurface surface;                         // the pupil's plane; (s, t) in its spacings
+    HPlane focus;                                  // the focal plane (may be at infinity)
+    std::function<double(double, double)> weight;  // e.g. Aperture::Weight
+    double half_width = 1;                         // the support: |s|, |t| <= half_width
+    int samples = 24;                              // strata per axis over the support
+  };
+  Image RenderThinLens(const Projection& camera, int width, int height, const ThinLens& lens) const;
 
   // Implementation detail of the ray caster (defined in synthetic.cc).
   struct Primitive;
