@@ -13,7 +13,7 @@ namespace drlf::cli {
 namespace {
 
 struct ExportWebOptions {
-  std::string input, output, max_size, views, budget_mb, format, quality, max_texture, depth_planes;
+  std::string input, output, max_size, views, budget_mb, gpu_budget_mb, format, quality, max_texture, depth_planes;
   bool no_depth_map = false;
   LoaderFlags loader;
   ViewFlags view;
@@ -38,6 +38,11 @@ WebExportOptions ExportOptionsFromFlags(const ExportWebOptions& opt) {
     const double mb = ParseFieldNumber("--budget-mb", opt.budget_mb);
     kWebBudgetSpec.Check(mb);  // before the bytes are a whole number
     w.budget_bytes = static_cast<int64_t>(mb * 1048576.0);
+  }
+  if (!opt.gpu_budget_mb.empty()) {
+    const double mb = ParseFieldNumber("--gpu-budget-mb", opt.gpu_budget_mb);
+    kWebGpuBudgetSpec.Check(mb);
+    w.gpu_budget_bytes = static_cast<int64_t>(mb * 1048576.0);
   }
   if (!opt.format.empty())
     w.format = ParseFieldEnum(ExportField("export.format"), kWebImageFormatNames, opt.format);
@@ -101,6 +106,7 @@ Command AddExportWebCommand(CLI::App& parent) {
   for (const auto& [path, value] : {std::pair{"export.max_size", &opt->max_size},
                                     {"export.views", &opt->views},
                                     {"export.budget_mb", &opt->budget_mb},
+                                    {"export.gpu_budget_mb", &opt->gpu_budget_mb},
                                     {"export.format", &opt->format},
                                     {"export.jpeg_quality", &opt->quality},
                                     {"export.max_texture_size", &opt->max_texture},

@@ -6,6 +6,7 @@
 // is installed (scripts/setup.sh installs Debian's `chromium`), and failed there under
 // DRLF_REQUIRE_TOOLS (CI).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -146,8 +147,11 @@ class WebCliTest : public testing::CliFixture<WebCliTest> {
     r = Run("-q export-web sample -o web");
     ASSERT_EQ(r.status, 0) << r.err;
   }
+  // The page at the view's own pixels (#px=1: one canvas pixel per view pixel, in the top-left
+  // corner), so that its pixels compare with drlf render's; `hash` adds "#view=...".
   static std::string PageUrl(const std::string& folder, const std::string& hash = "") {
-    return "file://" + fs::absolute(Path(folder) / "index.html").string() + hash;
+    return "file://" + fs::absolute(Path(folder) / "index.html").string() + "#px=1" +
+           (hash.empty() ? "" : "&" + hash.substr(1));
   }
   // For looking at them: DRLF_WEB_TEST_SHOTS=DIR keeps the screenshots and view files.
   static void KeepShots() {
@@ -268,8 +272,7 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
   nlohmann::json manifest = nlohmann::json::parse(ReadTextFile(Path("stated/lightfield.json")));
   manifest["default_focus_depth"] = 30.0;
   std::ofstream(Path("stated/lightfield.json")) << manifest.dump();
-  for (const char* args : {"-q export-web stated -o web-stated --image-format png --no-depth-map",
-                           "-q render stated -o stated.png", "-q render sample -o middle.png"}) {
+  for (const char* args : {"-q export-web stated -o web-stated --image-format png --no-depth-map"}) {
     const auto r = Run(args);
     ASSERT_EQ(r.status, 0) << args << ": " << r.err;
   }
@@ -313,6 +316,16 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
     const Browse b = stated_run.get();
     ASSERT_EQ(b.status, 0) << b.log;
     ASSERT_NE(b.dom.find("data-state=\"ready\""), std::string::npos) << b.dom.substr(0, 2000);
+    // The page may open the default aperture wider (so that refocusing shows): drlf render at
+    // the focus it was given and the aperture the page chose.
+    const nlohmann::json page = nlohmann::json::parse(PageView(b.dom));
+    const double size = page["aperture"]["size"];
+    const std::string ap = fmt::format(" --aperture-size {:.17g}", size);
+    for (const std::string& args :
+         {"-q render stated -o stated.png" + ap, "-q render sample -o middle.png" + ap}) {
+      const auto r = Run(args);
+      ASSERT_EQ(r.status, 0) << args << ": " << r.err;
+    }
     const Image shot = RenderArea(Path("stated.shot.png"));
     const double psnr = Psnr(shot, ReadImage(Path("stated.png")));
     std::printf("stated default focus: page vs drlf render: PSNR %.2f dB\n", psnr);

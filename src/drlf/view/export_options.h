@@ -26,6 +26,8 @@ inline constexpr ParameterSpec kWebQualitySpec{"export.jpeg_quality", {1, 100}, 
 inline constexpr ParameterSpec kWebDepthPlanesSpec{
     "export.depth_planes", {3, 1024}, "", "planes", true};
 inline constexpr ParameterSpec kWebBudgetSpec{"export.budget_mb", {0.0625, 1e6}, "a budget", "MiB"};
+inline constexpr ParameterSpec kWebGpuBudgetSpec{
+    "export.gpu_budget_mb", {1, 1e6}, "a budget", "MiB"};
 // Rows and columns of views kept, each (and at most the grid's).
 inline constexpr ParameterSpec kWebViewsSpec{"export.views", {1, 4096}, "", "views", true};
 
@@ -38,6 +40,11 @@ struct WebExportOptions {
   // The download budget in bytes: what the folder may weigh in all. Views are resized, then
   // subsampled, until the folder fits. kWebBudgetSpec states its range in MiB.
   int64_t budget_bytes = int64_t{32} << 20;
+  // The GPU memory budget in bytes: what the atlases may take on the graphics card once decoded
+  // (4 bytes a texel, every atlas at the full atlas size). Views are resized, then subsampled,
+  // until they fit, as for the download budget. kWebGpuBudgetSpec states its range in MiB; the
+  // default, 256 MiB, is a quarter of a phone's or an integrated GPU's usual share.
+  int64_t gpu_budget_bytes = int64_t{256} << 20;
   WebImageFormat format = WebImageFormat::kJpeg;
   int jpeg_quality = 90;
   // The largest atlas side (WebGL2's minimum MAX_TEXTURE_SIZE is 2048; 4096 is all but universal).

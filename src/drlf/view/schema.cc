@@ -526,6 +526,9 @@ std::vector<SchemaField> MakeExportFields() {
   SchemaField budget =
       NumberField("export.budget_mb", "--budget-mb", "", kWebBudgetSpec,
                   fmt::format("{:g}", static_cast<double>(w.budget_bytes) / 1048576.0));
+  SchemaField gpu_budget =
+      NumberField("export.gpu_budget_mb", "--gpu-budget-mb", "", kWebGpuBudgetSpec,
+                  fmt::format("{:g}", static_cast<double>(w.gpu_budget_bytes) / 1048576.0));
   return {
       With(NumberField("export.max_size", "--max-size", "", kWebMaxSizeSpec,
                        std::to_string(w.max_size)),
@@ -536,6 +539,9 @@ std::vector<SchemaField> MakeExportFields() {
       With(std::move(budget), "N", "",
            "Download budget in MiB: the views are resized, then subsampled, until the folder "
            "fits; what was dropped is printed and recorded in manifest.json"),
+      With(std::move(gpu_budget), "N", "",
+           "GPU memory budget in MiB for the decoded atlases (4 bytes a texel): the views are "
+           "resized, then subsampled, until they fit"),
       With(EnumField("export.format", "--image-format", "", kWebImageFormatNames, w.format),
            "jpeg|png", "", "Atlas images: jpeg (smaller) or png (lossless)"),
       With(NumberField("export.jpeg_quality", "--quality", "", kWebQualitySpec,

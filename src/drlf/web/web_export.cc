@@ -187,10 +187,40 @@ struct Selection {
   std::vector<GridIndex> cells;  // each kept camera's place in the kept grid
 };
 
+// The kept cameras in the order the page loads them: nearest the middle of the camera surface
+// first (grid cells by their distance from the middle cell, camera lists by st from the mean), so
+// that the first atlas to arrive holds the centre views and the page can show a preview.
+void CentreFirst(const LightField& lf, Selection* s) {
+  const size_t n = s->cameras.size();
+  std::vector<double> dist(n);
+  Vec2 mean = Vec2::Zero();
+  for (int i : s->cameras) mean += lf.camera(i).st / static_cast<double>(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (s->grid) {
+      const double r = s->cells[k].row - (s->grid->rows - 1) / 2.0,
+                   c = s->cells[k].col - (s->grid->cols - 1) / 2.0;
+      dist[k] = r * r + c * c;
+    } else {
+      dist[k] = (lf.camera(s->cameras[k]).st - mean).squaredNorm();
+    }
+  }
+  std::vector<size_t> order(n);
+  for (size_t k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dist[a] < dist[b]; });
+  Selection sorted;
+  sorted.grid = s->grid;
+  for (size_t k : order) {
+    sorted.cameras.push_back(s->cameras[k]);
+    if (s->grid) sorted.cells.push_back(s->cells[k]);
+  }
+  *s = std::move(sorted);
+}
+
 Selection Select(const LightField& lf, int rows, int cols) {
   Selection s;
   if (!lf.grid()) {
     for (size_t i = 0; i < lf.size(); ++i) s.cameras.push_back(static_cast<int>(i));
+    CentreFirst(lf, &s);
     return s;
   }
   const std::vector<int> rs = Spread(lf.grid()->rows, rows), cs = Spread(lf.grid()->cols, cols);
@@ -202,6 +232,7 @@ Selection Select(const LightField& lf, int rows, int cols) {
       s.cameras.push_back(i);
       s.cells.push_back({static_cast<int>(r), static_cast<int>(c)});
     }
+  CentreFirst(lf, &s);
   return s;
 }
 
@@ -239,6 +270,7 @@ void CheckExportRequest(const LightField& lf, const View& view, const fs::path& 
   kWebQualitySpec.Check(options.jpeg_quality);
   kWebDepthPlanesSpec.Check(options.depth_planes);
   kWebBudgetSpec.Check(static_cast<double>(options.budget_bytes) / 1048576.0);
+  kWebGpuBudgetSpec.Check(static_cast<double>(options.gpu_budget_bytes) / 1048576.0);
   if (options.views) {
     const std::string views(kWebViewsSpec.name);
     if (!lf.grid())
@@ -274,6 +306,12 @@ void CheckExportRequest(const LightField& lf, const View& view, const fs::path& 
 
 // The views as the page gets them: which are kept, the atlas layout, each view's tile and each
 // atlas as a script.
+// The atlases' GPU memory: a texture array of `atlases` layers at the atlas size, 4 bytes a texel
+// (SRGB8 is stored as RGBA8 by most drivers).
+int64_t GpuBytes(const Layout& L) {
+  return int64_t{4} * L.atlas_w * L.atlas_h * L.atlases;
+}
+
 struct Atlases {
   Selection sel;
   Layout layout;
@@ -320,6 +358,41 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
                           "views of {}x{} exceed the atlas limit of {} pixels", w, h,
                           options.max_texture_size);
     layout = MakeLayout(n, w, h, options.max_texture_size);
+    // The GPU memory the atlases take decoded (RGBA8 on most GPUs, every layer at the atlas size):
+    // over the GPU budget, shrink the views (then keep fewer of them) before encoding anything.
+    const int64_t gpu = GpuBytes(layout);
+    report->gpu_bytes = gpu;
+    if (gpu > options.gpu_budget_bytes) {
+      if (attempt > 24)
+        ThrowParameterError(std::string(kWebGpuBudgetSpec.name),
+                            "{:.1f} MiB cannot hold even {} views of {}x{} ({:.1f} MiB)",
+                            options.gpu_budget_bytes / 1048576.0, n, w, h, gpu / 1048576.0);
+      const double f = std::sqrt(options.gpu_budget_bytes / static_cast<double>(gpu)) * 0.97;
+      if (std::max(w, h) * f >= kMinBudgetSide || !lf.grid() || (rows <= 2 && cols <= 2)) {
+        report->notes.push_back(fmt::format(
+            "{:.0f} MiB of GPU memory over the GPU budget of {:.0f} MiB: views resized from {}x{}",
+            gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, w, h));
+        scale *= std::min(f, 0.97);
+        if (std::max(lf.width(), lf.height()) * scale < 8)
+          ThrowParameterError(std::string(kWebGpuBudgetSpec.name),
+                              "{:.1f} MiB is too small for {} views",
+                              options.gpu_budget_bytes / 1048576.0, n);
+      } else {
+        const double keep = std::max(0.3, f * std::max(w, h) / kMinBudgetSide);
+        const int new_rows = UniformCount(
+            lf.grid()->rows, std::max(2, std::min(rows - 1, static_cast<int>(rows * keep))));
+        const int new_cols = UniformCount(
+            lf.grid()->cols, std::max(2, std::min(cols - 1, static_cast<int>(cols * keep))));
+        report->notes.push_back(fmt::format(
+            "{:.0f} MiB of GPU memory over the GPU budget of {:.0f} MiB: views subsampled from "
+            "{}x{} to {}x{}",
+            gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, rows, cols, new_rows,
+            new_cols));
+        rows = new_rows;
+        cols = new_cols;
+      }
+      continue;
+    }
     tiles.assign(n, {});
     ParallelFor(0, n,
                 [&](int64_t k) { tiles[k] = MakeTile(lf.camera(sel.cameras[k]).image, w, h); });
@@ -463,6 +536,8 @@ OJson DepthMapJson(const LightField& web, const WebExportOptions& options,
                       {"height", h},
                       {"q_min", lo},
                       {"q_max", hi},
+                      {"d_min", m.DisparityFromInverseDistance(lo)},
+                      {"d_max", m.DisparityFromInverseDistance(hi)},
                       {"planes", options.depth_planes},
                       {"codes_u16le_base64", OIIO::Strutil::base64_encode(codes)}};
       }
@@ -532,6 +607,19 @@ OJson PageDefaults() {
   return defaults;
 }
 
+// The disparity range the page offers, pixels per camera spacing (signed): the suggested focus
+// range joined with the depth map's.
+OJson DisparityRangeJson(const FocusRange& range, const OJson& depth_json) {
+  double lo = std::min(range.near_disparity, range.far_disparity);
+  double hi = std::max(range.near_disparity, range.far_disparity);
+  if (depth_json.is_object()) {
+    const double a = depth_json["d_min"], b = depth_json["d_max"];
+    lo = std::min({lo, a, b});
+    hi = std::max({hi, a, b});
+  }
+  return {{"lo", lo}, {"hi", hi}};
+}
+
 // The metadata the page reads (drlf-data.js): cameras, their atlas tiles, the camera surface,
 // the grid lattice, the disparity model, the schema's ranges of the fields the page reads and
 // sets, the suggested focus range, the opening view (with its aperture's aspect and angle), the
@@ -552,9 +640,12 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
                     {"views", lf.size()},
                     {"grid", lf.grid() ? OJson{lf.grid()->rows, lf.grid()->cols} : OJson(nullptr)}};
   data["view_size"] = {w, h};
+  OJson atlas_bytes = OJson::array();
+  for (const std::string& js : atlases.atlas_js) atlas_bytes.push_back(js.size());
   data["atlas"] = {{"count", layout.atlases},  {"width", layout.atlas_w},
                    {"height", layout.atlas_h}, {"cols", layout.cols},
-                   {"rows", layout.rows},      {"format", ToString(options.format)}};
+                   {"rows", layout.rows},      {"format", ToString(options.format)},
+                   {"bytes", atlas_bytes}};
   OJson cameras = OJson::array();
   for (int k = 0; k < n; ++k) {
     const DataCamera& c = web.camera(k);
@@ -604,6 +695,9 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
   }
   const DisparityModel& model = lf.disparity_model();
   data["disparity_model"] = {{"alpha", model.alpha}, {"beta", model.beta}};
+  // The one rule for sets without calibration (DisparityModel::depth_known): where it is false
+  // the page speaks in disparity and camera spacings and never shows a depth.
+  data["depth_known"] = model.depth_known();
   data["ranges"] = PageRanges();
   data["names"] = {{"aperture.shape", PageNames(kApertureShapeNames)},
                    {"aperture.vignetting", PageNames(kVignettingNames)}};
@@ -612,6 +706,7 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
     const FocusRange range = SuggestFocusRange(lf);
     data["focus_range_q"] = {model.InverseDistanceFromDisparity(range.near_disparity),
                              model.InverseDistanceFromDisparity(range.far_disparity)};
+    data["disparity_range"] = DisparityRangeJson(range, depth_json);
   }
   data["default_camera"] = {{"P", Mat34Json(default_camera.projection().pixel_from_world())},
                             {"width", default_camera.width()},
@@ -689,6 +784,10 @@ void WritePage(const fs::path& out_dir, const std::vector<WebPageFile>& page, co
   manifest["dropped_views"] = report->dropped_views;
   manifest["notes"] = report->notes;
   manifest["depth_map"] = depth_map;
+  manifest["depth_known"] = data["depth_known"];
+  manifest["disparity_range"] = data["disparity_range"];
+  manifest["gpu_budget_bytes"] = options.gpu_budget_bytes;
+  manifest["gpu_bytes"] = report->gpu_bytes;
   WriteText(out_dir / "manifest.json", manifest.dump(2) + "\n");
 }
 
@@ -710,6 +809,7 @@ WebExportReport ExportWeb(ViewSession& session, const View& view, const fs::path
 
   WebExportReport report;
   report.budget_bytes = options.budget_bytes;
+  report.gpu_budget_bytes = options.gpu_budget_bytes;
   report.source_width = lf.width();
   report.source_height = lf.height();
   report.source_views = static_cast<int>(lf.size());

@@ -37,6 +37,8 @@ struct WebExportReport {
   std::vector<std::string> dropped_views;  // "R,C" (or indices), the views left out
   std::vector<std::string> notes;          // why: each resize or subsampling step, in words
   int atlases = 0, atlas_width = 0, atlas_height = 0;
+  int64_t gpu_budget_bytes = 0;
+  int64_t gpu_bytes = 0;  // the atlases decoded on the GPU (4 bytes a texel)
   std::vector<std::pair<std::string, int64_t>> files;  // name, bytes
 };
 
