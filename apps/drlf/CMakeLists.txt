@@ -62,4 +62,8 @@ if(DRLF_BUILD_TESTS)
     DRLF_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
   # The exported web page in headless Chromium (software GL), against drlf render.
   drlf_add_cli_test(drlf_web_cli_test web_cli_test.cc)
+  # The page used as people use it: scripted input through the DevTools protocol (Node).
+  drlf_add_cli_test(drlf_web_page_test web_page_test.cc)
+  target_compile_definitions(drlf_web_page_test PRIVATE
+    DRLF_WEB_DRIVER="${CMAKE_CURRENT_SOURCE_DIR}/web_page_driver.mjs")
 endif()

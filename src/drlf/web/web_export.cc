@@ -652,6 +652,7 @@ OJson PageData(ViewSession& session, const LightField& web, const Atlases& atlas
     const int a = k / layout.per_atlas, slot = k % layout.per_atlas;
     cameras.push_back(
         {{"name", CameraName(lf, source_camera[k])},
+         {"source_index", source_camera[k]},
          {"grid", c.grid ? OJson{c.grid->row, c.grid->col} : OJson(nullptr)},
          {"st", Vec2Json(c.st)},
          {"P", Mat34Json(c.pixel_from_world())},

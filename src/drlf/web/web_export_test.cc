@@ -99,8 +99,11 @@ TEST(WebExport, PngAtlasesHoldEveryViewExactly) {
   ASSERT_EQ(data["cameras"].size(), lf.size());
   std::vector<Image> atlases;
   for (int a = 0; a < r.atlases; ++a) atlases.push_back(AtlasImage(dir, a, ".png"));
-  for (size_t i = 0; i < lf.size(); ++i) {
-    const Json& c = data["cameras"][i];
+  // The page's cameras come centre first (the order it loads them in); source_index names each.
+  for (size_t k = 0; k < lf.size(); ++k) {
+    const Json& c = data["cameras"][k];
+    const size_t i = c["source_index"].get<size_t>();
+    if (k == 0) EXPECT_EQ(c["grid"], Json({2, 2}));  // the middle of the 5x5 grid
     const Image& atlas = atlases[c["atlas"].get<int>()];
     const int x0 = c["tile"][0], y0 = c["tile"][1];
     const Image& view = lf.camera(i).image;
@@ -148,16 +151,17 @@ TEST(WebExport, ResizedViewsKeepTheirProjectionsConsistent) {
   const Json data = ScriptJson(tmp.path() / "web" / "drlf-data.js");
   // A world point maps to the resized pixel: u' = k (u + 0.5) - 0.5.
   const Vec4 X(1.5, -0.7, 30.0, 1.0);
-  for (size_t i = 0; i < lf.size(); ++i) {
+  for (size_t k = 0; k < lf.size(); ++k) {
+    const size_t i = data["cameras"][k]["source_index"].get<size_t>();
     Mat34 P;
     for (int rr = 0; rr < 3; ++rr)
-      for (int cc = 0; cc < 4; ++cc) P(rr, cc) = data["cameras"][i]["P"][rr][cc];
+      for (int cc = 0; cc < 4; ++cc) P(rr, cc) = data["cameras"][k]["P"][rr][cc];
     const Vec3 h = P * X;
     const Vec2 uv = *lf.camera(i).projection.Project(X);
     EXPECT_NEAR(h.x() / h.z(), 0.5 * (uv.x() + 0.5) - 0.5, 1e-9);
     EXPECT_NEAR(h.y() / h.z(), 0.5 * (uv.y() + 0.5) - 0.5, 1e-9);
     // st stays in the source's camera spacings.
-    EXPECT_NEAR(data["cameras"][i]["st"][0].get<double>(), lf.camera(i).st.x(), 1e-9);
+    EXPECT_NEAR(data["cameras"][k]["st"][0].get<double>(), lf.camera(i).st.x(), 1e-9);
   }
 }
 
@@ -192,6 +196,31 @@ TEST(WebExport, BudgetResizesThenDropsViewsAndSaysSo) {
   const Json manifest = Json::parse(testing::ReadTextFile(tmp.path() / "fewer" / "manifest.json"));
   EXPECT_EQ(manifest["dropped_views"].size(), fewer.dropped_views.size());
   EXPECT_FALSE(manifest["notes"].empty());
+}
+
+// The GPU budget: a 17x17 grid whose atlases would take 4 x 289 x 128 x 96 bytes (14 MiB) on the
+// GPU is exported within 4 MiB (the views shrink, then fewer are kept), and says so; the
+// manifest's gpu_bytes is the atlases' texel count times 4.
+TEST(WebExport, GpuBudgetShrinksTheAtlases) {
+  testing::TempDir tmp;
+  static const LightField lf = MakeNoiseLightField(17, 17, 128, 96, 3);
+  WebExportOptions o = Fast();
+  o.gpu_budget_bytes = int64_t{4} << 20;
+  const WebExportReport r = ExportWeb(lf, View{}, tmp.path() / "web", o);
+  const int64_t gpu = int64_t{4} * r.atlas_width * r.atlas_height * r.atlases;
+  EXPECT_EQ(r.gpu_bytes, gpu);
+  EXPECT_LE(gpu, o.gpu_budget_bytes);
+  EXPECT_GT(gpu, o.gpu_budget_bytes / 3);  // not shrunk far past the budget
+  EXPECT_LT(r.view_width * r.view_height * r.kept_views, 128 * 96 * 289);
+  EXPECT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes[0].find("GPU budget"), std::string::npos) << r.notes[0];
+  const Json manifest = Json::parse(testing::ReadTextFile(tmp.path() / "web" / "manifest.json"));
+  EXPECT_EQ(manifest["gpu_bytes"].get<int64_t>(), gpu);
+  EXPECT_EQ(manifest["gpu_budget_bytes"].get<int64_t>(), o.gpu_budget_bytes);
+  // Unshrunk where it fits: the default budget holds these views whole.
+  const WebExportReport whole = ExportWeb(lf, View{}, tmp.path() / "whole", Fast());
+  EXPECT_EQ(whole.view_width, 128);
+  EXPECT_EQ(whole.kept_views, 289);
 }
 
 TEST(WebExport, RefusesAnExistingFolderAndLeavesNothingOnError) {
@@ -236,7 +265,7 @@ TEST(WebExport, DepthMapForClickToFocusFollowsTheScene) {
   const double q0 = m["q_min"], q1 = m["q_max"];
   // Against the ground-truth depth of that view (camera z; the cameras look along C's normal):
   // most pixels within 15% in depth.
-  const Image& truth = s.depth[cam];
+  const Image& truth = s.depth[data["cameras"][cam]["source_index"].get<size_t>()];
   int good = 0, known = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -248,6 +277,15 @@ TEST(WebExport, DepthMapForClickToFocusFollowsTheScene) {
     }
   EXPECT_GT(known, w * h / 2);
   EXPECT_GT(good, known * 7 / 10);
+  // The page's focus range holds the map's disparities, signed (d = alpha q + beta), and the
+  // sample states its calibration, so the page may show depths.
+  EXPECT_TRUE(data["depth_known"].get<bool>());
+  const double d0 = m["d_min"], d1 = m["d_max"];
+  EXPECT_NEAR(d0, data["disparity_model"]["alpha"].get<double>() * q0 +
+                      data["disparity_model"]["beta"].get<double>(),
+              1e-9);
+  EXPECT_LE(data["disparity_range"]["lo"].get<double>(), std::min(d0, d1));
+  EXPECT_GE(data["disparity_range"]["hi"].get<double>(), std::max(d0, d1));
 }
 
 // The page's ranges are the schema's (data.ranges, keyed by the row's path): the spec's bounds

@@ -447,6 +447,7 @@
   // The pointer (or an animation, or a slider) is moving: previews until it rests for 150 ms.
   function markMoving() {
     moving = true;
+    body.dataset.refined = '0';
     clearTimeout(restTimer);
     restTimer = setTimeout(() => { moving = false; requestDraw(); }, 150);
   }
@@ -578,6 +579,7 @@
     const t0 = performance.now();
     const d = render(bench.preview);
     finishGpu();
+    bench.last = d;
     const ms = performance.now() - t0;
     // The first frames are a warm-up; the preview's adapt its scale there, then keep it.
     if (bench.remaining <= bench.count) bench.times.push(ms);
@@ -677,7 +679,7 @@
     $('camera-z').value = String(cameraStz().z);
     syncLabels();
   }
-  const changed = () => { markMoving(); hideHint(); requestDraw(); };
+  const changed = () => { markMoving(); hideHint(); syncLabels(); requestDraw(); };
   function setFocusDisparity(d) {
     const f = focusControls();
     setFocusControls(qFromD(d), f.a, f.b);
@@ -992,9 +994,11 @@
     const cssW = Math.min(availW, availH * cam.width / cam.height);
     canvas.style.width = `${Math.floor(cssW)}px`;
     canvas.style.height = `${Math.floor(cssW * cam.height / cam.width)}px`;
-    // Canvas pixels: the device's, up to twice the views' resolution and 2048 a side.
+    // Canvas pixels: the device's, up to the views' resolution (the data holds no finer detail;
+    // a zoomed camera's too) and 2048 a side.
     const want = cssW * dpr;
-    const cap = Math.min(2048, Math.max(cam.width, 2 * D.view_size[0] * cam.width / D.default_camera.width));
+    const zoom = focalOf(cam) / focalOf(baseCameraOf());
+    const cap = Math.min(2048, Math.max(cam.width, zoom * D.view_size[0] * cam.width / D.default_camera.width));
     displayScale = Math.min(want, cap) / cam.width;
   }
   window.addEventListener('resize', () => { fitCanvas(); requestDraw(); });
@@ -1138,7 +1142,7 @@
 
   // ---- The opening view: the address's, else the export's. Where the export's aperture is the
   // schema's default, the page opens it wider, so that refocusing shows: a point at the far end
-  // of the data's disparity range, with the focus in the middle, blurs over about 10 pixels of the
+  // of the data's disparity range, with the focus in the middle, blurs over about 6 pixels of the
   // page's views (blur = aperture x disparity difference).
   function suggestedAperture(v) {
     const ap = v.aperture;
@@ -1146,7 +1150,7 @@
     const k = D.view_size[0] / D.source.width;
     const halfRange = 0.5 * (dRange.dataHi - dRange.dataLo) * k;
     if (!(halfRange > 0)) return null;
-    const size = Math.min(Math.max(stExtent.span, 1), sizeMax, 10 / halfRange);
+    const size = Math.min(Math.max(stExtent.span, 1), sizeMax, 6 / halfRange);
     return size > ap.size * 1.1 ? size : null;
   }
   let openingView, openingParsed;
@@ -1184,6 +1188,7 @@
     state, setView, view: viewJson, render: requestDraw,
     get frames() { return frames; }, frameLog,
     get lastDraw() { return lastDraw; },
+    get benchDraw() { return bench.last; },
     surfaceDisparity, gpuBytes: 4 * D.atlas.width * D.atlas.height * D.atlas.count,
   };
 })();
