@@ -13,7 +13,8 @@ namespace drlf::cli {
 namespace {
 
 struct ExportWebOptions {
-  std::string input, output, max_size, views, budget_mb, gpu_budget_mb, format, quality, max_texture, depth_planes;
+  std::string input, output, max_size, views, budget_mb, gpu_budget_mb, format, quality,
+      max_texture, depth_planes;
   bool no_depth_map = false;
   LoaderFlags loader;
   ViewFlags view;

@@ -272,7 +272,8 @@ TEST_F(WebCliTest, PageInHeadlessChromium) {
   nlohmann::json manifest = nlohmann::json::parse(ReadTextFile(Path("stated/lightfield.json")));
   manifest["default_focus_depth"] = 30.0;
   std::ofstream(Path("stated/lightfield.json")) << manifest.dump();
-  for (const char* args : {"-q export-web stated -o web-stated --image-format png --no-depth-map"}) {
+  for (const char* args :
+       {"-q export-web stated -o web-stated --image-format png --no-depth-map"}) {
     const auto r = Run(args);
     ASSERT_EQ(r.status, 0) << args << ": " << r.err;
   }

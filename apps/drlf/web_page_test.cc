@@ -44,9 +44,9 @@ std::string Chromium() {
 std::string Quote(const fs::path& p) { return "'" + fs::absolute(p).string() + "'"; }
 std::string Node() { return FindTool("DRLF_NODE", {"/usr/bin/node", "/usr/local/bin/node"}); }
 
-#define REQUIRE_BROWSER()                                                                 \
-  if (Chromium().empty() || Node().empty())                                               \
-  DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_TOOLS",                                                 \
+#define REQUIRE_BROWSER()                                                                     \
+  if (Chromium().empty() || Node().empty())                                                   \
+  DRLF_SKIP_OR_FAIL("DRLF_REQUIRE_TOOLS",                                                     \
                     "no Chromium (/usr/bin/chromium; DRLF_CHROMIUM) or Node (/usr/bin/node; " \
                     "DRLF_NODE): the scripted browser test cannot run")
 
@@ -76,7 +76,8 @@ std::string Text(const std::string& id) {
 }
 
 // A touch step: each event's type (start, move, end) and its touch points.
-Json Touch(const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& events) {
+Json Touch(
+    const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& events) {
   Json list = Json::array();
   for (const auto& [type, points] : events) {
     Json pts = Json::array();
@@ -152,7 +153,8 @@ TEST_F(WebPageTest, ClickToFocusOnTheKnights) {
   EXPECT_LT(lo, 0);
   EXPECT_GT(hi, 0);
 
-  // A 512x512 canvas (the page's width) over 128x128 views: a view pixel (x, y) is at CSS (4x + 2, 4y + 2).
+  // A 512x512 canvas (the page's width) over 128x128 views: a view pixel (x, y) is at CSS (4x + 2,
+  // 4y + 2).
   const auto click = [](double x, double y) { return Json{{"click", {4 * x + 2, 4 * y + 2}}}; };
   const std::string state =
       "[document.body.dataset.focused, " + Text("status") + ", " + Text("focus-value") +
@@ -166,10 +168,8 @@ TEST_F(WebPageTest, ClickToFocusOnTheKnights) {
     steps.push_back({{"eval", state}});
     steps.push_back({{"shot", fmt::format("focus-{}-{}", x, y)}});
   }
-  const Json res = Drive("knights", {{"url", FileUrl("knights")},
-                                     {"width", 512},
-                                     {"height", 1000},
-                                     {"steps", steps}});
+  const Json res = Drive(
+      "knights", {{"url", FileUrl("knights")}, {"width", 512}, {"height", 1000}, {"steps", steps}});
   ASSERT_EQ(res.size(), 7u);
   int frames = res[0].get<int>();
   for (int k = 0; k < 3; ++k) {
@@ -230,14 +230,13 @@ TEST_F(WebPageTest, SampleLabelsEdgeResetAndAddress) {
       {{"eval", "document.getElementById('reset').click()"}},
       {{"wait", kRefined}},
       {{"sleep", 500}},
-      {{"eval", "[" + Text("status") + ", JSON.stringify(drlf.view()), " + Snap("reset") + ", " +
-                    SnapDiff("open", "reset") +
-                    ", decodeURIComponent(location.hash), document.getElementById('hint').hidden]"}},
+      {{"eval",
+        "[" + Text("status") + ", JSON.stringify(drlf.view()), " + Snap("reset") + ", " +
+            SnapDiff("open", "reset") +
+            ", decodeURIComponent(location.hash), document.getElementById('hint').hidden]"}},
   };
-  const Json res = Drive("sample", {{"url", FileUrl("web")},
-                                    {"width", 800},
-                                    {"height", 900},
-                                    {"steps", steps}});
+  const Json res =
+      Drive("sample", {{"url", FileUrl("web")}, {"width", 800}, {"height", 900}, {"steps", steps}});
   ASSERT_EQ(res.size(), 7u);
   const std::string opening = res[1];
   for (const Json& label : res[2]) {
@@ -278,27 +277,28 @@ TEST_F(WebPageTest, SampleLabelsEdgeResetAndAddress) {
 TEST_F(WebPageTest, BackgammonOnAPhone) {
   REQUIRE_BROWSER();
   DRLF_REQUIRE_SHARED_DATA(backgammon, "hci-backgammon");
-  auto r = Run("-q export-web " + Quote(backgammon) +
-               " -o backgammon --depth-planes 24");
+  auto r = Run("-q export-web " + Quote(backgammon) + " -o backgammon --depth-planes 24");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string camera = "JSON.stringify([drlf.view().camera.P, drlf.view().aperture.size, " +
                              Text("status") + ", drlf.state.camera.c])";
   const std::string focus_at = [](const char* end) {
-    return std::string("(() => { const f = document.getElementById('focus'); f.value = f.") +
-           end + "; f.dispatchEvent(new Event('input')); return f.value; })()";
+    return std::string("(() => { const f = document.getElementById('focus'); f.value = f.") + end +
+           "; f.dispatchEvent(new Event('input')); return f.value; })()";
   }("min");
   const Json steps = {
       {{"wait", kReady}},
       {{"shot", "phone-open"}},
-      {{"eval", "[document.documentElement.scrollWidth, "
-                "document.getElementById('view').getBoundingClientRect().width, "
-                "document.getElementById('view').width, document.getElementById('hint').hidden, " +
-                    Text("hint") + ", drlf.view().aperture.size]"}},
+      {{"eval",
+        "[document.documentElement.scrollWidth, "
+        "document.getElementById('view').getBoundingClientRect().width, "
+        "document.getElementById('view').width, document.getElementById('hint').hidden, " +
+            Text("hint") + ", drlf.view().aperture.size]"}},
       {{"eval", focus_at}},
       {{"wait", kRefined}},
       {{"eval", Snap("near")}},
-      {{"eval", "(() => { const f = document.getElementById('focus'); f.value = f.max; "
-                "f.dispatchEvent(new Event('input')); return f.value; })()"}},
+      {{"eval",
+        "(() => { const f = document.getElementById('focus'); f.value = f.max; "
+        "f.dispatchEvent(new Event('input')); return f.value; })()"}},
       {{"wait", kRefined}},
       {{"eval", Snap("far")}},
       {{"eval", SnapDiff("near", "far")}},
@@ -374,12 +374,9 @@ TEST_F(WebPageTest, LoadsWithProgressAndAnEarlyPreview) {
       "!document.getElementById('progress').hidden, " +
       Text("progress-text") + ", " + Text("status") + "]";
   const Json steps = {
-      {{"wait", preview}},
-      {{"eval", look}},
-      {{"shot", "preview"}},
-      {{"wait", kReady}},
-      {{"eval", look}},
-      {{"eval", "(window.DRLF_ATLASES || []).filter((u) => u).length"}},
+      {{"wait", preview}},   {{"eval", look}},
+      {{"shot", "preview"}}, {{"wait", kReady}},
+      {{"eval", look}},      {{"eval", "(window.DRLF_ATLASES || []).filter((u) => u).length"}},
   };
   auto slow = std::async(std::launch::async, [&] {
     return Drive("slow", {{"serve", Path("web").string()},
@@ -428,11 +425,12 @@ TEST_F(WebPageTest, KeyboardContextLossAndSaveImage) {
       {{"key", "+"}},
       {{"wait", kRefined}},
       {{"eval", st}},
-      {{"eval", "[document.getElementById('focus').step, "
-                "document.getElementById('focus').max, document.getElementById('focus').min, "
-                "document.getElementById('focus').getAttribute('aria-valuetext'), "
-                "document.getElementById('aperture-size').getAttribute('aria-valuetext'), "
-                "drlf.view().aperture.size]"}},
+      {{"eval",
+        "[document.getElementById('focus').step, "
+        "document.getElementById('focus').max, document.getElementById('focus').min, "
+        "document.getElementById('focus').getAttribute('aria-valuetext'), "
+        "document.getElementById('aperture-size').getAttribute('aria-valuetext'), "
+        "drlf.view().aperture.size]"}},
       {{"eval", "document.getElementById('aperture-size').focus()"}},
       {{"key", "ArrowRight"}},
       {{"eval", "drlf.view().aperture.size"}},
@@ -442,25 +440,27 @@ TEST_F(WebPageTest, KeyboardContextLossAndSaveImage) {
       {{"wait", std::string("document.body.dataset.focused && ") + kRefined}},
       {{"eval", Text("status")}},
       {{"eval", Snap("before")}},
-      {{"eval", "window.__lose = document.getElementById('view').getContext('webgl2')"
-                ".getExtension('WEBGL_lose_context'); window.__lose.loseContext(); 1"}},
+      {{"eval",
+        "window.__lose = document.getElementById('view').getContext('webgl2')"
+        ".getExtension('WEBGL_lose_context'); window.__lose.loseContext(); 1"}},
       {{"wait", "document.body.dataset.state === 'lost'"}},
       {{"eval", "[document.getElementById('message').hidden, " + Text("message") + "]"}},
       {{"shot", "lost"}},
       {{"eval", "window.__lose.restoreContext(); 1"}},
       {{"wait", kRefined}},
       {{"eval", Snap("after")}},
-      {{"eval", "[" + SnapDiff("before", "after") + ", document.getElementById('message').hidden]"}},
+      {{"eval",
+        "[" + SnapDiff("before", "after") + ", document.getElementById('message').hidden]"}},
       {{"eval", "document.getElementById('save-image').click(); " + st}},
       {{"sleep", 1500}},
   };
-  const Json res = Drive("keys", {{"url", FileUrl("web", "#px=1")},
-                                  {"width", 700},
-                                  {"height", 800},
-                                  {"steps", steps}});
+  const Json res =
+      Drive("keys",
+            {{"url", FileUrl("web", "#px=1")}, {"width", 700}, {"height", 800}, {"steps", steps}});
   ASSERT_EQ(res.size(), 16u);
   EXPECT_EQ(res[0].get<std::string>(), "view");
-  const Json v0 = Json::parse(res[1].get<std::string>()), v1 = Json::parse(res[2].get<std::string>());
+  const Json v0 = Json::parse(res[1].get<std::string>()),
+             v1 = Json::parse(res[2].get<std::string>());
   // One camera spacing along s: the camera centre moves by the s axis (P's last column changes
   // by -M s_axis); checked through the view's focus and the status below; here: it moved.
   EXPECT_NE(v0["camera"]["P"], v1["camera"]["P"]);
@@ -491,15 +491,15 @@ TEST_F(WebPageTest, KeyboardContextLossAndSaveImage) {
   EXPECT_GE(psnr, 60.0);
 }
 
-// The drag preview and the bench: on the knights with a disc of 8 camera spacings, #bench times
-// the refined frame and the drag preview (each frame's draw and finish); the preview has fewer
-// pixels and every other camera row and column. Times are printed, not asserted (bench/ and the
-// report compare them).
+// The drag preview and the bench: on the knights (at 128x128, to keep the test short) with a disc
+// of 8 camera spacings, #bench times the refined frame and the drag preview (each frame's draw
+// and finish); the preview has fewer pixels and every other camera row and column. Times are
+// printed, not asserted (docs/web.md has the full-size figures).
 TEST_F(WebPageTest, BenchTimesTheRefinedFrameAndTheDragPreview) {
   REQUIRE_BROWSER();
   DRLF_REQUIRE_SHARED_DATA(knights, "stanford-lego-knights-17x17");
   auto r = Run("-q export-web " + Quote(knights) +
-               " -o knights-bench --no-depth-map --aperture disc --aperture-size 8");
+               " -o knights-bench --no-depth-map --max-size 128 --aperture disc --aperture-size 8");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string done = "document.body.dataset.benchDone === '1'";
   const std::string look = "[" + Text("stats") +
@@ -507,7 +507,7 @@ TEST_F(WebPageTest, BenchTimesTheRefinedFrameAndTheDragPreview) {
                            "Number(document.body.dataset.benchMean), drlf.benchDraw]";
   Json out[2];
   for (int preview = 0; preview < 2; ++preview) {
-    const std::string hash = preview ? "#bench=10&preview=1" : "#bench=5";
+    const std::string hash = preview ? "#bench=8&preview=1" : "#bench=3";
     const Json res = Drive(preview ? "bench-preview" : "bench-refined",
                            {{"url", FileUrl("knights-bench", hash)},
                             {"width", 900},

@@ -8,7 +8,7 @@ drlf_add_library(NAME web
   LINK drlf::view drlf::analysis OpenImageIO::OpenImageIO)
 drlf_embed_files(TARGET drlf_web HEADER drlf/web/web_page_files.h
   BASE ${CMAKE_CURRENT_SOURCE_DIR}/page
-  FILES index.html drlf-web.css drlf-web.js render.vert.glsl render.frag.glsl
+  FILES index.html drlf-web.css drlf-web-util.js drlf-web.js render.vert.glsl render.frag.glsl
   NAMESPACE drlf::web_page)
 drlf_embed_files(TARGET drlf_web HEADER drlf/web/web_glsl_files.h
   BASE ${PROJECT_SOURCE_DIR}/src/drlf/render/gl FILES bilerp.glsl aperture.glsl NAMESPACE drlf::web_glsl)

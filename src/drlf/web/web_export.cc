@@ -206,7 +206,8 @@ void CentreFirst(const LightField& lf, Selection* s) {
   }
   std::vector<size_t> order(n);
   for (size_t k = 0; k < n; ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dist[a] < dist[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return dist[a] < dist[b]; });
   Selection sorted;
   sorted.grid = s->grid;
   for (size_t k : order) {
@@ -308,9 +309,7 @@ void CheckExportRequest(const LightField& lf, const View& view, const fs::path& 
 // atlas as a script.
 // The atlases' GPU memory: a texture array of `atlases` layers at the atlas size, 4 bytes a texel
 // (SRGB8 is stored as RGBA8 by most drivers).
-int64_t GpuBytes(const Layout& L) {
-  return int64_t{4} * L.atlas_w * L.atlas_h * L.atlases;
-}
+int64_t GpuBytes(const Layout& L) { return int64_t{4} * L.atlas_w * L.atlas_h * L.atlases; }
 
 struct Atlases {
   Selection sel;
@@ -386,8 +385,7 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
         report->notes.push_back(fmt::format(
             "{:.0f} MiB of GPU memory over the GPU budget of {:.0f} MiB: views subsampled from "
             "{}x{} to {}x{}",
-            gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, rows, cols, new_rows,
-            new_cols));
+            gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, rows, cols, new_rows, new_cols));
         rows = new_rows;
         cols = new_cols;
       }

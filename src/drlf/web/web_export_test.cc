@@ -128,7 +128,7 @@ TEST(WebExport, PngAtlasesHoldEveryViewExactly) {
   EXPECT_NE(shaders["render.frag.glsl"].get<std::string>().find("ApertureWeight"),
             std::string::npos);
   const std::string html = testing::ReadTextFile(dir / "index.html");
-  for (const char* s : {"drlf-data.js", "drlf-shaders.js", "drlf-web.js"})
+  for (const char* s : {"drlf-data.js", "drlf-shaders.js", "drlf-web-util.js", "drlf-web.js"})
     EXPECT_NE(html.find(s), std::string::npos) << s;
   const Json manifest = Json::parse(testing::ReadTextFile(dir / "manifest.json"));
   EXPECT_EQ(manifest["budget_bytes"].get<int64_t>(), o.budget_bytes);
@@ -281,8 +281,9 @@ TEST(WebExport, DepthMapForClickToFocusFollowsTheScene) {
   // sample states its calibration, so the page may show depths.
   EXPECT_TRUE(data["depth_known"].get<bool>());
   const double d0 = m["d_min"], d1 = m["d_max"];
-  EXPECT_NEAR(d0, data["disparity_model"]["alpha"].get<double>() * q0 +
-                      data["disparity_model"]["beta"].get<double>(),
+  EXPECT_NEAR(d0,
+              data["disparity_model"]["alpha"].get<double>() * q0 +
+                  data["disparity_model"]["beta"].get<double>(),
               1e-9);
   EXPECT_LE(data["disparity_range"]["lo"].get<double>(), std::min(d0, d1));
   EXPECT_GE(data["disparity_range"]["hi"].get<double>(), std::max(d0, d1));

@@ -23,42 +23,14 @@
 
   const D = window.DRLF_DATA;
   const SHADERS = window.DRLF_SHADERS;
-  if (!D || !SHADERS) {
-    showMessage('error', 'drlf-data.js or drlf-shaders.js is missing beside index.html: this ' +
-      'folder is not a complete drlf export.');
+  if (!D || !SHADERS || !window.DRLF_UTIL) {
+    showMessage('error', 'drlf-data.js, drlf-shaders.js or drlf-web-util.js is missing beside ' +
+      'index.html: this folder is not a complete drlf export.');
     return;
   }
-
-  // ---- Small linear algebra on row-major arrays (double precision, as the CPU reference).
-  const dot3 = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  const add3 = (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-  const sub3 = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-  const scale3 = (a, s) => [a[0] * s, a[1] * s, a[2] * s];
-  const norm3 = (a) => Math.sqrt(dot3(a, a));
-  const unit3 = (a) => scale3(a, 1 / norm3(a));
-  const cross3 = (a, b) =>
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-  function matMul(A, B) {  // (n x k) (k x m)
-    const n = A.length, k = B.length, m = B[0].length;
-    const C = [];
-    for (let i = 0; i < n; ++i) {
-      const row = new Array(m).fill(0);
-      for (let j = 0; j < m; ++j) for (let l = 0; l < k; ++l) row[j] += A[i][l] * B[l][j];
-      C.push(row);
-    }
-    return C;
-  }
-  const matVec = (A, v) => A.map((row) => row.reduce((s, a, j) => s + a * v[j], 0));
-  function inv3(m) {
-    const [a, b, c] = m[0], [d, e, f] = m[1], [g, h, i] = m[2];
-    const A = e * i - f * h, B = -(d * i - f * g), C = d * h - e * g;
-    const det = a * A + b * B + c * C;
-    const s = 1 / det;
-    return [[A * s, -(b * i - c * h) * s, (b * f - c * e) * s],
-      [B * s, (a * i - c * g) * s, -(a * f - c * d) * s],
-      [C * s, -(a * h - b * g) * s, (a * e - b * d) * s]];
-  }
-  const maxAbs = (M) => Math.max(...M.flat().map(Math.abs));
+  const {dot3, add3, sub3, scale3, norm3, unit3, cross3, matMul, matVec, inv3, maxAbs, cameraFromP,
+    cameraAt, worldFromPixel, forwardOf, apertureParams, atlasUrl, decode, miniMap, meanMedian, fmt,
+    fmt3} = window.DRLF_UTIL;
 
   // ---- The light field.
   const S = D.surface;
@@ -81,30 +53,6 @@
     return {lo, hi, span: Math.max(hi[0] - lo[0], hi[1] - lo[1], 1)};
   })();
 
-  // ---- The desired camera: P = [M | -M c].
-  function cameraFromP(P, width, height) {
-    const M = P.map((r) => r.slice(0, 3));
-    const Mi = inv3(M);
-    const c = scale3(matVec(Mi, P.map((r) => r[3])), -1);
-    return {P, M, c, width, height};
-  }
-  function cameraAt(cam, c) {
-    const p4 = scale3(matVec(cam.M, c), -1);
-    const P = cam.M.map((r, i) => [r[0], r[1], r[2], p4[i]]);
-    return {P, M: cam.M, c, width: cam.width, height: cam.height};
-  }
-  // Projection::world_from_pixel: the 4x3 back-projection onto the plane pi.
-  function worldFromPixel(cam, pi) {
-    const m3 = norm3(cam.M[2]);
-    const Dm = inv3(cam.M).map((r) => r.map((v) => v * m3));  // world_direction_from_pixel
-    const ch = [cam.c[0], cam.c[1], cam.c[2], 1];
-    const piD = [0, 1, 2].map((j) => pi[0] * Dm[0][j] + pi[1] * Dm[1][j] + pi[2] * Dm[2][j]);
-    const piC = pi[0] * ch[0] + pi[1] * ch[1] + pi[2] * ch[2] + pi[3];
-    const X = [];
-    for (let r = 0; r < 4; ++r) X.push([0, 1, 2].map((j) => ch[r] * piD[j] - (r < 3 ? piC * Dm[r][j] : 0)));
-    return X;
-  }
-  const forwardOf = (cam) => unit3(cam.M[2]);
 
 
   // ---- Units. Disparity d (pixels of the source views per camera spacing, signed: a negative
@@ -374,56 +322,6 @@
     }
   }
 
-  // Aperture::Integral for camera lists (midpoint rule on 512^2, as aperture.cc), and the ellipse
-  // (Aperture::Elliptical: frame_u, frame_v and reach, as gl_renderer.cc passes them).
-  function apertureParams(strideMul) {
-    const {shape, size, aspect, angle_deg} = state.aperture;
-    // Aperture::MinSize, in spacings of the exported lattice: an aperture too small to hold one
-    // of its cameras for every ray becomes bilinear between the nearest (the classic light
-    // field); on a full grid exactly the CPU's rule, on a subsampled one its analogue.
-    const stride = (D.grid_stride || 1) * strideMul;
-    const minSize = (shape === 'disc' ? Math.SQRT2 : 1) * stride;
-    const degenerate = size < minSize;
-    const support = degenerate ? 2 * stride : size, h = support / 2;
-    const code = degenerate ? 5 : {box: 0, tent: 1, gaussian: 2, disc: 3}[shape];
-    const sigma = size / 6;
-    const weight = (x, y) => {
-      if (!(x >= -h && x < h && y >= -h && y < h)) return 0;
-      switch (code) {
-        case 0: return 1;
-        case 1: return (1 - Math.abs(x) / h) * (1 - Math.abs(y) / h);
-        case 2: return Math.exp(-(x * x + y * y) / (2 * sigma * sigma));
-        case 3: return x * x + y * y < h * h ? 1 : 0;
-        default: return (1 - Math.abs(x) / h) * (1 - Math.abs(y) / h);
-      }
-    };
-    let integral = 0;
-    if (!G) {
-      if (code === 0) integral = support * support;
-      else if (code === 1 || code === 5) integral = h * h;
-      else {
-        const n = 512, step = 2 * h / n;
-        for (let j = 0; j < n; ++j)
-          for (let i = 0; i < n; ++i) integral += weight(-h + (i + 0.5) * step, -h + (j + 0.5) * step);
-        integral *= step * step;
-      }
-      // The round filter's integral times the aspect (Aperture::Elliptical, which scales it for a
-      // degenerate aperture too).
-      integral *= aspect;
-    }
-    // A degenerate aperture stays bilinear (Aperture::elliptical()).
-    const elliptical = (aspect !== 1 || angle_deg !== 0) && !degenerate;
-    const rad = angle_deg * Math.PI / 180;
-    const cos = elliptical ? Math.cos(rad) : 1, sin = elliptical ? Math.sin(rad) : 0;
-    // The rows of the map from an offset to the round filter's: u = frame_u . d,
-    // v / aspect = frame_v . d (Aperture::frame_u, frame_v).
-    const frame = [cos, sin, -sin / aspect, cos / aspect];
-    // Aperture::reach: the half side of the square that holds the turned support (the disc's
-    // ellipse stays inside the round disc).
-    const c = Math.abs(cos), s = Math.abs(sin);
-    const reach = !elliptical || code === 3 ? h : Math.max(h * c + aspect * h * s, h * s + aspect * h * c);
-    return {code, h, negInvTwoVar: -1 / (2 * sigma * sigma), integral, elliptical, frame, reach};
-  }
 
   // ---- Drawing. The canvas fills the width it is given, at devicePixelRatio: the view's camera
   // scaled by k (kx, ky: its pixels u' = k (u + 0.5) - 0.5, as drlf scales a view). While a
@@ -435,7 +333,7 @@
   if (nativePixels) body.classList.add('native');
   let displayScale = 1;        // canvas pixels per view pixel for the refined frame
   let previewScale = 0.5;      // of displayScale, adapted from the preview frames' times
-  const kPreviewTargetMs = 30;
+  const kPreviewTargetMs = 40;
   let moving = false, restTimer = 0;
   let frames = 0, pending = false, lastDraw = null;
   const frameLog = [];
@@ -494,7 +392,7 @@
     gl.uniform1i(U.atlases, 0);
     gl.uniform2i(U.view_size, D.view_size[0], D.view_size[1]);
     gl.uniform2i(U.canvas_size, cam.width, cam.height);
-    const ap = apertureParams(stride);
+    const ap = apertureParams(state.aperture, (D.grid_stride || 1) * stride, !!G);
     gl.uniform1i(U.ap_shape, ap.code);
     gl.uniform1f(U.ap_half, ap.h);
     gl.uniform1f(U.ap_neg_inv_two_var, ap.negInvTwoVar);
@@ -542,7 +440,7 @@
       // Adapt the preview's pixel count to the time a frame took, draw and finish.
       finishGpu();
       const ms = performance.now() - t0;
-      previewScale = Math.min(1, Math.max(0.12, previewScale * Math.sqrt(kPreviewTargetMs / Math.max(1, ms))));
+      previewScale = Math.min(1, Math.max(0.2, previewScale * Math.sqrt(kPreviewTargetMs / Math.max(1, ms))));
     }
     frames += 1;
     frameLog.push({ms: performance.now() - t0, preview: moving, width: lastDraw.width});
@@ -584,19 +482,19 @@
     // The first frames are a warm-up; the preview's adapt its scale there, then keep it.
     if (bench.remaining <= bench.count) bench.times.push(ms);
     else if (bench.preview)
-      previewScale = Math.min(1, Math.max(0.12, previewScale * Math.sqrt(kPreviewTargetMs / Math.max(1, ms))));
+      previewScale = Math.min(1, Math.max(0.2, previewScale * Math.sqrt(kPreviewTargetMs / Math.max(1, ms))));
     bench.remaining -= 1;
     if (bench.remaining > 0) { requestAnimationFrame(benchFrame); return; }
     moving = false;
     const t = bench.times.slice().sort((a, b) => a - b);
-    const mean = t.reduce((s, v) => s + v, 0) / Math.max(1, t.length);
-    const median = t.length % 2 ? t[(t.length - 1) / 2] : 0.5 * (t[t.length / 2 - 1] + t[t.length / 2]);
+    const {mean, median} = meanMedian(t);
     const text = `${bench.preview ? 'drag preview' : 'refined'} frame, draw + finish (readPixels), ` +
       `over ${t.length} frames of ${d.width}x${d.height}` + (d.stride > 1 ? ' (every other camera row and column)' : '') +
       `: median ${median.toFixed(1)} ms, mean ${mean.toFixed(1)} ms, min ${t[0].toFixed(1)}, max ${t[t.length - 1].toFixed(1)}`;
     $('stats').textContent = text;
     body.dataset.benchMedian = median.toFixed(2);
     body.dataset.benchMean = mean.toFixed(2);
+    body.dataset.frameMs = mean.toFixed(2);  // bench/web_frame_time.mjs reads it
     body.dataset.benchDone = '1';
     console.log('drlf-bench ' + text);
     requestDraw();
@@ -628,9 +526,6 @@
   }
   // The tilt and camera distance sliders keep the page's own ranges (index.html): no schema row has
   // one (they set focus.normal and the camera's position, vectors).
-  const fmt = (v, d = 3) => (Math.abs(v) < 1e-9 ? (0).toFixed(d)
-    : Math.abs(v) >= 1000 || Math.abs(v) < 0.01 ? v.toExponential(2) : v.toFixed(d));
-  const fmt3 = (v) => (Math.abs(v) >= 100 ? v.toFixed(0) : Math.abs(v) >= 10 ? v.toFixed(1) : v.toFixed(2));
   function cameraStz() {
     const c = state.camera.c;
     return {st: stFromWorld(c), z: dot3(normal, sub3(c, origin)) / spacing};
@@ -761,33 +656,8 @@
     $('minimap').classList.toggle('edge', c.clamped);
     return c.clamped;
   }
-  function drawMiniMap() {
-    const m = $('minimap'), g = m.getContext('2d');
-    const W = m.width, H = m.height, pad = 8;
-    const span = stExtent.span + 1;
-    const k = (Math.min(W, H) - 2 * pad) / span;
-    const cx = 0.5 * (stExtent.lo[0] + stExtent.hi[0]), cy = 0.5 * (stExtent.lo[1] + stExtent.hi[1]);
-    const at = (st) => [W / 2 + (st[0] - cx) * k, H / 2 + (st[1] - cy) * k];
-    g.clearRect(0, 0, W, H);
-    g.fillStyle = 'rgba(0,0,0,0.55)';
-    g.fillRect(0, 0, W, H);
-    const r = Math.max(0.8, Math.min(2, k * 0.25));
-    for (const c of D.cameras) {
-      g.fillStyle = loaded[c.atlas] ? '#9ab' : '#445';
-      const [x, y] = at(c.st);
-      g.fillRect(x - r / 2, y - r / 2, r, r);
-    }
-    const p = cameraStz(), [x, y] = at(p.st);
-    g.strokeStyle = '#fc4';
-    g.beginPath();
-    g.ellipse(x, y, Math.max(1.5, state.aperture.size * k / 2), Math.max(1.5, state.aperture.size * state.aperture.aspect * k / 2),
-      state.aperture.angle_deg * Math.PI / 180, 0, 2 * Math.PI);
-    g.stroke();
-    g.fillStyle = '#fc4';
-    g.beginPath();
-    g.arc(x, y, 2.5, 0, 2 * Math.PI);
-    g.fill();
-  }
+  const drawMiniMap = () => miniMap($('minimap'), D.cameras, loaded, stExtent, cameraStz().st,
+    state.aperture);
 
   // ---- Zoom and pan (two fingers, a touchpad pinch): the view's camera's image scaled by z
   // about a pixel and moved, P' = A P, A = [z 0 u1 - z u0; 0 z v1 - z v0; 0 0 1]: the camera
@@ -1038,41 +908,6 @@
     $('progress').setAttribute('aria-valuenow', String(pct));
     $('progress-text').textContent = `Loading the views: ${pct}%`;
     body.dataset.progress = String(pct);
-  }
-  function atlasUrl(a, onBytes) {
-    const viaHttp = /^https?:$/.test(location.protocol);
-    return new Promise((resolve, reject) => {
-      if (viaHttp) {
-        const x = new XMLHttpRequest();
-        x.open('GET', `atlas-${a}.js`);
-        x.onprogress = (e) => onBytes(e.loaded);
-        x.onload = () => {
-          const m = x.status === 200 ? /"(data:[^"]+)"/.exec(x.responseText) : null;
-          if (m) resolve(m[1]); else reject(new Error(`atlas-${a}.js is missing or damaged beside index.html`));
-        };
-        x.onerror = () => reject(new Error(`atlas-${a}.js could not be loaded`));
-        x.send();
-        return;
-      }
-      const s = document.createElement('script');
-      s.src = `atlas-${a}.js`;
-      s.onload = () => {
-        const url = (window.DRLF_ATLASES || [])[a];
-        window.DRLF_ATLASES[a] = null;
-        s.remove();
-        if (url) resolve(url); else reject(new Error(`atlas-${a}.js does not hold an atlas`));
-      };
-      s.onerror = () => reject(new Error(`atlas-${a}.js is missing beside index.html`));
-      document.head.appendChild(s);
-    });
-  }
-  function decode(url, a) {
-    return new Promise((resolve, reject) => {
-      const img = new Image();
-      img.onload = () => resolve(img);
-      img.onerror = () => reject(new Error(`atlas-${a}.js does not hold a decodable image`));
-      img.src = url;
-    });
   }
   let loadGeneration = 0;
   async function loadAtlases() {
