@@ -122,11 +122,13 @@ Command AddExportWebCommand(CLI::App& parent) {
   opt->loader.Add(app);
   app->footer(
       R"(The page opens at the view given (--view, or the focus and aperture flags; otherwise the data
-set's default view) and renders it in a WebGL2 fragment shader with the ray model of
-`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape,
-size, aspect and angle (round or elliptical), a tilted focal plane, and "Copy view", whose
-view.json `drlf render LF --view` renders the same. It works opened from disk or from any static
-server; docs/web.md has the details.
+set's default view; a default aperture is opened wider where refocusing would not show) and renders
+it in a WebGL2 fragment shader with the ray model of `drlf render`: focus by wheel, slider or
+keys, click to focus (in disparity where the set has no calibration), drag to move the camera
+(held on the array), pinch to zoom, aperture shape, size, aspect and angle, a tilted focal plane,
+"Copy view", whose view.json `drlf render LF --view` renders the same, "Save image", and an
+address that follows the view. It loads the centre views first, fits phones, and works opened
+from disk or from any static server; docs/web.md has the details.
 
 Examples:
   drlf synth -o sample

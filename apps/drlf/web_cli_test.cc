@@ -205,6 +205,7 @@ TEST_F(WebCliTest, ExportWritesTheFolderAndRefusesBadInput) {
   const std::pair<const char*, const char*> bad[] = {
       {"--views 9x2", "--views"},
       {"--budget-mb 0.001", "--budget-mb"},
+      {"--gpu-budget-mb 0", "--gpu-budget-mb"},
       {"--image-format gif", "--image-format"},
       {"--quality 0", "--quality"},
       {"--focus-depthmap sample/depth/depth_03_03.pfm", "focal plane"},

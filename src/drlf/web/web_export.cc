@@ -369,7 +369,7 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
       const double f = std::sqrt(options.gpu_budget_bytes / static_cast<double>(gpu)) * 0.97;
       if (std::max(w, h) * f >= kMinBudgetSide || !lf.grid() || (rows <= 2 && cols <= 2)) {
         report->notes.push_back(fmt::format(
-            "{:.0f} MiB of GPU memory over the GPU budget of {:.0f} MiB: views resized from {}x{}",
+            "{:.1f} MiB of GPU memory over the GPU budget of {:.1f} MiB: views resized from {}x{}",
             gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, w, h));
         scale *= std::min(f, 0.97);
         if (std::max(lf.width(), lf.height()) * scale < 8)
@@ -383,7 +383,7 @@ Atlases FitBudget(const LightField& lf, const WebExportOptions& options, int64_t
         const int new_cols = UniformCount(
             lf.grid()->cols, std::max(2, std::min(cols - 1, static_cast<int>(cols * keep))));
         report->notes.push_back(fmt::format(
-            "{:.0f} MiB of GPU memory over the GPU budget of {:.0f} MiB: views subsampled from "
+            "{:.1f} MiB of GPU memory over the GPU budget of {:.1f} MiB: views subsampled from "
             "{}x{} to {}x{}",
             gpu / 1048576.0, options.gpu_budget_bytes / 1048576.0, rows, cols, new_rows, new_cols));
         rows = new_rows;
