@@ -17,7 +17,7 @@ packages=(
   xvfb xauth
   pybind11-dev python3-dev python3-numpy python3-pytest python3-dask python3-distributed python3-mypy
   python3-pip python3-setuptools python3-wheel python3-venv
-  chromium
+  chromium nodejs
   "$@"
 )
 
