@@ -13,7 +13,8 @@ namespace drlf::cli {
 namespace {
 
 struct ExportWebOptions {
-  std::string input, output, max_size, views, budget_mb, format, quality, max_texture, depth_planes;
+  std::string input, output, max_size, views, budget_mb, gpu_budget_mb, format, quality,
+      max_texture, depth_planes;
   bool no_depth_map = false;
   LoaderFlags loader;
   ViewFlags view;
@@ -38,6 +39,11 @@ WebExportOptions ExportOptionsFromFlags(const ExportWebOptions& opt) {
     const double mb = ParseFieldNumber("--budget-mb", opt.budget_mb);
     kWebBudgetSpec.Check(mb);  // before the bytes are a whole number
     w.budget_bytes = static_cast<int64_t>(mb * 1048576.0);
+  }
+  if (!opt.gpu_budget_mb.empty()) {
+    const double mb = ParseFieldNumber("--gpu-budget-mb", opt.gpu_budget_mb);
+    kWebGpuBudgetSpec.Check(mb);
+    w.gpu_budget_bytes = static_cast<int64_t>(mb * 1048576.0);
   }
   if (!opt.format.empty())
     w.format = ParseFieldEnum(ExportField("export.format"), kWebImageFormatNames, opt.format);
@@ -101,6 +107,7 @@ Command AddExportWebCommand(CLI::App& parent) {
   for (const auto& [path, value] : {std::pair{"export.max_size", &opt->max_size},
                                     {"export.views", &opt->views},
                                     {"export.budget_mb", &opt->budget_mb},
+                                    {"export.gpu_budget_mb", &opt->gpu_budget_mb},
                                     {"export.format", &opt->format},
                                     {"export.jpeg_quality", &opt->quality},
                                     {"export.max_texture_size", &opt->max_texture},
@@ -115,11 +122,13 @@ Command AddExportWebCommand(CLI::App& parent) {
   opt->loader.Add(app);
   app->footer(
       R"(The page opens at the view given (--view, or the focus and aperture flags; otherwise the data
-set's default view) and renders it in a WebGL2 fragment shader with the ray model of
-`drlf render`: focus by wheel or slider, click to focus, drag to move the camera, aperture shape,
-size, aspect and angle (round or elliptical), a tilted focal plane, and "Copy view", whose
-view.json `drlf render LF --view` renders the same. It works opened from disk or from any static
-server; docs/web.md has the details.
+set's default view; a default aperture is opened wider where refocusing would not show) and renders
+it in a WebGL2 fragment shader with the ray model of `drlf render`: focus by wheel, slider or
+keys, click to focus (in disparity where the set has no calibration), drag to move the camera
+(held on the array), pinch to zoom, aperture shape, size, aspect and angle, a tilted focal plane,
+"Copy view", whose view.json `drlf render LF --view` renders the same, "Save image", and an
+address that follows the view. It loads the centre views first, fits phones, and works opened
+from disk or from any static server; docs/web.md has the details.
 
 Examples:
   drlf synth -o sample
