@@ -16,6 +16,7 @@ add_executable(drlf
   sweep.cc
   convert.cc
   synth.cc
+  truth.cc
   analysis_flags.cc
   scores.cc
   depth.cc

@@ -53,6 +53,7 @@ struct Command {
 
 Command AddInfoCommand(CLI::App& parent);
 Command AddRenderCommand(CLI::App& parent);
+Command AddTruthCommand(CLI::App& parent);
 Command AddSweepCommand(CLI::App& parent);
 Command AddConvertCommand(CLI::App& parent);
 Command AddSynthCommand(CLI::App& parent);

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
       AddSweepCommand(app),
       AddConvertCommand(app),
       AddSynthCommand(app),
+      AddTruthCommand(app),
       AddBenchCommand(app),
       // Focus analysis (Section 4.3, Ch. 10): scores, depth from focus, auto-focus, radiance.
       AddScoresCommand(app),

@@ -56,6 +56,7 @@ nlohmann::json SceneJson(const SyntheticLightField& s) {
       {"depth_maps", "depth/depth_RR_CC.pfm: camera-space z per pixel centre, inf on a miss"},
       {"objects", objects}};
   j["layout"] = std::string(kCameraLayoutNames.Name(opt.layout));
+  j["scene"] = ToString(opt.scene);
   if (opt.layout != CameraLayout::kGrid) {
     j.erase("grid");
     j["seed"] = opt.seed;
