@@ -288,7 +288,7 @@ void ViewFlags::ApplyFocus() {
 void ViewFlags::UseSessionRenderer() {
   const ViewRenderer r = ViewSession::RendererFor(view_);
   if (r != view_.renderer && (renderer.given() || renderer.kind() == RendererKind::kGl))
-    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the ray tracer",
+    DRLF_LOG_WARN("--renderer {} is not used: --focus-planes renders with the coherent renderer",
                   renderer.name);
   renderer.Set(r);
 }

@@ -92,7 +92,8 @@ struct ViewFlags {
   // Whether a focus was given, by a flag or by the view file.
   bool focus_given() const;
   bool plane_set() const { return std::holds_alternative<FocusPlaneSet>(view_.focus); }
-  // The renderer the view is drawn with (ViewSession::RendererFor: a plane set is ray traced),
+  // The renderer the view is drawn with (ViewSession::RendererFor: a plane set is not drawn by
+  // OpenGL),
   // with a warning when that is not the one --renderer named.
   void UseSessionRenderer();
 
@@ -140,7 +141,8 @@ class CliViewSession {
   // Another view of the command's (a sweep's frame: the command line's view with its own focus).
   ResolvedView Resolve(const View& view);
 
-  // The renderer the flags chose (--renderer or the view file's; the ray tracer for a plane set
+  // The renderer the flags chose (--renderer or the view file's; coherent for a plane set named
+  // for OpenGL
   // after ViewFlags::UseSessionRenderer), made on first use and kept. InputError naming
   // --renderer when it cannot be made here (no OpenGL).
   const Renderer& renderer();

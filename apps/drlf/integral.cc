@@ -187,7 +187,7 @@ Command AddIntegralCommand(CLI::App& parent) {
       R"(Each lenslet's sub-image is rendered from its principal point, image plane parallel to the sheet.
 A sheet in front of an object (nearer the cameras) shows it behind the display; a sheet behind
 it makes it float in front (the thesis' choice). Objects on the focal plane appear on the print.
-With --focus-planes every print pixel's ray takes its best-scoring plane (Section 4.3, ray traced),
+With --focus-planes every print pixel's ray takes its best-scoring plane (Section 4.3),
 so objects at several depths are all sharp; the plane of the central view's centre places the sheet.
 With --view, the view file's camera places the sheet: facing that camera, centred on its axis
 where the axis meets the focus, as wide as its field of view there (Section 9.3), so the print

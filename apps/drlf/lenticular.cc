@@ -48,7 +48,7 @@ void RunLenticular(LenticularCliOptions& opt) {
   } else {
     if (opt.input.empty()) ThrowUsageError("give a light field (or --test-strip)");
     opt.view.Validate();
-    opt.view.UseSessionRenderer();  // a plane set (a view file's) is ray traced
+    opt.view.UseSessionRenderer();  // a plane set (a view file's) is not drawn by GL
     const int n = opt.views.empty() ? DefaultLenticularViews(array)
                                     : ParseFieldInteger("--views", opt.views, kLenticularViewsSpec);
     CliViewSession session(

@@ -20,7 +20,7 @@ struct QuiltCliOptions {
 
 void RunQuilt(QuiltCliOptions& opt) {
   opt.view.Validate();
-  opt.view.UseSessionRenderer();  // a plane set (a view file's) is ray traced
+  opt.view.UseSessionRenderer();  // a plane set (a view file's) is not drawn by GL
   const auto preset = FindQuiltPreset(opt.device);
   if (!preset) {
     std::string names;

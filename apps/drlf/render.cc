@@ -30,8 +30,8 @@ void RunRender(RenderOptions& opt) {
       ThrowUsageError("--weights {}: the same file as -o", opt.weights);
   }
   opt.out.WarnUnused(opt.output);
-  // A plane set (Section 4.3) chooses its plane per ray: ray traced by every CPU renderer, and
-  // beyond what OpenGL's homographies of one plane draw.
+  // A plane set (Section 4.3) chooses its plane per ray: beyond what OpenGL's homographies of one
+  // plane draw, so the coherent renderer's per-ray path draws it instead.
   opt.view.UseSessionRenderer();
 
   CliViewSession session(opt.view,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "drlf/math/homography.h"
+#include "drlf/render/coherent_jobs.h"
 #include "drlf/render/coherent_kernels.h"
 #include "drlf/util/error.h"
 #include "drlf/util/parallel.h"
@@ -18,6 +19,7 @@ std::string ToString(CoherentPath p) {
     case CoherentPath::kShiftAdd: return "shift-add";
     case CoherentPath::kScaledShiftAdd: return "scaled shift-add";
     case CoherentPath::kHomography: return "homography";
+    case CoherentPath::kPerRay: return "per-ray";
     case CoherentPath::kReference: return "reference";
   }
   return "?";
@@ -25,17 +27,11 @@ std::string ToString(CoherentPath p) {
 
 namespace {
 
+using coherent::ToFloat;
+
 bool IsOnSurface(const CameraSurface& surface, const Vec3& p) {
   const double spacing = std::max(surface.s_axis().norm(), surface.t_axis().norm());
   return std::abs(surface.Distance(p)) <= 1e-9 * std::max(1.0, spacing);
-}
-
-// H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
-void ToFloat(const Mat3& H, float* out) {
-  const double s = H.cwiseAbs().maxCoeff();
-  const double k = s > 0 ? 1.0 / s : 1.0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out[3 * r + c] = static_cast<float>(H(r, c) * k);
 }
 
 // (tx, ty) when H maps (x, y) to (x + tx, y + ty) to within 1e-9 per unit (a pure shift).
@@ -64,10 +60,6 @@ std::optional<AxisMap> AsAxisMap(const Mat3& H) {
       std::abs(h(1, 0)) > tol * h(1, 1))
     return std::nullopt;
   return AxisMap{h(0, 0), h(0, 2), h(1, 1), h(1, 2)};
-}
-
-bool SimdCapable(const Image& image) {
-  return image.format() == PixelFormat::kU8 && image.channels() >= 3 && image.size_bytes() >= 4;
 }
 
 // One data camera, or one unpopulated (or excluded) lattice cell that only adds to the
@@ -689,51 +681,15 @@ void Finish(const Frame& f, Tile& tile, RenderOutput* out) {
 }
 
 void FillSimdJob(const RenderSettings& settings, Cell* cell) {
-  const Aperture& ap = settings.aperture;
   coherent::SpanJob& job = cell->job;
   ToFloat(cell->H, job.H);
   job.constant_weight = cell->constant_weight;
   job.weight = static_cast<float>(cell->weight);
   job.cam_s = static_cast<float>(cell->st.x());
   job.cam_t = static_cast<float>(cell->st.y());
-  job.half = static_cast<float>(ap.half_width());
-  job.elliptical = ap.elliptical();
-  job.frame_u[0] = static_cast<float>(ap.frame_u().x());
-  job.frame_u[1] = static_cast<float>(ap.frame_u().y());
-  job.frame_v[0] = static_cast<float>(ap.frame_v().x());
-  job.frame_v[1] = static_cast<float>(ap.frame_v().y());
-  bool shape_ok = true;
-  if (ap.degenerate()) {
-    job.shape = coherent::WeightShape::kBilinear;
-  } else {
-    switch (ap.shape()) {
-      case ApertureShape::kBox: job.shape = coherent::WeightShape::kBox; break;
-      case ApertureShape::kTent: job.shape = coherent::WeightShape::kTent; break;
-      case ApertureShape::kDisc: job.shape = coherent::WeightShape::kDisc; break;
-      case ApertureShape::kGaussian: {
-        job.shape = coherent::WeightShape::kGaussian;
-        const double s = ap.size() / 6.0;
-        job.neg_inv_two_var = static_cast<float>(-1.0 / (2 * s * s));
-        break;
-      }
-      case ApertureShape::kImage: shape_ok = false; break;
-    }
-  }
+  const bool shape_ok = coherent::FillAperture(settings.aperture, &job);
   const bool weights_ok = cell->constant_weight || shape_ok;
-  if (cell->image) {
-    const Image& img = *cell->image;
-    job.pixels = img.data<uint8_t>();
-    job.width = img.width();
-    job.height = img.height();
-    job.channels = img.channels();
-    job.size_bytes = static_cast<int64_t>(img.size_bytes());
-    job.lut =
-        img.encoding() == ColorEncoding::kSRGB ? SrgbU8ToLinearTable() : LinearU8ToLinearTable();
-    cell->simd = weights_ok && SimdCapable(img);
-  } else {
-    job.pixels = nullptr;
-    cell->simd = weights_ok;
-  }
+  cell->simd = coherent::FillView(cell->image, &job) && weights_ok;
 }
 
 // kShiftAdd: every desired ray crosses C at the desired centre, so the cameras and their weights
@@ -823,13 +779,14 @@ Mat3 StFromDesiredPixel(const DesiredCamera& camera, const CameraSurface& surfac
 
 namespace {
 
-// kReference, kHomography, or kShiftAdd for every constant-aperture frame (whose cells then tell
-// the shift-and-add from the scaled one: ConstantAperturePath).
+// kReference, kPerRay, kHomography, or kShiftAdd for every constant-aperture frame (whose cells
+// then tell the shift-and-add from the scaled one: ConstantAperturePath).
 CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
-  // Depth maps, focal surface sets and per-ray apertures (Section 4.3) are ray traced.
+  // Depth maps, focal surface sets and per-ray apertures (Section 4.3): focal points per ray.
   if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings))
-    return CoherentPath::kReference;
+    return coherent::PerRayPathCovers(lf, settings) ? CoherentPath::kPerRay
+                                                    : CoherentPath::kReference;
   if (!IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kHomography;
   return CoherentPath::kShiftAdd;
 }
@@ -862,6 +819,10 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   CoherentPath path = PathBeforeCells(lf, camera, settings);
   if (path == CoherentPath::kReference) {
     *out_ptr = RenderRayTraced(lf, camera, settings);
+    return;
+  }
+  if (path == CoherentPath::kPerRay) {
+    coherent::RenderPerRayCoherent(lf, camera, settings, out_ptr);
     return;
   }
   out_ptr->surface_index = Image();  // only per-ray frames have them

@@ -22,7 +22,14 @@
 //    rows are decoded once per tile and interpolated vertically into its grid column's buffer,
 //    and each column (cameras sharing the horizontal map) is resampled horizontally once.
 //  - kHomography: the general planar case (desired camera anywhere, tilted focal plane).
-//  - kReference: non-planar focal surfaces (depth maps) fall back to RenderRayTraced.
+//  - kPerRay: focal surfaces and apertures chosen per ray (depth and disparity maps, scored plane
+//    sets with n-best blending, shrinking and per-pixel apertures; Sections 4.2, 4.3). Per tile,
+//    each ray's aperture centre, focal point(s) and aperture size are found once as the reference
+//    finds them; each camera's pass is the general kernel with the focal point as a per-pixel
+//    parallax (plane plus parallax: H_i p + q e_i) and the aperture's half width per pixel. A
+//    plane set's n best planes are n passes, blended per pixel with the reference's weights.
+//  - kReference: what kPerRay does not cover (image apertures, views that are not 8-bit with 3
+//    or more channels, per-ray aperture sizes off a lattice) falls back to RenderRayTraced.
 // Views that are not 8-bit with 3 or more channels, and image apertures, are sampled per pixel in
 // double precision (Image::Bilerp, Aperture::Weight) inside the same camera-by-camera loop.
 
@@ -32,7 +39,7 @@
 
 namespace drlf {
 
-enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kReference };
+enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kPerRay, kReference };
 std::string ToString(CoherentPath p);
 
 // Which path RenderCoherent takes for this frame.

@@ -64,6 +64,47 @@ HWY_INLINE V ApertureWeight(D d, const SpanJob& job, V dx, V dy) {
   return hn::IfThenElseZero(hn::And(inside, w > hn::Zero(d)), w);
 }
 
+// ApertureWeight with a half width per lane (SpanOut::half): the job's shape (never kBilinear)
+// where hv > 0, the degenerate bilinear kernel (half width 1, never turned) where hv is 0.
+template <class D, class V>
+HWY_INLINE V ApertureWeightPerPixel(D d, const SpanJob& job, V dx, V dy, V hv) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const auto degenerate = hv == zero;
+  if (job.elliptical) {
+    const V u = hn::MulAdd(hn::Set(d, job.frame_u[0]), dx, hn::Mul(hn::Set(d, job.frame_u[1]), dy));
+    const V v = hn::MulAdd(hn::Set(d, job.frame_v[0]), dx, hn::Mul(hn::Set(d, job.frame_v[1]), dy));
+    dx = hn::IfThenElse(degenerate, dx, u);
+    dy = hn::IfThenElse(degenerate, dy, v);
+  }
+  const V h = hn::IfThenElse(degenerate, one, hv);
+  const V nh = hn::Neg(h);
+  const auto inside = hn::And(hn::And(dx >= nh, dx < h), hn::And(dy >= nh, dy < h));
+  const V bilinear = hn::Mul(hn::Sub(one, hn::Abs(dx)), hn::Sub(one, hn::Abs(dy)));
+  V w;
+  switch (job.shape) {
+    case WeightShape::kBox: w = one; break;
+    case WeightShape::kBilinear:  // not used with per-pixel sizes
+    case WeightShape::kTent: {
+      const V inv_h = hn::Div(one, h);
+      w = hn::Mul(hn::NegMulAdd(hn::Abs(dx), inv_h, one), hn::NegMulAdd(hn::Abs(dy), inv_h, one));
+      break;
+    }
+    case WeightShape::kGaussian: {
+      // sigma = size / 6 = h / 3: -1 / (2 sigma^2) = -4.5 / h^2.
+      const V r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
+      w = hn::Exp(d, hn::Mul(r2, hn::Div(hn::Set(d, -4.5f), hn::Mul(h, h))));
+      break;
+    }
+    case WeightShape::kDisc: {
+      const V r2 = hn::MulAdd(dx, dx, hn::Mul(dy, dy));
+      w = hn::IfThenElseZero(r2 < hn::Mul(h, h), one);
+      break;
+    }
+  }
+  w = hn::IfThenElse(degenerate, bilinear, w);
+  return hn::IfThenElseZero(hn::And(inside, w > zero), w);
+}
+
 #if HWY_TARGET == HWY_AVX3_DL
 // The 256-entry float table split into byte planes, so that two VBMI byte permutes (vpermi2b,
 // 128 entries each) look up one byte of 64 codes at once: an exact table lookup without gathers.
@@ -406,6 +447,7 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
   const int N = static_cast<int>(hn::Lanes(df));
   const auto hx0 = hn::Set(df, job.H[0]), hy0 = hn::Set(df, job.H[3]), hz0 = hn::Set(df, job.H[6]);
   const auto sx0 = hn::Set(df, job.S[0]), sy0 = hn::Set(df, job.S[3]), sz0 = hn::Set(df, job.S[6]);
+  const auto ex = hn::Set(df, job.E[0]), ey = hn::Set(df, job.E[1]), ez = hn::Set(df, job.E[2]);
   const auto cam_s = hn::Set(df, job.cam_s), cam_t = hn::Set(df, job.cam_t);
   const auto zero = hn::Zero(df), half = hn::Set(df, 0.5f);
   const auto wmax = hn::Set(df, static_cast<float>(job.width - 1));
@@ -420,6 +462,7 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
   const auto* words = reinterpret_cast<const int32_t*>(job.pixels);
   const auto iota = hn::Iota(df, 0.0f);
   const auto limit = hn::Set(df, static_cast<float>(x1));
+  const bool add_norm = job.accumulate_norm && block.norm;
 #if HWY_TARGET == HWY_AVX3_DL
   std::optional<DecodeTables> tables;
   if (job.pixels) tables.emplace(job.lut);
@@ -454,6 +497,8 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
       out.s += o;
       out.t += o;
     }
+    if (out.q) out.q += o;
+    if (out.half) out.half += o;
     for (int x = x0; x < x1; x += N) {
       const auto xv = hn::Add(iota, hn::Set(df, static_cast<float>(x)));
       const auto in_span = xv < limit;
@@ -471,18 +516,27 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
           s = hn::Mul(hn::MulAdd(sx0, xv, sx1), inv);
           t = hn::Mul(hn::MulAdd(sy0, xv, sy1), inv);
         }
-        w = ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
+        w = out.half ? ApertureWeightPerPixel(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t),
+                                              hn::LoadU(df, out.half + i))
+                     : ApertureWeight(df, job, hn::Sub(cam_s, s), hn::Sub(cam_t, t));
       }
       w = hn::IfThenElseZero(in_span, w);
-      if (job.accumulate_norm)
-        hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
+      if (add_norm) hn::StoreU(hn::Add(hn::LoadU(df, out.norm + i), w), df, out.norm + i);
       if (!job.pixels || hn::AllTrue(df, w == zero)) continue;
 
       // Camera pixel of the focal point seen through the desired pixel (Section 7.3's M(C->D)).
-      const auto hz = hn::MulAdd(hz0, xv, hz1);
+      auto hx = hn::MulAdd(hx0, xv, hx1), hy = hn::MulAdd(hy0, xv, hy1);
+      auto hz = hn::MulAdd(hz0, xv, hz1);
+      if (out.q) {
+        // A focal point per pixel: + q E (NaN where the ray has none: no sample).
+        const auto q = hn::LoadU(df, out.q + i);
+        hx = hn::MulAdd(q, ex, hx);
+        hy = hn::MulAdd(q, ey, hy);
+        hz = hn::MulAdd(q, ez, hz);
+      }
       const auto inv = hn::Div(hn::Set(df, 1.0f), hz);
-      auto u = hn::Mul(hn::MulAdd(hx0, xv, hx1), inv);
-      auto v = hn::Mul(hn::MulAdd(hy0, xv, hy1), inv);
+      auto u = hn::Mul(hx, inv);
+      auto v = hn::Mul(hy, inv);
       // Image::Contains: samples off the view carry no weight.
       const auto on =
           hn::And(hn::And(u >= hn::Neg(half), u <= wlim), hn::And(v >= hn::Neg(half), v <= hlim));

@@ -41,6 +41,10 @@ struct SpanJob {
   bool elliptical = false;
   float frame_u[2] = {1, 0}, frame_v[2] = {0, 1};
   bool accumulate_norm = true;  // add the weight to norm (every lattice cell, sampled or not)
+  // A focal point per pixel (SpanOut::q): the camera pixel is H (x, y, 1) + q E dehomogenised,
+  // H the homography at infinity and E the desired centre's image (the plane-plus-parallax form
+  // of P_i X for X on the ray through (x, y)). Unused when SpanOut::q is null.
+  float E[3] = {};
 };
 
 // Where a block's results go, each pointer at its first pixel: planar linear RGB
@@ -54,10 +58,16 @@ struct SpanOut {
   float* norm = nullptr;
   const float* s = nullptr;
   const float* t = nullptr;
+  // When not null, each pixel's parallax q (SpanJob::E; NaN: no focal point, no sample) and its
+  // aperture's half width (the shape's support; 0: the degenerate bilinear kernel, half width 1),
+  // instead of the job's.
+  const float* q = nullptr;
+  const float* half = nullptr;
 };
 
 // Adds job's weighted bilinear samples for pixels [x0, x1) x [y0, y1) of the desired image:
-// r/g/b += w rgb, used += w where the sample lies on the view, norm += w (when accumulate_norm).
+// r/g/b += w rgb, used += w where the sample lies on the view, norm += w (when accumulate_norm and
+// out.norm is not null).
 // out points at pixel (x0, y0); row y's values are (y - y0) * pitch floats further on.
 void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const SpanOut& out,
                      int64_t pitch);

@@ -215,7 +215,7 @@ TEST(Coherent, EverySimdTargetMatchesReference) {
   hwy::GetChosenTarget().DeInit();
 }
 
-TEST(Coherent, DepthMapFocusFallsBackToReference) {
+TEST(Coherent, DepthMapFocusTakesThePerRayPath) {
   const SyntheticLightField& smp = Sample();
   const LightField& lf = smp.lf;
   const int ref = lf.CentreCamera();
@@ -223,10 +223,10 @@ TEST(Coherent, DepthMapFocusFallsBackToReference) {
   s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
   s.aperture = Aperture(ApertureShape::kTent, 3);
   const DesiredCamera cam = DesiredCamera::OfDataCamera(lf, ref);
-  ASSERT_EQ(CoherentPathFor(lf, cam, s), CoherentPath::kReference);
+  ASSERT_EQ(CoherentPathFor(lf, cam, s), CoherentPath::kPerRay);
   const RenderOutput a = RenderCoherent(lf, cam, s), b = RenderRayTraced(lf, cam, s);
-  EXPECT_EQ(0, std::memcmp(a.color.raw(), b.color.raw(), a.color.size_bytes()));
-  // The fallback renders the depth map's focus, not some other surface: focused on the scene's
+  testing::ExpectWithinTolerance(a, b, kMinPsnr, "depth map");
+  // The path renders the depth map's focus, not some other surface: focused on the scene's
   // true depth, the neighbours the tent reaches agree with the data camera's own view (all but
   // occlusion edges), better than a single plane through the deep scene.
   const double on_depth = Psnr(a.color, lf.camera(ref).image);

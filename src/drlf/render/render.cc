@@ -1,6 +1,7 @@
 #include "drlf/render/render.h"
 
 #include "drlf/render/coherent.h"
+#include "drlf/render/per_ray.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,27 +33,65 @@ std::string ToString(RendererKind k) {
 
 namespace {
 
-// The populated rectangle of the camera surface (st of the cameras that are not excluded).
-struct StBounds {
-  Vec2 lo, hi;
-};
-
-StBounds PopulatedBounds(const LightField& lf, const std::vector<uint8_t>& excluded) {
-  StBounds b{Vec2::Constant(std::numeric_limits<double>::infinity()),
-             Vec2::Constant(-std::numeric_limits<double>::infinity())};
-  for (size_t i = 0; i < lf.size(); ++i) {
-    if (!excluded.empty() && excluded[i]) continue;
-    b.lo = b.lo.cwiseMin(lf.camera(i).st);
-    b.hi = b.hi.cwiseMax(lf.camera(i).st);
-  }
-  return b;
-}
-
 Aperture Resized(const Aperture& a, double size) {
   // Image apertures keep their filter: only analytic shapes are resized.
   if (a.shape() == ApertureShape::kImage || size == a.size()) return a;
   return Aperture(a.shape(), size).Elliptical(a.aspect(), a.angle_deg());
 }
+
+}  // namespace
+
+PerRayApertures::PerRayApertures(const LightField& lf, const DesiredCamera& camera,
+                                 const RenderSettings& settings)
+    : settings_(&settings) {
+  const int w = camera.width(), h = camera.height();
+  per_pixel_ = !settings.aperture_scale.empty();
+  if (per_pixel_ && (settings.aperture_scale.width() != w || settings.aperture_scale.height() != h))
+    ThrowInvalidArgument("aperture_scale is {}x{}, the camera {}x{}",
+                         settings.aperture_scale.width(), settings.aperture_scale.height(), w, h);
+  // The populated rectangle of the camera surface (st of the cameras that are not excluded).
+  lo_ = Vec2::Constant(std::numeric_limits<double>::infinity());
+  hi_ = -lo_;
+  for (size_t i = 0; i < lf.size(); ++i) {
+    if (!settings.excluded.empty() && settings.excluded[i]) continue;
+    lo_ = lo_.cwiseMin(lf.camera(i).st);
+    hi_ = hi_.cwiseMax(lf.camera(i).st);
+  }
+  varies_ = per_pixel_ || settings.shrink_aperture;
+  double max_scale = 1.0;
+  if (per_pixel_) {
+    const float* v = settings.aperture_scale.data<float>();
+    max_scale = std::max(
+        1.0, static_cast<double>(*std::max_element(v, v + settings.aperture_scale.num_values())));
+  }
+  max_size_ = settings.aperture.size() * max_scale;
+  // Apertures are made once per distinct size.
+  const int max_steps = static_cast<int>(std::ceil(max_size_ / kQuantum)) + 1;
+  if (varies_)
+    for (int i = 1; i <= max_steps; ++i)
+      apertures_.push_back(Resized(settings.aperture, i * kQuantum));
+}
+
+double PerRayApertures::SizeAt(int x, int y, const Vec2& st0) const {
+  double size = settings_->aperture.size();
+  if (per_pixel_) size *= std::max(0.0f, settings_->aperture_scale.at(x, y, 0));
+  if (settings_->shrink_aperture) {
+    const double m =
+        std::min({st0.x() - lo_.x(), hi_.x() - st0.x(), st0.y() - lo_.y(), hi_.y() - st0.y()});
+    if (m >= 0) size = std::min(size, 2.0 * m + 1.0);
+  }
+  if (varies_) size = std::max(kQuantum, std::floor(size / kQuantum) * kQuantum);
+  return size;
+}
+
+const Aperture& PerRayApertures::For(double size) const {
+  if (!varies_) return settings_->aperture;
+  const int i = std::clamp(static_cast<int>(std::lround(size / kQuantum)) - 1, 0,
+                           static_cast<int>(apertures_.size()) - 1);
+  return apertures_[i];
+}
+
+namespace {
 
 // Section 4.3: a focal surface (of a set) and an aperture chosen per ray, then Section 7.1's
 // reconstruction of the ray with them.
@@ -60,48 +99,11 @@ RenderOutput RenderPerRay(const LightField& lf, const DesiredCamera& camera,
                           const RenderSettings& settings) {
   if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
   const int w = camera.width(), h = camera.height();
-  const bool per_pixel = !settings.aperture_scale.empty();
-  if (per_pixel && (settings.aperture_scale.width() != w || settings.aperture_scale.height() != h))
-    ThrowInvalidArgument("aperture_scale is {}x{}, the camera {}x{}",
-                         settings.aperture_scale.width(), settings.aperture_scale.height(), w, h);
+  const PerRayApertures apertures(lf, camera, settings);
   const FocalSurfaceSet* set = AsSet(settings.focal);
-  const StBounds bounds = PopulatedBounds(lf, settings.excluded);
   const int n = set ? static_cast<int>(set->size()) : 1;
   const int n_best = std::min(settings.n_best, n);
-
-  // Apertures are made once per distinct size: sizes are quantised down to 1/8 camera spacing
-  // when they vary per pixel (so a shrunk support never grows past the edge).
-  constexpr double kQuantum = 0.125;
-  const bool varies = per_pixel || settings.shrink_aperture;
-  auto aperture_size = [&](int x, int y, const Vec2& st0) {
-    double size = settings.aperture.size();
-    if (per_pixel) size *= std::max(0.0f, settings.aperture_scale.at(x, y, 0));
-    if (settings.shrink_aperture) {
-      const double m = std::min({st0.x() - bounds.lo.x(), bounds.hi.x() - st0.x(),
-                                 st0.y() - bounds.lo.y(), bounds.hi.y() - st0.y()});
-      if (m >= 0) size = std::min(size, 2.0 * m + 1.0);
-    }
-    if (varies) size = std::max(kQuantum, std::floor(size / kQuantum) * kQuantum);
-    return size;
-  };
-  double max_scale = 1.0;
-  if (per_pixel) {
-    const float* v = settings.aperture_scale.data<float>();
-    max_scale = std::max(
-        1.0, static_cast<double>(*std::max_element(v, v + settings.aperture_scale.num_values())));
-  }
-  const int max_steps =
-      static_cast<int>(std::ceil(settings.aperture.size() * max_scale / kQuantum)) + 1;
-  std::vector<Aperture> apertures;
-  if (varies)
-    for (int i = 1; i <= max_steps; ++i)
-      apertures.push_back(Resized(settings.aperture, i * kQuantum));
-  auto aperture_for = [&](double size) -> const Aperture& {
-    if (!varies) return settings.aperture;
-    const int i = std::clamp(static_cast<int>(std::lround(size / kQuantum)) - 1, 0,
-                             static_cast<int>(apertures.size()) - 1);
-    return apertures[i];
-  };
+  const bool varies = apertures.varies();
 
   RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1), Image(w, h, 1), Image(w, h, 1)};
   ParallelFor(0, h, [&](int64_t yy) {
@@ -113,8 +115,8 @@ RenderOutput RenderPerRay(const LightField& lf, const DesiredCamera& camera,
       const auto st0 = lf.surface().Intersect(ray);
       if (!st0) continue;
       if (set) set->Rank(ray, n_best, &ranked);
-      const double size = aperture_size(x, y, *st0);
-      const Aperture& aperture = aperture_for(size);
+      const double size = apertures.SizeAt(x, y, *st0);
+      const Aperture& aperture = apertures.For(size);
       out.aperture_size.at(x, y, 0) = static_cast<float>(varies ? size : aperture.size());
       Eigen::Vector3d acc = Eigen::Vector3d::Zero();
       double weight_total = 0, coverage = 0;

@@ -38,8 +38,8 @@ struct RenderSettings {
 };
 
 // Whether the settings choose a focal surface or an aperture per ray (Section 4.3): a focal
-// surface set, a shrinking or a per-pixel aperture. Such frames are ray traced (Section 7.1) by
-// every CPU renderer; the OpenGL renderer refuses them.
+// surface set, a shrinking or a per-pixel aperture. The coherent renderer takes its per-ray path
+// for them (render/coherent.h); the OpenGL renderer refuses them.
 inline bool ChoosesPerRay(const RenderSettings& s) {
   return AsSet(s.focal) != nullptr || s.shrink_aperture || !s.aperture_scale.empty();
 }

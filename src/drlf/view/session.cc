@@ -27,8 +27,12 @@ ViewSession::ViewSession(std::shared_ptr<const LightField> lf) : lf_(std::move(l
 }
 
 ViewRenderer ViewSession::RendererFor(const View& view) {
-  return std::holds_alternative<FocusPlaneSet>(view.focus) ? ViewRenderer::kRayTrace
-                                                           : view.renderer;
+  // The OpenGL renderers draw one plane per frame; the coherent renderer's per-ray path and the
+  // ray tracer draw a plane set.
+  const bool gl =
+      view.renderer == ViewRenderer::kGl || view.renderer == ViewRenderer::kGlAccumulate;
+  return std::holds_alternative<FocusPlaneSet>(view.focus) && gl ? ViewRenderer::kCoherent
+                                                                 : view.renderer;
 }
 
 ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& options) {

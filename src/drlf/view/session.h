@@ -8,8 +8,8 @@
 //    once);
 //  - its renderer comes from the registry (render/registry.h) by the view's name, made on first use
 //    and kept (an OpenGL context is made once per session);
-//  - a plane set (Section 4.3, a plane chosen per ray) is drawn by the ray tracer, whatever the
-//    view names (RendererFor).
+//  - a plane set (Section 4.3, a plane chosen per ray) is drawn by the coherent renderer (its
+//    per-ray path) when the view names an OpenGL renderer (RendererFor).
 
 #include <map>
 #include <memory>
@@ -27,7 +27,7 @@ class ViewSession {
   const LightField& light_field() const { return *lf_; }
   const std::shared_ptr<const LightField>& shared_light_field() const { return lf_; }
 
-  // The renderer that draws the view: its own, but kRayTrace for a plane set.
+  // The renderer that draws the view: its own, but kCoherent for a plane set named for OpenGL.
   static ViewRenderer RendererFor(const View& view);
   // Whether RendererFor overrides the view's own renderer.
   static bool RendererOverridden(const View& view) { return RendererFor(view) != view.renderer; }

@@ -1,0 +1,39 @@
+#pragma once
+// The per-camera set-up of the coherent renderer's SIMD jobs (coherent_kernels.h), shared by its
+// planar paths (coherent.cc) and its per-ray paths (coherent_per_ray.cc). Internal to
+// drlf::render.
+
+#include "drlf/aperture/aperture.h"
+#include "drlf/image/image.h"
+#include "drlf/math/math.h"
+#include "drlf/render/coherent_kernels.h"
+#include "drlf/render/render.h"
+
+namespace drlf::coherent {
+
+// H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
+void ToFloat(const Mat3& H, float* out);
+
+// Whether the kernels can sample the view: 8-bit with 3 or more interleaved channels.
+bool SimdCapable(const Image& image);
+
+// The aperture's fields of job (shape, half width, turned frame). Returns false for an image
+// aperture, which has no SIMD form.
+bool FillAperture(const Aperture& aperture, SpanJob* job);
+
+// The view's fields of job (null: a cell that only adds to the normaliser). Returns whether the
+// kernels can sample it (always for null).
+bool FillView(const Image* image, SpanJob* job);
+
+// Whether the per-ray path (CoherentPath::kPerRay, coherent_per_ray.cc) renders frames of these
+// settings: analytic apertures, 8-bit views with 3 or more channels, and per-ray aperture sizes
+// only on a lattice.
+bool PerRayPathCovers(const LightField& lf, const RenderSettings& settings);
+
+// Renders a frame whose focal surface or aperture is chosen per ray, camera by camera, into *out
+// (reusing its images of the right shape). The caller has checked PerRayPathCovers and the
+// excluded mask.
+void RenderPerRayCoherent(const LightField& lf, const DesiredCamera& camera,
+                          const RenderSettings& settings, RenderOutput* out);
+
+}  // namespace drlf::coherent

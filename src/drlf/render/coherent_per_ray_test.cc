@@ -1,0 +1,214 @@
+// The coherent renderer's per-ray path (CoherentPath::kPerRay) against the reference ray tracer
+// (Section 7.1): depth and disparity maps, scored plane sets with n-best blending (Section 4.3),
+// shrinking and per-pixel apertures, on the built-in sample and on noise views.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "drlf/render/coherent.h"
+#include "drlf/render/render_testing.h"
+#include "drlf/synth/synthetic.h"
+#include "drlf/util/parallel.h"
+
+namespace drlf {
+namespace {
+
+// Float against double, as for the planar paths (coherent_test.cc): at least 100 dB over the
+// pixels within 1e-4 (measured 125.8 to 147 dB; issue 29 asks for 60).
+constexpr double kMinPsnr = 100.0;
+
+const SyntheticLightField& Sample() {
+  static const SyntheticLightField s = testing::MakeRenderSample(9, 9, 160, 120);
+  return s;
+}
+
+const LightField& Noise() {
+  static const LightField lf = MakeNoiseLightField(7, 7, 64, 48, 11);
+  return lf;
+}
+
+// The desired cameras the tests render from: a data camera's own view (a depth map's lookup), on C
+// between cameras near the grid's edge, and behind C, off centre and rotated (per-pixel aperture
+// centres).
+std::vector<std::pair<std::string, DesiredCamera>> Cameras(const LightField& lf) {
+  return {{"data camera", DesiredCamera::OfDataCamera(lf, lf.CentreCamera())},
+          {"off centre on C", testing::OffCentreTestCamera(lf)},
+          {"behind C", testing::GeneralTestCamera(lf)}};
+}
+
+// Fraction of pixels where two one-channel images differ.
+double DifferentFraction(const Image& a, const Image& b) {
+  size_t n = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) n += a.at(x, y, 0) != b.at(x, y, 0);
+  return static_cast<double>(n) / (static_cast<double>(a.width()) * a.height());
+}
+
+void ExpectPerRayMatches(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
+                         const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(CoherentPathFor(lf, cam, s), CoherentPath::kPerRay);
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectMostlyCovered(ref));
+  const RenderOutput fast = RenderCoherent(lf, cam, s);
+  testing::ExpectWithinTolerance(fast, ref, kMinPsnr, what);
+  ASSERT_EQ(fast.surface_index.empty(), ref.surface_index.empty());
+  if (!ref.surface_index.empty()) {
+    // The same plane and aperture size per ray, chosen in double precision by both.
+    EXPECT_EQ(DifferentFraction(fast.surface_index, ref.surface_index), 0.0);
+    EXPECT_EQ(DifferentFraction(fast.aperture_size, ref.aperture_size), 0.0);
+  }
+}
+
+// A disparity map over the reference camera's pixels: a slanted, wavy surface between
+// disparities lo and hi (HCI sign), so that neighbouring rays meet different depths.
+Image WavyDisparity(int w, int h, double lo, double hi) {
+  Image d(w, h, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double u = (x + 0.5 * std::sin(0.21 * y)) / w;
+      d.at(x, y, 0) = static_cast<float>(lo + (hi - lo) * std::clamp(u, 0.0, 1.0));
+    }
+  return d;
+}
+
+std::shared_ptr<const DepthMapSurface> DisparityMap(const LightField& lf, double lo, double hi) {
+  const Projection& ref = lf.camera(lf.CentreCamera()).projection;
+  return std::make_shared<const DepthMapSurface>(
+      DepthMapSurface::FromDisparity(lf, ref, WavyDisparity(lf.width(), lf.height(), lo, hi)));
+}
+
+// Four planes at the disparities (not at half pixels, which put samples exactly on a view's
+// border, where float and double disagree by design) with score textures over the centre camera
+// that rank them differently across the image (smooth waves of different directions).
+std::shared_ptr<const FocalSurfaceSet> PlaneSet(const LightField& lf,
+                                                const std::vector<double>& disparities) {
+  std::vector<FocalPlane> planes;
+  std::vector<Image> scores;
+  for (size_t k = 0; k < disparities.size(); ++k) {
+    planes.push_back(FocalPlane::AtDisparity(lf, disparities[k]));
+    Image sc(lf.width(), lf.height(), 1);
+    for (int y = 0; y < sc.height(); ++y)
+      for (int x = 0; x < sc.width(); ++x)
+        sc.at(x, y, 0) =
+            static_cast<float>(0.5 + 0.5 * std::sin(0.09 * (k + 1) * x + 0.13 * (4 - k) * y + k));
+    scores.push_back(std::move(sc));
+  }
+  return std::make_shared<const FocalSurfaceSet>(
+      std::move(planes), lf.camera(lf.CentreCamera()).projection, std::move(scores));
+}
+
+TEST(CoherentPerRay, DepthMapMatchesReference) {
+  const SyntheticLightField& smp = Sample();
+  const LightField& lf = smp.lf;
+  const int ref = lf.CentreCamera();
+  RenderSettings s;
+  s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
+  for (const auto& [name, cam] : Cameras(lf)) {
+    s.aperture = Aperture(ApertureShape::kTent, 3);
+    ExpectPerRayMatches(lf, cam, s, "depth map, tent 3, " + name);
+    s.aperture = Aperture(ApertureShape::kDisc, 5.8);
+    ExpectPerRayMatches(lf, cam, s, "depth map, disc 5.8, " + name);
+  }
+}
+
+TEST(CoherentPerRay, DisparityMapOnNoiseViewsMatchesReference) {
+  const LightField& lf = Noise();
+  RenderSettings s;
+  s.focal = DisparityMap(lf, -0.5, 1.5);
+  for (const auto& [name, cam] : Cameras(lf)) {
+    // (Box 4.6: boxes of integer width have cameras exactly on their edge at the desired
+    // cameras' positions, where float and double disagree by design: see the tolerance.)
+    s.aperture = Aperture(ApertureShape::kBox, 4.6);
+    s.vignetting = Vignetting::kRenormalize;
+    ExpectPerRayMatches(lf, cam, s, "disparity map, box 4.6, " + name);
+    s.aperture = Aperture(ApertureShape::kGaussian, 5).Elliptical(0.6, 30);
+    s.vignetting = Vignetting::kRaw;
+    ExpectPerRayMatches(lf, cam, s, "disparity map, turned Gaussian, raw, " + name);
+  }
+}
+
+TEST(CoherentPerRay, PlaneSetsWithOneAndTwoBestMatchReference) {
+  for (const LightField* lf : {&Sample().lf, &Noise()}) {
+    const bool noise = lf == &Noise();
+    RenderSettings s;
+    s.focal = noise ? PlaneSet(*lf, {-0.5, 0.25, 0.8, 1.5}) : PlaneSet(*lf, {2.1, 3.4, 4.7, 6.3});
+    s.aperture = Aperture(ApertureShape::kDisc, 4.2);
+    for (int n_best : {1, 2}) {
+      s.n_best = n_best;
+      for (const auto& [name, cam] : Cameras(*lf))
+        ExpectPerRayMatches(
+            *lf, cam, s,
+            fmt::format("{}, plane set, n_best {}, {}", noise ? "noise" : "sample", n_best, name));
+    }
+  }
+}
+
+TEST(CoherentPerRay, ShrinkingAndPerPixelAperturesMatchReference) {
+  const LightField& lf = Noise();
+  for (const auto& [name, cam] : Cameras(lf)) {
+    RenderSettings s = testing::PlaneSettings(lf, 0.6, ApertureShape::kTent, 6);
+    s.shrink_aperture = true;
+    ExpectPerRayMatches(lf, cam, s, "plane, shrink at edge, tent 6, " + name);
+    // Per-region apertures (a piecewise-constant scale): degenerate (bilinear), 0.7 and 1.3
+    // times a disc of 4.3, with a camera left out. (Quantised sizes of even integers would put
+    // cameras exactly on the disc's rim at these desired cameras, and disparity 0.6 samples on a
+    // view's border: ties by design.)
+    s = testing::RawSettingsWithoutOneCamera(lf, 0.55, ApertureShape::kDisc, 4.3);
+    s.vignetting = Vignetting::kRenormalize;
+    s.aperture_scale = Image(cam.width(), cam.height(), 1);
+    for (int y = 0; y < cam.height(); ++y)
+      for (int x = 0; x < cam.width(); ++x)
+        s.aperture_scale.at(x, y, 0) =
+            x < cam.width() / 3 ? 0.2f : (y < cam.height() / 2 ? 0.7f : 1.3f);
+    ExpectPerRayMatches(lf, cam, s, "plane, per-pixel disc, " + name);
+    // Both with a plane set.
+    s.focal = PlaneSet(lf, {-0.5, 0.25, 0.8, 1.5});
+    s.shrink_aperture = true;
+    s.n_best = 2;
+    ExpectPerRayMatches(lf, cam, s, "plane set, shrink and per-pixel disc, " + name);
+  }
+}
+
+TEST(CoherentPerRay, ImageAperturesFallBackToReference) {
+  const LightField& lf = Noise();
+  RenderSettings s;
+  s.focal = DisparityMap(lf, -0.5, 1.5);
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = static_cast<float>(1 + x * y);
+  s.aperture = Aperture::FromImage(filter, 4);
+  const DesiredCamera cam = DesiredCamera::Default(lf);
+  ASSERT_EQ(CoherentPathFor(lf, cam, s), CoherentPath::kReference);
+  const RenderOutput a = RenderCoherent(lf, cam, s), b = RenderRayTraced(lf, cam, s);
+  EXPECT_EQ(0, std::memcmp(a.color.raw(), b.color.raw(), a.color.size_bytes()));
+}
+
+TEST(CoherentPerRay, ResultDoesNotDependOnThreadCountAndReusesOutput) {
+  const LightField& lf = Noise();
+  RenderSettings s;
+  s.focal = PlaneSet(lf, {-0.5, 0.25, 0.8, 1.5});
+  s.aperture = Aperture(ApertureShape::kDisc, 4.2);
+  s.n_best = 2;
+  s.shrink_aperture = true;
+  const DesiredCamera cam = testing::GeneralTestCamera(lf);
+  RenderOutput one;
+  {
+    const ThreadLimit limit(1);
+    one = RenderCoherent(lf, cam, s);
+  }
+  RenderOutput reused = RenderCoherent(lf, DesiredCamera::Default(lf), s);
+  RenderCoherent(lf, cam, s, &reused);
+  for (const auto& [a, b] : {std::pair{&one.color, &reused.color},
+                             {&one.weight, &reused.weight},
+                             {&one.surface_index, &reused.surface_index},
+                             {&one.aperture_size, &reused.aperture_size}})
+    EXPECT_EQ(0, std::memcmp(a->raw(), b->raw(), a->size_bytes()));
+}
+
+}  // namespace
+}  // namespace drlf
