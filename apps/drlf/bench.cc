@@ -21,6 +21,7 @@ namespace {
 struct BenchOptions {
   std::string input;
   std::string frames = "20";
+  std::string suite = "standard";
   LoaderFlags loader;
   ViewFlags view;
   CLI::App* app = nullptr;
@@ -116,9 +117,56 @@ bool CustomFrame(const CLI::App& app) {
   return false;
 }
 
+// Issue 29's suite: at each of the viewer's bench frames, the planar frame and the per-ray focal
+// surfaces and apertures of the same size and aperture, each with its ratio to the planar frame.
+void RunPerRaySuite(BenchOptions& opt, CliViewSession& session, int frames) {
+  const LightField& lf = session.light_field();
+  const View base = opt.view.ViewFor(lf);
+  const std::shared_ptr<const Image> map = BenchDisparityMap(lf);
+  struct Case {
+    BenchFrame frame;
+    PerRayBenchView view;
+    ResolvedView resolved;
+  };
+  std::vector<Case> cases;
+  for (const BenchFrame& frame : ViewerBenchFrames()) {
+    View planar = base;
+    planar.camera.edit.size = std::pair{frame.w, frame.h};
+    planar.aperture.shape = ApertureShape::kDisc;
+    planar.aperture.size = frame.diameter;
+    for (PerRayBenchView& v : PerRayBenchViews(lf, planar, map))
+      cases.push_back({frame, std::move(v), {}});
+  }
+  // Resolved plane sets first: the session keeps one focal surface, so the set is scored once
+  // (for every frame and n_best), as the viewer scores it once per set.
+  const auto is_set = [](const Case& c) {
+    return std::holds_alternative<FocusPlaneSet>(c.view.view.focus);
+  };
+  for (bool sets : {true, false})
+    for (Case& c : cases)
+      if (is_set(c) == sets) c.resolved = session.Resolve(c.view.view);
+  double planar_ms = 0;
+  for (Case& c : cases) {
+    BenchConfig config;
+    config.name =
+        fmt::format("{}x{}-disc{:g}-{}", c.frame.w, c.frame.h, c.frame.diameter, c.view.name);
+    config.camera = c.resolved.camera;
+    config.settings = c.resolved.settings;
+    config.cameras_in_aperture = CamerasInAperture(lf, config.camera, config.settings);
+    const double ms = TimeFrames(session, config, frames);
+    if (c.view.name == "planar") planar_ms = ms;
+    nlohmann::json j = Line(config, opt.view.renderer, lf, ms, frames);
+    j["focus"] = c.resolved.focus_description;
+    j["ratio_to_planar"] = std::round(ms / planar_ms * 1000) / 1000;
+    Print(j);
+  }
+}
+
 void RunBench(BenchOptions& opt) {
   opt.view.Validate();
   const int frames = ParseInt("--frames", opt.frames, 1, 100000);
+  if (opt.suite != "standard" && opt.suite != "per-ray")
+    ThrowUsageError("--suite {}: expected standard or per-ray", opt.suite);
   const double rss0 = ResidentBytes().second;
   const auto t_load = std::chrono::steady_clock::now();
   CliViewSession session(opt.view,
@@ -145,7 +193,9 @@ void RunBench(BenchOptions& opt) {
   { std::ofstream("/proc/self/clear_refs") << "5"; }
 
   std::vector<BenchConfig> suite, scaling;
-  if (CustomFrame(*opt.app)) {
+  if (opt.suite == "per-ray") {
+    RunPerRaySuite(opt, session, frames);
+  } else if (CustomFrame(*opt.app)) {
     // The frame drlf render draws for the same flags.
     ResolvedView view = session.Resolve();
     BenchConfig c;
@@ -198,6 +248,11 @@ Command AddBenchCommand(CLI::App& parent) {
   app->add_option("--frames", opt->frames, "Frames timed per configuration (the median is shown)")
       ->type_name("N")
       ->default_str("20");
+  app->add_option("--suite", opt->suite,
+                  "standard (the renderer's paths) or per-ray (focal surfaces and apertures chosen "
+                  "per ray against the planar frame)")
+      ->type_name("NAME")
+      ->default_str("standard");
   opt->view.Add(app);
   opt->loader.Add(app);
   app->footer(
@@ -209,6 +264,10 @@ Command AddBenchCommand(CLI::App& parent) {
   shift-boxK     box apertures of width K = 1, 3, 5, ...: frame time against cameras, and a
                  least-squares line through them ("fit")
 then a "memory" line: peak resident memory against the 8-bit light field plus the output.
+--suite per-ray times, at 510x510 and 1024x768 with discs of 5.8 and 14.5 spacings, the planar
+frame (the flags' focus, else the default) and the same frame with focus on a disparity map (the
+best of 16 scored planes per pixel of the centre camera), on the 16 planes squashed to 4 with
+n_best 1 and 2, and with the aperture shrinking at the edge; each line has "ratio_to_planar".
 With render flags, times just that frame. Each line:
   {"config": ..., "renderer": ..., "ms_per_frame": median, "frames": n, "cameras": ..., ...}
 
@@ -217,6 +276,7 @@ Examples:
   drlf bench ../shared/data/stanford-lego-knights-17x17 --renderer gl
   drlf bench sample --renderer gl-accum              # OpenGL, accumulation-buffer method
   drlf bench sample --focus-disparity 0.75 --aperture disc --aperture-size 4 --frames 50
+  drlf bench ../shared/data/stanford-lego-knights-17x17 --suite per-ray --focus-disparity 1
   drlf --threads 1 bench sample --renderer raytrace --frames 3)");
   return {app, [opt = opt] { RunBench(*opt); }};
 }

@@ -1,1 +1,1 @@
-drlf_add_library(NAME bench_suite SRCS bench_suite.cc LINK drlf::render)
+drlf_add_library(NAME bench_suite SRCS bench_suite.cc LINK drlf::render drlf::view drlf::analysis)

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include "drlf/analysis/multifocal.h"
+#include "drlf/lightfield/focus_range.h"
+
 namespace drlf {
 namespace {
 
@@ -65,6 +68,55 @@ std::vector<BenchConfig> ApertureScalingSuite(const LightField& lf, double focus
     suite.push_back(Make(lf, "shift-box" + std::to_string(k), centre, parallel,
                          Aperture(ApertureShape::kBox, k)));
   return suite;
+}
+
+const std::vector<BenchFrame>& ViewerBenchFrames() {
+  static const std::vector<BenchFrame> frames = {
+      {510, 510, 5.8}, {510, 510, 14.5}, {1024, 768, 5.8}, {1024, 768, 14.5}};
+  return frames;
+}
+
+std::vector<PerRayBenchView> PerRayBenchViews(const LightField& lf, const View& planar,
+                                              std::shared_ptr<const Image> disparity_map) {
+  std::vector<PerRayBenchView> views = {{"planar", planar}};
+  View map = planar;
+  FocusMap focus_map;
+  focus_map.image = std::move(disparity_map);
+  focus_map.disparity = true;
+  focus_map.camera = CameraRef::AtIndex(lf.CentreCamera());
+  map.focus = focus_map;
+  views.push_back({"disparity-map", map});
+  for (int n_best : {1, 2}) {
+    View set = planar;
+    FocusPlaneSet f;
+    f.count = 16;
+    f.squash_to = 4;
+    f.n_best = n_best;
+    set.focus = f;
+    views.push_back({"planes16to4-n" + std::to_string(n_best), set});
+  }
+  View shrink = planar;
+  shrink.aperture.shrink_at_edge = true;
+  views.push_back({"shrink-edge", shrink});
+  return views;
+}
+
+std::shared_ptr<const Image> BenchDisparityMap(const LightField& lf) {
+  const FocusRange range = SuggestFocusRange(lf);
+  MultiFocalOptions o;
+  o.planes = PlanesByDisparity(lf, range.near_disparity, range.far_disparity, 16);
+  o.reference_camera = lf.CentreCamera();
+  const ScoredPlaneSet set = BuildFocalSurfaceSet(lf, o);
+  const ScoreVolume& v = set.volume;
+  auto map = std::make_shared<Image>(v.width, v.height, 1);
+  for (int y = 0; y < v.height; ++y)
+    for (int x = 0; x < v.width; ++x) {
+      size_t best = 0;
+      for (size_t k = 1; k < v.size(); ++k)
+        if (v.score[k].at(x, y, 0) > v.score[best].at(x, y, 0)) best = k;
+      map->at(x, y, 0) = static_cast<float>(o.planes.disparities[best]);
+    }
+  return map;
 }
 
 }  // namespace drlf

@@ -49,12 +49,29 @@ struct RayFrame {
   std::vector<RayCell> cells;
 };
 
-// The aperture fields of a job whose half width comes per pixel: the analytic shape at a size
-// where it is not degenerate (the kernel takes the bilinear kernel where a pixel's half is 0).
+// The aperture fields of a job whose half width comes per pixel: the analytic shape and its
+// turned frame as at a size where it is not degenerate (the kernel takes the bilinear kernel where
+// a pixel's half is 0). (No Aperture is made: making one integrates a disc or Gaussian
+// numerically.)
 void FillPerPixelAperture(const Aperture& a, SpanJob* job) {
-  const Aperture full = Aperture(a.shape(), std::max(a.size(), Aperture::MinSize(a.shape()) + 1.0))
-                            .Elliptical(a.aspect(), a.angle_deg());
-  FillAperture(full, job);
+  FillAperture(a, job);
+  switch (a.shape()) {
+    case ApertureShape::kBox: job->shape = WeightShape::kBox; break;
+    case ApertureShape::kTent: job->shape = WeightShape::kTent; break;
+    case ApertureShape::kDisc: job->shape = WeightShape::kDisc; break;
+    case ApertureShape::kGaussian: job->shape = WeightShape::kGaussian; break;
+    case ApertureShape::kImage: break;  // not on this path (PerRayPathCovers)
+  }
+  job->elliptical = a.aspect() != 1.0 || a.angle_deg() != 0.0;
+}
+
+// Aperture::reach of the aperture resized to size, without making it.
+double ReachAt(const Aperture& a, double size) {
+  if (size < Aperture::MinSize(a.shape())) return 1.0;  // bilinear, never turned
+  const double h = 0.5 * size;
+  if ((a.aspect() == 1.0 && a.angle_deg() == 0.0) || a.shape() == ApertureShape::kDisc) return h;
+  const double c = std::abs(a.frame_u().x()), s = std::abs(a.frame_u().y());
+  return std::max(h * c + a.aspect() * h * s, h * s + a.aspect() * h * c);
 }
 
 void PrepareCells(RayFrame* f) {
@@ -64,20 +81,20 @@ void PrepareCells(RayFrame* f) {
   const Mat3& D = desired.world_direction_from_pixel();
   const Vec4 centre = Homogeneous(desired.centre());
   const bool varies = f->apertures->varies();
+  SpanJob constant_job, per_pixel_job;
+  FillAperture(s.aperture, &constant_job);
+  FillPerPixelAperture(s.aperture, &per_pixel_job);
   const auto add = [&](int i, const Vec2& st) {
     const bool sampled = i >= 0 && (s.excluded.empty() || !s.excluded[i]);
     if (!sampled && !lf.grid()) return;
     RayCell cell;
     cell.st = st;
     SpanJob& job = cell.job;
+    job = varies ? per_pixel_job : constant_job;
     job.constant_weight = false;
     job.cam_s = static_cast<float>(st.x());
     job.cam_t = static_cast<float>(st.y());
     job.accumulate_norm = lf.grid().has_value();
-    if (varies)
-      FillPerPixelAperture(s.aperture, &job);
-    else
-      FillAperture(s.aperture, &job);
     FillView(sampled ? &lf.camera(i).image : nullptr, &job);
     if (sampled) {
       const Mat34& P = lf.camera(i).projection.pixel_from_world();
@@ -149,6 +166,7 @@ int PrepareRays(const RayFrame& f, RayTile* tile, Vec2* lo, Vec2* hi, std::vecto
   const size_t plane = tile->plane();
   std::vector<std::pair<float, int>> ranked(f.set ? f.set->size() : 1, {1.0f, 0});
   int most = 0;
+  const double min_size = Aperture::MinSize(f.settings->aperture.shape());
   *lo = Vec2::Constant(HUGE_VAL);
   *hi = Vec2::Constant(-HUGE_VAL);
   for (int y = tile->y0; y < tile->y1; ++y)
@@ -162,9 +180,9 @@ int PrepareRays(const RayFrame& f, RayTile* tile, Vec2* lo, Vec2* hi, std::vecto
       *lo = lo->cwiseMin(*st0);
       *hi = hi->cwiseMax(*st0);
       const double size = f.apertures->SizeAt(x, y, *st0);
-      (*sizes)[i] = static_cast<float>(f.apertures->varies() ? size : f.settings->aperture.size());
-      const Aperture& ap = f.apertures->For(size);
-      tile->half[i] = ap.degenerate() ? 0.0f : static_cast<float>(ap.half_width());
+      (*sizes)[i] = static_cast<float>(size);
+      // Aperture::half_width of the resized aperture; 0 where it is degenerate (bilinear).
+      tile->half[i] = size < min_size ? 0.0f : static_cast<float>(0.5 * size);
       if (f.set) f.set->Rank(ray, f.n_best, &ranked);
       for (int j = 0; j < f.n_best; ++j) {
         if (ranked[j].first < 0) break;
@@ -277,9 +295,9 @@ void RenderPerRayCoherent(const LightField& lf, const DesiredCamera& camera,
   f.apertures = &apertures;
   f.per_ray = ChoosesPerRay(settings);
   f.n_best = f.set ? std::min<int>(settings.n_best, static_cast<int>(f.set->size())) : 1;
-  f.reach = apertures.varies()
-                ? std::max(settings.aperture.reach(), apertures.For(apertures.max_size()).reach())
-                : settings.aperture.reach();
+  f.reach = apertures.varies() ? std::max(settings.aperture.reach(),
+                                          ReachAt(settings.aperture, apertures.max_size()))
+                               : settings.aperture.reach();
   PrepareCells(&f);
   const int wd = camera.width(), hd = camera.height();
   const auto fits = [&](const Image& im, int channels) {

@@ -3,6 +3,7 @@
 // definition of each ray's aperture size, shared by the reference ray tracer (render.cc) and the
 // coherent renderer's per-ray path (coherent_per_ray.cc), so that both pick the same cameras.
 
+#include <mutex>
 #include <vector>
 
 #include "drlf/render/render.h"
@@ -23,7 +24,8 @@ class PerRayApertures {
   // and, when sizes vary, quantised down to kQuantum (so a shrunk support never grows past the
   // edge).
   double SizeAt(int x, int y, const Vec2& st0) const;
-  // The aperture of that size (settings.aperture when sizes do not vary).
+  // The aperture of that size (settings.aperture when sizes do not vary). The resized apertures
+  // are made on the first call (thread-safe): making a disc or Gaussian integrates it.
   const Aperture& For(double size) const;
   // The largest size any ray can take.
   double max_size() const { return max_size_; }
@@ -35,7 +37,8 @@ class PerRayApertures {
   bool varies_ = false, per_pixel_ = false;
   Vec2 lo_, hi_;  // the populated rectangle of C
   double max_size_ = 0;
-  std::vector<Aperture> apertures_;  // sizes kQuantum, 2 kQuantum, ... when they vary
+  mutable std::once_flag made_;
+  mutable std::vector<Aperture> apertures_;  // sizes kQuantum, 2 kQuantum, ... when they vary
 };
 
 }  // namespace drlf

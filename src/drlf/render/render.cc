@@ -65,11 +65,6 @@ PerRayApertures::PerRayApertures(const LightField& lf, const DesiredCamera& came
         1.0, static_cast<double>(*std::max_element(v, v + settings.aperture_scale.num_values())));
   }
   max_size_ = settings.aperture.size() * max_scale;
-  // Apertures are made once per distinct size.
-  const int max_steps = static_cast<int>(std::ceil(max_size_ / kQuantum)) + 1;
-  if (varies_)
-    for (int i = 1; i <= max_steps; ++i)
-      apertures_.push_back(Resized(settings.aperture, i * kQuantum));
 }
 
 double PerRayApertures::SizeAt(int x, int y, const Vec2& st0) const {
@@ -86,6 +81,12 @@ double PerRayApertures::SizeAt(int x, int y, const Vec2& st0) const {
 
 const Aperture& PerRayApertures::For(double size) const {
   if (!varies_) return settings_->aperture;
+  // Apertures are made once per distinct size.
+  std::call_once(made_, [&] {
+    const int max_steps = static_cast<int>(std::ceil(max_size_ / kQuantum)) + 1;
+    for (int i = 1; i <= max_steps; ++i)
+      apertures_.push_back(Resized(settings_->aperture, i * kQuantum));
+  });
   const int i = std::clamp(static_cast<int>(std::lround(size / kQuantum)) - 1, 0,
                            static_cast<int>(apertures_.size()) - 1);
   return apertures_[i];
