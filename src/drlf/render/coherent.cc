@@ -20,6 +20,7 @@ std::string ToString(CoherentPath p) {
     case CoherentPath::kScaledShiftAdd: return "scaled shift-add";
     case CoherentPath::kHomography: return "homography";
     case CoherentPath::kPerRay: return "per-ray";
+    case CoherentPath::kPlaneSet: return "plane set";
     case CoherentPath::kReference: return "reference";
   }
   return "?";
@@ -27,12 +28,8 @@ std::string ToString(CoherentPath p) {
 
 namespace {
 
+using coherent::IsOnSurface;
 using coherent::ToFloat;
-
-bool IsOnSurface(const CameraSurface& surface, const Vec3& p) {
-  const double spacing = std::max(surface.s_axis().norm(), surface.t_axis().norm());
-  return std::abs(surface.Distance(p)) <= 1e-9 * std::max(1.0, spacing);
-}
 
 // (tx, ty) when H maps (x, y) to (x + tx, y + ty) to within 1e-9 per unit (a pure shift).
 std::optional<Vec2> AsTranslation(const Mat3& H) {
@@ -783,10 +780,15 @@ namespace {
 // then tell the shift-and-add from the scaled one: ConstantAperturePath).
 CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
-  // Depth maps, focal surface sets and per-ray apertures (Section 4.3): focal points per ray.
-  if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings))
+  // Depth maps, focal surface sets and per-ray apertures (Section 4.3): a plane set with one
+  // aperture band by band on the planar paths, the rest with focal points per ray.
+  if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings)) {
+    if (AsSet(settings.focal) && !settings.shrink_aperture && settings.aperture_scale.empty() &&
+        settings.n_best >= 1)
+      return CoherentPath::kPlaneSet;
     return coherent::PerRayPathCovers(lf, settings) ? CoherentPath::kPerRay
                                                     : CoherentPath::kReference;
+  }
   if (!IsOnSurface(lf.surface(), camera.projection().centre())) return CoherentPath::kHomography;
   return CoherentPath::kShiftAdd;
 }
@@ -795,6 +797,8 @@ CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
 
 CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
+  if (const auto size = coherent::SharedApertureSize(lf, camera, settings))
+    return CoherentPathFor(lf, camera, coherent::WithSharedAperture(settings, *size));
   const CoherentPath path = PathBeforeCells(lf, camera, settings);
   if (path != CoherentPath::kShiftAdd) return path;
   Frame f;
@@ -816,7 +820,16 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
+  if (const auto size = coherent::SharedApertureSize(lf, camera, settings)) {
+    RenderCoherent(lf, camera, coherent::WithSharedAperture(settings, *size), out_ptr);
+    coherent::FillSharedApertureOutputs(lf, camera, *size, out_ptr);
+    return;
+  }
   CoherentPath path = PathBeforeCells(lf, camera, settings);
+  if (path == CoherentPath::kPlaneSet) {
+    coherent::RenderPlaneSetCoherent(lf, camera, settings, out_ptr);
+    return;
+  }
   if (path == CoherentPath::kReference) {
     *out_ptr = RenderRayTraced(lf, camera, settings);
     return;

@@ -22,6 +22,13 @@
 //    rows are decoded once per tile and interpolated vertically into its grid column's buffer,
 //    and each column (cameras sharing the horizontal map) is resampled horizontally once.
 //  - kHomography: the general planar case (desired camera anywhere, tilted focal plane).
+//  - kPlaneSet: a scored plane set (Section 4.3) with one aperture for every ray. Each ray's
+//    planes (its n best and their blend weights) are ranked first, as the reference ranks them;
+//    then band by band each plane some pixel of the band chose is rendered by the planar paths on
+//    that band, and each pixel blends its planes' results with the reference's weights.
+//  - A shrinking aperture (Section 4.3) with a planar focus and the desired camera on C: every
+//    ray crosses C at the desired centre and takes the same size, so the frame is the planar one
+//    with the aperture resized (CoherentPathFor names that frame's planar path).
 //  - kPerRay: focal surfaces and apertures chosen per ray (depth and disparity maps, scored plane
 //    sets with n-best blending, shrinking and per-pixel apertures; Sections 4.2, 4.3). Per tile,
 //    each ray's aperture centre, focal point(s) and aperture size are found once as the reference
@@ -39,7 +46,7 @@
 
 namespace drlf {
 
-enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kPerRay, kReference };
+enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kPlaneSet, kPerRay, kReference };
 std::string ToString(CoherentPath p);
 
 // Which path RenderCoherent takes for this frame.

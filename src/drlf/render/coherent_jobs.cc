@@ -1,5 +1,8 @@
 #include "drlf/render/coherent_jobs.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "drlf/image/color.h"
 
 namespace drlf::coherent {
@@ -9,6 +12,11 @@ void ToFloat(const Mat3& H, float* out) {
   const double k = s > 0 ? 1.0 / s : 1.0;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) out[3 * r + c] = static_cast<float>(H(r, c) * k);
+}
+
+bool IsOnSurface(const CameraSurface& surface, const Vec3& p) {
+  const double spacing = std::max(surface.s_axis().norm(), surface.t_axis().norm());
+  return std::abs(surface.Distance(p)) <= 1e-9 * std::max(1.0, spacing);
 }
 
 bool SimdCapable(const Image& image) {

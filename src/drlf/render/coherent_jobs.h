@@ -3,6 +3,8 @@
 // planar paths (coherent.cc) and its per-ray paths (coherent_per_ray.cc). Internal to
 // drlf::render.
 
+#include <optional>
+
 #include "drlf/aperture/aperture.h"
 #include "drlf/image/image.h"
 #include "drlf/math/math.h"
@@ -13,6 +15,9 @@ namespace drlf::coherent {
 
 // H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
 void ToFloat(const Mat3& H, float* out);
+
+// Whether p lies on the camera surface (to rounding).
+bool IsOnSurface(const CameraSurface& surface, const Vec3& p);
 
 // Whether the kernels can sample the view: 8-bit with 3 or more interleaved channels.
 bool SimdCapable(const Image& image);
@@ -35,5 +40,22 @@ bool PerRayPathCovers(const LightField& lf, const RenderSettings& settings);
 // excluded mask.
 void RenderPerRayCoherent(const LightField& lf, const DesiredCamera& camera,
                           const RenderSettings& settings, RenderOutput* out);
+
+// A scored plane set with one aperture for every ray (CoherentPath::kPlaneSet): band by band, the
+// planes the band's pixels chose rendered by the planar paths, then blended per pixel.
+void RenderPlaneSetCoherent(const LightField& lf, const DesiredCamera& camera,
+                            const RenderSettings& settings, RenderOutput* out);
+
+// When every ray of the frame takes the same aperture size although the settings shrink it at the
+// edge (a planar focus, no per-pixel scale, the desired camera on C: every ray crosses C at its
+// centre), that size (PerRayApertures::SizeAt); nullopt otherwise.
+std::optional<double> SharedApertureSize(const LightField& lf, const DesiredCamera& camera,
+                                         const RenderSettings& settings);
+// The settings of the planar frame with that aperture size for every ray.
+RenderSettings WithSharedAperture(const RenderSettings& settings, double size);
+// The per-ray outputs of such a frame, after its colour and weight (surface 0 where a sample was
+// found, else -1; the size where the ray meets C).
+void FillSharedApertureOutputs(const LightField& lf, const DesiredCamera& camera, double size,
+                               RenderOutput* out);
 
 }  // namespace drlf::coherent

@@ -49,9 +49,9 @@ double DifferentFraction(const Image& a, const Image& b) {
 }
 
 void ExpectPerRayMatches(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
-                         const std::string& what) {
+                         const std::string& what, CoherentPath path = CoherentPath::kPerRay) {
   SCOPED_TRACE(what);
-  ASSERT_EQ(CoherentPathFor(lf, cam, s), CoherentPath::kPerRay);
+  ASSERT_EQ(CoherentPathFor(lf, cam, s), path);
   const RenderOutput ref = RenderRayTraced(lf, cam, s);
   ASSERT_NO_FATAL_FAILURE(testing::ExpectMostlyCovered(ref));
   const RenderOutput fast = RenderCoherent(lf, cam, s);
@@ -143,7 +143,8 @@ TEST(CoherentPerRay, PlaneSetsWithOneAndTwoBestMatchReference) {
       for (const auto& [name, cam] : Cameras(*lf))
         ExpectPerRayMatches(
             *lf, cam, s,
-            fmt::format("{}, plane set, n_best {}, {}", noise ? "noise" : "sample", n_best, name));
+            fmt::format("{}, plane set, n_best {}, {}", noise ? "noise" : "sample", n_best, name),
+            CoherentPath::kPlaneSet);
     }
   }
 }
@@ -151,9 +152,13 @@ TEST(CoherentPerRay, PlaneSetsWithOneAndTwoBestMatchReference) {
 TEST(CoherentPerRay, ShrinkingAndPerPixelAperturesMatchReference) {
   const LightField& lf = Noise();
   for (const auto& [name, cam] : Cameras(lf)) {
-    RenderSettings s = testing::PlaneSettings(lf, 0.6, ApertureShape::kTent, 6);
+    // (Tent 8: at the centre camera of the 7x7 grid it shrinks to 7.)
+    RenderSettings s = testing::PlaneSettings(lf, 0.6, ApertureShape::kTent, 8);
     s.shrink_aperture = true;
-    ExpectPerRayMatches(lf, cam, s, "plane, shrink at edge, tent 6, " + name);
+    // On C every ray crosses C at the desired centre and takes one size: the planar frame.
+    const bool on_c = name != "behind C";
+    ExpectPerRayMatches(lf, cam, s, "plane, shrink at edge, tent 8, " + name,
+                        on_c ? CoherentPath::kShiftAdd : CoherentPath::kPerRay);
     // Per-region apertures (a piecewise-constant scale): degenerate (bilinear), 0.7 and 1.3
     // times a disc of 4.3, with a camera left out. (Quantised sizes of even integers would put
     // cameras exactly on the disc's rim at these desired cameras, and disparity 0.6 samples on a
