@@ -12,6 +12,7 @@ add_library(drlf_view_app STATIC app.cc bench.cc camera_path.cc display.cc input
   panel_main.cc panel_scores.cc render_worker.cc script.cc view_model.cc viewer.cc)
 target_include_directories(drlf_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drlf_view_app PUBLIC drlf::view drlf::render drlf::render_gl drlf::analysis
+  drlf::bench_suite
   drlf::rayspace drlf::integral
   PkgConfig::IMGUI PkgConfig::EPOXY glfw nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_options(drlf_view_app PRIVATE ${DRLF_WARNINGS} ${DRLF_SANITIZE_FLAGS})

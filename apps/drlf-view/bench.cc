@@ -9,13 +9,17 @@
 #include <thread>
 
 #include "app.h"
+#include "drlf/benchsuite/bench_suite.h"
 #include "drlf/render/render.h"
 
 namespace drlf::viewer {
 
 const std::vector<BenchConfig>& BenchConfigs() {
-  static const std::vector<BenchConfig> configs = {
-      {510, 510, 5.8}, {510, 510, 14.5}, {1024, 768, 5.8}, {1024, 768, 14.5}};
+  static const std::vector<BenchConfig> configs = [] {
+    std::vector<BenchConfig> c;
+    for (const BenchFrame& f : ViewerBenchFrames()) c.push_back({f.w, f.h, f.diameter});
+    return c;
+  }();
   return configs;
 }
 
@@ -39,6 +43,8 @@ int App::RunBench() {
   }
   ViewModel& m = model_;
   const View base = m.view;
+  // The disparity map the per-ray configurations focus on (scored once, before any timing).
+  const std::shared_ptr<const Image> disparity_map = BenchDisparityMap(*m.lf);
   const NavCamera base_nav = m.nav;
   for (const BenchConfig& c : BenchConfigs()) {
     // The frame c.w x c.h, beside the docked panel when the panels show.
@@ -54,47 +60,63 @@ int App::RunBench() {
     m.nav = base_nav;
     m.view.aperture.shape = ApertureShape::kDisc;
     m.view.aperture.size = c.diameter;
-    m.Changed();
-    std::vector<double> frame_ms, render_ms;
-    for (int f = 0; f < opt_.bench_frames + 1; ++f) {
-      const auto t0 = Clock::now();
-      glfwPollEvents();
-      m.Changed();  // every frame is a new exact frame, as while the user drags
-      RequestFrame(true);
-      if (m.view.renderer == ViewRenderer::kCoherent) {
-        worker_->Wait();
-        if (worker_->Take(&frame_)) UploadFrame(frame_);
+    // The planar frame, then the per-ray focal surfaces and apertures of the same size and
+    // aperture (issue 29), each against it.
+    double planar_ms = 0, planar_render_ms = 0;
+    for (const PerRayBenchView& v : PerRayBenchViews(*m.lf, m.view, disparity_map)) {
+      m.view = v.view;
+      m.Changed();
+      std::vector<double> frame_ms, render_ms;
+      for (int f = 0; f < opt_.bench_frames + 1; ++f) {
+        const auto t0 = Clock::now();
+        glfwPollEvents();
+        m.Changed();  // every frame is a new exact frame, as while the user drags
+        RequestFrame(true);
+        if (m.view.renderer == ViewRenderer::kCoherent) {
+          worker_->Wait();
+          if (worker_->Take(&frame_)) UploadFrame(frame_);
+        }
+        DrawWindow(/*help=*/false);
+        glfwSwapBuffers(window_);
+        glFinish();
+        // The first frame warms up (texture allocation, GL upload; a plane set is scored then).
+        if (f > 0) {
+          frame_ms.push_back(MsSince(t0));
+          render_ms.push_back(last_render_ms_);
+        }
+        frame_ms_ = MsSince(t0);
       }
-      DrawWindow(/*help=*/false);
-      glfwSwapBuffers(window_);
-      glFinish();
-      if (f > 0) {  // the first frame warms up (texture allocation, GL upload)
-        frame_ms.push_back(MsSince(t0));
-        render_ms.push_back(last_render_ms_);
+      if (render_error_) {
+        std::fprintf(stderr, "drlf-view: error: %s\n", status_.text.c_str());
+        return 1;
       }
-      frame_ms_ = MsSince(t0);
+      const ResolvedView rv = ResolveView(*m.lf, m.ViewOfFrame());
+      const double ms = Median(frame_ms), rms = Median(render_ms);
+      if (v.name == "planar") {
+        planar_ms = ms;
+        planar_render_ms = rms;
+      }
+      nlohmann::ordered_json j;
+      j["config"] = fmt::format("{}x{}-disc{:g}{}", c.w, c.h, c.diameter,
+                                v.name == "planar" ? "" : "-" + v.name);
+      j["renderer"] = ToString(m.view.renderer);
+      j["path"] = render_path_;
+      j["width"] = m.fb_w;
+      j["height"] = m.fb_h;
+      j["aperture"] = "disc";
+      j["aperture_size"] = c.diameter;
+      j["focus_disparity"] = m.focus_disparity;
+      j["focus"] = v.name;
+      j["cameras_in_aperture"] = CamerasInAperture(*m.lf, rv.camera, rv.settings);
+      j["frames"] = opt_.bench_frames;
+      j["ui"] = show_ui_;
+      j["ms_per_frame"] = std::round(ms * 100) / 100;
+      j["render_ms"] = std::round(rms * 100) / 100;
+      j["ratio_to_planar"] = std::round(ms / planar_ms * 1000) / 1000;
+      j["render_ratio_to_planar"] = std::round(rms / planar_render_ms * 1000) / 1000;
+      std::printf("%s\n", j.dump().c_str());
+      std::fflush(stdout);
     }
-    if (render_error_) {
-      std::fprintf(stderr, "drlf-view: error: %s\n", status_.text.c_str());
-      return 1;
-    }
-    const ResolvedView rv = ResolveView(*m.lf, m.ViewOfFrame());
-    nlohmann::ordered_json j;
-    j["config"] = fmt::format("{}x{}-disc{:g}", c.w, c.h, c.diameter);
-    j["renderer"] = ToString(m.view.renderer);
-    j["path"] = render_path_;
-    j["width"] = m.fb_w;
-    j["height"] = m.fb_h;
-    j["aperture"] = "disc";
-    j["aperture_size"] = c.diameter;
-    j["focus_disparity"] = m.focus_disparity;
-    j["cameras_in_aperture"] = CamerasInAperture(*m.lf, rv.camera, rv.settings);
-    j["frames"] = opt_.bench_frames;
-    j["ui"] = show_ui_;
-    j["ms_per_frame"] = std::round(Median(frame_ms) * 100) / 100;
-    j["render_ms"] = std::round(Median(render_ms) * 100) / 100;
-    std::printf("%s\n", j.dump().c_str());
-    std::fflush(stdout);
   }
   BenchAutoFocus();
   return 0;
