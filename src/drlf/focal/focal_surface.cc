@@ -208,15 +208,35 @@ std::optional<Vec4> DepthMapSurface::Intersect(const Ray& ray) const {
     bool ok = false;
     const double r = residual(q, &ok);
     if (ok && ok_prev && r_prev > 0 && r <= 0) {
-      double a = q_prev, b = q;
-      for (int k = 0; k < 30; ++k) {
-        const double m = 0.5 * (a + b);
+      // The crossing in [a, b] (r(a) > 0 >= r(b)) by regula falsi with the Illinois rule (the
+      // residual is piecewise quadratic along the ray: a few steps reach what 30 halvings of the
+      // bracket did), halving instead where the secant step leaves the bracket or a sample
+      // falls in a hole.
+      double a = q_prev, b = q, ra = r_prev, rb = r;
+      const double tol = 1e-9 * std::abs(b - a);
+      int side = 0;
+      for (int k = 0; k < 60 && std::abs(b - a) > tol; ++k) {
+        double m = rb < ra ? (a * rb - b * ra) / (rb - ra) : 0.5 * (a + b);
+        if (!(std::min(a, b) < m && m < std::max(a, b))) m = 0.5 * (a + b);
         bool okm = false;
         const double rm = residual(m, &okm);
-        if (okm && rm > 0)
-          a = m;
-        else
+        if (!okm) {
+          // As the halving treats a hole: the crossing is before it (rb 0: the next step halves).
           b = m;
+          rb = 0;
+          side = 0;
+        } else if (rm > 0) {
+          a = m;
+          ra = rm;
+          if (side == 1) rb *= 0.5;  // Illinois: the other end has stayed twice
+          side = 1;
+        } else {
+          b = m;
+          rb = rm;
+          if (rm == 0) return point(m);
+          if (side == -1) ra *= 0.5;
+          side = -1;
+        }
       }
       return point(0.5 * (a + b));
     }
