@@ -149,9 +149,12 @@ int main(int argc, char** argv) {
                "Close after the script and its outputs (or once the light field is shown)")
       ->group("Scripted mode");
   app.add_flag("--force", o.force, "Overwrite existing outputs")->group("Scripted mode");
-  app.add_flag("--bench", o.bench,
-               "Time whole frames (render + UI + present) at 510x510 and 1024x768 with disc "
-               "apertures of 5.8 and 14.5 spacings; one JSON line each on stdout")
+  app.add_flag(
+         "--bench", o.bench,
+         "Time whole frames (render + UI + present) at 510x510 and 1024x768 with disc "
+         "apertures of 5.8 and 14.5 spacings, each also focused on a disparity map, a 16-to-4 "
+         "plane set (n_best 1, 2) and with a shrinking aperture; one JSON line each on "
+         "stdout")
       ->group("Benchmark");
   app.add_option("--frames", o.bench_frames, "Frames timed per configuration (median)")
       ->check(CLI::Range(1, 10000))

@@ -198,7 +198,7 @@ per lenslet of a fly's-eye lens array, composited at the print's resolution; flo
 looking at it through the array).
 
 The view (a drlf.View, a view file or None, with drlf.View's keywords but not the camera's:
-TypeError) gives the focus and aperture; a plane set (focus_planes) is ray traced. The sheet
+TypeError) gives the focus and aperture; a plane set (focus_planes) is not drawn by GL. The sheet
 goes where `drlf integral` puts it: at place=(s, t, z) when given (camera spacings on the camera
 surface, z along its normal); else, given a view, facing its camera where the camera's axis meets
 the focus (Section 9.3), so the print shows what lf.render(view) shows; else facing the camera

@@ -363,7 +363,8 @@ ResolvedView ResolveViewForPython(const LightField& lf, const View& view) {
 }
 
 RenderOutput RenderView(const LightField& lf, const View& view, ResolvedView* resolved) {
-  // A plane set chooses its plane per ray: ray traced, as every front end does.
+  // A plane set chooses its plane per ray: not drawn by GL (the coherent renderer draws it), as
+  // every front end does.
   View v = view;
   v.renderer = ViewSession::RendererFor(v);
   ResolvedView r = ResolveViewForPython(lf, v);
@@ -662,7 +663,7 @@ view: a drlf.View, a view file's path, or None (drlf render's defaults); keyword
 drlf.View) replace its fields, so lf.render(focus_depth=40, aperture='disc', aperture_size=8)
 and lf.render(View.load('v.json')) both work. As on the command line, the data set's default
 aperture applies when neither a view nor an aperture keyword gives one, and a plane set
-(focus_planes) is ray traced.
+(focus_planes) named for a GL renderer is drawn by the coherent one.
 weights=True returns (rgb, weight): the fraction of the aperture that found samples, (H, W).
 The GIL is released while rendering; Ctrl-C stops a render between tiles (KeyboardInterrupt).)");
   lf_class.def(

@@ -742,19 +742,8 @@ void PrepareGeneral(const DesiredCamera& camera, const HPlane& plane, Frame* f) 
     FillSimdJob(s, &cell);
     f->cells.push_back(std::move(cell));
   };
-  if (lf.grid()) {
-    // A pixel with any sample lies within h of a camera, and the cells weighing on it within h of
-    // that pixel: a border of 2h + 1 cells around the grid holds them all.
-    const int border = static_cast<int>(std::ceil(2 * s.aperture.reach())) + 1;
-    for (int r = -border; r < lf.grid()->rows + border; ++r)
-      for (int c = -border; c < lf.grid()->cols + border; ++c) {
-        const int i = lf.CameraAt(r, c);
-        add(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
-      }
-  } else {
-    f->norm = s.aperture.Integral();
-    for (size_t i = 0; i < lf.size(); ++i) add(static_cast<int>(i), lf.camera(i).st);
-  }
+  if (!lf.grid()) f->norm = s.aperture.Integral();
+  coherent::ForEachFrameCell(lf, s.aperture.reach(), add);
 }
 
 constexpr int kTileWidth = 256, kTileHeight = 8, kBlockWidth = 64;

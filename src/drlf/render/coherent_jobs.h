@@ -3,6 +3,7 @@
 // planar paths (coherent.cc) and its per-ray paths (coherent_per_ray.cc). Internal to
 // drlf::render.
 
+#include <cmath>
 #include <optional>
 
 #include "drlf/aperture/aperture.h"
@@ -15,6 +16,25 @@ namespace drlf::coherent {
 
 // H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
 void ToFloat(const Mat3& H, float* out);
+
+// The cells of a frame whose aperture centres vary per pixel, for an aperture of reach h: on a
+// grid every lattice cell of the grid and of a border of 2h + 1 cells around it (a pixel with any
+// sample lies within h of a camera, and the cells weighing on it within h of that pixel), fn(i,
+// st) with the camera index i (-1 where no camera sits) at the camera's st or the ideal lattice
+// position; off a lattice every camera.
+template <typename Fn>
+void ForEachFrameCell(const LightField& lf, double h, Fn&& fn) {
+  if (lf.grid()) {
+    const int border = static_cast<int>(std::ceil(2 * h)) + 1;
+    for (int r = -border; r < lf.grid()->rows + border; ++r)
+      for (int c = -border; c < lf.grid()->cols + border; ++c) {
+        const int i = lf.CameraAt(r, c);
+        fn(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
+      }
+  } else {
+    for (size_t i = 0; i < lf.size(); ++i) fn(static_cast<int>(i), lf.camera(i).st);
+  }
+}
 
 // Whether p lies on the camera surface (to rounding).
 bool IsOnSurface(const CameraSurface& surface, const Vec3& p);

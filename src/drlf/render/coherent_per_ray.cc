@@ -109,19 +109,8 @@ void PrepareCells(RayFrame* f) {
     }
     f->cells.push_back(cell);
   };
-  if (lf.grid()) {
-    // A pixel with any sample lies within h of a camera, and the cells weighing on it within h of
-    // that pixel: a border of 2h + 1 cells around the grid holds them all.
-    const int border = static_cast<int>(std::ceil(2 * f->reach)) + 1;
-    for (int r = -border; r < lf.grid()->rows + border; ++r)
-      for (int c = -border; c < lf.grid()->cols + border; ++c) {
-        const int i = lf.CameraAt(r, c);
-        add(i, i >= 0 ? lf.camera(i).st : lf.st_from_grid(c, r));
-      }
-  } else {
-    f->norm = s.aperture.Integral();
-    for (size_t i = 0; i < lf.size(); ++i) add(static_cast<int>(i), lf.camera(i).st);
-  }
+  if (!lf.grid()) f->norm = s.aperture.Integral();
+  coherent::ForEachFrameCell(lf, f->reach, add);
 }
 
 // One tile's per-pixel inputs and accumulators, planar, rows pitch floats apart.
