@@ -3,7 +3,9 @@
 // definition of each ray's aperture size, shared by the reference ray tracer (render.cc) and the
 // coherent renderer's per-ray path (coherent_per_ray.cc), so that both pick the same cameras.
 
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "drlf/render/render.h"
@@ -24,8 +26,8 @@ class PerRayApertures {
   // and, when sizes vary, quantised down to kQuantum (so a shrunk support never grows past the
   // edge).
   double SizeAt(int x, int y, const Vec2& st0) const;
-  // The aperture of that size (settings.aperture when sizes do not vary). The resized apertures
-  // are made on the first call (thread-safe): making a disc or Gaussian integrates it.
+  // The aperture of that size (settings.aperture when sizes do not vary). Each size is made on
+  // its first use (thread-safe): making a disc or Gaussian integrates it numerically.
   const Aperture& For(double size) const;
   // The largest size any ray can take.
   double max_size() const { return max_size_; }
@@ -37,8 +39,9 @@ class PerRayApertures {
   bool varies_ = false, per_pixel_ = false;
   Vec2 lo_, hi_;  // the populated rectangle of C
   double max_size_ = 0;
-  mutable std::once_flag made_;
-  mutable std::vector<Aperture> apertures_;  // sizes kQuantum, 2 kQuantum, ... when they vary
+  // Sizes kQuantum, 2 kQuantum, ... when they vary, each made on its first use.
+  mutable std::vector<std::optional<Aperture>> apertures_;
+  std::unique_ptr<std::once_flag[]> made_;
 };
 
 }  // namespace drlf

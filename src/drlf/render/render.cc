@@ -65,6 +65,11 @@ PerRayApertures::PerRayApertures(const LightField& lf, const DesiredCamera& came
         1.0, static_cast<double>(*std::max_element(v, v + settings.aperture_scale.num_values())));
   }
   max_size_ = settings.aperture.size() * max_scale;
+  if (varies_) {
+    const size_t steps = static_cast<size_t>(std::ceil(max_size_ / kQuantum)) + 1;
+    apertures_.resize(steps);
+    made_ = std::make_unique<std::once_flag[]>(steps);
+  }
 }
 
 double PerRayApertures::SizeAt(int x, int y, const Vec2& st0) const {
@@ -81,15 +86,11 @@ double PerRayApertures::SizeAt(int x, int y, const Vec2& st0) const {
 
 const Aperture& PerRayApertures::For(double size) const {
   if (!varies_) return settings_->aperture;
-  // Apertures are made once per distinct size.
-  std::call_once(made_, [&] {
-    const int max_steps = static_cast<int>(std::ceil(max_size_ / kQuantum)) + 1;
-    for (int i = 1; i <= max_steps; ++i)
-      apertures_.push_back(Resized(settings_->aperture, i * kQuantum));
-  });
   const int i = std::clamp(static_cast<int>(std::lround(size / kQuantum)) - 1, 0,
                            static_cast<int>(apertures_.size()) - 1);
-  return apertures_[i];
+  std::call_once(made_[i],
+                 [&] { apertures_[i] = Resized(settings_->aperture, (i + 1) * kQuantum); });
+  return *apertures_[i];
 }
 
 namespace {
