@@ -142,9 +142,8 @@ class CliViewSession {
   ResolvedView Resolve(const View& view);
 
   // The renderer the flags chose (--renderer or the view file's; coherent for a plane set named
-  // for OpenGL
-  // after ViewFlags::UseSessionRenderer), made on first use and kept. InputError naming
-  // --renderer when it cannot be made here (no OpenGL).
+  // for OpenGL, after ViewFlags::UseSessionRenderer), made on first use and kept. InputError
+  // naming --renderer when it cannot be made here (no OpenGL).
   const Renderer& renderer();
   // Renders a resolved view with it (reusing *out's images). InputError naming --renderer when the
   // OpenGL renderer cannot get an EGL context or cannot draw these settings.
