@@ -22,7 +22,21 @@
 //    rows are decoded once per tile and interpolated vertically into its grid column's buffer,
 //    and each column (cameras sharing the horizontal map) is resampled horizontally once.
 //  - kHomography: the general planar case (desired camera anywhere, tilted focal plane).
-//  - kReference: non-planar focal surfaces (depth maps) fall back to RenderRayTraced.
+//  - kPlaneSet: a scored plane set (Section 4.3) with one aperture for every ray. Each ray's
+//    planes (its n best and their blend weights) are ranked first, as the reference ranks them;
+//    then band by band each plane some pixel of the band chose is rendered by the planar paths on
+//    that band, and each pixel blends its planes' results with the reference's weights.
+//  - A shrinking aperture (Section 4.3) with a planar focus and the desired camera on C: every
+//    ray crosses C at the desired centre and takes the same size, so the frame is the planar one
+//    with the aperture resized (CoherentPathFor names that frame's planar path).
+//  - kPerRay: focal surfaces and apertures chosen per ray (depth and disparity maps, scored plane
+//    sets with n-best blending, shrinking and per-pixel apertures; Sections 4.2, 4.3). Per tile,
+//    each ray's aperture centre, focal point(s) and aperture size are found once as the reference
+//    finds them; each camera's pass is the general kernel with the focal point as a per-pixel
+//    parallax (plane plus parallax: H_i p + q e_i) and the aperture's half width per pixel. A
+//    plane set's n best planes are n passes, blended per pixel with the reference's weights.
+//  - kReference: what kPerRay does not cover (image apertures, views that are not 8-bit with 3
+//    or more channels, per-ray aperture sizes off a lattice) falls back to RenderRayTraced.
 // Views that are not 8-bit with 3 or more channels, and image apertures, are sampled per pixel in
 // double precision (Image::Bilerp, Aperture::Weight) inside the same camera-by-camera loop.
 
@@ -32,7 +46,7 @@
 
 namespace drlf {
 
-enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kReference };
+enum class CoherentPath { kShiftAdd, kScaledShiftAdd, kHomography, kPlaneSet, kPerRay, kReference };
 std::string ToString(CoherentPath p);
 
 // Which path RenderCoherent takes for this frame.
