@@ -107,7 +107,8 @@ void ViewModel::SetDefaultView() {
   // software rasteriser or an unknown one; --renderer and a view file's renderer override it.
   if (const std::string gpu = CurrentGlRenderer(); !gpu.empty() && !IsSoftwareRasterizer(gpu))
     view.renderer = ViewRenderer::kGl;
-  view = WithDataSetAperture(std::move(view), *lf);  // the data set's own aperture, if it states one
+  view =
+      WithDataSetAperture(std::move(view), *lf);  // the data set's own aperture, if it states one
   nav = NavCamera(DesiredCamera::Default(*lf));
   tilted = false;
   tilt_s_deg = tilt_t_deg = 0;
