@@ -525,5 +525,46 @@ TEST_F(WebPageTest, BenchTimesTheRefinedFrameAndTheDragPreview) {
   EXPECT_EQ(out[0][3]["stride"].get<int>(), 1);
 }
 
+// The large case in the browser: a 17x17 set of 1024x768 views (smooth content, the
+// size of the Stanford knights at full resolution) exported with the default options fits the
+// default GPU and byte budgets (measured: 4 atlases of 4096x3840, 289 views kept at 508x381,
+// 240 MiB on the GPU of 256), and the page loads it and draws a refined frame.
+TEST_F(WebPageTest, A17x17SetOf1024x768ViewsLoadsWithinTheGpuBudget) {
+  REQUIRE_BROWSER();
+  const fs::path big = Path("big");
+  fs::create_directories(big);
+  Image view(1024, 768, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
+  for (int r = 0; r < 17; ++r)
+    for (int c = 0; c < 17; ++c) {
+      auto* p = view.data<uint8_t>();
+      for (int y = 0; y < 768; ++y)
+        for (int x = 0; x < 1024; ++x)
+          for (int k = 0; k < 3; ++k)
+            p[(static_cast<size_t>(y) * 1024 + x) * 3 + k] =
+                static_cast<uint8_t>((x + 3 * c) / 5 + (y + 3 * r) / 4 + 60 * k);
+      WriteImage(big / fmt::format("v_{:02d}_{:02d}.png", r, c), view);
+    }
+  const auto r = Run("-q export-web big -o bigweb");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Json manifest = Json::parse(ReadTextFile(Path("bigweb/manifest.json")));
+  const int64_t gpu = manifest["gpu_bytes"].get<int64_t>();
+  EXPECT_LE(gpu, manifest["gpu_budget_bytes"].get<int64_t>());
+  EXPECT_LE(manifest["total_bytes"].get<int64_t>(), manifest["budget_bytes"].get<int64_t>());
+  const Json res = Drive("big", {{"url", FileUrl("bigweb")},
+                                 {"width", 900},
+                                 {"height", 800},
+                                 {"timeout_s", 180},
+                                 {"steps",
+                                  {{{"wait", kRefined}},
+                                   {{"eval", Snap("big")}},
+                                   {{"eval", Text("status")}},
+                                   {{"shot", "big"}}}}});
+  ASSERT_GE(res.size(), 2u);
+  std::printf("17x17 of 1024x768: %.1f MiB on the GPU; the page's status: %s\n", gpu / 1048576.0,
+              res[1].dump().c_str());
+  EXPECT_GT(res[0].get<double>(), 20.0);  // drawn, not black
+  EXPECT_NE(res[1].get<std::string>().find("289 views"), std::string::npos) << res[1];
+}
+
 }  // namespace
 }  // namespace drlf

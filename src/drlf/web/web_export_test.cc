@@ -223,44 +223,6 @@ TEST(WebExport, GpuBudgetShrinksTheAtlases) {
   EXPECT_EQ(whole.kept_views, 289);
 }
 
-// The large case at full size: a 17x17 set of 1024x768 views (the knights as people
-// capture them) with smooth, JPEG-friendly content is exported with the default options within
-// the default GPU budget and the default byte budget, keeping views (shrunk or subsampled, as
-// the report says) rather than refusing.
-TEST(WebExport, A17x17SetOf1024x768ViewsFitsTheDefaultBudgets) {
-  testing::TempDir tmp;
-  const GridShape grid{17, 17};
-  std::vector<DataCamera> cams;
-  for (int r = 0; r < 17; ++r)
-    for (int c = 0; c < 17; ++c) {
-      DataCamera cam;
-      cam.image = Image(1024, 768, 3, PixelFormat::kU8, ColorEncoding::kSRGB);
-      auto* p = cam.image.data<uint8_t>();
-      for (int y = 0; y < 768; ++y)
-        for (int x = 0; x < 1024; ++x)
-          for (int k = 0; k < 3; ++k)
-            p[(static_cast<size_t>(y) * 1024 + x) * 3 + k] =
-                static_cast<uint8_t>((x + 2 * c) / 5 + (y + 2 * r) / 4 + 60 * k);
-      cam.grid = GridIndex{r, c};
-      cam.projection = ShiftOnlyProjection(r, c, grid, 1024, 768);
-      cams.push_back(std::move(cam));
-    }
-  const LightField lf(std::move(cams), grid);
-  const WebExportOptions o = Fast();
-  const WebExportReport rep = ExportWeb(lf, View{}, tmp.path() / "web", o);
-  std::printf(
-      "17x17 of 1024x768: %d atlases of %dx%d, %d views of %dx%d kept, %.1f MiB on the "
-      "GPU (budget %.0f), %.1f MiB of files (budget %.0f)\n",
-      rep.atlases, rep.atlas_width, rep.atlas_height, rep.kept_views, rep.view_width,
-      rep.view_height, rep.gpu_bytes / 1048576.0, rep.gpu_budget_bytes / 1048576.0,
-      rep.total_bytes / 1048576.0, rep.budget_bytes / 1048576.0);
-  EXPECT_LE(rep.gpu_bytes, rep.gpu_budget_bytes);
-  EXPECT_EQ(rep.gpu_bytes, int64_t{4} * rep.atlas_width * rep.atlas_height * rep.atlases);
-  EXPECT_LE(rep.total_bytes, rep.budget_bytes);
-  EXPECT_GE(rep.kept_views, 81);  // at least a 9x9 of the 17x17 stays
-  EXPECT_GE(rep.view_width, 256);
-}
-
 TEST(WebExport, RefusesAnExistingFolderAndLeavesNothingOnError) {
   testing::TempDir tmp;
   const fs::path dir = tmp.path() / "web";
