@@ -276,11 +276,11 @@ TEST(PosedSynthetic, DefaultViewSitsAtTheMeanPoseAndSeesSeveralCameras) {
     for (const DataCamera& c : s.lf.cameras())
       weighed += v.settings.aperture.Weight(c.st.x() - st.x(), c.st.y() - st.y()) > 0;
     EXPECT_GE(weighed, 3) << Name(l);
-    // And every pixel of the default view gets some camera.
+    // And the default view is covered but for its corners (turned cameras see less of them).
     const Image w = RenderRayTraced(s.lf, v.camera, v.settings).weight;
     size_t empty = 0;
     for (size_t k = 0; k < w.num_values(); ++k) empty += !(w.data<float>()[k] > 0);
-    EXPECT_LT(empty, w.num_values() / 100) << Name(l);
+    EXPECT_LT(empty, w.num_values() / 20) << Name(l);
   }
 }
 

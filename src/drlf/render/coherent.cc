@@ -172,7 +172,8 @@ struct Tile {
 void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
   coherent::SpanOut out = tile.out_at(tile.y0);
   const int dx = x0 - tile.x0;
-  for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += dx;
+  for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm})
+    if (*p) *p += dx;  // no offset on a null output
   if (out.s) {
     out.s += dx;
     out.t += dx;
@@ -183,7 +184,8 @@ void Block(const Frame& f, const Cell& cell, Tile& tile, int x0, int x1) {
   }
   for (int y = tile.y0; y < tile.y1; ++y) {
     ScalarSpan(f, cell, y, x0, x1, out);
-    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += tile.pitch;
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm})
+      if (*p) *p += tile.pitch;
   }
 }
 

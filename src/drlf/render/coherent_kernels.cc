@@ -492,7 +492,8 @@ void AccumulateBlock(const SpanJob& job, int x0, int x1, int y0, int y1, const S
     const auto sx1 = row(job.S, 0), sy1 = row(job.S, 1), sz1 = row(job.S, 2);
     const int64_t o = (y - y0) * pitch;
     SpanOut out = block;
-    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm}) *p += o;
+    for (float** p : {&out.r, &out.g, &out.b, &out.used, &out.norm})
+      if (*p) *p += o;  // a job without an output keeps its null pointer (no offset on null)
     if (out.s) {
       out.s += o;
       out.t += o;
