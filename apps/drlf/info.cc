@@ -90,6 +90,81 @@ std::string DisparityModelLine(const DisparityModel& dm) {
       dm.alpha, dm.beta < 0 ? '-' : '+', beta);
 }
 
+// drlf info --json: the same facts as the text, as one JSON object.
+void PrintInfoJson(const InfoOptions& opt, const LightField& lf, const FocusRange& range) {
+  const DisparityModel& dm = lf.disparity_model();
+  const CameraSurface& surface = lf.surface();
+  const int ref = lf.CentreCamera();
+  const DataCamera& ref_cam = lf.camera(ref);
+  const Image& view = ref_cam.image;
+  const double mb = lf.MemoryBytes() / 1e6;
+  const double middle = range.MiddleDisparity();
+  nlohmann::json j;
+  j["path"] = opt.input;
+  j["format"] = lf.source_format();
+  j["cameras"] = lf.size();
+  j["grid"] = lf.grid() ? nlohmann::json{{"rows", lf.grid()->rows}, {"cols", lf.grid()->cols}}
+                        : nlohmann::json(nullptr);
+  j["width"] = lf.width();
+  j["height"] = lf.height();
+  j["channels"] = view.channels();
+  j["pixel_format"] = ToString(view.format());
+  j["encoding"] = EncodingName(view.encoding());
+  j["calibrated"] = lf.calibrated();
+  j["camera_spacing"] = {{"s", surface.s_axis().norm()}, {"t", surface.t_axis().norm()}};
+  j["surface"] = {{"origin", JsonVec(surface.origin())},
+                  {"s_axis", JsonVec(surface.s_axis())},
+                  {"t_axis", JsonVec(surface.t_axis())},
+                  {"normal", JsonVec(surface.normal())}};
+  if (!lf.grid()) {
+    const SurfaceFit fit = FitOf(lf);
+    j["surface"]["fit"] = {{"spread_s", fit.spread_s},
+                           {"spread_t", fit.spread_t},
+                           {"residual", fit.residual},
+                           {"view_angle_deg", fit.angle_deg}};
+  }
+  nlohmann::json r = {{"index", ref},
+                      {"name", ref_cam.name},
+                      {"st", JsonVec(ref_cam.st)},
+                      {"centre", JsonVec(ref_cam.centre())}};
+  if (ref_cam.grid) {
+    r["row"] = ref_cam.grid->row;
+    r["col"] = ref_cam.grid->col;
+  }
+  j["reference_camera"] = r;
+  j["disparity_model"] = {
+      {"alpha", dm.alpha}, {"beta", dm.beta}, {"depth_known", dm.depth_known()}};
+  nlohmann::json f;
+  f["source"] = range.source;
+  f["disparities"] = {range.near_disparity, range.far_disparity};
+  f["depths"] =
+      range.depths
+          ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
+          : nlohmann::json{JsonDepth(dm, dm.DepthFromDisparity(range.near_disparity)),
+                           JsonDepth(dm, dm.DepthFromDisparity(range.far_disparity))};
+  if (lf.default_focus_depth) {
+    f["default_disparity"] = dm.DisparityFromDepth(*lf.default_focus_depth);
+    f["default_depth"] = JsonDepth(dm, *lf.default_focus_depth);
+    f["default_source"] = "data set";
+  } else {
+    f["default_disparity"] = middle;
+    f["default_depth"] = JsonDepth(dm, dm.DepthFromDisparity(middle));
+    f["default_source"] = "middle of the range";
+  }
+  f["default_aperture_diameter"] = lf.default_aperture_diameter
+                                       ? nlohmann::json(*lf.default_aperture_diameter)
+                                       : nlohmann::json(nullptr);
+  f["explanation"] = range.explanation;
+  j["focus_range"] = f;
+  nlohmann::json prov;
+  for (const auto& [key, entry] : ProvenanceEntries(lf))
+    prov[key] = {{"origin", ToString(entry->origin)}, {"detail", entry->detail}};
+  prov["notes"] = lf.provenance.notes;
+  j["provenance"] = prov;
+  j["memory_mb"] = mb;
+  std::cout << j.dump(2) << "\n";
+}
+
 void RunInfo(const InfoOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
   const DisparityModel& dm = lf.disparity_model();
@@ -102,70 +177,7 @@ void RunInfo(const InfoOptions& opt) {
   const double middle = range.MiddleDisparity();
 
   if (opt.json) {
-    nlohmann::json j;
-    j["path"] = opt.input;
-    j["format"] = lf.source_format();
-    j["cameras"] = lf.size();
-    j["grid"] = lf.grid() ? nlohmann::json{{"rows", lf.grid()->rows}, {"cols", lf.grid()->cols}}
-                          : nlohmann::json(nullptr);
-    j["width"] = lf.width();
-    j["height"] = lf.height();
-    j["channels"] = view.channels();
-    j["pixel_format"] = ToString(view.format());
-    j["encoding"] = EncodingName(view.encoding());
-    j["calibrated"] = lf.calibrated();
-    j["camera_spacing"] = {{"s", surface.s_axis().norm()}, {"t", surface.t_axis().norm()}};
-    j["surface"] = {{"origin", JsonVec(surface.origin())},
-                    {"s_axis", JsonVec(surface.s_axis())},
-                    {"t_axis", JsonVec(surface.t_axis())},
-                    {"normal", JsonVec(surface.normal())}};
-    if (!lf.grid()) {
-      const SurfaceFit fit = FitOf(lf);
-      j["surface"]["fit"] = {{"spread_s", fit.spread_s},
-                             {"spread_t", fit.spread_t},
-                             {"residual", fit.residual},
-                             {"view_angle_deg", fit.angle_deg}};
-    }
-    nlohmann::json r = {{"index", ref},
-                        {"name", ref_cam.name},
-                        {"st", JsonVec(ref_cam.st)},
-                        {"centre", JsonVec(ref_cam.centre())}};
-    if (ref_cam.grid) {
-      r["row"] = ref_cam.grid->row;
-      r["col"] = ref_cam.grid->col;
-    }
-    j["reference_camera"] = r;
-    j["disparity_model"] = {
-        {"alpha", dm.alpha}, {"beta", dm.beta}, {"depth_known", dm.depth_known()}};
-    nlohmann::json f;
-    f["source"] = range.source;
-    f["disparities"] = {range.near_disparity, range.far_disparity};
-    f["depths"] =
-        range.depths
-            ? nlohmann::json{JsonNumber(range.depths->first), JsonNumber(range.depths->second)}
-            : nlohmann::json{JsonDepth(dm, dm.DepthFromDisparity(range.near_disparity)),
-                             JsonDepth(dm, dm.DepthFromDisparity(range.far_disparity))};
-    if (lf.default_focus_depth) {
-      f["default_disparity"] = dm.DisparityFromDepth(*lf.default_focus_depth);
-      f["default_depth"] = JsonDepth(dm, *lf.default_focus_depth);
-      f["default_source"] = "data set";
-    } else {
-      f["default_disparity"] = middle;
-      f["default_depth"] = JsonDepth(dm, dm.DepthFromDisparity(middle));
-      f["default_source"] = "middle of the range";
-    }
-    f["default_aperture_diameter"] = lf.default_aperture_diameter
-                                         ? nlohmann::json(*lf.default_aperture_diameter)
-                                         : nlohmann::json(nullptr);
-    f["explanation"] = range.explanation;
-    j["focus_range"] = f;
-    nlohmann::json prov;
-    for (const auto& [key, entry] : ProvenanceEntries(lf))
-      prov[key] = {{"origin", ToString(entry->origin)}, {"detail", entry->detail}};
-    prov["notes"] = lf.provenance.notes;
-    j["provenance"] = prov;
-    j["memory_mb"] = mb;
-    std::cout << j.dump(2) << "\n";
+    PrintInfoJson(opt, lf, range);
     return;
   }
 

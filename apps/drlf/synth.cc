@@ -17,15 +17,6 @@ struct SynthOptions {
   bool list_objects = false;
 };
 
-const char* KindName(SceneObject::Kind k) {
-  switch (k) {
-    case SceneObject::Kind::kPlane: return "plane";
-    case SceneObject::Kind::kBox: return "box";
-    case SceneObject::Kind::kSphere: return "sphere";
-  }
-  return "?";
-}
-
 // One object per line, tab-separated, points as "x,y,z" so that scripts can pass them straight to
 // --focus-plane.
 void ListObjects() {
@@ -38,7 +29,7 @@ void ListObjects() {
     return fmt::format("{:g},{:g},{:g}", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
   };
   for (const auto& o : scene.objects())
-    fmt::print("{}\t{}\t{}\t{}\t{}\n", o.id, KindName(o.kind), o.name, xyz(o.point), xyz(o.normal));
+    fmt::print("{}\t{}\t{}\t{}\t{}\n", o.id, ToString(o.kind), o.name, xyz(o.point), xyz(o.normal));
 }
 
 void RunSynth(SynthOptions& opt) {

@@ -5,11 +5,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "drlf/lightfield/json_reader.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/util/log.h"
 #include "flags_output.h"
@@ -31,20 +30,17 @@ struct TruthOptions {
 SyntheticScene SceneOf(const fs::path& input) {
   const fs::path dir = fs::is_directory(input) ? input : input.parent_path();
   const fs::path file = dir / "scene.json";
-  std::ifstream in(file);
-  if (!in)
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
     ThrowInputError("{}: no scene.json: not a synthetic set written by drlf synth", dir.string());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    ThrowInputError("{}: not valid JSON ({})", file.string(), e.what());
-  }
-  const std::string name = j.value("scene", "default");
-  for (SceneKind k : {SceneKind::kDefault, SceneKind::kSlanted, SceneKind::kWeakTexture,
-                      SceneKind::kFineOccluders})
-    if (ToString(k) == name) return SyntheticScene::Make(k);
-  ThrowInputError("{}: unknown scene '{}'", file.string(), name);
+  const Json j = ReadJsonFile(file);
+  const Json* scene = j.is_object() && j.contains("scene") ? &j["scene"] : nullptr;
+  if (scene && !scene->is_string())
+    ThrowInputError("{}: \"scene\" is {}, not a scene name", file.string(), JsonShape(*scene));
+  const std::string name = scene ? scene->get<std::string>() : "default";
+  if (const auto kind = kSceneKindNames.Find(name)) return SyntheticScene::Make(*kind);
+  ThrowInputError("{}: unknown scene '{}' (expected {})", file.string(), name,
+                  kSceneKindNames.Choices());
 }
 
 void RunTruth(TruthOptions& opt) {

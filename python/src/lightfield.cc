@@ -396,16 +396,7 @@ FileExistsError when the file exists and not overwrite.)");
         s.height = size.second;
         s.supersample = supersample;
         s.show_progress = false;
-        bool found = false;
-        for (SceneKind k : {SceneKind::kDefault, SceneKind::kSlanted, SceneKind::kWeakTexture,
-                            SceneKind::kFineOccluders})
-          if (ToString(k) == scene) {
-            s.scene = k;
-            found = true;
-          }
-        if (!found)
-          ThrowValue("scene", "expected default, slanted, weak-texture or fine-occluders, got '" +
-                                  scene + "'");
+        s.scene = kSceneKindNames.Parse(scene, "scene");
         if (rows < 1 || cols < 1 || rows > 64 || cols > 64)
           ThrowValue("rows", "expected rows and cols in 1..64");
         if (size.first < 1 || size.second < 1 || size.first > 4096 || size.second > 4096)

@@ -276,15 +276,7 @@ std::vector<double> StratumOffsets(int n) {
 
 }  // namespace
 
-std::string ToString(SceneKind kind) {
-  switch (kind) {
-    case SceneKind::kDefault: return "default";
-    case SceneKind::kSlanted: return "slanted";
-    case SceneKind::kWeakTexture: return "weak-texture";
-    case SceneKind::kFineOccluders: return "fine-occluders";
-  }
-  return "?";
-}
+std::string ToString(SceneKind kind) { return std::string(kSceneKindNames.Name(kind)); }
 
 std::string ToString(SceneObject::Kind kind) {
   switch (kind) {

@@ -41,7 +41,13 @@ namespace drlf {
 //   kWeakTexture    low-contrast surfaces (a few 8-bit codes of variation) and one textured panel
 //   kFineOccluders  a fence of thin bars and rails and a thin post over a slanted panel and a wall
 enum class SceneKind { kDefault, kSlanted, kWeakTexture, kFineOccluders };
-std::string ToString(SceneKind kind);  // "default", "slanted", "weak-texture", "fine-occluders"
+inline constexpr EnumNames<SceneKind, 4> kSceneKindNames{
+    "scene",
+    {{{SceneKind::kDefault, "default"},
+      {SceneKind::kSlanted, "slanted"},
+      {SceneKind::kWeakTexture, "weak-texture"},
+      {SceneKind::kFineOccluders, "fine-occluders"}}}};
+std::string ToString(SceneKind kind);  // its name in kSceneKindNames
 
 // One object of the scene, as the tests need to know it.
 struct SceneObject {
