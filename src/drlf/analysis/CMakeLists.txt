@@ -13,3 +13,4 @@ drlf_add_test(NAME depth_from_focus_test SRCS depth_from_focus_test.cc LINK drlf
 drlf_add_test(NAME visualize_test SRCS visualize_test.cc LINK drlf::analysis)
 drlf_add_test(NAME posed_truth_test SRCS posed_truth_test.cc LINK drlf::analysis drlf::synth drlf::view)
 drlf_add_test(NAME thin_lens_test SRCS thin_lens_test.cc LINK drlf::analysis drlf::synth)
+drlf_add_test(NAME aperture_sampling_test SRCS aperture_sampling_test.cc LINK drlf::analysis drlf::synth)

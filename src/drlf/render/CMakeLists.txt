@@ -1,5 +1,5 @@
 drlf_add_library(NAME render
-  SRCS desired_camera.cc camera_file.cc registry.cc render.cc coherent.cc coherent_jobs.cc coherent_per_ray.cc coherent_planar_per_ray.cc
+  SRCS desired_camera.cc camera_file.cc registry.cc render.cc aperture_sampling.cc coherent.cc coherent_jobs.cc coherent_per_ray.cc coherent_planar_per_ray.cc
     coherent_kernels.cc
   LINK drlf::focal drlf::aperture hwy::hwy)
 drlf_add_test(NAME render_test SRCS render_test.cc LINK drlf::render drlf::synth)

@@ -771,6 +771,7 @@ namespace {
 // then tell the shift-and-add from the scaled one: ConstantAperturePath).
 CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
+  if (settings.sampling.active()) return CoherentPath::kReference;  // virtual cameras, occlusion
   // Depth maps, focal surface sets and per-ray apertures (Section 4.3): a plane set with one
   // aperture band by band on the planar paths, the rest with focal points per ray.
   if (!std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings)) {
@@ -788,6 +789,7 @@ CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
 
 CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
+  if (settings.sampling.active()) return CoherentPath::kReference;
   if (const auto size = coherent::SharedApertureSize(lf, camera, settings))
     return CoherentPathFor(lf, camera, coherent::WithSharedAperture(settings, *size));
   const CoherentPath path = PathBeforeCells(lf, camera, settings);
@@ -811,6 +813,10 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
+  if (settings.sampling.active()) {
+    *out_ptr = RenderRayTraced(lf, camera, settings);
+    return;
+  }
   if (const auto size = coherent::SharedApertureSize(lf, camera, settings)) {
     RenderCoherent(lf, camera, coherent::WithSharedAperture(settings, *size), out_ptr);
     coherent::FillSharedApertureOutputs(lf, camera, *size, out_ptr);

@@ -107,7 +107,7 @@ RenderOutput RenderPerRay(const LightField& lf, const DesiredCamera& camera,
   const int n_best = std::min(settings.n_best, n);
   const bool varies = apertures.varies();
 
-  RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1), Image(w, h, 1), Image(w, h, 1)};
+  RenderOutput out{MakeRgbImage(w, h), Image(w, h, 1), Image(w, h, 1), Image(w, h, 1), Image()};
   ParallelFor(0, h, [&](int64_t yy) {
     const int y = static_cast<int>(yy);
     std::vector<std::pair<float, int>> ranked(n, {1.0f, 0});
@@ -155,6 +155,7 @@ RenderOutput RenderRayTraced(const LightField& lf, const DesiredCamera& camera,
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
+  if (settings.sampling.active()) return RenderSampledAperture(lf, camera, settings);
   if (ChoosesPerRay(settings)) return RenderPerRay(lf, camera, settings);
   if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
   RenderOutput out;

@@ -13,6 +13,7 @@
 #include "drlf/aperture/aperture.h"
 #include "drlf/focal/focal_surface.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/render/aperture_sampling.h"
 #include "drlf/render/desired_camera.h"
 
 namespace drlf {
@@ -35,6 +36,10 @@ struct RenderSettings {
   // Per-pixel aperture: a one-channel image of the desired camera's size whose value scales the
   // aperture size at that pixel (per-region apertures are a piecewise-constant map). Empty: none.
   Image aperture_scale;
+  // Virtual cameras inside the aperture and occlusion-aware blending (render/aperture_sampling.h);
+  // the reference ray tracer renders frames that use them (the coherent renderer hands them to
+  // it, the OpenGL renderer refuses them).
+  ApertureSampling sampling;
 };
 
 // Whether the settings choose a focal surface or an aperture per ray (Section 4.3): a focal
@@ -54,6 +59,9 @@ struct RenderOutput {
   // aperture size used per pixel in camera spacings.
   Image surface_index;
   Image aperture_size;
+  // Only when settings.sampling is active: the aperture's sampling density used per pixel, in
+  // samples per camera spacing (1: the data cameras alone).
+  Image density;
 };
 
 // The cameras of lf under an aperture centred at st0, with their unnormalised weights, in a
