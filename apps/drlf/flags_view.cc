@@ -96,6 +96,13 @@ void ViewFlags::Add(CLI::App* app, ViewGroups g) {
     AddFieldOption(app, ViewField("focus.scores_camera"), &scores_camera);
     scores.Add(app);
   }
+  if (g.sampling) {
+    AddFieldOption(app, ViewField("sampling.virtual_cameras"), &virtual_cameras);
+    AddFieldOption(app, ViewField("sampling.occlusion"), &occlusion);
+    AddFieldOption(app, ViewField("sampling.depth"), &camera_depth);
+    AddFieldOption(app, ViewField("sampling.max_copy_px"), &max_copy);
+    AddFieldOption(app, ViewField("sampling.occlusion_tolerance"), &occlusion_tolerance);
+  }
 }
 
 bool ViewFlags::Given(const char* flag) const {
@@ -139,6 +146,7 @@ void ViewFlags::Validate() {
       for (const auto& e : exclude) view_.exclude.push_back(ParseCameraRef("--exclude", e));
     }
     if (groups_.focus || groups_.plane_set) ApplyFocus();
+    if (groups_.sampling) ApplySampling();
     ValidateView(view_);
   } catch (const ParameterError& e) {
     Rethrow(e, true);
@@ -167,6 +175,21 @@ void ViewFlags::ApplyAperture() {
   if (Given("--vignetting") || view_file.empty())
     a.vignetting = ParseFieldEnum(ViewField("aperture.vignetting"), kVignettingNames, vignetting);
   if (shrink) a.shrink_at_edge = true;
+}
+
+void ViewFlags::ApplySampling() {
+  ViewSampling& s = view_.sampling;
+  if (!virtual_cameras.empty())
+    s.virtual_cameras = ParseFieldEnum(ViewField("sampling.virtual_cameras"), kVirtualCameraNames,
+                                       virtual_cameras);
+  if (!occlusion.empty())
+    s.occlusion = ParseFieldEnum(ViewField("sampling.occlusion"), kOcclusionTestNames, occlusion);
+  if (!camera_depth.empty())
+    s.depth =
+        ParseFieldEnum(ViewField("sampling.depth"), kCameraDepthSourceNames, camera_depth);
+  if (!max_copy.empty()) s.max_copy_px = ParseFieldNumber("--max-copy", max_copy);
+  if (!occlusion_tolerance.empty())
+    s.occlusion_tolerance = ParseFieldNumber("--occlusion-tolerance", occlusion_tolerance);
 }
 
 void ViewFlags::ApplyCamera() {

@@ -50,6 +50,8 @@ struct ViewGroups {
   bool aperture = true;    // --aperture, --aperture-size, --vignetting
   bool exclude = true;     // --exclude
   bool renderer = true;    // --renderer
+  bool sampling = false;   // --virtual-cameras, --occlusion, --camera-depth, ... (commands that
+                           // render through ResolveView)
 };
 
 struct ViewFlags {
@@ -76,6 +78,8 @@ struct ViewFlags {
   std::string aperture_aspect, aperture_angle;
   std::vector<std::string> exclude;
   RendererFlags renderer;
+  // Aperture sampling (render/aperture_sampling.h); empty: the view file's or the default.
+  std::string virtual_cameras, occlusion, camera_depth, max_copy, occlusion_tolerance;
 
   void Add(CLI::App* app, ViewGroups groups = {});
   // Reads the --view file and parses every flag into the view (before the light field is loaded,
@@ -115,6 +119,7 @@ struct ViewFlags {
   // view file when no flag gave that field.
   [[noreturn]] void Rethrow(const ParameterError& e, bool usage) const;
   void ApplyCamera();
+  void ApplySampling();
   void ApplyFocus();
   void ApplyAperture();
 

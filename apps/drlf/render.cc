@@ -49,6 +49,7 @@ void RunRender(RenderOptions& opt) {
   const DesiredCamera& camera = view.camera;
   DRLF_LOG_INFO("focus: {}", view.focus_description);
   DRLF_LOG_INFO("aperture: {}", view.aperture_description);
+  if (!view.sampling_description.empty()) DRLF_LOG_INFO("sampling: {}", view.sampling_description);
   DRLF_LOG_INFO("desired camera: {}x{} at {}", camera.width(), camera.height(),
                 FormatVec(camera.projection().centre()));
 
@@ -106,6 +107,7 @@ Command AddRenderCommand(CLI::App& parent) {
   ViewGroups groups;
   groups.save_view = true;
   groups.plane_set = true;
+  groups.sampling = true;
   opt->view.Add(app, groups);
   opt->loader.Add(app);
   app->footer(

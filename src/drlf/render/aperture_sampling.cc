@@ -90,13 +90,13 @@ struct InverseDepthRange {
 // depth over the range its map spans, from near to far, and returns the first crossing (the line
 // at or behind the surface), refined by a secant step. The line passes within a camera spacing
 // of the camera's centre, so the march covers a short epipolar segment.
-constexpr double kMarchPx = 0.5;
+constexpr double kMarchPx = 0.35;
 constexpr int kMaxMarchSteps = 64;
 
 // First a fixed-point iteration from the point the camera sees towards the focal point: the
 // line's depth set to the map's depth where the line's point projects. Where it settles, the
 // point is on the surface this camera sees (and, near the camera, the first on the line).
-constexpr int kFixedPointSteps = 6;
+constexpr int kFixedPointSteps = 3;
 
 bool SettleOnLine(const DataCamera& cam, const Image& z, const Line& line, double a, double g,
                   Hit* hit) {
@@ -195,8 +195,14 @@ bool VirtualSample(const LightField& lf, const CameraDepthMaps& depths,
   Hit hits[4];
   bool ok[4] = {false, false, false, false};
   double nearest = kInf, nearest_any = kInf;
+  // The two cameras of the four nearest the virtual one (largest bilinear weights) answer: as
+  // good as all four on the synthetic scenes, at half the cost.
+  double b[4];
+  for (int k = 0; k < 4; ++k) b[k] = corners[k].camera < 0 ? 0 : corners[k].beta;
+  std::sort(b, b + 4);
+  const double min_beta = b[2];
   for (int k = 0; k < 4; ++k) {
-    if (corners[k].camera < 0 || corners[k].beta <= 0) continue;
+    if (corners[k].camera < 0 || corners[k].beta <= 0 || corners[k].beta < min_beta) continue;
     const int i = corners[k].camera;
     ok[k] = TraceLine(lf.camera(i), depths.z[i], ranges[i], line, &hits[k]);
     if (!ok[k]) continue;
@@ -404,9 +410,8 @@ int PlenopticDensity(std::pair<double, double> scene, std::pair<double, double> 
   const double spread =
       std::max({std::abs(scene.first - focal.first), std::abs(scene.first - focal.second),
                 std::abs(scene.second - focal.first), std::abs(scene.second - focal.second)});
-  if (!std::isfinite(spread) || !(max_copy_px > 0)) return kMaxVirtualDensity;
-  return std::clamp(static_cast<int>(std::ceil(spread / max_copy_px - 1e-9)), 1,
-                    kMaxVirtualDensity);
+  if (!std::isfinite(spread) || !(max_copy_px > 0)) return kMaxAutoDensity;
+  return std::clamp(static_cast<int>(std::ceil(spread / max_copy_px - 1e-9)), 1, kMaxAutoDensity);
 }
 
 std::optional<std::pair<double, double>> DisparityRangeOf(const LightField& lf,

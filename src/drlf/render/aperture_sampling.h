@@ -10,9 +10,11 @@
 //  - the aperture is sampled on a lattice N times finer than the cameras' (N per spacing along
 //    each axis), with the same filter and normaliser (real cameras are its whole-number points);
 //  - a virtual camera's sample of a desired ray is the colour of the first scene point on the line
-//    from its centre through the ray's focal point, found in each of the four data cameras around
-//    it from their depth maps (a fixed-point iteration along that line) and blended bilinearly,
-//    leaving out the cameras whose point lies beyond another's (they see past an occluder);
+//    from its centre through the ray's focal point, found in the two data cameras nearest it
+//    (of the four around it) from their depth maps (a fixed-point iteration along that line,
+//    else a march of a third of a pixel per step that steps over depth edges) and blended with
+//    their bilinear weights, leaving out a camera whose point lies beyond the other's (it sees
+//    past an occluder);
 //  - per ray, the density is the coarsest one (at most N) at which the copies of what the
 //    cameras under the aperture see are at most max_copy_px apart: where the scene is in focus
 //    the ray is the thesis' sum, unchanged.
@@ -52,6 +54,7 @@ inline constexpr double kOccludedWeight = 1e-3;
 
 // The ranges front ends set (view/schema.h names them).
 inline constexpr int kMaxVirtualDensity = 8;  // virtual cameras per spacing: cost grows as N^2
+inline constexpr int kMaxAutoDensity = 4;     // what `auto` picks at most
 inline constexpr ParameterSpec kVirtualDensitySpec{
     "sampling.virtual_cameras", {1, kMaxVirtualDensity}, "", "virtual cameras per spacing", true};
 inline constexpr ParameterSpec kOcclusionToleranceSpec{
@@ -88,7 +91,8 @@ RenderOutput RenderSampledAperture(const LightField& lf, const DesiredCamera& ca
 // The plenoptic sampling bound: the virtual cameras per spacing at which a scene spanning the
 // disparities [d_lo, d_hi] (pixels per camera spacing), seen through focal surfaces spanning
 // [f_lo, f_hi], shows copies at most max_copy_px apart: ceil(max |d - f| / max_copy_px), in
-// [1, kMaxVirtualDensity].
+// [1, kMaxAutoDensity] (beyond it the cost, N^2 samples per cell, outgrows what the copies
+// gain: the rays that need more still get their copies N times closer).
 int PlenopticDensity(std::pair<double, double> scene_disparities,
                      std::pair<double, double> focal_disparities, double max_copy_px);
 

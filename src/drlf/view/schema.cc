@@ -99,7 +99,8 @@ ViewMember NumberMember(std::string_view path, const ParameterSpec& spec, Ref re
 }
 
 template <typename E, size_t N, typename Ref>
-ViewMember EnumMember(std::string_view path, const EnumNames<E, N>& table, Ref ref) {
+ViewMember EnumMember(std::string_view path, const EnumNames<E, N>& table, Ref ref,
+                      bool omit_default = false) {
   return MakeMember(
       ref,
       [path, &table](const Json& v) {
@@ -108,7 +109,7 @@ ViewMember EnumMember(std::string_view path, const EnumNames<E, N>& table, Ref r
                               JsonShape(v));
         return table.Parse(v.get<std::string>(), std::string(path));
       },
-      [&table](E e) { return Json(std::string(table.Name(e))); });
+      [&table](E e) { return Json(std::string(table.Name(e))); }, omit_default);
 }
 
 template <typename Ref>
@@ -135,12 +136,14 @@ SchemaField OtherField(std::string_view path, std::string_view flag, std::string
 
 template <typename E, size_t N, typename Ref = std::nullptr_t>
 SchemaField EnumField(std::string_view path, std::string_view flag, std::string_view keyword,
-                      const EnumNames<E, N>& table, E default_value, Ref ref = nullptr) {
+                      const EnumNames<E, N>& table, E default_value, Ref ref = nullptr,
+                      bool omit_default = false) {
   SchemaField f = OtherField(path, flag, keyword, FieldKind::kEnum);
   f.choices = table.Choices();
   for (const auto& n : table.names) f.names.emplace_back(n.name);
   f.default_text = std::string(table.Name(default_value));
-  if constexpr (!std::is_same_v<Ref, std::nullptr_t>) f.member = EnumMember(path, table, ref);
+  if constexpr (!std::is_same_v<Ref, std::nullptr_t>)
+    f.member = EnumMember(path, table, ref, omit_default);
   return f;
 }
 
@@ -377,9 +380,51 @@ std::vector<SchemaField> MakeApertureFields() {
   };
 }
 
+// How the aperture is sampled beyond the cameras (render/aperture_sampling.h). Files leave them
+// out at their defaults, so views without them stay as they were.
+std::vector<SchemaField> MakeSamplingFields() {
+  const ViewSampling s;
+  return {
+      With(EnumField("sampling.virtual_cameras", "--virtual-cameras", "virtual_cameras",
+                     kVirtualCameraNames, s.virtual_cameras,
+                     [](View& v) { return &v.sampling.virtual_cameras; }, true),
+           "auto|N|off", "Aperture sampling",
+           "Virtual cameras between the data cameras, N per spacing along each axis (2..8), so "
+           "that a wide aperture blurs instead of showing copies; auto: the plenoptic sampling "
+           "bound for the scene's depth range against the focal surface. Per ray only where "
+           "copies would be more than --max-copy pixels apart; needs the cameras' depth maps "
+           "(--camera-depth) and a grid set"),
+      With(EnumField("sampling.occlusion", "--occlusion", "occlusion", kOcclusionTestNames,
+                     s.occlusion, [](View& v) { return &v.sampling.occlusion; }, true),
+           "auto|on|off", "Aperture sampling",
+           "Leave out (weight 1e-3) the cameras whose depth map says they see something nearer "
+           "than the focal point, renormalised: no occlusion seams in a novel view focused on a "
+           "depth map. auto: on with virtual cameras and a depth-map focus"),
+      With(EnumField("sampling.depth", "--camera-depth", "camera_depth", kCameraDepthSourceNames,
+                     s.depth, [](View& v) { return &v.sampling.depth; }, true),
+           "auto|given|focus", "Aperture sampling",
+           "The cameras' depth maps for virtual cameras and the occlusion test: given (the set's "
+           "depth/ folder, as drlf synth writes it), focus (depth from focus of the centre "
+           "camera, warped to the others) or auto (given when there, else focus)"),
+      With(NumberField("sampling.max_copy_px", "--max-copy", "max_copy_px", kMaxCopySpec,
+                       fmt::format("{:g}", s.max_copy_px),
+                       [](View& v) { return &v.sampling.max_copy_px; }, true),
+           "PX", "Aperture sampling",
+           "The largest distance in pixels between the copies of a defocused point that a ray "
+           "keeps; more virtual cameras where they would be further apart"),
+      With(NumberField("sampling.occlusion_tolerance", "--occlusion-tolerance",
+                       "occlusion_tolerance", kOcclusionToleranceSpec,
+                       fmt::format("{:g}", s.occlusion_tolerance),
+                       [](View& v) { return &v.sampling.occlusion_tolerance; }, true),
+           "F", "Aperture sampling",
+           "How much nearer than the focal point (a fraction of its depth) a camera's depth must "
+           "be to count as an occluder"),
+  };
+}
+
 std::vector<SchemaField> MakeViewFields() {
   std::vector<SchemaField> fields = MakeCameraFields();
-  for (auto make : {MakeFocusFields, MakeApertureFields}) {
+  for (auto make : {MakeFocusFields, MakeApertureFields, MakeSamplingFields}) {
     std::vector<SchemaField> more = make();
     fields.insert(fields.end(), std::make_move_iterator(more.begin()),
                   std::make_move_iterator(more.end()));

@@ -31,8 +31,11 @@ ViewRenderer ViewSession::RendererFor(const View& view) {
   // ray tracer draw a plane set.
   const bool gl =
       view.renderer == ViewRenderer::kGl || view.renderer == ViewRenderer::kGlAccumulate;
-  return std::holds_alternative<FocusPlaneSet>(view.focus) && gl ? ViewRenderer::kCoherent
-                                                                 : view.renderer;
+  // Nor do they sample the aperture beyond the cameras (render/aperture_sampling.h).
+  return (std::holds_alternative<FocusPlaneSet>(view.focus) || SamplingNeedsDepths(view.sampling)) &&
+                 gl
+             ? ViewRenderer::kCoherent
+             : view.renderer;
 }
 
 ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& options) {
@@ -54,6 +57,15 @@ ResolvedView ViewSession::Resolve(const View& view, const ResolveOptions& option
   r.settings.focal = focus_cache_->surface;
   r.focus_description = focus_cache_->description + NBestNote(view.focus);
   r.plane_set = focus_cache_->plane_set;
+  // The cameras' depth maps, loaded or estimated once per source.
+  std::shared_ptr<const CameraDepthMaps> depths;
+  if (SamplingNeedsDepths(view.sampling)) {
+    auto& slot = depth_cache_[view.sampling.depth];
+    if (!slot) slot = ResolveCameraDepths(lf, view.sampling.depth);
+    depths = slot;
+  }
+  r.settings.sampling = ResolveViewSampling(lf, view.sampling, r.camera, r.settings.focal,
+                                            &r.sampling_description, depths);
   return r;
 }
 

@@ -58,6 +58,7 @@ class ViewSession {
     std::shared_ptr<const ScoredPlaneSet> plane_set;
   };
   std::optional<FocusCache> focus_cache_;
+  std::map<CameraDepthSource, std::shared_ptr<const CameraDepthMaps>> depth_cache_;
 };
 
 }  // namespace drlf

@@ -131,6 +131,8 @@ void ValidateView(const View& view) {
   if (a.shape == ApertureShape::kImage && a.image.empty() && !a.filter)
     ThrowParameterError("aperture.image", "an image aperture needs a filter image");
   kDataFocalScaleSpec.Check(view.data_cameras.focal_scale);
+  kOcclusionToleranceSpec.Check(view.sampling.occlusion_tolerance);
+  kMaxCopySpec.Check(view.sampling.max_copy_px);
 }
 
 namespace {
@@ -400,6 +402,8 @@ ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOp
                                       &r.focus_description, &plane_set, options);
   r.focus_description += NBestNote(view.focus);
   if (plane_set) r.plane_set = std::make_shared<const ScoredPlaneSet>(std::move(*plane_set));
+  r.settings.sampling = ResolveViewSampling(lf, view.sampling, r.camera, r.settings.focal,
+                                            &r.sampling_description);
   return r;
 }
 

@@ -106,6 +106,48 @@ struct ViewDataCameras {
   bool operator==(const ViewDataCameras&) const = default;
 };
 
+// How the aperture is sampled beyond the data cameras (render/aperture_sampling.h,
+// docs/sampling.md). Virtual cameras per spacing: off (the thesis' sum), auto (the plenoptic
+// sampling bound for the scene's disparities against the focal surface's, PlenopticDensity), or
+// a number 2..8; per ray the coarsest density that leaves copies at most max_copy_px apart.
+enum class VirtualCameras { kOff = 1, kAuto = 0, k2 = 2, k3, k4, k5, k6, k7, k8 };
+inline constexpr EnumNames<VirtualCameras, 9> kVirtualCameraNames{
+    "virtual cameras",
+    {{{VirtualCameras::kOff, "off"},
+      {VirtualCameras::kAuto, "auto"},
+      {VirtualCameras::k2, "2"},
+      {VirtualCameras::k3, "3"},
+      {VirtualCameras::k4, "4"},
+      {VirtualCameras::k5, "5"},
+      {VirtualCameras::k6, "6"},
+      {VirtualCameras::k7, "7"},
+      {VirtualCameras::k8, "8"}}}};
+// The occlusion test of the samples: auto is on with virtual cameras and a depth-map focus (a
+// novel view on a depth surface), off otherwise (a plane's defocused occluders keep their blur,
+// as a lens shows it).
+enum class OcclusionTest { kAuto, kOn, kOff };
+inline constexpr EnumNames<OcclusionTest, 3> kOcclusionTestNames{
+    "occlusion test",
+    {{{OcclusionTest::kAuto, "auto"}, {OcclusionTest::kOn, "on"}, {OcclusionTest::kOff, "off"}}}};
+// Where the cameras' depth maps come from: given (the set's depth/ folder beside its views, as
+// `drlf synth` writes it), focus (depth from focus of the centre camera, warped to the others),
+// or auto (given when the set has them, else focus).
+enum class CameraDepthSource { kAuto, kGiven, kFocus };
+inline constexpr EnumNames<CameraDepthSource, 3> kCameraDepthSourceNames{
+    "camera depth",
+    {{{CameraDepthSource::kAuto, "auto"},
+      {CameraDepthSource::kGiven, "given"},
+      {CameraDepthSource::kFocus, "focus"}}}};
+
+struct ViewSampling {
+  VirtualCameras virtual_cameras = VirtualCameras::kOff;
+  OcclusionTest occlusion = OcclusionTest::kAuto;
+  CameraDepthSource depth = CameraDepthSource::kAuto;
+  double max_copy_px = ApertureSampling{}.max_copy_px;
+  double occlusion_tolerance = ApertureSampling{}.occlusion_tolerance;
+  bool operator==(const ViewSampling&) const = default;
+};
+
 // Which renderer draws the view (Ch. 7).
 enum class ViewRenderer { kCoherent, kRayTrace, kGl, kGlAccumulate };
 inline constexpr EnumNames<ViewRenderer, 5> kViewRendererNames{
@@ -127,6 +169,7 @@ struct View {
   std::vector<CameraRef> exclude;  // data cameras left out of the reconstruction
   ViewRenderer renderer = ViewRenderer::kCoherent;
   ViewDataCameras data_cameras;
+  ViewSampling sampling;
   // Field by field; images in memory (a map, a filter) compare by identity.
   bool operator==(const View&) const = default;
 };
@@ -159,6 +202,7 @@ struct ResolvedView {
   RenderSettings settings;
   std::string focus_description;     // "plane at depth 40 (disparity 3.2)"
   std::string aperture_description;  // "disc aperture of size 8, renormalize vignetting"
+  std::string sampling_description;  // "4 virtual cameras per spacing (auto) ..."; "" when off
   // For a FocusPlaneSet: the scores it was built from (shared: a session keeps it for its frames).
   std::shared_ptr<const ScoredPlaneSet> plane_set;
 };
@@ -166,6 +210,29 @@ struct ResolvedView {
 struct ResolveOptions {
   bool show_progress = false;  // a progress bar while a plane set is scored
 };
+
+// The aperture sampling of the view for lf, its desired camera and focal surface: the density
+// (auto: PlenopticDensity of the cameras' depth maps against the focal surface's disparities
+// over the frame), the occlusion test and the cameras' depth maps, loaded or estimated only when
+// the sampling is active; *description says what it chose ("" when inactive). InputError for
+// `given` on a set without depth maps (naming the folder looked in) or maps of the wrong size.
+// depths: the maps to use when the caller keeps them (view/session.h), else resolved here.
+ApertureSampling ResolveViewSampling(const LightField& lf, const ViewSampling& sampling,
+                                     const DesiredCamera& camera, const FocalSurface& focal,
+                                     std::string* description,
+                                     std::shared_ptr<const CameraDepthMaps> depths = nullptr);
+// Whether the view's sampling may need the cameras' depth maps (virtual cameras or the occlusion
+// test on): what keeps a frame off the OpenGL renderers.
+bool SamplingNeedsDepths(const ViewSampling& sampling);
+// The cameras' depth maps from `source` (the set's own, or depth from focus of the centre camera
+// warped to the others). InputError for kGiven on a set without them.
+std::shared_ptr<const CameraDepthMaps> ResolveCameraDepths(const LightField& lf,
+                                                           CameraDepthSource source);
+// The cameras' depth maps of a set that has them: depth/<view stem>.pfm or, on a grid,
+// depth/depth_RR_CC.pfm in the folder above each view's own (what `drlf synth` writes); nullopt
+// when the first camera's is not there. InputError naming a file that is missing after the
+// first, unreadable or of the wrong size.
+std::optional<CameraDepthMaps> LoadCameraDepthMaps(const LightField& lf);
 
 // The desired camera of the view for lf. ParameterError for a bad edit or camera reference.
 DesiredCamera ResolveViewCamera(const LightField& lf, const ViewCamera& camera);
