@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "drlf/render/coherent.h"
-#include "drlf/render/render_testing.h"
+#include "drlf/render/per_ray_testing.h"
 #include "drlf/synth/synthetic.h"
 #include "drlf/util/parallel.h"
 
@@ -26,26 +26,11 @@ const SyntheticLightField& Sample() {
   return s;
 }
 
-const LightField& Noise() {
-  static const LightField lf = MakeNoiseLightField(7, 7, 64, 48, 11);
-  return lf;
-}
+const LightField& Noise() { return testing::PerRayNoise(); }
 
-// The desired cameras the tests render from: a data camera's own view (a depth map's lookup), on C
-// between cameras near the grid's edge, and behind C, off centre and rotated (per-pixel aperture
-// centres).
+using testing::DifferentFraction;
 std::vector<std::pair<std::string, DesiredCamera>> Cameras(const LightField& lf) {
-  return {{"data camera", DesiredCamera::OfDataCamera(lf, lf.CentreCamera())},
-          {"off centre on C", testing::OffCentreTestCamera(lf)},
-          {"behind C", testing::GeneralTestCamera(lf)}};
-}
-
-// Fraction of pixels where two one-channel images differ.
-double DifferentFraction(const Image& a, const Image& b) {
-  size_t n = 0;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) n += a.at(x, y, 0) != b.at(x, y, 0);
-  return static_cast<double>(n) / (static_cast<double>(a.width()) * a.height());
+  return testing::PerRayCameras(lf);
 }
 
 void ExpectPerRayMatches(const LightField& lf, const DesiredCamera& cam, const RenderSettings& s,
@@ -64,42 +49,12 @@ void ExpectPerRayMatches(const LightField& lf, const DesiredCamera& cam, const R
   }
 }
 
-// A disparity map over the reference camera's pixels: a slanted, wavy surface between
-// disparities lo and hi (HCI sign), so that neighbouring rays meet different depths.
-Image WavyDisparity(int w, int h, double lo, double hi) {
-  Image d(w, h, 1);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double u = (x + 0.5 * std::sin(0.21 * y)) / w;
-      d.at(x, y, 0) = static_cast<float>(lo + (hi - lo) * std::clamp(u, 0.0, 1.0));
-    }
-  return d;
-}
-
 std::shared_ptr<const DepthMapSurface> DisparityMap(const LightField& lf, double lo, double hi) {
-  const Projection& ref = lf.camera(lf.CentreCamera()).projection;
-  return std::make_shared<const DepthMapSurface>(
-      DepthMapSurface::FromDisparity(lf, ref, WavyDisparity(lf.width(), lf.height(), lo, hi)));
+  return testing::WavyDisparityMap(lf, lo, hi);
 }
-
-// Four planes at the disparities (not at half pixels, which put samples exactly on a view's
-// border, where float and double disagree by design) with score textures over the centre camera
-// that rank them differently across the image (smooth waves of different directions).
 std::shared_ptr<const FocalSurfaceSet> PlaneSet(const LightField& lf,
                                                 const std::vector<double>& disparities) {
-  std::vector<FocalPlane> planes;
-  std::vector<Image> scores;
-  for (size_t k = 0; k < disparities.size(); ++k) {
-    planes.push_back(FocalPlane::AtDisparity(lf, disparities[k]));
-    Image sc(lf.width(), lf.height(), 1);
-    for (int y = 0; y < sc.height(); ++y)
-      for (int x = 0; x < sc.width(); ++x)
-        sc.at(x, y, 0) =
-            static_cast<float>(0.5 + 0.5 * std::sin(0.09 * (k + 1) * x + 0.13 * (4 - k) * y + k));
-    scores.push_back(std::move(sc));
-  }
-  return std::make_shared<const FocalSurfaceSet>(
-      std::move(planes), lf.camera(lf.CentreCamera()).projection, std::move(scores));
+  return testing::WavyPlaneSet(lf, disparities);
 }
 
 TEST(CoherentPerRay, DepthMapMatchesReference) {
@@ -165,11 +120,7 @@ TEST(CoherentPerRay, ShrinkingAndPerPixelAperturesMatchReference) {
     // view's border: ties by design.)
     s = testing::RawSettingsWithoutOneCamera(lf, 0.55, ApertureShape::kDisc, 4.3);
     s.vignetting = Vignetting::kRenormalize;
-    s.aperture_scale = Image(cam.width(), cam.height(), 1);
-    for (int y = 0; y < cam.height(); ++y)
-      for (int x = 0; x < cam.width(); ++x)
-        s.aperture_scale.at(x, y, 0) =
-            x < cam.width() / 3 ? 0.2f : (y < cam.height() / 2 ? 0.7f : 1.3f);
+    s.aperture_scale = testing::RegionApertureScale(cam);
     ExpectPerRayMatches(lf, cam, s, "plane, per-pixel disc, " + name);
     // Both with a plane set.
     s.focal = PlaneSet(lf, {-0.5, 0.25, 0.8, 1.5});

@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
 drlf_add_library(NAME render_gl
-  SRCS gl_context.cc gl_registry.cc gl_shaders.cc gl_renderer.cc
+  SRCS gl_context.cc gl_registry.cc gl_shaders.cc gl_renderer.cc gl_per_ray.cc
   LINK drlf::render PkgConfig::EPOXY)
 drlf_embed_files(TARGET drlf_render_gl HEADER drlf/render/gl/gl_glsl_files.h
   BASE ${CMAKE_CURRENT_SOURCE_DIR} FILES bilerp.glsl aperture.glsl NAMESPACE drlf::gl_glsl)

@@ -11,6 +11,7 @@
 //                    taps), 5 the degenerate bilinear tent, 6 image through GL's filter (a
 //                    constant in GL, one program per shape; a uniform on the page);
 //   APERTURE_FILTER  (GL only) for the image apertures: ap_support and the ap_filter sampler;
+//   APERTURE_PER_RAY (GL only) the aperture's parameters are globals set per ray, not uniforms;
 //   APERTURE_WALK    for WalkCameraList and WalkGrid, which read the cells through
 //     struct Cell;
 //     Cell ListCell(int k);              cell k < n_cells of the camera list;
@@ -22,13 +23,20 @@
 
 // Aperture::Weight's parameters: half the support (1 for the degenerate aperture; the page's
 // subsampled lattice passes its spacing) and the Gaussian's -1 / (2 sigma^2), sigma = delta / 6.
-uniform float ap_half, ap_neg_inv_two_var;
 // An elliptical aperture (Aperture::Elliptical): an offset d is first mapped to the round
 // filter's, (frame_u . d, frame_v . d) (ap_frame's columns), and the walks reach ap_reach
 // (Aperture::reach). ap_elliptical false (a uniform's default): the round filter.
+#ifdef APERTURE_PER_RAY
+// (GL only) An aperture chosen per ray (Section 4.3): the including shader sets these for each
+// ray, from the aperture resized to that ray's size; ap_degenerate: it is the bilinear tent.
+float ap_half, ap_neg_inv_two_var, ap_reach;
+bool ap_elliptical, ap_degenerate;
+#else
+uniform float ap_half, ap_neg_inv_two_var;
 uniform bool ap_elliptical;
-uniform mat2 ap_frame;
 uniform float ap_reach;
+#endif
+uniform mat2 ap_frame;
 
 #ifdef APERTURE_FILTER
 // The image filter (Aperture::ImageWeight): its first channel, linear, as an R32F texture
@@ -60,6 +68,9 @@ float ApertureWeight(vec2 d) {
   float h = ap_half;
   // The box is half-open, [-h, h), like the CPU's.
   if (!(d.x >= -h && d.x < h && d.y >= -h && d.y < h)) return 0.0;
+#ifdef APERTURE_PER_RAY
+  if (ap_degenerate) return (1.0 - abs(d.x)) * (1.0 - abs(d.y));
+#endif
   switch (ap_shape) {
     case 0: return 1.0;
     // The degenerate aperture (5) is bilinear between the nearest cameras: a tent of half-width

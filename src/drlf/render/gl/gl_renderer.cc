@@ -12,6 +12,7 @@
 
 #include "drlf/math/homography.h"
 #include "drlf/render/coherent.h"
+#include "drlf/render/gl/gl_per_ray.h"
 #include "drlf/render/gl/gl_shaders.h"
 #include "drlf/util/error.h"
 
@@ -86,15 +87,16 @@ struct GpuCell {
   std::array<float, 4> h0{}, h1{}, h2{}, st{};
 };
 
-// H as floats, scaled so its largest entry is 1 (a homography is defined up to scale).
-GpuCell MakeCell(const Mat3* H, const Vec2& st, double weight, int layer) {
+// M as floats, scaled so its largest entry is 1 (defined up to scale): a homography H in the
+// left three columns (the fourth 0), or a per-ray frame's [H_i | e_i] (gl_per_ray.h).
+GpuCell MakeCell(const Mat34* M, const Vec2& st, double weight, int layer) {
   GpuCell c;
-  if (H) {
-    const double s = H->cwiseAbs().maxCoeff();
+  if (M) {
+    const double s = M->cwiseAbs().maxCoeff();
     const double k = s > 0 ? 1.0 / s : 1.0;
     std::array<float, 4>* rows[3] = {&c.h0, &c.h1, &c.h2};
     for (int r = 0; r < 3; ++r)
-      for (int j = 0; j < 3; ++j) (*rows[r])[j] = static_cast<float>((*H)(r, j) * k);
+      for (int j = 0; j < 4; ++j) (*rows[r])[j] = static_cast<float>((*M)(r, j) * k);
   }
   c.st = {static_cast<float>(st.x()), static_cast<float>(st.y()), static_cast<float>(weight),
           static_cast<float>(layer)};
@@ -263,21 +265,19 @@ double FilterError(GlViewStorage st, const float* table) {
   return worst;
 }
 
-// The frames the OpenGL renderer draws: one focal plane, one aperture per frame.
+// The frames the OpenGL renderer draws: every focal surface and aperture of RenderSettings (what
+// it cannot draw is refused here, as a ParameterError naming "renderer").
 void CheckFrameSettings(const LightField& lf, const RenderSettings& settings) {
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
-  if (!std::holds_alternative<FocalPlane>(settings.focal))
-    ThrowParameterError(
-        "renderer",
-        "the OpenGL renderer needs a single focal plane: {} not planar, so Section 7.3's "
-        "homographies do not apply",
-        AsSet(settings.focal) ? "a focal surface set is" : "a depth-map focal surface is");
-  if (ChoosesPerRay(settings))
-    ThrowParameterError("renderer",
-                        "the OpenGL renderer draws one aperture per frame: a shrinking or "
-                        "per-pixel aperture needs a CPU renderer");
+  if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
+}
+
+// Whether the frame takes the per-ray single pass (gl_per_ray.h): a focal surface that is not
+// one plane, or an aperture chosen per ray.
+bool PerRayFrameNeeded(const RenderSettings& settings) {
+  return !std::holds_alternative<FocalPlane>(settings.focal) || ChoosesPerRay(settings);
 }
 
 // One frame's cells, as RenderCoherent prepares them: constant weights when the desired camera
@@ -292,27 +292,48 @@ struct FrameCells {
   Mat3 S = Mat3::Identity();  // st from desired pixel (identity when constant)
 };
 
+// per_ray: the cells hold [H_i | e_i] (gl_per_ray.h) instead of the focal plane's homographies;
+// varies: the aperture varies per ray, so no constant weights even on C (the aperture centre is
+// then constant: S maps every pixel to it).
 FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
-                        const RenderSettings& settings, bool accumulate) {
-  const HPlane& plane = std::get<FocalPlane>(settings.focal).plane();
+                        const RenderSettings& settings, bool accumulate, bool per_ray,
+                        bool varies) {
   const Aperture& ap = settings.aperture;
   const int wd = camera.width(), hd = camera.height();
   const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
+  const Mat3& D = camera.projection().world_direction_from_pixel();
+  const Vec4 centre = Homogeneous(camera.projection().centre());
   const auto homography = [&](int i) {
-    return PlaneInducedHomography(lf.camera(i).projection, camera.projection(), plane);
+    Mat34 M = Mat34::Zero();
+    if (per_ray) {
+      const Mat34& P = lf.camera(i).projection.pixel_from_world();
+      M.leftCols<3>() = P.leftCols<3>() * D;
+      M.col(3) = P * centre;
+    } else {
+      M.leftCols<3>() =
+          PlaneInducedHomography(lf.camera(i).projection, camera.projection(),
+                                 std::get<FocalPlane>(settings.focal).plane());
+    }
+    return M;
   };
   FrameCells f;
   std::vector<GpuCell>& cells = f.cells;
   std::vector<std::array<std::array<float, 4>, 4>>& polygons = f.polygons;
-  f.constant = IsOnSurface(lf.surface(), camera.projection().centre());
-  if (!f.constant) f.S = StFromDesiredPixel(camera, lf.surface());
-  const Mat3 pixel_from_st = f.constant ? Mat3::Identity() : Mat3(f.S.inverse());
+  const bool on_c = IsOnSurface(lf.surface(), camera.projection().centre());
+  f.constant = on_c && !varies;
+  if (!on_c) {
+    f.S = StFromDesiredPixel(camera, lf.surface());
+  } else if (varies) {
+    const Vec2 st0 = lf.surface().st_from_world(camera.projection().centre());
+    f.S << 0, 0, st0.x(), 0, 0, st0.y(), 0, 0, 1;
+  }
+  const Mat3 pixel_from_st = on_c ? Mat3::Identity() : Mat3(f.S.inverse());
   const double h = ap.reach();  // the square that holds the (turned) support
   // Polygons a little larger than R_K: the shader decides each pixel with the exact weight.
   const double grow = 1e-4 * (1 + h);
   const auto add_general = [&](int i, const Vec2& st) {
     const bool sampled = i >= 0 && !excluded(i);
-    Mat3 H;
+    Mat34 H;
     if (sampled) H = homography(i);
     cells.push_back(MakeCell(sampled ? &H : nullptr, st, 0.0, sampled ? i : -1));
     if (accumulate)
@@ -323,12 +344,12 @@ FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
     f.mode = gl::kConstantWeights;
     const Vec2 st0 = lf.surface().st_from_world(camera.projection().centre());
     f.norm_const = ForEachApertureCamera(lf, st0, ap, settings.excluded, [&](int i, double w) {
-      const Mat3 H = homography(i);
+      const Mat34 H = homography(i);
       cells.push_back(MakeCell(&H, lf.camera(i).st, w, i));
       if (accumulate) {
         // R_K is the whole image; the view's footprint in it bounds the pixels it reaches.
         const double e = 1e-3;
-        const Mat3 Hinv = H.inverse();
+        const Mat3 Hinv = H.leftCols<3>().inverse();
         polygons.push_back(Hinv.allFinite()
                                ? Polygon(Hinv, Vec2(-0.5 - e, -0.5 - e),
                                          Vec2(lf.width() - 0.5 + e, lf.height() - 0.5 + e), wd, hd)
@@ -379,8 +400,14 @@ struct GlRenderer::State {
   std::array<float, 256> table{};
   int view_w = 0, view_h = 0;
   GLuint acc_fbo = 0, out_fbo = 0;
-  Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F};
+  // out_fbo's second attachment: the per-ray pass's first focal point with samples.
+  Target acc{0, GL_RGBA32F}, norm{0, GL_R32F}, out{0, GL_RGBA32F}, first_focal{0, GL_R32F};
   int width = 0, height = 0;
+  // The per-ray pass's inputs: the last frame's (Render reads its planes and sizes), the
+  // aperture parameters made so far, and their textures.
+  gl::PerRayFrame per_ray;
+  gl::PerRayApertureCache aperture_cache;
+  GLuint rays = 0, ap_table = 0;
 
   State() = default;
   State(const State&) = delete;
@@ -389,8 +416,9 @@ struct GlRenderer::State {
   ~State() {
     for (const auto& [key, p] : programs) glDeleteProgram(p);
     glDeleteProgram(resolve);
-    const GLuint textures[] = {views, filter, acc.texture, norm.texture, out.texture};
-    glDeleteTextures(5, textures);
+    const GLuint textures[] = {views,       filter, acc.texture, norm.texture, out.texture,
+                               first_focal.texture, rays,   ap_table};
+    glDeleteTextures(8, textures);
     const GLuint buffers[] = {cells, corners, cell_block};
     glDeleteBuffers(3, buffers);
     const GLuint fbos[] = {acc_fbo, out_fbo};
@@ -418,6 +446,46 @@ struct GlRenderer::State {
                     "single-pass"));
     return p;
   }
+  GLuint PerRay(gl::SinglePassMode mode, bool in_block, gl::ApertureCode shape, int n_focal) {
+    GLuint& p = programs[2000 + (((n_focal * 3 + mode) * 2 + in_block) * 8 + shape)];
+    if (!p) {
+      p = Init(Link(gl::FullScreenVertexShader(),
+                    gl::PerRayFragmentShader(sampling, mode, shape, in_block ? block_cells : 0,
+                                             n_focal),
+                    "per-ray"));
+      glUseProgram(p);
+      glUniform1i(Loc(p, "rays"), gl::kRaysUnit);
+      glUniform1i(Loc(p, "ap_table"), gl::kApTableUnit);
+      glUseProgram(0);
+    }
+    return p;
+  }
+  // Uploads the per-ray frame's rays and aperture table and binds them.
+  void UploadPerRay() {
+    const gl::PerRayFrame& f = per_ray;
+    if (!rays) glGenTextures(1, &rays);
+    if (!ap_table) glGenTextures(1, &ap_table);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glActiveTexture(GL_TEXTURE0 + gl::kRaysUnit);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, rays);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, f.width, f.height, f.n_focal, 0, GL_RGBA,
+                 GL_FLOAT, f.rays.data());
+    SetFilter(GL_TEXTURE_2D_ARRAY, GL_NEAREST);
+    const int n = static_cast<int>(f.apertures.size());
+    std::vector<float> table(static_cast<size_t>(n) * 8, 0.0f);
+    for (int k = 0; k < n; ++k) {
+      const gl::PerRayAperture& a = f.apertures[k];
+      const float row0[4] = {a.half, a.neg_inv_two_var, a.reach, a.integral};
+      std::copy_n(row0, 4, table.begin() + 4 * k);
+      table[4 * (n + k)] = a.degenerate;
+      table[4 * (n + k) + 1] = a.elliptical;
+    }
+    glActiveTexture(GL_TEXTURE0 + gl::kApTableUnit);
+    glBindTexture(GL_TEXTURE_2D, ap_table);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, n, 2, 0, GL_RGBA, GL_FLOAT, table.data());
+    SetFilter(GL_TEXTURE_2D, GL_NEAREST);
+    CheckGl("uploading the per-ray inputs");
+  }
   GLuint Accumulate(bool constant_weight, gl::ApertureCode shape) {
     GLuint& p = programs[1000 + constant_weight * 8 + shape];
     if (!p)
@@ -434,6 +502,7 @@ struct GlRenderer::State {
     acc.Resize(w, h);
     norm.Resize(w, h);
     out.Resize(w, h);
+    first_focal.Resize(w, h);
     glBindFramebuffer(GL_FRAMEBUFFER, acc_fbo);
     glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, acc.texture, 0);
     glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, norm.texture, 0);
@@ -443,8 +512,9 @@ struct GlRenderer::State {
       throw GlError("OpenGL: the RGBA32F + R32F accumulation framebuffer is incomplete");
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
     glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, out.texture, 0);
+    glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, first_focal.texture, 0);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw GlError("OpenGL: the RGBA32F output framebuffer is incomplete");
+      throw GlError("OpenGL: the RGBA32F + R32F output framebuffer is incomplete");
     CheckGl("render targets");
   }
 
@@ -469,9 +539,11 @@ struct GlRenderer::State {
 
   // The aperture's code in the shaders, with the filter image of an image aperture uploaded
   // (filters are small: on every frame that uses one) and bound to kFilterUnit.
-  gl::ApertureCode BindAperture(const Aperture& ap) {
+  // per_ray: the shape as it is where it is not degenerate (the per-ray pass takes the bilinear
+  // tent per ray, from its aperture table).
+  gl::ApertureCode BindAperture(const Aperture& ap, bool per_ray) {
     gl::ApertureCode shape = gl::kApBilinear;
-    if (!ap.degenerate()) switch (ap.shape()) {
+    if (!ap.degenerate() || per_ray) switch (ap.shape()) {
         case ApertureShape::kBox: shape = gl::kApBox; break;
         case ApertureShape::kTent: shape = gl::kApTent; break;
         case ApertureShape::kGaussian: shape = gl::kApGaussian; break;
@@ -495,8 +567,10 @@ struct GlRenderer::State {
     return shape;
   }
 
-  // The single pass: one full-screen triangle into out_fbo (program in use).
-  void DrawSinglePass(GLuint program, const LightField& lf, const FrameCells& f, int renormalize) {
+  // The single pass: one full-screen triangle into out_fbo (program in use); per_ray: also into
+  // its second attachment.
+  void DrawSinglePass(GLuint program, const LightField& lf, const FrameCells& f, int renormalize,
+                      bool per_ray) {
     glUniform1i(Loc(program, "n_cells"), static_cast<int>(f.cells.size()));
     glUniform1f(Loc(program, "norm_const"), static_cast<float>(f.norm_const));
     glUniform1i(Loc(program, "renormalize"), renormalize);
@@ -517,6 +591,8 @@ struct GlRenderer::State {
       glUniformMatrix2fv(Loc(program, "grid_from_st"), 1, GL_FALSE, grid_from_st);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    const GLenum targets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(per_ray ? 2 : 1, targets);
     glDisable(GL_BLEND);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
@@ -559,6 +635,7 @@ struct GlRenderer::State {
     glActiveTexture(GL_TEXTURE0 + gl::kNormUnit);
     glBindTexture(GL_TEXTURE_2D, norm.texture);
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
+    glDrawBuffers(1, targets);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
 };
@@ -697,6 +774,10 @@ GlRenderer::GlRenderer(const LightField& lf, GlViewStorage storage)
 GlRenderer::~GlRenderer() = default;
 
 GlViewStorage GlRenderer::storage() const { return state_->storage; }
+
+GlMethod GlRenderer::MethodFor(const RenderSettings& settings, GlMethod method) {
+  return PerRayFrameNeeded(settings) ? GlMethod::kSinglePass : method;
+}
 const std::string& GlRenderer::storage_note() const { return state_->storage_note; }
 
 uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
@@ -704,18 +785,23 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   State& s = *state_;
   const LightField& lf = *lf_;
   CheckFrameSettings(lf, settings);
-  const bool accumulate = method == GlMethod::kAccumulate;
-  const FrameCells f = PrepareCells(lf, camera, settings, accumulate);
+  const bool per_ray = PerRayFrameNeeded(settings);
+  const bool accumulate = MethodFor(settings, method) == GlMethod::kAccumulate;
+  if (per_ray) gl::PreparePerRay(lf, camera, settings, &s.aperture_cache, &s.per_ray);
+  const FrameCells f =
+      PrepareCells(lf, camera, settings, accumulate, per_ray, per_ray && s.per_ray.varies);
   const int wd = camera.width(), hd = camera.height();
 
   s.ResizeTargets(wd, hd);
   const bool in_block = s.UploadCells(f.cells, accumulate);
+  if (per_ray) s.UploadPerRay();
   glActiveTexture(GL_TEXTURE0 + gl::kViewsUnit);
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
   const Aperture& ap = settings.aperture;
-  const gl::ApertureCode code = s.BindAperture(ap);
-  const GLuint program =
-      accumulate ? s.Accumulate(f.constant, code) : s.Single(f.mode, in_block, code);
+  const gl::ApertureCode code = s.BindAperture(ap, per_ray);
+  const GLuint program = accumulate ? s.Accumulate(f.constant, code)
+                         : per_ray  ? s.PerRay(f.mode, in_block, code, s.per_ray.n_focal)
+                                    : s.Single(f.mode, in_block, code);
   glUseProgram(program);
   // Aperture::Weight's parameters (aperture.glsl).
   const double sigma = ap.size() / 6.0;
@@ -736,7 +822,7 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   if (!accumulate)
-    s.DrawSinglePass(program, lf, f, renormalize);
+    s.DrawSinglePass(program, lf, f, renormalize, per_ray);
   else
     s.DrawAccumulated(program, f, renormalize, wd, hd);
   glBindVertexArray(0);
@@ -762,9 +848,27 @@ RenderOutput GlRenderer::Render(const DesiredCamera& camera, const RenderSetting
   float* color = out.color.data<float>();
   float* weight = out.weight.data<float>();
   // GL's row 0 is image row 0 (pixel centres at gl_FragCoord - 0.5), so rows copy straight.
-  for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p) {
+  const size_t npx = static_cast<size_t>(w) * h;
+  for (size_t p = 0; p < npx; ++p) {
     for (int c = 0; c < 3; ++c) color[3 * p + c] = rgba[4 * p + c];
     weight[p] = rgba[4 * p + 3];
+  }
+  if (!ChoosesPerRay(settings)) return out;
+  // RenderPerRay's outputs: the plane of the first focal point that found samples, and the
+  // aperture size of each ray.
+  const gl::PerRayFrame& f = state_->per_ray;
+  std::vector<float> first(npx);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, first.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  CheckGl("reading the frame's focal surfaces back");
+  out.surface_index = Image(w, h, 1);
+  out.aperture_size = Image(w, h, 1);
+  float* index = out.surface_index.data<float>();
+  std::copy(f.size.begin(), f.size.end(), out.aperture_size.data<float>());
+  for (size_t p = 0; p < npx; ++p) {
+    const int j = static_cast<int>(first[p]);
+    index[p] = j >= 0 && j < f.n_focal ? (f.set ? f.plane[j * npx + p] : 0) : -1;
   }
   return out;
 }

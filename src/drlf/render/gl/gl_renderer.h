@@ -9,12 +9,16 @@
 //    or by the lattice normaliser (raw vignetting); or
 //  - kSinglePass: one full-screen pass whose fragment shader intersects each pixel's ray with C
 //    and F and loops over the cameras of its aperture, mirroring ReconstructRay.
+// Focal surfaces that are not one plane (depth and disparity maps, Section 4.3's scored plane
+// sets with n-best blending) and apertures chosen per ray (shrink at the edge, aperture_scale)
+// take the single pass with per-pixel inputs: the CPU finds each ray's focal point(s) (as a
+// parallax along the ray), blend weights and aperture size once, in double precision, as
+// RenderPerRay does (gl_per_ray.h), and the shader reconstructs and blends (docs/gl.md).
 // Both sample the views with GL's bilinear filter (GL_LINEAR) from a linear-light texture when
 // this driver's filter is exact enough (GlViewStorage, probed at construction), else fetch texels
 // and interpolate in float in the shader, and mirror Aperture::Weight and Image::Bilerp 1:1 in
 // GLSL (gl_shaders.cc), so they match RenderRayTraced to float precision (docs/gl.md states the
 // tolerance).
-// Planar focal surfaces only: depth-map focal surfaces throw InputError.
 
 #include <cstdint>
 #include <memory>
@@ -65,8 +69,9 @@ class GlRenderer {
   const std::string& storage_note() const;
 
   // Renders one frame of the desired camera like RenderRayTraced (same cameras, weights,
-  // normalisation, border rule) and reads it back. InputError for a depth-map focal surface;
-  // std::invalid_argument for an excluded mask of the wrong size.
+  // normalisation, border rule, and where the settings choose per ray its surface_index and
+  // aperture_size) and reads it back. std::invalid_argument for an excluded mask or an
+  // aperture_scale of the wrong size, or n_best < 1.
   RenderOutput Render(const DesiredCamera& camera, const RenderSettings& settings,
                       GlMethod method) const;
   // The same without the read-back: returns the name of an RGBA32F texture (rgb: linear colour,
@@ -74,6 +79,10 @@ class GlRenderer {
   // of GL's window coordinates is image row 0. For the interactive viewer.
   uint32_t RenderToTexture(const DesiredCamera& camera, const RenderSettings& settings,
                            GlMethod method) const;
+  // The method a frame takes: kAccumulate draws one focal plane and one aperture per frame (a
+  // homography per camera polygon), so frames that are not planar or choose per ray take
+  // kSinglePass whichever is asked.
+  static GlMethod MethodFor(const RenderSettings& settings, GlMethod method);
 
  private:
   struct State;

@@ -14,6 +14,7 @@
 
 #include "drlf/lightfield/loaders.h"
 #include "drlf/render/aperture_testing.h"
+#include "drlf/render/per_ray_testing.h"
 #include "drlf/render/render_testing.h"
 #include "drlf/testing/testing.h"
 
@@ -61,6 +62,30 @@ void ExpectMatchesReference(const LightField& lf, const DesiredCamera& cam, cons
   for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate})
     testing::ExpectWithinTolerance(gl.Render(cam, s, m), ref, kMinPsnr,
                                    std::string(what) + ", " + ToString(m));
+}
+
+// The per-ray pass (focal points and aperture sizes from the CPU, gl_per_ray.h) against the
+// reference's RenderPerRay: float against double as for the planar passes; issue 29 asks for 60 dB.
+constexpr double kMinPerRayPsnr = 100.0;
+
+// Renders with both methods (the accumulation takes the single pass for these frames) and checks
+// each against the reference, with the same plane and aperture size per ray where the settings
+// choose per ray.
+void ExpectPerRayMatchesReference(const LightField& lf, const DesiredCamera& cam,
+                                  const RenderSettings& s, const std::string& what) {
+  SCOPED_TRACE(what);
+  const RenderOutput ref = RenderRayTraced(lf, cam, s);
+  ASSERT_NO_FATAL_FAILURE(testing::ExpectMostlyCovered(ref));
+  const GlRenderer gl(lf);
+  for (GlMethod m : {GlMethod::kSinglePass, GlMethod::kAccumulate}) {
+    EXPECT_EQ(GlRenderer::MethodFor(s, m), GlMethod::kSinglePass);
+    const RenderOutput out = gl.Render(cam, s, m);
+    testing::ExpectWithinTolerance(out, ref, kMinPerRayPsnr, what + ", " + ToString(m));
+    ASSERT_EQ(out.surface_index.empty(), ref.surface_index.empty());
+    if (ref.surface_index.empty()) continue;
+    EXPECT_EQ(testing::DifferentFraction(out.surface_index, ref.surface_index), 0.0);
+    EXPECT_EQ(testing::DifferentFraction(out.aperture_size, ref.aperture_size), 0.0);
+  }
 }
 
 using testing::GeneralTestCamera;
@@ -215,8 +240,139 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   const SyntheticLightField& smp = Sample();
   const int ref = lf.CentreCamera();
   s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
-  EXPECT_THROW(r->Render(lf, cam, s), InputError);
+  // A depth map renders (the per-ray pass) through the interface too.
+  testing::ExpectWithinTolerance(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s),
+                                 kMinPerRayPsnr, "MakeGlRenderer, depth map");
+  s.n_best = 0;
+  EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
+  s.n_best = 1;
+  s.aperture_scale = Image(3, 3, 1);
+  EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
   Context()->MakeCurrent();
+}
+
+TEST(GlPerRay, DepthMapsMatchReference) {
+  DRLF_REQUIRE_GL();
+  const SyntheticLightField& smp = Sample();
+  const LightField& lf = smp.lf;
+  const int ref = lf.CentreCamera();
+  RenderSettings s;
+  s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
+  for (const auto& [name, cam] : testing::PerRayCameras(lf)) {
+    s.aperture = Aperture(ApertureShape::kTent, 3);
+    ExpectPerRayMatchesReference(lf, cam, s, "sample, depth map, tent 3, " + name);
+    s.aperture = Aperture(ApertureShape::kDisc, 5.8);
+    ExpectPerRayMatchesReference(lf, cam, s, "sample, depth map, disc 5.8, " + name);
+  }
+  // Noise views focused on a disparity map (Box 4.6: boxes of integer width have cameras exactly
+  // on their edge at these desired cameras, where float and double disagree by design).
+  const LightField& noise = testing::PerRayNoise();
+  s.focal = testing::WavyDisparityMap(noise, -0.5, 1.5);
+  for (const auto& [name, cam] : testing::PerRayCameras(noise)) {
+    s.aperture = Aperture(ApertureShape::kBox, 4.6);
+    s.vignetting = Vignetting::kRenormalize;
+    ExpectPerRayMatchesReference(noise, cam, s, "noise, disparity map, box 4.6, " + name);
+    s.aperture = Aperture(ApertureShape::kGaussian, 5).Elliptical(0.6, 30);
+    s.vignetting = Vignetting::kRaw;
+    ExpectPerRayMatchesReference(noise, cam, s, "noise, disparity map, turned Gaussian, raw, " + name);
+  }
+}
+
+TEST(GlPerRay, PlaneSetsWithOneAndTwoBestMatchReference) {
+  DRLF_REQUIRE_GL();
+  for (const LightField* lf : {&Sample().lf, &testing::PerRayNoise()}) {
+    const bool noise = lf != &Sample().lf;
+    RenderSettings s;
+    s.focal = noise ? testing::WavyPlaneSet(*lf, {-0.5, 0.25, 0.8, 1.5})
+                    : testing::WavyPlaneSet(*lf, {2.1, 3.4, 4.7, 6.3});
+    s.aperture = Aperture(ApertureShape::kDisc, 4.2);
+    for (int n_best : {1, 2, 4}) {
+      s.n_best = n_best;
+      for (const auto& [name, cam] : testing::PerRayCameras(*lf))
+        ExpectPerRayMatchesReference(
+            *lf, cam, s,
+            fmt::format("{}, plane set, n_best {}, {}", noise ? "noise" : "sample", n_best, name));
+    }
+  }
+}
+
+TEST(GlPerRay, ShrinkingAndPerPixelAperturesMatchReference) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = testing::PerRayNoise();
+  for (const auto& [name, cam] : testing::PerRayCameras(lf)) {
+    // (Tent 8: at the centre camera of the 7x7 grid it shrinks to 7.)
+    RenderSettings s = PlaneSettings(lf, 0.6, ApertureShape::kTent, 8);
+    s.shrink_aperture = true;
+    ExpectPerRayMatchesReference(lf, cam, s, "plane, shrink at edge, tent 8, " + name);
+    // Per-region apertures: degenerate (bilinear), 0.7 and 1.3 times a disc of 4.3, with a camera
+    // left out.
+    s = testing::RawSettingsWithoutOneCamera(lf, 0.55, ApertureShape::kDisc, 4.3);
+    s.vignetting = Vignetting::kRenormalize;
+    s.aperture_scale = testing::RegionApertureScale(cam);
+    ExpectPerRayMatchesReference(lf, cam, s, "plane, per-pixel disc, " + name);
+    // Both with a plane set, and with a disparity map and raw vignetting.
+    s.focal = testing::WavyPlaneSet(lf, {-0.5, 0.25, 0.8, 1.5});
+    s.shrink_aperture = true;
+    s.n_best = 2;
+    ExpectPerRayMatchesReference(lf, cam, s, "plane set, shrink and per-pixel disc, " + name);
+    s.focal = testing::WavyDisparityMap(lf, -0.5, 1.5);
+    s.aperture = Aperture(ApertureShape::kGaussian, 5.3);
+    s.vignetting = Vignetting::kRaw;
+    ExpectPerRayMatchesReference(lf, cam, s, "disparity map, shrink and per-pixel Gaussian, " + name);
+  }
+}
+
+// Off a lattice (every camera tried per pixel, normalised by each resized aperture's integral)
+// and with an image aperture (kept at its size per ray), on a depth map.
+TEST(GlPerRay, UnstructuredCamerasAndImageAperturesMatchReference) {
+  DRLF_REQUIRE_GL();
+  const SyntheticLightField& smp = Sample();
+  std::vector<DataCamera> cams = smp.lf.cameras();
+  for (auto& c : cams) c.grid.reset();
+  const LightField lf(std::move(cams), std::nullopt, smp.lf.surface());
+  const int ref = lf.CentreCamera();
+  RenderSettings s;
+  s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
+  s.aperture = Aperture(ApertureShape::kDisc, 4.4);
+  const DesiredCamera cam = GeneralTestCamera(lf);
+  ExpectPerRayMatchesReference(lf, cam, s, "unstructured, depth map, disc 4.4");
+  s.shrink_aperture = true;
+  s.aperture_scale = testing::RegionApertureScale(cam);
+  ExpectPerRayMatchesReference(lf, cam, s, "unstructured, depth map, per-pixel disc");
+  Image filter(5, 5, 1);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) filter.at(x, y, 0) = 1.0f + x * (4 - y);
+  s.aperture = Aperture::FromImage(filter, 4);
+  s.shrink_aperture = false;
+  s.aperture_scale = Image();
+  ExpectPerRayMatchesReference(smp.lf, GeneralTestCamera(smp.lf), s, "depth map, image aperture");
+}
+
+// Per-ray frames between planar ones and of other sizes: each frame's own inputs, and the
+// aperture sizes made once are reused, not mixed up between base apertures.
+TEST(GlPerRay, FramesAreIndependent) {
+  DRLF_REQUIRE_GL();
+  const LightField& lf = testing::PerRayNoise();
+  const GlRenderer gl(lf);
+  const DesiredCamera cam = GeneralTestCamera(lf);
+  RenderSettings s = PlaneSettings(lf, 0.6, ApertureShape::kDisc, 5.1);
+  s.focal = testing::WavyPlaneSet(lf, {-0.5, 0.25, 0.8, 1.5});
+  s.n_best = 2;
+  s.shrink_aperture = true;
+  const RenderOutput a = gl.Render(cam, s, GlMethod::kSinglePass);
+  RenderSettings other = PlaneSettings(lf, 0.3, ApertureShape::kTent, 4.7);
+  other.shrink_aperture = true;
+  DesiredCameraEdit e;
+  e.size = std::pair{40, 30};
+  gl.Render(MakeDesiredCamera(lf, cam, e), other, GlMethod::kSinglePass);
+  gl.Render(cam, PlaneSettings(lf, 0.3, ApertureShape::kTent, 4.7), GlMethod::kAccumulate);
+  const RenderOutput b = gl.Render(cam, s, GlMethod::kSinglePass);
+  for (const auto& [x, y] : {std::pair{&a.color, &b.color},
+                             {&a.weight, &b.weight},
+                             {&a.surface_index, &b.surface_index},
+                             {&a.aperture_size, &b.aperture_size}})
+    EXPECT_EQ(0, std::memcmp(x->raw(), y->raw(), x->size_bytes()));
+  testing::ExpectWithinTolerance(b, RenderRayTraced(lf, cam, s), kMinPerRayPsnr, "after others");
 }
 
 // Every storage the driver can hold keeps the tolerance when kAuto picks it; kExact and kFloat

@@ -59,12 +59,24 @@ bool Bilerp(int layer, vec2 uv, out vec3 rgb) {
 }
 #endif
 
+#ifdef PER_RAY
+// The focal point on the ray through p as its parallax (gl_per_ray.h): cell c's view sees it at
+// H_i p + q e_i, h0..h2 holding H_i's rows in xyz and e_i in w. Set per focal point.
+float focal_q = 0.0;
+bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
+  vec4 pq = vec4(p, focal_q);
+  vec3 h = vec3(dot(c.h0, pq), dot(c.h1, pq), dot(c.h2, pq));
+  if (h.z == 0.0) return false;
+  return Bilerp(int(c.st.w), h.xy / h.z, rgb);
+}
+#else
 // The sample of cell c's view for desired pixel p = (x, y, 1): M(C->D) p, projected.
 bool SampleCell(Cell c, vec3 p, out vec3 rgb) {
   vec3 h = vec3(dot(c.h0.xyz, p), dot(c.h1.xyz, p), dot(c.h2.xyz, p));
   if (h.z == 0.0) return false;
   return Bilerp(int(c.st.w), h.xy / h.z, rgb);
 }
+#endif
 
 // Which Aperture::Weight the shared aperture text evaluates (aperture.glsl).
 const int ap_shape = AP_SHAPE;  // gl::ApertureCode, compiled in (one program per shape)
@@ -101,15 +113,16 @@ void main() {
 )glsl";
 }
 
-std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
-                                     int uniform_cells) {
-  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk (aperture.glsl). The mode
-  // is compiled in: llvmpipe runs every side of a branch on a uniform, so one program per mode is
-  // faster.
-  const std::string defines = "#define APERTURE_WALK\n#define MODE " +
-                              std::to_string(static_cast<int>(mode)) + "\n#define UNIFORM_CELLS " +
-                              std::to_string(uniform_cells) + "\n";
-  const std::string hooks = R"glsl(
+namespace {
+
+// What the single-pass shaders' walks need: the mode and where the cells come from.
+std::string WalkDefines(SinglePassMode mode, int uniform_cells) {
+  return "#define APERTURE_WALK\n#define MODE " + std::to_string(static_cast<int>(mode)) +
+         "\n#define UNIFORM_CELLS " + std::to_string(uniform_cells) + "\n";
+}
+
+// What aperture.glsl's walks read the cells through.
+constexpr const char* kWalkHooks = R"glsl(
 #if UNIFORM_CELLS > 0
 // The cells as a uniform block: llvmpipe reads a uniform block at a loop index once for all the
 // pixels it shades together, where it reads the storage buffer pixel by pixel.
@@ -130,22 +143,18 @@ Cell GridCell(int k, vec2 lattice) {
 vec2 CellSt(Cell c) { return c.st.xy; }
 bool HasCamera(Cell c) { return c.st.w >= 0.0; }
 )glsl";
-  return Fragment(views, shape, R"glsl(
+
+// The start of the single-pass shaders' bodies (after aperture.glsl).
+constexpr const char* kReconstruct = R"glsl(
 const int mode = MODE;  // gl::SinglePassMode
 uniform float norm_const;  // kConstantWeights, kCameraList: the normaliser
 uniform int renormalize;
-out vec4 result;
 
-void main() {
-  vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
-  result = vec4(0.0);
-  vec3 acc = vec3(0.0);
-  float used = 0.0, norm = norm_const;
-  vec2 st0 = vec2(0.0);
-  if (mode != 0 && !ApertureCentre(p, st0)) return;
-  if (mode == 2) {
-    norm = WalkGrid(p, st0, acc, used);
-  } else if (mode == 0) {
+// One reconstruction (ReconstructRay after its intersections) at desired pixel p with aperture
+// centre st0: the walk of the mode into acc and used; returns the normaliser.
+float Reconstruct(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
+  if (mode == 2) return WalkGrid(p, st0, acc, used);
+  if (mode == 0) {
     // Constant weights: no aperture function per pixel (a loop of its own, so that llvmpipe
     // does not evaluate both sides of a select).
     vec3 rgb;
@@ -160,11 +169,91 @@ void main() {
   } else {
     WalkCameraList(p, st0, acc, used);
   }
+  return norm_const;
+}
+)glsl";
+
+}  // namespace
+
+std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                     int uniform_cells) {
+  // ReconstructRay per pixel, with ForEachApertureCamera's lattice walk (aperture.glsl). The mode
+  // is compiled in: llvmpipe runs every side of a branch on a uniform, so one program per mode is
+  // faster.
+  return Fragment(views, shape, kReconstruct + std::string(R"glsl(
+out vec4 result;
+
+void main() {
+  vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
+  result = vec4(0.0);
+  vec3 acc = vec3(0.0);
+  float used = 0.0;
+  vec2 st0 = vec2(0.0);
+  if (mode != 0 && !ApertureCentre(p, st0)) return;
+  float norm = Reconstruct(p, st0, acc, used);
   if (!(used > 0.0) || !(norm > 0.0)) return;
   result = vec4(acc / (renormalize != 0 ? used : norm), used / norm);
 }
-)glsl",
-                  defines, hooks);
+)glsl"),
+                  WalkDefines(mode, uniform_cells), kWalkHooks);
+}
+
+std::string PerRayFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                 int uniform_cells, int n_focal) {
+  // RenderPerRay per pixel: each ray's focal points (as parallaxes, with their blend weights) and
+  // its aperture size come from the CPU (gl_per_ray.h); Section 4.1's reconstruction with each
+  // focal point, normalised, then blended by the scores.
+  const std::string defines = WalkDefines(mode, uniform_cells) +
+                              "#define PER_RAY\n#define APERTURE_PER_RAY\n#define N_FOCAL " +
+                              std::to_string(n_focal) + "\n";
+  return Fragment(views, shape, kReconstruct + std::string(R"glsl(
+// Layer j: focal point j of the pixel's ray (q: its parallax; blend: its weight, 0 where there is
+// none; in layer 0, the entry of ap_table of the ray's aperture, < 0 where the ray misses C).
+uniform sampler2DArray rays;
+// Entry k: texel (k, 0) = (half width, -1 / (2 sigma^2), reach, integral); (k, 1).x degenerate,
+// .y elliptical.
+uniform sampler2D ap_table;
+layout(location = 0) out vec4 result;
+layout(location = 1) out float first_focal;  // the first focal point with samples, -1: none
+
+void main() {
+  ivec2 q = ivec2(gl_FragCoord.xy);
+  vec3 p = vec3(gl_FragCoord.xy - 0.5, 1.0);
+  result = vec4(0.0);
+  first_focal = -1.0;
+  vec4 r0 = texelFetch(rays, ivec3(q, 0), 0);
+  if (r0.z < 0.0) return;
+  ivec2 entry = ivec2(int(r0.z), 0);
+  vec4 t0 = texelFetch(ap_table, entry, 0), t1 = texelFetch(ap_table, entry + ivec2(0, 1), 0);
+  ap_half = t0.x;
+  ap_neg_inv_two_var = t0.y;
+  ap_reach = t0.z;
+  ap_degenerate = t1.x > 0.5;
+  ap_elliptical = t1.y > 0.5;
+  vec2 st0 = vec2(0.0);
+  if (mode != 0 && !ApertureCentre(p, st0)) return;
+  vec3 total = vec3(0.0);
+  float blend_sum = 0.0, coverage = 0.0;
+  for (int j = 0; j < N_FOCAL; ++j) {
+    vec4 rj = j == 0 ? r0 : texelFetch(rays, ivec3(q, j), 0);
+    if (!(rj.y > 0.0)) continue;
+    focal_q = rj.x;
+    vec3 acc = vec3(0.0);
+    float used = 0.0;
+    float norm = Reconstruct(p, st0, acc, used);
+    if (mode == 1) norm = t0.w;  // off a lattice: the resized aperture's integral
+    if (!(used > 0.0) || !(norm > 0.0)) continue;
+    float wj = N_FOCAL > 1 ? rj.y : 1.0;
+    total += wj * (acc / (renormalize != 0 ? used : norm));
+    coverage += wj * (used / norm);
+    blend_sum += wj;
+    if (first_focal < 0.0) first_focal = float(j);
+  }
+  if (!(blend_sum > 0.0)) return;
+  result = vec4(total / blend_sum, coverage / blend_sum);
+}
+)glsl"),
+                  defines, kWalkHooks);
 }
 
 std::string AccumulateVertexShader() {

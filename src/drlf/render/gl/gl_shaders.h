@@ -12,7 +12,8 @@ namespace drlf::gl {
 // Binding points and attachment layout shared by the shaders and gl_renderer.cc.
 constexpr int kCellsBinding = 0;    // SSBO: struct Cell { vec4 h0, h1, h2, st; }
 constexpr int kCornersBinding = 1;  // SSBO: vec4 corners[4 * cells] (homogeneous desired pixels)
-constexpr int kViewsUnit = 0, kFilterUnit = 1, kAccUnit = 2, kNormUnit = 3;
+constexpr int kViewsUnit = 0, kFilterUnit = 1, kAccUnit = 2, kNormUnit = 3, kRaysUnit = 4,
+              kApTableUnit = 5;
 
 // Values of the ap_shape uniform.
 enum ApertureCode {
@@ -42,6 +43,11 @@ std::string FullScreenVertexShader();
 // kCellsBinding (much faster on llvmpipe), 0: from the Cells storage buffer.
 std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
                                      int uniform_cells);
+// The single pass for frames that choose per ray (gl_per_ray.h): the cells hold H_i and e_i,
+// each pixel's n_focal focal points and its aperture come from the rays and ap_table textures,
+// and a second output (location 1) is the first focal point that found samples.
+std::string PerRayFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
+                                 int uniform_cells, int n_focal);
 std::string AccumulateVertexShader();
 // constant_weight: every fragment of a cell has the cell's weight (st.z); otherwise the aperture
 // function per pixel.
