@@ -380,11 +380,18 @@ bool App::RenderGl(double scale) {
       gl_lf_ = model_.lf.get();
       gl_session_.emplace(model_.lf);
     }
+    // A plane set is scored here once per set (the session keeps it while the desired camera
+    // moves); depth and disparity maps and plane sets take the GL single pass (per-ray inputs).
     const ResolvedView r = gl_session_->Resolve(model_.ViewOfFrame(scale));
     if (scale == 1) focal_ = std::make_shared<const FocalSurface>(r.settings.focal);
-    const GlMethod method = model_.view.renderer == ViewRenderer::kGlAccumulate
-                                ? GlMethod::kAccumulate
-                                : GlMethod::kSinglePass;
+    if (r.plane_set != scores_.scores) {
+      scores_.Update(r.plane_set);
+      if (scores_.scores && model_.focus_mode == FocusMode::kPlaneSet)
+        SetStatus("multi-focal: " + scores_.scores->Describe());
+    }
+    const GlMethod method = GlRenderer::MethodFor(
+        r.settings, model_.view.renderer == ViewRenderer::kGlAccumulate ? GlMethod::kAccumulate
+                                                                        : GlMethod::kSinglePass);
     const GLuint texture = gl_->RenderToTexture(r.camera, r.settings, method);
     // RenderToTexture leaves its own framebuffer, viewport and program bound.
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -301,6 +301,30 @@ TEST_F(ViewerTest, MultiFocalModeRendersTheScoredPlaneSetAsDrlfRenderDoes) {
   EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
 }
 
+// The gl renderer draws a plane set itself (its per-ray pass, docs/gl.md): no switch to coherent,
+// the scores shown, the frame what `drlf render` draws.
+TEST_F(ViewerTest, TheGlRendererDrawsAPlaneSetItself) {
+  Write("actions.json", R"([{"wait": "exact"}, {"key": "M"}, {"wait": "exact"}, {"key": "N"},
+                            {"drag": [[100, 100], [130, 110]]}, {"wait": "exact"}])");
+  const CommandResult r = Viewer(
+      "sample --size 320x240 --no-ui --renderer gl --script actions.json "
+      "--screenshot shot.png --save-view view.json --save-status status.json --exit");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json status = ReadJson("status.json");
+  EXPECT_EQ(status["error"], false) << status.dump(2);
+  EXPECT_EQ(status["renderer"], "gl") << status.dump(2);
+  EXPECT_EQ(status["focus_type"], "plane_set");
+  EXPECT_EQ(status["score_planes"], 4);
+  const View v = ReadViewFile(dir_.path() / "view.json");
+  ASSERT_NE(std::get_if<FocusPlaneSet>(&v.focus), nullptr);
+  EXPECT_EQ(std::get<FocusPlaneSet>(v.focus).n_best, 2);
+  const CommandResult ref =
+      RunCommand(dir_.path(), DRLF_CLI_BINARY,
+                 "render -q sample --view view.json --renderer coherent -o ref.png");
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  EXPECT_GT(FilePsnr(dir_.path() / "shot.png", dir_.path() / "ref.png"), 50.0);
+}
+
 TEST_F(ViewerTest, DepthFromFocusAndADroppedMapFocusAsDrlfDepthAndDrlfRenderDo) {
   // J: depth from focus at the centre camera, then focus on that map; saving the view writes the
   // map beside it.
