@@ -110,6 +110,7 @@ void PreparePerRay(const LightField& lf, const DesiredCamera& camera,
   });
   // The table holds the sizes the frame uses, in order; pixels get their entry's position.
   f->apertures.clear();
+  f->one_size.reset();
   if (!f->varies) {
     f->apertures.push_back(Parameters(settings.aperture));
     return;
@@ -124,7 +125,9 @@ void PreparePerRay(const LightField& lf, const DesiredCamera& camera,
     }
     position[k] = static_cast<float>(f->apertures.size());
     f->apertures.push_back(cache->entries[k]);
+    if (f->apertures.size() == 1) f->one_size = apertures.For((k + 1) * PerRayApertures::kQuantum);
   }
+  if (f->apertures.size() != 1) f->one_size.reset();
   ParallelFor(0, h, [&](int64_t y) {
     for (size_t p = static_cast<size_t>(y) * w, end = p + w; p < end; ++p) {
       float& k = f->rays[4 * p + 2];

@@ -12,6 +12,7 @@
 // the coherent renderer's per-ray path uses too).
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "drlf/render/render.h"
@@ -40,6 +41,9 @@ struct PerRayFrame {
   std::vector<float> size;
   // The aperture table: entry k for the table index k.
   std::vector<PerRayAperture> apertures;
+  // Where sizes vary but every ray of the frame took the same one (a shrinking aperture seen
+  // from C): the aperture of that size.
+  std::optional<Aperture> one_size;
 };
 
 struct PerRayApertureCache {

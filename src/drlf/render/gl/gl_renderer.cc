@@ -292,13 +292,13 @@ struct FrameCells {
   Mat3 S = Mat3::Identity();  // st from desired pixel (identity when constant)
 };
 
+// ap: the frame's aperture (the settings', or the one size a per-ray frame's rays all take);
 // per_ray: the cells hold [H_i | e_i] (gl_per_ray.h) instead of the focal plane's homographies;
 // varies: the aperture varies per ray, so no constant weights even on C (the aperture centre is
 // then constant: S maps every pixel to it).
 FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
-                        const RenderSettings& settings, bool accumulate, bool per_ray,
-                        bool varies) {
-  const Aperture& ap = settings.aperture;
+                        const RenderSettings& settings, const Aperture& ap, bool accumulate,
+                        bool per_ray, bool varies) {
   const int wd = camera.width(), hd = camera.height();
   const auto excluded = [&](int i) { return !settings.excluded.empty() && settings.excluded[i]; };
   const Mat3& D = camera.projection().world_direction_from_pixel();
@@ -408,6 +408,7 @@ struct GlRenderer::State {
   gl::PerRayFrame per_ray;
   gl::PerRayApertureCache aperture_cache;
   GLuint rays = 0, ap_table = 0;
+  std::array<int, 3> rays_size{};  // the rays texture's width, height and layers
 
   State() = default;
   State(const State&) = delete;
@@ -446,12 +447,14 @@ struct GlRenderer::State {
                     "single-pass"));
     return p;
   }
-  GLuint PerRay(gl::SinglePassMode mode, bool in_block, gl::ApertureCode shape, int n_focal) {
-    GLuint& p = programs[2000 + (((n_focal * 3 + mode) * 2 + in_block) * 8 + shape)];
+  GLuint PerRay(gl::SinglePassMode mode, bool in_block, gl::ApertureCode shape, int n_focal,
+                bool first_focal) {
+    GLuint& p =
+        programs[2000 + ((((n_focal * 2 + first_focal) * 3 + mode) * 2 + in_block) * 8 + shape)];
     if (!p) {
       p = Init(Link(gl::FullScreenVertexShader(),
                     gl::PerRayFragmentShader(sampling, mode, shape, in_block ? block_cells : 0,
-                                             n_focal),
+                                             n_focal, first_focal),
                     "per-ray"));
       glUseProgram(p);
       glUniform1i(Loc(p, "rays"), gl::kRaysUnit);
@@ -468,9 +471,15 @@ struct GlRenderer::State {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glActiveTexture(GL_TEXTURE0 + gl::kRaysUnit);
     glBindTexture(GL_TEXTURE_2D_ARRAY, rays);
-    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, f.width, f.height, f.n_focal, 0, GL_RGBA,
-                 GL_FLOAT, f.rays.data());
-    SetFilter(GL_TEXTURE_2D_ARRAY, GL_NEAREST);
+    // The storage is kept while the frame's size and focal points stay the same.
+    if (rays_size != std::array<int, 3>{f.width, f.height, f.n_focal}) {
+      glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, f.width, f.height, f.n_focal, 0, GL_RGBA,
+                   GL_FLOAT, nullptr);
+      SetFilter(GL_TEXTURE_2D_ARRAY, GL_NEAREST);
+      rays_size = {f.width, f.height, f.n_focal};
+    }
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, f.width, f.height, f.n_focal, GL_RGBA,
+                    GL_FLOAT, f.rays.data());
     const int n = static_cast<int>(f.apertures.size());
     std::vector<float> table(static_cast<size_t>(n) * 8, 0.0f);
     for (int k = 0; k < n; ++k) {
@@ -567,10 +576,10 @@ struct GlRenderer::State {
     return shape;
   }
 
-  // The single pass: one full-screen triangle into out_fbo (program in use); per_ray: also into
-  // its second attachment.
+  // The single pass: one full-screen triangle into out_fbo (program in use); first_focal: also
+  // into its second attachment.
   void DrawSinglePass(GLuint program, const LightField& lf, const FrameCells& f, int renormalize,
-                      bool per_ray) {
+                      bool first_focal) {
     glUniform1i(Loc(program, "n_cells"), static_cast<int>(f.cells.size()));
     glUniform1f(Loc(program, "norm_const"), static_cast<float>(f.norm_const));
     glUniform1i(Loc(program, "renormalize"), renormalize);
@@ -592,7 +601,7 @@ struct GlRenderer::State {
     }
     glBindFramebuffer(GL_FRAMEBUFFER, out_fbo);
     const GLenum targets[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glDrawBuffers(per_ray ? 2 : 1, targets);
+    glDrawBuffers(first_focal ? 2 : 1, targets);
     glDisable(GL_BLEND);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
@@ -788,8 +797,12 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   const bool per_ray = PerRayFrameNeeded(settings);
   const bool accumulate = MethodFor(settings, method) == GlMethod::kAccumulate;
   if (per_ray) gl::PreparePerRay(lf, camera, settings, &s.aperture_cache, &s.per_ray);
-  const FrameCells f =
-      PrepareCells(lf, camera, settings, accumulate, per_ray, per_ray && s.per_ray.varies);
+  // A frame whose rays all take one aperture size (a shrinking aperture seen from C) is drawn
+  // with that aperture, as a planar frame is: constant weights on C.
+  const bool one_size = per_ray && s.per_ray.one_size.has_value();
+  const FrameCells f = PrepareCells(lf, camera, settings,
+                                    one_size ? *s.per_ray.one_size : settings.aperture, accumulate,
+                                    per_ray, per_ray && s.per_ray.varies && !one_size);
   const int wd = camera.width(), hd = camera.height();
 
   s.ResizeTargets(wd, hd);
@@ -800,7 +813,8 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   const Aperture& ap = settings.aperture;
   const gl::ApertureCode code = s.BindAperture(ap, per_ray);
   const GLuint program = accumulate ? s.Accumulate(f.constant, code)
-                         : per_ray  ? s.PerRay(f.mode, in_block, code, s.per_ray.n_focal)
+                         : per_ray  ? s.PerRay(f.mode, in_block, code, s.per_ray.n_focal,
+                                              ChoosesPerRay(settings))
                                     : s.Single(f.mode, in_block, code);
   glUseProgram(program);
   // Aperture::Weight's parameters (aperture.glsl).
@@ -822,7 +836,7 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   if (!accumulate)
-    s.DrawSinglePass(program, lf, f, renormalize, per_ray);
+    s.DrawSinglePass(program, lf, f, renormalize, per_ray && ChoosesPerRay(settings));
   else
     s.DrawAccumulated(program, f, renormalize, wd, hd);
   glBindVertexArray(0);

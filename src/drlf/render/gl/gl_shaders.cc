@@ -142,6 +142,28 @@ Cell GridCell(int k, vec2 lattice) {
 }
 vec2 CellSt(Cell c) { return c.st.xy; }
 bool HasCamera(Cell c) { return c.st.w >= 0.0; }
+
+#ifdef PER_RAY
+// Each focal point's sums (focal_on: the pixel has it; focal_qs: its parallax).
+vec3 focal_acc[N_FOCAL];
+float focal_used[N_FOCAL], focal_qs[N_FOCAL];
+bool focal_on[N_FOCAL];
+#if N_FOCAL > 1
+// One walk for every focal point: each cell under the aperture is sampled once per focal point,
+// with the weight found once (the walk's own acc and used stay unused).
+#define APERTURE_ADD_SAMPLE
+void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used) {
+  vec3 rgb;
+  for (int j = 0; j < N_FOCAL; ++j) {
+    focal_q = focal_qs[j];
+    if (focal_on[j] && SampleCell(c, p, rgb)) {
+      focal_acc[j] += w * rgb;
+      focal_used[j] += w;
+    }
+  }
+}
+#endif
+#endif
 )glsl";
 
 // The start of the single-pass shaders' bodies (after aperture.glsl).
@@ -157,14 +179,10 @@ float Reconstruct(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
   if (mode == 0) {
     // Constant weights: no aperture function per pixel (a loop of its own, so that llvmpipe
     // does not evaluate both sides of a select).
-    vec3 rgb;
     for (int k = 0; k < n_cells; ++k) {
       Cell cell = GetCell(k);
       float w = cell.st.z;
-      if (w > 0.0 && SampleCell(cell, p, rgb)) {
-        acc += w * rgb;
-        used += w;
-      }
+      if (w > 0.0) AddSample(cell, p, w, acc, used);
     }
   } else {
     WalkCameraList(p, st0, acc, used);
@@ -199,13 +217,14 @@ void main() {
 }
 
 std::string PerRayFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
-                                 int uniform_cells, int n_focal) {
+                                 int uniform_cells, int n_focal, bool first_focal) {
   // RenderPerRay per pixel: each ray's focal points (as parallaxes, with their blend weights) and
   // its aperture size come from the CPU (gl_per_ray.h); Section 4.1's reconstruction with each
   // focal point, normalised, then blended by the scores.
   const std::string defines = WalkDefines(mode, uniform_cells) +
                               "#define PER_RAY\n#define APERTURE_PER_RAY\n#define N_FOCAL " +
-                              std::to_string(n_focal) + "\n";
+                              std::to_string(n_focal) + "\n#define FIRST_FOCAL " +
+                              (first_focal ? "1" : "0") + "\n";
   return Fragment(views, shape, kReconstruct + std::string(R"glsl(
 // Layer j: focal point j of the pixel's ray (q: its parallax; blend: its weight, 0 where there is
 // none; in layer 0, the entry of ap_table of the ray's aperture, < 0 where the ray misses C).
@@ -214,7 +233,11 @@ uniform sampler2DArray rays;
 // .y elliptical.
 uniform sampler2D ap_table;
 layout(location = 0) out vec4 result;
+#if FIRST_FOCAL
 layout(location = 1) out float first_focal;  // the first focal point with samples, -1: none
+#else
+float first_focal;
+#endif
 
 void main() {
   ivec2 q = ivec2(gl_FragCoord.xy);
@@ -232,20 +255,35 @@ void main() {
   ap_elliptical = t1.y > 0.5;
   vec2 st0 = vec2(0.0);
   if (mode != 0 && !ApertureCentre(p, st0)) return;
+  float blend[N_FOCAL];
+  bool any = false;
+  for (int j = 0; j < N_FOCAL; ++j) {
+    vec4 rj = j == 0 ? r0 : texelFetch(rays, ivec3(q, j), 0);
+    focal_on[j] = rj.y > 0.0;
+    focal_qs[j] = rj.x;
+    blend[j] = rj.y;
+    focal_acc[j] = vec3(0.0);
+    focal_used[j] = 0.0;
+    any = any || focal_on[j];
+  }
+  if (!any) return;
+  vec3 acc = vec3(0.0);
+  float used = 0.0;
+  focal_q = focal_qs[0];
+  float norm = Reconstruct(p, st0, acc, used);
+#if N_FOCAL == 1
+  focal_acc[0] = acc;
+  focal_used[0] = used;
+#endif
+  if (mode == 1) norm = t0.w;  // off a lattice: the resized aperture's integral
   vec3 total = vec3(0.0);
   float blend_sum = 0.0, coverage = 0.0;
   for (int j = 0; j < N_FOCAL; ++j) {
-    vec4 rj = j == 0 ? r0 : texelFetch(rays, ivec3(q, j), 0);
-    if (!(rj.y > 0.0)) continue;
-    focal_q = rj.x;
-    vec3 acc = vec3(0.0);
-    float used = 0.0;
-    float norm = Reconstruct(p, st0, acc, used);
-    if (mode == 1) norm = t0.w;  // off a lattice: the resized aperture's integral
-    if (!(used > 0.0) || !(norm > 0.0)) continue;
-    float wj = N_FOCAL > 1 ? rj.y : 1.0;
-    total += wj * (acc / (renormalize != 0 ? used : norm));
-    coverage += wj * (used / norm);
+    float u = focal_used[j];
+    if (!focal_on[j] || !(u > 0.0) || !(norm > 0.0)) continue;
+    float wj = N_FOCAL > 1 ? blend[j] : 1.0;
+    total += wj * (focal_acc[j] / (renormalize != 0 ? u : norm));
+    coverage += wj * (u / norm);
     blend_sum += wj;
     if (first_focal < 0.0) first_focal = float(j);
   }

@@ -44,10 +44,10 @@ std::string FullScreenVertexShader();
 std::string SinglePassFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
                                      int uniform_cells);
 // The single pass for frames that choose per ray (gl_per_ray.h): the cells hold H_i and e_i,
-// each pixel's n_focal focal points and its aperture come from the rays and ap_table textures,
-// and a second output (location 1) is the first focal point that found samples.
+// each pixel's n_focal focal points and its aperture come from the rays and ap_table textures;
+// first_focal: a second output (location 1), the first focal point that found samples.
 std::string PerRayFragmentShader(ViewSampling views, SinglePassMode mode, ApertureCode shape,
-                                 int uniform_cells, int n_focal);
+                                 int uniform_cells, int n_focal, bool first_focal);
 std::string AccumulateVertexShader();
 // constant_weight: every fragment of a cell has the cell's weight (st.z); otherwise the aperture
 // function per pixel.
