@@ -519,21 +519,26 @@ const std::string& GlProbe() {
 
 TEST_F(CliTest, GlRenderMatchesTheRayTracerWithinOneCode) {
   DRLF_REQUIRE_GL_CLI();
-  // On the camera plane with a disc (single pass), and the general case (behind C, rotated, tent,
-  // raw vignetting) with the accumulation method.
-  const std::pair<const char*, const char*> cases[2] = {
+  // On the camera plane with a disc (single pass), the general case (behind C, rotated, tent,
+  // raw vignetting) with the accumulation method, and a depth map (the single pass's per-ray
+  // inputs, whichever method is named).
+  const std::pair<const char*, const char*> cases[3] = {
       {"gl", "--focus-depth 40 --aperture disc --aperture-size 3"},
       {"gl-accum",
        "--focus-depth 30 --position 0.3,-0.2,-4 --rotate 3,-2,1 --aperture tent --aperture-size 3 "
-       "--vignetting raw"}};
-  for (const auto& [gl, flags] : cases) {
+       "--vignetting raw"},
+      {"gl-accum",
+       "--focus-depthmap tiny/depth/depth_01_02.pfm --depthmap-camera 1,2 --position 0.3,-0.2,-4 "
+       "--aperture disc --aperture-size 3"}};
+  for (int k = 0; k < 3; ++k) {
+    const auto& [gl, flags] = cases[k];
     for (const char* r : {"raytrace", gl}) {
       const Result res =
-          Run(fmt::format("-q render tiny -o gl_{}_{}.png {} --renderer {}", gl, r, flags, r));
+          Run(fmt::format("-q render tiny -o gl_{}_{}.png {} --renderer {}", k, r, flags, r));
       ASSERT_EQ(res.status, 0) << res.err;
     }
-    EXPECT_LE(MaxCodeDifference(Path(fmt::format("gl_{}_raytrace.png", gl)),
-                                Path(fmt::format("gl_{}_{}.png", gl, gl))),
+    EXPECT_LE(MaxCodeDifference(Path(fmt::format("gl_{}_raytrace.png", k)),
+                                Path(fmt::format("gl_{}_{}.png", k, gl))),
               1)
         << flags << " --renderer " << gl;
   }
@@ -563,14 +568,6 @@ TEST_F(CliTest, GlSweepAndBenchRunOnOneContext) {
 
 TEST_F(CliTest, GlBadInputGivesOneLineErrors) {
   DRLF_REQUIRE_GL_CLI();
-  // A depth-map focal surface is not planar: the GL renderer refuses it and names the flag.
-  const Result dm =
-      Run("-q render tiny -o gl_dm.png --renderer gl --focus-depthmap tiny/depth/depth_01_02.pfm "
-          "--depthmap-camera 1,2");
-  EXPECT_EQ(dm.status, 1);
-  EXPECT_NE(dm.err.find("--renderer gl"), std::string::npos) << dm.err;
-  EXPECT_EQ(CountLines(dm.err), 1) << dm.err;
-  EXPECT_FALSE(fs::exists(Path("gl_dm.png")));
   const Result bad = Run("render tiny -o gl_bad.png --renderer gl-fast");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("gl-accum"), std::string::npos) << bad.err;

@@ -61,8 +61,8 @@ inline std::shared_ptr<const DepthMapSurface> WavyDisparityMap(const LightField&
 // Planes at the disparities (not at half pixels, which put samples exactly on a view's border,
 // where float and double disagree by design) with score textures over the centre camera that rank
 // them differently across the image (smooth waves of different directions).
-inline std::shared_ptr<const FocalSurfaceSet> WavyPlaneSet(
-    const LightField& lf, const std::vector<double>& disparities) {
+inline std::shared_ptr<const FocalSurfaceSet> WavyPlaneSet(const LightField& lf,
+                                                           const std::vector<double>& disparities) {
   std::vector<FocalPlane> planes;
   std::vector<Image> scores;
   for (size_t k = 0; k < disparities.size(); ++k) {

@@ -71,8 +71,9 @@ void PreparePerRay(const LightField& lf, const DesiredCamera& camera,
   f->size.assign(npx, 0.0f);
   // Sizes step by kQuantum when they vary: index k is size (k + 1) kQuantum (PerRayApertures::For).
   const size_t steps =
-      f->varies ? static_cast<size_t>(std::ceil(apertures.max_size() / PerRayApertures::kQuantum)) + 1
-                : 1;
+      f->varies
+          ? static_cast<size_t>(std::ceil(apertures.max_size() / PerRayApertures::kQuantum)) + 1
+          : 1;
   auto used = std::make_unique<std::atomic<uint8_t>[]>(steps);
   ParallelFor(0, h, [&](int64_t yy) {
     const int y = static_cast<int>(yy);
@@ -88,15 +89,15 @@ void PreparePerRay(const LightField& lf, const DesiredCamera& camera,
       f->size[p] = static_cast<float>(size);
       size_t k = 0;
       if (f->varies)
-        k = static_cast<size_t>(std::clamp<long>(
-            std::lround(size / PerRayApertures::kQuantum) - 1, 0, static_cast<long>(steps) - 1));
+        k = static_cast<size_t>(std::clamp<long>(std::lround(size / PerRayApertures::kQuantum) - 1,
+                                                 0, static_cast<long>(steps) - 1));
       used[k].store(1, std::memory_order_relaxed);
       ray0[2] = static_cast<float>(k);
       if (set) set->Rank(ray, n_focal, &ranked);
       for (int j = 0; j < n_focal; ++j) {
         if (ranked[j].first < 0) break;
-        const auto X = set ? set->plane(ranked[j].second).Intersect(ray)
-                           : Intersect(settings.focal, ray);
+        const auto X =
+            set ? set->plane(ranked[j].second).Intersect(ray) : Intersect(settings.focal, ray);
         if (!X) continue;
         const auto q = RayParallax(ray, *X);
         if (!q) continue;

@@ -310,9 +310,8 @@ FrameCells PrepareCells(const LightField& lf, const DesiredCamera& camera,
       M.leftCols<3>() = P.leftCols<3>() * D;
       M.col(3) = P * centre;
     } else {
-      M.leftCols<3>() =
-          PlaneInducedHomography(lf.camera(i).projection, camera.projection(),
-                                 std::get<FocalPlane>(settings.focal).plane());
+      M.leftCols<3>() = PlaneInducedHomography(lf.camera(i).projection, camera.projection(),
+                                               std::get<FocalPlane>(settings.focal).plane());
     }
     return M;
   };
@@ -417,8 +416,8 @@ struct GlRenderer::State {
   ~State() {
     for (const auto& [key, p] : programs) glDeleteProgram(p);
     glDeleteProgram(resolve);
-    const GLuint textures[] = {views,       filter, acc.texture, norm.texture, out.texture,
-                               first_focal.texture, rays,   ap_table};
+    const GLuint textures[] = {
+        views, filter, acc.texture, norm.texture, out.texture, first_focal.texture, rays, ap_table};
     glDeleteTextures(8, textures);
     const GLuint buffers[] = {cells, corners, cell_block};
     glDeleteBuffers(3, buffers);
@@ -800,9 +799,9 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   // A frame whose rays all take one aperture size (a shrinking aperture seen from C) is drawn
   // with that aperture, as a planar frame is: constant weights on C.
   const bool one_size = per_ray && s.per_ray.one_size.has_value();
-  const FrameCells f = PrepareCells(lf, camera, settings,
-                                    one_size ? *s.per_ray.one_size : settings.aperture, accumulate,
-                                    per_ray, per_ray && s.per_ray.varies && !one_size);
+  const FrameCells f =
+      PrepareCells(lf, camera, settings, one_size ? *s.per_ray.one_size : settings.aperture,
+                   accumulate, per_ray, per_ray && s.per_ray.varies && !one_size);
   const int wd = camera.width(), hd = camera.height();
 
   s.ResizeTargets(wd, hd);
@@ -812,10 +811,10 @@ uint32_t GlRenderer::RenderToTexture(const DesiredCamera& camera, const RenderSe
   glBindTexture(GL_TEXTURE_2D_ARRAY, s.views);
   const Aperture& ap = settings.aperture;
   const gl::ApertureCode code = s.BindAperture(ap, per_ray);
-  const GLuint program = accumulate ? s.Accumulate(f.constant, code)
-                         : per_ray  ? s.PerRay(f.mode, in_block, code, s.per_ray.n_focal,
-                                              ChoosesPerRay(settings))
-                                    : s.Single(f.mode, in_block, code);
+  const GLuint program =
+      accumulate ? s.Accumulate(f.constant, code)
+      : per_ray  ? s.PerRay(f.mode, in_block, code, s.per_ray.n_focal, ChoosesPerRay(settings))
+                 : s.Single(f.mode, in_block, code);
   glUseProgram(program);
   // Aperture::Weight's parameters (aperture.glsl).
   const double sigma = ap.size() / 6.0;

@@ -241,8 +241,8 @@ TEST(GlRenderer, RendererInterfaceAndBadInput) {
   const int ref = lf.CentreCamera();
   s.focal = std::make_shared<const DepthMapSurface>(lf.camera(ref).projection, smp.depth[ref]);
   // A depth map renders (the per-ray pass) through the interface too.
-  testing::ExpectWithinTolerance(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s),
-                                 kMinPerRayPsnr, "MakeGlRenderer, depth map");
+  testing::ExpectWithinTolerance(r->Render(lf, cam, s), RenderRayTraced(lf, cam, s), kMinPerRayPsnr,
+                                 "MakeGlRenderer, depth map");
   s.n_best = 0;
   EXPECT_THROW(r->Render(lf, cam, s), std::invalid_argument);
   s.n_best = 1;
@@ -274,7 +274,8 @@ TEST(GlPerRay, DepthMapsMatchReference) {
     ExpectPerRayMatchesReference(noise, cam, s, "noise, disparity map, box 4.6, " + name);
     s.aperture = Aperture(ApertureShape::kGaussian, 5).Elliptical(0.6, 30);
     s.vignetting = Vignetting::kRaw;
-    ExpectPerRayMatchesReference(noise, cam, s, "noise, disparity map, turned Gaussian, raw, " + name);
+    ExpectPerRayMatchesReference(noise, cam, s,
+                                 "noise, disparity map, turned Gaussian, raw, " + name);
   }
 }
 
@@ -318,7 +319,8 @@ TEST(GlPerRay, ShrinkingAndPerPixelAperturesMatchReference) {
     s.focal = testing::WavyDisparityMap(lf, -0.5, 1.5);
     s.aperture = Aperture(ApertureShape::kGaussian, 5.3);
     s.vignetting = Vignetting::kRaw;
-    ExpectPerRayMatchesReference(lf, cam, s, "disparity map, shrink and per-pixel Gaussian, " + name);
+    ExpectPerRayMatchesReference(lf, cam, s,
+                                 "disparity map, shrink and per-pixel Gaussian, " + name);
   }
 }
 
