@@ -20,7 +20,8 @@
 //     vec2 CellSt(Cell c);               where the cell sits on C;
 //     bool HasCamera(Cell c);            whether it holds a camera to sample;
 //     bool SampleCell(Cell c, vec3 p, out vec3 rgb);  its view at desired pixel p (x, y, 1);
-//   APERTURE_ADD_SAMPLE (GL only) the including shader defines the walks' AddSample itself.
+//   APERTURE_ADD_SAMPLE (GL only) the walks add each sample through the including shader's
+//     void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used).
 
 // Aperture::Weight's parameters: half the support (1 for the degenerate aperture; the page's
 // subsampled lattice passes its spacing) and the Gaussian's -1 / (2 sigma^2), sigma = delta / 6.
@@ -106,24 +107,21 @@ uniform vec2 grid_origin;   // st of grid (0, 0)
 uniform mat2 st_from_grid;  // columns: st per column step, per row step
 uniform mat2 grid_from_st;
 
-#ifndef APERTURE_ADD_SAMPLE
-// Adds cell c's sample at p with weight w to acc (w rgb) and used (w), where its view has one.
-void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used) {
-  vec3 rgb;
-  if (SampleCell(c, p, rgb)) {
-    acc += w * rgb;
-    used += w;
-  }
-}
-#endif
-
 // Every cell of the list, weighted by the aperture centred at st0, added to acc (w rgb) and used
 // (w); the normaliser is the caller's (the kernel's integral).
 void WalkCameraList(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
+  vec3 rgb;
   for (int k = 0; k < n_cells; ++k) {
     Cell cell = ListCell(k);
     float w = ApertureWeight(CellSt(cell) - st0);
+#ifdef APERTURE_ADD_SAMPLE
     if (w > 0.0) AddSample(cell, p, w, acc, used);
+#else
+    if (w > 0.0 && SampleCell(cell, p, rgb)) {
+      acc += w * rgb;
+      used += w;
+    }
+#endif
   }
 }
 
@@ -140,6 +138,7 @@ float WalkGrid(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
   vec2 lo = min(min(c00, c10), min(c01, c11)), hi = max(max(c00, c10), max(c01, c11));
   int col0 = int(floor(lo.x)) - 1, col1 = int(ceil(hi.x)) + 1;
   int row0 = int(floor(lo.y)) - 1, row1 = int(ceil(hi.y)) + 1;
+  vec3 rgb;
   for (int r = row0; r <= row1; ++r)
     for (int c = col0; c <= col1; ++c) {
       bool on_grid = c >= 0 && r >= 0 && c < grid_cols_rows.x && r < grid_cols_rows.y;
@@ -147,7 +146,14 @@ float WalkGrid(vec3 p, vec2 st0, inout vec3 acc, inout float used) {
                            grid_origin + st_from_grid * vec2(c, r));
       float w = ApertureWeight(CellSt(cell) - st0);
       norm += w;
+#ifdef APERTURE_ADD_SAMPLE
       if (w > 0.0 && HasCamera(cell)) AddSample(cell, p, w, acc, used);
+#else
+      if (w > 0.0 && HasCamera(cell) && SampleCell(cell, p, rgb)) {
+        acc += w * rgb;
+        used += w;
+      }
+#endif
     }
   return norm;
 }

@@ -148,10 +148,12 @@ bool HasCamera(Cell c) { return c.st.w >= 0.0; }
 vec3 focal_acc[N_FOCAL];
 float focal_used[N_FOCAL], focal_qs[N_FOCAL];
 bool focal_on[N_FOCAL];
-#if N_FOCAL > 1
+#endif
+// How the walks (aperture.glsl) add each cell's sample.
+#define APERTURE_ADD_SAMPLE
+#if defined(PER_RAY) && N_FOCAL > 1
 // One walk for every focal point: each cell under the aperture is sampled once per focal point,
 // with the weight found once (the walk's own acc and used stay unused).
-#define APERTURE_ADD_SAMPLE
 void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used) {
   vec3 rgb;
   for (int j = 0; j < N_FOCAL; ++j) {
@@ -162,7 +164,15 @@ void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used) {
     }
   }
 }
-#endif
+#else
+// Adds cell c's sample at p with weight w to acc (w rgb) and used (w), where its view has one.
+void AddSample(Cell c, vec3 p, float w, inout vec3 acc, inout float used) {
+  vec3 rgb;
+  if (SampleCell(c, p, rgb)) {
+    acc += w * rgb;
+    used += w;
+  }
+}
 #endif
 )glsl";
 
