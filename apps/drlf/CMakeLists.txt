@@ -23,6 +23,7 @@ add_executable(drlf
   evaluate_depth.cc
   autofocus.cc
   radiance.cc
+  ghosting.cc
   epi.cc
   fourier.cc
   spectrum.cc
@@ -50,6 +51,7 @@ endfunction()
 if(DRLF_BUILD_TESTS)
   drlf_add_cli_test(drlf_cli_test cli_test.cc drlf::render_gl)
   drlf_add_cli_test(drlf_focus_cli_test focus_cli_test.cc)
+  drlf_add_cli_test(drlf_ghosting_cli_test ghosting_cli_test.cc)
   drlf_add_cli_test(drlf_rayspace_cli_test rayspace_cli_test.cc)
   drlf_add_cli_test(drlf_integral_cli_test integral_cli_test.cc)
   drlf_add_cli_test(drlf_capture_cli_test capture_cli_test.cc drlf::capture drlf::synth)

@@ -62,6 +62,7 @@ Command AddDepthCommand(CLI::App& parent);
 Command AddEvaluateDepthCommand(CLI::App& parent);
 Command AddAutofocusCommand(CLI::App& parent);
 Command AddRadianceCommand(CLI::App& parent);
+Command AddGhostingCommand(CLI::App& parent);
 Command AddEpiCommand(CLI::App& parent);
 Command AddFourierCommand(CLI::App& parent);
 Command AddSpectrumCommand(CLI::App& parent);

@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
       AddEvaluateDepthCommand(app),
       AddAutofocusCommand(app),
       AddRadianceCommand(app),
+      AddGhostingCommand(app),
       // Ray space (Ch. 5, 6, App. A).
       AddEpiCommand(app),
       AddFourierCommand(app),

@@ -353,6 +353,9 @@ class LightField:
               refine: bool = ..., p1: float = ..., p2: float = ..., focus_cue: float = ...,
               focus_radius: int = ..., deviation_window: int = ...,
               median_keep: float = ...) -> dict[str, Any]: ...
+    def ghosting(self, view: View | _PathLike | None = ..., *,
+                 disparity_map: npt.ArrayLike | None = ..., threshold: float = ...,
+                 **kwargs: Any) -> dict[str, Any]: ...
     def autofocus(self, view: View | _PathLike | None = ..., *,
                   depths: tuple[float, float, int] | None = ...,
                   disparities: tuple[float, float, int] | None = ...,

@@ -8,6 +8,7 @@
 #include "common.h"
 #include "drlf/analysis/autofocus.h"
 #include "drlf/analysis/depth_from_focus.h"
+#include "drlf/analysis/ghosting.h"
 #include "drlf/analysis/multifocal.h"
 #include "drlf/lightfield/focus_range.h"
 #include "view_binding.h"
@@ -345,6 +346,55 @@ squash_function. Returns {'depths', 'disparities', 'score' (planes, H, W), 'desc
 render with such a set, pass focus_planes=(near, far, count), squash_to=... to render().)");
 }
 
+// The ghosting measure of a rendered view (analysis/ghosting.h), as `drlf ghosting` measures it.
+void BindGhosting(LightFieldClass& lf_class) {
+  lf_class.def(
+      "ghosting",
+      [](const PyLightField& l, const py::object& view, const py::object& disparity_map,
+         double threshold, const py::kwargs& kw) {
+        const LightField& lf = *l.lf;
+        GhostingOptions g;
+        g.threshold = threshold;
+        ValidateGhostingOptions(g);
+        std::optional<Image> disparity;
+        if (!disparity_map.is_none())
+          disparity = FloatImageFromArray(disparity_map, "disparity_map", 1);
+        const View v = ViewForLightField(ViewFromKeywords(l, view, kw), lf);
+        struct Measured {
+          GhostingResult r;
+          Image image;
+          int view = 0;
+        };
+        Measured m = RunInterruptible([&] {
+          ResolvedView resolved;
+          RenderOutput out = RenderView(lf, v, &resolved);
+          const auto scene =
+              GhostingSceneSurface(lf, resolved.camera, disparity ? &*disparity : nullptr);
+          const Image d = CopyDisplacements(lf, resolved.camera, resolved.settings.focal, scene);
+          return Measured{MeasureGhosting(out.color, d, g), std::move(out.color),
+                          NearestDataCamera(lf, resolved.camera)};
+        });
+        py::dict result;
+        result["energy"] = m.r.energy;
+        result["fraction"] = m.r.fraction;
+        result["pixels"] = m.r.pixels;
+        result["map"] = TakeImage(std::move(m.r.map));
+        result["image"] = TakeImage(std::move(m.image), false);
+        result["view"] = m.view;
+        return result;
+      },
+      py::arg("view") = py::none(), py::kw_only(), py::arg("disparity_map") = py::none(),
+      py::arg("threshold") = GhostingOptions().threshold,
+      R"(Renders a view (lf.render's view and keywords) and measures its ghosts, as drlf ghosting:
+the energy of the repeated copies a sparse aperture leaves (docs/focus.md, "Ghosts").
+Returns {'energy': G in [0, 1] (0: a smooth blur, 1/2: an edge's copies), 'fraction' of the
+pixels measured, 'pixels', 'map' (H, W) float32 (NaN where not measured; its mean over the
+measured pixels is G), 'image' the render (H, W, 3), 'view' the data camera whose disparities
+give the scene}. disparity_map: that camera's disparity (H, W) in pixels per camera spacing (HCI
+sign); default its depth from focus. threshold: measure pixels whose copies lie at least this many
+pixels apart per camera spacing.)");
+}
+
 }  // namespace
 
 void BindAnalysis(py::module_& m) {
@@ -352,6 +402,7 @@ void BindAnalysis(py::module_& m) {
   BindDepth(m, lf_class);
   BindFocus(lf_class);
   BindScores(lf_class);
+  BindGhosting(lf_class);
 }
 
 }  // namespace drlf::python
