@@ -54,19 +54,27 @@ void RunGhosting(GhostingCommandOptions& opt) {
                          std::make_shared<const LightField>(opt.view.Load(opt.input, opt.loader)));
   const LightField& lf = session.light_field();
   const ResolvedView view = session.Resolve();
-  DRLF_LOG_INFO("focus: {}", view.focus_description);
-  DRLF_LOG_INFO("aperture: {}", view.aperture_description);
   const int nearest = NearestDataCamera(lf, view.camera);
   const std::string scene = disparity ? "disparity map " + opt.disparity_map
                                       : "depth from focus of view " + lf.camera(nearest).name;
-  DRLF_LOG_INFO("scene surface: {}", scene);
+  // A given map is checked before anything is printed; depth from focus takes a while, so it is
+  // announced first.
+  const auto scene_surface = [&] {
+    try {
+      return GhostingSceneSurface(lf, view.camera, disparity ? &*disparity : nullptr);
+    } catch (const InputError& e) {
+      if (!disparity) throw;
+      std::string message = e.what();
+      if (message.rfind("disparity: ", 0) == 0) message = message.substr(11);
+      throw InputError("--disparity-map " + opt.disparity_map + ": " + message);
+    }
+  };
   std::shared_ptr<const DepthMapSurface> surface;
-  try {
-    surface = GhostingSceneSurface(lf, view.camera, disparity ? &*disparity : nullptr);
-  } catch (const InputError& e) {
-    if (!disparity) throw;
-    throw InputError("--disparity-map " + opt.disparity_map + ": " + e.what());
-  }
+  if (disparity) surface = scene_surface();
+  DRLF_LOG_INFO("focus: {}", view.focus_description);
+  DRLF_LOG_INFO("aperture: {}", view.aperture_description);
+  DRLF_LOG_INFO("scene surface: {}", scene);
+  if (!surface) surface = scene_surface();
   const RenderOutput render = session.Render(view);
   const Image displacements = CopyDisplacements(lf, view.camera, view.settings.focal, surface);
   const GhostingResult r = MeasureGhosting(render.color, displacements, g);

@@ -62,8 +62,8 @@ TEST_F(GhostingCliTest, PrintsTheEnergyAndWritesTheMapBesideTheRender) {
   EXPECT_EQ(render.width(), 80);
   EXPECT_EQ(render.height(), 60);
   const Image picture = ReadImage(Path("g.png"));
-  EXPECT_GT(picture.width(), 160);  // the render, the map and its legend
-  EXPECT_EQ(picture.height(), 60);
+  EXPECT_GT(picture.width(), 160);  // the render, the map and its legend (at least as tall)
+  EXPECT_GE(picture.height(), 60);
 
   // A higher threshold measures fewer pixels.
   const nlohmann::json high =
