@@ -1,10 +1,12 @@
 // drlf ghosting LF: renders a view (the flags of `drlf render`) and measures its ghosting, the
 // energy of the repeated copies a sparsely sampled aperture leaves (analysis/ghosting.h).
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <memory>
-
-#include <nlohmann/json.hpp>
+#include <string>
 
 #include "cli_common.h"
 #include "drlf/analysis/ghosting.h"
@@ -22,7 +24,8 @@ namespace {
 constexpr double kMapTop = 2.0;
 
 struct GhostingCommandOptions {
-  std::string input, output, map, disparity_map, threshold = "1";
+  std::string input, output, map, disparity_map;
+  std::string threshold = fmt::format("{:g}", GhostingOptions().threshold);  // the library's
   bool json = false;
   LoaderFlags loader;
   ViewFlags view;
@@ -131,7 +134,8 @@ Command AddGhostingCommand(CLI::App& parent) {
       ->group("Measure");
   AddValueOption(app, "--threshold", &opt->threshold,
                  "Measure the pixels whose copies lie at least this many pixels apart per camera "
-                 "spacing (below about 1 they merge)",
+                 "spacing (below about 1 they merge); " +
+                     kGhostThresholdSpec.RangeText(),
                  "PX")
       ->group("Measure");
   opt->out.Add(app);
