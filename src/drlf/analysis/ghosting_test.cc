@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "drlf/aperture/aperture.h"
+#include "drlf/render/aperture_sampling.h"
 #include "drlf/render/render.h"
 #include "drlf/synth/synth_testing.h"
 #include "drlf/synth/synthetic.h"
@@ -179,8 +180,9 @@ TEST(Ghosting, CopyDisplacementIsTheDisparityDifference) {
 // G of the exact refocus and of the true thin lens, a disc of `width` spacings focused at z.
 struct Pair {
   double exact = 0, thin = 0, fraction = 0;
+  double virtual_cameras = 0;  // the exact sum over the aperture sampled 4 times as densely
 };
-Pair ExactAndThinLens(double z, double width) {
+Pair ExactAndThinLens(double z, double width, bool virtual_cameras = false) {
   const SyntheticLightField& s = Sample();
   const DesiredCamera cam = DesiredCamera::Default(s.lf);
   RenderSettings settings;
@@ -196,10 +198,26 @@ Pair ExactAndThinLens(double z, double width) {
   const Image exact = RenderRayTraced(s.lf, cam, settings).color;
   const Image d =
       CopyDisplacements(s.lf, cam, settings.focal, TrueScene(s, NearestDataCamera(s.lf, cam)));
+  Pair p;
+  if (virtual_cameras) {
+    // Virtual cameras (render/aperture_sampling.h) from every camera's true depth.
+    RenderSettings dense = settings;
+    auto depths = std::make_shared<CameraDepthMaps>();
+    depths->z = s.depth;
+    depths->source = "the true depth";
+    dense.sampling.density = 4;
+    dense.sampling.depths = depths;
+    p.virtual_cameras = MeasureGhosting(RenderRayTraced(s.lf, cam, dense).color, d).energy;
+  }
   const GhostingResult e = MeasureGhosting(exact, d), t = MeasureGhosting(thin, d);
-  std::printf("disc %.0f spacings focused at z = %.0f: G exact %.4f, thin lens %.4f over %.0f%%\n",
-              width, z, e.energy, t.energy, 100 * e.fraction);
-  return {e.energy, t.energy, e.fraction};
+  std::printf("disc %.0f spacings focused at z = %.0f: G exact %.4f, thin lens %.4f", width, z,
+              e.energy, t.energy);
+  if (virtual_cameras) std::printf(", 4 virtual cameras per spacing %.4f", p.virtual_cameras);
+  std::printf(" over %.0f%%\n", 100 * e.fraction);
+  p.exact = e.energy;
+  p.thin = t.energy;
+  p.fraction = e.fraction;
+  return p;
 }
 
 TEST(Ghosting, TheExactRefocusGhostsWhereTheThinLensBlurs) {
@@ -214,6 +232,14 @@ TEST(Ghosting, TheExactRefocusGhostsWhereTheThinLensBlurs) {
   EXPECT_GT(small.fraction, 0.25);
   EXPECT_LT(small.exact, 0.5 * wide.exact);
   EXPECT_LT(small.thin, 0.5 * wide.exact);
+}
+
+// The measure sees what the virtual cameras of issue 32 do: sampling the aperture 4 times as
+// densely (from the true depth) brings G down to the thin lens's.
+TEST(Ghosting, VirtualCamerasScoreLikeTheThinLens) {
+  const Pair wide = ExactAndThinLens(400.0, 8.0, true);
+  EXPECT_LT(wide.virtual_cameras, 0.5 * wide.exact);
+  EXPECT_LT(wide.virtual_cameras, 1.3 * wide.thin);
 }
 
 }  // namespace
