@@ -12,3 +12,9 @@ target_link_libraries(drlf_bench PRIVATE opencv_core opencv_imgproc TBB::tbb)
 add_executable(drlf_depth_eval depth_eval.cc)
 target_link_libraries(drlf_depth_eval PRIVATE drlf::analysis drlf::synth drlf::lightfield)
 target_include_directories(drlf_depth_eval PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# Ground-truth fidelity of the aperture sampling (virtual cameras, occlusion test) on every
+# synthetic scene kind (not a timing benchmark): docs/sampling.md.
+add_executable(drlf_fidelity fidelity.cc)
+target_link_libraries(drlf_fidelity PRIVATE drlf::analysis drlf::synth drlf::render)
+target_include_directories(drlf_fidelity PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(drlf_fidelity PRIVATE ${DRLF_WARNINGS})

@@ -343,7 +343,8 @@ void App::RequestFrame(bool force) {
     if (ms > target) scale = std::clamp(std::sqrt(target / ms), 0.2, 1.0);
   }
   scale = scale > 0.95 ? 1.0 : std::round(scale * 20) / 20;
-  if (m.view.renderer != ViewRenderer::kCoherent) {
+  // Virtual cameras and the occlusion test are drawn by the CPU (ViewSession::RendererFor).
+  if (m.view.renderer != ViewRenderer::kCoherent && !SamplingNeedsDepths(m.view.sampling)) {
     if (gl43_ && (force || shown_gen_ != m.generation || shown_scale_ != scale)) {
       if (RenderGl(scale)) return;
     } else if (gl43_) {

@@ -142,6 +142,7 @@ class App {
   void DrawPlaneSetControls();
   void DrawDepthMapSection();
   void DrawApertureSection();
+  void DrawSamplingControls();
   void DrawCameraPathSection();
   void DrawViewFileSection();
   void DrawOverlays();

@@ -319,6 +319,30 @@ void App::DrawApertureSection() {
     m.view.aperture.vignetting = raw ? Vignetting::kRaw : Vignetting::kRenormalize;
     m.Changed();
   }
+  DrawSamplingControls();
+}
+
+// Virtual cameras and the occlusion test (render/aperture_sampling.h): the schema's names; a
+// frame that uses them is drawn by the CPU (ViewSession::RendererFor), two per spacing while
+// the view moves and the full density when it stops (ViewModel::ViewOfFrame).
+void App::DrawSamplingControls() {
+  ViewModel& m = model_;
+  ViewSampling& v = m.view.sampling;
+  const auto combo = [&](const char* label, const auto& table, auto* value) {
+    if (!ImGui::BeginCombo(label, std::string(table.Name(*value)).c_str())) return;
+    for (size_t i = 0; i < table.names.size(); ++i) {
+      if (!table.IsCanonical(i)) continue;
+      const std::string name(table.names[i].name);
+      if (ImGui::Selectable(name.c_str(), table.names[i].value == *value)) {
+        *value = table.names[i].value;
+        m.Changed();
+      }
+    }
+    ImGui::EndCombo();
+  };
+  combo("virtual cameras", kVirtualCameraNames, &v.virtual_cameras);
+  combo("occlusion test", kOcclusionTestNames, &v.occlusion);
+  if (SamplingNeedsDepths(v)) combo("camera depth", kCameraDepthSourceNames, &v.depth);
 }
 
 void App::DrawCameraPathSection() {

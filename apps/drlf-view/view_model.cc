@@ -563,7 +563,14 @@ DesiredCamera ViewModel::FrameCamera(double scale) const {
   return nav.At(w, h);
 }
 
-View ViewModel::ViewOfFrame(double scale) const { return WithCamera(view, FrameCamera(scale)); }
+View ViewModel::ViewOfFrame(double scale) const {
+  View v = WithCamera(view, FrameCamera(scale));
+  // A preview while the view moves samples the aperture at two virtual cameras per spacing at
+  // most; the exact frame that follows, at the view's own density.
+  if (scale < 1 && v.sampling.virtual_cameras != VirtualCameras::kOff)
+    v.sampling.virtual_cameras = VirtualCameras::k2;
+  return v;
+}
 
 bool ViewModel::ExcludedOrReport(std::vector<uint8_t>* excluded) {
   try {

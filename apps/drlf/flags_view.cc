@@ -180,13 +180,12 @@ void ViewFlags::ApplyAperture() {
 void ViewFlags::ApplySampling() {
   ViewSampling& s = view_.sampling;
   if (!virtual_cameras.empty())
-    s.virtual_cameras = ParseFieldEnum(ViewField("sampling.virtual_cameras"), kVirtualCameraNames,
-                                       virtual_cameras);
+    s.virtual_cameras =
+        ParseFieldEnum(ViewField("sampling.virtual_cameras"), kVirtualCameraNames, virtual_cameras);
   if (!occlusion.empty())
     s.occlusion = ParseFieldEnum(ViewField("sampling.occlusion"), kOcclusionTestNames, occlusion);
   if (!camera_depth.empty())
-    s.depth =
-        ParseFieldEnum(ViewField("sampling.depth"), kCameraDepthSourceNames, camera_depth);
+    s.depth = ParseFieldEnum(ViewField("sampling.depth"), kCameraDepthSourceNames, camera_depth);
   if (!max_copy.empty()) s.max_copy_px = ParseFieldNumber("--max-copy", max_copy);
   if (!occlusion_tolerance.empty())
     s.occlusion_tolerance = ParseFieldNumber("--occlusion-tolerance", occlusion_tolerance);

@@ -54,6 +54,16 @@ struct ViewGroups {
                            // render through ResolveView)
 };
 
+// The groups of the commands that render a view as `drlf render` does (render, ghosting): the
+// view file written back, plane sets and the aperture sampling.
+inline ViewGroups RenderViewGroups() {
+  ViewGroups g;
+  g.save_view = true;
+  g.plane_set = true;
+  g.sampling = true;
+  return g;
+}
+
 struct ViewFlags {
   // --view, --save-view
   std::string view_file, save_view;

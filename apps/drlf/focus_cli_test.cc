@@ -178,3 +178,37 @@ TEST_F(FocusCliTest, RadianceColumn) {
 
 }  // namespace
 }  // namespace drlf
+
+namespace drlf {
+namespace {
+
+// Virtual cameras and the occlusion test from the command line (docs/sampling.md): the tiny
+// sample has its depth/ folder, so `auto` uses the given maps; the render differs from the exact
+// one where the near focus defocuses the back wall, and bad values get one line each.
+TEST_F(FocusCliTest, VirtualCamerasRenderAndRefuseBadInput) {
+  const std::string base =
+      "-q --force render tiny --focus-depth 15 --aperture disc --aperture-size 3";
+  ASSERT_EQ(Drlf(base + " -o exact.exr").status, 0);
+  const Output r = Drlf(
+      "--force render tiny --focus-depth 15 --aperture disc --aperture-size 3 "
+      "--virtual-cameras 4 --camera-depth given -o vc.exr");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("4 virtual cameras per spacing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("depth maps from"), std::string::npos) << r.err;
+  const Image a = ReadImage(At("exact.exr")), b = ReadImage(At("vc.exr"));
+  ASSERT_EQ(a.width(), b.width());
+  double diff = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) diff += std::abs(a.at(x, y, 0) - b.at(x, y, 0));
+  EXPECT_GT(diff / (a.width() * a.height()), 1e-4);  // the ghosts are gone: another picture
+  // The view file keeps the sampling, and renders the same picture again.
+  ASSERT_EQ(Drlf(base + " --virtual-cameras 4 -o vc2.exr --save-view vc.json").status, 0);
+  EXPECT_NE(Slurp(At("vc.json")).find("\"virtual_cameras\": \"4\""), std::string::npos);
+  ExpectError(base + " --virtual-cameras 9 -o bad.png", 2, "--virtual-cameras");
+  ExpectError(base + " --max-copy nan -o bad.png", 2, "--max-copy");
+  ExpectError(base + " --occlusion-tolerance 0 -o bad.png", 2, "--occlusion-tolerance");
+  EXPECT_FALSE(fs::exists(At("bad.png")));
+}
+
+}  // namespace
+}  // namespace drlf

@@ -139,10 +139,7 @@ Command AddGhostingCommand(CLI::App& parent) {
                  "PX")
       ->group("Measure");
   opt->out.Add(app);
-  ViewGroups groups;
-  groups.save_view = true;
-  groups.plane_set = true;
-  opt->view.Add(app, groups);
+  opt->view.Add(app, RenderViewGroups());
   opt->loader.Add(app);
   app->footer(
       R"(What it measures (docs/focus.md, "Ghosts"): the exact synthetic-aperture sum of a point off

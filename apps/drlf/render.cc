@@ -104,11 +104,7 @@ Command AddRenderCommand(CLI::App& parent) {
                 "would write it, and stop: nothing is rendered or written")
       ->group("Output");
   opt->out.Add(app);
-  ViewGroups groups;
-  groups.save_view = true;
-  groups.plane_set = true;
-  groups.sampling = true;
-  opt->view.Add(app, groups);
+  opt->view.Add(app, RenderViewGroups());
   opt->loader.Add(app);
   app->footer(
       R"(Focus: give at most one --focus-* flag. Without one, drlf focuses on the plane in the middle

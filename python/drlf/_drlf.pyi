@@ -84,6 +84,11 @@ class View:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> None: ...
     @staticmethod
     def load(path: _PathLike) -> View: ...
@@ -125,6 +130,11 @@ class View:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> View: ...
     def to_dict(self) -> dict[str, Any]: ...
     @staticmethod
@@ -225,6 +235,11 @@ class LightField:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> _FloatArray: ...
     @overload
     def render(
@@ -266,6 +281,11 @@ class LightField:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> tuple[_FloatArray, _FloatArray]: ...
     def resolve_view(
         self,
@@ -305,6 +325,11 @@ class LightField:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> View: ...
     def desired_camera(
         self,
@@ -344,6 +369,11 @@ class LightField:
         vignetting: Literal["renormalize", "raw"] | None = ...,
         exclude: _CameraName | Sequence[_CameraName] | None = ...,
         renderer: Literal["coherent", "raytrace", "gl", "gl-accum"] | None = ...,
+        virtual_cameras: Literal["off", "auto", "2", "3", "4", "5", "6", "7", "8"] | int | None = ...,
+        occlusion: Literal["auto", "on", "off"] | None = ...,
+        camera_depth: Literal["auto", "given", "focus"] | None = ...,
+        max_copy_px: float | None = ...,
+        occlusion_tolerance: float | None = ...,
     ) -> tuple[npt.NDArray[np.float64], int, int]: ...
     def depth(self, view: _CameraName | None = ..., *, method: Literal["sgm", "wta"] = ...,
               range: tuple[float, float] | None = ..., planes: int = ...,

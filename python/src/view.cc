@@ -542,6 +542,8 @@ Keywords (every one optional; the names of `drlf render`'s flags):
   height / width, in [0.01, 1]) and aperture_angle (its width's angle from s towards t, degrees),
   vignetting ('renormalize' or 'raw')
   exclude (cameras left out), renderer ('coherent', 'raytrace', 'gl', 'gl-accum')
+  virtual_cameras ('off', 'auto' or 2..8 per spacing), occlusion ('auto', 'on', 'off'),
+  camera_depth ('auto', 'given', 'focus'), max_copy_px, occlusion_tolerance (docs/sampling.md)
 Every keyword is its flag without the dashes, '-' read '_' (--focus-depthmap: focus_depthmap).
 focus_depth_map, focus_disparity_map, focus_map_camera and planes_by_disparity, the names before
 that rule, still work and warn (DeprecationWarning).

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "drlf/analysis/fidelity_testing.h"
 #include "drlf/aperture/aperture.h"
 #include "drlf/focal/focal_surface.h"
 #include "drlf/image/metrics.h"
@@ -27,52 +28,20 @@ namespace {
 
 constexpr int kW = 96, kH = 72;
 
-std::shared_ptr<const CameraDepthMaps> TrueDepths(const SyntheticLightField& s) {
-  auto d = std::make_shared<CameraDepthMaps>();
-  d->z = s.depth;
-  d->source = "true depth";
-  return d;
-}
-
 const SyntheticLightField& Sample() {
   static const SyntheticLightField s = testing::MakeSample(6, 6, kW, kH, 2);
   return s;
 }
 
-Image ThinLens(const SyntheticLightField& s, const DesiredCamera& cam, const FocalPlane& focus,
-               const Aperture& aperture) {
-  SyntheticScene::ThinLens lens;
-  lens.surface = s.lf.surface();
-  lens.focus = focus.plane();
-  lens.weight = [&](double ds, double dt) { return aperture.Weight(ds, dt); };
-  lens.half_width = aperture.reach();
-  lens.samples = 24;
-  return s.scene.RenderThinLens(cam.projection(), kW, kH, lens);
-}
+using testing::EstimatedDepths;
+using testing::Scores;
+using testing::TrueDepths;
 
-struct Scores {
-  double exact, sampled;
-};
-
-Scores AgainstThinLens(double focus_depth, const Aperture& aperture, int density) {
+Scores AgainstThinLens(double focus_depth, const Aperture& aperture, int density,
+                       std::shared_ptr<const CameraDepthMaps> depths = nullptr) {
   const SyntheticLightField& s = Sample();
-  const DesiredCamera cam = DesiredCamera::Default(s.lf);
-  const FocalPlane focus = FocalPlane::ParallelToSurface(s.lf.surface(), focus_depth);
-  const Image truth = ThinLens(s, cam, focus, aperture);
-  RenderSettings exact;
-  exact.focal = focus;
-  exact.aperture = aperture;
-  RenderSettings sampled = exact;
-  sampled.sampling.density = density;
-  sampled.sampling.depths = TrueDepths(s);
-  // The frame less a border as wide as the widest defocus: there the views end, and no sum of
-  // them can know what the lens saw past their edges.
-  std::vector<uint8_t> inner(static_cast<size_t>(kW) * kH, 0);
-  const int b = 8;
-  for (int y = b; y < kH - b; ++y)
-    for (int x = b; x < kW - b; ++x) inner[static_cast<size_t>(y) * kW + x] = 1;
-  return {Psnr(RenderRayTraced(s.lf, cam, exact).color, truth, &inner),
-          Psnr(RenderRayTraced(s.lf, cam, sampled).color, truth, &inner)};
+  return testing::AgainstThinLens(s, focus_depth, aperture, density,
+                                  depths ? depths : TrueDepths(s));
 }
 
 TEST(ApertureSampling, VirtualCamerasRemoveTheGhostsOfAWideAperture) {
@@ -90,6 +59,20 @@ TEST(ApertureSampling, VirtualCamerasRemoveTheGhostsOfAWideAperture) {
   EXPECT_GT(near.sampled, near.exact + 3.0);
   EXPECT_GT(far.sampled, far.exact + 0.5);
   EXPECT_GT(small.sampled, small.exact - 0.1);
+}
+
+TEST(ApertureSampling, DepthFromFocusKeepsMostOfTheGain) {
+  // What users get: the same cases with the centre camera's depth from focus instead of the
+  // truth.
+  const auto depths = EstimatedDepths(Sample());
+  const Scores near = AgainstThinLens(15.0, Aperture(ApertureShape::kDisc, 4.0), 8, depths);
+  const Scores far = AgainstThinLens(110.0, Aperture(ApertureShape::kDisc, 4.0), 8, depths);
+  std::printf(
+      "depth from focus: disc 4, focus 15: exact %.2f dB, virtual %.2f dB; focus 110: "
+      "exact %.2f dB, virtual %.2f dB\n",
+      near.exact, near.sampled, far.exact, far.sampled);
+  EXPECT_GT(near.sampled, near.exact + 2.0);
+  EXPECT_GT(far.sampled, far.exact - 0.1);
 }
 
 TEST(ApertureSampling, NothingChangesWhereTheSceneIsInFocus) {

@@ -17,6 +17,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // its bilinear weight in a virtual camera's blend (the march found no crossing).
 constexpr double kUnsettledWeight = 0.25;
 
+// Taps whose inverse depths differ by more than this ratio span a depth edge; a step of the march
+// whose surface comes nearer by more than kJumpRel of its inverse depth (and 3 line steps) went
+// behind an occluder.
+constexpr double kEdgeRatio = 1.1;
+constexpr double kJumpRel = 0.02;
+
 // The depth map at (x, y): bilinear over its finite taps (Image::Bilerp's pixel centres and
 // border), +inf where every tap is a miss, NaN off the map. *edge (when given): the taps span a
 // depth edge (inverse depths more than 10% apart, or a miss beside a surface), where the
@@ -43,7 +49,7 @@ double DepthAt(const Image& z, double x, double y, bool* edge = nullptr) {
         weight += b;
       }
     }
-  if (edge) *edge = q_hi > 1.1 * q_lo;
+  if (edge) *edge = q_hi > kEdgeRatio * q_lo;
   return weight > 0 ? sum / weight : kInf;
 }
 
@@ -335,8 +341,20 @@ void SumVirtualCameras(const LightField& lf, const RenderSettings& settings,
       Vec3f rgb;
       double lambda = kInf;
       if (!VirtualSample(lf, *sampling.depths, ranges, corners, *line, sampling.occlusion_tolerance,
-                         &rgb, &lambda))
+                         &rgb, &lambda)) {
+        // Where the depth maps cannot answer (the line hidden from both cameras), the sample of
+        // the nearest data camera at the focal point: the thesis' sum's own, so such rays fall
+        // back towards the exact refocus instead of losing the weight.
+        const VirtualCorner* best = nullptr;
+        for (const VirtualCorner& c : corners)
+          if (c.camera >= 0 && (!best || c.beta > best->beta)) best = &c;
+        if (!best) continue;
+        const DataCamera& cam = lf.camera(best->camera);
+        const auto uv = cam.projection.Project(x_focal);
+        if (!uv || !cam.image.Bilerp(uv->x(), uv->y(), &rgb)) continue;
+        sums->Add(rgb, w, 1.0);
         continue;
+      }
       const double lambda_focal = focal_at_infinity ? kInf : 1.0;
       const bool occluded = sampling.occlusion && std::isfinite(lambda) &&
                             lambda < lambda_focal * (1 - sampling.occlusion_tolerance);

@@ -44,7 +44,7 @@ struct RenderSettings {
 
 // Whether the settings choose a focal surface or an aperture per ray (Section 4.3): a focal
 // surface set, a shrinking or a per-pixel aperture. The coherent renderer takes its per-ray path
-// for them (render/coherent.h); the OpenGL renderer refuses them.
+// for them (render/coherent.h), the OpenGL renderer its per-ray single pass (gl/gl_per_ray.h).
 inline bool ChoosesPerRay(const RenderSettings& s) {
   return AsSet(s.focal) != nullptr || s.shrink_aperture || !s.aperture_scale.empty();
 }

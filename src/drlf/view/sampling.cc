@@ -54,8 +54,8 @@ CameraDepthMaps DepthsFromFocus(const LightField& lf) {
                           ? static_cast<float>(lambda)
                           : std::numeric_limits<float>::infinity();
     }
-  return CameraDepthsFromOneMap(
-      lf, ref, z, fmt::format("depth from focus of camera {}", lf.camera(ref).name));
+  return CameraDepthsFromOneMap(lf, ref, z,
+                                fmt::format("depth from focus of camera {}", lf.camera(ref).name));
 }
 
 // The focal surface's disparities over the frame (a 9x9 lattice of its pixels).
@@ -64,14 +64,14 @@ std::pair<double, double> FocalDisparities(const LightField& lf, const DesiredCa
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int j = 0; j <= 8; ++j)
     for (int i = 0; i <= 8; ++i) {
-      const Ray ray = camera.RayThroughPixel(i * (camera.width() - 1) / 8,
-                                             j * (camera.height() - 1) / 8);
+      const Ray ray =
+          camera.RayThroughPixel(i * (camera.width() - 1) / 8, j * (camera.height() - 1) / 8);
       const auto x = Intersect(focal, ray);
       if (!x) continue;
-      const double d =
-          std::abs(x->w()) <= 1e-12
-              ? lf.disparity_model().DisparityFromInverseDistance(0.0)
-              : lf.disparity_model().DisparityFromDepth(lf.surface().Distance(x->head<3>() / x->w()));
+      const double d = std::abs(x->w()) <= 1e-12
+                           ? lf.disparity_model().DisparityFromInverseDistance(0.0)
+                           : lf.disparity_model().DisparityFromDepth(
+                                 lf.surface().Distance(x->head<3>() / x->w()));
       lo = std::min(lo, d);
       hi = std::max(hi, d);
     }
@@ -98,11 +98,11 @@ std::optional<CameraDepthMaps> LoadCameraDepthMaps(const LightField& lf) {
     const Image raw = ReadImage(*found, ReadOptions{ColorEncoding::kLinear, false});
     if (raw.width() != lf.width() || raw.height() != lf.height() ||
         raw.format() != PixelFormat::kF32)
-      ThrowInputError("{}: a depth map of {}x{} ({}) for views of {}x{}: expected float depths "
-                      "of the views' size",
-                      found->string(), raw.width(), raw.height(),
-                      raw.format() == PixelFormat::kF32 ? "float" : "integer", lf.width(),
-                      lf.height());
+      ThrowInputError(
+          "{}: a depth map of {}x{} ({}) for views of {}x{}: expected float depths "
+          "of the views' size",
+          found->string(), raw.width(), raw.height(),
+          raw.format() == PixelFormat::kF32 ? "float" : "integer", lf.width(), lf.height());
     Image z(raw.width(), raw.height(), 1);
     for (int y = 0; y < z.height(); ++y)
       for (int x = 0; x < z.width(); ++x) z.at(x, y, 0) = raw.at(x, y, 0);
@@ -148,8 +148,8 @@ ApertureSampling ResolveViewSampling(const LightField& lf, const ViewSampling& v
   s.depths = depths ? std::move(depths) : ResolveCameraDepths(lf, v.depth);
   if (v.virtual_cameras == VirtualCameras::kAuto) {
     const auto scene = DisparityRangeOf(lf, *s.depths);
-    s.density = scene ? PlenopticDensity(*scene, FocalDisparities(lf, camera, focal), s.max_copy_px)
-                      : 1;
+    s.density =
+        scene ? PlenopticDensity(*scene, FocalDisparities(lf, camera, focal), s.max_copy_px) : 1;
   } else if (virtual_on) {
     s.density = static_cast<int>(v.virtual_cameras);
   }

@@ -104,6 +104,9 @@ ViewMember EnumMember(std::string_view path, const EnumNames<E, N>& table, Ref r
   return MakeMember(
       ref,
       [path, &table](const Json& v) {
+        // A whole number reads as its digits: names that are numbers (virtual cameras "4").
+        if (v.is_number_integer())
+          return table.Parse(std::to_string(v.get<int64_t>()), std::string(path));
         if (!v.is_string())
           ThrowParameterError(std::string(path), "expected {}, got {}", table.Choices(),
                               JsonShape(v));
@@ -385,40 +388,46 @@ std::vector<SchemaField> MakeApertureFields() {
 std::vector<SchemaField> MakeSamplingFields() {
   const ViewSampling s;
   return {
-      With(EnumField("sampling.virtual_cameras", "--virtual-cameras", "virtual_cameras",
-                     kVirtualCameraNames, s.virtual_cameras,
-                     [](View& v) { return &v.sampling.virtual_cameras; }, true),
+      With(EnumField(
+               "sampling.virtual_cameras", "--virtual-cameras", "virtual_cameras",
+               kVirtualCameraNames, s.virtual_cameras,
+               [](View& v) { return &v.sampling.virtual_cameras; }, true),
            "auto|N|off", "Aperture sampling",
            "Virtual cameras between the data cameras, N per spacing along each axis (2..8), so "
            "that a wide aperture blurs instead of showing copies; auto: the plenoptic sampling "
            "bound for the scene's depth range against the focal surface. Per ray only where "
            "copies would be more than --max-copy pixels apart; needs the cameras' depth maps "
            "(--camera-depth) and a grid set"),
-      With(EnumField("sampling.occlusion", "--occlusion", "occlusion", kOcclusionTestNames,
-                     s.occlusion, [](View& v) { return &v.sampling.occlusion; }, true),
+      With(EnumField(
+               "sampling.occlusion", "--occlusion", "occlusion", kOcclusionTestNames, s.occlusion,
+               [](View& v) { return &v.sampling.occlusion; }, true),
            "auto|on|off", "Aperture sampling",
            "Leave out (weight 1e-3) the cameras whose depth map says they see something nearer "
            "than the focal point, renormalised: no occlusion seams in a novel view focused on a "
            "depth map. auto: on with virtual cameras and a depth-map focus"),
-      With(EnumField("sampling.depth", "--camera-depth", "camera_depth", kCameraDepthSourceNames,
-                     s.depth, [](View& v) { return &v.sampling.depth; }, true),
+      With(EnumField(
+               "sampling.depth", "--camera-depth", "camera_depth", kCameraDepthSourceNames, s.depth,
+               [](View& v) { return &v.sampling.depth; }, true),
            "auto|given|focus", "Aperture sampling",
            "The cameras' depth maps for virtual cameras and the occlusion test: given (the set's "
            "depth/ folder, as drlf synth writes it), focus (depth from focus of the centre "
            "camera, warped to the others) or auto (given when there, else focus)"),
-      With(NumberField("sampling.max_copy_px", "--max-copy", "max_copy_px", kMaxCopySpec,
-                       fmt::format("{:g}", s.max_copy_px),
-                       [](View& v) { return &v.sampling.max_copy_px; }, true),
+      With(NumberField(
+               "sampling.max_copy_px", "--max-copy", "max_copy_px", kMaxCopySpec,
+               fmt::format("{:g}", s.max_copy_px), [](View& v) { return &v.sampling.max_copy_px; },
+               true),
            "PX", "Aperture sampling",
            "The largest distance in pixels between the copies of a defocused point that a ray "
-           "keeps; more virtual cameras where they would be further apart"),
-      With(NumberField("sampling.occlusion_tolerance", "--occlusion-tolerance",
-                       "occlusion_tolerance", kOcclusionToleranceSpec,
-                       fmt::format("{:g}", s.occlusion_tolerance),
-                       [](View& v) { return &v.sampling.occlusion_tolerance; }, true),
+           "keeps; more virtual cameras where they would be further apart",
+           0.25, 4, true),
+      With(NumberField(
+               "sampling.occlusion_tolerance", "--occlusion-tolerance", "occlusion_tolerance",
+               kOcclusionToleranceSpec, fmt::format("{:g}", s.occlusion_tolerance),
+               [](View& v) { return &v.sampling.occlusion_tolerance; }, true),
            "F", "Aperture sampling",
            "How much nearer than the focal point (a fraction of its depth) a camera's depth must "
-           "be to count as an occluder"),
+           "be to count as an occluder",
+           0.005, 0.3, true),
   };
 }
 

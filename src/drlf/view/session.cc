@@ -32,7 +32,8 @@ ViewRenderer ViewSession::RendererFor(const View& view) {
   const bool gl =
       view.renderer == ViewRenderer::kGl || view.renderer == ViewRenderer::kGlAccumulate;
   // Nor do they sample the aperture beyond the cameras (render/aperture_sampling.h).
-  return (std::holds_alternative<FocusPlaneSet>(view.focus) || SamplingNeedsDepths(view.sampling)) &&
+  return (std::holds_alternative<FocusPlaneSet>(view.focus) ||
+          SamplingNeedsDepths(view.sampling)) &&
                  gl
              ? ViewRenderer::kCoherent
              : view.renderer;

@@ -402,8 +402,8 @@ ResolvedView ResolveView(const LightField& lf, const View& view, const ResolveOp
                                       &r.focus_description, &plane_set, options);
   r.focus_description += NBestNote(view.focus);
   if (plane_set) r.plane_set = std::make_shared<const ScoredPlaneSet>(std::move(*plane_set));
-  r.settings.sampling = ResolveViewSampling(lf, view.sampling, r.camera, r.settings.focal,
-                                            &r.sampling_description);
+  r.settings.sampling =
+      ResolveViewSampling(lf, view.sampling, r.camera, r.settings.focal, &r.sampling_description);
   return r;
 }
 

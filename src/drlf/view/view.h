@@ -111,17 +111,16 @@ struct ViewDataCameras {
 // sampling bound for the scene's disparities against the focal surface's, PlenopticDensity), or
 // a number 2..8; per ray the coarsest density that leaves copies at most max_copy_px apart.
 enum class VirtualCameras { kOff = 1, kAuto = 0, k2 = 2, k3, k4, k5, k6, k7, k8 };
-inline constexpr EnumNames<VirtualCameras, 9> kVirtualCameraNames{
-    "virtual cameras",
-    {{{VirtualCameras::kOff, "off"},
-      {VirtualCameras::kAuto, "auto"},
-      {VirtualCameras::k2, "2"},
-      {VirtualCameras::k3, "3"},
-      {VirtualCameras::k4, "4"},
-      {VirtualCameras::k5, "5"},
-      {VirtualCameras::k6, "6"},
-      {VirtualCameras::k7, "7"},
-      {VirtualCameras::k8, "8"}}}};
+inline constexpr EnumNames<VirtualCameras, 9> kVirtualCameraNames{"virtual cameras",
+                                                                  {{{VirtualCameras::kOff, "off"},
+                                                                    {VirtualCameras::kAuto, "auto"},
+                                                                    {VirtualCameras::k2, "2"},
+                                                                    {VirtualCameras::k3, "3"},
+                                                                    {VirtualCameras::k4, "4"},
+                                                                    {VirtualCameras::k5, "5"},
+                                                                    {VirtualCameras::k6, "6"},
+                                                                    {VirtualCameras::k7, "7"},
+                                                                    {VirtualCameras::k8, "8"}}}};
 // The occlusion test of the samples: auto is on with virtual cameras and a depth-map focus (a
 // novel view on a depth surface), off otherwise (a plane's defocused occluders keep their blur,
 // as a lens shows it).

@@ -311,7 +311,9 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
     in.Fail("drlf_view", fmt::format("unsupported version {} (this drlf reads version {})",
                                      version.dump(), kViewFileVersion));
   in.WarnUnknownKeys(
-      j, "", Keys({"drlf_view", "camera", "focus", "aperture", "exclude", "data_cameras"}, ""));
+      j, "",
+      Keys({"drlf_view", "camera", "focus", "aperture", "exclude", "data_cameras", "sampling"},
+           ""));
   View view;
   // The structure (which focus, which aperture), then the scalar members that fill it.
   if (const Json* v = Find(j, "camera")) view.camera = ReadCamera(in, *v);
@@ -325,11 +327,12 @@ View ViewFromJson(const JsonReader& in, const Json& j, const fs::path& base) {
     for (size_t i = 0; i < v->size(); ++i)
       view.exclude.push_back(ReadCameraRef(in, (*v)[i], fmt::format("exclude[{}]", i)));
   }
-  if (const Json* v = Find(j, "data_cameras")) {
-    in.RequireObject(*v, "data_cameras");
-    in.WarnUnknownKeys(*v, "data_cameras", MemberKeys("data_cameras"));
-    ReadMembers(in, *v, "data_cameras", &view);
-  }
+  for (const char* object : {"data_cameras", "sampling"})
+    if (const Json* v = Find(j, object)) {
+      in.RequireObject(*v, object);
+      in.WarnUnknownKeys(*v, object, MemberKeys(object));
+      ReadMembers(in, *v, object, &view);
+    }
   try {
     ValidateView(view);
   } catch (const ParameterError& e) {
@@ -352,7 +355,7 @@ nlohmann::ordered_json ViewToJson(const View& view, const fs::path& base) {
   for (const CameraRef& r : view.exclude) exclude.push_back(CameraRefToJson(r));
   j["exclude"] = exclude;
   for (auto& [key, value] : top.items()) j[key] = value;  // the renderer
-  // Objects only a member makes (data_cameras, only when not at its default): last.
+  // Objects only a member makes (data_cameras, sampling, only when not at their defaults): last.
   for (auto& [key, value] : nested.items())
     if (!j.contains(key)) j[key] = value;
   return j;

@@ -272,6 +272,10 @@ void CheckFrameSettings(const LightField& lf, const RenderSettings& settings) {
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
   if (settings.n_best < 1) ThrowInvalidArgument("n_best must be >= 1, got {}", settings.n_best);
+  if (settings.sampling.active())
+    ThrowParameterError("renderer",
+                        "virtual cameras and the occlusion test are drawn by the CPU renderers "
+                        "(coherent or raytrace), not by OpenGL");
 }
 
 // Whether the frame takes the per-ray single pass (gl_per_ray.h): a focal surface that is not
