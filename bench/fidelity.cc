@@ -22,25 +22,15 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The novel view of the occlusion test: in front of the cameras, off their lattice, focused on
-// its own true depth map; PSNR over all pixels against the pinhole view, plain and tested.
+// The novel view of the occlusion test (MakeNovelView): PSNR over all pixels against the pinhole
+// view, plain and tested.
 std::pair<double, double> NovelView(const SyntheticLightField& s, int w, int h) {
-  const DesiredCamera centre = DesiredCamera::Default(s.lf);
-  Mat3 K, R;
-  Vec3 t;
-  centre.projection().Decompose(&K, &R, &t);
-  const Vec3 c = centre.projection().centre() + Vec3(0.37, -0.21, 1.5);
-  const DesiredCamera cam(Projection::FromKRt(K, R, -R * c), w, h);
-  Image depth;
-  const Image truth = s.scene.RenderView(cam.projection(), w, h, 1, &depth);
-  RenderSettings plain;
-  plain.focal = std::make_shared<const DepthMapSurface>(cam.projection(), depth);
-  plain.aperture = Aperture(ApertureShape::kDisc, 3.0);
-  RenderSettings tested = plain;
+  const testing::NovelView v = testing::MakeNovelView(s, w, h);
+  RenderSettings tested = v.settings;
   tested.sampling.occlusion = true;
   tested.sampling.depths = testing::TrueDepths(s);
-  return {Psnr(RenderRayTraced(s.lf, cam, plain).color, truth),
-          Psnr(RenderRayTraced(s.lf, cam, tested).color, truth)};
+  return {Psnr(RenderRayTraced(s.lf, v.camera, v.settings).color, v.truth),
+          Psnr(RenderRayTraced(s.lf, v.camera, tested).color, v.truth)};
 }
 
 int Main(int argc, char** argv) {

@@ -186,7 +186,7 @@ void ViewFlags::ApplySampling() {
     s.occlusion = ParseFieldEnum(ViewField("sampling.occlusion"), kOcclusionTestNames, occlusion);
   if (!camera_depth.empty())
     s.depth = ParseFieldEnum(ViewField("sampling.depth"), kCameraDepthSourceNames, camera_depth);
-  if (!max_copy.empty()) s.max_copy_px = ParseFieldNumber("--max-copy", max_copy);
+  if (!max_copy.empty()) s.max_copy_px = ParseFieldNumber("--max-copy-px", max_copy);
   if (!occlusion_tolerance.empty())
     s.occlusion_tolerance = ParseFieldNumber("--occlusion-tolerance", occlusion_tolerance);
 }

@@ -205,7 +205,7 @@ TEST_F(FocusCliTest, VirtualCamerasRenderAndRefuseBadInput) {
   ASSERT_EQ(Drlf(base + " --virtual-cameras 4 -o vc2.exr --save-view vc.json").status, 0);
   EXPECT_NE(Slurp(At("vc.json")).find("\"virtual_cameras\": \"4\""), std::string::npos);
   ExpectError(base + " --virtual-cameras 9 -o bad.png", 2, "--virtual-cameras");
-  ExpectError(base + " --max-copy nan -o bad.png", 2, "--max-copy");
+  ExpectError(base + " --max-copy-px nan -o bad.png", 2, "--max-copy-px");
   ExpectError(base + " --occlusion-tolerance 0 -o bad.png", 2, "--occlusion-tolerance");
   EXPECT_FALSE(fs::exists(At("bad.png")));
 }

@@ -138,18 +138,10 @@ TEST(ApertureSampling, OcclusionTestRemovesTheSeamsOfANovelView) {
   // depth map: the pinhole view is the truth. Pixels where some camera under the aperture sees
   // something nearer than the focal point are the seams.
   const SyntheticLightField& s = Sample();
-  const DesiredCamera centre_view = DesiredCamera::Default(s.lf);
-  Mat3 K, R;
-  Vec3 t;
-  centre_view.projection().Decompose(&K, &R, &t);
-  const Vec3 centre = centre_view.projection().centre() + Vec3(0.37, -0.21, 1.5);
-  const DesiredCamera cam(Projection::FromKRt(K, R, -R * centre), kW, kH);
-  Image depth;
-  // One ray per pixel, through its centre: the colour of the very point the depth map holds.
-  const Image truth = s.scene.RenderView(cam.projection(), kW, kH, 1, &depth);
-  RenderSettings plain;
-  plain.focal = std::make_shared<const DepthMapSurface>(cam.projection(), depth);
-  plain.aperture = Aperture(ApertureShape::kDisc, 3.0);
+  const testing::NovelView view = testing::MakeNovelView(s, kW, kH);
+  const DesiredCamera& cam = view.camera;
+  const Image& truth = view.truth;
+  const RenderSettings& plain = view.settings;
   RenderSettings occl = plain;
   occl.sampling.occlusion = true;
   occl.sampling.depths = TrueDepths(s);

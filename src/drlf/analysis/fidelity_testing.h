@@ -70,4 +70,26 @@ inline Scores AgainstThinLens(const SyntheticLightField& s, double focus_depth,
           Psnr(RenderRayTraced(s.lf, cam, sampled).color, truth, &inner)};
 }
 
+// The novel view of the occlusion test: the default view moved between the data cameras and in
+// front of them (0.37, -0.21, 1.5), with its pinhole truth and true depth map, and the settings
+// that focus on that map with a disc 3 wide.
+struct NovelView {
+  DesiredCamera camera;
+  Image truth, depth;
+  RenderSettings settings;
+};
+inline NovelView MakeNovelView(const SyntheticLightField& s, int w, int h) {
+  const DesiredCamera centre = DesiredCamera::Default(s.lf);
+  Mat3 K, R;
+  Vec3 t;
+  centre.projection().Decompose(&K, &R, &t);
+  const Vec3 c = centre.projection().centre() + Vec3(0.37, -0.21, 1.5);
+  NovelView v{DesiredCamera(Projection::FromKRt(K, R, -R * c), w, h), Image(), Image(), {}};
+  // One ray per pixel, through its centre: the colour of the very point the depth map holds.
+  v.truth = s.scene.RenderView(v.camera.projection(), w, h, 1, &v.depth);
+  v.settings.focal = std::make_shared<const DepthMapSurface>(v.camera.projection(), v.depth);
+  v.settings.aperture = Aperture(ApertureShape::kDisc, 3.0);
+  return v;
+}
+
 }  // namespace drlf::testing

@@ -139,8 +139,12 @@ bool TraceLine(const DataCamera& cam, const Image& z, const InverseDepthRange& r
   const auto p0 = cam.projection.Project(line.At(std::max(lambda_at(q0), 1e-9)));
   const auto p1 = cam.projection.Project(line.At(lambda_at(q1)));
   if (!p0 || !p1) return false;
-  const int steps =
-      std::clamp(static_cast<int>(std::ceil((*p1 - *p0).norm() / kMarchPx)), 1, kMaxMarchSteps);
+  // Clamped as a real number first: a segment towards the plane at infinity may be huge.
+  const double length = (*p1 - *p0).norm() / kMarchPx;
+  const int steps = std::isfinite(length)
+                        ? static_cast<int>(std::clamp(std::ceil(length), 1.0,
+                                                      static_cast<double>(kMaxMarchSteps)))
+                        : kMaxMarchSteps;
   double prev_q = 0, prev_f = 0, prev_qs = 0;
   bool have_prev = false;
   Vec2 uv;
@@ -308,10 +312,17 @@ void SumVirtualCameras(const LightField& lf, const RenderSettings& settings,
     lo = lo.cwiseMin(g);
     hi = hi.cwiseMax(g);
   }
-  const int k0x = static_cast<int>(std::floor(lo.x() * n)) - n,
-            k1x = static_cast<int>(std::ceil(hi.x() * n)) + n;
-  const int k0y = static_cast<int>(std::floor(lo.y() * n)) - n,
-            k1y = static_cast<int>(std::ceil(hi.y() * n)) + n;
+  // The walk stays within a cell of the lattice's populated rectangle: a huge aperture then costs
+  // what the lattice holds (the virtual positions past it add no samples; with raw vignetting
+  // their share of the normaliser is left out, see docs/sampling.md).
+  const GridShape& g = *lf.grid();
+  const auto bound = [n](double v, double lo_cell, double hi_cell) {
+    return static_cast<int>(std::clamp(v, lo_cell, hi_cell) * n);
+  };
+  const int k0x = bound(std::floor(lo.x()) - 1, -1, g.cols),
+            k1x = bound(std::ceil(hi.x()) + 1, -1, g.cols);
+  const int k0y = bound(std::floor(lo.y()) - 1, -1, g.rows),
+            k1y = bound(std::ceil(hi.y()) + 1, -1, g.rows);
   const bool focal_at_infinity = std::abs(x_focal.w()) <= 1e-12;
   for (int ky = k0y; ky <= k1y; ++ky)
     for (int kx = k0x; kx <= k1x; ++kx) {
@@ -408,8 +419,11 @@ RenderOutput RenderSampledAperture(const LightField& lf, const DesiredCamera& ca
       if (!x_focal) continue;
       RaySums sums;
       const double max_copy = SumDataCameras(lf, settings, *st0, *x_focal, &sums);
-      const int n = std::clamp(static_cast<int>(std::ceil(max_copy / sampling.max_copy_px - 1e-9)),
-                               1, sampling.density);
+      const double need = std::ceil(max_copy / sampling.max_copy_px - 1e-9);
+      const int n =
+          std::isfinite(need)
+              ? static_cast<int>(std::clamp(need, 1.0, static_cast<double>(sampling.density)))
+              : sampling.density;
       if (n > 1) SumVirtualCameras(lf, settings, ranges, *st0, *x_focal, n, &sums);
       out.density.at(x, y, 0) = static_cast<float>(n);
       if (sums.kept <= 0 || sums.lattice <= 0) continue;
@@ -428,8 +442,9 @@ int PlenopticDensity(std::pair<double, double> scene, std::pair<double, double> 
   const double spread =
       std::max({std::abs(scene.first - focal.first), std::abs(scene.first - focal.second),
                 std::abs(scene.second - focal.first), std::abs(scene.second - focal.second)});
-  if (!std::isfinite(spread) || !(max_copy_px > 0)) return kMaxAutoDensity;
-  return std::clamp(static_cast<int>(std::ceil(spread / max_copy_px - 1e-9)), 1, kMaxAutoDensity);
+  const double need = std::ceil(spread / max_copy_px - 1e-9);
+  if (!std::isfinite(need)) return kMaxAutoDensity;
+  return static_cast<int>(std::clamp(need, 1.0, static_cast<double>(kMaxAutoDensity)));
 }
 
 std::optional<std::pair<double, double>> DisparityRangeOf(const LightField& lf,

@@ -396,7 +396,7 @@ std::vector<SchemaField> MakeSamplingFields() {
            "Virtual cameras between the data cameras, N per spacing along each axis (2..8), so "
            "that a wide aperture blurs instead of showing copies; auto: the plenoptic sampling "
            "bound for the scene's depth range against the focal surface. Per ray only where "
-           "copies would be more than --max-copy pixels apart; needs the cameras' depth maps "
+           "copies would be more than --max-copy-px pixels apart; needs the cameras' depth maps "
            "(--camera-depth) and a grid set"),
       With(EnumField(
                "sampling.occlusion", "--occlusion", "occlusion", kOcclusionTestNames, s.occlusion,
@@ -413,7 +413,7 @@ std::vector<SchemaField> MakeSamplingFields() {
            "depth/ folder, as drlf synth writes it), focus (depth from focus of the centre "
            "camera, warped to the others) or auto (given when there, else focus)"),
       With(NumberField(
-               "sampling.max_copy_px", "--max-copy", "max_copy_px", kMaxCopySpec,
+               "sampling.max_copy_px", "--max-copy-px", "max_copy_px", kMaxCopySpec,
                fmt::format("{:g}", s.max_copy_px), [](View& v) { return &v.sampling.max_copy_px; },
                true),
            "PX", "Aperture sampling",
