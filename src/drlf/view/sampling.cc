@@ -32,12 +32,14 @@ std::vector<fs::path> DepthFileCandidates(const LightField& lf, size_t i) {
   return out;
 }
 
-// The centre camera's depth from focus (the library's defaults), as camera-space z, warped to
-// every other camera.
+// The centre camera's depth from focus (the library's defaults over the front ends' sweep,
+// SuggestedDepthSweep), as camera-space z, warped to every other camera.
 CameraDepthMaps DepthsFromFocus(const LightField& lf) {
   const int ref = lf.CentreCamera();
   DepthOptions options;
   options.view = ref;
+  // The sweep every front end's depth from focus takes when none is given (drlf depth, lf.depth).
+  options.disparity_range = SuggestedDepthSweep(lf);
   const DepthMap map = DepthFromFocus(lf, options);
   // DepthMap::depth is the distance from C along its normal: the point on the pixel's ray at that
   // distance has camera-space z equal to its ray parameter (RayThrough's unit-depth direction).
