@@ -169,17 +169,16 @@ void RunInfo(const InfoOptions& opt) {
   const LightField lf = LoadInput(opt.input, opt.loader);
   const DisparityModel& dm = lf.disparity_model();
   const FocusRange range = SuggestFocusRange(lf);
+  if (opt.json) {
+    PrintInfoJson(opt, lf, range);
+    return;
+  }
   const CameraSurface& surface = lf.surface();
   const int ref = lf.CentreCamera();
   const DataCamera& ref_cam = lf.camera(ref);
   const Image& view = ref_cam.image;
   const double mb = lf.MemoryBytes() / 1e6;
   const double middle = range.MiddleDisparity();
-
-  if (opt.json) {
-    PrintInfoJson(opt, lf, range);
-    return;
-  }
 
   std::string grid =
       lf.grid() ? fmt::format("{} x {} grid (rows x cols)", lf.grid()->rows, lf.grid()->cols)

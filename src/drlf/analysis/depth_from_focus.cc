@@ -1,5 +1,6 @@
 #include "drlf/analysis/depth_from_focus.h"
 
+#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/weighted_median_filter.hpp>
@@ -11,6 +12,7 @@
 
 #include "drlf/analysis/depth_kernels.h"
 #include "drlf/analysis/sampling.h"
+#include "drlf/focal/focal_surface.h"
 #include "drlf/lightfield/disparity_range.h"
 #include "drlf/lightfield/focus_range.h"
 #include "drlf/util/buffer_allocator.h"
@@ -492,6 +494,18 @@ DisparityErrors EvaluateDisparity(const Image& estimate, const Image& truth, dou
   e.bad_pixel_percent = 100.0 * bad / e.pixels;
   e.mse_x100 = finite ? 100.0 * sq / finite : std::numeric_limits<double>::infinity();
   return e;
+}
+
+CameraDepthMaps CameraDepthsFromFocus(const LightField& lf) {
+  DepthOptions options;
+  options.view = lf.CentreCamera();
+  options.disparity_range = SuggestedDepthSweep(lf);
+  const DepthMap map = DepthFromFocus(lf, options);
+  const DataCamera& ref = lf.camera(options.view);
+  // Along the reference camera's principal axis: camera-space z (NaN at or beyond infinity).
+  const Image z = DepthMapSurface::FromDisparity(lf, ref.projection, map.disparity).depth();
+  return CameraDepthsFromOneMap(lf, options.view, z,
+                                fmt::format("depth from focus of camera {}", ref.name));
 }
 
 }  // namespace drlf

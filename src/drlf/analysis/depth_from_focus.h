@@ -15,6 +15,7 @@
 #include "drlf/analysis/sgm.h"
 #include "drlf/image/image.h"
 #include "drlf/lightfield/lightfield.h"
+#include "drlf/render/aperture_sampling.h"
 #include "drlf/util/parameter.h"
 
 namespace drlf {
@@ -123,6 +124,12 @@ struct DepthMap {
   Image confidence;
   PlaneStack planes;  // the planes swept
 };
+
+// Every camera's depth map for the aperture sampling (render/aperture_sampling.h) when the set
+// has none: the centre camera's depth from focus (the library's defaults over the front ends'
+// sweep, SuggestedDepthSweep) as camera-space z, warped to the others (CameraDepthsFromOneMap).
+// Throws as DepthFromFocus does.
+CameraDepthMaps CameraDepthsFromFocus(const LightField& lf);
 
 // Estimates the disparity map of opts.view. Throws InputError for a light field without a depth
 // range when none is given and none can be estimated, std::invalid_argument for fewer than 3 planes

@@ -25,15 +25,9 @@ inline std::shared_ptr<const CameraDepthMaps> TrueDepths(const SyntheticLightFie
   return d;
 }
 
-// The cameras' maps as a user without true depth gets them: depth from focus of the centre
-// camera (the library's defaults), warped to the others. The synthetic grids' cameras are
-// parallel to C, so the distance from C is camera-space z.
+// The cameras' maps as a user without true depth gets them (CameraDepthsFromFocus).
 inline std::shared_ptr<const CameraDepthMaps> EstimatedDepths(const SyntheticLightField& s) {
-  DepthOptions o;
-  o.view = s.lf.CentreCamera();
-  const DepthMap map = DepthFromFocus(s.lf, o);
-  return std::make_shared<CameraDepthMaps>(
-      CameraDepthsFromOneMap(s.lf, o.view, map.depth, "depth from focus"));
+  return std::make_shared<CameraDepthMaps>(CameraDepthsFromFocus(s.lf));
 }
 
 struct Scores {

@@ -247,13 +247,6 @@ InverseDepthRange InverseDepthRangeOf(const Image& z) {
   return r;
 }
 
-// Disparity (pixels per camera spacing, lf's model) of a homogeneous world point, from its
-// distance to C.
-double DisparityOf(const LightField& lf, const Vec4& x) {
-  if (std::abs(x.w()) <= 1e-12) return lf.disparity_model().DisparityFromInverseDistance(0.0);
-  return lf.disparity_model().DisparityFromDepth(lf.surface().Distance(x.head<3>() / x.w()));
-}
-
 struct RaySums {
   Eigen::Vector3d acc = Eigen::Vector3d::Zero();
   double kept = 0;      // weights after the occlusion test
@@ -271,7 +264,7 @@ struct RaySums {
 double SumDataCameras(const LightField& lf, const RenderSettings& settings, const Vec2& st0,
                       const Vec4& x_focal, RaySums* sums) {
   const ApertureSampling& sampling = settings.sampling;
-  const double d_focal = DisparityOf(lf, x_focal);
+  const double d_focal = DisparityOfPoint(lf, x_focal);
   double max_copy = 0;
   sums->lattice +=
       ForEachApertureCamera(lf, st0, settings.aperture, settings.excluded, [&](int i, double w) {
@@ -288,9 +281,9 @@ double SumDataCameras(const LightField& lf, const RenderSettings& settings, cons
           if (sampling.occlusion && zs < z_focal * (1 - sampling.occlusion_tolerance))
             keep = kOccludedWeight;
           const double d_seen =
-              std::isinf(zs)
-                  ? lf.disparity_model().DisparityFromInverseDistance(0.0)
-                  : DisparityOf(lf, Homogeneous(cam.projection.Unproject(uv->x(), uv->y(), zs)));
+              std::isinf(zs) ? lf.disparity_model().DisparityFromInverseDistance(0.0)
+                             : DisparityOfPoint(
+                                   lf, Homogeneous(cam.projection.Unproject(uv->x(), uv->y(), zs)));
           max_copy = std::max(max_copy, std::abs(d_seen - d_focal));
         }
         sums->Add(c, w, keep);
@@ -375,6 +368,11 @@ void SumVirtualCameras(const LightField& lf, const RenderSettings& settings,
 
 }  // namespace
 
+double DisparityOfPoint(const LightField& lf, const Vec4& x) {
+  if (std::abs(x.w()) <= 1e-12) return lf.disparity_model().DisparityFromInverseDistance(0.0);
+  return lf.disparity_model().DisparityFromDepth(lf.surface().Distance(x.head<3>() / x.w()));
+}
+
 void ValidateApertureSampling(const LightField& lf, const ApertureSampling& s) {
   kVirtualDensitySpec.Check(s.density);
   kOcclusionToleranceSpec.Check(s.occlusion_tolerance);
@@ -458,7 +456,7 @@ std::optional<std::pair<double, double>> DisparityRangeOf(const LightField& lf,
       for (int x = 0; x < z.width(); x += 4) {
         const double v = z.at(x, y, 0);
         if (!std::isfinite(v)) continue;
-        const double d = DisparityOf(lf, Homogeneous(p.Unproject(x, y, v)));
+        const double d = DisparityOfPoint(lf, Homogeneous(p.Unproject(x, y, v)));
         lo = std::min(lo, d);
         hi = std::max(hi, d);
       }

@@ -96,6 +96,10 @@ RenderOutput RenderSampledAperture(const LightField& lf, const DesiredCamera& ca
 int PlenopticDensity(std::pair<double, double> scene_disparities,
                      std::pair<double, double> focal_disparities, double max_copy_px);
 
+// Disparity (pixels per camera spacing, lf's model) of a homogeneous world point, from its
+// distance to C (w = 0: the plane at infinity's).
+double DisparityOfPoint(const LightField& lf, const Vec4& x);
+
 // The range of disparities (pixels per camera spacing, lf's disparity model) of the finite depths
 // in the maps, from each camera's centre distance to C; nullopt when none is finite.
 std::optional<std::pair<double, double>> DisparityRangeOf(const LightField& lf,

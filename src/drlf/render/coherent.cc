@@ -789,7 +789,6 @@ CoherentPath PathBeforeCells(const LightField& lf, const DesiredCamera& camera,
 
 CoherentPath CoherentPathFor(const LightField& lf, const DesiredCamera& camera,
                              const RenderSettings& settings) {
-  if (settings.sampling.active()) return CoherentPath::kReference;
   if (const auto size = coherent::SharedApertureSize(lf, camera, settings))
     return CoherentPathFor(lf, camera, coherent::WithSharedAperture(settings, *size));
   const CoherentPath path = PathBeforeCells(lf, camera, settings);
@@ -813,10 +812,6 @@ void RenderCoherent(const LightField& lf, const DesiredCamera& camera,
   if (!settings.excluded.empty() && settings.excluded.size() != lf.size())
     ThrowInvalidArgument("excluded mask has {} entries for {} cameras", settings.excluded.size(),
                          lf.size());
-  if (settings.sampling.active()) {
-    *out_ptr = RenderRayTraced(lf, camera, settings);
-    return;
-  }
   if (const auto size = coherent::SharedApertureSize(lf, camera, settings)) {
     RenderCoherent(lf, camera, coherent::WithSharedAperture(settings, *size), out_ptr);
     coherent::FillSharedApertureOutputs(lf, camera, *size, out_ptr);

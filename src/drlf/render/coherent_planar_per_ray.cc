@@ -57,7 +57,7 @@ const Aperture& ResizedCached(const Aperture& a, double size) {
 
 std::optional<double> SharedApertureSize(const LightField& lf, const DesiredCamera& camera,
                                          const RenderSettings& settings) {
-  if (!settings.shrink_aperture || !settings.aperture_scale.empty() ||
+  if (!settings.shrink_aperture || !settings.aperture_scale.empty() || settings.sampling.active() ||
       !std::holds_alternative<FocalPlane>(settings.focal) ||
       settings.aperture.shape() == ApertureShape::kImage || settings.n_best < 1)
     return std::nullopt;

@@ -32,34 +32,6 @@ std::vector<fs::path> DepthFileCandidates(const LightField& lf, size_t i) {
   return out;
 }
 
-// The centre camera's depth from focus (the library's defaults over the front ends' sweep,
-// SuggestedDepthSweep), as camera-space z, warped to every other camera.
-CameraDepthMaps DepthsFromFocus(const LightField& lf) {
-  const int ref = lf.CentreCamera();
-  DepthOptions options;
-  options.view = ref;
-  // The sweep every front end's depth from focus takes when none is given (drlf depth, lf.depth).
-  options.disparity_range = SuggestedDepthSweep(lf);
-  const DepthMap map = DepthFromFocus(lf, options);
-  // DepthMap::depth is the distance from C along its normal: the point on the pixel's ray at that
-  // distance has camera-space z equal to its ray parameter (RayThrough's unit-depth direction).
-  const Projection& p = lf.camera(ref).projection;
-  const CameraSurface& c = lf.surface();
-  Image z(map.depth.width(), map.depth.height(), 1);
-  for (int y = 0; y < z.height(); ++y)
-    for (int x = 0; x < z.width(); ++x) {
-      const double d = map.depth.at(x, y, 0);
-      const Ray r = p.RayThrough(x, y);
-      const double along = c.normal().dot(r.d);
-      const double lambda = (d - c.Distance(r.o)) / along;
-      z.at(x, y, 0) = std::isfinite(d) && std::abs(along) > 1e-12 && lambda > 0
-                          ? static_cast<float>(lambda)
-                          : std::numeric_limits<float>::infinity();
-    }
-  return CameraDepthsFromOneMap(lf, ref, z,
-                                fmt::format("depth from focus of camera {}", lf.camera(ref).name));
-}
-
 // The focal surface's disparities over the frame (a 9x9 lattice of its pixels).
 std::pair<double, double> FocalDisparities(const LightField& lf, const DesiredCamera& camera,
                                            const FocalSurface& focal) {
@@ -126,7 +98,7 @@ std::shared_ptr<const CameraDepthMaps> ResolveCameraDepths(const LightField& lf,
                     DepthFileCandidates(lf, 0).front().parent_path().string());
   if (!maps) {
     DRLF_LOG_INFO("estimating the cameras' depth maps by depth from focus (aperture sampling)");
-    maps = DepthsFromFocus(lf);
+    maps = CameraDepthsFromFocus(lf);
   }
   return std::make_shared<const CameraDepthMaps>(std::move(*maps));
 }

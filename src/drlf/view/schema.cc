@@ -379,7 +379,9 @@ std::vector<SchemaField> MakeApertureFields() {
            "float precision); raytrace: the per-pixel reference (Section 7.1); gl: OpenGL "
            "(Section 7.3), one fragment-shader pass per frame; gl-accum: OpenGL, each camera's "
            "polygon added into a float accumulation buffer. Both gl methods run headless through "
-           "EGL (Mesa's llvmpipe when there is no GPU) and need a planar focal surface"),
+           "EGL (Mesa's llvmpipe when there is no GPU) and draw every focal surface (gl-accum "
+           "hands maps, plane sets and per-ray apertures to the single pass); virtual cameras "
+           "and the occlusion test, and plane sets on the command line, are drawn by coherent"),
   };
 }
 

@@ -27,8 +27,8 @@ ViewSession::ViewSession(std::shared_ptr<const LightField> lf) : lf_(std::move(l
 }
 
 ViewRenderer ViewSession::RendererFor(const View& view) {
-  // The OpenGL renderers draw one plane per frame; the coherent renderer's per-ray path and the
-  // ray tracer draw a plane set.
+  // A plane set named for OpenGL stays on the coherent renderer's per-ray path (the front ends'
+  // rule from before the GL renderers drew plane sets; the viewer draws them through GL).
   const bool gl =
       view.renderer == ViewRenderer::kGl || view.renderer == ViewRenderer::kGlAccumulate;
   // Nor do they sample the aperture beyond the cameras (render/aperture_sampling.h).
